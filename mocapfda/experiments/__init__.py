@@ -1,0 +1,1 @@
+"""End-to-end runs of the paper's experiments, their tables and figures (the CLI calls these)."""

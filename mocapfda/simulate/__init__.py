@@ -1,0 +1,1 @@
+"""Synthetic experiments with ground truth: the robot arm and gait."""
