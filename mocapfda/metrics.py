@@ -1,0 +1,305 @@
+"""Metrics of the paper's experiments: variation, between-session variance, RMSE.
+
+All three work on *sampled* curves: arrays with sessions (or curves) first,
+``(n_sessions, n_points)`` for one variable or ``(n_sessions, n_points,
+n_vars)`` for several, or an :class:`skfda.FDataGrid`, whose ``data_matrix``
+already has that layout. Every sample counts equally, as in the paper, which
+fits time-normalised cycles on a uniform grid; nothing is integrated.
+
+Missing values are an error rather than something silently skipped: a NaN in
+one session would otherwise either poison the result or change how many
+samples a mean runs over, and both hide a problem upstream (a lost marker, a
+failed time normalisation).
+"""
+
+from __future__ import annotations
+
+from typing import Literal, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from skfda import FDataBasis, FDataGrid
+
+__all__ = ["variation_from_reference", "between_session_variance", "rmse"]
+
+_FloatArray = NDArray[np.float64]
+
+
+def _as_samples(x: ArrayLike | FDataGrid, name: str) -> tuple[_FloatArray, bool]:
+    """Return ``x`` as a float array ``(n, n_points, n_vars)`` and whether it had a variable axis.
+
+    The flag lets the public functions give back a scalar for one variable
+    and a ``(n_vars,)`` array for several, mirroring the input layout.
+    """
+    if isinstance(x, FDataBasis):
+        raise TypeError(
+            f"{name} is an FDataBasis; these metrics work on sampled curves. "
+            f"Evaluate it on your grid first, e.g. {name}.to_grid(grid_points)."
+        )
+    if isinstance(x, FDataGrid):
+        if x.dim_domain != 1:
+            raise ValueError(f"{name} must have a one-dimensional domain (time), got dim_domain={x.dim_domain}.")
+        data = np.asarray(x.data_matrix, dtype=float)
+        has_vars = x.dim_codomain > 1
+        if not has_vars:
+            data = data[..., :1]
+    else:
+        try:
+            data = np.asarray(x, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(
+                f"{name} must be a numeric array or an FDataGrid, got {type(x).__name__}."
+            ) from exc
+        if data.ndim not in (2, 3):
+            raise ValueError(
+                f"{name} must have shape (n_sessions, n_points) or (n_sessions, n_points, n_vars), "
+                f"got shape {data.shape}."
+            )
+        has_vars = data.ndim == 3
+        if not has_vars:
+            data = data[..., np.newaxis]
+    _check_finite(data, name)
+    return data, has_vars
+
+
+def _as_reference(
+    ref: ArrayLike | FDataGrid | FDataBasis,
+    name: str,
+    n_points: int,
+    n_vars: int,
+    grid: _FloatArray | None,
+) -> _FloatArray:
+    """Return a single reference curve as ``(n_points, n_vars)``.
+
+    A functional reference is evaluated on ``grid`` (the sessions' grid) when
+    it is an FDataBasis; an FDataGrid reference must already share that grid,
+    because interpolating it silently would change the numbers compared.
+    """
+    if isinstance(ref, (FDataGrid, FDataBasis)):
+        if ref.n_samples != 1:
+            raise ValueError(f"{name} must hold exactly one curve, got {ref.n_samples}.")
+        if grid is None:
+            raise TypeError(
+                f"{name} is functional data but the sessions are a plain array; pass both as arrays "
+                f"or both as FDataGrid so the grid is known."
+            )
+        if isinstance(ref, FDataBasis):
+            values = np.asarray(ref(grid), dtype=float)[0]
+        else:
+            ref_grid = np.asarray(ref.grid_points[0], dtype=float)
+            if ref_grid.shape != grid.shape or not np.allclose(ref_grid, grid, rtol=0, atol=1e-12):
+                raise ValueError(
+                    f"{name} is sampled on a different grid from the sessions; resample one of them, "
+                    f"e.g. {name}.interpolation evaluated at the sessions' grid_points."
+                )
+            values = np.asarray(ref.data_matrix, dtype=float)[0]
+    else:
+        try:
+            values = np.asarray(ref, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{name} must be a numeric array or functional data, got {type(ref).__name__}.") from exc
+        if values.ndim == 1:
+            values = values[:, np.newaxis]
+    if values.shape != (n_points, n_vars):
+        expected = f"({n_points},)" if n_vars == 1 else f"({n_points}, {n_vars})"
+        raise ValueError(f"{name} must have shape {expected} to match the sessions, got {values.shape}.")
+    _check_finite(values, name)
+    return values
+
+
+def _check_finite(values: _FloatArray, name: str) -> None:
+    bad = ~np.isfinite(values)
+    if bad.any():
+        raise ValueError(
+            f"{name} contains {int(bad.sum())} NaN or infinite values; these metrics do not skip "
+            f"missing samples. Fill or drop the affected curves first."
+        )
+
+
+def _grid_of(x: ArrayLike | FDataGrid) -> _FloatArray | None:
+    return np.asarray(x.grid_points[0], dtype=float) if isinstance(x, FDataGrid) else None
+
+
+def _unwrap(values: _FloatArray, has_vars: bool) -> float | _FloatArray:
+    """``(n_vars,)`` stays an array when the input had a variable axis; else a float."""
+    return values if has_vars else float(values[0])
+
+
+@overload
+def variation_from_reference(
+    sessions: ArrayLike | FDataGrid,
+    reference: ArrayLike | FDataGrid | FDataBasis,
+    *,
+    per_session: Literal[False] = ...,
+) -> float | _FloatArray: ...
+
+
+@overload
+def variation_from_reference(
+    sessions: ArrayLike | FDataGrid,
+    reference: ArrayLike | FDataGrid | FDataBasis,
+    *,
+    per_session: Literal[True],
+) -> tuple[float | _FloatArray, _FloatArray]: ...
+
+
+def variation_from_reference(
+    sessions: ArrayLike | FDataGrid,
+    reference: ArrayLike | FDataGrid | FDataBasis,
+    *,
+    per_session: bool = False,
+) -> float | _FloatArray | tuple[float | _FloatArray, _FloatArray]:
+    """The paper's robot-arm "variation" of sessions around a reference curve.
+
+    For each session, the sum of absolute differences between its curve and
+    the reference, divided by the number of samples (the mean absolute
+    deviation); then the average over sessions. The result is in the curves'
+    units (degrees for joint angles), as in the paper's Table 1.
+
+    Parameters
+    ----------
+    sessions : array_like or FDataGrid
+        ``(n_sessions, n_points)`` or ``(n_sessions, n_points, n_vars)``, or an
+        FDataGrid (its ``data_matrix`` is used).
+    reference : array_like, FDataGrid or FDataBasis
+        One curve: ``(n_points,)`` or ``(n_points, n_vars)``. A functional
+        reference needs functional ``sessions``: an FDataBasis is evaluated on
+        the sessions' grid, an FDataGrid must be sampled on that same grid.
+    per_session : bool, default False
+        Also return the per-session values.
+
+    Returns
+    -------
+    variation : float or ndarray of shape (n_vars,)
+        Mean over sessions; a float for one variable.
+    per_session_values : ndarray of shape (n_sessions,) or (n_sessions, n_vars)
+        Only when ``per_session=True``: ``(variation, per_session_values)``.
+
+    Raises
+    ------
+    ValueError
+        Shapes that do not match, a reference with more than one curve, NaNs.
+    TypeError
+        Non-numeric input, or an FDataBasis for ``sessions``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> sessions = np.array([[1.0, 2.0, 3.0], [1.0, 1.0, 7.0]])
+    >>> variation_from_reference(sessions, np.array([1.0, 1.0, 1.0]))
+    1.5
+    >>> variation_from_reference(sessions, np.zeros(3), per_session=True)
+    (2.5, array([2., 3.]))
+    """
+    data, has_vars = _as_samples(sessions, "sessions")
+    ref = _as_reference(reference, "reference", data.shape[1], data.shape[2], _grid_of(sessions))
+    each = np.abs(data - ref).mean(axis=1)  # (n_sessions, n_vars)
+    result = _unwrap(each.mean(axis=0), has_vars)
+    if per_session:
+        return result, (each if has_vars else each[:, 0])
+    return result
+
+
+def between_session_variance(sessions: ArrayLike | FDataGrid, ddof: int = 1) -> float | _FloatArray:
+    """Mean over the cycle of the pointwise variance across sessions.
+
+    At each sample point the variance over sessions is taken (with ``ddof``
+    degrees of freedom removed, as :func:`numpy.var`), then averaged over the
+    points: the "mean variance between curves" of the paper's gait experiment.
+
+    Parameters
+    ----------
+    sessions : array_like or FDataGrid
+        ``(n_sessions, n_points)`` or ``(n_sessions, n_points, n_vars)``.
+    ddof : int, default 1
+        Delta degrees of freedom; 1 gives the unbiased sample variance, 0 the
+        maximum-likelihood one. Needs ``n_sessions > ddof``.
+
+    Returns
+    -------
+    float or ndarray of shape (n_vars,)
+
+    Raises
+    ------
+    ValueError
+        Too few sessions for ``ddof``, a negative ``ddof``, bad shapes, NaNs.
+    TypeError
+        Non-integer ``ddof`` or non-numeric input.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> between_session_variance(np.array([[0.0, 0.0], [2.0, 4.0]]))
+    5.0
+    >>> between_session_variance(np.array([[0.0, 0.0], [2.0, 4.0]]), ddof=0)
+    2.5
+    """
+    if isinstance(ddof, bool) or not isinstance(ddof, (int, np.integer)):
+        raise TypeError(f"ddof must be an int, got {type(ddof).__name__}.")
+    if ddof < 0:
+        raise ValueError(f"ddof must be >= 0, got {ddof}.")
+    data, has_vars = _as_samples(sessions, "sessions")
+    if data.shape[0] <= ddof:
+        raise ValueError(
+            f"between_session_variance needs more sessions than ddof={ddof}; got {data.shape[0]}. "
+            f"Pass more sessions or a smaller ddof."
+        )
+    return _unwrap(data.var(axis=0, ddof=int(ddof)).mean(axis=0), has_vars)
+
+
+def rmse(curves: ArrayLike | FDataGrid, truth: ArrayLike | FDataGrid | FDataBasis) -> float | _FloatArray:
+    """Root-mean-square error against the true curve, averaged over curves.
+
+    Definition (the mean of per-curve RMS errors)::
+
+        rmse = mean_i sqrt( mean_j (curves[i, j] - truth[j])**2 )
+
+    We average per-curve RMS errors rather than pooling all samples of all
+    curves, so each session weighs the same and the number reads as "the
+    typical session is this far from the truth". The pooled RMS is never
+    smaller (power-mean inequality); the two agree when all curves have the
+    same error.
+
+    Parameters
+    ----------
+    curves : array_like or FDataGrid
+        ``(n_curves, n_points)`` or ``(n_curves, n_points, n_vars)``.
+    truth : array_like, FDataGrid or FDataBasis
+        One curve, ``(n_points,)`` or ``(n_points, n_vars)``, compared with
+        every curve, or an array with the same shape as ``curves`` (one truth
+        per curve). Functional truths follow :func:`variation_from_reference`.
+
+    Returns
+    -------
+    float or ndarray of shape (n_vars,)
+
+    Raises
+    ------
+    ValueError
+        Shapes that do not match, NaNs.
+    TypeError
+        Non-numeric input.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rmse(np.array([[3.0, -3.0], [1.0, 1.0]]), np.zeros(2))
+    2.0
+    """
+    data, has_vars = _as_samples(curves, "curves")
+    input_ndim = 3 if has_vars else 2
+    truth_arr = None if isinstance(truth, (FDataGrid, FDataBasis)) else np.asarray(truth)
+    if truth_arr is not None and truth_arr.ndim == input_ndim:
+        # Same rank as the curves: one truth per curve, so shapes must agree exactly.
+        target = np.asarray(truth_arr, dtype=float).reshape(data.shape[0], -1, data.shape[2]) if truth_arr.shape == data.shape[: input_ndim] else None
+        if target is None:
+            raise ValueError(
+                f"truth with one curve per row must have the curves' shape {data.shape[:input_ndim]}, "
+                f"got {truth_arr.shape}; pass a single curve of shape {data.shape[1:input_ndim]} instead "
+                f"to compare every curve with it."
+            )
+        _check_finite(target, "truth")
+    else:
+        target = _as_reference(truth, "truth", data.shape[1], data.shape[2], _grid_of(curves))
+    per_curve = np.sqrt(((data - target) ** 2).mean(axis=1))  # (n_curves, n_vars)
+    return _unwrap(per_curve.mean(axis=0), has_vars)
