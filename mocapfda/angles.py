@@ -1,0 +1,523 @@
+"""Relative rotations between segments and their Cardan/Euler angle decompositions.
+
+Conventions
+-----------
+Rotation matrices act on column vectors and their columns are a segment's axes
+in the reference (parent or laboratory) frame.  The elementary rotations are the
+paper's equations (1)-(3)::
+
+    Rx(t) = [[1, 0, 0], [0, cos t, -sin t], [0, sin t, cos t]]
+    Ry(t) = [[cos t, 0, sin t], [0, 1, 0], [-sin t, 0, cos t]]
+    Rz(t) = [[cos t, -sin t, 0], [sin t, cos t, 0], [0, 0, 1]]
+
+A *sequence* names three axes, e.g. ``"xyz"``, and angles ``(a, b, c)`` go with
+them in order.
+
+* **intrinsic** (rotating axes; the biomechanics default): ``"xyz"`` means rotate
+  by ``a`` about X, then by ``b`` about the *new* Y, then by ``c`` about the
+  *newest* Z, i.e. ``R = Rx(a) @ Ry(b) @ Rz(c)``.  This is scipy's upper-case
+  ``Rotation.from_euler("XYZ", ...)``.
+* **extrinsic** (fixed axes): ``"xyz"`` means rotate about the fixed X, then the
+  fixed Y, then the fixed Z, i.e. ``R = Rz(c) @ Ry(b) @ Rx(a)``.  This is scipy's
+  lower-case ``from_euler("xyz", ...)``.
+
+The paper's equation (4), ``R = Rx Ry Rz`` with angles (theta, phi, psi) about
+X, Y, Z, is :data:`PAPER_SEQUENCE` (intrinsic ``"xyz"``) and the default of
+:func:`joint_angles`.
+
+Angle ranges (before unwrapping): first and third angles in (-180, 180]; the
+middle angle in [-90, 90] for Cardan (Tait-Bryan) sequences and [0, 180] for
+proper Euler sequences.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from mocapfda.frames import CHUNK, _describe_indices
+
+__all__ = [
+    "GimbalLockWarning",
+    "PAPER_SEQUENCE",
+    "RotationSequence",
+    "SEQUENCES",
+    "angles_to_rotation",
+    "joint_angles",
+    "relative_rotation",
+    "rotation_to_angles",
+]
+
+#: The 6 Cardan (Tait-Bryan) sequences followed by the 6 proper Euler sequences.
+SEQUENCES: tuple[str, ...] = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz")
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+#: Frames whose middle-angle "distance to the singularity" (|cos b| for Cardan,
+#: |sin b| for Euler) is below this use the gimbal-lock convention (third angle
+#: 0).  sqrt(machine epsilon) balances the two errors: the general formulas lose
+#: about eps/|cos b| there, the convention misfits R by about |cos b|.
+_SINGULAR = float(np.sqrt(np.finfo(np.float64).eps))
+
+
+class GimbalLockWarning(UserWarning):
+    """The middle angle is close to the singular value of the sequence.
+
+    There the first and third angles are ill-conditioned (only their sum or
+    difference is well defined); consider another sequence.
+    """
+
+
+def _check_sequence(sequence: object) -> str:
+    if not isinstance(sequence, str):
+        raise TypeError(f"sequence must be a string such as 'xyz', got {type(sequence).__name__}")
+    seq = sequence.lower()
+    if seq not in SEQUENCES:
+        raise ValueError(
+            f"unknown rotation sequence {sequence!r}; valid sequences are {', '.join(SEQUENCES)} "
+            "(Cardan/Tait-Bryan then proper Euler); say intrinsic=False for fixed axes instead of upper/lower case"
+        )
+    return seq
+
+
+@dataclass(frozen=True)
+class RotationSequence:
+    """An angle sequence with its convention, e.g. ``RotationSequence("xyz", intrinsic=True)``."""
+
+    sequence: str
+    intrinsic: bool = True
+
+    def __post_init__(self) -> None:
+        _check_sequence(self.sequence)
+
+
+#: The paper's equation (4): ``R = Rx(theta) Ry(phi) Rz(psi)``, intrinsic "xyz".
+PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
+
+
+def _resolve(sequence: str | RotationSequence, intrinsic: bool | None) -> tuple[str, bool]:
+    """Accept either a sequence string plus ``intrinsic`` or a RotationSequence."""
+    if isinstance(sequence, RotationSequence):
+        if intrinsic is not None and intrinsic != sequence.intrinsic:
+            raise ValueError(
+                f"intrinsic={intrinsic} contradicts the RotationSequence {sequence}; pass one or the other"
+            )
+        return sequence.sequence, sequence.intrinsic
+    return _check_sequence(sequence), True if intrinsic is None else bool(intrinsic)
+
+
+def _as_rotations(r: ArrayLike, name: str) -> tuple[NDArray[np.float64], bool]:
+    """``(n, 3, 3)`` float view of ``r``; the flag says whether a single (3, 3) was given."""
+    try:
+        arr = np.asarray(r, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be a numeric array of rotation matrices ({exc})") from None
+    single = arr.ndim == 2
+    if single:
+        arr = arr[np.newaxis]
+    if arr.ndim != 3 or arr.shape[1:] != (3, 3):
+        raise ValueError(f"{name} must have shape (n_frames, 3, 3) or (3, 3), got {np.shape(r)}")
+    return arr, single
+
+
+def relative_rotation(r_parent: ArrayLike, r_child: ArrayLike) -> NDArray[np.float64]:
+    """Child frame expressed in the parent frame: ``R_parent^T @ R_child`` per frame.
+
+    Parameters
+    ----------
+    r_parent, r_child : array_like, shape (n_frames, 3, 3) or (3, 3)
+        Segment rotations in laboratory coordinates (axes as columns).  A single
+        matrix broadcasts against ``n_frames``.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3, 3)  (or (3, 3) if both inputs were single)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rz = angles_to_rotation([0, 0, 30])
+    >>> np.allclose(relative_rotation(rz, rz), np.eye(3))
+    True
+    """
+    p, sp = _as_rotations(r_parent, "r_parent")
+    c, sc = _as_rotations(r_child, "r_child")
+    if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
+        raise ValueError(
+            f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
+        )
+    out = np.matmul(np.swapaxes(p, 1, 2), c)
+    return out[0] if (sp and sc) else out
+
+
+def _elementary(axis: int, t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Stack of elementary rotations about ``axis`` (equations (1)-(3)), shape (n, 3, 3)."""
+    n = t.shape[0]
+    c, s = np.cos(t), np.sin(t)
+    m = np.zeros((n, 3, 3))
+    i, j = [k for k in range(3) if k != axis]  # the two axes that rotate, in cyclic order
+    m[:, axis, axis] = 1.0
+    m[:, i, i] = c
+    m[:, j, j] = c
+    # For x: (i, j) = (y, z) and m[y, z] = -sin; for y: (x, z) where m[z, x] = -sin
+    # (the cyclic order of y's plane is z -> x, hence the sign flip).
+    sign = -1.0 if axis != 1 else 1.0
+    m[:, i, j] = sign * s
+    m[:, j, i] = -sign * s
+    return m
+
+
+def angles_to_rotation(
+    angles: ArrayLike,
+    sequence: str | RotationSequence = "xyz",
+    *,
+    intrinsic: bool | None = None,
+    degrees: bool = True,
+) -> NDArray[np.float64]:
+    """Rotation matrices from three angles per frame.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n_frames, 3) or (3,)
+        Angles ``(a, b, c)`` about the axes of ``sequence``, in that order.
+    sequence : str or RotationSequence
+        One of :data:`SEQUENCES` (case-insensitive), or :data:`PAPER_SEQUENCE`.
+    intrinsic : bool, optional
+        True (the default for a string): rotating axes, ``"xyz"`` is
+        ``Rx(a) @ Ry(b) @ Rz(c)``.  False: fixed axes, ``"xyz"`` is
+        ``Rz(c) @ Ry(b) @ Rx(a)``.
+    degrees : bool
+        Angles in degrees (default) or radians.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3, 3) (or (3, 3) for a single triple)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = angles_to_rotation([90, 0, 0])          # 90 degrees about X
+    >>> np.round(r @ [0, 1, 0], 12) + 0.0
+    array([0., 0., 1.])
+    >>> np.allclose(angles_to_rotation([10, 20, 30], "xyz", intrinsic=False),
+    ...             angles_to_rotation([30, 20, 10], "zyx"))
+    True
+    """
+    seq, intr = _resolve(sequence, intrinsic)
+    try:
+        ang = np.asarray(angles, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"angles must be numeric, shape (n_frames, 3) ({exc})") from None
+    single = ang.ndim == 1
+    if single:
+        ang = ang[np.newaxis]
+    if ang.ndim != 2 or ang.shape[1] != 3:
+        raise ValueError(f"angles must have shape (n_frames, 3) or (3,), got {np.shape(angles)}")
+    if degrees:
+        ang = np.deg2rad(ang)
+    mats = [_elementary(_AXIS[ax], ang[:, k]) for k, ax in enumerate(seq)]
+    # Intrinsic composes in the order given; extrinsic (fixed axes) in reverse.
+    first, second, third = mats if intr else mats[::-1]
+    out = first @ second @ third
+    return out[0] if single else out
+
+
+# An "entry getter" returns R[:, row, col] for a block of frames.  Passing a
+# getter instead of the matrix lets joint_angles form only the five entries of
+# R_parent^T R_child that a decomposition reads, instead of all nine.
+_Entry = Callable[[int, int], NDArray[np.float64]]
+
+
+def _decompose_block(
+    entry: _Entry, seq: str, intrinsic: bool, out: NDArray[np.float64], cond: NDArray[np.float64]
+) -> None:
+    """Angles (radians, wrapped) of one block into ``out`` (m, 3), conditioning into ``cond`` (m,).
+
+    ``cond`` is |cos b| (Cardan) or |sin b| (Euler): 0 at gimbal lock, 1 far from it.
+    """
+    # Extrinsic "ijk" with angles (a, b, c) is R = Rk(c) Rj(b) Ri(a), i.e. the
+    # intrinsic sequence "kji" with angles (c, b, a).
+    axes = [_AXIS[ch] for ch in (seq if intrinsic else seq[::-1])]
+    i, j = axes[0], axes[1]
+    k = 3 - i - j  # the axis not among the first two
+    # Sign of the permutation (i, j, k): +1 for the cyclic orders xyz, yzx, zxy.
+    e = 1.0 if (j - i) % 3 == 1 else -1.0
+    cardan = axes[2] != i
+    col_a, col_c = (0, 2) if intrinsic else (2, 0)
+    r_ii = entry(i, i)
+    r_ij = entry(i, j)
+    r_ik = entry(i, k)
+    if cardan:
+        # R = Ri(a) Rj(b) Rk(c): R[i,k] = e sin b, R[i,i] = cos b cos c,
+        # R[i,j] = -e cos b sin c, R[j,k] = -e sin a cos b, R[k,k] = cos a cos b.
+        np.sqrt(r_ii * r_ii + r_ij * r_ij, out=cond)  # |cos b|; np.hypot is 3x slower
+        # atan2 form of b: accurate near +-90 where arcsin loses half the digits.
+        np.arctan2(r_ik if e > 0 else -r_ik, cond, out=out[:, 1])
+        r_jk = entry(j, k)
+        np.arctan2(-r_jk if e > 0 else r_jk, entry(k, k), out=out[:, col_a])
+        np.arctan2(-r_ij if e > 0 else r_ij, r_ii, out=out[:, col_c])
+    else:
+        # R = Ri(a) Rj(b) Ri(c): R[i,i] = cos b, R[i,j] = sin b sin c,
+        # R[i,k] = e sin b cos c, R[j,i] = sin a sin b, R[k,i] = -e cos a sin b.
+        np.sqrt(r_ij * r_ij + r_ik * r_ik, out=cond)  # |sin b|
+        np.arctan2(cond, r_ii, out=out[:, 1])
+        r_ki = entry(k, i)
+        np.arctan2(entry(j, i), -r_ki if e > 0 else r_ki, out=out[:, col_a])
+        np.arctan2(r_ij, r_ik if e > 0 else -r_ik, out=out[:, col_c])
+    singular = np.flatnonzero(cond < _SINGULAR)
+    if singular.size:
+        # Gimbal lock: only a +- c is defined.  Convention: c = 0, and a then
+        # follows from column j of R = Ri(a) Rj(b), which is Ri(a) e_j.
+        r_kj = entry(k, j)[singular]
+        r_jj = entry(j, j)[singular]
+        out[singular, col_a] = np.arctan2(e * r_kj, r_jj)
+        out[singular, col_c] = 0.0
+
+
+def _blocks(n: int) -> range:
+    return range(0, n, CHUNK)
+
+
+def _unwrap_inplace(x: NDArray[np.float64]) -> None:
+    """``np.unwrap`` (period 2 pi) of a NaN-free series, in place.
+
+    Several times faster than ``np.unwrap`` on long series, and more accurate:
+    the wraps are counted as integers and multiplied by 2 pi once, instead of
+    accumulating rounded multiples of 2 pi.  Wraps are rare (joint angles cross
+    +-180 seldom), so the running total is built from the wrap positions only
+    rather than by a cumulative sum over every frame.
+    """
+    n = x.shape[0]
+    two_pi = 2.0 * np.pi
+    wraps = np.empty(n - 1)
+    for lo in _blocks(n - 1):
+        hi = min(lo + CHUNK, n - 1)
+        d = wraps[lo:hi]
+        np.subtract(x[lo + 1 : hi + 1], x[lo:hi], out=d)
+        d *= 1.0 / two_pi
+        np.rint(d, out=d)  # a jump of more than half a turn is a wrap
+    at = np.flatnonzero(wraps)
+    if at.size == 0:
+        return
+    turns = np.cumsum(wraps[at])  # total turns removed after each wrap
+    # Frames at[m] + 1 .. at[m + 1] (inclusive) are shifted by turns[m].
+    bounds = np.append(at + 1, n)
+    x[at[0] + 1 :] -= two_pi * np.repeat(turns, np.diff(bounds))
+
+
+def _unwrap(x: NDArray[np.float64]) -> None:
+    """Unwrap a column in place; NaN frames stay NaN and the gaps are bridged."""
+    ok = ~np.isnan(x)
+    if ok.all():
+        _unwrap_inplace(x)
+    elif ok.sum() > 1:
+        # np.unwrap would turn everything after a NaN into NaN.
+        y = x[ok]
+        _unwrap_inplace(y)
+        x[ok] = y
+
+
+def _finish(
+    ang: NDArray[np.float64],
+    cond: NDArray[np.float64],
+    seq: str,
+    *,
+    degrees: bool,
+    unwrap: bool,
+    gimbal_tol_deg: float,
+    stacklevel: int,
+) -> NDArray[np.float64]:
+    """Gimbal warning, unwrapping and units: the parts that need the whole series."""
+    # |cos b| (Cardan) or |sin b| (Euler) below sin(tol) <=> b within tol of the singular value.
+    near = np.flatnonzero(cond < np.sin(np.deg2rad(gimbal_tol_deg)))
+    if near.size:
+        kind = "+-90" if seq[0] != seq[2] else "0 or 180"
+        warnings.warn(
+            f"gimbal lock: the middle angle of sequence {seq!r} is within {gimbal_tol_deg:g} degrees of {kind} "
+            f"in frames {_describe_indices(near)}; the first and third angles are ill-conditioned there "
+            "(where exactly singular the third angle is set to 0). Consider another sequence.",
+            GimbalLockWarning,
+            stacklevel=stacklevel,
+        )
+    if unwrap and ang.shape[0] > 1:
+        _unwrap(ang[:, 0])
+        _unwrap(ang[:, 2])
+    if degrees:
+        np.rad2deg(ang, out=ang)
+    return ang
+
+
+def _check_options(gimbal_tol_deg: float) -> float:
+    try:
+        tol = float(gimbal_tol_deg)
+    except (TypeError, ValueError):
+        raise TypeError(f"gimbal_tol_deg must be a number of degrees, got {gimbal_tol_deg!r}") from None
+    if not 0.0 <= tol < 90.0:
+        raise ValueError(f"gimbal_tol_deg must be in [0, 90) degrees, got {gimbal_tol_deg!r}")
+    return tol
+
+
+def _not_rotation_block(r: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Frames of a block (m, 3, 3) that are not proper rotations to 1e-6 (NaN frames pass).
+
+    Orthonormal with det +1 <=> |X| = |Y| = 1, X . Y = 0 and Z = X x Y, which
+    costs a third of forming R^T R and a determinant.
+    """
+    x0, x1, x2 = r[:, 0, 0], r[:, 1, 0], r[:, 2, 0]
+    y0, y1, y2 = r[:, 0, 1], r[:, 1, 1], r[:, 2, 1]
+    err = np.abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
+    np.maximum(err, np.abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0), out=err)
+    np.maximum(err, np.abs(x0 * y0 + x1 * y1 + x2 * y2), out=err)
+    np.maximum(err, np.abs(x1 * y2 - x2 * y1 - r[:, 0, 2]), out=err)
+    np.maximum(err, np.abs(x2 * y0 - x0 * y2 - r[:, 1, 2]), out=err)
+    np.maximum(err, np.abs(x0 * y1 - x1 * y0 - r[:, 2, 2]), out=err)
+    return err > 1e-6  # NaN compares False: gaps are not an error
+
+
+def _check_rotations(r: NDArray[np.float64], name: str) -> None:
+    bad = np.concatenate([_not_rotation_block(r[lo : lo + CHUNK]) for lo in _blocks(r.shape[0])])
+    if bad.any():
+        raise ValueError(
+            f"{name} is not a rotation matrix (orthonormal, det +1, to 1e-6) in frames "
+            f"{_describe_indices(np.flatnonzero(bad))}; build frames with segment_frames(), check that "
+            "the axes are the columns (not the rows), or re-orthonormalise (scipy Rotation.from_matrix)"
+        )
+
+
+def rotation_to_angles(
+    r: ArrayLike,
+    sequence: str | RotationSequence = "xyz",
+    *,
+    intrinsic: bool | None = None,
+    degrees: bool = True,
+    unwrap: bool = True,
+    gimbal_tol_deg: float = 3.0,
+    check: bool = True,
+) -> NDArray[np.float64]:
+    """Decompose rotation matrices into three angles of ``sequence``.
+
+    Parameters
+    ----------
+    r : array_like, shape (n_frames, 3, 3) or (3, 3)
+        Rotation matrices.
+    sequence, intrinsic
+        As in :func:`angles_to_rotation` (intrinsic unless ``intrinsic=False``).
+    degrees : bool
+        Return degrees (default) or radians.
+    unwrap : bool
+        Unwrap the first and third angles along frames (as ``np.unwrap`` in
+        radians), so a series crossing +-180 stays continuous and may leave
+        (-180, 180].  The middle angle is never unwrapped: it is confined to
+        [-90, 90] (Cardan) or [0, 180] (Euler) by the decomposition itself, and a
+        motion through its limit shows as a reflection of the middle angle with
+        jumps of 180 in the other two.  NaN frames stay NaN and are bridged.
+    gimbal_tol_deg : float
+        Issue one :class:`GimbalLockWarning` listing the frames whose middle
+        angle is within this many degrees of +-90 (Cardan) or of 0 or 180
+        (Euler).  The returned angles there are still exact decompositions;
+        only where the middle angle is singular to about 1e-8 rad is the
+        third angle set to 0, the first then carrying the whole rotation.
+    check : bool
+        Verify that each matrix is orthonormal with det +1 (to 1e-6).
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3) (or (3,) for one matrix)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = angles_to_rotation([10.0, -20.0, 30.0], "zxz")
+    >>> np.round(rotation_to_angles(r, "zxz"), 10)
+    array([-170.,   20., -150.])
+    >>> np.round(rotation_to_angles(angles_to_rotation([10.0, 20.0, 30.0]), "xyz"), 10)
+    array([10., 20., 30.])
+    """
+    seq, intr = _resolve(sequence, intrinsic)
+    tol = _check_options(gimbal_tol_deg)
+    rot, single = _as_rotations(r, "r")
+    if check:
+        _check_rotations(rot, "r")
+    n = rot.shape[0]
+    ang = np.empty((n, 3))
+    cond = np.empty(n)
+    with np.errstate(invalid="ignore"):
+        for lo in _blocks(n):
+            blk = rot[lo : lo + CHUNK]
+            _decompose_block(lambda row, col, blk=blk: blk[:, row, col], seq, intr, ang[lo : lo + CHUNK], cond[lo : lo + CHUNK])
+    out = _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
+    return out[0] if single else out
+
+
+def joint_angles(
+    r_parent: ArrayLike,
+    r_child: ArrayLike,
+    sequence: str | RotationSequence = PAPER_SEQUENCE,
+    *,
+    intrinsic: bool | None = None,
+    degrees: bool = True,
+    unwrap: bool = True,
+    gimbal_tol_deg: float = 3.0,
+    check: bool = True,
+) -> NDArray[np.float64]:
+    """Joint angles: the child segment's rotation relative to the parent, decomposed.
+
+    Equivalent to ``rotation_to_angles(relative_rotation(r_parent, r_child), ...)``
+    but computes only the five entries of ``R_parent^T R_child`` the
+    decomposition needs, block by block, which is what makes it fast.
+
+    Parameters
+    ----------
+    r_parent, r_child : array_like, shape (n_frames, 3, 3)
+        Segment frames in laboratory coordinates, e.g. ``segment_frames(...).rotation``.
+        One of them may be a single (3, 3) matrix (e.g. the laboratory frame).
+    sequence : str or RotationSequence
+        Default :data:`PAPER_SEQUENCE`, the paper's ``R = Rx Ry Rz``.
+    intrinsic, degrees, unwrap, gimbal_tol_deg, check
+        As in :func:`rotation_to_angles`; ``check`` verifies both inputs.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3)
+        Angles ``(a, b, c)`` about the sequence's axes (for the paper: theta about
+        X, phi about Y, psi about Z).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> parent = angles_to_rotation([[0, 0, 40.0], [0, 0, 45.0]])
+    >>> child = parent @ angles_to_rotation([[30.0, 5.0, -2.0], [35.0, 5.0, -2.0]])
+    >>> np.round(joint_angles(parent, child), 10)
+    array([[30.,  5., -2.],
+           [35.,  5., -2.]])
+    """
+    seq, intr = _resolve(sequence, intrinsic)
+    tol = _check_options(gimbal_tol_deg)
+    p, _ = _as_rotations(r_parent, "r_parent")
+    c, _ = _as_rotations(r_child, "r_child")
+    if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
+        raise ValueError(
+            f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
+        )
+    if check:
+        _check_rotations(p, "r_parent")
+        _check_rotations(c, "r_child")
+    n = max(p.shape[0], c.shape[0])
+    p = np.broadcast_to(p, (n, 3, 3))
+    c = np.broadcast_to(c, (n, 3, 3))
+    ang = np.empty((n, 3))
+    cond = np.empty(n)
+    with np.errstate(invalid="ignore"):
+        for lo in _blocks(n):
+            pb, cb = p[lo : lo + CHUNK], c[lo : lo + CHUNK]
+
+            def entry(row: int, col: int, pb: NDArray[np.float64] = pb, cb: NDArray[np.float64] = cb):
+                # (P^T C)[row, col] = parent axis `row` . child axis `col`
+                return pb[:, 0, row] * cb[:, 0, col] + pb[:, 1, row] * cb[:, 1, col] + pb[:, 2, row] * cb[:, 2, col]
+
+            _decompose_block(entry, seq, intr, ang[lo : lo + CHUNK], cond[lo : lo + CHUNK])
+    return _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
