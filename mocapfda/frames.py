@@ -166,12 +166,9 @@ def _gram_schmidt_block(
     vx, vy, vz = (pl[:, i] - zs[:, i] for i in range(3))
     dd = zx * zx + zy * zy + zz * zz
     vv = vx * vx + vy * vy + vz * vz
-    inv = 1.0 / np.sqrt(dd)
-    zx *= inv
-    zy *= inv
-    zz *= inv
-    # Gram-Schmidt: remove from v its component along the (unit) long axis.
-    proj = vx * zx + vy * zy + vz * zz
+    # Gram-Schmidt: remove from v its component along the long axis d,
+    # v_perp = v - (v . d / d . d) d.
+    proj = (vx * zx + vy * zy + vz * zz) / dd
     vx -= proj * zx
     vy -= proj * zy
     vz -= proj * zz
@@ -179,6 +176,13 @@ def _gram_schmidt_block(
     # |v_perp|^2 / |v|^2 = sin^2(angle between v and the Z line); this catches
     # v nearly parallel *or* anti-parallel to Z, and dd == 0 catches z_start == z_end.
     bad = (pp <= sin2_min * vv) | (dd == 0.0)
+    # pp is NaN when any of the three markers is, so adding 0 * pp makes the
+    # whole frame NaN (Z too), not just the axes that depend on the plane marker.
+    dd += 0.0 * pp
+    inv = 1.0 / np.sqrt(dd)
+    zx *= inv
+    zy *= inv
+    zz *= inv
     inv = 1.0 / np.sqrt(pp)
     vx *= inv
     vy *= inv
