@@ -1,0 +1,218 @@
+"""``python -m crosscheck parity``: mocapfda against R fda, quantity by quantity.
+
+Modes:
+
+``live``
+    generate each case's inputs now (``--seed`` overrides every case's seed),
+    run R fda through rpy2 and mocapfda on the same arrays.
+``fixtures``
+    compare mocapfda with R outputs recorded earlier (``crosscheck/fixtures``),
+    on the recorded inputs.
+``auto``
+    ``live`` when R and fda load, else ``fixtures``; the report says which.
+
+Each quantity is compared in both ``inprod`` modes of mocapfda ("exact" and
+"r") with the tolerance and explanation of :func:`crosscheck.compare.tolerance`.
+The exit status is 0 only when every check passed.
+
+Examples
+--------
+>>> result = run_parity(mode="fixtures")  # doctest: +SKIP
+>>> result.mode
+'fixtures'
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from crosscheck.cases import BASIS_CASES, FIT_CASES, BasisCase, CaseInputs, FitCase, make_inputs
+from crosscheck.compare import Check, compare_quantity, tolerance
+from crosscheck.rbridge import get_session, r_status
+from crosscheck.report import FigureData, ParityResult, write_report
+from crosscheck.store import DEFAULT_DIR, load_fixtures
+
+__all__ = ["FIGURE_CASES", "add_arguments", "run", "run_parity"]
+
+MODES = ("exact", "r")
+# cases whose harmonics are drawn, R's over mocapfda's
+FIGURE_CASES = ("robot2cm_fourier21_pen", "gait3_fourier21_pen")
+
+
+def _fit_checks(
+    case: FitCase, inputs: CaseInputs, r_out: dict[str, np.ndarray], figures: list[FigureData]
+) -> list[Check]:
+    from crosscheck.pyside import py_fit_case
+
+    checks: list[Check] = []
+    for mode in MODES:
+        try:
+            py_out = py_fit_case(case, inputs, mode)
+        except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
+            checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
+            continue
+        for quantity in py_out:
+            if quantity not in r_out or quantity.endswith("_on_grid") and quantity != "values_on_grid":
+                continue
+            tol, why = tolerance(
+                quantity,
+                mode,
+                basis_kind=case.basis.kind,
+                smooth_lambda=case.smooth_lambda,
+                pca_lambda=case.pca_lambda,
+            )
+            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[quantity], tol, why))
+        missing = [q for q in r_out if q not in py_out and not q.endswith("_on_grid")]
+        for quantity in missing:
+            checks.append(Check(case.name, quantity, mode, float("inf"), 0.0, False, "mocapfda did not produce it"))
+        if mode == "exact" and case.name in FIGURE_CASES and "harmonics_on_grid" in py_out:
+            figures.append(
+                FigureData(case.name, inputs.argvals, r_out["harmonics_on_grid"], py_out["harmonics_on_grid"], inputs.variables)
+            )
+    return checks
+
+
+def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
+    from crosscheck.pyside import py_basis_case
+
+    checks: list[Check] = []
+    for mode in MODES:
+        try:
+            py_out = py_basis_case(case, mode)
+        except Exception as exc:  # noqa: BLE001
+            checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
+            continue
+        for quantity, theirs in r_out.items():
+            tol, why = tolerance(quantity, mode, basis_kind=case.basis.kind)
+            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], theirs, tol, why))
+    return checks
+
+
+def run_parity(
+    mode: str = "auto",
+    seed: int | None = None,
+    fixtures: str | Path = DEFAULT_DIR,
+    cases: Sequence[str] | None = None,
+) -> ParityResult:
+    """Run the comparison.
+
+    Parameters
+    ----------
+    mode : {"auto", "live", "fixtures"}
+    seed : int, optional
+        Fresh inputs for every fit case (live only).
+    fixtures : path
+        Directory of recorded outputs (fixtures mode).
+    cases : sequence of str, optional
+        Case names to run (default: all).
+
+    Returns
+    -------
+    ParityResult
+
+    Raises
+    ------
+    ValueError
+        Unknown mode or case, or ``seed`` with fixtures.
+    RUnavailable
+        ``mode="live"`` without R / fda.
+    """
+    if mode not in ("auto", "live", "fixtures"):
+        raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
+    all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES}
+    wanted = list(all_cases) if cases is None else list(cases)
+    unknown = [name for name in wanted if name not in all_cases]
+    if unknown:
+        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases)}")
+    if mode == "auto":
+        ok, why = r_status(require_fda=True)
+        used = "live" if ok else "fixtures"
+        note = f"auto: R and fda load ({why})" if ok else f"auto: R/fda unavailable, used recorded fixtures ({why.split('.')[0]})"
+    else:
+        used, note = mode, f"{mode} requested"
+    if used == "fixtures" and seed is not None:
+        raise ValueError("--seed makes fresh inputs, which needs R: use --mode live, or drop --seed")
+    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
+        raise TypeError(f"seed must be an int, got {type(seed).__name__}")
+
+    checks: list[Check] = []
+    figures: list[FigureData] = []
+    descriptions: dict[str, str] = {}
+    if used == "live":
+        session = get_session(require_fda=True)  # raises RUnavailable with install help
+        versions = session.versions.as_dict()
+        from crosscheck.rside import r_basis_case, r_fit_case
+
+        for name in wanted:
+            case = all_cases[name]
+            descriptions[name] = case.describe()
+            if isinstance(case, FitCase):
+                try:
+                    inputs = make_inputs(case, seed)
+                except ValueError as exc:
+                    checks.append(Check(name, "inputs", "exact", float("inf"), 0.0, False, str(exc)))
+                    continue
+                descriptions[name] += f", seed {inputs.seed}, y {inputs.y.shape}"
+                checks += _fit_checks(case, inputs, r_fit_case(case, inputs), figures)
+            else:
+                checks += _basis_checks(case, r_basis_case(case))
+    else:
+        recorded = load_fixtures(fixtures)
+        versions = dict(recorded.versions)
+        note += f"; R outputs recorded {recorded.recorded}"
+        for name in wanted:
+            case = all_cases[name]
+            descriptions[name] = case.describe()
+            if name not in recorded.cases:
+                checks.append(Check(name, "fixture", "exact", float("inf"), 0.0, False,
+                                    f"no recorded fixture for {name}: re-run `python -m crosscheck record`"))
+                continue
+            rec = recorded.cases[name]
+            if isinstance(case, FitCase):
+                assert rec.inputs is not None
+                descriptions[name] += f", seed {rec.inputs.seed}, y {rec.inputs.y.shape}"
+                checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
+            else:
+                checks += _basis_checks(case, rec.r_outputs)
+    return ParityResult(mode=used, versions=versions, note=note, seed=seed, checks=checks,
+                        cases=descriptions, figures=figures)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the ``parity`` subcommand."""
+    parser.add_argument("--mode", choices=("auto", "live", "fixtures"), default="auto",
+                        help="live: run R now; fixtures: recorded R outputs; auto: live if R and fda load")
+    parser.add_argument("--seed", type=int, default=None, help="fresh inputs from this seed (live only)")
+    parser.add_argument("--out", required=True, help="directory for crosscheck.json, crosscheck.md and figures")
+    parser.add_argument("--fixtures", default=str(DEFAULT_DIR), help="recorded fixtures directory")
+    parser.add_argument("--case", action="append", dest="cases", default=None,
+                        help="run only this case (repeatable)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run parity, write the report, print the summary; 0 only when all passed."""
+    from crosscheck.rbridge import RUnavailable
+
+    try:
+        result = run_parity(mode=args.mode, seed=args.seed, fixtures=args.fixtures, cases=args.cases)
+    except (ValueError, TypeError, FileNotFoundError, RUnavailable) as exc:
+        print(f"crosscheck parity: {exc}", file=sys.stderr)
+        return 2
+    paths = write_report(result, args.out)
+    v = result.versions
+    print(f"mode: {result.mode} ({result.note})")
+    print(f"R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}")
+    from crosscheck.report import markdown_table
+
+    print(markdown_table(result.checks))
+    failed = [c for c in result.checks if not c.passed]
+    for c in failed:
+        print(f"FAILED {c.case} {c.quantity} [{c.inprod}]: {c.max_rel_diff:.2e} > {c.tolerance:.1e}: {c.why}")
+    print(f"{'PASSED' if result.passed else 'FAILED'}: {len(result.checks) - len(failed)}/{len(result.checks)} "
+          f"checks; report in {paths['md']}")
+    return 0 if result.passed else 1

@@ -1,0 +1,65 @@
+"""``python -m crosscheck record``: record R fda's outputs for the fixed cases.
+
+Runs R (it must be available: this subcommand has no fallback) on every case
+of :mod:`crosscheck.cases` with the case's own seed and writes the inputs, R's
+outputs and the R / fda / rpy2 versions with :func:`crosscheck.store.save_fixtures`.
+
+Examples
+--------
+>>> import argparse
+>>> parser = argparse.ArgumentParser()
+>>> add_arguments(parser)
+>>> parser.parse_args(["--out", "somewhere"]).out
+'somewhere'
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from crosscheck.cases import BASIS_CASES, FIT_CASES, make_inputs
+from crosscheck.rbridge import RUnavailable, get_session
+from crosscheck.rside import r_basis_case, r_fit_case
+from crosscheck.store import DEFAULT_DIR, save_fixtures
+
+__all__ = ["add_arguments", "record_fixtures", "run"]
+
+
+def record_fixtures(out: str | Path = DEFAULT_DIR) -> Path:
+    """Run R on every fixed case and save the fixtures; returns the index path.
+
+    Raises
+    ------
+    RUnavailable
+        R, rpy2 or fda cannot be loaded.
+    """
+    session = get_session(require_fda=True)
+    recorded = []
+    for case in FIT_CASES:
+        inputs = make_inputs(case)
+        recorded.append((case, inputs, r_fit_case(case, inputs)))
+    for basis_case in BASIS_CASES:
+        recorded.append((basis_case, None, r_basis_case(basis_case)))
+    return save_fixtures(out, session.versions.as_dict(), recorded)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the ``record`` subcommand."""
+    parser.add_argument(
+        "--out", default=str(DEFAULT_DIR), help="fixtures directory (default: crosscheck/fixtures)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Record; exit status 0 on success, 2 when R or fda is missing."""
+    try:
+        index = record_fixtures(args.out)
+    except RUnavailable as exc:
+        print(f"crosscheck record: {exc}", file=sys.stderr)
+        return 2
+    total = sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
+    print(f"recorded {len(FIT_CASES)} fit cases and {len(BASIS_CASES)} basis cases into {index.parent} "
+          f"({total / 1024:.0f} KiB)")
+    return 0
