@@ -1,0 +1,115 @@
+"""Exact inner products of (differentiated) basis functions.
+
+* Fourier with Fourier of the same period: differentiation maps each
+  sin/cos pair onto itself, so ``L phi = phi A`` for a coefficient matrix
+  ``A``; with the period equal to the interval width the basis is
+  orthonormal and the Gram matrix of ``L1 phi1, L2 phi2`` is ``A1' A2``
+  (a closed form).
+* Piecewise polynomials (B-splines): Gauss-Legendre on every knot interval
+  with enough nodes to integrate the product polynomial exactly.
+* Anything involving a Fourier basis otherwise: Gauss-Legendre on every knot
+  interval with enough nodes for the oscillation (converges to rounding
+  error well before the node count used here).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from skfda.misc.operators import LinearDifferentialOperator
+from skfda.representation.basis import Basis, FourierBasis
+
+from ._bases import basis_matrix, breakpoints, domain_of, max_frequency, polynomial_degree
+from ._lfd import lfd_weights
+
+__all__ = ["exact_gram", "apply_lfd_matrix"]
+
+# Gauss-Legendre nodes beyond the oscillation count when a Fourier basis is
+# involved: 20 extra nodes take the error of a band-limited integrand far
+# below double rounding.
+_EXTRA_NODES = 20
+
+
+def apply_lfd_matrix(basis: Basis, x: NDArray[np.float64], lfd: LinearDifferentialOperator) -> NDArray[np.float64]:
+    """``(L phi_j)(x_i)`` as an (n, nbasis) matrix, for constant-weight ``L``."""
+    weights = lfd_weights(lfd)
+    out = np.zeros((x.size, basis.n_basis))
+    for order, weight in enumerate(weights):
+        if weight != 0.0:
+            out += weight * basis_matrix(basis, x, order)
+    return out
+
+
+def _fourier_lfd_coefs(basis: FourierBasis, lfd: LinearDifferentialOperator) -> NDArray[np.float64]:
+    """Matrix ``A`` with ``L phi = phi A`` for a Fourier basis (columns: images of phi_j)."""
+    weights = lfd_weights(lfd)
+    nbasis = basis.n_basis
+    omega = 2.0 * np.pi / float(basis.period)
+    a = np.zeros((nbasis, nbasis))
+    a[0, 0] = weights[0]
+    for k in range(1, (nbasis - 1) // 2 + 1):
+        s, c = 2 * k - 1, 2 * k
+        freq = k * omega
+        # D^d [sin, cos] = freq^d [[cos(d pi/2), -sin(d pi/2)], [sin(d pi/2), cos(d pi/2)]] in (sin, cos) coords
+        for order, weight in enumerate(weights):
+            if weight == 0.0:
+                continue
+            cs, sn = np.cos(order * np.pi / 2.0), np.sin(order * np.pi / 2.0)
+            cs, sn = round(cs), round(sn)  # exact 0/+-1
+            f = weight * freq**order
+            a[s, s] += f * cs
+            a[c, s] += f * sn
+            a[s, c] += -f * sn
+            a[c, c] += f * cs
+    return a
+
+
+def _orthonormal_fourier(basis: Basis) -> bool:
+    if not isinstance(basis, FourierBasis):
+        return False
+    lo, hi = domain_of(basis)
+    return bool(np.isclose(float(basis.period), hi - lo, rtol=1e-14, atol=0.0))
+
+
+def _quadrature_nodes(b1: Basis, b2: Basis, d1: int, d2: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    lo, hi = domain_of(b1)
+    brk = np.unique(np.concatenate([breakpoints(b1), breakpoints(b2)]))
+    brk = brk[(brk >= lo) & (brk <= hi)]
+    brk = np.unique(np.concatenate([[lo], brk, [hi]]))
+    p1, p2 = polynomial_degree(b1), polynomial_degree(b2)
+    if p1 is not None and p2 is not None:
+        degree = max(p1 - d1, 0) + max(p2 - d2, 0)
+        nodes = degree // 2 + 1
+    else:
+        width = float(np.max(np.diff(brk)))
+        freq = max(max_frequency(b1), max_frequency(b2))
+        poly = (p1 or 0) + (p2 or 0)
+        nodes = int(np.ceil(freq * width)) + poly // 2 + _EXTRA_NODES
+    t, w = np.polynomial.legendre.leggauss(nodes)
+    left, right = brk[:-1], brk[1:]
+    half = (right - left) / 2.0
+    x = (left[:, None] + half[:, None] * (t[None, :] + 1.0)).ravel()
+    wt = (half[:, None] * w[None, :]).ravel()
+    return x, wt
+
+
+def exact_gram(
+    b1: Basis, b2: Basis, lfd1: LinearDifferentialOperator, lfd2: LinearDifferentialOperator
+) -> NDArray[np.float64]:
+    """``integral (L1 phi1_j)(t) (L2 phi2_k)(t) dt`` over the interval of ``b1``, shape (K1, K2)."""
+    if domain_of(b1) != domain_of(b2):
+        raise ValueError(
+            f"the two bases are defined on different intervals {domain_of(b1)} and "
+            f"{domain_of(b2)}; inner products need a common interval"
+        )
+    if _orthonormal_fourier(b1) and _orthonormal_fourier(b2) and b1.period == b2.period:
+        a1 = _fourier_lfd_coefs(b1, lfd1)
+        a2 = _fourier_lfd_coefs(b2, lfd2)
+        k = min(b1.n_basis, b2.n_basis)
+        return a1[:k].T @ a2[:k]
+    d1 = len(lfd_weights(lfd1)) - 1
+    d2 = len(lfd_weights(lfd2)) - 1
+    x, wt = _quadrature_nodes(b1, b2, d1, d2)
+    v1 = apply_lfd_matrix(b1, x, lfd1)
+    v2 = apply_lfd_matrix(b2, x, lfd2)
+    return v1.T @ (wt[:, None] * v2)

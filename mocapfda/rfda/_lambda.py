@@ -1,0 +1,153 @@
+"""Choosing the smoothing parameter by GCV: R's ``lambda2gcv`` and a continuous search.
+
+lambda is not unit-free: for ``L = D^m`` changing the time unit by a factor
+``s`` (seconds -> milliseconds: ``s = 1000``) multiplies the equivalent lambda
+by ``s^(2m - 1)`` (``s^5`` for harmonic acceleration's ``D^3`` term, which also
+changes omega). Compare lambdas only for the same time axis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import minimize_scalar
+from skfda.representation.basis import Basis, FDataBasis
+
+from ._fdpar import FdPar, as_fdpar
+from ._integrals import check_mode
+from ._smooth import _check_argvals, _check_weights, _check_y, _SmoothSystem
+
+__all__ = ["LambdaChoice", "lambda2gcv", "optimise_lambda"]
+
+
+@dataclass(frozen=True)
+class LambdaChoice:
+    """Result of :func:`optimise_lambda`.
+
+    Attributes
+    ----------
+    lambda_ : float
+        The GCV-optimal smoothing parameter.
+    log10_lambda : float
+    gcv : float
+        Total GCV (sum over curves and variables) at ``lambda_``.
+    df : float
+        Degrees of freedom of the fit at ``lambda_``.
+    grid_log10_lambda, grid_gcv : ndarray
+        The coarse grid searched first and its total GCV.
+    """
+
+    lambda_: float
+    log10_lambda: float
+    gcv: float
+    df: float
+    grid_log10_lambda: NDArray[np.float64]
+    grid_gcv: NDArray[np.float64]
+
+
+class _GcvCurve:
+    """Total GCV as a function of log10(lambda), reusing basis values and penalty."""
+
+    def __init__(self, argvals: ArrayLike, y: ArrayLike, fdpar: FdPar | Basis | FDataBasis,
+                 wtvec: ArrayLike | None, inprod: str):
+        par = as_fdpar(fdpar)
+        t = _check_argvals(argvals, par.basis)
+        self.y2d, _, _ = _check_y(y, t.size)
+        self.system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), check_mode(inprod))
+        self.n = t.size
+
+    def __call__(self, log10lambda: float) -> tuple[float, float]:
+        if not np.isfinite(log10lambda):
+            raise ValueError(f"log10 lambda must be finite; got {log10lambda!r}")
+        _, sse, df, _, _, _ = self.system.fit(self.y2d, 10.0 ** float(log10lambda))
+        if df >= self.n:
+            return np.inf, df
+        # R's lambda2gcv: the sum of the per-curve GCV values
+        return float(np.sum(sse / self.n) / ((self.n - df) / self.n) ** 2), df
+
+
+def lambda2gcv(
+    log10lambda: float | ArrayLike,
+    argvals: ArrayLike,
+    y: ArrayLike,
+    fdpar: FdPar | Basis | FDataBasis,
+    wtvec: ArrayLike | None = None,
+    inprod: str = "exact",
+) -> NDArray[np.float64]:
+    """R's ``lambda2gcv``: total GCV of ``smooth_basis`` at ``lambda = 10**log10lambda``.
+
+    Vectorised over ``log10lambda``: the basis values and the penalty are
+    computed once for the whole grid. The operator and basis come from
+    ``fdpar``; its own lambda is ignored. Arrays are in R's layout (points first).
+
+    Returns
+    -------
+    ndarray
+        Sum over curves (and variables) of R's per-curve GCV, one per log10 lambda
+        (``inf`` where ``df >= n``).
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import BSplineBasis
+    >>> t = np.linspace(0, 1, 41)
+    >>> y = np.sin(2 * np.pi * t) + np.random.default_rng(0).normal(0, 0.1, 41)
+    >>> g = lambda2gcv([-8, -4, 0], t, y, BSplineBasis((0, 1), 20))
+    >>> g.shape, bool(g[1] < g[2])
+    ((3,), True)
+    """
+    curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
+    grid = np.atleast_1d(np.asarray(log10lambda, dtype=float))
+    return np.array([curve(v)[0] for v in grid]).reshape(np.shape(log10lambda))
+
+
+def optimise_lambda(
+    argvals: ArrayLike,
+    y: ArrayLike,
+    fdpar: FdPar | Basis | FDataBasis,
+    bounds: tuple[float, float] = (-10.0, 4.0),
+    wtvec: ArrayLike | None = None,
+    inprod: str = "exact",
+    n_grid: int = 29,
+) -> LambdaChoice:
+    """The lambda minimising total GCV, by a grid over log10(lambda) then a bounded search.
+
+    R has no such function (its users scan ``lambda2gcv`` by hand). The grid
+    (``n_grid`` points over ``bounds``) finds the best basin; Brent's bounded
+    method then refines log10(lambda) within the two neighbouring grid cells.
+    lambda depends on the time units (see the module notes); ``bounds`` are in
+    log10 units.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import BSplineBasis
+    >>> t = np.linspace(0, 1, 41)
+    >>> y = np.sin(2 * np.pi * t) + np.random.default_rng(0).normal(0, 0.1, 41)
+    >>> best = optimise_lambda(t, y, BSplineBasis((0, 1), 20))
+    >>> bool(best.gcv <= best.grid_gcv.min() + 1e-12), bool(3 < best.df < 20)
+    (True, True)
+    """
+    lo, hi = (float(b) for b in bounds)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError(f"bounds must be two finite increasing log10 lambdas; got {bounds!r}")
+    if isinstance(n_grid, bool) or not isinstance(n_grid, (int, np.integer)) or n_grid < 3:
+        raise ValueError(f"n_grid must be an integer >= 3; got {n_grid!r}")
+    curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
+    grid = np.linspace(lo, hi, n_grid)
+    values = np.array([curve(v)[0] for v in grid])
+    if not np.any(np.isfinite(values)):
+        raise ValueError("GCV is undefined (df >= n) over the whole bounds; use fewer basis functions or larger lambdas")
+    i = int(np.nanargmin(values))
+    left, right = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
+    res = minimize_scalar(lambda v: curve(v)[0], bounds=(left, right), method="bounded",
+                          options={"xatol": 1e-6})
+    best_x, best_g = (float(res.x), float(res.fun)) if res.fun <= values[i] else (float(grid[i]), float(values[i]))
+    return LambdaChoice(
+        lambda_=10.0**best_x,
+        log10_lambda=best_x,
+        gcv=best_g,
+        df=curve(best_x)[1],
+        grid_log10_lambda=grid,
+        grid_gcv=values,
+    )

@@ -1,0 +1,242 @@
+"""R's ``pca.fd``: functional principal components of curves in a basis."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import NDArray
+from skfda.representation.basis import FDataBasis, VectorValuedBasis
+
+from ._fdops import mean_fd
+from ._fdpar import FdPar, as_fdpar
+from ._integrals import check_mode, cross, gram, penalty
+from ._layout import coef_cube, split_basis
+
+__all__ = ["PcaFd", "pca_fd"]
+
+
+@dataclass(frozen=True)
+class PcaFd:
+    """What R's ``pca.fd`` returns.
+
+    Attributes
+    ----------
+    harmonics : FDataBasis
+        ``nharm`` eigenfunctions (over a ``VectorValuedBasis`` for several
+        variables), orthonormal in the metric ``<x, y> + lambda <L x, L y>``.
+    values : ndarray
+        Every eigenvalue of the (penalised) covariance operator, divided by N
+        (not N - 1), as R.
+    scores : ndarray
+        (n_curves, nharm); for several variables (n_curves, nharm, n_vars),
+        whose sum over the last axis is the total score (R's ``harmscr``).
+    varprop : ndarray, shape (nharm,)
+        ``values[:nharm] / sum(values)``.
+    meanfd : FDataBasis
+        Mean curve (always the mean, even with ``centerfns=False``).
+    rotmat : ndarray or None
+        Varimax rotation (only after :func:`varmx_pca_fd`).
+    """
+
+    harmonics: FDataBasis
+    values: NDArray[np.float64]
+    scores: NDArray[np.float64]
+    varprop: NDArray[np.float64]
+    meanfd: FDataBasis
+    rotmat: NDArray[np.float64] | None = None
+
+
+def pca_fd(
+    fdobj: FDataBasis,
+    nharm: int = 2,
+    harmfdpar: FdPar | None = None,
+    centerfns: bool = True,
+    inprod: str = "exact",
+) -> PcaFd:
+    """R's ``pca.fd``: functional PCA by the eigen-decomposition of a K x K matrix.
+
+    With ``G`` the Gram matrix of the harmonic basis (plus ``lambda`` times its
+    roughness penalty), ``G = M'M`` (Cholesky), ``J`` the cross Gram matrix of
+    harmonic and data bases and ``W = C'C / N`` the coefficient second moment,
+    the eigenvectors ``u`` of ``M^{-T} J W J' M^{-1}`` give harmonics with
+    coefficients ``M^{-1} u``; each ``u`` is signed so that its entries sum to
+    >= 0 (R's rule) and harmonics are orthonormal in the metric ``G``.
+
+    Parameters
+    ----------
+    fdobj : FDataBasis
+        The curves; several variables as an FDataBasis over
+        ``VectorValuedBasis([basis] * nvar)``.
+    nharm : int
+        Number of harmonics to keep.
+    harmfdpar : FdPar, optional
+        Basis, operator and lambda of the harmonics; default ``fdpar(data basis)``
+        (lambda = 0). Unlike R, a harmonic basis different from the data
+        basis also works with several variables.
+    centerfns : bool
+        Subtract the mean first; ``False`` analyses the uncentred second
+        moment, as R.
+    inprod : {"exact", "r"}
+        Exact integrals, or R fda 6.3.0's numerical ones.
+
+    Returns
+    -------
+    PcaFd
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import FourierBasis
+    >>> rng = np.random.default_rng(0)
+    >>> fd = FDataBasis(FourierBasis((0, 1), 5), rng.normal(size=(50, 5)))
+    >>> pca = pca_fd(fd, nharm=2)
+    >>> pca.scores.shape, pca.values.shape
+    ((50, 2), (5,))
+    >>> bool(np.allclose((pca.scores ** 2).mean(axis=0), pca.values[:2]))
+    True
+    """
+    mode = check_mode(inprod)
+    basis, nvar = split_basis(fdobj)
+    multivariate = isinstance(fdobj.basis, VectorValuedBasis)
+    cube = coef_cube(fdobj)  # (N, nvar, K)
+    nrep = cube.shape[0]
+    if nrep < 2:
+        raise ValueError("PCA not possible without replications: fdobj has fewer than 2 curves")
+    par = as_fdpar(basis if harmfdpar is None else harmfdpar, "harmfdpar")
+    hbasis = par.basis
+    nh = hbasis.n_basis
+    if isinstance(nharm, bool) or not isinstance(nharm, (int, np.integer)) or not 1 <= nharm <= nvar * nh:
+        raise ValueError(f"nharm must be an integer between 1 and {nvar * nh} (variables x harmonic basis size); got {nharm!r}")
+    if not isinstance(centerfns, (bool, np.bool_)):
+        raise TypeError(f"centerfns must be True or False; got {centerfns!r}")
+
+    meanfd = mean_fd(fdobj)
+    coefs = cube - cube.mean(axis=0, keepdims=True) if centerfns else cube
+    # The harmonics' metric, from eval.penalty as in R's pca.fd.
+    lmat = penalty(hbasis, 0, mode)
+    if par.lambda_ > 0:
+        lmat = lmat + par.lambda_ * penalty(hbasis, par.lfd, mode)
+    lmat = (lmat + lmat.T) / 2.0
+    try:
+        mmat = scipy.linalg.cholesky(lmat, lower=False)
+    except np.linalg.LinAlgError:
+        raise ValueError("the Gram matrix of the harmonic basis is not positive definite; check the basis") from None
+    mmatinv = scipy.linalg.solve_triangular(mmat, np.eye(nh), lower=False)
+    # Cross Gram matrix harmonic x data basis: R's inprod(harmbasis, basisobj).
+    jmat = gram(hbasis, basis, 0, 0, mode)
+    mijw = mmatinv.T @ jmat  # (nh, K)
+
+    flat = coefs.reshape(nrep, nvar * basis.n_basis)
+    wmat = (flat.T @ flat / nrep).reshape(nvar, basis.n_basis, nvar, basis.n_basis)
+    # Block (i, j) of the stacked matrix is MIJW W_ij MIJW'.
+    cmat = np.einsum("ak,ikjl,bl->iajb", mijw, wmat, mijw).reshape(nvar * nh, nvar * nh)
+    cmat = (cmat + cmat.T) / 2.0
+    eigval, eigvec = np.linalg.eigh(cmat)
+    eigval, eigvec = eigval[::-1], eigvec[:, ::-1]
+    vecs = eigvec[:, :nharm].copy()
+    vecs[:, vecs.sum(axis=0) < 0] *= -1.0  # R's sign rule, in Cholesky coordinates
+    varprop = eigval[:nharm] / eigval.sum()
+
+    harmcoef = np.einsum("hg,vgm->mvh", mmatinv, vecs.reshape(nvar, nh, nharm))  # (nharm, nvar, nh)
+    harm_basis = VectorValuedBasis([hbasis] * nvar) if multivariate else hbasis
+    harmonics = FDataBasis(harm_basis, harmcoef.reshape(nharm, nvar * nh))
+    # Scores: R's inprod(fdobj, harmfd), one variable at a time.
+    if mode == "exact":
+        jdata = gram(basis, hbasis, 0, 0, mode)  # (K, nh)
+        scores = np.einsum("nvk,kh,mvh->nmv", coefs, jdata, harmcoef)
+    else:
+        scores = np.stack(
+            [cross(basis, hbasis, 0, 0, mode, coefs[:, v, :].T, harmcoef[:, v, :].T) for v in range(nvar)],
+            axis=2,
+        )
+    if not multivariate:
+        scores = scores[:, :, 0]
+    return PcaFd(harmonics=harmonics, values=eigval, scores=scores, varprop=varprop, meanfd=meanfd)
+
+
+def _varimax(amat: NDArray[np.float64], tol: float = 1e-7, max_sweeps: int = 51) -> NDArray[np.float64]:
+    """Kaiser's varimax by pairwise planar rotations; returns the rotation matrix.
+
+    Every pair of columns is rotated by the angle that maximises the sum of
+    the column variances of the squared loadings (Kaiser 1958: ``tan 4 phi =
+    (D - 2AB/n) / (C - (A^2 - B^2)/n)``), sweeping until the criterion changes
+    by less than ``tol``, as R's ``varmx``.
+    """
+    n, k = amat.shape
+    rot = np.eye(k)
+    if k == 1:
+        return rot
+    a = amat.copy()
+
+    def criterion(m: NDArray[np.float64]) -> float:
+        return float(np.var(m**2, axis=0, ddof=1).sum())
+
+    old, now = 0.0, criterion(a)
+    sweeps = 0
+    while abs(now - old) > tol and sweeps < max_sweeps:
+        sweeps += 1
+        for j in range(k - 1):
+            for m in range(j + 1, k):
+                u = a[:, j] ** 2 - a[:, m] ** 2
+                v = 2.0 * a[:, j] * a[:, m]
+                num = 2.0 * np.dot(u, v) - 2.0 * u.sum() * v.sum() / n
+                den = np.dot(u, u) - np.dot(v, v) - (u.sum() ** 2 - v.sum() ** 2) / n
+                phi = np.arctan2(num, den) / 4.0
+                c, s = np.cos(phi), np.sin(phi)
+                aj, am = a[:, j].copy(), a[:, m].copy()
+                a[:, j], a[:, m] = aj * c + am * s, -aj * s + am * c
+                rj, rm = rot[:, j].copy(), rot[:, m].copy()
+                rot[:, j], rot[:, m] = rj * c + rm * s, -rj * s + rm * c
+        old, now = now, criterion(a)
+    return rot
+
+
+def varmx_pca_fd(pcafd: PcaFd, nharm: int | None = None, nx: int = 501) -> PcaFd:
+    """R's ``varmx.pca.fd``: varimax rotation of the first ``nharm`` harmonics.
+
+    The harmonics are evaluated at ``nx`` equally spaced points (variables
+    stacked), rotated by varimax, and the same rotation is applied to the
+    harmonic coefficients and to the scores. ``values`` become the mean
+    squared rotated scores and ``varprop`` shares ``sum(varprop)`` among the
+    rotated harmonics, as in R.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import FourierBasis
+    >>> rng = np.random.default_rng(1)
+    >>> fd = FDataBasis(FourierBasis((0, 1), 5), rng.normal(size=(40, 5)))
+    >>> rot = varmx_pca_fd(pca_fd(fd, nharm=3))
+    >>> bool(np.allclose(rot.rotmat @ rot.rotmat.T, np.eye(3)))
+    True
+    """
+    from ._fdops import eval_fd
+    from ._bases import domain_of
+
+    if not isinstance(pcafd, PcaFd):
+        raise TypeError(f"pcafd must be the PcaFd returned by pca_fd; got {type(pcafd).__name__}")
+    total = pcafd.scores.shape[1]
+    nharm = total if nharm is None else min(int(nharm), total)
+    if nharm < 1:
+        raise ValueError(f"nharm must be >= 1; got {nharm}")
+    if isinstance(nx, bool) or not isinstance(nx, (int, np.integer)) or nx < 2:
+        raise ValueError(f"nx must be an integer >= 2; got {nx!r}")
+    hbasis, nvar = split_basis(pcafd.harmonics)
+    lo, hi = domain_of(hbasis)
+    values = eval_fd(np.linspace(lo, hi, nx), pcafd.harmonics)  # (nx, nharm[, nvar])
+    if values.ndim == 3:
+        values = np.transpose(values, (0, 2, 1)).reshape(nx * nvar, total)
+    rot = _varimax(values[:, :nharm])
+
+    cube = coef_cube(pcafd.harmonics).copy()  # (nharm_total, nvar, nh)
+    cube[:nharm] = np.einsum("hvk,hg->gvk", cube[:nharm], rot)
+    harmonics = FDataBasis(pcafd.harmonics.basis, cube.reshape(total, -1))
+    scores = pcafd.scores.copy()
+    if scores.ndim == 2:
+        scores[:, :nharm] = scores[:, :nharm] @ rot
+        rotvar = (scores**2).mean(axis=0)
+    else:
+        scores[:, :nharm, :] = np.einsum("nhv,hg->ngv", scores[:, :nharm, :], rot)
+        rotvar = (scores**2).mean(axis=(0, 2))
+    varprop = pcafd.varprop.sum() * rotvar / rotvar.sum()
+    return replace(pcafd, harmonics=harmonics, scores=scores, varprop=varprop, values=rotvar, rotmat=rot)

@@ -1,0 +1,307 @@
+"""R's ``smooth.basis``: (penalised) least-squares basis fits, paper eqs. (7) and (10)."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+from skfda.representation.basis import Basis, FDataBasis
+
+from ._bases import basis_matrix, domain_of
+from ._fdpar import FdPar, as_fdpar
+from ._integrals import check_mode, penalty
+from ._layout import fd_from_r
+
+__all__ = ["SmoothBasisResult", "smooth_basis"]
+
+# Columns of y handled per block when residuals are formed: big enough for
+# BLAS efficiency, small enough that a block of fitted values stays in cache
+# and the n x ncurves fitted-value matrix is never held in memory.
+_BLOCK = 2048
+
+# Expanded-square SSE is trusted only while SSE >= _CANCEL * ||y||^2 (see _sse).
+_CANCEL = 1e-5
+
+# R caps lambda * ||penalty|| / ||Phi'W Phi|| at this value (smooth.basis1).
+_R_COND_CAP = 1e12
+
+
+@dataclass(frozen=True)
+class SmoothBasisResult:
+    """What R's ``smooth.basis`` returns.
+
+    Attributes
+    ----------
+    fd : FDataBasis
+        The fitted curves (over a ``VectorValuedBasis`` for several variables).
+    df : float
+        Degrees of freedom ``trace(y2cmap @ Phi)``.
+    gcv : ndarray or None
+        R's per-curve GCV ``(SSE_i / n) / ((n - df) / n)^2``, shape (ncurves,)
+        or (ncurves, nvar); ``None`` when ``df >= n`` (R returns NULL).
+    sse : float
+        Total unweighted residual sum of squares over all curves (R's ``SSE``).
+    y2cmap : ndarray, shape (nbasis, n)
+        Linear map from data values to coefficients.
+    penmat : ndarray or None
+        The penalty matrix used (``None`` without penalty).
+    lambda_ : float
+        The smoothing parameter used (R lowers a huge one, with a warning).
+    """
+
+    fd: FDataBasis
+    df: float
+    gcv: NDArray[np.float64] | None
+    sse: float
+    y2cmap: NDArray[np.float64]
+    penmat: NDArray[np.float64] | None
+    lambda_: float
+
+
+def _check_argvals(argvals: ArrayLike, basis: Basis) -> NDArray[np.float64]:
+    t = np.asarray(argvals, dtype=float)
+    if t.ndim == 2 and 1 in t.shape:
+        t = t.ravel()
+    if t.ndim != 1:
+        raise ValueError(
+            "argvals must be one vector of points shared by all curves, shape (n_points,); "
+            f"got shape {t.shape}. Resample curves with their own grids first"
+        )
+    if not np.all(np.isfinite(t)):
+        raise ValueError("argvals contains NaN or infinite values")
+    lo, hi = domain_of(basis)
+    if t.size and (t.min() < lo or t.max() > hi):
+        raise ValueError(
+            f"argvals span [{t.min()}, {t.max()}] but the basis is defined on [{lo}, {hi}]; "
+            "use a basis whose interval covers the points"
+        )
+    return t
+
+
+def _check_y(y: ArrayLike, n: int) -> tuple[NDArray[np.float64], tuple[int, ...], str]:
+    """y as a 2-D (n, ncols) view (no copy for float64 C- or F-contiguous input)."""
+    arr = np.asarray(y)
+    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+        raise TypeError(f"y must be a real numeric array; got dtype {arr.dtype}")
+    arr = np.asarray(arr, dtype=np.float64)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim not in (2, 3):
+        raise ValueError(
+            "y must be (n_points,), (n_points, n_curves) or (n_points, n_curves, n_vars) "
+            f"in R's layout; got shape {arr.shape}"
+        )
+    if arr.shape[0] != n:
+        raise ValueError(
+            f"y has {arr.shape[0]} points in its first dimension but argvals has {n}; "
+            "y is laid out points x curves as in R (transpose a curves x points array)"
+        )
+    order = "F" if (arr.flags.f_contiguous and not arr.flags.c_contiguous) else "C"
+    # Finiteness is checked on Phi'W y later (NaN and inf propagate into it),
+    # which saves a pass over the data.
+    return arr.reshape(n, -1, order=order), arr.shape, order
+
+
+def _check_weights(wtvec: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
+    if wtvec is None:
+        return None
+    w = np.asarray(wtvec, dtype=float)
+    if w.ndim == 2 and 1 in w.shape:
+        w = w.ravel()
+    if w.shape != (n,):
+        raise ValueError(f"wtvec must be a vector of {n} weights (one per point); got shape {w.shape}")
+    if not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError("wtvec must contain finite positive weights")
+    return None if np.all(w == 1.0) else w
+
+
+class _SmoothSystem:
+    """Everything about a fit that does not depend on y: one basis evaluation and one factorisation."""
+
+    def __init__(self, argvals: NDArray[np.float64], par: FdPar, wtvec: NDArray[np.float64] | None, mode: str):
+        self.par = par
+        self.mode = mode
+        self.phi = basis_matrix(par.basis, argvals)
+        self.w = wtvec
+        self.phiw = self.phi if wtvec is None else self.phi * wtvec[:, None]
+        self.phiw_t = np.ascontiguousarray(self.phiw.T)  # BLAS-friendly left factor
+        self.b0 = self.phiw.T @ self.phi
+        self._penmat: NDArray[np.float64] | None = None
+
+    @property
+    def n(self) -> int:
+        return self.phi.shape[0]
+
+    @property
+    def nbasis(self) -> int:
+        return self.phi.shape[1]
+
+    def penmat(self) -> NDArray[np.float64]:
+        if self._penmat is None:
+            # smooth.basis takes its penalty from eval.penalty
+            self._penmat = penalty(self.par.basis, self.par.lfd, self.mode)
+        return self._penmat
+
+    def solve(self, lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64] | None]:
+        """(inverse of the normal matrix, y2cmap, df, lambda used, penalty or None)."""
+        n, k = self.n, self.nbasis
+        pen = None
+        if lam > 0:
+            pen = self.penmat()
+            condno = np.linalg.norm(pen) / np.linalg.norm(self.b0)
+            if lam * condno > _R_COND_CAP:
+                lam = _R_COND_CAP / condno
+                warnings.warn(f"lambda reduced to {lam} to prevent overflow (as R's smooth.basis)", stacklevel=3)
+            bmat = self.b0 + lam * pen
+        elif n > k:
+            bmat = self.b0
+        elif n == k:
+            # interpolation, as R's solve(basismat, y)
+            try:
+                y2cmap = np.linalg.solve(self.phi, np.eye(n))
+            except np.linalg.LinAlgError:
+                raise ValueError(
+                    "the basis matrix at argvals is singular: the points cannot identify the "
+                    "basis. Use fewer basis functions or add a penalty (lambda_ > 0)"
+                ) from None
+            return y2cmap @ np.linalg.inv(self.phiw.T), y2cmap, float(k), 0.0, None
+        else:
+            raise ValueError(
+                f"The number of basis functions = {k} exceeds {n} = the number of points to be "
+                "smoothed. Use at most as many basis functions as points, or add a roughness "
+                "penalty (lambda_ > 0 in fdpar)"
+            )
+        bmat = (bmat + bmat.T) / 2.0
+        try:
+            factor = scipy.linalg.cho_factor(bmat, lower=False, check_finite=False)
+        except np.linalg.LinAlgError:
+            raise ValueError(
+                "the (penalised) cross-product matrix Phi'W Phi + lambda R is not positive "
+                "definite: the basis cannot be identified from these points. Use fewer basis "
+                "functions, spread the points, or increase lambda_"
+            ) from None
+        binv = scipy.linalg.cho_solve(factor, np.eye(k), check_finite=False)
+        y2cmap = binv @ self.phiw.T
+        df = float(np.einsum("ij,ji->", y2cmap, self.phi))
+        return binv, y2cmap, df, float(lam), pen
+
+    def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
+        """(coefs (K, ncols), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
+        binv, y2cmap, df, lam_used, pen = self.solve(lam)
+        # R's order of operations: Dmat = Phi'W y, coef = Bmat^{-1} Dmat. One
+        # pass over y; the K x ncols products after it are cheap.
+        dmat = self.phiw_t @ y2d
+        if not np.all(np.isfinite(dmat)):
+            raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
+        coefs = binv @ dmat
+        d_unw = dmat if self.w is None else self.phi.T @ y2d
+        sse = _sse(y2d, self.phi, coefs, d_unw, self.phi.T @ self.phi)
+        return coefs, sse, df, lam_used, y2cmap, pen
+
+
+def _sse(
+    y2d: NDArray[np.float64],
+    phi: NDArray[np.float64],
+    coefs: NDArray[np.float64],
+    phity: NDArray[np.float64],
+    phiphi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Per-column ``||y - Phi c||^2`` without forming all fitted values.
+
+    Expanding the square, ``||y||^2 - 2 c'Phi'y + c'Phi'Phi c``, loses about
+    ``eps * ||y||^2 / SSE`` in relative precision. Columns where that could
+    exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``) are recomputed from
+    explicit residuals, block by block.
+    """
+    yy = np.einsum("ij,ij->j", y2d, y2d)
+    sse = yy - np.einsum("ij,ij->j", coefs, 2.0 * phity - phiphi @ coefs)
+    bad = np.flatnonzero(sse < _CANCEL * yy)
+    for start in range(0, bad.size, _BLOCK):
+        cols = bad[start : start + _BLOCK]
+        resid = y2d[:, cols] - phi @ coefs[:, cols]
+        sse[cols] = np.einsum("ij,ij->j", resid, resid)
+    return sse
+
+
+def _assemble(basis: Basis, coefs: NDArray[np.float64], shape: tuple[int, ...], order: str) -> FDataBasis:
+    k = coefs.shape[0]
+    if len(shape) <= 2:
+        return FDataBasis(basis, coefs.T)
+    return fd_from_r(basis, coefs.reshape((k,) + shape[1:], order=order))
+
+
+def smooth_basis(
+    argvals: ArrayLike,
+    y: ArrayLike,
+    fdpar: FdPar | Basis | FDataBasis,
+    wtvec: ArrayLike | None = None,
+    inprod: str = "exact",
+) -> SmoothBasisResult:
+    """R's ``smooth.basis``: fit basis expansions to discrete curves.
+
+    Computes ``c = (Phi' W Phi + lambda R)^{-1} Phi' W y`` (paper eq. (10);
+    eq. (7) for ``lambda = 0``) for every curve at once, where ``Phi`` holds the
+    basis values at ``argvals`` and ``R`` is the penalty of ``fdpar.lfd``.
+    Arrays keep R's layout: **points first**, then curves, then variables.
+
+    Parameters
+    ----------
+    argvals : array_like, shape (n_points,)
+        Common sampling points of all curves.
+    y : array_like
+        (n_points,), (n_points, n_curves) or (n_points, n_curves, n_vars).
+        float64 C- or Fortran-contiguous input is used without a copy.
+    fdpar : FdPar, Basis or FDataBasis
+        Basis, roughness operator and lambda (a basis means lambda = 0).
+    wtvec : array_like, shape (n_points,), optional
+        Positive weights of the points.
+    inprod : {"exact", "r"}
+        How the penalty matrix is integrated: exactly, or with R fda 6.3.0's
+        numerical scheme (to reproduce R to rounding).
+
+    Returns
+    -------
+    SmoothBasisResult
+        ``fd``, ``df``, ``gcv``, ``sse``, ``y2cmap``, ``penmat``, ``lambda_``.
+
+    Raises
+    ------
+    ValueError
+        More basis functions than points without a penalty (R's error), bad
+        shapes, non-finite values, a negative or non-positive weight.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import FourierBasis
+    >>> t = np.linspace(0, 1, 21)
+    >>> y = np.column_stack([np.sin(2 * np.pi * t), np.cos(2 * np.pi * t)])
+    >>> fit = smooth_basis(t, y, FourierBasis((0, 1), 5))
+    >>> np.round(fit.fd.coefficients[0], 3) + 0.0  # + 0.0 turns -0.0 into 0.0
+    array([0.   , 0.707, 0.   , 0.   , 0.   ])
+    >>> fit.gcv.shape, round(fit.df, 6)
+    ((2,), 5.0)
+    """
+    mode = check_mode(inprod)
+    par = as_fdpar(fdpar)
+    t = _check_argvals(argvals, par.basis)
+    y2d, shape, order = _check_y(y, t.size)
+    system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode)
+    coefs, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
+    n = t.size
+    gcv = None
+    if df < n:
+        gcv = (sse_cols / n) / ((n - df) / n) ** 2
+        if len(shape) == 3:
+            gcv = gcv.reshape(shape[1:], order=order)
+    return SmoothBasisResult(
+        fd=_assemble(par.basis, coefs, shape, order),
+        df=df,
+        gcv=gcv,
+        sse=float(sse_cols.sum()),
+        y2cmap=y2cmap,
+        penmat=pen,
+        lambda_=lam_used,
+    )
