@@ -354,6 +354,16 @@ def _bspline_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
     )
     spline = BSpline(knots, np.eye(rb.nbasis), norder - 1, extrapolate=True)
     mat = spline(x, nu=nderiv)
+    at_end = x >= breaks[-1]
+    if norder == 1:
+        # scipy's degree-0 spline is 0 at the right end; R (like every higher
+        # order) takes the last piece there.
+        mat[at_end] = np.eye(rb.nbasis)[-1]
+    elif nderiv == norder - 1:
+        # R's splines C code returns 0 for the (norder-1)-th derivative at the
+        # right boundary ("value is arbitrary"); scikit-fda/scipy give the
+        # left limit.  This changes R's Romberg end-point term.
+        mat[at_end] = 0.0
     mat[outside] = np.nan
     return mat
 
