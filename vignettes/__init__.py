@@ -1,0 +1,1 @@
+"""Executable tutorials (jupytext percent scripts); see ``vignettes/README.md``."""

@@ -1,0 +1,60 @@
+"""Execute and render the vignettes.
+
+The vignettes are jupytext "percent" scripts (``# %%`` cells) rather than ``.ipynb``
+files: they diff and review like code, carry no stale outputs, and still open as
+notebooks in Jupyter (with jupytext installed) or run as plain ``python`` scripts.
+
+Usage::
+
+    python -m vignettes.render --out build/vignettes      # execute and write HTML
+
+Figures come back as inline PNG outputs (ipykernel's default backend), which
+the tests count.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+VIGNETTE_DIR = Path(__file__).resolve().parent
+
+# reading order; the README links the same list
+VIGNETTES = (
+    "robot_arm.py",
+    "gait.py",
+    "validating_against_r.py",
+    "skfda_to_r.py",
+)
+
+
+def vignette_paths() -> list[Path]:
+    """The vignette files in reading order (all must exist)."""
+    paths = [VIGNETTE_DIR / name for name in VIGNETTES]
+    missing = [p.name for p in paths if not p.exists()]
+    if missing:
+        raise FileNotFoundError(f"vignettes listed in VIGNETTES but missing: {missing}")
+    return paths
+
+
+def execute(path: Path, timeout_s: float = 300.0):
+    """Run one vignette top to bottom in a fresh kernel; return (notebook, seconds).
+
+    The kernel starts in the repository root so ``import mocapfda`` and
+    ``import crosscheck`` resolve to this checkout. A failing cell raises
+    ``nbclient.exceptions.CellExecutionError`` carrying the traceback.
+    """
+    import jupytext
+    import nbclient
+
+    notebook = jupytext.read(path)
+    root = VIGNETTE_DIR.parent
+    client = nbclient.NotebookClient(
+        notebook,
+        timeout=timeout_s,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(root)}},
+    )
+    start = time.perf_counter()
+    client.execute()
+    return notebook, time.perf_counter() - start
