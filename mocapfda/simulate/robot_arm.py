@@ -119,11 +119,16 @@ class RobotArmGeometry:
         Lengths of the upper (fixed) and lower (moving, grabber) segments.
     end_offset_m : float, default 0.03
         Long-axis markers sit this far from the segment ends (paper: 3 cm).
-    hinge_offset_m : float, default 0.05
+    hinge_offset_m : float, default 0.06
         In-plane distance from RB1's long axis to the hinge; the hinge marker
         must be off RB1's axis to serve as RB1's third, non-collinear marker.
-    plate_offset_m : float, default 0.05
+    plate_offset_m : float, default 0.08
         In-plane distance of RB2's plane marker ``m2`` from RB2's long axis.
+
+    Both offsets must stay well above twice the largest placement radius: two
+    markers moved towards each other by r each must not become collinear with
+    the long axis (Gram-Schmidt rejects frames below 5 degrees). The defaults
+    keep every frame above ~12 degrees at r = 2 cm.
     face_offset_m : float, default 0.03
         Markers sit on the face turned to the camera, this far from the
         mid-plane along the hinge axis (it cancels in the frames).
@@ -143,8 +148,8 @@ class RobotArmGeometry:
     rb1_length_m: float = 0.40
     rb2_length_m: float = 0.35
     end_offset_m: float = 0.03
-    hinge_offset_m: float = 0.05
-    plate_offset_m: float = 0.05
+    hinge_offset_m: float = 0.06
+    plate_offset_m: float = 0.08
     face_offset_m: float = 0.03
     hinge_position_m: tuple[float, float, float] = (0.0, 3.0, 1.2)
     hinge_marker_body: Literal["rb1", "rb2"] = "rb1"

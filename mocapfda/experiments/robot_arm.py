@@ -1,0 +1,568 @@
+"""Simulate the paper's robot-arm experiment, f-PCA-filter the sessions and compare with Table I.
+
+Pipeline (Haratian et al. 2014, Sections II.B-C and III): for each placement
+error radius, a reference session (markers on their nominal spots) and N
+sessions with every marker moved by exactly r in its segment's plane
+(:mod:`mocapfda.simulate.robot_arm`) -> segment frames by Gram-Schmidt
+(:func:`mocapfda.frames.segment_frames`) -> flexion = first angle of the
+paper's R = Rx Ry Rz (:func:`mocapfda.angles.joint_angles`) -> cycles from
+maximal flexion to maximal flexion, found from marker #1's height
+(:func:`mocapfda.cycles.find_cycle_events`) -> linear time normalisation and
+the mean cycle of each session (:mod:`mocapfda.cycles`) -> the f-PCA filter
+across the sessions (:class:`mocapfda.filter.FPCAFilter`) -> the paper's
+"variation" from the reference, before and after
+(:func:`mocapfda.metrics.variation_from_reference`), and the same measure
+against the programmed angle, which only a simulation knows.
+
+Curves are functions of the cycle in percent (``argvals`` 0..100); angles in
+degrees. The reference session is one recording shared by all radii, as in
+the paper.
+
+Seeds: the run's ``seed`` is the root of a ``numpy.random.SeedSequence``; the
+reference session uses the child with spawn key ``(0,)`` and the sessions of
+radius r the child ``(1, round(r * 10000))`` (r in units of 1 um), so adding or
+reordering radii does not change any other radius' numbers.
+
+What the filter can and cannot do here: a marker moved rigidly with its own
+segment turns that segment's measured frame by a constant rotation about the
+hinge axis, which adds a constant to the measured flexion; the displaced hinge
+marker (stuck to RB1 but used for RB2's long axis) adds an error of the form
+``c0 + c1 cos(theta) + c2 sin(theta)``. A constant offset is indistinguishable
+from a session that really flexed further: centred f-PCA keeps it whenever it
+is the dominant mode (the filter only pulls sessions to the mean along the
+discarded modes), and uncentred f-PCA absorbs it into the scale of the common
+shape. Neither can remove what is common to all sessions (their mean error).
+
+Examples
+--------
+>>> res = run_robot_arm(radii=(1.0,), n_sessions=4, seed=1)
+>>> row = res.rows[0]
+>>> row.radius_cm, row.before_deg > row.after_deg
+(1.0, True)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from skfda import FDataGrid
+
+from mocapfda.angles import PAPER_SEQUENCE, joint_angles
+from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
+from mocapfda.experiments._report import (
+    format_table,
+    new_figure,
+    nonnegative_float,
+    output_dir,
+    positive_float,
+    positive_int,
+    reduction_pct,
+    save_figure,
+    write_json,
+)
+from mocapfda.filter import FPCAFilter
+from mocapfda.frames import segment_frames
+from mocapfda.metrics import variation_from_reference
+from mocapfda.simulate.noise import Seed, depth_sd_mm
+from mocapfda.simulate.robot_arm import (
+    PLANE_AXIS,
+    FlexionProgram,
+    RobotArmGeometry,
+    RobotArmRecordings,
+    simulate_robot_arm,
+)
+
+__all__ = [
+    "PAPER_TABLE_I",
+    "RobotArmCurves",
+    "RobotArmRow",
+    "RobotArmResult",
+    "measure_angles",
+    "session_mean_cycles",
+    "robot_arm_session_curves",
+    "filter_sessions",
+    "run_robot_arm",
+    "format_table_i",
+    "summary",
+    "plot_curves",
+    "add_arguments",
+    "run",
+]
+
+#: Table I of the paper: radius (cm) -> (variation before, after) in degrees.
+PAPER_TABLE_I: dict[float, tuple[float, float]] = {1.0: (2.02, 0.76), 2.0: (5.69, 2.10)}
+
+#: Marker whose height marks maximal flexion (the paper's marker #1, next to the grabber).
+CYCLE_MARKER = "m1"
+
+
+# --------------------------------------------------------------------------- seeds
+
+
+def _root_seed(seed: Seed) -> np.random.SeedSequence:
+    """The run's root SeedSequence (a Generator contributes one draw, so it is consumed once)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    if isinstance(seed, np.random.Generator):
+        return np.random.SeedSequence(int(seed.integers(2**63)))
+    if seed is None or isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(
+            f"seed must be an int, a numpy.random.Generator or a numpy.random.SeedSequence, got {seed!r}; "
+            "the experiment is reproducible only with an explicit seed"
+        )
+    if seed < 0:
+        raise ValueError(f"seed must be a non-negative int, got {seed}")
+    return np.random.SeedSequence(int(seed))
+
+
+def _child(root: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
+    # Keyed like SeedSequence.spawn, but the key is ours (not a spawn counter), so a
+    # child's stream depends only on (root, key): radii are independent of each other.
+    return np.random.SeedSequence(root.entropy, spawn_key=tuple(root.spawn_key) + key)
+
+
+def _radius_key(radius_cm: float) -> int:
+    return int(round(radius_cm * 10_000))
+
+
+# --------------------------------------------------------------------------- markers -> curves
+
+
+def measure_angles(recordings: RobotArmRecordings, sequence: Any = PAPER_SEQUENCE) -> np.ndarray:
+    """Joint angles of RB2 relative to RB1 from the recorded markers, (n_sessions, n_frames, 3), degrees.
+
+    Frames by Gram-Schmidt from :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`
+    (all sessions in one vectorised call); angles decomposed with ``sequence``
+    (the paper's R = Rx Ry Rz by default), so column 0 is the flexion about
+    the hinge (X) axis.
+
+    Examples
+    --------
+    >>> rec = simulate_robot_arm(1, 0.0, noise_mm=0.0, seed=0)
+    >>> bool(abs(measure_angles(rec)[0, :, 0] - rec.angle_deg).max() < 1e-9)
+    True
+    """
+    rotations = []
+    for body in ("rb1", "rb2"):
+        zs, ze, pl = (m.reshape(-1, 3) for m in recordings.frame_markers(body))
+        rotations.append(segment_frames(zs, ze, pl, plane_axis=PLANE_AXIS).rotation)
+    # no unwrapping: flexion stays within (-180, 180], and unwrapping would run
+    # across the boundaries between the concatenated sessions
+    angles = joint_angles(rotations[0], rotations[1], sequence, unwrap=False)
+    return angles.reshape(recordings.n_sessions, -1, 3)
+
+
+def session_mean_cycles(
+    flexion: np.ndarray, cycle_signal: np.ndarray, fs: float, n_points: int = 101
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean time-normalised cycle of each session.
+
+    Parameters
+    ----------
+    flexion : ndarray, shape (n_sessions, n_frames)
+        Angle to cut into cycles.
+    cycle_signal : ndarray, shape (n_sessions, n_frames)
+        Signal whose maxima mark the cycle boundaries (marker #1's height).
+    fs : float
+        Sampling rate (Hz).
+    n_points : int
+        Samples per normalised cycle, both ends included.
+
+    Returns
+    -------
+    mean_cycles : ndarray, shape (n_sessions, n_points)
+    n_cycles : ndarray of int, shape (n_sessions,)
+    """
+    flexion = np.asarray(flexion, dtype=float)
+    cycle_signal = np.asarray(cycle_signal, dtype=float)
+    if flexion.ndim != 2 or flexion.shape != cycle_signal.shape:
+        raise ValueError(
+            f"flexion and cycle_signal must both be (n_sessions, n_frames), got {flexion.shape} and {cycle_signal.shape}"
+        )
+    means = np.empty((flexion.shape[0], n_points))
+    counts = np.empty(flexion.shape[0], dtype=int)
+    for i in range(flexion.shape[0]):  # a handful of sessions; each call is vectorised over frames
+        events = find_cycle_events(cycle_signal[i], fs, kind="max")
+        cycles = time_normalise(flexion[i], events, n_points)
+        means[i], counts[i] = mean_cycle(cycles), cycles.shape[0]
+    return means, counts
+
+
+@dataclass(frozen=True, eq=False)
+class RobotArmCurves:
+    """Mean flexion cycles of one radius' sessions, the reference and the truth (degrees).
+
+    Attributes
+    ----------
+    argvals : ndarray, shape (n_points,)
+        Cycle time in percent, 0..100 (maximal flexion to maximal flexion).
+    sessions : ndarray, shape (n_sessions, n_points)
+        Mean cycle of each perturbed session.
+    reference : ndarray, shape (n_points,)
+        Mean cycle of the reference session (nominal markers, with noise).
+    truth : ndarray, shape (n_points,)
+        Mean cycle of the programmed angle, cut at its exact maximal-flexion times.
+    radius_cm, noise_mm : float
+    n_cycles : ndarray of int, shape (n_sessions,)
+        Cycles found in each session.
+    reference_error_deg : float
+        Largest absolute difference, over all frames, between the reference
+        session's measured flexion and the programmed angle.
+    """
+
+    argvals: np.ndarray
+    sessions: np.ndarray
+    reference: np.ndarray
+    truth: np.ndarray
+    radius_cm: float
+    noise_mm: float
+    n_cycles: np.ndarray
+    reference_error_deg: float
+
+    def to_fdatagrid(self) -> FDataGrid:
+        """The sessions as a scikit-fda ``FDataGrid`` over ``argvals``."""
+        return FDataGrid(self.sessions, grid_points=self.argvals, domain_range=(0.0, 100.0))
+
+
+def _check_run_args(radius_cm: float, n_sessions: int, noise_mm: float, n_points: int) -> None:
+    if isinstance(radius_cm, bool) or not isinstance(radius_cm, (int, float, np.floating, np.integer)):
+        raise TypeError(f"radius_cm must be a number of centimetres, got {type(radius_cm).__name__}")
+    if not np.isfinite(radius_cm) or radius_cm < 0:
+        raise ValueError(f"radius_cm must be a finite distance >= 0 in cm, got {radius_cm}")
+    if isinstance(n_sessions, bool) or not isinstance(n_sessions, (int, np.integer)) or n_sessions < 2:
+        raise ValueError(f"n_sessions must be an int >= 2 (f-PCA needs several sessions), got {n_sessions!r}")
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 3:
+        raise ValueError(f"n_points must be an int >= 3, got {n_points!r}")
+    if isinstance(noise_mm, bool) or not isinstance(noise_mm, (int, float, np.floating, np.integer)):
+        raise TypeError(f"noise_mm must be a number of millimetres, got {type(noise_mm).__name__}")
+    if not np.isfinite(noise_mm) or noise_mm < 0:
+        raise ValueError(f"noise_mm must be >= 0 (0 turns measurement noise off), got {noise_mm}")
+
+
+def robot_arm_session_curves(
+    radius_cm: float,
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    noise_mm: float = 0.05,
+    n_points: int = 101,
+    *,
+    geometry: RobotArmGeometry | None = None,
+    program: FlexionProgram | None = None,
+) -> RobotArmCurves:
+    """Simulate one radius of the experiment and reduce every session to its mean flexion cycle.
+
+    Parameters
+    ----------
+    radius_cm : float
+        Placement error: every marker moved by exactly this distance (cm).
+    n_sessions : int, default 10
+    seed : int, Generator or SeedSequence, default 0
+        Root seed of the run (see the module docstring for how the reference
+        and each radius get independent streams from it).
+    noise_mm : float, default 0.05
+        Lateral measurement-noise SD in mm; depth SD is 6x; 0 turns it off.
+    n_points : int, default 101
+        Samples per normalised cycle (101 -> 1 % steps).
+    geometry, program : optional
+        Arm and programmed motion; defaults as in :mod:`mocapfda.simulate.robot_arm`.
+
+    Returns
+    -------
+    RobotArmCurves
+
+    Examples
+    --------
+    >>> c = robot_arm_session_curves(2.0, n_sessions=3, noise_mm=0.0)
+    >>> c.sessions.shape, c.argvals[[0, -1]].tolist()
+    ((3, 101), [0.0, 100.0])
+    >>> bool(c.reference_error_deg < 1e-9)  # clean nominal markers give the programmed angle
+    True
+    """
+    _check_run_args(radius_cm, n_sessions, noise_mm, n_points)
+    root = _root_seed(seed)
+    common = dict(noise_mm=noise_mm, geometry=geometry, program=program)
+    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
+    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
+
+    both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
+    height = ref.marker("m1")[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
+    (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
+    sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
+    # the truth is cut at the programme's exact maximal-flexion times (fractional samples)
+    truth = mean_cycle(time_normalise(ref.angle_deg, ref.max_flexion_times_s * ref.fs, n_points))
+    return RobotArmCurves(
+        argvals=np.linspace(0.0, 100.0, n_points),
+        sessions=sessions,
+        reference=reference,
+        truth=truth,
+        radius_cm=float(radius_cm),
+        noise_mm=float(noise_mm),
+        n_cycles=n_cycles,
+        reference_error_deg=float(np.max(np.abs(both_angles[0][0] - ref.angle_deg))),
+    )
+
+
+def filter_sessions(
+    curves: RobotArmCurves, components: int = 1, *, centerfns: bool = True, n_basis: int | None = None
+) -> np.ndarray:
+    """Apply the f-PCA filter across the sessions of one radius; returns (n_sessions, n_points).
+
+    A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` with its defaults
+    (Fourier basis sized from the number of points, fit residual kept), so the
+    filter removes the discarded modes and nothing else.
+    """
+    filt = FPCAFilter(n_components=components, centerfns=centerfns, n_basis=n_basis)
+    return filt.fit_transform(curves.to_fdatagrid()).data_matrix[..., 0]
+
+
+# --------------------------------------------------------------------------- the whole experiment
+
+
+@dataclass(frozen=True)
+class RobotArmRow:
+    """One line of the Table-I-like result (degrees, percent).
+
+    ``before_deg``/``after_deg``: the paper's variation from the reference
+    (mean over sessions of the mean absolute difference per sample);
+    ``truth_before_deg``/``truth_after_deg``: the same measure against the
+    programmed angle; ``paper_before_deg``/``paper_after_deg``: Table I, or
+    None for radii the paper did not run.
+    """
+
+    radius_cm: float
+    before_deg: float
+    after_deg: float
+    reduction_pct: float
+    truth_before_deg: float
+    truth_after_deg: float
+    truth_reduction_pct: float
+    paper_before_deg: float | None
+    paper_after_deg: float | None
+    paper_reduction_pct: float | None
+
+
+@dataclass(frozen=True, eq=False)
+class RobotArmResult:
+    """Everything a report needs: rows, the curves before and after, and the settings."""
+
+    rows: tuple[RobotArmRow, ...]
+    curves: tuple[RobotArmCurves, ...]
+    filtered: tuple[np.ndarray, ...]
+    reference_error_deg: float
+    settings: dict[str, Any] = field(default_factory=dict)
+
+
+def run_robot_arm(
+    radii: tuple[float, ...] = (1.0, 2.0),
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    components: int = 1,
+    noise_mm: float = 0.05,
+    n_points: int = 101,
+    centerfns: bool = True,
+    n_basis: int | None = None,
+    *,
+    geometry: RobotArmGeometry | None = None,
+    program: FlexionProgram | None = None,
+) -> RobotArmResult:
+    """Run the robot-arm experiment for several radii and measure the filter.
+
+    Parameters
+    ----------
+    radii : tuple of float, default (1.0, 2.0)
+        Placement error radii in cm (the paper's Table I has 1 and 2).
+    n_sessions, seed, noise_mm, n_points, geometry, program
+        As in :func:`robot_arm_session_curves`.
+    components : int, default 1
+        ``L``, modes kept by the filter (the paper keeps the most dominant one).
+    centerfns : bool, default True
+        Centred f-PCA (R's ``pca.fd`` default and the paper's text: "usually
+        after subtracting the mean"); False is the paper's equation (11).
+    n_basis : int or None
+        Fourier basis size of the filter (odd); None is FPCAFilter's default.
+
+    Returns
+    -------
+    RobotArmResult
+    """
+    radii = tuple(float(r) for r in np.atleast_1d(np.asarray(radii, dtype=float)))
+    if not radii:
+        raise ValueError("radii must hold at least one radius in cm, e.g. (1.0, 2.0)")
+    if len(set(radii)) != len(radii):
+        raise ValueError(f"radii must be distinct, got {radii}")
+    root = _root_seed(seed)
+    rows, all_curves, filtered = [], [], []
+    for r in radii:
+        curves = robot_arm_session_curves(
+            r, n_sessions, root, noise_mm, n_points, geometry=geometry, program=program
+        )
+        after = filter_sessions(curves, components, centerfns=centerfns, n_basis=n_basis)
+        before_v = variation_from_reference(curves.sessions, curves.reference)
+        after_v = variation_from_reference(after, curves.reference)
+        truth_before = variation_from_reference(curves.sessions, curves.truth)
+        truth_after = variation_from_reference(after, curves.truth)
+        paper = PAPER_TABLE_I.get(r)
+        rows.append(
+            RobotArmRow(
+                radius_cm=r,
+                before_deg=float(before_v),
+                after_deg=float(after_v),
+                reduction_pct=reduction_pct(before_v, after_v),
+                truth_before_deg=float(truth_before),
+                truth_after_deg=float(truth_after),
+                truth_reduction_pct=reduction_pct(truth_before, truth_after),
+                paper_before_deg=None if paper is None else paper[0],
+                paper_after_deg=None if paper is None else paper[1],
+                paper_reduction_pct=None if paper is None else reduction_pct(*paper),
+            )
+        )
+        all_curves.append(curves)
+        filtered.append(after)
+    geometry = RobotArmGeometry() if geometry is None else geometry
+    program = FlexionProgram() if program is None else program
+    settings = {
+        "radii_cm": list(radii),
+        "n_sessions": n_sessions,
+        "seed": seed if isinstance(seed, (int, np.integer)) else repr(seed),
+        "components": components,
+        "centerfns": centerfns,
+        "n_basis": n_basis,
+        "noise_lateral_mm": noise_mm,
+        "noise_depth_mm": depth_sd_mm(noise_mm),
+        "n_points": n_points,
+        "argvals": "percent of cycle, 0..100, maximal flexion to maximal flexion",
+        "variation": "mean over sessions of sum(|session - reference|) / n_points, degrees",
+        "geometry": asdict(geometry),
+        "program": asdict(program),
+    }
+    return RobotArmResult(
+        rows=tuple(rows),
+        curves=tuple(all_curves),
+        filtered=tuple(filtered),
+        # the reference recording is shared by all radii
+        reference_error_deg=all_curves[0].reference_error_deg,
+        settings=settings,
+    )
+
+
+# --------------------------------------------------------------------------- reporting
+
+
+def format_table_i(result: RobotArmResult) -> str:
+    """Table I next to the paper's numbers, plus a line of settings."""
+    headers = [
+        "radius",
+        "before",
+        "after",
+        "reduction %",
+        "paper before",
+        "paper after",
+        "paper red. %",
+        "truth before",
+        "truth after",
+    ]
+    rows = [
+        [
+            f"{r.radius_cm:g} cm",
+            r.before_deg,
+            r.after_deg,
+            r.reduction_pct,
+            r.paper_before_deg,
+            r.paper_after_deg,
+            r.paper_reduction_pct,
+            r.truth_before_deg,
+            r.truth_after_deg,
+        ]
+        for r in result.rows
+    ]
+    s = result.settings
+    note = (
+        f"{s['n_sessions']} sessions per radius, seed {s['seed']}, L = {s['components']} "
+        f"({'centred' if s['centerfns'] else 'uncentred'} f-PCA), noise {s['noise_lateral_mm']:g} mm lateral / "
+        f"{s['noise_depth_mm']:g} mm depth, {s['n_points']} points per cycle; "
+        f"reference vs programmed angle: max |error| {result.reference_error_deg:.3g} deg"
+    )
+    title = "Variation around the reference action (deg): ours vs the paper's Table I; 'truth' = vs programmed angle"
+    return "\n".join([title, format_table(headers, rows, floatfmt=".2f"), note])
+
+
+def summary(result: RobotArmResult) -> dict[str, Any]:
+    """The ``summary.json`` content: rows, reference error and settings."""
+    return {
+        "rows": [asdict(r) for r in result.rows],
+        "reference_error_deg": result.reference_error_deg,
+        "settings": result.settings,
+    }
+
+
+def plot_curves(result: RobotArmResult, path: str | Path) -> Path:
+    """PNG: one column per radius; rows: curves before, after, and their deviation from the reference."""
+    fig, axes = new_figure(3, len(result.curves))
+    for j, (c, after) in enumerate(zip(result.curves, result.filtered)):
+        for i, (label, data) in enumerate((("before", c.sessions), ("after", after))):
+            ax = axes[i, j]
+            ax.plot(c.argvals, data.T, lw=0.8, alpha=0.7)
+            ax.plot(c.argvals, c.reference, color="k", lw=1.8, label="reference")
+            ax.plot(c.argvals, c.truth, color="tab:red", ls="--", lw=1.2, label="programmed")
+            ax.set_title(f"{c.radius_cm:g} cm, {label} the filter")
+            ax.set_ylabel("flexion (deg)")
+        ax = axes[2, j]
+        ax.axhline(0.0, color="k", lw=1)
+        ax.plot(c.argvals, (c.sessions - c.reference).T, color="tab:gray", lw=0.8, alpha=0.8)
+        ax.plot(c.argvals, (after - c.reference).T, color="tab:blue", lw=0.8, alpha=0.8)
+        ax.set_title(f"{c.radius_cm:g} cm: minus reference (grey before, blue after)", fontsize="medium")
+        ax.set_ylabel("deg")
+        ax.set_xlabel("cycle (%)")
+    axes[0, 0].legend(loc="upper center", fontsize="small")
+    return save_figure(fig, path)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``mocapfda robot-arm``."""
+    parser.add_argument(
+        "--radius-cm", type=nonnegative_float, nargs="+", default=[1.0, 2.0], metavar="R",
+        help="placement error radii in cm (default: 1 2, as the paper's Table I)",
+    )
+    parser.add_argument("--sessions", type=positive_int, default=10, metavar="N", help="sessions per radius (default 10)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
+    parser.add_argument("--components", type=positive_int, default=1, metavar="L", help="f-PCA modes kept (default 1)")
+    parser.add_argument(
+        "--noise-mm", type=nonnegative_float, default=0.05, metavar="X",
+        help="lateral measurement-noise SD in mm; depth SD is 6X (default 0.05 -> 0.3 mm); 0 turns noise off",
+    )
+    parser.add_argument("--points", type=positive_int, default=101, metavar="P", help="samples per cycle (default 101)")
+    parser.add_argument(
+        "--uncentred", action="store_true",
+        help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
+    )
+    parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the experiment from parsed CLI options; print the table; write summary.json and the figure."""
+    start = time.perf_counter()
+    try:
+        out = output_dir(args.out)
+        result = run_robot_arm(
+            radii=tuple(args.radius_cm),
+            n_sessions=args.sessions,
+            seed=args.seed,
+            components=args.components,
+            noise_mm=args.noise_mm,
+            n_points=args.points,
+            centerfns=not args.uncentred,
+        )
+    except ValueError as err:
+        print(f"mocapfda robot-arm: error: {err}", file=sys.stderr)
+        return 2
+    print(format_table_i(result))
+    json_path = write_json(out / "summary.json", summary(result))
+    fig_path = plot_curves(result, out / "robot_arm_curves.png")
+    print(f"wrote {json_path} and {fig_path} ({time.perf_counter() - start:.1f} s)")
+    return 0
