@@ -42,6 +42,11 @@ def _dominant_period(x: NDArray[np.float64]) -> float:
     """
     n = x.shape[0]
     y = sps.detrend(x)
+    if not np.abs(y).max() > 1e-12 * max(1.0, np.abs(x).max()):
+        raise ValueError(
+            "find_cycle_events: could not estimate the cycle period: the signal is constant (or linear); "
+            "pick a coordinate that moves with the cycle"
+        )
     nfft = 1 << int(np.ceil(np.log2(2 * n)))  # zero padding: linear, not circular, correlation
     spec = np.fft.rfft(y, nfft)
     acf = np.fft.irfft(spec * np.conj(spec), nfft)[: n // 2 + 1]
@@ -54,7 +59,8 @@ def _dominant_period(x: NDArray[np.float64]) -> float:
         )
     first_zero = below[0]
     lag = first_zero + int(np.argmax(acf[first_zero:]))
-    if lag >= acf.shape[0] - 1:
+    # A real period shows as an interior autocorrelation peak with positive value.
+    if lag >= acf.shape[0] - 1 or lag == first_zero or acf[lag] <= 0.0:
         raise ValueError(
             "find_cycle_events: the recording seems to hold fewer than two cycles (no autocorrelation "
             "peak within half its length); pass min_period_s and smooth_hz explicitly"
