@@ -1,0 +1,344 @@
+"""Benchmarks side by side with R fda and scikit-fda: ``python -m crosscheck bench``.
+
+For each N (curves of 101 points, synthetic, seeded) it times smoothing +
+f-PCA with a 21-function Fourier basis and a 30-function cubic B-spline basis
+(lambda > 0, R's default operators, 4 harmonics) in mocapfda, scikit-fda and
+R fda; then the kinematics path (segment frames for two segments + one
+joint's angles over ``--frames`` frames) in mocapfda and its peers; and the
+peak memory of each mocapfda run against its input's size. It writes
+``DIR/bench.json``, ``DIR/bench.md`` and the log-log plot ``DIR/bench_time.png``.
+
+Usage::
+
+    python -m crosscheck bench --sizes 1000,10000,100000 --repeat 5 --out results/bench
+
+Where R or its fda package cannot be loaded, R's column is null and the
+reason is printed and written to the report. Modules: data in
+:mod:`crosscheck.bench_data`, the cases in :mod:`crosscheck.bench_fda`,
+:mod:`crosscheck.bench_r` and :mod:`crosscheck.bench_kinematics`, timing in
+:mod:`crosscheck.bench_timing`, memory in :mod:`crosscheck.bench_memory`,
+output in :mod:`crosscheck.bench_report`.
+
+Examples
+--------
+>>> import argparse
+>>> from crosscheck import bench
+>>> parser = argparse.ArgumentParser()
+>>> bench.add_arguments(parser)
+>>> args = parser.parse_args(["--sizes", "50,100", "--out", "out/bench"])
+>>> args.sizes, args.repeat
+([50, 100], 5)
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from crosscheck.bench_data import Curves, Markers, make_curves, make_markers
+from crosscheck.bench_fda import FDA_CASES, FdaCase, floor_callable, mocapfda_callable, rel_diff, skfda_callable
+from crosscheck.bench_timing import median_time
+
+__all__ = ["add_arguments", "run"]
+
+_PLOT_NAME = "bench_time.png"
+
+
+def _positive_int_list(text: str) -> list[int]:
+    """argparse type: ``"1000,10000"`` -> ``[1000, 10000]``, each >= 1."""
+    try:
+        values = [int(part.replace("_", "")) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--sizes must be comma-separated positive integers such as 1000,10000,100000; got {text!r}"
+        ) from None
+    if not values or min(values) < 1:
+        raise argparse.ArgumentTypeError(
+            f"--sizes must list at least one size, each >= 1 (e.g. 1000,10000,100000); got {text!r}"
+        )
+    return values
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text.replace("_", ""))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``bench`` subcommand's options to ``parser``."""
+    parser.add_argument("--sizes", type=_positive_int_list, default=[1000, 10000, 100000],
+                        help="comma-separated numbers of curves (default 1000,10000,100000)")
+    parser.add_argument("--repeat", type=_positive_int, default=5,
+                        help="timed runs per measurement, after one warm-up; the median is reported (default 5)")
+    parser.add_argument("--out", required=True, help="directory for bench.json, bench.md and the plot")
+    parser.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the synthetic data (default 0)")
+    parser.add_argument("--frames", type=_non_negative_int, default=1_000_000,
+                        help="frames for the kinematics benchmark; 0 skips it (default 1000000)")
+    parser.add_argument("--peer-frames", type=_positive_int, default=100_000,
+                        help="at most this many frames for slow kinematics peers (kineticstoolkit; default 100000)")
+    parser.add_argument("--r", choices=("auto", "off"), default="auto",
+                        help="auto: time R fda when it loads (else its column is null, with the reason); off: skip R")
+    parser.add_argument("--no-memory", action="store_true",
+                        help="skip the peak-memory measurements (each runs in a fresh Python process)")
+    parser.add_argument("--cases", default=",".join(c.name for c in FDA_CASES),
+                        help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})")
+
+
+def _select_cases(text: str) -> list[FdaCase]:
+    by_name = {c.name: c for c in FDA_CASES}
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in names if n not in by_name]
+    if unknown:
+        raise ValueError(f"unknown --cases {unknown}; choose from {sorted(by_name)} (comma-separated)")
+    return [by_name[n] for n in names]
+
+
+def _validate(args: argparse.Namespace) -> None:
+    """Checks for a Namespace not built by our parser (e.g. from Python)."""
+    sizes = getattr(args, "sizes", None)
+    if not isinstance(sizes, list) or not sizes or not all(isinstance(s, int) and s >= 1 for s in sizes):
+        raise ValueError(f"sizes must be a non-empty list of ints >= 1, got {sizes!r}")
+    if not isinstance(args.repeat, int) or args.repeat < 1:
+        raise ValueError(f"repeat must be an int >= 1, got {args.repeat!r}")
+    if not isinstance(args.frames, int) or args.frames < 0:
+        raise ValueError(f"frames must be an int >= 0 (0 skips kinematics), got {args.frames!r}")
+    if args.r not in ("auto", "off"):
+        raise ValueError(f"r must be 'auto' or 'off', got {args.r!r}")
+
+
+def _try_build(build: Callable[[], Callable[[], Any]], what: str, notes: list[str]) -> Callable[[], Any] | None:
+    """Build a runner; on ImportError/AttributeError record why and return None."""
+    try:
+        return build()
+    except (ImportError, AttributeError) as exc:
+        message = f"{what} not timed: {type(exc).__name__}: {exc}"
+        if message not in notes:
+            notes.append(message)
+            print(message)
+        return None
+
+
+def _memory(case: str, n: int, seed: int, enabled: bool, notes: list[str]) -> dict[str, Any]:
+    if not enabled:
+        return {}
+    from crosscheck.bench_memory import measure_in_subprocess
+
+    try:
+        return measure_in_subprocess(case, n, seed)
+    except (RuntimeError, OSError) as exc:  # subprocess.TimeoutExpired is not caught: a hang is a bug
+        notes.append(f"peak memory of {case} at n={n} not measured: {exc}")
+        print(notes[-1])
+        return {}
+
+
+def _ratio(other: float | None, ours: float | None) -> float | None:
+    return None if other is None or ours is None or ours <= 0 else other / ours
+
+
+def _fda_record(
+    case: FdaCase, curves: Curves, args: argparse.Namespace, r_ok: bool, r_reason: str, notes: list[str]
+) -> dict[str, Any]:
+    repeat = args.repeat
+    ours_fn = _try_build(lambda: mocapfda_callable(case, curves), "mocapfda", notes)
+    ours = median_time(ours_fn, repeat) if ours_fn else None
+    theirs = median_time(skfda_callable(case, curves), repeat)
+    floor = median_time(floor_callable(case, curves), repeat)
+    r_out: dict[str, Any] | None = None
+    if r_ok:
+        from crosscheck.bench_r import time_in_r
+
+        r_out = time_in_r(case, curves, repeat)
+    mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
+    ours_s = ours.median_s if ours else None
+    ours_values: NDArray[np.float64] | None = ours.result if ours else None
+    r_values = None if r_out is None else r_out["values"]
+    peak = mem.get("peak_bytes")
+    return {
+        "name": f"{case.name}_n{curves.n_curves}",
+        "family": case.name,
+        "label": case.label,
+        "n_curves": curves.n_curves,
+        "n_points": int(curves.y.shape[0]),
+        "mocapfda_s": ours_s,
+        "skfda_s": theirs.median_s,
+        "rfda_s": None if r_out is None else r_out["median_s"],
+        "ratio_vs_skfda": _ratio(theirs.median_s, ours_s),
+        "ratio_vs_r": _ratio(None if r_out is None else r_out["median_s"], ours_s),
+        "rfda_null_reason": None if r_ok else r_reason,
+        "floor_s": floor.median_s,
+        "ratio_vs_floor": _ratio(ours_s, floor.median_s),
+        "mocapfda_peak_bytes": peak,
+        "input_bytes": int(curves.y.nbytes),
+        "peak_over_input": None if peak is None else peak / curves.y.nbytes,
+        "memory": mem or None,
+        "runs_s": {
+            "mocapfda": ours.runs_s if ours else None,
+            "skfda": theirs.runs_s,
+            "rfda": None if r_out is None else r_out["runs_s"],
+            "floor": floor.runs_s,
+        },
+        # The three computed the same thing: their first eigenvalues agree.
+        "agreement": {
+            "values_rel_diff_mocapfda_vs_skfda": rel_diff(ours_values, theirs.result),
+            "values_rel_diff_mocapfda_vs_r": rel_diff(ours_values, r_values),
+            "values_rel_diff_skfda_vs_r": rel_diff(theirs.result, r_values),
+            "r_df": None if r_out is None else r_out["df"],
+        },
+    }
+
+
+def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict[str, Any]]:
+    from crosscheck.bench_kinematics import angle_error_deg, kinematics_peers
+    from crosscheck.bench_kinematics import mocapfda_callable as kinematics_callable
+
+    markers: Markers = make_markers(args.frames, seed=args.seed)
+    ours_fn = _try_build(lambda: kinematics_callable(markers), "mocapfda kinematics", notes)
+    if ours_fn is None:
+        return []
+    ours = median_time(ours_fn, args.repeat)
+    mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
+    peers, missing = kinematics_peers()
+    for name, reason in missing.items():
+        notes.append(f"kinematics peer {name}: {reason}")
+        print(notes[-1])
+    records = []
+    for name, (build, slow) in peers.items():
+        subset = markers.head(min(args.frames, args.peer_frames)) if slow else markers
+        theirs = median_time(build(subset), args.repeat)
+        ours_rate = args.frames / ours.median_s
+        their_rate = subset.n_frames / theirs.median_s
+        peak = mem.get("peak_bytes")
+        records.append({
+            "name": f"kinematics_vs_{name.split()[0]}",
+            "family": "kinematics",
+            "label": "segment frames x 2 + joint angles (intrinsic xyz)",
+            "n_curves": None,
+            "n_frames": args.frames,
+            "mocapfda_s": ours.median_s,
+            "skfda_s": None,
+            "rfda_s": None,
+            "ratio_vs_skfda": None,
+            "ratio_vs_r": None,
+            "peer": name,
+            "peer_s": theirs.median_s,
+            "peer_n_frames": subset.n_frames,
+            "mocapfda_frames_per_s": ours_rate,
+            "peer_frames_per_s": their_rate,
+            "ratio_vs_peer": ours_rate / their_rate,
+            "mocapfda_peak_bytes": peak,
+            "input_bytes": markers.nbytes,
+            "peak_over_input": None if peak is None else peak / markers.nbytes,
+            "memory": mem or None,
+            "runs_s": {"mocapfda": ours.runs_s, "peer": theirs.runs_s},
+            "angle_error_deg": {
+                "mocapfda": angle_error_deg(ours.result, markers.angles_deg),
+                "peer": angle_error_deg(theirs.result, subset.angles_deg),
+            },
+        })
+    return records
+
+
+def _print_progress(record: dict[str, Any]) -> None:
+    def s(v: float | None) -> str:
+        return "   -   " if v is None else f"{v:7.4f}"
+
+    if record["family"] == "kinematics":
+        print(f"{record['name']:>28} frames={record['n_frames']:>8}  mocapfda {s(record['mocapfda_s'])} s  "
+              f"{record['peer']} {s(record['peer_s'])} s ({record['peer_n_frames']} frames)")
+    else:
+        print(f"{record['family']:>12} N={record['n_curves']:>7}  mocapfda {s(record['mocapfda_s'])} s  "
+              f"scikit-fda {s(record['skfda_s'])} s  R {s(record['rfda_s'])} s  floor {s(record['floor_s'])} s")
+
+
+def _floor_note(cases: list[dict[str, Any]]) -> list[str]:
+    """How far the largest Fourier/B-spline runs are from one pass over the data."""
+    notes = []
+    for family in dict.fromkeys(c["family"] for c in cases if c["family"] != "kinematics"):
+        rows = [c for c in cases if c["family"] == family and c["mocapfda_s"] is not None]
+        if not rows:
+            continue
+        big = max(rows, key=lambda c: c["n_curves"])
+        nbasis = next(c.nbasis for c in FDA_CASES if c.name == family)
+        gflop = 2 * nbasis * big["n_points"] * big["n_curves"] / 1e9
+        notes.append(
+            f"{family} at N={big['n_curves']}: one pass over the data is {big['input_bytes'] / 1e6:.0f} MB and "
+            f"{gflop:.2f} GFLOP; that single matmul took {big['floor_s']:.4f} s here "
+            f"({big['input_bytes'] / big['floor_s'] / 1e9:.1f} GB/s, {gflop / big['floor_s']:.1f} GFLOP/s), "
+            f"mocapfda took {big['ratio_vs_floor']:.1f}x that."
+        )
+    return notes
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the benchmark described by ``args`` (see :func:`add_arguments`).
+
+    Returns
+    -------
+    int
+        0 when the benchmark ran and wrote its files (targets missed are
+        reported, not failures).
+    """
+    from crosscheck.bench_report import evaluate_targets, machine_info, plot_times, write_json, write_markdown
+
+    _validate(args)
+    fda_cases = _select_cases(args.cases)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    notes: list[str] = []
+
+    if args.r == "off":
+        r_ok, r_reason = False, "R disabled with --r off"
+    else:
+        from crosscheck.bench_r import r_availability
+
+        r_ok, r_reason = r_availability()
+    if r_ok:
+        from crosscheck.bench_r import r_machine_info
+
+        r_info: dict[str, Any] = {"available": True, **r_machine_info()}
+    else:
+        r_info = {"available": False, "reason": r_reason}
+        print(f"R fda column is null: {r_reason}")
+        notes.append(f"R fda column is null: {r_reason}")
+
+    cases: list[dict[str, Any]] = []
+    for n in args.sizes:
+        curves = make_curves(n, seed=args.seed)
+        for case in fda_cases:
+            cases.append(_fda_record(case, curves, args, r_ok, r_reason, notes))
+            _print_progress(cases[-1])
+        del curves
+    if args.frames:
+        for record in _kinematics_records(args, notes):
+            cases.append(record)
+            _print_progress(record)
+
+    targets = evaluate_targets(cases)
+    notes = _floor_note(cases) + notes
+    machine = machine_info(r_info)
+    plot_name = None
+    if any(c["family"] != "kinematics" for c in cases):
+        plot_times(out / _PLOT_NAME, cases)
+        plot_name = _PLOT_NAME
+    extra = {"repeat": args.repeat, "seed": args.seed, "targets": targets, "notes": notes}
+    write_json(out / "bench.json", machine, cases, extra)
+    write_markdown(out / "bench.md", machine, cases, targets, notes, plot_name, args.repeat)
+    print(f"wrote {out / 'bench.json'} and {out / 'bench.md'}")
+    return 0

@@ -1,0 +1,301 @@
+"""Machine description, targets and the ``bench.json`` / ``bench.md`` output.
+
+Examples
+--------
+>>> from crosscheck.bench_report import format_seconds
+>>> format_seconds(0.01234), format_seconds(None)
+('0.0123', '-')
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import subprocess
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ["TARGETS", "evaluate_targets", "format_seconds", "machine_info", "write_json", "write_markdown"]
+
+#: Size at which the issue's targets are stated.
+TARGET_N = 100_000
+
+#: (description, case name, field, comparison, threshold); the field is read
+#: from the case at TARGET_N curves (or the kinematics case at any size).
+TARGETS: tuple[tuple[str, str, str, str, float], ...] = (
+    ("Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000", "fourier21", "mocapfda_s", "<=", 0.08),
+    ("Fourier: >= 3x faster than scikit-fda", "fourier21", "ratio_vs_skfda", ">=", 3.0),
+    ("Fourier: > 10x faster than R fda", "fourier21", "ratio_vs_r", ">", 10.0),
+    ("B-spline: >= 3x faster than scikit-fda", "bspline30", "ratio_vs_skfda", ">=", 3.0),
+    ("Fourier: peak memory <= 3x input", "fourier21", "peak_over_input", "<=", 3.0),
+    ("B-spline: peak memory <= 3x input", "bspline30", "peak_over_input", "<=", 3.0),
+    ("Kinematics: >= 10 M frames/s per joint", "kinematics", "mocapfda_frames_per_s", ">=", 1e7),
+    ("Kinematics: peak memory <= 3x input", "kinematics", "peak_over_input", "<=", 3.0),
+)
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _git_commit() -> str | None:
+    try:
+        done = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout.strip() or None
+
+
+def _blas_info() -> list[dict[str, Any]]:
+    """Loaded BLAS/OpenMP libraries with their thread counts (threadpoolctl)."""
+    try:
+        from threadpoolctl import threadpool_info
+    except ImportError:
+        return []
+    keep = ("internal_api", "version", "num_threads", "architecture", "threading_layer", "filepath")
+    return [{k: lib.get(k) for k in keep} for lib in threadpool_info()]
+
+
+def machine_info(r_info: dict[str, Any]) -> dict[str, Any]:
+    """Everything needed to read the numbers: hardware, versions, BLAS, R.
+
+    Parameters
+    ----------
+    r_info : dict
+        R's versions and BLAS, or ``{"available": False, "reason": ...}``.
+    """
+    import importlib.metadata
+
+    import numpy
+    import scipy
+
+    def version(dist: str) -> str | None:
+        try:
+            return importlib.metadata.version(dist)
+        except importlib.metadata.PackageNotFoundError:
+            return None
+
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except AttributeError:
+        usable = os.cpu_count()
+    return {
+        "date_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "platform": platform.platform(),
+        "cpu_model": _cpu_model(),
+        "cpu_count": os.cpu_count(),
+        "cpus_usable": usable,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "scikit-fda": version("scikit-fda"),
+        "kineticstoolkit": version("kineticstoolkit"),
+        "mocapfda_commit": _git_commit(),
+        "blas": _blas_info(),
+        "r": r_info,
+    }
+
+
+def _compare(value: float, op: str, threshold: float) -> bool:
+    return {"<=": value <= threshold, ">=": value >= threshold, ">": value > threshold}[op]
+
+
+def evaluate_targets(cases: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Each target with the measured value and whether it is met.
+
+    ``met`` is ``None`` (and ``measured`` ``None``) when the run did not
+    include the target's size or the value is missing (e.g. R absent).
+    """
+    out = []
+    for text, name, field, op, threshold in TARGETS:
+        matches = [
+            c for c in cases
+            if c["family"] == name and (name == "kinematics" or c.get("n_curves") == TARGET_N)
+        ]
+        value = matches[0].get(field) if matches else None
+        out.append({
+            "target": text,
+            "measured": value,
+            "met": None if value is None else _compare(float(value), op, threshold),
+        })
+    return out
+
+
+def write_json(path: Path, machine: dict[str, Any], cases: list[dict[str, Any]], extra: dict[str, Any]) -> None:
+    """Write ``bench.json``: ``{"machine", "cases", **extra}``."""
+    path.write_text(json.dumps({"machine": machine, "cases": cases, **extra}, indent=2, default=float) + "\n")
+
+
+def format_seconds(value: float | None) -> str:
+    """Seconds with 3 significant digits, '-' for missing."""
+    return "-" if value is None else f"{value:.3g}"
+
+
+def _ratio(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1f}x"
+
+
+def _mb(value: int | None) -> str:
+    return "-" if value is None else f"{value / 1e6:.1f}"
+
+
+def fda_table(cases: Sequence[dict[str, Any]]) -> str:
+    """The markdown table of the smoothing + f-PCA cases."""
+    rows = [
+        "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
+        "| peak MB | input MB | peak/input |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for c in cases:
+        if c["family"] == "kinematics":
+            continue
+        rows.append(
+            f"| {c['name']} | {c['n_curves']} | {format_seconds(c['mocapfda_s'])} | "
+            f"{format_seconds(c['skfda_s'])} | {format_seconds(c['rfda_s'])} | "
+            f"{_ratio(c['ratio_vs_skfda'])} | {_ratio(c['ratio_vs_r'])} | {format_seconds(c['floor_s'])} | "
+            f"{_ratio(c['ratio_vs_floor'])} | {_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
+            f"{'-' if c['peak_over_input'] is None else format(c['peak_over_input'], '.2f')} |"
+        )
+    return "\n".join(rows)
+
+
+def kinematics_table(cases: Sequence[dict[str, Any]]) -> str:
+    """The markdown table of the kinematics cases."""
+    rows = [
+        "| peer | frames (mocapfda / peer) | mocapfda s | peer s | mocapfda M frames/s | peer M frames/s "
+        "| speed-up | max error vs truth, deg (mocapfda / peer) | peak MB | input MB |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for c in cases:
+        if c["family"] != "kinematics":
+            continue
+        err = c["angle_error_deg"]
+        rows.append(
+            f"| {c['peer']} | {c['n_frames']} / {c['peer_n_frames']} | {format_seconds(c['mocapfda_s'])} | "
+            f"{format_seconds(c['peer_s'])} | {c['mocapfda_frames_per_s'] / 1e6:.2f} | "
+            f"{c['peer_frames_per_s'] / 1e6:.3g} | {_ratio(c['ratio_vs_peer'])} | "
+            f"{err['mocapfda']:.1e} / {err['peer']:.1e} | {_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} |"
+        )
+    return "\n".join(rows)
+
+
+def targets_table(targets: Sequence[dict[str, Any]]) -> str:
+    """The markdown table of the targets."""
+    rows = ["| target | measured | met |", "|---|---:|---|"]
+    for t in targets:
+        v = t["measured"]
+        shown = "-" if v is None else (f"{v:.3g}" if abs(v) < 1e4 else f"{v:.3e}")
+        met = "not measured" if t["met"] is None else ("yes" if t["met"] else "**no**")
+        rows.append(f"| {t['target']} | {shown} | {met} |")
+    return "\n".join(rows)
+
+
+def plot_times(path: Path, cases: Sequence[dict[str, Any]]) -> None:
+    """Log-log plot of time against N, one panel per basis."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    families = [f for f in dict.fromkeys(c["family"] for c in cases) if f != "kinematics"]
+    fig, axes = plt.subplots(1, max(len(families), 1), figsize=(5.5 * max(len(families), 1), 4), squeeze=False)
+    series = (("mocapfda_s", "mocapfda", "o-"), ("skfda_s", "scikit-fda", "s-"),
+              ("rfda_s", "R fda", "^-"), ("floor_s", "one BLAS pass (floor)", "k:"))
+    for ax, family in zip(axes[0], families):
+        rows = sorted((c for c in cases if c["family"] == family), key=lambda c: c["n_curves"])
+        for field, label, style in series:
+            pts = [(c["n_curves"], c[field]) for c in rows if c.get(field) is not None]
+            if pts:
+                ax.loglog(*zip(*pts), style, label=label)
+        ax.set_title(rows[0]["label"] if rows else family, fontsize=9)
+        ax.set_xlabel("N curves (101 points each)")
+        ax.set_ylabel("seconds (median)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_markdown(
+    path: Path,
+    machine: dict[str, Any],
+    cases: Sequence[dict[str, Any]],
+    targets: Sequence[dict[str, Any]],
+    notes: Sequence[str],
+    plot_name: str | None,
+    repeat: int,
+) -> None:
+    """Write ``bench.md``: what is compared and timed, the tables, the plot."""
+    r = machine["r"]
+    r_line = (
+        f"R {r.get('r_version')}, fda {r.get('fda_version')}, rpy2 {r.get('rpy2_version')}, "
+        f"R BLAS `{r.get('blas')}`" if r.get("available", True) else f"R fda not used: {r.get('reason')}"
+    )
+    blas = "; ".join(
+        f"{b.get('internal_api')} {b.get('version')} ({b.get('num_threads')} threads, {b.get('architecture')})"
+        for b in machine["blas"]
+    ) or "unknown"
+    lines = [
+        "# mocapfda benchmark",
+        "",
+        f"Machine: {machine['cpu_model']}, {machine['cpus_usable']} usable CPUs; Python {machine['python']}, "
+        f"numpy {machine['numpy']}, scipy {machine['scipy']}, scikit-fda {machine['scikit-fda']}; "
+        f"numpy BLAS: {blas}. {r_line}. mocapfda commit {machine['mocapfda_commit']}, {machine['date_utc']}.",
+        "",
+        f"Every time is the median of {repeat} runs after one warm-up run; the machine is shared, so the ratios "
+        "within one run are what count. Speed-ups are *other's time / mocapfda's time* (> 1: mocapfda faster).",
+        "",
+        "## Smoothing + f-PCA",
+        "",
+        "Same job for all three: the same seeded curves (101 points, generated once per N; R gets the same "
+        "array), the same basis span (21 Fourier functions of period 1, or 30 cubic B-splines with equally "
+        "spaced knots, on [0, 1]), the same lambda > 0 and R's default operator (harmonic acceleration / D^2), "
+        "then f-PCA of the centred fits with 4 harmonics and no harmonic penalty, scores included. "
+        "Timed: mocapfda `fdpar` + `smooth_basis(inprod=\"exact\")` + `pca_fd` on the (points, curves) array; "
+        "scikit-fda `FDataGrid` construction from the (curves, points) array + `BasisSmoother.fit_transform` + "
+        "`FPCA(4).fit_transform`; R `fdPar` + `smooth.basis` + `pca.fd` inside R's `system.time` (the rpy2 "
+        "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "
+        "untimed, everywhere. *floor*: one `(nbasis x 101) @ (101 x N)` BLAS matmul on the same array, the "
+        "single pass over the data any linear smoother needs. Peak memory: mocapfda run in a fresh process, "
+        "after a warm-up, as the peak RSS increase (includes BLAS buffers and the outputs).",
+        "",
+        fda_table(cases),
+        "",
+    ]
+    if plot_name:
+        lines += [f"![time against N]({plot_name})", ""]
+    if any(c["family"] == "kinematics" for c in cases):
+        lines += [
+            "## Kinematics: segment frames for two segments + one joint's angles",
+            "",
+            "Same markers for all (three per segment, seeded, exact: built from known rotations). mocapfda "
+            "`segment_frames` x 2 + `joint_angles` (paper's intrinsic xyz, degrees, defaults incl. checks and "
+            "unwrapping); scipy: numpy Gram-Schmidt with `np.cross` + `Rotation.from_matrix(...).as_euler('XYZ')`; "
+            "kineticstoolkit: `create_transform_series(z=..., xz=...)` x 2 + `get_local_coordinates` + "
+            "`get_angles('XYZ')`, including building its homogeneous (N, 4) inputs. A slow peer may be timed on "
+            "fewer frames; the speed-up compares frames per second.",
+            "",
+            kinematics_table(cases),
+            "",
+        ]
+    lines += ["## Targets (the issue's, at N = 100 000)", "", targets_table(targets), ""]
+    if notes:
+        lines += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
+    path.write_text("\n".join(lines))
