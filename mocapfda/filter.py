@@ -162,7 +162,15 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     if uncentred) and ``h_1..h_L`` the kept harmonics, the filtered curve is
     ``m + sum_l <c_i - m, h_l> h_l`` (inner products in L2), plus the basis
     fit residual on the grid when ``keep_residual=True``. New curves are
-    projected on the fitted mean and harmonics.
+    projected on the fitted mean and harmonics. With ``lambda_=0`` the filter
+    is a projection: filtering filtered curves changes nothing.
+
+    ``transform`` and :meth:`project` use one Gram matrix for every input, so
+    they are a fixed linear map. In the default ``inprod="exact"`` mode
+    ``project(X_train)`` equals ``scores_`` (and ``pca_.scores``) to
+    rounding; with ``inprod="r"`` and several variables, R's scores carry the
+    error of R's per-variable Romberg quadrature (relative ~1e-7) and the two
+    differ by that much.
 
     Examples
     --------
@@ -281,9 +289,9 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         else:
             self._mean_coef = np.zeros((1, harm_coef.shape[1]))
         self.mean_ = FDataBasis(self.basis_, self._mean_coef.copy())
-        # Gram matrix of the (block) basis: projections of new curves use the
+        # Gram matrix of the scalar basis: projections of new curves use the
         # same inner product pca_fd used for the training scores.
-        self._gram = np.kron(np.eye(n_vars), self._scalar_gram())
+        self._gram = self._scalar_gram()
         return self
 
     def _fit_grid(self, X: FDataGrid) -> FDataBasis:
@@ -317,7 +325,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         # y2cmap maps sampled values to coefficients; reusing it makes the fit
         # of new curves identical to smooth_basis on them, without refitting.
         self._y2cmap = np.asarray(result.y2cmap, dtype=float)
-        self._phi = np.asarray(scalar(grid), dtype=float)[:, :, 0].T  # (n_points, K)
+        self._phi = np.asarray(rfda.basis_matrix(scalar, grid), dtype=float)  # (n_points, K), as smooth_basis
         return fd
 
     def _fit_basis(self, X: FDataBasis) -> FDataBasis:
@@ -461,7 +469,10 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         return coef, residual
 
     def _project(self, coef: _FloatArray) -> _FloatArray:
-        return (coef - self._mean_coef) @ self._gram @ self._harm_coef.T
+        """L2 scores ``<c - mean, h>`` summed over variables; the Gram matrix acts per variable block."""
+        n = coef.shape[0]
+        centred = (coef - self._mean_coef).reshape(n, self.n_vars_, -1)
+        return (centred @ self._gram).reshape(n, -1) @ self._harm_coef.T
 
     def _evaluate(self, coef: _FloatArray) -> _FloatArray:
         """Values ``(n, n_points, n_vars)`` of block coefficients on the training grid."""

@@ -385,6 +385,18 @@ def test_roughness_penalty_fit_still_identity_when_keeping_every_mode() -> None:
     np.testing.assert_allclose(smooth.transform(X).data_matrix[:, :, 0], (phi @ coef).T, rtol=0, atol=1e-9)
 
 
+@pytest.mark.parametrize("keep_residual", [True, False])
+def test_filter_is_a_projection(keep_residual: bool) -> None:
+    # filtering already-filtered curves (training or new ones) changes nothing
+    X = smooth_sessions(20, 9, 32, 2)
+    new = smooth_sessions(21, 4, 32, 2)
+    filt = FPCAFilter(n_components=2, keep_residual=keep_residual).fit(X)
+    for curves in (X, new):
+        once = filt.transform(curves)
+        np.testing.assert_allclose(filt.transform(once).data_matrix, once.data_matrix, rtol=0, atol=1e-10)
+        assert np.max(np.abs(once.data_matrix - curves.data_matrix)) > 1e-2
+
+
 def test_bad_inprod_mode() -> None:
     with pytest.raises(ValueError, match="inprod"):
         FPCAFilter(inprod="trapezoid").fit(smooth_sessions(19, 5, 20))
