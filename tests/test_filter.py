@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 from skfda import FDataBasis, FDataGrid
 from skfda.representation.basis import BSplineBasis, FourierBasis, MonomialBasis, VectorValuedBasis
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
@@ -94,6 +96,25 @@ def test_keeping_every_mode_returns_basis_input(centerfns: bool, n_vars: int) ->
     assert Y.basis == X.basis
     assert Y.sample_names == X.sample_names
     np.testing.assert_allclose(Y.coefficients, X.coefficients, rtol=0, atol=1e-10)
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    n=st.integers(2, 9),
+    m=st.integers(4, 30),
+    n_vars=st.integers(1, 3),
+    centerfns=st.booleans(),
+    seed=st.integers(0, 2**16),
+)
+def test_identity_property(n: int, m: int, n_vars: int, centerfns: bool, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 2.0, m)
+    X = FDataGrid(rng.normal(size=(n, m, n_vars)), grid_points=t)
+    K = default_n_basis(m)
+    available = min(K * n_vars, n - 1 if centerfns else n)
+    filt = FPCAFilter(n_components=available, centerfns=centerfns).fit(X)
+    assert filt.n_available_ == available
+    np.testing.assert_allclose(filt.transform(X).data_matrix, X.data_matrix, rtol=0, atol=1e-10)
 
 
 # --------------------------------------------------------------------------- against an SVD
@@ -220,6 +241,27 @@ def test_attributes_consistent_with_pca_fd(n_vars: int) -> None:
     np.testing.assert_allclose(filt.project(X), filt.scores_, rtol=1e-9, atol=1e-9)
     assert filt.components_.n_samples == 3
     assert filt.basis_ == fd.basis
+
+
+@pytest.mark.parametrize(
+    "basis", [BSplineBasis(domain_range=(0, 2), n_basis=9, order=4), FourierBasis(domain_range=(0, 1), n_basis=7)]
+)
+@pytest.mark.parametrize("n_keep", [1, 3])
+def test_basis_input_matches_scikit_fda_fpca(basis, n_keep: int) -> None:
+    # scikit-fda's own FPCA (an independent implementation) on basis data:
+    # reconstruction from L components is the same filter.
+    from skfda.preprocessing.dim_reduction import FPCA
+
+    rng = np.random.default_rng(22)
+    X = FDataBasis(basis, rng.normal(size=(12, basis.n_basis)))
+    ours = FPCAFilter(n_components=n_keep).fit(X)
+    theirs = FPCA(n_components=n_keep).fit(X)
+    np.testing.assert_allclose(
+        ours.transform(X).coefficients, theirs.inverse_transform(theirs.transform(X)).coefficients, atol=1e-10
+    )
+    np.testing.assert_allclose(ours.explained_variance_ratio_, theirs.explained_variance_ratio_, atol=1e-12)
+    # R divides by N, scikit-fda by N - 1
+    np.testing.assert_allclose(ours.explained_variance_ * 12 / 11, theirs.explained_variance_, rtol=1e-10)
 
 
 def test_components_orthonormal_by_quadrature() -> None:
