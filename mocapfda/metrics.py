@@ -89,8 +89,9 @@ def _as_reference(
             ref_grid = np.asarray(ref.grid_points[0], dtype=float)
             if ref_grid.shape != grid.shape or not np.allclose(ref_grid, grid, rtol=0, atol=1e-12):
                 raise ValueError(
-                    f"{name} is sampled on a different grid from the sessions; resample one of them, "
-                    f"e.g. {name}.interpolation evaluated at the sessions' grid_points."
+                    f"{name} is sampled on a different grid from the sessions; pass its values at the "
+                    f"sessions' grid points instead (e.g. {name}(grid)[0] as an array), or an FDataBasis, "
+                    f"which is evaluated on that grid."
                 )
             values = np.asarray(ref.data_matrix, dtype=float)[0]
     else:
