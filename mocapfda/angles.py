@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda.frames import CHUNK, _describe_indices
+from mocapfda.frames import CHUNK, _describe_indices, for_each_block
 
 __all__ = [
     "GimbalLockWarning",
@@ -278,10 +278,6 @@ def _decompose_block(
         out[singular, col_c] = 0.0
 
 
-def _blocks(n: int) -> range:
-    return range(0, n, CHUNK)
-
-
 def _unwrap_inplace(x: NDArray[np.float64]) -> None:
     """``np.unwrap`` (period 2 pi) of a NaN-free series, in place.
 
@@ -294,12 +290,14 @@ def _unwrap_inplace(x: NDArray[np.float64]) -> None:
     n = x.shape[0]
     two_pi = 2.0 * np.pi
     wraps = np.empty(n - 1)
-    for lo in _blocks(n - 1):
-        hi = min(lo + CHUNK, n - 1)
+
+    def work(lo: int, hi: int) -> None:
         d = wraps[lo:hi]
         np.subtract(x[lo + 1 : hi + 1], x[lo:hi], out=d)
         d *= 1.0 / two_pi
         np.rint(d, out=d)  # a jump of more than half a turn is a wrap
+
+    for_each_block(n - 1, work)
     at = np.flatnonzero(wraps)
     if at.size == 0:
         return
@@ -379,7 +377,13 @@ def _not_rotation_block(r: NDArray[np.float64]) -> NDArray[np.bool_]:
 
 
 def _check_rotations(r: NDArray[np.float64], name: str) -> None:
-    bad = np.concatenate([_not_rotation_block(r[lo : lo + CHUNK]) for lo in _blocks(r.shape[0])])
+    bad = np.empty(r.shape[0], dtype=bool)
+
+    def work(lo: int, hi: int) -> None:
+        with np.errstate(invalid="ignore"):
+            bad[lo:hi] = _not_rotation_block(r[lo:hi])
+
+    for_each_block(r.shape[0], work)
     if bad.any():
         raise ValueError(
             f"{name} is not a rotation matrix (orthonormal, det +1, to 1e-6) in frames "
@@ -445,10 +449,13 @@ def rotation_to_angles(
     n = rot.shape[0]
     ang = np.empty((n, 3))
     cond = np.empty(n)
-    with np.errstate(invalid="ignore"):
-        for lo in _blocks(n):
-            blk = rot[lo : lo + CHUNK]
-            _decompose_block(lambda row, col, blk=blk: blk[:, row, col], seq, intr, ang[lo : lo + CHUNK], cond[lo : lo + CHUNK])
+
+    def work(lo: int, hi: int) -> None:
+        blk = rot[lo:hi]
+        with np.errstate(invalid="ignore"):  # NaN frames are expected
+            _decompose_block(lambda row, col: blk[:, row, col], seq, intr, ang[lo:hi], cond[lo:hi])
+
+    for_each_block(n, work)
     out = _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
     return out[0] if single else out
 
@@ -511,13 +518,16 @@ def joint_angles(
     c = np.broadcast_to(c, (n, 3, 3))
     ang = np.empty((n, 3))
     cond = np.empty(n)
-    with np.errstate(invalid="ignore"):
-        for lo in _blocks(n):
-            pb, cb = p[lo : lo + CHUNK], c[lo : lo + CHUNK]
 
-            def entry(row: int, col: int, pb: NDArray[np.float64] = pb, cb: NDArray[np.float64] = cb):
-                # (P^T C)[row, col] = parent axis `row` . child axis `col`
-                return pb[:, 0, row] * cb[:, 0, col] + pb[:, 1, row] * cb[:, 1, col] + pb[:, 2, row] * cb[:, 2, col]
+    def work(lo: int, hi: int) -> None:
+        pb, cb = p[lo:hi], c[lo:hi]
 
-            _decompose_block(entry, seq, intr, ang[lo : lo + CHUNK], cond[lo : lo + CHUNK])
+        def entry(row: int, col: int) -> NDArray[np.float64]:
+            # (P^T C)[row, col] = parent axis `row` . child axis `col`
+            return pb[:, 0, row] * cb[:, 0, col] + pb[:, 1, row] * cb[:, 1, col] + pb[:, 2, row] * cb[:, 2, col]
+
+        with np.errstate(invalid="ignore"):  # NaN frames are expected
+            _decompose_block(entry, seq, intr, ang[lo:hi], cond[lo:hi])
+
+    for_each_block(n, work)
     return _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)

@@ -9,14 +9,19 @@ A frame is stored as a rotation matrix whose *columns* are the unit X, Y, Z axes
 in laboratory coordinates (the package-wide convention), so ``R @ p_local + origin``
 is the laboratory position of a point given in segment coordinates.
 
-The computation is written component by component on chunks of frames: on
+The computation is written component by component on blocks of frames: on
 millions of frames this is several times faster than ``np.cross``/``einsum`` on
 ``(n, 3)`` arrays, because every temporary stays in the CPU cache and numpy never
-allocates (and page-faults) frame-sized scratch arrays.
+allocates (and page-faults) frame-sized scratch arrays.  Blocks of long inputs
+run on a small thread pool (``MOCAPFDA_NUM_THREADS``, default the usable CPUs up
+to 4; set it to 1 to stay single-threaded).
 """
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Literal
 
@@ -28,6 +33,45 @@ __all__ = ["SegmentFrames", "segment_frames"]
 #: Frames processed per block by the component-wise kernels.  16 Ki frames keep
 #: the ~20 scratch vectors (8 bytes each) within a typical 2-4 MiB L2/L3 slice.
 CHUNK = 16384
+
+_POOL: ThreadPoolExecutor | None = None
+
+
+def _n_threads() -> int:
+    """Worker threads for the block kernels: ``MOCAPFDA_NUM_THREADS`` or the usable CPUs (at most 4)."""
+    env = os.environ.get("MOCAPFDA_NUM_THREADS")
+    if env:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            raise ValueError(f"MOCAPFDA_NUM_THREADS must be a positive integer, got {env!r}") from None
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cpus = os.cpu_count() or 1
+    return min(cpus, 4)
+
+
+def for_each_block(n: int, work: Callable[[int, int], None]) -> None:
+    """Call ``work(lo, hi)`` for consecutive blocks of ``CHUNK`` frames covering ``range(n)``.
+
+    Long inputs are spread over a small thread pool: numpy releases the GIL
+    inside its loops, so blocks run in parallel, and each ``work`` writes only
+    its own slice of the outputs.  ``work`` must set its own ``np.errstate``
+    (error state is per thread).  Exceptions propagate to the caller.
+    """
+    global _POOL
+    starts = range(0, n, CHUNK)
+    threads = _n_threads() if len(starts) >= 4 else 1
+    if threads == 1:
+        for lo in starts:
+            work(lo, min(lo + CHUNK, n))
+        return
+    if _POOL is None or _POOL._max_workers != threads:  # noqa: SLF001 - resize when the setting changes
+        _POOL = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda")
+    for _ in _POOL.map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
+        pass
+
 
 _ORIGINS = ("z_start", "z_end", "midpoint", "plane")
 _PLANE_AXES = ("x", "y")
@@ -313,12 +357,14 @@ def segment_frames(
     buf = np.empty((3, 3, n))
     bad = np.empty(n, dtype=bool)
     sin2_min = float(np.sin(np.deg2rad(min_angle)) ** 2)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        for lo in range(0, n, CHUNK):
-            hi = min(lo + CHUNK, n)
+
+    def work(lo: int, hi: int) -> None:
+        with np.errstate(invalid="ignore", divide="ignore"):  # NaN frames are expected
             bad[lo:hi] = _gram_schmidt_block(
                 zs[lo:hi], ze[lo:hi], pl[lo:hi], sin2_min, plane_axis == "x", buf[:, :, lo:hi]
             )
+
+    for_each_block(n, work)
     if bad.any():
         idx = np.flatnonzero(bad)
         raise ValueError(

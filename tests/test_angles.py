@@ -295,15 +295,22 @@ def test_bad_input(call, exc: type, pattern: str) -> None:
         call()
 
 
-def test_blocking_does_not_change_results() -> None:
+def test_blocking_and_threads_do_not_change_results(monkeypatch: pytest.MonkeyPatch) -> None:
     from mocapfda import frames
 
     rng = np.random.default_rng(12)
-    n = frames.CHUNK + 100
+    n = frames.CHUNK * 4 + 100
     p = Rotation.random(n, random_state=rng).as_matrix()
     c = Rotation.random(n, random_state=rng).as_matrix()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GimbalLockWarning)
-        whole = joint_angles(p, c, unwrap=False)
+        monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
+        whole = joint_angles(p, c)
+        monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "1")
+        serial = joint_angles(p, c)
         tail = joint_angles(p[frames.CHUNK - 3 :], c[frames.CHUNK - 3 :], unwrap=False)
-    np.testing.assert_array_equal(whole[frames.CHUNK - 3 :], tail)
+        wrapped = joint_angles(p, c, unwrap=False)
+    np.testing.assert_array_equal(whole, serial)
+    np.testing.assert_array_equal(wrapped[frames.CHUNK - 3 :], tail)
+    # the fast unwrap agrees with numpy's
+    np.testing.assert_allclose(whole[:, [0, 2]], np.unwrap(wrapped[:, [0, 2]], period=360.0, axis=0), atol=1e-9)

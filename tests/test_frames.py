@@ -223,14 +223,33 @@ def test_segment_frames_dataclass_validates_shapes() -> None:
         SegmentFrames(np.tile(np.eye(3), (3, 1, 1)), np.zeros((3, 3))).to_local(np.zeros((2, 3)))
 
 
-def test_blocked_kernel_matches_across_block_boundaries() -> None:
-    # more frames than one block (CHUNK): results must not depend on the blocking
+def test_blocked_kernel_matches_across_block_boundaries(monkeypatch: pytest.MonkeyPatch) -> None:
+    # more frames than a few blocks (CHUNK), so the thread pool is used: results
+    # must not depend on the blocking or on the number of threads
     from mocapfda import frames
 
     rng = np.random.default_rng(8)
-    n = frames.CHUNK * 2 + 17
+    n = frames.CHUNK * 4 + 17
     zs, ze, pl = (rng.normal(size=(n, 3)) for _ in range(3))
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
     f = segment_frames(zs, ze, pl, min_angle_deg=0.01)
-    idx = np.array([0, frames.CHUNK - 1, frames.CHUNK, 2 * frames.CHUNK + 5, n - 1])
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "1")
+    serial = segment_frames(zs, ze, pl, min_angle_deg=0.01)
+    np.testing.assert_array_equal(f.rotation, serial.rotation)
+    idx = np.array([0, frames.CHUNK - 1, frames.CHUNK, 3 * frames.CHUNK + 5, n - 1])
     g = segment_frames(zs[idx], ze[idx], pl[idx], min_angle_deg=0.01)
     np.testing.assert_array_equal(f.rotation[idx], g.rotation)
+    # an error found in a worker thread still names the frame
+    pl[3 * frames.CHUNK + 5] = zs[3 * frames.CHUNK + 5]
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
+    with pytest.raises(ValueError, match=str(3 * frames.CHUNK + 5)):
+        segment_frames(zs, ze, pl, min_angle_deg=0.01)
+
+
+def test_bad_thread_setting(monkeypatch: pytest.MonkeyPatch) -> None:
+    from mocapfda import frames
+
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "many")
+    n = frames.CHUNK * 4
+    with pytest.raises(ValueError, match="MOCAPFDA_NUM_THREADS must be a positive integer"):
+        segment_frames(np.zeros((n, 3)), np.tile([0.0, 0, 1], (n, 1)), np.tile([1.0, 0, 0], (n, 1)))
