@@ -287,10 +287,23 @@ def make_inputs(case: FitCase, seed: Seed | None = None) -> CaseInputs:
 
 
 # Lambdas are in the sources' time units (robot arm and gait: % of cycle,
-# 0..100); they were picked so that df lands well inside (1, nbasis), i.e. the
-# penalty actually bites without flattening the curves.
+# 0..100). They were picked with R so that df lands well inside (1, nbasis):
+# on robot-arm-like curves Fourier(21) with lambda=100 gives df ~ 15 and
+# B-spline(23) with lambda=100 gives df ~ 12, i.e. the penalty bites without
+# flattening the curves.
+_F21 = BasisSpec("fourier", 21)
+_GAIT = {"n_subjects": 2, "n_sessions": 5, "n_trials": 1, "variables": ("hip_y", "knee_y", "ankle_y")}
 FIT_CASES: tuple[FitCase, ...] = (
+    FitCase("robot1cm_fourier21_lam0", "robot_arm_1cm", _F21, 0.0, 0.0, 3, True, False, 101),
+    FitCase("robot2cm_fourier21_pen", "robot_arm_2cm", _F21, 100.0, 10.0, 3, True, True, 102),
+    FitCase("robot1cm_bspline23_pen_uncentred", "robot_arm_1cm", BasisSpec("bspline", 23), 100.0, 0.0, 3, False, False, 103),
+    FitCase("robot2cm_bspline15_lam0_harmpen", "robot_arm_2cm", BasisSpec("bspline", 15), 0.0, 10.0, 2, True, False, 104),
+    FitCase("gait3_fourier21_pen", "gait", _F21, 100.0, 0.0, 3, True, True, 105, _GAIT),
+    FitCase("gait3_bspline20_lam0_uncentred", "gait", BasisSpec("bspline", 20), 0.0, 0.0, 3, False, False, 106, _GAIT),
     FitCase("synthetic_fourier11_lam0", "synthetic", BasisSpec("fourier", 11), 0.0, 0.0, 3, True, False, 0),
+    # several variables without the gait simulation: a labelled synthetic stand-in
+    FitCase("synthetic3_bspline12_pen", "synthetic", BasisSpec("bspline", 12), 1e-4, 1e-5, 3, True, True, 1,
+            {"n_vars": 3}),
 )
 
 FIT_CASES_BY_NAME: dict[str, FitCase] = {case.name: case for case in FIT_CASES}

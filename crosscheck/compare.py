@@ -84,25 +84,56 @@ _TIGHT_TOL = 1e-8
 # matrices); the propagated size was measured with R fda 6.3.0 on the cases here
 # and the tolerance leaves a margin of about 10x over the largest measurement.
 _NUMERIC_TOL: dict[str, float] = {
-    "coefs": 1e-4,
-    "df": 1e-4,
-    "gcv": 1e-3,
-    "values_on_grid": 1e-4,
-    "pca_values": 1e-4,
-    "varprop": 1e-4,
-    "harmonics": 1e-3,
-    "scores": 1e-3,
-    "filtered": 1e-4,
-    "varmx_harmonics": 1e-3,
-    "varmx_scores": 1e-3,
-    "gram_inprod": 1e-5,
-    "gram_penalty": 1e-5,
-    "penalty_default": 1e-5,
+    # measured worst over the fit cases with seeds (default, 1..4) and the basis cases -> tolerance
+    "coefs": 1e-5,  # 1.3e-6
+    "df": 1e-5,  # 2.3e-7
+    "gcv": 3e-4,  # 3.9e-5
+    "values_on_grid": 1e-5,  # 8.5e-7
+    "pca_values": 1e-4,  # 1.3e-5
+    "varprop": 1e-4,  # 1.1e-5
+    "harmonics": 1e-2,  # 2.2e-3: eigenvectors amplify R's errors by 1/eigen-gap
+    "scores": 1e-2,  # 2.6e-3
+    "filtered": 1e-2,  # 1.4e-3
+    "filtered_fpcafilter": 1e-2,  # 1.4e-3 (r mode: 6.8e-4)
+    "varmx_harmonics": 2e-3,  # 1.6e-4
+    "varmx_scores": 1e-2,  # 2.4e-3
+    "gram_inprod": 1e-3,  # 1.2e-4 (cubic B-spline, 20 functions)
+    "gram_penalty": 1e-8,  # closed forms on both sides
+    "penalty_default": 1e-3,  # 2.3e-4 (Fourier 19, harmonic acceleration)
 }
 
 _SMOOTH_QUANTITIES = frozenset({"coefs", "df", "gcv", "values_on_grid"})
 _PCA_QUANTITIES = frozenset(
-    {"pca_values", "varprop", "harmonics", "scores", "filtered", "varmx_harmonics", "varmx_scores"}
+    {
+        "pca_values",
+        "varprop",
+        "harmonics",
+        "scores",
+        "filtered",
+        "filtered_fpcafilter",
+        "varmx_harmonics",
+        "varmx_scores",
+    }
+)
+_VARMX_WHY = (
+    "varimax: both sides run R's varmx rotation rule on the harmonics evaluated at 501 points, so "
+    "varmx differences are those of the harmonics and scores they rotate"
+)
+# r mode, quantities whose rounding floor sits near 1e-10 (measured up to 7e-11
+# over the cases and seeds 0-4), with the reason
+_R_MODE_FLOOR: dict[str, tuple[float, str]] = {
+    "harmonics": (1e-9, "eigenvectors amplify rounding by the inverse relative eigen-gap (small trailing modes)"),
+    "varmx_harmonics": (1e-9, "rotated eigenvectors: rounding amplified by the inverse relative eigen-gap"),
+    "gcv": (
+        1e-9,
+        "mocapfda forms SSE as ||y||^2 - 2c'Phi'y + c'Phi'Phi c (no residual matrix), which keeps rounding "
+        "of order ||y||^2/SSE x 1e-16; R sums squared residuals",
+    ),
+}
+_FILTER_R_WHY = (
+    "FPCAFilter projects the curves with coefficients x Gram x harmonics (Gram = R's numerical inprod(basis, basis) "
+    "in r mode), while R's pca.fd scores are a separate Romberg inprod(fd, harmfd) whose stopping rule depends on the "
+    "functions integrated: the two numerical integrals differ by R's integration error"
 )
 _BASIS_QUANTITIES = frozenset({"gram_inprod", "gram_penalty", "penalty_default"})
 
@@ -217,6 +248,11 @@ def tolerance(
     if basis_kind not in ("fourier", "bspline"):
         raise ValueError(f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}")
     if mode == "r":
+        if quantity == "filtered_fpcafilter":
+            return _NUMERIC_TOL[quantity], _FILTER_R_WHY
+        if quantity in _R_MODE_FLOOR:
+            floor, reason = _R_MODE_FLOOR[quantity]
+            return floor, f"{_R_MODE_WHY}; {reason}"
         return R_MODE_TOL, _R_MODE_WHY
 
     fourier = basis_kind == "fourier"
@@ -251,6 +287,8 @@ def tolerance(
             if pca_lambda > 0 and fourier:
                 reasons.append("its harmonic-acceleration penalty too")
             reasons.append("values divide by N on both sides (no 1/N vs N-1)")
+            if quantity.startswith("varmx_"):
+                reasons.append(_VARMX_WHY)
     if not numeric:
         reasons.append("nothing numerical in R here, so only rounding remains")
     tol = _NUMERIC_TOL[quantity] if numeric else _TIGHT_TOL

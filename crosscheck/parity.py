@@ -17,21 +17,29 @@ The exit status is 0 only when every check passed.
 
 Examples
 --------
->>> result = run_parity(mode="fixtures")  # doctest: +SKIP
->>> result.mode
-'fixtures'
+>>> import argparse
+>>> parser = argparse.ArgumentParser()
+>>> add_arguments(parser)
+>>> args = parser.parse_args(["--mode", "fixtures", "--out", "report"])
+>>> args.mode, args.seed
+('fixtures', None)
+>>> run_parity(mode="fixtures", seed=1)
+Traceback (most recent call last):
+...
+ValueError: --seed makes fresh inputs, which needs R: use --mode live, or drop --seed
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from crosscheck.cases import BASIS_CASES, FIT_CASES, BasisCase, CaseInputs, FitCase, make_inputs
+from crosscheck.cases import BASIS_CASES, FIT_CASES, BasisCase, BasisSpec, CaseInputs, FitCase, make_inputs
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -42,6 +50,26 @@ __all__ = ["FIGURE_CASES", "add_arguments", "run", "run_parity"]
 MODES = ("exact", "r")
 # cases whose harmonics are drawn, R's over mocapfda's
 FIGURE_CASES = ("robot2cm_fourier21_pen", "gait3_fourier21_pen")
+
+
+@functools.lru_cache(maxsize=32)
+def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> str:
+    """R's own integration error for a basis, for the "why" of exact-mode checks.
+
+    mocapfda's r mode reproduces R's Gram and penalty matrices to rounding
+    (the basis cases pin that), so their distance to the exact matrices is
+    R's integration error, computed here without R.
+    """
+    from mocapfda import rfda
+
+    from crosscheck.compare import max_rel_diff
+    from crosscheck.pyside import make_basis
+
+    basis = make_basis(spec, rangeval)
+    lfd = rfda.fdpar(basis).lfd
+    gram = max_rel_diff(rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact"))
+    pen = max_rel_diff(rfda.eval_penalty(basis, lfd, inprod="r"), rfda.eval_penalty(basis, lfd, inprod="exact"))
+    return f" [R's integration error on this basis: inprod Gram {gram:.1e}, default penalty {pen:.1e}]"
 
 
 def _fit_checks(
@@ -57,7 +85,9 @@ def _fit_checks(
             checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
             continue
         for quantity in py_out:
-            if quantity not in r_out or quantity.endswith("_on_grid") and quantity != "values_on_grid":
+            # the filter's output is compared with the same R reconstruction
+            r_key = "filtered" if quantity == "filtered_fpcafilter" else quantity
+            if r_key not in r_out or quantity == "harmonics_on_grid":
                 continue
             tol, why = tolerance(
                 quantity,
@@ -66,8 +96,10 @@ def _fit_checks(
                 smooth_lambda=case.smooth_lambda,
                 pca_lambda=case.pca_lambda,
             )
-            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[quantity], tol, why))
-        missing = [q for q in r_out if q not in py_out and not q.endswith("_on_grid")]
+            if mode == "exact":
+                why += _integration_error_note(case.basis, inputs.rangeval)
+            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why))
+        missing = [q for q in r_out if q not in py_out]
         for quantity in missing:
             checks.append(Check(case.name, quantity, mode, float("inf"), 0.0, False, "mocapfda did not produce it"))
         if mode == "exact" and case.name in FIGURE_CASES and "harmonics_on_grid" in py_out:
