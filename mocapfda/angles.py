@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda.frames import CHUNK, _describe_indices, for_each_block
+from mocapfda.frames import CHUNK, SegmentFrames, _describe_indices, for_each_block
 
 __all__ = [
     "GimbalLockWarning",
@@ -235,7 +235,9 @@ _Entry = Callable[[int, int], NDArray[np.float64]]
 def _decompose_block(
     entry: _Entry, seq: str, intrinsic: bool, out: NDArray[np.float64], cond: NDArray[np.float64]
 ) -> None:
-    """Angles (radians, wrapped) of one block into ``out`` (m, 3), conditioning into ``cond`` (m,).
+    """Angles (radians, wrapped) of one block into ``out`` (3, m), conditioning into ``cond`` (m,).
+
+    ``out`` is angle-major so that every ufunc writes a contiguous run.
 
     ``cond`` is |cos b| (Cardan) or |sin b| (Euler): 0 at gimbal lock, 1 far from it.
     """
@@ -256,26 +258,26 @@ def _decompose_block(
         # R[i,j] = -e cos b sin c, R[j,k] = -e sin a cos b, R[k,k] = cos a cos b.
         np.sqrt(r_ii * r_ii + r_ij * r_ij, out=cond)  # |cos b|; np.hypot is 3x slower
         # atan2 form of b: accurate near +-90 where arcsin loses half the digits.
-        np.arctan2(r_ik if e > 0 else -r_ik, cond, out=out[:, 1])
+        np.arctan2(r_ik if e > 0 else -r_ik, cond, out=out[1])
         r_jk = entry(j, k)
-        np.arctan2(-r_jk if e > 0 else r_jk, entry(k, k), out=out[:, col_a])
-        np.arctan2(-r_ij if e > 0 else r_ij, r_ii, out=out[:, col_c])
+        np.arctan2(-r_jk if e > 0 else r_jk, entry(k, k), out=out[col_a])
+        np.arctan2(-r_ij if e > 0 else r_ij, r_ii, out=out[col_c])
     else:
         # R = Ri(a) Rj(b) Ri(c): R[i,i] = cos b, R[i,j] = sin b sin c,
         # R[i,k] = e sin b cos c, R[j,i] = sin a sin b, R[k,i] = -e cos a sin b.
         np.sqrt(r_ij * r_ij + r_ik * r_ik, out=cond)  # |sin b|
-        np.arctan2(cond, r_ii, out=out[:, 1])
+        np.arctan2(cond, r_ii, out=out[1])
         r_ki = entry(k, i)
-        np.arctan2(entry(j, i), -r_ki if e > 0 else r_ki, out=out[:, col_a])
-        np.arctan2(r_ij, r_ik if e > 0 else -r_ik, out=out[:, col_c])
+        np.arctan2(entry(j, i), -r_ki if e > 0 else r_ki, out=out[col_a])
+        np.arctan2(r_ij, r_ik if e > 0 else -r_ik, out=out[col_c])
     singular = np.flatnonzero(cond < _SINGULAR)
     if singular.size:
         # Gimbal lock: only a +- c is defined.  Convention: c = 0, and a then
         # follows from column j of R = Ri(a) Rj(b), which is Ri(a) e_j.
         r_kj = entry(k, j)[singular]
         r_jj = entry(j, j)[singular]
-        out[singular, col_a] = np.arctan2(e * r_kj, r_jj)
-        out[singular, col_c] = 0.0
+        out[col_a, singular] = np.arctan2(e * r_kj, r_jj)
+        out[col_c, singular] = 0.0
 
 
 def _unwrap_inplace(x: NDArray[np.float64]) -> None:
@@ -309,10 +311,11 @@ def _unwrap_inplace(x: NDArray[np.float64]) -> None:
 
 def _unwrap(x: NDArray[np.float64]) -> None:
     """Unwrap a column in place; NaN frames stay NaN and the gaps are bridged."""
-    ok = ~np.isnan(x)
-    if ok.all():
+    if not np.isnan(x.sum()):  # one fast reduction instead of a NaN mask in the common case
         _unwrap_inplace(x)
-    elif ok.sum() > 1:
+        return
+    ok = ~np.isnan(x)
+    if ok.sum() > 1:
         # np.unwrap would turn everything after a NaN into NaN.
         y = x[ok]
         _unwrap_inplace(y)
@@ -329,7 +332,7 @@ def _finish(
     gimbal_tol_deg: float,
     stacklevel: int,
 ) -> NDArray[np.float64]:
-    """Gimbal warning, unwrapping and units: the parts that need the whole series."""
+    """Gimbal warning, unwrapping and units (the parts that need the whole series) on ``ang`` (3, n)."""
     # |cos b| (Cardan) or |sin b| (Euler) below sin(tol) <=> b within tol of the singular value.
     near = np.flatnonzero(cond < np.sin(np.deg2rad(gimbal_tol_deg)))
     if near.size:
@@ -341,12 +344,13 @@ def _finish(
             GimbalLockWarning,
             stacklevel=stacklevel,
         )
-    if unwrap and ang.shape[0] > 1:
-        _unwrap(ang[:, 0])
-        _unwrap(ang[:, 2])
+    if unwrap and ang.shape[1] > 1:
+        _unwrap(ang[0])
+        _unwrap(ang[2])
     if degrees:
         np.rad2deg(ang, out=ang)
-    return ang
+    # (n, 3) view of the angle-major buffer: no copy; np.ascontiguousarray it if C order matters
+    return ang.T
 
 
 def _check_options(gimbal_tol_deg: float) -> float:
@@ -431,6 +435,7 @@ def rotation_to_angles(
     Returns
     -------
     ndarray, shape (n_frames, 3) (or (3,) for one matrix)
+        A transposed view of an angle-major buffer (each angle series contiguous).
 
     Examples
     --------
@@ -447,13 +452,13 @@ def rotation_to_angles(
     if check:
         _check_rotations(rot, "r")
     n = rot.shape[0]
-    ang = np.empty((n, 3))
+    ang = np.empty((3, n))
     cond = np.empty(n)
 
     def work(lo: int, hi: int) -> None:
         blk = rot[lo:hi]
         with np.errstate(invalid="ignore"):  # NaN frames are expected
-            _decompose_block(lambda row, col: blk[:, row, col], seq, intr, ang[lo:hi], cond[lo:hi])
+            _decompose_block(lambda row, col: blk[:, row, col], seq, intr, ang[:, lo:hi], cond[lo:hi])
 
     for_each_block(n, work)
     out = _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
@@ -461,8 +466,8 @@ def rotation_to_angles(
 
 
 def joint_angles(
-    r_parent: ArrayLike,
-    r_child: ArrayLike,
+    r_parent: ArrayLike | SegmentFrames,
+    r_child: ArrayLike | SegmentFrames,
     sequence: str | RotationSequence = PAPER_SEQUENCE,
     *,
     intrinsic: bool | None = None,
@@ -479,8 +484,10 @@ def joint_angles(
 
     Parameters
     ----------
-    r_parent, r_child : array_like, shape (n_frames, 3, 3)
-        Segment frames in laboratory coordinates, e.g. ``segment_frames(...).rotation``.
+    r_parent, r_child : SegmentFrames or array_like, shape (n_frames, 3, 3)
+        Segment frames in laboratory coordinates: the output of
+        :func:`~mocapfda.frames.segment_frames` (whose rotations are not
+        re-checked, being orthonormal by construction) or rotation arrays.
         One of them may be a single (3, 3) matrix (e.g. the laboratory frame).
     sequence : str or RotationSequence
         Default :data:`PAPER_SEQUENCE`, the paper's ``R = Rx Ry Rz``.
@@ -491,7 +498,8 @@ def joint_angles(
     -------
     ndarray, shape (n_frames, 3)
         Angles ``(a, b, c)`` about the sequence's axes (for the paper: theta about
-        X, phi about Y, psi about Z).
+        X, phi about Y, psi about Z).  A transposed view of an angle-major buffer
+        (each angle series contiguous); ``np.ascontiguousarray`` it if C order matters.
 
     Examples
     --------
@@ -501,22 +509,34 @@ def joint_angles(
     >>> np.round(joint_angles(parent, child), 10)
     array([[30.,  5., -2.],
            [35.,  5., -2.]])
+
+    From markers (thigh and shank frames by Gram-Schmidt):
+
+    >>> from mocapfda.frames import segment_frames
+    >>> thigh = segment_frames([0, 0, 0.5], [0, 0, 1.0], [0.1, 0, 0.7])     # knee, hip, front
+    >>> s, c = np.sin(np.deg2rad(30)), np.cos(np.deg2rad(30))
+    >>> shank = segment_frames([0, 0.4 * s, 0.5 - 0.4 * c], [0, 0, 0.5],  # ankle, knee,
+    ...                        [0.1, 0.2 * s, 0.5 - 0.2 * c])             # front
+    >>> np.round(joint_angles(thigh, shank), 9) + 0.0  # 30 degrees about X
+    array([[30.,  0.,  0.]])
     """
     seq, intr = _resolve(sequence, intrinsic)
     tol = _check_options(gimbal_tol_deg)
-    p, _ = _as_rotations(r_parent, "r_parent")
-    c, _ = _as_rotations(r_child, "r_child")
+    verified = [isinstance(r, SegmentFrames) and r._by_construction for r in (r_parent, r_child)]
+    p, _ = _as_rotations(r_parent.rotation if isinstance(r_parent, SegmentFrames) else r_parent, "r_parent")
+    c, _ = _as_rotations(r_child.rotation if isinstance(r_child, SegmentFrames) else r_child, "r_child")
     if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
         raise ValueError(
             f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
         )
-    if check:
+    if check and not verified[0]:
         _check_rotations(p, "r_parent")
+    if check and not verified[1]:
         _check_rotations(c, "r_child")
     n = max(p.shape[0], c.shape[0])
     p = np.broadcast_to(p, (n, 3, 3))
     c = np.broadcast_to(c, (n, 3, 3))
-    ang = np.empty((n, 3))
+    ang = np.empty((3, n))
     cond = np.empty(n)
 
     def work(lo: int, hi: int) -> None:
@@ -527,7 +547,7 @@ def joint_angles(
             return pb[:, 0, row] * cb[:, 0, col] + pb[:, 1, row] * cb[:, 1, col] + pb[:, 2, row] * cb[:, 2, col]
 
         with np.errstate(invalid="ignore"):  # NaN frames are expected
-            _decompose_block(entry, seq, intr, ang[lo:hi], cond[lo:hi])
+            _decompose_block(entry, seq, intr, ang[:, lo:hi], cond[lo:hi])
 
     for_each_block(n, work)
     return _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)

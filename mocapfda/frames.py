@@ -22,7 +22,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -133,6 +133,9 @@ class SegmentFrames:
 
     rotation: NDArray[np.float64]
     origin: NDArray[np.float64]
+    # Set only by segment_frames: the rotations are orthonormal by construction,
+    # so joint_angles may skip re-checking them (the arrays are read-only).
+    _by_construction: bool = field(default=False, repr=False, compare=False, kw_only=True)
 
     def __post_init__(self) -> None:
         rot = np.asarray(self.rotation, dtype=np.float64)
@@ -373,4 +376,4 @@ def segment_frames(
             f"min_angle_deg={min_angle:g}. Check which markers were assigned to z_start/z_end/plane, "
             "set those frames to NaN to skip them, or lower min_angle_deg."
         )
-    return SegmentFrames(rotation=buf.transpose(2, 0, 1), origin=org)
+    return SegmentFrames(rotation=buf.transpose(2, 0, 1), origin=org, _by_construction=True)

@@ -314,3 +314,19 @@ def test_blocking_and_threads_do_not_change_results(monkeypatch: pytest.MonkeyPa
     np.testing.assert_array_equal(wrapped[frames.CHUNK - 3 :], tail)
     # the fast unwrap agrees with numpy's
     np.testing.assert_allclose(whole[:, [0, 2]], np.unwrap(wrapped[:, [0, 2]], period=360.0, axis=0), atol=1e-9)
+
+
+def test_joint_angles_accepts_segment_frames() -> None:
+    from mocapfda.frames import SegmentFrames
+
+    rng = np.random.default_rng(31)
+    zs, ze, pl = (rng.normal(size=(50, 3)) for _ in range(3))
+    a = segment_frames(zs, ze, pl, min_angle_deg=1.0)
+    b = segment_frames(ze, pl, zs, min_angle_deg=1.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GimbalLockWarning)
+        np.testing.assert_array_equal(joint_angles(a, b), joint_angles(a.rotation, b.rotation))
+    # a hand-made SegmentFrames is not trusted: its matrices are still checked
+    garbage = SegmentFrames(np.tile(2.0 * np.eye(3), (50, 1, 1)), np.zeros((50, 3)))
+    with pytest.raises(ValueError, match="r_child is not a rotation"):
+        joint_angles(a, garbage)
