@@ -29,6 +29,7 @@ sways 1.5 cm sideways, and its height keeps the lower foot on the floor
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,6 +53,9 @@ __all__ = [
     "placement_displacements",
     "trial_markers",
     "generating_cycle",
+    "NORMALISATIONS",
+    "GaitSessionCurves",
+    "gait_session_curves",
 ]
 
 #: The paper's subject table (Section II.B): height mean and SD in cm.
@@ -318,17 +322,25 @@ def trial_markers(
     return markers
 
 
-def generating_cycle(subject: GaitSubject, n_points: int = 101) -> NDArray[np.float64]:
+def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: "str | object" = "xyz") -> NDArray[np.float64]:
     """The subject's 15 true variables over one stride, shape (n_points, 15), degrees.
 
-    The 12 generated angles come straight from the subject's Fourier curves;
-    the foot angles are decomposed from the composed segment rotation.
+    With the default ``"xyz"`` the 12 generated angles are the subject's
+    Fourier curves themselves; every variable is decomposed from the composed
+    segment rotations, so the foot angles (and, for another ``sequence``, all
+    angles) are the model's exact values.
+
+    Examples
+    --------
+    >>> subj = draw_subjects(1, seed=0)[0]
+    >>> generating_cycle(subj, 11).shape
+    (11, 15)
     """
     phase = np.linspace(0.0, 1.0, _positive_int(n_points, "n_points"))
     right = normative_angles(phase, subject.coefficients)
     left = normative_angles(phase + 0.5, subject.coefficients)[:, 3:]
     rot = subject.model.segment_rotations(right, left)
-    return subject.model.angles_from_rotations(rot[np.newaxis])[0]
+    return subject.model.angles_from_rotations(rot[np.newaxis], sequence=sequence)[0]
 
 
 def _positive_int(value: object, name: str) -> int:
@@ -337,3 +349,278 @@ def _positive_int(value: object, name: str) -> int:
     if value < 1:
         raise ValueError(f"{name} must be a positive int (at least 1), got {value}")
     return int(value)
+
+
+# --------------------------------------------------------------------------- sessions -> curves
+
+#: Time normalisations offered by :func:`gait_session_curves`.
+NORMALISATIONS = ("linear", "dtw")
+
+
+def _root_seed(seed: Seed) -> np.random.SeedSequence:
+    """The run's root SeedSequence (a Generator contributes one draw)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    if isinstance(seed, np.random.Generator):
+        return np.random.SeedSequence(int(seed.integers(2**63)))
+    if seed is None or isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(
+            f"seed must be an int, a numpy.random.Generator or a numpy.random.SeedSequence, got {seed!r}; "
+            "the experiment is reproducible only with an explicit seed"
+        )
+    if seed < 0:
+        raise ValueError(f"seed must be a non-negative int, got {seed}")
+    return np.random.SeedSequence(int(seed))
+
+
+def _child(root: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
+    # keyed children: subject i's trials depend on (root, i) only, not on how
+    # many subjects the run has
+    return np.random.SeedSequence(root.entropy, spawn_key=tuple(root.spawn_key) + key)
+
+
+@dataclass(frozen=True)
+class GaitSessionCurves:
+    """Session curves of the gait experiment, with their truths.
+
+    Attributes
+    ----------
+    argvals : ndarray, shape (n_points,)
+        Percent of the stride, 0 (right initial contact) to 100 (the next one).
+    variables : tuple of str
+        The 15 names ``<joint>_<axis>``, :data:`~mocapfda.simulate.gait_model.VARIABLES`.
+    sessions : ndarray, shape (n_subjects, n_sessions, n_points, 15)
+        Each session's curve: the mean over all strides of its trials, measured
+        from markers with that session's placement error and noise (degrees).
+    sessions_clean : ndarray, same shape
+        The same trials and noise with the markers on their nominal spots
+        (what a perfectly placed marker set would have measured).
+    truth_markers : ndarray, shape (n_subjects, n_points, 15)
+        Angles from unperturbed markers: the mean over sessions of
+        ``sessions_clean``.
+    truth_generating : ndarray, shape (n_subjects, n_points, 15)
+        The subject's generating curves (:func:`generating_cycle`).
+    n_strides : ndarray of int, shape (n_subjects, n_sessions)
+        Strides averaged into each session curve.
+    contact_error_frames : ndarray
+        Detected minus known heel contact (frames) for every matched interior
+        contact of the perturbed recordings.
+    settings : dict
+        The arguments of the run.
+    """
+
+    argvals: NDArray[np.float64]
+    variables: tuple[str, ...]
+    sessions: NDArray[np.float64]
+    sessions_clean: NDArray[np.float64]
+    truth_markers: NDArray[np.float64]
+    truth_generating: NDArray[np.float64]
+    n_strides: NDArray[np.intp]
+    contact_error_frames: NDArray[np.float64]
+    settings: dict
+
+    @property
+    def n_subjects(self) -> int:
+        """Number of subjects."""
+        return self.sessions.shape[0]
+
+    @property
+    def n_sessions(self) -> int:
+        """Number of sessions per subject."""
+        return self.sessions.shape[1]
+
+
+def _pelvis_point(markers: NDArray[np.float64], model: LowerLimbModel) -> NDArray[np.float64]:
+    idx = [model.marker_index(n) for n in model.segment_markers["pelvis"]]
+    return markers[..., idx, :].mean(axis=-2)
+
+
+def _session_strides(
+    angles: NDArray[np.float64],
+    markers: NDArray[np.float64],
+    model: LowerLimbModel,
+    fs: float,
+    n_points: int,
+) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
+    """Per trial: detected contacts and the time-normalised strides (n_strides, n_points, 15)."""
+    from mocapfda.cycles import time_normalise
+    from mocapfda.gait_events import heel_contacts
+
+    heel = markers[..., model.marker_index("RHEE"), :]
+    pelvis = _pelvis_point(markers, model)
+    events, strides = [], []
+    for k in range(angles.shape[0]):  # per trial: detection is a 1-D peak search
+        ev = heel_contacts(heel[k], pelvis[k], fs)
+        events.append(ev)
+        if ev.size >= 2:
+            strides.append(np.asarray(time_normalise(angles[k], ev, n_points=n_points)))
+        else:
+            strides.append(np.empty((0, n_points, angles.shape[-1])))
+    return events, strides
+
+
+def _session_means(
+    strides: list[NDArray[np.float64]], n_sessions: int, n_trials: int, normalisation: str, n_points: int
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Mean stride of each session (its trials' strides pooled), optionally after DTW."""
+    out = np.empty((n_sessions, n_points, strides[0].shape[-1]))
+    counts = np.empty(n_sessions, dtype=np.intp)
+    for s in range(n_sessions):
+        pooled = np.concatenate(strides[s * n_trials : (s + 1) * n_trials])
+        if pooled.shape[0] == 0:
+            raise ValueError(
+                f"session {s} has no complete stride (no two consecutive right heel contacts in any trial); "
+                "use longer trials or more trials per session"
+            )
+        if normalisation == "dtw" and pooled.shape[0] > 1:
+            from mocapfda.cycles import dtw_normalise
+
+            # Template: the session's own linear mean, so DTW only removes the
+            # timing differences between its strides (not between sessions).
+            # One warp serves all 15 variables; each is scaled to unit SD so the
+            # knee's large range does not decide the warp alone (the warped
+            # values are means of matched samples, so scaling back is exact).
+            # The band (10 % of the stride) keeps warps physiological.
+            scale = pooled.std(axis=(0, 1))
+            scale[scale == 0] = 1.0
+            res = dtw_normalise(pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10))
+            pooled = np.asarray(res.warped) * scale
+        out[s] = pooled.mean(axis=0)
+        counts[s] = pooled.shape[0]
+    return out, counts
+
+
+def gait_session_curves(
+    n_subjects: int = 10,
+    n_sessions: int = 10,
+    n_trials: int = 6,
+    radius_cm: float = 2.0,
+    seed: Seed = 0,
+    n_points: int = 101,
+    normalisation: str = "linear",
+    *,
+    duration_s: float = 5.0,
+    fs: float = 200.0,
+    noise_mm: float | None = None,
+    sequence: "str | object" = "xyz",
+    progress: bool = False,
+) -> GaitSessionCurves:
+    """Simulate the paper's gait design and return each session's mean stride curves.
+
+    Per subject: ``n_sessions x n_trials`` trials (vectorised) ->
+    markers with the session's placement error and Codamotion noise ->
+    segment frames and the 15 angles -> right heel contacts from the markers
+    (:func:`mocapfda.gait_events.heel_contacts`) -> strides between
+    consecutive contacts, linearly time-normalised
+    (:func:`mocapfda.cycles.time_normalise`), optionally warped to the
+    session's mean by DTW (:func:`mocapfda.cycles.dtw_normalise`) -> the
+    session curve is the mean over all strides of its trials.  The same
+    trials with unperturbed markers (same noise) give ``sessions_clean``.
+
+    Parameters
+    ----------
+    n_subjects, n_sessions, n_trials : int
+        The paper's design is 10 x 10 x 6.
+    radius_cm : float
+        Placement errors are uniform in a ball of this radius (cm).
+    seed : int, Generator or SeedSequence
+        Root of the run's randomness: subjects use the child key ``(0,)``,
+        subject i's trials ``(1, i)``, placements ``(2, i)``, noise ``(3, i)``.
+    n_points : int
+        Samples per stride (101: 1 % steps, both contacts included).
+    normalisation : {"linear", "dtw"}
+    duration_s, fs : float
+        Trial length (s) and sampling rate (Hz): 5 s at 200 Hz as the paper.
+    noise_mm : float, optional
+        Lateral noise SD (mm), default Codamotion's 0.05 (0.3 mm in depth); 0: none.
+    sequence : str or RotationSequence
+        Angle sequence (default the paper's ``"xyz"``, R = Rx Ry Rz).
+    progress : bool
+        Show a tqdm progress bar over subjects on stderr.
+
+    Returns
+    -------
+    GaitSessionCurves
+
+    Examples
+    --------
+    >>> c = gait_session_curves(n_subjects=1, n_sessions=2, n_trials=1, seed=0)
+    >>> c.sessions.shape, c.truth_markers.shape, c.variables[7]
+    ((1, 2, 101, 15), (1, 101, 15), 'knee_y')
+    """
+    n_sub = _positive_int(n_subjects, "n_subjects")
+    n_ses = _positive_int(n_sessions, "n_sessions")
+    n_tr = _positive_int(n_trials, "n_trials")
+    n_pts = _positive_int(n_points, "n_points")
+    if n_pts < 2:
+        raise ValueError(f"n_points must be at least 2 (both ends of the stride), got {n_pts}")
+    if normalisation not in NORMALISATIONS:
+        raise ValueError(f"normalisation must be one of {NORMALISATIONS}, got {normalisation!r}")
+    root = _root_seed(seed)
+    from tqdm.auto import tqdm
+
+    from mocapfda.simulate.gait_model import VARIABLES
+
+    subjects = draw_subjects(n_sub, seed=np.random.default_rng(_child(root, 0)))
+    shape = (n_sub, n_ses, n_pts, len(VARIABLES))
+    sessions, clean = np.empty(shape), np.empty(shape)
+    truth_gen = np.empty((n_sub, n_pts, len(VARIABLES)))
+    n_strides = np.empty((n_sub, n_ses), dtype=np.intp)
+    contact_errors: list[NDArray[np.float64]] = []
+    bar = tqdm(subjects, desc="gait subjects", unit="subject", disable=not progress, file=sys.stderr, leave=False)
+    for subj in bar:
+        i = subj.index
+        model = subj.model
+        trials = simulate_trials(subj, n_ses * n_tr, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
+        disp = placement_displacements(n_ses, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
+        noise_rng = np.random.default_rng(_child(root, 3, i))
+        nominal = model.markers(trials.origins, trials.rotations)
+        placed = model.markers(trials.origins, trials.rotations, np.repeat(disp, n_tr, axis=0)[:, np.newaxis])
+        if noise_mm is None or noise_mm > 0:
+            kwargs = {} if noise_mm is None else {"lateral_mm": float(noise_mm)}
+            noise = codamotion_noise(nominal.shape, seed=noise_rng, **kwargs)
+            nominal += noise
+            placed += noise
+        for markers, target in ((placed, sessions), (nominal, clean)):
+            angles = model.angles_from_markers(markers, sequence=sequence)
+            events, strides = _session_strides(angles, markers, model, trials.fs, n_pts)
+            target[i], counts = _session_means(strides, n_ses, n_tr, normalisation, n_pts)
+            if markers is placed:
+                n_strides[i] = counts
+                contact_errors.append(_contact_errors(events, trials))
+        truth_gen[i] = generating_cycle(subj, n_pts, sequence)
+    settings = {
+        "n_subjects": n_sub,
+        "n_sessions": n_ses,
+        "n_trials": n_tr,
+        "radius_cm": float(radius_cm),
+        "seed": seed if isinstance(seed, (int, np.integer)) else None,
+        "n_points": n_pts,
+        "normalisation": normalisation,
+        "duration_s": float(duration_s),
+        "fs": float(fs),
+        "noise_mm": noise_mm,
+        "sequence": str(getattr(sequence, "sequence", sequence)),
+    }
+    argvals = np.linspace(0.0, 100.0, n_pts)
+    for arr in (sessions, clean, truth_gen, n_strides):
+        arr.flags.writeable = False
+    truth_markers = clean.mean(axis=1)
+    truth_markers.flags.writeable = False
+    return GaitSessionCurves(
+        argvals, VARIABLES, sessions, clean, truth_markers, truth_gen, n_strides,
+        np.concatenate(contact_errors) if contact_errors else np.empty(0), settings,
+    )
+
+
+def _contact_errors(events: list[NDArray[np.float64]], trials: GaitTrials) -> NDArray[np.float64]:
+    """Detected minus nearest known contact (frames), for detections within 10 % of a stride of one."""
+    out = []
+    for k, ev in enumerate(events):
+        known = trials.heel_contacts_s[k] * trials.fs
+        if ev.size == 0 or known.size == 0:
+            continue
+        diff = ev[:, None] - known[None, :]
+        nearest = diff[np.arange(ev.size), np.abs(diff).argmin(axis=1)]
+        out.append(nearest[np.abs(nearest) < 0.1 * trials.stride_time_s[k] * trials.fs])
+    return np.concatenate(out) if out else np.empty(0)

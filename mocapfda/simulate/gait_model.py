@@ -439,11 +439,12 @@ class LowerLimbModel:
         p0 = np.asarray(pelvis_origin, dtype=np.float64)
         out = np.empty(rotations.shape[:-2] + (3,))
         out[..., 0, :] = p0
-        down = {"thigh": np.array([0.0, 0.0, -a.thigh]), "shank": np.array([0.0, 0.0, -a.shank])}
         for first, side in ((1, -1), (4, 1)):
+            # R @ v for a fixed v: a weighted sum of R's columns (cheaper than
+            # broadcasting matmul over millions of 3x3 matrices)
             hip = p0 + rotations[..., 0, :, :] @ a.hip_centre(side)
-            knee = hip + rotations[..., first, :, :] @ down["thigh"]
-            ankle = knee + rotations[..., first + 1, :, :] @ down["shank"]
+            knee = hip - a.thigh * rotations[..., first, :, 2]
+            ankle = knee - a.shank * rotations[..., first + 1, :, 2]
             out[..., first, :], out[..., first + 1, :], out[..., first + 2, :] = hip, knee, ankle
         return out
 
@@ -464,9 +465,22 @@ class LowerLimbModel:
             marker sits at ``local_markers + displacement`` on the segment.
         """
         local = self.local_markers if displacement is None else self.local_markers + np.asarray(displacement)
-        seg = self.marker_segment
-        r = rotations[..., seg, :, :]  # (..., M, 3, 3)
-        return origins[..., seg, :] + np.einsum("...ij,...j->...i", r, np.broadcast_to(local, r.shape[:-1]))
+        local = np.broadcast_to(local, local.shape[:-2] + (self.n_markers, 3))
+        out = np.empty(rotations.shape[:-3] + (self.n_markers, 3))
+        for k in range(len(SEGMENTS)):  # per segment: (..., 3, 3) rotation times its three markers
+            cols = np.flatnonzero(self.marker_segment == k)
+            r = rotations[..., k, :, :]
+            p = local[..., cols, :]
+            # component-wise R @ p: nine multiply-adds on whole arrays beat
+            # stacked 3x3 matmuls by far
+            for i in range(3):
+                out[..., cols, i] = (
+                    origins[..., k, i, np.newaxis]
+                    + r[..., i, 0, np.newaxis] * p[..., 0]
+                    + r[..., i, 1, np.newaxis] * p[..., 1]
+                    + r[..., i, 2, np.newaxis] * p[..., 2]
+                )
+        return out
 
     # -- markers -> angles ------------------------------------------------------------------
 
