@@ -321,8 +321,8 @@ def test_joint_angles_accepts_segment_frames() -> None:
 
     rng = np.random.default_rng(31)
     zs, ze, pl = (rng.normal(size=(50, 3)) for _ in range(3))
-    a = segment_frames(zs, ze, pl, min_angle_deg=1.0)
-    b = segment_frames(ze, pl, zs, min_angle_deg=1.0)
+    a = segment_frames(zs, ze, pl, min_angle_deg=0.01)
+    b = segment_frames(ze, pl, zs, min_angle_deg=0.01)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GimbalLockWarning)
         np.testing.assert_array_equal(joint_angles(a, b), joint_angles(a.rotation, b.rotation))
