@@ -57,12 +57,24 @@ def test_writes_summary_with_the_documented_keys(tmp_path: Path, capsys: pytest.
 
 def test_noise_off_gives_reference_at_rounding_level(tmp_path: Path):
     out = tmp_path / "clean"
-    argv = ["--radius-cm", "2", "--sessions", "3", "--noise-mm", "0", "--components", "2", "--uncentred"]
+    argv = ["--radius-cm", "2", "--sessions", "3", "--noise-mm", "0", "--components", "2", "--uncentred",
+            "--hinge-marker-on", "rb2"]
     assert _run(argv + ["--out", str(out)]) == 0
     data = json.loads((out / "summary.json").read_text())
     assert data["reference_error_deg"] < 1e-9
     assert [row["radius_cm"] for row in data["rows"]] == [2.0]
     assert data["settings"]["centerfns"] is False and data["settings"]["components"] == 2
+    assert data["settings"]["geometry"]["hinge_marker_body"] == "rb2"
+
+
+def test_rigid_frames_make_the_error_a_constant_the_centred_filter_keeps(tmp_path: Path):
+    """Hinge marker on RB2: each session is reference + a constant, so one centred mode keeps it all."""
+    out = tmp_path / "rigid"
+    argv = ["--radius-cm", "1", "--sessions", "5", "--noise-mm", "0", "--hinge-marker-on", "rb2"]
+    assert _run(argv + ["--out", str(out)]) == 0
+    row = json.loads((out / "summary.json").read_text())["rows"][0]
+    assert row["before_deg"] > 0.1
+    assert abs(row["reduction_pct"]) < 0.5
 
 
 @pytest.mark.parametrize(

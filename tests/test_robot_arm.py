@@ -400,3 +400,16 @@ def test_run_rejects_bad_settings(kwargs, exc, match):
 
     with pytest.raises(exc, match=match):
         run_robot_arm(**{"radii": (1.0,), "n_sessions": 3, **kwargs})
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import mocapfda.experiments._report as report
+    import mocapfda.experiments.robot_arm as experiment
+    import mocapfda.simulate.noise as noise
+    import mocapfda.simulate.robot_arm as robot_arm
+
+    for module in (noise, robot_arm, experiment, report):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.attempted > 0 and result.failed == 0, module.__name__

@@ -33,6 +33,19 @@ is the dominant mode (the filter only pulls sessions to the mean along the
 discarded modes), and uncentred f-PCA absorbs it into the scale of the common
 shape. Neither can remove what is common to all sessions (their mean error).
 
+Measured (defaults, 10 sessions, averaged over seeds 0-19): variation before
+1.85 deg at 1 cm and 3.70 deg at 2 cm (paper: 2.02 and 5.69); the three
+functions 1, cos(theta), sin(theta) explain > 99.9 % of the session-to-session
+deviations, so centred f-PCA has about three nonzero modes, all of them
+placement error. Reductions: centred L = 1 about 8 %, uncentred L = 1 about
+26-30 %, L >= 2 below 1 %; replacing every session by the session mean (what
+"keep no mode" would give) 68-74 %, the only choice near the paper's 63 %.
+Measurement noise at the Codamotion level changes these by < 0.1 point.
+With the hinge marker stuck to RB2 instead (``--hinge-marker-on rb2``) both
+measured frames are rigid with their segments, every session's error is a
+constant, the between-session variation has rank one, and centred L = 1
+removes nothing (0 %); uncentred L = 1 gives 21-27 %.
+
 Examples
 --------
 >>> res = run_robot_arm(radii=(1.0,), n_sessions=4, seed=1)
@@ -53,7 +66,7 @@ from typing import Any
 import numpy as np
 from skfda import FDataGrid
 
-from mocapfda.angles import PAPER_SEQUENCE, joint_angles
+from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
     format_table,
@@ -134,7 +147,9 @@ def _radius_key(radius_cm: float) -> int:
 # --------------------------------------------------------------------------- markers -> curves
 
 
-def measure_angles(recordings: RobotArmRecordings, sequence: Any = PAPER_SEQUENCE) -> np.ndarray:
+def measure_angles(
+    recordings: RobotArmRecordings, sequence: str | RotationSequence = PAPER_SEQUENCE
+) -> np.ndarray:
     """Joint angles of RB2 relative to RB1 from the recorded markers, (n_sessions, n_frames, 3), degrees.
 
     Frames by Gram-Schmidt from :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`
@@ -291,7 +306,7 @@ def robot_arm_session_curves(
     rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
 
     both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
-    height = ref.marker("m1")[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
+    height = ref.marker(CYCLE_MARKER)[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
     (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
     sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
     # the truth is cut at the programme's exact maximal-flexion times (fractional samples)
@@ -541,6 +556,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--uncentred", action="store_true",
         help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
     )
+    parser.add_argument(
+        "--hinge-marker-on", choices=("rb1", "rb2"), default="rb1",
+        help="body a displaced hinge marker is stuck to (default rb1; with rb2 every segment frame is rigid "
+        "and the placement error is a pure constant offset)",
+    )
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
 
 
@@ -557,6 +577,7 @@ def run(args: argparse.Namespace) -> int:
             noise_mm=args.noise_mm,
             n_points=args.points,
             centerfns=not args.uncentred,
+            geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
         )
     except ValueError as err:
         print(f"mocapfda robot-arm: error: {err}", file=sys.stderr)
