@@ -207,7 +207,13 @@ def basis_matrix(basis: Basis, x: ArrayLike, deriv: int = 0) -> NDArray[np.float
         return _fourier_matrix(basis, xs, int(deriv))
     if isinstance(basis, BSplineBasis):
         return _bspline_matrix(basis, xs, int(deriv))
-    return np.asarray(basis(xs, derivative=int(deriv)))[:, :, 0].T
+    # other bases: scikit-fda's own derivative of the identity-coefficient fd
+    from skfda.representation.basis import FDataBasis
+
+    funcs = FDataBasis(basis, np.eye(basis.n_basis))
+    if deriv:
+        funcs = funcs.derivative(order=int(deriv))
+    return np.asarray(funcs(xs))[:, :, 0].T
 
 
 def _same_basis(a: Basis, b: Basis) -> bool:

@@ -66,7 +66,10 @@ def lfd_weights(lfd: LinearDifferentialOperator) -> NDArray[np.float64]:
     Raises a ``ValueError`` for operators with functional weights, which the
     exact integrals here do not support.
     """
-    weights = lfd.constant_weights()
+    try:
+        weights = lfd.constant_weights()
+    except (TypeError, ValueError):  # functional weights do not form a numeric array
+        weights = None
     if weights is None:
         raise ValueError(
             "only linear differential operators with constant weights are supported; "

@@ -155,13 +155,60 @@ def pca_fd(
     return PcaFd(harmonics=harmonics, values=eigval, scores=scores, varprop=varprop, meanfd=meanfd)
 
 
-def _varimax(amat: NDArray[np.float64], tol: float = 1e-7, max_sweeps: int = 51) -> NDArray[np.float64]:
-    """Kaiser's varimax by pairwise planar rotations; returns the rotation matrix.
+# R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.
+_VARMX_EPS = 0.0011
+# R's varmx uses this 7-digit rounding of 1/sqrt(2) (its rotations are
+# therefore orthogonal only to ~1e-7; reproduced so that results match R).
+_R_SQRT_HALF = 0.7071068
 
-    Every pair of columns is rotated by the angle that maximises the sum of
-    the column variances of the squared loadings (Kaiser 1958: ``tan 4 phi =
-    (D - 2AB/n) / (C - (A^2 - B^2)/n)``), sweeping until the criterion changes
-    by less than ``tol``, as R's ``varmx``.
+
+def _varmx_rotation(num: float, den: float) -> tuple[float, float]:
+    """(cos, sin) of the planar rotation R fda's ``varmx`` applies to one pair of columns.
+
+    ``num = D - 2AB/n`` and ``den = C - (A^2 - B^2)/n`` are Kaiser's (1958)
+    numerator and denominator of ``tan 4 phi``. R's rule: a base angle
+    ``q`` in [0, pi/2] is ``atan|num/den|`` when ``num < den`` and
+    ``atan|den/num|`` when ``num > den`` (ratios below 0.0011 snap to 0 or
+    pi/2; equality gives pi/4, with R's rounded cos = sin = 0.7071068); the
+    rotation is by ``q/4`` (via half-angle square roots) when ``den > 0``,
+    otherwise by ``pi/4 - q/4`` built with the rounded 1/sqrt(2); it is
+    negated when ``num <= 0``.
+    """
+    ratio = abs(num / den) if den != 0.0 else np.inf
+    if num == den:
+        cos4, sin4 = _R_SQRT_HALF, _R_SQRT_HALF
+    elif num < den:
+        if ratio >= _VARMX_EPS:
+            cos4 = 1.0 / np.sqrt(1.0 + ratio**2)
+            sin4 = ratio * cos4
+        elif den < 0:
+            cos4, sin4 = _R_SQRT_HALF, _R_SQRT_HALF
+        else:
+            cos4, sin4 = 1.0, 0.0
+    else:
+        inv = ratio  # here |num/den| plays the role of cot(q)
+        if inv >= _VARMX_EPS:
+            sin4 = 1.0 / np.sqrt(1.0 + inv**2)
+            cos4 = inv * sin4
+        else:
+            cos4, sin4 = 0.0, 1.0
+    cos2 = np.sqrt((1.0 + cos4) / 2.0)
+    sin2 = sin4 / (2.0 * cos2)
+    cos1 = np.sqrt((1.0 + cos2) / 2.0)
+    sin1 = sin2 / (2.0 * cos1)
+    if den > 0:
+        c, s = cos1, sin1
+    else:
+        c, s = _R_SQRT_HALF * (cos1 + sin1), _R_SQRT_HALF * abs(cos1 - sin1)
+    return float(c), float(-s if num <= 0 else s)
+
+
+def _varimax(amat: NDArray[np.float64], tol: float = 1e-7, max_sweeps: int = 51) -> NDArray[np.float64]:
+    """Varimax by pairwise planar rotations (R's ``varmx``); returns the rotation matrix.
+
+    Every pair of columns is rotated by :func:`_varmx_rotation`, sweeping until
+    the criterion (sum over columns of the variance of squared loadings)
+    changes by less than ``tol`` or after ``max_sweeps`` sweeps, as R does.
     """
     n, k = amat.shape
     rot = np.eye(k)
@@ -182,12 +229,11 @@ def _varimax(amat: NDArray[np.float64], tol: float = 1e-7, max_sweeps: int = 51)
                 v = 2.0 * a[:, j] * a[:, m]
                 num = 2.0 * np.dot(u, v) - 2.0 * u.sum() * v.sum() / n
                 den = np.dot(u, u) - np.dot(v, v) - (u.sum() ** 2 - v.sum() ** 2) / n
-                phi = np.arctan2(num, den) / 4.0
-                c, s = np.cos(phi), np.sin(phi)
-                aj, am = a[:, j].copy(), a[:, m].copy()
-                a[:, j], a[:, m] = aj * c + am * s, -aj * s + am * c
-                rj, rm = rot[:, j].copy(), rot[:, m].copy()
-                rot[:, j], rot[:, m] = rj * c + rm * s, -rj * s + rm * c
+                c, s = _varmx_rotation(float(num), float(den))
+                # rotate the pair of loading columns and the matching rotation columns together
+                pair = np.array([[c, -s], [s, c]])
+                a[:, [j, m]] = a[:, [j, m]] @ pair
+                rot[:, [j, m]] = rot[:, [j, m]] @ pair
         old, now = now, criterion(a)
     return rot
 
@@ -207,7 +253,7 @@ def varmx_pca_fd(pcafd: PcaFd, nharm: int | None = None, nx: int = 501) -> PcaFd
     >>> rng = np.random.default_rng(1)
     >>> fd = FDataBasis(FourierBasis((0, 1), 5), rng.normal(size=(40, 5)))
     >>> rot = varmx_pca_fd(pca_fd(fd, nharm=3))
-    >>> bool(np.allclose(rot.rotmat @ rot.rotmat.T, np.eye(3)))
+    >>> bool(np.allclose(rot.rotmat @ rot.rotmat.T, np.eye(3), atol=1e-6))
     True
     """
     from ._fdops import eval_fd
