@@ -277,7 +277,7 @@ def tolerance(
     else:
         numeric = quantity in _PCA_QUANTITIES or (fourier and smooth_lambda > 0)
         if smooth_lambda > 0 and fourier:
-            reasons.append("smooth.basis' harmonic-acceleration penalty is numerical inprod in R (~1e-6 off exact)")
+            reasons.append("smooth.basis' harmonic-acceleration penalty is R's numerical (Romberg) inprod, ~1e-6 off exact")
         elif smooth_lambda > 0:
             reasons.append("smooth.basis' D2 penalty is exact in R (bsplinepen)")
         else:

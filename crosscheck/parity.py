@@ -164,7 +164,7 @@ def run_parity(
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
-        note = f"auto: R and fda load ({why})" if ok else f"auto: R/fda unavailable, used recorded fixtures ({why.split('.')[0]})"
+        note = f"auto: R and fda load ({why})" if ok else f"auto: R/fda unavailable, used recorded fixtures ({why.split('. ')[0]})"
     else:
         used, note = mode, f"{mode} requested"
     if used == "fixtures" and seed is not None:
@@ -196,7 +196,7 @@ def run_parity(
     else:
         recorded = load_fixtures(fixtures)
         versions = dict(recorded.versions)
-        note += f"; R outputs recorded {recorded.recorded}"
+        note += f"; R outputs recorded {recorded.recorded}; the versions below are the recording's"
         for name in wanted:
             case = all_cases[name]
             descriptions[name] = case.describe()
