@@ -135,10 +135,60 @@ Basis conventions (R vs scikit-fda)
   knots, right-continuous pieces inside and the left limit at the right end.
 * scikit-fda has no ``dropind``; R bases with ``dropind`` are not covered.
 
-Measured against live R 4.2.2 / fda 6.3.0
------------------------------------------
-See the table at the end of this docstring (filled from
-``tests/test_rfda_rmode.py`` live checks and the report).
+Measured against live R 4.2.2 / fda 6.3.0 (rpy2, reference BLAS)
+----------------------------------------------------------------
+Worst relative difference ``max|ours - R| / max|R|`` of this module vs R:
+
+* ``inprod`` (Romberg), all cases tried -- Fourier 19/21 Gram on [0, 1] and
+  [0, 20], period != width, D2, harmonic acceleration; cubic/order-2/3/6
+  B-spline Gram, D1, D2, harmonic acceleration, uniform and random breaks,
+  repeated knots, order 1 (split at every knot), ``rng`` sub-ranges,
+  Fourier x B-spline cross products, fd objects with 50 random curves,
+  weight *functions* in the operator, ``fdobj2=NULL``: **0 (bit-identical)
+  to 5e-16**.
+* ``eval.penalty``: Fourier closed form and numerical branches 0 to 1e-16;
+  B-spline exact polynomial branch (D0, D1, D2, orders 3-6, random breaks)
+  2e-16 to 7e-15 (our Taylor-coefficient formulation rounds differently from
+  R's ``ppBspline``); B-spline numerical branches 1e-16 to 3e-16; monomial,
+  constant, no-interior-knot B-spline 0.
+* ``eval.basis``: Fourier identical (0); B-spline values and derivatives
+  2e-16 to 4e-16 (scipy's de Boor vs R's ``splines`` C code).
+* End to end through :mod:`mocapfda.rfda` with ``inprod="r"`` (39 curves x 20
+  points; Fourier 21 on [0, 20] with harmonic acceleration, lambda=1e-2;
+  cubic B-spline 15 with D2, lambda=0.1; ``pca_fd`` 4 harmonics):
+  coefficients 5e-16/1e-15, GCV 7e-13/1e-13, eigenvalues 4e-16/2e-15,
+  harmonics 1e-14/2e-14, scores 6e-15/7e-15.  With ``inprod="exact"`` the
+  same quantities differ from R by 3.5e-6 (Fourier coefficients), 1.2e-4
+  (GCV), 3.9e-4 (Fourier scores), 1.0e-4 (B-spline scores).
+
+Where R's numbers differ from exact integrals (``max|R - exact| / max|exact|``,
+exact = 20-point Gauss-Legendre per knot interval):
+
+=================================  ==============  ====================
+matrix                             R ``inprod``    R ``eval.penalty``
+=================================  ==============  ====================
+Fourier 19 Gram, [0, 1] or [0,20]  1.4e-6          exact (closed form)
+Fourier 21 Gram                    1.4e-6          exact (closed form)
+Fourier 21 harmonic acceleration   1.2e-4          1.2e-4 (numerical)
+cubic B-spline 30 Gram             4.3e-5          6e-15 (exact branch)
+cubic B-spline 30 D2 penalty       1.6e-3          8e-15 (exact branch)
+order-6 B-spline 20 harm. acc.     1.8e-4          1.8e-4 (numerical)
+=================================  ==============  ====================
+
+So in ``pca.fd`` the Fourier harmonic metric ``Lmat`` is exact but
+``Jmat = inprod(harmbasis, basis)`` and the scores carry the Romberg error;
+for B-splines ``Jmat`` and the scores carry ~1e-5..1e-4 errors.  A weighted
+(harmonic-acceleration) penalty is always numerical in R.
+
+Known limits: R's stopping test is a threshold (1e-4); if a case sits right
+at it, an ulp-level difference in the integrand could change the number of
+Romberg rounds and the result by ~1e-6 (not seen in any case tried).  R
+linked to another BLAS (OpenBLAS/MKL) sums in a different order and differs
+from us (and from reference-BLAS R) at the 1e-16 level.  scikit-fda's own
+Fourier evaluation differs from R's by up to 7e-15 relative (argument
+rounding); its B-spline derivatives fail ("not differentiable") where
+repeated knots lower the continuity, while R (and this module) return the
+piecewise values.  No weight function (``wtfd``) and no ``dropind``.
 
 Examples
 --------
@@ -494,13 +544,28 @@ def _r_seq_by(start: float, stop: float, by: float) -> NDArray:
     return np.minimum(start + np.arange(n + 1) * by, stop)
 
 
-def _seq_crossprod(f1: NDArray, f2: NDArray) -> NDArray:
-    """``crossprod(f1, f2)`` with the sum over points taken in order."""
-    r1, r2 = f1.shape[1], f2.shape[1]
-    chunk = max(1, _CHUNK_ELEMENTS // max(1, r1 * r2))
+def _crossprod_fd(
+    x: NDArray,
+    side1: tuple[_RBasis, Optional[NDArray], _RLfd],
+    side2: tuple[_RBasis, Optional[NDArray], _RLfd],
+) -> NDArray:
+    """``crossprod(eval.fd(x, fd1, L1), eval.fd(x, fd2, L2))``.
+
+    The sum over points runs in point order (as the reference BLAS does) by
+    a cumulative sum carried across chunks of points; chunks bound memory
+    when there are many curves.
+    """
+    rb1, c1, L1 = side1
+    rb2, c2, L2 = side2
+    r1 = rb1.nbasis if c1 is None else c1.shape[1]
+    r2 = rb2.nbasis if c2 is None else c2.shape[1]
+    chunk = max(1, _CHUNK_ELEMENTS // max(r1 * r2, r1 + r2))
     acc = np.zeros((r1, r2))
-    for start in range(0, f1.shape[0], chunk):
-        prods = f1[start:start + chunk, :, None] * f2[start:start + chunk, None, :]
+    for start in range(0, x.size, chunk):
+        xs = x[start:start + chunk]
+        f1 = _eval_fd(xs, rb1, c1, L1)
+        f2 = _eval_fd(xs, rb2, c2, L2)
+        prods = f1[:, :, None] * f2[:, None, :]
         prods[0] += acc
         acc = np.cumsum(prods, axis=0)[-1]
     return acc
@@ -695,7 +760,7 @@ def r_inprod(
         return np.zeros((nrep1, nrep2))
 
     def crossprod_at(x: NDArray) -> NDArray:
-        return _seq_crossprod(_eval_fd(x, rb1, c1, L1), _eval_fd(x, rb2, c2, L2))
+        return _crossprod_fd(x, (rb1, c1, L1), (rb2, c2, L2))
 
     total = np.zeros((nrep1, nrep2))
     nrng = len(rngvec)
@@ -753,8 +818,7 @@ def _fourierpen(rb: _RBasis, lfd: _RLfd) -> NDArray:
 def _inprod_rb(rb: _RBasis, lfd: _RLfd, rng: tuple[float, float]) -> NDArray:
     """Numerical ``inprod(basis, basis, Lfd, Lfd, rng)`` on an R basis."""
     def crossprod_at(x: NDArray) -> NDArray:
-        f = _eval_fd(x, rb, None, lfd)
-        return _seq_crossprod(f, f)
+        return _crossprod_fd(x, (rb, None, lfd), (rb, None, lfd))
 
     lo, hi = rng
     splits = sorted(set(_knot_splits(rb)))
