@@ -116,3 +116,23 @@ def test_console_entry_point_runs_the_subcommand(tmp_path: Path):
     assert proc.returncode == 0, proc.stderr
     assert "paper" in proc.stdout
     assert json.loads((out / "summary.json").read_text())["rows"][0]["radius_cm"] == 1.0
+
+
+def test_report_helpers_validate_and_convert():
+    import math
+
+    import numpy as np
+
+    from mocapfda.experiments import _report
+
+    with pytest.raises(ValueError, match="2 cells"):
+        _report.format_table(["a", "b"], [[1]])
+    with pytest.raises(ValueError, match="one format per column"):
+        _report.format_table(["a", "b"], [[1, 2]], floatfmt=[".1f"])
+    with pytest.raises(TypeError, match="JSON"):
+        _report.to_jsonable({"x": object()})
+    assert _report.to_jsonable({"a": (np.float32(0.5), np.nan, np.bool_(True))}) == {"a": [0.5, None, True]}
+    assert math.isnan(_report.reduction_pct(0.0, 1.0))
+    assert _report.reduction_pct(4.0, 1.0) == 75.0
+    table = _report.format_table(["name", "x"], [["a", 1.0], ["bb", float("nan")]], floatfmt=".3f")
+    assert table.splitlines()[2:] == ["a     1.000", "bb        -"]

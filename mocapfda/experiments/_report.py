@@ -54,15 +54,17 @@ def _cell(value: Any, floatfmt: str) -> str:
     return str(value)
 
 
-def format_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], *, floatfmt: str = ".2f") -> str:
+def format_table(
+    headers: Sequence[str], rows: Iterable[Sequence[Any]], *, floatfmt: str | Sequence[str] = ".2f"
+) -> str:
     """A plain-text table: text columns left-aligned, numbers right-aligned, ``-`` for None/NaN.
 
     Parameters
     ----------
     headers : sequence of str
     rows : iterable of sequences, each as long as ``headers``
-    floatfmt : str, default ".2f"
-        ``format`` spec for non-integer numbers.
+    floatfmt : str or sequence of str, default ".2f"
+        ``format`` spec for non-integer numbers, or one spec per column.
 
     Returns
     -------
@@ -71,18 +73,21 @@ def format_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], *, float
 
     Examples
     --------
-    >>> print(format_table(["L", "after"], [[1, 0.5], [2, 0.25]]))
-    L  after
-    -  -----
-    1   0.50
-    2   0.25
+    >>> print(format_table(["L", "after", "%"], [[1, 0.5, 61.234], [2, 0.25, 80.0]], floatfmt=[".2f", ".2f", ".1f"]))
+    L  after     %
+    -  -----  ----
+    1   0.50  61.2
+    2   0.25  80.0
     """
     headers = [str(h) for h in headers]
     rows = [list(r) for r in rows]
     for r in rows:
         if len(r) != len(headers):
             raise ValueError(f"every row needs {len(headers)} cells (one per header), got {len(r)}: {r!r}")
-    cells = [[_cell(v, floatfmt) for v in r] for r in rows]
+    fmts = [floatfmt] * len(headers) if isinstance(floatfmt, str) else [str(f) for f in floatfmt]
+    if len(fmts) != len(headers):
+        raise ValueError(f"floatfmt needs one format per column ({len(headers)}), got {len(fmts)}")
+    cells = [[_cell(v, f) for v, f in zip(r, fmts)] for r in rows]
     numeric = [
         all(isinstance(r[j], numbers.Real) or r[j] is None for r in rows) and bool(rows) for j in range(len(headers))
     ]
@@ -94,7 +99,7 @@ def format_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], *, float
         ]
         return "  ".join(out).rstrip()
 
-    lines = [line(headers, False), line(["-" * w for w in widths], False)]
+    lines = [line(headers, True), line(["-" * w for w in widths], False)]
     lines += [line(c, True) for c in cells]
     return "\n".join(lines)
 
@@ -141,14 +146,31 @@ def to_jsonable(value: Any) -> Any:
 
 
 def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
-    """Write ``data`` (via :func:`to_jsonable`) as indented UTF-8 JSON; returns the path."""
+    """Write ``data`` (via :func:`to_jsonable`) as indented UTF-8 JSON; returns the path.
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = write_json(Path(d) / "s.json", {"x": np.float64(0.5), "y": float("nan")})
+    ...     json.loads(p.read_text())
+    {'x': 0.5, 'y': None}
+    """
     path = Path(path)
     path.write_text(json.dumps(to_jsonable(data), indent=2) + "\n", encoding="utf-8")
     return path
 
 
 def output_dir(out: str | Path) -> Path:
-    """Create (with parents) and return the output directory; a clear error if it is a file."""
+    """Create (with parents) and return the output directory; a clear error if it is a file.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     output_dir(Path(d) / "a" / "b").is_dir()
+    True
+    """
     path = Path(out)
     if path.exists() and not path.is_dir():
         raise ValueError(f"--out {str(path)!r} exists and is not a directory; give a directory path")

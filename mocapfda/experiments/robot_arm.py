@@ -193,6 +193,17 @@ def session_mean_cycles(
     -------
     mean_cycles : ndarray, shape (n_sessions, n_points)
     n_cycles : ndarray of int, shape (n_sessions,)
+
+    Examples
+    --------
+    Two sessions of a 1 Hz cosine; its maxima cut whole cycles:
+
+    >>> fs = 100.0
+    >>> t = np.arange(0, 6.5, 1 / fs)
+    >>> x = np.tile(np.cos(2 * np.pi * t), (2, 1))
+    >>> means, counts = session_mean_cycles(x, x, fs, n_points=5)
+    >>> counts.tolist(), (np.round(means[0], 3) + 0.0).tolist()  # + 0.0 turns -0.0 into 0.0
+    ([5, 5], [1.0, 0.0, -1.0, 0.0, 1.0])
     """
     flexion = np.asarray(flexion, dtype=float)
     cycle_signal = np.asarray(cycle_signal, dtype=float)
@@ -331,6 +342,15 @@ def filter_sessions(
     A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` with its defaults
     (Fourier basis sized from the number of points, fit residual kept), so the
     filter removes the discarded modes and nothing else.
+
+    Examples
+    --------
+    >>> c = robot_arm_session_curves(1.0, n_sessions=4, noise_mm=0.0)
+    >>> after = filter_sessions(c, components=1)
+    >>> after.shape, bool(np.allclose(after.mean(axis=0), c.sessions.mean(axis=0)))  # centred: mean kept
+    ((4, 101), True)
+    >>> bool(np.allclose(filter_sessions(c, components=3), c.sessions))  # all N - 1 modes: unchanged
+    True
     """
     filt = FPCAFilter(n_components=components, centerfns=centerfns, n_basis=n_basis)
     return filt.fit_transform(curves.to_fdatagrid()).data_matrix[..., 0]
@@ -504,11 +524,19 @@ def format_table_i(result: RobotArmResult) -> str:
         f"reference vs programmed angle: max |error| {result.reference_error_deg:.3g} deg"
     )
     title = "Variation around the reference action (deg): ours vs the paper's Table I; 'truth' = vs programmed angle"
-    return "\n".join([title, format_table(headers, rows, floatfmt=".2f"), note])
+    fmts = [".2f", ".2f", ".2f", ".1f", ".2f", ".2f", ".1f", ".2f", ".2f"]
+    return "\n".join([title, format_table(headers, rows, floatfmt=fmts), note])
 
 
 def summary(result: RobotArmResult) -> dict[str, Any]:
-    """The ``summary.json`` content: rows, reference error and settings."""
+    """The ``summary.json`` content: rows, reference error and settings.
+
+    Examples
+    --------
+    >>> s = summary(run_robot_arm(radii=(2.0,), n_sessions=3, noise_mm=0.0))
+    >>> sorted(s), sorted(s["rows"][0])[:4]
+    (['reference_error_deg', 'rows', 'settings'], ['after_deg', 'before_deg', 'paper_after_deg', 'paper_before_deg'])
+    """
     return {
         "rows": [asdict(r) for r in result.rows],
         "reference_error_deg": result.reference_error_deg,
