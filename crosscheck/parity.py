@@ -72,6 +72,11 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
     return f" [R's integration error on this basis: inprod Gram {gram:.1e}, default penalty {pen:.1e}]"
 
 
+def _input_note(inputs: CaseInputs) -> str:
+    variables = f", variables {', '.join(inputs.variables)}" if inputs.nvar > 1 else ""
+    return f", seed {inputs.seed}, y {inputs.y.shape} (points x curves{' x variables' if inputs.nvar > 1 else ''}){variables}"
+
+
 def _fit_checks(
     case: FitCase, inputs: CaseInputs, r_out: dict[str, np.ndarray], figures: list[FigureData]
 ) -> list[Check]:
@@ -189,7 +194,7 @@ def run_parity(
                 except ValueError as exc:
                     checks.append(Check(name, "inputs", "exact", float("inf"), 0.0, False, str(exc)))
                     continue
-                descriptions[name] += f", seed {inputs.seed}, y {inputs.y.shape}"
+                descriptions[name] += _input_note(inputs)
                 checks += _fit_checks(case, inputs, r_fit_case(case, inputs), figures)
             else:
                 checks += _basis_checks(case, r_basis_case(case))
@@ -207,7 +212,7 @@ def run_parity(
             rec = recorded.cases[name]
             if isinstance(case, FitCase):
                 assert rec.inputs is not None
-                descriptions[name] += f", seed {rec.inputs.seed}, y {rec.inputs.y.shape}"
+                descriptions[name] += _input_note(rec.inputs)
                 checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
             else:
                 checks += _basis_checks(case, rec.r_outputs)

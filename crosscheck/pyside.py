@@ -13,9 +13,11 @@ does not have. R's side of both is the same array.
 Examples
 --------
 >>> from crosscheck.cases import BASIS_CASES
->>> mats = py_basis_case(BASIS_CASES[0], "exact")  # doctest: +SKIP
->>> sorted(mats)  # doctest: +SKIP
+>>> mats = py_basis_case(BASIS_CASES[0], "exact")  # Fourier(19) on [0, 1]
+>>> sorted(mats)
 ['gram_inprod', 'gram_penalty', 'penalty_default']
+>>> bool(np.allclose(mats["gram_inprod"], np.eye(19), atol=1e-13))  # orthonormal, exactly
+True
 """
 
 from __future__ import annotations

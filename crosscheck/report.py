@@ -51,6 +51,11 @@ class ParityResult:
     figures: list[FigureData] = field(default_factory=list)
 
     @property
+    def sign_flips(self) -> list[str]:
+        """Checks that agreed only after negating harmonics (R's sign rule not matched)."""
+        return [f"{c.case}/{c.quantity}/{c.inprod}" for c in self.checks if "SIGN FLIP" in c.why]
+
+    @property
     def passed(self) -> bool:
         """True when there were checks and all of them passed."""
         return bool(self.checks) and all(c.passed for c in self.checks)
@@ -63,6 +68,7 @@ class ParityResult:
             "note": self.note,
             "seed": self.seed,
             "cases": self.cases,
+            "sign_flips_needed": self.sign_flips,
             "checks": [c.as_dict() for c in self.checks],
             "passed": self.passed,
         }
@@ -144,6 +150,9 @@ def write_report(result: ParityResult, out: str | Path) -> dict[str, Path]:
         f"- seed: {result.seed if result.seed is not None else 'each case its own (fixed)'}",
         f"- overall: **{'PASSED' if result.passed else 'FAILED'}** "
         f"({sum(c.passed for c in result.checks)}/{len(result.checks)} checks)",
+        "",
+        f"- sign alignment of harmonics needed: "
+        f"{', '.join(result.sign_flips) if result.sign_flips else 'none (compared as returned; R sign rule matched)'}",
         "",
         "max_rel_diff = max|mocapfda - R| / max|R| over the whole quantity (stable next to zero entries).",
         "`r`: inprod='r' (R's numerical integrals reproduced); `exact`: mocapfda's exact integrals.",

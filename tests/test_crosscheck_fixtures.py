@@ -126,7 +126,7 @@ def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(fixture_report: tup
     assert all("Romberg" in c["why"] or "nothing numerical" in c["why"] for c in exact)
 
 
-def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     real = pyside.py_fit_case
 
     def perturbed(case, inputs, mode):  # coefficients off by one part in a million
@@ -139,6 +139,9 @@ def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch) -> No
     bad = [c for c in result.checks if not c.passed]
     assert {(c.quantity, c.inprod) for c in bad} == {("coefs", "r"), ("coefs", "exact")}
     assert not result.passed
+    out = tmp_path / "report"
+    assert main(["parity", "--mode", "fixtures", "--case", "robot1cm_fourier21_lam0", "--out", str(out)]) == 1
+    assert json.loads((out / "crosscheck.json").read_text())["passed"] is False
 
 
 def test_auto_uses_fixtures_without_r_and_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
