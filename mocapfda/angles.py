@@ -75,13 +75,20 @@ class GimbalLockWarning(UserWarning):
 def _check_sequence(sequence: object) -> str:
     if not isinstance(sequence, str):
         raise TypeError(f"sequence must be a string such as 'xyz', got {type(sequence).__name__}")
-    seq = sequence.lower()
-    if seq not in SEQUENCES:
+    if sequence.lower() in SEQUENCES and sequence not in SEQUENCES:
+        # Upper case means "intrinsic" in scipy; accepting it here while
+        # intrinsic= says otherwise would silently mix conventions.
+        raise ValueError(
+            f"rotation sequence {sequence!r}: use lower case and say the convention with intrinsic=: "
+            f"scipy's {sequence.upper()!r} (rotating axes) is sequence={sequence.lower()!r}, intrinsic=True; "
+            f"scipy's {sequence.lower()!r} (fixed axes) is intrinsic=False"
+        )
+    if sequence not in SEQUENCES:
         raise ValueError(
             f"unknown rotation sequence {sequence!r}; valid sequences are {', '.join(SEQUENCES)} "
-            "(Cardan/Tait-Bryan then proper Euler); say intrinsic=False for fixed axes instead of upper/lower case"
+            "(Cardan/Tait-Bryan then proper Euler)"
         )
-    return seq
+    return sequence
 
 
 @dataclass(frozen=True)
@@ -185,7 +192,8 @@ def angles_to_rotation(
     angles : array_like, shape (n_frames, 3) or (3,)
         Angles ``(a, b, c)`` about the axes of ``sequence``, in that order.
     sequence : str or RotationSequence
-        One of :data:`SEQUENCES` (case-insensitive), or :data:`PAPER_SEQUENCE`.
+        One of :data:`SEQUENCES` (lower case; the convention is ``intrinsic``,
+        not the letter case as in scipy), or :data:`PAPER_SEQUENCE`.
     intrinsic : bool, optional
         True (the default for a string): rotating axes, ``"xyz"`` is
         ``Rx(a) @ Ry(b) @ Rz(c)``.  False: fixed axes, ``"xyz"`` is

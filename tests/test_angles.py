@@ -262,7 +262,9 @@ def test_bad_sequence_lists_valid_ones() -> None:
         joint_angles(np.eye(3), np.eye(3), 3)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="contradicts"):
         rotation_to_angles(np.eye(3), RotationSequence("xyz", intrinsic=True), intrinsic=False)
-    assert np.allclose(rotation_to_angles(np.eye(3), "XYZ"), 0.0)  # case-insensitive name
+    # scipy's upper-case convention is refused with a translation, not silently accepted
+    with pytest.raises(ValueError, match="sequence='zxz', intrinsic=True"):
+        rotation_to_angles(np.eye(3), "ZXZ")
 
 
 def test_not_a_rotation_is_rejected() -> None:
