@@ -315,6 +315,31 @@ def test_right_end_highest_derivative_is_zero_like_r() -> None:
     assert np.abs(skfda_vals[1]).max() > 1.0  # scikit-fda: the left limit
 
 
+def test_monomial_second_derivative_keeps_rs_factor() -> None:
+    # fda 6.3.0's monomial(): D^2 t^3 = 3 * (3 - 2) t = 3t (true: 6t); D^2 t^2 = 0
+    basis = MonomialBasis(domain_range=(0.0, 2.0), n_basis=4)
+    x = np.array([0.5, 1.5])
+    got = r_eval_basis(x, basis, 2)
+    np.testing.assert_allclose(got, np.column_stack([0 * x, 0 * x, 0 * x, 3 * x]), rtol=1e-15)
+
+
+def test_non_convergence_warns_and_returns_last_estimate(monkeypatch: pytest.MonkeyPatch) -> None:
+    from mocapfda.rfda import _rmode
+
+    monkeypatch.setattr(_rmode, "_EPS", 0.0)  # the stopping test can never pass
+    basis = MonomialBasis(domain_range=(0.0, 1.0), n_basis=2)
+    with pytest.warns(RuntimeWarning, match="did not converge in 15 rounds"):
+        got = r_inprod(basis, basis)
+    np.testing.assert_allclose(got, [[1.0, 0.5], [0.5, 1.0 / 3.0]], rtol=1e-13)
+
+
+def test_integrand_outside_second_range_is_an_error() -> None:
+    # R's eval.fd makes values outside basis2's range NA and inprod then stops
+    wide = FourierBasis((0.0, 2.0), n_basis=3)
+    with pytest.raises(ValueError, match="NaN"):
+        r_inprod(wide, F5)
+
+
 # --------------------------------------------------------------------------
 # basis conventions: R's evaluation vs scikit-fda's
 # --------------------------------------------------------------------------
