@@ -166,12 +166,12 @@ def _elementary(axis: int, t: NDArray[np.float64]) -> NDArray[np.float64]:
     n = t.shape[0]
     c, s = np.cos(t), np.sin(t)
     m = np.zeros((n, 3, 3))
-    i, j = [k for k in range(3) if k != axis]  # the two axes that rotate, in cyclic order
+    i, j = [k for k in range(3) if k != axis]  # the two axes that rotate, in increasing order
     m[:, axis, axis] = 1.0
     m[:, i, i] = c
     m[:, j, j] = c
-    # For x: (i, j) = (y, z) and m[y, z] = -sin; for y: (x, z) where m[z, x] = -sin
-    # (the cyclic order of y's plane is z -> x, hence the sign flip).
+    # Rx, Rz have -sin above the diagonal (m[y, z], m[x, y]); Ry has it below
+    # (m[z, x]) because the cyclic order in Y's plane is z -> x, not x -> z.
     sign = -1.0 if axis != 1 else 1.0
     m[:, i, j] = sign * s
     m[:, j, i] = -sign * s

@@ -167,15 +167,16 @@ def find_cycle_events(
         raise ValueError(f"kind must be 'max' or 'min', got {kind!r}")
     y = x if kind == "max" else -x
 
-    period = _dominant_period(y) if (min_period_s is None or smooth_hz is None) else None
-    cutoff = _positive(smooth_hz, "smooth_hz") if smooth_hz is not None else 4.0 * fs / period  # type: ignore[operator]
+    # the dominant period (samples) is only needed for the defaults it sets
+    period = _dominant_period(y) if (min_period_s is None or smooth_hz is None) else np.nan
+    cutoff = _positive(smooth_hz, "smooth_hz") if smooth_hz is not None else 4.0 * fs / period
+    distance = _positive(min_period_s, "min_period_s") * fs if min_period_s is not None else 0.5 * period
     nyquist = 0.5 * fs
     if np.isfinite(cutoff) and cutoff < 0.9 * nyquist:
         sos = sps.butter(4, cutoff / nyquist, output="sos")
         # scipy's default edge padding, shortened for very short signals
         y = sps.sosfiltfilt(sos, y, padlen=min(3 * (2 * sos.shape[0] + 1), y.shape[0] - 1))
 
-    distance = _positive(min_period_s, "min_period_s") * fs if min_period_s is not None else 0.5 * period  # type: ignore[operator]
     if prominence is None:
         lo, hi = np.percentile(y, [2.0, 98.0])
         prominence = 0.25 * (hi - lo)
