@@ -393,6 +393,7 @@ def test_radius_seeds_are_independent_and_reproducible(default_result):
         (dict(seed=1.5), TypeError, "seed"),
         (dict(seed=None), TypeError, "seed"),
         (dict(components=0), ValueError, "n_components"),
+        (dict(radii=(6.0,)), ValueError, "too large for the arm's marker layout"),
     ],
 )
 def test_run_rejects_bad_settings(kwargs, exc, match):
@@ -413,3 +414,18 @@ def test_docstring_examples_run():
     for module in (noise, robot_arm, experiment, report):
         result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
         assert result.attempted > 0 and result.failed == 0, module.__name__
+
+
+def test_sweep_uses_the_same_sessions_as_the_run():
+    from mocapfda.experiments.robot_arm import run_robot_arm, sweep_robot_arm
+
+    df = sweep_robot_arm(radii=(1.0, 2.0), seeds=(3,), components=(1, 2), centerfns=(True, False),
+                         noise_mm=(0.05,), n_sessions=5)
+    assert len(df) == 2 * 2 * 2
+    for centred in (True, False):
+        res = run_robot_arm(radii=(1.0, 2.0), n_sessions=5, seed=3, components=2, centerfns=centred)
+        for row in res.rows:
+            hit = df[(df.radius_cm == row.radius_cm) & (df.centerfns == centred) & (df.components == 2)]
+            assert hit.before_deg.item() == row.before_deg and hit.after_deg.item() == row.after_deg
+    # filter settings are compared on identical sessions: one "before" per (seed, radius)
+    assert df.groupby("radius_cm").before_deg.nunique().tolist() == [1, 1]

@@ -57,6 +57,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -64,6 +65,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from skfda import FDataGrid
 
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
@@ -101,6 +103,7 @@ __all__ = [
     "robot_arm_session_curves",
     "filter_sessions",
     "run_robot_arm",
+    "sweep_robot_arm",
     "format_table_i",
     "summary",
     "plot_curves",
@@ -316,7 +319,16 @@ def robot_arm_session_curves(
     ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
     rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
 
-    both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
+    try:
+        both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
+    except ValueError as err:
+        g = rec.geometry
+        raise ValueError(
+            f"radius_cm={radius_cm} is too large for the arm's marker layout: some perturbed markers became "
+            f"(nearly) collinear with a segment's long axis ({err}). Use a smaller radius, or a RobotArmGeometry "
+            f"whose hinge_offset_m ({g.hinge_offset_m}) and plate_offset_m ({g.plate_offset_m}) exceed about "
+            "three times the radius."
+        ) from err
     height = ref.marker(CYCLE_MARKER)[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
     (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
     sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
@@ -484,6 +496,58 @@ def run_robot_arm(
         reference_error_deg=all_curves[0].reference_error_deg,
         settings=settings,
     )
+
+
+def sweep_robot_arm(
+    radii: tuple[float, ...] = (1.0, 2.0),
+    seeds: tuple[int, ...] = tuple(range(5)),
+    components: tuple[int, ...] = (1, 2, 3),
+    centerfns: tuple[bool, ...] = (True, False),
+    noise_mm: tuple[float, ...] = (0.05, 0.0),
+    n_sessions: int = 10,
+    n_points: int = 101,
+) -> pd.DataFrame:
+    """Variation before/after the filter over a grid of settings, one row per combination.
+
+    The curves are simulated once per (noise, seed, radius) and filtered with
+    every (centerfns, components) pair, so the filter settings are compared on
+    identical sessions. Each (seed, radius) gives the same sessions as
+    :func:`run_robot_arm` with that seed.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``noise_mm, seed, radius_cm, centerfns, components,
+        before_deg, after_deg, reduction_pct``.
+
+    Examples
+    --------
+    >>> df = sweep_robot_arm(radii=(1.0,), seeds=(0,), components=(1,), centerfns=(True, False), noise_mm=(0.0,),
+    ...                      n_sessions=4)
+    >>> df[["centerfns", "components"]].values.tolist()
+    [[True, 1], [False, 1]]
+    >>> df.groupby("centerfns").reduction_pct.mean().index.tolist()
+    [False, True]
+    """
+    records = []
+    for noise, seed, r in itertools.product(noise_mm, seeds, radii):
+        curves = robot_arm_session_curves(r, n_sessions, seed, noise, n_points)
+        before = variation_from_reference(curves.sessions, curves.reference)
+        for centred, n_keep in itertools.product(centerfns, components):
+            after = variation_from_reference(filter_sessions(curves, n_keep, centerfns=centred), curves.reference)
+            records.append(
+                {
+                    "noise_mm": float(noise),
+                    "seed": seed,
+                    "radius_cm": float(r),
+                    "centerfns": bool(centred),
+                    "components": int(n_keep),
+                    "before_deg": float(before),
+                    "after_deg": float(after),
+                    "reduction_pct": reduction_pct(before, after),
+                }
+            )
+    return pd.DataFrame.from_records(records)
 
 
 # --------------------------------------------------------------------------- reporting
