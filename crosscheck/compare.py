@@ -24,16 +24,22 @@ integrates numerically. Which R steps are numerical (R fda 6.3.0 sources):
   penalty with ``eval.penalty``: for a Fourier basis with the harmonic
   acceleration operator (not an integer derivative) ``fourierpen`` falls back
   to ``inprod``'s Romberg iteration (stopping at a relative change of 1e-4),
-  about 1e-6 off the exact matrix; for a B-spline basis ``bsplinepen``
+  1.2e-4..2.3e-4 of the largest entry off the exact matrix (Fourier 21 / 19); for a B-spline basis ``bsplinepen``
   integrates the piecewise polynomials exactly.
 * ``pca.fd`` takes the harmonics' Gram matrix from ``eval.penalty(basis, 0)``
   (closed forms for both bases), but the cross-product ``Jmat =
   inprod(harmbasis, basis)`` and the scores ``inprod(fd, harmfd)`` are always
   numerical: in fda 6.3.0 ``inprod``'s exact B-spline path
   (``inprod.bspline``) is never reached, and the Romberg iteration runs over
-  the whole range in one piece (not knot interval by knot interval), so even
-  for piecewise-polynomial B-splines it stops with errors of about 1e-6..1e-8
-  of the largest entry (see ``mocapfda/rfda/_rmode.py``).
+  the whole range in one piece (not knot interval by knot interval), so it
+  stops with errors of about 1.4e-6 of the largest entry for Fourier bases and
+  1.5e-5..2.7e-4 for cubic B-splines, whose kinks at the knots defeat the
+  extrapolation (measured; see also ``mocapfda/rfda/_rmode.py``).
+
+Because mocapfda's two modes differ only in how they integrate, and the r mode
+matches R to ~1e-10, each exact-mode "why" also quotes the distance between
+mocapfda's own exact and r modes: it accounts for the whole exact-vs-R
+difference.
 * ``values`` are divided by N in R and in mocapfda (no 1/N vs N-1 difference);
   ``std.fd`` (N-1) is not involved.
 
@@ -256,7 +262,10 @@ def tolerance(
         return R_MODE_TOL, _R_MODE_WHY
 
     fourier = basis_kind == "fourier"
-    romberg = "R's inprod Romberg iteration (whole range, relative stop 1e-4) leaves ~1e-6..1e-8 errors"
+    romberg = (
+        "R's inprod Romberg iteration (whole range in one piece, relative stop 1e-4) is off the exact integral by "
+        "~1e-6 (Fourier Gram) to ~1e-4 (B-spline Gram, harmonic-acceleration penalty) of the largest entry"
+    )
     reasons: list[str] = []
     if quantity == "gram_inprod":
         numeric = True
@@ -277,7 +286,7 @@ def tolerance(
     else:
         numeric = quantity in _PCA_QUANTITIES or (fourier and smooth_lambda > 0)
         if smooth_lambda > 0 and fourier:
-            reasons.append("smooth.basis' harmonic-acceleration penalty is R's numerical (Romberg) inprod, ~1e-6 off exact")
+            reasons.append("smooth.basis' harmonic-acceleration penalty is R's numerical (Romberg) inprod, ~1e-4 off exact")
         elif smooth_lambda > 0:
             reasons.append("smooth.basis' D2 penalty is exact in R (bsplinepen)")
         else:

@@ -80,15 +80,17 @@ def _input_note(inputs: CaseInputs) -> str:
 def _fit_checks(
     case: FitCase, inputs: CaseInputs, r_out: dict[str, np.ndarray], figures: list[FigureData]
 ) -> list[Check]:
+    from crosscheck.compare import max_rel_diff
     from crosscheck.pyside import py_fit_case
 
+    outputs: dict[str, dict[str, np.ndarray]] = {}
     checks: list[Check] = []
     for mode in MODES:
         try:
-            py_out = py_fit_case(case, inputs, mode)
+            outputs[mode] = py_fit_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
             checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
-            continue
+    for mode, py_out in outputs.items():
         for quantity in py_out:
             # the filter's output is compared with the same R reconstruction
             r_key = "filtered" if quantity == "filtered_fpcafilter" else quantity
@@ -103,14 +105,19 @@ def _fit_checks(
             )
             if mode == "exact":
                 why += _integration_error_note(case.basis, inputs.rangeval)
+                if "r" in outputs and quantity in outputs["r"]:
+                    # the two modes differ only in how they integrate: when the r mode
+                    # matches R, this number is the whole exact-vs-R difference
+                    own = max_rel_diff(py_out[quantity], outputs["r"][quantity])
+                    why += f" [mocapfda exact vs its r mode: {own:.1e}]"
             checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why))
-        missing = [q for q in r_out if q not in py_out]
-        for quantity in missing:
+        for quantity in (q for q in r_out if q not in py_out):
             checks.append(Check(case.name, quantity, mode, float("inf"), 0.0, False, "mocapfda did not produce it"))
-        if mode == "exact" and case.name in FIGURE_CASES and "harmonics_on_grid" in py_out:
-            figures.append(
-                FigureData(case.name, inputs.argvals, r_out["harmonics_on_grid"], py_out["harmonics_on_grid"], inputs.variables)
-            )
+    if "exact" in outputs and case.name in FIGURE_CASES:
+        figures.append(
+            FigureData(case.name, inputs.argvals, r_out["harmonics_on_grid"], outputs["exact"]["harmonics_on_grid"],
+                       inputs.variables)
+        )
     return checks
 
 
