@@ -34,7 +34,7 @@ __all__ = ["SegmentFrames", "segment_frames"]
 #: the ~20 scratch vectors (8 bytes each) within a typical 2-4 MiB L2/L3 slice.
 CHUNK = 16384
 
-_POOL: ThreadPoolExecutor | None = None
+_POOL: tuple[tuple[int, int], ThreadPoolExecutor] | None = None  # ((pid, threads), pool)
 
 
 def _n_threads() -> int:
@@ -67,9 +67,13 @@ def for_each_block(n: int, work: Callable[[int, int], None]) -> None:
         for lo in starts:
             work(lo, min(lo + CHUNK, n))
         return
-    if _POOL is None or _POOL._max_workers != threads:  # noqa: SLF001 - resize when the setting changes
-        _POOL = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda")
-    for _ in _POOL.map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
+    key = (os.getpid(), threads)
+    if _POOL is None or _POOL[0] != key:
+        # New pool when the thread setting changes, and in a forked child
+        # (multiprocessing workers): the parent's pool threads do not exist
+        # there, and submitting to that pool would hang.
+        _POOL = (key, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda"))
+    for _ in _POOL[1].map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
         pass
 
 

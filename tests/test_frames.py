@@ -253,3 +253,24 @@ def test_bad_thread_setting(monkeypatch: pytest.MonkeyPatch) -> None:
     n = frames.CHUNK * 4
     with pytest.raises(ValueError, match="MOCAPFDA_NUM_THREADS must be a positive integer"):
         segment_frames(np.zeros((n, 3)), np.tile([0.0, 0, 1], (n, 1)), np.tile([1.0, 0, 0], (n, 1)))
+
+
+def test_thread_pool_survives_fork() -> None:
+    # A multiprocessing child (fork) must not reuse the parent's pool, whose
+    # threads do not exist there; it would hang instead of computing.
+    import multiprocessing as mp
+
+    from mocapfda import frames
+
+    n = frames.CHUNK * 4
+    zs, ze, pl = np.zeros((n, 3)), np.tile([0.0, 0, 1], (n, 1)), np.tile([1.0, 0, 0], (n, 1))
+    segment_frames(zs, ze, pl)  # creates the pool in this process
+    ctx = mp.get_context("fork")
+    with ctx.Pool(1) as pool:
+        det = pool.apply_async(_child_det, (n,)).get(timeout=60)
+    assert det == pytest.approx(1.0)
+
+
+def _child_det(n: int) -> float:
+    zs, ze, pl = np.zeros((n, 3)), np.tile([0.0, 0, 1], (n, 1)), np.tile([1.0, 0, 0], (n, 1))
+    return float(np.linalg.det(segment_frames(zs, ze, pl).rotation[-1]))
