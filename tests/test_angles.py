@@ -175,7 +175,7 @@ def test_exact_angle_recovery_from_synthetic_markers() -> None:
     f_child = segment_frames(*markers(child, knee))
     np.testing.assert_allclose(f_parent.rotation, parent, atol=1e-12)
     got = joint_angles(f_parent.rotation, f_child.rotation)
-    np.testing.assert_allclose(got, truth, atol=1e-10)
+    np.testing.assert_allclose(got, truth, rtol=0, atol=1e-11)  # degrees; observed ~2.5e-13
 
 
 # ---------------------------------------------------------------- gimbal lock
