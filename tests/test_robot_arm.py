@@ -19,7 +19,6 @@ from mocapfda.simulate.noise import (
     depth_sd_mm,
 )
 from mocapfda.simulate.robot_arm import (
-    FRAME_MARKERS,
     MARKER_NAMES,
     FlexionProgram,
     RobotArmGeometry,

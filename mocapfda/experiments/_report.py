@@ -47,7 +47,8 @@ MISSING = "-"
 
 
 def _cell(value: Any, floatfmt: str) -> str:
-    if value is None or (isinstance(value, numbers.Real) and not isinstance(value, numbers.Integral) and math.isnan(value)):
+    is_float = isinstance(value, numbers.Real) and not isinstance(value, numbers.Integral)
+    if value is None or (is_float and math.isnan(value)):
         return MISSING
     if isinstance(value, numbers.Real) and not isinstance(value, (bool, numbers.Integral)):
         return format(float(value), floatfmt)

@@ -75,7 +75,6 @@ from mocapfda.experiments._report import (
     new_figure,
     nonnegative_float,
     output_dir,
-    positive_float,
     positive_int,
     reduction_pct,
     save_figure,
@@ -144,7 +143,7 @@ def _child(root: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
 
 
 def _radius_key(radius_cm: float) -> int:
-    return int(round(radius_cm * 10_000))
+    return round(radius_cm * 10_000)
 
 
 # --------------------------------------------------------------------------- markers -> curves
@@ -212,7 +211,8 @@ def session_mean_cycles(
     cycle_signal = np.asarray(cycle_signal, dtype=float)
     if flexion.ndim != 2 or flexion.shape != cycle_signal.shape:
         raise ValueError(
-            f"flexion and cycle_signal must both be (n_sessions, n_frames), got {flexion.shape} and {cycle_signal.shape}"
+            "flexion and cycle_signal must both be (n_sessions, n_frames), "
+            f"got {flexion.shape} and {cycle_signal.shape}"
         )
     means = np.empty((flexion.shape[0], n_points))
     counts = np.empty(flexion.shape[0], dtype=int)
@@ -636,7 +636,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--radius-cm", type=nonnegative_float, nargs="+", default=[1.0, 2.0], metavar="R",
         help="placement error radii in cm (default: 1 2, as the paper's Table I)",
     )
-    parser.add_argument("--sessions", type=positive_int, default=10, metavar="N", help="sessions per radius (default 10)")
+    parser.add_argument(
+        "--sessions", type=positive_int, default=10, metavar="N", help="sessions per radius (default 10)"
+    )
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
     parser.add_argument("--components", type=positive_int, default=1, metavar="L", help="f-PCA modes kept (default 1)")
     parser.add_argument(

@@ -167,7 +167,9 @@ def codamotion_noise(
     if any(s < 0 for s in shape_t):
         raise ValueError(f"shape must not have negative sizes, got {shape_t}")
     if isinstance(depth_axis, bool) or not isinstance(depth_axis, numbers.Integral) or depth_axis not in (0, 1, 2):
-        raise ValueError(f"depth_axis must be 0, 1 or 2 (the lab axis pointing away from the camera), got {depth_axis!r}")
+        raise ValueError(
+            f"depth_axis must be 0, 1 or 2 (the lab axis pointing away from the camera), got {depth_axis!r}"
+        )
     lateral = _check_sd("lateral_mm", lateral_mm)
     depth = depth_sd_mm(lateral, depth_mm)
     rng = as_generator(seed)

@@ -231,7 +231,7 @@ class FlexionProgram:
     @property
     def n_frames(self) -> int:
         """Number of samples, ``round(duration_s * fs)``."""
-        return int(round(self.duration_s * self.fs))
+        return round(self.duration_s * self.fs)
 
     def time(self) -> np.ndarray:
         """Sample times in seconds, ``arange(n_frames) / fs``."""
