@@ -23,11 +23,13 @@ parabola through the three samples around it.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import butter, find_peaks, sosfiltfilt
 
-__all__ = ["progression_signal", "heel_contacts"]
+__all__ = ["progression_signal", "heel_contacts", "heel_contacts_batch"]
 
 
 def _as_track(x: ArrayLike, name: str) -> NDArray[np.float64]:
@@ -35,7 +37,7 @@ def _as_track(x: ArrayLike, name: str) -> NDArray[np.float64]:
         a = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be a numeric array of shape (n_frames, 3)") from None
-    if a.ndim != 2 or a.shape[1] != 3:
+    if a.ndim < 2 or a.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (n_frames, 3) (laboratory X, Y, Z per frame), got {a.shape}")
     if not np.isfinite(a).all():
         raise ValueError(f"{name} contains NaN or inf; fill marker gaps (e.g. interpolate) before detecting contacts")
@@ -47,16 +49,16 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
 
     Parameters
     ----------
-    heel, pelvis : array_like, shape (n_frames, 3)
+    heel, pelvis : array_like, shape (..., n_frames, 3)
         Heel marker and a pelvis point (e.g. the mean of the ASIS and sacrum
-        markers) in laboratory coordinates.
+        markers) in laboratory coordinates; leading axes are trials.
     direction : array_like, shape (3,), optional
-        Direction of progression; default the horizontal (X-Y) part of the
-        pelvis' displacement from the first to the last frame.
+        Direction of progression; default, per trial, the horizontal (X-Y)
+        part of the pelvis' displacement from the first to the last frame.
 
     Returns
     -------
-    ndarray, shape (n_frames,)
+    ndarray, shape (..., n_frames)
 
     Examples
     --------
@@ -69,37 +71,41 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
     h = _as_track(heel, "heel")
     p = _as_track(pelvis, "pelvis")
     if h.shape != p.shape:
-        raise ValueError(f"heel and pelvis must have the same number of frames, got {h.shape[0]} and {p.shape[0]}")
+        raise ValueError(
+            f"heel and pelvis must have the same shape (same number of frames), got {h.shape} and {p.shape}"
+        )
     if direction is None:
-        d = p[-1] - p[0]
-        d[2] = 0.0
+        d = p[..., -1, :] - p[..., 0, :]
+        d[..., 2] = 0.0
     else:
         d = np.asarray(direction, dtype=np.float64).reshape(-1)
         if d.shape != (3,):
             raise ValueError(f"direction must be a 3-vector, got shape {d.shape}")
-    norm = np.linalg.norm(d)
-    if not norm > 0:
+    norm = np.linalg.norm(d, axis=-1, keepdims=True)
+    if not np.all(norm > 0):
         raise ValueError(
             "cannot tell the direction of progression: the pelvis does not move horizontally; "
             "pass direction=[1, 0, 0] (or the walkway direction) explicitly"
         )
-    return (h - p) @ (d / norm)
+    unit = d / norm
+    return np.einsum("...fi,...i->...f", h - p, unit)
 
 
-def _dominant_period(signal: NDArray[np.float64], min_lag: int) -> int | None:
-    """Lag (frames) of the highest autocorrelation peak beyond ``min_lag``."""
-    x = signal - signal.mean()
-    n = x.size
-    spec = np.fft.rfft(x, 2 * n)
-    ac = np.fft.irfft(spec * np.conj(spec))[:n]
-    if ac[0] <= 0:
-        return None
-    ac = ac / ac[0]
-    peaks, _ = find_peaks(ac[: 2 * n // 3])
-    peaks = peaks[peaks >= min_lag]
-    if peaks.size == 0:
-        return None
-    return int(peaks[np.argmax(ac[peaks])])
+def _dominant_periods(signals: NDArray[np.float64], min_lag: int) -> NDArray[np.float64]:
+    """Per row, the lag (frames) of the highest autocorrelation peak beyond ``min_lag`` (NaN if none)."""
+    x = signals - signals.mean(axis=-1, keepdims=True)
+    n = x.shape[-1]
+    spec = np.fft.rfft(x, 2 * n, axis=-1)
+    ac = np.fft.irfft(spec * np.conj(spec), axis=-1)[:, : 2 * n // 3]
+    out = np.full(x.shape[0], np.nan)
+    for k, row in enumerate(ac):  # per trial: 1-D peak search on the autocorrelation
+        if row[0] <= 0:
+            continue
+        peaks, _ = find_peaks(row)
+        peaks = peaks[peaks >= min_lag]
+        if peaks.size:
+            out[k] = peaks[np.argmax(row[peaks])]
+    return out
 
 
 def heel_contacts(
@@ -153,6 +159,57 @@ def heel_contacts(
     >>> (heel_contacts(heel, pelvis, fs) / fs).round(3)
     array([0.25, 1.25, 2.25, 3.25])
     """
+    _check_single(heel, "heel")
+    return heel_contacts_batch(
+        heel, pelvis, fs, direction=direction, smooth_hz=smooth_hz, min_stride_s=min_stride_s
+    )[0]
+
+
+def _check_single(x: ArrayLike, name: str) -> None:
+    if _as_track(x, name).ndim != 2:
+        raise ValueError(
+            f"{name} must have shape (n_frames, 3), got {np.shape(x)}; use heel_contacts_batch for several trials"
+        )
+
+
+@lru_cache(maxsize=16)
+def _lowpass(cutoff_hz: float, rate: float) -> NDArray[np.float64]:
+    return butter(4, cutoff_hz, fs=rate, output="sos")
+
+
+def heel_contacts_batch(
+    heel: ArrayLike,
+    pelvis: ArrayLike,
+    fs: float,
+    *,
+    direction: ArrayLike | None = None,
+    smooth_hz: float | None = 6.0,
+    min_stride_s: float | None = None,
+) -> list[NDArray[np.float64]]:
+    """:func:`heel_contacts` for many trials of the same length at once.
+
+    Parameters
+    ----------
+    heel, pelvis : array_like, shape (n_trials, n_frames, 3) or (n_frames, 3)
+    fs, direction, smooth_hz, min_stride_s
+        As in :func:`heel_contacts`; the filtering and period estimate are
+        vectorised over trials, only the peak picking loops.
+
+    Returns
+    -------
+    list of ndarray
+        One array of fractional frame indices per trial.
+
+    Examples
+    --------
+    >>> fs = 200.0
+    >>> t = np.arange(int(3 * fs)) / fs
+    >>> pelvis = np.column_stack([1.2 * t, 0 * t, 0 * t + 1.0])
+    >>> lead = np.column_stack([0.3 * np.sin(2 * np.pi * t), 0 * t, 0 * t])
+    >>> found = heel_contacts_batch(np.stack([pelvis + lead, pelvis - lead]), np.stack([pelvis, pelvis]), fs)
+    >>> [(f / fs).round(2).tolist() for f in found]
+    [[0.25, 1.25, 2.25], [0.75, 1.75, 2.75]]
+    """
     try:
         rate = float(fs)
     except (TypeError, ValueError):
@@ -160,32 +217,35 @@ def heel_contacts(
     if not (np.isfinite(rate) and rate > 0):
         raise ValueError(f"fs must be a positive sampling rate in Hz, got {fs!r}")
     s = progression_signal(heel, pelvis, direction)
-    if s.size < 3:
-        raise ValueError(f"need at least 3 frames to find contacts, got {s.size}")
+    s = s.reshape(-1, s.shape[-1])
+    n = s.shape[-1]
+    if n < 3:
+        raise ValueError(f"need at least 3 frames to find contacts, got {n}")
     if smooth_hz is not None:
         if not (0 < smooth_hz < rate / 2):
             raise ValueError(f"smooth_hz must be in (0, fs/2) = (0, {rate / 2}), got {smooth_hz!r}")
-        sos = butter(4, smooth_hz, fs=rate, output="sos")
+        sos = _lowpass(float(smooth_hz), rate)
         # filtfilt pads by reflection; short recordings get a shorter pad
-        s = sosfiltfilt(sos, s, padlen=min(3 * (2 * sos.shape[0] + 1), s.size - 1))
+        s = sosfiltfilt(sos, s, axis=-1, padlen=min(3 * (2 * sos.shape[0] + 1), n - 1))
     if min_stride_s is None:
-        period = _dominant_period(s, min_lag=max(2, int(0.3 * rate)))
-        distance = 0.6 * period if period is not None else 0.5 * rate
+        periods = _dominant_periods(s, min_lag=max(2, int(0.3 * rate)))
+        distances = np.where(np.isnan(periods), 0.5 * rate, 0.6 * periods)
     else:
         if not min_stride_s > 0:
             raise ValueError(f"min_stride_s must be positive (seconds), got {min_stride_s!r}")
-        distance = min_stride_s * rate
+        distances = np.full(s.shape[0], min_stride_s * rate)
     # a height threshold (upper half of the range) rather than a prominence:
     # prominence is measured against the recording's ends, so it would reject
     # a genuine contact a few frames before the last sample
-    height = 0.5 * (float(s.min()) + float(s.max()))
-    peaks, _ = find_peaks(s, distance=max(1.0, distance), height=height)
-    peaks = peaks[(peaks > 0) & (peaks < s.size - 1)]
-    if peaks.size == 0:
-        return np.empty(0)
-    # parabola through (k-1, k, k+1): vertex offset in (-1/2, 1/2) frames
-    y0, y1, y2 = s[peaks - 1], s[peaks], s[peaks + 1]
-    denom = y0 - 2.0 * y1 + y2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        offset = np.where(denom < 0, 0.5 * (y0 - y2) / denom, 0.0)
-    return peaks + np.clip(offset, -0.5, 0.5)
+    heights = 0.5 * (s.min(axis=-1) + s.max(axis=-1))
+    out = []
+    for row, distance, height in zip(s, distances, heights):  # per trial: 1-D peak search
+        peaks, _ = find_peaks(row, distance=max(1.0, float(distance)), height=height)
+        peaks = peaks[(peaks > 0) & (peaks < n - 1)]
+        # parabola through (k-1, k, k+1): vertex offset in (-1/2, 1/2) frames
+        y0, y1, y2 = row[peaks - 1], row[peaks], row[peaks + 1]
+        denom = y0 - 2.0 * y1 + y2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            offset = np.where(denom < 0, 0.5 * (y0 - y2) / denom, 0.0)
+        out.append(peaks + np.clip(offset, -0.5, 0.5))
+    return out

@@ -106,3 +106,18 @@ def test_bad_inputs():
         heel_contacts(moving, moving, FS, smooth_hz=150.0)
     with pytest.raises(TypeError, match="numeric"):
         heel_contacts("abc", moving, FS)
+
+
+def test_batch_equals_one_trial_at_a_time(walks):
+    from mocapfda.gait_events import heel_contacts_batch
+
+    subj, _, markers = walks[1]
+    m = subj.model
+    heel = markers[:, :, m.marker_index("RHEE")]
+    pelvis = markers[:, :, [m.marker_index(n) for n in ("RASI", "LASI", "SACR")]].mean(axis=2)
+    batch = heel_contacts_batch(heel, pelvis, FS)
+    assert len(batch) == markers.shape[0]
+    for k in range(markers.shape[0]):
+        np.testing.assert_allclose(batch[k], heel_contacts(heel[k], pelvis[k], FS), rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="heel_contacts_batch"):
+        heel_contacts(heel, pelvis, FS)

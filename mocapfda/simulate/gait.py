@@ -31,18 +31,21 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from mocapfda.simulate.gait_model import (
-    GENERATED_VARIABLES,
     LowerLimbModel,
     build_model,
     normative_angles,
     normative_coefficients,
 )
 from mocapfda.simulate.noise import Seed, as_generator, codamotion_noise
+
+if TYPE_CHECKING:
+    from mocapfda.angles import RotationSequence
 
 __all__ = [
     "SUBJECT_TABLE",
@@ -148,7 +151,7 @@ class GaitTrials:
     phase : ndarray, shape (n_trials, n_frames)
         Gait phase in strides (integer = right initial contact).
     angles : ndarray, shape (n_trials, n_frames, 12)
-        Generating angles (degrees, :data:`GENERATED_VARIABLES` order).
+        Generating angles (degrees, :data:`~mocapfda.simulate.gait_model.GENERATED_VARIABLES` order).
     rotations : ndarray, shape (n_trials, n_frames, 7, 3, 3)
         Segment frames (model order :data:`~mocapfda.simulate.gait_model.SEGMENTS`).
     origins : ndarray, shape (n_trials, n_frames, 7, 3)
@@ -322,7 +325,7 @@ def trial_markers(
     return markers
 
 
-def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: "str | object" = "xyz") -> NDArray[np.float64]:
+def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: "str | RotationSequence" = "xyz") -> NDArray[np.float64]:
     """The subject's 15 true variables over one stride, shape (n_points, 15), degrees.
 
     With the default ``"xyz"`` the 12 generated angles are the subject's
@@ -444,14 +447,12 @@ def _session_strides(
 ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
     """Per trial: detected contacts and the time-normalised strides (n_strides, n_points, 15)."""
     from mocapfda.cycles import time_normalise
-    from mocapfda.gait_events import heel_contacts
+    from mocapfda.gait_events import heel_contacts_batch
 
     heel = markers[..., model.marker_index("RHEE"), :]
-    pelvis = _pelvis_point(markers, model)
-    events, strides = [], []
-    for k in range(angles.shape[0]):  # per trial: detection is a 1-D peak search
-        ev = heel_contacts(heel[k], pelvis[k], fs)
-        events.append(ev)
+    events = heel_contacts_batch(heel, _pelvis_point(markers, model), fs)
+    strides = []
+    for k, ev in enumerate(events):  # per trial: each has its own stride boundaries
         if ev.size >= 2:
             strides.append(np.asarray(time_normalise(angles[k], ev, n_points=n_points)))
         else:
@@ -502,7 +503,7 @@ def gait_session_curves(
     duration_s: float = 5.0,
     fs: float = 200.0,
     noise_mm: float | None = None,
-    sequence: "str | object" = "xyz",
+    sequence: "str | RotationSequence" = "xyz",
     progress: bool = False,
 ) -> GaitSessionCurves:
     """Simulate the paper's gait design and return each session's mean stride curves.
@@ -573,14 +574,12 @@ def gait_session_curves(
         model = subj.model
         trials = simulate_trials(subj, n_ses * n_tr, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
         disp = placement_displacements(n_ses, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
-        noise_rng = np.random.default_rng(_child(root, 3, i))
-        nominal = model.markers(trials.origins, trials.rotations)
-        placed = model.markers(trials.origins, trials.rotations, np.repeat(disp, n_tr, axis=0)[:, np.newaxis])
-        if noise_mm is None or noise_mm > 0:
-            kwargs = {} if noise_mm is None else {"lateral_mm": float(noise_mm)}
-            noise = codamotion_noise(nominal.shape, seed=noise_rng, **kwargs)
-            nominal += noise
-            placed += noise
+        # the same noise seed for both marker sets: they differ by the placement only
+        noise_seed = _child(root, 3, i)
+        nominal = trial_markers(trials, None, noise_mm=noise_mm, seed=np.random.default_rng(noise_seed))
+        placed = trial_markers(
+            trials, np.repeat(disp, n_tr, axis=0), noise_mm=noise_mm, seed=np.random.default_rng(noise_seed)
+        )
         for markers, target in ((placed, sessions), (nominal, clean)):
             angles = model.angles_from_markers(markers, sequence=sequence)
             events, strides = _session_strides(angles, markers, model, trials.fs, n_pts)

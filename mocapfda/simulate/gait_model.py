@@ -334,7 +334,9 @@ def _local_markers(anthro: Anthropometry) -> dict[str, NDArray[np.float64]]:
             [
                 [-0.22 * a.foot - 0.01 * s, 0.0, -a.ankle_height + 0.025 * s],
                 [0.55 * a.foot, side * 0.005 * s, -a.ankle_height + 0.015 * s],
-                [0.20 * a.foot, side * 0.01 * s, -0.005 * s],
+                # dorsal midfoot marker high on the instep, about 6 cm off the
+                # heel-toe line: the lever that fixes the foot's roll
+                [0.25 * a.foot, side * 0.03 * s, 0.01 * s],
             ]
         )
     return out
