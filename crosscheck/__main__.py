@@ -19,8 +19,14 @@ __all__ = ["build_parser", "main"]
 # subcommand -> (module, help); modules are imported only when their subcommand
 # runs (bench is written separately and may pull in heavier dependencies).
 _COMMANDS: dict[str, tuple[str, str]] = {
-    "parity": ("crosscheck.parity", "compare mocapfda with R fda (live or recorded) and write a report"),
-    "record": ("crosscheck.record", "record R fda's outputs for the fixed cases as fixtures"),
+    "parity": (
+        "crosscheck.parity",
+        "compare mocapfda with R fda (live or recorded) and write a report",
+    ),
+    "record": (
+        "crosscheck.record",
+        "record R fda's outputs for the fixed cases as fixtures",
+    ),
     "bench": ("crosscheck.bench", "benchmarks side by side with R fda and scikit-fda"),
 }
 
@@ -33,8 +39,12 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     argv : sequence of str, optional
         Used to find the chosen subcommand so that only its options are loaded.
     """
-    parser = argparse.ArgumentParser(prog="python -m crosscheck", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{parity,record,bench}")
+    parser = argparse.ArgumentParser(
+        prog="python -m crosscheck", description=__doc__.splitlines()[0]
+    )
+    sub = parser.add_subparsers(
+        dest="command", required=True, metavar="{parity,record,bench}"
+    )
     chosen = next((a for a in (argv or []) if a in _COMMANDS), None)
     for name, (module, help_text) in _COMMANDS.items():
         p = sub.add_parser(name, help=help_text)

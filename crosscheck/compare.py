@@ -65,8 +65,8 @@ from typing import Literal
 import numpy as np
 
 __all__ = [
-    "Check",
     "R_MODE_TOL",
+    "Check",
     "compare_quantity",
     "max_rel_diff",
     "sign_aligned_rel_diff",
@@ -128,12 +128,20 @@ _VARMX_WHY = (
 # r mode, quantities whose rounding floor sits near 1e-10 (measured up to 7e-11
 # over the cases and seeds 0-4), with the reason
 _R_MODE_FLOOR: dict[str, tuple[float, str]] = {
-    "harmonics": (1e-9, "eigenvectors amplify rounding by the inverse relative eigen-gap (small trailing modes)"),
-    "varmx_harmonics": (1e-9, "rotated eigenvectors: rounding amplified by the inverse relative eigen-gap"),
+    "harmonics": (
+        1e-9,
+        "eigenvectors amplify rounding by the inverse relative eigen-gap (small trailing modes)",
+    ),
+    "varmx_harmonics": (
+        1e-9,
+        "rotated eigenvectors: rounding amplified by the inverse relative eigen-gap",
+    ),
     "gcv": (
         1e-9,
-        "mocapfda forms SSE as ||y||^2 - 2c'Phi'y + c'Phi'Phi c (no residual matrix), which keeps rounding "
-        "of order ||y||^2/SSE x 1e-16; R sums squared residuals",
+        (
+            "mocapfda forms SSE as ||y||^2 - 2c'Phi'y + c'Phi'Phi c and recomputes explicit residuals only where "
+            "that cancellation could exceed ~1e-11 (a speed trade-off, by design); R sums squared residuals"
+        ),
     ),
 }
 _FILTER_R_WHY = (
@@ -197,7 +205,9 @@ def max_rel_diff(ours: np.ndarray, theirs: np.ndarray) -> float:
     return diff / scale if scale > 0 else diff
 
 
-def sign_aligned_rel_diff(ours: np.ndarray, theirs: np.ndarray, axis: int = 1) -> tuple[float, list[int]]:
+def sign_aligned_rel_diff(
+    ours: np.ndarray, theirs: np.ndarray, axis: int = 1
+) -> tuple[float, list[int]]:
     """The relative difference after flipping whole harmonics to match R.
 
     Harmonics and scores carry the harmonic index on ``axis`` (R's layouts
@@ -248,11 +258,15 @@ def tolerance(
     """
     known = _SMOOTH_QUANTITIES | _PCA_QUANTITIES | _BASIS_QUANTITIES
     if quantity not in known:
-        raise ValueError(f"unknown quantity {quantity!r}; expected one of {sorted(known)}")
+        raise ValueError(
+            f"unknown quantity {quantity!r}; expected one of {sorted(known)}"
+        )
     if mode not in ("exact", "r"):
         raise ValueError(f"mode must be 'exact' or 'r', got {mode!r}")
     if basis_kind not in ("fourier", "bspline"):
-        raise ValueError(f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}")
+        raise ValueError(
+            f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}"
+        )
     if mode == "r":
         if quantity == "filtered_fpcafilter":
             return _NUMERIC_TOL[quantity], _FILTER_R_WHY
@@ -286,13 +300,17 @@ def tolerance(
     else:
         numeric = quantity in _PCA_QUANTITIES or (fourier and smooth_lambda > 0)
         if smooth_lambda > 0 and fourier:
-            reasons.append("smooth.basis' harmonic-acceleration penalty is R's numerical (Romberg) inprod, ~1e-4 off exact")
+            reasons.append(
+                "smooth.basis' harmonic-acceleration penalty is R's numerical (Romberg) inprod, ~1e-4 off exact"
+            )
         elif smooth_lambda > 0:
             reasons.append("smooth.basis' D2 penalty is exact in R (bsplinepen)")
         else:
             reasons.append("lambda=0: smooth.basis uses basis values only, no integral")
         if quantity in _PCA_QUANTITIES:
-            reasons.append(f"pca.fd's Jmat=inprod(harmbasis, basis) and scores=inprod(fd, harmfd): {romberg}")
+            reasons.append(
+                f"pca.fd's Jmat=inprod(harmbasis, basis) and scores=inprod(fd, harmfd): {romberg}"
+            )
             if pca_lambda > 0 and fourier:
                 reasons.append("its harmonic-acceleration penalty too")
             reasons.append("values divide by N on both sides (no 1/N vs N-1)")
@@ -323,7 +341,10 @@ def compare_quantity(
         diff = max_rel_diff(ours, theirs)
     except ValueError as exc:
         return Check(case, quantity, mode, float("inf"), tol, False, f"{exc}")
-    if quantity in ("harmonics", "scores", "varmx_harmonics", "varmx_scores") and diff > tol:
+    if (
+        quantity in ("harmonics", "scores", "varmx_harmonics", "varmx_scores")
+        and diff > tol
+    ):
         aligned, flipped = sign_aligned_rel_diff(ours, theirs, axis=1)
         if flipped and aligned <= tol:
             why = (

@@ -39,7 +39,15 @@ from pathlib import Path
 
 import numpy as np
 
-from crosscheck.cases import BASIS_CASES, FIT_CASES, BasisCase, BasisSpec, CaseInputs, FitCase, make_inputs
+from crosscheck.cases import (
+    BASIS_CASES,
+    FIT_CASES,
+    BasisCase,
+    BasisSpec,
+    CaseInputs,
+    FitCase,
+    make_inputs,
+)
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -60,15 +68,19 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
     (the basis cases pin that), so their distance to the exact matrices is
     R's integration error, computed here without R.
     """
-    from mocapfda import rfda
-
     from crosscheck.compare import max_rel_diff
     from crosscheck.pyside import make_basis
+    from mocapfda import rfda
 
     basis = make_basis(spec, rangeval)
     lfd = rfda.fdpar(basis).lfd
-    gram = max_rel_diff(rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact"))
-    pen = max_rel_diff(rfda.eval_penalty(basis, lfd, inprod="r"), rfda.eval_penalty(basis, lfd, inprod="exact"))
+    gram = max_rel_diff(
+        rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact")
+    )
+    pen = max_rel_diff(
+        rfda.eval_penalty(basis, lfd, inprod="r"),
+        rfda.eval_penalty(basis, lfd, inprod="exact"),
+    )
     return f" [R's integration error on this basis: inprod Gram {gram:.1e}, default penalty {pen:.1e}]"
 
 
@@ -78,7 +90,10 @@ def _input_note(inputs: CaseInputs) -> str:
 
 
 def _fit_checks(
-    case: FitCase, inputs: CaseInputs, r_out: dict[str, np.ndarray], figures: list[FigureData]
+    case: FitCase,
+    inputs: CaseInputs,
+    r_out: dict[str, np.ndarray],
+    figures: list[FigureData],
 ) -> list[Check]:
     from crosscheck.compare import max_rel_diff
     from crosscheck.pyside import py_fit_case
@@ -89,7 +104,17 @@ def _fit_checks(
         try:
             outputs[mode] = py_fit_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
-            checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
+            checks.append(
+                Check(
+                    case.name,
+                    "all",
+                    mode,
+                    float("inf"),
+                    0.0,
+                    False,
+                    f"mocapfda raised {type(exc).__name__}: {exc}",
+                )
+            )
     for mode, py_out in outputs.items():
         for quantity in py_out:
             # the filter's output is compared with the same R reconstruction
@@ -110,13 +135,32 @@ def _fit_checks(
                     # matches R, this number is the whole exact-vs-R difference
                     own = max_rel_diff(py_out[quantity], outputs["r"][quantity])
                     why += f" [mocapfda exact vs its r mode: {own:.1e}]"
-            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why))
+            checks.append(
+                compare_quantity(
+                    case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why
+                )
+            )
         for quantity in (q for q in r_out if q not in py_out):
-            checks.append(Check(case.name, quantity, mode, float("inf"), 0.0, False, "mocapfda did not produce it"))
+            checks.append(
+                Check(
+                    case.name,
+                    quantity,
+                    mode,
+                    float("inf"),
+                    0.0,
+                    False,
+                    "mocapfda did not produce it",
+                )
+            )
     if "exact" in outputs and case.name in FIGURE_CASES:
         figures.append(
-            FigureData(case.name, inputs.argvals, r_out["harmonics_on_grid"], outputs["exact"]["harmonics_on_grid"],
-                       inputs.variables)
+            FigureData(
+                case.name,
+                inputs.argvals,
+                r_out["harmonics_on_grid"],
+                outputs["exact"]["harmonics_on_grid"],
+                inputs.variables,
+            )
         )
     return checks
 
@@ -129,11 +173,25 @@ def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
         try:
             py_out = py_basis_case(case, mode)
         except Exception as exc:  # noqa: BLE001
-            checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
+            checks.append(
+                Check(
+                    case.name,
+                    "all",
+                    mode,
+                    float("inf"),
+                    0.0,
+                    False,
+                    f"mocapfda raised {type(exc).__name__}: {exc}",
+                )
+            )
             continue
         for quantity, theirs in r_out.items():
             tol, why = tolerance(quantity, mode, basis_kind=case.basis.kind)
-            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], theirs, tol, why))
+            checks.append(
+                compare_quantity(
+                    case.name, quantity, mode, py_out[quantity], theirs, tol, why
+                )
+            )
     return checks
 
 
@@ -176,12 +234,20 @@ def run_parity(
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
-        note = f"auto: R and fda load ({why})" if ok else f"auto: R/fda unavailable, used recorded fixtures ({why.split('. ')[0]})"
+        note = (
+            f"auto: R and fda load ({why})"
+            if ok
+            else f"auto: R/fda unavailable, used recorded fixtures ({why.split('. ')[0]})"
+        )
     else:
         used, note = mode, f"{mode} requested"
     if used == "fixtures" and seed is not None:
-        raise ValueError("--seed makes fresh inputs, which needs R: use --mode live, or drop --seed")
-    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
+        raise ValueError(
+            "--seed makes fresh inputs, which needs R: use --mode live, or drop --seed"
+        )
+    if seed is not None and (
+        not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)
+    ):
         raise TypeError(f"seed must be an int, got {type(seed).__name__}")
 
     checks: list[Check] = []
@@ -199,7 +265,11 @@ def run_parity(
                 try:
                     inputs = make_inputs(case, seed)
                 except ValueError as exc:
-                    checks.append(Check(name, "inputs", "exact", float("inf"), 0.0, False, str(exc)))
+                    checks.append(
+                        Check(
+                            name, "inputs", "exact", float("inf"), 0.0, False, str(exc)
+                        )
+                    )
                     continue
                 descriptions[name] += _input_note(inputs)
                 checks += _fit_checks(case, inputs, r_fit_case(case, inputs), figures)
@@ -213,8 +283,17 @@ def run_parity(
             case = all_cases[name]
             descriptions[name] = case.describe()
             if name not in recorded.cases:
-                checks.append(Check(name, "fixture", "exact", float("inf"), 0.0, False,
-                                    f"no recorded fixture for {name}: re-run `python -m crosscheck record`"))
+                checks.append(
+                    Check(
+                        name,
+                        "fixture",
+                        "exact",
+                        float("inf"),
+                        0.0,
+                        False,
+                        f"no recorded fixture for {name}: re-run `python -m crosscheck record`",
+                    )
+                )
                 continue
             rec = recorded.cases[name]
             if isinstance(case, FitCase):
@@ -223,19 +302,43 @@ def run_parity(
                 checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
             else:
                 checks += _basis_checks(case, rec.r_outputs)
-    return ParityResult(mode=used, versions=versions, note=note, seed=seed, checks=checks,
-                        cases=descriptions, figures=figures)
+    return ParityResult(
+        mode=used,
+        versions=versions,
+        note=note,
+        seed=seed,
+        checks=checks,
+        cases=descriptions,
+        figures=figures,
+    )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the ``parity`` subcommand."""
-    parser.add_argument("--mode", choices=("auto", "live", "fixtures"), default="auto",
-                        help="live: run R now; fixtures: recorded R outputs; auto: live if R and fda load")
-    parser.add_argument("--seed", type=int, default=None, help="fresh inputs from this seed (live only)")
-    parser.add_argument("--out", required=True, help="directory for crosscheck.json, crosscheck.md and figures")
-    parser.add_argument("--fixtures", default=str(DEFAULT_DIR), help="recorded fixtures directory")
-    parser.add_argument("--case", action="append", dest="cases", default=None,
-                        help="run only this case (repeatable)")
+    parser.add_argument(
+        "--mode",
+        choices=("auto", "live", "fixtures"),
+        default="auto",
+        help="live: run R now; fixtures: recorded R outputs; auto: live if R and fda load",
+    )
+    parser.add_argument(
+        "--seed", type=int, default=None, help="fresh inputs from this seed (live only)"
+    )
+    parser.add_argument(
+        "--out",
+        required=True,
+        help="directory for crosscheck.json, crosscheck.md and figures",
+    )
+    parser.add_argument(
+        "--fixtures", default=str(DEFAULT_DIR), help="recorded fixtures directory"
+    )
+    parser.add_argument(
+        "--case",
+        action="append",
+        dest="cases",
+        default=None,
+        help="run only this case (repeatable)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -243,20 +346,28 @@ def run(args: argparse.Namespace) -> int:
     from crosscheck.rbridge import RUnavailable
 
     try:
-        result = run_parity(mode=args.mode, seed=args.seed, fixtures=args.fixtures, cases=args.cases)
+        result = run_parity(
+            mode=args.mode, seed=args.seed, fixtures=args.fixtures, cases=args.cases
+        )
     except (ValueError, TypeError, FileNotFoundError, RUnavailable) as exc:
         print(f"crosscheck parity: {exc}", file=sys.stderr)
         return 2
     paths = write_report(result, args.out)
     v = result.versions
     print(f"mode: {result.mode} ({result.note})")
-    print(f"R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}")
+    print(
+        f"R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}"
+    )
     from crosscheck.report import markdown_table
 
     print(markdown_table(result.checks))
     failed = [c for c in result.checks if not c.passed]
     for c in failed:
-        print(f"FAILED {c.case} {c.quantity} [{c.inprod}]: {c.max_rel_diff:.2e} > {c.tolerance:.1e}: {c.why}")
-    print(f"{'PASSED' if result.passed else 'FAILED'}: {len(result.checks) - len(failed)}/{len(result.checks)} "
-          f"checks; report in {paths['md']}")
+        print(
+            f"FAILED {c.case} {c.quantity} [{c.inprod}]: {c.max_rel_diff:.2e} > {c.tolerance:.1e}: {c.why}"
+        )
+    print(
+        f"{'PASSED' if result.passed else 'FAILED'}: {len(result.checks) - len(failed)}/{len(result.checks)} "
+        f"checks; report in {paths['md']}"
+    )
     return 0 if result.passed else 1

@@ -48,7 +48,9 @@ def record_fixtures(out: str | Path = DEFAULT_DIR) -> Path:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the ``record`` subcommand."""
     parser.add_argument(
-        "--out", default=str(DEFAULT_DIR), help="fixtures directory (default: crosscheck/fixtures)"
+        "--out",
+        default=str(DEFAULT_DIR),
+        help="fixtures directory (default: crosscheck/fixtures)",
     )
 
 
@@ -59,7 +61,11 @@ def run(args: argparse.Namespace) -> int:
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2
-    total = sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
-    print(f"recorded {len(FIT_CASES)} fit cases and {len(BASIS_CASES)} basis cases into {index.parent} "
-          f"({total / 1024:.0f} KiB)")
+    total = (
+        sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
+    )
+    print(
+        f"recorded {len(FIT_CASES)} fit cases and {len(BASIS_CASES)} basis cases into {index.parent} "
+        f"({total / 1024:.0f} KiB)"
+    )
     return 0

@@ -53,7 +53,11 @@ class ParityResult:
     @property
     def sign_flips(self) -> list[str]:
         """Checks that agreed only after negating harmonics (R's sign rule not matched)."""
-        return [f"{c.case}/{c.quantity}/{c.inprod}" for c in self.checks if "SIGN FLIP" in c.why]
+        return [
+            f"{c.case}/{c.quantity}/{c.inprod}"
+            for c in self.checks
+            if "SIGN FLIP" in c.why
+        ]
 
     @property
     def passed(self) -> bool:
@@ -88,7 +92,12 @@ def markdown_table(checks: list[Check]) -> str:
         "|---|---|---|---|---|---|",
     ]
     for (quantity, mode), group in rows.items():
-        worst = max(group, key=lambda c: (c.max_rel_diff / c.tolerance) if c.tolerance else c.max_rel_diff)
+        worst = max(
+            group,
+            key=lambda c: (
+                (c.max_rel_diff / c.tolerance) if c.tolerance else c.max_rel_diff
+            ),
+        )
         ok = sum(c.passed for c in group)
         lines.append(
             f"| {quantity} | {mode} | {len(group)} | {_fmt(worst.max_rel_diff)} ({worst.case}) | "
@@ -98,7 +107,10 @@ def markdown_table(checks: list[Check]) -> str:
 
 
 def _detail_table(checks: list[Check]) -> str:
-    lines = ["| case | quantity | inprod | max_rel_diff | tolerance | passed | why |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | quantity | inprod | max_rel_diff | tolerance | passed | why |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for c in checks:
         lines.append(
             f"| {c.case} | {c.quantity} | {c.inprod} | {_fmt(c.max_rel_diff)} | {_fmt(c.tolerance)} | "
@@ -119,9 +131,21 @@ def _figure(fig: FigureData, path: Path) -> None:
     fig_, axes = plt.subplots(1, nvar, figsize=(4.5 * nvar, 3.5), squeeze=False)
     for j, ax in enumerate(axes[0]):
         for k in range(r.shape[1]):
-            line = ax.plot(fig.argvals, r[:, k, j], lw=3, alpha=0.4, label=f"R PC{k + 1}")[0]
-            ax.plot(fig.argvals, p[:, k, j], "--", color=line.get_color(), lw=1.2, label=f"mocapfda PC{k + 1}")
-        ax.set_title(f"{fig.case}: {fig.variables[j] if j < len(fig.variables) else j}", fontsize=9)
+            line = ax.plot(
+                fig.argvals, r[:, k, j], lw=3, alpha=0.4, label=f"R PC{k + 1}"
+            )[0]
+            ax.plot(
+                fig.argvals,
+                p[:, k, j],
+                "--",
+                color=line.get_color(),
+                lw=1.2,
+                label=f"mocapfda PC{k + 1}",
+            )
+        ax.set_title(
+            f"{fig.case}: {fig.variables[j] if j < len(fig.variables) else j}",
+            fontsize=9,
+        )
         ax.set_xlabel("argument")
     axes[0][0].legend(fontsize=7)
     fig_.tight_layout()
@@ -133,7 +157,10 @@ def write_report(result: ParityResult, out: str | Path) -> dict[str, Path]:
     """Write the json, markdown and figures into ``out``; returns their paths."""
     directory = Path(out)
     directory.mkdir(parents=True, exist_ok=True)
-    paths: dict[str, Path] = {"json": directory / "crosscheck.json", "md": directory / "crosscheck.md"}
+    paths: dict[str, Path] = {
+        "json": directory / "crosscheck.json",
+        "md": directory / "crosscheck.md",
+    }
     paths["json"].write_text(json.dumps(result.as_dict(), indent=1) + "\n")
     figure_lines = []
     for fig in result.figures:
@@ -148,11 +175,15 @@ def write_report(result: ParityResult, out: str | Path) -> dict[str, Path]:
         f"- mode: **{result.mode}** ({result.note})",
         f"- R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}",
         f"- seed: {result.seed if result.seed is not None else 'each case its own (fixed)'}",
-        f"- overall: **{'PASSED' if result.passed else 'FAILED'}** "
-        f"({sum(c.passed for c in result.checks)}/{len(result.checks)} checks)",
+        (
+            f"- overall: **{'PASSED' if result.passed else 'FAILED'}** "
+            f"({sum(c.passed for c in result.checks)}/{len(result.checks)} checks)"
+        ),
         "",
-        f"- sign alignment of harmonics needed: "
-        f"{', '.join(result.sign_flips) if result.sign_flips else 'none (compared as returned; R sign rule matched)'}",
+        (
+            "- sign alignment of harmonics needed: "
+            f"{', '.join(result.sign_flips) if result.sign_flips else 'none (compared as returned; R sign rule matched)'}"
+        ),
         "",
         "max_rel_diff = max|mocapfda - R| / max|R| over the whole quantity (stable next to zero entries).",
         "`r`: inprod='r' (R's numerical integrals reproduced); `exact`: mocapfda's exact integrals.",

@@ -116,7 +116,9 @@ function(kind, rangeval, nbasis, norder) {
 )
 
 
-def _basis_args(basis_kind: str, rangeval: tuple[float, float], nbasis: int, norder: int) -> dict[str, Any]:
+def _basis_args(
+    basis_kind: str, rangeval: tuple[float, float], nbasis: int, norder: int
+) -> dict[str, Any]:
     return {
         "kind": basis_kind,
         "rangeval": np.asarray(rangeval, dtype=float),
@@ -148,7 +150,9 @@ def r_fit_case(case: FitCase, inputs: CaseInputs) -> dict[str, np.ndarray]:
         nharm=int(case.nharm),
         centerfns=bool(case.centerfns),
         varimax=bool(case.varimax),
-        **_basis_args(case.basis.kind, inputs.rangeval, case.basis.nbasis, case.basis.norder),
+        **_basis_args(
+            case.basis.kind, inputs.rangeval, case.basis.nbasis, case.basis.norder
+        ),
     )
     return {key: np.asarray(value, dtype=float) for key, value in out.items()}
 
@@ -157,11 +161,16 @@ def r_basis_case(case: BasisCase) -> dict[str, np.ndarray]:
     """R's ``inprod(basis, basis)``, ``eval.penalty(basis, 0)`` and default-operator penalty."""
     session = get_session(require_fda=True)
     rangeval = case.basis.rangeval or (0.0, 1.0)
-    out = session(_R_BASIS_MATS, **_basis_args(case.basis.kind, rangeval, case.basis.nbasis, case.basis.norder))
+    out = session(
+        _R_BASIS_MATS,
+        **_basis_args(case.basis.kind, rangeval, case.basis.nbasis, case.basis.norder),
+    )
     return {key: np.asarray(value, dtype=float) for key, value in out.items()}
 
 
-def r_spline_design(knots: np.ndarray, x: np.ndarray, order: int, deriv: int = 0) -> np.ndarray:
+def r_spline_design(
+    knots: np.ndarray, x: np.ndarray, order: int, deriv: int = 0
+) -> np.ndarray:
     """Base R's ``splines::splineDesign(knots, x, ord, derivs)``: (len(x), n_basis).
 
     Needs only base R (the splines package ships with R), not fda.
@@ -171,7 +180,13 @@ def r_spline_design(knots: np.ndarray, x: np.ndarray, order: int, deriv: int = 0
       splines::splineDesign(knots, x, ord = ord, derivs = rep(deriv, length(x)), outer.ok = FALSE)
     }"""
     return np.asarray(
-        session(code, knots=np.asarray(knots, float), x=np.asarray(x, float), ord=int(order), deriv=int(deriv)),
+        session(
+            code,
+            knots=np.asarray(knots, float),
+            x=np.asarray(x, float),
+            ord=int(order),
+            deriv=int(deriv),
+        ),
         dtype=float,
     )
 
@@ -182,5 +197,11 @@ def r_symmetric_eigen(matrix: np.ndarray) -> dict[str, np.ndarray]:
     if m.ndim != 2 or m.shape[0] != m.shape[1]:
         raise ValueError(f"matrix must be square, got shape {m.shape}")
     session = get_session(require_fda=False)
-    out = session("function(m) { e <- eigen(m, symmetric = TRUE); list(values = e$values, vectors = e$vectors) }", m)
-    return {"values": np.asarray(out["values"], float), "vectors": np.asarray(out["vectors"], float)}
+    out = session(
+        "function(m) { e <- eigen(m, symmetric = TRUE); list(values = e$values, vectors = e$vectors) }",
+        m,
+    )
+    return {
+        "values": np.asarray(out["values"], float),
+        "vectors": np.asarray(out["vectors"], float),
+    }

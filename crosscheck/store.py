@@ -62,7 +62,9 @@ class Fixtures:
 def save_fixtures(
     directory: str | Path,
     versions: dict[str, str | None],
-    recorded: list[tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]],
+    recorded: list[
+        tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]
+    ],
 ) -> Path:
     """Write ``index.json`` and one ``.npz`` per case; returns the index path."""
     out = Path(directory)
@@ -75,11 +77,18 @@ def save_fixtures(
     }
     for case, inputs, r_outputs in recorded:
         arrays = {f"r_{k}": np.asarray(v, dtype=float) for k, v in r_outputs.items()}
-        entry: dict[str, object] = {"file": f"{case.name}.npz", "settings": case.settings()}
+        entry: dict[str, object] = {
+            "file": f"{case.name}.npz",
+            "settings": case.settings(),
+        }
         if inputs is not None:
             arrays["in_argvals"] = np.asarray(inputs.argvals, float)
             arrays["in_y"] = np.asarray(inputs.y, float)
-            entry.update(seed=inputs.seed, rangeval=list(inputs.rangeval), variables=list(inputs.variables))
+            entry.update(
+                seed=inputs.seed,
+                rangeval=list(inputs.rangeval),
+                variables=list(inputs.variables),
+            )
         np.savez_compressed(out / f"{case.name}.npz", **arrays)
         index["cases"][case.name] = entry  # type: ignore[index]
     path = out / _INDEX
@@ -121,7 +130,9 @@ def load_fixtures(
             "on a machine with R and fda"
         )
     index = json.loads(path.read_text())
-    definitions = {c.name: c for c in (cases if cases is not None else FIT_CASES + BASIS_CASES)}
+    definitions = {
+        c.name: c for c in (cases if cases is not None else FIT_CASES + BASIS_CASES)
+    }
     loaded: dict[str, RecordedCase] = {}
     for name, entry in index["cases"].items():
         if name not in definitions:
@@ -146,4 +157,6 @@ def load_fixtures(
             )
         loaded[name] = RecordedCase(case=case, inputs=inputs, r_outputs=r_outputs)
     versions = {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
-    return Fixtures(versions=versions, recorded=str(index.get("recorded")), cases=loaded)
+    return Fixtures(
+        versions=versions, recorded=str(index.get("recorded")), cases=loaded
+    )

@@ -16,8 +16,21 @@ import pytest
 
 from crosscheck import parity, pyside
 from crosscheck.__main__ import main
-from crosscheck.cases import BASIS_CASES, FIT_CASES, FIT_CASES_BY_NAME, BasisSpec, FitCase, make_inputs
-from crosscheck.compare import Check, compare_quantity, max_rel_diff, sign_aligned_rel_diff, tolerance
+from crosscheck.cases import (
+    BASIS_CASES,
+    FIT_CASES,
+    FIT_CASES_BY_NAME,
+    BasisSpec,
+    FitCase,
+    make_inputs,
+)
+from crosscheck.compare import (
+    Check,
+    compare_quantity,
+    max_rel_diff,
+    sign_aligned_rel_diff,
+    tolerance,
+)
 from crosscheck.store import DEFAULT_DIR, load_fixtures, save_fixtures
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
@@ -62,21 +75,31 @@ def test_recorded_cases_cover_the_issue() -> None:
     cases = FIT_CASES
     assert {"robot_arm_1cm", "robot_arm_2cm", "gait"} <= {c.source for c in cases}
     assert {c.basis.kind for c in cases} == {"fourier", "bspline"}
-    assert any(c.smooth_lambda == 0 for c in cases) and any(c.smooth_lambda > 0 for c in cases)
+    assert any(c.smooth_lambda == 0 for c in cases) and any(
+        c.smooth_lambda > 0 for c in cases
+    )
     assert any(c.pca_lambda > 0 for c in cases)
     assert {c.centerfns for c in cases} == {True, False}
     assert any(c.varimax for c in cases)
     gait = [c for c in cases if c.source == "gait"]
     assert gait and all(len(c.source_args["variables"]) >= 2 for c in gait)
-    assert {c.basis.nbasis for c in BASIS_CASES if c.basis.kind == "fourier"} == {19, 21}
+    assert {c.basis.nbasis for c in BASIS_CASES if c.basis.kind == "fourier"} == {
+        19,
+        21,
+    }
 
 
 def test_stale_fixture_asks_to_re_record(tmp_path: Path) -> None:
     case = FIT_CASES_BY_NAME["synthetic_fourier11_lam0"]
     inputs = make_inputs(case)
-    save_fixtures(tmp_path, {"r_version": "x", "fda_version": "y", "rpy2_version": "z"},
-                  [(case, inputs, {"df": np.array([3.0])})])
-    changed = FitCase(case.name, case.source, BasisSpec("fourier", 13), 0.0, 0.0, 3, True, False, 0)
+    save_fixtures(
+        tmp_path,
+        {"r_version": "x", "fda_version": "y", "rpy2_version": "z"},
+        [(case, inputs, {"df": np.array([3.0])})],
+    )
+    changed = FitCase(
+        case.name, case.source, BasisSpec("fourier", 13), 0.0, 0.0, 3, True, False, 0
+    )
     with pytest.raises(ValueError, match="re-record"):
         load_fixtures(tmp_path, cases=(changed,))
     with pytest.raises(FileNotFoundError, match="crosscheck record"):
@@ -97,7 +120,9 @@ def test_synthetic_inputs_are_seeded() -> None:
 # ------------------------------------------------------------- parity report
 
 
-def test_fixture_parity_passes_and_reports(fixture_report: tuple[int, dict, Path]) -> None:
+def test_fixture_parity_passes_and_reports(
+    fixture_report: tuple[int, dict, Path],
+) -> None:
     status, doc, out = fixture_report
     assert status == 0
     assert doc["mode"] == "fixtures" and doc["passed"] is True
@@ -107,8 +132,17 @@ def test_fixture_parity_passes_and_reports(fixture_report: tuple[int, dict, Path
     # every fit case, every quantity, both modes
     seen = {(c["case"], c["quantity"], c["inprod"]) for c in doc["checks"]}
     for case in FIT_CASES:
-        for quantity in ("coefs", "df", "gcv", "values_on_grid", "pca_values", "varprop", "harmonics",
-                         "scores", "filtered"):
+        for quantity in (
+            "coefs",
+            "df",
+            "gcv",
+            "values_on_grid",
+            "pca_values",
+            "varprop",
+            "harmonics",
+            "scores",
+            "filtered",
+        ):
             assert {(case.name, quantity, "exact"), (case.name, quantity, "r")} <= seen
     assert all(c["why"] for c in doc["checks"])
     md = (out / "crosscheck.md").read_text()
@@ -116,9 +150,15 @@ def test_fixture_parity_passes_and_reports(fixture_report: tuple[int, dict, Path
     assert list(out.glob("harmonics_*.png"))
 
 
-def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(fixture_report: tuple[int, dict, Path]) -> None:
+def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(
+    fixture_report: tuple[int, dict, Path],
+) -> None:
     _, doc, _ = fixture_report
-    r_checks = [c for c in doc["checks"] if c["inprod"] == "r" and c["quantity"] != "filtered_fpcafilter"]
+    r_checks = [
+        c
+        for c in doc["checks"]
+        if c["inprod"] == "r" and c["quantity"] != "filtered_fpcafilter"
+    ]
     assert max(c["max_rel_diff"] for c in r_checks) < 1e-9
     exact = [c for c in doc["checks"] if c["inprod"] == "exact"]
     # R's numerical integrals show: some exact-mode differences are far above rounding, with a reason
@@ -126,7 +166,9 @@ def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(fixture_report: tup
     assert all("Romberg" in c["why"] or "nothing numerical" in c["why"] for c in exact)
 
 
-def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+def test_harness_catches_a_wrong_mocapfda(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
     real = pyside.py_fit_case
 
     def perturbed(case, inputs, mode):  # coefficients off by one part in a million
@@ -140,12 +182,29 @@ def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch, tmp_p
     assert {(c.quantity, c.inprod) for c in bad} == {("coefs", "r"), ("coefs", "exact")}
     assert not result.passed
     out = tmp_path / "report"
-    assert main(["parity", "--mode", "fixtures", "--case", "robot1cm_fourier21_lam0", "--out", str(out)]) == 1
+    assert (
+        main(
+            [
+                "parity",
+                "--mode",
+                "fixtures",
+                "--case",
+                "robot1cm_fourier21_lam0",
+                "--out",
+                str(out),
+            ]
+        )
+        == 1
+    )
     assert json.loads((out / "crosscheck.json").read_text())["passed"] is False
 
 
-def test_auto_uses_fixtures_without_r_and_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(parity, "r_status", lambda require_fda=True: (False, "fda missing. install it"))
+def test_auto_uses_fixtures_without_r_and_says_so(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(
+        parity, "r_status", lambda require_fda=True: (False, "fda missing. install it")
+    )
     result = parity.run_parity("auto", cases=["basis_fourier19"])
     assert result.mode == "fixtures"
     assert "unavailable" in result.note and "fda missing" in result.note
@@ -159,7 +218,10 @@ def test_parity_argument_errors(tmp_path: Path) -> None:
         parity.run_parity("fixtures", cases=["no_such_case"])
     with pytest.raises(ValueError, match="--seed"):
         parity.run_parity("fixtures", seed=3)
-    assert main(["parity", "--mode", "fixtures", "--seed", "3", "--out", str(tmp_path)]) == 2
+    assert (
+        main(["parity", "--mode", "fixtures", "--seed", "3", "--out", str(tmp_path)])
+        == 2
+    )
 
 
 def test_bench_is_dispatched_lazily(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -179,7 +241,9 @@ def test_max_rel_diff_definition() -> None:
     theirs = np.array([[0.0, 4.0], [-2.0, 1.0]])
     ours = theirs + np.array([[1e-3, 0.0], [0.0, -2e-3]])
     assert max_rel_diff(ours, theirs) == pytest.approx(2e-3 / 4.0, rel=1e-12)
-    assert max_rel_diff(np.array([1e-3]), np.array([0.0])) == pytest.approx(1e-3)  # absolute at zero
+    assert max_rel_diff(np.array([1e-3]), np.array([0.0])) == pytest.approx(
+        1e-3
+    )  # absolute at zero
     assert max_rel_diff(np.array([np.nan]), np.array([1.0])) == float("inf")
     with pytest.raises(ValueError, match="shapes differ"):
         max_rel_diff(np.ones((2, 3)), np.ones((3, 2)))

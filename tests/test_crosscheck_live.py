@@ -24,10 +24,19 @@ pytestmark = [
 def test_live_parity_with_a_fresh_seed_passes() -> None:
     from crosscheck.parity import run_parity
 
-    cases = ["robot2cm_fourier21_pen", "robot1cm_bspline23_pen_uncentred", "gait3_fourier21_pen", "basis_fourier21"]
+    cases = [
+        "robot2cm_fourier21_pen",
+        "robot1cm_bspline23_pen_uncentred",
+        "gait3_fourier21_pen",
+        "basis_fourier21",
+    ]
     result = run_parity("live", seed=20261212, cases=cases)
     assert result.mode == "live" and result.versions["fda_version"]
-    failed = [(c.case, c.quantity, c.inprod, c.max_rel_diff) for c in result.checks if not c.passed]
+    failed = [
+        (c.case, c.quantity, c.inprod, c.max_rel_diff)
+        for c in result.checks
+        if not c.passed
+    ]
     assert not failed
     # fresh inputs really were fresh: the recorded seeds differ
     assert all("seed 20261212" in result.cases[name] for name in cases[:3])
@@ -43,13 +52,17 @@ def test_recorded_fixtures_reproduce_in_r_now() -> None:
         rec = fx.cases[name]
         now = r_fit_case(rec.case, rec.inputs)
         for key, value in rec.r_outputs.items():
-            np.testing.assert_allclose(now[key], value, rtol=0, atol=1e-12 * max(1.0, np.abs(value).max()))
+            np.testing.assert_allclose(
+                now[key], value, rtol=0, atol=1e-12 * max(1.0, np.abs(value).max())
+            )
     rec = fx.cases["basis_bspline_cubic20"]
     for key, value in r_basis_case(rec.case).items():
         np.testing.assert_array_equal(value, rec.r_outputs[key])
 
 
-def test_record_writes_loadable_fixtures(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_record_writes_loadable_fixtures(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     from crosscheck import record
     from crosscheck.cases import BASIS_CASES, FIT_CASES_BY_NAME
     from crosscheck.store import load_fixtures
@@ -59,7 +72,10 @@ def test_record_writes_loadable_fixtures(tmp_path: Path, monkeypatch: pytest.Mon
     monkeypatch.setattr(record, "BASIS_CASES", BASIS_CASES[:1])
     record.record_fixtures(tmp_path)
     fx = load_fixtures(tmp_path, cases=(case, BASIS_CASES[0]))
-    assert fx.versions["fda_version"] and set(fx.cases) == {case.name, BASIS_CASES[0].name}
+    assert fx.versions["fda_version"] and set(fx.cases) == {
+        case.name,
+        BASIS_CASES[0].name,
+    }
     assert fx.cases[case.name].inputs.seed == case.seed
 
 
