@@ -37,10 +37,13 @@ Measured (defaults, 10 sessions, averaged over seeds 0-19): variation before
 1.85 deg at 1 cm and 3.70 deg at 2 cm (paper: 2.02 and 5.69); the three
 functions 1, cos(theta), sin(theta) explain > 99.9 % of the session-to-session
 deviations, so centred f-PCA has about three nonzero modes, all of them
-placement error. Reductions: centred L = 1 about 8 %, uncentred L = 1 about
-26-30 %, L >= 2 below 1 %; replacing every session by the session mean (what
-"keep no mode" would give) 68-74 %, the only choice near the paper's 63 %.
-Measurement noise at the Codamotion level changes these by < 0.1 point.
+placement error. Reductions: centred L = 1 about 7-10 %, uncentred L = 1
+about 26-31 %, L >= 2 below 1 %; replacing every session by the session mean
+(what "keep no mode" would give) 68-74 %, the only choice near the paper's
+63 %. Measurement noise at the Codamotion level changes these by < 0.1 point,
+and so does the basis (Fourier with 5 or the default number of functions,
+cubic B-splines with 13, with or without the fit residual): the deviations are
+smooth, so no basis separates them from the motion.
 With the hinge marker stuck to RB2 instead (``--hinge-marker-on rb2``) both
 measured frames are rigid with their segments, every session's error is a
 constant, the between-session variation has rank one, and centred L = 1
