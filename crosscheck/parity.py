@@ -34,8 +34,10 @@ from __future__ import annotations
 import argparse
 import functools
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 
@@ -49,13 +51,14 @@ from crosscheck.cases import (
     make_inputs,
 )
 from crosscheck.compare import Check, compare_quantity, tolerance
-from crosscheck.rbridge import get_session, r_status
+from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
 from crosscheck.store import DEFAULT_DIR, load_fixtures
 
 __all__ = ["FIGURE_CASES", "add_arguments", "run", "run_parity"]
 
 MODES = ("exact", "r")
+T = TypeVar("T")
 # cases whose harmonics are drawn, R's over mocapfda's
 FIGURE_CASES = ("robot2cm_fourier21_pen", "gait3_fourier21_pen")
 
@@ -82,6 +85,19 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
         rfda.eval_penalty(basis, lfd, inprod="exact"),
     )
     return f" [R's integration error on this basis: inprod Gram {gram:.1e}, default penalty {pen:.1e}]"
+
+
+def _with_r_warnings(fun: Callable[..., T], *args: object) -> tuple[T, str]:
+    """Call an R-side function; R's warnings go into the report (and stay warnings)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RWarning)
+        value = fun(*args)
+    messages = sorted(
+        {str(w.message) for w in caught if issubclass(w.category, RWarning)}
+    )
+    for w in caught:  # re-issue: recording must not swallow them
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return value, (f"; {'; '.join(messages)}" if messages else "")
 
 
 def _input_note(inputs: CaseInputs) -> str:
@@ -272,9 +288,13 @@ def run_parity(
                     )
                     continue
                 descriptions[name] += _input_note(inputs)
-                checks += _fit_checks(case, inputs, r_fit_case(case, inputs), figures)
+                r_out, note = _with_r_warnings(r_fit_case, case, inputs)
+                descriptions[name] += note
+                checks += _fit_checks(case, inputs, r_out, figures)
             else:
-                checks += _basis_checks(case, r_basis_case(case))
+                r_out, note = _with_r_warnings(r_basis_case, case)
+                descriptions[name] += note
+                checks += _basis_checks(case, r_out)
     else:
         recorded = load_fixtures(fixtures)
         versions = dict(recorded.versions)

@@ -282,3 +282,18 @@ def test_tolerances_follow_what_r_integrates_numerically() -> None:
 def test_check_serialises_for_json() -> None:
     c = Check("case", "df", "exact", 1e-12, 1e-8, True, "why")
     assert json.loads(json.dumps(c.as_dict()))["quantity"] == "df"
+
+
+def test_r_warnings_are_reported_and_still_warned() -> None:
+    import warnings
+
+    from crosscheck.rbridge import RWarning
+
+    def r_side(x: int) -> int:
+        warnings.warn(RWarning("R warning: Failure to converge."), stacklevel=1)
+        return x + 1
+
+    with pytest.warns(RWarning, match="Failure to converge"):
+        value, note = parity._with_r_warnings(r_side, 4)
+    assert value == 5 and note == "; R warning: Failure to converge."
+    assert parity._with_r_warnings(lambda: 1) == (1, "")

@@ -117,6 +117,18 @@ def test_bad_code_is_reported() -> None:
 
 
 @needs_r
+def test_concurrent_calls_are_serialised_and_correct() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    f = get_session(require_fda=False).function("function(x) sum(x * x)")
+    rng = np.random.default_rng(8)
+    vectors = [rng.normal(size=1000) for _ in range(24)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        got = list(pool.map(lambda v: float(f(v)[0]), vectors))
+    np.testing.assert_allclose(got, [float(v @ v) for v in vectors], rtol=1e-13)
+
+
+@needs_r
 def test_no_global_numpy_conversion_is_left_active() -> None:
     # the bridge must not activate numpy2ri globally: outside it, R vectors stay rpy2 objects
     import rpy2.robjects as ro
