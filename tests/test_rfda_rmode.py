@@ -9,6 +9,8 @@ and skip when R's fda cannot be loaded.
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
 from numpy.polynomial.legendre import leggauss
@@ -234,7 +236,7 @@ def test_result_is_rombergs_extrapolation_of_trapezoid_levels() -> None:
         return (np.sin(4 * np.pi * x) / np.sqrt(0.5)) ** 2
 
     levels = trapezoid_levels(f, 0.0, 1.0, 14)
-    candidates = [extrapolate_to_zero(levels, first) for first in range(0, 10)]
+    candidates = [extrapolate_to_zero(levels, first) for first in range(10)]
     assert min(abs(c - got) for c in candidates) < 1e-13
     assert abs(got - 1.0) > 1e-7
 
@@ -258,8 +260,8 @@ def test_fd_objects_with_coefficients_equal_coef_transforms() -> None:
 def gauss_legendre_gram_cross(b1, b2, npts: int = 40) -> np.ndarray:
     xg, wg = leggauss(npts)
     edges = np.linspace(0.0, 1.0, 17)
-    x = np.concatenate([(b - a) / 2 * xg + (a + b) / 2 for a, b in zip(edges[:-1], edges[1:])])
-    w = np.concatenate([(b - a) / 2 * wg for a, b in zip(edges[:-1], edges[1:])])
+    x = np.concatenate([(b - a) / 2 * xg + (a + b) / 2 for a, b in pairwise(edges)])
+    w = np.concatenate([(b - a) / 2 * wg for a, b in pairwise(edges)])
     return (b1(x)[..., 0] * w) @ b2(x)[..., 0].T
 
 
@@ -442,7 +444,7 @@ def rfda():
         from rpy2.robjects.packages import importr
 
         fda = importr("fda")
-    except Exception as exc:  # R missing, or R without fda
+    except (ImportError, RuntimeError, OSError, LookupError) as exc:  # no R, or R without fda
         pytest.skip(f"R package fda not installed ({type(exc).__name__}): "
                     "install.packages('fda') to run live checks")
     return ro, fda

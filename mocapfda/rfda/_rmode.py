@@ -206,8 +206,8 @@ from __future__ import annotations
 
 import numbers
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Optional, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -224,8 +224,8 @@ from skfda.representation.basis import (
 
 __all__ = ["r_eval_basis", "r_eval_penalty", "r_inprod"]
 
-LfdLike = Union[int, LinearDifferentialOperator]
-BasisLike = Union[Basis, FDataBasis]
+LfdLike = int | LinearDifferentialOperator
+BasisLike = Basis | FDataBasis
 
 # R's inprod constants (fda 6.3.0, R/inprod.R).
 _JMAX = 15
@@ -304,7 +304,7 @@ class _RLfd:
     """
 
     nderiv: int
-    bwt: tuple[Optional[tuple[_RBasis, NDArray[np.float64]]], ...]
+    bwt: tuple[tuple[_RBasis, NDArray[np.float64]] | None, ...]
 
     @property
     def is_integer(self) -> bool:
@@ -312,7 +312,7 @@ class _RLfd:
         return all(w is None for w in self.bwt)
 
 
-def _weight_to_r(weight: object, j: int) -> Optional[tuple[_RBasis, NDArray]]:
+def _weight_to_r(weight: object, j: int) -> tuple[_RBasis, NDArray] | None:
     if isinstance(weight, numbers.Real) and not isinstance(weight, bool):
         if float(weight) == 0.0:
             return None
@@ -470,7 +470,7 @@ def _seq_matmul(a: NDArray, b: NDArray) -> NDArray:
     return out
 
 
-def _eval_fd(x: NDArray, rb: _RBasis, coef: Optional[NDArray], lfd: _RLfd) -> NDArray:
+def _eval_fd(x: NDArray, rb: _RBasis, coef: NDArray | None, lfd: _RLfd) -> NDArray:
     """R's ``eval.fd(x, fd(coef, basis), Lfd)`` (``coef=None``: identity)."""
     lo, hi = rb.rangeval
     x = np.where((x < lo - _EVAL_FD_FUZZ) | (x > hi + _EVAL_FD_FUZZ), np.nan, x)
@@ -546,8 +546,8 @@ def _r_seq_by(start: float, stop: float, by: float) -> NDArray:
 
 def _crossprod_fd(
     x: NDArray,
-    side1: tuple[_RBasis, Optional[NDArray], _RLfd],
-    side2: tuple[_RBasis, Optional[NDArray], _RLfd],
+    side1: tuple[_RBasis, NDArray | None, _RLfd],
+    side2: tuple[_RBasis, NDArray | None, _RLfd],
 ) -> NDArray:
     """``crossprod(eval.fd(x, fd1, L1), eval.fd(x, fd2, L2))``.
 
@@ -596,7 +596,7 @@ def _neville_at_zero(xa: NDArray, ya: list[NDArray]) -> tuple[NDArray, NDArray]:
     return y, dy
 
 
-def _romberg(lo: float, hi: float, crossprod_at) -> NDArray:
+def _romberg(lo: float, hi: float, crossprod_at: Callable[[NDArray], NDArray]) -> NDArray:
     """R's trapezoid-refinement + extrapolation loop on one sub-interval."""
     width = hi - lo
     h = np.ones(_JMAX + 1)
@@ -646,7 +646,7 @@ def _knot_splits(rb: _RBasis) -> list[float]:
     return [params[i] for i in range(1, len(params)) if params[i] == params[i - 1]]
 
 
-def _as_coef(coef: Optional[ArrayLike], rb: _RBasis, name: str) -> Optional[NDArray]:
+def _as_coef(coef: ArrayLike | None, rb: _RBasis, name: str) -> NDArray | None:
     if coef is None:
         return None
     arr = np.asarray(coef, dtype=float)
@@ -663,7 +663,7 @@ def _as_coef(coef: Optional[ArrayLike], rb: _RBasis, name: str) -> Optional[NDAr
     return arr
 
 
-def _split_fd(obj: object, coef: Optional[ArrayLike], name: str):
+def _split_fd(obj: object, coef: ArrayLike | None, name: str) -> tuple[_RBasis, NDArray | None]:
     """Accept a basis (+ optional R-layout coefs) or a univariate FDataBasis."""
     if isinstance(obj, FDataBasis):
         if coef is not None:
@@ -684,13 +684,13 @@ def _split_fd(obj: object, coef: Optional[ArrayLike], name: str):
 
 def r_inprod(
     basis1: BasisLike,
-    basis2: Optional[BasisLike] = None,
+    basis2: BasisLike | None = None,
     lfd1: LfdLike = 0,
     lfd2: LfdLike = 0,
     *,
-    coef1: Optional[ArrayLike] = None,
-    coef2: Optional[ArrayLike] = None,
-    rng: Optional[tuple[float, float]] = None,
+    coef1: ArrayLike | None = None,
+    coef2: ArrayLike | None = None,
+    rng: tuple[float, float] | None = None,
 ) -> NDArray:
     """Inner products exactly as R fda 6.3.0's ``inprod`` computes them.
 
@@ -923,7 +923,7 @@ def _bsplinepen(rb: _RBasis, lfd: _RLfd, rng: tuple[float, float]) -> NDArray:
 def r_eval_penalty(
     basis: Basis,
     lfd: LfdLike = 0,
-    rng: Optional[tuple[float, float]] = None,
+    rng: tuple[float, float] | None = None,
 ) -> NDArray:
     """Penalty (or Gram) matrix exactly as R fda 6.3.0's ``eval.penalty``.
 
