@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda.frames import CHUNK, SegmentFrames, _describe_indices, for_each_block
+from mocapfda.frames import SegmentFrames, _describe_indices, dot3, for_each_block
 
 __all__ = [
     "GimbalLockWarning",
@@ -234,19 +234,28 @@ def angles_to_rotation(
     return out[0] if single else out
 
 
-# An "entry getter" returns R[:, row, col] for a block of frames.  Passing a
-# getter instead of the matrix lets joint_angles form only the five entries of
+# An "entry getter" returns R[:, row, col] for a block of frames, using row
+# `slot` of the block's scratch array if it has to compute it.  Passing a getter
+# instead of the matrix lets joint_angles form only the five entries of
 # R_parent^T R_child that a decomposition reads, instead of all nine.
-_Entry = Callable[[int, int], NDArray[np.float64]]
+_Entry = Callable[[int, int, int], NDArray[np.float64]]
+
+#: scratch rows a decomposition block needs: five entries and one temporary
+_SCRATCH_ROWS = 6
 
 
 def _decompose_block(
-    entry: _Entry, seq: str, intrinsic: bool, out: NDArray[np.float64], cond: NDArray[np.float64]
+    entry: _Entry,
+    seq: str,
+    intrinsic: bool,
+    out: NDArray[np.float64],
+    cond: NDArray[np.float64],
+    scratch: NDArray[np.float64],
 ) -> None:
     """Angles (radians, wrapped) of one block into ``out`` (3, m), conditioning into ``cond`` (m,).
 
-    ``out`` is angle-major so that every ufunc writes a contiguous run.
-
+    ``out`` is angle-major so that every ufunc writes a contiguous run, and all
+    intermediates go through ``scratch`` (6, m) (see ``frames.dot3`` for why).
     ``cond`` is |cos b| (Cardan) or |sin b| (Euler): 0 at gimbal lock, 1 far from it.
     """
     # Extrinsic "ijk" with angles (a, b, c) is R = Rk(c) Rj(b) Ri(a), i.e. the
@@ -257,35 +266,50 @@ def _decompose_block(
     # Sign of the permutation (i, j, k): +1 for the cyclic orders xyz, yzx, zxy.
     e = 1.0 if (j - i) % 3 == 1 else -1.0
     cardan = axes[2] != i
-    col_a, col_c = (0, 2) if intrinsic else (2, 0)
-    r_ii = entry(i, i)
-    r_ij = entry(i, j)
-    r_ik = entry(i, k)
+    a_out, b_out, c_out = (out[0], out[1], out[2]) if intrinsic else (out[2], out[1], out[0])
+    tmp = scratch[5]
+    r_ii = entry(i, i, 0)
+    r_ij = entry(i, j, 1)
+    r_ik = entry(i, k, 2)
     if cardan:
         # R = Ri(a) Rj(b) Rk(c): R[i,k] = e sin b, R[i,i] = cos b cos c,
         # R[i,j] = -e cos b sin c, R[j,k] = -e sin a cos b, R[k,k] = cos a cos b.
-        np.sqrt(r_ii * r_ii + r_ij * r_ij, out=cond)  # |cos b|; np.hypot is 3x slower
+        np.multiply(r_ii, r_ii, out=cond)
+        np.multiply(r_ij, r_ij, out=tmp)
+        cond += tmp
+        np.sqrt(cond, out=cond)  # |cos b|; np.hypot is 3x slower
         # atan2 form of b: accurate near +-90 where arcsin loses half the digits.
-        np.arctan2(r_ik if e > 0 else -r_ik, cond, out=out[1])
-        r_jk = entry(j, k)
-        np.arctan2(-r_jk if e > 0 else r_jk, entry(k, k), out=out[col_a])
-        np.arctan2(-r_ij if e > 0 else r_ij, r_ii, out=out[col_c])
+        # Signs are applied afterwards: atan2(-y, x) = -atan2(y, x) exactly.
+        np.arctan2(r_ik, cond, out=b_out)
+        np.arctan2(entry(j, k, 3), entry(k, k, 4), out=a_out)
+        np.arctan2(r_ij, r_ii, out=c_out)
+        if e > 0:
+            np.negative(a_out, out=a_out)
+            np.negative(c_out, out=c_out)
+        else:
+            np.negative(b_out, out=b_out)
     else:
         # R = Ri(a) Rj(b) Ri(c): R[i,i] = cos b, R[i,j] = sin b sin c,
         # R[i,k] = e sin b cos c, R[j,i] = sin a sin b, R[k,i] = -e cos a sin b.
-        np.sqrt(r_ij * r_ij + r_ik * r_ik, out=cond)  # |sin b|
-        np.arctan2(cond, r_ii, out=out[1])
-        r_ki = entry(k, i)
-        np.arctan2(entry(j, i), -r_ki if e > 0 else r_ki, out=out[col_a])
-        np.arctan2(r_ij, r_ik if e > 0 else -r_ik, out=out[col_c])
+        np.multiply(r_ij, r_ij, out=cond)
+        np.multiply(r_ik, r_ik, out=tmp)
+        cond += tmp
+        np.sqrt(cond, out=cond)  # |sin b|
+        np.arctan2(cond, r_ii, out=b_out)
+        r_ji = entry(j, i, 4)
+        r_ki = entry(k, i, 3)  # computed last: getters may use `tmp` as their own scratch
+        np.multiply(r_ki, -e, out=tmp)
+        np.arctan2(r_ji, tmp, out=a_out)
+        np.multiply(r_ik, e, out=tmp)
+        np.arctan2(r_ij, tmp, out=c_out)
     singular = np.flatnonzero(cond < _SINGULAR)
     if singular.size:
         # Gimbal lock: only a +- c is defined.  Convention: c = 0, and a then
         # follows from column j of R = Ri(a) Rj(b), which is Ri(a) e_j.
-        r_kj = entry(k, j)[singular]
-        r_jj = entry(j, j)[singular]
-        out[col_a, singular] = np.arctan2(e * r_kj, r_jj)
-        out[col_c, singular] = 0.0
+        r_kj = entry(k, j, 0)[singular]
+        r_jj = entry(j, j, 1)[singular]
+        a_out[singular] = np.arctan2(e * r_kj, r_jj)
+        c_out[singular] = 0.0
 
 
 def _unwrap_inplace(x: NDArray[np.float64]) -> None:
@@ -377,14 +401,24 @@ def _not_rotation_block(r: NDArray[np.float64]) -> NDArray[np.bool_]:
     Orthonormal with det +1 <=> |X| = |Y| = 1, X . Y = 0 and Z = X x Y, which
     costs a third of forming R^T R and a determinant.
     """
-    x0, x1, x2 = r[:, 0, 0], r[:, 1, 0], r[:, 2, 0]
-    y0, y1, y2 = r[:, 0, 1], r[:, 1, 1], r[:, 2, 1]
-    err = np.abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
-    np.maximum(err, np.abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0), out=err)
-    np.maximum(err, np.abs(x0 * y0 + x1 * y1 + x2 * y2), out=err)
-    np.maximum(err, np.abs(x1 * y2 - x2 * y1 - r[:, 0, 2]), out=err)
-    np.maximum(err, np.abs(x2 * y0 - x0 * y2 - r[:, 1, 2]), out=err)
-    np.maximum(err, np.abs(x0 * y1 - x1 * y0 - r[:, 2, 2]), out=err)
+    x, y, z = r.transpose(2, 1, 0)  # (3, m) component stacks of the three axes
+    err, t, u = np.empty((3, r.shape[0]))
+
+    def worst(value: NDArray[np.float64]) -> None:
+        np.abs(value, out=value)
+        np.maximum(err, value, out=err)
+
+    err.fill(0.0)
+    for a, b, target in ((x, x, 1.0), (y, y, 1.0), (x, y, 0.0)):
+        dot3(a, b, t, u)
+        t -= target
+        worst(t)
+    for r_, p, q in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):  # Z - X x Y, component r_
+        np.multiply(x[p], y[q], out=t)
+        np.multiply(x[q], y[p], out=u)
+        t -= u
+        t -= z[r_]
+        worst(t)
     return err > 1e-6  # NaN compares False: gaps are not an error
 
 
@@ -465,8 +499,9 @@ def rotation_to_angles(
 
     def work(lo: int, hi: int) -> None:
         blk = rot[lo:hi]
+        scratch = np.empty((_SCRATCH_ROWS, hi - lo))
         with np.errstate(invalid="ignore"):  # NaN frames are expected
-            _decompose_block(lambda row, col: blk[:, row, col], seq, intr, ang[:, lo:hi], cond[lo:hi])
+            _decompose_block(lambda row, col, slot: blk[:, row, col], seq, intr, ang[:, lo:hi], cond[lo:hi], scratch)
 
     for_each_block(n, work)
     out = _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
@@ -548,14 +583,17 @@ def joint_angles(
     cond = np.empty(n)
 
     def work(lo: int, hi: int) -> None:
-        pb, cb = p[lo:hi], c[lo:hi]
+        # (3, m) component stacks of each axis: axis[col][r] = R[:, r, col]
+        pb = p[lo:hi].transpose(2, 1, 0)
+        cb = c[lo:hi].transpose(2, 1, 0)
+        scratch = np.empty((_SCRATCH_ROWS, hi - lo))
 
-        def entry(row: int, col: int) -> NDArray[np.float64]:
+        def entry(row: int, col: int, slot: int) -> NDArray[np.float64]:
             # (P^T C)[row, col] = parent axis `row` . child axis `col`
-            return pb[:, 0, row] * cb[:, 0, col] + pb[:, 1, row] * cb[:, 1, col] + pb[:, 2, row] * cb[:, 2, col]
+            return dot3(pb[row], cb[col], scratch[slot], scratch[5])
 
         with np.errstate(invalid="ignore"):  # NaN frames are expected
-            _decompose_block(entry, seq, intr, ang[:, lo:hi], cond[lo:hi])
+            _decompose_block(entry, seq, intr, ang[:, lo:hi], cond[lo:hi], scratch)
 
     for_each_block(n, work)
     return _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)

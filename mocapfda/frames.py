@@ -200,6 +200,22 @@ class SegmentFrames:
         return np.einsum("njk,nk->nj", self.rotation, np.broadcast_to(p, self.origin.shape)) + self.origin
 
 
+def dot3(a: NDArray[np.float64], b: NDArray[np.float64], out: NDArray[np.float64], tmp: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``out = a[0] b[0] + a[1] b[1] + a[2] b[2]`` for (3, m) component stacks, without temporaries.
+
+    The block kernels pass every intermediate through ``out=`` buffers: numpy
+    allocates a fresh array for each unbuffered operation, and for blocks of
+    this size each allocation costs about as much as several arithmetic passes
+    (large blocks are fetched from the OS and page-faulted in every time).
+    """
+    np.multiply(a[0], b[0], out=out)
+    np.multiply(a[1], b[1], out=tmp)
+    out += tmp
+    np.multiply(a[2], b[2], out=tmp)
+    out += tmp
+    return out
+
+
 def _gram_schmidt_block(
     zs: NDArray[np.float64],
     ze: NDArray[np.float64],
@@ -208,51 +224,47 @@ def _gram_schmidt_block(
     plane_is_x: bool,
     out: NDArray[np.float64],
 ) -> NDArray[np.bool_]:
-    """Frames for one block of markers, written into ``out`` (shape (3, 3, m)).
+    """Frames for one block of markers (m, 3), written into ``out`` (shape (3, 3, m)).
 
     ``out[r, c]`` is row ``r`` of column (axis) ``c``.  Returns the mask of frames
     whose markers are coincident or closer to collinear than the threshold.
     """
-    zx, zy, zz = (ze[:, i] - zs[:, i] for i in range(3))
-    vx, vy, vz = (pl[:, i] - zs[:, i] for i in range(3))
-    dd = zx * zx + zy * zy + zz * zz
-    vv = vx * vx + vy * vy + vz * vz
-    # Gram-Schmidt: remove from v its component along the long axis d,
-    # v_perp = v - (v . d / d . d) d.
-    proj = (vx * zx + vy * zy + vz * zz) / dd
-    vx -= proj * zx
-    vy -= proj * zy
-    vz -= proj * zz
-    pp = vx * vx + vy * vy + vz * vz
+    # column fixed by the plane marker, and the column that the cross product fills
+    col_plane, col_cross = (0, 1) if plane_is_x else (1, 0)
+    z = out[:, 2]  # (3, m) views into the output: the axes are built in place
+    v = out[:, col_plane]
+    np.subtract(ze.T, zs.T, out=z)  # long axis d = z_end - z_start (not yet unit)
+    np.subtract(pl.T, zs.T, out=v)
+    dd, vv, pp, tmp = np.empty((4, zs.shape[0]))
+    dot3(z, z, dd, tmp)
+    dot3(v, v, vv, tmp)
+    # Gram-Schmidt: v_perp = v - (v . d / d . d) d.
+    dot3(v, z, pp, tmp)
+    pp /= dd
+    for k in range(3):  # the three components
+        np.multiply(z[k], pp, out=tmp)
+        v[k] -= tmp
+    dot3(v, v, pp, tmp)
     # |v_perp|^2 / |v|^2 = sin^2(angle between v and the Z line); this catches
     # v nearly parallel *or* anti-parallel to Z, and dd == 0 catches z_start == z_end.
-    bad = (pp <= sin2_min * vv) | (dd == 0.0)
+    vv *= sin2_min
+    bad = pp <= vv
+    bad |= dd == 0.0
     # pp is NaN when any of the three markers is, so adding 0 * pp makes the
     # whole frame NaN (Z too), not just the axes that depend on the plane marker.
-    dd += 0.0 * pp
-    inv = 1.0 / np.sqrt(dd)
-    zx *= inv
-    zy *= inv
-    zz *= inv
-    inv = 1.0 / np.sqrt(pp)
-    vx *= inv
-    vy *= inv
-    vz *= inv
-    # The in-plane axis is X (paper) or Y; the third is a cross product chosen
-    # so that X x Y = Z (right-handed): Y = Z x X, or X = Y x Z.
-    a, third = (0, 1) if plane_is_x else (1, 0)  # (column fixed by the plane marker, cross-product column)
-    out[0, a] = vx
-    out[1, a] = vy
-    out[2, a] = vz
-    out[0, 2] = zx
-    out[1, 2] = zy
-    out[2, 2] = zz
-    # third = (Z x X) if plane is X else (Y x Z); with (u, w) = (Z, X) or (Y, Z):
-    ux, uy, uz = (zx, zy, zz) if plane_is_x else (vx, vy, vz)
-    wx, wy, wz = (vx, vy, vz) if plane_is_x else (zx, zy, zz)
-    np.subtract(uy * wz, uz * wy, out=out[0, third])
-    np.subtract(uz * wx, ux * wz, out=out[1, third])
-    np.subtract(ux * wy, uy * wx, out=out[2, third])
+    np.multiply(pp, 0.0, out=tmp)
+    dd += tmp
+    np.sqrt(dd, out=dd)
+    z /= dd
+    np.sqrt(pp, out=pp)
+    v /= pp
+    # Right-handed (X x Y = Z): Y = Z x X when the plane fixes X, X = Y x Z when it fixes Y.
+    u, w = (z, v) if plane_is_x else (v, z)
+    cross = out[:, col_cross]
+    for r, p, q in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        np.multiply(u[p], w[q], out=cross[r])
+        np.multiply(u[q], w[p], out=tmp)
+        cross[r] -= tmp
     return bad
 
 
