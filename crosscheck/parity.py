@@ -288,12 +288,12 @@ def run_parity(
                     )
                     continue
                 descriptions[name] += _input_note(inputs)
-                r_out, note = _with_r_warnings(r_fit_case, case, inputs)
-                descriptions[name] += note
+                r_out, r_warned = _with_r_warnings(r_fit_case, case, inputs)
+                descriptions[name] += r_warned
                 checks += _fit_checks(case, inputs, r_out, figures)
             else:
-                r_out, note = _with_r_warnings(r_basis_case, case)
-                descriptions[name] += note
+                r_out, r_warned = _with_r_warnings(r_basis_case, case)
+                descriptions[name] += r_warned
                 checks += _basis_checks(case, r_out)
     else:
         recorded = load_fixtures(fixtures)

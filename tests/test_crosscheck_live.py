@@ -32,6 +32,7 @@ def test_live_parity_with_a_fresh_seed_passes() -> None:
     ]
     result = run_parity("live", seed=20261212, cases=cases)
     assert result.mode == "live" and result.versions["fda_version"]
+    assert result.note == "live requested"
     failed = [
         (c.case, c.quantity, c.inprod, c.max_rel_diff)
         for c in result.checks
