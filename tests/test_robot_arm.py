@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import stats
 
 from mocapfda.simulate.noise import (
@@ -428,3 +430,24 @@ def test_sweep_uses_the_same_sessions_as_the_run():
             assert hit.before_deg.item() == row.before_deg and hit.after_deg.item() == row.after_deg
     # filter settings are compared on identical sessions: one "before" per (seed, radius)
     assert df.groupby("radius_cm").before_deg.nunique().tolist() == [1, 1]
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    rb2_length=st.floats(0.2, 0.6),
+    direction=st.floats(0, 2 * np.pi),
+    radius=st.floats(0.001, 0.03),
+    range_deg=st.floats(30, 170),
+)
+def test_rigid_offset_law_holds_for_any_geometry(rb2_length, direction, radius, range_deg):
+    """Marker #1 moved by r at angle a in RB2's plane: flexion error = atan2(r cos a, d - r sin a), constant."""
+    from mocapfda.experiments.robot_arm import measure_angles
+
+    g = RobotArmGeometry(rb2_length_m=rb2_length)
+    program = FlexionProgram(range_deg=range_deg, duration_s=5.5)
+    disp = np.zeros((1, 5, 3))
+    disp[0, M["m1"], 1:] = radius * np.cos(direction), radius * np.sin(direction)
+    rec = simulate_robot_arm(1, displacements=disp, noise_mm=0.0, geometry=g, program=program, seed=0)
+    d = rb2_length - g.end_offset_m
+    offset = np.degrees(np.arctan2(radius * np.cos(direction), d - radius * np.sin(direction)))
+    np.testing.assert_allclose(measure_angles(rec)[0, :, 0] - rec.angle_deg, offset, atol=1e-9)
