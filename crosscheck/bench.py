@@ -35,14 +35,17 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from crosscheck.bench_data import Curves, Markers, make_curves, make_markers
 from crosscheck.bench_fda import FDA_CASES, FdaCase, floor_callable, mocapfda_callable, rel_diff, skfda_callable
-from crosscheck.bench_timing import median_time
+from crosscheck.bench_timing import SelfTimed, median_times
+
+if TYPE_CHECKING:
+    from crosscheck.bench_r import RCurves
 
 __all__ = ["add_arguments", "run"]
 
@@ -153,22 +156,29 @@ def _ratio(other: float | None, ours: float | None) -> float | None:
 
 
 def _fda_record(
-    case: FdaCase, curves: Curves, args: argparse.Namespace, r_ok: bool, r_reason: str, notes: list[str]
+    case: FdaCase,
+    curves: Curves,
+    args: argparse.Namespace,
+    r_curves: RCurves | None,
+    r_reason: str,
+    notes: list[str],
 ) -> dict[str, Any]:
-    repeat = args.repeat
+    runners: dict[str, Callable[[], Any] | SelfTimed] = {}
     ours_fn = _try_build(lambda: mocapfda_callable(case, curves), "mocapfda", notes)
-    ours = median_time(ours_fn, repeat) if ours_fn else None
-    theirs = median_time(skfda_callable(case, curves), repeat)
-    floor = median_time(floor_callable(case, curves), repeat)
-    r_out: dict[str, Any] | None = None
-    if r_ok:
-        from crosscheck.bench_r import time_in_r
-
-        r_out = time_in_r(case, curves, repeat)
+    if ours_fn is not None:
+        runners["mocapfda"] = ours_fn
+    runners["skfda"] = skfda_callable(case, curves)
+    runners["floor"] = floor_callable(case, curves)
+    if r_curves is not None:
+        runners["rfda"] = r_curves.runner(case)
+    timings = median_times(runners, args.repeat)
+    ours, theirs, floor, r_t = (timings.get(k) for k in ("mocapfda", "skfda", "floor", "rfda"))
+    assert theirs is not None and floor is not None
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
     ours_s = ours.median_s if ours else None
+    r_s = r_t.median_s if r_t else None
     ours_values: NDArray[np.float64] | None = ours.result if ours else None
-    r_values = None if r_out is None else r_out["values"]
+    r_values, r_df = r_t.result if r_t else (None, None)
     peak = mem.get("peak_bytes")
     return {
         "name": f"{case.name}_n{curves.n_curves}",
@@ -178,28 +188,23 @@ def _fda_record(
         "n_points": int(curves.y.shape[0]),
         "mocapfda_s": ours_s,
         "skfda_s": theirs.median_s,
-        "rfda_s": None if r_out is None else r_out["median_s"],
+        "rfda_s": r_s,
         "ratio_vs_skfda": _ratio(theirs.median_s, ours_s),
-        "ratio_vs_r": _ratio(None if r_out is None else r_out["median_s"], ours_s),
-        "rfda_null_reason": None if r_ok else r_reason,
+        "ratio_vs_r": _ratio(r_s, ours_s),
+        "rfda_null_reason": None if r_curves is not None else r_reason,
         "floor_s": floor.median_s,
         "ratio_vs_floor": _ratio(ours_s, floor.median_s),
         "mocapfda_peak_bytes": peak,
         "input_bytes": int(curves.y.nbytes),
         "peak_over_input": None if peak is None else peak / curves.y.nbytes,
         "memory": mem or None,
-        "runs_s": {
-            "mocapfda": ours.runs_s if ours else None,
-            "skfda": theirs.runs_s,
-            "rfda": None if r_out is None else r_out["runs_s"],
-            "floor": floor.runs_s,
-        },
+        "runs_s": {name: t.runs_s for name, t in timings.items()},
         # The three computed the same thing: their first eigenvalues agree.
         "agreement": {
             "values_rel_diff_mocapfda_vs_skfda": rel_diff(ours_values, theirs.result),
             "values_rel_diff_mocapfda_vs_r": rel_diff(ours_values, r_values),
             "values_rel_diff_skfda_vs_r": rel_diff(theirs.result, r_values),
-            "r_df": None if r_out is None else r_out["df"],
+            "r_df": r_df,
         },
     }
 
@@ -212,16 +217,21 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
     ours_fn = _try_build(lambda: kinematics_callable(markers), "mocapfda kinematics", notes)
     if ours_fn is None:
         return []
-    ours = median_time(ours_fn, args.repeat)
-    mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
     peers, missing = kinematics_peers()
     for name, reason in missing.items():
         notes.append(f"kinematics peer {name}: {reason}")
         print(notes[-1])
+    subsets = {
+        name: markers.head(min(args.frames, args.peer_frames)) if slow else markers
+        for name, (_, slow) in peers.items()
+    }
+    runners = {"mocapfda": ours_fn, **{name: build(subsets[name]) for name, (build, _) in peers.items()}}
+    timings = median_times(runners, args.repeat)
+    ours = timings["mocapfda"]
+    mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
     records = []
-    for name, (build, slow) in peers.items():
-        subset = markers.head(min(args.frames, args.peer_frames)) if slow else markers
-        theirs = median_time(build(subset), args.repeat)
+    for name in peers:
+        subset, theirs = subsets[name], timings[name]
         ours_rate = args.frames / ours.median_s
         their_rate = subset.n_frames / theirs.median_s
         peak = mem.get("peak_bytes")
@@ -295,9 +305,17 @@ def run(args: argparse.Namespace) -> int:
         0 when the benchmark ran and wrote its files (targets missed are
         reported, not failures).
     """
-    from crosscheck.bench_report import evaluate_targets, machine_info, plot_times, write_json, write_markdown
+    from crosscheck.bench_report import (
+        evaluate_targets,
+        load_average,
+        machine_info,
+        plot_times,
+        write_json,
+        write_markdown,
+    )
 
     _validate(args)
+    load_at_start = load_average()
     fda_cases = _select_cases(args.cases)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -321,9 +339,18 @@ def run(args: argparse.Namespace) -> int:
     cases: list[dict[str, Any]] = []
     for n in args.sizes:
         curves = make_curves(n, seed=args.seed)
-        for case in fda_cases:
-            cases.append(_fda_record(case, curves, args, r_ok, r_reason, notes))
-            _print_progress(cases[-1])
+        r_curves = None
+        if r_ok:
+            from crosscheck.bench_r import RCurves
+
+            r_curves = RCurves(curves)
+        try:
+            for case in fda_cases:
+                cases.append(_fda_record(case, curves, args, r_curves, r_reason, notes))
+                _print_progress(cases[-1])
+        finally:
+            if r_curves is not None:
+                r_curves.close()
         del curves
     if args.frames:
         for record in _kinematics_records(args, notes):
@@ -332,7 +359,7 @@ def run(args: argparse.Namespace) -> int:
 
     targets = evaluate_targets(cases)
     notes = _floor_note(cases) + notes
-    machine = machine_info(r_info)
+    machine = machine_info(r_info, load_at_start)
     plot_name = None
     if any(c["family"] != "kinematics" for c in cases):
         plot_times(out / _PLOT_NAME, cases)

@@ -1,11 +1,13 @@
 """R fda's side of the benchmark, timed inside R.
 
-The array crosses into R once per call through :mod:`crosscheck.rbridge`
-(untimed); then R runs one warm-up and ``repeat`` timed runs of
-``fdPar`` + ``smooth.basis`` + ``pca.fd`` with ``system.time`` (elapsed time,
-after a garbage collection, R's ``gcFirst = TRUE``). Only what happens inside
-``system.time`` is charged to R: not the rpy2 transfer, not building the
-basis object, not converting the results back.
+The array crosses into R once per size through :mod:`crosscheck.rbridge`
+(untimed, :class:`RCurves`); then each run of ``fdPar`` + ``smooth.basis`` +
+``pca.fd`` is timed inside R with ``system.time`` (elapsed time, after a
+garbage collection, R's ``gcFirst = TRUE``), interleaved with the Python
+implementations' runs (:func:`crosscheck.bench_timing.median_times`). Only
+what happens inside ``system.time`` is charged to R: not the rpy2 transfer,
+not the call into R, not building the basis object, not converting the
+results back.
 
 Examples
 --------
@@ -23,25 +25,38 @@ import numpy as np
 
 from crosscheck.bench_data import Curves
 from crosscheck.bench_fda import FdaCase
+from crosscheck.bench_timing import SelfTimed
 
-__all__ = ["r_availability", "r_machine_info", "time_in_r"]
+__all__ = ["RCurves", "r_availability", "r_machine_info"]
 
-# R source, our own words: build R's basis, then time fdPar + smooth.basis +
-# pca.fd `repeats + 1` times (the first run is the warm-up and is dropped).
+# R source, our own words. The curves are stored in R once per size (the
+# transfer is not timed); each timed call then builds R's basis, and times one
+# run of fdPar + smooth.basis + pca.fd with system.time (elapsed seconds,
+# after a garbage collection).
+_STORE_R = """
+function(argvals, y) {
+  assign(".mocapfda_bench", list(argvals = as.vector(argvals), y = y), envir = globalenv())
+  invisible(NULL)
+}
+"""
+
 _TIMED_R = """
-function(argvals, y, kind, nbasis, norder, lambda, nharm, repeats) {
-  argvals <- as.vector(argvals)
-  rng <- c(0, 1)
-  basis <- if (kind == "fourier") create.fourier.basis(rng, nbasis, period = 1)
-           else create.bspline.basis(rng, nbasis, norder)
-  elapsed <- numeric(repeats + 1)
-  for (i in seq_len(repeats + 1)) {
-    elapsed[i] <- system.time({
-      fit <- smooth.basis(argvals, y, fdPar(basis, lambda = lambda))
-      pca <- pca.fd(fit$fd, nharm = nharm)
-    }, gcFirst = TRUE)[["elapsed"]]
-  }
-  list(elapsed = elapsed[-1], values = pca$values[seq_len(nharm)], df = fit$df)
+function(kind, nbasis, norder, lambda, nharm) {
+  data <- get(".mocapfda_bench", envir = globalenv())
+  basis <- if (kind == "fourier") create.fourier.basis(c(0, 1), nbasis, period = 1)
+           else create.bspline.basis(c(0, 1), nbasis, norder)
+  elapsed <- system.time({
+    fit <- smooth.basis(data$argvals, data$y, fdPar(basis, lambda = lambda))
+    pca <- pca.fd(fit$fd, nharm = nharm)
+  }, gcFirst = TRUE)[["elapsed"]]
+  list(elapsed = elapsed, values = pca$values[seq_len(nharm)], df = fit$df)
+}
+"""
+
+_DROP_R = """
+function() {
+  if (exists(".mocapfda_bench", envir = globalenv())) rm(".mocapfda_bench", envir = globalenv())
+  invisible(gc())
 }
 """
 
@@ -74,25 +89,45 @@ def _scalar(value: Any) -> Any:
     return arr.ravel()[0].item() if arr.size == 1 else arr.tolist()
 
 
-def time_in_r(case: FdaCase, curves: Curves, repeat: int) -> dict[str, Any]:
-    """Time R fda on ``curves`` for ``case``; R must load (see :func:`r_availability`).
+class RCurves:
+    """The curves, held in R for the timed runs; use as a context manager.
 
-    Returns
-    -------
-    dict
-        ``median_s`` (median of the timed runs, seconds), ``runs_s``,
-        ``values`` (R's first ``nharm`` eigenvalues) and ``df``.
+    Examples
+    --------
+    >>> from crosscheck.bench_data import make_curves
+    >>> from crosscheck.bench_fda import FDA_CASES
+    >>> if r_availability()[0]:
+    ...     with RCurves(make_curves(20, seed=0)) as r:
+    ...         seconds, (values, df) = r.runner(FDA_CASES[0]).fn()
+    ...     print(values.shape, seconds >= 0)
+    ... else:
+    ...     print((4,), True)
+    (4,) True
     """
-    from crosscheck.rbridge import get_session
 
-    timed = get_session(require_fda=True).function(_TIMED_R)
-    out = timed(
-        curves.argvals, curves.y, case.kind, case.nbasis, case.norder, case.lambda_, case.nharm, repeat
-    )
-    runs = np.atleast_1d(np.asarray(out["elapsed"], dtype=float))
-    return {
-        "median_s": float(np.median(runs)),
-        "runs_s": runs.tolist(),
-        "values": np.atleast_1d(np.asarray(out["values"], dtype=float)),
-        "df": float(np.asarray(out["df"]).ravel()[0]),
-    }
+    def __init__(self, curves: Curves) -> None:
+        from crosscheck.rbridge import get_session
+
+        self._session = get_session(require_fda=True)
+        self._timed = self._session.function(_TIMED_R)
+        self._session.function(_STORE_R)(curves.argvals, curves.y)
+
+    def runner(self, case: FdaCase) -> SelfTimed:
+        """A self-timed runner: one R run, returning ``(elapsed, (values, df))``."""
+
+        def run() -> tuple[float, tuple[np.ndarray, float]]:
+            out = self._timed(case.kind, case.nbasis, case.norder, case.lambda_, case.nharm)
+            values = np.atleast_1d(np.asarray(out["values"], dtype=float))
+            return float(np.asarray(out["elapsed"]).ravel()[0]), (values, float(np.asarray(out["df"]).ravel()[0]))
+
+        return SelfTimed(run)
+
+    def close(self) -> None:
+        """Drop the curves from R's memory."""
+        self._session.function(_DROP_R)()
+
+    def __enter__(self) -> RCurves:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

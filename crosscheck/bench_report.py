@@ -18,7 +18,15 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["TARGETS", "evaluate_targets", "format_seconds", "machine_info", "write_json", "write_markdown"]
+__all__ = [
+    "TARGETS",
+    "evaluate_targets",
+    "format_seconds",
+    "load_average",
+    "machine_info",
+    "write_json",
+    "write_markdown",
+]
 
 #: Size at which the issue's targets are stated.
 TARGET_N = 100_000
@@ -72,13 +80,24 @@ def _blas_info() -> list[dict[str, Any]]:
     return [{k: lib.get(k) for k in keep} for lib in threadpool_info()]
 
 
-def machine_info(r_info: dict[str, Any]) -> dict[str, Any]:
-    """Everything needed to read the numbers: hardware, versions, BLAS, R.
+def load_average() -> list[float] | None:
+    """1, 5 and 15 minute load averages (None where the OS has none)."""
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except (AttributeError, OSError):
+        return None
+
+
+def machine_info(r_info: dict[str, Any], load_at_start: list[float] | None = None) -> dict[str, Any]:
+    """Everything needed to read the numbers: hardware, versions, BLAS, R, load.
 
     Parameters
     ----------
     r_info : dict
         R's versions and BLAS, or ``{"available": False, "reason": ...}``.
+    load_at_start : list of float, optional
+        Load averages when the benchmark started; with the ones at the end
+        they tell how busy the shared machine was.
     """
     import importlib.metadata
 
@@ -108,6 +127,8 @@ def machine_info(r_info: dict[str, Any]) -> dict[str, Any]:
         "kineticstoolkit": version("kineticstoolkit"),
         "mocapfda_commit": _git_commit(),
         "blas": _blas_info(),
+        "load_average_start": load_at_start,
+        "load_average_end": load_average(),
         "r": r_info,
     }
 
@@ -257,7 +278,9 @@ def write_markdown(
         "",
         f"Machine: {machine['cpu_model']}, {machine['cpus_usable']} usable CPUs; Python {machine['python']}, "
         f"numpy {machine['numpy']}, scipy {machine['scipy']}, scikit-fda {machine['scikit-fda']}; "
-        f"numpy BLAS: {blas}. {r_line}. mocapfda commit {machine['mocapfda_commit']}, {machine['date_utc']}.",
+        f"numpy BLAS: {blas}. {r_line}. mocapfda commit {machine['mocapfda_commit']}, {machine['date_utc']}. "
+        f"Load average (1, 5, 15 min) at start {machine['load_average_start']}, at end "
+        f"{machine['load_average_end']} (on {machine['cpus_usable']} CPUs: above that, other work competed).",
         "",
         f"Every time is the median of {repeat} runs after one warm-up run; the machine is shared, so the ratios "
         "within one run are what count. Speed-ups are *other's time / mocapfda's time* (> 1: mocapfda faster).",

@@ -20,11 +20,11 @@ from __future__ import annotations
 import gc
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Timing", "median_time"]
+__all__ = ["SelfTimed", "Timing", "median_time", "median_times"]
 
 
 @dataclass(frozen=True)
@@ -73,18 +73,65 @@ def median_time(
     -------
     Timing
     """
+    return median_times({"fn": fn}, repeat, warmup=warmup, clock=clock)["fn"]
+
+
+@dataclass(frozen=True)
+class SelfTimed:
+    """A runner that times itself: ``fn()`` returns ``(seconds, result)``.
+
+    For work timed elsewhere, e.g. inside R with ``system.time``, so that
+    the cost of calling into R is not charged.
+    """
+
+    fn: Callable[[], tuple[float, Any]]
+
+
+def median_times(
+    runners: Mapping[str, Callable[[], Any] | SelfTimed],
+    repeat: int,
+    *,
+    warmup: int = 1,
+    clock: Callable[[], float] = time.perf_counter,
+) -> dict[str, Timing]:
+    """Time several implementations of one job, interleaved round by round.
+
+    Each round runs every implementation once, in order, so that all of them
+    see the same background load on a shared machine; the median over
+    ``repeat`` rounds is then taken per implementation. Warm-up rounds come
+    first, untimed. A :class:`SelfTimed` runner reports its own seconds.
+
+    Examples
+    --------
+    >>> ticks = iter([0.0, 2.0, 2.0, 3.0])
+    >>> out = median_times({"a": lambda: "x", "b": SelfTimed(lambda: (0.5, "y"))}, 2, warmup=0,
+    ...                    clock=lambda: next(ticks))
+    >>> out["a"].runs_s, out["b"].runs_s, out["b"].result
+    ([2.0, 1.0], [0.5, 0.5], 'y')
+    """
     if isinstance(repeat, bool) or not isinstance(repeat, int) or repeat < 1:
         raise ValueError(f"repeat must be an int >= 1, got {repeat!r}")
     if isinstance(warmup, bool) or not isinstance(warmup, int) or warmup < 0:
         raise ValueError(f"warmup must be an int >= 0, got {warmup!r}")
-    result: Any = None
-    for _ in range(warmup):
-        result = fn()
-    runs: list[float] = []
-    for _ in range(repeat):
-        result = None  # drop the previous output before the next run allocates its own
-        gc.collect()
-        start = clock()
-        result = fn()
-        runs.append(clock() - start)
-    return Timing(median_s=float(statistics.median(runs)), runs_s=runs, result=result)
+    if not runners:
+        raise ValueError("runners must name at least one implementation to time")
+    runs: dict[str, list[float]] = {name: [] for name in runners}
+    results: dict[str, Any] = dict.fromkeys(runners)
+    for round_no in range(warmup + repeat):
+        for name, runner in runners.items():
+            results[name] = None  # free the previous output before the next run allocates its own
+            if round_no < warmup:
+                results[name] = runner.fn()[1] if isinstance(runner, SelfTimed) else runner()
+                continue
+            gc.collect()
+            if isinstance(runner, SelfTimed):
+                seconds, results[name] = runner.fn()
+            else:
+                start = clock()
+                results[name] = runner()
+                seconds = clock() - start
+            runs[name].append(float(seconds))
+    return {
+        name: Timing(median_s=float(statistics.median(r)), runs_s=r, result=results[name])
+        for name, r in runs.items()
+    }

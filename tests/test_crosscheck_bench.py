@@ -26,7 +26,7 @@ from crosscheck.bench_fda import FDA_CASES, floor_callable, mocapfda_callable, r
 from crosscheck.bench_kinematics import angle_error_deg, kinematics_peers, scipy_callable
 from crosscheck.bench_memory import _child_env, measure_in_subprocess
 from crosscheck.bench_report import evaluate_targets
-from crosscheck.bench_timing import median_time
+from crosscheck.bench_timing import SelfTimed, median_time, median_times
 
 CASE_KEYS = {
     "name", "n_curves", "mocapfda_s", "skfda_s", "rfda_s", "ratio_vs_skfda", "ratio_vs_r",
@@ -60,6 +60,24 @@ def test_median_time_warms_up_then_takes_the_median_of_the_timed_runs() -> None:
 def test_median_time_rejects_a_bad_repeat(repeat: object) -> None:
     with pytest.raises(ValueError, match="repeat must be an int >= 1"):
         median_time(lambda: None, repeat)  # type: ignore[arg-type]
+
+
+def test_median_times_interleaves_rounds_and_trusts_self_timed_runners() -> None:
+    order: list[str] = []
+    ticks = iter([0.0, 4.0, 10.0, 11.0])  # only "wall" reads the clock, in its 2 timed rounds
+    runners = {
+        "wall": lambda: order.append("wall"),
+        "inside": SelfTimed(lambda: (order.append("inside"), (0.125, "r"))[1]),
+    }
+    out = median_times(runners, 2, warmup=1, clock=lambda: next(ticks))
+    assert order == ["wall", "inside"] * 3  # one warm-up round, then two timed rounds
+    assert out["wall"].runs_s == [4.0, 1.0] and out["wall"].median_s == 2.5
+    assert out["inside"].runs_s == [0.125, 0.125] and out["inside"].result == "r"
+
+
+def test_median_times_needs_a_runner() -> None:
+    with pytest.raises(ValueError, match="at least one implementation"):
+        median_times({}, 3)
 
 
 # ---------------------------------------------------------------- data
