@@ -541,7 +541,9 @@ def _r_seq_by(start: float, stop: float, by: float) -> NDArray:
     if abs(span) / max(abs(stop), abs(start)) < 100 * np.finfo(float).eps:
         return np.array([start])
     n = int(span / by + 1e-10)
-    return np.minimum(start + np.arange(n + 1) * by, stop)
+    x = start + np.arange(n + 1) * by
+    # a negative step happens when R's knot splits run backwards (see r_inprod)
+    return np.minimum(x, stop) if by > 0 else np.maximum(x, stop)
 
 
 def _crossprod_fd(
