@@ -30,8 +30,9 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["SegmentFrames", "segment_frames"]
 
-#: Frames processed per block by the component-wise kernels.  16 Ki frames keep
-#: the ~20 scratch vectors (8 bytes each) within a typical 2-4 MiB L2/L3 slice.
+#: Frames processed per block by the component-wise kernels: 16 Ki frames keep a
+#: block's inputs, outputs and scratch (~20 vectors of 128 KiB) in L2/L3 cache
+#: while making numpy's per-call overhead (~1 us) negligible.
 CHUNK = 16384
 
 _POOL: tuple[tuple[int, int], ThreadPoolExecutor] | None = None  # ((pid, threads), pool)
@@ -72,6 +73,8 @@ def for_each_block(n: int, work: Callable[[int, int], None]) -> None:
         # New pool when the thread setting changes, and in a forked child
         # (multiprocessing workers): the parent's pool threads do not exist
         # there, and submitting to that pool would hang.
+        if _POOL is not None and _POOL[0][0] == key[0]:
+            _POOL[1].shutdown(wait=False)  # same process, other size: release its idle threads
         _POOL = (key, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda"))
     for _ in _POOL[1].map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
         pass
