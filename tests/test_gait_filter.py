@@ -122,3 +122,24 @@ def test_run_gait_on_given_curves_and_bad_arguments(structured):
     one = _curves(curves.sessions[:, :1], curves.truth_markers)
     with pytest.raises(ValueError, match="at least 2 sessions"):
         run_gait(curves=one)
+
+
+def test_removing_the_dominant_mode_leaves_truth_plus_the_small_mode(structured):
+    curves, big_part = structured
+    out = filter_sessions(curves, n_components=1, n_basis=11, remove_dominant=True)
+    small_part = curves.sessions - curves.truth_markers[:, None] - big_part
+    np.testing.assert_allclose(out, curves.truth_markers[:, None] + small_part, atol=1e-8)
+
+
+def test_sweep_rows_agree_with_single_runs(structured):
+    from mocapfda.experiments.gait import sweep
+
+    curves, _ = structured
+    rows = sweep(curves, components=(1,), centring=(True,), remove=(False, True), n_basis=11)
+    assert [(r["n_components"], r["centerfns"], r["remove_dominant"]) for r in rows] == [(1, True, False), (1, True, True)]
+    for r in rows:
+        single = run_gait(curves=curves, n_components=1, n_basis=11, remove_dominant=r["remove_dominant"])
+        assert r["mean_reduction_pct"] == pytest.approx(single.mean_reduction_pct, rel=1e-12)
+        assert r["truth_rmse_after_deg"] == pytest.approx(np.mean([x.truth_rmse_after_deg for x in single.rows]))
+    # keeping the big mode leaves its variance; removing it leaves the small one's
+    assert rows[0]["mean_reduction_pct"] < 10 < 90 < rows[1]["mean_reduction_pct"]

@@ -26,6 +26,21 @@ basis, keeping the L dominant modes -> per variable, averaged over subjects:
 The paper reports a mean reduction of 95.76 % (least 88.15 % for pelvis Y,
 most 99.59 % for knee Y).
 
+What the filter can and cannot do here (measured with the defaults, seed 0):
+a marker moved on a rigid segment turns that segment's measured frame by a
+constant rotation for the whole session.  Joint angles then gain a constant
+offset (about 99 % of the between-session variance of pelvis, hip and ankle
+angles is a per-session constant) plus crosstalk proportional to the other
+angles (e.g. knee flexion leaking into knee_x when the thigh wand is off).
+These placement effects *are* the dominant between-session modes, so keeping
+the L dominant modes keeps them: centred, L = 1 removes only ~5 % of the
+between-session variance and moves sessions ~4 % closer to the truth;
+uncentred L = 1 removes ~33 % (it folds offsets into the common shape) but
+moves some variables away from the truth.  Removing the dominant mode instead
+(``remove_dominant=True``, not the paper's method) removes ~95 % and halves
+the error against the truth; no filter that only pulls sessions together can
+remove the error common to all sessions (``truth_rmse_session_mean_deg``).
+
 Examples
 --------
 >>> res = run_gait(n_subjects=1, n_sessions=4, n_trials=1, seed=0)
@@ -137,12 +152,23 @@ def filter_sessions(
     n_components: int = 1,
     centerfns: bool = True,
     n_basis: int = DEFAULT_N_BASIS,
+    remove_dominant: bool = False,
 ) -> NDArray[np.float64]:
     """The f-PCA filter per subject and per variable over the sessions.
 
     Each (subject, variable) lot of ``n_sessions`` curves becomes an
     ``FDataGrid`` on the stride (0-100 %) and is filtered by
     ``FPCAFilter(n_components, centerfns=centerfns, basis=FourierBasis((0, 100), n_basis))``.
+
+    Parameters
+    ----------
+    remove_dominant : bool
+        False (the paper's filter): keep the L dominant modes.  True: the
+        complement, ``x - (filtered - mean over sessions of filtered)``, which
+        removes the between-session deviations the L dominant modes carry and
+        keeps the rest.  Not the paper's method; offered because in this
+        simulation the dominant modes *are* the placement error (see the
+        module docstring).
 
     Returns
     -------
@@ -158,6 +184,8 @@ def filter_sessions(
             grid = FDataGrid(curves.sessions[i, :, :, v], grid_points=argvals)
             filt = FPCAFilter(n_components, centerfns=centerfns, basis=basis)
             out[i, :, :, v] = filt.fit_transform(grid).data_matrix[..., 0]
+    if remove_dominant:
+        out = curves.sessions - (out - out.mean(axis=1, keepdims=True))
     return out
 
 
@@ -203,6 +231,7 @@ def run_gait(
     n_basis: int = DEFAULT_N_BASIS,
     normalisation: str = "linear",
     noise_mm: float | None = None,
+    remove_dominant: bool = False,
     curves: GaitSessionCurves | None = None,
     progress: bool = False,
 ) -> GaitResult:
@@ -218,6 +247,9 @@ def run_gait(
         Centred f-PCA (default, R's ``pca.fd``) or uncentred (the paper's eq. 11).
     n_basis : int
         Odd number of Fourier functions for the session curves.
+    remove_dominant : bool
+        Remove the L dominant modes instead of keeping them (not the paper's
+        filter; see :func:`filter_sessions`).
     curves : GaitSessionCurves, optional
         Reuse simulated curves (then the simulation arguments are ignored).
     progress : bool
@@ -232,10 +264,19 @@ def run_gait(
         raise ValueError(f"need at least 2 sessions per subject to filter and compare them, got {curves.n_sessions}")
     if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)) or n_components < 1:
         raise ValueError(f"n_components must be a positive int, got {n_components!r}")
-    filtered = filter_sessions(curves, n_components=int(n_components), centerfns=centerfns, n_basis=n_basis)
+    filtered = filter_sessions(
+        curves, n_components=int(n_components), centerfns=centerfns, n_basis=n_basis, remove_dominant=remove_dominant
+    )
     rows, mean_red = evaluate(curves, filtered)
     settings = dict(curves.settings)
-    settings.update({"n_components": int(n_components), "centerfns": bool(centerfns), "n_basis": int(n_basis)})
+    settings.update(
+        {
+            "n_components": int(n_components),
+            "centerfns": bool(centerfns),
+            "n_basis": int(n_basis),
+            "remove_dominant": bool(remove_dominant),
+        }
+    )
     return GaitResult(rows, mean_red, curves, filtered, settings)
 
 
@@ -244,31 +285,38 @@ def sweep(
     components: tuple[int, ...] = (1, 2, 3),
     centring: tuple[bool, ...] = (True, False),
     n_basis: int = DEFAULT_N_BASIS,
+    remove: tuple[bool, ...] = (False,),
 ) -> list[dict[str, Any]]:
-    """Mean reduction and truth RMSE (over variables) for several L and centrings.
+    """Mean reduction and truth RMSE (over variables) for several L, centrings and keep/remove.
 
     Returns
     -------
     list of dict
-        Keys ``n_components``, ``centerfns``, ``mean_reduction_pct``,
+        Keys ``n_components``, ``centerfns``, ``remove_dominant``, ``mean_reduction_pct``,
         ``truth_rmse_before_deg``, ``truth_rmse_after_deg`` (means over the 15
         variables), ``n_closer_to_truth`` (variables whose truth RMSE fell).
     """
     out = []
-    for centred in centring:
-        for n_comp in components:
-            filtered = filter_sessions(curves, n_components=n_comp, centerfns=centred, n_basis=n_basis)
-            rows, mean_red = evaluate(curves, filtered)
-            out.append(
-                {
-                    "n_components": n_comp,
-                    "centerfns": centred,
-                    "mean_reduction_pct": mean_red,
-                    "truth_rmse_before_deg": float(np.mean([r.truth_rmse_before_deg for r in rows])),
-                    "truth_rmse_after_deg": float(np.mean([r.truth_rmse_after_deg for r in rows])),
-                    "n_closer_to_truth": int(sum(r.truth_rmse_after_deg < r.truth_rmse_before_deg for r in rows)),
-                }
-            )
+    for rem in remove:
+        for centred in centring:
+            for n_comp in components:
+                filtered = filter_sessions(
+                    curves, n_components=n_comp, centerfns=centred, n_basis=n_basis, remove_dominant=rem
+                )
+                rows, mean_red = evaluate(curves, filtered)
+                out.append(
+                    {
+                        "n_components": n_comp,
+                        "centerfns": centred,
+                        "remove_dominant": rem,
+                        "mean_reduction_pct": mean_red,
+                        "truth_rmse_before_deg": float(np.mean([r.truth_rmse_before_deg for r in rows])),
+                        "truth_rmse_after_deg": float(np.mean([r.truth_rmse_after_deg for r in rows])),
+                        "n_closer_to_truth": int(
+                            sum(r.truth_rmse_after_deg < r.truth_rmse_before_deg for r in rows)
+                        ),
+                    }
+                )
     return out
 
 
@@ -297,7 +345,8 @@ def format_table_gait(result: GaitResult) -> str:
     title = (
         f"Gait: {s['n_subjects']} subjects x {s['n_sessions']} sessions x {s['n_trials']} trials, "
         f"placement error within {s['radius_cm']:g} cm, L = {s['n_components']}, "
-        f"{'centred' if s['centerfns'] else 'uncentred'} f-PCA, {s['normalisation']} time normalisation\n"
+        f"{'centred' if s['centerfns'] else 'uncentred'} f-PCA, {s['normalisation']} time normalisation"
+        f"{', dominant modes REMOVED (not the paper)' if s.get('remove_dominant') else ''}\n"
         "between-session variance in deg^2 (mean over the stride), RMSE in deg against unperturbed-marker truth\n"
     )
     return title + format_table(headers, body, floatfmt=".2f")
@@ -366,11 +415,15 @@ def plot_bands(result: GaitResult, path: str | Path, *, subject: int = 0) -> Pat
     fig, axes = new_figure(len(JOINTS), len(AXES), panel_size=(3.6, 2.3))
     for v, name in enumerate(c.variables):
         ax = axes[v // 3, v % 3]
-        for data, colour, label in ((c.sessions, "tab:red", "before"), (result.filtered, "tab:blue", "after")):
+        # the "before" mean is drawn wider: centred f-PCA keeps the mean, so the
+        # two means coincide and the narrower "after" line sits on top
+        for data, colour, label, width in (
+            (c.sessions, "tab:red", "before", 2.5), (result.filtered, "tab:blue", "after", 1.0)
+        ):
             d = data[subject, :, :, v]
             m, s = d.mean(axis=0), d.std(axis=0, ddof=1)
             ax.fill_between(c.argvals, m - s, m + s, color=colour, alpha=0.25, lw=0)
-            ax.plot(c.argvals, m, color=colour, lw=1.0, label=f"{label}: mean +- SD")
+            ax.plot(c.argvals, m, color=colour, lw=width, label=f"{label}: mean +- SD")
         ax.plot(c.argvals, c.truth_markers[subject, :, v], "k--", lw=1.0, label="truth")
         ax.set_title(name, fontsize="small")
         if v >= 12:
@@ -407,7 +460,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--uncentred", action="store_true",
         help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
     )
-    parser.add_argument("--sweep", action="store_true", help="also tabulate L = 1, 2, 3 centred and uncentred")
+    parser.add_argument(
+        "--remove-dominant", action="store_true",
+        help="remove the L dominant modes instead of keeping them (NOT the paper's filter; a diagnostic)",
+    )
+    parser.add_argument(
+        "--sweep", action="store_true",
+        help="also tabulate L = 1, 2, 3, centred and uncentred, keeping and removing the dominant modes",
+    )
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
@@ -424,7 +484,7 @@ def run(args: argparse.Namespace) -> int:
         result = run_gait(
             args.subjects, args.sessions, args.trials, args.radius_cm, args.components, args.seed,
             centerfns=not args.uncentred, n_points=args.points, n_basis=args.basis,
-            normalisation=args.normalisation, progress=not args.no_progress,
+            normalisation=args.normalisation, remove_dominant=args.remove_dominant, progress=not args.no_progress,
         )
     except ValueError as err:
         print(f"mocapfda gait: error: {err}", file=sys.stderr)
@@ -432,15 +492,16 @@ def run(args: argparse.Namespace) -> int:
     print(format_table_gait(result))
     extra: dict[str, Any] = {}
     if args.sweep:
-        rows = sweep(result.curves, n_basis=args.basis)
+        rows = sweep(result.curves, n_basis=args.basis, remove=(False, True))
         extra["sweep"] = rows
-        print("\nSweep over the kept modes L and centring (means over the 15 variables):")
+        print("\nSweep over L, centring, and keeping (the paper) or removing the L dominant modes (means over the 15 variables):")
         print(
             format_table(
-                ["L", "centred", "reduction %", "RMSE truth before", "RMSE truth after", "closer to truth"],
+                ["L", "centred", "modes", "reduction %", "RMSE truth before", "RMSE truth after", "closer to truth"],
                 [
-                    [r["n_components"], str(r["centerfns"]), r["mean_reduction_pct"], r["truth_rmse_before_deg"],
-                     r["truth_rmse_after_deg"], f"{r['n_closer_to_truth']}/15"]
+                    [r["n_components"], str(r["centerfns"]), "removed" if r["remove_dominant"] else "kept",
+                     r["mean_reduction_pct"], r["truth_rmse_before_deg"], r["truth_rmse_after_deg"],
+                     f"{r['n_closer_to_truth']}/15"]
                     for r in rows
                 ],
             )
