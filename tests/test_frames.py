@@ -7,7 +7,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
@@ -68,9 +68,9 @@ def test_orthonormal_right_handed(markers: np.ndarray, plane_axis: str) -> None:
     zs, ze, pl = markers
     d = ze - zs
     v = pl - zs
-    # keep only configurations that are clearly non-collinear
-    if np.linalg.norm(d) < 1e-3 or np.linalg.norm(np.cross(_unit(d), v)) < 0.1 * max(np.linalg.norm(v), 1e-3):
-        return
+    # only configurations that are clearly non-collinear (hypothesis draws replacements)
+    assume(np.linalg.norm(d) > 1e-3 and np.linalg.norm(v) > 1e-3)
+    assume(np.linalg.norm(np.cross(_unit(d), v)) > 0.1 * np.linalg.norm(v))
     r = segment_frames(zs, ze, pl, plane_axis=plane_axis).rotation[0]
     np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-12)
     assert np.linalg.det(r) == pytest.approx(1.0, abs=1e-12)
