@@ -286,3 +286,26 @@ def test_dtw_raw_cycles_of_different_length_and_multivariate() -> None:
 def test_dtw_failure_paths(call, exc: type, pattern: str) -> None:
     with pytest.raises(exc, match=pattern):
         call()
+
+
+def test_time_normalise_trailing_dimensions() -> None:
+    # e.g. markers (n_frames, n_markers, 3): every trailing entry is normalised alike
+    rng = np.random.default_rng(2)
+    x = rng.normal(size=(200, 4, 3))
+    events = [3.5, 90.0, 180.25]
+    cycles = time_normalise(x, events, 21)
+    assert cycles.shape == (2, 21, 4, 3)
+    flat = time_normalise(x.reshape(200, 12), events, 21)
+    np.testing.assert_array_equal(cycles.reshape(2, 21, 12), flat)
+    grid = np.linspace(events[1], events[2], 21)
+    np.testing.assert_allclose(cycles[1, :, 2, 1], np.interp(grid, np.arange(200), x[:, 2, 1]), atol=1e-13)
+
+
+def test_events_feed_time_normalise() -> None:
+    # end to end: events of a cosine at its maxima -> cycles that start and end at the maximum
+    t = np.arange(0.0, 10.0, 1.0 / FS)
+    z = np.cos(2 * np.pi * 0.5 * t)
+    cycles = time_normalise(z, find_cycle_events(z, FS), 101)
+    assert cycles.shape == (3, 101)
+    np.testing.assert_allclose(cycles[:, [0, -1]], 1.0, atol=1e-6)
+    np.testing.assert_allclose(cycles[:, 50], -1.0, atol=1e-3)  # the minimum at 50 % of the cycle
