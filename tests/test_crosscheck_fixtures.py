@@ -297,3 +297,21 @@ def test_r_warnings_are_reported_and_still_warned() -> None:
         value, note = parity._with_r_warnings(r_side, 4)
     assert value == 5 and note == "; R warning: Failure to converge."
     assert parity._with_r_warnings(lambda: 1) == (1, "")
+
+
+def test_live_and_record_without_r_exit_2_with_install_help(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from crosscheck import record
+    from crosscheck.rbridge import INSTALL_HELP, RUnavailable
+
+    def no_r(require_fda: bool = True) -> None:
+        raise RUnavailable("R package fda is not installed. " + INSTALL_HELP)
+
+    monkeypatch.setattr(parity, "get_session", no_r)
+    monkeypatch.setattr(record, "get_session", no_r)
+    assert main(["parity", "--mode", "live", "--out", str(tmp_path / "p")]) == 2
+    assert main(["record", "--out", str(tmp_path / "f")]) == 2
+    err = capsys.readouterr().err
+    assert err.count('install.packages("fda")') >= 2 and "rpy2==3.5.17" in err
+    assert not (tmp_path / "f" / "index.json").exists()
