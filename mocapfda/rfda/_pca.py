@@ -128,9 +128,11 @@ def pca_fd(
     mijw = mmatinv.T @ jmat  # (nh, K)
 
     flat = coefs.reshape(nrep, nvar * basis.n_basis)
-    wmat = (flat.T @ flat / nrep).reshape(nvar, basis.n_basis, nvar, basis.n_basis)
-    # Block (i, j) of the stacked matrix is MIJW W_ij MIJW'.
-    cmat = np.einsum("ak,ikjl,bl->iajb", mijw, wmat, mijw).reshape(nvar * nh, nvar * nh)
+    wmat = (flat.T @ flat) / nrep
+    # Block (i, j) of the stacked matrix is MIJW W_ij MIJW': one sandwich with
+    # the block-diagonal kron(I, MIJW).
+    big = np.kron(np.eye(nvar), mijw)
+    cmat = big @ wmat @ big.T
     cmat = (cmat + cmat.T) / 2.0
     eigval, eigvec = np.linalg.eigh(cmat)
     eigval, eigvec = eigval[::-1], eigvec[:, ::-1]
@@ -144,7 +146,8 @@ def pca_fd(
     # Scores: R's inprod(fdobj, harmfd), one variable at a time.
     if mode == "exact":
         jdata = gram(basis, hbasis, 0, 0, mode)  # (K, nh)
-        scores = np.einsum("nvk,kh,mvh->nmv", coefs, jdata, harmcoef)
+        # one (N, K) x (K, nharm) product per variable; the N x K data are not copied
+        scores = np.stack([coefs[:, v, :] @ (jdata @ harmcoef[:, v, :].T) for v in range(nvar)], axis=2)
     else:
         scores = np.stack(
             [cross(basis, hbasis, 0, 0, mode, coefs[:, v, :].T, harmcoef[:, v, :].T) for v in range(nvar)],

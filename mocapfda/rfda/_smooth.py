@@ -189,24 +189,26 @@ class _SmoothSystem:
         return binv, y2cmap, df, float(lam), pen
 
     def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
-        """(coefs (K, ncols), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
+        """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
         binv, y2cmap, df, lam_used, pen = self.solve(lam)
-        # R's order of operations: Dmat = Phi'W y, coef = Bmat^{-1} Dmat. One
-        # pass over y; the K x ncols products after it are cheap.
-        dmat = self.phiw_t @ y2d
-        if not np.all(np.isfinite(dmat)):
+        # R's order of operations: Dmat = Phi'W y, coef = Bmat^{-1} Dmat. The one
+        # pass over y is the K x n by n x ncols product; everything after it
+        # works on ncols x K arrays (C order: fast small products, and the
+        # layout FDataBasis stores).
+        dmat_t = np.ascontiguousarray((self.phiw_t @ y2d).T)
+        if not np.all(np.isfinite(dmat_t)):
             raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
-        coefs = binv @ dmat
-        d_unw = dmat if self.w is None else self.phi.T @ y2d
-        sse = _sse(y2d, self.phi, coefs, d_unw, self.phi.T @ self.phi)
-        return coefs, sse, df, lam_used, y2cmap, pen
+        coefs_t = dmat_t @ binv  # binv is symmetric
+        d_unw_t = dmat_t if self.w is None else np.ascontiguousarray((self.phi.T @ y2d).T)
+        sse = _sse(y2d, self.phi, coefs_t, d_unw_t, self.phi.T @ self.phi)
+        return coefs_t, sse, df, lam_used, y2cmap, pen
 
 
 def _sse(
     y2d: NDArray[np.float64],
     phi: NDArray[np.float64],
-    coefs: NDArray[np.float64],
-    phity: NDArray[np.float64],
+    coefs_t: NDArray[np.float64],
+    phity_t: NDArray[np.float64],
     phiphi: NDArray[np.float64],
 ) -> NDArray[np.float64]:
     """Per-column ``||y - Phi c||^2`` without forming all fitted values.
@@ -217,20 +219,20 @@ def _sse(
     explicit residuals, block by block.
     """
     yy = np.einsum("ij,ij->j", y2d, y2d)
-    sse = yy - np.einsum("ij,ij->j", coefs, 2.0 * phity - phiphi @ coefs)
+    sse = yy - np.einsum("ij,ij->i", coefs_t, 2.0 * phity_t - coefs_t @ phiphi)
     bad = np.flatnonzero(sse < _CANCEL * yy)
     for start in range(0, bad.size, _BLOCK):
         cols = bad[start : start + _BLOCK]
-        resid = y2d[:, cols] - phi @ coefs[:, cols]
+        resid = y2d[:, cols] - phi @ coefs_t[cols].T
         sse[cols] = np.einsum("ij,ij->j", resid, resid)
     return sse
 
 
-def _assemble(basis: Basis, coefs: NDArray[np.float64], shape: tuple[int, ...], order: str) -> FDataBasis:
-    k = coefs.shape[0]
+def _assemble(basis: Basis, coefs_t: NDArray[np.float64], shape: tuple[int, ...], order: str) -> FDataBasis:
     if len(shape) <= 2:
-        return FDataBasis(basis, coefs.T)
-    return fd_from_r(basis, coefs.reshape((k,) + shape[1:], order=order))
+        return FDataBasis(basis, coefs_t)
+    k = coefs_t.shape[1]
+    return fd_from_r(basis, coefs_t.T.reshape((k,) + shape[1:], order=order))
 
 
 def smooth_basis(
@@ -289,7 +291,7 @@ def smooth_basis(
     t = _check_argvals(argvals, par.basis)
     y2d, shape, order = _check_y(y, t.size)
     system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode)
-    coefs, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
+    coefs_t, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
     n = t.size
     gcv = None
     if df < n:
@@ -297,7 +299,7 @@ def smooth_basis(
         if len(shape) == 3:
             gcv = gcv.reshape(shape[1:], order=order)
     return SmoothBasisResult(
-        fd=_assemble(par.basis, coefs, shape, order),
+        fd=_assemble(par.basis, coefs_t, shape, order),
         df=df,
         gcv=gcv,
         sse=float(sse_cols.sum()),
