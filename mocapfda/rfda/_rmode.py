@@ -88,7 +88,10 @@ What R does in each case
       moved 1e-10 inwards.  The subset of those split points is taken with
       ``knotmult > rng[1] && knotmult < rng[2]``: on R 4.2.2 ``&&`` only looks at
       the first split point (with a warning), so either all or none are used
-      (R >= 4.3 stops with an error there).  Reproduced as on 4.2.2.
+      -- even split points outside ``rng``, so that a piece can run backwards
+      (e.g. splits 0.4, 0.6 with ``rng = c(0.3, 0.5)`` integrate 0.3..0.4,
+      0.4..0.6 and 0.6..0.5).  R >= 4.3 stops with an error there.
+      Reproduced as on 4.2.2.
     * ``fdobj2=NULL`` means the constant function: for a Fourier ``fdobj1`` R
       uses ``create.fourier.basis(range, 1)`` whose only function is
       ``1/sqrt(width)``, so ``inprod(fd)`` is the integral divided by
@@ -147,10 +150,15 @@ Worst relative difference ``max|ours - R| / max|R|`` of this module vs R:
   weight *functions* in the operator, ``fdobj2=NULL``: **0 (bit-identical)
   to 5e-16**.
 * ``eval.penalty``: Fourier closed form and numerical branches 0 to 1e-16;
-  B-spline exact polynomial branch (D0, D1, D2, orders 3-6, random breaks)
-  2e-16 to 7e-15 (our Taylor-coefficient formulation rounds differently from
-  R's ``ppBspline``); B-spline numerical branches 1e-16 to 3e-16; monomial,
+  B-spline exact polynomial branch 2e-16 to 7e-15 for orders <= 4 and up to
+  3e-13 for orders 5-6 with random breaks (our Taylor-coefficient
+  formulation and R's ``ppBspline`` both carry ~1e-13 rounding there, against
+  Gauss-Legendre); B-spline numerical branches 1e-16 to 6e-16; monomial,
   constant, no-interior-knot B-spline 0.
+* A random sweep of 288 comparisons (Fourier 3-31 functions, periods
+  != width, B-spline orders 1-6 with random and repeated breaks, D0-D2,
+  harmonic acceleration, ``w0 + D``, fd cross products with ``rng``
+  sub-ranges): worst 1.5e-13 (B-spline exact penalty), all ``inprod`` <= 9e-16.
 * ``eval.basis``: Fourier identical (0); B-spline values and derivatives
   2e-16 to 4e-16 (scipy's de Boor vs R's ``splines`` C code).
 * End to end through :mod:`mocapfda.rfda` with ``inprod="r"`` (39 curves x 20
