@@ -227,3 +227,12 @@ def test_build_model_marker_set():
     for c in m.calibration:
         np.testing.assert_allclose(c @ c.T, np.eye(3), atol=1e-12)
         assert np.isclose(np.linalg.det(c), 1.0)
+
+
+def test_other_sequences_decompose_like_scipy(trials):
+    # a clinical flexion-first order: intrinsic "yxz" is scipy's "YXZ"
+    rot = trials.rotations[:1]
+    ours = trials.model.angles_from_rotations(rot, sequence="yxz")[0]
+    hip_rel = np.einsum("fji,fjk->fik", rot[0, :, 0], rot[0, :, 1])  # R_pelvis^T R_thigh
+    expected = Rotation.from_matrix(hip_rel).as_euler("YXZ", degrees=True)
+    np.testing.assert_allclose(ours[:, 3:6], expected, atol=1e-9)
