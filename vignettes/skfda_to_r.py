@@ -295,8 +295,10 @@ plt.show()
 # above to rounding), so there the grid path differs from `pca_fd` only by the basis-fit residual.
 #
 # ## 7. GCV: scikit-fda's scorer against R's
-# R's `smooth.basis` reports, per curve, `GCV_i = (SSE_i / n) / ((n − df)/n)²` and `lambda2gcv` sums
-# them over curves. scikit-fda's `LinearSmootherGeneralizedCVScorer` (0.10.1) returns minus
+# R's `smooth.basis` reports, per curve, `GCV_i = (SSE_i / n) / ((n − df)/n)²`; R's `lambda2gcv`
+# returns that vector, and `mocapfda.rfda.lambda2gcv` returns its sum over curves (one number per
+# lambda, what a search minimises; in R, `sum(lambda2gcv(...))`). scikit-fda's
+# `LinearSmootherGeneralizedCVScorer` (0.10.1) returns minus
 #
 # `mean over curves and points of ((y − ŷ) / (1 − h_mm))²  ×  (1 − tr(H)/n)⁻²`,
 #
@@ -317,7 +319,7 @@ print(f"lambda = 100: df skfda {np.trace(smoother.hat_matrix_):.6f}, R {fit100.d
 
 
 def r_gcv_from_skfda(smoother: BasisSmoother, X: FDataGrid) -> float:
-    """R's lambda2gcv (sum over curves of per-curve GCV) from a fitted scikit-fda smoother."""
+    """sum(R's per-curve GCV), i.e. mocapfda's lambda2gcv, from a fitted scikit-fda smoother."""
     resid = X.data_matrix[..., 0] - smoother.transform(X).data_matrix[..., 0]
     n = resid.shape[1]
     return float(np.sum((resid**2).sum(axis=1) / n) / (1.0 - np.trace(smoother.hat_matrix_) / n) ** 2)
@@ -346,7 +348,7 @@ print(f"R-GCV-optimal log10 lambda (optimise_lambda): {best_r.log10_lambda:.3f} 
 print(f"scikit-fda's search picks log10 lambda {np.log10(search.best_params_['smoothing_parameter']):.2f}")
 
 fig, ax = plt.subplots(figsize=(7, 3.8))
-ax.semilogy(log_lams, r_total / N, "o-", ms=3, label="R: lambda2gcv / N")
+ax.semilogy(log_lams, r_total / N, "o-", ms=3, label="R: mean of the per-curve GCV")
 ax.semilogy(log_lams, sk_gcv, "s-", ms=3, label="scikit-fda: -LinearSmootherGeneralizedCVScorer")
 ax.axvline(best_r.log10_lambda, color="C0", ls=":", label="R optimum")
 ax.axvline(np.log10(search.best_params_["smoothing_parameter"]), color="C1", ls=":", label="scikit-fda optimum")

@@ -1,0 +1,498 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Validating mocapfda against R's fda package
+#
+# `mocapfda.rfda` re-implements the parts of R fda the paper relies on: `smooth.basis`, its GCV,
+# and `pca.fd`. This vignette puts the R code and the mocapfda code side by side on the same
+# robot-arm curves, runs R live (through the `crosscheck` harness's rpy2 bridge) when R and fda
+# are installed, and otherwise uses R outputs recorded earlier with the same harness. Every
+# difference that remains is measured and explained:
+#
+# * **numerical inner products**: R integrates most inner products with a Romberg iteration that
+#   stops at a relative change of 1e-4; mocapfda integrates exactly by default;
+# * **the `inprod` switch**: `inprod="r"` makes mocapfda reproduce R fda 6.3.0's numerical scheme,
+#   so that R's numbers come back to rounding;
+# * **1/N**: `pca.fd` divides by N (not N − 1), and so does `pca_fd`;
+# * **signs**: both apply R's sign rule to the harmonics, so nothing is flipped after the fact.
+#
+# The R code below is plain text, written for this vignette; it is run only through the harness.
+# Set the environment variable `MOCAPFDA_VIGNETTE_R=off` to see the recorded-fixture path (what CI
+# machines without fda run) on a machine that has R.
+
+# %%
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from crosscheck.cases import FIT_CASES_BY_NAME, make_inputs
+from crosscheck.compare import compare_quantity, max_rel_diff, sign_aligned_rel_diff
+from crosscheck.parity import run_parity
+from crosscheck.pyside import make_basis
+from crosscheck.rbridge import get_session, r_status
+from crosscheck.store import load_fixtures
+from mocapfda import rfda
+from mocapfda.experiments.robot_arm import robot_arm_session_curves
+
+pd.set_option("display.width", 140)
+MODES = ("exact", "r")
+
+FORCED_OFF = os.environ.get("MOCAPFDA_VIGNETTE_R", "").lower() == "off"
+if FORCED_OFF:
+    LIVE, why = False, "MOCAPFDA_VIGNETTE_R=off was set"
+else:
+    LIVE, why = r_status(require_fda=True)
+fixtures = load_fixtures()
+if LIVE:
+    print(f"R is live here: {why}")
+else:
+    print(f"skipped: live R ({why.split('. ')[0]}); showing the recorded fixtures instead "
+          f"(R {fixtures.versions['r_version']}, fda {fixtures.versions['fda_version']}, recorded {fixtures.recorded})")
+
+
+def run_r(code: str, fixture_case: str, keys: tuple[str, ...], **args) -> dict[str, np.ndarray]:
+    """Run an R function live through the harness, or return the recorded outputs of a case."""
+    if LIVE:
+        out = get_session(require_fda=True).function(code)(**args)
+        return {k: np.asarray(out[k], dtype=float) for k in keys}
+    recorded = fixtures.cases[fixture_case].r_outputs
+    return {k: np.asarray(recorded[k], dtype=float) for k in keys}
+
+
+# %% [markdown]
+# ## 1. The data
+# Ten sessions of the robot arm with every marker moved by 2 cm (`robot_arm_session_curves`), each
+# reduced to its mean flexion cycle on 101 points. These are the inputs of the harness's case
+# `robot2cm_fourier21_pen` (same seed), so the recorded R outputs belong to these numbers; the cell
+# checks that. R's layout is points × curves.
+
+# %%
+case = FIT_CASES_BY_NAME["robot2cm_fourier21_pen"]
+print("case:", case.name, "-", case.describe())
+curves = robot_arm_session_curves(2.0, n_sessions=10, seed=case.seed)
+argvals, y = curves.argvals, np.ascontiguousarray(curves.sessions.T)
+recorded_y = fixtures.cases[case.name].inputs.y
+print(f"y {y.shape} (points x curves); max |y - recorded inputs| = {np.abs(y - recorded_y).max():.1e} deg")
+# Both sides get the recorded arrays, so that live R, recorded R and mocapfda all see the same bits
+# (same seed, but kinematics code changed since the recording may move the last bits).
+y = recorded_y
+
+# %% [markdown]
+# ## 2. `smooth.basis`
+# A Fourier basis of 21 functions on [0, 100], penalised by R's default operator for a Fourier basis
+# (harmonic acceleration, `(2π/100)² D + D³`), lambda = 100.
+#
+# | R | mocapfda |
+# |---|---|
+# | `basis <- create.fourier.basis(c(0, 100), 21)` | `basis = rfda.create_fourier_basis((0, 100), 21)` |
+# | `fit <- smooth.basis(argvals, y, fdPar(basis, lambda = 100))` | `fit = rfda.smooth_basis(argvals, y, rfda.fdpar(basis, lambda_=100))` |
+# | `fit$fd$coefs`, `fit$df`, `fit$gcv` | `rfda.coefs_to_r(fit.fd)`, `fit.df`, `fit.gcv` |
+
+# %%
+R_SMOOTH = """
+function(argvals, y, lam) {
+  # numpy vectors arrive with a dim attribute, which fda's checks reject
+  argvals <- as.vector(argvals)
+  basis <- create.fourier.basis(c(0, 100), 21)
+  fit <- smooth.basis(argvals, y, fdPar(basis, lambda = lam))
+  list(coefs = unname(fit$fd$coefs), df = fit$df, gcv = unname(fit$gcv))
+}
+"""
+r_fit = run_r(R_SMOOTH, case.name, ("coefs", "df", "gcv"), argvals=argvals, y=y, lam=case.smooth_lambda)
+
+basis = rfda.create_fourier_basis((0.0, 100.0), 21)
+fits = {mode: rfda.smooth_basis(argvals, y, rfda.fdpar(basis, lambda_=case.smooth_lambda), inprod=mode)
+        for mode in MODES}
+ours = {mode: {"coefs": rfda.coefs_to_r(f.fd), "df": f.df, "gcv": f.gcv} for mode, f in fits.items()}
+
+smooth_table = pd.DataFrame(
+    {f"rel diff, inprod='{m}'": {q: max_rel_diff(np.atleast_1d(ours[m][q]), r_fit[q]) for q in r_fit} for m in MODES}
+)
+print(f"df: R {float(r_fit['df'][0]):.12f} | exact {fits['exact'].df:.12f} | r {fits['r'].df:.12f}")
+print(smooth_table.to_string(float_format=lambda v: f"{v:.1e}"))
+
+# %% [markdown]
+# The fit is `c = (Φ'Φ + λR)⁻¹ Φ'y`. `Φ` holds basis values, identical on both sides; the penalty
+# matrix `R` is where the two exact-mode numbers part. Harmonic acceleration is not a plain
+# derivative, so R's `eval.penalty` integrates it numerically, while `mocapfda` has its closed form.
+# For this orthonormal Fourier basis on [0, 1] the closed form is easy to write down independently:
+# `L sin(kωt) = ω³ k (1 − k²) cos(kωt)`, so the penalty is diagonal with entries `ω⁶ k² (k² − 1)²`
+# (twice for each k, sine and cosine; 0 for the constant). The harness records R's matrix for 19
+# functions on [0, 1]:
+
+# %%
+R_PENALTY = """
+function(nbasis) {
+  basis <- create.fourier.basis(c(0, 1), nbasis)
+  list(penalty_default = eval.penalty(basis, fdPar(basis)$Lfd))
+}
+"""
+r_pen = run_r(R_PENALTY, "basis_fourier19", ("penalty_default",), nbasis=19)["penalty_default"]
+omega = 2 * np.pi
+k = np.repeat(np.arange(1, 10), 2)
+closed_form = np.diag(np.r_[0.0, omega**6 * k**2 * (k**2 - 1) ** 2])
+basis19 = rfda.create_fourier_basis((0.0, 1.0), 19)
+ours_pen = {m: rfda.eval_penalty(basis19, rfda.fdpar(basis19).lfd, inprod=m) for m in MODES}
+print(f"R's eval.penalty vs the closed form:      {max_rel_diff(r_pen, closed_form):.1e}  <- R's integration error")
+print(f"mocapfda exact vs the closed form:        {max_rel_diff(ours_pen['exact'], closed_form):.1e}")
+print(f"mocapfda inprod='r' vs R's eval.penalty:  {max_rel_diff(ours_pen['r'], r_pen):.1e}")
+
+# %% [markdown]
+# ## 3. GCV
+# R's `smooth.basis` returns the per-curve GCV, `(SSE_i / n) / ((n − df)/n)²`; R's `lambda2gcv`
+# returns that same per-curve vector at `lambda = 10^log10lambda`. mocapfda's `lambda2gcv` returns
+# its **sum over curves**, one number per lambda, which is what a search minimises; in R that is
+# `sum(lambda2gcv(...))`. R has no optimiser for lambda (users scan a grid, or call `optimize`);
+# mocapfda's `optimise_lambda` scans a grid and refines with Brent's method.
+#
+# | R | mocapfda |
+# |---|---|
+# | `sapply(grid, function(l) sum(lambda2gcv(l, argvals, y, fdPar(basis))))` | `rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis))` |
+# | `optimize(function(l) sum(lambda2gcv(l, argvals, y, fdPar(basis))), c(-2, 5))` | `rfda.optimise_lambda(argvals, y, rfda.fdpar(basis), bounds=(-2, 5))` |
+
+# %%
+per_curve = {m: fits[m].gcv for m in MODES}
+print(f"per-curve GCV at lambda = 100: rel diff exact {max_rel_diff(per_curve['exact'], r_fit['gcv']):.1e}, "
+      f"r {max_rel_diff(per_curve['r'], r_fit['gcv']):.1e}")
+print(f"their sum, R {r_fit['gcv'].sum():.10e} | mocapfda lambda2gcv(2) "
+      f"{float(rfda.lambda2gcv(2.0, argvals, y, rfda.fdpar(basis), inprod='r')):.10e}")
+
+grid = np.linspace(-2.0, 5.0, 29)
+ours_gcv = {m: rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis), inprod=m) for m in MODES}
+best = {m: rfda.optimise_lambda(argvals, y, rfda.fdpar(basis), bounds=(-2.0, 5.0), inprod=m) for m in MODES}
+R_GCV = """
+function(argvals, y, grid) {
+  argvals <- as.vector(argvals)
+  par <- fdPar(create.fourier.basis(c(0, 100), 21))
+  total <- function(l) sum(lambda2gcv(l, argvals, y, par))
+  best <- optimize(total, c(-2, 5))
+  list(gcv = sapply(as.vector(grid), total), best_log10 = best$minimum, per_curve_at_2 = lambda2gcv(2, argvals, y, par))
+}
+"""
+if LIVE:
+    r_gcv = get_session(require_fda=True).function(R_GCV)(argvals=argvals, y=y, grid=grid)
+    print(f"R's lambda2gcv(2, ...) returns {np.size(r_gcv['per_curve_at_2'])} numbers (one per curve)")
+    scan = pd.DataFrame({"log10 lambda": grid, "R sum(lambda2gcv)": r_gcv["gcv"],
+                         **{f"rel diff {m}": np.abs(ours_gcv[m] / r_gcv["gcv"] - 1) for m in MODES}})
+    print(scan.iloc[::4].to_string(index=False, float_format=lambda v: f"{v:.3e}"))
+    print(f"optimum log10 lambda: R optimize {np.ravel(r_gcv['best_log10'])[0]:.4f} | mocapfda exact "
+          f"{best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}")
+else:
+    r_gcv = None
+    print("skipped: the R GCV scan needs live R (fixtures hold R's per-curve GCV at lambda = 100 only, "
+          "compared above); showing mocapfda's scan alone")
+    print(f"optimum log10 lambda: mocapfda exact {best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}")
+
+fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+if r_gcv is not None:
+    axes[0].semilogy(grid, r_gcv["gcv"], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
+for m, style in zip(MODES, ("-", "--")):
+    axes[0].semilogy(grid, ours_gcv[m], style, label=f"mocapfda, inprod='{m}'")
+    if r_gcv is not None:
+        axes[1].semilogy(grid, np.maximum(np.abs(ours_gcv[m] / r_gcv["gcv"] - 1), 1e-17), style, marker=".",
+                         label=f"inprod='{m}'")
+axes[0].axvline(best["exact"].log10_lambda, color="grey", ls=":", label="optimise_lambda")
+axes[0].set(xlabel="log10 lambda", ylabel="total GCV", title="GCV over lambda")
+axes[0].legend(fontsize=8)
+if r_gcv is not None:
+    axes[1].set(xlabel="log10 lambda", ylabel="|mocapfda / R - 1|", title="relative difference from R")
+    axes[1].legend(fontsize=8)
+else:
+    axes[1].bar(list(MODES), [max_rel_diff(per_curve[m], r_fit["gcv"]) for m in MODES], log=True)
+    axes[1].set(ylabel="rel diff of per-curve GCV", title="against the recorded R GCV at lambda = 100")
+plt.show()
+
+# %% [markdown]
+# In exact mode the GCV differs from R by up to ~2e-5 relative, around the optimum: it inherits
+# R's penalty-matrix integration error (2e-4, section 2). At small λ the penalty drops out and the
+# two sides agree to ~1e-10; at large λ the fit approaches the penalty's null space (constant and
+# first harmonic), which that error does not move, and the difference falls again. The optimal
+# lambda agrees to 2e-4 in log10 units. In r mode the difference is rounding throughout.
+#
+# ## 4. `pca.fd`
+# Three harmonics of the smoothed curves, centred, with the harmonics themselves penalised
+# (harmonic acceleration, lambda = 10), then R's varimax rotation.
+#
+# | R | mocapfda |
+# |---|---|
+# | `pca <- pca.fd(fit$fd, nharm = 3, harmfdPar = fdPar(basis, lambda = 10))` | `pca = rfda.pca_fd(fit.fd, nharm=3, harmfdpar=rfda.fdpar(basis, lambda_=10))` |
+# | `pca$values`, `pca$varprop`, `pca$scores` | `pca.values`, `pca.varprop`, `pca.scores` |
+# | `pca$harmonics$coefs` | `rfda.coefs_to_r(pca.harmonics)` |
+# | `varmx.pca.fd(pca)` | `rfda.varmx_pca_fd(pca)` |
+
+# %%
+R_PCA = """
+function(argvals, y, smooth_lambda, pca_lambda, nharm) {
+  argvals <- as.vector(argvals)
+  basis <- create.fourier.basis(c(0, 100), 21)
+  fit <- smooth.basis(argvals, y, fdPar(basis, lambda = smooth_lambda))
+  pca <- pca.fd(fit$fd, nharm = nharm, harmfdPar = fdPar(basis, lambda = pca_lambda))
+  rot <- varmx.pca.fd(pca)
+  list(pca_values = pca$values, varprop = pca$varprop, scores = unname(pca$scores),
+       harmonics = unname(pca$harmonics$coefs), harmonics_on_grid = unname(eval.fd(argvals, pca$harmonics)),
+       varmx_harmonics = unname(rot$harmonics$coefs), varmx_scores = unname(rot$scores))
+}
+"""
+pca_keys = ("pca_values", "varprop", "scores", "harmonics", "harmonics_on_grid", "varmx_harmonics", "varmx_scores")
+r_pca = run_r(R_PCA, case.name, pca_keys, argvals=argvals, y=y, smooth_lambda=case.smooth_lambda,
+              pca_lambda=case.pca_lambda, nharm=case.nharm)
+
+pcas, ours_pca = {}, {}
+for m in MODES:
+    pcas[m] = rfda.pca_fd(fits[m].fd, nharm=case.nharm, harmfdpar=rfda.fdpar(basis, lambda_=case.pca_lambda), inprod=m)
+    rot = rfda.varmx_pca_fd(pcas[m])
+    ours_pca[m] = {"pca_values": pcas[m].values, "varprop": pcas[m].varprop, "scores": pcas[m].scores,
+                   "harmonics": rfda.coefs_to_r(pcas[m].harmonics),
+                   "harmonics_on_grid": rfda.eval_fd(argvals, pcas[m].harmonics),
+                   "varmx_harmonics": rfda.coefs_to_r(rot.harmonics), "varmx_scores": rot.scores}
+pca_table = pd.DataFrame({f"rel diff, inprod='{m}'": {q: max_rel_diff(ours_pca[m][q], r_pca[q]) for q in pca_keys}
+                          for m in MODES})
+pca_table["harmonics flipped to match R"] = [
+    sign_aligned_rel_diff(ours_pca["exact"][q], r_pca[q])[1] if q in ("scores", "harmonics", "varmx_harmonics", "varmx_scores") else "-"
+    for q in pca_keys
+]
+print("values (first 4): R", np.round(r_pca["pca_values"][:4], 4), "| mocapfda exact", np.round(pcas["exact"].values[:4], 4))
+print(pca_table.to_string(float_format=lambda v: f"{v:.1e}"))
+
+# %% [markdown]
+# The harmonics overlaid (R thick and translucent, mocapfda dashed), and the pointwise difference
+# on a log scale for both modes:
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+for j in range(case.nharm):
+    line = axes[0].plot(argvals, r_pca["harmonics_on_grid"][:, j], lw=4, alpha=0.35, label=f"R PC{j + 1}")[0]
+    axes[0].plot(argvals, ours_pca["exact"]["harmonics_on_grid"][:, j], "--", color=line.get_color(), lw=1.2,
+                 label=f"mocapfda PC{j + 1}")
+    for m, style in zip(MODES, ("-", ":")):
+        d = np.abs(ours_pca[m]["harmonics_on_grid"][:, j] - r_pca["harmonics_on_grid"][:, j])
+        axes[1].semilogy(argvals, np.maximum(d, 1e-18), style, color=line.get_color(), label=f"PC{j + 1}, {m}")
+axes[0].set(xlabel="cycle (%)", ylabel="harmonic", title="pca.fd harmonics: R and mocapfda")
+axes[0].legend(fontsize=7, ncol=2)
+axes[1].set(xlabel="cycle (%)", ylabel="|mocapfda - R|", title="difference (solid: exact, dotted: inprod='r')")
+axes[1].legend(fontsize=7, ncol=3)
+plt.show()
+
+# %% [markdown]
+# ### Where the exact-mode differences in `pca.fd` come from
+# `pca.fd` takes the harmonics' metric `G` from `eval.penalty` (closed forms in R), but the
+# cross-product `J = inprod(harmonic basis, data basis)` and the scores `inprod(fd, harmonics)` from
+# R's numerical `inprod`: a Romberg iteration over the whole interval in one piece, stopping once
+# successive refinements change by less than 1e-4 relative. With the same basis on both sides `J`
+# should equal `G`; R's `J` is off by its integration error `ΔJ`, and the harmonic coefficients
+# inherit about `G⁻¹ΔJ`. For this orthonormal Fourier basis (`G = I`) that is ~1e-6, and the
+# harmonics above agree to ~1e-7. The scores are separate Romberg integrals, one per curve and
+# harmonic, whose error is set by the 1e-4 stopping rule itself: ~6e-5 here. `inprod="r"` runs R's
+# Romberg scheme (same refinements, same stopping rule), and all of it drops to rounding.
+#
+# The integration error itself, on the simplest inner product of all: the Gram matrix of a cubic
+# B-spline basis (20 functions on [0, 1]). An independent exact value: Gauss-Legendre with 4 nodes
+# per knot interval integrates the piecewise sextic products exactly, with scipy's B-splines.
+
+# %%
+from scipy.interpolate import BSpline
+
+R_GRAM = """
+function(nbasis) {
+  basis <- create.bspline.basis(c(0, 1), nbasis, 4)
+  list(gram_inprod = inprod(basis, basis))
+}
+"""
+r_gram = run_r(R_GRAM, "basis_bspline_cubic20", ("gram_inprod",), nbasis=20)["gram_inprod"]
+breaks = np.linspace(0.0, 1.0, 18)
+knots = np.r_[[0.0] * 3, breaks, [1.0] * 3]
+nodes, weights = np.polynomial.legendre.leggauss(4)
+half = np.diff(breaks) / 2
+x = (breaks[:-1] + half)[:, None] + half[:, None] * nodes  # (n_intervals, 4)
+w = (half[:, None] * weights).ravel()
+phi = BSpline.design_matrix(x.ravel(), knots, 3).toarray()
+exact_gram = phi.T @ (w[:, None] * phi)
+bs20 = rfda.create_bspline_basis((0.0, 1.0), 20, 4)
+ours_gram = {m: rfda.inprod(bs20, bs20, inprod=m) for m in MODES}
+print(f"R's inprod vs Gauss-Legendre:          {max_rel_diff(r_gram, exact_gram):.1e}  <- R's Romberg error")
+print(f"mocapfda exact vs Gauss-Legendre:      {max_rel_diff(ours_gram['exact'], exact_gram):.1e}")
+print(f"mocapfda inprod='r' vs R's inprod:     {max_rel_diff(ours_gram['r'], r_gram):.1e}")
+
+fig, axes = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
+for ax, data, title in zip(axes, (np.abs(r_gram - exact_gram), np.abs(ours_gram["r"] - r_gram)),
+                           ("|R inprod - exact|", "|mocapfda inprod='r' - R inprod|")):
+    im = ax.imshow(np.log10(np.maximum(data, 1e-20)), cmap="viridis", vmin=-20, vmax=-4)
+    ax.set(title=title, xlabel="basis function j", ylabel="basis function i",
+           xticks=range(0, 20, 4), yticks=range(0, 20, 4))
+fig.colorbar(im, ax=axes, label="log10 |difference| (floor 1e-20 = equal)")
+plt.show()
+
+# %% [markdown]
+# ### 1/N
+# R's `pca.fd` divides the coefficient cross-product by N (`crossprod(...)/nrep`), so its `values`
+# are eigenvalues of the covariance operator with divisor N; scikit-fda and `prcomp` report
+# divisor N − 1 (factor N/(N−1) = 1.11 for ten curves; see the *From scikit-fda to R conventions*
+# vignette). An independent check on R's own numbers for the unpenalised case
+# `robot1cm_fourier21_lam0`: the eigenvalues of the discretised covariance of R's smoothed curves
+# (R's `eval.fd` values on the 101-point grid; the trapezoidal rule is exact for these periodic
+# trigonometric polynomials).
+
+# %%
+case0 = FIT_CASES_BY_NAME["robot1cm_fourier21_lam0"]
+inputs0 = make_inputs(case0) if LIVE else fixtures.cases[case0.name].inputs
+R_VALUES = """
+function(argvals, y) {
+  argvals <- as.vector(argvals)
+  fit <- smooth.basis(argvals, y, create.fourier.basis(c(0, 100), 21))
+  list(values_on_grid = unname(eval.fd(argvals, fit$fd)), pca_values = pca.fd(fit$fd, nharm = 3)$values)
+}
+"""
+r0 = run_r(R_VALUES, case0.name, ("values_on_grid", "pca_values"), argvals=inputs0.argvals, y=inputs0.y)
+v = r0["values_on_grid"]  # (points, curves)
+n_curves = v.shape[1]
+h = inputs0.argvals[1] - inputs0.argvals[0]
+trap = np.full(v.shape[0], h)
+trap[[0, -1]] /= 2
+centred = v - v.mean(axis=1, keepdims=True)
+sw = np.sqrt(trap)[:, None]
+brute = {ddof: np.linalg.eigvalsh((sw * centred) @ (sw * centred).T / (n_curves - ddof))[::-1][:3] for ddof in (0, 1)}
+ours0 = rfda.pca_fd(rfda.smooth_basis(inputs0.argvals, inputs0.y, basis).fd, nharm=3).values[:3]
+print(pd.DataFrame({"R pca.fd values": r0["pca_values"][:3], "brute force, divisor N": brute[0],
+                    "brute force, divisor N-1": brute[1], "mocapfda pca_fd": ours0},
+                   index=["PC1", "PC2", "PC3"]).to_string(float_format=lambda v: f"{v:.6f}"))
+print(f"R vs divisor N: {max_rel_diff(brute[0], r0['pca_values'][:3]):.1e}; "
+      f"R vs divisor N-1: {max_rel_diff(brute[1], r0['pca_values'][:3]):.1e}; "
+      f"mocapfda vs R: {max_rel_diff(ours0, r0['pca_values'][:3]):.1e}")
+
+# %% [markdown]
+# ### Signs
+# An eigenvector's sign is arbitrary. R's `pca.fd` signs the whitened eigenvector `u = Mc`
+# (`G = M'M`, `G` the Gram matrix of the harmonic basis plus lambda times its penalty) so that its
+# entries sum to ≥ 0, and `pca_fd` applies the same rule, which is why the table above needed no
+# flips. The harness still checks: if a harmonic came out with the other sign, `compare_quantity`
+# would fail and say which one to flip, as here with R's second harmonic negated on purpose.
+
+# %%
+lfd = rfda.fdpar(basis).lfd
+G = rfda.eval_penalty(basis, 0) + case.pca_lambda * rfda.eval_penalty(basis, lfd)
+u = np.linalg.cholesky(G).T @ r_pca["harmonics"]
+print("R's harmonics: sum of the whitened eigenvector entries:", np.round(u.sum(axis=0), 4))
+tampered = r_pca["harmonics"] * np.array([1.0, -1.0, 1.0])
+check = compare_quantity(case.name, "harmonics", "exact", ours_pca["exact"]["harmonics"], tampered, 1e-2, "demo")
+print(f"passed={check.passed}, max_rel_diff={check.max_rel_diff:.2f}: {check.why}")
+
+# %% [markdown]
+# ## 5. The whole parity run
+# `crosscheck.parity.run_parity` (the Python API behind `python -m crosscheck parity`) runs every
+# case of the harness, 8 fit cases (robot arm at 1 and 2 cm, gait with three joint angles,
+# synthetic curves; Fourier and B-spline bases; with and without penalties; centred and
+# uncentred; with varimax) and 3 basis cases, in both `inprod` modes, each quantity against its
+# tolerance and with the reason for its size. `mode="auto"` runs R live when R and fda load, and
+# the recorded fixtures otherwise.
+
+# %%
+result = run_parity(mode="fixtures" if FORCED_OFF else "auto")
+if result.mode != "live":
+    print(f"skipped: live parity ({why.split('. ')[0]}); compared with the R outputs recorded {fixtures.recorded} instead")
+print(f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
+      + (f"; {result.note}" if result.note else ""))
+checks = pd.DataFrame([c.as_dict() for c in result.checks])
+print(f"{'PASSED' if result.passed else 'FAILED'}: {int(checks.passed.sum())}/{len(checks)} checks")
+summary = (checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
+           .sort_values("ratio").groupby(["quantity", "inprod"], sort=False).tail(1)
+           .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"]))
+order = [q for q in checks.quantity.unique() if q in summary.index]
+print("worst case per quantity and mode:")
+print(summary.loc[order].to_string(float_format=lambda v: f"{v:.1e}"))
+
+# %% [markdown]
+# Every difference on one log scale: each dot is one case; the bar of the same colour is that
+# mode's tolerance. Exact-mode differences sit where R's integration error puts them (up to ~1e-3
+# for harmonics, scores and reconstructions; rounding where R integrates nothing, e.g. `df` without
+# a penalty or `gram_penalty`); r-mode differences are rounding (≤ 1e-10), except
+# `filtered_fpcafilter` (see the summary).
+
+# %%
+fig, ax = plt.subplots(figsize=(9, 5))
+for offset, (m, marker) in zip((-0.17, 0.17), zip(MODES, "os")):
+    sub = checks[checks.inprod == m]
+    pos = np.array([order.index(q) for q in sub.quantity]) + offset
+    ax.scatter(np.maximum(sub.max_rel_diff, 1e-17), pos, marker=marker, s=18, alpha=0.7, label=f"inprod='{m}'")
+    tol = sub.groupby("quantity").tolerance.max()
+    ax.scatter(tol.values, [order.index(q) + offset for q in tol.index], marker="|", s=120, lw=2,
+               color=f"C{MODES.index(m)}")
+ax.set_xscale("log")
+ax.set_yticks(range(len(order)), order)
+ax.invert_yaxis()
+ax.set(xlabel="max |mocapfda - R| / max |R|  (bars: tolerance)", title=f"Parity with R fda ({result.mode})")
+ax.legend(fontsize=8, loc="lower right")
+plt.show()
+
+# %% [markdown]
+# Harmonics of the three-angle gait case as the harness draws them (R thick, mocapfda dashed):
+
+# %%
+gait_fig = next(f for f in result.figures if f.case.startswith("gait"))
+n_var = len(gait_fig.variables)
+fig, axes = plt.subplots(1, n_var, figsize=(4 * n_var, 3.3), sharey=True)
+for j, ax in enumerate(np.atleast_1d(axes)):
+    for kk in range(gait_fig.r_harmonics.shape[1]):
+        line = ax.plot(gait_fig.argvals, gait_fig.r_harmonics[:, kk, j], lw=4, alpha=0.35)[0]
+        ax.plot(gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2,
+                label=f"PC{kk + 1}")
+    ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
+np.atleast_1d(axes)[0].legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# ### Harmonics: the exact-mode difference predicted
+# The largest exact-mode differences are in the harmonics of the B-spline cases. The mechanism of
+# section 4 predicts their size without R: `max |G⁻¹ΔJ|`, with `ΔJ` the distance between R's
+# numerical Gram matrix (reproduced by `inprod="r"`, which matched R's to 0 above) and the exact one.
+
+# %%
+rows = []
+for name in checks.case.unique():
+    if name not in FIT_CASES_BY_NAME:
+        continue
+    spec = FIT_CASES_BY_NAME[name].basis
+    b = make_basis(spec, fixtures.cases[name].inputs.rangeval)
+    gram0 = rfda.eval_penalty(b, 0)
+    predicted = np.abs(np.linalg.solve(gram0, rfda.inprod(b, b, inprod="r") - gram0)).max()
+    measured = checks[(checks.case == name) & (checks.quantity == "harmonics") & (checks.inprod == "exact")]
+    rows.append(dict(case=name, basis=spec.label(), predicted_G_inv_dJ=predicted,
+                     harmonics_rel_diff=float(measured.max_rel_diff.iloc[0])))
+print(pd.DataFrame(rows).sort_values("predicted_G_inv_dJ").to_string(index=False, float_format=lambda v: f"{v:.1e}"))
+
+# %% [markdown]
+# The measured differences follow the prediction from below, basis by basis (B-splines have the
+# larger Romberg errors, and their Gram matrix, condition number ~27, amplifies them), so the
+# harness's exact-mode tolerances are R's integration error and nothing of ours.
+#
+# ### What each tolerance stands for
+# Every check carries its reason; here are those of the featured case in exact mode (the full list
+# is in the `crosscheck.md` that `python -m crosscheck parity --out DIR` writes):
+
+# %%
+featured = checks[(checks.case == case.name) & (checks.inprod == "exact")]
+for row in featured.itertuples():
+    print(f"- {row.quantity}: {row.max_rel_diff:.1e} <= {row.tolerance:.0e}\n    {row.why}")
+
+# %% [markdown]
+# ## Summary
+# * With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding: coefficients, df, GCV, values,
+#   harmonics, scores, varimax. The one exception is the f-PCA filter class (`FPCAFilter`), which
+#   projects curves with the Gram matrix instead of R's separate Romberg `inprod(fd, harmfd)`, so it
+#   stays within R's integration error (~1e-4) of R's reconstruction.
+# * With the default `inprod="exact"` the differences are R's own integration errors (checked above
+#   against closed forms and Gauss-Legendre, independently of both packages); harmonics inherit
+#   them through `G⁻¹ΔJ`, up to ~1e-3 for B-spline bases.
+# * No 1/N vs N−1 difference and no sign flips: both use R's conventions. A difference that is
+#   *not* numerical: R's `lambda2gcv` returns per-curve GCV values, mocapfda's their sum.
