@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda.frames import SegmentFrames, _describe_indices, dot3, for_each_block
+from mocapfda.frames import SegmentFrames, _describe_indices, dot3, for_each_block, is_constructed_rotation
 
 __all__ = [
     "GimbalLockWarning",
@@ -423,6 +423,9 @@ def _not_rotation_block(r: NDArray[np.float64]) -> NDArray[np.bool_]:
 
 
 def _check_rotations(r: NDArray[np.float64], name: str) -> None:
+    """Raise unless every frame of ``r`` is a rotation; output of segment_frames passes unchecked."""
+    if is_constructed_rotation(r):
+        return
     bad = np.empty(r.shape[0], dtype=bool)
 
     def work(lo: int, hi: int) -> None:
@@ -472,7 +475,9 @@ def rotation_to_angles(
         only where the middle angle is singular to about 1e-8 rad is the
         third angle set to 0, the first then carrying the whole rotation.
     check : bool
-        Verify that each matrix is orthonormal with det +1 (to 1e-6).
+        Verify that each matrix is orthonormal with det +1 (to 1e-6); rotations
+        made by :func:`~mocapfda.frames.segment_frames` are known to be and
+        are not re-checked.
 
     Returns
     -------
@@ -528,10 +533,11 @@ def joint_angles(
     Parameters
     ----------
     r_parent, r_child : SegmentFrames or array_like, shape (n_frames, 3, 3)
-        Segment frames in laboratory coordinates: the output of
-        :func:`~mocapfda.frames.segment_frames` (whose rotations are not
-        re-checked, being orthonormal by construction) or rotation arrays.
-        One of them may be a single (3, 3) matrix (e.g. the laboratory frame).
+        Segment frames in laboratory coordinates: outputs of
+        :func:`~mocapfda.frames.segment_frames` or their ``rotation`` arrays
+        (or views of them; these are orthonormal by construction and read-only,
+        so ``check`` skips them), or any rotation arrays.  One of them may be a
+        single (3, 3) matrix (e.g. the laboratory frame).
     sequence : str or RotationSequence
         Default :data:`PAPER_SEQUENCE`, the paper's ``R = Rx Ry Rz``.
     intrinsic, degrees, unwrap, gimbal_tol_deg, check
@@ -565,16 +571,14 @@ def joint_angles(
     """
     seq, intr = _resolve(sequence, intrinsic)
     tol = _check_options(gimbal_tol_deg)
-    verified = [isinstance(r, SegmentFrames) and r._by_construction for r in (r_parent, r_child)]
     p, _ = _as_rotations(r_parent.rotation if isinstance(r_parent, SegmentFrames) else r_parent, "r_parent")
     c, _ = _as_rotations(r_child.rotation if isinstance(r_child, SegmentFrames) else r_child, "r_child")
     if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
         raise ValueError(
             f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
         )
-    if check and not verified[0]:
+    if check:
         _check_rotations(p, "r_parent")
-    if check and not verified[1]:
         _check_rotations(c, "r_child")
     n = max(p.shape[0], c.shape[0])
     p = np.broadcast_to(p, (n, 3, 3))

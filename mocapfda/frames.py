@@ -20,9 +20,10 @@ to 4; set it to 1 to stay single-threaded).
 from __future__ import annotations
 
 import os
+import weakref
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -78,6 +79,21 @@ def for_each_block(n: int, work: Callable[[int, int], None]) -> None:
         _POOL = (key, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda"))
     for _ in _POOL[1].map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
         pass
+
+
+#: Read-only rotation buffers made by segment_frames, by id (entries vanish with the buffers).
+_CONSTRUCTED: weakref.WeakValueDictionary[int, np.ndarray] = weakref.WeakValueDictionary()
+
+
+def is_constructed_rotation(r: np.ndarray) -> bool:
+    """Whether ``r`` is (a view of) rotations made by :func:`segment_frames`.
+
+    Those are orthonormal with det +1 by construction (or NaN) and read-only,
+    so consumers such as ``joint_angles`` need not re-check them.  Copies,
+    hand-made arrays and anything writeable are not recognised.
+    """
+    owner = r if r.base is None else r.base  # numpy collapses view chains to the owning array
+    return isinstance(owner, np.ndarray) and not owner.flags.writeable and _CONSTRUCTED.get(id(owner)) is owner
 
 
 _ORIGINS = ("z_start", "z_end", "midpoint", "plane")
@@ -140,9 +156,6 @@ class SegmentFrames:
 
     rotation: NDArray[np.float64]
     origin: NDArray[np.float64]
-    # Set only by segment_frames: the rotations are orthonormal by construction,
-    # so joint_angles may skip re-checking them (the arrays are read-only).
-    _by_construction: bool = field(default=False, repr=False, compare=False, kw_only=True)
 
     def __post_init__(self) -> None:
         rot = np.asarray(self.rotation, dtype=np.float64)
@@ -395,4 +408,6 @@ def segment_frames(
             f"min_angle_deg={min_angle:g}. Check which markers were assigned to z_start/z_end/plane, "
             "set those frames to NaN to skip them, or lower min_angle_deg."
         )
-    return SegmentFrames(rotation=buf.transpose(2, 0, 1), origin=org, _by_construction=True)
+    buf.flags.writeable = False
+    _CONSTRUCTED[id(buf)] = buf
+    return SegmentFrames(rotation=buf.transpose(2, 0, 1), origin=org)

@@ -274,3 +274,16 @@ def test_thread_pool_survives_fork() -> None:
 def _child_det(n: int) -> float:
     zs, ze, pl = np.zeros((n, 3)), np.tile([0.0, 0, 1], (n, 1)), np.tile([1.0, 0, 0], (n, 1))
     return float(np.linalg.det(segment_frames(zs, ze, pl).rotation[-1]))
+
+
+def test_constructed_rotations_are_recognised_and_read_only() -> None:
+    from mocapfda.frames import is_constructed_rotation
+
+    f = segment_frames(np.zeros((5, 3)), np.tile([0.0, 0, 1], (5, 1)), np.tile([1.0, 0, 0], (5, 1)))
+    assert is_constructed_rotation(f.rotation)
+    assert is_constructed_rotation(f.rotation[1:3])  # views of it too
+    assert not is_constructed_rotation(f.rotation.copy())
+    assert not is_constructed_rotation(np.tile(np.eye(3), (5, 1, 1)))
+    assert not is_constructed_rotation(SegmentFrames(np.tile(np.eye(3), (5, 1, 1)), np.zeros((5, 3))).rotation)
+    with pytest.raises(ValueError, match="read-only"):
+        f.rotation.base[0, 0, 0] = 5.0  # the underlying buffer cannot be edited either
