@@ -400,6 +400,19 @@ def _fourier_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
     return mat / np.sqrt(period / 2)
 
 
+def _unit_splines(rb: _RBasis) -> BSpline:
+    """All B-splines of an R basis as one vector-valued scipy spline.
+
+    The knot vector is R's: ``norder`` copies of each end, the interior
+    breaks once each (repeats included).
+    """
+    breaks, norder = rb.breaks, rb.norder
+    knots = np.concatenate(
+        [np.repeat(breaks[0], norder - 1), breaks, np.repeat(breaks[-1], norder - 1)],
+    )
+    return BSpline(knots, np.eye(rb.nbasis), norder - 1, extrapolate=True)
+
+
 def _bspline_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
     """R's ``bsplineS(x, breaks, norder, nderiv)`` (spline.des design)."""
     breaks = rb.breaks
@@ -407,10 +420,7 @@ def _bspline_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
     if nderiv >= norder:  # bsplineS returns zeros here
         return np.zeros((x.size, rb.nbasis))
     outside = (x < breaks[0] - _BSPLINE_TOL) | (x > breaks[-1] + _BSPLINE_TOL)
-    knots = np.concatenate(
-        [np.repeat(breaks[0], norder - 1), breaks, np.repeat(breaks[-1], norder - 1)],
-    )
-    spline = BSpline(knots, np.eye(rb.nbasis), norder - 1, extrapolate=True)
+    spline = _unit_splines(rb)
     mat = spline(x, nu=nderiv)
     at_end = x >= breaks[-1]
     if norder == 1:
@@ -759,29 +769,36 @@ def r_inprod(
     nrep1 = rb1.nbasis if c1 is None else c1.shape[1]
     nrep2 = rb2.nbasis if c2 is None else c2.shape[1]
 
-    splits = sorted(set(_knot_splits(rb1) + _knot_splits(rb2)))
+    if (c1 is not None and np.all(c1 == 0)) or (c2 is not None and np.all(c2 == 0)):
+        return np.zeros((nrep1, nrep2))
+    return _integrate((rb1, c1, L1), (rb2, c2, L2), lo, hi)
+
+
+_Side = tuple[_RBasis, "NDArray | None", _RLfd]
+
+
+def _integrate(side1: _Side, side2: _Side, lo: float, hi: float) -> NDArray:
+    """R's ``inprod`` loop: Romberg over the pieces between repeated knots."""
+    splits = sorted(set(_knot_splits(side1[0]) + _knot_splits(side2[0])))
     # R 4.2.2 evaluates `knotmult > rng[1] && knotmult < rng[2]` on the first
     # element only (R >= 4.3 errors): all splits are kept or none.
     if splits and not (lo < splits[0] < hi):
         splits = []
     rngvec = [lo, *splits, hi]
 
-    if (c1 is not None and np.all(c1 == 0)) or (c2 is not None and np.all(c2 == 0)):
-        return np.zeros((nrep1, nrep2))
-
     def crossprod_at(x: NDArray) -> NDArray:
-        return _crossprod_fd(x, (rb1, c1, L1), (rb2, c2, L2))
+        return _crossprod_fd(x, side1, side2)
 
-    total = np.zeros((nrep1, nrep2))
+    total: NDArray | float = 0.0
     nrng = len(rngvec)
     for irng in range(1, nrng):
         a, b = rngvec[irng - 1], rngvec[irng]
-        if irng > 1:
+        if irng > 1:  # step off the repeated knot, as R does
             a = a + _KNOT_NUDGE
         if irng < nrng - 1:
             b = b - _KNOT_NUDGE
         total = total + _romberg(a, b, crossprod_at)
-    return total
+    return np.asarray(total)
 
 
 def _default_constant(rb1: _RBasis) -> _RBasis:
@@ -827,23 +844,7 @@ def _fourierpen(rb: _RBasis, lfd: _RLfd) -> NDArray:
 
 def _inprod_rb(rb: _RBasis, lfd: _RLfd, rng: tuple[float, float]) -> NDArray:
     """Numerical ``inprod(basis, basis, Lfd, Lfd, rng)`` on an R basis."""
-    def crossprod_at(x: NDArray) -> NDArray:
-        return _crossprod_fd(x, (rb, None, lfd), (rb, None, lfd))
-
-    lo, hi = rng
-    splits = sorted(set(_knot_splits(rb)))
-    if splits and not (lo < splits[0] < hi):  # R 4.2.2's scalar `&&`
-        splits = []
-    rngvec = [lo, *splits, hi]
-    total = np.zeros((rb.nbasis, rb.nbasis))
-    for irng in range(1, len(rngvec)):
-        a, b = rngvec[irng - 1], rngvec[irng]
-        if irng > 1:
-            a = a + _KNOT_NUDGE
-        if irng < len(rngvec) - 1:
-            b = b - _KNOT_NUDGE
-        total = total + _romberg(a, b, crossprod_at)
-    return total
+    return _integrate((rb, None, lfd), (rb, None, lfd), *rng)
 
 
 def _monomialpen(exponents: NDArray, nderiv: int, rng: tuple[float, float]) -> NDArray:
@@ -870,10 +871,7 @@ def _bspline_exact(rb: _RBasis, nderiv: int) -> NDArray:
     """
     breaks = rb.breaks
     norder = rb.norder
-    knots = np.concatenate(
-        [np.repeat(breaks[0], norder - 1), breaks, np.repeat(breaks[-1], norder - 1)],
-    )
-    spline = BSpline(knots, np.eye(rb.nbasis), norder - 1)
+    spline = _unit_splines(rb)
     left, delta = breaks[:-1], np.diff(breaks)
     powers = np.arange(norder - nderiv)
     factorial = np.cumprod(np.concatenate([[1.0], powers[1:]]))
