@@ -31,6 +31,7 @@ Examples
 
 from __future__ import annotations
 
+import os
 import threading
 import warnings
 from collections.abc import Callable
@@ -116,6 +117,7 @@ def _import_rpy2() -> tuple[Any, Any, str]:
     a missing or incompatible libR with many exception types, so all of them
     are translated here).
     """
+    loader_path = os.environ.get("LD_LIBRARY_PATH")
     try:
         import rpy2
         from rpy2 import robjects
@@ -128,7 +130,24 @@ def _import_rpy2() -> tuple[Any, Any, str]:
         raise RUnavailable(
             f"rpy2 is installed but could not start R ({type(exc).__name__}: {exc}). {INSTALL_HELP}"
         ) from exc
+    finally:
+        _restore_loader_path(loader_path)
     return robjects, default_converter + numpy2ri.converter, str(rpy2.__version__)
+
+
+def _restore_loader_path(before: str | None) -> None:
+    """Undo rpy2's change to ``LD_LIBRARY_PATH`` once libR is loaded.
+
+    rpy2 prepends R's library directories (on Debian they include
+    ``/usr/lib/x86_64-linux-gnu``, home of the *system* libpython) so that libR
+    can be opened. This process does not need it afterwards (the loader reads
+    the variable only at start-up), but every Python child it starts would
+    inherit it and run against the wrong libpython, without its site-packages.
+    """
+    if before is None:
+        os.environ.pop("LD_LIBRARY_PATH", None)
+    else:
+        os.environ["LD_LIBRARY_PATH"] = before
 
 
 def _require_package(robjects: Any, package: str, r_version: str) -> None:

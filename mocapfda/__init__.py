@@ -53,6 +53,12 @@ _EXPORTS: dict[str, str] = {
     "center_fd": "mocapfda.rfda",
     "std_fd": "mocapfda.rfda",
     "harmonic_acceleration": "mocapfda.rfda",
+    "LambdaChoice": "mocapfda.rfda",
+    "create_fourier_basis": "mocapfda.rfda",
+    "create_bspline_basis": "mocapfda.rfda",
+    "basis_matrix": "mocapfda.rfda",
+    "coefs_to_r": "mocapfda.rfda",
+    "fd_from_r": "mocapfda.rfda",
     # filter and metrics
     "FPCAFilter": "mocapfda.filter",
     "variation_from_reference": "mocapfda.metrics",

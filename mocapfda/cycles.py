@@ -37,8 +37,15 @@ def _positive(value: object, name: str) -> float:
 def _dominant_period(x: NDArray[np.float64]) -> float:
     """Dominant period in samples from the autocorrelation of a detrended signal.
 
-    The period is the lag of the highest autocorrelation peak after the first
-    zero crossing; for a recording whose speed varies it is a typical period.
+    The period is the lag of the first positive autocorrelation peak after
+    the first zero crossing that reaches a tenth of the highest one there.
+    Not simply the highest: when the speed varies, the cycles drift out of
+    step and the one-cycle peak can come out far lower than a two- or
+    three-cycle peak (a fifth of it on the robot-arm programme at 40 % speed
+    variation), and a doubled period would then set a minimum peak distance
+    that merges the fast cycles.  For a steady recording the first peak is
+    also the highest, so nothing changes there; the tenth only keeps
+    wiggles of a noisy autocorrelation from counting as the period.
     """
     n = x.shape[0]
     y = sps.detrend(x)
@@ -58,13 +65,15 @@ def _dominant_period(x: NDArray[np.float64]) -> float:
             "not periodic); pass min_period_s and smooth_hz explicitly"
         )
     first_zero = below[0]
-    lag = first_zero + int(np.argmax(acf[first_zero:]))
-    # A real period shows as an interior autocorrelation peak with positive value.
-    if lag >= acf.shape[0] - 1 or lag == first_zero or acf[lag] <= 0.0:
+    tail = acf[first_zero:]
+    peaks, _ = sps.find_peaks(tail)
+    peaks = peaks[tail[peaks] > 0.0]  # a real period shows as an interior peak with positive value
+    if peaks.size == 0:
         raise ValueError(
             "find_cycle_events: the recording seems to hold fewer than two cycles (no autocorrelation "
             "peak within half its length); pass min_period_s and smooth_hz explicitly"
         )
+    lag = first_zero + int(peaks[np.argmax(tail[peaks] >= 0.1 * tail[peaks].max())])
     # Parabolic refinement of the peak lag.
     y0, y1, y2 = acf[lag - 1], acf[lag], acf[lag + 1]
     den = y0 - 2 * y1 + y2

@@ -309,3 +309,23 @@ def test_events_feed_time_normalise() -> None:
     assert cycles.shape == (3, 101)
     np.testing.assert_allclose(cycles[:, [0, -1]], 1.0, atol=1e-6)
     np.testing.assert_allclose(cycles[:, 50], -1.0, atol=1e-3)  # the minimum at 50 % of the cycle
+
+
+@pytest.mark.parametrize("speed_variation", [0.0, 0.3, 0.5, 0.9])
+def test_robot_arm_events_survive_strong_speed_variation(speed_variation: float) -> None:
+    """The arm's instantaneous speed swings by +/- speed_variation over a recording.
+
+    Up to 0.3 the highest autocorrelation peak used to sit at two cycles, which
+    merged the fast cycles (4 events found of 6); the period is now the first
+    clear peak.
+    """
+    from mocapfda.simulate.robot_arm import FlexionProgram, simulate_robot_arm
+
+    rec = simulate_robot_arm(
+        3, 0.01, program=FlexionProgram(speed_variation=speed_variation), seed=int(10 * speed_variation)
+    )
+    truth = rec.max_flexion_times_s * rec.fs
+    for z in rec.marker("m1")[..., 2]:
+        events = find_cycle_events(z, rec.fs, kind="max")
+        assert events.shape == truth.shape
+        assert np.abs(events - truth).max() < 1.0

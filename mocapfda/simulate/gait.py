@@ -319,10 +319,16 @@ def trial_markers(
         if disp.ndim == 3:
             disp = disp[:, np.newaxis]  # one displacement per trial, shared by its frames
     markers = trials.model.markers(trials.origins, trials.rotations, disp)
-    if noise_mm is None or noise_mm > 0:
-        kwargs = {} if noise_mm is None else {"lateral_mm": float(noise_mm)}
-        markers = markers + codamotion_noise(markers.shape, seed=seed, **kwargs)
-    return markers
+    noise = _measurement_noise(markers.shape, noise_mm, seed)
+    return markers if noise is None else markers + noise
+
+
+def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: Seed) -> NDArray[np.float64] | None:
+    """Codamotion noise of the given shape (None when ``noise_mm`` is 0)."""
+    if noise_mm is not None and not noise_mm > 0:
+        return None
+    kwargs = {} if noise_mm is None else {"lateral_mm": float(noise_mm)}
+    return codamotion_noise(shape, seed=seed, **kwargs)
 
 
 def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: "str | RotationSequence" = "xyz") -> NDArray[np.float64]:
@@ -574,12 +580,13 @@ def gait_session_curves(
         model = subj.model
         trials = simulate_trials(subj, n_ses * n_tr, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
         disp = placement_displacements(n_ses, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
-        # the same noise seed for both marker sets: they differ by the placement only
-        noise_seed = _child(root, 3, i)
-        nominal = trial_markers(trials, None, noise_mm=noise_mm, seed=np.random.default_rng(noise_seed))
-        placed = trial_markers(
-            trials, np.repeat(disp, n_tr, axis=0), noise_mm=noise_mm, seed=np.random.default_rng(noise_seed)
-        )
+        nominal = trial_markers(trials, None, noise_mm=0.0)
+        placed = trial_markers(trials, np.repeat(disp, n_tr, axis=0), noise_mm=0.0)
+        # the same noise on both marker sets: they differ by the placement only
+        noise = _measurement_noise(nominal.shape, noise_mm, np.random.default_rng(_child(root, 3, i)))
+        if noise is not None:
+            nominal += noise
+            placed += noise
         for markers, target in ((placed, sessions), (nominal, clean)):
             angles = model.angles_from_markers(markers, sequence=sequence)
             events, strides = _session_strides(angles, markers, model, trials.fs, n_pts)

@@ -467,22 +467,13 @@ class LowerLimbModel:
             marker sits at ``local_markers + displacement`` on the segment.
         """
         local = self.local_markers if displacement is None else self.local_markers + np.asarray(displacement)
+        n_seg = len(SEGMENTS)
+        # markers are stored segment by segment, three each (build_model), so
+        # one batched matmul places them all: row m of (P @ R^T) is R @ p_m
         local = np.broadcast_to(local, local.shape[:-2] + (self.n_markers, 3))
-        out = np.empty(rotations.shape[:-3] + (self.n_markers, 3))
-        for k in range(len(SEGMENTS)):  # per segment: (..., 3, 3) rotation times its three markers
-            cols = np.flatnonzero(self.marker_segment == k)
-            r = rotations[..., k, :, :]
-            p = local[..., cols, :]
-            # component-wise R @ p: nine multiply-adds on whole arrays beat
-            # stacked 3x3 matmuls by far
-            for i in range(3):
-                out[..., cols, i] = (
-                    origins[..., k, i, np.newaxis]
-                    + r[..., i, 0, np.newaxis] * p[..., 0]
-                    + r[..., i, 1, np.newaxis] * p[..., 1]
-                    + r[..., i, 2, np.newaxis] * p[..., 2]
-                )
-        return out
+        local = local.reshape(local.shape[:-2] + (n_seg, 3, 3))
+        placed = origins[..., :, np.newaxis, :] + np.matmul(local, np.swapaxes(rotations, -1, -2))
+        return placed.reshape(rotations.shape[:-3] + (self.n_markers, 3))
 
     # -- markers -> angles ------------------------------------------------------------------
 
