@@ -97,6 +97,9 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     n_components : int or None, default 1
         Number ``L`` of modes kept. ``None`` selects ``L`` with
         ``variance_threshold``. Exactly one of the two must be given.
+        ``0`` (centred only) keeps the mean curve alone: every curve is
+        replaced by the sessions' mean, the limit of the filter and a
+        yardstick for what any ``L`` can gain.
     variance_threshold : float in (0, 1] or None, default None
         Keep the smallest ``L`` whose cumulative proportion of variance
         (``pca_.values`` over their sum, R's ``varprop``) reaches it.
@@ -514,8 +517,13 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         if n is not None:
             if isinstance(n, bool) or not isinstance(n, numbers.Integral):
                 raise TypeError(f"n_components must be an int or None, got {type(n).__name__}.")
-            if n < 1:
-                raise ValueError(f"n_components must be >= 1, got {n}.")
+            if n < 0:
+                raise ValueError(f"n_components must be >= 0, got {n}.")
+            if n == 0 and not self.centerfns:
+                raise ValueError(
+                    "n_components=0 with centerfns=False would keep nothing (the uncentred filter has no "
+                    "mean to fall back on); pass n_components >= 1, or centerfns=True to keep the mean only."
+                )
         if thr is not None:
             if isinstance(thr, bool) or not isinstance(thr, numbers.Real):
                 raise TypeError(f"variance_threshold must be a float in (0, 1], got {type(thr).__name__}.")

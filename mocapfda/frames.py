@@ -19,66 +19,30 @@ to 4; set it to 1 to stay single-threaded).
 
 from __future__ import annotations
 
-import os
 import weakref
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from mocapfda import _parallel
+
 __all__ = ["SegmentFrames", "segment_frames"]
 
-#: Frames processed per block by the component-wise kernels: 16 Ki frames keep a
-#: block's inputs, outputs and scratch (~20 vectors of 128 KiB) in L2/L3 cache
-#: while making numpy's per-call overhead (~1 us) negligible.
-CHUNK = 16384
-
-_POOL: tuple[tuple[int, int], ThreadPoolExecutor] | None = None  # ((pid, threads), pool)
-
-
-def _n_threads() -> int:
-    """Worker threads for the block kernels: ``MOCAPFDA_NUM_THREADS`` or the usable CPUs (at most 4)."""
-    env = os.environ.get("MOCAPFDA_NUM_THREADS")
-    if env:
-        try:
-            return max(1, int(env))
-        except ValueError:
-            raise ValueError(f"MOCAPFDA_NUM_THREADS must be a positive integer, got {env!r}") from None
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cpus = os.cpu_count() or 1
-    return min(cpus, 4)
+#: Frames processed per block by the component-wise kernels: 32 Ki frames keep a
+#: block's inputs, outputs and scratch (~20 vectors of 256 KiB) in L2/L3 cache
+#: while making numpy's per-call overhead (~1 us) and the threads' hand-overs of
+#: the GIL between calls negligible (measured on 2 cores, 1 M frames: 16 Ki
+#: frames per block 43 ms for segment_frames and 45 ms for joint_angles, 32 Ki
+#: 35 and 35 ms; 64 Ki no better).
+CHUNK = 32768
 
 
 def for_each_block(n: int, work: Callable[[int, int], None]) -> None:
-    """Call ``work(lo, hi)`` for consecutive blocks of ``CHUNK`` frames covering ``range(n)``.
-
-    Long inputs are spread over a small thread pool: numpy releases the GIL
-    inside its loops, so blocks run in parallel, and each ``work`` writes only
-    its own slice of the outputs.  ``work`` must set its own ``np.errstate``
-    (error state is per thread).  Exceptions propagate to the caller.
-    """
-    global _POOL
-    starts = range(0, n, CHUNK)
-    threads = _n_threads() if len(starts) >= 4 else 1
-    if threads == 1:
-        for lo in starts:
-            work(lo, min(lo + CHUNK, n))
-        return
-    key = (os.getpid(), threads)
-    if _POOL is None or _POOL[0] != key:
-        # New pool when the thread setting changes, and in a forked child
-        # (multiprocessing workers): the parent's pool threads do not exist
-        # there, and submitting to that pool would hang.
-        if _POOL is not None and _POOL[0][0] == key[0]:
-            _POOL[1].shutdown(wait=False)  # same process, other size: release its idle threads
-        _POOL = (key, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda"))
-    for _ in _POOL[1].map(lambda lo: work(lo, min(lo + CHUNK, n)), starts):
-        pass
+    """Call ``work(lo, hi)`` for consecutive blocks of ``CHUNK`` frames, on the shared pool."""
+    _parallel.for_each_block(n, work, CHUNK)
 
 
 #: Read-only rotation buffers made by segment_frames, by id (entries vanish with the buffers).

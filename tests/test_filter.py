@@ -284,6 +284,22 @@ def test_uncentred_mean_is_zero_and_centred_mean_is_sample_mean() -> None:
     np.testing.assert_allclose(cen.mean_(X.grid_points[0])[0, :, 0], X.data_matrix[:, :, 0].mean(axis=0), atol=1e-10)
 
 
+@pytest.mark.parametrize("n_vars", [1, 2])
+def test_no_modes_keeps_the_mean_only(n_vars: int) -> None:
+    """L = 0: every curve becomes the sessions' mean (plus its own basis-fit residual on grids)."""
+    X = smooth_sessions(21, 7, 25, n_vars)
+    filt = FPCAFilter(n_components=0, keep_residual=False).fit(X)
+    assert filt.n_components_ == 0 and filt.scores_.shape == (7, 0) and filt.components_.n_samples == 0
+    mean_values = filt.mean_(X.grid_points[0])
+    np.testing.assert_allclose(filt.transform(X).data_matrix, np.broadcast_to(mean_values, X.data_matrix.shape),
+                               atol=1e-12)
+    # with the residual kept, each curve moves by exactly its distance from the mean fit
+    full = FPCAFilter(n_components=0).fit(X).transform(X).data_matrix
+    fitted = FPCAFilter(n_components=filt.n_available_, keep_residual=False).fit(X).transform(X).data_matrix
+    np.testing.assert_allclose(full - mean_values, X.data_matrix - fitted, atol=1e-10)
+    assert np.max(between_session_variance(filt.transform(X))) < 1e-20
+
+
 def test_inverse_transform() -> None:
     X = smooth_sessions(12, 8, 25, 2)
     filt = FPCAFilter(n_components=2, keep_residual=False).fit(X)
@@ -348,8 +364,10 @@ def test_bad_parameters() -> None:
         FPCAFilter(n_components=None).fit(X)
     with pytest.raises(TypeError, match="n_components must be an int"):
         FPCAFilter(n_components=1.5).fit(X)  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match="n_components must be >= 1"):
-        FPCAFilter(n_components=0).fit(X)
+    with pytest.raises(ValueError, match="n_components must be >= 0"):
+        FPCAFilter(n_components=-1).fit(X)
+    with pytest.raises(ValueError, match="n_components=0 with centerfns=False would keep nothing"):
+        FPCAFilter(n_components=0, centerfns=False).fit(X)
     with pytest.raises(ValueError, match=r"variance_threshold must be in \(0, 1\]"):
         FPCAFilter(n_components=None, variance_threshold=1.5).fit(X)
     with pytest.raises(ValueError, match=r"variance_threshold must be in \(0, 1\]"):

@@ -163,3 +163,38 @@ def test_errors():
         smooth_basis(T, np.ones((T.size, 2, 2, 2)), basis)
     with pytest.raises(ValueError, match="not positive definite"):
         smooth_basis(np.full(10, 0.5), np.ones(10), BSplineBasis((0, 1), 6))
+
+
+def test_many_curves_in_threaded_blocks_match_one_thread_and_least_squares(monkeypatch):
+    """Enough curves for several blocks on the thread pool: the same numbers as one thread."""
+    from mocapfda.rfda import _smooth
+
+    n_curves = 4 * _smooth._BLOCK + 37  # uneven last block
+    y = _data(n_curves, seed=3)
+    # one near-perfect fit (SSE ~ 1e-20 ||y||^2): the explicit-residual path inside a block
+    y[:, 5 * _smooth._BLOCK // 2] = 1e4 + np.random.default_rng(4).normal(0, 1e-6, T.size)
+    basis = BSplineBasis((0, 1), 12)
+    par = fdpar(basis, lambda_=1e-5)
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
+    threaded = smooth_basis(T, y, par)
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "1")
+    serial = smooth_basis(T, y, par)
+    np.testing.assert_array_equal(threaded.fd.coefficients, serial.fd.coefficients)
+    np.testing.assert_array_equal(threaded.gcv, serial.gcv)
+    # and both are the penalised least-squares solution, curve by curve
+    phi = _phi(basis)
+    expected = np.linalg.solve(phi.T @ phi + 1e-5 * eval_penalty(basis, 2), phi.T @ y)
+    np.testing.assert_allclose(coefs_to_r(threaded.fd), expected, rtol=1e-8, atol=1e-8)
+    resid = y - phi @ coefs_to_r(threaded.fd)
+    n, df = T.size, threaded.df
+    np.testing.assert_allclose(threaded.gcv, (resid**2).sum(axis=0) / n / ((n - df) / n) ** 2, rtol=1e-6)
+
+
+def test_nan_in_a_late_threaded_block_is_reported(monkeypatch):
+    from mocapfda.rfda import _smooth
+
+    y = _data(4 * _smooth._BLOCK + 1)
+    y[3, -1] = np.nan
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
+    with pytest.raises(ValueError, match="y contains NaN or infinite values"):
+        smooth_basis(T, y, FourierBasis((0, 1), 9))

@@ -393,7 +393,7 @@ def test_radius_seeds_are_independent_and_reproducible(default_result):
         (dict(noise_mm=-0.5), ValueError, "noise_mm"),
         (dict(seed=1.5), TypeError, "seed"),
         (dict(seed=None), TypeError, "seed"),
-        (dict(components=0), ValueError, "n_components"),
+        (dict(components=-1), ValueError, "n_components must be >= 0"),
         (dict(radii=(6.0,)), ValueError, "too large for the arm's marker layout"),
     ],
 )

@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import pytest
 
+from crosscheck.rbridge import r_status
 from vignettes._run import VIGNETTES, VIGNETTE_DIR, execute
+
+R_VIGNETTE = "validating_against_r.py"
 
 
 def _text_outputs(notebook) -> str:
@@ -38,3 +41,19 @@ def test_vignette_runs(name):
     assert "Traceback" not in text
     assert _images(notebook) >= 1, f"{name} drew no figure"
     assert seconds < 120, f"{name} took {seconds:.0f} s; vignettes must run in well under a minute or two"
+    if name == R_VIGNETTE:
+        live, why = r_status(require_fda=True)
+        if live:
+            assert "R is live here" in text
+        else:  # the fixture path, announced
+            assert "skipped: live R" in text, f"R is not usable here ({why}) but the vignette did not say so"
+
+
+def test_r_vignette_announces_the_fixture_path(monkeypatch):
+    """With live R switched off, the R vignette says so and still checks the recorded outputs."""
+    monkeypatch.setenv("MOCAPFDA_VIGNETTE_R", "off")
+    notebook, _ = execute(VIGNETTE_DIR / R_VIGNETTE)
+    text = _text_outputs(notebook)
+    assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in text
+    assert "R is live here" not in text
+    assert _images(notebook) >= 1

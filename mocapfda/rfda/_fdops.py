@@ -11,7 +11,7 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 from ._bases import basis_matrix, domain_of
 from ._exact import apply_lfd_matrix
 from ._integrals import check_mode, cross, penalty
-from ._layout import coef_cube, fd_from_r, split_basis
+from ._layout import coef_cube, coef_mean, fd_from_r, split_basis
 from ._lfd import as_lfd
 
 __all__ = ["eval_fd", "inprod", "eval_penalty", "mean_fd", "center_fd", "std_fd"]
@@ -158,7 +158,7 @@ def mean_fd(fdobj: FDataBasis) -> FDataBasis:
     cube = coef_cube(fdobj)
     if cube.shape[0] < 1:
         raise ValueError("mean_fd needs at least one curve")
-    return _like(fdobj, cube.mean(axis=0, keepdims=True))
+    return _like(fdobj, coef_mean(cube))
 
 
 def center_fd(fdobj: FDataBasis) -> FDataBasis:
@@ -173,7 +173,7 @@ def center_fd(fdobj: FDataBasis) -> FDataBasis:
            [ 1.,  0., -1.]])
     """
     cube = coef_cube(fdobj)
-    return _like(fdobj, cube - cube.mean(axis=0, keepdims=True))
+    return _like(fdobj, cube - coef_mean(cube))
 
 
 def std_fd(fdobj: FDataBasis) -> FDataBasis:

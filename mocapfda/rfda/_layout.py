@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
-__all__ = ["coefs_to_r", "fd_from_r", "split_basis", "coef_cube"]
+__all__ = ["coefs_to_r", "fd_from_r", "split_basis", "coef_cube", "coef_mean"]
 
 
 def split_basis(fd: FDataBasis) -> tuple[Basis, int]:
@@ -38,6 +38,17 @@ def coef_cube(fd: FDataBasis) -> NDArray[np.float64]:
     basis, nvar = split_basis(fd)
     coefs = np.asarray(fd.coefficients, dtype=float)
     return coefs.reshape(coefs.shape[0], nvar, basis.n_basis)
+
+
+def coef_mean(cube: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Mean over curves of a (ncurves, nvar, nbasis) cube, shape (1, nvar, nbasis).
+
+    One BLAS vector-matrix product: several times faster than
+    ``cube.mean(axis=0)`` on many curves, whose reduction walks the short
+    axis of a tall array.
+    """
+    n = cube.shape[0]
+    return (np.ones(n) @ cube.reshape(n, -1) / n).reshape((1,) + cube.shape[1:])
 
 
 def coefs_to_r(fd: FDataBasis) -> NDArray[np.float64]:

@@ -9,10 +9,9 @@ import scipy.linalg
 from numpy.typing import NDArray
 from skfda.representation.basis import FDataBasis, VectorValuedBasis
 
-from ._fdops import mean_fd
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross, gram, penalty
-from ._layout import coef_cube, split_basis
+from ._layout import coef_cube, coef_mean, split_basis
 
 __all__ = ["PcaFd", "pca_fd"]
 
@@ -111,8 +110,8 @@ def pca_fd(
     if not isinstance(centerfns, (bool, np.bool_)):
         raise TypeError(f"centerfns must be True or False; got {centerfns!r}")
 
-    meanfd = mean_fd(fdobj)
-    coefs = cube - cube.mean(axis=0, keepdims=True) if centerfns else cube
+    mean = coef_mean(cube)  # (1, nvar, K)
+    meanfd = FDataBasis(fdobj.basis, mean.reshape(1, -1))  # R's mean.fd
     # The harmonics' metric, from eval.penalty as in R's pca.fd.
     lmat = penalty(hbasis, 0, mode)
     if par.lambda_ > 0:
@@ -127,8 +126,7 @@ def pca_fd(
     jmat = gram(hbasis, basis, 0, 0, mode)
     mijw = mmatinv.T @ jmat  # (nh, K)
 
-    flat = coefs.reshape(nrep, nvar * basis.n_basis)
-    wmat = (flat.T @ flat) / nrep
+    wmat = _second_moment(cube.reshape(nrep, -1), mean.reshape(-1) if centerfns else None)
     # Block (i, j) of the stacked matrix is MIJW W_ij MIJW': one sandwich with
     # the block-diagonal kron(I, MIJW).
     big = np.kron(np.eye(nvar), mijw)
@@ -146,9 +144,18 @@ def pca_fd(
     # Scores: R's inprod(fdobj, harmfd), one variable at a time.
     if mode == "exact":
         jdata = gram(basis, hbasis, 0, 0, mode)  # (K, nh)
-        # one (N, K) x (K, nharm) product per variable; the N x K data are not copied
-        scores = np.stack([coefs[:, v, :] @ (jdata @ harmcoef[:, v, :].T) for v in range(nvar)], axis=2)
+        # <c_i - m, h> = c_i'B - m'B with B = J h: one (N, K) x (K, nharm)
+        # product per variable on the data as given, no centred copy of them
+        scores = np.empty((nrep, nharm, nvar))
+        for v in range(nvar):
+            b = jdata @ harmcoef[:, v, :].T
+            scores[:, :, v] = cube[:, v, :] @ b
+            if centerfns:
+                scores[:, :, v] -= mean[0, v] @ b
     else:
+        # R's numerical inprod stops on a test of the integrand itself, so it
+        # must see the centred curves that R's pca.fd integrates
+        coefs = cube - mean if centerfns else cube
         scores = np.stack(
             [cross(basis, hbasis, 0, 0, mode, coefs[:, v, :].T, harmcoef[:, v, :].T) for v in range(nvar)],
             axis=2,
@@ -156,6 +163,27 @@ def pca_fd(
     if not multivariate:
         scores = scores[:, :, 0]
     return PcaFd(harmonics=harmonics, values=eigval, scores=scores, varprop=varprop, meanfd=meanfd)
+
+
+# Curves centred per block in _second_moment: the block stays in cache.
+_ROWS = 8192
+
+
+def _second_moment(flat: NDArray[np.float64], mean: NDArray[np.float64] | None) -> NDArray[np.float64]:
+    """``(C - 1m')'(C - 1m') / N`` (or ``C'C / N`` without ``mean``), as R's crossprod of centred coefs.
+
+    Centred a block of curves at a time rather than through ``C'C/N - mm'``,
+    which would cancel catastrophically when the mean is large against the
+    spread (joint angles: a mean of 60 degrees, sessions 1 degree apart).
+    """
+    n = flat.shape[0]
+    if mean is None:
+        return (flat.T @ flat) / n
+    out = np.zeros((flat.shape[1], flat.shape[1]))
+    for start in range(0, n, _ROWS):
+        block = flat[start : start + _ROWS] - mean
+        out += block.T @ block
+    return out / n
 
 
 # R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.

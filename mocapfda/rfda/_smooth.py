@@ -10,6 +10,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
+from .._parallel import blas_single_threaded, for_each_block, n_threads
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, penalty
@@ -17,9 +18,9 @@ from ._layout import fd_from_r
 
 __all__ = ["SmoothBasisResult", "smooth_basis"]
 
-# Columns of y handled per block when residuals are formed: big enough for
-# BLAS efficiency, small enough that a block of fitted values stays in cache
-# and the n x ncurves fitted-value matrix is never held in memory.
+# Columns of y fitted per block: big enough for BLAS efficiency, small enough
+# that a block of 101-point curves (1.6 MB) stays in cache for the products
+# taken from it, and the n x ncurves fitted-value matrix is never held in memory.
 _BLOCK = 2048
 
 # Expanded-square SSE is trusted only while SSE >= _CANCEL * ||y||^2 (see _sse).
@@ -191,40 +192,53 @@ class _SmoothSystem:
     def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
         """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
         binv, y2cmap, df, lam_used, pen = self.solve(lam)
-        # R's order of operations: Dmat = Phi'W y, coef = Bmat^{-1} Dmat. The one
-        # pass over y is the K x n by n x ncols product; everything after it
-        # works on ncols x K arrays (C order: fast small products, and the
-        # layout FDataBasis stores).
-        dmat_t = np.ascontiguousarray((self.phiw_t @ y2d).T)
-        if not np.all(np.isfinite(dmat_t)):
-            raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
-        coefs_t = dmat_t @ binv  # binv is symmetric
-        d_unw_t = dmat_t if self.w is None else np.ascontiguousarray((self.phi.T @ y2d).T)
-        sse = _sse(y2d, self.phi, coefs_t, d_unw_t, self.phi.T @ self.phi)
+        n_cols = y2d.shape[1]
+        coefs_t = np.empty((n_cols, self.nbasis))  # curves x K: the layout FDataBasis stores
+        sse = np.empty(n_cols)
+        phiphi = self.phi.T @ self.phi
+
+        # One pass over y, a block of columns at a time: while a block is in
+        # cache, its Phi'W y (the only n_points-long product), ||y||^2 and any
+        # explicit residuals are all taken from it, so y crosses memory once
+        # and no temporary grows with the number of curves. Blocks run on the
+        # shared thread pool (the sums of squares are numpy loops, single-
+        # threaded on their own), with BLAS kept to one thread meanwhile.
+        def work(lo: int, hi: int) -> None:
+            block = y2d[:, lo:hi]
+            dmat = self.phiw_t @ block  # R's Dmat = Phi'W y, (K, b)
+            if not np.isfinite(dmat).all():
+                raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
+            coefs = binv @ dmat  # R's coef = Bmat^{-1} Dmat
+            d_unw = dmat if self.w is None else self.phi.T @ block
+            sse[lo:hi] = _sse(block, self.phi, coefs, d_unw, phiphi)
+            coefs_t[lo:hi] = coefs.T
+
+        with blas_single_threaded(n_cols >= 4 * _BLOCK and n_threads() > 1):
+            for_each_block(n_cols, work, _BLOCK)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
 
 def _sse(
-    y2d: NDArray[np.float64],
+    y: NDArray[np.float64],
     phi: NDArray[np.float64],
-    coefs_t: NDArray[np.float64],
-    phity_t: NDArray[np.float64],
+    coefs: NDArray[np.float64],
+    phity: NDArray[np.float64],
     phiphi: NDArray[np.float64],
 ) -> NDArray[np.float64]:
-    """Per-column ``||y - Phi c||^2`` without forming all fitted values.
+    """Per-column ``||y - Phi c||^2`` of one block, without forming the fitted values.
 
+    ``y`` is (n_points, b); ``coefs`` and ``phity = Phi'y`` are (K, b).
     Expanding the square, ``||y||^2 - 2 c'Phi'y + c'Phi'Phi c``, loses about
     ``eps * ||y||^2 / SSE`` in relative precision. Columns where that could
     exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``) are recomputed from
-    explicit residuals, block by block.
+    explicit residuals (cheap: the block is still in cache).
     """
-    yy = np.einsum("ij,ij->j", y2d, y2d)
-    sse = yy - np.einsum("ij,ij->i", coefs_t, 2.0 * phity_t - coefs_t @ phiphi)
+    yy = np.einsum("ij,ij->j", y, y)
+    sse = yy - np.einsum("ij,ij->j", coefs, 2.0 * phity - phiphi @ coefs)
     bad = np.flatnonzero(sse < _CANCEL * yy)
-    for start in range(0, bad.size, _BLOCK):
-        cols = bad[start : start + _BLOCK]
-        resid = y2d[:, cols] - phi @ coefs_t[cols].T
-        sse[cols] = np.einsum("ij,ij->j", resid, resid)
+    if bad.size:
+        resid = y[:, bad] - phi @ coefs[:, bad]
+        sse[bad] = np.einsum("ij,ij->j", resid, resid)
     return sse
 
 
