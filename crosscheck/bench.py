@@ -41,7 +41,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from crosscheck.bench_data import Curves, Markers, make_curves, make_markers
-from crosscheck.bench_fda import FDA_CASES, FdaCase, floor_callable, mocapfda_callable, rel_diff, skfda_callable
+from crosscheck.bench_fda import (
+    FDA_CASES,
+    FdaCase,
+    floor_callable,
+    mocapfda_callable,
+    rel_diff,
+    skfda_callable,
+)
 from crosscheck.bench_timing import SelfTimed, median_times
 
 if TYPE_CHECKING:

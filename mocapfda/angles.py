@@ -39,13 +39,19 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda.frames import SegmentFrames, _describe_indices, dot3, for_each_block, is_constructed_rotation
+from mocapfda.frames import (
+    SegmentFrames,
+    _describe_indices,
+    dot3,
+    for_each_block,
+    is_constructed_rotation,
+)
 
 __all__ = [
-    "GimbalLockWarning",
     "PAPER_SEQUENCE",
-    "RotationSequence",
     "SEQUENCES",
+    "GimbalLockWarning",
+    "RotationSequence",
     "angles_to_rotation",
     "joint_angles",
     "relative_rotation",

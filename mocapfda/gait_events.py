@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import butter, find_peaks, sosfiltfilt
 
-__all__ = ["progression_signal", "heel_contacts", "heel_contacts_batch"]
+__all__ = ["heel_contacts", "heel_contacts_batch", "progression_signal"]
 
 
 def _as_track(x: ArrayLike, name: str) -> NDArray[np.float64]:

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda import FDataBasis, FDataGrid
 
-__all__ = ["variation_from_reference", "between_session_variance", "rmse"]
+__all__ = ["between_session_variance", "rmse", "variation_from_reference"]
 
 _FloatArray = NDArray[np.float64]
 

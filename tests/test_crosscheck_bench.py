@@ -18,12 +18,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from crosscheck import bench
 from crosscheck.bench_data import N_POINTS, make_curves, make_markers
-from crosscheck.bench_fda import FDA_CASES, floor_callable, mocapfda_callable, rel_diff, skfda_callable
-from crosscheck.bench_kinematics import angle_error_deg, kinematics_peers, scipy_callable
+from crosscheck.bench_fda import (
+    FDA_CASES,
+    floor_callable,
+    mocapfda_callable,
+    rel_diff,
+    skfda_callable,
+)
+from crosscheck.bench_kinematics import (
+    angle_error_deg,
+    kinematics_peers,
+    scipy_callable,
+)
 from crosscheck.bench_memory import _child_env, measure_in_subprocess
 from crosscheck.bench_report import evaluate_targets
 from crosscheck.bench_timing import SelfTimed, median_time, median_times

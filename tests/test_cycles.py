@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 from scipy.signal import find_peaks
 
-from mocapfda.cycles import DTWResult, dtw_normalise, find_cycle_events, mean_cycle, time_normalise
+from mocapfda.cycles import (
+    DTWResult,
+    dtw_normalise,
+    find_cycle_events,
+    mean_cycle,
+    time_normalise,
+)
 
 FS = 200.0
 
@@ -32,7 +38,7 @@ def _gait_like(phase: np.ndarray) -> np.ndarray:
 def test_events_constant_speed_with_noise(seed: int) -> None:
     rng = np.random.default_rng(seed)
     t = np.arange(0.0, 15.0, 1.0 / FS)
-    phase_fn = lambda s: 2 * np.pi * 0.8 * s  # noqa: E731
+    phase_fn = lambda s: 2 * np.pi * 0.8 * s
     z = _gait_like(phase_fn(t)) + rng.normal(0.0, 0.02, t.size)
     events = find_cycle_events(z, FS)
     truth = _true_maxima(phase_fn, 15.0, FS, _gait_like)
@@ -44,7 +50,7 @@ def test_events_constant_speed_with_noise(seed: int) -> None:
 def test_events_varying_speed_chirp(seed: int) -> None:
     rng = np.random.default_rng(100 + seed)
     t = np.arange(0.0, 15.0, 1.0 / FS)
-    phase_fn = lambda s: 2 * np.pi * (0.6 * s + 0.02 * s**2)  # noqa: E731 - 0.6 Hz speeding up to 1.2 Hz
+    phase_fn = lambda s: 2 * np.pi * (0.6 * s + 0.02 * s**2)
     z = _gait_like(phase_fn(t)) + rng.normal(0.0, 0.02, t.size)
     events = find_cycle_events(z, FS)
     truth = _true_maxima(phase_fn, 15.0, FS, _gait_like)
@@ -54,7 +60,7 @@ def test_events_varying_speed_chirp(seed: int) -> None:
 
 def test_events_noise_free_are_subsample_accurate() -> None:
     t = np.arange(0.0, 10.0, 1.0 / FS)
-    phase_fn = lambda s: 2 * np.pi * 0.7 * s + 0.4  # noqa: E731
+    phase_fn = lambda s: 2 * np.pi * 0.7 * s + 0.4
     events = find_cycle_events(np.cos(phase_fn(t)), FS)
     truth = (2 * np.pi * np.arange(1, 7) - 0.4) / (2 * np.pi * 0.7) * FS  # cos maxima: phase = 2 pi k
     np.testing.assert_allclose(events, truth, atol=0.1)

@@ -10,17 +10,21 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from skfda import FDataBasis, FDataGrid
-from skfda.representation.basis import BSplineBasis, FourierBasis, MonomialBasis, VectorValuedBasis
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from skfda import FDataBasis, FDataGrid
+from skfda.representation.basis import (
+    BSplineBasis,
+    FourierBasis,
+    MonomialBasis,
+    VectorValuedBasis,
+)
 from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
 from mocapfda import rfda
 from mocapfda.filter import FPCAFilter, default_n_basis
 from mocapfda.metrics import between_session_variance, rmse
-
 
 # --------------------------------------------------------------------------- data
 

@@ -2,7 +2,12 @@
 
 import numpy as np
 import pytest
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, MonomialBasis
+from skfda.representation.basis import (
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    MonomialBasis,
+)
 
 from mocapfda.rfda import basis_matrix, create_bspline_basis, create_fourier_basis
 

@@ -2,9 +2,22 @@
 
 import numpy as np
 import pytest
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import (
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    VectorValuedBasis,
+)
 
-from mocapfda.rfda import center_fd, coefs_to_r, eval_fd, eval_penalty, fd_from_r, mean_fd, std_fd
+from mocapfda.rfda import (
+    center_fd,
+    coefs_to_r,
+    eval_fd,
+    eval_penalty,
+    fd_from_r,
+    mean_fd,
+    std_fd,
+)
 
 
 def _fd(basis, n=5, seed=0):

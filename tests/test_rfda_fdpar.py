@@ -3,7 +3,13 @@
 import numpy as np
 import pytest
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, MonomialBasis, VectorValuedBasis
+from skfda.representation.basis import (
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    MonomialBasis,
+    VectorValuedBasis,
+)
 
 from mocapfda.rfda import basis_matrix, fdpar, harmonic_acceleration
 

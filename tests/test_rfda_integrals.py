@@ -7,7 +7,14 @@ from scipy.integrate import quad, quad_vec
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis
 
-from mocapfda.rfda import eval_penalty, fdpar, harmonic_acceleration, inprod, pca_fd, smooth_basis
+from mocapfda.rfda import (
+    eval_penalty,
+    fdpar,
+    harmonic_acceleration,
+    inprod,
+    pca_fd,
+    smooth_basis,
+)
 
 
 def _skfda_values(basis, t, weights):

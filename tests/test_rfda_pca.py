@@ -3,9 +3,21 @@
 import numpy as np
 import pytest
 from scipy.integrate import simpson
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import (
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    VectorValuedBasis,
+)
 
-from mocapfda.rfda import coefs_to_r, fd_from_r, fdpar, harmonic_acceleration, pca_fd, varmx_pca_fd
+from mocapfda.rfda import (
+    coefs_to_r,
+    fd_from_r,
+    fdpar,
+    harmonic_acceleration,
+    pca_fd,
+    varmx_pca_fd,
+)
 
 X = np.linspace(0.0, 1.0, 2001)
 W = simpson(np.eye(X.size), x=X)  # quadrature weights on the fine grid

@@ -1,10 +1,9 @@
 """smooth_basis against direct least-squares solutions computed in the test."""
 
-import warnings
 
 import numpy as np
 import pytest
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import BSplineBasis, FourierBasis, VectorValuedBasis
 
 from mocapfda.rfda import basis_matrix, coefs_to_r, eval_penalty, fdpar, smooth_basis
 

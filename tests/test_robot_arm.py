@@ -163,7 +163,7 @@ def test_forward_kinematics_rigid_bodies_and_marker_one_height():
     g = RobotArmGeometry()
     rec = simulate_robot_arm(3, 0.02, noise_mm=0.0, seed=4)
     x = rec.markers
-    dist = lambda a, b: np.linalg.norm(x[:, :, M[a]] - x[:, :, M[b]], axis=-1)  # noqa: E731
+    dist = lambda a, b: np.linalg.norm(x[:, :, M[a]] - x[:, :, M[b]], axis=-1)
     # markers stuck to the same body keep their distances over the recording
     for a, b in [("m1", "m2"), ("m4", "m5"), ("m3", "m4"), ("m3", "m5")]:
         d = dist(a, b)
@@ -409,8 +409,7 @@ def test_docstring_examples_run():
 
     import mocapfda.experiments._report as report
     import mocapfda.experiments.robot_arm as experiment
-    import mocapfda.simulate.noise as noise
-    import mocapfda.simulate.robot_arm as robot_arm
+    from mocapfda.simulate import noise, robot_arm
 
     for module in (noise, robot_arm, experiment, report):
         result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)

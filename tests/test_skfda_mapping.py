@@ -11,7 +11,14 @@ from skfda.preprocessing.smoothing import BasisSmoother
 from skfda.preprocessing.smoothing.validation import LinearSmootherGeneralizedCVScorer
 from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis
 
-from mocapfda.rfda import basis_matrix, eval_penalty, fdpar, harmonic_acceleration, pca_fd, smooth_basis
+from mocapfda.rfda import (
+    basis_matrix,
+    eval_penalty,
+    fdpar,
+    harmonic_acceleration,
+    pca_fd,
+    smooth_basis,
+)
 
 N = 30
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from crosscheck.rbridge import r_status
-from vignettes._run import VIGNETTES, VIGNETTE_DIR, execute
+from vignettes._run import VIGNETTE_DIR, VIGNETTES, execute
 
 R_VIGNETTE = "validating_against_r.py"
 

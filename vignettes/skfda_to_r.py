@@ -42,7 +42,10 @@ from skfda import FDataGrid
 from skfda.misc.regularization import L2Regularization
 from skfda.preprocessing.dim_reduction import FPCA
 from skfda.preprocessing.smoothing import BasisSmoother
-from skfda.preprocessing.smoothing.validation import LinearSmootherGeneralizedCVScorer, SmoothingParameterSearch
+from skfda.preprocessing.smoothing.validation import (
+    LinearSmootherGeneralizedCVScorer,
+    SmoothingParameterSearch,
+)
 from skfda.representation.basis import BSplineBasis, FourierBasis
 
 from mocapfda import rfda

@@ -30,16 +30,16 @@ if TYPE_CHECKING:  # matplotlib is imported lazily: `mocapfda --help` must stay 
 __all__ = [
     "MISSING",
     "format_table",
+    "new_figure",
+    "nonnegative_float",
+    "nonnegative_int",
+    "output_dir",
+    "positive_float",
+    "positive_int",
     "reduction_pct",
+    "save_figure",
     "to_jsonable",
     "write_json",
-    "output_dir",
-    "new_figure",
-    "save_figure",
-    "positive_int",
-    "nonnegative_int",
-    "positive_float",
-    "nonnegative_float",
 ]
 
 #: How a missing value (None or NaN) is shown in a table.

@@ -70,30 +70,33 @@ from mocapfda.experiments._report import (
     nonnegative_float,
     output_dir,
     positive_int,
-    reduction_pct,
     save_figure,
     write_json,
 )
 from mocapfda.filter import FPCAFilter
 from mocapfda.metrics import between_session_variance, rmse
-from mocapfda.simulate.gait import NORMALISATIONS, GaitSessionCurves, gait_session_curves
+from mocapfda.simulate.gait import (
+    NORMALISATIONS,
+    GaitSessionCurves,
+    gait_session_curves,
+)
 from mocapfda.simulate.gait_model import AXES, JOINTS
 from mocapfda.simulate.noise import Seed
 
 __all__ = [
     "PAPER_REDUCTION_PCT",
-    "GaitRow",
     "GaitResult",
-    "filter_sessions",
-    "evaluate",
-    "run_gait",
-    "sweep",
-    "format_table_gait",
-    "summary",
-    "plot_sessions",
-    "plot_bands",
+    "GaitRow",
     "add_arguments",
+    "evaluate",
+    "filter_sessions",
+    "format_table_gait",
+    "plot_bands",
+    "plot_sessions",
     "run",
+    "run_gait",
+    "summary",
+    "sweep",
 ]
 
 #: The paper's reported reductions of the mean between-session variance (%):

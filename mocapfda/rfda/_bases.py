@@ -16,17 +16,15 @@ The helpers below only spell R's argument names on top of scikit-fda.
 
 from __future__ import annotations
 
-
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import BSpline
 from skfda.representation.basis import Basis, BSplineBasis, FourierBasis
 
 __all__ = [
-    "create_fourier_basis",
-    "create_bspline_basis",
     "basis_matrix",
+    "create_bspline_basis",
+    "create_fourier_basis",
     "domain_of",
 ]
 

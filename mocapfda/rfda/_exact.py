@@ -19,10 +19,16 @@ from numpy.typing import NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FourierBasis
 
-from ._bases import basis_matrix, breakpoints, domain_of, max_frequency, polynomial_degree
+from ._bases import (
+    basis_matrix,
+    breakpoints,
+    domain_of,
+    max_frequency,
+    polynomial_degree,
+)
 from ._lfd import lfd_weights
 
-__all__ = ["exact_gram", "apply_lfd_matrix"]
+__all__ = ["apply_lfd_matrix", "exact_gram"]
 
 # Gauss-Legendre nodes beyond the oscillation count when a Fourier basis is
 # involved: 20 extra nodes take the error of a band-limited integrand far

@@ -14,7 +14,7 @@ from ._integrals import check_mode, cross, penalty
 from ._layout import coef_cube, coef_mean, fd_from_r, split_basis
 from ._lfd import as_lfd
 
-__all__ = ["eval_fd", "inprod", "eval_penalty", "mean_fd", "center_fd", "std_fd"]
+__all__ = ["center_fd", "eval_fd", "eval_penalty", "inprod", "mean_fd", "std_fd"]
 
 
 def _like(fd: FDataBasis, cube: NDArray[np.float64]) -> FDataBasis:

@@ -6,12 +6,18 @@ from dataclasses import dataclass
 
 import numpy as np
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import Basis, BSplineBasis, FDataBasis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import (
+    Basis,
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    VectorValuedBasis,
+)
 
 from ._bases import domain_of
 from ._lfd import as_lfd, harmonic_acceleration
 
-__all__ = ["FdPar", "fdpar", "as_fdpar"]
+__all__ = ["FdPar", "as_fdpar", "fdpar"]
 
 
 @dataclass(frozen=True)

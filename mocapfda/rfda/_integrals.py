@@ -18,7 +18,7 @@ from skfda.representation.basis import Basis
 from ._exact import exact_gram
 from ._lfd import as_lfd
 
-__all__ = ["InprodMode", "check_mode", "gram", "cross", "penalty"]
+__all__ = ["InprodMode", "check_mode", "cross", "gram", "penalty"]
 
 InprodMode = Literal["exact", "r"]
 

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
-__all__ = ["coefs_to_r", "fd_from_r", "split_basis", "coef_cube", "coef_mean"]
+__all__ = ["coef_cube", "coef_mean", "coefs_to_r", "fd_from_r", "split_basis"]
 
 
 def split_basis(fd: FDataBasis) -> tuple[Basis, int]:

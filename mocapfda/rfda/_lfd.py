@@ -7,7 +7,7 @@ from numpy.typing import NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FourierBasis
 
-__all__ = ["harmonic_acceleration", "as_lfd", "lfd_weights"]
+__all__ = ["as_lfd", "harmonic_acceleration", "lfd_weights"]
 
 
 

@@ -299,8 +299,8 @@ def varmx_pca_fd(pcafd: PcaFd, nharm: int | None = None, nx: int = 501) -> PcaFd
     >>> bool(np.allclose(rot.rotmat @ rot.rotmat.T, np.eye(3), atol=1e-6))
     True
     """
-    from ._fdops import eval_fd
     from ._bases import domain_of
+    from ._fdops import eval_fd
 
     if not isinstance(pcafd, PcaFd):
         raise TypeError(f"pcafd must be the PcaFd returned by pca_fd; got {type(pcafd).__name__}")

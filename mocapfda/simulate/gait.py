@@ -48,17 +48,17 @@ if TYPE_CHECKING:
     from mocapfda.angles import RotationSequence
 
 __all__ = [
+    "NORMALISATIONS",
     "SUBJECT_TABLE",
+    "GaitSessionCurves",
     "GaitSubject",
     "GaitTrials",
     "draw_subjects",
-    "simulate_trials",
-    "placement_displacements",
-    "trial_markers",
-    "generating_cycle",
-    "NORMALISATIONS",
-    "GaitSessionCurves",
     "gait_session_curves",
+    "generating_cycle",
+    "placement_displacements",
+    "simulate_trials",
+    "trial_markers",
 ]
 
 #: The paper's subject table (Section II.B): height mean and SD in cm.
@@ -331,7 +331,7 @@ def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: See
     return codamotion_noise(shape, seed=seed, **kwargs)
 
 
-def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: "str | RotationSequence" = "xyz") -> NDArray[np.float64]:
+def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
     """The subject's 15 true variables over one stride, shape (n_points, 15), degrees.
 
     With the default ``"xyz"`` the 12 generated angles are the subject's
@@ -509,7 +509,7 @@ def gait_session_curves(
     duration_s: float = 5.0,
     fs: float = 200.0,
     noise_mm: float | None = None,
-    sequence: "str | RotationSequence" = "xyz",
+    sequence: str | RotationSequence = "xyz",
     progress: bool = False,
 ) -> GaitSessionCurves:
     """Simulate the paper's gait design and return each session's mean stride curves.

@@ -45,9 +45,10 @@ effect the experiment studies.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,20 +59,20 @@ if TYPE_CHECKING:
     from mocapfda.angles import RotationSequence
 
 __all__ = [
-    "JOINTS",
     "AXES",
-    "VARIABLES",
-    "GENERATED_VARIABLES",
-    "NORMATIVE_FOURIER",
     "CLINICAL_TO_MODEL_SIGN",
+    "GENERATED_VARIABLES",
+    "JOINTS",
+    "NORMATIVE_FOURIER",
     "SEGMENTS",
+    "VARIABLES",
     "Anthropometry",
     "LowerLimbModel",
-    "fourier_design",
-    "shift_phase",
-    "normative_coefficients",
-    "normative_angles",
     "build_model",
+    "fourier_design",
+    "normative_angles",
+    "normative_coefficients",
+    "shift_phase",
 ]
 
 JOINTS: tuple[str, ...] = ("pelvis", "hip", "knee", "ankle", "foot")
@@ -269,7 +270,7 @@ class Anthropometry:
     pelvis_depth: float
 
     @classmethod
-    def from_height(cls, height_m: float) -> "Anthropometry":
+    def from_height(cls, height_m: float) -> Anthropometry:
         """Dimensions of a subject of the given height (metres)."""
         h = float(height_m)
         if not np.isfinite(h) or not 1.0 <= h <= 2.5:
@@ -399,7 +400,7 @@ class LowerLimbModel:
     # -- kinematics -------------------------------------------------------------------------
 
     def segment_rotations(
-        self, right: ArrayLike, left: ArrayLike | None = None, *, sequence: "str | RotationSequence" = "xyz"
+        self, right: ArrayLike, left: ArrayLike | None = None, *, sequence: str | RotationSequence = "xyz"
     ) -> NDArray[np.float64]:
         """Segment orientations from generated angles, shape (..., 7, 3, 3).
 
@@ -493,7 +494,7 @@ class LowerLimbModel:
         tech = _technical_rotation(m.reshape(m.shape[:-2] + (len(SEGMENTS), 3, 3)))
         return tech @ self.calibration
 
-    def angles_from_rotations(self, rotations: NDArray[np.float64], *, sequence: "str | RotationSequence" = "xyz") -> NDArray[np.float64]:
+    def angles_from_rotations(self, rotations: NDArray[np.float64], *, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
         """The 15 right-side variables (degrees) from segment frames (..., 7, 3, 3) -> (..., 15).
 
         Angle series are unwrapped along the frames axis (the last of the
@@ -517,7 +518,7 @@ class LowerLimbModel:
         out = np.unwrap(out, period=360.0, axis=1)
         return out.reshape(lead + (15,))
 
-    def angles_from_markers(self, markers: ArrayLike, *, sequence: "str | RotationSequence" = "xyz") -> NDArray[np.float64]:
+    def angles_from_markers(self, markers: ArrayLike, *, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
         """The 15 right-side variables (degrees) from markers (..., n_frames, n_markers, 3)."""
         return self.angles_from_rotations(self.rotations_from_markers(markers), sequence=sequence)
 

@@ -31,14 +31,14 @@ from collections.abc import Sequence
 import numpy as np
 
 __all__ = [
-    "LATERAL_MM",
     "DEPTH_MM",
     "DEPTH_TO_LATERAL",
+    "LATERAL_MM",
     "Seed",
-    "as_generator",
-    "depth_sd_mm",
-    "codamotion_noise",
     "add_codamotion_noise",
+    "as_generator",
+    "codamotion_noise",
+    "depth_sd_mm",
 ]
 
 #: Lateral (in-image) resolution of the Codamotion unit at 3 m, in mm (paper, Section II.A).

@@ -66,15 +66,15 @@ import numpy as np
 from mocapfda.simulate.noise import Seed, as_generator, codamotion_noise
 
 __all__ = [
-    "MARKER_NAMES",
     "FRAME_MARKERS",
-    "PLANE_AXIS",
     "LAB_FROM_LOCAL",
-    "RobotArmGeometry",
+    "MARKER_NAMES",
+    "PLANE_AXIS",
     "FlexionProgram",
+    "RobotArmGeometry",
     "RobotArmRecordings",
-    "placement_displacements",
     "body_rotations",
+    "placement_displacements",
     "simulate_robot_arm",
 ]
 
