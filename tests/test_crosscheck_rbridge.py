@@ -198,3 +198,34 @@ def test_symmetric_eigen_matches_numpy() -> None:
     np.testing.assert_allclose(np.abs(v.T @ r["vectors"]), np.eye(7), atol=1e-10)
     with pytest.raises(ValueError, match="square"):
         r_symmetric_eigen(np.ones((2, 3)))
+
+
+def test_python_children_still_work_after_r_is_loaded() -> None:
+    """rpy2 prepends R's library path (with the system libpython on Debian) to LD_LIBRARY_PATH.
+
+    The bridge restores it, so a Python process started after R loaded (the
+    CLI, a vignette kernel, the bench's memory probe) finds its own libpython
+    and site-packages. Checked in a fresh interpreter, where rpy2 really
+    starts R.
+    """
+    import os
+    import subprocess
+    from pathlib import Path
+
+    code = (
+        "import os, subprocess, sys\n"
+        "before = os.environ.get('LD_LIBRARY_PATH')\n"
+        "from crosscheck import rbridge\n"
+        "try:\n"
+        "    rbridge._import_rpy2()\n"
+        "except rbridge.RUnavailable:\n"
+        "    pass\n"
+        "assert os.environ.get('LD_LIBRARY_PATH') == before, os.environ.get('LD_LIBRARY_PATH')\n"
+        "sys.exit(subprocess.run([sys.executable, '-c', 'import numpy']).returncode)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+        cwd=Path(__file__).resolve().parents[1], env=env,
+    )
+    assert proc.returncode == 0, proc.stderr
