@@ -100,7 +100,7 @@ _NUMERIC_TOL: dict[str, float] = {
     "harmonics": 1e-2,  # 2.2e-3: eigenvectors amplify R's errors by 1/eigen-gap
     "scores": 1e-2,  # 2.6e-3
     "filtered": 1e-2,  # 1.4e-3
-    "filtered_fpcafilter": 1e-2,  # 1.4e-3 (r mode: 6.8e-4)
+    "filtered_fpcafilter": 1e-2,  # 1.4e-3
     "varmx_harmonics": 2e-3,  # 1.6e-4
     "varmx_scores": 1e-2,  # 2.4e-3
     "gram_inprod": 1e-3,  # 1.2e-4 (cubic B-spline, 20 functions)
@@ -144,11 +144,6 @@ _R_MODE_FLOOR: dict[str, tuple[float, str]] = {
         ),
     ),
 }
-_FILTER_R_WHY = (
-    "FPCAFilter projects the curves with coefficients x Gram x harmonics (Gram = R's numerical inprod(basis, basis) "
-    "in r mode), while R's pca.fd scores are a separate Romberg inprod(fd, harmfd) whose stopping rule depends on the "
-    "functions integrated: the two numerical integrals differ by R's integration error"
-)
 _BASIS_QUANTITIES = frozenset({"gram_inprod", "gram_penalty", "penalty_default"})
 
 
@@ -268,8 +263,6 @@ def tolerance(
             f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}"
         )
     if mode == "r":
-        if quantity == "filtered_fpcafilter":
-            return _NUMERIC_TOL[quantity], _FILTER_R_WHY
         if quantity in _R_MODE_FLOOR:
             floor, reason = _R_MODE_FLOOR[quantity]
             return floor, f"{_R_MODE_WHY}; {reason}"

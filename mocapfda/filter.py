@@ -120,8 +120,12 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     lfd : int, LinearDifferentialOperator or None, default None
         Penalised derivative for ``lambda_ > 0``; ``None`` is ``fdpar``'s
         default. Grid input only.
-    inprod : str, default "exact"
-        Inner-product method forwarded to :func:`mocapfda.rfda.pca_fd`.
+    inprod : {"exact", "r"}, default "exact"
+        Inner-product method forwarded to :func:`mocapfda.rfda.pca_fd`. With
+        ``"r"`` the projections (``scores_``, ``transform``, ``project``) are
+        R's numerical ``inprod`` of the centred curves against the kept
+        harmonics, so the filtered curves reproduce a reconstruction from
+        R's ``pca.fd(fd, nharm = L)`` to rounding (measured: 3e-13 relative).
     keep_residual : bool, default True
         Grid input only: add the basis-fit residual back, so the filter
         removes the discarded modes and nothing else (and keeping every mode
@@ -295,6 +299,11 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         # Gram matrix of the scalar basis: projections of new curves use the
         # same inner product pca_fd used for the training scores.
         self._gram = self._scalar_gram()
+        if self.inprod == "r":
+            # R's numerical scores depend on which harmonics are integrated at
+            # once: recompute them against the kept ones, as transform will
+            # (and as R's pca.fd with nharm = L returns them)
+            self.scores_ = self._project(np.asarray(fd.coefficients, dtype=float))
         return self
 
     def _fit_grid(self, X: FDataGrid) -> FDataBasis:
@@ -472,10 +481,30 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         return coef, residual
 
     def _project(self, coef: _FloatArray) -> _FloatArray:
-        """L2 scores ``<c - mean, h>`` summed over variables; the Gram matrix acts per variable block."""
+        """L2 scores ``<c - mean, h>`` summed over variables.
+
+        Exact mode: the Gram matrix acts per variable block. ``inprod="r"``:
+        R's numerical ``inprod(x - mean, h)`` per variable, as R's ``pca.fd``
+        computes its scores: R's integration stops on a test of the integrands
+        themselves, so only integrating these curves against these harmonics
+        reproduces R's scores (a Gram-matrix projection differs from them by
+        R's integration error, ~1e-4 relative on B-splines).
+        """
         n = coef.shape[0]
         centred = (coef - self._mean_coef).reshape(n, self.n_vars_, -1)
-        return (centred @ self._gram).reshape(n, -1) @ self._harm_coef.T
+        if self.inprod != "r":
+            return (centred @ self._gram).reshape(n, -1) @ self._harm_coef.T
+        harm = self._harm_coef.reshape(self._harm_coef.shape[0], self.n_vars_, -1)
+        scores = np.zeros((n, harm.shape[0]))
+        if harm.shape[0] == 0:
+            return scores
+        for v in range(self.n_vars_):
+            scores += rfda.inprod(
+                FDataBasis(self._scalar_basis, centred[:, v, :]),
+                FDataBasis(self._scalar_basis, harm[:, v, :]),
+                inprod="r",
+            )
+        return scores
 
     def _evaluate(self, coef: _FloatArray) -> _FloatArray:
         """Values ``(n, n_points, n_vars)`` of block coefficients on the training grid."""

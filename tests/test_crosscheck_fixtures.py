@@ -154,11 +154,7 @@ def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(
     fixture_report: tuple[int, dict, Path],
 ) -> None:
     _, doc, _ = fixture_report
-    r_checks = [
-        c
-        for c in doc["checks"]
-        if c["inprod"] == "r" and c["quantity"] != "filtered_fpcafilter"
-    ]
+    r_checks = [c for c in doc["checks"] if c["inprod"] == "r"]
     assert max(c["max_rel_diff"] for c in r_checks) < 1e-9
     exact = [c for c in doc["checks"] if c["inprod"] == "exact"]
     # R's numerical integrals show: some exact-mode differences are far above rounding, with a reason

@@ -519,12 +519,10 @@ def test_matches_recorded_r_fda(basis, n_keep: int, centerfns: bool, n_vars: int
     X = r_example_curves(n_vars)
     r_filtered = from_r(globals()[expected], n_vars)
     r_values = globals()[values]
-    # inprod="r" reproduces R's own quadrature: the numbers must agree closely.
-    # For several variables R computes each variable's scores by its own
-    # Romberg run on the curves, while transform() projects with one Gram
-    # matrix (a fixed linear map for old and new curves alike); the two differ
-    # by R's quadrature error, about 3e-7 here, hence the looser bound.
-    atol = 1e-8 if n_vars == 1 else 1e-6
+    # inprod="r" reproduces R's own quadrature, including its scores: R's
+    # Romberg run of inprod(centred curves, harmonics), one per variable. The
+    # recorded values carry 12 significant digits, so ~5e-12 is the floor.
+    atol = 2e-11
     filt = FPCAFilter(n_components=n_keep, basis=basis, centerfns=centerfns, inprod="r").fit(X)
     np.testing.assert_allclose(filt.transform(X).data_matrix, r_filtered, rtol=0, atol=atol)
     np.testing.assert_allclose(np.asarray(filt.pca_.values)[: r_values.size], r_values, rtol=1e-7, atol=1e-12)
