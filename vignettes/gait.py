@@ -115,6 +115,21 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
+# ## Removing the dominant modes instead (not the paper's filter)
+# If the placement error is what the first modes carry, reconstructing *without* them should pull the
+# sessions together. `remove_dominant=True` keeps the mean and every mode except the L dominant ones.
+# This is a diagnostic, not the method the paper describes; it is shown because its numbers are the
+# ones that look like the paper's.
+
+# %%
+removed = pd.DataFrame(sweep(curves, components=(1, 2, 3), centring=(True,), remove=(False, True)))
+print(removed.round(2).to_string(index=False))
+one = removed[(removed["n_components"] == 1) & removed["remove_dominant"]].iloc[0]
+print(f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
+      f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
+      f"{one['truth_rmse_after_deg']:.2f} deg")
+
+# %% [markdown]
 # ## Closer to each other, or closer to the truth?
 # The best any filter that only pulls sessions together can do is replace every session by the
 # sessions' mean; its distance to the truth is the error the sessions *share*, which no

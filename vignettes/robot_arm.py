@@ -148,10 +148,16 @@ print(format_table_i(result))
 # the mean shape, so a constant offset is partly absorbed into that shape's scale. The sweep shows
 # both against the reference and against the programmed truth.
 
+# `L = 0` (centred only) keeps the mean alone: every session becomes the sessions' mean, the limit
+# of pulling sessions together. Because the rigid segments turn each session's placement error into a
+# smooth function of the angle (a constant plus cos/sin of it), that error is exactly what the dominant
+# modes describe: keeping them keeps it, and only `L = 0` (or, partly, the uncentred L = 1) comes near
+# the paper's 63 %.
+
 # %%
 rows = []
 for centerfns in (True, False):
-    for L in (1, 2, 3):
+    for L in ((0, 1, 2, 3) if centerfns else (1, 2, 3)):
         res = run_robot_arm(radii=(1.0, 2.0), seed=0, components=L, centerfns=centerfns)
         for row in res.rows:
             rows.append(
