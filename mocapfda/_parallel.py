@@ -36,6 +36,11 @@ def n_threads() -> int:
     return min(cpus, 4)
 
 
+def threaded(n: int, chunk: int) -> bool:
+    """Whether :func:`for_each_block` spreads ``n`` items in blocks of ``chunk`` over several threads."""
+    return len(range(0, n, chunk)) >= 4 and n_threads() > 1
+
+
 def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> int:
     """Call ``work(lo, hi)`` for consecutive blocks of ``chunk`` items covering ``range(n)``.
 
@@ -46,7 +51,7 @@ def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> int:
     """
     global _POOL
     starts = range(0, n, chunk)
-    threads = n_threads() if len(starts) >= 4 else 1
+    threads = n_threads() if threaded(n, chunk) else 1
     if threads == 1:
         for lo in starts:
             work(lo, min(lo + chunk, n))

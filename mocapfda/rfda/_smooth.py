@@ -10,7 +10,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
-from .._parallel import blas_single_threaded, for_each_block, n_threads
+from .._parallel import blas_single_threaded, for_each_block, threaded
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, penalty
@@ -213,7 +213,7 @@ class _SmoothSystem:
             sse[lo:hi] = _sse(block, self.phi, coefs, d_unw, phiphi)
             coefs_t[lo:hi] = coefs.T
 
-        with blas_single_threaded(n_cols >= 4 * _BLOCK and n_threads() > 1):
+        with blas_single_threaded(threaded(n_cols, _BLOCK)):
             for_each_block(n_cols, work, _BLOCK)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
