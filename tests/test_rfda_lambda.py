@@ -11,20 +11,31 @@ Y = np.sin(2 * np.pi * T)[:, None] * [1.0, 2.0, 0.5] + np.random.default_rng(0).
 BASIS = BSplineBasis((0, 1), 25)
 
 
-def test_lambda2gcv_is_the_sum_of_smooth_basis_gcv():
+def test_lambda2gcv_is_smooth_basis_gcv_per_curve_as_r():
+    # R: lambda2gcv(l, ...) is smooth.basis(..., fdPar(..., lambda = 10^l))$gcv
+    for g in (-7.0, -5.0, -3.0):
+        ref = smooth_basis(T, Y, fdpar(BASIS, lambda_=10.0**g)).gcv
+        got = lambda2gcv(g, T, Y, BASIS)
+        assert got.shape == ref.shape == (3,)
+        np.testing.assert_allclose(got, ref, rtol=1e-12)
     grid = np.array([-7.0, -5.0, -3.0])
-    got = lambda2gcv(grid, T, Y, BASIS)
-    ref = [smooth_basis(T, Y, fdpar(BASIS, lambda_=10.0**g)).gcv.sum() for g in grid]
-    np.testing.assert_allclose(got, ref, rtol=1e-12)
-    assert np.ndim(lambda2gcv(-5.0, T, Y, BASIS)) == 0
+    stacked = lambda2gcv(grid, T, Y, BASIS)  # an array of lambdas adds a leading axis
+    assert stacked.shape == (3, 3)
+    np.testing.assert_allclose(stacked[1], lambda2gcv(-5.0, T, Y, BASIS), rtol=1e-14)
+    # one curve and several variables: the shapes of smooth_basis's gcv
+    assert lambda2gcv(-5.0, T, Y[:, 0], BASIS).shape == smooth_basis(T, Y[:, 0], BASIS).gcv.shape == (1,)
+    y3 = np.stack([Y, 2 * Y], axis=2)
+    ref3 = smooth_basis(T, y3, fdpar(BASIS, lambda_=1e-5)).gcv
+    np.testing.assert_allclose(lambda2gcv(-5.0, T, y3, BASIS), ref3, rtol=1e-12)
+    assert lambda2gcv([-5.0, -4.0], T, y3, BASIS).shape == (2, 3, 2)
 
 
 def test_optimise_lambda_finds_the_minimum():
     best = optimise_lambda(T, Y, BASIS, bounds=(-9, 1))
     fine = np.linspace(best.log10_lambda - 0.5, best.log10_lambda + 0.5, 41)
-    scan = lambda2gcv(fine, T, Y, BASIS)
+    scan = lambda2gcv(fine, T, Y, BASIS).sum(axis=1)  # R: sum(lambda2gcv(...))
     assert best.gcv <= scan.min() * (1 + 1e-9)
-    assert best.gcv == pytest.approx(float(lambda2gcv(best.log10_lambda, T, Y, BASIS)), rel=1e-12)
+    assert best.gcv == pytest.approx(float(lambda2gcv(best.log10_lambda, T, Y, BASIS).sum()), rel=1e-12)
     fit = smooth_basis(T, Y, fdpar(BASIS, lambda_=best.lambda_))
     assert best.df == pytest.approx(fit.df, rel=1e-12)
     assert best.lambda_ == pytest.approx(10.0**best.log10_lambda)

@@ -183,6 +183,10 @@ def test_errors():
         pca_fd(fd, inprod="R")
     with pytest.raises(TypeError, match="FDataBasis"):
         pca_fd(np.ones((3, 5)))
+    coefs = np.array(fd.coefficients, dtype=float)
+    coefs[2, 1], coefs[4, 0] = np.nan, np.inf
+    with pytest.raises(ValueError, match=r"NaN or infinite coefficients in curve\(s\) \[2, 4\]"):
+        pca_fd(FDataBasis(basis, coefs))
 
 
 def test_seeded_data_give_identical_results():

@@ -162,6 +162,9 @@ def test_errors():
         smooth_basis(T, np.ones((T.size, 2, 2, 2)), basis)
     with pytest.raises(ValueError, match="not positive definite"):
         smooth_basis(np.full(10, 0.5), np.ones(10), BSplineBasis((0, 1), 6))
+    # points on half the basis interval: the message says so
+    with pytest.raises(ValueError, match=r"cover only \[0, 1\] of the basis interval \[0, 2\]"):
+        smooth_basis(T, y, BSplineBasis((0, 2), 15))
 
 
 def test_many_curves_in_threaded_blocks_match_one_thread_and_least_squares(monkeypatch):

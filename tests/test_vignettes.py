@@ -40,7 +40,7 @@ def test_vignette_runs(name):
     text = _text_outputs(notebook)
     assert "Traceback" not in text
     assert _images(notebook) >= 1, f"{name} drew no figure"
-    assert seconds < 120, f"{name} took {seconds:.0f} s; vignettes must run in well under a minute or two"
+    assert seconds < 60, f"{name} took {seconds:.0f} s; vignettes must run in well under a minute"
     if name == R_VIGNETTE:
         live, why = r_status(require_fda=True)
         if live:

@@ -299,8 +299,8 @@ plt.show()
 #
 # ## 7. GCV: scikit-fda's scorer against R's
 # R's `smooth.basis` reports, per curve, `GCV_i = (SSE_i / n) / ((n − df)/n)²`; R's `lambda2gcv`
-# returns that vector, and `mocapfda.rfda.lambda2gcv` returns its sum over curves (one number per
-# lambda, what a search minimises; in R, `sum(lambda2gcv(...))`). scikit-fda's
+# returns that vector, and so does `mocapfda.rfda.lambda2gcv`; a search minimises its sum over
+# curves (in R, `sum(lambda2gcv(...))`; here `optimise_lambda`). scikit-fda's
 # `LinearSmootherGeneralizedCVScorer` (0.10.1) returns minus
 #
 # `mean over curves and points of ((y − ŷ) / (1 − h_mm))²  ×  (1 − tr(H)/n)⁻²`,
@@ -322,14 +322,14 @@ print(f"lambda = 100: df skfda {np.trace(smoother.hat_matrix_):.6f}, R {fit100.d
 
 
 def r_gcv_from_skfda(smoother: BasisSmoother, X: FDataGrid) -> float:
-    """sum(R's per-curve GCV), i.e. mocapfda's lambda2gcv, from a fitted scikit-fda smoother."""
+    """sum(R's per-curve GCV), i.e. sum(lambda2gcv(...)), from a fitted scikit-fda smoother."""
     resid = X.data_matrix[..., 0] - smoother.transform(X).data_matrix[..., 0]
     n = resid.shape[1]
     return float(np.sum((resid**2).sum(axis=1) / n) / (1.0 - np.trace(smoother.hat_matrix_) / n) ** 2)
 
 
 print(f"R's GCV from scikit-fda's smoother {r_gcv_from_skfda(smoother, X):.6e}; lambda2gcv "
-      f"{float(rfda.lambda2gcv(2.0, t, curves.sessions.T, par)):.6e}")
+      f"{rfda.lambda2gcv(2.0, t, curves.sessions.T, par).sum():.6e}")
 
 # %%
 log_lams = np.linspace(-2.0, 5.0, 29)
@@ -339,7 +339,7 @@ search = SmoothingParameterSearch(
     scoring=LinearSmootherGeneralizedCVScorer(),
 ).fit(X)
 sk_gcv = -search.cv_results_["mean_test_score"]
-r_total = rfda.lambda2gcv(log_lams, t, curves.sessions.T, par)
+r_total = rfda.lambda2gcv(log_lams, t, curves.sessions.T, par).sum(axis=1)
 dfs = np.array([rfda.smooth_basis(t, curves.sessions.T, rfda.fdpar(fbasis, lambda_=10.0**v)).df for v in log_lams])
 best_r = rfda.optimise_lambda(t, curves.sessions.T, par, bounds=(-2.0, 5.0))
 gcv_table = pd.DataFrame({"log10 lambda": log_lams, "R total GCV": r_total, "R mean per curve": r_total / N,

@@ -152,25 +152,27 @@ print(f"mocapfda inprod='r' vs R's eval.penalty:  {max_rel_diff(ours_pen['r'], r
 # %% [markdown]
 # ## 3. GCV
 # R's `smooth.basis` returns the per-curve GCV, `(SSE_i / n) / ((n − df)/n)²`; R's `lambda2gcv`
-# returns that same per-curve vector at `lambda = 10^log10lambda`. mocapfda's `lambda2gcv` returns
-# its **sum over curves**, one number per lambda, which is what a search minimises; in R that is
-# `sum(lambda2gcv(...))`. R has no optimiser for lambda (users scan a grid, or call `optimize`);
-# mocapfda's `optimise_lambda` scans a grid and refines with Brent's method.
+# returns that same per-curve vector at `lambda = 10^log10lambda`, and so does mocapfda's. A search
+# minimises the sum over curves, `sum(lambda2gcv(...))`. R has no optimiser for lambda (users scan a
+# grid, or call `optimize`); mocapfda's `optimise_lambda` scans a grid and refines with Brent's
+# method. mocapfda's `lambda2gcv` also accepts a whole grid at once (one row per lambda).
 #
 # | R | mocapfda |
 # |---|---|
-# | `sapply(grid, function(l) sum(lambda2gcv(l, argvals, y, fdPar(basis))))` | `rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis))` |
+# | `lambda2gcv(2, argvals, y, fdPar(basis))` | `rfda.lambda2gcv(2, argvals, y, rfda.fdpar(basis))` |
+# | `sapply(grid, function(l) sum(lambda2gcv(l, argvals, y, fdPar(basis))))` | `rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis)).sum(axis=1)` |
 # | `optimize(function(l) sum(lambda2gcv(l, argvals, y, fdPar(basis))), c(-2, 5))` | `rfda.optimise_lambda(argvals, y, rfda.fdpar(basis), bounds=(-2, 5))` |
 
 # %%
 per_curve = {m: fits[m].gcv for m in MODES}
 print(f"per-curve GCV at lambda = 100: rel diff exact {max_rel_diff(per_curve['exact'], r_fit['gcv']):.1e}, "
       f"r {max_rel_diff(per_curve['r'], r_fit['gcv']):.1e}")
-print(f"their sum, R {r_fit['gcv'].sum():.10e} | mocapfda lambda2gcv(2) "
-      f"{float(rfda.lambda2gcv(2.0, argvals, y, rfda.fdpar(basis), inprod='r')):.10e}")
+ours_at_2 = rfda.lambda2gcv(2.0, argvals, y, rfda.fdpar(basis), inprod="r")
+print(f"lambda2gcv(2) per curve, as R's: rel diff to R's smooth.basis gcv {max_rel_diff(ours_at_2, r_fit['gcv']):.1e}; "
+      f"their sum, R {r_fit['gcv'].sum():.10e} | mocapfda {ours_at_2.sum():.10e}")
 
 grid = np.linspace(-2.0, 5.0, 29)
-ours_gcv = {m: rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis), inprod=m) for m in MODES}
+ours_gcv = {m: rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis), inprod=m).sum(axis=1) for m in MODES}
 best = {m: rfda.optimise_lambda(argvals, y, rfda.fdpar(basis), bounds=(-2.0, 5.0), inprod=m) for m in MODES}
 R_GCV = """
 function(argvals, y, grid) {
@@ -183,7 +185,8 @@ function(argvals, y, grid) {
 """
 if LIVE:
     r_gcv = get_session(require_fda=True).function(R_GCV)(argvals=argvals, y=y, grid=grid)
-    print(f"R's lambda2gcv(2, ...) returns {np.size(r_gcv['per_curve_at_2'])} numbers (one per curve)")
+    print(f"R's lambda2gcv(2, ...) returns {np.size(r_gcv['per_curve_at_2'])} numbers (one per curve); "
+          f"mocapfda's {ours_at_2.size}, rel diff {max_rel_diff(ours_at_2, np.ravel(r_gcv['per_curve_at_2'])):.1e}")
     scan = pd.DataFrame({"log10 lambda": grid, "R sum(lambda2gcv)": r_gcv["gcv"],
                          **{f"rel diff {m}": np.abs(ours_gcv[m] / r_gcv["gcv"] - 1) for m in MODES}})
     print(scan.iloc[::4].to_string(index=False, float_format=lambda v: f"{v:.3e}"))
@@ -488,11 +491,9 @@ for row in featured.itertuples():
 # %% [markdown]
 # ## Summary
 # * With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding: coefficients, df, GCV, values,
-#   harmonics, scores, varimax. The one exception is the f-PCA filter class (`FPCAFilter`), which
-#   projects curves with the Gram matrix instead of R's separate Romberg `inprod(fd, harmfd)`, so it
-#   stays within R's integration error (~1e-4) of R's reconstruction.
+#   harmonics, scores, varimax, and the f-PCA filter's reconstruction (`FPCAFilter` then projects
+#   with R's own `inprod(centred fd, harmonics)`).
 # * With the default `inprod="exact"` the differences are R's own integration errors (checked above
 #   against closed forms and Gauss-Legendre, independently of both packages); harmonics inherit
 #   them through `G⁻¹ΔJ`, up to ~1e-3 for B-spline bases.
-# * No 1/N vs N−1 difference and no sign flips: both use R's conventions. A difference that is
-#   *not* numerical: R's `lambda2gcv` returns per-curve GCV values, mocapfda's their sum.
+# * No 1/N vs N−1 difference and no sign flips: both use R's conventions.

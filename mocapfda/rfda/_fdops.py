@@ -96,6 +96,9 @@ def inprod(
     inprod : {"exact", "r"}
         Exact integrals, or R fda 6.3.0's numerical ones.
 
+    R's ``rng`` (integrate over a sub-interval) and ``wtfd`` (a weight
+    function) are not supported: the integral is over the whole basis interval.
+
     Returns
     -------
     ndarray, shape (n1, n2)

@@ -48,24 +48,35 @@ class LambdaChoice:
 
 
 class _GcvCurve:
-    """Total GCV as a function of log10(lambda), reusing basis values and penalty."""
+    """R's per-curve GCV as a function of log10(lambda), reusing basis values and penalty."""
 
     def __init__(self, argvals: ArrayLike, y: ArrayLike, fdpar: FdPar | Basis | FDataBasis,
                  wtvec: ArrayLike | None, inprod: str):
         par = as_fdpar(fdpar)
         t = _check_argvals(argvals, par.basis)
-        self.y2d, _, _ = _check_y(y, t.size)
+        self.y2d, self.shape, self.order = _check_y(y, t.size)
         self.system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), check_mode(inprod))
         self.n = t.size
 
-    def __call__(self, log10lambda: float) -> tuple[float, float]:
+    def per_curve(self, log10lambda: float) -> tuple[NDArray[np.float64], float]:
+        """(GCV per column of y in R's layout, df); ``inf`` where ``df >= n``."""
         if not np.isfinite(log10lambda):
             raise ValueError(f"log10 lambda must be finite; got {log10lambda!r}")
         _, sse, df, _, _, _ = self.system.fit(self.y2d, 10.0 ** float(log10lambda))
         if df >= self.n:
-            return np.inf, df
-        # R's lambda2gcv: the sum of the per-curve GCV values
-        return float(np.sum(sse / self.n) / ((self.n - df) / self.n) ** 2), df
+            return np.full(sse.shape, np.inf), df
+        return (sse / self.n) / ((self.n - df) / self.n) ** 2, df
+
+    def total(self, log10lambda: float) -> tuple[float, float]:
+        """(Sum over curves and variables of the GCV, df): what a search minimises."""
+        gcv, df = self.per_curve(log10lambda)
+        return float(gcv.sum()), df
+
+    def as_r(self, gcv: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Per-column values in the shape of R's ``smooth.basis(...)$gcv``."""
+        if len(self.shape) == 3:
+            return gcv.reshape(self.shape[1:], order=self.order)
+        return gcv
 
 
 def lambda2gcv(
@@ -76,30 +87,38 @@ def lambda2gcv(
     wtvec: ArrayLike | None = None,
     inprod: str = "exact",
 ) -> NDArray[np.float64]:
-    """R's ``lambda2gcv``: total GCV of ``smooth_basis`` at ``lambda = 10**log10lambda``.
+    """R's ``lambda2gcv``: the per-curve GCV of ``smooth_basis`` at ``lambda = 10**log10lambda``.
 
-    Vectorised over ``log10lambda``: the basis values and the penalty are
-    computed once for the whole grid. The operator and basis come from
-    ``fdpar``; its own lambda is ignored. Arrays are in R's layout (points first).
+    As R, the result is ``smooth.basis(argvals, y, fdPar(..., lambda))$gcv``:
+    one value per curve, shape ``(n_curves,)`` or ``(n_curves, n_vars)``,
+    exactly as :func:`smooth_basis`'s ``gcv``. A search minimises its sum, ``np.sum(...)``
+    as R's ``sum(lambda2gcv(...))``; :func:`optimise_lambda` does that.
+
+    Unlike R, ``log10lambda`` may also be an array: the result then gains a
+    leading axis over it, and the basis values and penalty are computed once
+    for the whole grid. The operator and basis come from ``fdpar``; its own
+    lambda is ignored. Arrays are in R's layout (points first).
 
     Returns
     -------
     ndarray
-        Sum over curves (and variables) of R's per-curve GCV, one per log10 lambda
-        (``inf`` where ``df >= n``).
+        ``shape(log10lambda) + shape(gcv)``; ``inf`` where ``df >= n``.
 
     Examples
     --------
     >>> from skfda.representation.basis import BSplineBasis
     >>> t = np.linspace(0, 1, 41)
-    >>> y = np.sin(2 * np.pi * t) + np.random.default_rng(0).normal(0, 0.1, 41)
-    >>> g = lambda2gcv([-8, -4, 0], t, y, BSplineBasis((0, 1), 20))
+    >>> y = np.sin(2 * np.pi * t)[:, None] + np.random.default_rng(0).normal(0, 0.1, (41, 3))
+    >>> lambda2gcv(-4, t, y, BSplineBasis((0, 1), 20)).shape    # one GCV per curve, as R
+    (3,)
+    >>> g = lambda2gcv([-8, -4, 0], t, y, BSplineBasis((0, 1), 20)).sum(axis=1)  # totals over a grid
     >>> g.shape, bool(g[1] < g[2])
     ((3,), True)
     """
     curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
-    grid = np.atleast_1d(np.asarray(log10lambda, dtype=float))
-    return np.array([curve(v)[0] for v in grid]).reshape(np.shape(log10lambda))
+    grid = np.asarray(log10lambda, dtype=float)
+    values = [curve.as_r(curve.per_curve(v)[0]) for v in grid.ravel()]
+    return np.stack(values).reshape(grid.shape + values[0].shape)
 
 
 def optimise_lambda(
@@ -113,7 +132,9 @@ def optimise_lambda(
 ) -> LambdaChoice:
     """The lambda minimising total GCV, by a grid over log10(lambda) then a bounded search.
 
-    R has no such function (its users scan ``lambda2gcv`` by hand). The grid
+    The criterion is the sum over curves (and variables) of R's per-curve GCV,
+    R's ``sum(lambda2gcv(...))``. R has no such function (its users scan
+    ``lambda2gcv`` by hand, or call ``optimize`` on that sum). The grid
     (``n_grid`` points over ``bounds``) finds the best basin; Brent's bounded
     method then refines log10(lambda) within the two neighbouring grid cells.
     lambda depends on the time units (see the module notes); ``bounds`` are in
@@ -135,19 +156,19 @@ def optimise_lambda(
         raise ValueError(f"n_grid must be an integer >= 3; got {n_grid!r}")
     curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
     grid = np.linspace(lo, hi, n_grid)
-    values = np.array([curve(v)[0] for v in grid])
+    values = np.array([curve.total(v)[0] for v in grid])
     if not np.any(np.isfinite(values)):
         raise ValueError("GCV is undefined (df >= n) over the whole bounds; use fewer basis functions or larger lambdas")
     i = int(np.nanargmin(values))
     left, right = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
-    res = minimize_scalar(lambda v: curve(v)[0], bounds=(left, right), method="bounded",
+    res = minimize_scalar(lambda v: curve.total(v)[0], bounds=(left, right), method="bounded",
                           options={"xatol": 1e-6})
     best_x, best_g = (float(res.x), float(res.fun)) if res.fun <= values[i] else (float(grid[i]), float(values[i]))
     return LambdaChoice(
         lambda_=10.0**best_x,
         log10_lambda=best_x,
         gcv=best_g,
-        df=curve(best_x)[1],
+        df=curve.total(best_x)[1],
         grid_log10_lambda=grid,
         grid_gcv=values,
     )

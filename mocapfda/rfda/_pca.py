@@ -118,6 +118,13 @@ def pca_fd(
     tall = nrep >= _TALL
     with blas_single_threaded(tall):
         mean = coef_mean(cube)  # (1, nvar, K)
+    if not np.isfinite(mean).all():  # any NaN/inf coefficient reaches the mean: one cheap test
+        bad = np.flatnonzero(~np.isfinite(cube.reshape(nrep, -1)).all(axis=1))
+        shown = ", ".join(str(i) for i in bad[:5]) + (f", ... ({bad.size} in total)" if bad.size > 5 else "")
+        raise ValueError(
+            f"fdobj has NaN or infinite coefficients in curve(s) [{shown}]; drop or refit those curves "
+            "before pca_fd"
+        )
     meanfd = FDataBasis(fdobj.basis, mean.reshape(1, -1))  # R's mean.fd
     # The harmonics' metric, from eval.penalty as in R's pca.fd.
     lmat = penalty(hbasis, 0, mode)

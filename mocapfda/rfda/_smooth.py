@@ -42,7 +42,11 @@ class SmoothBasisResult:
         Degrees of freedom ``trace(y2cmap @ Phi)``.
     gcv : ndarray or None
         R's per-curve GCV ``(SSE_i / n) / ((n - df) / n)^2``, shape (ncurves,)
-        or (ncurves, nvar); ``None`` when ``df >= n`` (R returns NULL).
+        or (ncurves, nvar); ``None`` when ``df >= n`` (R returns NULL). In the
+        interpolating case ``n = nbasis`` (lambda = 0) mocapfda sets
+        ``df = n`` exactly; R takes ``df = trace(y2cMap Phi)`` in floating point,
+        which can land a rounding error below ``n``, and then reports GCV
+        values that are rounding noise (e.g. 8.5e-09) instead of NULL.
     sse : float
         Total unweighted residual sum of squares over all curves (R's ``SSE``).
     y2cmap : ndarray, shape (nbasis, n)
@@ -125,6 +129,7 @@ class _SmoothSystem:
     def __init__(self, argvals: NDArray[np.float64], par: FdPar, wtvec: NDArray[np.float64] | None, mode: str):
         self.par = par
         self.mode = mode
+        self.argvals = argvals
         self.phi = basis_matrix(par.basis, argvals)
         self.w = wtvec
         self.phiw = self.phi if wtvec is None else self.phi * wtvec[:, None]
@@ -181,13 +186,25 @@ class _SmoothSystem:
         except np.linalg.LinAlgError:
             raise ValueError(
                 "the (penalised) cross-product matrix Phi'W Phi + lambda R is not positive "
-                "definite: the basis cannot be identified from these points. Use fewer basis "
-                "functions, spread the points, or increase lambda_"
+                "definite: the basis cannot be identified from these points. "
+                f"{self._coverage_hint()}Use fewer basis functions, spread the points, or increase lambda_"
             ) from None
         binv = scipy.linalg.cho_solve(factor, np.eye(k), check_finite=False)
         y2cmap = binv @ self.phiw.T
         df = float(np.einsum("ij,ji->", y2cmap, self.phi))
         return binv, y2cmap, df, float(lam), pen
+
+    def _coverage_hint(self) -> str:
+        """Why a basis may have no data: the points cover only part of its interval."""
+        lo, hi = domain_of(self.par.basis)
+        a, b = float(self.argvals.min()), float(self.argvals.max())
+        width = hi - lo
+        if a - lo > 1e-9 * width or hi - b > 1e-9 * width:
+            return (
+                f"The points cover only [{a:g}, {b:g}] of the basis interval [{lo:g}, {hi:g}], so basis "
+                "functions outside them are not determined by the data: use a basis on the data's range. "
+            )
+        return ""
 
     def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
         """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
