@@ -77,10 +77,26 @@ def test_rigid_frames_make_the_error_a_constant_the_centred_filter_keeps(tmp_pat
     assert abs(row["reduction_pct"]) < 0.5
 
 
+def test_zero_components_keeps_the_mean_only(tmp_path: Path, capsys):
+    """L = 0: every session becomes the sessions' mean; uncentred there is nothing to keep."""
+    out = tmp_path / "mean"
+    assert _run(["--radius-cm", "1", "--sessions", "4", "--noise-mm", "0", "--components", "0", "--out", str(out)]) == 0
+    row = json.loads((out / "summary.json").read_text())["rows"][0]
+    one = tmp_path / "one"
+    assert _run(["--radius-cm", "1", "--sessions", "4", "--noise-mm", "0", "--out", str(one)]) == 0
+    row_l1 = json.loads((one / "summary.json").read_text())["rows"][0]
+    assert row["before_deg"] == row_l1["before_deg"]
+    assert row["after_deg"] < row_l1["after_deg"]  # the mean is the limit of pulling sessions together
+    capsys.readouterr()
+    assert _run(["--components", "0", "--uncentred", "--out", str(tmp_path / "u")]) == 2
+    assert "n_components=0 with centerfns=False" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [
         (["--sessions", "0"], "positive integer"),
+        (["--components", "-1"], "non-negative integer"),
         (["--noise-mm", "-0.1"], "non-negative number"),
         (["--radius-cm", "one"], "non-negative number"),
         ([], "--out"),

@@ -77,6 +77,7 @@ from mocapfda.experiments._report import (
     format_table,
     new_figure,
     nonnegative_float,
+    nonnegative_int,
     output_dir,
     positive_int,
     reduction_pct,
@@ -643,7 +644,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--sessions", type=positive_int, default=10, metavar="N", help="sessions per radius (default 10)"
     )
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
-    parser.add_argument("--components", type=positive_int, default=1, metavar="L", help="f-PCA modes kept (default 1)")
+    parser.add_argument(
+        "--components", type=nonnegative_int, default=1, metavar="L",
+        help="f-PCA modes kept (default 1); 0 keeps the sessions' mean only (centred f-PCA only)",
+    )
     parser.add_argument(
         "--noise-mm", type=nonnegative_float, default=0.05, metavar="X",
         help="lateral measurement-noise SD in mm; depth SD is 6X (default 0.05 -> 0.3 mm); 0 turns noise off",
