@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-__all__ = ["blas_single_threaded", "for_each_block", "n_threads"]
+__all__ = ["blas_single_threaded", "for_each_block", "n_threads", "threaded"]
 
 _POOL: tuple[tuple[int, int], ThreadPoolExecutor] | None = None  # ((pid, threads), pool)
 _BLAS: Any = None  # threadpoolctl controller, made on first use (after numpy's BLAS is loaded)

@@ -372,7 +372,8 @@ def _as_cycle_stack(
 
     Raw cycles of other lengths are linearly resampled to ``n_points``.
     """
-    if isinstance(cycles, np.ndarray) and cycles.dtype != object or isinstance(cycles, Sequence) and not isinstance(cycles, str):
+    numeric_array = isinstance(cycles, np.ndarray) and cycles.dtype != object
+    if numeric_array or (isinstance(cycles, Sequence) and not isinstance(cycles, str)):
         items = list(cycles)
     else:
         raise TypeError(f"{name} must be an array (n_cycles, n_samples[, n_vars]) or a list of 1-D/2-D arrays")

@@ -296,14 +296,16 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         else:
             self._mean_coef = np.zeros((1, harm_coef.shape[1]))
         self.mean_ = FDataBasis(self.basis_, self._mean_coef.copy())
-        # Gram matrix of the scalar basis: projections of new curves use the
-        # same inner product pca_fd used for the training scores.
-        self._gram = self._scalar_gram()
         if self.inprod == "r":
             # R's numerical scores depend on which harmonics are integrated at
             # once: recompute them against the kept ones, as transform will
             # (and as R's pca.fd with nharm = L returns them)
+            self._gram = None
             self.scores_ = self._project(np.asarray(fd.coefficients, dtype=float))
+        else:
+            # exact Gram matrix of the scalar basis: projections of new curves
+            # use the inner product pca_fd used for the training scores
+            self._gram = self._scalar_gram()
         return self
 
     def _fit_grid(self, X: FDataGrid) -> FDataBasis:
@@ -513,8 +515,8 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         return np.einsum("pk,nvk->npv", self._phi, blocks)
 
     def _scalar_gram(self) -> _FloatArray:
-        """L2 Gram matrix of the scalar basis, by the same method as ``pca_fd``'s scores."""
-        return np.asarray(rfda.inprod(self._scalar_basis, self._scalar_basis, inprod=self.inprod), dtype=float)
+        """Exact L2 Gram matrix of the scalar basis, as ``pca_fd``'s exact-mode scores use it."""
+        return np.asarray(rfda.inprod(self._scalar_basis, self._scalar_basis), dtype=float)
 
     def _choose_n_components(self, ratio: _FloatArray) -> int:
         available = self.n_available_
