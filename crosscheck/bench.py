@@ -206,8 +206,6 @@ def _fda_record(
         "peak_over_input": None if peak is None else peak / curves.y.nbytes,
         "memory": mem or None,
         "runs_s": {name: t.runs_s for name, t in timings.items()},
-        # the fastest run: a lower bound less sensitive to bursts of other load
-        "best_s": {name: min(t.runs_s) for name, t in timings.items()},
         # The three computed the same thing: their first eigenvalues agree.
         "agreement": {
             "values_rel_diff_mocapfda_vs_skfda": rel_diff(ours_values, theirs.result),
@@ -266,7 +264,6 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
             "peak_over_input": None if peak is None else peak / markers.nbytes,
             "memory": mem or None,
             "runs_s": {"mocapfda": ours.runs_s, "peer": theirs.runs_s},
-            "best_s": {"mocapfda": min(ours.runs_s), "peer": min(theirs.runs_s)},
             "angle_error_deg": {
                 "mocapfda": angle_error_deg(ours.result, markers.angles_deg),
                 "peer": angle_error_deg(theirs.result, subset.angles_deg),

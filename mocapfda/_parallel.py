@@ -41,13 +41,13 @@ def threaded(n: int, chunk: int) -> bool:
     return len(range(0, n, chunk)) >= 4 and n_threads() > 1
 
 
-def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> int:
+def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> None:
     """Call ``work(lo, hi)`` for consecutive blocks of ``chunk`` items covering ``range(n)``.
 
     Four blocks or more are spread over the thread pool; each ``work`` must
     write only its own slice of the outputs, and set its own
     ``np.errstate`` (error state is per thread). Exceptions propagate to the
-    caller. Returns the number of threads used.
+    caller.
     """
     global _POOL
     starts = range(0, n, chunk)
@@ -55,7 +55,7 @@ def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> int:
     if threads == 1:
         for lo in starts:
             work(lo, min(lo + chunk, n))
-        return 1
+        return
     key = (os.getpid(), threads)
     if _POOL is None or _POOL[0] != key:
         # A new pool when the thread setting changes, and in a forked child
@@ -66,7 +66,6 @@ def for_each_block(n: int, work: Callable[[int, int], None], chunk: int) -> int:
         _POOL = (key, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="mocapfda"))
     for _ in _POOL[1].map(lambda lo: work(lo, min(lo + chunk, n)), starts):
         pass
-    return threads
 
 
 @contextlib.contextmanager

@@ -452,16 +452,18 @@ def test_penalty_orders_r_refuses() -> None:
 
 @pytest.fixture(scope="module")
 def rfda():
-    pytest.importorskip("rpy2")
-    try:
-        import rpy2.robjects as ro
-        from rpy2.robjects.packages import importr
+    # R is started through the crosscheck bridge, the project's one way in:
+    # it gives the install help when R or fda is missing, and undoes rpy2's
+    # change to the loader path that Python subprocesses of later tests need.
+    from crosscheck.rbridge import r_status
 
-        fda = importr("fda")
-    except (ImportError, RuntimeError, OSError, LookupError) as exc:  # no R, or R without fda
-        pytest.skip(f"R package fda not installed ({type(exc).__name__}): "
-                    "install.packages('fda') to run live checks")
-    return ro, fda
+    ok, why = r_status(require_fda=True)
+    if not ok:
+        pytest.skip(f"R package fda not available: {why}")
+    import rpy2.robjects as ro
+    from rpy2.robjects.packages import importr
+
+    return ro, importr("fda")
 
 
 def _r_basis(ro, fda, basis):

@@ -17,7 +17,7 @@ from skfda.representation.basis import Basis, FDataBasis
 
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
-from ._smooth import _check_argvals, _check_weights, _check_y, _SmoothSystem
+from ._smooth import _check_argvals, _check_weights, _check_y, _gcv, _SmoothSystem
 
 __all__ = ["LambdaChoice", "lambda2gcv", "optimise_lambda"]
 
@@ -59,24 +59,17 @@ class _GcvCurve:
         self.n = t.size
 
     def per_curve(self, log10lambda: float) -> tuple[NDArray[np.float64], float]:
-        """(GCV per column of y in R's layout, df); ``inf`` where ``df >= n``."""
+        """(GCV per curve in the shape of R's ``smooth.basis(...)$gcv``, df); ``inf`` where ``df >= n``."""
         if not np.isfinite(log10lambda):
             raise ValueError(f"log10 lambda must be finite; got {log10lambda!r}")
         _, sse, df, _, _, _ = self.system.fit(self.y2d, 10.0 ** float(log10lambda))
-        if df >= self.n:
-            return np.full(sse.shape, np.inf), df
-        return (sse / self.n) / ((self.n - df) / self.n) ** 2, df
+        # R returns NULL there; inf keeps a grid rectangular and loses every minimum search
+        return _gcv(sse, df, self.n, self.shape, self.order, undefined=np.inf), df
 
     def total(self, log10lambda: float) -> tuple[float, float]:
         """(Sum over curves and variables of the GCV, df): what a search minimises."""
         gcv, df = self.per_curve(log10lambda)
         return float(gcv.sum()), df
-
-    def as_r(self, gcv: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Per-column values in the shape of R's ``smooth.basis(...)$gcv``."""
-        if len(self.shape) == 3:
-            return gcv.reshape(self.shape[1:], order=self.order)
-        return gcv
 
 
 def lambda2gcv(
@@ -117,7 +110,7 @@ def lambda2gcv(
     """
     curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
     grid = np.asarray(log10lambda, dtype=float)
-    values = [curve.as_r(curve.per_curve(v)[0]) for v in grid.ravel()]
+    values = [curve.per_curve(v)[0] for v in grid.ravel()]
     return np.stack(values).reshape(grid.shape + values[0].shape)
 
 

@@ -259,6 +259,28 @@ def _sse(
     return sse
 
 
+def _gcv(
+    sse_cols: NDArray[np.float64],
+    df: float,
+    n: int,
+    shape: tuple[int, ...],
+    order: str,
+    undefined: float | None = None,
+) -> NDArray[np.float64] | None:
+    """R's per-curve GCV ``(SSE_i / n) / ((n - df) / n)^2`` in the shape of ``smooth.basis(...)$gcv``.
+
+    When ``df >= n`` it is undefined: ``None`` (R's NULL), or every entry set
+    to ``undefined`` when given.
+    """
+    if df >= n:
+        if undefined is None:
+            return None
+        gcv = np.full(sse_cols.shape, float(undefined))
+    else:
+        gcv = (sse_cols / n) / ((n - df) / n) ** 2
+    return gcv.reshape(shape[1:], order=order) if len(shape) == 3 else gcv
+
+
 def _assemble(basis: Basis, coefs_t: NDArray[np.float64], shape: tuple[int, ...], order: str) -> FDataBasis:
     if len(shape) <= 2:
         return FDataBasis(basis, coefs_t)
@@ -323,16 +345,10 @@ def smooth_basis(
     y2d, shape, order = _check_y(y, t.size)
     system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode)
     coefs_t, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
-    n = t.size
-    gcv = None
-    if df < n:
-        gcv = (sse_cols / n) / ((n - df) / n) ** 2
-        if len(shape) == 3:
-            gcv = gcv.reshape(shape[1:], order=order)
     return SmoothBasisResult(
         fd=_assemble(par.basis, coefs_t, shape, order),
         df=df,
-        gcv=gcv,
+        gcv=_gcv(sse_cols, df, t.size, shape, order),
         sse=float(sse_cols.sum()),
         y2cmap=y2cmap,
         penmat=pen,
