@@ -16,7 +16,8 @@
 # Haratian et al. (2014) moved the markers of a two-segment robot arm by 1 or 2 cm between sessions,
 # recorded the same programmed flexion each time, and showed that an f-PCA filter brings the sessions
 # back towards the reference recording (their Table I). A simulation lets us do the same and measure
-# what the paper could not: the distance to the *programmed* angle.
+# what the paper could not: the distance to the *programmed* angle, and how much the result changes
+# from one random draw of the placement errors to the next.
 #
 # The steps, each one public function of mocapfda:
 #
@@ -26,25 +27,41 @@
 # 3. cycles from maximal flexion to maximal flexion, found from marker #1's height
 #    (`find_cycle_events`), linearly time-normalised (`time_normalise`) and averaged per session
 #    (`mean_cycle`);
-# 4. the f-PCA filter across sessions (`FPCAFilter`) and the paper's "variation" metric.
+# 4. the f-PCA filter across sessions (`FPCAFilter`) and the paper's "variation" metric;
+# 5. the same over 20 seeds (`robot_arm_session_curves`), for every reading of the paper's filter.
+#
+# Sections 1-6 follow one seed, `SEED`, the same one throughout; section 7 shows where it sits
+# among 20.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from scipy import stats
+from skfda import FDataGrid
+from skfda.representation.basis import FourierBasis
 
 import mocapfda
+from mocapfda import rfda
+from mocapfda.experiments.robot_arm import PAPER_TABLE_I, filter_sessions, robot_arm_session_curves
 from mocapfda.simulate.robot_arm import FRAME_MARKERS, PLANE_AXIS, simulate_robot_arm
+
+SEED = 0  # the walk-through's seed (sections 1-6)
+N_SEEDS = 20  # seeds 0 .. 19 for the results over seeds (section 7)
+RADIUS_CM = 2.0  # the walk-through's placement error
 
 # %% [markdown]
 # ## 1. Markers
 # One reference session (nominal marker spots) and ten sessions with every marker moved by exactly
 # 2 cm in its segment's plane; measurement noise follows the paper's Codamotion figures
-# (0.05 mm lateral, 0.3 mm in depth). Positions are in metres.
+# (0.05 mm lateral, 0.3 mm in depth). Positions are in metres. The random streams are the ones
+# `robot_arm_session_curves(2.0, seed=SEED)` uses (its docstring: the reference session draws from
+# the child seed with spawn key `(0,)`, radius r from `(1, round(r * 10000))`), so the step-by-step
+# curves below are the experiment's.
 
 # %%
-reference = simulate_robot_arm(1, 0.0, seed=1)
-sessions = simulate_robot_arm(10, 0.02, seed=2)
+reference = simulate_robot_arm(1, 0.0, seed=np.random.SeedSequence(SEED, spawn_key=(0,)))
+sessions = simulate_robot_arm(10, RADIUS_CM / 100, seed=np.random.SeedSequence(SEED, spawn_key=(1, round(RADIUS_CM * 10_000))))
 print("markers:", sessions.marker_names, "array", sessions.markers.shape, "(sessions, frames, markers, xyz)")
 print("frame markers (z_start, z_end, plane):", FRAME_MARKERS)
 
@@ -52,7 +69,8 @@ print("frame markers (z_start, z_end, plane):", FRAME_MARKERS)
 # ## 2. Frames and angles
 # Each segment's frame comes from three markers: Z from `z_start` to `z_end`, the plane marker fixing
 # the other axis by Gram-Schmidt. The relative rotation RB1 → RB2 is decomposed with the paper's
-# sequence; its first angle is the flexion about the hinge.
+# sequence; its first angle is the flexion about the hinge. The errors are a few degrees on a
+# 0-130° movement, so the figure draws them as measured minus programmed angle.
 
 # %%
 print(mocapfda.PAPER_SEQUENCE)
@@ -70,17 +88,29 @@ def flexion(recordings):
 
 ref_flexion = flexion(reference)[0]
 ses_flexion = flexion(sessions)
-print(f"reference vs programmed angle: max |error| = {np.abs(ref_flexion - reference.angle_deg).max():.4f} deg")
-print(f"perturbed sessions vs programmed angle: max |error| = {np.abs(ses_flexion - sessions.angle_deg).max():.2f} deg")
+ref_err = ref_flexion - reference.angle_deg
+ses_err = ses_flexion - sessions.angle_deg
+print(f"reference vs programmed angle: max |error| = {np.abs(ref_err).max():.4f} deg")
+print(f"perturbed sessions vs programmed angle: max |error| = {np.abs(ses_err).max():.2f} deg")
 
-fig, ax = plt.subplots(figsize=(8, 3))
-ax.plot(reference.time_s, reference.angle_deg, "k", lw=2, label="programmed")
-ax.plot(sessions.time_s, ses_flexion[:3].T, lw=0.8)
-ax.set(xlabel="time (s)", ylabel="flexion (deg)", title="Programmed angle and three 2 cm sessions")
-ax.legend()
+fig, axes = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True, height_ratios=(1, 2))
+axes[0].plot(reference.time_s, reference.angle_deg, "k", lw=1.5)
+axes[0].set(ylabel="flexion (deg)", title="Programmed flexion")
+for i in range(3):
+    axes[1].plot(sessions.time_s, ses_err[i], lw=0.9, label=f"2 cm session {i + 1}")
+axes[1].plot(reference.time_s, ref_err, "k", lw=1.2, label="reference (nominal markers)")
+axes[1].axhline(0, color="grey", lw=0.6)
+axes[1].set(xlabel="time (s)", ylabel="measured − programmed (deg)", title="Error of the measured flexion")
+axes[1].legend(fontsize=8, ncol=2)
+fig.tight_layout()
 plt.show()
 
 # %% [markdown]
+# Each session's error changes with the angle (largest at full flexion here): the displaced hinge
+# marker is stuck to RB1, so RB2's measured frame does not move rigidly with RB2 and the error takes
+# the form `c0 + c1 cos θ + c2 sin θ` (module docstring of `mocapfda.simulate.robot_arm`); markers
+# moved with their own segment only add the constant `c0`.
+#
 # ## 3. Cycles
 # Maximal flexion is where marker #1 (next to the grabber) is highest. The detector low-passes the
 # height and requires a minimum distance derived from the dominant period, so measurement noise
@@ -104,85 +134,315 @@ curves = session_curves(sessions, ses_flexion)
 events = mocapfda.find_cycle_events(sessions.marker("m1")[0, :, 2], sessions.fs, kind="max")
 print(f"{len(events)} maximal-flexion events found; true events: {len(sessions.max_flexion_times_s)}")
 pct = np.linspace(0, 100, 101)
+experiment = robot_arm_session_curves(RADIUS_CM, n_sessions=10, seed=SEED)
+print(f"step by step vs robot_arm_session_curves(2.0, seed={SEED}): max |difference| "
+      f"{max(np.abs(curves - experiment.sessions).max(), np.abs(ref_curve - experiment.reference).max()):.1e} deg")
 
 # %% [markdown]
 # ## 4. The f-PCA filter
 # `FPCAFilter` fits the sessions with a Fourier basis, runs `pca_fd` across them, and rebuilds each
 # from the mean and the `L` dominant modes. With grid input it removes the discarded modes and
 # nothing else (the basis-fit residual is added back), so keeping every mode is the identity.
+# The paper's filter: centred, `L = 1`.
 
 # %%
-from skfda import FDataGrid
-
 X = FDataGrid(curves, grid_points=pct, domain_range=(0, 100))
 filt = mocapfda.FPCAFilter(n_components=1).fit(X)
 filtered = filt.transform(X).data_matrix[..., 0]
-print("variance proportions:", np.round(filt.pca_.varprop[:4], 3))
 before = mocapfda.variation_from_reference(curves, ref_curve)
 after = mocapfda.variation_from_reference(filtered, ref_curve)
-print(f"variation from the reference: {before:.2f} -> {after:.2f} deg")
+print(f"variation from the reference: {before:.2f} -> {after:.2f} deg, "
+      f"a reduction of {100 * (before - after) / before:.1f} % (paper, 2 cm: {PAPER_TABLE_I[2.0][0]} -> "
+      f"{PAPER_TABLE_I[2.0][1]} deg, {100 * (1 - PAPER_TABLE_I[2.0][1] / PAPER_TABLE_I[2.0][0]):.1f} %)")
+print(f"the filter moves the session curves by {np.abs(filtered - curves).mean():.2f} deg on average "
+      f"(at most {np.abs(filtered - curves).max():.2f} deg)")
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
-for ax, data, title in zip(axes, (curves, filtered), ("before", "after (L = 1)")):
-    ax.plot(pct, data.T, lw=0.8)
-    ax.plot(pct, ref_curve, "k", lw=2, label="reference")
+for ax, data, title in zip(axes, (curves, filtered), ("before the filter", "after (centred, L = 1)")):
+    ax.plot(pct, (data - ref_curve).T, lw=0.8)
+    ax.axhline(0, color="k", lw=1.5, label="reference")
     ax.set(title=title, xlabel="cycle (%)")
-axes[0].set_ylabel("flexion (deg)")
-axes[0].legend()
+axes[0].set_ylabel("session − reference (deg)")
+axes[0].legend(fontsize=8)
+fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# ## Table I with this package's numbers
-# `run_robot_arm` runs the whole pipeline above for both radii (independent seeds per radius).
+# After the filter the sessions are parallel: each is the mean plus a multiple of the first mode,
+# which is nearly a constant offset. The shapes that modes 2 and up gave them are gone, but the
+# offsets stay, and they are most of the variation from the reference. Section 5 shows why.
+#
+# ## 5. The modes: placement error *is* the dominant modes
+# `filt.pca_` holds the whole `pca_fd` result (every available harmonic). Three views, as R's
+# `plot.pca.fd` and a scree plot would give them:
+#
+# * **perturbation plot**: mean ± 2 √value_k · harmonic_k, drawn here as the perturbation itself
+#   (± 2 √value_k · harmonic_k, degrees) because a few degrees vanish on a 130° curve;
+# * **scree**: each mode's proportion of the between-session variance and the cumulative proportion;
+# * **scores**: PC1 against PC2, one point per session.
 
 # %%
-from mocapfda.experiments.robot_arm import format_table_i, run_robot_arm
+pca = filt.pca_
+harm = rfda.eval_fd(pct, pca.harmonics)  # (points, modes)
+n_show = 3
+fig, axes = plt.subplots(1, n_show, figsize=(11, 3), sharey=True)
+for k, ax in enumerate(axes):
+    step = 2 * np.sqrt(pca.values[k]) * harm[:, k]
+    ax.plot(pct, step, "-", color="tab:red", marker="+", markevery=5, label="+ 2√value · harmonic")
+    ax.plot(pct, -step, "-", color="tab:blue", marker="_", markevery=5, label="− 2√value · harmonic")
+    ax.axhline(0, color="k", lw=1, label="mean")
+    ax.set(title=f"PC{k + 1}: {100 * pca.varprop[k]:.1f} % of the variance", xlabel="cycle (%)")
+axes[0].set_ylabel("perturbation of the mean (deg)")
+axes[0].legend(fontsize=7)
+fig.tight_layout()
+plt.show()
 
-result = run_robot_arm(radii=(1.0, 2.0), seed=0)
-print(format_table_i(result))
+varprop_all = pca.values / pca.values.sum()
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
+modes = np.arange(1, filt.n_available_ + 1)  # N - 1 = 9 modes can be nonzero for ten centred curves
+axes[0].bar(modes, 100 * varprop_all[: modes.size], color="tab:grey", label="per mode")
+axes[0].plot(modes, 100 * np.cumsum(varprop_all[: modes.size]), "ko-", label="cumulative")
+axes[0].set(xlabel="mode", ylabel="variance (%)", xticks=modes, title="Scree", ylim=(0, 105))
+axes[0].legend(fontsize=8)
+scores = pca.scores
+axes[1].axhline(0, color="grey", lw=0.5)
+axes[1].axvline(0, color="grey", lw=0.5)
+axes[1].scatter(scores[:, 0], scores[:, 1], color="tab:blue")
+for i, (s1, s2) in enumerate(scores[:, :2]):
+    axes[1].annotate(f"{i + 1}", (s1, s2), textcoords="offset points", xytext=(4, 3), fontsize=8)
+axes[1].set(xlabel="PC1 score (deg·√%)", ylabel="PC2 score (deg·√%)", title="Scores (labels: session)")
+axes[1].set_aspect("equal", adjustable="datalim")
+fig.tight_layout()
+plt.show()
 
 # %% [markdown]
-# ## What L and centring do
-# Centred f-PCA (R's `pca.fd` default, and the paper's text) keeps the mean and pulls sessions towards
-# it along the discarded modes. Uncentred f-PCA (the paper's equation 11) lets the first mode carry
-# the mean shape, so a constant offset is partly absorbed into that shape's scale. The sweep shows
-# both against the reference and against the programmed truth.
-
-# `L = 0` (centred only) keeps the mean alone: every session becomes the sessions' mean, the limit
-# of pulling sessions together. Because the rigid segments turn each session's placement error into a
-# smooth function of the angle (a constant plus cos/sin of it), that error is exactly what the dominant
-# modes describe: keeping them keeps it, and only `L = 0` (or, partly, the uncentred L = 1) comes near
-# the paper's 63 %.
+# Now the claim itself, checked: if the placement error of every session is
+# `c0 + c1 cos θ(t) + c2 sin θ(t)`, the deviations of the sessions from their mean lie in the span
+# of the three functions 1, cos θ(t), sin θ(t), with θ(t) the programmed cycle. A least-squares fit
+# of each session's deviation on those three functions measures how much of the between-session
+# variation they explain, and the same fit of each harmonic says whether the modes are those
+# functions.
 
 # %%
-rows = []
-for centerfns in (True, False):
-    for L in ((0, 1, 2, 3) if centerfns else (1, 2, 3)):
-        res = run_robot_arm(radii=(1.0, 2.0), seed=0, components=L, centerfns=centerfns)
-        for row in res.rows:
-            rows.append(
-                dict(centred=centerfns, L=L, radius_cm=row.radius_cm, before=row.before_deg,
-                     after=row.after_deg, reduction_pct=row.reduction_pct,
-                     truth_before=row.truth_before_deg, truth_after=row.truth_after_deg)
-            )
-sweep = pd.DataFrame(rows)
-print(sweep.round(2).to_string(index=False))
+theta = np.deg2rad(experiment.truth)
+design = np.column_stack([np.ones_like(theta), np.cos(theta), np.sin(theta)])
 
-fig, ax = plt.subplots(figsize=(6, 3.5))
-for (centerfns, radius), group in sweep.groupby(["centred", "radius_cm"]):
-    ax.plot(group["L"], group["reduction_pct"], "o-", label=f"{'centred' if centerfns else 'uncentred'}, {radius:g} cm")
-ax.axhline(63, color="grey", ls=":", label="paper: 63 %")
-ax.set(xlabel="modes kept L", ylabel="reduction of variation (%)", title="Filter settings")
+
+def share_in_span(columns):
+    """Fraction of the sum of squares of the columns that the span of 1, cos θ, sin θ reproduces."""
+    fitted = design @ np.linalg.lstsq(design, columns, rcond=None)[0]
+    return 1 - ((columns - fitted) ** 2).sum() / (columns**2).sum()
+
+
+deviations = (curves - curves.mean(axis=0)).T  # (points, sessions)
+print(f"between-session deviations explained by 1, cos θ, sin θ: {100 * share_in_span(deviations):.3f} %")
+print("share of each harmonic in that span (%):", [round(float(100 * share_in_span(harm[:, k])), 2) for k in range(4)])
+print(f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % of the between-session variance; "
+      f"L = 1 keeps {100 * varprop_all[0]:.1f} % of it")
+
+# %% [markdown]
+# So the between-session variation is (almost all of it) the placement-error shape, and its first
+# mode alone is most of it: keeping the mean and the dominant mode keeps most of the error, which is
+# why the reduction above is small. Removing the modes would be the consistent reading of
+# "placement error is what differs between sessions"; section 7 measures it.
+#
+# ## 6. Choosing L
+# `FPCAFilter` takes a fixed `L` or a variance proportion (the smallest L whose cumulative
+# proportion reaches it). With a proportion, L follows the data: the table shows the L each
+# threshold picks for these sessions, the variance the kept modes carry, and the result. Any
+# threshold that keeps the dominant mode keeps most of the placement error; only L = 0 (the mean
+# alone) removes it.
+
+# %%
+choices = []
+for label, kwargs in [("L = 0", dict(n_components=0)), ("L = 1", dict(n_components=1)),
+                      ("L = 2", dict(n_components=2)), ("L = 3", dict(n_components=3))] + [
+        (f"variance >= {p:g}", dict(n_components=None, variance_threshold=p)) for p in (0.5, 0.8, 0.9, 0.95, 0.99)]:
+    f = mocapfda.FPCAFilter(**kwargs).fit(X)
+    a = mocapfda.variation_from_reference(f.transform(X).data_matrix[..., 0], ref_curve)
+    choices.append({"setting": label, "L": f.n_components_,
+                    "variance kept (%)": 100 * varprop_all[: f.n_components_].sum(),
+                    "after (deg)": a, "reduction (%)": 100 * (before - a) / before})
+print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+
+# %% [markdown]
+# ## 7. Table I over 20 seeds
+# One seed is one random draw of the ten sessions' placement directions (and noise); the reductions
+# move a lot from draw to draw, so Table I is given as the mean, the SD and the range over seeds
+# 0-19, with a 95 % t-interval for the mean. The readings of the paper's filter, all on the same
+# simulated sessions:
+#
+# * **centred, L = 1**: the paper's text (R's `pca.fd` default) — the filter as the package defaults;
+# * **uncentred, L = 1**: the paper's equation 11;
+# * **mean only (L = 0)**: every session replaced by the sessions' mean;
+# * **remove the dominant mode**: keep the mean and every mode *except* the first. Equation 17
+#   names the sum of the minor modes `x^(filtered)` while the text says the dominant mode is kept;
+#   this is the literal reading of that term, computed from the L = 1 filter as
+#   `x − (filtered − mean of filtered)`;
+# * **centred, L = 2 and 3**.
+
+# %%
+READINGS = {
+    "centred, L = 1 (paper's text)": dict(components=1),
+    "uncentred, L = 1 (eq. 11)": dict(components=1, centerfns=False),
+    "mean only, L = 0": dict(components=0),
+    "remove the dominant mode": None,
+    "centred, L = 2": dict(components=2),
+    "centred, L = 3": dict(components=3),
+}
+records, seed_curves = [], {}
+for seed in range(N_SEEDS):
+    for radius in (1.0, 2.0):
+        c = robot_arm_session_curves(radius, n_sessions=10, seed=seed)
+        seed_curves[seed, radius] = c
+        b = mocapfda.variation_from_reference(c.sessions, c.reference)
+        tb = mocapfda.variation_from_reference(c.sessions, c.truth)
+        for name, kwargs in READINGS.items():
+            if kwargs is None:
+                kept = filter_sessions(c, 1)
+                out = c.sessions - (kept - kept.mean(axis=0))
+            else:
+                out = filter_sessions(c, **kwargs)
+            a = mocapfda.variation_from_reference(out, c.reference)
+            records.append(dict(seed=seed, radius_cm=radius, reading=name, before=b, after=a,
+                                reduction=100 * (b - a) / b, truth_before=tb,
+                                truth_after=mocapfda.variation_from_reference(out, c.truth)))
+runs = pd.DataFrame(records)
+
+
+def spread(values):
+    """mean, SD, range and a 95 % t-interval for the mean over seeds."""
+    v = np.asarray(values, dtype=float)
+    half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
+    return pd.Series({"mean": v.mean(), "SD": v.std(ddof=1), "min": v.min(), "max": v.max(),
+                      "95% CI low": v.mean() - half, "95% CI high": v.mean() + half})
+
+
+paper = runs[runs.reading == "centred, L = 1 (paper's text)"]
+table_i = pd.concat({q: paper.groupby("radius_cm")[q].apply(spread).unstack() for q in
+                     ("before", "after", "reduction")}, axis=0)
+print(f"Table I, centred L = 1, {N_SEEDS} seeds (variation in deg, reduction in %):")
+print(table_i.to_string(float_format=lambda v: f"{v:.2f}"))
+print("paper:", "; ".join(f"{r:g} cm: {b} -> {a} deg ({100 * (1 - a / b):.1f} %)" for r, (b, a) in PAPER_TABLE_I.items()))
+gap = np.abs(runs[["before", "after"]].to_numpy() - runs[["truth_before", "truth_after"]].to_numpy()).max()
+print(f"against the programmed angle instead of the reference, every number above changes by at most {gap:.3f} deg")
+
+# %%
+by_reading = (runs.groupby(["reading", "radius_cm"], sort=False).reduction.apply(spread).unstack()
+              [["mean", "SD", "min", "max", "95% CI low", "95% CI high"]])
+print(f"reduction of the variation from the reference (%), {N_SEEDS} seeds:")
+print(by_reading.to_string(float_format=lambda v: f"{v:.1f}"))
+rank = {r: int((paper[paper.radius_cm == r].set_index("seed").reduction.rank(ascending=False))[SEED])
+        for r in (1.0, 2.0)}
+print(f"seed {SEED} (sections 1-6) ranks {rank[1.0]} of {N_SEEDS} at 1 cm and {rank[2.0]} of {N_SEEDS} at 2 cm "
+      "by the centred L = 1 reduction (1 = largest)")
+keeping = runs[runs.reading.str.contains("L = [123]")]
+print(f"largest reduction in any seed by a reading that keeps the dominant mode: {keeping.reduction.max():.1f} % "
+      f"({keeping.loc[keeping.reduction.idxmax(), 'reading']}, {keeping.loc[keeping.reduction.idxmax(), 'radius_cm']:g} cm)")
+
+# %% [markdown]
+# Read as a statistician would: with the paper's filter (centred, L = 1) the reduction is a few
+# percent on average, with a seed-to-seed SD of the same size as the mean, so one seed says little
+# (seed 0 at 1 cm, the largest of the 20, is no guide to the rest). No reading that keeps the
+# dominant mode reaches the paper's 62-63 % in any seed (the line below). Only the readings that
+# drop the dominant mode (mean only, or removing mode 1) come near the paper, and their spread over
+# seeds is wide too. The figure shows every seed (dots) and the mean ± SD (bars) per setting.
+
+# %%
+fig, ax = plt.subplots(figsize=(7.5, 4))
+colours = {1.0: "tab:blue", 2.0: "tab:orange"}
+sweep = runs[runs.reading.str.startswith(("centred", "mean only", "uncentred"))].copy()
+sweep["L"] = sweep.reading.map(lambda s: 0 if s.startswith("mean") else int(s.split("L = ")[1][0]))
+sweep["centred"] = ~sweep.reading.str.startswith("uncentred")
+for (centred, radius), g in sweep.groupby(["centred", "radius_cm"]):
+    m = g.groupby("L").reduction.agg(["mean", "std"])
+    shift = (-0.08 if radius == 1.0 else 0.08) + (0.0 if centred else 0.02)
+    ax.scatter(g.L + shift, g.reduction, s=6, color=colours[radius], alpha=0.3)
+    ax.errorbar(m.index + shift, m["mean"], yerr=m["std"], fmt="o-" if centred else "s", ms=5, capsize=3,
+                color=colours[radius], mfc="white" if not centred else colours[radius],
+                label=f"{'centred' if centred else 'uncentred'}, {radius:g} cm")
+for radius, (b, a) in PAPER_TABLE_I.items():
+    ax.axhline(100 * (1 - a / b), color=colours[radius], ls=":", lw=1.2, label=f"paper, {radius:g} cm: {100 * (1 - a / b):.1f} %")
+rm = runs[runs.reading == "remove the dominant mode"]
+for radius, g in rm.groupby("radius_cm"):
+    ax.errorbar([1.3 + (0.08 if radius == 2.0 else 0)], [g.reduction.mean()], yerr=[g.reduction.std()], fmt="D",
+                color=colours[radius], capsize=3, label=f"remove mode 1, {radius:g} cm")
+ax.set_xticks([0, 1, 2, 3], ["0 (mean only)", "1", "2", "3"])
+ax.set(xlabel="modes kept L", ylabel="reduction of variation (%)", ylim=(-5, 100),
+       title=f"Filter settings over {N_SEEDS} seeds (dots: seeds; bars: mean ± SD)")
+ax.legend(fontsize=7, ncol=2, loc="upper right")
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# ## 8. The modelling choices: basis size and smoothing
+# `FPCAFilter`'s default for these 101-point cycles is a Fourier basis of 51 functions with no
+# roughness penalty (λ = 0). Would R users' criterion, generalised cross-validation (`lambda2gcv`,
+# harmonic-acceleration penalty), choose differently? The GCV curve, on a linear axis:
+
+# %%
+basis51 = FourierBasis((0.0, 100.0), n_basis=51)
+par51 = rfda.fdpar(basis51)
+log_lams = np.linspace(-4.0, 2.0, 25)
+gcv = rfda.lambda2gcv(log_lams, pct, curves.T, par51).sum(axis=1)
+best = rfda.optimise_lambda(pct, curves.T, par51, bounds=(-4.0, 4.0))
+fit0 = rfda.smooth_basis(pct, curves.T, par51)
+fit_best = rfda.smooth_basis(pct, curves.T, rfda.fdpar(basis51, lambda_=best.lambda_))
+shift = rfda.eval_fd(pct, fit_best.fd) - rfda.eval_fd(pct, fit0.fd)
+print(f"GCV-optimal log10 lambda {best.log10_lambda:.2f} (df {best.df:.1f}; lambda = 0: df {fit0.df:.0f}); "
+      f"total GCV {best.gcv:.3g} there vs {gcv[0]:.3g} at log10 lambda -4")
+print(f"per-curve GCV ~ residual variance: sqrt(GCV / {curves.shape[0]}) = {np.sqrt(best.gcv / curves.shape[0]):.3f} deg")
+print(f"the GCV-optimal fit differs from the lambda = 0 fit by at most {np.abs(shift).max():.3f} deg "
+      f"(RMS {np.sqrt(np.mean(shift**2)):.3f} deg); the placement errors are degrees")
+
+fig, ax = plt.subplots(figsize=(6.5, 3.5))
+ax.plot(log_lams, gcv, "o-", ms=3)
+ax.axvline(best.log10_lambda, color="grey", ls=":", label="optimise_lambda")
+ax.set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.1 * gcv.max()),
+       title="GCV of the 2 cm sessions, Fourier(51), harmonic acceleration")
 ax.legend(fontsize=8)
+fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# ## Against the truth
+# GCV does pick a λ, but what it trades is measurement noise of the order of 0.01 deg (printed
+# above), two orders of magnitude below the placement errors; on that scale λ is weakly determined
+# and does not matter. It matters even less to the filter, which adds the basis-fit residual back
+# (`keep_residual=True`): the basis and λ only change the curves the modes are estimated from.
+
+# %% [markdown]
+# The filter's result, centred L = 1, over the first five seeds, for several basis sizes and λ
+# (mean reduction over the seeds, in %):
+
+# %%
+sens = []
+for seed in range(5):
+    for radius in (1.0, 2.0):
+        c = seed_curves[seed, radius]
+        Xs, b = c.to_fdatagrid(), mocapfda.variation_from_reference(c.sessions, c.reference)
+        for n_basis in (5, 11, 21, 51):
+            for lam in (0.0, 1.0, 100.0):
+                out = mocapfda.FPCAFilter(1, n_basis=n_basis, lambda_=lam).fit_transform(Xs).data_matrix[..., 0]
+                a = mocapfda.variation_from_reference(out, c.reference)
+                sens.append(dict(seed=seed, radius_cm=radius, n_basis=n_basis, lam=lam, reduction=100 * (b - a) / b))
+sens = pd.DataFrame(sens)
+print(sens.pivot_table(index=["radius_cm", "n_basis"], columns="lam", values="reduction", aggfunc="mean")
+      .rename(columns=lambda v: f"lambda {v:g}").to_string(float_format=lambda v: f"{v:.2f}"))
+spread_basis = sens.groupby(["seed", "radius_cm"]).reduction.agg(lambda v: v.max() - v.min())
+print(f"largest change of the reduction across these bases and lambdas, within one seed and radius: "
+      f"{spread_basis.max():.2f} points (seed-to-seed SD of the same reduction: "
+      f"{paper.groupby('radius_cm').reduction.std().min():.1f}-{paper.groupby('radius_cm').reduction.std().max():.1f})")
+
+# %% [markdown]
+# ## 9. Against the truth
 # The reference session itself sits on the programmed angle (up to measurement noise), so "closer to
 # the reference" and "closer to the truth" nearly coincide here. What no filter can remove is the
 # error the sessions share: their mean error. The filter only acts on how sessions differ from each
 # other.
 
 # %%
-truth_gap = result.curves[1].sessions.mean(axis=0) - result.curves[1].truth
-print(f"2 cm: mean session error vs truth, averaged over the cycle: {np.mean(np.abs(truth_gap)):.2f} deg")
+truth_gap = experiment.sessions.mean(axis=0) - experiment.truth
+print(f"2 cm, seed {SEED}: mean session error vs truth, averaged over the cycle: {np.mean(np.abs(truth_gap)):.2f} deg")
+mean_only = runs[runs.reading == "mean only, L = 0"].groupby("radius_cm")[["truth_before", "truth_after"]].mean()
+print("mean over seeds of the variation from the programmed angle, before and with the mean only (deg):")
+print(mean_only.to_string(float_format=lambda v: f"{v:.2f}"))
