@@ -21,20 +21,29 @@
 #
 # Our simulation keeps two truths: the angles measured from *unperturbed* markers, and the
 # generating angles. So besides "are the sessions closer to each other?" we can ask "are they closer to
-# the truth?".
+# the truth?". One seed, `SEED`, for the whole vignette: simulating the full design takes about ten
+# seconds per seed, so the uncertainty shown is the spread over the ten simulated subjects (each an
+# independent draw of subject and placement errors); the robot-arm vignette shows the spread over
+# seeds.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import MaxNLocator
+from scipy import stats
+from skfda import FDataGrid
+from skfda.representation.basis import FourierBasis
 
-from mocapfda.experiments.gait import (
-    PAPER_REDUCTION_PCT,
-    format_table_gait,
-    run_gait,
-    sweep,
-)
-from mocapfda.simulate.gait import gait_session_curves
+from mocapfda import FPCAFilter, dtw_normalise, rfda, time_normalise
+from mocapfda.experiments.gait import DEFAULT_N_BASIS, PAPER_REDUCTION_PCT, run_gait, sweep
+from mocapfda.gait_events import heel_contacts_batch
+from mocapfda.metrics import between_session_variance
+from mocapfda.simulate.gait import draw_subjects, gait_session_curves, simulate_trials, trial_markers
+
+SEED = 0
+SUBJECT = 0  # the subject drawn in the figures
+VARIABLE = "hip_x"  # the variable whose modes are drawn
 
 # %% [markdown]
 # ## Simulate the full design once
@@ -44,7 +53,7 @@ from mocapfda.simulate.gait import gait_session_curves
 # trials' strides. The arrays are `(subjects, sessions, points, variables)`.
 
 # %%
-curves = gait_session_curves(n_subjects=10, n_sessions=10, n_trials=6, radius_cm=2.0, seed=0)
+curves = gait_session_curves(n_subjects=10, n_sessions=10, n_trials=6, radius_cm=2.0, seed=SEED)
 print("sessions:", curves.sessions.shape, "variables:", ", ".join(curves.variables))
 errors_ms = curves.contact_error_frames / curves.settings["fs"] * 1000
 print(f"heel contacts: {errors_ms.size} matched, detection error mean {errors_ms.mean():+.1f} ms, "
@@ -52,29 +61,37 @@ print(f"heel contacts: {errors_ms.size} matched, detection error mean {errors_ms
 
 # %% [markdown]
 # ## Figures 5 and 6 redrawn
-# One subject's ten sessions, before and after the filter (centred f-PCA, L = 1, Fourier basis),
-# with the unperturbed-marker truth dashed.
+# One subject's ten sessions, before and after the filter (centred f-PCA, L = 1, Fourier basis of
+# 21 functions), with the unperturbed-marker truth dashed. Each variable keeps the same y range in
+# both figures, so before and after compare panel by panel.
 
 # %%
 result = run_gait(curves=curves, n_components=1)
+both = np.concatenate([curves.sessions[SUBJECT], result.filtered[SUBJECT]])
+limits = [(both[..., v].min() - 1, both[..., v].max() + 1) for v in range(len(curves.variables))]
 
 
 def panels(data, title):
     fig, axes = plt.subplots(5, 3, figsize=(10, 12), sharex=True)
     for v, name in enumerate(curves.variables):
         ax = axes[v // 3, v % 3]
-        ax.plot(curves.argvals, data[0, :, :, v].T, lw=0.7)
-        ax.plot(curves.argvals, curves.truth_markers[0, :, v], "k--", lw=1.2)
+        ax.plot(curves.argvals, data[SUBJECT, :, :, v].T, lw=0.7)
+        ax.plot(curves.argvals, curves.truth_markers[SUBJECT, :, v], "k--", lw=1.2)
         ax.set_title(name, fontsize="small")
+        ax.set_ylim(limits[v])
+        if v % 3 == 0:
+            ax.set_ylabel("deg")
     for ax in axes[-1]:
         ax.set_xlabel("stride (%)")
+    handles = [plt.Line2D([], [], color="tab:blue", lw=0.7), plt.Line2D([], [], color="k", ls="--", lw=1.2)]
+    fig.legend(handles, ["one line per session", "truth (unperturbed markers)"], loc="lower center", ncol=2, fontsize=9)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.025, 1, 0.98))
     plt.show()
 
 
-panels(curves.sessions, "Subject 0, ten sessions before the filter (cf. Figure 5)")
-panels(result.filtered, "Subject 0, ten sessions after the filter (cf. Figure 6)")
+panels(curves.sessions, f"Subject {SUBJECT}, ten sessions before the filter (cf. Figure 5)")
+panels(result.filtered, f"Subject {SUBJECT}, ten sessions after the filter, centred L = 1 (cf. Figure 6)")
 
 # %% [markdown]
 # ## The per-variable table
@@ -83,53 +100,219 @@ panels(result.filtered, "Subject 0, ten sessions after the filter (cf. Figure 6)
 # averaged over subjects.
 
 # %%
-print(format_table_gait(result))
 table = pd.DataFrame([r.__dict__ for r in result.rows]).set_index("variable")
 table["paper_reduction_pct"] = [PAPER_REDUCTION_PCT.get(v, np.nan) for v in table.index]
-table[["before", "after", "reduction_pct", "paper_reduction_pct", "truth_rmse_before_deg", "truth_rmse_after_deg"]].round(2)
+table = table[["before", "after", "reduction_pct", "paper_reduction_pct", "truth_rmse_before_deg", "truth_rmse_after_deg"]]
+print(table.to_string(float_format=lambda v: f"{v:.2f}", na_rep="-"))
+ratio_of_means = 100 * (table.before.mean() - table.after.mean()) / table.before.mean()
+print(f"\nmean over the 15 variables of the per-variable reductions: {result.mean_reduction_pct:.2f} % "
+      f"(paper: {PAPER_REDUCTION_PCT['mean']} %)")
+print(f"reduction of the mean variance (the 'before' and 'after' columns averaged first): {ratio_of_means:.2f} %")
 
 # %% [markdown]
-# ## Where the filter helps and where it does not
-# A marker moved on a rigid segment turns that segment's measured frame by a constant rotation, and
-# joint angles then carry (nearly) constant offsets and cross-talk between axes. With ten sessions
-# those session-specific errors *are* the dominant modes of variation, so a centred filter that keeps
-# the first mode keeps much of the placement error. The sweep below shows the trade-off for centring
-# and L, against both the between-session variance and the truth.
+# Two "mean" reductions, and which is which: the paper's figure is an *averaged improvement*, the
+# mean over variables (and here over subjects) of each one's percentage reduction; that is
+# `result.mean_reduction_pct`, the first line above. Averaging the variances first and then taking
+# the reduction (second line) weights each variable by its variance, so the high-variance variables
+# (foot_x, ankle_x, knee_z), where the filter removes little, dominate it. The paper's convention is
+# the first; we follow it and print the second so the table's own columns can be checked.
+#
+# Either way the paper's filter (keep the dominant mode) removes a few percent, not 95 %. How
+# much that varies between subjects, each an independent draw:
 
 # %%
-grid = pd.DataFrame(sweep(curves, components=(1, 2, 3), centring=(True, False)))
-print(grid.round(2).to_string(index=False))
+before_s = np.array([between_session_variance(s, ddof=1) for s in curves.sessions])  # (subjects, 15)
+after_s = np.array([between_session_variance(s, ddof=1) for s in result.filtered])
+per_subject = (100 * (before_s - after_s) / before_s).mean(axis=1)
+half = stats.t.ppf(0.975, per_subject.size - 1) * per_subject.std(ddof=1) / np.sqrt(per_subject.size)
+print("mean reduction over the 15 variables, per subject (%):", np.round(per_subject, 2))
+print(f"over the {per_subject.size} subjects: mean {per_subject.mean():.2f} %, SD {per_subject.std(ddof=1):.2f}, "
+      f"range {per_subject.min():.2f}-{per_subject.max():.2f}, 95 % CI of the mean "
+      f"{per_subject.mean() - half:.2f}-{per_subject.mean() + half:.2f} %")
 
+# %% [markdown]
+# ## The modes: placement error *is* the dominant mode
+# For one subject and one variable (`VARIABLE`), the filter's f-PCA: a perturbation plot as R's
+# `plot.pca.fd` draws it (mean ± 2 √value_k · harmonic_k), the scree, and the scores of PC1 against
+# PC2 with the sessions labelled.
+
+# %%
+v = curves.variables.index(VARIABLE)
+basis = FourierBasis((0.0, 100.0), n_basis=DEFAULT_N_BASIS)
+Xv = FDataGrid(curves.sessions[SUBJECT, :, :, v], grid_points=curves.argvals)
+fv = FPCAFilter(n_components=1, basis=basis).fit(Xv)
+pca = fv.pca_
+t = curves.argvals
+mean = rfda.eval_fd(t, pca.meanfd)[:, 0]
+harm = rfda.eval_fd(t, pca.harmonics)
+fig, axes = plt.subplots(1, 3, figsize=(11, 3.2), sharey=True)
+for k, ax in enumerate(axes):
+    step = 2 * np.sqrt(pca.values[k]) * harm[:, k]
+    ax.plot(t, mean, "k", lw=1.2, label="mean")
+    ax.plot(t, mean + step, color="tab:red", marker="+", markevery=5, lw=0.8, label="+ 2√value · harmonic")
+    ax.plot(t, mean - step, color="tab:blue", marker="_", markevery=5, lw=0.8, label="− 2√value · harmonic")
+    ax.set(title=f"{VARIABLE} PC{k + 1}: {100 * pca.varprop[k]:.1f} %", xlabel="stride (%)")
+axes[0].set_ylabel("deg")
+axes[0].legend(fontsize=7)
+fig.tight_layout()
+plt.show()
+
+modes = np.arange(1, fv.n_available_ + 1)
+share = pca.values[: modes.size] / pca.values.sum()
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
-for centred, group in grid.groupby("centerfns"):
-    label = "centred" if centred else "uncentred"
-    axes[0].plot(group["n_components"], group["mean_reduction_pct"], "o-", label=label)
-    axes[1].plot(group["n_components"], group["truth_rmse_after_deg"], "o-", label=label)
-axes[0].axhline(PAPER_REDUCTION_PCT["mean"], color="grey", ls=":", label="paper")
-axes[1].axhline(grid["truth_rmse_before_deg"].iloc[0], color="grey", ls=":", label="before filtering")
-axes[0].set(xlabel="modes kept L", ylabel="mean variance reduction (%)")
-axes[1].set(xlabel="modes kept L", ylabel="RMSE vs truth (deg)")
-for ax in axes:
-    ax.legend(fontsize=8)
+axes[0].bar(modes, 100 * share, color="tab:grey", label="per mode")
+axes[0].plot(modes, 100 * np.cumsum(share), "ko-", label="cumulative")
+axes[0].set(xlabel="mode", ylabel="variance (%)", xticks=modes, ylim=(0, 105), title=f"Scree, {VARIABLE}")
+axes[0].legend(fontsize=8)
+axes[1].axhline(0, color="grey", lw=0.5)
+axes[1].axvline(0, color="grey", lw=0.5)
+axes[1].scatter(pca.scores[:, 0], pca.scores[:, 1])
+for i, (s1, s2) in enumerate(pca.scores[:, :2]):
+    axes[1].annotate(f"{i + 1}", (s1, s2), textcoords="offset points", xytext=(4, 3), fontsize=8)
+axes[1].set(xlabel="PC1 score (deg·√%)", ylabel="PC2 score (deg·√%)", title="Scores (labels: session)")
 fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# ## Removing the dominant modes instead (not the paper's filter)
-# If the placement error is what the first modes carry, reconstructing *without* them should pull the
-# sessions together. `remove_dominant=True` keeps the mean and every mode except the L dominant ones.
-# This is a diagnostic, not the method the paper describes; it is shown because its numbers are the
-# ones that look like the paper's.
+# The simulation knows each session's placement error exactly: the same trials and noise measured
+# with the markers on their nominal spots (`sessions_clean`) differ from the sessions by the
+# placement alone. Two checks, for every variable of this subject: how much of the between-session
+# variance is placement error (its between-session variance over the sessions'), and how closely the
+# PC1 scores follow each session's mean placement error (correlation).
 
 # %%
-removed = pd.DataFrame(sweep(curves, components=(1, 2, 3), centring=(True,), remove=(False, True)))
-print(removed.round(2).to_string(index=False))
-one = removed[(removed["n_components"] == 1) & removed["remove_dominant"]].iloc[0]
+rows = []
+for j, name in enumerate(curves.variables):
+    sessions_j = curves.sessions[SUBJECT, :, :, j]
+    error_j = sessions_j - curves.sessions_clean[SUBJECT, :, :, j]
+    f = FPCAFilter(n_components=1, basis=basis).fit(FDataGrid(sessions_j, grid_points=t))
+    rows.append({"variable": name, "PC1 varprop (%)": 100 * f.pca_.varprop[0],
+                 "placement share of the variance (%)": 100 * between_session_variance(error_j) / between_session_variance(sessions_j),
+                 "corr(PC1 score, mean placement error)": np.corrcoef(f.pca_.scores[:, 0], error_j.mean(axis=1))[0, 1]})
+modes_table = pd.DataFrame(rows).set_index("variable")
+print(modes_table.to_string(float_format=lambda x: f"{x:.3f}"))
+print(f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} of 15 variables; "
+      f"PC1 carries {modes_table.iloc[:, 0].min():.0f}-{modes_table.iloc[:, 0].max():.0f} % of the variance")
+
+# %% [markdown]
+# The between-session variance is placement error (the share is about 100 %: the clean sessions
+# vary little), the first mode carries most of it, and its scores are each session's mean placement
+# offset. Keeping the dominant mode keeps the error; this is the whole story of the small reductions.
+# (A share slightly above 100 % means the error and the trial-to-trial variation happen to partly
+# cancel.)
+#
+# ## L, centring, and keeping or removing the dominant modes
+# The sweep below, on the same sessions: the paper's filter (keep the L dominant modes, centred or
+# uncentred), and the complement, which keeps the mean and *removes* the L dominant modes. Equation
+# 17 of the paper names the sum of the minor modes `x^(filtered)` while its text says the dominant
+# mode is kept: removing is the literal reading of that term, and it is the reading whose numbers
+# look like the paper's.
+
+# %%
+grid = pd.DataFrame(sweep(curves, components=(1, 2, 3), centring=(True, False))
+                    + sweep(curves, components=(1, 2, 3), centring=(True,), remove=(True,)))
+print(grid.round(2).to_string(index=False))
+
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+for (remove, centred), group in grid.groupby(["remove_dominant", "centerfns"]):
+    label = f"{'remove' if remove else 'keep'} L dominant, {'centred' if centred else 'uncentred'}"
+    style = "s--" if remove else ("o-" if centred else "^-")
+    axes[0].plot(group["n_components"], group["mean_reduction_pct"], style, label=label)
+    axes[1].plot(group["n_components"], group["truth_rmse_after_deg"], style, label=label)
+axes[0].axhline(PAPER_REDUCTION_PCT["mean"], color="grey", ls=":", label=f"paper: {PAPER_REDUCTION_PCT['mean']} %")
+axes[1].axhline(grid["truth_rmse_before_deg"].iloc[0], color="grey", ls=":", label="before filtering")
+axes[0].set(xlabel="modes L", ylabel="mean variance reduction (%)", ylim=(0, 100))
+axes[1].set(xlabel="modes L", ylabel="RMSE vs truth (deg)", ylim=(0, 1.15 * grid["truth_rmse_before_deg"].max()))
+for ax in axes:
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.legend(fontsize=7)
+fig.tight_layout()
+plt.show()
+one = grid[(grid["n_components"] == 1) & grid["remove_dominant"]].iloc[0]
 print(f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
       f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
       f"{one['truth_rmse_after_deg']:.2f} deg")
 
 # %% [markdown]
+# ## The modelling choices: basis size and smoothing
+# The gait filter fits each session curve with a Fourier basis of 21 functions (10 harmonics) and no
+# roughness penalty. GCV for the chosen subject and variable, on a linear axis:
+
+# %%
+par = rfda.fdpar(basis)
+log_lams = np.linspace(-4.0, 2.0, 25)
+y = curves.sessions[SUBJECT, :, :, v].T  # R layout: points x sessions
+gcv = rfda.lambda2gcv(log_lams, t, y, par).sum(axis=1)
+best = rfda.optimise_lambda(t, y, par, bounds=(-4.0, 4.0))
+shift = rfda.eval_fd(t, rfda.smooth_basis(t, y, rfda.fdpar(basis, lambda_=best.lambda_)).fd) - rfda.eval_fd(
+    t, rfda.smooth_basis(t, y, par).fd)
+inside = (log_lams >= -2) & (log_lams <= 2)
+print(f"{VARIABLE}: total GCV changes by {100 * (gcv[inside].max() / gcv[inside].min() - 1):.1f} % over log10 lambda "
+      f"in [-2, 2]; optimum log10 lambda {best.log10_lambda:.2f}; that fit differs from lambda = 0 by at most "
+      f"{np.abs(shift).max():.3f} deg")
+fig, ax = plt.subplots(figsize=(6.5, 3.3))
+ax.plot(log_lams, gcv, "o-", ms=3)
+ax.axvline(best.log10_lambda, color="grey", ls=":", label="optimise_lambda")
+ax.set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.1 * gcv.max()),
+       title=f"GCV, subject {SUBJECT} {VARIABLE}, Fourier({DEFAULT_N_BASIS})")
+ax.legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# λ is weakly determined (the data are smooth: what the criterion trades is less than a hundredth
+# of a degree, printed above), and the filter keeps the fit residual anyway. The number of basis
+# functions, for the paper's filter and its complement (L = 1, centred; 21 is the sweep's):
+
+# %%
+by_basis = pd.DataFrame([r | {"n_basis": nb} for nb in (11, 41)
+                         for r in sweep(curves, components=(1,), centring=(True,), n_basis=nb, remove=(False, True))]
+                        + [r | {"n_basis": DEFAULT_N_BASIS} for r in grid.to_dict("records")
+                           if r["n_components"] == 1 and r["centerfns"]]).sort_values(["remove_dominant", "n_basis"])
+print(by_basis[["n_basis", "remove_dominant", "mean_reduction_pct", "truth_rmse_after_deg"]]
+      .round(2).to_string(index=False))
+
+# %% [markdown]
+# ## Linear time normalisation or dynamic time warping
+# The session curves above come from linearly normalised strides. `dtw_normalise` aligns each stride
+# to a template by dynamic time warping instead. Both on the same strides: six trials of one
+# subject (nominal markers, default noise), knee flexion (knee_y), with DTW limited to a band of
+# 10 % of the stride, as `gait_session_curves(normalisation="dtw")` does.
+
+# %%
+subject = draw_subjects(1, seed=SEED)[0]
+trials = simulate_trials(subject, 6, seed=SEED)
+markers = trial_markers(trials, seed=SEED)
+angles = subject.model.angles_from_markers(markers)
+model = subject.model
+pelvis = markers[..., [model.marker_index(m) for m in model.segment_markers["pelvis"]], :].mean(axis=-2)
+contacts = heel_contacts_batch(markers[..., model.marker_index("RHEE"), :], pelvis, trials.fs)
+k = curves.variables.index("knee_y")
+linear = np.concatenate([time_normalise(a[:, k], ev, n_points=101) for a, ev in zip(angles, contacts)])
+warped = np.asarray(dtw_normalise(linear, linear.mean(axis=0), n_points=101, window=10).warped)
+print(f"{linear.shape[0]} strides; pointwise SD across strides, mean over the stride: linear "
+      f"{linear.std(axis=0, ddof=1).mean():.2f} deg, DTW {warped.std(axis=0, ddof=1).mean():.2f} deg; "
+      f"the two mean curves differ by at most {np.abs(linear.mean(axis=0) - warped.mean(axis=0)).max():.2f} deg")
+
+# the strides differ by tenths of a degree on a 0-55 degree curve: drawn as stride minus mean stride
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
+for ax, data, title in zip(axes, (linear, warped), ("linear time normalisation", "dynamic time warping")):
+    ax.plot(t, (data - data.mean(axis=0)).T, color="tab:grey", lw=0.6)
+    ax.axhline(0, color="k", lw=1.2, label="mean stride")
+    ax.set(title=f"knee_y, {data.shape[0]} strides: {title}", xlabel="stride (%)")
+axes[0].set_ylabel("stride − mean stride (deg)")
+axes[0].legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# DTW removes the timing differences between strides, so the strides line up and their spread
+# shrinks; the mean curve moves little. Not all of the shrinkage is timing: where one template
+# sample is matched to many stride samples, the warped stride is their mean and shows a flat step,
+# so DTW also averages away some amplitude differences (the band limits how much). The placement error, a per-session offset in angle, is not a
+# timing difference, so the normalisation does not change the filter's story
+# (`mocapfda gait --normalisation dtw` runs the whole experiment that way).
+#
 # ## Closer to each other, or closer to the truth?
 # The best any filter that only pulls sessions together can do is replace every session by the
 # sessions' mean; its distance to the truth is the error the sessions *share*, which no
@@ -139,14 +322,14 @@ print(f"removing the first mode: mean variance reduction {one['mean_reduction_pc
 closer = pd.DataFrame(
     {
         "truth RMSE before": [r.truth_rmse_before_deg for r in result.rows],
-        "after (L=1)": [r.truth_rmse_after_deg for r in result.rows],
+        "after (keep L = 1)": [r.truth_rmse_after_deg for r in result.rows],
         "session mean (yardstick)": [r.truth_rmse_session_mean_deg for r in result.rows],
     },
     index=curves.variables,
 )
 ax = closer.plot.bar(figsize=(10, 3.5), rot=45)
-ax.set_ylabel("deg")
-ax.set_title("RMSE against the unperturbed-marker truth")
+ax.set_ylabel("RMSE (deg)")
+ax.set_title("RMSE against the unperturbed-marker truth, mean over subjects")
 plt.tight_layout()
 plt.show()
-closer.round(2)
+print(closer.mean().round(2).to_string())

@@ -564,7 +564,7 @@ def gait_session_curves(
     if normalisation not in NORMALISATIONS:
         raise ValueError(f"normalisation must be one of {NORMALISATIONS}, got {normalisation!r}")
     root = _root_seed(seed)
-    from tqdm.auto import tqdm
+    from tqdm import tqdm  # the plain bar: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
     from mocapfda.simulate.gait_model import VARIABLES
 
