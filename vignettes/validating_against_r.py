@@ -31,16 +31,23 @@
 # machines without fda run) on a machine that has R.
 
 # %%
+import importlib.util
 import os
+import sys
+from pathlib import Path
+
+if importlib.util.find_spec("crosscheck") is None:
+    # `python vignettes/validating_against_r.py` puts vignettes/, not the checkout, first on sys.path;
+    # crosscheck lives at the top of the checkout (a notebook kernel started there finds it already)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from crosscheck.cases import FIT_CASES_BY_NAME, make_inputs
-from crosscheck.compare import compare_quantity, max_rel_diff, sign_aligned_rel_diff
+from crosscheck.cases import FIT_CASES_BY_NAME
+from crosscheck.compare import compare_quantity
 from crosscheck.parity import run_parity
-from crosscheck.pyside import make_basis
 from crosscheck.rbridge import get_session, r_status
 from crosscheck.store import load_fixtures
 from mocapfda import rfda
@@ -48,6 +55,21 @@ from mocapfda.experiments.robot_arm import robot_arm_session_curves
 
 pd.set_option("display.width", 140)
 MODES = ("exact", "r")
+
+
+def max_rel_diff(ours, theirs) -> float:
+    """max |ours - theirs| / max |theirs|: one number per quantity, stable next to zero entries."""
+    ours, theirs = np.asarray(ours, dtype=float), np.asarray(theirs, dtype=float)
+    scale = np.max(np.abs(theirs))
+    return float(np.max(np.abs(ours - theirs)) / (scale if scale > 0 else 1.0))
+
+
+def flipped_harmonics(ours, theirs) -> list[int]:
+    """Harmonics (1-based columns of R's layout) that match R better with the opposite sign."""
+    ours, theirs = np.asarray(ours, dtype=float), np.asarray(theirs, dtype=float)
+    return [k + 1 for k in range(ours.shape[1])
+            if np.abs(ours[:, k] + theirs[:, k]).max() < np.abs(ours[:, k] - theirs[:, k]).max()]
+
 
 FORCED_OFF = os.environ.get("MOCAPFDA_VIGNETTE_R", "").lower() == "off"
 if FORCED_OFF:
@@ -198,16 +220,23 @@ else:
           "compared above); showing mocapfda's scan alone")
     print(f"optimum log10 lambda: mocapfda exact {best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}")
 
+inside = (grid >= -2) & (grid <= 2)
+flat = 100 * (ours_gcv["r"][inside].max() / ours_gcv["r"][inside].min() - 1)
+print(f"total GCV over log10 lambda in [-2, 2]: max/min - 1 = {flat:.1f} % (inprod='r', i.e. R's numbers); "
+      f"over the whole scan [-2, 5]: {100 * (ours_gcv['r'].max() / ours_gcv['r'].min() - 1):.0f} %")
+
+shown = grid <= 3  # beyond, the oversmoothed fits' GCV climbs by orders of magnitude and flattens the rest
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
 if r_gcv is not None:
-    axes[0].semilogy(grid, r_gcv["gcv"], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
+    axes[0].plot(grid[shown], r_gcv["gcv"][shown], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
 for m, style in zip(MODES, ("-", "--")):
-    axes[0].semilogy(grid, ours_gcv[m], style, label=f"mocapfda, inprod='{m}'")
+    axes[0].plot(grid[shown], ours_gcv[m][shown], style, label=f"mocapfda, inprod='{m}'")
     if r_gcv is not None:
         axes[1].semilogy(grid, np.maximum(np.abs(ours_gcv[m] / r_gcv["gcv"] - 1), 1e-17), style, marker=".",
                          label=f"inprod='{m}'")
 axes[0].axvline(best["exact"].log10_lambda, color="grey", ls=":", label="optimise_lambda")
-axes[0].set(xlabel="log10 lambda", ylabel="total GCV", title="GCV over lambda")
+axes[0].set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.2 * ours_gcv["r"][shown].max()),
+            title="GCV over lambda (linear axis, log10 lambda <= 3)")
 axes[0].legend(fontsize=8)
 if r_gcv is not None:
     axes[1].set(xlabel="log10 lambda", ylabel="|mocapfda / R - 1|", title="relative difference from R")
@@ -218,6 +247,11 @@ else:
 plt.show()
 
 # %% [markdown]
+# On a linear axis the criterion changes by only a few percent over four decades of λ (the line
+# above; it rises steeply only beyond log10 λ ≈ 3, where the fit is oversmoothed): the data
+# determine λ only weakly, and the filter vignettes' choice of λ = 0 costs nothing measurable
+# (the robot-arm and gait vignettes show how little their results depend on λ and the basis).
+#
 # In exact mode the GCV differs from R by up to ~2e-5 relative, around the optimum: it inherits
 # R's penalty-matrix integration error (2e-4, section 2). At small λ the penalty drops out and the
 # two sides agree to ~1e-10; at large λ the fit approaches the penalty's null space (constant and
@@ -263,7 +297,7 @@ for m in MODES:
 pca_table = pd.DataFrame({f"rel diff, inprod='{m}'": {q: max_rel_diff(ours_pca[m][q], r_pca[q]) for q in pca_keys}
                           for m in MODES})
 pca_table["harmonics flipped to match R"] = [
-    sign_aligned_rel_diff(ours_pca["exact"][q], r_pca[q])[1] if q in ("scores", "harmonics", "varmx_harmonics", "varmx_scores") else "-"
+    flipped_harmonics(ours_pca["exact"][q], r_pca[q]) if q in ("scores", "harmonics", "varmx_harmonics", "varmx_scores") else "-"
     for q in pca_keys
 ]
 print("values (first 4): R", np.round(r_pca["pca_values"][:4], 4), "| mocapfda exact", np.round(pcas["exact"].values[:4], 4))
@@ -328,13 +362,15 @@ print(f"R's inprod vs Gauss-Legendre:          {max_rel_diff(r_gram, exact_gram)
 print(f"mocapfda exact vs Gauss-Legendre:      {max_rel_diff(ours_gram['exact'], exact_gram):.1e}")
 print(f"mocapfda inprod='r' vs R's inprod:     {max_rel_diff(ours_gram['r'], r_gram):.1e}")
 
-fig, axes = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
-for ax, data, title in zip(axes, (np.abs(r_gram - exact_gram), np.abs(ours_gram["r"] - r_gram)),
-                           ("|R inprod - exact|", "|mocapfda inprod='r' - R inprod|")):
-    im = ax.imshow(np.log10(np.maximum(data, 1e-20)), cmap="viridis", vmin=-20, vmax=-4)
-    ax.set(title=title, xlabel="basis function j", ylabel="basis function i",
-           xticks=range(0, 20, 4), yticks=range(0, 20, 4))
-fig.colorbar(im, ax=axes, label="log10 |difference| (floor 1e-20 = equal)")
+equal = int((ours_gram["r"] == r_gram).sum())
+print(f"mocapfda inprod='r' equals R's inprod bit for bit in {equal} of {r_gram.size} entries")
+
+err = np.abs(r_gram - exact_gram)
+fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
+im = ax.imshow(np.log10(np.maximum(err, 1e-17)), cmap="viridis")
+ax.set(title="R's inprod Gram matrix: |R − exact|", xlabel="basis function j", ylabel="basis function i",
+       xticks=range(0, 20, 4), yticks=range(0, 20, 4))
+fig.colorbar(im, ax=ax, label="log10 |difference| (floor 1e-17)")
 plt.show()
 
 # %% [markdown]
@@ -349,7 +385,7 @@ plt.show()
 
 # %%
 case0 = FIT_CASES_BY_NAME["robot1cm_fourier21_lam0"]
-inputs0 = make_inputs(case0) if LIVE else fixtures.cases[case0.name].inputs
+inputs0 = fixtures.cases[case0.name].inputs  # the recorded arrays, live or not (as in section 1)
 R_VALUES = """
 function(argvals, y) {
   argvals <- as.vector(argvals)
@@ -451,6 +487,7 @@ for j, ax in enumerate(np.atleast_1d(axes)):
         ax.plot(gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2,
                 label=f"PC{kk + 1}")
     ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
+np.atleast_1d(axes)[0].set_ylabel("harmonic value (deg per unit L2 norm)")
 np.atleast_1d(axes)[0].legend(fontsize=8)
 plt.show()
 
@@ -466,27 +503,42 @@ for name in checks.case.unique():
     if name not in FIT_CASES_BY_NAME:
         continue
     spec = FIT_CASES_BY_NAME[name].basis
-    b = make_basis(spec, fixtures.cases[name].inputs.rangeval)
+    rangeval = fixtures.cases[name].inputs.rangeval
+    b = (rfda.create_fourier_basis(rangeval, spec.nbasis) if spec.kind == "fourier"
+         else rfda.create_bspline_basis(rangeval, spec.nbasis, spec.norder))
     gram0 = rfda.eval_penalty(b, 0)
     predicted = np.abs(np.linalg.solve(gram0, rfda.inprod(b, b, inprod="r") - gram0)).max()
     measured = checks[(checks.case == name) & (checks.quantity == "harmonics") & (checks.inprod == "exact")]
     rows.append(dict(case=name, basis=spec.label(), predicted_G_inv_dJ=predicted,
                      harmonics_rel_diff=float(measured.max_rel_diff.iloc[0])))
-print(pd.DataFrame(rows).sort_values("predicted_G_inv_dJ").to_string(index=False, float_format=lambda v: f"{v:.1e}"))
+prediction = pd.DataFrame(rows).sort_values("predicted_G_inv_dJ")
+prediction["measured / predicted"] = prediction.harmonics_rel_diff / prediction.predicted_G_inv_dJ
+print(prediction.to_string(index=False, float_format=lambda v: f"{v:.1e}"))
+above = prediction[prediction["measured / predicted"] > 1]
+print(f"measured <= predicted in {len(prediction) - len(above)} of {len(prediction)} cases; "
+      f"measured/predicted from {prediction['measured / predicted'].min():.1e} to {prediction['measured / predicted'].max():.2f}"
+      + (f"; above the prediction: {', '.join(above.case)}" if len(above) else ""))
+rank = prediction[["predicted_G_inv_dJ", "harmonics_rel_diff"]].rank()
+print(f"rank correlation of predicted and measured: {rank.corr().iloc[0, 1]:.2f}")
 
 # %% [markdown]
-# The measured differences follow the prediction from below, basis by basis (B-splines have the
-# larger Romberg errors, and their Gram matrix, condition number ~27, amplifies them), so the
-# harness's exact-mode tolerances are R's integration error and nothing of ours.
+# The prediction is an order-of-magnitude bound, not an inequality: the measured differences rise
+# with it, basis by basis (B-splines have the larger Romberg errors, and their Gram matrix amplifies
+# them), most sit at or below it, and the few above it exceed it by a fraction of itself (the lines
+# above give the counts and ratios). The harness's exact-mode tolerances, 1e-2 for harmonics, sit
+# well above the largest of these, so what they allow is R's integration error and nothing of ours.
 #
 # ### What each tolerance stands for
 # Every check carries its reason; here are those of the featured case in exact mode (the full list
 # is in the `crosscheck.md` that `python -m crosscheck parity --out DIR` writes):
 
 # %%
-featured = checks[(checks.case == case.name) & (checks.inprod == "exact")]
-for row in featured.itertuples():
-    print(f"- {row.quantity}: {row.max_rel_diff:.1e} <= {row.tolerance:.0e}\n    {row.why}")
+featured = checks[(checks.case == case.name) & (checks.inprod == "exact")].copy()
+# each reason ends with this check's own measured gap to the r mode; the rest is shared by quantities
+featured["reason"] = featured.why.str.split(" [mocapfda exact vs its r mode", regex=False).str[0]
+for reason, group in featured.groupby("reason", sort=False):
+    print("; ".join(f"{r.quantity} {r.max_rel_diff:.1e} <= {r.tolerance:.0e}" for r in group.itertuples()))
+    print(f"    why: {reason}\n")
 
 # %% [markdown]
 # ## Summary
