@@ -247,7 +247,11 @@ plt.show()
 #
 # ## 6. The grid path: Simpson weights
 # Fitted on an `FDataGrid`, `FPCA` replaces the integrals by a weighted sum over the grid, with
-# weights from `scipy.integrate.simpson` (for 101 equally spaced points: `h/3 × (1, 4, 2, 4, …, 4, 1)`).
+# Simpson's weights by default (for 101 equally spaced points: `h/3 × (1, 4, 2, 4, …, 4, 1)`): the
+# eigenvalues of `W^½ C W^½`, with `C` the covariance of the grid values and `W` the diagonal of
+# weights. The cell below writes that weighted eigenproblem out (`grid_eigenvalues`) with weights
+# from `scipy.integrate.simpson` and checks it against `FPCA`'s public results, so the quadrature
+# can then be swapped without touching scikit-fda's internals.
 # `pca_fd` integrates the basis functions exactly. Two things separate the grid result from the
 # basis one: the grid keeps whatever the basis fit left out (here the measurement noise), and
 # Simpson's rule is exact only for cubics over each pair of grid intervals, while the integrands here
@@ -255,22 +259,40 @@ plt.show()
 # alone, evaluate the basis fits on grids of several sizes and run the grid FPCA on those values.
 
 # %%
+from scipy.integrate import simpson
+
+
+def quadrature_weights(points, rule):
+    """Weights w with sum(w * f(points)) = the rule's integral of f: Simpson (scipy) or trapezoid."""
+    if rule == "simpson":
+        return simpson(np.eye(points.size), x=points, axis=1)
+    steps = np.diff(points)
+    return np.r_[0.0, steps] / 2 + np.r_[steps, 0.0] / 2
+
+
+def grid_eigenvalues(values, points, rule, n=n_harm):
+    """R-convention eigenvalues (divisor N) of the covariance of grid curves (N, n_points) under a quadrature."""
+    sw = np.sqrt(quadrature_weights(points, rule))
+    centred = values - values.mean(axis=0)
+    return np.linalg.eigvalsh((centred * sw).T @ (centred * sw) / values.shape[0])[::-1][:n]
+
+
 fpca_grid = FPCA(n_components=n_harm).fit(X)
-w = np.asarray(fpca_grid._weights)  # the quadrature weights scikit-fda used (a private attribute)
+w = quadrature_weights(t, "simpson")
 h = t[1] - t[0]
-print("first weights / (h/3):", np.round(w[:7] / (h / 3), 6))
+print("first Simpson weights / (h/3):", np.round(w[:7] / (h / 3), 6))
+print(f"grid_eigenvalues with Simpson weights vs FPCA on the grid: max rel diff "
+      f"{rel_diff(grid_eigenvalues(X.data_matrix[..., 0], t, 'simpson'), fpca_grid.explained_variance_ * (N - 1) / N):.1e}")
 print(f"raw grid FPCA vs pca_fd on the B-spline fit: eigenvalue max rel diff "
       f"{rel_diff(fpca_grid.explained_variance_ * (N - 1) / N, pca.values[:n_harm]):.1e}")
 
 rows = []
 for n_points in (11, 21, 41, 81, 161, 321):
     tg = np.linspace(0.0, 100.0, n_points)
-    Xg = FDataGrid(rfda.eval_fd(tg, fit.fd).T, grid_points=tg, domain_range=(0.0, 100.0))
-    trapezoid = np.full(n_points, tg[1] - tg[0])
-    trapezoid[[0, -1]] /= 2
-    for rule, weights in (("Simpson (skfda default)", None), ("trapezoid", trapezoid)):
-        ev = FPCA(n_components=n_harm, _weights=weights).fit(Xg).explained_variance_ * (N - 1) / N
-        rows.append(dict(n_points=n_points, rule=rule, PC1=abs(ev[0] / pca.values[0] - 1),
+    values = rfda.eval_fd(tg, fit.fd).T  # the B-spline fits on this grid, (N, n_points)
+    for rule, label in (("simpson", "Simpson (skfda default)"), ("trapezoid", "trapezoid")):
+        ev = grid_eigenvalues(values, tg, rule)
+        rows.append(dict(n_points=n_points, rule=label, PC1=abs(ev[0] / pca.values[0] - 1),
                          PC3=abs(ev[2] / pca.values[2] - 1)))
 quad = pd.DataFrame(rows)
 # the same check with the Fourier fit: its curves are trigonometric polynomials of degree 10
@@ -350,12 +372,15 @@ print(f"R-GCV-optimal log10 lambda (optimise_lambda): {best_r.log10_lambda:.3f} 
       f"on the grid: {log_lams[np.argmin(r_total)]:.2f}")
 print(f"scikit-fda's search picks log10 lambda {np.log10(search.best_params_['smoothing_parameter']):.2f}")
 
+# Each criterion relative to its own minimum, on a linear axis and up to log10 lambda = 3 (beyond,
+# both climb by orders of magnitude, which on a log axis is all one sees): the minima show.
+shown = log_lams <= 3
 fig, ax = plt.subplots(figsize=(7, 3.8))
-ax.semilogy(log_lams, r_total / N, "o-", ms=3, label="R: mean of the per-curve GCV")
-ax.semilogy(log_lams, sk_gcv, "s-", ms=3, label="scikit-fda: -LinearSmootherGeneralizedCVScorer")
-ax.axvline(best_r.log10_lambda, color="C0", ls=":", label="R optimum")
-ax.axvline(np.log10(search.best_params_["smoothing_parameter"]), color="C1", ls=":", label="scikit-fda optimum")
-ax.set(xlabel="log10 lambda", ylabel="GCV (per curve)", title="Same smoother, two GCV criteria")
+ax.plot(log_lams[shown], (r_total / r_total.min())[shown], "o-", ms=3, label="R: sum of the per-curve GCV")
+ax.plot(log_lams[shown], (sk_gcv / sk_gcv.min())[shown], "s-", ms=3, label="scikit-fda: -LinearSmootherGeneralizedCVScorer")
+ax.axvline(best_r.log10_lambda, color="C0", ls=":", label="R optimum (optimise_lambda)")
+ax.axvline(np.log10(search.best_params_["smoothing_parameter"]), color="C1", ls=":", label="scikit-fda optimum (grid)")
+ax.set(xlabel="log10 lambda", ylabel="criterion / its minimum", title="Same smoother, two GCV criteria (linear axis)")
 ax.legend(fontsize=8)
 plt.show()
 
