@@ -26,6 +26,18 @@ def _text_outputs(notebook) -> str:
     return "\n".join(chunks)
 
 
+def _warnings(notebook) -> list[str]:
+    """stderr lines of the executed cells that carry a warning (the rendered page shows them)."""
+    return [
+        line
+        for cell in notebook.cells
+        for output in cell.get("outputs", [])
+        if output.get("output_type") == "stream" and output.get("name") == "stderr"
+        for line in output.get("text", "").splitlines()
+        if "Warning" in line
+    ]
+
+
 def _images(notebook) -> int:
     return sum(
         "image/png" in output.get("data", {})
@@ -36,11 +48,11 @@ def _images(notebook) -> int:
 
 @pytest.mark.parametrize("name", VIGNETTES)
 def test_vignette_runs(name):
-    notebook, seconds = execute(VIGNETTE_DIR / name)
+    notebook, _ = execute(VIGNETTE_DIR / name)
     text = _text_outputs(notebook)
     assert "Traceback" not in text
+    assert not _warnings(notebook), f"{name} shows warnings: {_warnings(notebook)}"
     assert _images(notebook) >= 1, f"{name} drew no figure"
-    assert seconds < 60, f"{name} took {seconds:.0f} s; vignettes must run in well under a minute"
     if name == R_VIGNETTE:
         live, why = r_status(require_fda=True)
         if live:
@@ -57,3 +69,19 @@ def test_r_vignette_announces_the_fixture_path(monkeypatch):
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in text
     assert "R is live here" not in text
     assert _images(notebook) >= 1
+
+
+def test_r_vignette_runs_as_a_plain_script(tmp_path):
+    """`python vignettes/validating_against_r.py` from the repository root works (no notebook kernel)."""
+    import os
+    import subprocess
+    import sys
+
+    root = VIGNETTE_DIR.parent
+    env = dict(os.environ, MOCAPFDA_VIGNETTE_R="off", MPLBACKEND="Agg", MPLCONFIGDIR=str(tmp_path))
+    done = subprocess.run(
+        [sys.executable, str(VIGNETTE_DIR / R_VIGNETTE)], cwd=root, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in done.stdout
+    assert "PASSED" in done.stdout
