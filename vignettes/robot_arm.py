@@ -140,14 +140,17 @@ print(f"step by step vs robot_arm_session_curves(2.0, seed={SEED}): max |differe
 
 # %% [markdown]
 # ## 4. The f-PCA filter
-# `FPCAFilter` fits the sessions with a Fourier basis, runs `pca_fd` across them, and rebuilds each
-# from the mean and the `L` dominant modes. With grid input it removes the discarded modes and
-# nothing else (the basis-fit residual is added back), so keeping every mode is the identity.
-# The paper's filter: centred, `L = 1`.
+# `FPCAFilter` fits the sessions with a basis, runs `pca_fd` across them, and rebuilds each from the
+# mean and the `L` dominant modes. With grid input it removes the discarded modes and nothing else
+# (the basis-fit residual is added back), so keeping every mode is the identity. The paper's
+# filter: centred, `L = 1`. The basis is the robot-arm experiment's: Fourier (the cycles run from
+# maximal flexion to maximal flexion, so they are periodic) with 51 functions for 101 points and no
+# roughness penalty; section 8 shows that neither choice matters here.
 
 # %%
+FOURIER51 = FourierBasis((0.0, 100.0), n_basis=51)
 X = FDataGrid(curves, grid_points=pct, domain_range=(0, 100))
-filt = mocapfda.FPCAFilter(n_components=1).fit(X)
+filt = mocapfda.FPCAFilter(n_components=1, basis=FOURIER51).fit(X)
 filtered = filt.transform(X).data_matrix[..., 0]
 before = mocapfda.variation_from_reference(curves, ref_curve)
 after = mocapfda.variation_from_reference(filtered, ref_curve)
@@ -258,7 +261,7 @@ choices = []
 for label, kwargs in [("L = 0", dict(n_components=0)), ("L = 1", dict(n_components=1)),
                       ("L = 2", dict(n_components=2)), ("L = 3", dict(n_components=3))] + [
         (f"variance >= {p:g}", dict(n_components=None, variance_threshold=p)) for p in (0.5, 0.8, 0.9, 0.95, 0.99)]:
-    f = mocapfda.FPCAFilter(**kwargs).fit(X)
+    f = mocapfda.FPCAFilter(**kwargs, basis=FOURIER51).fit(X)
     a = mocapfda.variation_from_reference(f.transform(X).data_matrix[..., 0], ref_curve)
     choices.append({"setting": label, "L": f.n_components_,
                     "variance kept (%)": 100 * varprop_all[: f.n_components_].sum(),
@@ -376,18 +379,17 @@ plt.show()
 
 # %% [markdown]
 # ## 8. The modelling choices: basis size and smoothing
-# `FPCAFilter`'s default for these 101-point cycles is a Fourier basis of 51 functions with no
-# roughness penalty (λ = 0). Would R users' criterion, generalised cross-validation (`lambda2gcv`,
+# The filter above used a Fourier basis of 51 functions with no roughness penalty (λ = 0), as the
+# robot-arm experiment does. Would R users' criterion, generalised cross-validation (`lambda2gcv`,
 # harmonic-acceleration penalty), choose differently? The GCV curve, on a linear axis:
 
 # %%
-basis51 = FourierBasis((0.0, 100.0), n_basis=51)
-par51 = rfda.fdpar(basis51)
+par51 = rfda.fdpar(FOURIER51)
 log_lams = np.linspace(-4.0, 2.0, 25)
 gcv = rfda.lambda2gcv(log_lams, pct, curves.T, par51).sum(axis=1)
 best = rfda.optimise_lambda(pct, curves.T, par51, bounds=(-4.0, 4.0))
 fit0 = rfda.smooth_basis(pct, curves.T, par51)
-fit_best = rfda.smooth_basis(pct, curves.T, rfda.fdpar(basis51, lambda_=best.lambda_))
+fit_best = rfda.smooth_basis(pct, curves.T, rfda.fdpar(FOURIER51, lambda_=best.lambda_))
 shift = rfda.eval_fd(pct, fit_best.fd) - rfda.eval_fd(pct, fit0.fd)
 print(f"GCV-optimal log10 lambda {best.log10_lambda:.2f} (df {best.df:.1f}; lambda = 0: df {fit0.df:.0f}); "
       f"total GCV {best.gcv:.3g} there vs {gcv[0]:.3g} at log10 lambda -4")
@@ -422,7 +424,8 @@ for seed in range(5):
         Xs, b = c.to_fdatagrid(), mocapfda.variation_from_reference(c.sessions, c.reference)
         for n_basis in (5, 11, 21, 51):
             for lam in (0.0, 1.0, 100.0):
-                out = mocapfda.FPCAFilter(1, n_basis=n_basis, lambda_=lam).fit_transform(Xs).data_matrix[..., 0]
+                basis = FourierBasis((0.0, 100.0), n_basis=n_basis)
+                out = mocapfda.FPCAFilter(1, basis=basis, lambda_=lam).fit_transform(Xs).data_matrix[..., 0]
                 a = mocapfda.variation_from_reference(out, c.reference)
                 sens.append(dict(seed=seed, radius_cm=radius, n_basis=n_basis, lam=lam, reduction=100 * (b - a) / b))
 sens = pd.DataFrame(sens)

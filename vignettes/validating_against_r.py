@@ -228,7 +228,7 @@ print(f"total GCV over log10 lambda in [-2, 2]: max/min - 1 = {flat:.1f} % (inpr
 shown = grid <= 3  # beyond, the oversmoothed fits' GCV climbs by orders of magnitude and flattens the rest
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
 if r_gcv is not None:
-    axes[0].plot(grid[shown], r_gcv["gcv"][shown], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
+    axes[0].plot(grid[shown], np.asarray(r_gcv["gcv"], dtype=float)[shown], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
 for m, style in zip(MODES, ("-", "--")):
     axes[0].plot(grid[shown], ours_gcv[m][shown], style, label=f"mocapfda, inprod='{m}'")
     if r_gcv is not None:
