@@ -196,8 +196,9 @@ print(f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} o
 
 # %% [markdown]
 # The between-session variance is placement error (the share is about 100 %: the clean sessions
-# vary little), the first mode carries most of it, and its scores are each session's mean placement
-# offset. Keeping the dominant mode keeps the error; this is the whole story of the small reductions.
+# vary little), the first mode carries most of it, and its scores follow each session's mean
+# placement offset (the correlations above). Keeping the dominant mode keeps the error; this is the
+# whole story of the small reductions.
 # (A share slightly above 100 % means the error and the trial-to-trial variation happen to partly
 # cancel.)
 #
@@ -309,9 +310,10 @@ plt.show()
 # DTW removes the timing differences between strides, so the strides line up and their spread
 # shrinks; the mean curve moves little. Not all of the shrinkage is timing: where one template
 # sample is matched to many stride samples, the warped stride is their mean and shows a flat step,
-# so DTW also averages away some amplitude differences (the band limits how much). The placement error, a per-session offset in angle, is not a
-# timing difference, so the normalisation does not change the filter's story
-# (`mocapfda gait --normalisation dtw` runs the whole experiment that way).
+# so DTW also averages away some amplitude differences (the band limits how much). The placement
+# error is a per-session offset in angle, not a timing difference, so DTW is not expected to change
+# the filter's story; `mocapfda gait --normalisation dtw` runs the whole experiment that way (not
+# run here: it costs a second simulation of the design).
 #
 # ## Closer to each other, or closer to the truth?
 # The best any filter that only pulls sessions together can do is replace every session by the
