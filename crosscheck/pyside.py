@@ -63,7 +63,7 @@ def _filtered_by_fpcafilter(
     from mocapfda import rfda
     from mocapfda.filter import FPCAFilter
 
-    filt = FPCAFilter(n_components=case.nharm, centerfns=case.centerfns, inprod=mode)
+    filt = FPCAFilter(n_components=case.nharm, centering=case.centerfns, integration=mode)
     return np.asarray(rfda.eval_fd(argvals, filt.fit_transform(fit_fd)), dtype=float)
 
 

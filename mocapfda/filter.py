@@ -1,28 +1,41 @@
-"""The paper's f-PCA filter as an sklearn-style transformer.
+"""The paper's f-PCA filter as a scikit-learn / scikit-fda transformer.
 
 Haratian et al. (2014, eq. 17) split each session curve into the part carried
 by the ``L`` dominant functional principal components ("global") and the rest
-("filtered" out), and keep the former: marker-placement errors change from
+("filtered"), and keep the former: marker-placement errors change from
 session to session in ways the dominant modes of the motion do not.
 
 :class:`FPCAFilter` fits the curves with a basis (R-compatible
 :func:`mocapfda.rfda.smooth_basis`), runs :func:`mocapfda.rfda.pca_fd` over
-the sessions, and returns the curves rebuilt from the mean (when centred) and
-the kept modes, as the same kind of scikit-fda object that came in.
+the sessions, and returns the filtered curves as the same kind of scikit-fda
+object that came in.
 
 Design decisions (also in the class docstring):
 
-* **Centring is the default** (``centerfns=True``, as R's ``pca.fd``). The
-  paper's equation (11) is an uncentred second moment, but its text says the
-  mean is usually subtracted, and centring is what makes "keep L modes" mean
-  "keep the mean motion plus the L largest ways sessions differ from it";
-  uncentred, the first mode mostly reproduces the mean shape and one mode of
-  between-session variation fewer is kept for the same ``L``.
+* **Centring is the default** (``centering=True``, as R's ``pca.fd`` and
+  scikit-fda's ``FPCA``). The paper's equation (11) is an uncentred second
+  moment, but its text says the mean is usually subtracted, and centring is
+  what makes "keep L modes" mean "keep the mean motion plus the L largest
+  ways sessions differ from it".
 * **Grid input is filtered subtractively**: ``filtered = X - (discarded
   modes)``, which equals mean + kept modes + the basis-fit residual on the
   grid. The filter then removes between-session modes and nothing else; it
   does not smooth, and keeping every mode returns the input exactly.
   ``keep_residual=False`` drops the fit residual too (filter *and* smooth).
+* **The default basis is a cubic B-spline basis**, safe for curves that are
+  not periodic (a stance phase, a jump, a reach). A Fourier basis forces the
+  fit to join its two ends and misfits curves whose ends differ (by up to
+  25 deg at the ends on a real 6 -> 43 deg stance-phase knee curve); pass
+  ``basis=FourierBasis(...)`` for periodic cycles, as the gait and robot-arm
+  experiments do.
+* **Two readings of "keep"** (``keep``): ``"dominant"`` is the paper's filter
+  as its text describes it (keep the mean and the ``L`` dominant modes);
+  ``"minor"`` removes the ``L`` dominant modes and keeps the rest. The paper's
+  equation (17) names the sum of the *minor* modes ``x^(filtered)``, so
+  ``"minor"`` is the literal reading of that term, and it is the reading that
+  reproduces the paper's gait numbers in our simulation (see
+  :mod:`mocapfda.experiments.gait`); it is not the filter the paper's text
+  describes.
 """
 
 from __future__ import annotations
@@ -33,9 +46,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda import FDataBasis, FDataGrid
-from skfda.representation.basis import Basis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import Basis, BSplineBasis, VectorValuedBasis
 from sklearn.base import BaseEstimator, TransformerMixin
-from sklearn.exceptions import NotFittedError
+from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
 
@@ -43,22 +56,26 @@ __all__ = ["FPCAFilter", "default_n_basis"]
 
 _FloatArray = NDArray[np.float64]
 
-# Cumulative variance proportions are sums of rounded numbers; a threshold hit
-# "exactly" (e.g. 1.0, or 0.85 from modes of 0.6 and 0.25) must count as hit.
+# Cumulative variance proportions are sums of rounded numbers; a proportion hit
+# "exactly" (e.g. 0.85 from modes of 0.6 and 0.25) must count as hit.
 _THRESHOLD_SLACK = 1e-12
 
-# Upper bound for the default Fourier basis: 25 harmonics describe gait and
-# robot-arm cycles with room to spare (their spectra die out by ~10).
-_MAX_DEFAULT_N_BASIS = 51
+# Upper bound for the default B-spline basis: 50 cubic B-splines follow gait,
+# reach and jump curves sampled at 101 points to well under 0.01 deg.
+_MAX_DEFAULT_N_BASIS = 50
+
+_KEEP = ("dominant", "minor")
+_INTEGRATION = ("exact", "r")
 
 
 def default_n_basis(n_points: int) -> int:
-    """Number of Fourier functions used when no basis is given.
+    """Number of B-spline functions of the default basis for curves of ``n_points`` samples.
 
-    The odd number ``2 * (n_points // 4) + 1`` (about half the points),
-    capped at 51. Half the points keeps the least-squares fit well determined
-    (two samples per coefficient or more, so it does not interpolate noise),
-    and odd is what a Fourier basis needs (a constant plus sine/cosine pairs).
+    About half the points (``n_points // 2``), at least ``min(n_points, 4)``
+    and at most 50. Half the points keeps the least-squares fit well
+    determined (two samples per coefficient, so it does not interpolate
+    noise); the default basis is cubic (order 4), or of order ``n_basis``
+    when fewer than 4 functions fit the points.
 
     Parameters
     ----------
@@ -72,60 +89,81 @@ def default_n_basis(n_points: int) -> int:
     Examples
     --------
     >>> default_n_basis(101)
-    51
+    50
     >>> default_n_basis(21)
-    11
+    10
     >>> default_n_basis(3)
-    1
+    3
     """
     if n_points < 2:
         raise ValueError(f"curves need at least 2 sample points to fit a basis, got {n_points}.")
-    return min(2 * (n_points // 4) + 1, _MAX_DEFAULT_N_BASIS)
+    return min(max(n_points // 2, min(n_points, 4)), _MAX_DEFAULT_N_BASIS)
+
+
+def default_basis(domain_range: tuple[float, float], n_basis: int) -> BSplineBasis:
+    """The filter's default basis: ``n_basis`` B-splines of order ``min(4, n_basis)``, equal knots."""
+    return BSplineBasis(domain_range=domain_range, n_basis=n_basis, order=min(4, n_basis))
 
 
 class FPCAFilter(TransformerMixin, BaseEstimator):
-    """Functional-PCA filter: keep the mean and the ``L`` dominant modes.
+    """Functional-PCA filter: keep the mean and the ``L`` dominant modes (or remove them).
 
     ``fit`` learns the modes of variation across the sessions (curves) of one
     variable, or of several variables at once (multivariate f-PCA, as R's
-    ``pca.fd`` on a 3-D coefficient array); ``transform`` rebuilds curves
-    from the mean and the kept modes and returns the same kind of FData as
-    its input.
+    ``pca.fd`` on a 3-D coefficient array); ``transform`` returns the
+    filtered curves, the same kind of FData as its input.
 
     Parameters
     ----------
-    n_components : int or None, default 1
-        Number ``L`` of modes kept. ``None`` selects ``L`` with
-        ``variance_threshold``. Exactly one of the two must be given.
-        ``0`` (centred only) keeps the mean curve alone: every curve is
-        replaced by the sessions' mean, the limit of the filter and a
-        yardstick for what any ``L`` can gain.
-    variance_threshold : float in (0, 1] or None, default None
-        Keep the smallest ``L`` whose cumulative proportion of variance
-        (``pca_.values`` over their sum, R's ``varprop``) reaches it.
-    centerfns : bool, default True
-        Subtract the mean curve before the PCA (R's ``pca.fd`` default, and
-        the paper's text). ``False`` is the paper's equation (11), an
-        uncentred second moment; then ``mean_`` is the zero function.
+    n_components : int >= 0 or float in (0, 1), default 1
+        As scikit-learn's ``PCA``: an int is the number ``L`` of modes; a
+        float selects the smallest ``L`` whose cumulative proportion of
+        variance (``pca_.values`` over their sum, R's ``varprop``) reaches it.
+        ``0`` (centred only) with ``keep="dominant"`` keeps the mean curve
+        alone: every curve is replaced by the sessions' mean, the limit of
+        the filter and a yardstick for what any ``L`` can gain. To keep every
+        mode pass the int ``n_available_``.
+    centering : bool, default True
+        Subtract the mean curve before the PCA (R's ``pca.fd`` default, the
+        paper's text, and scikit-fda's ``FPCA(centering=True)``). ``False`` is
+        the paper's equation (11), an uncentred second moment (R's
+        ``centerfns = FALSE``, which is *not* what scikit-fda's
+        ``centering=False`` computes); then ``mean_`` is the zero function.
+    keep : {"dominant", "minor"}, default "dominant"
+        ``"dominant"``: the paper's filter as its text describes it, mean plus
+        the ``L`` dominant modes. ``"minor"``: the curve minus its ``L``
+        dominant modes, i.e. mean plus every other mode. ``"minor"`` is NOT
+        the paper's filter as described; it is the literal reading of the
+        paper's equation (17), which names the sum of the minor modes
+        ``x^(filtered)``, and the reading that reproduces the paper's gait
+        numbers in our simulation (``mocapfda gait --remove-dominant``).
     basis : skfda Basis or None, default None
         Basis on which grid input is fitted (one scalar basis, used for every
-        variable). ``None``: a :class:`~skfda.representation.basis.FourierBasis`
-        over the grid's domain with :func:`default_n_basis` functions. Must be
-        ``None`` for FDataBasis input, which is analysed on its own basis.
+        variable). ``None``: cubic B-splines with equally spaced knots over
+        the grid's domain, :func:`default_n_basis` of them, which fit
+        periodic and non-periodic curves alike. Pass a
+        :class:`~skfda.representation.basis.FourierBasis` for periodic cycles
+        only: it joins the two ends of the fit. Must be ``None`` for
+        FDataBasis input, which is analysed on its own basis.
     n_basis : int or None, default None
-        Size of the default Fourier basis (odd). Only with ``basis=None``.
-    lambda_ : float, default 0.0
-        Roughness penalty of the basis fit (:func:`mocapfda.rfda.fdpar`).
-        Grid input only.
+        Size of the default B-spline basis (its order is ``min(4, n_basis)``).
+        Only with ``basis=None``.
+    smoothing : float, default 0.0
+        Roughness penalty ``lambda`` of the basis fit (R's ``lambda`` in
+        ``fdPar``, :func:`mocapfda.rfda.fdpar`'s ``lambda_``). Grid input
+        only. Named ``smoothing``, not ``regularization``: in scikit-fda
+        ``regularization`` is an ``L2Regularization`` object, and a float
+        under that name would mislead.
     lfd : int, LinearDifferentialOperator or None, default None
-        Penalised derivative for ``lambda_ > 0``; ``None`` is ``fdpar``'s
+        Penalised derivative for ``smoothing > 0``; ``None`` is ``fdpar``'s
         default. Grid input only.
-    inprod : {"exact", "r"}, default "exact"
-        Inner-product method forwarded to :func:`mocapfda.rfda.pca_fd`. With
-        ``"r"`` the projections (``scores_``, ``transform``, ``project``) are
-        R's numerical ``inprod`` of the centred curves against the kept
-        harmonics, so the filtered curves reproduce a reconstruction from
-        R's ``pca.fd(fd, nharm = L)`` to rounding (measured: 3e-13 relative).
+    integration : {"exact", "r"}, default "exact"
+        How inner products are integrated, forwarded to
+        :func:`mocapfda.rfda.pca_fd` (its ``inprod``). ``"exact"``: exact
+        integrals. ``"r"``: R's numerical ``inprod``, also for the projections
+        (``scores_``, ``transform``, ``project``), so the filtered curves
+        reproduce a reconstruction from R's ``pca.fd(fd, nharm = L)`` to
+        rounding (measured: 3e-13 relative).
     keep_residual : bool, default True
         Grid input only: add the basis-fit residual back, so the filter
         removes the discarded modes and nothing else (and keeping every mode
@@ -135,25 +173,26 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     Attributes
     ----------
     n_components_ : int
-        ``L``, the number of modes kept.
+        ``L``, the number of dominant modes (kept, or removed with
+        ``keep="minor"``).
     n_available_ : int
         Number of modes that can be nonzero: ``min(K * n_vars, N)``
         uncentred, ``min(K * n_vars, N - 1)`` centred, for ``K`` basis
         functions, ``n_vars`` variables and ``N`` curves. Keeping all of
         them reproduces the fitted curves.
     components_ : FDataBasis
-        The ``L`` kept harmonics (eigenfunctions), orthonormal in L2 (summed
-        over variables for several variables).
+        The ``L`` dominant harmonics (eigenfunctions), orthonormal in L2
+        (summed over variables for several variables).
     explained_variance_ : ndarray of shape (L,)
         Their eigenvalues (R's ``values``: divided by ``N``, not ``N - 1``).
     explained_variance_ratio_ : ndarray of shape (L,)
         Eigenvalues over the sum of all eigenvalues (R's ``varprop``).
     scores_ : ndarray of shape (N, L)
-        Scores of the training curves on the kept modes. For several
+        Scores of the training curves on the ``L`` dominant modes. For several
         variables these are the totals over variables; R's per-variable
         scores are ``pca_.scores``.
     mean_ : FDataBasis
-        Mean curve (one sample); the zero function when ``centerfns=False``.
+        Mean curve (one sample); the zero function when ``centering=False``.
     pca_ : mocapfda.rfda.PcaFd
         The full :func:`~mocapfda.rfda.pca_fd` result, with all
         ``n_available_`` harmonics and every eigenvalue.
@@ -162,22 +201,56 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         identical components for several variables).
     grid_points_ : ndarray or None
         Grid of the training curves (``None`` for FDataBasis input).
+    n_vars_ : int
+        Number of variables (``dim_codomain``) of the training curves.
+
+    See Also
+    --------
+    skfda.preprocessing.dim_reduction.FPCA : scikit-fda's f-PCA, whose
+        ``transform`` returns scores.
 
     Notes
     -----
     With ``c_i`` the basis coefficients of curve ``i``, ``m`` the mean (zero
-    if uncentred) and ``h_1..h_L`` the kept harmonics, the filtered curve is
-    ``m + sum_l <c_i - m, h_l> h_l`` (inner products in L2), plus the basis
-    fit residual on the grid when ``keep_residual=True``. New curves are
-    projected on the fitted mean and harmonics. With ``lambda_=0`` the filter
-    is a projection: filtering filtered curves changes nothing.
+    if uncentred) and ``h_1..h_L`` the dominant harmonics, the filtered curve
+    is ``m + sum_l <c_i - m, h_l> h_l`` (``keep="dominant"``) or
+    ``c_i - sum_l <c_i - m, h_l> h_l`` (``keep="minor"``; on the training
+    curves this is ``m`` plus the other modes), plus the basis fit residual
+    on the grid when ``keep_residual=True``. New curves are projected on the
+    fitted mean and harmonics. With ``smoothing=0`` the filter is a
+    projection: filtering filtered curves changes nothing.
+
+    **Method names.** ``transform`` returns filtered *curves*, so the filter
+    does not follow scikit-fda's ``FPCA`` (whose ``transform`` returns scores
+    and ``inverse_transform`` curves from scores), and it has no
+    ``inverse_transform``: no method that takes scores may carry a name that
+    promises the inverse of ``transform``. Scores of curves are
+    :meth:`project` (``FPCA.transform``'s job) and curves from scores
+    :meth:`reconstruct` (``FPCA.inverse_transform``'s job).
+
+    **dtype.** The computation runs in float64 (R's fda and the R-mode
+    quadrature are double precision); ``transform`` returns curves in the
+    dtype of its input (float32 in, float32 out). Scores and fitted
+    attributes are float64.
+
+    **set_output.** Not supported: ``transform`` returns scikit-fda objects,
+    not a table, so there are no feature names to put in a DataFrame; the
+    filter has no ``get_feature_names_out`` and hence no ``set_output``.
+
+    **scikit-learn checks.** The filter takes FDataGrid/FDataBasis, not
+    arrays, so the checks of ``sklearn.utils.estimator_checks`` that feed
+    numpy arrays (dtypes, NaN, sparse, 1-D, pickling of a fitted array
+    estimator, ...) cannot apply; the checks on parameters, cloning, repr,
+    tags and ``check_is_fitted`` pass. ``tests/test_filter.py`` lists every
+    check either way with the reason, and tests the array-based ones'
+    intent (pickling, idempotent fit, Pipeline, NaN refusal) on FData.
 
     ``transform`` and :meth:`project` use one Gram matrix for every input, so
-    they are a fixed linear map. In the default ``inprod="exact"`` mode
+    they are a fixed linear map. In the default ``integration="exact"`` mode
     ``project(X_train)`` equals ``scores_`` (and ``pca_.scores``) to
-    rounding; with ``inprod="r"`` and several variables, R's scores carry the
-    error of R's per-variable Romberg quadrature (relative ~1e-7) and the two
-    differ by that much.
+    rounding; with ``integration="r"`` and several variables, R's scores carry
+    the error of R's per-variable Romberg quadrature (relative ~1e-7) and the
+    two differ by that much.
 
     Examples
     --------
@@ -208,8 +281,21 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     >>> bool(after < 0.5 * before)
     True
 
-    Keeping every mode (``n_available_``) returns the input:
+    Scores and back: ``project`` gives the scores, ``reconstruct`` the basis
+    curves they stand for (``transform`` without the fit residual):
 
+    >>> s = filt.project(X)
+    >>> s.shape
+    (10, 1)
+    >>> back = filt.reconstruct(s)
+    >>> bool(np.max(np.abs(back.data_matrix - Y.data_matrix)) < 0.01)
+    True
+
+    A float ``n_components`` is a proportion of variance; keeping every mode
+    (``n_available_``) returns the input:
+
+    >>> FPCAFilter(n_components=0.99).fit(X).n_components_
+    1
     >>> filt.n_available_
     9
     >>> full = FPCAFilter(n_components=9).fit(X)
@@ -219,26 +305,26 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
 
     def __init__(
         self,
-        n_components: int | None = 1,
+        n_components: int | float = 1,
         *,
-        variance_threshold: float | None = None,
-        centerfns: bool = True,
+        centering: bool = True,
+        keep: str = "dominant",
         basis: Basis | None = None,
         n_basis: int | None = None,
-        lambda_: float = 0.0,
+        smoothing: float = 0.0,
         lfd: Any = None,
-        inprod: str = "exact",
+        integration: str = "exact",
         keep_residual: bool = True,
     ) -> None:
         # sklearn convention: store the arguments untouched; check them in fit.
         self.n_components = n_components
-        self.variance_threshold = variance_threshold
-        self.centerfns = centerfns
+        self.centering = centering
+        self.keep = keep
         self.basis = basis
         self.n_basis = n_basis
-        self.lambda_ = lambda_
+        self.smoothing = smoothing
         self.lfd = lfd
-        self.inprod = inprod
+        self.integration = integration
         self.keep_residual = keep_residual
 
     # ------------------------------------------------------------------ fit
@@ -272,11 +358,11 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         n_scalar = self._scalar_basis.n_basis
         n_curves = fd.n_samples
         self.n_vars_ = n_vars
-        self.n_available_ = min(n_scalar * n_vars, n_curves - (1 if self.centerfns else 0))
+        self.n_available_ = min(n_scalar * n_vars, n_curves - (1 if self.centering else 0))
         if self.n_available_ < 1:  # pragma: no cover - excluded by the N >= 2 check
             raise ValueError("no mode of variation is available; pass more curves.")
 
-        self.pca_ = rfda.pca_fd(fd, nharm=self.n_available_, centerfns=self.centerfns, inprod=self.inprod)
+        self.pca_ = rfda.pca_fd(fd, nharm=self.n_available_, centerfns=self.centering, inprod=self.integration)
         values = np.asarray(self.pca_.values, dtype=float)
         total = float(values.sum())
         ratio = values / total if total > 0 else np.zeros_like(values)
@@ -291,12 +377,12 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         self.explained_variance_ratio_ = ratio[:n_keep].copy()
         self.scores_ = _total_scores(np.asarray(self.pca_.scores, dtype=float))[:, :n_keep]
 
-        if self.centerfns:
+        if self.centering:
             self._mean_coef = np.asarray(self.pca_.meanfd.coefficients, dtype=float).reshape(1, -1)
         else:
             self._mean_coef = np.zeros((1, harm_coef.shape[1]))
         self.mean_ = FDataBasis(self.basis_, self._mean_coef.copy())
-        if self.inprod == "r":
+        if self.integration == "r":
             # R's numerical scores depend on which harmonics are integrated at
             # once: recompute them against the kept ones, as transform will
             # (and as R's pca.fd with nharm = L returns them)
@@ -317,7 +403,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         grid = np.asarray(X.grid_points[0], dtype=float)
         if self.basis is None:
             n_basis = default_n_basis(grid.size) if self.n_basis is None else self.n_basis
-            scalar = FourierBasis(domain_range=X.domain_range[0], n_basis=n_basis)
+            scalar: Basis = default_basis(X.domain_range[0], n_basis)
         else:
             scalar = self.basis
         if scalar.n_basis > grid.size:
@@ -325,7 +411,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 f"the basis has {scalar.n_basis} functions but the curves only {grid.size} points; "
                 f"use a smaller basis (n_basis <= {grid.size})."
             )
-        par = rfda.fdpar(scalar, lfd=self.lfd, lambda_=float(self.lambda_))
+        par = rfda.fdpar(scalar, lfd=self.lfd, lambda_=float(self.smoothing))
         # R layout: points x curves [x variables].
         y = np.moveaxis(data, 0, 1)
         if X.dim_codomain == 1:
@@ -343,9 +429,9 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         return fd
 
     def _fit_basis(self, X: FDataBasis) -> FDataBasis:
-        if self.basis is not None or self.n_basis is not None or self.lambda_ != 0 or self.lfd is not None:
+        if self.basis is not None or self.n_basis is not None or self.smoothing != 0 or self.lfd is not None:
             raise ValueError(
-                "basis, n_basis, lambda_ and lfd configure the fit of grid data; FDataBasis input is "
+                "basis, n_basis, smoothing and lfd configure the fit of grid data; FDataBasis input is "
                 "analysed on its own basis. Leave them at their defaults, or convert first with "
                 "X.to_basis(your_basis)."
             )
@@ -381,19 +467,23 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         Returns
         -------
         FDataGrid or FDataBasis
-            Same kind, grid or basis, and metadata as ``X``.
+            Same kind, grid, metadata and floating dtype as ``X``.
         """
         coef, residual = self._coefficients(X)
-        kept = self._mean_coef + self._project(coef) @ self._harm_coef
+        dominant = self._project(coef) @ self._harm_coef
+        kept = self._mean_coef + dominant if self.keep == "dominant" else coef - dominant
         if isinstance(X, FDataBasis):
-            return X.copy(coefficients=kept)
+            return X.copy(coefficients=kept.astype(_out_dtype(X.coefficients), copy=False))
         values = self._evaluate(kept)
-        if self.keep_residual:
+        if self.keep_residual and residual is not None:
             values = values + residual
-        return X.copy(data_matrix=values)
+        return X.copy(data_matrix=values.astype(_out_dtype(X.data_matrix), copy=False))
 
     def project(self, X: FDataGrid | FDataBasis) -> _FloatArray:
-        """Scores of curves on the kept modes, ``<x_i - mean, h_l>``.
+        """Scores of curves on the ``L`` dominant modes, ``<x_i - mean, h_l>``.
+
+        scikit-fda's ``FPCA.transform`` does this job; here ``transform``
+        returns filtered curves, so the scores get their own name.
 
         Parameters
         ----------
@@ -408,21 +498,27 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         coef, _ = self._coefficients(X)
         return self._project(coef)
 
-    def inverse_transform(self, scores: ArrayLike) -> FDataGrid | FDataBasis:
-        """Curves from scores: ``mean_ + scores @ components_``.
+    def reconstruct(self, scores: ArrayLike) -> FDataGrid | FDataBasis:
+        """Curves from scores on the dominant modes: ``mean_ + scores @ components_``.
+
+        scikit-fda's ``FPCA.inverse_transform`` does this job; the name is not
+        used here because this is not the inverse of :meth:`transform`
+        (which takes curves and returns curves).
 
         Parameters
         ----------
         scores : array_like of shape (n, n_components_) or (n, n_components_, n_vars_)
-            Scores on the kept modes; a per-variable array (R's layout, as in
-            ``pca_.scores``) is summed over variables first.
+            Scores on the dominant modes; a per-variable array (R's layout, as
+            in ``pca_.scores``) is summed over variables first.
 
         Returns
         -------
         FDataGrid or FDataBasis
             An FDataGrid on ``grid_points_`` when fitted on grid data (the
             basis reconstruction: no residual is known for bare scores),
-            otherwise an FDataBasis on ``basis_``.
+            otherwise an FDataBasis on ``basis_``. With ``keep="dominant"``
+            and ``keep_residual=False``, ``reconstruct(project(X))`` equals
+            ``transform(X)``.
         """
         self._check_fitted()
         s = np.asarray(scores, dtype=float)
@@ -431,7 +527,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         if s.ndim != 2 or s.shape[1] != self.n_components_:
             raise ValueError(
                 f"scores must have shape (n, {self.n_components_}) (or (n, {self.n_components_}, "
-                f"{self.n_vars_}) per variable), got {s.shape}."
+                f"{self.n_vars_}) per variable), got {s.shape}; project(X) gives scores of that shape."
             )
         _check_finite(s, "scores")
         coef = self._mean_coef + s @ self._harm_coef
@@ -485,7 +581,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     def _project(self, coef: _FloatArray) -> _FloatArray:
         """L2 scores ``<c - mean, h>`` summed over variables.
 
-        Exact mode: the Gram matrix acts per variable block. ``inprod="r"``:
+        Exact mode: the Gram matrix acts per variable block. ``integration="r"``:
         R's numerical ``inprod(x - mean, h)`` per variable, as R's ``pca.fd``
         computes its scores: R's integration stops on a test of the integrands
         themselves, so only integrating these curves against these harmonics
@@ -494,7 +590,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         """
         n = coef.shape[0]
         centred = (coef - self._mean_coef).reshape(n, self.n_vars_, -1)
-        if self.inprod != "r":
+        if self.integration != "r":
             return (centred @ self._gram).reshape(n, -1) @ self._harm_coef.T
         harm = self._harm_coef.reshape(self._harm_coef.shape[0], self.n_vars_, -1)
         scores = np.zeros((n, harm.shape[0]))
@@ -520,47 +616,55 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
 
     def _choose_n_components(self, ratio: _FloatArray) -> int:
         available = self.n_available_
-        if self.n_components is not None:
-            if self.n_components > available:
+        n = self.n_components
+        if isinstance(n, numbers.Integral):
+            if n > available:
                 raise ValueError(
-                    f"n_components={self.n_components} but only {available} modes can be nonzero here "
-                    f"(min(K*n_vars, N{' - 1' if self.centerfns else ''}) = {available}); pass "
-                    f"n_components <= {available}, or a variance_threshold."
+                    f"n_components={n} but only {available} modes can be nonzero here "
+                    f"(min(K*n_vars, N{' - 1' if self.centering else ''}) = {available}); pass "
+                    f"n_components <= {available}, or a proportion of variance in (0, 1), e.g. 0.9."
                 )
-            return int(self.n_components)
+            return int(n)
         if not ratio.any():
             raise ValueError(
-                "all curves are identical (total variance 0), so variance_threshold cannot choose "
-                "a number of modes; pass n_components instead."
+                "all curves are identical (total variance 0), so a proportion of variance cannot choose "
+                "a number of modes; pass an int n_components instead."
             )
         cumulative = np.cumsum(ratio[:available])
-        reached = np.flatnonzero(cumulative >= self.variance_threshold - _THRESHOLD_SLACK)
+        reached = np.flatnonzero(cumulative >= float(n) - _THRESHOLD_SLACK)
         return int(reached[0]) + 1 if reached.size else available
 
     def _check_params(self) -> None:
-        n, thr = self.n_components, self.variance_threshold
-        if (n is None) == (thr is None):
-            raise ValueError(
-                "give exactly one of n_components (an int) and variance_threshold (in (0, 1]); "
-                f"got n_components={n!r}, variance_threshold={thr!r}. For a threshold use "
-                "FPCAFilter(n_components=None, variance_threshold=0.9)."
+        n = self.n_components
+        if isinstance(n, bool) or not isinstance(n, numbers.Real):
+            raise TypeError(
+                f"n_components must be an int >= 0 (number of modes) or a float in (0, 1) (proportion of "
+                f"variance), got {type(n).__name__}."
             )
-        if n is not None:
-            if isinstance(n, bool) or not isinstance(n, numbers.Integral):
-                raise TypeError(f"n_components must be an int or None, got {type(n).__name__}.")
+        if isinstance(n, numbers.Integral):
             if n < 0:
                 raise ValueError(f"n_components must be >= 0, got {n}.")
-            if n == 0 and not self.centerfns:
+            if n == 0 and not self.centering and self.keep == "dominant":
                 raise ValueError(
-                    "n_components=0 with centerfns=False would keep nothing (the uncentred filter has no "
-                    "mean to fall back on); pass n_components >= 1, or centerfns=True to keep the mean only."
+                    "n_components=0 with centering=False would keep nothing (the uncentred filter has no "
+                    "mean to fall back on); pass n_components >= 1, or centering=True to keep the mean only."
                 )
-        if thr is not None:
-            if isinstance(thr, bool) or not isinstance(thr, numbers.Real):
-                raise TypeError(f"variance_threshold must be a float in (0, 1], got {type(thr).__name__}.")
-            if not 0 < thr <= 1:
-                raise ValueError(f"variance_threshold must be in (0, 1], got {thr}.")
-        for name in ("centerfns", "keep_residual"):
+        elif not 0 < n < 1:
+            raise ValueError(
+                f"a float n_components is a proportion of variance and must be in (0, 1), got {n}; "
+                f"for a number of modes pass an int (every mode: the int n_available_ after a fit)."
+            )
+        if self.keep not in _KEEP:
+            raise ValueError(
+                f"keep must be 'dominant' (the paper's filter: keep the L dominant modes) or 'minor' "
+                f"(remove them), got {self.keep!r}."
+            )
+        if self.integration not in _INTEGRATION:
+            raise ValueError(
+                f"integration must be 'exact' (exact integrals) or 'r' (R fda's numerical inprod), "
+                f"got {self.integration!r}."
+            )
+        for name in ("centering", "keep_residual"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise TypeError(f"{name} must be True or False, got {getattr(self, name)!r}.")
         if self.basis is not None:
@@ -572,23 +676,18 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
             if self.basis.dim_domain != 1 or self.basis.dim_codomain != 1:
                 raise ValueError("basis must map time to one value (dim_domain=1, dim_codomain=1).")
             if self.n_basis is not None:
-                raise ValueError("n_basis sizes the default Fourier basis; pass either basis or n_basis, not both.")
+                raise ValueError("n_basis sizes the default B-spline basis; pass either basis or n_basis, not both.")
         if self.n_basis is not None:
             nb = self.n_basis
-            if isinstance(nb, bool) or not isinstance(nb, numbers.Integral) or nb < 1 or nb % 2 == 0:
-                raise ValueError(
-                    f"n_basis must be an odd int >= 1 (a Fourier basis is a constant plus sine/cosine "
-                    f"pairs), got {nb!r}."
-                )
-        lam = self.lambda_
+            if isinstance(nb, bool) or not isinstance(nb, numbers.Integral) or nb < 1:
+                raise ValueError(f"n_basis must be an int >= 1 (number of B-splines), got {nb!r}.")
+        lam = self.smoothing
         if isinstance(lam, bool) or not isinstance(lam, numbers.Real) or not np.isfinite(lam) or lam < 0:
-            raise ValueError(f"lambda_ must be a finite number >= 0, got {lam!r}.")
+            raise ValueError(f"smoothing must be a finite number >= 0 (R's lambda), got {lam!r}.")
 
     def _check_fitted(self) -> None:
-        # sklearn's check_is_fitted would treat the *parameter* lambda_ as a
-        # fitted attribute (trailing underscore), so check pca_ directly.
-        if not hasattr(self, "pca_"):
-            raise NotFittedError("this FPCAFilter is not fitted yet; call fit(X) first.")
+        # no parameter ends in "_", so sklearn's own test of fitted attributes works
+        check_is_fitted(self, msg="this FPCAFilter is not fitted yet; call fit(X) first.")
 
 
 def _check_fdata(X: Any, name: str) -> None:
@@ -612,3 +711,9 @@ def _check_finite(values: _FloatArray, name: str) -> None:
 def _total_scores(scores: _FloatArray) -> _FloatArray:
     """R's per-variable scores ``(N, nharm, nvar)`` summed to scores on the joint modes."""
     return scores.sum(axis=2) if scores.ndim == 3 else scores
+
+
+def _out_dtype(values: Any) -> Any:
+    """The input's floating dtype (float32 stays float32); float64 for anything else."""
+    dtype = np.asarray(values).dtype
+    return dtype if np.issubdtype(dtype, np.floating) else np.float64

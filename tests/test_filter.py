@@ -34,6 +34,11 @@ def periodic_grid(m: int) -> np.ndarray:
     return np.arange(m) / m
 
 
+def fourier(n_basis: int) -> FourierBasis:
+    """Fourier basis on the period [0, 1) of :func:`periodic_grid` (the filter's default is B-splines)."""
+    return FourierBasis(domain_range=(0, 1), n_basis=n_basis)
+
+
 def smooth_sessions(seed: int, n: int, m: int, n_vars: int = 1, n_freq: int = 4) -> FDataGrid:
     """Sessions: a shared mean shape plus random low-frequency deviations, per variable."""
     rng = np.random.default_rng(seed)
@@ -67,34 +72,34 @@ def svd_filter(values: np.ndarray, n_keep: int, centred: bool) -> tuple[np.ndarr
 # --------------------------------------------------------------------------- identity
 
 
-@pytest.mark.parametrize("centerfns", [True, False])
+@pytest.mark.parametrize("centering", [True, False])
 @pytest.mark.parametrize(("n", "n_basis", "n_vars"), [(8, None, 1), (12, 5, 1), (6, None, 3), (9, 3, 2)])
-def test_keeping_every_mode_returns_grid_input(centerfns: bool, n: int, n_basis: int | None, n_vars: int) -> None:
+def test_keeping_every_mode_returns_grid_input(centering: bool, n: int, n_basis: int | None, n_vars: int) -> None:
     X = smooth_sessions(1, n, 40, n_vars)
     K = default_n_basis(40) if n_basis is None else n_basis
-    expected_available = min(K * n_vars, n - 1 if centerfns else n)
-    filt = FPCAFilter(n_components=expected_available, centerfns=centerfns, n_basis=n_basis).fit(X)
+    expected_available = min(K * n_vars, n - 1 if centering else n)
+    filt = FPCAFilter(n_components=expected_available, centering=centering, n_basis=n_basis).fit(X)
     assert filt.n_available_ == expected_available
     Y = filt.transform(X)
     assert isinstance(Y, FDataGrid)
     np.testing.assert_array_equal(Y.grid_points[0], X.grid_points[0])
     np.testing.assert_allclose(Y.data_matrix, X.data_matrix, rtol=0, atol=1e-10)
     # the check is not vacuous: dropping one mode changes the curves
-    fewer = FPCAFilter(n_components=expected_available - 1, centerfns=centerfns, n_basis=n_basis) if expected_available > 1 else None
+    fewer = FPCAFilter(n_components=expected_available - 1, centering=centering, n_basis=n_basis) if expected_available > 1 else None
     if fewer is not None:
         assert np.max(np.abs(fewer.fit_transform(X).data_matrix - X.data_matrix)) > 1e-3
 
 
-@pytest.mark.parametrize("centerfns", [True, False])
+@pytest.mark.parametrize("centering", [True, False])
 @pytest.mark.parametrize("n_vars", [1, 2])
-def test_keeping_every_mode_returns_basis_input(centerfns: bool, n_vars: int) -> None:
+def test_keeping_every_mode_returns_basis_input(centering: bool, n_vars: int) -> None:
     # B-splines are not orthonormal, so this also checks that the L2 Gram matrix is used.
     rng = np.random.default_rng(2)
     scalar = BSplineBasis(domain_range=(0, 2), n_basis=9, order=4)
     basis = scalar if n_vars == 1 else VectorValuedBasis([scalar] * n_vars)
     X = FDataBasis(basis, rng.normal(size=(7, 9 * n_vars)), sample_names=[f"s{i}" for i in range(7)])
-    available = min(9 * n_vars, 6 if centerfns else 7)
-    filt = FPCAFilter(n_components=available, centerfns=centerfns).fit(X)
+    available = min(9 * n_vars, 6 if centering else 7)
+    filt = FPCAFilter(n_components=available, centering=centering).fit(X)
     Y = filt.transform(X)
     assert isinstance(Y, FDataBasis)
     assert Y.basis == X.basis
@@ -107,16 +112,16 @@ def test_keeping_every_mode_returns_basis_input(centerfns: bool, n_vars: int) ->
     n=st.integers(2, 9),
     m=st.integers(4, 30),
     n_vars=st.integers(1, 3),
-    centerfns=st.booleans(),
+    centering=st.booleans(),
     seed=st.integers(0, 2**16),
 )
-def test_identity_property(n: int, m: int, n_vars: int, centerfns: bool, seed: int) -> None:
+def test_identity_property(n: int, m: int, n_vars: int, centering: bool, seed: int) -> None:
     rng = np.random.default_rng(seed)
     t = np.linspace(0.0, 2.0, m)
     X = FDataGrid(rng.normal(size=(n, m, n_vars)), grid_points=t)
     K = default_n_basis(m)
-    available = min(K * n_vars, n - 1 if centerfns else n)
-    filt = FPCAFilter(n_components=available, centerfns=centerfns).fit(X)
+    available = min(K * n_vars, n - 1 if centering else n)
+    filt = FPCAFilter(n_components=available, centering=centering).fit(X)
     assert filt.n_available_ == available
     np.testing.assert_allclose(filt.transform(X).data_matrix, X.data_matrix, rtol=0, atol=1e-10)
 
@@ -124,16 +129,16 @@ def test_identity_property(n: int, m: int, n_vars: int, centerfns: bool, seed: i
 # --------------------------------------------------------------------------- against an SVD
 
 
-@pytest.mark.parametrize("centerfns", [True, False])
+@pytest.mark.parametrize("centering", [True, False])
 @pytest.mark.parametrize("n_vars", [1, 3])
-def test_matches_svd_of_concatenated_samples(centerfns: bool, n_vars: int) -> None:
+def test_matches_svd_of_concatenated_samples(centering: bool, n_vars: int) -> None:
     # m odd and K = m: the Fourier fit interpolates, so the filter is exactly a
     # PCA of the sampled curves with variables concatenated (multivariate
     # f-PCA = PCA on the concatenation).
     m, n, n_keep = 15, 10, 2
     X = smooth_sessions(3, n, m, n_vars)
-    filt = FPCAFilter(n_components=n_keep, centerfns=centerfns, n_basis=m).fit(X)
-    recon, s2, _ = svd_filter(X.data_matrix, n_keep, centerfns)
+    filt = FPCAFilter(n_components=n_keep, centering=centering, basis=fourier(m)).fit(X)
+    recon, s2, _ = svd_filter(X.data_matrix, n_keep, centering)
     np.testing.assert_allclose(filt.transform(X).data_matrix, recon, rtol=0, atol=1e-9)
     # eigenvalues: (1/N) sum of squared L2 scores; L2 = (1/m) * discrete inner product
     np.testing.assert_allclose(filt.explained_variance_, s2[:n_keep] / (n * m), rtol=1e-9)
@@ -145,7 +150,7 @@ def test_new_curves_are_projected_on_fitted_modes() -> None:
     m, n_keep = 15, 2
     train = smooth_sessions(4, 10, m)
     new = smooth_sessions(5, 3, m)
-    filt = FPCAFilter(n_components=n_keep, n_basis=m).fit(train)
+    filt = FPCAFilter(n_components=n_keep, basis=fourier(m)).fit(train)
     flat = train.data_matrix[:, :, 0]
     mean = flat.mean(axis=0)
     _, _, vt = np.linalg.svd(flat - mean, full_matrices=False)
@@ -185,7 +190,7 @@ def test_filter_reduces_between_session_spread_of_placement_noise() -> None:
 def test_keep_residual_false_returns_basis_fit() -> None:
     X = smooth_sessions(7, 8, 30)
     K = 7
-    filt = FPCAFilter(n_components=7, n_basis=K, keep_residual=False).fit(X)
+    filt = FPCAFilter(n_components=7, basis=fourier(K), keep_residual=False).fit(X)
     t = X.grid_points[0]
     # independent least squares on an explicit orthonormal Fourier design
     cols = [np.ones_like(t)]
@@ -214,11 +219,11 @@ def designed_basis_data(variances: list[float], n: int = 10, K: int = 7, seed: i
 
 @pytest.mark.parametrize(
     ("threshold", "expected_l"),
-    [(0.5, 1), (0.6, 1), (0.61, 2), (0.85, 2), (0.851, 3), (0.95, 3), (0.951, 4), (1.0, 4)],
+    [(0.5, 1), (0.6, 1), (0.61, 2), (0.85, 2), (0.851, 3), (0.95, 3), (0.951, 4), (0.999, 4)],
 )
-def test_variance_threshold_picks_smallest_l(threshold: float, expected_l: int) -> None:
+def test_variance_proportion_picks_smallest_l(threshold: float, expected_l: int) -> None:
     X = designed_basis_data([0.6, 0.25, 0.1, 0.05])
-    filt = FPCAFilter(n_components=None, variance_threshold=threshold).fit(X)
+    filt = FPCAFilter(n_components=threshold).fit(X)
     assert filt.n_components_ == expected_l
     np.testing.assert_allclose(filt.explained_variance_ratio_, [0.6, 0.25, 0.1, 0.05][:expected_l], atol=1e-12)
     np.testing.assert_allclose(filt.explained_variance_, [0.6, 0.25, 0.1, 0.05][:expected_l], atol=1e-12)
@@ -230,7 +235,7 @@ def test_variance_threshold_picks_smallest_l(threshold: float, expected_l: int) 
 @pytest.mark.parametrize("n_vars", [1, 2])
 def test_attributes_consistent_with_pca_fd(n_vars: int) -> None:
     X = smooth_sessions(9, 9, 33, n_vars)
-    filt = FPCAFilter(n_components=3, n_basis=9).fit(X)
+    filt = FPCAFilter(n_components=3, basis=fourier(9)).fit(X)
     y = np.moveaxis(X.data_matrix, 0, 1)
     if n_vars == 1:
         y = y[..., 0]
@@ -281,10 +286,10 @@ def test_components_orthonormal_by_quadrature() -> None:
 
 def test_uncentred_mean_is_zero_and_centred_mean_is_sample_mean() -> None:
     X = smooth_sessions(11, 6, 21)
-    unc = FPCAFilter(centerfns=False).fit(X)
+    unc = FPCAFilter(centering=False).fit(X)
     assert unc.mean_.n_samples == 1
     np.testing.assert_array_equal(unc.mean_.coefficients, 0.0)
-    cen = FPCAFilter(n_basis=21).fit(X)  # interpolating fit: mean of the fits = mean of the samples
+    cen = FPCAFilter(basis=fourier(21)).fit(X)  # interpolating fit: mean of the fits = mean of the samples
     np.testing.assert_allclose(cen.mean_(X.grid_points[0])[0, :, 0], X.data_matrix[:, :, 0].mean(axis=0), atol=1e-10)
 
 
@@ -304,21 +309,21 @@ def test_no_modes_keeps_the_mean_only(n_vars: int) -> None:
     assert np.max(between_session_variance(filt.transform(X))) < 1e-20
 
 
-def test_inverse_transform() -> None:
+def test_reconstruct_curves_from_scores() -> None:
     X = smooth_sessions(12, 8, 25, 2)
     filt = FPCAFilter(n_components=2, keep_residual=False).fit(X)
-    back = filt.inverse_transform(filt.scores_)
+    back = filt.reconstruct(filt.scores_)
     assert isinstance(back, FDataGrid)
     np.testing.assert_allclose(back.data_matrix, filt.transform(X).data_matrix, atol=1e-10)
-    per_var = filt.inverse_transform(np.asarray(filt.pca_.scores)[:, :2, :])
+    per_var = filt.reconstruct(np.asarray(filt.pca_.scores)[:, :2, :])
     np.testing.assert_allclose(per_var.data_matrix, back.data_matrix, atol=1e-12)
-    zero = filt.inverse_transform(np.zeros((1, 2)))
+    zero = filt.reconstruct(np.zeros((1, 2)))
     np.testing.assert_allclose(zero.data_matrix, filt.mean_(X.grid_points[0]), atol=1e-12)
     Xb = designed_basis_data([0.7, 0.3])
     fb = FPCAFilter(n_components=2).fit(Xb)
-    np.testing.assert_allclose(fb.inverse_transform(fb.scores_).coefficients, Xb.coefficients, atol=1e-10)
+    np.testing.assert_allclose(fb.reconstruct(fb.scores_).coefficients, Xb.coefficients, atol=1e-10)
     with pytest.raises(ValueError, match="scores must have shape"):
-        fb.inverse_transform(np.zeros((3, 5)))
+        fb.reconstruct(np.zeros((3, 5)))
 
 
 def test_transform_keeps_metadata() -> None:
@@ -333,12 +338,12 @@ def test_transform_keeps_metadata() -> None:
 
 
 def test_sklearn_clone_get_set_params() -> None:
-    filt = FPCAFilter(n_components=2, n_basis=7, centerfns=False)
+    filt = FPCAFilter(n_components=2, n_basis=7, centering=False)
     params = filt.get_params()
-    assert params["n_components"] == 2 and params["n_basis"] == 7 and params["centerfns"] is False
+    assert params["n_components"] == 2 and params["n_basis"] == 7 and params["centering"] is False
     assert set(params) == {
-        "n_components", "variance_threshold", "centerfns", "basis", "n_basis",
-        "lambda_", "lfd", "inprod", "keep_residual",
+        "n_components", "centering", "keep", "basis", "n_basis",
+        "smoothing", "lfd", "integration", "keep_residual",
     }
     X = smooth_sessions(14, 6, 20)
     filt.fit(X)
@@ -362,34 +367,36 @@ def test_deterministic() -> None:
 
 def test_bad_parameters() -> None:
     X = smooth_sessions(16, 6, 20)
-    with pytest.raises(ValueError, match="exactly one of n_components"):
-        FPCAFilter(n_components=2, variance_threshold=0.9).fit(X)
-    with pytest.raises(ValueError, match="exactly one of n_components"):
-        FPCAFilter(n_components=None).fit(X)
+    with pytest.raises(TypeError, match="n_components must be an int >= 0 .* or a float in"):
+        FPCAFilter(n_components=None).fit(X)  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="n_components must be an int"):
-        FPCAFilter(n_components=1.5).fit(X)  # type: ignore[arg-type]
+        FPCAFilter(n_components=True).fit(X)
+    with pytest.raises(ValueError, match=r"must be in \(0, 1\), got 1.5"):
+        FPCAFilter(n_components=1.5).fit(X)
+    with pytest.raises(ValueError, match=r"must be in \(0, 1\), got 1.0.*pass an int"):
+        FPCAFilter(n_components=1.0).fit(X)
+    with pytest.raises(ValueError, match=r"must be in \(0, 1\)"):
+        FPCAFilter(n_components=0.0).fit(X)
     with pytest.raises(ValueError, match="n_components must be >= 0"):
         FPCAFilter(n_components=-1).fit(X)
-    with pytest.raises(ValueError, match="n_components=0 with centerfns=False would keep nothing"):
-        FPCAFilter(n_components=0, centerfns=False).fit(X)
-    with pytest.raises(ValueError, match=r"variance_threshold must be in \(0, 1\]"):
-        FPCAFilter(n_components=None, variance_threshold=1.5).fit(X)
-    with pytest.raises(ValueError, match=r"variance_threshold must be in \(0, 1\]"):
-        FPCAFilter(n_components=None, variance_threshold=0.0).fit(X)
+    with pytest.raises(ValueError, match="n_components=0 with centering=False would keep nothing"):
+        FPCAFilter(n_components=0, centering=False).fit(X)
     with pytest.raises(ValueError, match="only 5 modes"):
         FPCAFilter(n_components=6).fit(X)
-    with pytest.raises(ValueError, match="odd int"):
-        FPCAFilter(n_basis=4).fit(X)
+    with pytest.raises(ValueError, match="n_basis must be an int >= 1"):
+        FPCAFilter(n_basis=0).fit(X)
     with pytest.raises(ValueError, match="not both"):
         FPCAFilter(basis=FourierBasis(n_basis=5), n_basis=5).fit(X)
     with pytest.raises(TypeError, match="scalar scikit-fda Basis"):
         FPCAFilter(basis="fourier").fit(X)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="smaller basis"):
         FPCAFilter(basis=BSplineBasis(domain_range=(0, 1), n_basis=25)).fit(X)
-    with pytest.raises(ValueError, match="lambda_ must be"):
-        FPCAFilter(lambda_=-1.0).fit(X)
-    with pytest.raises(TypeError, match="centerfns must be True or False"):
-        FPCAFilter(centerfns="yes").fit(X)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="smoothing must be"):
+        FPCAFilter(smoothing=-1.0).fit(X)
+    with pytest.raises(TypeError, match="centering must be True or False"):
+        FPCAFilter(centering="yes").fit(X)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="keep must be 'dominant'"):
+        FPCAFilter(keep="major").fit(X)
 
 
 def test_bad_data() -> None:
@@ -418,7 +425,7 @@ def test_bad_data() -> None:
         FPCAFilter().transform(X)
     Xb = designed_basis_data([0.7, 0.3])
     with pytest.raises(ValueError, match="analysed on its own basis"):
-        FPCAFilter(lambda_=1.0).fit(Xb)
+        FPCAFilter(smoothing=1.0).fit(Xb)
     fb = FPCAFilter().fit(Xb)
     with pytest.raises(ValueError, match="different basis"):
         fb.transform(FDataBasis(MonomialBasis(domain_range=(0, 1), n_basis=7), Xb.coefficients))
@@ -434,7 +441,7 @@ def test_bad_data() -> None:
 def test_roughness_penalty_fit_still_identity_when_keeping_every_mode() -> None:
     X = smooth_sessions(18, 7, 30)
     K = 11
-    filt = FPCAFilter(n_components=6, n_basis=K, lambda_=1e-4, lfd=2).fit(X)
+    filt = FPCAFilter(n_components=6, basis=fourier(K), smoothing=1e-4, lfd=2).fit(X)
     np.testing.assert_allclose(filt.transform(X).data_matrix, X.data_matrix, rtol=0, atol=1e-10)
     # without the residual it is the penalised fit: (Phi'Phi + lambda R)^{-1} Phi'y, with
     # R = integral of products of second derivatives, here diagonal (2 pi k)^4 for Fourier
@@ -445,7 +452,7 @@ def test_roughness_penalty_fit_still_identity_when_keeping_every_mode() -> None:
         rough += [(2 * np.pi * k) ** 4] * 2
     phi = np.stack(cols, axis=1)
     coef = np.linalg.solve(phi.T @ phi + 1e-4 * np.diag(rough), phi.T @ X.data_matrix[:, :, 0].T)
-    smooth = FPCAFilter(n_components=6, n_basis=K, lambda_=1e-4, lfd=2, keep_residual=False).fit(X)
+    smooth = FPCAFilter(n_components=6, basis=fourier(K), smoothing=1e-4, lfd=2, keep_residual=False).fit(X)
     np.testing.assert_allclose(smooth.transform(X).data_matrix[:, :, 0], (phi @ coef).T, rtol=0, atol=1e-9)
 
 
@@ -461,9 +468,9 @@ def test_filter_is_a_projection(keep_residual: bool) -> None:
         assert np.max(np.abs(once.data_matrix - curves.data_matrix)) > 1e-2
 
 
-def test_bad_inprod_mode() -> None:
-    with pytest.raises(ValueError, match="inprod"):
-        FPCAFilter(inprod="trapezoid").fit(smooth_sessions(19, 5, 20))
+def test_bad_integration_mode() -> None:
+    with pytest.raises(ValueError, match="integration must be"):
+        FPCAFilter(integration="trapezoid").fit(smooth_sessions(19, 5, 20))
 
 
 def test_package_exports_filter_lazily() -> None:
@@ -473,7 +480,7 @@ def test_package_exports_filter_lazily() -> None:
 
 
 def test_default_n_basis_rule() -> None:
-    assert [default_n_basis(p) for p in (2, 3, 4, 7, 8, 40, 101, 1000)] == [1, 1, 3, 3, 5, 21, 51, 51]
+    assert [default_n_basis(p) for p in (2, 3, 4, 7, 8, 9, 10, 40, 101, 1000)] == [2, 3, 4, 4, 4, 4, 5, 20, 50, 50]
     with pytest.raises(ValueError, match="at least 2 sample points"):
         default_n_basis(1)
 
@@ -484,7 +491,7 @@ def test_default_n_basis_rule() -> None:
 #   t <- seq(0, 1, length.out = 21); i <- 0:5
 #   y  <- outer(t, i, function(tt, ii) cos(2*pi*tt)*(1 + 0.1*ii) + 0.05*ii^2*sin(4*pi*tt) + 0.02*cos(ii*7*tt))
 #   y2 <- outer(t, i, function(tt, ii) sin(2*pi*tt)*(0.5 + 0.2*ii) - 0.03*ii*cos(6*pi*tt) + 0.01*ii^1.5)
-#   fd <- smooth.basis(t, y, basis)$fd; p <- pca.fd(fd, nharm = L, centerfns = center)
+#   fd <- smooth.basis(t, y, basis)$fd; p <- pca.fd(fd, nharm = L, centering = center)
 #   filtered = eval.basis(t, basis) %*% (mean coefs + harmonics$coefs %*% t(scores)) + (y - eval.fd(t, fd))
 # (for two variables: y, y2 stacked as a (21, 6, 2) array, scores summed over variables),
 # with basis create.fourier.basis(c(0,1), 7) or create.bspline.basis(c(0,1), 8, 4).
@@ -508,28 +515,28 @@ def from_r(flat: np.ndarray, n_vars: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize(
-    ("basis", "n_keep", "centerfns", "n_vars", "expected", "values"),
+    ("basis", "n_keep", "centering", "n_vars", "expected", "values"),
     [
         (FourierBasis(domain_range=(0, 1), n_basis=7), 2, True, 1, "R_FOURIER_CENTRED_L2", "R_FOURIER_VALUES"),
         (BSplineBasis(domain_range=(0, 1), n_basis=8, order=4), 1, False, 1, "R_BSPLINE_UNCENTRED_L1", "R_BSPLINE_VALUES"),
         (FourierBasis(domain_range=(0, 1), n_basis=7), 2, True, 2, "R_MULTI_CENTRED_L2", "R_MULTI_VALUES"),
     ],
 )
-def test_matches_recorded_r_fda(basis, n_keep: int, centerfns: bool, n_vars: int, expected: str, values: str) -> None:
+def test_matches_recorded_r_fda(basis, n_keep: int, centering: bool, n_vars: int, expected: str, values: str) -> None:
     X = r_example_curves(n_vars)
     r_filtered = from_r(globals()[expected], n_vars)
     r_values = globals()[values]
-    # inprod="r" reproduces R's own quadrature, including its scores: R's
+    # integration="r" reproduces R's own quadrature, including its scores: R's
     # Romberg run of inprod(centred curves, harmonics), one per variable. The
     # recorded values carry 12 significant digits, so ~5e-12 is the floor.
     atol = 2e-11
-    filt = FPCAFilter(n_components=n_keep, basis=basis, centerfns=centerfns, inprod="r").fit(X)
+    filt = FPCAFilter(n_components=n_keep, basis=basis, centering=centering, integration="r").fit(X)
     np.testing.assert_allclose(filt.transform(X).data_matrix, r_filtered, rtol=0, atol=atol)
     np.testing.assert_allclose(np.asarray(filt.pca_.values)[: r_values.size], r_values, rtol=1e-7, atol=1e-12)
-    # inprod="exact" differs from R only by R's quadrature error: pca.fd's
+    # integration="exact" differs from R only by R's quadrature error: pca.fd's
     # inprod() runs Romberg integration to a relative 1e-4 (fda 6.3.0,
     # inprod.R, EPS), so agreement is to about that level, not rounding.
-    exact = FPCAFilter(n_components=n_keep, basis=basis, centerfns=centerfns, inprod="exact").fit(X)
+    exact = FPCAFilter(n_components=n_keep, basis=basis, centering=centering, integration="exact").fit(X)
     np.testing.assert_allclose(exact.transform(X).data_matrix, r_filtered, rtol=0, atol=5e-3)
 
 

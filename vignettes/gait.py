@@ -117,7 +117,8 @@ plt.show()
 # %% [markdown]
 # ## Removing the dominant modes instead (not the paper's filter)
 # If the placement error is what the first modes carry, reconstructing *without* them should pull the
-# sessions together. `remove_dominant=True` keeps the mean and every mode except the L dominant ones.
+# sessions together. `remove_dominant=True` (the filter's `keep="minor"`) keeps the mean and every mode except
+# the L dominant ones, the literal reading of the paper's equation 17, which names the sum of the minor modes x^(filtered).
 # This is a diagnostic, not the method the paper describes; it is shown because its numbers are the
 # ones that look like the paper's.
 

@@ -107,15 +107,18 @@ pct = np.linspace(0, 100, 101)
 
 # %% [markdown]
 # ## 4. The f-PCA filter
-# `FPCAFilter` fits the sessions with a Fourier basis, runs `pca_fd` across them, and rebuilds each
+# `FPCAFilter` fits the sessions with a basis, runs `pca_fd` across them, and rebuilds each
 # from the mean and the `L` dominant modes. With grid input it removes the discarded modes and
 # nothing else (the basis-fit residual is added back), so keeping every mode is the identity.
+# The filter's default basis is cubic B-splines (safe for curves that are not periodic); these
+# cycles run from maximal flexion to maximal flexion, so we pass a Fourier basis, as the experiment does.
 
 # %%
 from skfda import FDataGrid
+from skfda.representation.basis import FourierBasis
 
 X = FDataGrid(curves, grid_points=pct, domain_range=(0, 100))
-filt = mocapfda.FPCAFilter(n_components=1).fit(X)
+filt = mocapfda.FPCAFilter(n_components=1, basis=FourierBasis((0, 100), n_basis=51)).fit(X)
 filtered = filt.transform(X).data_matrix[..., 0]
 print("variance proportions:", np.round(filt.pca_.varprop[:4], 3))
 before = mocapfda.variation_from_reference(curves, ref_curve)

@@ -161,15 +161,16 @@ def filter_sessions(
 
     Each (subject, variable) lot of ``n_sessions`` curves becomes an
     ``FDataGrid`` on the stride (0-100 %) and is filtered by
-    ``FPCAFilter(n_components, centerfns=centerfns, basis=FourierBasis((0, 100), n_basis))``.
+    ``FPCAFilter(n_components, centering=centerfns, keep=..., basis=FourierBasis((0, 100), n_basis))``.
 
     Parameters
     ----------
     remove_dominant : bool
-        False (the paper's filter): keep the L dominant modes.  True: the
-        complement, ``x - (filtered - mean over sessions of filtered)``, which
-        removes the between-session deviations the L dominant modes carry and
-        keeps the rest.  Not the paper's method; offered because in this
+        False (the paper's filter): ``keep="dominant"``, keep the L dominant
+        modes.  True: ``keep="minor"``, each curve minus its L dominant modes
+        (see :class:`~mocapfda.filter.FPCAFilter`).  Not the paper's filter as
+        its text describes it, but the literal reading of its equation (17)
+        and the one that reproduces its numbers here, because in this
         simulation the dominant modes *are* the placement error (see the
         module docstring).
 
@@ -181,14 +182,13 @@ def filter_sessions(
         raise ValueError(f"n_basis must be an odd number >= 3 (a Fourier basis), got {n_basis}")
     argvals = curves.argvals
     basis = FourierBasis(domain_range=(float(argvals[0]), float(argvals[-1])), n_basis=n_basis)
+    keep = "minor" if remove_dominant else "dominant"
     out = np.empty_like(curves.sessions)
     for i in range(curves.n_subjects):
         for v in range(len(curves.variables)):
             grid = FDataGrid(curves.sessions[i, :, :, v], grid_points=argvals)
-            filt = FPCAFilter(n_components, centerfns=centerfns, basis=basis)
+            filt = FPCAFilter(n_components, centering=centerfns, keep=keep, basis=basis)
             out[i, :, :, v] = filt.fit_transform(grid).data_matrix[..., 0]
-    if remove_dominant:
-        out = curves.sessions - (out - out.mean(axis=1, keepdims=True))
     return out
 
 

@@ -70,6 +70,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from skfda import FDataGrid
+from skfda.representation.basis import FourierBasis
 
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
@@ -350,14 +351,33 @@ def robot_arm_session_curves(
     )
 
 
+def fourier_n_basis(n_points: int) -> int:
+    """Size of the experiment's Fourier basis: ``2 * (n_points // 4) + 1``, capped at 51.
+
+    About half the points (two samples per coefficient or more, so the fit
+    does not interpolate noise), odd as a Fourier basis needs. The robot
+    arm's cycles are periodic (maximal flexion to maximal flexion), so a
+    Fourier basis suits them; it was ``FPCAFilter``'s default before the
+    filter's default became B-splines, and the experiment keeps it so its
+    numbers stay the same.
+
+    Examples
+    --------
+    >>> fourier_n_basis(101), fourier_n_basis(21), fourier_n_basis(3)
+    (51, 11, 1)
+    """
+    return min(2 * (int(n_points) // 4) + 1, 51)
+
+
 def filter_sessions(
     curves: RobotArmCurves, components: int = 1, *, centerfns: bool = True, n_basis: int | None = None
 ) -> np.ndarray:
     """Apply the f-PCA filter across the sessions of one radius; returns (n_sessions, n_points).
 
-    A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` with its defaults
-    (Fourier basis sized from the number of points, fit residual kept), so the
-    filter removes the discarded modes and nothing else.
+    A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` on a Fourier
+    basis over the cycle (``n_basis`` functions, odd; None is
+    :func:`fourier_n_basis`), fit residual kept, so the filter removes the
+    discarded modes and nothing else.
 
     Examples
     --------
@@ -368,8 +388,13 @@ def filter_sessions(
     >>> bool(np.allclose(filter_sessions(c, components=3), c.sessions))  # all N - 1 modes: unchanged
     True
     """
-    filt = FPCAFilter(n_components=components, centerfns=centerfns, n_basis=n_basis)
-    return filt.fit_transform(curves.to_fdatagrid()).data_matrix[..., 0]
+    X = curves.to_fdatagrid()
+    size = fourier_n_basis(X.grid_points[0].size) if n_basis is None else n_basis
+    if size < 1 or size % 2 == 0:
+        raise ValueError(f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}.")
+    basis = FourierBasis(domain_range=X.domain_range[0], n_basis=size)
+    filt = FPCAFilter(n_components=components, centering=centerfns, basis=basis)
+    return filt.fit_transform(X).data_matrix[..., 0]
 
 
 # --------------------------------------------------------------------------- the whole experiment
@@ -436,7 +461,7 @@ def run_robot_arm(
         Centred f-PCA (R's ``pca.fd`` default and the paper's text: "usually
         after subtracting the mean"); False is the paper's equation (11).
     n_basis : int or None
-        Fourier basis size of the filter (odd); None is FPCAFilter's default.
+        Fourier basis size of the filter (odd); None is :func:`fourier_n_basis`.
 
     Returns
     -------
