@@ -303,6 +303,10 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     True
     """
 
+    # fitted attributes that are None in one of the two input modes (annotations only: nothing is set here)
+    grid_points_: _FloatArray | None
+    _gram: _FloatArray | None
+
     def __init__(
         self,
         n_components: int | float = 1,

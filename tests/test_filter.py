@@ -85,7 +85,11 @@ def test_keeping_every_mode_returns_grid_input(centering: bool, n: int, n_basis:
     np.testing.assert_array_equal(Y.grid_points[0], X.grid_points[0])
     np.testing.assert_allclose(Y.data_matrix, X.data_matrix, rtol=0, atol=1e-10)
     # the check is not vacuous: dropping one mode changes the curves
-    fewer = FPCAFilter(n_components=expected_available - 1, centering=centering, n_basis=n_basis) if expected_available > 1 else None
+    fewer = (
+        FPCAFilter(n_components=expected_available - 1, centering=centering, n_basis=n_basis)
+        if expected_available > 1
+        else None
+    )
     if fewer is not None:
         assert np.max(np.abs(fewer.fit_transform(X).data_matrix - X.data_matrix)) > 1e-3
 
@@ -172,7 +176,9 @@ def test_filter_reduces_between_session_spread_of_placement_noise() -> None:
     t = np.linspace(0, 1, m)
     mode = np.sqrt(2) * np.cos(2 * np.pi * t)
     truth = 30 * np.sin(2 * np.pi * t) + 8 * rng.normal(size=(n, 1)) * mode
-    placement = 0.8 * (rng.normal(size=(n, 1)) * np.sin(6 * np.pi * t) + rng.normal(size=(n, 1)) * np.cos(8 * np.pi * t))
+    placement = 0.8 * (
+        rng.normal(size=(n, 1)) * np.sin(6 * np.pi * t) + rng.normal(size=(n, 1)) * np.cos(8 * np.pi * t)
+    )
     observed = truth + placement + 0.01 * rng.normal(size=(n, m))
     X = FDataGrid(observed, grid_points=t, domain_range=(0, 1))
     Y = FPCAFilter(n_components=1).fit_transform(X).data_matrix[:, :, 0]
@@ -300,8 +306,9 @@ def test_no_modes_keeps_the_mean_only(n_vars: int) -> None:
     filt = FPCAFilter(n_components=0, keep_residual=False).fit(X)
     assert filt.n_components_ == 0 and filt.scores_.shape == (7, 0) and filt.components_.n_samples == 0
     mean_values = filt.mean_(X.grid_points[0])
-    np.testing.assert_allclose(filt.transform(X).data_matrix, np.broadcast_to(mean_values, X.data_matrix.shape),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        filt.transform(X).data_matrix, np.broadcast_to(mean_values, X.data_matrix.shape), atol=1e-12
+    )
     # with the residual kept, each curve moves by exactly its distance from the mean fit
     full = FPCAFilter(n_components=0).fit(X).transform(X).data_matrix
     fitted = FPCAFilter(n_components=filt.n_available_, keep_residual=False).fit(X).transform(X).data_matrix
@@ -342,8 +349,15 @@ def test_sklearn_clone_get_set_params() -> None:
     params = filt.get_params()
     assert params["n_components"] == 2 and params["n_basis"] == 7 and params["centering"] is False
     assert set(params) == {
-        "n_components", "centering", "keep", "basis", "n_basis",
-        "smoothing", "lfd", "integration", "keep_residual",
+        "n_components",
+        "centering",
+        "keep",
+        "basis",
+        "n_basis",
+        "smoothing",
+        "lfd",
+        "integration",
+        "keep_residual",
     }
     X = smooth_sessions(14, 6, 20)
     filt.fit(X)
@@ -431,9 +445,7 @@ def test_bad_data() -> None:
         fb.transform(FDataBasis(MonomialBasis(domain_range=(0, 1), n_basis=7), Xb.coefficients))
     with pytest.raises(TypeError, match="fitted on FDataBasis"):
         fb.transform(X)
-    mixed = FDataBasis(
-        VectorValuedBasis([FourierBasis(n_basis=3), BSplineBasis(n_basis=3, order=3)]), np.ones((4, 6))
-    )
+    mixed = FDataBasis(VectorValuedBasis([FourierBasis(n_basis=3), BSplineBasis(n_basis=3, order=3)]), np.ones((4, 6)))
     with pytest.raises(ValueError, match="same basis for every variable"):
         FPCAFilter().fit(mixed)
 
@@ -518,7 +530,14 @@ def from_r(flat: np.ndarray, n_vars: int) -> np.ndarray:
     ("basis", "n_keep", "centering", "n_vars", "expected", "values"),
     [
         (FourierBasis(domain_range=(0, 1), n_basis=7), 2, True, 1, "R_FOURIER_CENTRED_L2", "R_FOURIER_VALUES"),
-        (BSplineBasis(domain_range=(0, 1), n_basis=8, order=4), 1, False, 1, "R_BSPLINE_UNCENTRED_L1", "R_BSPLINE_VALUES"),
+        (
+            BSplineBasis(domain_range=(0, 1), n_basis=8, order=4),
+            1,
+            False,
+            1,
+            "R_BSPLINE_UNCENTRED_L1",
+            "R_BSPLINE_VALUES",
+        ),
         (FourierBasis(domain_range=(0, 1), n_basis=7), 2, True, 2, "R_MULTI_CENTRED_L2", "R_MULTI_VALUES"),
     ],
 )
@@ -540,6 +559,8 @@ def test_matches_recorded_r_fda(basis, n_keep: int, centering: bool, n_vars: int
     np.testing.assert_allclose(exact.transform(X).data_matrix, r_filtered, rtol=0, atol=5e-3)
 
 
+# recorded numbers: one block per array, as R printed them
+# fmt: off
 R_FOURIER_CENTRED_L2 = np.array([
     1.01570684767e+00, 9.68771741391e-01, 8.28232646132e-01, 6.06694859910e-01, 3.26113053519e-01,
     1.53553314208e-02, -2.93827500687e-01, -5.71021042015e-01, -7.90220685363e-01, -9.31389426436e-01,
@@ -673,3 +694,4 @@ def test_docstring_examples_run() -> None:
     result = doctest.testmod(mocapfda.filter)
     assert result.attempted >= 5
     assert result.failed == 0
+# fmt: on

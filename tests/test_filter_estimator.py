@@ -70,7 +70,8 @@ NOT_APPLICABLE_CHECKS = {
     "check_array_api_input": "array-API arrays are not curves (and it needs SCIPY_ARRAY_API)",
     "check_f_contiguous_array_estimator": _ARRAYS,
     "check_transformer_data_not_an_array": _ARRAYS + " (a list-like that is not an array)",
-    "check_transformer_general": _ARRAYS + " (fit_transform = fit then transform: test_fit_transform_is_fit_then_transform)",
+    "check_transformer_general": _ARRAYS
+    + " (fit_transform = fit then transform: test_fit_transform_is_fit_then_transform)",
     "check_methods_sample_order_invariance": _ARRAYS + " (test_sample_order_and_subset_invariance)",
     "check_methods_subset_invariance": _ARRAYS + " (test_sample_order_and_subset_invariance)",
     "check_fit2d_1sample": _ARRAYS + " (one curve is refused: test_bad_data in test_filter.py)",
@@ -106,8 +107,8 @@ def test_every_sklearn_check_is_classified() -> None:
     # a check added by a newer scikit-learn shows up here, to be sorted into one list
     names = set(_sklearn_checks())
     assert not set(APPLICABLE_CHECKS) & set(NOT_APPLICABLE_CHECKS)
-    assert names <= set(APPLICABLE_CHECKS) | set(NOT_APPLICABLE_CHECKS), names - set(APPLICABLE_CHECKS) - set(
-        NOT_APPLICABLE_CHECKS
+    assert names <= set(APPLICABLE_CHECKS) | set(NOT_APPLICABLE_CHECKS), (
+        names - set(APPLICABLE_CHECKS) - set(NOT_APPLICABLE_CHECKS)
     )
 
 
@@ -124,7 +125,9 @@ def sessions(seed: int = 0, n: int = 12, m: int = 51) -> tuple[FDataGrid, np.nda
     rng = np.random.default_rng(seed)
     t = np.linspace(0, 1, m)
     truth = 30 * np.sin(2 * np.pi * t) + 8 * rng.normal(size=(n, 1)) * np.sqrt(2) * np.cos(2 * np.pi * t)
-    placement = 0.8 * (rng.normal(size=(n, 1)) * np.sin(6 * np.pi * t) + rng.normal(size=(n, 1)) * np.cos(8 * np.pi * t))
+    placement = 0.8 * (
+        rng.normal(size=(n, 1)) * np.sin(6 * np.pi * t) + rng.normal(size=(n, 1)) * np.cos(8 * np.pi * t)
+    )
     observed = truth + placement + 0.01 * rng.normal(size=(n, m))
     return FDataGrid(observed, grid_points=t, domain_range=(0, 1)), truth
 
@@ -314,13 +317,20 @@ def stance_like(n: int = 8, m: int = 101, seed: int = 12) -> FDataGrid:
     rng = np.random.default_rng(seed)
     t = np.linspace(0, 1, m)
     amp, shift = 1 + 0.1 * rng.normal(size=(2, n, 1))
-    curves = 6 + 37 * t**2 + 12 * amp * np.exp(-(((t - 0.15 * shift) / 0.1) ** 2)) - 12 * np.exp(-((0.15 / 0.1) ** 2)) * (1 - t)
+    curves = (
+        6
+        + 37 * t**2
+        + 12 * amp * np.exp(-(((t - 0.15 * shift) / 0.1) ** 2))
+        - 12 * np.exp(-((0.15 / 0.1) ** 2)) * (1 - t)
+    )
     return FDataGrid(curves, grid_points=100 * t, domain_range=(0, 100))
 
 
 def test_default_basis_fits_non_periodic_curves_within_a_tenth_of_a_degree() -> None:
     X = stance_like()
-    assert X.data_matrix[:, 0, 0].mean() == pytest.approx(6, abs=1) and X.data_matrix[:, -1, 0].mean() == pytest.approx(43, abs=1)
+    assert X.data_matrix[:, 0, 0].mean() == pytest.approx(6, abs=1) and X.data_matrix[:, -1, 0].mean() == pytest.approx(
+        43, abs=1
+    )
     filt = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False).fit(X)
     assert isinstance(filt.basis_, BSplineBasis)
     misfit = np.abs(filt.transform(X).data_matrix - X.data_matrix)
@@ -364,5 +374,7 @@ def test_default_basis_fits_real_knee_curves(phase: str) -> None:
     filt = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False).fit(X)
     assert np.abs(filt.transform(X).data_matrix - X.data_matrix).max() < 0.1
     if phase == "stance":
-        fourier = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51))
+        fourier = FPCAFilter(
+            n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51)
+        )
         assert np.abs(fourier.fit(X).transform(X).data_matrix - X.data_matrix).max() > 5

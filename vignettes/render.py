@@ -1,6 +1,6 @@
 """Execute every vignette in a fresh kernel and write it as HTML for reading.
 
-    python -m vignettes.render --out build/vignettes [--only robot_arm.py ...]
+python -m vignettes.render --out build/vignettes [--only robot_arm.py ...]
 """
 
 from __future__ import annotations
@@ -18,7 +18,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", nargs="*", default=None, help="vignette file names to render (default: all)")
     args = parser.parse_args(argv)
 
-    from nbconvert import HTMLExporter
+    try:
+        from nbconvert import HTMLExporter
+    except ImportError:
+        print(
+            'python -m vignettes.render: error: nbconvert is missing; install the docs extra: pip install ".[docs]"',
+            file=sys.stderr,
+        )
+        return 2
 
     args.out.mkdir(parents=True, exist_ok=True)
     exporter = HTMLExporter()
