@@ -11,10 +11,11 @@ and :meth:`RSession.function`, so that
   rpy2 user in the process sees R objects;
 * R runs behind one process-wide lock: the embedded R interpreter is not
   thread-safe;
-* an R warning comes back as an :class:`RWarning` and an R error as an
-  :class:`RError`, both carrying R's own message (the R side catches them with
-  ``withCallingHandlers`` / ``tryCatch`` so that nothing is printed to the
-  console behind the caller's back).
+* an R warning or message comes back as an :class:`RWarning` and an R error as
+  an :class:`RError`, both carrying R's own message (the R side catches them
+  with ``withCallingHandlers`` / ``tryCatch``), and anything else R writes to
+  its console during a call (``cat``, ``print``) becomes an :class:`RWarning`
+  too, so nothing is printed behind the caller's back.
 
 Examples
 --------
@@ -34,7 +35,8 @@ from __future__ import annotations
 import os
 import threading
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -92,21 +94,51 @@ class RVersions:
 # process. Re-entrant so that a converter callback may call back into R.
 _R_LOCK = threading.RLock()
 
-# R code, in our own words: call .f, collect (and muffle) its warnings, and
-# turn an error into data so that Python raises it with R's message.
+# R code, in our own words: call .f, collect (and muffle) its warnings and
+# messages, and turn an error into data so that Python raises it with R's message.
 _CAPTURE = """
 function(.f) function(...) {
   .warned <- character(0)
+  .said <- character(0)
   .out <- withCallingHandlers(
     tryCatch(list(ok = TRUE, value = .f(...)),
              error = function(e) list(ok = FALSE, message = conditionMessage(e))),
     warning = function(w) {
       .warned <<- c(.warned, conditionMessage(w))
       invokeRestart("muffleWarning")
+    },
+    message = function(m) {
+      .said <<- c(.said, sub("\\n$", "", conditionMessage(m)))
+      invokeRestart("muffleMessage")
     })
-  c(.out, list(warnings = .warned))
+  c(.out, list(warnings = .warned, messages = .said))
 }
 """
+
+
+@contextmanager
+def _console_as_warnings() -> Iterator[None]:
+    """Route whatever R writes to its console meanwhile into one :class:`RWarning`.
+
+    rpy2 prints R's console output itself (``R[write to console]: ...`` on
+    the log / stderr), outside Python's warning machinery, so it would leak
+    past pytest's capture and show at the end of a run. Its console callbacks
+    are module attributes meant to be replaced; they are swapped for a
+    collector for the duration of one R interaction (under the R lock).
+    """
+    from rpy2.rinterface_lib import callbacks
+
+    written: list[str] = []
+    saved = (callbacks.consolewrite_print, callbacks.consolewrite_warnerror)
+    callbacks.consolewrite_print = written.append
+    callbacks.consolewrite_warnerror = written.append
+    try:
+        yield
+    finally:
+        callbacks.consolewrite_print, callbacks.consolewrite_warnerror = saved
+        text = "".join(written).strip()
+        if text:
+            warnings.warn(RWarning(f"R console: {text}"), stacklevel=3)
 
 
 def _import_rpy2() -> tuple[Any, Any, str]:
@@ -203,7 +235,7 @@ class RSession:
         robjects, converter, rpy2_version = _import_rpy2()
         self._robjects = robjects
         self._converter = converter
-        with _R_LOCK:
+        with _R_LOCK, _console_as_warnings():
             r_version = str(
                 robjects.r("paste(R.version$major, R.version$minor, sep = '.')")[0]
             )
@@ -238,7 +270,7 @@ class RSession:
             )
         from rpy2.robjects.conversion import localconverter
 
-        with _R_LOCK, localconverter(self._converter):
+        with _R_LOCK, localconverter(self._converter), _console_as_warnings():
             try:
                 fun = self._robjects.r(code)
             except Exception as exc:  # rpy2's RRuntimeError on a parse error
@@ -252,11 +284,14 @@ class RSession:
             wrapped = self._capture(fun)
 
         def call(*args: Any, **kwargs: Any) -> Any:
-            with _R_LOCK, localconverter(self._converter):
+            with _R_LOCK, localconverter(self._converter), _console_as_warnings():
                 out = _to_python(wrapped(*args, **kwargs))
             warned = out.get("warnings")
             for message in [] if warned is None else np.atleast_1d(warned).tolist():
                 warnings.warn(RWarning(f"R warning: {message}"), stacklevel=2)
+            said = out.get("messages")
+            for message in [] if said is None else np.atleast_1d(said).tolist():
+                warnings.warn(RWarning(f"R message: {message}"), stacklevel=2)
             if not bool(np.asarray(out["ok"]).ravel()[0]):
                 raise RError(str(np.asarray(out["message"]).ravel()[0]))
             return out.get("value")

@@ -96,6 +96,24 @@ def test_r_warning_becomes_python_warning_with_r_message() -> None:
 
 
 @needs_r
+def test_r_messages_and_console_output_become_warnings_not_console_lines(
+    capfd: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture
+) -> None:
+    f = get_session(require_fda=False).function(
+        'function(x) { message("fitting ", x); cat("progress 50%\\n"); print("done"); x * 2 }'
+    )
+    with pytest.warns(RWarning) as record:
+        out = f(2.0)
+    assert out[0] == 4.0
+    texts = [str(w.message) for w in record]
+    assert "R message: fitting 2" in texts
+    assert any(t.startswith("R console:") and "progress 50%" in t and "done" in t for t in texts)
+    captured = capfd.readouterr()
+    assert "R[write to console]" not in captured.out + captured.err + caplog.text
+    assert "progress" not in captured.out + captured.err
+
+
+@needs_r
 def test_r_error_becomes_exception_with_r_message() -> None:
     f = get_session(require_fda=False).function(
         'function(k) if (k > 1) stop("k must be <= 1, got ", k) else k'
