@@ -378,3 +378,12 @@ def test_default_basis_fits_real_knee_curves(phase: str) -> None:
             n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51)
         )
         assert np.abs(fourier.fit(X).transform(X).data_matrix - X.data_matrix).max() > 5
+
+
+def test_docstring_examples_run() -> None:
+    import doctest
+
+    import mocapfda.filter
+
+    result = doctest.testmod(mocapfda.filter, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 10 and result.failed == 0
