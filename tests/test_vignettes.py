@@ -39,15 +39,12 @@ def _warnings(notebook) -> list[str]:
 
 
 def _images(notebook) -> int:
-    return sum(
-        "image/png" in output.get("data", {})
-        for cell in notebook.cells
-        for output in cell.get("outputs", [])
-    )
+    return sum("image/png" in output.get("data", {}) for cell in notebook.cells for output in cell.get("outputs", []))
 
 
 @pytest.mark.parametrize("name", VIGNETTES)
 def test_vignette_runs(name):
+    # no wall-clock limit here: timings belong to the benchmark, not to a test
     notebook, _ = execute(VIGNETTE_DIR / name)
     text = _text_outputs(notebook)
     assert "Traceback" not in text
