@@ -204,7 +204,8 @@ print(f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} o
 #
 # ## L, centring, and keeping or removing the dominant modes
 # The sweep below, on the same sessions: the paper's filter (keep the L dominant modes, centred or
-# uncentred), and the complement, which keeps the mean and *removes* the L dominant modes. Equation
+# uncentred), and the complement, which keeps the mean and *removes* the L dominant modes
+# (`FPCAFilter(keep="minor")`; `remove=(True,)` in `sweep`, `--remove-dominant` on the CLI). Equation
 # 17 of the paper names the sum of the minor modes `x^(filtered)` while its text says the dominant
 # mode is kept: removing is the literal reading of that term, and it is the reading whose numbers
 # look like the paper's.

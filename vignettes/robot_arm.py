@@ -43,7 +43,7 @@ from skfda.representation.basis import FourierBasis
 
 import mocapfda
 from mocapfda import rfda
-from mocapfda.experiments.robot_arm import PAPER_TABLE_I, filter_sessions, robot_arm_session_curves
+from mocapfda.experiments.robot_arm import PAPER_TABLE_I, robot_arm_session_curves
 from mocapfda.simulate.robot_arm import FRAME_MARKERS, PLANE_AXIS, simulate_robot_arm
 
 SEED = 0  # the walk-through's seed (sections 1-6)
@@ -250,18 +250,17 @@ print(f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % 
 # "placement error is what differs between sessions"; section 7 measures it.
 #
 # ## 6. Choosing L
-# `FPCAFilter` takes a fixed `L` or a variance proportion (the smallest L whose cumulative
-# proportion reaches it). With a proportion, L follows the data: the table shows the L each
+# `FPCAFilter`'s `n_components` is a fixed `L` (an int) or a variance proportion (a float in (0, 1):
+# the smallest L whose cumulative proportion reaches it), as in scikit-learn's `PCA`. With a proportion, L follows the data: the table shows the L each
 # threshold picks for these sessions, the variance the kept modes carry, and the result. Any
 # threshold that keeps the dominant mode keeps most of the placement error; only L = 0 (the mean
 # alone) removes it.
 
 # %%
 choices = []
-for label, kwargs in [("L = 0", dict(n_components=0)), ("L = 1", dict(n_components=1)),
-                      ("L = 2", dict(n_components=2)), ("L = 3", dict(n_components=3))] + [
-        (f"variance >= {p:g}", dict(n_components=None, variance_threshold=p)) for p in (0.5, 0.8, 0.9, 0.95, 0.99)]:
-    f = mocapfda.FPCAFilter(**kwargs, basis=FOURIER51).fit(X)
+for label, n_components in [(f"L = {L}", L) for L in (0, 1, 2, 3)] + [
+        (f"variance >= {p:g}", p) for p in (0.5, 0.8, 0.9, 0.95, 0.99)]:
+    f = mocapfda.FPCAFilter(n_components, basis=FOURIER51).fit(X)
     a = mocapfda.variation_from_reference(f.transform(X).data_matrix[..., 0], ref_curve)
     choices.append({"setting": label, "L": f.n_components_,
                     "variance kept (%)": 100 * varprop_all[: f.n_components_].sum(),
@@ -280,18 +279,17 @@ print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.
 # * **mean only (L = 0)**: every session replaced by the sessions' mean;
 # * **remove the dominant mode**: keep the mean and every mode *except* the first. Equation 17
 #   names the sum of the minor modes `x^(filtered)` while the text says the dominant mode is kept;
-#   this is the literal reading of that term, computed from the L = 1 filter as
-#   `x − (filtered − mean of filtered)`;
+#   this is the literal reading of that term, `FPCAFilter(keep="minor")`;
 # * **centred, L = 2 and 3**.
 
 # %%
-READINGS = {
-    "centred, L = 1 (paper's text)": dict(components=1),
-    "uncentred, L = 1 (eq. 11)": dict(components=1, centerfns=False),
-    "mean only, L = 0": dict(components=0),
-    "remove the dominant mode": None,
-    "centred, L = 2": dict(components=2),
-    "centred, L = 3": dict(components=3),
+READINGS = {  # FPCAFilter's arguments for each reading
+    "centred, L = 1 (paper's text)": {"n_components": 1},
+    "uncentred, L = 1 (eq. 11)": {"n_components": 1, "centering": False},
+    "mean only, L = 0": {"n_components": 0},
+    "remove the dominant mode": {"n_components": 1, "keep": "minor"},
+    "centred, L = 2": {"n_components": 2},
+    "centred, L = 3": {"n_components": 3},
 }
 records, seed_curves = [], {}
 for seed in range(N_SEEDS):
@@ -301,11 +299,7 @@ for seed in range(N_SEEDS):
         b = mocapfda.variation_from_reference(c.sessions, c.reference)
         tb = mocapfda.variation_from_reference(c.sessions, c.truth)
         for name, kwargs in READINGS.items():
-            if kwargs is None:
-                kept = filter_sessions(c, 1)
-                out = c.sessions - (kept - kept.mean(axis=0))
-            else:
-                out = filter_sessions(c, **kwargs)
+            out = mocapfda.FPCAFilter(**kwargs, basis=FOURIER51).fit_transform(c.to_fdatagrid()).data_matrix[..., 0]
             a = mocapfda.variation_from_reference(out, c.reference)
             records.append(dict(seed=seed, radius_cm=radius, reading=name, before=b, after=a,
                                 reduction=100 * (b - a) / b, truth_before=tb,
@@ -425,7 +419,7 @@ for seed in range(5):
         for n_basis in (5, 11, 21, 51):
             for lam in (0.0, 1.0, 100.0):
                 basis = FourierBasis((0.0, 100.0), n_basis=n_basis)
-                out = mocapfda.FPCAFilter(1, basis=basis, lambda_=lam).fit_transform(Xs).data_matrix[..., 0]
+                out = mocapfda.FPCAFilter(1, basis=basis, smoothing=lam).fit_transform(Xs).data_matrix[..., 0]
                 a = mocapfda.variation_from_reference(out, c.reference)
                 sens.append(dict(seed=seed, radius_cm=radius, n_basis=n_basis, lam=lam, reduction=100 * (b - a) / b))
 sens = pd.DataFrame(sens)

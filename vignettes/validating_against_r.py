@@ -543,8 +543,8 @@ for reason, group in featured.groupby("reason", sort=False):
 # %% [markdown]
 # ## Summary
 # * With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding: coefficients, df, GCV, values,
-#   harmonics, scores, varimax, and the f-PCA filter's reconstruction (`FPCAFilter` then projects
-#   with R's own `inprod(centred fd, harmonics)`).
+#   harmonics, scores, varimax, and the f-PCA filter's reconstruction (`FPCAFilter(integration="r")`
+#   projects with R's own `inprod(centred fd, harmonics)`).
 # * With the default `inprod="exact"` the differences are R's own integration errors (checked above
 #   against closed forms and Gauss-Legendre, independently of both packages); harmonics inherit
 #   them through `G⁻¹ΔJ`, up to ~1e-3 for B-spline bases.
