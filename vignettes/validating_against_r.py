@@ -487,7 +487,7 @@ for j, ax in enumerate(np.atleast_1d(axes)):
         ax.plot(gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2,
                 label=f"PC{kk + 1}")
     ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
-np.atleast_1d(axes)[0].set_ylabel("harmonic value (deg per unit L2 norm)")
+np.atleast_1d(axes)[0].set_ylabel("harmonic (unit L2 norm over the variables, 1/√%)")
 np.atleast_1d(axes)[0].legend(fontsize=8)
 plt.show()
 
