@@ -172,7 +172,7 @@ plt.show()
 
 # %% [markdown]
 # After the filter the sessions are parallel: each is the mean plus a multiple of the first mode,
-# which is nearly a constant offset. The shapes that modes 2 and up gave them are gone, but the
+# which is mostly a constant offset (section 5 measures how much). The shapes that modes 2 and up gave them are gone, but the
 # offsets stay, and they are most of the variation from the reference. Section 5 shows why.
 #
 # ## 5. The modes: placement error *is* the dominant modes
@@ -240,6 +240,7 @@ def share_in_span(columns):
 deviations = (curves - curves.mean(axis=0)).T  # (points, sessions)
 print(f"between-session deviations explained by 1, cos θ, sin θ: {100 * share_in_span(deviations):.3f} %")
 print("share of each harmonic in that span (%):", [round(float(100 * share_in_span(harm[:, k])), 2) for k in range(4)])
+print(f"share of PC1 that is a constant offset: {100 * harm[:, 0].mean() ** 2 / np.mean(harm[:, 0] ** 2):.1f} %")
 print(f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % of the between-session variance; "
       f"L = 1 keeps {100 * varprop_all[0]:.1f} % of it")
 
