@@ -443,7 +443,9 @@ if result.mode != "live":
 print(f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
       + (f"; {result.note}" if result.note else ""))
 checks = pd.DataFrame([c.as_dict() for c in result.checks])
-print(f"{'PASSED' if result.passed else 'FAILED'}: {int(checks.passed.sum())}/{len(checks)} checks")
+n_fit = sum(name in FIT_CASES_BY_NAME for name in checks.case.unique())
+print(f"{'PASSED' if result.passed else 'FAILED'}: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit "
+      f"cases and {checks.case.nunique() - n_fit} basis cases")
 summary = (checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
            .sort_values("ratio").groupby(["quantity", "inprod"], sort=False).tail(1)
            .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"]))
