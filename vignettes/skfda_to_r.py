@@ -287,7 +287,7 @@ print(f"raw grid FPCA vs pca_fd on the B-spline fit: eigenvalue max rel diff "
       f"{rel_diff(fpca_grid.explained_variance_ * (N - 1) / N, pca.values[:n_harm]):.1e}")
 
 rows = []
-for n_points in (11, 21, 41, 81, 161, 321):
+for n_points in (11, 21, 41, 81, 101, 161, 321):
     tg = np.linspace(0.0, 100.0, n_points)
     values = rfda.eval_fd(tg, fit.fd).T  # the B-spline fits on this grid, (N, n_points)
     for rule, label in (("simpson", "Simpson (skfda default)"), ("trapezoid", "trapezoid")):
@@ -313,7 +313,8 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# On the default 101-point grid the quadrature error is far below the differences the noise makes;
+# On the default 101-point grid the quadrature error (the 101 row) is far below the difference the
+# raw grid FPCA shows against `pca_fd` (printed above the table: the noise the basis fit leaves out);
 # it matters for coarse grids, and for comparing with R digit for digit (use the basis path there).
 # With a Fourier basis on an equally spaced grid spanning whole periods, Simpson's (and the
 # trapezoid) rule is exact for the fitted curves (trigonometric polynomials of low degree; measured
