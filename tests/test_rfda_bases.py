@@ -68,7 +68,7 @@ def test_bspline_derivative_beyond_degree_is_zero():
         (lambda: create_bspline_basis((0, 1), 3, norder=4), "nbasis must be an integer >= norder"),
         (lambda: create_bspline_basis((0, 1), 9, norder=4, breaks=[0, 0.5, 1]), "does not match"),
         (lambda: create_bspline_basis((0, 1), norder=4, breaks=[0, 0.5, 0.9]), "start and end"),
-        (lambda: create_bspline_basis((0, 1)), "nbasis or breaks"),
+        (lambda: create_bspline_basis([0, 0.5, 0.2, 1]), "non-decreasing"),
         (lambda: basis_matrix(FourierBasis((0, 1), 3), [0.5], deriv=-1), "non-negative"),
     ],
 )

@@ -104,8 +104,13 @@ def test_bad_arguments():
         inprod(b, b, inprod="numeric")
     with pytest.raises(ValueError, match="different intervals"):
         inprod(b, FourierBasis((0, 2), 3))
-    with pytest.raises(ValueError, match="constant weights"):
-        eval_penalty(b, LinearDifferentialOperator(weights=[FDataBasis(b, [[1.0, 0, 0]]), 1]))
+    # a functional weight (R's Lfd with fd weights) is supported: the constant function
+    # 1 (Fourier constant 1/sqrt(1) * 1) as weight equals the number 1
+    fun = eval_penalty(b, LinearDifferentialOperator(weights=[FDataBasis(b, [[1.0, 0, 0]]), 1]))
+    num = eval_penalty(b, LinearDifferentialOperator(weights=[1.0, 1]))
+    np.testing.assert_allclose(fun, num, atol=1e-12)
+    with pytest.raises(TypeError, match="weight 0 must be a number or a one-curve FDataBasis"):
+        eval_penalty(b, LinearDifferentialOperator(weights=[np.sin, 1]))
     with pytest.raises(TypeError, match="FDataBasis or a scalar Basis"):
         inprod(np.eye(3))
     with pytest.raises(ValueError, match="several variables"):

@@ -13,16 +13,39 @@ and exact quadrature; the default, more accurate than R) and ``"r"`` (R fda
 
 from __future__ import annotations
 
-from ._bases import basis_matrix, create_bspline_basis, create_fourier_basis
-from ._fdops import center_fd, eval_fd, eval_penalty, inprod, mean_fd, std_fd
+from ._aliases import R_NAMES, r_names
+from ._bases import (
+    DropIndBasis,
+    basis_matrix,
+    create_bspline_basis,
+    create_constant_basis,
+    create_fourier_basis,
+    create_monomial_basis,
+)
+from ._bifd import Bifd, cor_fd, eval_bifd, var_fd
+from ._data2fd import data2fd, smooth_basis_par
+from ._fdops import (
+    center_fd,
+    deriv_fd,
+    eval_fd,
+    eval_penalty,
+    inprod,
+    mean_fd,
+    predict_fd,
+    project_basis,
+    std_fd,
+)
 from ._fdpar import FdPar, fdpar
 from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
-from ._lfd import harmonic_acceleration
+from ._lfd import harmonic_acceleration, int2lfd, lfd, vec2lfd
 from ._pca import PcaFd, pca_fd, varmx_pca_fd
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
+    "R_NAMES",
+    "Bifd",
+    "DropIndBasis",
     "FdPar",
     "LambdaChoice",
     "PcaFd",
@@ -30,19 +53,33 @@ __all__ = [
     "basis_matrix",
     "center_fd",
     "coefs_to_r",
+    "cor_fd",
     "create_bspline_basis",
+    "create_constant_basis",
     "create_fourier_basis",
+    "create_monomial_basis",
+    "data2fd",
+    "deriv_fd",
+    "eval_bifd",
     "eval_fd",
     "eval_penalty",
     "fd_from_r",
     "fdpar",
     "harmonic_acceleration",
     "inprod",
+    "int2lfd",
     "lambda2gcv",
+    "lfd",
     "mean_fd",
     "optimise_lambda",
     "pca_fd",
+    "predict_fd",
+    "project_basis",
+    "r_names",
     "smooth_basis",
+    "smooth_basis_par",
     "std_fd",
+    "var_fd",
+    "vec2lfd",
     "varmx_pca_fd",
 ]

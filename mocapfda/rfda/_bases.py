@@ -22,10 +22,14 @@ from scipy.interpolate import BSpline
 from skfda.representation.basis import Basis, BSplineBasis, FourierBasis
 
 __all__ = [
+    "DropIndBasis",
     "basis_matrix",
     "create_bspline_basis",
+    "create_constant_basis",
     "create_fourier_basis",
+    "create_monomial_basis",
     "domain_of",
+    "drop_basis",
 ]
 
 
@@ -39,8 +43,11 @@ def _check_range(rangeval: ArrayLike) -> tuple[float, float]:
 
 
 def create_fourier_basis(
-    rangeval: ArrayLike = (0.0, 1.0), nbasis: int = 3, period: float | None = None
-) -> FourierBasis:
+    rangeval: ArrayLike = (0.0, 1.0),
+    nbasis: int = 3,
+    period: float | None = None,
+    dropind: ArrayLike | None = None,
+) -> Basis:
     """R's ``create.fourier.basis`` as a scikit-fda ``FourierBasis``.
 
     Parameters
@@ -52,10 +59,13 @@ def create_fourier_basis(
         scikit-fda both do.
     period : float, optional
         Period; R's default is the width of ``rangeval``.
+    dropind : sequence of int, optional
+        1-based indices (R's convention) of functions to leave out; the result
+        is then a :class:`DropIndBasis`.
 
     Returns
     -------
-    FourierBasis
+    FourierBasis or DropIndBasis
 
     Examples
     --------
@@ -65,55 +75,97 @@ def create_fourier_basis(
     >>> round(float(basis_matrix(b, [0.0])[0, 0]), 6)  # constant 1/sqrt(period)
     1.0
     """
-    lo, hi = _check_range(rangeval)
+    lo, hi = _as_rangeval(rangeval)
     if isinstance(nbasis, bool) or not isinstance(nbasis, (int, np.integer)) or nbasis < 1:
         raise ValueError(f"nbasis must be a positive integer; got {nbasis!r}")
     if period is None:
         period = hi - lo
     if not np.isfinite(period) or period <= 0:
         raise ValueError(f"period must be a positive number; got {period!r}")
-    return FourierBasis(domain_range=(lo, hi), n_basis=int(nbasis), period=float(period))
+    full = FourierBasis(domain_range=(lo, hi), n_basis=int(nbasis), period=float(period))
+    return full if dropind is None else drop_basis(full, dropind)
+
+
+def _as_rangeval(rangeval: ArrayLike) -> tuple[float, float]:
+    """R's rangeval: a single positive number ``r`` means ``(0, r)``."""
+    rng = np.asarray(rangeval, dtype=float).ravel()
+    if rng.size == 1:
+        if not (np.isfinite(rng[0]) and rng[0] > 0):
+            raise ValueError(f"a single rangeval must be a positive number (meaning (0, r)); got {rangeval!r}")
+        return 0.0, float(rng[0])
+    return _check_range(rng)
 
 
 def create_bspline_basis(
-    rangeval: ArrayLike = (0.0, 1.0),
+    rangeval: ArrayLike | None = None,
     nbasis: int | None = None,
     norder: int = 4,
     breaks: ArrayLike | None = None,
-) -> BSplineBasis:
-    """R's ``create.bspline.basis`` as a scikit-fda ``BSplineBasis``.
+    dropind: ArrayLike | None = None,
+) -> Basis:
+    """R's ``create.bspline.basis`` as a scikit-fda ``BSplineBasis``, with R's defaults.
 
     Parameters
     ----------
-    rangeval : (float, float)
-        Interval of the functions.
+    rangeval : array_like, optional
+        Interval ``(lower, upper)``. As in R: ``None`` means the range of
+        ``breaks``, or ``(0, 1)``; one positive number ``r`` means ``(0, r)``;
+        more than two numbers are the **breaks** (non-decreasing), and the
+        interval is their range.
     nbasis : int, optional
-        Number of basis functions; with ``breaks`` given it must equal
-        ``len(breaks) + norder - 2`` (R's rule), otherwise equally spaced
-        breaks are used.
+        Number of basis functions. Default (R's): ``len(breaks) + norder - 2``,
+        or ``norder`` (no interior knots) when there are no breaks either.
+        With ``breaks`` given it must equal ``len(breaks) + norder - 2``;
+        without, equally spaced breaks are used.
     norder : int
         Order (degree + 1); 4 gives cubic splines.
     breaks : array_like, optional
         Break points including both ends of ``rangeval``.
+    dropind : sequence of int, optional
+        1-based indices (R's convention) of basis functions to leave out, e.g.
+        ``[1]`` to force curves to 0 at the left end. The result is a
+        :class:`DropIndBasis` over the full B-spline basis.
 
     Returns
     -------
-    BSplineBasis
+    BSplineBasis or DropIndBasis
 
     Examples
     --------
     >>> b = create_bspline_basis((0, 1), nbasis=7, norder=4)
     >>> [float(k) for k in b.knots]
     [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> create_bspline_basis([0, 0.2, 0.5, 1.0], norder=6).n_basis  # rangeval taken as breaks
+    8
+    >>> create_bspline_basis(norder=3).n_basis  # R's default: nbasis = norder on (0, 1)
+    3
+    >>> create_bspline_basis((0, 1), 6, dropind=[1, 6]).n_basis
+    4
     """
-    lo, hi = _check_range(rangeval)
     if isinstance(norder, bool) or not isinstance(norder, (int, np.integer)) or norder < 1:
         raise ValueError(f"norder must be a positive integer; got {norder!r}")
+    if rangeval is not None and np.asarray(rangeval).size > 2:
+        if breaks is not None:
+            raise ValueError(
+                "breaks cannot be given together with a rangeval of more than two numbers "
+                "(R takes such a rangeval as the breaks); pass one of them"
+            )
+        breaks = np.asarray(rangeval, dtype=float).ravel()
+        if np.any(np.diff(breaks) < 0):
+            raise ValueError("a rangeval of more than two numbers is taken as breaks and must be non-decreasing; sort it")
+        rangeval = (breaks[0], breaks[-1])
+    if rangeval is None:
+        if breaks is None:
+            rangeval = (0.0, 1.0)
+        else:
+            brk0 = np.asarray(breaks, dtype=float).ravel()
+            rangeval = (float(brk0.min()), float(brk0.max())) if brk0.size else (0.0, 1.0)
+    lo, hi = _as_rangeval(rangeval)
     if breaks is not None:
         brk = np.asarray(breaks, dtype=float).ravel()
-        if brk.size < 2 or np.any(np.diff(brk) < 0) or brk[0] != lo or brk[-1] != hi:
+        if brk.size < 2 or not np.all(np.isfinite(brk)) or np.any(np.diff(brk) < 0) or brk[0] != lo or brk[-1] != hi:
             raise ValueError(
-                "breaks must be non-decreasing and start and end at rangeval; "
+                "breaks must be finite, non-decreasing and start and end at rangeval; "
                 f"got {breaks!r} for rangeval ({lo}, {hi})"
             )
         expected = brk.size + norder - 2
@@ -122,12 +174,145 @@ def create_bspline_basis(
                 f"nbasis = {nbasis} does not match len(breaks) + norder - 2 = {expected}; "
                 "drop nbasis or change breaks"
             )
-        return BSplineBasis(domain_range=(lo, hi), n_basis=expected, order=int(norder), knots=brk)
+        full = BSplineBasis(domain_range=(lo, hi), n_basis=expected, order=int(norder), knots=brk)
+    else:
+        if nbasis is None:
+            nbasis = norder  # R's default: no interior knots
+        if isinstance(nbasis, bool) or not isinstance(nbasis, (int, np.integer)) or nbasis < norder:
+            raise ValueError(f"nbasis must be an integer >= norder = {norder}; got {nbasis!r}")
+        full = BSplineBasis(domain_range=(lo, hi), n_basis=int(nbasis), order=int(norder))
+    return full if dropind is None else drop_basis(full, dropind)
+
+
+def create_constant_basis(rangeval: ArrayLike = (0.0, 1.0)) -> Basis:
+    """R's ``create.constant.basis``: the one function 1 on ``rangeval``.
+
+    Examples
+    --------
+    >>> b = create_constant_basis((0, 2))
+    >>> b.n_basis, basis_matrix(b, [0.5, 1.5]).ravel().tolist()
+    (1, [1.0, 1.0])
+    """
+    from skfda.representation.basis import ConstantBasis
+
+    return ConstantBasis(domain_range=_as_rangeval(rangeval))
+
+
+def create_monomial_basis(
+    rangeval: ArrayLike = (0.0, 1.0),
+    nbasis: int | None = None,
+    exponents: ArrayLike | None = None,
+    dropind: ArrayLike | None = None,
+) -> Basis:
+    """R's ``create.monomial.basis``: ``1, t, ..., t^(nbasis-1)`` (not shifted, as R).
+
+    Parameters
+    ----------
+    rangeval : array_like
+        Interval (one positive number ``r`` means ``(0, r)``).
+    nbasis : int, optional
+        Default 2 (R's), or ``len(exponents)``.
+    exponents : sequence of int, optional
+        Only ``0, 1, ..., nbasis - 1`` (scikit-fda's ``MonomialBasis``);
+        other exponent sets raise a ValueError.
+    dropind : sequence of int, optional
+        1-based indices of functions to leave out (see :class:`DropIndBasis`).
+
+    Examples
+    --------
+    >>> b = create_monomial_basis((0, 2), 3)
+    >>> basis_matrix(b, [2.0]).tolist()
+    [[1.0, 2.0, 4.0]]
+    """
+    from skfda.representation.basis import MonomialBasis
+
+    rng = _as_rangeval(rangeval)
+    if exponents is not None:
+        exps = np.asarray(exponents, dtype=float).ravel()
+        if nbasis is not None and nbasis != exps.size:
+            raise ValueError(f"len(exponents) = {exps.size} must equal nbasis = {nbasis}")
+        if not np.array_equal(exps, np.arange(exps.size)):
+            raise ValueError(
+                f"exponents {exps.tolist()} are not 0, 1, ..., nbasis - 1: scikit-fda's MonomialBasis "
+                "(used here) has only those; use nbasis alone, or dropind to leave powers out"
+            )
+        nbasis = exps.size
     if nbasis is None:
-        raise ValueError("give nbasis or breaks")
-    if isinstance(nbasis, bool) or not isinstance(nbasis, (int, np.integer)) or nbasis < norder:
-        raise ValueError(f"nbasis must be an integer >= norder = {norder}; got {nbasis!r}")
-    return BSplineBasis(domain_range=(lo, hi), n_basis=int(nbasis), order=int(norder))
+        nbasis = 2
+    if isinstance(nbasis, bool) or not isinstance(nbasis, (int, np.integer)) or nbasis < 1:
+        raise ValueError(f"nbasis must be a positive integer; got {nbasis!r}")
+    full = MonomialBasis(domain_range=rng, n_basis=int(nbasis))
+    return full if dropind is None else drop_basis(full, dropind)
+
+
+class DropIndBasis(Basis):
+    """A basis with some functions left out: R's ``dropind``.
+
+    scikit-fda bases have no ``dropind``, so this thin wrapper keeps the full
+    basis (``full``) and the 0-based indices kept (``keep``). Its functions are
+    ``full``'s functions ``keep``; every rfda function (evaluation, Gram and
+    penalty matrices in both ``inprod`` modes, smoothing, PCA) works on it by
+    computing on ``full`` and selecting, which is what R does.
+
+    Build it with ``create_bspline_basis(..., dropind=)``,
+    ``create_fourier_basis(..., dropind=)`` or :func:`drop_basis`.
+    """
+
+    def __init__(self, full: Basis, keep: ArrayLike):
+        keep_arr = np.asarray(keep, dtype=int).ravel()
+        if isinstance(full, DropIndBasis):
+            raise TypeError("full must be a basis without dropind")
+        self.full = full
+        self.keep = tuple(int(k) for k in keep_arr)
+        super().__init__(domain_range=full.domain_range, n_basis=len(self.keep))
+
+    @property
+    def dropind(self) -> tuple[int, ...]:
+        """R's 1-based ``dropind``."""
+        return tuple(i + 1 for i in range(self.full.n_basis) if i not in self.keep)
+
+    def _evaluate(self, eval_points):  # type: ignore[no-untyped-def]
+        values = self.full(eval_points)  # (nbasis_full, n_points, 1)
+        return values[list(self.keep)]
+
+    def _derivative_basis_and_coefs(self, coefs, order):  # type: ignore[no-untyped-def]
+        full_coefs = np.zeros((coefs.shape[0], self.full.n_basis))
+        full_coefs[:, list(self.keep)] = coefs
+        return self.full._derivative_basis_and_coefs(full_coefs, order)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, DropIndBasis) and other.full == self.full and other.keep == self.keep
+
+    def __hash__(self) -> int:
+        return hash((self.full, self.keep))
+
+    def __repr__(self) -> str:
+        return f"DropIndBasis({self.full!r}, dropind={list(self.dropind)})"
+
+
+def drop_basis(full: Basis, dropind: ArrayLike) -> DropIndBasis:
+    """``full`` without the functions at the 1-based indices ``dropind`` (R's convention)."""
+    idx = np.asarray(dropind).ravel()
+    if idx.size == 0:
+        raise ValueError("dropind is empty; pass None to keep every function")
+    if not np.issubdtype(idx.dtype, np.number) or np.any(idx % 1 != 0):
+        raise ValueError(f"dropind must be integers (1-based, as in R); got {dropind!r}")
+    idx = idx.astype(int)
+    if np.any(idx < 1) or np.any(idx > full.n_basis):
+        raise ValueError(f"dropind must lie in 1..{full.n_basis} (1-based, as in R); got {idx.tolist()}")
+    if np.unique(idx).size != idx.size:
+        raise ValueError(f"dropind lists a function more than once: {idx.tolist()}")
+    if idx.size >= full.n_basis:
+        raise ValueError("dropind would remove every basis function")
+    keep = np.setdiff1d(np.arange(full.n_basis), idx - 1)
+    return DropIndBasis(full, keep)
+
+
+def undrop(basis: Basis) -> tuple[Basis, NDArray[np.int_] | None]:
+    """(full basis, kept 0-based indices or None)."""
+    if isinstance(basis, DropIndBasis):
+        return basis.full, np.asarray(basis.keep, dtype=int)
+    return basis, None
 
 
 def domain_of(basis: Basis) -> tuple[float, float]:
@@ -201,6 +386,8 @@ def basis_matrix(basis: Basis, x: ArrayLike, deriv: int = 0) -> NDArray[np.float
     if isinstance(deriv, bool) or not isinstance(deriv, (int, np.integer)) or deriv < 0:
         raise ValueError(f"deriv must be a non-negative integer; got {deriv!r}")
     xs = np.asarray(x, dtype=float).ravel()
+    if isinstance(basis, DropIndBasis):
+        return basis_matrix(basis.full, xs, deriv)[:, list(basis.keep)]
     if isinstance(basis, FourierBasis):
         return _fourier_matrix(basis, xs, int(deriv))
     if isinstance(basis, BSplineBasis):
@@ -222,6 +409,7 @@ def _same_basis(a: Basis, b: Basis) -> bool:
 def breakpoints(basis: Basis) -> NDArray[np.float64]:
     """Points where the basis functions lose smoothness (B-spline breaks), with the ends."""
     lo, hi = domain_of(basis)
+    basis = undrop(basis)[0]
     if isinstance(basis, BSplineBasis):
         return np.unique(np.asarray(basis.knots, dtype=float))
     return np.array([lo, hi])
@@ -229,6 +417,7 @@ def breakpoints(basis: Basis) -> NDArray[np.float64]:
 
 def polynomial_degree(basis: Basis) -> int | None:
     """Degree of the polynomial pieces, or None if the basis is not piecewise polynomial."""
+    basis = undrop(basis)[0]
     if isinstance(basis, BSplineBasis):
         return basis.order - 1
     from skfda.representation.basis import ConstantBasis, MonomialBasis
@@ -242,6 +431,7 @@ def polynomial_degree(basis: Basis) -> int | None:
 
 def max_frequency(basis: Basis) -> float:
     """Largest angular frequency of a Fourier basis (0 for others)."""
+    basis = undrop(basis)[0]
     if isinstance(basis, FourierBasis):
         return 2.0 * np.pi / float(basis.period) * ((basis.n_basis - 1) // 2)
     return 0.0

@@ -10,6 +10,10 @@
 * Anything involving a Fourier basis otherwise: Gauss-Legendre on every knot
   interval with enough nodes for the oscillation (converges to rounding
   error well before the node count used here).
+* Operators with functional weights (R's ``Lfd(m, list of fd)``): the same
+  Gauss-Legendre rule, with the weights' break points added to the intervals
+  and their polynomial degree / frequency added to the node count, so
+  polynomial and B-spline weights are still integrated exactly.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from ._bases import (
     max_frequency,
     polynomial_degree,
 )
-from ._lfd import lfd_weights
+from ._lfd import lfd_order, lfd_terms, lfd_weight_bases, lfd_weights, weight_values
 
 __all__ = ["apply_lfd_matrix", "exact_gram"]
 
@@ -37,12 +41,11 @@ _EXTRA_NODES = 20
 
 
 def apply_lfd_matrix(basis: Basis, x: NDArray[np.float64], lfd: LinearDifferentialOperator) -> NDArray[np.float64]:
-    """``(L phi_j)(x_i)`` as an (n, nbasis) matrix, for constant-weight ``L``."""
-    weights = lfd_weights(lfd)
+    """``(L phi_j)(x_i)`` as an (n, nbasis) matrix; weights may be numbers or functions."""
     out = np.zeros((x.size, basis.n_basis))
-    for order, weight in enumerate(weights):
-        if weight != 0.0:
-            out += weight * basis_matrix(basis, x, order)
+    for order, weight in lfd_terms(lfd):
+        w = weight_values(weight, x)
+        out += (w if isinstance(w, float) else w[:, None]) * basis_matrix(basis, x, order)
     return out
 
 
@@ -77,19 +80,30 @@ def _orthonormal_fourier(basis: Basis) -> bool:
     return bool(np.isclose(float(basis.period), hi - lo, rtol=1e-14, atol=0.0))
 
 
-def _quadrature_nodes(b1: Basis, b2: Basis, d1: int, d2: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _quadrature_nodes(
+    b1: Basis, b2: Basis, d1: int, d2: int, weight_bases: tuple[Basis, ...] = ()
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     lo, hi = domain_of(b1)
-    brk = np.unique(np.concatenate([breakpoints(b1), breakpoints(b2)]))
+    brk = np.unique(np.concatenate([breakpoints(b) for b in (b1, b2, *weight_bases)]))
     brk = brk[(brk >= lo) & (brk <= hi)]
     brk = np.unique(np.concatenate([[lo], brk, [hi]]))
     p1, p2 = polynomial_degree(b1), polynomial_degree(b2)
-    if p1 is not None and p2 is not None:
-        degree = max(p1 - d1, 0) + max(p2 - d2, 0)
+    pw = [polynomial_degree(b) for b in weight_bases]
+    if p1 is not None and p2 is not None and all(p is not None for p in pw):
+        # a functional weight multiplies a lower derivative: bound the degree
+        # of each side by the undifferentiated basis plus the weights' degree
+        wdeg = sum(p for p in pw if p is not None)
+        if weight_bases:
+            degree = p1 + p2 + wdeg
+        else:
+            degree = max(p1 - d1, 0) + max(p2 - d2, 0)
         nodes = degree // 2 + 1
     else:
         width = float(np.max(np.diff(brk)))
         freq = max(max_frequency(b1), max_frequency(b2))
-        poly = (p1 or 0) + (p2 or 0)
+        if weight_bases:  # products of oscillations: frequencies add up
+            freq = max_frequency(b1) + max_frequency(b2) + sum(max_frequency(b) for b in weight_bases)
+        poly = (p1 or 0) + (p2 or 0) + sum(p or 0 for p in pw)
         nodes = int(np.ceil(freq * width)) + poly // 2 + _EXTRA_NODES
     t, w = np.polynomial.legendre.leggauss(nodes)
     left, right = brk[:-1], brk[1:]
@@ -108,14 +122,13 @@ def exact_gram(
             f"the two bases are defined on different intervals {domain_of(b1)} and "
             f"{domain_of(b2)}; inner products need a common interval"
         )
-    if _orthonormal_fourier(b1) and _orthonormal_fourier(b2) and b1.period == b2.period:
+    wbases = tuple(lfd_weight_bases(lfd1) + lfd_weight_bases(lfd2))
+    if not wbases and _orthonormal_fourier(b1) and _orthonormal_fourier(b2) and b1.period == b2.period:
         a1 = _fourier_lfd_coefs(b1, lfd1)
         a2 = _fourier_lfd_coefs(b2, lfd2)
         k = min(b1.n_basis, b2.n_basis)
         return a1[:k].T @ a2[:k]
-    d1 = len(lfd_weights(lfd1)) - 1
-    d2 = len(lfd_weights(lfd2)) - 1
-    x, wt = _quadrature_nodes(b1, b2, d1, d2)
+    x, wt = _quadrature_nodes(b1, b2, lfd_order(lfd1), lfd_order(lfd2), wbases)
     v1 = apply_lfd_matrix(b1, x, lfd1)
     v2 = apply_lfd_matrix(b2, x, lfd2)
     return v1.T @ (wt[:, None] * v2)

@@ -1,5 +1,5 @@
-"""Evaluation, inner products and summaries of fd objects: R's eval.fd, inprod,
-eval.penalty, mean.fd, center.fd and std.fd."""
+"""Evaluation, inner products and summaries of fd objects: R's eval.fd, predict.fd,
+deriv.fd, inprod, eval.penalty, mean.fd, center.fd and std.fd."""
 
 from __future__ import annotations
 
@@ -8,13 +8,24 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
-from ._bases import basis_matrix, domain_of
+from ._aliases import r_names
+from ._bases import basis_matrix, domain_of, undrop
 from ._exact import apply_lfd_matrix
 from ._integrals import check_mode, cross, penalty
 from ._layout import coef_cube, coef_mean, fd_from_r, split_basis
 from ._lfd import as_lfd
 
-__all__ = ["center_fd", "eval_fd", "eval_penalty", "inprod", "mean_fd", "std_fd"]
+__all__ = [
+    "center_fd",
+    "deriv_fd",
+    "eval_fd",
+    "eval_penalty",
+    "inprod",
+    "mean_fd",
+    "predict_fd",
+    "project_basis",
+    "std_fd",
+]
 
 
 def _like(fd: FDataBasis, cube: NDArray[np.float64]) -> FDataBasis:
@@ -22,6 +33,7 @@ def _like(fd: FDataBasis, cube: NDArray[np.float64]) -> FDataBasis:
     return FDataBasis(fd.basis, cube.reshape(cube.shape[0], -1))
 
 
+@r_names
 def eval_fd(
     evalarg: ArrayLike, fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 0
 ) -> NDArray[np.float64]:
@@ -29,12 +41,15 @@ def eval_fd(
 
     Parameters
     ----------
-    evalarg : array_like, shape (n_points,)
-        Points inside the basis interval.
+    evalarg : array_like, shape (n_points,) or (n_points, n_curves)
+        Points inside the basis interval. A matrix gives each curve its own
+        points, **curve i at column i** (R's matrix ``evalarg``); NaN entries
+        (padding for curves with fewer points) give NaN values.
     fdobj : FDataBasis
         Curves (a ``VectorValuedBasis`` for several variables).
     lfd : int or LinearDifferentialOperator
-        Derivative order or operator applied before evaluating.
+        Derivative order or operator applied before evaluating; its weights
+        may be functions (see :func:`lfd`). R's name ``Lfdobj`` is accepted.
 
     Returns
     -------
@@ -48,17 +63,143 @@ def eval_fd(
     >>> eval_fd([0.0, 0.5], fd)
     array([[1.],
            [1.]])
+    >>> fd2 = FDataBasis(FourierBasis((0, 1), 3), [[1.0, 0, 0], [2.0, 0, 0]])
+    >>> eval_fd([[0.1, 0.2], [0.3, np.nan]], fd2)  # curve i at column i
+    array([[ 1.,  2.],
+           [ 1., nan]])
     """
     basis, nvar = split_basis(fdobj)
-    x = np.asarray(evalarg, dtype=float).ravel()
+    x = np.asarray(evalarg, dtype=float)
+    if x.ndim == 2 and x.shape[1] == 1:
+        x = x[:, 0]  # R: a one-column matrix is a vector
+    if x.ndim > 2:
+        raise ValueError(f"evalarg must be a vector or a (n_points, n_curves) matrix; got shape {x.shape}")
     lo, hi = domain_of(basis)
-    if not np.all(np.isfinite(x)) or (x.size and (x.min() < lo or x.max() > hi)):
+    finite = x[np.isfinite(x)]
+    if x.ndim == 1 and finite.size != x.size:
+        raise ValueError("evalarg contains NaN or infinite values (only a matrix evalarg may hold NaN padding)")
+    if np.any(np.isinf(x)) or (finite.size and (finite.min() < lo or finite.max() > hi)):
         raise ValueError(f"evalarg must be finite points inside the basis interval [{lo}, {hi}]")
-    values = apply_lfd_matrix(basis, x, as_lfd(lfd))
+    op = as_lfd(lfd, "lfd")
     cube = coef_cube(fdobj)
-    if nvar == 1 and not isinstance(fdobj.basis, VectorValuedBasis):
-        return values @ cube[:, 0, :].T
-    return np.einsum("pk,nvk->pnv", values, cube)
+    vector_valued = not (nvar == 1 and not isinstance(fdobj.basis, VectorValuedBasis))
+    if x.ndim == 1:
+        values = apply_lfd_matrix(basis, x, op)
+        if not vector_valued:
+            return values @ cube[:, 0, :].T
+        return np.einsum("pk,nvk->pnv", values, cube)
+    n_points, n_cols = x.shape
+    if n_cols != cube.shape[0]:
+        raise ValueError(
+            f"a matrix evalarg needs one column per curve: it has {n_cols} columns but fdobj "
+            f"has {cube.shape[0]} curves"
+        )
+    ok = np.isfinite(x)
+    if np.any(ok.sum(axis=0) == 0):
+        raise ValueError(f"all values are NaN for curve(s) {np.flatnonzero(ok.sum(axis=0) == 0).tolist()}")
+    mats = np.zeros((x.size, basis.n_basis))
+    mats[ok.ravel()] = apply_lfd_matrix(basis, x[ok], op)
+    out = np.einsum("pnk,nvk->pnv", mats.reshape(n_points, n_cols, -1), cube)
+    out[~ok] = np.nan
+    return out if vector_valued else out[:, :, 0]
+
+
+@r_names
+def predict_fd(
+    fdobj: FDataBasis, newdata: ArrayLike | None = None, lfd: int | LinearDifferentialOperator = 0
+) -> NDArray[np.float64]:
+    """R's ``predict.fd``: :func:`eval_fd` with R's default points.
+
+    Without ``newdata`` the curves are evaluated at the B-spline break points
+    (R's ``unique(knots(basis, interior = FALSE))``), or at the two ends of the
+    interval for other bases.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import BSplineBasis
+    >>> fd = FDataBasis(BSplineBasis((0, 1), 5), [[1.0, 1.0, 1.0, 1.0, 1.0]])
+    >>> predict_fd(fd).ravel().tolist()  # breaks 0, 0.5, 1 of a cubic 5-function basis
+    [1.0, 1.0, 1.0]
+    """
+    if newdata is None:
+        basis, _ = split_basis(fdobj)
+        full = undrop(basis)[0]
+        from skfda.representation.basis import BSplineBasis
+
+        if isinstance(full, BSplineBasis):
+            newdata = np.unique(np.asarray(full.knots, dtype=float))
+        else:
+            newdata = np.array(domain_of(basis))
+    return eval_fd(newdata, fdobj, lfd)
+
+
+def project_basis(y: ArrayLike, argvals: ArrayLike, basis: Basis) -> NDArray[np.float64]:
+    """R's ``project.basis`` (unpenalised): least-squares coefficients of ``y`` on ``basis``.
+
+    ``y`` is points x curves (x variables), as R; the result is R's
+    coefficient layout (nbasis, ncurves[, nvar]). Solved as R's ``symsolve``:
+    a Cholesky factor of ``Phi'Phi``.
+    """
+    x = np.asarray(argvals, dtype=float).ravel()
+    phi = basis_matrix(basis, x)
+    bmat = phi.T @ phi
+    bmat = (bmat + bmat.T) / 2.0
+    yarr = np.asarray(y, dtype=float)
+    if yarr.shape[0] != x.size:
+        raise ValueError(f"y has {yarr.shape[0]} points but argvals has {x.size}")
+    import scipy.linalg
+
+    try:
+        factor = scipy.linalg.cho_factor(bmat, lower=False)
+    except np.linalg.LinAlgError:
+        raise ValueError(
+            "Phi'Phi is not positive definite: the points cannot identify the basis; use more points"
+        ) from None
+    flat = yarr.reshape(x.size, -1)
+    coefs = scipy.linalg.cho_solve(factor, phi.T @ flat)
+    return coefs.reshape((basis.n_basis,) + yarr.shape[1:])
+
+
+@r_names
+def deriv_fd(fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 1) -> FDataBasis:
+    """R's ``deriv.fd``: ``L x`` projected back on the **same** basis.
+
+    As R: ``L x`` is evaluated at ``10 K + 1`` equally spaced points of the
+    interval (K basis functions) and projected on the basis by least squares.
+    So the result is an approximation of ``L x`` in ``x``'s basis (exact when
+    ``L x`` lies in the basis, e.g. a Fourier basis and a constant-weight
+    operator). scikit-fda's ``fd.derivative()`` instead returns the exact
+    derivative in a *lower-order* B-spline basis; on B-splines the two differ
+    (by about 3e-4 relative on growth-like data).
+
+    Parameters
+    ----------
+    fdobj : FDataBasis
+        Curves (several variables over a ``VectorValuedBasis`` too).
+    lfd : int or LinearDifferentialOperator
+        Derivative order or operator (weights may be functions); R's name
+        ``Lfdobj`` is accepted. Default: the first derivative.
+
+    Returns
+    -------
+    FDataBasis
+        On ``fdobj``'s basis.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import FourierBasis
+    >>> fd = FDataBasis(FourierBasis((0, 2 * np.pi), 3), [[0.0, 1.0, 0.0]])  # sin(t)/sqrt(pi)
+    >>> np.round(deriv_fd(fd).coefficients, 12) + 0.0  # its derivative cos(t)/sqrt(pi)
+    array([[0., 0., 1.]])
+    """
+    basis, nvar = split_basis(fdobj)
+    lo, hi = domain_of(basis)
+    x = np.linspace(lo, hi, 10 * basis.n_basis + 1)
+    values = eval_fd(x, fdobj, lfd)
+    coefs = project_basis(values, x, basis)
+    if values.ndim == 2:
+        return FDataBasis(fdobj.basis, coefs.T)
+    return fd_from_r(basis, coefs)
 
 
 def _as_fd_or_basis(obj: object, name: str) -> tuple[Basis, NDArray[np.float64] | None]:
@@ -75,6 +216,7 @@ def _as_fd_or_basis(obj: object, name: str) -> tuple[Basis, NDArray[np.float64] 
     raise TypeError(f"{name} must be an FDataBasis or a scalar Basis; got {type(obj).__name__}")
 
 
+@r_names
 def inprod(
     fdobj1: FDataBasis | Basis,
     fdobj2: FDataBasis | Basis | None = None,
@@ -127,6 +269,7 @@ def inprod(
     )
 
 
+@r_names
 def eval_penalty(
     basis: Basis | FDataBasis, lfd: int | LinearDifferentialOperator = 0, inprod: str = "exact"
 ) -> NDArray[np.float64]:

@@ -14,6 +14,7 @@ from skfda.representation.basis import (
     VectorValuedBasis,
 )
 
+from ._aliases import r_names
 from ._bases import domain_of
 from ._lfd import as_lfd, harmonic_acceleration
 
@@ -48,6 +49,7 @@ def _default_lfd(basis: Basis) -> LinearDifferentialOperator:
     return LinearDifferentialOperator(max(0, order - 2))
 
 
+@r_names(fdobj="basis")
 def fdpar(
     basis: Basis | FDataBasis,
     lfd: int | LinearDifferentialOperator | None = None,
@@ -60,7 +62,9 @@ def fdpar(
     basis : skfda Basis or FDataBasis
         The basis (an ``FDataBasis`` contributes its basis).
     lfd : int or LinearDifferentialOperator, optional
-        Derivative order or operator. ``None`` is R's default: harmonic
+        Derivative order or operator (weights may be functions, see
+        :func:`lfd`). R's names ``fdobj``, ``Lfdobj`` and ``lambda`` are
+        accepted by keyword. ``None`` is R's default: harmonic
         acceleration ``omega^2 D + D^3`` with ``omega = 2 pi / width`` of the
         interval for a Fourier basis (R uses the interval width, which is the
         period unless one was set explicitly), ``D^(order-2)`` for a B-spline

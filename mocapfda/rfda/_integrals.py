@@ -4,6 +4,12 @@
 own numerical scheme through :mod:`._rmode` (R's ``inprod`` for cross
 products of two bases, R's ``eval.penalty`` for penalty and Gram matrices),
 so that callers only choose *which R quantity* they need.
+
+Bases with ``dropind`` (:class:`._bases.DropIndBasis`) are handled here once:
+every matrix is computed on the full basis and the kept functions selected
+(R's ``eval.penalty`` does the same; R's ``inprod`` evaluates the kept
+functions, which in mode "r" is the full basis times a 0/1 coefficient
+matrix, giving R's numbers bit for bit).
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from numpy.typing import NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis
 
+from ._bases import undrop
 from ._exact import exact_gram
 from ._lfd import as_lfd
 
@@ -52,10 +59,24 @@ def gram(
     mode: str = "exact",
 ) -> NDArray[np.float64]:
     """R's ``inprod(basis1, basis2, Lfd1, Lfd2)``: (K1, K2) matrix of inner products."""
+    if isinstance(undrop(b1)[1], np.ndarray) or isinstance(undrop(b2)[1], np.ndarray):
+        return cross(b1, b2, lfd1, lfd2, mode)
     op1, op2 = as_lfd(lfd1, "lfd1"), as_lfd(lfd2, "lfd2")
     if check_mode(mode) == "r":
         return np.asarray(_rmode().r_inprod(b1, b2, op1, op2), dtype=float)
     return exact_gram(b1, b2, op1, op2)
+
+
+def _selection(basis: Basis | None, coef: NDArray[np.float64] | None) -> tuple[Basis | None, NDArray[np.float64] | None]:
+    """A dropind basis as (full basis, full-basis R-layout coefficients); others unchanged."""
+    if basis is None:
+        return None, coef
+    full, keep = undrop(basis)
+    if keep is None:
+        return basis, coef
+    sel = np.zeros((full.n_basis, keep.size))
+    sel[keep, np.arange(keep.size)] = 1.0
+    return full, sel if coef is None else sel @ coef
 
 
 def _unit_function_basis(basis: Basis) -> Basis:
@@ -93,6 +114,8 @@ def cross(
     ``_rmode`` rather than multiplying a basis Gram matrix.
     """
     op1, op2 = as_lfd(lfd1, "lfd1"), as_lfd(lfd2, "lfd2")
+    b1, coef1 = _selection(b1, coef1)
+    b2, coef2 = _selection(b2, coef2)
     if check_mode(mode) == "r":
         kwargs = {}
         if coef1 is not None:
@@ -113,9 +136,12 @@ def penalty(
 ) -> NDArray[np.float64]:
     """R's ``eval.penalty(basis, Lfd)``: symmetric (K, K) penalty (Gram for ``lfd=0``)."""
     op = as_lfd(lfd)
+    full, keep = undrop(basis)
     if check_mode(mode) == "r":
-        mat = np.asarray(_rmode().r_eval_penalty(basis, op), dtype=float)
+        mat = np.asarray(_rmode().r_eval_penalty(full, op), dtype=float)
     else:
-        mat = exact_gram(basis, basis, op, op)
+        mat = exact_gram(full, full, op, op)
+    if keep is not None:  # R's eval.penalty: full penalty, then drop rows and columns
+        mat = mat[np.ix_(keep, keep)]
     # R symmetrises too; it keeps Cholesky factorisations well defined.
     return (mat + mat.T) / 2.0

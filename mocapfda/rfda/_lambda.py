@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 from skfda.representation.basis import Basis, FDataBasis
 
+from ._aliases import r_names
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._smooth import _check_argvals, _check_weights, _check_y, _gcv, _SmoothSystem
@@ -72,6 +73,7 @@ class _GcvCurve:
         return float(gcv.sum()), df
 
 
+@r_names
 def lambda2gcv(
     log10lambda: float | ArrayLike,
     argvals: ArrayLike,
@@ -114,6 +116,7 @@ def lambda2gcv(
     return np.stack(values).reshape(grid.shape + values[0].shape)
 
 
+@r_names
 def optimise_lambda(
     argvals: ArrayLike,
     y: ArrayLike,

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from skfda.representation.basis import FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded
+from ._aliases import r_names
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross, gram, penalty
 from ._layout import coef_cube, coef_mean, split_basis
@@ -48,6 +49,7 @@ class PcaFd:
     rotmat: NDArray[np.float64] | None = None
 
 
+@r_names  # R's spellings (harmfdPar=) by keyword
 def pca_fd(
     fdobj: FDataBasis,
     nharm: int = 2,

@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
 from .._parallel import blas_single_threaded, for_each_block, threaded
+from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, penalty
@@ -288,6 +289,7 @@ def _assemble(basis: Basis, coefs_t: NDArray[np.float64], shape: tuple[int, ...]
     return fd_from_r(basis, coefs_t.T.reshape((k,) + shape[1:], order=order))
 
 
+@r_names  # R's spellings (fdParobj=) by keyword
 def smooth_basis(
     argvals: ArrayLike,
     y: ArrayLike,
