@@ -32,6 +32,7 @@ ValueError: --seed makes fresh inputs, which needs R: use --mode live, or drop -
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import sys
 import warnings
@@ -50,6 +51,7 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
+from crosscheck.cases_fdops import FDOPS_CASES, FdopsCase, fdops_checks, fdops_inputs, load_fdops_fixtures
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -242,7 +244,7 @@ def run_parity(
     """
     if mode not in ("auto", "live", "fixtures"):
         raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
-    all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES}
+    all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES + FDOPS_CASES}
     wanted = list(all_cases) if cases is None else list(cases)
     unknown = [name for name in wanted if name not in all_cases]
     if unknown:
@@ -277,7 +279,15 @@ def run_parity(
         for name in wanted:
             case = all_cases[name]
             descriptions[name] = case.describe()
-            if isinstance(case, FitCase):
+            if isinstance(case, FdopsCase):  # issue-12 functions (crosscheck/cases_fdops.py)
+                from crosscheck.cases_fdops import r_fdops_case
+
+                fcase = case if seed is None else dataclasses.replace(case, seed=seed)
+                inputs_f = fdops_inputs(fcase)
+                r_out, r_warned = _with_r_warnings(r_fdops_case, fcase, inputs_f)
+                descriptions[name] = fcase.describe() + r_warned
+                checks += fdops_checks(fcase, inputs_f, r_out)
+            elif isinstance(case, FitCase):
                 try:
                     inputs = make_inputs(case, seed)
                 except ValueError as exc:
@@ -299,10 +309,19 @@ def run_parity(
         recorded = load_fixtures(fixtures)
         versions = dict(recorded.versions)
         note += f"; R outputs recorded {recorded.recorded}; the versions below are the recording's"
+        fdops_recorded = {}
+        if any(isinstance(all_cases[n], FdopsCase) for n in wanted):
+            try:
+                fdops_recorded = load_fdops_fixtures(Path(fixtures) / "fdops")[2]
+            except FileNotFoundError:  # reported below as "no recorded fixture"
+                pass
         for name in wanted:
             case = all_cases[name]
             descriptions[name] = case.describe()
-            if name not in recorded.cases:
+            if isinstance(case, FdopsCase) and name in fdops_recorded:
+                checks += fdops_checks(case, *fdops_recorded[name])
+                continue
+            if name not in recorded.cases and name not in fdops_recorded:
                 checks.append(
                     Check(
                         name,

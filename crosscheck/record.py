@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from crosscheck.cases import BASIS_CASES, FIT_CASES, make_inputs
+from crosscheck.cases_fdops import FDOPS_CASES, record_fdops
 from crosscheck.rbridge import RUnavailable, get_session
 from crosscheck.rside import r_basis_case, r_fit_case
 from crosscheck.store import DEFAULT_DIR, save_fixtures
@@ -27,8 +28,11 @@ from crosscheck.store import DEFAULT_DIR, save_fixtures
 __all__ = ["add_arguments", "record_fixtures", "run"]
 
 
-def record_fixtures(out: str | Path = DEFAULT_DIR) -> Path:
+def record_fixtures(out: str | Path = DEFAULT_DIR, only: str = "all") -> Path:
     """Run R on every fixed case and save the fixtures; returns the index path.
+
+    ``only="fdops"`` records just the cases of :mod:`crosscheck.cases_fdops`
+    (into ``out/fdops``), leaving the other fixtures as they are.
 
     Raises
     ------
@@ -36,6 +40,9 @@ def record_fixtures(out: str | Path = DEFAULT_DIR) -> Path:
         R, rpy2 or fda cannot be loaded.
     """
     session = get_session(require_fda=True)
+    fdops_index = record_fdops(Path(out) / "fdops")
+    if only == "fdops":
+        return fdops_index
     recorded = []
     for case in FIT_CASES:
         inputs = make_inputs(case)
@@ -52,20 +59,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=str(DEFAULT_DIR),
         help="fixtures directory (default: crosscheck/fixtures)",
     )
+    parser.add_argument(
+        "--only",
+        choices=("all", "fdops"),
+        default="all",
+        help="fdops: record only the issue-12 function cases (crosscheck/cases_fdops.py)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """Record; exit status 0 on success, 2 when R or fda is missing."""
     try:
-        index = record_fixtures(args.out)
+        index = record_fixtures(args.out, getattr(args, "only", "all"))
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2
     total = (
         sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
     )
-    print(
-        f"recorded {len(FIT_CASES)} fit cases and {len(BASIS_CASES)} basis cases into {index.parent} "
-        f"({total / 1024:.0f} KiB)"
+    counts = (
+        f"{len(FDOPS_CASES)} function cases"
+        if getattr(args, "only", "all") == "fdops"
+        else f"{len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases and {len(FDOPS_CASES)} function cases"
     )
+    print(f"recorded {counts} into {index.parent} ({total / 1024:.0f} KiB)")
     return 0
