@@ -51,7 +51,13 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
-from crosscheck.cases_fdops import FDOPS_CASES, FdopsCase, fdops_checks, fdops_inputs, load_fdops_fixtures
+from crosscheck.cases_fdops import (
+    FDOPS_CASES,
+    FdopsCase,
+    fdops_checks,
+    fdops_inputs,
+    load_fdops_fixtures,
+)
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report

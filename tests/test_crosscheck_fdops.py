@@ -132,3 +132,20 @@ def test_live_fdops_parity_with_fresh_seed_passes() -> None:
     failed = [(c.case, c.quantity, c.inprod, c.max_rel_diff) for c in result.checks if not c.passed]
     assert not failed
     assert all("seed 20261216" in result.cases[name] for name in ("fdops_irregular", "fdops_periodic"))
+
+
+def test_scikit_fda_derivative_is_not_r_deriv_fd(recorded) -> None:
+    # docs/skfda_to_r.md, "Derivatives": on the growth design scikit-fda's exact derivative
+    # (a lower-order spline) is ~1e-3 away from R's deriv.fd; rfda.deriv_fd is R's
+    from crosscheck.compare import max_rel_diff
+    from mocapfda import rfda
+
+    inputs, r_out = recorded[2]["fdops_growth"]
+    age, grid = inputs["age"], inputs["grid"]
+    gb = rfda.create_bspline_basis((1, 18), norder=6, breaks=age)
+    fd = rfda.smooth_basis_par(age, inputs["hgt"], gb, Lfdobj=4, lambda_=1e-2, inprod="r").fd
+    for m, key, skfda_gap in ((1, "velocity_coefs", 7.3e-4), (2, "acceleration_coefs", 5.1e-3)):
+        r_vals = rfda.eval_fd(grid, rfda.fd_from_r(gb, r_out[key]))
+        sk = fd.derivative(order=m)(grid)[:, :, 0].T
+        assert max_rel_diff(sk, r_vals) == pytest.approx(skfda_gap, rel=0.05)
+        assert max_rel_diff(rfda.eval_fd(grid, rfda.deriv_fd(fd, m)), r_vals) < 1e-7

@@ -5,7 +5,10 @@ import importlib
 
 import pytest
 
-MODULES = ["_bases", "_exact", "_fdops", "_fdpar", "_integrals", "_lambda", "_layout", "_lfd", "_pca", "_smooth"]
+MODULES = [
+    "_aliases", "_bases", "_bifd", "_data2fd", "_exact", "_fdops", "_fdpar", "_integrals", "_lambda", "_layout",
+    "_lfd", "_pca", "_smooth",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

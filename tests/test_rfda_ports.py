@@ -7,7 +7,12 @@ test_crosscheck_fixtures.py, live in test_crosscheck_fdops_live.py).
 import numpy as np
 import pytest
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, TensorBasis
+from skfda.representation.basis import (
+    BSplineBasis,
+    FDataBasis,
+    FourierBasis,
+    TensorBasis,
+)
 
 from mocapfda import rfda
 from mocapfda.rfda import (

@@ -80,6 +80,6 @@ __all__ = [
     "smooth_basis_par",
     "std_fd",
     "var_fd",
-    "vec2lfd",
     "varmx_pca_fd",
+    "vec2lfd",
 ]

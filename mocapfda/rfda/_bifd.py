@@ -97,7 +97,7 @@ def var_fd(fdobj1: FDataBasis, fdobj2: FDataBasis | None = None) -> Bifd:
     multi = isinstance(fdobj1.basis, VectorValuedBasis)
     if fdobj2 is None:
         fdobj2 = fdobj1
-    basis2, nvar2 = _scalar_fd(fdobj2, "fdobj2")
+    basis2, _ = _scalar_fd(fdobj2, "fdobj2")
     if fdobj1.n_samples != fdobj2.n_samples:
         raise ValueError(
             f"the two fd objects must have the same number of curves (replications); got "

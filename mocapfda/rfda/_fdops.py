@@ -192,7 +192,7 @@ def deriv_fd(fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 1) -> FD
     >>> np.round(deriv_fd(fd).coefficients, 12) + 0.0  # its derivative cos(t)/sqrt(pi)
     array([[0., 0., 1.]])
     """
-    basis, nvar = split_basis(fdobj)
+    basis, _ = split_basis(fdobj)
     lo, hi = domain_of(basis)
     x = np.linspace(lo, hi, 10 * basis.n_basis + 1)
     values = eval_fd(x, fdobj, lfd)

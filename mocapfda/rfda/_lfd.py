@@ -16,7 +16,12 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import Basis, FDataBasis, FourierBasis, VectorValuedBasis
+from skfda.representation.basis import (
+    Basis,
+    FDataBasis,
+    FourierBasis,
+    VectorValuedBasis,
+)
 
 __all__ = [
     "as_lfd",
