@@ -143,6 +143,7 @@ function(argvals, y, evalmat, grid, w0coef) {
   smw <- smooth.basis(argvals, y, fdPar(b10, wl, 1e-5))
   bdrop <- create.bspline.basis(rng, 10, dropind = c(1, 10))
   smd <- smooth.basis(argvals, y, fdPar(bdrop, 2, 1e-5))
+  pd <- pca.fd(smd$fd, nharm = 2)
   mb <- create.monomial.basis(rng, 4)
   cb <- create.constant.basis(rng)
   v <- var.fd(fd0)
@@ -154,7 +155,8 @@ function(argvals, y, evalmat, grid, w0coef) {
        weighted_eval = eval.fd(grid, fd0, wl), weighted_penalty = eval.penalty(b10, wl),
        weighted_smooth_coefs = smw$fd$coefs, weighted_smooth_df = smw$df,
        dropind_coefs = smd$fd$coefs, dropind_values = eval.fd(grid, smd$fd),
-       dropind_penalty = eval.penalty(bdrop, 2),
+       dropind_penalty = eval.penalty(bdrop, 2), dropind_pca_values = pd$values,
+       dropind_pca_scores = pd$scores, dropind_default_penalty = eval.penalty(bdrop, fdPar(bdrop)$Lfd),
        monomial_coefs = smooth.basis(argvals, y, mb)$fd$coefs, monomial_penalty = eval.penalty(mb, 1),
        constant_coefs = smooth.basis(argvals, y[, 1], cb)$fd$coefs,  # R fails on several curves
        var_coefs = v$coefs, var_surface = eval.bifd(grid, grid, v),
@@ -191,13 +193,15 @@ function(t, y, grid, wcoef) {
   smw <- smooth.basis(t, y, fdPar(fb, wl, 1e-6))
   fdrop <- create.fourier.basis(c(0, 1), 13, dropind = 1)
   smd <- smooth.basis(t, y - 3, fdPar(fdrop, 2, 1e-8))
+  pd <- pca.fd(smd$fd, nharm = 2, harmfdPar = fdPar(fdrop, 2, 1e-6))
   list(coefs = sm$fd$coefs, df = sm$df, gcv = sm$gcv,
        deriv_harmacc_coefs = deriv.fd(sm$fd, harm)$coefs,
        weighted_eval = eval.fd(grid, sm$fd, wl), weighted_penalty = eval.penalty(fb, wl),
        weighted_smooth_coefs = smw$fd$coefs, weighted_smooth_df = smw$df,
        weighted_deriv_coefs = deriv.fd(sm$fd, wl)$coefs,
        dropind_coefs = smd$fd$coefs, dropind_penalty = eval.penalty(fdrop, 2),
-       dropind_values = eval.fd(grid, smd$fd),
+       dropind_values = eval.fd(grid, smd$fd), dropind_pca_values = pd$values,
+       dropind_pca_harmonics = pd$harmonics$coefs, dropind_pca_scores = pd$scores,
        int2lfd_penalty = eval.penalty(fb, int2Lfd(2)), data2fd_coefs = Data2fd(t, y, fb)$coefs)
 }
 """,
@@ -242,6 +246,7 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         smw = rfda.smooth_basis(t, y, rfda.fdpar(b10, wl, 1e-5), inprod=mode)
         bdrop = rfda.create_bspline_basis(rng, 10, dropind=[1, 10])
         smd = rfda.smooth_basis(t, y, rfda.fdpar(bdrop, 2, 1e-5), inprod=mode)
+        pd = rfda.pca_fd(smd.fd, nharm=2, inprod=mode)
         mb = rfda.create_monomial_basis(rng, 4)
         cb = rfda.create_constant_basis(rng)
         v = rfda.var_fd(fd0)
@@ -258,6 +263,8 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
             "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd), "weighted_smooth_df": smw.df,
             "dropind_coefs": rfda.coefs_to_r(smd.fd), "dropind_values": rfda.eval_fd(grid, smd.fd),
             "dropind_penalty": rfda.eval_penalty(bdrop, 2, inprod=mode),
+            "dropind_pca_values": pd.values, "dropind_pca_scores": pd.scores,
+            "dropind_default_penalty": rfda.eval_penalty(bdrop, rfda.fdpar(bdrop).lfd, inprod=mode),
             "monomial_coefs": rfda.coefs_to_r(rfda.smooth_basis(t, y, mb, inprod=mode).fd),
             "monomial_penalty": rfda.eval_penalty(mb, 1, inprod=mode),
             "constant_coefs": rfda.coefs_to_r(rfda.smooth_basis(t, y[:, 0], cb, inprod=mode).fd),
@@ -297,6 +304,7 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         smw = rfda.smooth_basis(t, y, rfda.fdpar(fb, wl, 1e-6), inprod=mode)
         fdrop = rfda.create_fourier_basis((0, 1), 13, dropind=[1])
         smd = rfda.smooth_basis(t, y - 3, rfda.fdpar(fdrop, 2, 1e-8), inprod=mode)
+        pd = rfda.pca_fd(smd.fd, nharm=2, harmfdPar=rfda.fdpar(fdrop, 2, 1e-6), inprod=mode)
         out = {
             "coefs": rfda.coefs_to_r(sm.fd), "df": sm.df, "gcv": sm.gcv,
             "deriv_harmacc_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, harm)),
@@ -306,6 +314,8 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
             "weighted_deriv_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, wl)),
             "dropind_coefs": rfda.coefs_to_r(smd.fd), "dropind_penalty": rfda.eval_penalty(fdrop, 2, inprod=mode),
             "dropind_values": rfda.eval_fd(grid, smd.fd),
+            "dropind_pca_values": pd.values, "dropind_pca_harmonics": rfda.coefs_to_r(pd.harmonics),
+            "dropind_pca_scores": pd.scores,
             "int2lfd_penalty": rfda.eval_penalty(fb, rfda.int2lfd(2), inprod=mode),
             "data2fd_coefs": rfda.coefs_to_r(rfda.data2fd(t, y, fb, inprod=mode)),
         }
@@ -324,6 +334,8 @@ GROWTH_R_TOL = 2e-7
 _ROMBERG = {
     ("irregular", "weighted_penalty"), ("irregular", "weighted_smooth_coefs"), ("irregular", "weighted_smooth_df"),
     ("growth", "velocity_pca_values"), ("growth", "velocity_harmonics"), ("growth", "velocity_scores"),
+    ("irregular", "dropind_pca_values"), ("irregular", "dropind_pca_scores"),
+    ("periodic", "dropind_pca_values"), ("periodic", "dropind_pca_harmonics"), ("periodic", "dropind_pca_scores"),
     ("periodic", "coefs"), ("periodic", "df"), ("periodic", "gcv"), ("periodic", "deriv_harmacc_coefs"),
     ("periodic", "weighted_eval"), ("periodic", "weighted_penalty"), ("periodic", "weighted_smooth_coefs"),
     ("periodic", "weighted_smooth_df"), ("periodic", "weighted_deriv_coefs"), ("periodic", "data2fd_coefs"),

@@ -323,6 +323,11 @@ def test_r_argument_names_are_accepted_by_keyword():
     with pytest.raises(TypeError, match="has no parameter"):
         rfda.r_names(Zobj="zz")(lambda lfd: lfd)
     assert eval_fd.r_names == {"Lfdobj": "lfd"}
+    # R's first-argument names of the S3 methods: deriv.fd(expr), predict.fd(object), mean.fd(x), std.fd(x)
+    np.testing.assert_array_equal(deriv_fd(expr=fit.fd).coefficients, deriv_fd(fit.fd).coefficients)
+    np.testing.assert_array_equal(predict_fd(object=fit.fd), predict_fd(fit.fd))
+    np.testing.assert_array_equal(rfda.mean_fd(x=fit.fd).coefficients, rfda.mean_fd(fit.fd).coefficients)
+    np.testing.assert_array_equal(rfda.std_fd(x=fit.fd).coefficients, rfda.std_fd(fit.fd).coefficients)
 
 
 def test_operator_is_a_plain_scikit_fda_operator():
@@ -332,3 +337,10 @@ def test_operator_is_a_plain_scikit_fda_operator():
     fd = _fd(FourierBasis((0, 1), 3), n=1)
     t = np.linspace(0, 1, 5)
     np.testing.assert_allclose(op(fd)(t)[0, :, 0], eval_fd(t, fd, op)[:, 0], atol=1e-12)
+
+
+def test_fdpar_default_operator_ignores_dropind_as_r():
+    f = fdpar(create_fourier_basis((0, 2), 5, dropind=[1]))
+    assert [float(w) for w in f.lfd.weights] == [float(w) for w in harmonic_acceleration(2.0).weights]
+    b = fdpar(create_bspline_basis((0, 1), 8, norder=5, dropind=[1]))
+    assert len(b.lfd.weights) == 4  # D^(norder - 2)

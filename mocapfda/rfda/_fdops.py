@@ -104,7 +104,7 @@ def eval_fd(
     return out if vector_valued else out[:, :, 0]
 
 
-@r_names
+@r_names(object="fdobj")
 def predict_fd(
     fdobj: FDataBasis, newdata: ArrayLike | None = None, lfd: int | LinearDifferentialOperator = 0
 ) -> NDArray[np.float64]:
@@ -160,7 +160,7 @@ def project_basis(y: ArrayLike, argvals: ArrayLike, basis: Basis) -> NDArray[np.
     return coefs.reshape((basis.n_basis,) + yarr.shape[1:])
 
 
-@r_names
+@r_names(expr="fdobj")
 def deriv_fd(fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 1) -> FDataBasis:
     """R's ``deriv.fd``: ``L x`` projected back on the **same** basis.
 
@@ -291,6 +291,7 @@ def eval_penalty(
     return penalty(basis, lfd, check_mode(inprod))
 
 
+@r_names(x="fdobj")
 def mean_fd(fdobj: FDataBasis) -> FDataBasis:
     """R's ``mean.fd``: the curve whose coefficients are the mean coefficients (one sample).
 
@@ -322,6 +323,7 @@ def center_fd(fdobj: FDataBasis) -> FDataBasis:
     return _like(fdobj, cube - coef_mean(cube))
 
 
+@r_names(x="fdobj")
 def std_fd(fdobj: FDataBasis) -> FDataBasis:
     """R's ``std.fd``: pointwise standard deviation (divisor N - 1), refitted in the basis.
 

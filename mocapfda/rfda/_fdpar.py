@@ -15,7 +15,7 @@ from skfda.representation.basis import (
 )
 
 from ._aliases import r_names
-from ._bases import domain_of
+from ._bases import domain_of, undrop
 from ._lfd import as_lfd, harmonic_acceleration
 
 __all__ = ["FdPar", "as_fdpar", "fdpar"]
@@ -41,6 +41,7 @@ class FdPar:
 
 
 def _default_lfd(basis: Basis) -> LinearDifferentialOperator:
+    basis = undrop(basis)[0]  # R decides by the basis type, dropind or not
     if isinstance(basis, FourierBasis):
         # R's fdPar uses the width of rangeval here, not the basis period.
         lo, hi = domain_of(basis)
