@@ -194,11 +194,14 @@ function(t, y, grid, wcoef) {
   fdrop <- create.fourier.basis(c(0, 1), 13, dropind = 1)
   smd <- smooth.basis(t, y - 3, fdPar(fdrop, 2, 1e-8))
   pd <- pca.fd(smd$fd, nharm = 2, harmfdPar = fdPar(fdrop, 2, 1e-6))
+  pw <- pca.fd(sm$fd, nharm = 2, harmfdPar = fdPar(fb, wl, 1e-6))
   list(coefs = sm$fd$coefs, df = sm$df, gcv = sm$gcv,
        deriv_harmacc_coefs = deriv.fd(sm$fd, harm)$coefs,
        weighted_eval = eval.fd(grid, sm$fd, wl), weighted_penalty = eval.penalty(fb, wl),
        weighted_smooth_coefs = smw$fd$coefs, weighted_smooth_df = smw$df,
        weighted_deriv_coefs = deriv.fd(sm$fd, wl)$coefs,
+       weighted_inprod = inprod(sm$fd, sm$fd, wl, 0), weighted_pca_values = pw$values,
+       weighted_pca_scores = pw$scores,
        dropind_coefs = smd$fd$coefs, dropind_penalty = eval.penalty(fdrop, 2),
        dropind_values = eval.fd(grid, smd$fd), dropind_pca_values = pd$values,
        dropind_pca_harmonics = pd$harmonics$coefs, dropind_pca_scores = pd$scores,
@@ -305,6 +308,7 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         fdrop = rfda.create_fourier_basis((0, 1), 13, dropind=[1])
         smd = rfda.smooth_basis(t, y - 3, rfda.fdpar(fdrop, 2, 1e-8), inprod=mode)
         pd = rfda.pca_fd(smd.fd, nharm=2, harmfdPar=rfda.fdpar(fdrop, 2, 1e-6), inprod=mode)
+        pw = rfda.pca_fd(sm.fd, nharm=2, harmfdPar=rfda.fdpar(fb, wl, 1e-6), inprod=mode)
         out = {
             "coefs": rfda.coefs_to_r(sm.fd), "df": sm.df, "gcv": sm.gcv,
             "deriv_harmacc_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, harm)),
@@ -312,6 +316,8 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
             "weighted_penalty": rfda.eval_penalty(fb, wl, inprod=mode),
             "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd), "weighted_smooth_df": smw.df,
             "weighted_deriv_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, wl)),
+            "weighted_inprod": rfda.inprod(sm.fd, sm.fd, wl, 0, inprod=mode),
+            "weighted_pca_values": pw.values, "weighted_pca_scores": pw.scores,
             "dropind_coefs": rfda.coefs_to_r(smd.fd), "dropind_penalty": rfda.eval_penalty(fdrop, 2, inprod=mode),
             "dropind_values": rfda.eval_fd(grid, smd.fd),
             "dropind_pca_values": pd.values, "dropind_pca_harmonics": rfda.coefs_to_r(pd.harmonics),
@@ -335,6 +341,7 @@ _ROMBERG = {
     ("irregular", "weighted_penalty"), ("irregular", "weighted_smooth_coefs"), ("irregular", "weighted_smooth_df"),
     ("growth", "velocity_pca_values"), ("growth", "velocity_harmonics"), ("growth", "velocity_scores"),
     ("irregular", "dropind_pca_values"), ("irregular", "dropind_pca_scores"),
+    ("periodic", "weighted_inprod"), ("periodic", "weighted_pca_values"), ("periodic", "weighted_pca_scores"),
     ("periodic", "dropind_pca_values"), ("periodic", "dropind_pca_harmonics"), ("periodic", "dropind_pca_scores"),
     ("periodic", "coefs"), ("periodic", "df"), ("periodic", "gcv"), ("periodic", "deriv_harmacc_coefs"),
     ("periodic", "weighted_eval"), ("periodic", "weighted_penalty"), ("periodic", "weighted_smooth_coefs"),
