@@ -16,6 +16,8 @@ The helpers below only spell R's argument names on top of scikit-fda.
 
 from __future__ import annotations
 
+from typing import overload
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import BSpline
@@ -42,6 +44,14 @@ def _check_range(rangeval: ArrayLike) -> tuple[float, float]:
     return float(rng[0]), float(rng[1])
 
 
+@overload
+def create_fourier_basis(
+    rangeval: ArrayLike = ..., nbasis: int = ..., period: float | None = ..., dropind: None = ...
+) -> FourierBasis: ...
+@overload
+def create_fourier_basis(
+    rangeval: ArrayLike = ..., nbasis: int = ..., period: float | None = ..., *, dropind: ArrayLike
+) -> DropIndBasis: ...
 def create_fourier_basis(
     rangeval: ArrayLike = (0.0, 1.0),
     nbasis: int = 3,
@@ -96,6 +106,16 @@ def _as_rangeval(rangeval: ArrayLike) -> tuple[float, float]:
     return _check_range(rng)
 
 
+@overload
+def create_bspline_basis(
+    rangeval: ArrayLike | None = ..., nbasis: int | None = ..., norder: int = ...,
+    breaks: ArrayLike | None = ..., dropind: None = ...,
+) -> BSplineBasis: ...
+@overload
+def create_bspline_basis(
+    rangeval: ArrayLike | None = ..., nbasis: int | None = ..., norder: int = ...,
+    breaks: ArrayLike | None = ..., *, dropind: ArrayLike,
+) -> DropIndBasis: ...
 def create_bspline_basis(
     rangeval: ArrayLike | None = None,
     nbasis: int | None = None,

@@ -114,7 +114,9 @@ def cross(
     ``_rmode`` rather than multiplying a basis Gram matrix.
     """
     op1, op2 = as_lfd(lfd1, "lfd1"), as_lfd(lfd2, "lfd2")
-    b1, coef1 = _selection(b1, coef1)
+    full1, coef1 = _selection(b1, coef1)
+    assert full1 is not None
+    b1 = full1
     b2, coef2 = _selection(b2, coef2)
     if check_mode(mode) == "r":
         kwargs = {}
