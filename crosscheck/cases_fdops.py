@@ -255,7 +255,9 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         v = rfda.var_fd(fd0)
         out = {
             "data2fd_coefs": rfda.coefs_to_r(fd0),
-            "basispar_coefs": rfda.coefs_to_r(sp.fd), "basispar_df": sp.df, "basispar_gcv": sp.gcv,
+            "basispar_coefs": rfda.coefs_to_r(sp.fd),
+            "basispar_df": sp.df,
+            "basispar_gcv": sp.gcv,
             "deriv1_coefs": rfda.coefs_to_r(rfda.deriv_fd(fd0, 1)),
             "deriv2_coefs": rfda.coefs_to_r(rfda.deriv_fd(fd0, Lfdobj=2)),
             "eval_matrix": rfda.eval_fd(inputs["evalmat"], fd0),
@@ -263,19 +265,24 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
             "predict_default": rfda.predict_fd(fd0),
             "weighted_eval": rfda.eval_fd(grid, fd0, wl),
             "weighted_penalty": rfda.eval_penalty(b10, wl, inprod=mode),
-            "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd), "weighted_smooth_df": smw.df,
-            "dropind_coefs": rfda.coefs_to_r(smd.fd), "dropind_values": rfda.eval_fd(grid, smd.fd),
+            "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd),
+            "weighted_smooth_df": smw.df,
+            "dropind_coefs": rfda.coefs_to_r(smd.fd),
+            "dropind_values": rfda.eval_fd(grid, smd.fd),
             "dropind_penalty": rfda.eval_penalty(bdrop, 2, inprod=mode),
-            "dropind_pca_values": pd.values, "dropind_pca_scores": pd.scores,
+            "dropind_pca_values": pd.values,
+            "dropind_pca_scores": pd.scores,
             "dropind_default_penalty": rfda.eval_penalty(bdrop, rfda.fdpar(bdrop).lfd, inprod=mode),
             "monomial_coefs": rfda.coefs_to_r(rfda.smooth_basis(t, y, mb, inprod=mode).fd),
             "monomial_penalty": rfda.eval_penalty(mb, 1, inprod=mode),
             "constant_coefs": rfda.coefs_to_r(rfda.smooth_basis(t, y[:, 0], cb, inprod=mode).fd),
-            "var_coefs": v.coefs, "var_surface": rfda.eval_bifd(grid, grid, v),
+            "var_coefs": v.coefs,
+            "var_surface": rfda.eval_bifd(grid, grid, v),
             "var_surface_ds": rfda.eval_bifd(grid, grid, v, sLfdobj=1, tLfdobj=0),
             "cor_surface": rfda.cor_fd(grid, fd0),
             "bspline_defaults": [
-                rfda.create_bspline_basis(t).n_basis, rfda.create_bspline_basis(norder=3).n_basis,
+                rfda.create_bspline_basis(t).n_basis,
+                rfda.create_bspline_basis(norder=3).n_basis,
                 rfda.create_bspline_basis([0, 2, 5, 7, 10], norder=6).n_basis,
                 rfda.create_bspline_basis(breaks=[0, 1, 3]).n_basis,
             ],
@@ -289,10 +296,14 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         pca = rfda.pca_fd(vel, nharm=3, inprod=mode)
         v = rfda.var_fd(vel)
         out = {
-            "coefs": rfda.coefs_to_r(sm.fd), "df": sm.df, "gcv": sm.gcv,
-            "velocity_coefs": rfda.coefs_to_r(vel), "acceleration_coefs": rfda.coefs_to_r(acc),
+            "coefs": rfda.coefs_to_r(sm.fd),
+            "df": sm.df,
+            "gcv": sm.gcv,
+            "velocity_coefs": rfda.coefs_to_r(vel),
+            "acceleration_coefs": rfda.coefs_to_r(acc),
             "acceleration_values": rfda.eval_fd(grid, sm.fd, 2),
-            "velocity_pca_values": pca.values, "velocity_harmonics": rfda.coefs_to_r(pca.harmonics),
+            "velocity_pca_values": pca.values,
+            "velocity_harmonics": rfda.coefs_to_r(pca.harmonics),
             "velocity_scores": pca.scores,
             "velocity_var_surface": rfda.eval_bifd(grid, grid, v),
             "velocity_cor_surface": rfda.cor_fd(grid, vel),
@@ -310,17 +321,23 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         pd = rfda.pca_fd(smd.fd, nharm=2, harmfdPar=rfda.fdpar(fdrop, 2, 1e-6), inprod=mode)
         pw = rfda.pca_fd(sm.fd, nharm=2, harmfdPar=rfda.fdpar(fb, wl, 1e-6), inprod=mode)
         out = {
-            "coefs": rfda.coefs_to_r(sm.fd), "df": sm.df, "gcv": sm.gcv,
+            "coefs": rfda.coefs_to_r(sm.fd),
+            "df": sm.df,
+            "gcv": sm.gcv,
             "deriv_harmacc_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, harm)),
             "weighted_eval": rfda.eval_fd(grid, sm.fd, wl),
             "weighted_penalty": rfda.eval_penalty(fb, wl, inprod=mode),
-            "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd), "weighted_smooth_df": smw.df,
+            "weighted_smooth_coefs": rfda.coefs_to_r(smw.fd),
+            "weighted_smooth_df": smw.df,
             "weighted_deriv_coefs": rfda.coefs_to_r(rfda.deriv_fd(sm.fd, wl)),
             "weighted_inprod": rfda.inprod(sm.fd, sm.fd, wl, 0, inprod=mode),
-            "weighted_pca_values": pw.values, "weighted_pca_scores": pw.scores,
-            "dropind_coefs": rfda.coefs_to_r(smd.fd), "dropind_penalty": rfda.eval_penalty(fdrop, 2, inprod=mode),
+            "weighted_pca_values": pw.values,
+            "weighted_pca_scores": pw.scores,
+            "dropind_coefs": rfda.coefs_to_r(smd.fd),
+            "dropind_penalty": rfda.eval_penalty(fdrop, 2, inprod=mode),
             "dropind_values": rfda.eval_fd(grid, smd.fd),
-            "dropind_pca_values": pd.values, "dropind_pca_harmonics": rfda.coefs_to_r(pd.harmonics),
+            "dropind_pca_values": pd.values,
+            "dropind_pca_harmonics": rfda.coefs_to_r(pd.harmonics),
             "dropind_pca_scores": pd.scores,
             "int2lfd_penalty": rfda.eval_penalty(fb, rfda.int2lfd(2), inprod=mode),
             "data2fd_coefs": rfda.coefs_to_r(rfda.data2fd(t, y, fb, inprod=mode)),
@@ -338,14 +355,30 @@ GROWTH_R_TOL = 2e-7
 # called by eval.penalty for weighted operators and by pca.fd for Jmat and the
 # scores); the others use no integral or one of R's closed forms.
 _ROMBERG = {
-    ("irregular", "weighted_penalty"), ("irregular", "weighted_smooth_coefs"), ("irregular", "weighted_smooth_df"),
-    ("growth", "velocity_pca_values"), ("growth", "velocity_harmonics"), ("growth", "velocity_scores"),
-    ("irregular", "dropind_pca_values"), ("irregular", "dropind_pca_scores"),
-    ("periodic", "weighted_inprod"), ("periodic", "weighted_pca_values"), ("periodic", "weighted_pca_scores"),
-    ("periodic", "dropind_pca_values"), ("periodic", "dropind_pca_harmonics"), ("periodic", "dropind_pca_scores"),
-    ("periodic", "coefs"), ("periodic", "df"), ("periodic", "gcv"), ("periodic", "deriv_harmacc_coefs"),
-    ("periodic", "weighted_eval"), ("periodic", "weighted_penalty"), ("periodic", "weighted_smooth_coefs"),
-    ("periodic", "weighted_smooth_df"), ("periodic", "weighted_deriv_coefs"), ("periodic", "data2fd_coefs"),
+    ("irregular", "weighted_penalty"),
+    ("irregular", "weighted_smooth_coefs"),
+    ("irregular", "weighted_smooth_df"),
+    ("growth", "velocity_pca_values"),
+    ("growth", "velocity_harmonics"),
+    ("growth", "velocity_scores"),
+    ("irregular", "dropind_pca_values"),
+    ("irregular", "dropind_pca_scores"),
+    ("periodic", "weighted_inprod"),
+    ("periodic", "weighted_pca_values"),
+    ("periodic", "weighted_pca_scores"),
+    ("periodic", "dropind_pca_values"),
+    ("periodic", "dropind_pca_harmonics"),
+    ("periodic", "dropind_pca_scores"),
+    ("periodic", "coefs"),
+    ("periodic", "df"),
+    ("periodic", "gcv"),
+    ("periodic", "deriv_harmacc_coefs"),
+    ("periodic", "weighted_eval"),
+    ("periodic", "weighted_penalty"),
+    ("periodic", "weighted_smooth_coefs"),
+    ("periodic", "weighted_smooth_df"),
+    ("periodic", "weighted_deriv_coefs"),
+    ("periodic", "data2fd_coefs"),
 }
 # exact-mode tolerance of those: 10x the largest distance measured on these
 # cases (see the README's table; `python -m crosscheck parity --case fdops_...`).
@@ -386,7 +419,9 @@ def fdops_checks(case: FdopsCase, inputs: dict[str, np.ndarray], r_out: dict[str
         try:
             outputs[mode] = py_fdops_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
-            checks.append(Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}"))
+            checks.append(
+                Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}")
+            )
     for mode, py_out in outputs.items():
         for quantity, theirs in r_out.items():
             if quantity.startswith(_INPUT):
@@ -399,7 +434,17 @@ def fdops_checks(case: FdopsCase, inputs: dict[str, np.ndarray], r_out: dict[str
                 own = max_rel_diff(py_out[quantity], outputs["r"][quantity])
                 why += f" [mocapfda exact vs its r mode: {own:.1e}]"
             ours = py_out[quantity]
-            checks.append(compare_quantity(case.name, quantity, mode, ours, theirs.reshape(ours.shape) if theirs.size == ours.size else theirs, tol, why))
+            checks.append(
+                compare_quantity(
+                    case.name,
+                    quantity,
+                    mode,
+                    ours,
+                    theirs.reshape(ours.shape) if theirs.size == ours.size else theirs,
+                    tol,
+                    why,
+                )
+            )
     return checks
 
 
@@ -421,14 +466,16 @@ def record_fdops(out: str | Path = FDOPS_DIR) -> Path:
     return save_fixtures(out, session.versions.as_dict(), recorded)  # type: ignore[arg-type]
 
 
-def load_fdops_fixtures(directory: str | Path = FDOPS_DIR) -> tuple[dict[str, str | None], str, dict[str, tuple[dict[str, np.ndarray], dict[str, np.ndarray]]]]:
+def load_fdops_fixtures(
+    directory: str | Path = FDOPS_DIR,
+) -> tuple[dict[str, str | None], str, dict[str, tuple[dict[str, np.ndarray], dict[str, np.ndarray]]]]:
     """(versions, recording date, {case: (inputs, R outputs)}) of the recorded cases."""
     from crosscheck.store import load_fixtures
 
     fx = load_fixtures(directory, cases=FDOPS_CASES)  # type: ignore[arg-type]
     cases = {}
     for name, rec in fx.cases.items():
-        inputs = {k[len(_INPUT):]: v for k, v in rec.r_outputs.items() if k.startswith(_INPUT)}
+        inputs = {k[len(_INPUT) :]: v for k, v in rec.r_outputs.items() if k.startswith(_INPUT)}
         r_out = {k: v for k, v in rec.r_outputs.items() if not k.startswith(_INPUT)}
         cases[name] = (inputs, r_out)
     return fx.versions, fx.recorded, cases

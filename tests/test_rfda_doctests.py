@@ -6,8 +6,19 @@ import importlib
 import pytest
 
 MODULES = [
-    "_aliases", "_bases", "_bifd", "_data2fd", "_exact", "_fdops", "_fdpar", "_integrals", "_lambda", "_layout",
-    "_lfd", "_pca", "_smooth",
+    "_aliases",
+    "_bases",
+    "_bifd",
+    "_data2fd",
+    "_exact",
+    "_fdops",
+    "_fdpar",
+    "_integrals",
+    "_lambda",
+    "_layout",
+    "_lfd",
+    "_pca",
+    "_smooth",
 ]
 
 

@@ -51,9 +51,7 @@ R_NAMES: dict[str, str] = {
 }
 
 
-def _rename(
-    name: str, mapping: dict[str, str], kwargs: dict[str, Any]
-) -> dict[str, Any]:
+def _rename(name: str, mapping: dict[str, str], kwargs: dict[str, Any]) -> dict[str, Any]:
     if not any(key in kwargs for key in mapping):
         return kwargs
     out = dict(kwargs)
@@ -61,8 +59,7 @@ def _rename(
         if r_name in out:
             if py_name in out:
                 raise TypeError(
-                    f"{name}() got both {r_name!r} (R's name) and {py_name!r} for the same "
-                    "argument; pass one"
+                    f"{name}() got both {r_name!r} (R's name) and {py_name!r} for the same argument; pass one"
                 )
             out[py_name] = out.pop(r_name)
     return out
@@ -94,9 +91,7 @@ def r_names(func: F | None = None, /, **extra: str) -> Any:
                 raise TypeError(f"r_names: alias {r_name!r} of {f.__name__} is already a parameter name")
             if py_name not in params:
                 raise TypeError(f"r_names: {f.__name__} has no parameter {py_name!r} (alias {r_name!r})")
-        mapping = {
-            r: p for r, p in R_NAMES.items() if p in params and r not in params and r != p
-        }
+        mapping = {r: p for r, p in R_NAMES.items() if p in params and r not in params and r != p}
         mapping.update(extra)
 
         @functools.wraps(f)

@@ -26,7 +26,9 @@ def _basis_from(fdobj: object, argvals: np.ndarray, name: str) -> Basis:
             raise ValueError(f"{name} as a number is a B-spline order and must be a positive integer; got {fdobj}")
         brk = np.unique(argvals)
         if brk.size < 2:
-            raise ValueError(f"the default basis puts a break at every argval, which needs >= 2 distinct argvals; got {brk.size}")
+            raise ValueError(
+                f"the default basis puts a break at every argval, which needs >= 2 distinct argvals; got {brk.size}"
+            )
         # R: create.bspline.basis(argvals, norder = .): every argument value is a break
         return create_bspline_basis(brk if brk.size > 2 else (brk[0], brk[-1]), norder=norder)
     if isinstance(fdobj, FdPar):
