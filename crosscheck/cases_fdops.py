@@ -147,6 +147,7 @@ function(argvals, y, evalmat, grid, w0coef) {
   mb <- create.monomial.basis(rng, 4)
   cb <- create.constant.basis(rng)
   v <- var.fd(fd0)
+  fdm <- Data2fd(argvals, array(c(y, y^2), c(nrow(y), ncol(y), 2)))
   list(data2fd_coefs = fd0$coefs,
        basispar_coefs = sp$fd$coefs, basispar_df = sp$df, basispar_gcv = sp$gcv,
        deriv1_coefs = deriv.fd(fd0, 1)$coefs, deriv2_coefs = deriv.fd(fd0, 2)$coefs,
@@ -161,6 +162,7 @@ function(argvals, y, evalmat, grid, w0coef) {
        constant_coefs = smooth.basis(argvals, y[, 1], cb)$fd$coefs,  # R fails on several curves
        var_coefs = v$coefs, var_surface = eval.bifd(grid, grid, v),
        var_surface_ds = eval.bifd(grid, grid, v, 1, 0), cor_surface = cor.fd(grid, fd0),
+       multi_var_coefs = var.fd(fdm)$coefs, multi_cor_surface = cor.fd(grid, fdm),
        bspline_defaults = c(create.bspline.basis(argvals)$nbasis, create.bspline.basis(norder = 3)$nbasis,
                             create.bspline.basis(c(0, 2, 5, 7, 10), norder = 6)$nbasis,
                             create.bspline.basis(breaks = c(0, 1, 3))$nbasis))
@@ -253,6 +255,7 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
         mb = rfda.create_monomial_basis(rng, 4)
         cb = rfda.create_constant_basis(rng)
         v = rfda.var_fd(fd0)
+        fdm = rfda.data2fd(t, np.stack([y, y**2], axis=2), inprod=mode)  # two variables
         out = {
             "data2fd_coefs": rfda.coefs_to_r(fd0),
             "basispar_coefs": rfda.coefs_to_r(sp.fd),
@@ -280,6 +283,8 @@ def py_fdops_case(case: FdopsCase, inputs: dict[str, np.ndarray], mode: str) -> 
             "var_surface": rfda.eval_bifd(grid, grid, v),
             "var_surface_ds": rfda.eval_bifd(grid, grid, v, sLfdobj=1, tLfdobj=0),
             "cor_surface": rfda.cor_fd(grid, fd0),
+            "multi_var_coefs": rfda.var_fd(fdm).coefs,
+            "multi_cor_surface": rfda.cor_fd(grid, fdm),
             "bspline_defaults": [
                 rfda.create_bspline_basis(t).n_basis,
                 rfda.create_bspline_basis(norder=3).n_basis,
