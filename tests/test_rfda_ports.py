@@ -344,3 +344,21 @@ def test_fdpar_default_operator_ignores_dropind_as_r():
     assert [float(w) for w in f.lfd.weights] == [float(w) for w in harmonic_acceleration(2.0).weights]
     b = fdpar(create_bspline_basis((0, 1), 8, norder=5, dropind=[1]))
     assert len(b.lfd.weights) == 4  # D^(norder - 2)
+
+
+def test_function_weighted_operator_in_fpcafilter_both_integrations():
+    # the filter takes its operator through rfda.fdpar, so R's Lfd with fd weights works there too
+    from skfda import FDataGrid
+
+    from mocapfda import FPCAFilter
+
+    t = np.linspace(0, 1, 41)
+    rng = np.random.default_rng(7)
+    X = FDataGrid(np.sin(2 * np.pi * t)[None, :] * rng.normal(1, 0.2, (12, 1)) + 0.01 * rng.normal(size=(12, 41)), t)
+    op = lfd(2, [_weight(), 0.0])
+    out = {
+        m: FPCAFilter(2, basis=BSplineBasis((0, 1), 10), smoothing=1e-4, lfd=op, integration=m).fit_transform(X)
+        for m in ("exact", "r")
+    }
+    gap = np.abs(out["exact"].data_matrix - out["r"].data_matrix).max()
+    assert 0 < gap < 1e-3 * np.abs(out["exact"].data_matrix).max()
