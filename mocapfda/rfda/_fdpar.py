@@ -14,7 +14,8 @@ from skfda.representation.basis import (
     VectorValuedBasis,
 )
 
-from ._bases import domain_of
+from ._aliases import r_names
+from ._bases import domain_of, undrop
 from ._lfd import as_lfd, harmonic_acceleration
 
 __all__ = ["FdPar", "as_fdpar", "fdpar"]
@@ -40,6 +41,7 @@ class FdPar:
 
 
 def _default_lfd(basis: Basis) -> LinearDifferentialOperator:
+    basis = undrop(basis)[0]  # R decides by the basis type, dropind or not
     if isinstance(basis, FourierBasis):
         # R's fdPar uses the width of rangeval here, not the basis period.
         lo, hi = domain_of(basis)
@@ -48,6 +50,7 @@ def _default_lfd(basis: Basis) -> LinearDifferentialOperator:
     return LinearDifferentialOperator(max(0, order - 2))
 
 
+@r_names(fdobj="basis")
 def fdpar(
     basis: Basis | FDataBasis,
     lfd: int | LinearDifferentialOperator | None = None,
@@ -60,7 +63,9 @@ def fdpar(
     basis : skfda Basis or FDataBasis
         The basis (an ``FDataBasis`` contributes its basis).
     lfd : int or LinearDifferentialOperator, optional
-        Derivative order or operator. ``None`` is R's default: harmonic
+        Derivative order or operator (weights may be functions, see
+        :func:`lfd`). R's names ``fdobj``, ``Lfdobj`` and ``lambda`` are
+        accepted by keyword. ``None`` is R's default: harmonic
         acceleration ``omega^2 D + D^3`` with ``omega = 2 pi / width`` of the
         interval for a Fourier basis (R uses the interval width, which is the
         period unless one was set explicitly), ``D^(order-2)`` for a B-spline
