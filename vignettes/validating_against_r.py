@@ -430,11 +430,13 @@ print(f"passed={check.passed}, max_rel_diff={check.max_rel_diff:.2f}: {check.why
 # %% [markdown]
 # ## 5. The whole parity run
 # `crosscheck.parity.run_parity` (the Python API behind `python -m crosscheck parity`) runs every
-# case of the harness, 8 fit cases (robot arm at 1 and 2 cm, gait with three joint angles,
-# synthetic curves; Fourier and B-spline bases; with and without penalties; centred and
-# uncentred; with varimax) and 3 basis cases, in both `inprod` modes, each quantity against its
-# tolerance and with the reason for its size. `mode="auto"` runs R live when R and fda load, and
-# the recorded fixtures otherwise.
+# case of the harness in both `inprod` modes, each quantity against its tolerance and with the
+# reason for its size. `mode="auto"` runs R live when R and fda load, and the recorded fixtures
+# otherwise. The table and figure below keep to the cases of this vignette's functions
+# (`smooth.basis`, GCV, `pca.fd`, the filter): the fit cases (robot arm at 1 and 2 cm, gait with
+# three joint angles, synthetic curves; Fourier and B-spline bases; with and without penalties;
+# centred and uncentred; with varimax) and the basis cases. The harness's other cases (R functions
+# this vignette does not use) are summed up in one line.
 
 # %%
 result = run_parity(mode="fixtures" if FORCED_OFF else "auto")
@@ -442,10 +444,20 @@ if result.mode != "live":
     print(f"skipped: live parity ({why.split('. ')[0]}); compared with the R outputs recorded {fixtures.recorded} instead")
 print(f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
       + (f"; {result.note}" if result.note else ""))
-checks = pd.DataFrame([c.as_dict() for c in result.checks])
-n_fit = sum(name in FIT_CASES_BY_NAME for name in checks.case.unique())
-print(f"{'PASSED' if result.passed else 'FAILED'}: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit "
-      f"cases and {checks.case.nunique() - n_fit} basis cases")
+every_check = pd.DataFrame([c.as_dict() for c in result.checks])
+print(f"{'PASSED' if result.passed else 'FAILED'}: {int(every_check.passed.sum())}/{len(every_check)} checks "
+      f"over {every_check.case.nunique()} cases")
+ours_cases = every_check.case.isin(FIT_CASES_BY_NAME) | every_check.case.str.startswith("basis_")
+checks, other = every_check[ours_cases], every_check[~ours_cases]
+n_fit = int(checks.case.isin(FIT_CASES_BY_NAME).groupby(checks.case).first().sum())
+print(f"this vignette's functions: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit cases and "
+      f"{checks.case.nunique() - n_fit} basis cases")
+if len(other):
+    print(f"other R functions: {int(other.passed.sum())}/{len(other)} checks over {other.case.nunique()} cases, "
+          f"largest difference / tolerance {(other.max_rel_diff / other.tolerance).max():.2f}")
+r_mode = checks[checks.inprod == "r"]
+print(f"inprod='r', this vignette's functions: largest difference {r_mode.max_rel_diff.max():.1e} "
+      f"({r_mode.loc[r_mode.max_rel_diff.idxmax(), 'quantity']})")
 summary = (checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
            .sort_values("ratio").groupby(["quantity", "inprod"], sort=False).tail(1)
            .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"]))
@@ -457,8 +469,7 @@ print(summary.loc[order].to_string(float_format=lambda v: f"{v:.1e}"))
 # Every difference on one log scale: each dot is one case; the bar of the same colour is that
 # mode's tolerance. Exact-mode differences sit where R's integration error puts them (up to ~1e-3
 # for harmonics, scores and reconstructions; rounding where R integrates nothing, e.g. `df` without
-# a penalty or `gram_penalty`); r-mode differences are rounding (≤ 1e-10), except
-# `filtered_fpcafilter` (see the summary).
+# a penalty or `gram_penalty`); r-mode differences are rounding (the largest is printed above).
 
 # %%
 fig, ax = plt.subplots(figsize=(9, 5))
