@@ -150,8 +150,10 @@ def test_errors():
         smooth_basis(T, y, basis, wtvec=np.ones(3))
     with pytest.raises(ValueError, match="basis is defined on"):
         smooth_basis(T * 2, y, basis)
-    with pytest.raises(ValueError, match="one vector of points"):
-        smooth_basis(np.tile(T, (3, 1)).T, y, basis)
+    with pytest.raises(ValueError, match=r"must have the shape of y's first 2 dimensions"):
+        smooth_basis(np.tile(T, (2, 1)).T, y, basis)  # matrix argvals: one column per curve
+    with pytest.raises(ValueError, match="method must be 'chol'"):
+        smooth_basis(T, y, basis, method="svd")
     with pytest.raises(ValueError, match="inprod must be"):
         smooth_basis(T, y, basis, inprod="quad")
     with pytest.raises(TypeError, match="real numeric"):

@@ -7,12 +7,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
-from skfda.representation.basis import FDataBasis, VectorValuedBasis
+from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
-from .._parallel import blas_single_threaded
+from .._parallel import blas_single_threaded, for_each_block
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross, gram, penalty
-from ._layout import coef_cube, coef_mean, split_basis
+from ._layout import coef_cube, split_basis
 
 __all__ = ["PcaFd", "pca_fd"]
 
@@ -114,10 +114,31 @@ def pca_fd(
     # Products over many curves are memory-bound: BLAS threads add nothing to
     # them, and their spin-waiting afterwards slows the numpy work that follows
     # (measured, 100 000 curves on 2 cores: pca_fd 20 -> 11 ms, and the next
-    # smooth_basis 42 -> 24 ms, with one BLAS thread for these passes).
-    tall = nrep >= _TALL
-    with blas_single_threaded(tall):
-        mean = coef_mean(cube)  # (1, nvar, K)
+    # smooth_basis 42 -> 24 ms, with one BLAS thread for these passes). The
+    # K x K algebra (Cholesky, eigh) is tiny, and on a busy machine two BLAS
+    # threads made a 30 x 30 eigh take 8 ms instead of 0.2 ms: one thread
+    # throughout.
+    with blas_single_threaded():
+        return _pca(fdobj, cube, basis, nvar, multivariate, nharm, par, centerfns, mode)
+
+
+def _pca(
+    fdobj: FDataBasis,
+    cube: NDArray[np.float64],
+    basis: Basis,
+    nvar: int,
+    multivariate: bool,
+    nharm: int,
+    par: FdPar,
+    centerfns: bool,
+    mode: str,
+) -> PcaFd:
+    nrep = cube.shape[0]
+    hbasis = par.basis
+    nh = hbasis.n_basis
+    # One pass over the coefficients for the mean and the second moment.
+    mean, wmat = _moments(cube.reshape(nrep, -1), bool(centerfns))
+    mean = mean.reshape((1,) + cube.shape[1:])
     if not np.isfinite(mean).all():  # any NaN/inf coefficient reaches the mean: one cheap test
         bad = np.flatnonzero(~np.isfinite(cube.reshape(nrep, -1)).all(axis=1))
         shown = ", ".join(str(i) for i in bad[:5]) + (f", ... ({bad.size} in total)" if bad.size > 5 else "")
@@ -140,8 +161,6 @@ def pca_fd(
     jmat = gram(hbasis, basis, 0, 0, mode)
     mijw = mmatinv.T @ jmat  # (nh, K)
 
-    with blas_single_threaded(tall):
-        wmat = _second_moment(cube.reshape(nrep, -1), mean.reshape(-1) if centerfns else None)
     # Block (i, j) of the stacked matrix is MIJW W_ij MIJW': one sandwich with
     # the block-diagonal kron(I, MIJW).
     big = np.kron(np.eye(nvar), mijw)
@@ -160,14 +179,14 @@ def pca_fd(
     if mode == "exact":
         jdata = gram(basis, hbasis, 0, 0, mode)  # (K, nh)
         # <c_i - m, h> = c_i'B - m'B with B = J h: one (N, K) x (K, nharm)
-        # product per variable on the data as given, no centred copy of them
+        # product per variable on the data as given (the second and last
+        # pass over them), no centred copy of them
         scores = np.empty((nrep, nharm, nvar))
-        with blas_single_threaded(tall):
-            for v in range(nvar):
-                b = jdata @ harmcoef[:, v, :].T
-                scores[:, :, v] = cube[:, v, :] @ b
-                if centerfns:
-                    scores[:, :, v] -= mean[0, v] @ b
+        for v in range(nvar):
+            b = jdata @ harmcoef[:, v, :].T
+            scores[:, :, v] = cube[:, v, :] @ b
+            if centerfns:
+                scores[:, :, v] -= mean[0, v] @ b
     else:
         # R's numerical inprod stops on a test of the integrand itself, so it
         # must see the centred curves that R's pca.fd integrates
@@ -181,28 +200,45 @@ def pca_fd(
     return PcaFd(harmonics=harmonics, values=eigval, scores=scores, varprop=varprop, meanfd=meanfd)
 
 
-# Curves centred per block in _second_moment: the block stays in cache.
-_ROWS = 8192
-
-# From this many curves on, the passes over the coefficients run on one BLAS thread.
-_TALL = 8192
+# Curves per block in _moments: a block of coefficients stays in cache while
+# it is shifted, summed and multiplied.
+_ROWS = 4096
 
 
-def _second_moment(flat: NDArray[np.float64], mean: NDArray[np.float64] | None) -> NDArray[np.float64]:
-    """``(C - 1m')'(C - 1m') / N`` (or ``C'C / N`` without ``mean``), as R's crossprod of centred coefs.
+def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(mean, second moment / N) of the rows of ``flat`` (N, P) in one blocked pass.
 
-    Centred a block of curves at a time rather than through ``C'C/N - mm'``,
-    which would cancel catastrophically when the mean is large against the
-    spread (joint angles: a mean of 60 degrees, sessions 1 degree apart).
+    Centred: R's ``crossprod`` of the centred coefficients over N. The naive
+    one-pass ``C'C/N - mm'`` cancels catastrophically when the mean is large
+    against the spread (joint angles: a mean of 60 degrees, sessions 1
+    degree apart). Shifting every row by ``s``, the mean of the first block,
+    first makes it exact to rounding: ``sum (c - s)(c - s)' / N - d d'``
+    with ``d = m - s``, and ``|d|`` is a small fraction of the spread
+    (about ``1/sqrt(block)`` of it for exchangeable curves), so the correction
+    cancels nothing. Uncentred: ``C'C / N``. Blocks go to the shared thread
+    pool, each into its own partial sums, added in block order.
     """
-    n = flat.shape[0]
-    if mean is None:
-        return (flat.T @ flat) / n
-    out = np.zeros((flat.shape[1], flat.shape[1]))
-    for start in range(0, n, _ROWS):
-        block = flat[start : start + _ROWS] - mean
-        out += block.T @ block
-    return out / n
+    n, p = flat.shape
+    with np.errstate(invalid="ignore", over="ignore"):
+        shift = flat[:_ROWS].mean(axis=0) if centred else np.zeros(p)
+    starts = range(0, n, _ROWS)
+    sums = np.empty((len(starts), p))
+    prods = np.empty((len(starts), p, p))
+
+    def work(lo: int, hi: int) -> None:
+        with np.errstate(invalid="ignore", over="ignore"):  # NaN/inf curves are reported by the caller
+            block = flat[lo:hi] - shift if centred else flat[lo:hi]
+            i = lo // _ROWS
+            np.matmul(np.ones(hi - lo), block, out=sums[i])  # BLAS: faster than block.sum(axis=0) on a tall block
+            np.matmul(block.T, block, out=prods[i])
+
+    for_each_block(n, work, _ROWS)
+    d = sums.sum(axis=0) / n
+    mean = shift + d
+    second = prods.sum(axis=0) / n
+    if centred:
+        second -= np.outer(d, d)
+    return mean, second
 
 
 # R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.

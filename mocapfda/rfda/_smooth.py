@@ -23,11 +23,22 @@ __all__ = ["SmoothBasisResult", "smooth_basis"]
 # taken from it, and the n x ncurves fitted-value matrix is never held in memory.
 _BLOCK = 2048
 
+# Curves with their own sampling points (matrix argvals) fitted per batch:
+# their basis matrices (batch x n_points x nbasis) are held at once.
+_EACH_BLOCK = 512
+
 # Expanded-square SSE is trusted only while SSE >= _CANCEL * ||y||^2 (see _sse).
 _CANCEL = 1e-5
 
 # R caps lambda * ||penalty|| / ||Phi'W Phi|| at this value (smooth.basis1).
 _R_COND_CAP = 1e12
+
+# Banded products: rows (points) per group, and the share of the dense work
+# below which the grouped band products replace one dense matmul.
+_BAND_ROWS = 8
+_BAND_PAYS = 0.5
+
+_METHODS = ("chol", "qr")
 
 
 @dataclass(frozen=True)
@@ -39,18 +50,23 @@ class SmoothBasisResult:
     fd : FDataBasis
         The fitted curves (over a ``VectorValuedBasis`` for several variables).
     df : float
-        Degrees of freedom ``trace(y2cmap @ Phi)``.
+        Degrees of freedom ``trace(y2cmap @ Phi)``. With matrix ``argvals``
+        (each curve its own points) it is the first curve's, as R's.
     gcv : ndarray or None
         R's per-curve GCV ``(SSE_i / n) / ((n - df) / n)^2``, shape (ncurves,)
         or (ncurves, nvar); ``None`` when ``df >= n`` (R returns NULL). In the
         interpolating case ``n = nbasis`` (lambda = 0) mocapfda sets
         ``df = n`` exactly; R takes ``df = trace(y2cMap Phi)`` in floating point,
         which can land a rounding error below ``n``, and then reports GCV
-        values that are rounding noise (e.g. 8.5e-09) instead of NULL.
+        values that are rounding noise (e.g. 8.5e-09) instead of NULL. With
+        matrix ``argvals`` each curve's GCV uses its own df (R reports the
+        first curve's only: ``gcv[0]``).
     sse : float
-        Total unweighted residual sum of squares over all curves (R's ``SSE``).
+        Total unweighted residual sum of squares over all curves (R's ``SSE``;
+        with matrix ``argvals`` R reports the first curve's only).
     y2cmap : ndarray, shape (nbasis, n)
-        Linear map from data values to coefficients.
+        Linear map from data values to coefficients (the first curve's with
+        matrix ``argvals``, as R).
     penmat : ndarray or None
         The penalty matrix used (``None`` without penalty).
     lambda_ : float
@@ -66,6 +82,15 @@ class SmoothBasisResult:
     lambda_: float
 
 
+def _check_method(method: object) -> str:
+    if method not in _METHODS:
+        raise ValueError(
+            f"method must be 'chol' (normal equations, R's default) or 'qr' (QR of the "
+            f"augmented basis matrix); got {method!r}"
+        )
+    return str(method)
+
+
 def _check_argvals(argvals: ArrayLike, basis: Basis) -> NDArray[np.float64]:
     t = np.asarray(argvals, dtype=float)
     if t.ndim == 2 and 1 in t.shape:
@@ -75,6 +100,10 @@ def _check_argvals(argvals: ArrayLike, basis: Basis) -> NDArray[np.float64]:
             "argvals must be one vector of points shared by all curves, shape (n_points,); "
             f"got shape {t.shape}. Resample curves with their own grids first"
         )
+    return _check_points(t, basis)
+
+
+def _check_points(t: NDArray[np.float64], basis: Basis) -> NDArray[np.float64]:
     if not np.all(np.isfinite(t)):
         raise ValueError("argvals contains NaN or infinite values")
     lo, hi = domain_of(basis)
@@ -105,37 +134,124 @@ def _check_y(y: ArrayLike, n: int) -> tuple[NDArray[np.float64], tuple[int, ...]
             "y is laid out points x curves as in R (transpose a curves x points array)"
         )
     order = "F" if (arr.flags.f_contiguous and not arr.flags.c_contiguous) else "C"
-    # Finiteness is checked on Phi'W y later (NaN and inf propagate into it),
-    # which saves a pass over the data.
+    # Finiteness is checked on the sums of squares later (NaN and inf
+    # propagate into them), which saves a pass over the data.
     return arr.reshape(n, -1, order=order), arr.shape, order
 
 
 def _check_weights(wtvec: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
+    """R's ``wtcheck``: None (unit weights), a vector of n weights, or an n x n SPD matrix."""
     if wtvec is None:
         return None
     w = np.asarray(wtvec, dtype=float)
+    if w.ndim == 2 and w.shape == (n, n) and n > 1:
+        if not np.all(np.isfinite(w)):
+            raise ValueError("the weight matrix wtvec contains NaN or infinite values")
+        if not np.allclose(w, w.T, rtol=1e-12, atol=1e-14 * np.abs(w).max()):
+            raise ValueError("the weight matrix wtvec must be symmetric (R takes it as a covariance-like SPD matrix)")
+        if np.linalg.eigvalsh(w).min() <= 0:
+            raise ValueError("the weight matrix wtvec is not positive definite (R's 'Weight matrix is not positive "
+                             "definite.')")
+        return None if np.array_equal(w, np.eye(n)) else w
     if w.ndim == 2 and 1 in w.shape:
         w = w.ravel()
+    if w.ndim == 0 or w.shape == (1,):  # R: a single weight is repeated n times
+        w = np.full(n, float(w.ravel()[0]))
     if w.shape != (n,):
-        raise ValueError(f"wtvec must be a vector of {n} weights (one per point); got shape {w.shape}")
+        raise ValueError(
+            f"wtvec must be a vector of {n} weights (one per point) or an {n} x {n} weight matrix; got shape {w.shape}"
+        )
     if not np.all(np.isfinite(w)) or np.any(w <= 0):
         raise ValueError("wtvec must contain finite positive weights")
     return None if np.all(w == 1.0) else w
 
 
+def _weighted(phi: NDArray[np.float64], w: NDArray[np.float64] | None) -> NDArray[np.float64]:
+    """``W Phi`` for no weights, a weight vector or a weight matrix (R's ``basisw``)."""
+    if w is None:
+        return phi
+    return w @ phi if w.ndim == 2 else phi * w[:, None]
+
+
+def _wtfac(w: NDArray[np.float64] | None, n: int) -> NDArray[np.float64] | None:
+    """R's weight factor for the QR method: ``chol(W)`` (upper) or ``diag(sqrt(w))`` (as a vector)."""
+    if w is None:
+        return None
+    return scipy.linalg.cholesky(w, lower=False) if w.ndim == 2 else np.sqrt(w)
+
+
+class _LeftProduct:
+    """``mat @ block`` for a fixed (K, n) matrix and many blocks of columns.
+
+    B-spline bases have at most ``norder`` non-zero functions at each point,
+    so ``Phi'`` is banded: grouping a few consecutive points, each group
+    touches only a narrow range of basis functions, and the product becomes
+    a few small matmuls on the rows of the block that are in cache
+    (``norder`` / ``nbasis`` of the dense work plus the group overlaps).
+    Used only where that is at most ``_BAND_PAYS`` of the dense work; Fourier
+    bases (no zeros) keep the one dense BLAS matmul.
+    """
+
+    def __init__(self, mat: NDArray[np.float64]):
+        self.mat = np.ascontiguousarray(mat)
+        self.groups = _band_groups(self.mat)
+
+    @property
+    def banded(self) -> bool:
+        return self.groups is not None
+
+    def __call__(self, block: NDArray[np.float64]) -> NDArray[np.float64]:
+        if self.groups is None:
+            return self.mat @ block
+        out = np.zeros((self.mat.shape[0], block.shape[1]))
+        for r0, r1, c0, c1, sub in self.groups:
+            out[c0:c1] += sub @ block[r0:r1]
+        return out
+
+
+def _band_groups(
+    mat: NDArray[np.float64],
+) -> list[tuple[int, int, int, int, NDArray[np.float64]]] | None:
+    """Groups (rows, column span, sub-matrix) of the band of ``mat``, or None when dense pays."""
+    k, n = mat.shape
+    nz = mat != 0.0
+    if n == 0 or not nz.any(axis=0).all():  # a point where every function is zero: keep it simple
+        return None
+    first = np.argmax(nz, axis=0)
+    last = k - np.argmax(nz[::-1], axis=0)  # one past the last non-zero row of each column
+    groups = []
+    work = 0
+    for r0 in range(0, n, _BAND_ROWS):
+        r1 = min(r0 + _BAND_ROWS, n)
+        c0, c1 = int(first[r0:r1].min()), int(last[r0:r1].max())
+        work += (r1 - r0) * (c1 - c0)
+        groups.append((c0, c1, r0, r1))
+    if work > _BAND_PAYS * k * n:
+        return None
+    return [(r0, r1, c0, c1, np.ascontiguousarray(mat[c0:c1, r0:r1])) for c0, c1, r0, r1 in groups]
+
+
 class _SmoothSystem:
     """Everything about a fit that does not depend on y: one basis evaluation and one factorisation."""
 
-    def __init__(self, argvals: NDArray[np.float64], par: FdPar, wtvec: NDArray[np.float64] | None, mode: str):
+    def __init__(
+        self,
+        argvals: NDArray[np.float64],
+        par: FdPar,
+        wtvec: NDArray[np.float64] | None,
+        mode: str,
+        method: str = "chol",
+    ):
         self.par = par
         self.mode = mode
+        self.method = method
         self.argvals = argvals
         self.phi = basis_matrix(par.basis, argvals)
         self.w = wtvec
-        self.phiw = self.phi if wtvec is None else self.phi * wtvec[:, None]
-        self.phiw_t = np.ascontiguousarray(self.phiw.T)  # BLAS-friendly left factor
+        self.phiw = _weighted(self.phi, wtvec)
         self.b0 = self.phiw.T @ self.phi
         self._penmat: NDArray[np.float64] | None = None
+        self._left: dict[str, _LeftProduct] = {}
 
     @property
     def n(self) -> int:
@@ -145,6 +261,12 @@ class _SmoothSystem:
     def nbasis(self) -> int:
         return self.phi.shape[1]
 
+    def left(self, which: str) -> _LeftProduct:
+        """The products ``Phi'W y`` ("phiw") and ``Phi'y`` ("phi"), made once."""
+        if which not in self._left:
+            self._left[which] = _LeftProduct((self.phiw if which == "phiw" else self.phi).T)
+        return self._left[which]
+
     def penmat(self) -> NDArray[np.float64]:
         if self._penmat is None:
             # smooth.basis takes its penalty from eval.penalty
@@ -152,15 +274,20 @@ class _SmoothSystem:
         return self._penmat
 
     def solve(self, lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64] | None]:
-        """(inverse of the normal matrix, y2cmap, df, lambda used, penalty or None)."""
+        """(inverse of the normal matrix, y2cmap, df, lambda used, penalty or None).
+
+        In the interpolating case (n = nbasis, lambda = 0) the first entry maps
+        ``Phi'W y`` to the coefficients.
+        """
         n, k = self.n, self.nbasis
         pen = None
         if lam > 0:
             pen = self.penmat()
-            condno = np.linalg.norm(pen) / np.linalg.norm(self.b0)
-            if lam * condno > _R_COND_CAP:
-                lam = _R_COND_CAP / condno
-                warnings.warn(f"lambda reduced to {lam} to prevent overflow (as R's smooth.basis)", stacklevel=3)
+            if self.method == "chol":  # R caps lambda in its Cholesky branch only
+                condno = np.linalg.norm(pen) / np.linalg.norm(self.b0)
+                if lam * condno > _R_COND_CAP:
+                    lam = _R_COND_CAP / condno
+                    warnings.warn(f"lambda reduced to {lam} to prevent overflow (as R's smooth.basis)", stacklevel=3)
             bmat = self.b0 + lam * pen
         elif n > k:
             bmat = self.b0
@@ -194,6 +321,40 @@ class _SmoothSystem:
         df = float(np.einsum("ij,ji->", y2cmap, self.phi))
         return binv, y2cmap, df, float(lam), pen
 
+    def qr_map(self, lam: float) -> NDArray[np.float64]:
+        """R's ``method="qr"`` coefficients as a (K, n) map of y: least squares on the augmented matrix.
+
+        R stacks ``W^(1/2) Phi`` (``chol(W) Phi`` for a weight matrix) over
+        ``sqrt(lambda) F'``, with ``F F'`` the penalty's eigen-expansion without
+        its ``nderiv`` smallest eigenvalues, and takes ``qr.coef`` of
+        ``[W^(1/2) y; 0]``.
+        """
+        n, k = self.n, self.nbasis
+        fac = _wtfac(self.w, n)
+        aug = self.phi if fac is None else (fac @ self.phi if fac.ndim == 2 else fac[:, None] * self.phi)
+        if lam > 0:
+            vals, vecs = np.linalg.eigh(self.penmat())
+            vals, vecs = vals[::-1], vecs[:, ::-1]  # R's eigen: decreasing
+            neiglow = k - (len(self.par.lfd.weights) - 1)
+            if neiglow < 1 or vals[neiglow - 1] <= 0:
+                raise ValueError(
+                    "Eigenvalue(NBASIS-NDERIV) of penalty matrix is not positive; check penalty matrix "
+                    "(R's smooth.basis, method='qr'). Use method='chol' or another operator"
+                )
+            penfac = vecs[:, :neiglow] * np.sqrt(vals[:neiglow])
+            aug = np.vstack([aug, np.sqrt(lam) * penfac.T])
+        q, r = np.linalg.qr(aug)  # reduced: q (n + neiglow, K), r (K, K)
+        try:
+            coef_of_wy = scipy.linalg.solve_triangular(r, q[:n].T, lower=False, check_finite=False)
+        except np.linalg.LinAlgError:
+            raise ValueError(
+                "the augmented basis matrix is rank deficient: the basis cannot be identified from these "
+                "points. Use fewer basis functions, spread the points, or increase lambda_"
+            ) from None
+        if fac is None:
+            return coef_of_wy
+        return coef_of_wy @ fac if fac.ndim == 2 else coef_of_wy * fac
+
     def _coverage_hint(self) -> str:
         """Why a basis may have no data: the points cover only part of its interval."""
         lo, hi = domain_of(self.par.basis)
@@ -208,60 +369,109 @@ class _SmoothSystem:
 
     def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
         """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
-        binv, y2cmap, df, lam_used, pen = self.solve(lam)
+        # The K x K algebra is tiny: BLAS threads only add start-up and
+        # spin-wait costs to it (measured on a busy 2-core machine: eigh and
+        # triangular solves of 30 x 30 took 8 ms with 2 threads, 0.2 ms with one).
+        with blas_single_threaded():
+            binv, y2cmap, df, lam_used, pen = self.solve(lam)
+            interpolating = pen is None and self.n == self.nbasis
+            direct = None
+            if self.method == "qr" and not interpolating:
+                direct = self.qr_map(lam_used)
+            elif interpolating:
+                direct = y2cmap
         n_cols = y2d.shape[1]
         coefs_t = np.empty((n_cols, self.nbasis))  # curves x K: the layout FDataBasis stores
         sse = np.empty(n_cols)
         phiphi = self.phi.T @ self.phi
-
+        if direct is not None:
+            work = self._direct_work(y2d, direct, coefs_t, sse)
+        elif self.w is None:
+            work = self._plain_work(y2d, binv, phiphi, coefs_t, sse)
+        else:
+            work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
         # One pass over y, a block of columns at a time: while a block is in
         # cache, its Phi'W y (the only n_points-long product), ||y||^2 and any
         # explicit residuals are all taken from it, so y crosses memory once
         # and no temporary grows with the number of curves. Blocks run on the
         # shared thread pool (the sums of squares are numpy loops, single-
         # threaded on their own), with BLAS kept to one thread meanwhile.
-        def work(lo: int, hi: int) -> None:
-            block = y2d[:, lo:hi]
-            dmat = self.phiw_t @ block  # R's Dmat = Phi'W y, (K, b)
-            if not np.isfinite(dmat).all():
-                raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
-            coefs = binv @ dmat  # R's coef = Bmat^{-1} Dmat
-            d_unw = dmat if self.w is None else self.phi.T @ block
-            sse[lo:hi] = _sse(block, self.phi, coefs, d_unw, phiphi)
-            coefs_t[lo:hi] = coefs.T
-
         with blas_single_threaded(threaded(n_cols, _BLOCK)):
             for_each_block(n_cols, work, _BLOCK)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
+    def _plain_work(self, y2d, binv, phiphi, coefs_t, sse):  # type: ignore[no-untyped-def]
+        """Unit weights, normal equations: the hot path."""
+        product = self.left("phiw")
+        binv_t = np.ascontiguousarray(binv.T)
+        # c'(2 Phi'y - Phi'Phi c) with c = Binv D is D'(2 Binv - Binv G Binv) D:
+        # one K x K matrix, so the SSE needs a single product with D.
+        amat = 2.0 * binv - binv @ phiphi @ binv
+        amat = (amat + amat.T) / 2.0
 
-def _sse(
-    y: NDArray[np.float64],
-    phi: NDArray[np.float64],
-    coefs: NDArray[np.float64],
-    phity: NDArray[np.float64],
-    phiphi: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """Per-column ``||y - Phi c||^2`` of one block, without forming the fitted values.
+        def work(lo: int, hi: int) -> None:
+            block = y2d[:, lo:hi]
+            yy = _sumsq(block)
+            dmat = product(block)  # R's Dmat = Phi'W y, (K, b)
+            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])  # (Binv Dmat)', R's coef, in place
+            sse[lo:hi] = yy - np.einsum("ij,ij->j", dmat, amat @ dmat)
+            self._guard(block, yy, coefs, lo, sse)
 
-    ``y`` is (n_points, b); ``coefs`` and ``phity = Phi'y`` are (K, b).
-    Expanding the square, ``||y||^2 - 2 c'Phi'y + c'Phi'Phi c``, loses about
-    ``eps * ||y||^2 / SSE`` in relative precision. Columns where that could
-    exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``) are recomputed from
-    explicit residuals (cheap: the block is still in cache).
-    """
-    yy = np.einsum("ij,ij->j", y, y)
-    sse = yy - np.einsum("ij,ij->j", coefs, 2.0 * phity - phiphi @ coefs)
-    bad = np.flatnonzero(sse < _CANCEL * yy)
-    if bad.size:
-        resid = y[:, bad] - phi @ coefs[:, bad]
-        sse[bad] = np.einsum("ij,ij->j", resid, resid)
-    return sse
+        return work
+
+    def _weighted_work(self, y2d, binv, phiphi, coefs_t, sse):  # type: ignore[no-untyped-def]
+        product, unweighted = self.left("phiw"), self.left("phi")
+        binv_t = np.ascontiguousarray(binv.T)
+
+        def work(lo: int, hi: int) -> None:
+            block = y2d[:, lo:hi]
+            yy = _sumsq(block)
+            dmat = product(block)
+            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])
+            c = coefs.T
+            sse[lo:hi] = yy - np.einsum("ij,ij->j", c, 2.0 * unweighted(block) - phiphi @ c)
+            self._guard(block, yy, coefs, lo, sse)
+
+        return work
+
+    def _direct_work(self, y2d, cmap, coefs_t, sse):  # type: ignore[no-untyped-def]
+        """Coefficients as one map of y (QR method, interpolation); SSE from explicit residuals."""
+        product = _LeftProduct(cmap)
+
+        def work(lo: int, hi: int) -> None:
+            block = y2d[:, lo:hi]
+            _sumsq(block)  # the finiteness check
+            coefs = product(block)
+            coefs_t[lo:hi] = coefs.T
+            resid = block - self.phi @ coefs
+            sse[lo:hi] = np.einsum("ij,ij->j", resid, resid)
+
+        return work
+
+    def _guard(self, block, yy, coefs, lo, sse):  # type: ignore[no-untyped-def]
+        """Expanding the square loses about ``eps ||y||^2 / SSE`` in relative precision.
+
+        Columns where that could exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``)
+        are recomputed from explicit residuals (cheap: the block is still in cache).
+        """
+        out = sse[lo : lo + block.shape[1]]
+        bad = np.flatnonzero(out < _CANCEL * yy)
+        if bad.size:
+            resid = block[:, bad] - self.phi @ coefs[bad].T
+            out[bad] = np.einsum("ij,ij->j", resid, resid)
+
+
+def _sumsq(block: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Per-column ``||y||^2`` of a block; raises on NaN/inf (they propagate into it)."""
+    yy = np.einsum("ij,ij->j", block, block)
+    if not np.isfinite(yy).all() and not np.isfinite(block).all():
+        raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
+    return yy
 
 
 def _gcv(
     sse_cols: NDArray[np.float64],
-    df: float,
+    df: float | NDArray[np.float64],
     n: int,
     shape: tuple[int, ...],
     order: str,
@@ -270,9 +480,9 @@ def _gcv(
     """R's per-curve GCV ``(SSE_i / n) / ((n - df) / n)^2`` in the shape of ``smooth.basis(...)$gcv``.
 
     When ``df >= n`` it is undefined: ``None`` (R's NULL), or every entry set
-    to ``undefined`` when given.
+    to ``undefined`` when given. ``df`` may be one number per column.
     """
-    if df >= n:
+    if np.max(df) >= n:
         if undefined is None:
             return None
         gcv = np.full(sse_cols.shape, float(undefined))
@@ -288,12 +498,150 @@ def _assemble(basis: Basis, coefs_t: NDArray[np.float64], shape: tuple[int, ...]
     return fd_from_r(basis, coefs_t.T.reshape((k,) + shape[1:], order=order))
 
 
+def _own_points(argvals: ArrayLike, y: ArrayLike, basis: Basis) -> NDArray[np.float64] | None:
+    """argvals as (n, ncols) when every curve has its own points (R's smooth.basis2/3), else None.
+
+    The columns follow y's (curve, variable) order in Fortran order, as R.
+    """
+    t = np.asarray(argvals, dtype=float)
+    if t.ndim < 2 or (t.ndim == 2 and 1 in t.shape):
+        return None
+    arr = np.asarray(y)
+    if t.ndim > 3:
+        raise ValueError(f"argvals must be a vector, a matrix (points x curves) or a 3-D array; got shape {t.shape}")
+    if arr.ndim < t.ndim or arr.shape[: t.ndim] != t.shape:
+        raise ValueError(
+            f"matrix argvals (each curve its own points) must have the shape of y's first {t.ndim} "
+            f"dimensions; got argvals {t.shape} and y {arr.shape}"
+        )
+    _check_points(t.ravel(), basis)
+    if t.ndim == 2 and arr.ndim == 3:  # each curve's points shared by its variables
+        t = np.repeat(t[:, :, None], arr.shape[2], axis=2)
+    return t.reshape(t.shape[0], -1, order="F")
+
+
+def _smooth_own_points(
+    targs: NDArray[np.float64],
+    y: ArrayLike,
+    par: FdPar,
+    w: NDArray[np.float64] | None,
+    mode: str,
+    method: str,
+) -> SmoothBasisResult:
+    """Each column of y fitted at its own points (R's smooth.basis2 / smooth.basis3), in batches."""
+    n = targs.shape[0]
+    y2d, shape, _ = _check_y(y, n)
+    y2d = np.asarray(y).reshape(n, -1, order="F") if len(shape) == 3 else y2d
+    first = _SmoothSystem(targs[:, 0], par, w, mode, method)
+    with blas_single_threaded():
+        _, y2cmap, df0, lam_used, pen = first.solve(par.lambda_)
+    k = first.nbasis
+    ncols = y2d.shape[1]
+    coefs_t = np.empty((ncols, k))
+    sse = np.empty(ncols)
+    dfs = np.empty(ncols)
+    capped = False
+    for lo in range(0, ncols, _EACH_BLOCK):
+        hi = min(lo + _EACH_BLOCK, ncols)
+        coefs_t[lo:hi], sse[lo:hi], dfs[lo:hi], cap = _fit_batch(targs[:, lo:hi], y2d[:, lo:hi], first, lo)
+        capped |= cap
+    if capped:
+        warnings.warn("lambda reduced to prevent overflow for some curves (as R's smooth.basis)", stacklevel=3)
+    fd = _assemble(par.basis, coefs_t, shape, "F")
+    return SmoothBasisResult(
+        fd=fd,
+        df=df0,
+        gcv=_gcv(sse, dfs, n, shape, "F"),
+        sse=float(sse.sum()),
+        y2cmap=y2cmap,
+        penmat=pen,
+        lambda_=lam_used,
+    )
+
+
+def _fit_batch(
+    t: NDArray[np.float64], y: NDArray[np.float64], system: _SmoothSystem, offset: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], bool]:
+    """Coefficients (b, K), SSE (b,), df (b,) of b curves, each at its own points (columns of t)."""
+    n, b = t.shape
+    par, w, k = system.par, system.w, system.nbasis
+    if not np.all(np.isfinite(y)):
+        raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
+    phis = basis_matrix(par.basis, t.T.ravel()).reshape(b, n, k)
+    phiw = phis if w is None else (np.einsum("ij,bjk->bik", w, phis) if w.ndim == 2 else phis * w[None, :, None])
+    b0 = np.einsum("bnk,bnl->bkl", phiw, phis)
+    lam = par.lambda_
+    capped = False
+    if lam <= 0 and n < k:
+        system.solve(0.0)  # raises R's error
+    if lam <= 0 and n == k:
+        try:
+            coefs = np.linalg.solve(phis, y.T[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            raise ValueError("the basis matrix at some curve's points is singular; use fewer basis functions "
+                             "or add a penalty (lambda_ > 0)") from None
+        resid = y - np.einsum("bnk,bk->nb", phis, coefs)
+        return coefs, np.einsum("ij,ij->j", resid, resid), np.full(b, float(k)), False
+    pen = system.penmat() if lam > 0 else np.zeros((k, k))
+    lams = np.full(b, float(lam))
+    if lam > 0 and system.method == "chol":
+        condno = np.linalg.norm(pen) / np.linalg.norm(b0, axis=(1, 2))
+        over = lams * condno > _R_COND_CAP
+        lams[over] = _R_COND_CAP / condno[over]
+        capped = bool(over.any())
+    bmat = b0 + lams[:, None, None] * pen
+    bmat = (bmat + np.swapaxes(bmat, 1, 2)) / 2.0
+    try:
+        chol = np.linalg.cholesky(bmat)  # lower, B = L L'
+    except np.linalg.LinAlgError:
+        bad = [offset + i for i in range(b) if np.linalg.eigvalsh(bmat[i]).min() <= 0][:5]
+        raise ValueError(
+            f"the (penalised) cross-product matrix is not positive definite for curve(s) {bad}: the basis "
+            "cannot be identified from their points. Use fewer basis functions, spread the points, or increase lambda_"
+        ) from None
+    linv = np.linalg.inv(chol)
+    binv = np.swapaxes(linv, 1, 2) @ linv  # R's Lmatinv %*% t(Lmatinv) for its upper factor
+    dfs = np.einsum("bkl,blk->b", binv, b0)  # trace(y2cMap Phi) = trace(Binv Phi'W Phi)
+    if system.method == "qr":
+        coefs = _qr_batch(phis, y, system, lam)
+    else:
+        dmat = np.einsum("bnk,nb->bk", phiw, y)
+        coefs = np.einsum("bkl,bl->bk", binv, dmat)
+    resid = y - np.einsum("bnk,bk->nb", phis, coefs)
+    return coefs, np.einsum("ij,ij->j", resid, resid), dfs, capped
+
+
+def _qr_batch(phis: NDArray[np.float64], y: NDArray[np.float64], system: _SmoothSystem, lam: float) -> NDArray[np.float64]:
+    """R's method="qr" for a batch of curves with their own basis matrices (b, n, K)."""
+    b, n, k = phis.shape
+    fac = _wtfac(system.w, n)
+    if fac is None:
+        aug, wy = phis, y
+    elif fac.ndim == 2:
+        aug, wy = np.einsum("ij,bjk->bik", fac, phis), fac @ y
+    else:
+        aug, wy = phis * fac[None, :, None], y * fac[:, None]
+    if lam > 0:
+        vals, vecs = np.linalg.eigh(system.penmat())
+        vals, vecs = vals[::-1], vecs[:, ::-1]
+        neiglow = k - (len(system.par.lfd.weights) - 1)
+        if neiglow < 1 or vals[neiglow - 1] <= 0:
+            raise ValueError("Eigenvalue(NBASIS-NDERIV) of penalty matrix is not positive; check penalty matrix "
+                             "(R's smooth.basis, method='qr'). Use method='chol' or another operator")
+        penfac = (vecs[:, :neiglow] * np.sqrt(vals[:neiglow])).T * np.sqrt(lam)
+        aug = np.concatenate([aug, np.broadcast_to(penfac, (b,) + penfac.shape)], axis=1)
+    q, r = np.linalg.qr(aug)
+    rhs = np.einsum("bmk,mb->bk", q[:, :n], wy)
+    return np.linalg.solve(r, rhs[:, :, None])[:, :, 0]
+
+
 def smooth_basis(
     argvals: ArrayLike,
     y: ArrayLike,
     fdpar: FdPar | Basis | FDataBasis,
     wtvec: ArrayLike | None = None,
     inprod: str = "exact",
+    method: str = "chol",
 ) -> SmoothBasisResult:
     """R's ``smooth.basis``: fit basis expansions to discrete curves.
 
@@ -304,18 +652,30 @@ def smooth_basis(
 
     Parameters
     ----------
-    argvals : array_like, shape (n_points,)
-        Common sampling points of all curves.
+    argvals : array_like
+        Common sampling points of all curves, shape (n_points,); or, as R's
+        ``smooth.basis`` with a matrix, each curve's own points: shape
+        (n_points, n_curves) (shared by a curve's variables), or
+        (n_points, n_curves, n_vars) like ``y``.
     y : array_like
         (n_points,), (n_points, n_curves) or (n_points, n_curves, n_vars).
         float64 C- or Fortran-contiguous input is used without a copy.
     fdpar : FdPar, Basis or FDataBasis
         Basis, roughness operator and lambda (a basis means lambda = 0).
-    wtvec : array_like, shape (n_points,), optional
-        Positive weights of the points.
+    wtvec : array_like, optional
+        Positive weights of the points, shape (n_points,) (a single number
+        is repeated, as R), or a symmetric positive definite (n_points,
+        n_points) weight matrix ``W``: the fit minimises ``(y - Phi c)' W
+        (y - Phi c) + lambda c'Rc``. SSE and GCV stay unweighted, as R's.
     inprod : {"exact", "r"}
         How the penalty matrix is integrated: exactly, or with R fda 6.3.0's
         numerical scheme (to reproduce R to rounding).
+    method : {"chol", "qr"}
+        R's ``method``: the normal equations by Cholesky (R's default, fast),
+        or a QR decomposition of the basis matrix stacked over the square
+        root of the penalty (R drops the penalty's ``nderiv`` smallest
+        eigenvalues there, and does not cap a huge lambda). ``df``,
+        ``y2cmap`` are the same for both, as in R.
 
     Returns
     -------
@@ -326,7 +686,8 @@ def smooth_basis(
     ------
     ValueError
         More basis functions than points without a penalty (R's error), bad
-        shapes, non-finite values, a negative or non-positive weight.
+        shapes, non-finite values, a negative or non-positive weight, a weight
+        matrix that is not symmetric positive definite, an unknown method.
 
     Examples
     --------
@@ -338,12 +699,27 @@ def smooth_basis(
     array([0.   , 0.707, 0.   , 0.   , 0.   ])
     >>> fit.gcv.shape, round(fit.df, 6)
     ((2,), 5.0)
+
+    Each curve at its own points (R's matrix ``argvals``), by QR:
+
+    >>> tt = np.column_stack([t, t ** 1.2])
+    >>> own = smooth_basis(tt, np.sin(2 * np.pi * tt), FourierBasis((0, 1), 5), method="qr")
+    >>> np.round(own.fd.coefficients[:, 1], 3) + 0.0
+    array([0.707, 0.707])
     """
     mode = check_mode(inprod)
+    meth = _check_method(method)
     par = as_fdpar(fdpar)
+    own = _own_points(argvals, y, par.basis)
+    if own is not None:
+        targs = own
+        if np.all(targs == targs[:, :1]):  # the same points for every curve: the one-system path
+            argvals = targs[:, 0]
+        else:
+            return _smooth_own_points(targs, y, par, _check_weights(wtvec, targs.shape[0]), mode, meth)
     t = _check_argvals(argvals, par.basis)
     y2d, shape, order = _check_y(y, t.size)
-    system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode)
+    system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode, meth)
     coefs_t, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
     return SmoothBasisResult(
         fd=_assemble(par.basis, coefs_t, shape, order),

@@ -1,0 +1,119 @@
+"""The one-pass smooth_basis / pca_fd against a plain reference path computed here.
+
+The reference is the textbook computation the fast path replaced: the basis
+matrix, the normal equations solved for all curves at once, explicit
+residuals, explicitly centred coefficients, the eigenproblem written out.
+Blocks, threads and the banded B-spline products must change nothing beyond
+rounding (1e-12); SSE and GCV come from the expanded square, whose relative
+error is a few ``eps ||y||^2 / SSE`` (at most ``eps / _CANCEL``), as before.
+"""
+
+import numpy as np
+import pytest
+import scipy.linalg
+from skfda.representation.basis import BSplineBasis, FourierBasis
+
+from mocapfda.rfda import _pca, _smooth, basis_matrix, coefs_to_r, eval_penalty, fdpar, inprod, pca_fd, smooth_basis
+
+T = np.linspace(0.0, 1.0, 101)
+
+
+def _curves(n, seed=0, level=60.0):
+    """Joint-angle-like cycles: a large mean level, smooth modes, noise (R layout)."""
+    rng = np.random.default_rng(seed)
+    modes = np.stack([np.sin(2 * np.pi * T), np.cos(4 * np.pi * T), T**2])
+    return level + 20 * np.sin(2 * np.pi * T)[:, None] + modes.T @ rng.normal(0, 3, (3, n)) + rng.normal(0, 0.5, (T.size, n))
+
+
+def _reference_smooth(y, basis, lam, lfd, w=None):
+    phi = basis_matrix(basis, T)
+    wmat = np.eye(T.size) if w is None else (np.diag(w) if w.ndim == 1 else w)
+    bmat = phi.T @ wmat @ phi + (lam * eval_penalty(basis, lfd) if lam > 0 else 0.0)
+    y2cmap = np.linalg.solve(bmat, phi.T @ wmat)
+    coef = y2cmap @ y
+    sse = ((y - phi @ coef) ** 2).sum(axis=0)
+    df = np.trace(y2cmap @ phi)
+    return coef, sse, df, y2cmap
+
+
+def _reference_pca(coef, basis, nharm, centred=True):
+    c = coef.T  # (N, K)
+    mean = c.mean(axis=0)
+    cc = c - mean if centred else c
+    gram = inprod(basis, basis)
+    m = scipy.linalg.cholesky((gram + gram.T) / 2, lower=False)
+    minv = np.linalg.inv(m)
+    vmat = minv.T @ gram @ (cc.T @ cc / c.shape[0]) @ gram @ minv
+    vals, vecs = np.linalg.eigh((vmat + vmat.T) / 2)
+    vals, vecs = vals[::-1], vecs[:, ::-1][:, :nharm]
+    vecs = vecs * np.where(vecs.sum(axis=0) < 0, -1.0, 1.0)
+    harm = minv @ vecs  # (K, nharm)
+    scores = cc @ gram @ harm
+    return vals, harm, scores, mean
+
+
+def _close(actual, expected, tol=1e-12):
+    scale = np.max(np.abs(expected))
+    assert np.max(np.abs(np.asarray(actual) - expected)) <= tol * scale, np.max(np.abs(actual - expected)) / scale
+
+
+CASES = [
+    (FourierBasis((0, 1), 21), 1e-8),
+    (BSplineBasis((0, 1), 30), 1e-4),
+    (BSplineBasis((0, 1), 12), 0.0),
+]
+
+
+@pytest.mark.parametrize("basis, lam", CASES)
+@pytest.mark.parametrize("threads", ["1", "2"])
+def test_blocked_threaded_pass_matches_the_reference(basis, lam, threads, monkeypatch):
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", threads)
+    monkeypatch.setattr(_smooth, "_BLOCK", 256)  # many blocks (and an uneven last one) on small data
+    monkeypatch.setattr(_pca, "_ROWS", 300)
+    y = _curves(5 * 256 + 37, seed=1)
+    par = fdpar(basis, lambda_=lam)
+    fit = smooth_basis(T, y, par)
+    coef, sse, df, y2cmap = _reference_smooth(y, basis, lam, par.lfd)
+    _close(coefs_to_r(fit.fd), coef)
+    _close(fit.y2cmap, y2cmap)
+    assert fit.df == pytest.approx(df, rel=1e-12)
+    n = T.size
+    # the expanded square's own bound, curve by curve: tens of eps ||y||^2 / SSE
+    bound = 50 * np.finfo(float).eps * (y**2).sum(axis=0) / sse
+    assert np.all(np.abs(fit.gcv / (sse / n / ((n - df) / n) ** 2) - 1) <= bound)
+    assert bound.max() < 1e-9 and fit.sse == pytest.approx(sse.sum(), rel=bound.max())
+    for centred in (True, False):
+        pca = pca_fd(fit.fd, nharm=4, centerfns=centred)
+        vals, harm, scores, mean = _reference_pca(coef, basis, 4, centred)
+        _close(pca.values[:4], vals[:4])
+        _close(coefs_to_r(pca.harmonics), harm, 1e-10)  # eigenvectors: conditioned by the eigen-gaps
+        _close(pca.scores, scores, 1e-10)
+        _close(coefs_to_r(pca.meanfd)[:, 0], mean)
+
+
+def test_banded_products_equal_the_dense_matmul(monkeypatch):
+    basis = BSplineBasis((0, 1), 30)
+    y = _curves(700, seed=2)
+    w = np.random.default_rng(3).uniform(0.5, 2.0, T.size)
+    system = _smooth._SmoothSystem(T, fdpar(basis, lambda_=1e-4), None, "exact")
+    product = system.left("phi")
+    assert product.banded  # cubic B-splines: 4 functions per point
+    _close(product(y), system.phi.T @ y, 1e-14)
+    assert not _smooth._LeftProduct(basis_matrix(FourierBasis((0, 1), 21), T).T).banded
+    banded = smooth_basis(T, y, fdpar(basis, lambda_=1e-4), wtvec=w)
+    monkeypatch.setattr(_smooth, "_BAND_PAYS", 0.0)
+    dense = smooth_basis(T, y, fdpar(basis, lambda_=1e-4), wtvec=w)
+    _close(banded.fd.coefficients, dense.fd.coefficients, 1e-13)
+    np.testing.assert_allclose(banded.gcv, dense.gcv, rtol=1e-10)  # the expanded square: see above
+
+
+def test_shifted_one_pass_moments_do_not_cancel():
+    """A mean 1e6 times the spread: C'C/N - mm' would lose every digit; the shifted pass keeps them."""
+    rng = np.random.default_rng(4)
+    coef = 1e3 + rng.normal(0, 1e-3, (9000, 7))
+    mean, second = _pca._moments(coef, True)
+    centred = coef - coef.mean(axis=0)
+    _close(second, centred.T @ centred / coef.shape[0], 1e-12)
+    _close(mean, coef.mean(axis=0), 1e-14)
+    naive = coef.T @ coef / coef.shape[0] - np.outer(coef.mean(axis=0), coef.mean(axis=0))
+    assert np.max(np.abs(naive - second)) > 1e-3 * np.max(np.abs(second))  # the cancellation is real here
