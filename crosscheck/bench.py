@@ -10,7 +10,13 @@ peak memory of each mocapfda run against its input's size. It writes
 
 Usage::
 
-    python -m crosscheck bench --sizes 1000,10000,100000 --repeat 5 --out results/bench
+    python -m crosscheck bench --sizes 1000,10000,100000 --repeat 7 --out results/bench
+
+Every round times each implementation once on the same data; a speed-up is
+the median over rounds of the per-round ratio, reported with its min-max
+spread, and each time with the spread of its rounds. The 1-minute load
+average is read after every case; the report flags a run where it rose above
+the number of usable CPUs (other work competed for the cores).
 
 Where R or its fda package cannot be loaded, R's column is null and the
 reason is printed and written to the report. Modules: data in
@@ -27,7 +33,7 @@ Examples
 >>> bench.add_arguments(parser)
 >>> args = parser.parse_args(["--sizes", "50,100", "--out", "out/bench"])
 >>> args.sizes, args.repeat
-([50, 100], 5)
+([50, 100], 7)
 """
 
 from __future__ import annotations
@@ -44,12 +50,13 @@ from crosscheck.bench_data import Curves, Markers, make_curves, make_markers
 from crosscheck.bench_fda import (
     FDA_CASES,
     FdaCase,
+    band_floor_callable,
     floor_callable,
     mocapfda_callable,
     rel_diff,
     skfda_callable,
 )
-from crosscheck.bench_timing import SelfTimed, median_times
+from crosscheck.bench_timing import SelfTimed, Timing, median_times, paired_ratio
 
 if TYPE_CHECKING:
     from crosscheck.bench_r import RCurves
@@ -95,8 +102,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``bench`` subcommand's options to ``parser``."""
     parser.add_argument("--sizes", type=_positive_int_list, default=[1000, 10000, 100000],
                         help="comma-separated numbers of curves (default 1000,10000,100000)")
-    parser.add_argument("--repeat", type=_positive_int, default=5,
-                        help="timed runs per measurement, after one warm-up; the median is reported (default 5)")
+    parser.add_argument("--repeat", type=_positive_int, default=7,
+                        help="timed rounds, after one warm-up round; each round times every implementation once "
+                             "on the same data, ratios are taken per round and their median reported (default 7)")
     parser.add_argument("--out", required=True, help="directory for bench.json, bench.md and the plot")
     parser.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the synthetic data (default 0)")
     parser.add_argument("--frames", type=_non_negative_int, default=1_000_000,
@@ -162,6 +170,14 @@ def _ratio(other: float | None, ours: float | None) -> float | None:
     return None if other is None or ours is None or ours <= 0 else other / ours
 
 
+def _spread(timing: Timing | None) -> list[float] | None:
+    return None if timing is None else [min(timing.runs_s), max(timing.runs_s)]
+
+
+def _paired(num: Timing | None, den: Timing | None) -> dict[str, Any] | None:
+    return None if num is None or den is None else paired_ratio(num.runs_s, den.runs_s)
+
+
 def _fda_record(
     case: FdaCase,
     curves: Curves,
@@ -176,36 +192,59 @@ def _fda_record(
         runners["mocapfda"] = ours_fn
     runners["skfda"] = skfda_callable(case, curves)
     runners["floor"] = floor_callable(case, curves)
+    band = _try_build(lambda: band_floor_callable(case, curves), "banded floor", notes)
+    if band is not None:
+        runners["band_floor"] = band
     if r_curves is not None:
         runners["rfda"] = r_curves.runner(case)
     timings = median_times(runners, args.repeat)
     ours, theirs, floor, r_t = (timings.get(k) for k in ("mocapfda", "skfda", "floor", "rfda"))
     assert theirs is not None and floor is not None
+    # The floor of a round: the faster of the dense matmul and (B-splines) the banded product.
+    band_t = timings.get("band_floor")
+    floor_runs = floor.runs_s if band_t is None else [min(a, b) for a, b in zip(floor.runs_s, band_t.runs_s)]
+    floor_best = Timing(median_s=float(np.median(floor_runs)), runs_s=floor_runs, result=None)
+    vs_skfda, vs_r, vs_floor = _paired(theirs, ours), _paired(r_t, ours), _paired(ours, floor_best)
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
     ours_s = ours.median_s if ours else None
     r_s = r_t.median_s if r_t else None
     ours_values: NDArray[np.float64] | None = ours.result if ours else None
     r_values, r_df = r_t.result if r_t else (None, None)
     peak = mem.get("peak_bytes")
+    from crosscheck.bench_report import load_average
+
+    load = load_average()
     return {
         "name": f"{case.name}_n{curves.n_curves}",
         "family": case.name,
         "label": case.label,
         "n_curves": curves.n_curves,
         "n_points": int(curves.y.shape[0]),
+        "rounds": args.repeat,
         "mocapfda_s": ours_s,
         "skfda_s": theirs.median_s,
         "rfda_s": r_s,
-        "ratio_vs_skfda": _ratio(theirs.median_s, ours_s),
-        "ratio_vs_r": _ratio(r_s, ours_s),
+        "mocapfda_spread_s": _spread(ours),
+        "skfda_spread_s": _spread(theirs),
+        "rfda_spread_s": _spread(r_t),
+        # speed-ups: median over rounds of the per-round ratio, with its spread
+        "ratio_vs_skfda": None if vs_skfda is None else vs_skfda["median"],
+        "ratio_vs_r": None if vs_r is None else vs_r["median"],
+        "ratio_vs_skfda_spread": None if vs_skfda is None else [vs_skfda["min"], vs_skfda["max"]],
+        "ratio_vs_r_spread": None if vs_r is None else [vs_r["min"], vs_r["max"]],
         "rfda_null_reason": None if r_curves is not None else r_reason,
-        "floor_s": floor.median_s,
-        "ratio_vs_floor": _ratio(ours_s, floor.median_s),
+        "floor_kind": "dense matmul" if band_t is None else "banded product",
+        "floor_s": floor_best.median_s,
+        "dense_floor_s": floor.median_s,
+        "band_floor_s": None if band_t is None else band_t.median_s,
+        "ratio_vs_floor": None if vs_floor is None else vs_floor["median"],
+        "ratio_vs_floor_spread": None if vs_floor is None else [vs_floor["min"], vs_floor["max"]],
         "mocapfda_peak_bytes": peak,
         "input_bytes": int(curves.y.nbytes),
         "peak_over_input": None if peak is None else peak / curves.y.nbytes,
         "memory": mem or None,
         "runs_s": {name: t.runs_s for name, t in timings.items()},
+        "load_average_after": load,
         # The three computed the same thing: their first eigenvalues agree.
         "agreement": {
             "values_rel_diff_mocapfda_vs_skfda": rel_diff(ours_values, theirs.result),
@@ -236,12 +275,18 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
     timings = median_times(runners, args.repeat)
     ours = timings["mocapfda"]
     mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
+    from crosscheck.bench_report import load_average
+
+    load = load_average()
     records = []
     for name in peers:
         subset, theirs = subsets[name], timings[name]
         ours_rate = args.frames / ours.median_s
         their_rate = subset.n_frames / theirs.median_s
         peak = mem.get("peak_bytes")
+        # paired per round: (our frames/s) / (their frames/s) = (their s / their frames) * (our frames / our s)
+        vs_peer = paired_ratio([t * args.frames / subset.n_frames for t in theirs.runs_s], ours.runs_s)
+        assert vs_peer is not None
         records.append({
             "name": f"kinematics_vs_{name.split()[0]}",
             "family": "kinematics",
@@ -258,12 +303,16 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
             "peer_n_frames": subset.n_frames,
             "mocapfda_frames_per_s": ours_rate,
             "peer_frames_per_s": their_rate,
-            "ratio_vs_peer": ours_rate / their_rate,
+            "ratio_vs_peer": vs_peer["median"],
+            "ratio_vs_peer_spread": [vs_peer["min"], vs_peer["max"]],
+            "mocapfda_spread_s": _spread(ours),
+            "peer_spread_s": _spread(theirs),
             "mocapfda_peak_bytes": peak,
             "input_bytes": markers.nbytes,
             "peak_over_input": None if peak is None else peak / markers.nbytes,
             "memory": mem or None,
             "runs_s": {"mocapfda": ours.runs_s, "peer": theirs.runs_s},
+            "load_average_after": load,
             "angle_error_deg": {
                 "mocapfda": angle_error_deg(ours.result, markers.angles_deg),
                 "peer": angle_error_deg(theirs.result, subset.angles_deg),
@@ -292,15 +341,41 @@ def _floor_note(cases: list[dict[str, Any]]) -> list[str]:
         if not rows:
             continue
         big = max(rows, key=lambda c: c["n_curves"])
-        nbasis = next(c.nbasis for c in FDA_CASES if c.name == family)
-        gflop = 2 * nbasis * big["n_points"] * big["n_curves"] / 1e9
-        notes.append(
+        spec = next(c for c in FDA_CASES if c.name == family)
+        gflop = 2 * spec.nbasis * big["n_points"] * big["n_curves"] / 1e9
+        text = (
             f"{family} at N={big['n_curves']}: one pass over the data is {big['input_bytes'] / 1e6:.0f} MB and "
-            f"{gflop:.2f} GFLOP; that single matmul took {big['floor_s']:.4f} s here "
-            f"({big['input_bytes'] / big['floor_s'] / 1e9:.1f} GB/s, {gflop / big['floor_s']:.1f} GFLOP/s), "
-            f"mocapfda took {big['ratio_vs_floor']:.1f}x that."
+            f"{gflop:.2f} GFLOP as a dense matmul, which took {big['dense_floor_s']:.4f} s here "
+            f"({big['input_bytes'] / big['dense_floor_s'] / 1e9:.1f} GB/s, {gflop / big['dense_floor_s']:.1f} GFLOP/s)"
+        )
+        if big.get("band_floor_s") is not None:
+            band_gflop = 2 * spec.norder * big["n_points"] * big["n_curves"] / 1e9
+            text += (
+                f"; the banded product (at most {spec.norder} B-splines are non-zero at a point: about "
+                f"{band_gflop:.2f} GFLOP) took {big['band_floor_s']:.4f} s"
+            )
+        lo, hi = big["ratio_vs_floor_spread"]
+        notes.append(
+            text + f". The floor of each round is the faster of the two ({big['floor_kind']} here, median "
+            f"{big['floor_s']:.4f} s); mocapfda took {big['ratio_vs_floor']:.2f}x it (paired rounds, "
+            f"min-max {lo:.2f}-{hi:.2f})."
         )
     return notes
+
+
+def _load_note(loads: list[list[float] | None], cpus: int | None) -> tuple[bool | None, float | None, str | None]:
+    """(load above cores?, max 1-minute load, note) from the load averages read during the run."""
+    ones = [x[0] for x in loads if x]
+    if not ones or not cpus:
+        return None, None, None
+    peak = max(ones)
+    if peak <= cpus:
+        return False, peak, None
+    return True, peak, (
+        f"LOAD: the 1-minute load average reached {peak:.2f} on {cpus} usable CPUs during this run: other work "
+        "competed for the cores, so absolute times are inflated; the paired ratios (same round, same load) "
+        "are the numbers to read, with their spread."
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -367,6 +442,12 @@ def run(args: argparse.Namespace) -> int:
     targets = evaluate_targets(cases)
     notes = _floor_note(cases) + notes
     machine = machine_info(r_info, load_at_start)
+    loads = [load_at_start] + [c.get("load_average_after") for c in cases] + [machine["load_average_end"]]
+    above, peak, load_note = _load_note(loads, machine["cpus_usable"])
+    machine["load_above_cores"], machine["load_max_1min"] = above, peak
+    if load_note:
+        notes.insert(0, load_note)
+        print(load_note)
     plot_name = None
     if any(c["family"] != "kinematics" for c in cases):
         plot_times(out / _PLOT_NAME, cases)

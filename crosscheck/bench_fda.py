@@ -50,6 +50,7 @@ from crosscheck.bench_data import Curves
 __all__ = [
     "FDA_CASES",
     "FdaCase",
+    "band_floor_callable",
     "floor_callable",
     "mocapfda_callable",
     "rel_diff",
@@ -192,6 +193,38 @@ def floor_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.flo
 
     def run() -> NDArray[np.float64]:
         return projector @ y
+
+    return run
+
+
+def band_floor_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.float64]] | None:
+    """The banded floor of a B-spline case: ``Phi' y`` by band products, and nothing else.
+
+    A B-spline basis has at most ``norder`` non-zero functions at each point,
+    so the one pass over the data needs only about ``2 * norder * n_points *
+    n_curves`` flops: what is left is reading y once. This runs exactly the
+    banded product mocapfda's ``smooth_basis`` uses (groups of points, each a
+    small BLAS matmul on the block in cache, blocks on the shared thread pool
+    with BLAS on one thread), without the sums of squares, the solve or the
+    f-PCA. ``None`` for a basis without band structure (Fourier).
+    """
+    from mocapfda._parallel import blas_single_threaded, for_each_block, threaded
+    from mocapfda.rfda import _smooth
+    from mocapfda.rfda._bases import basis_matrix
+
+    product = _smooth._LeftProduct(basis_matrix(_mocapfda_basis(case), curves.argvals).T)
+    if not product.banded:
+        return None
+    y, n, block = curves.y, curves.n_curves, _smooth._BLOCK
+    out = np.empty((case.nbasis, n))
+
+    def work(lo: int, hi: int) -> None:
+        out[:, lo:hi] = product(y[:, lo:hi])
+
+    def run() -> NDArray[np.float64]:
+        with blas_single_threaded(threaded(n, block)):
+            for_each_block(n, work, block)
+        return out
 
     return run
 

@@ -36,6 +36,9 @@ TARGET_N = 100_000
 TARGETS: tuple[tuple[str, str, str, str, float], ...] = (
     ("Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000", "fourier21", "mocapfda_s", "<=", 0.08),
     ("Fourier: >= 3x faster than scikit-fda", "fourier21", "ratio_vs_skfda", ">=", 3.0),
+    ("Fourier: smooth + pca_fd within 2.5x of the floor (one dense matmul)", "fourier21", "ratio_vs_floor", "<=", 2.5),
+    ("B-spline: smooth + pca_fd within 2.5x of the floor (the banded product)", "bspline30", "ratio_vs_floor",
+     "<=", 2.5),
     ("Fourier: > 10x faster than R fda", "fourier21", "ratio_vs_r", ">", 10.0),
     ("B-spline: >= 3x faster than scikit-fda", "bspline30", "ratio_vs_skfda", ">=", 3.0),
     ("Fourier: peak memory <= 3x input", "fourier21", "peak_over_input", "<=", 3.0),
@@ -172,12 +175,23 @@ def _ratio(value: float | None) -> str:
     return "-" if value is None else f"{value:.1f}x"
 
 
+def _with_spread(value: float | None, spread: Sequence[float] | None, ratio: bool = False) -> str:
+    """``median [min-max]`` for a time (s) or a ratio (x)."""
+    if value is None:
+        return "-"
+    if ratio:
+        shown = f"{value:.2f}x"
+        return shown if not spread else f"{shown} [{spread[0]:.2f}-{spread[1]:.2f}]"
+    shown = format_seconds(value)
+    return shown if not spread else f"{shown} [{format_seconds(spread[0])}-{format_seconds(spread[1])}]"
+
+
 def _mb(value: int | None) -> str:
     return "-" if value is None else f"{value / 1e6:.1f}"
 
 
 def fda_table(cases: Sequence[dict[str, Any]]) -> str:
-    """The markdown table of the smoothing + f-PCA cases."""
+    """The markdown table of the smoothing + f-PCA cases: medians [min-max over rounds]."""
     rows = [
         "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
         "| peak MB | input MB | peak/input |",
@@ -186,11 +200,17 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
     for c in cases:
         if c["family"] == "kinematics":
             continue
+        floor = _with_spread(c["floor_s"], None)
+        if c.get("floor_kind"):
+            floor += f" ({c['floor_kind']})"
         rows.append(
-            f"| {c['name']} | {c['n_curves']} | {format_seconds(c['mocapfda_s'])} | "
-            f"{format_seconds(c['skfda_s'])} | {format_seconds(c['rfda_s'])} | "
-            f"{_ratio(c['ratio_vs_skfda'])} | {_ratio(c['ratio_vs_r'])} | {format_seconds(c['floor_s'])} | "
-            f"{_ratio(c['ratio_vs_floor'])} | {_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
+            f"| {c['name']} | {c['n_curves']} | {_with_spread(c['mocapfda_s'], c.get('mocapfda_spread_s'))} | "
+            f"{_with_spread(c['skfda_s'], c.get('skfda_spread_s'))} | "
+            f"{_with_spread(c['rfda_s'], c.get('rfda_spread_s'))} | "
+            f"{_with_spread(c['ratio_vs_skfda'], c.get('ratio_vs_skfda_spread'), True)} | "
+            f"{_with_spread(c['ratio_vs_r'], c.get('ratio_vs_r_spread'), True)} | {floor} | "
+            f"{_with_spread(c['ratio_vs_floor'], c.get('ratio_vs_floor_spread'), True)} | "
+            f"{_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
             f"{'-' if c['peak_over_input'] is None else format(c['peak_over_input'], '.2f')} |"
         )
     return "\n".join(rows)
@@ -208,9 +228,10 @@ def kinematics_table(cases: Sequence[dict[str, Any]]) -> str:
             continue
         err = c["angle_error_deg"]
         rows.append(
-            f"| {c['peer']} | {c['n_frames']} / {c['peer_n_frames']} | {format_seconds(c['mocapfda_s'])} | "
-            f"{format_seconds(c['peer_s'])} | {c['mocapfda_frames_per_s'] / 1e6:.2f} | "
-            f"{c['peer_frames_per_s'] / 1e6:.3g} | {_ratio(c['ratio_vs_peer'])} | "
+            f"| {c['peer']} | {c['n_frames']} / {c['peer_n_frames']} | "
+            f"{_with_spread(c['mocapfda_s'], c.get('mocapfda_spread_s'))} | "
+            f"{_with_spread(c['peer_s'], c.get('peer_spread_s'))} | {c['mocapfda_frames_per_s'] / 1e6:.2f} | "
+            f"{c['peer_frames_per_s'] / 1e6:.3g} | {_with_spread(c['ratio_vs_peer'], c.get('ratio_vs_peer_spread'), True)} | "
             f"{err['mocapfda']:.1e} / {err['peer']:.1e} | {_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} |"
         )
     return "\n".join(rows)
@@ -282,8 +303,16 @@ def write_markdown(
         f"Load average (1, 5, 15 min) at start {machine['load_average_start']}, at end "
         f"{machine['load_average_end']} (on {machine['cpus_usable']} CPUs: above that, other work competed).",
         "",
-        f"Every time is the median of {repeat} runs after one warm-up run; the machine is shared, so the ratios "
-        "within one run are what count. Speed-ups are *other's time / mocapfda's time* (> 1: mocapfda faster).",
+        f"{repeat} timed rounds after one warm-up round; each round times every implementation once on the same "
+        "data. Times are the median over rounds [min-max]. Speed-ups are *other's time / mocapfda's time* "
+        "(> 1: mocapfda faster), taken round by round (paired: both under the same load) and reported as the "
+        "median over rounds [min-max]; on a shared machine these paired ratios, not the absolute times, are "
+        "what carries over. "
+        + (f"**The 1-minute load average reached {machine.get('load_max_1min')} on {machine['cpus_usable']} "
+           "CPUs during the run (above the core count: other work competed).**"
+           if machine.get("load_above_cores") else
+           "The 1-minute load average stayed at or below the core count during the run."
+           if machine.get("load_above_cores") is False else ""),
         "",
         "## Smoothing + f-PCA",
         "",
@@ -295,8 +324,10 @@ def write_markdown(
         "scikit-fda `FDataGrid` construction from the (curves, points) array + `BasisSmoother.fit_transform` + "
         "`FPCA(4).fit_transform`; R `fdPar` + `smooth.basis` + `pca.fd` inside R's `system.time` (the rpy2 "
         "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "
-        "untimed, everywhere. *floor*: one `(nbasis x 101) @ (101 x N)` BLAS matmul on the same array, the "
-        "single pass over the data any linear smoother needs. Peak memory: mocapfda run in a fresh process, "
+        "untimed, everywhere. *floor*: the single pass over the data any linear smoother needs, timed in the same "
+        "round: one `(nbasis x 101) @ (101 x N)` BLAS matmul on the same array, or, for B-splines, the faster "
+        "of that and the banded product `Phi' y` (at most norder non-zero functions per point; the product "
+        "mocapfda's smooth_basis runs, alone). Peak memory: mocapfda run in a fresh process, "
         "after a warm-up, as the peak RSS increase (includes BLAS buffers and the outputs).",
         "",
         fda_table(cases),

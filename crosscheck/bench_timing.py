@@ -24,7 +24,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["SelfTimed", "Timing", "median_time", "median_times"]
+__all__ = ["SelfTimed", "Timing", "median_time", "median_times", "paired_ratio"]
 
 
 @dataclass(frozen=True)
@@ -135,3 +135,24 @@ def median_times(
         name: Timing(median_s=float(statistics.median(r)), runs_s=r, result=results[name])
         for name, r in runs.items()
     }
+
+
+def paired_ratio(numerator: list[float], denominator: list[float]) -> dict[str, Any] | None:
+    """Round-by-round ratios ``numerator[i] / denominator[i]``: median, min, max and every round.
+
+    Both lists come from :func:`median_times` on the same runners, so entry
+    ``i`` of each was timed in the same round, under the same load: the
+    ratio per round cancels most of what a busy shared machine adds to both,
+    where a ratio of two medians mixes rounds. ``None`` if either is missing.
+
+    Examples
+    --------
+    >>> paired_ratio([2.0, 9.0, 3.0], [1.0, 3.0, 2.0])
+    {'median': 2.0, 'min': 1.5, 'max': 3.0, 'rounds': [2.0, 3.0, 1.5]}
+    """
+    if not numerator or not denominator:
+        return None
+    if len(numerator) != len(denominator):
+        raise ValueError(f"paired ratios need the same rounds; got {len(numerator)} and {len(denominator)} runs")
+    rounds = [float(a / b) if b > 0 else float("inf") for a, b in zip(numerator, denominator)]
+    return {"median": float(statistics.median(rounds)), "min": min(rounds), "max": max(rounds), "rounds": rounds}

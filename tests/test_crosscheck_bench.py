@@ -35,7 +35,7 @@ from crosscheck.bench_kinematics import (
 )
 from crosscheck.bench_memory import _child_env, measure_in_subprocess
 from crosscheck.bench_report import evaluate_targets
-from crosscheck.bench_timing import SelfTimed, median_time, median_times
+from crosscheck.bench_timing import SelfTimed, median_time, median_times, paired_ratio
 
 CASE_KEYS = {
     "name", "n_curves", "mocapfda_s", "skfda_s", "rfda_s", "ratio_vs_skfda", "ratio_vs_r",
@@ -82,6 +82,34 @@ def test_median_times_interleaves_rounds_and_trusts_self_timed_runners() -> None
     assert order == ["wall", "inside"] * 3  # one warm-up round, then two timed rounds
     assert out["wall"].runs_s == [4.0, 1.0] and out["wall"].median_s == 2.5
     assert out["inside"].runs_s == [0.125, 0.125] and out["inside"].result == "r"
+
+
+def test_paired_ratio_is_taken_round_by_round() -> None:
+    # a slow round slows both: the per-round ratio stays 2, the ratio of the medians would not
+    out = paired_ratio([2.0, 20.0, 4.0, 2.2], [1.0, 10.0, 2.0, 1.0])
+    assert out is not None and out["rounds"] == [2.0, 2.0, 2.0, 2.2]
+    assert out["median"] == 2.0 and (out["min"], out["max"]) == (2.0, 2.2)
+    assert paired_ratio([], [1.0]) is None
+    with pytest.raises(ValueError, match="same rounds"):
+        paired_ratio([1.0], [1.0, 2.0])
+
+
+def test_load_above_the_core_count_is_flagged() -> None:
+    above, peak, note = bench._load_note([[0.5, 0.4, 0.3], None, [3.5, 1.0, 1.0]], 2)
+    assert above is True and peak == 3.5 and "3.50 on 2 usable CPUs" in note
+    assert bench._load_note([[1.9, 1.0, 1.0]], 2) == (False, 1.9, None)
+    assert bench._load_note([None], 2) == (None, None, None)
+
+
+def test_band_floor_is_the_banded_product_and_only_for_b_splines() -> None:
+    from crosscheck.bench_fda import band_floor_callable
+    from mocapfda.rfda import basis_matrix
+
+    curves = make_curves(30, seed=0)
+    fourier, bspline = FDA_CASES
+    assert band_floor_callable(fourier, curves) is None
+    phi = basis_matrix(bspline.skfda_basis(), curves.argvals)
+    np.testing.assert_allclose(band_floor_callable(bspline, curves)(), phi.T @ curves.y, rtol=1e-12, atol=1e-12)
 
 
 def test_median_times_needs_a_runner() -> None:
@@ -261,7 +289,7 @@ def test_namespace_from_python_is_validated(tmp_path: Path) -> None:
 
 
 def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> None:
-    args = _parse(["--sizes", "40", "--repeat", "1", "--frames", "300", "--r", "off", "--no-memory",
+    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "300", "--r", "off", "--no-memory",
                    "--out", str(tmp_path)])
     assert bench.run(args) == 0
     printed = capsys.readouterr().out
@@ -280,9 +308,15 @@ def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> 
         assert c["mocapfda_s"] > 0
     for c in fda:
         assert c["input_bytes"] == N_POINTS * c["n_curves"] * 8
-        assert c["ratio_vs_skfda"] == pytest.approx(c["skfda_s"] / c["mocapfda_s"])
+        rounds = [a / b for a, b in zip(c["runs_s"]["skfda"], c["runs_s"]["mocapfda"])]
+        assert c["ratio_vs_skfda"] == pytest.approx(float(np.median(rounds)))  # paired, round by round
+        assert c["ratio_vs_skfda_spread"] == pytest.approx([min(rounds), max(rounds)])
+        assert c["rounds"] == 2 and len(c["runs_s"]["floor"]) == 2
         assert c["rfda_null_reason"] == "R disabled with --r off"
         assert c["agreement"]["values_rel_diff_mocapfda_vs_skfda"] < 1e-8
+    bspline = next(c for c in fda if c["family"] == "bspline30")
+    assert bspline["band_floor_s"] > 0 and bspline["floor_s"] <= bspline["dense_floor_s"]
+    assert report["machine"]["load_above_cores"] in (True, False)
     kin = [c for c in report["cases"] if c["family"] == "kinematics"]
     assert kin and all(c["n_frames"] == 300 and c["angle_error_deg"]["mocapfda"] < 1e-9 for c in kin)
 
