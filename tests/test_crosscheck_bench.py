@@ -339,7 +339,8 @@ def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     report = json.loads((tmp_path / "bench.json").read_text())
     (case,) = report["cases"]
     assert case["rfda_s"] > 0 and len(case["runs_s"]["rfda"]) == 2
-    assert case["ratio_vs_r"] == pytest.approx(case["rfda_s"] / case["mocapfda_s"])
+    rounds = [a / b for a, b in zip(case["runs_s"]["rfda"], case["runs_s"]["mocapfda"])]
+    assert case["ratio_vs_r"] == pytest.approx(float(np.median(rounds)))  # paired, round by round
     # R computed the same eigenvalues (R integrates numerically: not to machine precision)
     assert case["agreement"]["values_rel_diff_mocapfda_vs_r"] < 1e-6
     assert report["machine"]["r"]["fda_version"]
