@@ -50,6 +50,7 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
+from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -243,8 +244,9 @@ def run_parity(
     if mode not in ("auto", "live", "fixtures"):
         raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
     all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES}
-    wanted = list(all_cases) if cases is None else list(cases)
-    unknown = [name for name in wanted if name not in all_cases]
+    smooth_names = list(SMOOTH_CASES_BY_NAME)  # smooth.basis arguments: crosscheck.cases_smooth
+    wanted = list(all_cases) + smooth_names if cases is None else list(cases)
+    unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
         raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases)}")
     if mode == "auto":
@@ -274,7 +276,7 @@ def run_parity(
         versions = session.versions.as_dict()
         from crosscheck.rside import r_basis_case, r_fit_case
 
-        for name in wanted:
+        for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
             if isinstance(case, FitCase):
@@ -299,7 +301,7 @@ def run_parity(
         recorded = load_fixtures(fixtures)
         versions = dict(recorded.versions)
         note += f"; R outputs recorded {recorded.recorded}; the versions below are the recording's"
-        for name in wanted:
+        for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
             if name not in recorded.cases:
@@ -322,6 +324,9 @@ def run_parity(
                 checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
             else:
                 checks += _basis_checks(case, rec.r_outputs)
+    smooth_dir = Path(fixtures) / "smooth"
+    smooth_dir = smooth_dir if (smooth_dir / "index.json").is_file() else SMOOTH_FIXTURES
+    checks += smooth_checks(used, [n for n in wanted if n in smooth_names], descriptions, smooth_dir)
     return ParityResult(
         mode=used,
         versions=versions,

@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from crosscheck.cases import BASIS_CASES, FIT_CASES, make_inputs
+from crosscheck.cases_smooth import SMOOTH_CASES, record_smooth_fixtures
 from crosscheck.rbridge import RUnavailable, get_session
 from crosscheck.rside import r_basis_case, r_fit_case
 from crosscheck.store import DEFAULT_DIR, save_fixtures
@@ -42,6 +43,7 @@ def record_fixtures(out: str | Path = DEFAULT_DIR) -> Path:
         recorded.append((case, inputs, r_fit_case(case, inputs)))
     for basis_case in BASIS_CASES:
         recorded.append((basis_case, None, r_basis_case(basis_case)))
+    record_smooth_fixtures(Path(out) / "smooth")  # smooth.basis arguments: crosscheck.cases_smooth
     return save_fixtures(out, session.versions.as_dict(), recorded)
 
 
@@ -65,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
         sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
     )
     print(
-        f"recorded {len(FIT_CASES)} fit cases and {len(BASIS_CASES)} basis cases into {index.parent} "
+        f"recorded {len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases and {len(SMOOTH_CASES)} "
+        f"smooth.basis-argument cases into {index.parent} "
         f"({total / 1024:.0f} KiB)"
     )
     return 0
