@@ -202,3 +202,117 @@ def test_nan_in_a_late_threaded_block_is_reported(monkeypatch):
     monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
     with pytest.raises(ValueError, match="y contains NaN or infinite values"):
         smooth_basis(T, y, FourierBasis((0, 1), 9))
+
+
+# ------------------------------------------------- R's optional smooth.basis arguments
+
+
+def _spd(n, seed=0):
+    d = np.abs(np.subtract.outer(np.arange(n), np.arange(n)))
+    return np.diag(np.random.default_rng(seed).uniform(0.5, 2.0, n)) + 0.2 * np.exp(-d / 2.0)
+
+
+def test_weight_matrix_is_generalised_least_squares():
+    basis = BSplineBasis((0, 1), 10)
+    y = _data(4, seed=6)
+    w = _spd(T.size)
+    lam = 1e-4
+    fit = smooth_basis(T, y, fdpar(basis, lambda_=lam), wtvec=w)
+    phi, pen = _phi(basis), eval_penalty(basis, 2)
+    expected = np.linalg.solve(phi.T @ w @ phi + lam * pen, phi.T @ w @ y)
+    np.testing.assert_allclose(coefs_to_r(fit.fd), expected, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(fit.y2cmap @ y, expected, atol=1e-10)
+    assert fit.df == pytest.approx(np.trace(fit.y2cmap @ phi), rel=1e-12)
+    # SSE and GCV stay unweighted, as R's
+    assert fit.sse == pytest.approx(((y - phi @ expected) ** 2).sum(), rel=1e-9)
+    # a diagonal matrix is the weight vector; the identity is no weights
+    diag = np.diag(np.diag(w))
+    np.testing.assert_allclose(smooth_basis(T, y, basis, wtvec=diag).fd.coefficients,
+                               smooth_basis(T, y, basis, wtvec=np.diag(w)).fd.coefficients, rtol=1e-12, atol=1e-13)
+    np.testing.assert_array_equal(smooth_basis(T, y, basis, wtvec=np.eye(T.size)).fd.coefficients,
+                                  smooth_basis(T, y, basis).fd.coefficients)
+    # R repeats a single weight
+    np.testing.assert_allclose(smooth_basis(T, y, basis, wtvec=3.0).fd.coefficients,
+                               smooth_basis(T, y, basis).fd.coefficients, rtol=1e-12, atol=1e-13)
+
+
+@pytest.mark.parametrize("weights", [None, "vector", "matrix"])
+@pytest.mark.parametrize("basis, lam", [(FourierBasis((0, 1), 9), 1e-6), (BSplineBasis((0, 1), 12), 1e-4),
+                                        (BSplineBasis((0, 1), 12), 0.0)])
+def test_qr_method_gives_the_cholesky_fit(weights, basis, lam):
+    y = _data(3, seed=7)
+    w = {None: None, "vector": np.random.default_rng(8).uniform(0.5, 2.0, T.size), "matrix": _spd(T.size, 1)}[weights]
+    par = fdpar(basis, lambda_=lam)
+    chol = smooth_basis(T, y, par, wtvec=w)
+    qr = smooth_basis(T, y, par, wtvec=w, method="qr")
+    # R drops the penalty's null-space eigenvalues (rounding noise) in its qr branch: equal to rounding
+    np.testing.assert_allclose(qr.fd.coefficients, chol.fd.coefficients, rtol=1e-8, atol=1e-9)
+    assert qr.df == chol.df and np.array_equal(qr.y2cmap, chol.y2cmap)  # R takes both from the chol system
+    np.testing.assert_allclose(qr.gcv, chol.gcv, rtol=1e-7)
+
+
+def test_qr_needs_a_penalty_of_full_rank_outside_its_null_space():
+    # D^0 on a 5-function B-spline basis: nderiv = 0, all 5 eigenvalues must be > 0 - they are;
+    # the harmonic acceleration on Fourier 3 leaves nothing outside its 3-dim null space
+    y = _data(2)
+    with pytest.raises(ValueError, match="Eigenvalue\\(NBASIS-NDERIV\\) of penalty matrix is not positive"):
+        smooth_basis(T, y, fdpar(FourierBasis((0, 1), 3), lambda_=1.0), method="qr")
+    smooth_basis(T, y, fdpar(BSplineBasis((0, 1), 5), lfd=0, lambda_=1.0), method="qr")
+
+
+@pytest.mark.parametrize("method", ["chol", "qr"])
+def test_matrix_argvals_fit_each_curve_at_its_own_points(method):
+    rng = np.random.default_rng(9)
+    n, m = 30, 5
+    tt = np.column_stack([np.sort(np.concatenate([[0, 1], rng.uniform(0, 1, n - 2)])) for _ in range(m)])
+    y = np.sin(2 * np.pi * tt) + rng.normal(0, 0.1, (n, m))
+    basis = BSplineBasis((0, 1), 8)
+    par = fdpar(basis, lambda_=1e-4)
+    w = rng.uniform(0.5, 2, n)
+    fit = smooth_basis(tt, y, par, wtvec=w, method=method)
+    singles = [smooth_basis(tt[:, i], y[:, i], par, wtvec=w, method=method) for i in range(m)]
+    np.testing.assert_allclose(coefs_to_r(fit.fd), np.column_stack([coefs_to_r(s.fd)[:, 0] for s in singles]),
+                               rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(fit.gcv, [s.gcv[0] for s in singles], rtol=1e-9)
+    assert fit.sse == pytest.approx(sum(s.sse for s in singles), rel=1e-9)
+    # R (smooth.basis2) returns the first curve's df and y2cMap
+    assert fit.df == pytest.approx(singles[0].df, rel=1e-12)
+    np.testing.assert_allclose(fit.y2cmap, singles[0].y2cmap, rtol=1e-12, atol=1e-14)
+    # several variables: the curve's points serve each variable; a 3-D argvals gives each its own
+    y3 = np.stack([y, 2 * y], axis=2)
+    fit3 = smooth_basis(tt, y3, par, method=method)
+    assert coefs_to_r(fit3.fd).shape == (8, m, 2) and fit3.gcv.shape == (m, 2)
+    np.testing.assert_allclose(coefs_to_r(fit3.fd)[:, :, 1], 2 * coefs_to_r(smooth_basis(tt, y, par, method=method).fd),
+                               rtol=1e-10, atol=1e-12)
+    own3 = smooth_basis(np.stack([tt, tt[:, ::-1]], axis=2), y3, par, method=method)
+    np.testing.assert_allclose(coefs_to_r(own3.fd)[:, 0, 1],
+                               coefs_to_r(smooth_basis(tt[:, -1], 2 * y[:, 0], par, method=method).fd)[:, 0],
+                               rtol=1e-10, atol=1e-12)
+    # the same points for every curve: the one-system path, same numbers
+    same = smooth_basis(np.tile(tt[:, :1], (1, m)), y, par)
+    np.testing.assert_array_equal(same.fd.coefficients, smooth_basis(tt[:, 0], y, par).fd.coefficients)
+
+
+def test_errors_of_the_new_arguments():
+    basis = BSplineBasis((0, 1), 8)
+    y = _data(3)
+    w = _spd(T.size)
+    with pytest.raises(ValueError, match="must be symmetric"):
+        smooth_basis(T, y, basis, wtvec=w + np.triu(np.ones_like(w), 1) * 0.1)
+    with pytest.raises(ValueError, match="not positive definite"):
+        smooth_basis(T, y, basis, wtvec=w - 5 * np.eye(T.size))
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        bad = w.copy()
+        bad[0, 0] = np.nan
+        smooth_basis(T, y, basis, wtvec=bad)
+    tt = np.tile(T[:, None], (1, 3)) ** np.array([1.0, 1.1, 1.2])
+    with pytest.raises(ValueError, match="The number of basis functions = 8 exceeds 5"):
+        smooth_basis(tt[:5], y[:5], basis)
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        bad_y = y.copy()
+        bad_y[2, 2] = np.inf
+        smooth_basis(tt, bad_y, basis)
+    with pytest.raises(ValueError, match="basis is defined on"):
+        smooth_basis(tt * 2, y, basis)
+    with pytest.raises(ValueError, match="a vector, a matrix"):
+        smooth_basis(tt[:, :, None, None], y, basis)
