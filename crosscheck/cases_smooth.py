@@ -110,8 +110,10 @@ class SmoothCase:
             f"argvals={self.argvals}, method={self.method}"
         )
         if not self.r_sse_meaningful:
-            text += ("; GCV not compared: R's qr branch computes it from W^(1/2) y against the unweighted fit, "
-                     "mocapfda from the unweighted residuals (R's chol definition)")
+            text += (
+                "; GCV not compared: R's qr branch computes it from W^(1/2) y against the unweighted fit, "
+                "mocapfda from the unweighted residuals (R's chol definition)"
+            )
         if self.argvals == "matrix":
             text += "; R returns the first curve's df, gcv and y2cMap (smooth.basis2), compared with mocapfda's first"
         return text
@@ -123,8 +125,7 @@ SMOOTH_CASES: tuple[SmoothCase, ...] = (
     SmoothCase("smooth_qr_bspline12", "bspline", 12, 1e-3, method="qr", seed=2),
     SmoothCase("smooth_qr_wtvec_bspline10_lam0", "bspline", 10, 0.0, weights="vector", method="qr", seed=3),
     SmoothCase("smooth_argmatrix_bspline10_wtvec", "bspline", 10, 1e-4, weights="vector", argvals="matrix", seed=4),
-    SmoothCase("smooth_argmatrix_fourier7_qr_2var", "fourier", 7, 1e-6, argvals="matrix", method="qr", nvar=2,
-               seed=5),
+    SmoothCase("smooth_argmatrix_fourier7_qr_2var", "fourier", 7, 1e-6, argvals="matrix", method="qr", nvar=2, seed=5),
 )
 SMOOTH_CASES_BY_NAME = {c.name: c for c in SMOOTH_CASES}
 
@@ -197,15 +198,25 @@ def py_smooth_case(case: SmoothCase, inputs: dict[str, Any], mode: str) -> dict[
     """mocapfda's ``smooth_basis`` on the case, reported as R reports it (same keys and layout)."""
     from mocapfda.rfda import coefs_to_r, create_bspline_basis, create_fourier_basis, fdpar, smooth_basis
 
-    basis = (create_fourier_basis((0.0, 1.0), case.nbasis) if case.kind == "fourier"
-             else create_bspline_basis((0.0, 1.0), case.nbasis))
-    fit = smooth_basis(inputs["argvals"], inputs["y"], fdpar(basis, lambda_=case.lambda_), wtvec=inputs["wtvec"],
-                       inprod=mode, method=case.method)
+    basis = (
+        create_fourier_basis((0.0, 1.0), case.nbasis)
+        if case.kind == "fourier"
+        else create_bspline_basis((0.0, 1.0), case.nbasis)
+    )
+    fit = smooth_basis(
+        inputs["argvals"],
+        inputs["y"],
+        fdpar(basis, lambda_=case.lambda_),
+        wtvec=inputs["wtvec"],
+        inprod=mode,
+        method=case.method,
+    )
     out = {"coefs": coefs_to_r(fit.fd), "df": np.asarray(fit.df), "y2cmap": fit.y2cmap}
     if case.r_sse_meaningful and fit.gcv is not None:
         gcv = np.asarray(fit.gcv)
-        out["gcv"] = gcv[:1] if (case.argvals == "matrix" and gcv.ndim == 1) else (
-            gcv[0] if case.argvals == "matrix" else gcv)
+        out["gcv"] = (
+            gcv[:1] if (case.argvals == "matrix" and gcv.ndim == 1) else (gcv[0] if case.argvals == "matrix" else gcv)
+        )
     return out
 
 
@@ -222,19 +233,41 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
         try:
             ours = py_smooth_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a failing mocapfda is a failed check, reported
-            checks.append(Check(case.name, "smooth_basis", mode, float("inf"), 0.0, False,  # type: ignore[arg-type]
-                                f"mocapfda raised {type(exc).__name__}: {exc}"))
+            checks.append(
+                Check(
+                    case.name,
+                    "smooth_basis",
+                    mode,
+                    float("inf"),
+                    0.0,
+                    False,  # type: ignore[arg-type]
+                    f"mocapfda raised {type(exc).__name__}: {exc}",
+                )
+            )
             continue
         for quantity, theirs in r_out.items():
             # y2cMap maps y to the coefficients: it carries the coefficients' tolerance and reason
-            tol, why = tolerance("coefs" if quantity == "y2cmap" else quantity, mode,  # type: ignore[arg-type]
-                                 basis_kind=case.kind, smooth_lambda=case.lambda_)
+            tol, why = tolerance(
+                "coefs" if quantity == "y2cmap" else quantity,
+                mode,  # type: ignore[arg-type]
+                basis_kind=case.kind,
+                smooth_lambda=case.lambda_,
+            )
             if quantity == "y2cmap" and tol > _Y2CMAP_NUMERIC_TOL / 100 and mode == "exact":
                 # one point's weight in one coefficient feels R's penalty error more than a whole fit does
                 tol, why = _Y2CMAP_NUMERIC_TOL, why + _Y2CMAP_WHY
             if quantity not in ours:
-                checks.append(Check(case.name, quantity, mode, float("inf"), tol, False,  # type: ignore[arg-type]
-                                    "mocapfda returned no value where R did"))
+                checks.append(
+                    Check(
+                        case.name,
+                        quantity,
+                        mode,
+                        float("inf"),
+                        tol,
+                        False,  # type: ignore[arg-type]
+                        "mocapfda returned no value where R did",
+                    )
+                )
                 continue
             checks.append(compare_quantity(case.name, quantity, mode, ours[quantity], theirs, tol, why))  # type: ignore[arg-type]
     return checks
@@ -262,7 +295,9 @@ def record_smooth_fixtures(out: str | Path = SMOOTH_FIXTURES) -> Path:
     return path
 
 
-def load_smooth_fixtures(directory: str | Path = SMOOTH_FIXTURES) -> dict[str, tuple[dict[str, Any], dict[str, np.ndarray]]]:
+def load_smooth_fixtures(
+    directory: str | Path = SMOOTH_FIXTURES,
+) -> dict[str, tuple[dict[str, Any], dict[str, np.ndarray]]]:
     """``{name: (inputs, R outputs)}`` from recorded fixtures; a stale case raises ``ValueError``."""
     path = Path(directory) / "index.json"
     if not path.is_file():
@@ -274,8 +309,10 @@ def load_smooth_fixtures(directory: str | Path = SMOOTH_FIXTURES) -> dict[str, t
         if case is None:
             continue
         if json.loads(json.dumps(case.settings())) != entry["settings"]:
-            raise ValueError(f"fixture {name!r} was recorded with settings {entry['settings']} but the case is now "
-                             f"{case.settings()}; re-record with `python -m crosscheck record`")
+            raise ValueError(
+                f"fixture {name!r} was recorded with settings {entry['settings']} but the case is now "
+                f"{case.settings()}; re-record with `python -m crosscheck record`"
+            )
         with np.load(Path(directory) / entry["file"]) as data:
             arrays = {k: data[k] for k in data.files}
         inputs = {"argvals": arrays["in_argvals"], "y": arrays["in_y"], "wtvec": arrays.get("in_wtvec")}
@@ -298,8 +335,17 @@ def smooth_checks(
         elif name in recorded:
             inputs, r_out = recorded[name]
         else:
-            checks.append(Check(name, "fixture", "exact", float("inf"), 0.0, False,
-                                f"no recorded fixture for {name}: re-run `python -m crosscheck record`"))
+            checks.append(
+                Check(
+                    name,
+                    "fixture",
+                    "exact",
+                    float("inf"),
+                    0.0,
+                    False,
+                    f"no recorded fixture for {name}: re-run `python -m crosscheck record`",
+                )
+            )
             continue
         checks += smooth_checks_for(case, r_out, inputs)
     return checks

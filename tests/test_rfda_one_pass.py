@@ -22,7 +22,12 @@ def _curves(n, seed=0, level=60.0):
     """Joint-angle-like cycles: a large mean level, smooth modes, noise (R layout)."""
     rng = np.random.default_rng(seed)
     modes = np.stack([np.sin(2 * np.pi * T), np.cos(4 * np.pi * T), T**2])
-    return level + 20 * np.sin(2 * np.pi * T)[:, None] + modes.T @ rng.normal(0, 3, (3, n)) + rng.normal(0, 0.5, (T.size, n))
+    return (
+        level
+        + 20 * np.sin(2 * np.pi * T)[:, None]
+        + modes.T @ rng.normal(0, 3, (3, n))
+        + rng.normal(0, 0.5, (T.size, n))
+    )
 
 
 def _reference_smooth(y, basis, lam, lfd, w=None):
