@@ -122,3 +122,20 @@ def test_shifted_one_pass_moments_do_not_cancel():
     _close(mean, coef.mean(axis=0), 1e-14)
     naive = coef.T @ coef / coef.shape[0] - np.outer(coef.mean(axis=0), coef.mean(axis=0))
     assert np.max(np.abs(naive - second)) > 1e-3 * np.max(np.abs(second))  # the cancellation is real here
+
+
+def test_remembered_matrices_are_fresh_copies_and_equal_recomputed_ones():
+    from mocapfda.rfda import _memo
+    from mocapfda.rfda._integrals import gram, penalty
+
+    basis = BSplineBasis((0, 1), 9)
+    first = _memo.penalty_memo(basis, 2, "exact")
+    first[:] = 0.0  # the caller's copy
+    again = _memo.penalty_memo(BSplineBasis((0, 1), 9), 2, "exact")
+    np.testing.assert_array_equal(again, penalty(basis, 2))
+    np.testing.assert_array_equal(
+        _memo.gram_memo(basis, FourierBasis((0, 1), 5), "exact"), gram(basis, FourierBasis((0, 1), 5))
+    )
+    # another operator, another basis: other matrices
+    assert not np.array_equal(_memo.penalty_memo(basis, 1, "exact"), again)
+    assert _memo.penalty_memo(BSplineBasis((0, 1), 10), 2, "exact").shape == (10, 10)

@@ -11,8 +11,9 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
 from ._fdpar import FdPar, as_fdpar
-from ._integrals import check_mode, cross, gram, penalty
+from ._integrals import check_mode, cross
 from ._layout import coef_cube, split_basis
+from ._memo import gram_memo, penalty_memo
 
 __all__ = ["PcaFd", "pca_fd"]
 
@@ -148,9 +149,9 @@ def _pca(
         )
     meanfd = FDataBasis(fdobj.basis, mean.reshape(1, -1))  # R's mean.fd
     # The harmonics' metric, from eval.penalty as in R's pca.fd.
-    lmat = penalty(hbasis, 0, mode)
+    lmat = penalty_memo(hbasis, 0, mode)
     if par.lambda_ > 0:
-        lmat = lmat + par.lambda_ * penalty(hbasis, par.lfd, mode)
+        lmat = lmat + par.lambda_ * penalty_memo(hbasis, par.lfd, mode)
     lmat = (lmat + lmat.T) / 2.0
     try:
         mmat = scipy.linalg.cholesky(lmat, lower=False)
@@ -158,7 +159,7 @@ def _pca(
         raise ValueError("the Gram matrix of the harmonic basis is not positive definite; check the basis") from None
     mmatinv = scipy.linalg.solve_triangular(mmat, np.eye(nh), lower=False)
     # Cross Gram matrix harmonic x data basis: R's inprod(harmbasis, basisobj).
-    jmat = gram(hbasis, basis, 0, 0, mode)
+    jmat = gram_memo(hbasis, basis, mode)
     mijw = mmatinv.T @ jmat  # (nh, K)
 
     # Block (i, j) of the stacked matrix is MIJW W_ij MIJW': one sandwich with
@@ -177,7 +178,7 @@ def _pca(
     harmonics = FDataBasis(harm_basis, harmcoef.reshape(nharm, nvar * nh))
     # Scores: R's inprod(fdobj, harmfd), one variable at a time.
     if mode == "exact":
-        jdata = gram(basis, hbasis, 0, 0, mode)  # (K, nh)
+        jdata = gram_memo(basis, hbasis, mode)  # (K, nh)
         # <c_i - m, h> = c_i'B - m'B with B = J h: one (N, K) x (K, nharm)
         # product per variable on the data as given (the second and last
         # pass over them), no centred copy of them
