@@ -659,7 +659,9 @@ def smooth_basis(
         Common sampling points of all curves, shape (n_points,); or, as R's
         ``smooth.basis`` with a matrix, each curve's own points: shape
         (n_points, n_curves) (shared by a curve's variables), or
-        (n_points, n_curves, n_vars) like ``y``.
+        (n_points, n_curves, n_vars) like ``y`` (each curve and variable its
+        own; R fda 6.3.0's ``smooth.basis3`` stops there with "object 'dima'
+        not found", so this has no R result to match).
     y : array_like
         (n_points,), (n_points, n_curves) or (n_points, n_curves, n_vars).
         float64 C- or Fortran-contiguous input is used without a copy.
