@@ -240,7 +240,7 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
                     mode,
                     float("inf"),
                     0.0,
-                    False,  # type: ignore[arg-type]
+                    False,
                     f"mocapfda raised {type(exc).__name__}: {exc}",
                 )
             )
@@ -249,7 +249,7 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
             # y2cMap maps y to the coefficients: it carries the coefficients' tolerance and reason
             tol, why = tolerance(
                 "coefs" if quantity == "y2cmap" else quantity,
-                mode,  # type: ignore[arg-type]
+                mode,
                 basis_kind=case.kind,
                 smooth_lambda=case.lambda_,
             )
@@ -264,12 +264,12 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
                         mode,
                         float("inf"),
                         tol,
-                        False,  # type: ignore[arg-type]
+                        False,
                         "mocapfda returned no value where R did",
                     )
                 )
                 continue
-            checks.append(compare_quantity(case.name, quantity, mode, ours[quantity], theirs, tol, why))  # type: ignore[arg-type]
+            checks.append(compare_quantity(case.name, quantity, mode, ours[quantity], theirs, tol, why))
     return checks
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +41,9 @@ _BAND_ROWS = 8
 _BAND_PAYS = 0.5
 
 _METHODS = ("chol", "qr")
+
+# What a pass runs on each block of columns: work(lo, hi).
+_Work = Callable[[int, int], None]
 
 
 @dataclass(frozen=True)
@@ -403,7 +407,7 @@ class _SmoothSystem:
             for_each_block(n_cols, work, _BLOCK)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
-    def _plain_work(self, y2d, binv, phiphi, coefs_t, sse):  # type: ignore[no-untyped-def]
+    def _plain_work(self, y2d: NDArray[np.float64], binv: NDArray[np.float64], phiphi: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
         """Unit weights, normal equations: the hot path."""
         product = self.left("phiw")
         binv_t = np.ascontiguousarray(binv.T)
@@ -422,7 +426,7 @@ class _SmoothSystem:
 
         return work
 
-    def _weighted_work(self, y2d, binv, phiphi, coefs_t, sse):  # type: ignore[no-untyped-def]
+    def _weighted_work(self, y2d: NDArray[np.float64], binv: NDArray[np.float64], phiphi: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
         product, unweighted = self.left("phiw"), self.left("phi")
         binv_t = np.ascontiguousarray(binv.T)
 
@@ -437,7 +441,7 @@ class _SmoothSystem:
 
         return work
 
-    def _direct_work(self, y2d, cmap, coefs_t, sse):  # type: ignore[no-untyped-def]
+    def _direct_work(self, y2d: NDArray[np.float64], cmap: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
         """Coefficients as one map of y (QR method, interpolation); SSE from explicit residuals."""
         product = _LeftProduct(cmap)
 
@@ -451,7 +455,7 @@ class _SmoothSystem:
 
         return work
 
-    def _guard(self, block, yy, coefs, lo, sse):  # type: ignore[no-untyped-def]
+    def _guard(self, block: NDArray[np.float64], yy: NDArray[np.float64], coefs: NDArray[np.float64], lo: int, sse: NDArray[np.float64]) -> None:
         """Expanding the square loses about ``eps ||y||^2 / SSE`` in relative precision.
 
         Columns where that could exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``)
@@ -534,7 +538,7 @@ def _smooth_own_points(
     """Each column of y fitted at its own points (R's smooth.basis2 / smooth.basis3), in batches."""
     n = targs.shape[0]
     y2d, shape, _ = _check_y(y, n)
-    y2d = np.asarray(y).reshape(n, -1, order="F") if len(shape) == 3 else y2d
+    y2d = np.asarray(y, dtype=float).reshape(n, -1, order="F") if len(shape) == 3 else y2d
     first = _SmoothSystem(targs[:, 0], par, w, mode, method)
     with blas_single_threaded():
         _, y2cmap, df0, lam_used, pen = first.solve(par.lambda_)
