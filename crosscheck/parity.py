@@ -32,6 +32,7 @@ ValueError: --seed makes fresh inputs, which needs R: use --mode live, or drop -
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import sys
 import warnings
@@ -49,6 +50,13 @@ from crosscheck.cases import (
     CaseInputs,
     FitCase,
     make_inputs,
+)
+from crosscheck.cases_fdops import (
+    FDOPS_CASES,
+    FdopsCase,
+    fdops_checks,
+    fdops_inputs,
+    load_fdops_fixtures,
 )
 from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
 from crosscheck.compare import Check, compare_quantity, tolerance
@@ -243,12 +251,12 @@ def run_parity(
     """
     if mode not in ("auto", "live", "fixtures"):
         raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
-    all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES}
+    all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES + FDOPS_CASES}
     smooth_names = list(SMOOTH_CASES_BY_NAME)  # smooth.basis arguments: crosscheck.cases_smooth
     wanted = list(all_cases) + smooth_names if cases is None else list(cases)
     unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
-        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases)}")
+        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases) + smooth_names}")
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
@@ -279,7 +287,15 @@ def run_parity(
         for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
-            if isinstance(case, FitCase):
+            if isinstance(case, FdopsCase):  # issue-12 functions (crosscheck/cases_fdops.py)
+                from crosscheck.cases_fdops import r_fdops_case
+
+                fcase = case if seed is None else dataclasses.replace(case, seed=seed)
+                inputs_f = fdops_inputs(fcase)
+                r_out, r_warned = _with_r_warnings(r_fdops_case, fcase, inputs_f)
+                descriptions[name] = fcase.describe() + r_warned
+                checks += fdops_checks(fcase, inputs_f, r_out)
+            elif isinstance(case, FitCase):
                 try:
                     inputs = make_inputs(case, seed)
                 except ValueError as exc:
@@ -301,10 +317,19 @@ def run_parity(
         recorded = load_fixtures(fixtures)
         versions = dict(recorded.versions)
         note += f"; R outputs recorded {recorded.recorded}; the versions below are the recording's"
+        fdops_recorded = {}
+        if any(isinstance(all_cases.get(n), FdopsCase) for n in wanted):
+            try:
+                fdops_recorded = load_fdops_fixtures(Path(fixtures) / "fdops")[2]
+            except FileNotFoundError:  # reported below as "no recorded fixture"
+                pass
         for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
-            if name not in recorded.cases:
+            if isinstance(case, FdopsCase) and name in fdops_recorded:
+                checks += fdops_checks(case, *fdops_recorded[name])
+                continue
+            if name not in recorded.cases and name not in fdops_recorded:
                 checks.append(
                     Check(
                         name,

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
+from ._aliases import r_names
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross
 from ._layout import coef_cube, split_basis
@@ -49,6 +50,7 @@ class PcaFd:
     rotmat: NDArray[np.float64] | None = None
 
 
+@r_names  # R's spellings (harmfdPar=) by keyword
 def pca_fd(
     fdobj: FDataBasis,
     nharm: int = 2,

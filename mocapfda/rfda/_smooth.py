@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
 from .._parallel import blas_single_threaded, for_each_block
+from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
@@ -642,6 +643,7 @@ def _qr_batch(phis: NDArray[np.float64], y: NDArray[np.float64], system: _Smooth
     return np.linalg.solve(r, rhs[:, :, None])[:, :, 0]
 
 
+@r_names  # R's spellings (fdParobj=) by keyword
 def smooth_basis(
     argvals: ArrayLike,
     y: ArrayLike,
