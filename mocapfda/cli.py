@@ -9,13 +9,89 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+import tempfile
+from pathlib import Path
 
 # subcommand -> (module, one-line help)
 _COMMANDS = {
     "robot-arm": ("mocapfda.experiments.robot_arm", "the paper's robot-arm experiment (Table I)"),
     "gait": ("mocapfda.experiments.gait", "the paper's gait experiment (Figures 5 and 6)"),
 }
+
+
+class OutputFolderError(ValueError):
+    """The output folder cannot be used as asked (empty path, a file, not writable, holds earlier results)."""
+
+
+def check_out_dir(
+    out: str | Path, outputs: tuple[str, ...] = (), *, overwrite: bool = True, create: bool = False
+) -> Path:
+    """Check an output folder before any work starts; the one check every subcommand's ``--out`` gets.
+
+    Refuses an empty path, a path that is (or runs through) a file, a place
+    where no folder can be created or written (``/proc/x``, a read-only
+    folder) and, unless ``overwrite``, a folder already holding any of
+    ``outputs``. By default nothing is created: a run makes the folder when it
+    writes its results (:func:`make_out_dir`), so a failed run leaves no empty
+    folder behind; ``create=True`` makes it now.
+
+    Writability is probed by creating (and removing) a temporary folder in the
+    deepest existing ancestor, which is what the run will do; permission bits
+    alone would say yes to root on a read-only file system.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = check_out_dir(Path(d) / "new" / "sub")
+    ...     p.name, p.exists()
+    ('sub', False)
+    >>> check_out_dir("")
+    Traceback (most recent call last):
+    ...
+    mocapfda.cli.OutputFolderError: --out is empty; give a folder path, e.g. --out results
+    """
+    if str(out).strip() == "":
+        raise OutputFolderError("--out is empty; give a folder path, e.g. --out results")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise OutputFolderError(f"--out {path}: exists and is not a folder; pick another --out")
+    ancestor = path
+    while not ancestor.exists():
+        if ancestor.parent == ancestor:  # pragma: no cover - the root always exists
+            break
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputFolderError(
+            f"--out {path}: {ancestor} is a file, so no folder can be made under it; pick another --out"
+        )
+    present = [name for name in outputs if (path / name).exists()]
+    if present and not overwrite:
+        raise OutputFolderError(
+            f"--out {path}: already holds {', '.join(present)} from an earlier run; "
+            "pass --overwrite to replace them, or pick another --out"
+        )
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".mocapfda-write-test-", dir=ancestor))
+    except OSError as exc:
+        raise OutputFolderError(
+            f"--out {path}: cannot write in {ancestor} ({exc.strerror or exc}); pick a folder you can write to"
+        ) from None
+    if create:
+        make_out_dir(path)
+    return path
+
+
+def make_out_dir(path: str | Path) -> Path:
+    """Create the (checked) output folder with its parents, when the first result is written."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputFolderError(f"--out {path}: cannot create it ({exc.strerror or exc})") from None
+    return path
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -35,9 +111,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Exit status when the reader of our output went away (``mocapfda ... | head``): 128 + SIGPIPE, as a
+#: command killed by the signal reports it.
+EXIT_BROKEN_PIPE = 141
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return int(args._run(args) or 0)
+    try:
+        return int(args._run(args) or 0)
+    except BrokenPipeError:
+        # `mocapfda ... | head`: the reader closed the pipe. Stop quietly (no traceback), and point
+        # stdout at devnull so the interpreter's final flush does not raise again.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":

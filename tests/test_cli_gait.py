@@ -74,4 +74,4 @@ def test_error_paths(tmp_path, capsys):
     a_file.write_text("x")
     rc = main(ARGS + ["--out", str(a_file)])
     assert rc == 2
-    assert "not a directory" in capsys.readouterr().err
+    assert "not a folder" in capsys.readouterr().err

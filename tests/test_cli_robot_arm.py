@@ -115,9 +115,10 @@ def test_out_must_be_a_directory_and_one_session_is_refused(tmp_path: Path, caps
     a_file = tmp_path / "file.txt"
     a_file.write_text("x")
     assert _run(["--out", str(a_file)]) == 2
-    assert "not a directory" in capsys.readouterr().err
+    assert "not a folder" in capsys.readouterr().err
     assert _run(["--sessions", "1", "--out", str(tmp_path / "one")]) == 2
-    assert "n_sessions" in capsys.readouterr().err
+    assert "--sessions 1" in capsys.readouterr().err
+    assert not (tmp_path / "one").exists()  # a refused run leaves no empty folder
 
 
 def test_console_entry_point_runs_the_subcommand(tmp_path: Path):

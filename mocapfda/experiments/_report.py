@@ -19,6 +19,7 @@ import json
 import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,16 +29,26 @@ if TYPE_CHECKING:  # matplotlib is imported lazily: `mocapfda --help` must stay 
     from matplotlib.figure import Figure
 
 __all__ = [
+    "CONFIDENCE",
+    "EQ17_NOTE",
     "MISSING",
+    "Interval",
+    "Reading",
+    "check_n_components",
+    "format_markdown_table",
     "format_table",
+    "interval_95",
     "new_figure",
     "nonnegative_float",
     "nonnegative_int",
-    "output_dir",
+    "over_seeds",
     "positive_float",
     "positive_int",
+    "readings",
     "reduction_pct",
     "save_figure",
+    "seed_range",
+    "seed_rows_jsonable",
     "to_jsonable",
     "write_json",
 ]
@@ -162,23 +173,6 @@ def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
     return path
 
 
-def output_dir(out: str | Path) -> Path:
-    """Create (with parents) and return the output directory; a clear error if it is a file.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> with tempfile.TemporaryDirectory() as d:
-    ...     output_dir(Path(d) / "a" / "b").is_dir()
-    True
-    """
-    path = Path(out)
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"--out {str(path)!r} exists and is not a directory; give a directory path")
-    path.mkdir(parents=True, exist_ok=True)
-    return path
-
-
 def new_figure(n_rows: int, n_cols: int, *, panel_size: tuple[float, float] = (4.5, 3.2)) -> tuple[Figure, np.ndarray]:
     """A figure on the non-interactive Agg canvas, with a 2-D array of axes (shared x).
 
@@ -222,3 +216,238 @@ positive_int = _number(int, 0, strict=True)
 nonnegative_int = _number(int, 0, strict=False)
 positive_float = _number(float, 0.0, strict=True)
 nonnegative_float = _number(float, 0.0, strict=False)
+
+
+# --------------------------------------------------------------------------- results over seeds
+
+#: Confidence level of the intervals over seeds.
+CONFIDENCE = 0.95
+
+
+@dataclass(frozen=True)
+class Interval:
+    """Mean over seeds and a 95 % confidence interval of that mean (Student t, ``n - 1`` d.f.).
+
+    ``low``/``high`` are NaN for a single seed (no spread to estimate);
+    ``sd`` is the seed-to-seed standard deviation (``ddof=1``).
+
+    Examples
+    --------
+    >>> iv = interval_95([1.0, 2.0, 3.0])
+    >>> iv.mean, round(iv.low, 3), round(iv.high, 3), iv.n
+    (2.0, -0.484, 4.484, 3)
+    >>> iv.format(".1f")
+    '2.0 [-0.5, 4.5]'
+    >>> interval_95([4.0]).format(".1f")
+    '4.0'
+    """
+
+    mean: float
+    low: float
+    high: float
+    sd: float
+    n: int
+
+    def format(self, fmt: str = ".2f") -> str:
+        """``mean [low, high]``, or just the mean when there is no interval (one seed) ; ``-`` for NaN."""
+        if math.isnan(self.mean):
+            return MISSING
+        if math.isnan(self.low):
+            return format(self.mean, fmt)
+        return f"{self.mean:{fmt}} [{self.low:{fmt}}, {self.high:{fmt}}]"
+
+    def to_dict(self) -> dict[str, float | int]:
+        return {"mean": self.mean, "ci95_low": self.low, "ci95_high": self.high, "sd": self.sd, "n_seeds": self.n}
+
+
+def interval_95(values: Iterable[float]) -> Interval:
+    """:class:`Interval` of the values over seeds (NaNs are an error: a seed that failed must say so).
+
+    The interval is for the *mean* over seeds, ``mean +- t(0.975, n - 1) sd / sqrt(n)``:
+    it says how well K seeds pin down what the experiment gives on average,
+    and shrinks as K grows; the seed-to-seed spread is ``sd``.
+    """
+    from scipy.stats import t as student_t
+
+    x = np.asarray(list(values), dtype=float)
+    if x.size == 0:
+        raise ValueError("no values to summarise over seeds; run at least one seed")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"some seeds gave a non-finite value ({x.tolist()}); look at those seeds' runs")
+    mean = float(x.mean())
+    if x.size == 1:
+        return Interval(mean, math.nan, math.nan, math.nan, 1)
+    sd = float(x.std(ddof=1))
+    half = float(student_t.ppf(0.5 + CONFIDENCE / 2, x.size - 1)) * sd / math.sqrt(x.size)
+    return Interval(mean, mean - half, mean + half, sd, int(x.size))
+
+
+def seed_range(first: int, k: int) -> tuple[int, ...]:
+    """The seeds of a ``--seed S --seeds K`` run: ``S, S + 1, ..., S + K - 1``.
+
+    Examples
+    --------
+    >>> seed_range(3, 4)
+    (3, 4, 5, 6)
+    """
+    if isinstance(k, bool) or not isinstance(k, numbers.Integral) or k < 1:
+        raise ValueError(f"the number of seeds must be an int >= 1, got {k!r}")
+    if isinstance(first, bool) or not isinstance(first, numbers.Integral) or first < 0:
+        raise ValueError(f"the first seed must be an int >= 0, got {first!r}")
+    return tuple(range(int(first), int(first) + int(k)))
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One reading of the paper's filter: how many modes, centred or not, keep or remove them."""
+
+    label: str
+    n_components: int
+    centering: bool
+    keep: str  # "dominant" (the paper's text) or "minor" (eq. 17's x^(filtered))
+
+    @property
+    def is_paper(self) -> bool:
+        """The filter as the paper's text describes it (centred, keep the L dominant modes, L >= 1)."""
+        return self.centering and self.keep == "dominant" and self.n_components >= 1
+
+
+def readings(n_components: int = 1) -> tuple[Reading, ...]:
+    """The paper's filter and each reading of its ambiguities, at ``L = n_components``.
+
+    Equation (17) of the paper names the sum of the *minor* modes
+    ``x^(filtered)`` while its text says the dominant mode is kept; removing
+    the dominant modes (``keep="minor"``) is the literal reading of that term.
+    Centred vs uncentred: the text subtracts the mean, equation (11) does not.
+    "Mean only" (L = 0, centred) is what keeping no mode gives. ``L = 0``
+    gives the mean-only reading alone.
+
+    Examples
+    --------
+    >>> [r.label for r in readings(1)][:2]
+    ['paper: centred, keep L=1 dominant', 'uncentred, keep L=1 dominant']
+    >>> [r.label for r in readings(0)]
+    ['mean only (L=0, centred)']
+    """
+    mean_only = Reading("mean only (L=0, centred)", 0, True, "dominant")
+    if n_components == 0:
+        return (mean_only,)
+    L = int(n_components)
+    return (
+        Reading(f"paper: centred, keep L={L} dominant", L, True, "dominant"),
+        Reading(f"uncentred, keep L={L} dominant", L, False, "dominant"),
+        Reading(f"centred, remove L={L} dominant (eq. 17)", L, True, "minor"),
+        Reading(f"uncentred, remove L={L} dominant (eq. 17)", L, False, "minor"),
+        mean_only,
+    )
+
+
+#: The note printed wherever the readings are compared.
+EQ17_NOTE = (
+    "Readings: the paper's text keeps the mean and the L dominant modes; its equation 17 names the sum of the "
+    "minor modes x^(filtered), so removing the dominant modes ('remove', keep='minor') is the literal reading "
+    "of that term; its equation 11 is uncentred; mean only = every session replaced by the sessions' mean."
+)
+
+
+def over_seeds(
+    records: Iterable[Mapping[str, Any]], by: Sequence[str], values: Sequence[str]
+) -> list[dict[str, Any]]:
+    """Group per-seed records by the ``by`` keys (first-seen order) and summarise each value over seeds.
+
+    Parameters
+    ----------
+    records : iterable of mappings
+        One per (seed, group): the ``by`` keys, a ``seed`` key and the ``values``.
+    by : sequence of str
+        Keys that name a group (e.g. radius and reading).
+    values : sequence of str
+        Keys summarised by :func:`interval_95`.
+
+    Returns
+    -------
+    list of dict
+        One per group: its ``by`` keys, ``seeds`` (the seeds seen) and an
+        :class:`Interval` per value.
+
+    Examples
+    --------
+    >>> recs = [{"r": 1, "seed": s, "x": float(s)} for s in (0, 1, 2)] + [{"r": 2, "seed": 0, "x": 5.0}]
+    >>> rows = over_seeds(recs, ["r"], ["x"])
+    >>> [(row["r"], row["x"].mean, row["seeds"]) for row in rows]
+    [(1, 1.0, [0, 1, 2]), (2, 5.0, [0])]
+    """
+    groups: dict[tuple[Any, ...], list[Mapping[str, Any]]] = {}
+    for rec in records:
+        groups.setdefault(tuple(rec[k] for k in by), []).append(rec)
+    out = []
+    for key, recs in groups.items():
+        row: dict[str, Any] = dict(zip(by, key))
+        row["seeds"] = [rec["seed"] for rec in recs]
+        for v in values:
+            row[v] = interval_95(rec[v] for rec in recs)
+        out.append(row)
+    return out
+
+
+def seed_rows_jsonable(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """:func:`over_seeds` rows with each :class:`Interval` as a dict (for ``summary.json``)."""
+    return [{k: (v.to_dict() if isinstance(v, Interval) else v) for k, v in row.items()} for row in rows]
+
+
+def format_markdown_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], *, floatfmt: str = ".2f") -> str:
+    """A GitHub markdown table (cells as :func:`format_table` shows them; Intervals as ``mean [low, high]``).
+
+    Examples
+    --------
+    >>> print(format_markdown_table(["a", "b"], [["x", interval_95([1.0, 3.0])], ["y", None]], floatfmt=".1f"))
+    | a | b |
+    |---|---|
+    | x | 2.0 [-10.7, 14.7] |
+    | y | - |
+    """
+    lines = ["| " + " | ".join(str(h) for h in headers) + " |", "|" + "---|" * len(headers)]
+    for r in rows:
+        cells = [v.format(floatfmt) if isinstance(v, Interval) else _cell(v, floatfmt) for v in r]
+        if len(cells) != len(headers):
+            raise ValueError(f"every row needs {len(headers)} cells (one per header), got {len(cells)}: {r!r}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def check_n_components(
+    n_components: int, n_sessions: int, *, centering: bool, n_basis: int, keep: str = "dominant"
+) -> None:
+    """Refuse, before any computing, an ``L`` that keeps every mode (the filter would change nothing).
+
+    Centred f-PCA of N sessions on K basis functions has ``min(K, N - 1)``
+    modes that can be nonzero, uncentred ``min(K, N)``. Keeping all of them
+    returns the sessions unchanged, so a 0 % reduction would be printed beside
+    the paper's numbers without meaning anything (with ``keep="minor"``,
+    removing every mode leaves the mean: allowed). The message names the CLI
+    options.
+
+    Examples
+    --------
+    >>> check_n_components(1, 10, centering=True, n_basis=51)
+    >>> check_n_components(1, 2, centering=True, n_basis=51)
+    Traceback (most recent call last):
+    ...
+    ValueError: --components 1 with --sessions 2 keeps every mode of variation (centred f-PCA of 2 sessions has at most 1), so the filter would change nothing; pass --sessions 3 or more, or --components 0 (keep the sessions' mean only)
+    """
+    available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
+    kind = "centred" if centering else "uncentred"
+    if n_components > available:
+        raise ValueError(
+            f"--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions has "
+            f"at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
+            "(0 keeps the sessions' mean only)"
+            + (", or more --sessions" if available < n_basis else "")
+        )
+    if n_components == available and keep == "dominant":
+        fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))
+        raise ValueError(
+            f"--components {n_components} with --sessions {n_sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"--sessions {n_sessions + 1} or more, or --components {fewer}"
+        )

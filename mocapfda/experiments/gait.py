@@ -64,13 +64,21 @@ from numpy.typing import NDArray
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
+from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
+    EQ17_NOTE,
+    Interval,
+    check_n_components,
+    format_markdown_table,
     format_table,
     new_figure,
     nonnegative_float,
-    output_dir,
+    over_seeds,
     positive_int,
+    readings,
     save_figure,
+    seed_range,
+    seed_rows_jsonable,
     write_json,
 )
 from mocapfda.filter import FPCAFilter
@@ -90,11 +98,13 @@ __all__ = [
     "add_arguments",
     "evaluate",
     "filter_sessions",
+    "format_seeds_table",
     "format_table_gait",
     "plot_bands",
     "plot_sessions",
     "run",
     "run_gait",
+    "seeds_gait",
     "summary",
     "sweep",
 ]
@@ -156,6 +166,7 @@ def filter_sessions(
     centerfns: bool = True,
     n_basis: int = DEFAULT_N_BASIS,
     remove_dominant: bool = False,
+    centering: bool | None = None,
 ) -> NDArray[np.float64]:
     """The f-PCA filter per subject and per variable over the sessions.
 
@@ -173,11 +184,15 @@ def filter_sessions(
         and the one that reproduces its numbers here, because in this
         simulation the dominant modes *are* the placement error (see the
         module docstring).
+    centering : bool, optional
+        FPCAFilter's spelling of ``centerfns``; when given it wins.
 
     Returns
     -------
     ndarray, shape like ``curves.sessions``
     """
+    if centering is not None:
+        centerfns = centering
     if n_basis % 2 == 0 or n_basis < 3:
         raise ValueError(f"n_basis must be an odd number >= 3 (a Fourier basis), got {n_basis}")
     argvals = curves.argvals
@@ -321,6 +336,110 @@ def sweep(
                     }
                 )
     return out
+
+
+#: Figures summarised over seeds, per reading and variable ("mean": over the 15 variables).
+SEED_VALUES = ("before", "after", "reduction_pct", "truth_rmse_before_deg", "truth_rmse_after_deg")
+
+
+def seeds_gait(
+    seeds: tuple[int, ...] = tuple(range(10)),
+    n_subjects: int = 10,
+    n_sessions: int = 10,
+    n_trials: int = 6,
+    radius_cm: float = 2.0,
+    n_components: int = 1,
+    *,
+    n_points: int = 101,
+    n_basis: int = DEFAULT_N_BASIS,
+    normalisation: str = "linear",
+    noise_mm: float | None = None,
+    curves: dict[int, GaitSessionCurves] | None = None,
+    progress: bool = False,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Every reported figure of the gait experiment over seeds, for the paper's filter and each reading.
+
+    Each seed simulates the same curves as :func:`run_gait` with that seed
+    (``curves`` may hand some in, keyed by seed, to skip their simulation),
+    and every reading of :func:`~mocapfda.experiments._report.readings`
+    (``L = n_components``) filters those same curves.
+
+    Returns
+    -------
+    rows : list of dict
+        One per (reading, variable), variables in table order then
+        ``"mean"`` (over the 15 variables): ``reading``, ``paper``,
+        ``variable``, ``seeds``, and an
+        :class:`~mocapfda.experiments._report.Interval` for each of
+        :data:`SEED_VALUES`.
+    records : list of dict
+        The per-seed values behind them.
+
+    Examples
+    --------
+    >>> rows, _ = seeds_gait(seeds=(0, 1), n_subjects=1, n_sessions=4, n_trials=1)
+    >>> mean = [r for r in rows if r["variable"] == "mean"]
+    >>> [r["reading"] for r in mean][0], mean[0]["reduction_pct"].n
+    ('paper: centred, keep L=1 dominant', 2)
+    """
+    curves = dict(curves or {})
+    records: list[dict[str, Any]] = []
+    for seed in seeds:
+        c = curves.pop(seed, None)
+        if c is None:
+            c = gait_session_curves(
+                n_subjects, n_sessions, n_trials, radius_cm, seed, n_points, normalisation,
+                noise_mm=noise_mm, progress=progress,
+            )
+        for reading in readings(n_components):
+            filtered = filter_sessions(
+                c, n_components=reading.n_components, centering=reading.centering, n_basis=n_basis,
+                remove_dominant=reading.keep == "minor",
+            )
+            rows, mean_red = evaluate(c, filtered)
+            per_variable = [
+                {
+                    "variable": r.variable,
+                    "before": r.before,
+                    "after": r.after,
+                    "reduction_pct": r.reduction_pct,
+                    "truth_rmse_before_deg": r.truth_rmse_before_deg,
+                    "truth_rmse_after_deg": r.truth_rmse_after_deg,
+                }
+                for r in rows
+            ]
+            means = {k: float(np.mean([row[k] for row in per_variable])) for k in SEED_VALUES}
+            means["reduction_pct"] = mean_red
+            for row in per_variable + [{"variable": "mean", **means}]:
+                records.append({"seed": int(seed), "reading": reading.label, "paper": reading.is_paper, **row})
+    return over_seeds(records, ["reading", "paper", "variable"], SEED_VALUES), records
+
+
+def format_seeds_table(rows: list[dict[str, Any]], *, variable: str | None = "mean", markdown: bool = False) -> str:
+    """Over-seeds table, each figure as ``mean [95 % interval]``.
+
+    ``variable="mean"`` (default): one line per reading, means over the 15
+    variables; ``variable=None``: the paper's filter, one line per variable.
+    """
+    if variable is None:
+        chosen = [r for r in rows if r["paper"]] or [r for r in rows if r["reading"] == rows[0]["reading"]]
+        first = ["variable"]
+        lead = [[r["variable"]] for r in chosen]
+    else:
+        chosen = [r for r in rows if r["variable"] == variable]
+        first = ["reading"]
+        lead = [[r["reading"]] for r in chosen]
+    headers = first + ["var before", "var after", "reduction %", "paper %", "RMSE truth before", "RMSE truth after"]
+    fmts = [".2f", ".2f", ".2f", ".1f", ".2f", ".2f", ".2f"]
+    body = []
+    for head, r in zip(lead, chosen):
+        paper = PAPER_REDUCTION_PCT.get(r["variable"])
+        line = head + [r["before"], r["after"], r["reduction_pct"], paper, r["truth_rmse_before_deg"],
+                       r["truth_rmse_after_deg"]]
+        body.append([c.format(f) if isinstance(c, Interval) else c for c, f in zip(line, fmts)])
+    if markdown:
+        return format_markdown_table(headers, body, floatfmt=".2f")
+    return format_table(headers, body, floatfmt=fmts)
 
 
 # --------------------------------------------------------------------------- report
@@ -471,32 +590,90 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--sweep", action="store_true",
         help="also tabulate L = 1, 2, 3, centred and uncentred, keeping and removing the dominant modes",
     )
+    parser.add_argument(
+        "--seeds", type=positive_int, default=1, metavar="K",
+        help="also run seeds S..S+K-1 and report every figure as mean and 95 %% interval over them, for the "
+        "paper's filter and each reading of its ambiguities (writes seeds.md, a markdown table); default 1",
+    )
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
+    parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
+
+
+def _check_cli(args: argparse.Namespace) -> None:
+    """Refuse, before simulating, options whose result would be meaningless (messages name the options)."""
+    if args.seed < 0:
+        raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
+    if args.basis < 3 or args.basis % 2 == 0:
+        raise ValueError(
+            f"--basis {args.basis}: a Fourier basis is a constant plus sine/cosine pairs, so --basis must be odd "
+            f"and >= 3 (default {DEFAULT_N_BASIS})"
+        )
+    if args.points < args.basis:
+        raise ValueError(
+            f"--points {args.points} gives fewer samples per stride than the --basis {args.basis} functions to "
+            f"fit; pass --points {args.basis} or more (default 101), or a smaller odd --basis (>= 3)"
+        )
+    if args.sessions < 2:
+        raise ValueError(
+            f"--sessions {args.sessions}: need at least 2 sessions per subject to filter and compare them"
+        )
+    check_n_components(
+        args.components, args.sessions, centering=not args.uncentred, n_basis=args.basis,
+        keep="minor" if args.remove_dominant else "dominant",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run from parsed CLI options: print the table, write summary.json and the figures."""
+    """Run from parsed CLI options: write summary.json and the figures, then print the tables.
+
+    Options and the output folder are checked before anything is simulated;
+    the folder is made only when results are written, and the files are
+    written before the tables are printed (``| head`` cuts the printout only).
+    """
     start = time.perf_counter()
-    if args.seed < 0:
-        print(f"mocapfda gait: error: --seed must be a non-negative int, got {args.seed}", file=sys.stderr)
-        return 2
     try:
-        out = output_dir(args.out)
+        _check_cli(args)
+        out = check_out_dir(args.out)
         result = run_gait(
             args.subjects, args.sessions, args.trials, args.radius_cm, args.components, args.seed,
             centerfns=not args.uncentred, n_points=args.points, n_basis=args.basis,
             normalisation=args.normalisation, remove_dominant=args.remove_dominant, progress=not args.no_progress,
         )
+        seed_rows: list[dict[str, Any]] = []
+        if args.seeds > 1:
+            seed_rows, _ = seeds_gait(
+                seed_range(args.seed, args.seeds), args.subjects, args.sessions, args.trials, args.radius_cm,
+                args.components, n_points=args.points, n_basis=args.basis, normalisation=args.normalisation,
+                curves={args.seed: result.curves}, progress=not args.no_progress,
+            )
     except ValueError as err:
         print(f"mocapfda gait: error: {err}", file=sys.stderr)
         return 2
-    print(format_table_gait(result))
     extra: dict[str, Any] = {}
+    sweep_rows: list[dict[str, Any]] = []
     if args.sweep:
-        rows = sweep(result.curves, n_basis=args.basis, remove=(False, True))
-        extra["sweep"] = rows
+        sweep_rows = sweep(result.curves, n_basis=args.basis, remove=(False, True))
+        extra["sweep"] = sweep_rows
+    if seed_rows:
+        extra["over_seeds"] = {
+            "seeds": list(seed_range(args.seed, args.seeds)),
+            "interval": "95 % confidence interval of the mean over seeds (Student t)",
+            "note": EQ17_NOTE,
+            "rows": seed_rows_jsonable(seed_rows),
+        }
+    make_out_dir(out)
+    written = [write_json(out / "summary.json", summary(result, extra))]
+    if seed_rows:
+        md = out / "seeds.md"
+        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        written.append(md)
+    if not args.no_figures:
+        written.append(plot_sessions(result, out / "figure5_before.png"))
+        written.append(plot_sessions(result, out / "figure6_after.png", after=True))
+        written.append(plot_bands(result, out / "mean_sd_bands.png"))
+    print(format_table_gait(result))
+    if sweep_rows:
         print("\nSweep over L, centring, and keeping (the paper) or removing the L dominant modes (means over the 15 variables):")
         print(
             format_table(
@@ -505,14 +682,33 @@ def run(args: argparse.Namespace) -> int:
                     [r["n_components"], str(r["centerfns"]), "removed" if r["remove_dominant"] else "kept",
                      r["mean_reduction_pct"], r["truth_rmse_before_deg"], r["truth_rmse_after_deg"],
                      f"{r['n_closer_to_truth']}/15"]
-                    for r in rows
+                    for r in sweep_rows
                 ],
             )
         )
-    written = [write_json(out / "summary.json", summary(result, extra))]
-    if not args.no_figures:
-        written.append(plot_sessions(result, out / "figure5_before.png"))
-        written.append(plot_sessions(result, out / "figure6_after.png", after=True))
-        written.append(plot_bands(result, out / "mean_sd_bands.png"))
+    if seed_rows:
+        span = f"seeds {args.seed}..{args.seed + args.seeds - 1}"
+        print(f"\nOver {span}: mean [95 % interval of the mean]; every reading, means over the 15 variables:")
+        print(format_seeds_table(seed_rows))
+        print(f"\nThe paper's filter per variable over {span}:")
+        print(format_seeds_table(seed_rows, variable=None))
+        print(EQ17_NOTE)
     print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
     return 0
+
+
+def _seeds_markdown(args: argparse.Namespace, rows: list[dict[str, Any]]) -> str:
+    command = " ".join(
+        ["mocapfda gait", "--seeds", str(args.seeds)]
+        + (["--seed", str(args.seed)] if args.seed else [])
+        + (["--subjects", str(args.subjects)] if args.subjects != 10 else [])
+        + (["--sessions", str(args.sessions)] if args.sessions != 10 else [])
+        + (["--trials", str(args.trials)] if args.trials != 6 else [])
+        + (["--components", str(args.components)] if args.components != 1 else [])
+    )
+    return (
+        f"Gait, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, mean between-session "
+        f"variance (deg^2) and RMSE against the truth (deg), means over the 15 variables; mean [95 % interval of "
+        f"the mean] over seeds {args.seed}..{args.seed + args.seeds - 1} (`{command}`).\n\n"
+        + format_seeds_table(rows, markdown=True) + "\n\n" + EQ17_NOTE + "\n"
+    )

@@ -73,16 +73,24 @@ from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
+from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
+    EQ17_NOTE,
+    Interval,
+    check_n_components,
+    format_markdown_table,
     format_table,
     new_figure,
     nonnegative_float,
     nonnegative_int,
-    output_dir,
+    over_seeds,
     positive_int,
+    readings,
     reduction_pct,
     save_figure,
+    seed_range,
+    seed_rows_jsonable,
     write_json,
 )
 from mocapfda.filter import FPCAFilter
@@ -104,12 +112,14 @@ __all__ = [
     "RobotArmRow",
     "add_arguments",
     "filter_sessions",
+    "format_seeds_table",
     "format_table_i",
     "measure_angles",
     "plot_curves",
     "robot_arm_session_curves",
     "run",
     "run_robot_arm",
+    "seeds_robot_arm",
     "session_mean_cycles",
     "summary",
     "sweep_robot_arm",
@@ -324,16 +334,30 @@ def robot_arm_session_curves(
     ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
     rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
 
+    g = rec.geometry
+    layout = (
+        f"the arm's marker layout (hinge_offset_m {g.hinge_offset_m}, plate_offset_m {g.plate_offset_m} from the "
+        "long axes)"
+    )
     try:
-        both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
+        ref_angles = measure_angles(ref)[..., 0]
     except ValueError as err:
-        g = rec.geometry
+        # the reference markers sit on their nominal spots: only the noise can have made them collinear
         raise ValueError(
-            f"radius_cm={radius_cm} is too large for the arm's marker layout: some perturbed markers became "
-            f"(nearly) collinear with a segment's long axis ({err}). Use a smaller radius, or a RobotArmGeometry "
-            f"whose hinge_offset_m ({g.hinge_offset_m}) and plate_offset_m ({g.plate_offset_m}) exceed about "
-            "three times the radius."
+            f"noise_mm={noise_mm} (--noise-mm; depth SD {depth_sd_mm(noise_mm):g} mm) is too large for {layout}: "
+            "even the reference session's markers became (nearly) collinear with a segment's long axis in some "
+            "frames, so its frames cannot be built. "
+            "Use a noise level of a few tenths of a mm (the paper's Codamotion: 0.05)."
         ) from err
+    try:
+        rec_angles = measure_angles(rec)[..., 0]
+    except ValueError as err:
+        raise ValueError(
+            f"radius_cm={radius_cm} (--radius-cm) with noise_mm={noise_mm} (--noise-mm) is too large for {layout}: "
+            "some perturbed markers became (nearly) collinear with a segment's long axis in some frames. Use a smaller "
+            "radius or noise, or a RobotArmGeometry whose offsets exceed about three times the radius."
+        ) from err
+    both_angles = ref_angles, rec_angles
     height = ref.marker(CYCLE_MARKER)[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
     (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
     sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
@@ -370,14 +394,20 @@ def fourier_n_basis(n_points: int) -> int:
 
 
 def filter_sessions(
-    curves: RobotArmCurves, components: int = 1, *, centerfns: bool = True, n_basis: int | None = None
+    curves: RobotArmCurves,
+    components: int = 1,
+    *,
+    centerfns: bool = True,
+    n_basis: int | None = None,
+    keep: str = "dominant",
 ) -> np.ndarray:
     """Apply the f-PCA filter across the sessions of one radius; returns (n_sessions, n_points).
 
     A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` on a Fourier
     basis over the cycle (``n_basis`` functions, odd; None is
     :func:`fourier_n_basis`), fit residual kept, so the filter removes the
-    discarded modes and nothing else.
+    discarded modes and nothing else. ``keep="minor"`` removes the
+    ``components`` dominant modes instead (equation 17's ``x^(filtered)``).
 
     Examples
     --------
@@ -393,7 +423,7 @@ def filter_sessions(
     if size < 1 or size % 2 == 0:
         raise ValueError(f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}.")
     basis = FourierBasis(domain_range=X.domain_range[0], n_basis=size)
-    filt = FPCAFilter(n_components=components, centering=centerfns, basis=basis)
+    filt = FPCAFilter(n_components=components, centering=centerfns, keep=keep, basis=basis)
     return filt.fit_transform(X).data_matrix[..., 0]
 
 
@@ -579,6 +609,108 @@ def sweep_robot_arm(
     return pd.DataFrame.from_records(records)
 
 
+#: Figures summarised over seeds, per radius and reading (degrees, percent).
+SEED_VALUES = (
+    "before_deg",
+    "after_deg",
+    "reduction_pct",
+    "truth_before_deg",
+    "truth_after_deg",
+    "truth_reduction_pct",
+)
+
+
+def seeds_robot_arm(
+    radii: tuple[float, ...] = (1.0, 2.0),
+    seeds: tuple[int, ...] = tuple(range(20)),
+    n_sessions: int = 10,
+    components: int = 1,
+    noise_mm: float = 0.05,
+    n_points: int = 101,
+    *,
+    geometry: RobotArmGeometry | None = None,
+    program: FlexionProgram | None = None,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Table I for every reading of the paper's filter, over seeds: mean and 95 % interval.
+
+    Each (seed, radius) simulates the same sessions as :func:`run_robot_arm`
+    with that seed, and every reading of
+    :func:`~mocapfda.experiments._report.readings` (``L = components``)
+    filters those same sessions.
+
+    Returns
+    -------
+    rows : list of dict
+        One per (radius, reading): ``radius_cm``, ``reading``, ``paper``
+        (whether it is the paper's filter), ``seeds`` and an
+        :class:`~mocapfda.experiments._report.Interval` for each of
+        :data:`SEED_VALUES`.
+    records : list of dict
+        The per-seed values behind them.
+
+    Examples
+    --------
+    >>> rows, recs = seeds_robot_arm(radii=(1.0,), seeds=(0, 1), n_sessions=4, noise_mm=0.0)
+    >>> [r["reading"] for r in rows][:2], len(recs)
+    (['paper: centred, keep L=1 dominant', 'uncentred, keep L=1 dominant'], 10)
+    >>> mean_only = rows[-1]["reduction_pct"]
+    >>> mean_only.n, bool(mean_only.mean > rows[0]["reduction_pct"].mean)
+    (2, True)
+    """
+    records: list[dict[str, Any]] = []
+    for seed in seeds:
+        for r in radii:
+            curves = robot_arm_session_curves(
+                r, n_sessions, seed, noise_mm, n_points, geometry=geometry, program=program
+            )
+            before = variation_from_reference(curves.sessions, curves.reference)
+            truth_before = variation_from_reference(curves.sessions, curves.truth)
+            for reading in readings(components):
+                after_curves = filter_sessions(
+                    curves, reading.n_components, centerfns=reading.centering, keep=reading.keep
+                )
+                after = variation_from_reference(after_curves, curves.reference)
+                truth_after = variation_from_reference(after_curves, curves.truth)
+                records.append(
+                    {
+                        "seed": int(seed),
+                        "radius_cm": float(r),
+                        "reading": reading.label,
+                        "paper": reading.is_paper,
+                        "before_deg": float(before),
+                        "after_deg": float(after),
+                        "reduction_pct": reduction_pct(before, after),
+                        "truth_before_deg": float(truth_before),
+                        "truth_after_deg": float(truth_after),
+                        "truth_reduction_pct": reduction_pct(truth_before, truth_after),
+                    }
+                )
+    return over_seeds(records, ["radius_cm", "reading", "paper"], SEED_VALUES), records
+
+
+def format_seeds_table(rows: list[dict[str, Any]], *, markdown: bool = False) -> str:
+    """The over-seeds table: one line per (radius, reading), each figure as ``mean [95 % interval]``."""
+    headers = ["radius", "reading", "before", "after", "reduction %", "paper red. %", "truth before", "truth after",
+               "truth red. %"]
+    body = []
+    for row in rows:
+        paper = PAPER_TABLE_I.get(row["radius_cm"])
+        body.append(
+            [
+                f"{row['radius_cm']:g} cm",
+                row["reading"],
+                *(row[k] for k in ("before_deg", "after_deg", "reduction_pct")),
+                None if paper is None else reduction_pct(*paper),
+                *(row[k] for k in ("truth_before_deg", "truth_after_deg", "truth_reduction_pct")),
+            ]
+        )
+    fmts = [".2f", ".2f", ".2f", ".2f", ".1f", ".1f", ".2f", ".2f", ".1f"]
+    cells = [[c.format(f) if isinstance(c, Interval) else c for c, f in zip(line, fmts)] for line in body]
+    if markdown:
+        return format_markdown_table(headers, cells, floatfmt=".1f")
+    return format_table(headers, cells, floatfmt=fmts)
+
+
 # --------------------------------------------------------------------------- reporting
 
 
@@ -687,14 +819,42 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="body a displaced hinge marker is stuck to (default rb1; with rb2 every segment frame is rigid "
         "and the placement error is a pure constant offset)",
     )
-    parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
+    parser.add_argument(
+        "--seeds", type=positive_int, default=1, metavar="K",
+        help="also run seeds S..S+K-1 and report every figure as mean and 95 %% interval over them, for the "
+        "paper's filter and each reading of its ambiguities (writes seeds.md, a markdown table); default 1",
+    )
+    parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
+
+
+def _check_cli(args: argparse.Namespace) -> None:
+    """Refuse, before computing, settings whose result would be meaningless (messages name the options)."""
+    n_basis = fourier_n_basis(args.points)
+    if n_basis < 3:
+        raise ValueError(
+            f"--points {args.points} gives a Fourier basis of {n_basis} function (a constant), which cannot "
+            "separate a session's shape from its offset; pass --points 4 or more (default 101)"
+        )
+    if args.sessions < 2:
+        raise ValueError(f"--sessions {args.sessions}: f-PCA needs at least 2 sessions per radius to compare")
+    check_n_components(args.components, args.sessions, centering=not args.uncentred, n_basis=n_basis)
+    if args.seed < 0:
+        raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the experiment from parsed CLI options; print the table; write summary.json and the figure."""
+    """Run the experiment from parsed CLI options; write summary.json and the figures; print the tables.
+
+    The output folder and the options are checked before anything is
+    computed; the folder is made only when the results are written, and the
+    files are written before the tables are printed (so ``| head`` cuts the
+    printout, not the results).
+    """
     start = time.perf_counter()
     try:
-        out = output_dir(args.out)
+        _check_cli(args)
+        out = check_out_dir(args.out)
+        geometry = RobotArmGeometry(hinge_marker_body=args.hinge_marker_on)
         result = run_robot_arm(
             radii=tuple(args.radius_cm),
             n_sessions=args.sessions,
@@ -703,13 +863,55 @@ def run(args: argparse.Namespace) -> int:
             noise_mm=args.noise_mm,
             n_points=args.points,
             centerfns=not args.uncentred,
-            geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
+            geometry=geometry,
         )
+        seed_rows: list[dict[str, Any]] = []
+        if args.seeds > 1:
+            seed_rows, _ = seeds_robot_arm(
+                radii=tuple(args.radius_cm),
+                seeds=seed_range(args.seed, args.seeds),
+                n_sessions=args.sessions,
+                components=args.components,
+                noise_mm=args.noise_mm,
+                n_points=args.points,
+                geometry=geometry,
+            )
     except ValueError as err:
         print(f"mocapfda robot-arm: error: {err}", file=sys.stderr)
         return 2
+    make_out_dir(out)
+    data = summary(result)
+    written = []
+    if seed_rows:
+        data["over_seeds"] = {
+            "seeds": list(seed_range(args.seed, args.seeds)),
+            "interval": "95 % confidence interval of the mean over seeds (Student t)",
+            "note": EQ17_NOTE,
+            "rows": seed_rows_jsonable(seed_rows),
+        }
+        md = out / "seeds.md"
+        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        written.append(md)
+    written.insert(0, write_json(out / "summary.json", data))
+    written.append(plot_curves(result, out / "robot_arm_curves.png"))
     print(format_table_i(result))
-    json_path = write_json(out / "summary.json", summary(result))
-    fig_path = plot_curves(result, out / "robot_arm_curves.png")
-    print(f"wrote {json_path} and {fig_path} ({time.perf_counter() - start:.1f} s)")
+    if seed_rows:
+        print(f"\nOver seeds {args.seed}..{args.seed + args.seeds - 1}: mean [95 % interval of the mean], every reading")
+        print(format_seeds_table(seed_rows))
+        print(EQ17_NOTE)
+    print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
     return 0
+
+
+def _seeds_markdown(args: argparse.Namespace, rows: list[dict[str, Any]]) -> str:
+    command = " ".join(
+        ["mocapfda robot-arm", "--seeds", str(args.seeds)]
+        + (["--seed", str(args.seed)] if args.seed else [])
+        + (["--sessions", str(args.sessions)] if args.sessions != 10 else [])
+        + (["--components", str(args.components)] if args.components != 1 else [])
+    )
+    return (
+        f"Robot arm, {args.sessions} sessions per radius, variation from the reference in deg, "
+        f"mean [95 % interval of the mean] over seeds {args.seed}..{args.seed + args.seeds - 1} "
+        f"(`{command}`).\n\n" + format_seeds_table(rows, markdown=True) + "\n\n" + EQ17_NOTE + "\n"
+    )
