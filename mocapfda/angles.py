@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from mocapfda._validate import check_finite, real_array
 from mocapfda.frames import (
     SegmentFrames,
     _describe_indices,
@@ -125,10 +126,8 @@ def _resolve(sequence: str | RotationSequence, intrinsic: bool | None) -> tuple[
 
 def _as_rotations(r: ArrayLike, name: str) -> tuple[NDArray[np.float64], bool]:
     """``(n, 3, 3)`` float view of ``r``; the flag says whether a single (3, 3) was given."""
-    try:
-        arr = np.asarray(r, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a numeric array of rotation matrices ({exc})") from None
+    arr = real_array(r, name, what="a numeric array of rotation matrices")
+    check_finite(arr, name, allow_nan=True)
     single = arr.ndim == 2
     if single:
         arr = arr[np.newaxis]
@@ -222,10 +221,8 @@ def angles_to_rotation(
     True
     """
     seq, intr = _resolve(sequence, intrinsic)
-    try:
-        ang = np.asarray(angles, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"angles must be numeric, shape (n_frames, 3) ({exc})") from None
+    ang = real_array(angles, "angles", what="numeric, shape (n_frames, 3)")
+    check_finite(ang, "angles", allow_nan=True)  # cos(inf) is NaN with a numpy warning; NaN frames are gaps
     single = ang.ndim == 1
     if single:
         ang = ang[np.newaxis]

@@ -18,6 +18,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal as sps
 
+from mocapfda._validate import real_array
+
 __all__ = ["DTWResult", "dtw_normalise", "find_cycle_events", "mean_cycle", "time_normalise"]
 
 
@@ -156,10 +158,7 @@ def find_cycle_events(
     >>> find_cycle_events(z, fs).round(3)         # the maximum at sample 0 is an endpoint, not a peak
     array([200., 400., 600., 800.])
     """
-    try:
-        x = np.asarray(signal, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"signal must be a 1-D numeric array ({exc})") from None
+    x = real_array(signal, "signal", what="a 1-D numeric array")
     if x.ndim != 1:
         raise ValueError(
             f"signal must be a 1-D numeric array (one value per frame), got shape {np.shape(signal)}; "
@@ -269,11 +268,8 @@ def time_normalise(
            [25. , 49. ]])
     """
     n_points = _check_n_points(n_points)
-    try:
-        arr = np.asarray(x, dtype=np.float64)
-        ev = np.asarray(events, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"x and events must be numeric arrays ({exc})") from None
+    arr = real_array(x, "x", what="a numeric array (n_frames, ...)")
+    ev = real_array(events, "events", what="a numeric array of event frames")
     if arr.ndim < 1 or arr.shape[0] < 2:
         raise ValueError(f"x must have shape (n_frames, ...) with at least 2 frames, got {arr.shape}")
     if ev.ndim != 1:
@@ -332,10 +328,7 @@ def mean_cycle(cycles: ArrayLike) -> NDArray[np.float64]:
     >>> mean_cycle([[0.0, 1.0, 2.0], [2.0, np.nan, 4.0]])
     array([1., 1., 3.])
     """
-    try:
-        c = np.asarray(cycles, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"cycles must be a numeric array (n_cycles, n_points, ...) ({exc})") from None
+    c = real_array(cycles, "cycles", what="a numeric array (n_cycles, n_points, ...)")
     if c.ndim < 2 or c.shape[0] < 1 or c.shape[1] < 1:
         raise ValueError(f"cycles must have shape (n_cycles, n_points, ...) with at least one cycle, got {c.shape}")
     nan = np.isnan(c)
@@ -381,7 +374,7 @@ def _as_cycle_stack(
         raise ValueError(f"{name} is empty; pass at least one cycle")
     out = []
     for k, item in enumerate(items):
-        a = np.asarray(item, dtype=np.float64)
+        a = real_array(item, f"{name}[{k}]", what="a numeric array (n_samples,) or (n_samples, n_vars)")
         if a.ndim == 1:
             a = a[:, None]
         if a.ndim != 2 or a.shape[0] < 2:

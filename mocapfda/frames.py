@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mocapfda import _parallel
+from mocapfda._validate import check_finite, real_array
 
 __all__ = ["SegmentFrames", "segment_frames"]
 
@@ -76,13 +77,8 @@ def as_points(value: ArrayLike, name: str) -> NDArray[np.float64]:
 
     Returns a float64 ``(n_frames, 3)`` array (a ``(3,)`` input becomes ``(1, 3)``).
     """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(
-            f"{name} must be a numeric array of marker positions with shape (n_frames, 3); "
-            f"could not convert it to float ({exc})"
-        ) from None
+    arr = real_array(value, name, what="a numeric array of marker positions with shape (n_frames, 3)")
+    check_finite(arr, name, allow_nan=True)  # NaN marks a frame where the marker was not seen
     if arr.ndim == 1:
         arr = arr[np.newaxis, :]
     if arr.ndim != 2 or arr.shape[1] != 3:

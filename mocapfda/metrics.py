@@ -20,16 +20,25 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda import FDataBasis, FDataGrid
 
+from mocapfda._validate import real_array
+
 __all__ = ["between_session_variance", "rmse", "variation_from_reference"]
 
 _FloatArray = NDArray[np.float64]
 
+# A plain array with more rows than columns and more rows than this is taken for a transposed
+# (n_points, n_sessions) array by between_session_variance (an FDataGrid is never second-guessed).
+_FEW_CURVES = 20
 
-def _as_samples(x: ArrayLike | FDataGrid, name: str) -> tuple[_FloatArray, bool]:
+
+def _as_samples(x: ArrayLike | FDataGrid, name: str, *, check_layout: bool = False) -> tuple[_FloatArray, bool]:
     """Return ``x`` as a float array ``(n, n_points, n_vars)`` and whether it had a variable axis.
 
     The flag lets the public functions give back a scalar for one variable
     and a ``(n_vars,)`` array for several, mirroring the input layout.
+    ``check_layout`` refuses plain arrays with more curves than points (see
+    :func:`between_session_variance`, the one metric without a reference
+    curve whose length would reveal a transposed array).
     """
     if isinstance(x, FDataBasis):
         raise TypeError(
@@ -39,25 +48,33 @@ def _as_samples(x: ArrayLike | FDataGrid, name: str) -> tuple[_FloatArray, bool]
     if isinstance(x, FDataGrid):
         if x.dim_domain != 1:
             raise ValueError(f"{name} must have a one-dimensional domain (time), got dim_domain={x.dim_domain}.")
-        data = np.asarray(x.data_matrix, dtype=float)
+        data = real_array(x.data_matrix, name)
         has_vars = x.dim_codomain > 1
         if not has_vars:
             data = data[..., :1]
     else:
-        try:
-            data = np.asarray(x, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise TypeError(
-                f"{name} must be a numeric array or an FDataGrid, got {type(x).__name__}."
-            ) from exc
+        data = real_array(x, name, what="a numeric array or an FDataGrid")
         if data.ndim not in (2, 3):
             raise ValueError(
                 f"{name} must have shape (n_sessions, n_points) or (n_sessions, n_points, n_vars), "
                 f"got shape {data.shape}."
             )
+        if check_layout and data.shape[0] > max(data.shape[1], _FEW_CURVES):
+            # more curves than samples per curve, and many of them: far more often R's / smooth_basis's
+            # points x curves layout (e.g. 101 x 10) than real data, and the numbers would be silently wrong
+            raise ValueError(
+                f"{name} has shape {data.shape}: {data.shape[0]} curves of only {data.shape[1]} points each. "
+                f"These metrics take curves first, (n_sessions, n_points); for R's / smooth_basis's "
+                f"(n_points, n_sessions) layout pass {name}.T. If you do have more curves than points, pass "
+                "an FDataGrid, whose grid makes the layout unambiguous."
+            )
         has_vars = data.ndim == 3
         if not has_vars:
             data = data[..., np.newaxis]
+    if data.shape[0] == 0 or data.shape[1] == 0:
+        raise ValueError(
+            f"{name} is empty (shape {data.shape}); pass at least one curve with at least one sample"
+        )
     _check_finite(data, name)
     return data, has_vars
 
@@ -95,15 +112,16 @@ def _as_reference(
                 )
             values = np.asarray(ref.data_matrix, dtype=float)[0]
     else:
-        try:
-            values = np.asarray(ref, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise TypeError(f"{name} must be a numeric array or functional data, got {type(ref).__name__}.") from exc
+        values = real_array(ref, name, what="a numeric array or functional data")
         if values.ndim == 1:
             values = values[:, np.newaxis]
     if values.shape != (n_points, n_vars):
         expected = f"({n_points},)" if n_vars == 1 else f"({n_points}, {n_vars})"
-        raise ValueError(f"{name} must have shape {expected} to match the sessions, got {values.shape}.")
+        given = values.shape if isinstance(ref, (FDataGrid, FDataBasis)) else np.shape(ref)
+        raise ValueError(
+            f"{name} must have shape {expected} to match the sessions, got {given}; the sessions are "
+            "curves first, (n_sessions, n_points): transpose R's / smooth_basis's (n_points, n_sessions) layout."
+        )
     _check_finite(values, name)
     return values
 
@@ -211,7 +229,11 @@ def between_session_variance(sessions: ArrayLike | FDataGrid, ddof: int = 1) -> 
     Parameters
     ----------
     sessions : array_like or FDataGrid
-        ``(n_sessions, n_points)`` or ``(n_sessions, n_points, n_vars)``.
+        ``(n_sessions, n_points)`` or ``(n_sessions, n_points, n_vars)``. A
+        plain array with more than 20 sessions and more sessions than points
+        is refused, as it is far more often R's points x curves layout
+        (e.g. 101 points x 10 sessions); pass an FDataGrid when you do have
+        more sessions than points.
     ddof : int, default 1
         Delta degrees of freedom; 1 gives the unbiased sample variance, 0 the
         maximum-likelihood one. Needs ``n_sessions > ddof``.
@@ -239,7 +261,7 @@ def between_session_variance(sessions: ArrayLike | FDataGrid, ddof: int = 1) -> 
         raise TypeError(f"ddof must be an int, got {type(ddof).__name__}.")
     if ddof < 0:
         raise ValueError(f"ddof must be >= 0, got {ddof}.")
-    data, has_vars = _as_samples(sessions, "sessions")
+    data, has_vars = _as_samples(sessions, "sessions", check_layout=True)
     if data.shape[0] <= ddof:
         raise ValueError(
             f"between_session_variance needs more sessions than ddof={ddof}; got {data.shape[0]}. "
@@ -289,7 +311,7 @@ def rmse(curves: ArrayLike | FDataGrid, truth: ArrayLike | FDataGrid | FDataBasi
     """
     data, has_vars = _as_samples(curves, "curves")
     input_ndim = 3 if has_vars else 2
-    truth_arr = None if isinstance(truth, (FDataGrid, FDataBasis)) else np.asarray(truth)
+    truth_arr = None if isinstance(truth, (FDataGrid, FDataBasis)) else real_array(truth, "truth")
     if truth_arr is not None and truth_arr.ndim == input_ndim:
         # Same rank as the curves: one truth per curve, so shapes must agree exactly.
         target = np.asarray(truth_arr, dtype=float).reshape(data.shape[0], -1, data.shape[2]) if truth_arr.shape == data.shape[: input_ndim] else None

@@ -209,8 +209,10 @@ def filter_sessions(
 
 def evaluate(curves: GaitSessionCurves, filtered: NDArray[np.float64]) -> tuple[tuple[GaitRow, ...], float]:
     """Per-variable metrics before and after, averaged over subjects (module docstring)."""
-    before = np.array([between_session_variance(s, ddof=1) for s in curves.sessions])  # (n_subjects, 15)
-    after = np.array([between_session_variance(s, ddof=1) for s in filtered])
+    # as FDataGrid: its grid fixes the layout, so many sessions of few points are accepted
+    grid = curves.argvals
+    before = np.array([between_session_variance(FDataGrid(s, grid), ddof=1) for s in curves.sessions])
+    after = np.array([between_session_variance(FDataGrid(s, grid), ddof=1) for s in filtered])
     red = 100.0 * (before - after) / before
     tb = np.array([rmse(s, t) for s, t in zip(curves.sessions, curves.truth_markers)])
     ta = np.array([rmse(s, t) for s, t in zip(filtered, curves.truth_markers)])

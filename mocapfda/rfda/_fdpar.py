@@ -103,6 +103,15 @@ def fdpar(
         raise TypeError(f"lambda_ must be a number; got {type(lambda_).__name__}") from None
     if not np.isfinite(lam) or lam < 0:
         raise ValueError(f"lambda_ must be a finite number >= 0; got {lambda_!r}")
+    nderiv = len(op.weights) - 1
+    if isinstance(basis, BSplineBasis) and nderiv >= basis.order:
+        # R stops here too (bsplinepen: "Derivative of order m cannot be taken for B-spline of order k"):
+        # that derivative of a piecewise polynomial of degree k - 1 is zero, so lambda would smooth nothing
+        raise ValueError(
+            f"lfd takes the derivative of order {nderiv}, which is zero for B-splines of order {basis.order}, so "
+            f"the penalty would smooth nothing; pass lfd <= {basis.order - 1} (default {max(0, basis.order - 2)}), "
+            f"or a B-spline basis of order >= {nderiv + 1}"
+        )
     return FdPar(basis=basis, lfd=op, lambda_=lam)
 
 

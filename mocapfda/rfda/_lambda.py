@@ -15,11 +15,29 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 from skfda.representation.basis import Basis, FDataBasis
 
+from .._validate import check_finite, check_not_empty, real_array
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._smooth import _check_argvals, _check_weights, _check_y, _gcv, _SmoothSystem
 
 __all__ = ["LambdaChoice", "lambda2gcv", "optimise_lambda"]
+
+# 10 ** 308 is about the largest double: beyond, lambda overflows (and below -300 it is 0 to rounding)
+_LOG10_LAMBDA_RANGE = 300.0
+
+
+def _check_log10lambda(value: object, name: str) -> NDArray[np.float64]:
+    """log10(lambda) values as floats: numbers, at least one, finite, within +-300 (lambda a finite double)."""
+    arr = real_array(value, name, what="a number or an array of numbers (log10 of lambda)")
+    check_not_empty(arr, name)
+    check_finite(arr, name)
+    big = np.abs(arr) > _LOG10_LAMBDA_RANGE
+    if big.any():
+        raise ValueError(
+            f"{name} must lie in [-300, 300] (lambda = 10**{name} must be a finite double), got "
+            f"{arr[big].ravel()[0]:g}; GCV optima usually lie within -10..4 for curves on a 0..1 interval"
+        )
+    return arr
 
 
 @dataclass(frozen=True)
@@ -53,6 +71,9 @@ class _GcvCurve:
     def __init__(self, argvals: ArrayLike, y: ArrayLike, fdpar: FdPar | Basis | FDataBasis,
                  wtvec: ArrayLike | None, inprod: str):
         par = as_fdpar(fdpar)
+        for name, value in (("argvals", argvals), ("y", y)):
+            if real_array(value, name, what="a real numeric array").size == 0:
+                raise ValueError(f"{name} is empty; pass at least one curve sampled at one point or more")
         t = _check_argvals(argvals, par.basis)
         self.y2d, self.shape, self.order = _check_y(y, t.size)
         self.system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), check_mode(inprod))
@@ -108,8 +129,8 @@ def lambda2gcv(
     >>> g.shape, bool(g[1] < g[2])
     ((3,), True)
     """
+    grid = _check_log10lambda(log10lambda, "log10lambda")
     curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)
-    grid = np.asarray(log10lambda, dtype=float)
     values = [curve.per_curve(v)[0] for v in grid.ravel()]
     return np.stack(values).reshape(grid.shape + values[0].shape)
 
@@ -142,9 +163,10 @@ def optimise_lambda(
     >>> bool(best.gcv <= best.grid_gcv.min() + 1e-12), bool(3 < best.df < 20)
     (True, True)
     """
-    lo, hi = (float(b) for b in bounds)
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError(f"bounds must be two finite increasing log10 lambdas; got {bounds!r}")
+    b = _check_log10lambda(bounds, "bounds")
+    if b.shape != (2,) or not b[0] < b[1]:
+        raise ValueError(f"bounds must be two increasing log10 lambdas (lo, hi); got {bounds!r}")
+    lo, hi = float(b[0]), float(b[1])
     if isinstance(n_grid, bool) or not isinstance(n_grid, (int, np.integer)) or n_grid < 3:
         raise ValueError(f"n_grid must be an integer >= 3; got {n_grid!r}")
     curve = _GcvCurve(argvals, y, fdpar, wtvec, inprod)

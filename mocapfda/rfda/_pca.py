@@ -151,6 +151,13 @@ def pca_fd(
     eigval, eigvec = eigval[::-1], eigvec[:, ::-1]
     vecs = eigvec[:, :nharm].copy()
     vecs[:, vecs.sum(axis=0) < 0] *= -1.0  # R's sign rule, in Cholesky coordinates
+    if not eigval.max() > _ROUNDING_VARIANCE * max(float(np.sum(mean * mean)), 0.0):
+        # identical curves (centred) or zero curves (uncentred): R returns varprop 0/0 = NaN
+        raise ValueError(
+            f"the {nrep} curves do not vary ({'every curve equals their mean' if centerfns else 'every curve is 0'}"
+            f", total variance {max(float(eigval.sum()), 0.0):.3g}), so there are no modes of variation and the "
+            "variance proportions would be 0/0 (NaN in R's pca.fd); pass curves that differ"
+        )
     varprop = eigval[:nharm] / eigval.sum()
 
     harmcoef = np.einsum("hg,vgm->mvh", mmatinv, vecs.reshape(nvar, nh, nharm))  # (nharm, nvar, nh)
@@ -180,6 +187,9 @@ def pca_fd(
         scores = scores[:, :, 0]
     return PcaFd(harmonics=harmonics, values=eigval, scores=scores, varprop=varprop, meanfd=meanfd)
 
+
+# Variance below this fraction of the mean's squared coefficients is rounding: the curves are identical.
+_ROUNDING_VARIANCE = 1e-20
 
 # Curves centred per block in _second_moment: the block stays in cache.
 _ROWS = 8192

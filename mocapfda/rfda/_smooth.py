@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
 from .._parallel import blas_single_threaded, for_each_block, threaded
+from .._validate import real_array
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, penalty
@@ -339,6 +340,11 @@ def smooth_basis(
     >>> fit.gcv.shape, round(fit.df, 6)
     ((2,), 5.0)
     """
+    for name, value in (("argvals", argvals), ("y", y)):
+        arr = real_array(value, name, what="a real numeric array")  # numpy: "could not convert", ComplexWarning
+        if arr.size == 0:  # numpy would answer "cannot reshape array of size 0" from deep inside
+            raise ValueError(f"{name} is empty (shape {arr.shape}); pass at least one curve sampled at one point or more")
+
     mode = check_mode(inprod)
     par = as_fdpar(fdpar)
     t = _check_argvals(argvals, par.basis)
