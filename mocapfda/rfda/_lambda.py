@@ -16,6 +16,7 @@ from scipy.optimize import minimize_scalar
 from skfda.representation.basis import Basis, FDataBasis
 
 from .._validate import check_finite, check_not_empty, real_array
+from ._aliases import r_names
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._smooth import _check_argvals, _check_weights, _check_y, _gcv, _SmoothSystem
@@ -93,6 +94,7 @@ class _GcvCurve:
         return float(gcv.sum()), df
 
 
+@r_names
 def lambda2gcv(
     log10lambda: float | ArrayLike,
     argvals: ArrayLike,
@@ -135,6 +137,7 @@ def lambda2gcv(
     return np.stack(values).reshape(grid.shape + values[0].shape)
 
 
+@r_names
 def optimise_lambda(
     argvals: ArrayLike,
     y: ArrayLike,
