@@ -184,6 +184,33 @@ CASES = {
         ValueError,
         ["n_components=10", "n_components <= 4"],
     ),
+    "create_fourier_basis: text rangeval": (
+        lambda: rfda.create_fourier_basis("ab", 5),
+        TypeError,
+        ["rangeval must be two numbers", "pass numbers"],
+    ),
+    "create_bspline_basis: text breaks": (
+        lambda: rfda.create_bspline_basis((0, 1), 8, breaks=["a", "b"]),
+        TypeError,
+        ["breaks must be numbers", "pass numbers"],
+    ),
+    "create_fourier_basis: complex rangeval": (
+        lambda: rfda.create_fourier_basis(np.array([0, 1j]), 5),
+        TypeError,
+        ["rangeval is complex"],
+    ),
+    "basis_matrix: text points": (lambda: rfda.basis_matrix(B, "abc"), TypeError, ["x must be", "pass numbers"]),
+    "eval_fd: complex points": (lambda: rfda.eval_fd(T + 0j, _fd(Y)), TypeError, ["evalarg is complex"]),
+    "harmonic_acceleration: text period": (
+        lambda: rfda.harmonic_acceleration("100"),
+        TypeError,
+        ["period must be a real number", "e.g. 100"],
+    ),
+    "harmonic_acceleration: infinite period": (
+        lambda: rfda.harmonic_acceleration(float("inf")),
+        ValueError,
+        ["period must be finite"],
+    ),
     "rmse: truth of another length": (lambda: m.rmse(SESS, np.zeros(7)), ValueError, ["(21,)", "(7,)"]),
     "between_session_variance: one session": (
         lambda: m.between_session_variance(SESS[:1]),

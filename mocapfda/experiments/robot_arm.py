@@ -33,7 +33,8 @@ is the dominant mode (the filter only pulls sessions to the mean along the
 discarded modes), and uncentred f-PCA absorbs it into the scale of the common
 shape. Neither can remove what is common to all sessions (their mean error).
 
-Measured (defaults, 10 sessions, averaged over seeds 0-19): variation before
+Measured (defaults, 10 sessions, averaged over seeds 0-19, ``mocapfda robot-arm
+--seeds 20``, which prints every reading with its 95 % interval): variation before
 1.85 deg at 1 cm and 3.70 deg at 2 cm (paper: 2.02 and 5.69); the three
 functions 1, cos(theta), sin(theta) explain > 99.9 % of the session-to-session
 deviations, so centred f-PCA has about three nonzero modes, all of them

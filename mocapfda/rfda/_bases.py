@@ -23,6 +23,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import BSpline
 from skfda.representation.basis import Basis, BSplineBasis, FourierBasis
 
+from .._validate import real_array
+
 __all__ = [
     "DropIndBasis",
     "basis_matrix",
@@ -36,7 +38,7 @@ __all__ = [
 
 
 def _check_range(rangeval: ArrayLike) -> tuple[float, float]:
-    rng = np.asarray(rangeval, dtype=float).ravel()
+    rng = real_array(rangeval, "rangeval", what="two numbers (lower, upper)").ravel()
     if rng.shape != (2,) or not np.all(np.isfinite(rng)) or rng[0] >= rng[1]:
         raise ValueError(
             f"rangeval must be two finite increasing numbers (lower, upper); got {rangeval!r}"
@@ -98,7 +100,7 @@ def create_fourier_basis(
 
 def _as_rangeval(rangeval: ArrayLike) -> tuple[float, float]:
     """R's rangeval: a single positive number ``r`` means ``(0, r)``."""
-    rng = np.asarray(rangeval, dtype=float).ravel()
+    rng = real_array(rangeval, "rangeval", what="two numbers (lower, upper) or one (upper)").ravel()
     if rng.size == 1:
         if not (np.isfinite(rng[0]) and rng[0] > 0):
             raise ValueError(f"a single rangeval must be a positive number (meaning (0, r)); got {rangeval!r}")
@@ -170,7 +172,7 @@ def create_bspline_basis(
                 "breaks cannot be given together with a rangeval of more than two numbers "
                 "(R takes such a rangeval as the breaks); pass one of them"
             )
-        breaks = np.asarray(rangeval, dtype=float).ravel()
+        breaks = real_array(rangeval, "rangeval", what="numbers (a range or breakpoints)").ravel()
         if np.any(np.diff(breaks) < 0):
             raise ValueError("a rangeval of more than two numbers is taken as breaks and must be non-decreasing; sort it")
         rangeval = (breaks[0], breaks[-1])
@@ -178,11 +180,11 @@ def create_bspline_basis(
         if breaks is None:
             rangeval = (0.0, 1.0)
         else:
-            brk0 = np.asarray(breaks, dtype=float).ravel()
+            brk0 = real_array(breaks, "breaks", what="numbers (the breakpoints)").ravel()
             rangeval = (float(brk0.min()), float(brk0.max())) if brk0.size else (0.0, 1.0)
     lo, hi = _as_rangeval(rangeval)
     if breaks is not None:
-        brk = np.asarray(breaks, dtype=float).ravel()
+        brk = real_array(breaks, "breaks", what="numbers (the breakpoints)").ravel()
         if brk.size < 2 or not np.all(np.isfinite(brk)) or np.any(np.diff(brk) < 0) or brk[0] != lo or brk[-1] != hi:
             raise ValueError(
                 "breaks must be finite, non-decreasing and start and end at rangeval; "
@@ -405,7 +407,7 @@ def basis_matrix(basis: Basis, x: ArrayLike, deriv: int = 0) -> NDArray[np.float
         raise ValueError("only one-dimensional, scalar-valued bases are supported here")
     if isinstance(deriv, bool) or not isinstance(deriv, (int, np.integer)) or deriv < 0:
         raise ValueError(f"deriv must be a non-negative integer; got {deriv!r}")
-    xs = np.asarray(x, dtype=float).ravel()
+    xs = real_array(x, "x", what="a numeric array of points").ravel()
     if isinstance(basis, DropIndBasis):
         return basis_matrix(basis.full, xs, deriv)[:, list(basis.keep)]
     if isinstance(basis, FourierBasis):

@@ -8,6 +8,7 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
+from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of, undrop
 from ._exact import apply_lfd_matrix
@@ -69,7 +70,7 @@ def eval_fd(
            [ 1., nan]])
     """
     basis, nvar = split_basis(fdobj)
-    x = np.asarray(evalarg, dtype=float)
+    x = real_array(evalarg, "evalarg", what="a numeric array of points")
     if x.ndim == 2 and x.shape[1] == 1:
         x = x[:, 0]  # R: a one-column matrix is a vector
     if x.ndim > 2:

@@ -23,6 +23,8 @@ from skfda.representation.basis import (
     VectorValuedBasis,
 )
 
+from .._validate import real_number
+
 __all__ = [
     "as_lfd",
     "harmonic_acceleration",
@@ -175,8 +177,8 @@ def harmonic_acceleration(period: float | Basis) -> LinearDifferentialOperator:
         raise TypeError("harmonic_acceleration takes a period or a FourierBasis; "
                         f"got a {type(period).__name__}: pass its period explicitly")
     else:
-        value = float(period)
-    if not np.isfinite(value) or value <= 0:
+        value = real_number(period, "period", hint="; pass the period of the curves, e.g. 100 for 0..100 %")
+    if value <= 0:
         raise ValueError(f"period must be a positive number; got {period!r}")
     omega = 2.0 * np.pi / value
     return LinearDifferentialOperator(weights=[0.0, omega**2, 0.0, 1.0])
