@@ -26,16 +26,17 @@ class OutputFolderError(ValueError):
 
 
 def check_out_dir(
-    out: str | Path, outputs: tuple[str, ...] = (), *, overwrite: bool = True, create: bool = False
+    out: str | Path, outputs: tuple[str, ...] = (), *, overwrite: bool = True, create: bool = True
 ) -> Path:
     """Check an output folder before any work starts; the one check every subcommand's ``--out`` gets.
 
     Refuses an empty path, a path that is (or runs through) a file, a place
     where no folder can be created or written (``/proc/x``, a read-only
     folder) and, unless ``overwrite``, a folder already holding any of
-    ``outputs``. By default nothing is created: a run makes the folder when it
-    writes its results (:func:`make_out_dir`), so a failed run leaves no empty
-    folder behind; ``create=True`` makes it now.
+    ``outputs``. ``create=True`` (default) makes the folder now;
+    ``create=False`` creates nothing, and the run makes the folder when it
+    writes its results (:func:`make_out_dir`), so a run that fails while
+    computing leaves no empty folder behind (the experiments do this).
 
     Writability is probed by creating (and removing) a temporary folder in the
     deepest existing ancestor, which is what the run will do; permission bits
@@ -45,7 +46,7 @@ def check_out_dir(
     --------
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
-    ...     p = check_out_dir(Path(d) / "new" / "sub")
+    ...     p = check_out_dir(Path(d) / "new" / "sub", create=False)
     ...     p.name, p.exists()
     ('sub', False)
     >>> check_out_dir("")

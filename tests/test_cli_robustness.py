@@ -85,7 +85,8 @@ def test_check_out_dir_refuses_earlier_results_unless_overwrite(tmp_path):
     with pytest.raises(OutputFolderError, match="--overwrite"):
         check_out_dir(tmp_path, ("summary.json",), overwrite=False)
     assert check_out_dir(tmp_path, ("summary.json",), overwrite=True) == tmp_path
-    made = check_out_dir(tmp_path / "a" / "b", create=True)
+    assert not check_out_dir(tmp_path / "c", create=False).exists()
+    made = check_out_dir(tmp_path / "a" / "b")  # created by default
     assert made.is_dir()
 
 

@@ -636,7 +636,7 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
         _check_cli(args)
-        out = check_out_dir(args.out)
+        out = check_out_dir(args.out, create=False)  # made only when the results are written
         result = run_gait(
             args.subjects, args.sessions, args.trials, args.radius_cm, args.components, args.seed,
             centerfns=not args.uncentred, n_points=args.points, n_basis=args.basis,

@@ -854,7 +854,7 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
         _check_cli(args)
-        out = check_out_dir(args.out)
+        out = check_out_dir(args.out, create=False)  # made only when the results are written
         geometry = RobotArmGeometry(hinge_marker_body=args.hinge_marker_on)
         result = run_robot_arm(
             radii=tuple(args.radius_cm),
