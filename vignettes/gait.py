@@ -22,9 +22,9 @@
 # Our simulation keeps two truths: the angles measured from *unperturbed* markers, and the
 # generating angles. So besides "are the sessions closer to each other?" we can ask "are they closer to
 # the truth?". One seed, `SEED`, for the whole vignette: simulating the full design takes about ten
-# seconds per seed, so the uncertainty shown is the spread over the ten simulated subjects (each an
-# independent draw of subject and placement errors); the robot-arm vignette shows the spread over
-# seeds.
+# seconds per seed, so the uncertainty shown here is the spread over the ten simulated subjects
+# (each an independent draw of subject and placement errors); the robot-arm vignette and
+# `mocapfda gait --seeds 10` show the spread over seeds.
 
 # %%
 import matplotlib.pyplot as plt
@@ -131,6 +131,10 @@ print(f"over the {per_subject.size} subjects: mean {per_subject.mean():.2f} %, S
       f"{per_subject.mean() - half:.2f}-{per_subject.mean() + half:.2f} %")
 
 # %% [markdown]
+# The spread over seeds (whole new designs) is what `mocapfda gait --seeds 10` measures
+# (`seeds_gait`; the README's gait table comes from it): it runs the design ten times, about fifteen
+# minutes, too long for a vignette.
+#
 # ## The modes: placement error *is* the dominant mode
 # For one subject and one variable (`VARIABLE`), the filter's f-PCA: a perturbation plot as R's
 # `plot.pca.fd` draws it (mean ± 2 √value_k · harmonic_k), the scree, and the scores of PC1 against

@@ -43,7 +43,13 @@ from skfda.representation.basis import FourierBasis
 
 import mocapfda
 from mocapfda import rfda
-from mocapfda.experiments.robot_arm import PAPER_TABLE_I, robot_arm_session_curves
+from mocapfda.experiments.robot_arm import (
+    PAPER_TABLE_I,
+    format_seeds_table,
+    robot_arm_session_curves,
+    seeds_robot_arm,
+    sweep_robot_arm,
+)
 from mocapfda.simulate.robot_arm import FRAME_MARKERS, PLANE_AXIS, simulate_robot_arm
 
 SEED = 0  # the walk-through's seed (sections 1-6)
@@ -271,41 +277,33 @@ print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.
 # %% [markdown]
 # ## 7. Table I over 20 seeds
 # One seed is one random draw of the ten sessions' placement directions (and noise); the reductions
-# move a lot from draw to draw, so Table I is given as the mean, the SD and the range over seeds
-# 0-19, with a 95 % t-interval for the mean. The readings of the paper's filter, all on the same
-# simulated sessions:
+# move a lot from draw to draw, so Table I is given over seeds 0-19: the mean, the SD and the range,
+# with a 95 % t-interval for the mean. `seeds_robot_arm` (the function behind
+# `mocapfda robot-arm --seeds 20`, whose table the README quotes) runs every reading of the paper's
+# filter on the same simulated sessions:
 #
-# * **centred, L = 1**: the paper's text (R's `pca.fd` default) — the filter as the package defaults;
-# * **uncentred, L = 1**: the paper's equation 11;
-# * **mean only (L = 0)**: every session replaced by the sessions' mean;
-# * **remove the dominant mode**: keep the mean and every mode *except* the first. Equation 17
-#   names the sum of the minor modes `x^(filtered)` while the text says the dominant mode is kept;
-#   this is the literal reading of that term, `FPCAFilter(keep="minor")`;
-# * **centred, L = 2 and 3**.
+# * **centred, keep L = 1 dominant**: the paper's text (R's `pca.fd` default), the package default;
+# * **uncentred, keep L = 1**: the paper's equation 11;
+# * **remove the L = 1 dominant mode** (`FPCAFilter(keep="minor")`): keep the mean and every mode
+#   *except* the first. Equation 17 names the sum of the minor modes `x^(filtered)` while the text
+#   says the dominant mode is kept; this is the literal reading of that term. Uncentred, the
+#   dominant mode is the common shape itself, and removing it removes the motion;
+# * **mean only (L = 0)**: every session replaced by the sessions' mean.
+#
+# `sweep_robot_arm` adds L = 2 and 3 (centred and uncentred) on the same seeds.
 
 # %%
-READINGS = {  # FPCAFilter's arguments for each reading
-    "centred, L = 1 (paper's text)": {"n_components": 1},
-    "uncentred, L = 1 (eq. 11)": {"n_components": 1, "centering": False},
-    "mean only, L = 0": {"n_components": 0},
-    "remove the dominant mode": {"n_components": 1, "keep": "minor"},
-    "centred, L = 2": {"n_components": 2},
-    "centred, L = 3": {"n_components": 3},
-}
-records, seed_curves = [], {}
-for seed in range(N_SEEDS):
-    for radius in (1.0, 2.0):
-        c = robot_arm_session_curves(radius, n_sessions=10, seed=seed)
-        seed_curves[seed, radius] = c
-        b = mocapfda.variation_from_reference(c.sessions, c.reference)
-        tb = mocapfda.variation_from_reference(c.sessions, c.truth)
-        for name, kwargs in READINGS.items():
-            out = mocapfda.FPCAFilter(**kwargs, basis=FOURIER51).fit_transform(c.to_fdatagrid()).data_matrix[..., 0]
-            a = mocapfda.variation_from_reference(out, c.reference)
-            records.append(dict(seed=seed, radius_cm=radius, reading=name, before=b, after=a,
-                                reduction=100 * (b - a) / b, truth_before=tb,
-                                truth_after=mocapfda.variation_from_reference(out, c.truth)))
-runs = pd.DataFrame(records)
+seed_rows, seed_records = seeds_robot_arm(seeds=tuple(range(N_SEEDS)))
+print(format_seeds_table(seed_rows))
+more = sweep_robot_arm(seeds=tuple(range(N_SEEDS)), components=(2, 3), centerfns=(True, False), noise_mm=(0.05,))
+runs = pd.concat([
+    pd.DataFrame(seed_records).assign(
+        L=lambda d: np.where(d.reading.str.startswith("mean only"), 0, 1),
+        centred=lambda d: ~d.reading.str.startswith("uncentred"),
+        keep=lambda d: np.where(d.reading.str.contains("remove"), "minor", "dominant")),
+    more.assign(reading=lambda d: np.where(d.centerfns, "centred", "uncentred") + ", keep L=" + d.components.astype(str),
+                L=more.components, centred=more.centerfns, keep="dominant"),
+], ignore_index=True)[["seed", "radius_cm", "reading", "L", "centred", "keep", "before_deg", "after_deg", "reduction_pct"]]
 
 
 def spread(values):
@@ -316,55 +314,45 @@ def spread(values):
                       "95% CI low": v.mean() - half, "95% CI high": v.mean() + half})
 
 
-paper = runs[runs.reading == "centred, L = 1 (paper's text)"]
-table_i = pd.concat({q: paper.groupby("radius_cm")[q].apply(spread).unstack() for q in
-                     ("before", "after", "reduction")}, axis=0)
-print(f"Table I, centred L = 1, {N_SEEDS} seeds (variation in deg, reduction in %):")
-print(table_i.to_string(float_format=lambda v: f"{v:.2f}"))
-print("paper:", "; ".join(f"{r:g} cm: {b} -> {a} deg ({100 * (1 - a / b):.1f} %)" for r, (b, a) in PAPER_TABLE_I.items()))
-gap = np.abs(runs[["before", "after"]].to_numpy() - runs[["truth_before", "truth_after"]].to_numpy()).max()
-print(f"against the programmed angle instead of the reference, every number above changes by at most {gap:.3f} deg")
-
 # %%
-by_reading = (runs.groupby(["reading", "radius_cm"], sort=False).reduction.apply(spread).unstack()
-              [["mean", "SD", "min", "max", "95% CI low", "95% CI high"]])
+by_reading = runs.groupby(["reading", "radius_cm"], sort=False).reduction_pct.apply(spread).unstack()
 print(f"reduction of the variation from the reference (%), {N_SEEDS} seeds:")
 print(by_reading.to_string(float_format=lambda v: f"{v:.1f}"))
-rank = {r: int((paper[paper.radius_cm == r].set_index("seed").reduction.rank(ascending=False))[SEED])
+paper = runs[runs.reading.str.startswith("paper")]
+rank = {r: int(paper[paper.radius_cm == r].set_index("seed").reduction_pct.rank(ascending=False)[SEED])
         for r in (1.0, 2.0)}
 print(f"seed {SEED} (sections 1-6) ranks {rank[1.0]} of {N_SEEDS} at 1 cm and {rank[2.0]} of {N_SEEDS} at 2 cm "
-      "by the centred L = 1 reduction (1 = largest)")
-keeping = runs[runs.reading.str.contains("L = [123]")]
-print(f"largest reduction in any seed by a reading that keeps the dominant mode: {keeping.reduction.max():.1f} % "
-      f"({keeping.loc[keeping.reduction.idxmax(), 'reading']}, {keeping.loc[keeping.reduction.idxmax(), 'radius_cm']:g} cm)")
+      "by the paper's-filter reduction (1 = largest)")
+keeping = runs[(runs.keep == "dominant") & (runs.L >= 1)]
+worst = keeping.loc[keeping.reduction_pct.idxmax()]
+print(f"largest reduction in any seed by a reading that keeps the dominant mode: {worst.reduction_pct:.1f} % "
+      f"({worst.reading}, {worst.radius_cm:g} cm, seed {worst.seed})")
 
 # %% [markdown]
-# Read as a statistician would: with the paper's filter (centred, L = 1) the reduction is a few
+# Read as a statistician would: with the paper's filter (centred, keep L = 1) the reduction is a few
 # percent on average, with a seed-to-seed SD of the same size as the mean, so one seed says little
 # (seed 0 at 1 cm, the largest of the 20, is no guide to the rest). No reading that keeps the
-# dominant mode reaches the paper's 62-63 % in any seed (the line below). Only the readings that
-# drop the dominant mode (mean only, or removing mode 1) come near the paper, and their spread over
-# seeds is wide too. The figure shows every seed (dots) and the mean ± SD (bars) per setting.
+# dominant mode reaches the paper's 62-63 % in any seed (the line above). Only the readings that
+# drop the dominant mode (mean only, or removing mode 1 from centred curves) come near the paper,
+# and their spread over seeds is wide too. The figure shows every seed (dots) and the mean ± SD
+# (bars) per setting; the uncentred remove reading (thousands of percent worse) is left off it.
 
 # %%
 fig, ax = plt.subplots(figsize=(7.5, 4))
 colours = {1.0: "tab:blue", 2.0: "tab:orange"}
-sweep = runs[runs.reading.str.startswith(("centred", "mean only", "uncentred"))].copy()
-sweep["L"] = sweep.reading.map(lambda s: 0 if s.startswith("mean") else int(s.split("L = ")[1][0]))
-sweep["centred"] = ~sweep.reading.str.startswith("uncentred")
-for (centred, radius), g in sweep.groupby(["centred", "radius_cm"]):
-    m = g.groupby("L").reduction.agg(["mean", "std"])
+for (centred, radius), g in runs[runs.keep == "dominant"].groupby(["centred", "radius_cm"]):
+    m = g.groupby("L").reduction_pct.agg(["mean", "std"])
     shift = (-0.08 if radius == 1.0 else 0.08) + (0.0 if centred else 0.02)
-    ax.scatter(g.L + shift, g.reduction, s=6, color=colours[radius], alpha=0.3)
+    ax.scatter(g.L + shift, g.reduction_pct, s=6, color=colours[radius], alpha=0.3)
     ax.errorbar(m.index + shift, m["mean"], yerr=m["std"], fmt="o-" if centred else "s", ms=5, capsize=3,
                 color=colours[radius], mfc="white" if not centred else colours[radius],
                 label=f"{'centred' if centred else 'uncentred'}, {radius:g} cm")
 for radius, (b, a) in PAPER_TABLE_I.items():
     ax.axhline(100 * (1 - a / b), color=colours[radius], ls=":", lw=1.2, label=f"paper, {radius:g} cm: {100 * (1 - a / b):.1f} %")
-rm = runs[runs.reading == "remove the dominant mode"]
+rm = runs[(runs.keep == "minor") & runs.centred]
 for radius, g in rm.groupby("radius_cm"):
-    ax.errorbar([1.3 + (0.08 if radius == 2.0 else 0)], [g.reduction.mean()], yerr=[g.reduction.std()], fmt="D",
-                color=colours[radius], capsize=3, label=f"remove mode 1, {radius:g} cm")
+    ax.errorbar([1.3 + (0.08 if radius == 2.0 else 0)], [g.reduction_pct.mean()], yerr=[g.reduction_pct.std()],
+                fmt="D", color=colours[radius], capsize=3, label=f"centred, remove mode 1, {radius:g} cm")
 ax.set_xticks([0, 1, 2, 3], ["0 (mean only)", "1", "2", "3"])
 ax.set(xlabel="modes kept L", ylabel="reduction of variation (%)", ylim=(-5, 100),
        title=f"Filter settings over {N_SEEDS} seeds (dots: seeds; bars: mean ± SD)")
@@ -415,7 +403,7 @@ plt.show()
 sens = []
 for seed in range(5):
     for radius in (1.0, 2.0):
-        c = seed_curves[seed, radius]
+        c = robot_arm_session_curves(radius, n_sessions=10, seed=seed)
         Xs, b = c.to_fdatagrid(), mocapfda.variation_from_reference(c.sessions, c.reference)
         for n_basis in (5, 11, 21, 51):
             for lam in (0.0, 1.0, 100.0):
@@ -429,7 +417,7 @@ print(sens.pivot_table(index=["radius_cm", "n_basis"], columns="lam", values="re
 spread_basis = sens.groupby(["seed", "radius_cm"]).reduction.agg(lambda v: v.max() - v.min())
 print(f"largest change of the reduction across these bases and lambdas, within one seed and radius: "
       f"{spread_basis.max():.2f} points (seed-to-seed SD of the same reduction: "
-      f"{paper.groupby('radius_cm').reduction.std().min():.1f}-{paper.groupby('radius_cm').reduction.std().max():.1f})")
+      f"{paper.groupby('radius_cm').reduction_pct.std().min():.1f}-{paper.groupby('radius_cm').reduction_pct.std().max():.1f})")
 
 # %% [markdown]
 # ## 9. Against the truth
@@ -441,6 +429,8 @@ print(f"largest change of the reduction across these bases and lambdas, within o
 # %%
 truth_gap = experiment.sessions.mean(axis=0) - experiment.truth
 print(f"2 cm, seed {SEED}: mean session error vs truth, averaged over the cycle: {np.mean(np.abs(truth_gap)):.2f} deg")
-mean_only = runs[runs.reading == "mean only, L = 0"].groupby("radius_cm")[["truth_before", "truth_after"]].mean()
+per_seed = pd.DataFrame(seed_records)
+mean_only = (per_seed[per_seed.reading.str.startswith("mean only")]
+             .groupby("radius_cm")[["truth_before_deg", "truth_after_deg"]].mean())
 print("mean over seeds of the variation from the programmed angle, before and with the mean only (deg):")
 print(mean_only.to_string(float_format=lambda v: f"{v:.2f}"))
