@@ -395,3 +395,554 @@ def landmarkreg(
     ybasis0 = create_bspline_basis(lim0, nbasis)
     warpinvfd = smooth_basis(xfine0, hinvmat, ybasis0, inprod=mode).fd
     return LandmarkReg(regfd=regfd, warpfd=warpfd, warpinvfd=warpinvfd, Wfd=FDataBasis(wpar.basis, wcoef))
+
+
+# ---------------------------------------------------------------------------
+# register.fd
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RegisterFd:
+    """What R's ``register.fd`` returns.
+
+    Attributes
+    ----------
+    regfd : FDataBasis
+        Registered curves in the curves' basis.
+    warpfd : FDataBasis
+        Warping functions ``h``, fitted by least squares in the W basis (as R:
+        with R's default W basis, two order-2 B-splines, this is the straight
+        line closest to ``h``).
+    Wfd : FDataBasis
+        The functions W (for ``periodic=True`` the first coefficient is the
+        starting value again, and the fitted shift is in ``shift``).
+    shift : ndarray, shape (ncurves,)
+        Time shifts (zeros unless ``periodic``).
+    y0fd, yfd : FDataBasis
+        The target and the curves given.
+    iterations : ndarray of int, shape (ncurves,)
+        Iterations taken per curve (R prints them with ``dbglev >= 1``).
+    criterion : ndarray, shape (ncurves,)
+        Final criterion per curve.
+    """
+
+    regfd: FDataBasis
+    warpfd: FDataBasis
+    Wfd: FDataBasis
+    shift: NDArray[np.float64]
+    y0fd: FDataBasis
+    yfd: FDataBasis
+    iterations: NDArray[np.int64]
+    criterion: NDArray[np.float64]
+
+
+@dataclass
+class _Crit:
+    f: float
+    grad: NDArray[np.float64]
+
+
+def _shifty(x: NDArray[np.float64], y: NDArray[np.float64], shift: float) -> NDArray[np.float64]:
+    """R's ``shifty``: periodic values of y at x + shift, by linear interpolation."""
+    if shift == 0:
+        return y
+    n = x.size
+    xlo, xhi = float(x.min()), float(x.max())
+    wid = xhi - xlo
+    if shift > 0:
+        while shift > xhi:  # R compares with xhi, not the width
+            shift -= wid
+        x2 = np.concatenate([x, x[1:] + wid])
+        y2 = np.concatenate([y, y[1:]], axis=0)
+    else:
+        while shift < xlo - wid:
+            shift += wid
+        x2 = np.concatenate([x[: n - 1] - wid, x])
+        y2 = np.concatenate([y[: n - 1], y], axis=0)
+    xs = x + shift
+    if np.any(xs < x2[0]) or np.any(xs > x2[-1]):
+        raise ValueError(f"register_fd: shift {shift} moves the curve beyond one period (R returns NA here)")
+    return np.column_stack([np.interp(xs, x2, y2[:, j]) for j in range(y2.shape[1])])
+
+
+def _project_penalised(y: NDArray[np.float64], argvals: NDArray[np.float64], basis: Basis, mode: str) -> NDArray[np.float64]:
+    """R's ``project.basis(y, argvals, basis, penalize=TRUE)``: (nbasis, ncols)."""
+    bmat = basis_matrix(basis, argvals)
+    gram = bmat.T @ bmat
+    pen = penalty(basis, 0, mode)
+    pen = pen + 1e-10 * pen.max() * np.eye(pen.shape[0])
+    lam = 1e-4 * np.trace(gram) / np.trace(pen)
+    cmat = gram + lam * pen
+    cmat = (cmat + cmat.T) / 2
+    return scipy.linalg.cho_solve(scipy.linalg.cho_factor(cmat), bmat.T @ y)
+
+
+class _RegisterCurve:
+    """One curve's registration problem (R's loop body of register.fd)."""
+
+    def __init__(self, xfine, yfine, y0fine, ybasis, wbasis, kmat, periodic, crit, mode, ycoef):
+        self.xfine = xfine
+        self.yfine = yfine  # (nfine, 1)
+        self.y0fine = y0fine  # (nfine, 1)
+        self.ybasis = ybasis
+        self.wbasis = wbasis
+        self.kmat = kmat
+        self.periodic = periodic
+        self.crit = crit
+        self.mode = mode
+        self.ycoef = ycoef  # unregistered coefficients (nbasis,)
+        lo, hi = float(xfine[0]), float(xfine[-1])
+        self.lo, self.width = lo, hi - lo
+        self.nb = wbasis.n_basis
+        self.pairs = pair_index(self.nb)
+
+    def warp(self, cvec: NDArray[np.float64]):
+        """(ffine, Dffine, fmax, Dfmax, hfine, Dhfine) of W with coefficients cvec."""
+        ffine = monfn(self.xfine, self.wbasis, cvec)
+        dffine = mongrad(self.xfine, self.wbasis, cvec)
+        fmax, dfmax = ffine[-1], dffine[-1]
+        hfine = self.lo + self.width * ffine / fmax
+        dhfine = self.width * (fmax * dffine - np.outer(ffine, dfmax)) / fmax**2
+        hfine[0], hfine[-1] = self.xfine[0], self.xfine[-1]
+        return ffine, dffine, fmax, dfmax, hfine, dhfine
+
+    def d2h(self, cvec, ffine, dffine, fmax, dfmax) -> NDArray[np.float64]:
+        """monhess normalised as register.fd does (pairs (j, k), j, k >= 2 in R's numbering)."""
+        d2 = monhess(self.xfine, self.wbasis, cvec)
+        d2fmax = d2[-1].copy()
+        for m, (j, k) in enumerate(self.pairs):
+            if k == 0:
+                continue
+            d2[:, m] = self.width * (
+                2 * ffine * dfmax[j] * dfmax[k]
+                - fmax * (dffine[:, j] * dfmax[k] + dffine[:, k] * dfmax[j])
+                + fmax**2 * d2[:, m]
+                - ffine * fmax * d2fmax[m]
+            ) / fmax**3
+        return d2
+
+    def register(self, hfine: NDArray[np.float64], cvec: NDArray[np.float64]) -> NDArray[np.float64]:
+        """R's ``regyfn``: coefficients of the registered curve."""
+        shift = cvec[0]
+        rest = cvec.copy()
+        rest[0] = 0.0
+        if np.all(rest == 0) and (not self.periodic or shift == 0):
+            return self.ycoef
+        hinv = np.interp(self.xfine, hfine, self.xfine)
+        hinv[0], hinv[-1] = self.xfine[0], self.xfine[-1]
+        yfine = self.yfine
+        if self.periodic and shift != 0:
+            yfine = _shifty(self.xfine, yfine, float(shift))
+        return _project_penalised(yfine, hinv, self.ybasis, self.mode)[:, 0]
+
+    def _curves(self, ycoef):
+        phi0 = basis_matrix(self.ybasis, self.xfine, 0)
+        phi1 = basis_matrix(self.ybasis, self.xfine, 1)
+        return phi0 @ ycoef, phi1 @ ycoef
+
+    def criterion(self, dhwrtc, ycoef, cvec) -> _Crit:
+        """R's ``regfngrad``."""
+        dh = dhwrtc.copy()
+        dh[:, 0] = 1.0 if self.periodic else 0.0
+        yreg, dyreg = self._curves(ycoef)
+        n = self.xfine.size
+        y0 = self.y0fine[:, 0]
+        aa, bb, cc = np.mean(y0**2), np.mean(y0 * yreg), np.mean(yreg**2)
+        dywrtc = dyreg[:, None] * dh
+        if self.crit == 1:
+            res = y0 - yreg
+            fval = aa - 2 * bb + cc
+            gvec = -2 * dywrtc.T @ res / n
+        else:
+            ff = aa - cc
+            dd = np.sqrt(ff**2 + 4 * bb**2)
+            fval = aa + cc - dd
+            dbb = dywrtc.T @ y0 / n
+            dcc = 2.0 * dywrtc.T @ yreg / n
+            ddd = (4 * bb * dbb - ff * dcc) / dd
+            gvec = dcc - ddd
+        if self.kmat is not None and self.nb > 1:
+            ct = cvec[1:]
+            kc = self.kmat @ ct
+            fval = fval + ct @ kc
+            gvec = gvec.copy()
+            gvec[1:] += 2 * kc
+        grad = np.asarray(gvec, float).copy()
+        if not self.periodic:
+            grad[0] = 0.0
+        return _Crit(float(fval), grad)
+
+    def hessian(self, dhfine, d2hwrtc, ycoef) -> NDArray[np.float64]:
+        """R's ``reghess``: the expected Hessian."""
+        nb = self.nb
+        dh = dhfine.copy()
+        dh[:, 0] = 1.0 if self.periodic else 0.0
+        yreg, dyreg = self._curves(ycoef)
+        n = self.xfine.size
+        y0 = self.y0fine[:, 0]
+        dywrtc = dyreg[:, None] * dh
+        hess = np.zeros((nb, nb))
+        if self.crit == 1:
+            hess = 2 * dywrtc.T @ dywrtc / n
+        else:
+            d2h = d2hwrtc.copy()
+            for m, (j, k) in enumerate(self.pairs):
+                if m == 0:
+                    d2h[:, m] = 0.0 if self.periodic else 1.0
+                elif k == 0:
+                    d2h[:, m] = dh[:, j] if self.periodic else 0.0
+            d2yreg = basis_matrix(self.ybasis, self.xfine, 2) @ ycoef
+            aa, bb, cc = np.mean(y0**2), np.mean(y0 * yreg), np.mean(yreg**2)
+            dbb = dywrtc.T @ y0 / n
+            dcc = 2.0 * dywrtc.T @ yreg / n
+            ff = aa - cc
+            dd = np.sqrt(ff * ff + 4 * bb * bb)
+            for m, (j, k) in enumerate(self.pairs):
+                temp = dh[:, j] * dh[:, k] * d2yreg + dyreg * d2h[:, m]
+                d2bb = np.mean(y0 * temp)
+                d2cc = 2 * np.mean(yreg * temp + dyreg**2 * dh[:, j] * dh[:, k])
+                val = (
+                    d2cc
+                    - (4 * dbb[j] * dbb[k] + 4 * bb * d2bb + dcc[j] * dcc[k] - ff * d2cc) / dd
+                    + (4 * bb * dbb[j] - ff * dcc[j]) * (4 * bb * dbb[k] - ff * dcc[k]) / dd**3
+                )
+                hess[j, k] = hess[k, j] = val
+        if self.kmat is not None and nb > 1:
+            hess[1:, 1:] += 2 * self.kmat
+        if not self.periodic:
+            hess[0, :] = 0.0
+            hess[:, 0] = 0.0
+            hess[0, 0] = 1.0
+        return hess
+
+
+def _newton_direction(flist: _Crit, hess: NDArray[np.float64]) -> NDArray[np.float64]:
+    """R's ``linesearch``: Newton direction, or steepest descent when it is not downhill."""
+    deltac = -np.linalg.solve(hess, flist.grad)
+    cosangle = -np.sum(flist.grad * deltac) / np.sqrt(np.sum(flist.grad**2) * np.sum(deltac**2))
+    if cosangle < 1e-7:
+        deltac = -flist.grad
+    return deltac
+
+
+def _stepchk(oldstep, cvec, deltac, limwrd, ind, climit, active):
+    """R's ``stepchk``: shorten a step that would take a coefficient past +-50."""
+    n = deltac.size
+    bot, top = climit[:n], climit[n:]
+    newstep = oldstep
+    stepi = oldstep * deltac
+    # R indexes the full vectors with a mask over `active` (recycled): reproduced
+    index = _recycled_mask(stepi[active] == stepi.min(), n)
+    if np.any(stepi[index] < bot[index] - cvec[index]) and np.any(deltac[index] != 0):
+        newstep = float(np.min((bot[index] - cvec[index]) / deltac[index]))
+        if limwrd[1]:
+            ind = 1
+        else:
+            limwrd[1] = True
+    else:
+        limwrd[1] = False
+    stepi = oldstep * deltac
+    index = _recycled_mask(stepi[active] == stepi.max(), n)
+    if np.any(stepi[index] > top[index] - cvec[index]) and np.any(deltac[index] != 0):
+        newstep = float(np.min((top[index] - cvec[index]) / deltac[index]))
+        if limwrd[0]:
+            ind = 1
+        else:
+            limwrd[0] = True
+    else:
+        limwrd[0] = False
+    return newstep, ind, limwrd
+
+
+def _recycled_mask(mask: NDArray[np.bool_], n: int) -> NDArray[np.bool_]:
+    """R's x[mask] with a logical mask shorter than x: the mask is recycled."""
+    if mask.size == 0:
+        return np.zeros(n, bool)
+    return np.resize(mask, n)
+
+
+def _cubic_step(a_lo, s_lo, a_hi, s_hi, f_lo, f_hi):
+    """The cubic-interpolation step of R's ``stepit`` between two points (or None)."""
+    z = (3.0 / (a_hi - a_lo)) * (f_lo - f_hi) + s_lo + s_hi
+    w = z * z - s_lo * s_hi
+    if abs(s_lo + s_hi + 2 * z) >= 1e-5 and w > 0:
+        w = np.sqrt(w)
+        return a_lo + (1 - ((s_hi + w - z) / (s_hi - s_lo + 2 * w))) * (a_hi - a_lo)
+    return None
+
+
+def _stepit(lm, ips, dblwrd, maxstep):
+    """R's ``stepit``: next trial step of the line search; lm rows (step, slope, f), 5 columns."""
+    test1 = lm[2, 4] <= lm[2, 0] + lm[0, 4] * lm[1, 0] / 20 and abs(lm[1, 4]) <= abs(lm[1, 0]) / 10
+    test2 = lm[2, 4] > lm[2, 0]
+    test3 = lm[1, 4] > 0
+    if (test1 or not test3) and test2:
+        ips = 0
+        if dblwrd[1]:
+            return lm, ips, 5, dblwrd
+        lm[0, 4] = min(lm[0, 4] / 2, maxstep)
+        lm[:, 1] = lm[:, 0]
+        lm[:, 2] = lm[:, 0]
+        dblwrd[0] = True
+        return lm, ips, 2, dblwrd
+    if test1:
+        return lm, ips, 0, dblwrd
+    if test3:
+        ips = 1
+        lm[:, 3] = lm[:, 4]
+        step = _cubic_step(lm[0, 2], lm[1, 2], lm[0, 4], lm[1, 4], lm[2, 2], lm[2, 4])
+        if step is None:
+            aerror = lm[0, 4] if lm[0, 4] > lm[0, 2] else lm[0, 2]
+            step = lm[0, 2] - lm[1, 2] * ((lm[0, 4] - lm[0, 2]) / (lm[1, 4] - lm[1, 2]))
+            step = min(step, 2 * aerror)
+        lm[0, 4] = min(step, maxstep)
+        return lm, ips, 2, [False, False]
+    lm[:, 1] = lm[:, 2]
+    lm[:, 2] = lm[:, 4]
+    if ips == 1:
+        step = _cubic_step(lm[0, 4], lm[1, 4], lm[0, 3], lm[1, 3], lm[2, 4], lm[2, 3])
+        if step is None:
+            aerror = lm[0, 3] if lm[0, 3] > lm[0, 4] else lm[0, 4]
+            step = lm[0, 4] - lm[1, 4] * ((lm[0, 3] - lm[0, 4]) / (lm[1, 3] - lm[1, 4]))
+            step = min(step, 2 * aerror)
+        lm[0, 4] = min(step, maxstep)
+        return lm, ips, 2, [False, False]
+    if (lm[1, 2] - lm[1, 1]) * (lm[0, 2] - lm[0, 1]) > 0:
+        step = _cubic_step(lm[0, 1], lm[1, 1], lm[0, 2], lm[1, 2], lm[2, 1], lm[2, 2])
+        if step is None:
+            step = lm[0, 1] - lm[1, 1] * ((lm[0, 2] - lm[0, 1]) / (lm[1, 2] - lm[1, 1]))
+        lm[0, 4] = min(step, maxstep)
+        return lm, ips, 2, [False, False]
+    if dblwrd[0]:
+        return lm, ips, 5, dblwrd
+    lm[0, 4] = min(2 * lm[0, 4], maxstep)
+    dblwrd[1] = True
+    return lm, ips, 2, dblwrd
+
+
+def register_fd(
+    y0fd: FDataBasis | None = None,
+    yfd: FDataBasis | None = None,
+    WfdParobj: FdPar | Basis | FDataBasis | None = None,
+    conv: float = 1e-4,
+    iterlim: int = 20,
+    dbglev: int = 0,
+    periodic: bool = False,
+    crit: int = 2,
+    inprod: str = "exact",
+) -> RegisterFd:
+    """R's ``register.fd``: continuous registration of curves to a target.
+
+    Each curve ``x_i`` gets a monotone warp ``h_i`` (W in a B-spline basis;
+    ``h = lo + width * integral exp W / integral_range exp W``) chosen so that
+    ``x_i(h_i(t))`` is close to the target ``x_0(t)`` in R's sense: with
+    ``crit=2`` (R's default) the smaller eigenvalue of the cross-product
+    matrix of (``x_0``, registered ``x_i``) on a fine grid is minimised (a
+    registered curve may differ from the target by a factor), with
+    ``crit=1`` the mean squared difference. R's optimiser is reproduced step
+    for step (Newton on R's expected Hessian, R's cubic line search
+    ``stepit``, coefficients kept within +-50, stop when the criterion
+    changes by less than ``conv``).
+
+    Parameters
+    ----------
+    y0fd : FDataBasis, optional
+        Target: one curve, or one per curve of ``yfd``. As in R, when ``yfd``
+        is not given the first argument is the curves and the target is their mean.
+    yfd : FDataBasis
+        Curves to register (one variable).
+    WfdParobj : FdPar, Basis or FDataBasis, optional
+        B-spline basis (order >= 2, >= 2 functions), operator and lambda of W;
+        an ``FDataBasis`` gives starting coefficients (one curve, or one per
+        curve). R's default: two order-2 B-splines (W linear), lambda 0.
+    conv, iterlim : float, int
+        R's stopping rule.
+    dbglev : int
+        R's iteration printout: 0 silent, >= 1 prints the criterion per iteration.
+    periodic : bool
+        Also fit a time shift (curves on a Fourier basis), returned in ``shift``.
+    crit : {1, 2}
+        1 least squares, 2 R's eigenvalue criterion.
+    inprod : {"exact", "r"}
+        How the penalty and Gram matrices are integrated.
+
+    Returns
+    -------
+    RegisterFd
+        ``regfd``, ``warpfd``, ``Wfd``, ``shift``, ``y0fd``, ``yfd``, plus
+        ``iterations`` and ``criterion`` per curve.
+
+    Examples
+    --------
+    >>> from mocapfda.rfda import create_fourier_basis, eval_fd, smooth_basis
+    >>> t = np.linspace(0, 1, 101)
+    >>> target = np.sin(2 * np.pi * t)
+    >>> curve = np.sin(2 * np.pi * t ** 1.3)  # the same shape, time distorted
+    >>> fit = smooth_basis(t, np.c_[target, curve], create_bspline_basis((0, 1), 23)).fd
+    >>> reg = register_fd(fit[0], fit[1])
+    >>> before = np.abs(eval_fd(t, fit[1]) - target[:, None]).max()
+    >>> after = np.abs(eval_fd(t, reg.regfd) - target[:, None]).max()
+    >>> bool(after < before / 3)
+    True
+    """
+    mode = check_mode(inprod)
+    if yfd is None:
+        yfd, y0fd = y0fd, None
+    if not isinstance(yfd, FDataBasis):
+        raise TypeError(f"yfd must be an FDataBasis; got {type(yfd).__name__}")
+    ybasis, nvar = split_basis(yfd)
+    if nvar != 1:
+        raise ValueError("register_fd registers one variable; pass yfd.coordinates[j] (R's several-variable path is not ported)")
+    if crit not in (1, 2):
+        raise ValueError(f"crit must be 1 (least squares) or 2 (R's eigenvalue criterion); got {crit!r}")
+    if isinstance(iterlim, bool) or not isinstance(iterlim, (int, np.integer)) or iterlim < 1:
+        raise ValueError(f"iterlim must be a positive integer; got {iterlim!r}")
+    if periodic and not isinstance(ybasis, FourierBasis):
+        raise ValueError("periodic=True needs curves on a Fourier basis (as R)")
+    if y0fd is None:
+        y0fd = mean_fd(yfd)
+    if not isinstance(y0fd, FDataBasis):
+        raise TypeError(f"y0fd must be an FDataBasis; got {type(y0fd).__name__}")
+    y0basis, nvar0 = split_basis(y0fd)
+    ncurve = yfd.n_samples
+    if nvar0 != 1:
+        raise ValueError("y0fd must have one variable, as yfd")
+    if y0fd.n_samples not in (1, ncurve):
+        raise ValueError(f"y0fd must have 1 curve or {ncurve} (one per curve of yfd); got {y0fd.n_samples}")
+    yrange = domain_of(ybasis)
+    if domain_of(y0basis) != yrange:
+        raise ValueError(f"y0fd's interval {domain_of(y0basis)} does not match yfd's {yrange}")
+
+    if WfdParobj is None:
+        WfdParobj = fdpar(create_bspline_basis(yrange, 2, 2))
+    wpar, _ = _wfdpar(WfdParobj if not isinstance(WfdParobj, FDataBasis) else FDataBasis(WfdParobj.basis, WfdParobj.coefficients[:1]), "WfdParobj")
+    wbasis = wpar.basis
+    if not isinstance(wbasis, BSplineBasis):
+        raise ValueError("the basis of W must be a B-spline basis (as R)")
+    if wbasis.n_basis < 2 or wbasis.order < 2:
+        raise ValueError("W needs at least two B-spline functions of order >= 2 (as R)")
+    if isinstance(WfdParobj, FDataBasis):
+        w0 = np.asarray(WfdParobj.coefficients, float)
+        if w0.shape[0] == 1:
+            w0 = np.repeat(w0, ncurve, axis=0)
+        elif w0.shape[0] != ncurve:
+            raise ValueError(f"WfdParobj has {w0.shape[0]} curves; give 1 or {ncurve}")
+    else:
+        w0 = np.zeros((ncurve, wbasis.n_basis))
+    wcoef = w0.copy()
+    rangex = domain_of(wbasis)
+
+    nfine = max(201, 10 * ybasis.n_basis + 1)
+    xfine = np.linspace(rangex[0], rangex[1], nfine)
+    wcoef1 = wcoef[:, 0].copy()
+    if periodic:
+        active = np.arange(wbasis.n_basis)
+        wcoef[0, 0] = 0.0  # R zeroes only the first curve's shift (wcoef[1])
+    else:
+        active = np.arange(1, wbasis.n_basis)
+    kmat = None
+    if wpar.lambda_ > 0:
+        kmat = wpar.lambda_ * penalty(wbasis, wpar.lfd, mode)[1:, 1:]
+    climit = 50.0 * np.r_[-np.ones(wbasis.n_basis), np.ones(wbasis.n_basis)]
+    ycoefs = coefs_to_r(yfd)
+    y0coefs = coefs_to_r(y0fd)
+    yall = basis_matrix(ybasis, xfine) @ ycoefs
+    y0all = basis_matrix(y0basis, xfine) @ y0coefs
+    regcoef = ycoefs.copy()
+    iters = np.zeros(ncurve, dtype=np.int64)
+    crits = np.zeros(ncurve)
+    maxstepiter, maxstep = 5, 100.0
+    for i in range(ncurve):
+        if dbglev >= 1 and ncurve > 1:
+            print(f"\n-------  Curve  {i + 1}  --------")
+        prob = _RegisterCurve(
+            xfine, yall[:, [i]], y0all[:, [i if y0fd.n_samples > 1 else 0]], ybasis, wbasis, kmat,
+            periodic, crit, mode, ycoefs[:, i],
+        )
+        cvec = wcoef[i].copy()
+        ffine, dffine, fmax, dfmax, hfine, dhfine = prob.warp(cvec)
+        yreg = prob.register(hfine, cvec)
+        flist = prob.criterion(dhfine, yreg, cvec)
+        d2h = prob.d2h(cvec, ffine, dffine, fmax, dfmax) if crit == 2 else None
+        deltac = _newton_direction(flist, prob.hessian(dhfine, d2h, yreg))
+        iternum = 0
+        if dbglev >= 1:
+            print(f"Iter.    Criterion   Grad Length\n0        {flist.f:.4f}      {np.linalg.norm(flist.grad):.4f}")
+        trial, reset = 1.0, 0
+        lm = np.zeros((3, 5))
+        cvecold = cvec.copy()
+        fold = flist
+        for _ in range(iterlim):
+            iternum += 1
+            dblwrd, limwrd, ind, ips = [False, False], [False, False], 0, 0
+            lm[1, 0] = np.sum(deltac * fold.grad)
+            sdg = np.sqrt(np.sum(deltac**2))
+            deltac = deltac / sdg
+            lm[1, 0] /= sdg
+            lm[:, 0:4] = np.array([0.0, lm[1, 0], flist.f])[:, None]
+            if lm[1, 0] >= 0:
+                break  # initial slope nonnegative
+            if lm[1, 0] >= -min(1e-3, conv):
+                break  # initial slope very small: converged
+            lm[0, 4] = trial
+            cvecnew = cvec.copy()
+            for _step in range(maxstepiter):
+                lm[0, 4], ind, limwrd = _stepchk(lm[0, 4], cvec, deltac, limwrd, ind, climit, active)
+                if ind == 1 or lm[0, 4] <= 1e-7:
+                    break
+                cvecnew = cvec + lm[0, 4] * deltac
+                ctmp = cvecnew.copy()
+                ctmp[0] = 0.0
+                ffine, dffine, fmax, dfmax, hfine, dhfine = prob.warp(ctmp)
+                yreg = prob.register(hfine, cvecnew)
+                flist = prob.criterion(dhfine, yreg, cvecnew)
+                lm[2, 4] = flist.f
+                lm[1, 4] = np.sum(deltac * flist.grad)
+                lm, ips, ind, dblwrd = _stepit(lm, ips, dblwrd, maxstep)
+                trial = lm[0, 4]
+                if ind in (0, 5):
+                    break
+            cvec = cvecnew
+            if flist.f > fold.f:
+                cvec = cvecold.copy()
+                flist = fold
+                deltac = -flist.grad
+                if reset == 1:
+                    break
+                reset = 1
+            else:
+                if abs(fold.f - flist.f) < conv:
+                    if dbglev >= 1:
+                        print(f"{iternum}        {flist.f:.4f}      {np.linalg.norm(flist.grad):.4f}")
+                    break
+                cvecold = cvec.copy()
+                fold = flist
+                if crit == 2:
+                    ctmp = cvec.copy()
+                    ctmp[0] = 0.0
+                    d2h = prob.d2h(ctmp, ffine, dffine, fmax, dfmax)
+                deltac = _newton_direction(flist, prob.hessian(dhfine, d2h, yreg))
+                reset = 0
+            if dbglev >= 1:
+                print(f"{iternum}        {flist.f:.4f}      {np.linalg.norm(flist.grad):.4f}")
+        wcoef[i] = cvec
+        regcoef[:, i] = yreg
+        iters[i] = iternum
+        crits[i] = flist.f
+    shift = wcoef[:, 0].copy() if periodic else np.zeros(ncurve)
+    if periodic:
+        wcoef[:, 0] = wcoef1
+    warpmat = np.column_stack([monfn(xfine, wbasis, wcoef[i]) for i in range(ncurve)])
+    warpmat = rangex[0] + (rangex[1] - rangex[0]) * warpmat / warpmat[-1] + shift[None, :]
+    warpfd = smooth_basis(xfine, warpmat, wbasis, inprod=mode).fd
+    return RegisterFd(
+        regfd=FDataBasis(ybasis, regcoef.T),
+        warpfd=warpfd,
+        Wfd=FDataBasis(wbasis, wcoef),
+        shift=shift,
+        y0fd=y0fd,
+        yfd=yfd,
+        iterations=iters,
+        criterion=crits,
+    )
