@@ -50,6 +50,10 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
+from crosscheck.cases_registration import (
+    REGISTRATION_CASES_BY_NAME,
+    registration_checks,
+)
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -244,9 +248,11 @@ def run_parity(
         raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
     all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES}
     wanted = list(all_cases) if cases is None else list(cases)
+    registration = [n for n in (REGISTRATION_CASES_BY_NAME if cases is None else wanted) if n in REGISTRATION_CASES_BY_NAME]
+    wanted = [name for name in wanted if name not in REGISTRATION_CASES_BY_NAME]
     unknown = [name for name in wanted if name not in all_cases]
     if unknown:
-        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases)}")
+        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases) + sorted(REGISTRATION_CASES_BY_NAME)}")
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
@@ -322,6 +328,12 @@ def run_parity(
                 checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
             else:
                 checks += _basis_checks(case, rec.r_outputs)
+    if registration:  # crosscheck/cases_registration.py: landmarkreg and register.fd
+        try:
+            checks += registration_checks(used, Path(fixtures) / "registration", registration)
+        except FileNotFoundError as exc:
+            checks.append(Check("registration", "fixture", "r", float("inf"), 0.0, False, str(exc)))
+        descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
     return ParityResult(
         mode=used,
         versions=versions,

@@ -56,8 +56,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Record; exit status 0 on success, 2 when R or fda is missing."""
+    from crosscheck.cases_registration import record_registration_fixtures
+
     try:
         index = record_fixtures(args.out)
+        record_registration_fixtures(Path(args.out) / "registration")
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2

@@ -20,12 +20,23 @@ from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
 from ._lfd import harmonic_acceleration
 from ._pca import PcaFd, pca_fd, varmx_pca_fd
+from ._plots import PlotfitFd, plot_pca_fd, plotfit_fd
+from ._registration import (
+    LandmarkReg,
+    RegisterFd,
+    landmarkreg,
+    register_fd,
+    smooth_morph,
+)
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
     "FdPar",
     "LambdaChoice",
+    "LandmarkReg",
     "PcaFd",
+    "PlotfitFd",
+    "RegisterFd",
     "SmoothBasisResult",
     "basis_matrix",
     "center_fd",
@@ -39,10 +50,15 @@ __all__ = [
     "harmonic_acceleration",
     "inprod",
     "lambda2gcv",
+    "landmarkreg",
     "mean_fd",
     "optimise_lambda",
     "pca_fd",
+    "plot_pca_fd",
+    "plotfit_fd",
+    "register_fd",
     "smooth_basis",
+    "smooth_morph",
     "std_fd",
     "varmx_pca_fd",
 ]

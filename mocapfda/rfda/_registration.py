@@ -98,7 +98,10 @@ def _lnsrch(prob: _MorphProblem, xold: NDArray[np.float64], fold: float, g: NDAr
         p = p * (stpmax / psum)
     slope = float(np.sum(g * p))
     if slope >= 0:
-        raise ValueError("smooth_morph: initial slope not negative (R's error)")
+        # R stops here ("Initial slope not negative"), which happens when the
+        # start is already optimal, e.g. a curve whose landmarks equal the
+        # target's: keep the start instead (documented deviation).
+        return xold
     test = float(np.max(np.abs(p) / np.maximum(np.abs(xold), 1.0)))
     alamin = tolx / test
     alam, alam2, f2 = 1.0, 0.0, 0.0
@@ -202,7 +205,7 @@ def smooth_morph(
     cvec = zmat @ (zmat.T @ coef0)
     f, grad, hmat = prob.evaluate(zmat.T @ cvec)
     fold, cvecold = f, cvec
-    pvec = -np.linalg.solve(hmat, grad)
+    pvec = _newton_step(hmat, grad)
     for _ in range(iterlim):
         bvec = _lnsrch(prob, zmat.T @ cvecold, fold, grad, pvec)
         f, grad, hmat = prob.evaluate(bvec)
@@ -212,12 +215,26 @@ def smooth_morph(
         if f >= fold:
             warnings.warn("smooth_morph: current function value does not decrease fit (R's warning)", stacklevel=2)
             break
-        pvec = -np.linalg.solve(hmat, grad)
+        pvec = _newton_step(hmat, grad)
         cosangle = -(grad @ pvec) / np.sqrt(np.sum(grad**2) * np.sum(pvec**2))
         if cosangle < 0:
             pvec = -grad
         fold, cvecold = f, cvec
     return FDataBasis(par.basis, cvec[None, :])
+
+
+def _newton_step(hmat: NDArray[np.float64], grad: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``-solve(hmat, grad)`` as R; the least-norm step when hmat is exactly singular.
+
+    That happens with an exact ``D^2`` penalty on a W basis without interior
+    knots (R's default for two landmarks): the penalty's null space (lines)
+    meets the Gauss-Newton Hessian's. R never gets there because its penalty
+    for such a basis is the monomials' (see ``inprod="r"``).
+    """
+    try:
+        return -np.linalg.solve(hmat, grad)
+    except np.linalg.LinAlgError:
+        return -np.linalg.lstsq(hmat, grad, rcond=None)[0]
 
 
 def _wfdpar(obj: FdPar | Basis | FDataBasis, name: str) -> tuple[FdPar, NDArray[np.float64]]:
@@ -299,6 +316,14 @@ def landmarkreg(
     on ``min(101, 10 nbasis)`` points, and the registered curves are smoothed
     with ``fdpar(basis, 2, ylambda)``. As in R 6.3.0, ``x0lim`` other than the
     curves' interval stops in the inverse fit (R's "out of bounds" error).
+    One deviation: a curve whose landmarks already equal the target's is left
+    unwarped, where R stops with "Initial slope not negative".
+
+    R's default W basis has no interior knots for two landmarks, and for such
+    a basis R's penalty matrix is that of the monomials (see
+    :mod:`mocapfda.rfda._rmode`); pass ``inprod="r"`` to reproduce R's warps,
+    the default ``"exact"`` penalises the B-spline W itself (measured: the
+    registered curves differ by up to 5 % of their size on the doctest below).
 
     Parameters
     ----------
@@ -693,7 +718,7 @@ def _stepit(lm, ips, dblwrd, maxstep):
         lm[:, 3] = lm[:, 4]
         step = _cubic_step(lm[0, 2], lm[1, 2], lm[0, 4], lm[1, 4], lm[2, 2], lm[2, 4])
         if step is None:
-            aerror = lm[0, 4] if lm[0, 4] > lm[0, 2] else lm[0, 2]
+            aerror = max(lm[0, 2], lm[0, 4])
             step = lm[0, 2] - lm[1, 2] * ((lm[0, 4] - lm[0, 2]) / (lm[1, 4] - lm[1, 2]))
             step = min(step, 2 * aerror)
         lm[0, 4] = min(step, maxstep)
@@ -703,7 +728,7 @@ def _stepit(lm, ips, dblwrd, maxstep):
     if ips == 1:
         step = _cubic_step(lm[0, 4], lm[1, 4], lm[0, 3], lm[1, 3], lm[2, 4], lm[2, 3])
         if step is None:
-            aerror = lm[0, 3] if lm[0, 3] > lm[0, 4] else lm[0, 4]
+            aerror = max(lm[0, 4], lm[0, 3])
             step = lm[0, 4] - lm[1, 4] * ((lm[0, 3] - lm[0, 4]) / (lm[1, 3] - lm[1, 4]))
             step = min(step, 2 * aerror)
         lm[0, 4] = min(step, maxstep)
@@ -819,7 +844,7 @@ def register_fd(
     wpar, _ = _wfdpar(WfdParobj if not isinstance(WfdParobj, FDataBasis) else FDataBasis(WfdParobj.basis, WfdParobj.coefficients[:1]), "WfdParobj")
     wbasis = wpar.basis
     if not isinstance(wbasis, BSplineBasis):
-        raise ValueError("the basis of W must be a B-spline basis (as R)")
+        raise TypeError("the basis of W must be a B-spline basis (as R)")
     if wbasis.n_basis < 2 or wbasis.order < 2:
         raise ValueError("W needs at least two B-spline functions of order >= 2 (as R)")
     if isinstance(WfdParobj, FDataBasis):

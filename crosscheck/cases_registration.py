@@ -1,0 +1,363 @@
+"""Registration cases: ``landmarkreg`` and ``register.fd`` in R fda and in mocapfda.
+
+Each case simulates curves from a seed (gait-like knee cycles with a toe-off
+landmark, growth-like velocity curves on an irregular age design, periodic
+hip-like cycles with phase shifts), smooths them with the same basis on both
+sides and registers them. The data are SIMULATED here (nothing of fda's
+datasets is used or stored). Outputs are compared as R's coefficient arrays.
+
+Tolerances (``inprod="r"``)
+---------------------------
+mocapfda ports R's optimisers step for step (``smooth.morph``'s Newton
+iteration and line search; ``register.fd``'s Newton steps on R's expected
+Hessian with its ``stepit`` line search), so both sides take the same steps
+and stop at the same iteration. What is left is rounding amplified by the
+conditioning of the steps, which depends on how well the data pin W down:
+``smooth.morph`` solves with a Gauss-Newton Hessian of rank (number of
+landmarks) in W's (nbasis - 1)-dimensional space, regularised only by the
+W penalty; with R's ``lambda = 1e-10`` 1e-16 differences in the sums grow to
+about 2e-9 in W's coefficients (measured on the ``landmarkreg`` doctest
+curves; the registered curves, which see W only through h, 2e-10). On the
+cases below the measured differences are 1e-14..5e-12 (``python -m crosscheck
+parity`` lists them). The tolerance, :data:`R_TOL` = 1e-8, covers the badly
+conditioned default; it holds only while no comparison inside the optimiser
+(a line-search branch, the stopping test) falls within rounding of its
+threshold, which would send the two runs down different paths.
+
+``inprod="exact"`` changes only how penalty matrices are integrated. Where
+the W basis has interior knots R's penalties are exact too and the exact mode
+is held to the same tolerance; where it has none (R's ``landmarkreg``
+default for two landmarks, and the 4-function W of R's own ``register.fd``
+example) R's ``eval.penalty`` uses the penalty of the monomials instead (see
+``mocapfda/rfda/_rmode.py``), a different criterion, and the exact mode is
+not compared with R (the measured distance is in ``docs/skfda_to_r.md``).
+
+Examples
+--------
+>>> case = REGISTRATION_CASES_BY_NAME["landmark_gait_knee"]
+>>> inp = make_registration_inputs(case)
+>>> inp["y"].shape, inp["ximarks"].shape
+((101, 6), (6, 2))
+>>> bool((make_registration_inputs(case)["y"] == inp["y"]).all())  # seeded
+True
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from crosscheck.compare import Check, max_rel_diff
+
+__all__ = [
+    "FIXTURE_DIR",
+    "REGISTRATION_CASES",
+    "REGISTRATION_CASES_BY_NAME",
+    "R_TOL",
+    "RegistrationCase",
+    "load_registration_fixtures",
+    "make_registration_inputs",
+    "py_registration_case",
+    "r_registration_case",
+    "record_registration_fixtures",
+    "registration_checks",
+]
+
+FIXTURE_DIR = Path(__file__).resolve().parent / "fixtures" / "registration"
+R_TOL = 1e-8
+
+
+@dataclass(frozen=True)
+class RegistrationCase:
+    """One registration case.
+
+    ``kind`` is ``"landmarkreg"`` or ``"register_fd"``; ``design`` the
+    simulation (``"gait_knee"``, ``"growth_velocity"``, ``"gait_hip_periodic"``);
+    ``basis`` (kind, nbasis, norder) of the curves (``"breaks"`` nbasis 0: the
+    design's points as breaks); ``smooth_lambda`` with ``D^2``; ``w`` the W
+    basis (nbasis, norder, lambda with ``D^2``), ``None`` for R's default;
+    ``exact_comparable`` False where R's W penalty is the monomial one.
+    """
+
+    name: str
+    kind: str
+    design: str
+    seed: int
+    n_curves: int
+    basis: tuple[str, int, int]
+    smooth_lambda: float
+    w: tuple[int, int, float] | None
+    options: dict[str, Any] = field(default_factory=dict)
+    exact_comparable: bool = True
+
+    def settings(self) -> dict[str, Any]:
+        """The case as plain data."""
+        return json.loads(json.dumps(asdict(self)))
+
+    def describe(self) -> str:
+        """One line for the report."""
+        w = "R's default W" if self.w is None else f"W B-spline({self.w[0]}, order {self.w[1]}), lambda={self.w[2]:g}"
+        opts = ", ".join(f"{k}={v}" for k, v in self.options.items())
+        return (f"{self.kind} on simulated {self.design.replace('_', ' ')} curves ({self.n_curves}, seed {self.seed}), "
+                f"{w}{', ' + opts if opts else ''}" + ("" if self.exact_comparable else "; exact mode not compared "
+                "(R penalises this W with the monomials' penalty)"))
+
+    def quantities(self) -> tuple[str, ...]:
+        """Names of the compared outputs."""
+        if self.kind == "landmarkreg":
+            return ("regfd", "warpfd", "warpinvfd", "Wfd")
+        return ("regfd", "warpfd", "Wfd", "shift") if self.options.get("periodic") else ("regfd", "warpfd", "Wfd")
+
+
+REGISTRATION_CASES: tuple[RegistrationCase, ...] = (
+    # R's default WfdPar (4 cubic B-splines, no interior knots): monomial penalty in R
+    RegistrationCase("landmark_gait_knee", "landmarkreg", "gait_knee", 11, 6, ("bspline", 23, 4), 0.0, None,
+                     exact_comparable=False),
+    # W and inverse-W bases with interior knots (WfdPar0 = WfdPar): R's penalties are exact
+    RegistrationCase("landmark_gait_knee_w7", "landmarkreg", "gait_knee", 12, 5, ("bspline", 23, 4), 0.0,
+                     (7, 4, 1e-2)),
+    # R's own register.fd example settings (4-function W, lambda 0.01) on growth-like velocities
+    RegistrationCase("register_growth_velocity", "register_fd", "growth_velocity", 13, 3, ("breaks", 0, 6), 1e-2,
+                     (4, 4, 1e-2), exact_comparable=False),
+    RegistrationCase("register_gait_knee_crit1", "register_fd", "gait_knee", 14, 4, ("bspline", 23, 4), 0.0,
+                     (6, 4, 1e-4), {"crit": 1}),
+    RegistrationCase("register_gait_hip_periodic", "register_fd", "gait_hip_periodic", 15, 4, ("fourier", 15, 0),
+                     0.0, None, {"periodic": True}),
+)
+REGISTRATION_CASES_BY_NAME = {c.name: c for c in REGISTRATION_CASES}
+
+# An irregular age design like a longitudinal growth study (quarterly, then yearly, then half-yearly)
+_AGES = np.r_[1.0, 1.25, 1.5, 1.75, np.arange(2.0, 8.0), np.arange(8.0, 18.01, 0.5)]
+
+
+def _pchip_warp(knots_x: np.ndarray, knots_y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(knots_x, knots_y)(t)
+
+
+def make_registration_inputs(case: RegistrationCase, seed: int | None = None) -> dict[str, np.ndarray]:
+    """Simulated inputs in R's layout: ``argvals``, ``y`` (points x curves), landmarks for landmarkreg."""
+    rng = np.random.default_rng(case.seed if seed is None else seed)
+    n = case.n_curves
+    if case.design == "gait_knee":
+        t = np.linspace(0.0, 100.0, 101)
+
+        def knee(u: np.ndarray) -> np.ndarray:  # loading-response bump, swing peak at 72 %
+            return 5 + 12 * np.exp(-(((u - 15) / 8) ** 2)) + 55 * np.exp(-(((u - 72) / 11) ** 2))
+
+        toe_off = rng.uniform(56, 64, n)
+        peak = toe_off + rng.uniform(9, 15, n)
+        y = np.empty((t.size, n))
+        for i in range(n):
+            # curve time -> template time, through (toe-off_i, 60) and (peak_i, 72)
+            g = _pchip_warp(np.r_[0, toe_off[i], peak[i], 100], np.r_[0, 60, 72, 100], t)
+            y[:, i] = knee(g) * rng.uniform(0.9, 1.1) + rng.normal(0, 0.5, t.size)
+        return {"argvals": t, "y": y, "ximarks": np.c_[toe_off, peak], "x0marks": np.array([60.0, 72.0])}
+    if case.design == "growth_velocity":
+        a = _AGES
+        phv = rng.uniform(12.5, 15.0, n)
+        y = np.empty((a.size, n))
+        for i in range(n):
+            v = 18 * np.exp(-(a - 1) / 1.2) + 6 - 0.25 * a
+            v += rng.uniform(5, 8) * np.exp(-(((a - phv[i]) / 1.1) ** 2))
+            v *= 1 / (1 + np.exp((a - phv[i] - 2.5) / 0.6))
+            y[:, i] = v + rng.normal(0, 0.2, a.size)
+        return {"argvals": a, "y": y}
+    if case.design == "gait_hip_periodic":
+        t = np.linspace(0.0, 100.0, 101)
+        shifts = rng.uniform(-6, 6, n)
+        y = np.empty((t.size, n))
+        for i in range(n):
+            u = 2 * np.pi * (t - shifts[i]) / 100
+            y[:, i] = 20 * np.sin(u) + rng.uniform(8, 12) * np.sin(2 * u + 1) + 5 * np.cos(3 * u)
+            y[:, i] += rng.normal(0, 0.3, t.size)
+        return {"argvals": t, "y": y}
+    raise ValueError(f"unknown design {case.design!r}")
+
+
+# ---------------------------------------------------------------------------
+# R side
+# ---------------------------------------------------------------------------
+
+_R_CODE = """
+function(argvals, y, bkind, nbasis, norder, slambda, wnbasis, wnorder, wlambda,
+         kind, ximarks, x0marks, periodic, crit) {
+  argvals <- as.vector(argvals)
+  rng <- range(argvals)
+  basis <- if (bkind == "fourier") create.fourier.basis(rng, nbasis) else
+           if (bkind == "breaks") create.bspline.basis(rng, norder = norder, breaks = argvals) else
+           create.bspline.basis(rng, nbasis, norder)
+  par <- if (slambda > 0) fdPar(basis, 2, slambda) else basis
+  fdobj <- smooth.basis(argvals, y, par)$fd
+  WP <- NULL
+  if (wnbasis > 0) {
+    wb <- create.bspline.basis(rng, wnbasis, wnorder)
+    WP <- fdPar(fd(matrix(0, wnbasis, 1), wb), 2, wlambda)
+  }
+  if (kind == "landmarkreg") {
+    out <- utils::capture.output(reg <- landmarkreg(fdobj, ximarks, as.vector(x0marks), WfdPar = WP,
+                                                    WfdPar0 = WP))
+    return(list(regfd = reg$regfd$coefs, warpfd = reg$warpfd$coefs,
+                warpinvfd = reg$warpinvfd$coefs, Wfd = reg$Wfd$coefs))
+  }
+  out <- utils::capture.output(reg <- register.fd(mean.fd(fdobj), fdobj, WP, dbglev = 0,
+                                                  periodic = periodic, crit = crit))
+  list(regfd = reg$regfd$coefs, warpfd = reg$warpfd$coefs, Wfd = reg$Wfd$coefs,
+       shift = reg$shift)
+}
+"""
+
+
+def _r_args(case: RegistrationCase, inputs: dict[str, np.ndarray]) -> dict[str, Any]:
+    bkind, nbasis, norder = case.basis
+    wnb, wno, wlam = case.w if case.w is not None else (0, 0, 0.0)
+    return {
+        "argvals": inputs["argvals"],
+        "y": inputs["y"],
+        "bkind": bkind,
+        "nbasis": nbasis,
+        "norder": norder,
+        "slambda": case.smooth_lambda,
+        "wnbasis": wnb,
+        "wnorder": wno,
+        "wlambda": wlam,
+        "kind": case.kind,
+        "ximarks": inputs.get("ximarks", np.zeros((1, 1))),
+        "x0marks": inputs.get("x0marks", np.zeros(1)),
+        "periodic": bool(case.options.get("periodic", False)),
+        "crit": int(case.options.get("crit", 2)),
+    }
+
+
+def r_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """R fda's outputs (needs R with fda; raises RUnavailable otherwise)."""
+    from crosscheck.rbridge import get_session
+
+    out = get_session(require_fda=True)(_R_CODE, **_r_args(case, inputs))
+    return {k: np.asarray(v, dtype=float) for k, v in out.items()}
+
+
+# ---------------------------------------------------------------------------
+# mocapfda side
+# ---------------------------------------------------------------------------
+
+
+def py_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray], inprod: str) -> dict[str, np.ndarray]:
+    """The same steps in mocapfda, same keys and layout as :func:`r_registration_case`."""
+    from mocapfda import rfda
+
+    t = np.asarray(inputs["argvals"], float)
+    rng = (float(t[0]), float(t[-1]))
+    bkind, nbasis, norder = case.basis
+    if bkind == "fourier":
+        basis = rfda.create_fourier_basis(rng, nbasis)
+    elif bkind == "breaks":
+        basis = rfda.create_bspline_basis(rng, norder=norder, breaks=t)
+    else:
+        basis = rfda.create_bspline_basis(rng, nbasis, norder)
+    par = rfda.fdpar(basis, 2, case.smooth_lambda) if case.smooth_lambda > 0 else basis
+    fd = rfda.smooth_basis(t, inputs["y"], par, inprod=inprod).fd
+    wpar = None
+    if case.w is not None:
+        wnb, wno, wlam = case.w
+        wpar = rfda.fdpar(rfda.create_bspline_basis(rng, wnb, wno), 2, wlam)
+    if case.kind == "landmarkreg":
+        reg = rfda.landmarkreg(fd, inputs["ximarks"], inputs["x0marks"], WfdPar=wpar, WfdPar0=wpar, inprod=inprod)
+        return {k: rfda.coefs_to_r(getattr(reg, k)) for k in ("regfd", "warpfd", "warpinvfd", "Wfd")}
+    res = rfda.register_fd(
+        rfda.mean_fd(fd), fd, wpar, periodic=bool(case.options.get("periodic", False)),
+        crit=int(case.options.get("crit", 2)), inprod=inprod,
+    )
+    out = {k: rfda.coefs_to_r(getattr(res, k)) for k in ("regfd", "warpfd", "Wfd")}
+    out["shift"] = res.shift
+    return out
+
+
+# ---------------------------------------------------------------------------
+# fixtures and checks
+# ---------------------------------------------------------------------------
+
+
+def record_registration_fixtures(out: str | Path = FIXTURE_DIR) -> Path:
+    """Run R on every registration case; write ``index.json`` and one ``.npz`` per case."""
+    from crosscheck.rbridge import get_session
+
+    session = get_session(require_fda=True)
+    directory = Path(out)
+    directory.mkdir(parents=True, exist_ok=True)
+    index: dict[str, Any] = {**session.versions.as_dict(), "cases": {}}
+    for case in REGISTRATION_CASES:
+        inputs = make_registration_inputs(case)
+        r_out = r_registration_case(case, inputs)
+        arrays = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
+        np.savez_compressed(directory / f"{case.name}.npz", **arrays)
+        index["cases"][case.name] = {"file": f"{case.name}.npz", "settings": case.settings()}
+    path = directory / "index.json"
+    path.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n")
+    return path
+
+
+def load_registration_fixtures(
+    directory: str | Path = FIXTURE_DIR,
+) -> tuple[dict[str, str | None], dict[str, tuple[dict[str, np.ndarray], dict[str, np.ndarray]]]]:
+    """(versions, {case: (inputs, R outputs)}); a changed case definition asks to re-record."""
+    path = Path(directory) / "index.json"
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"no registration fixtures at {path}; record them with `python -m crosscheck record` (needs R and fda)"
+        )
+    index = json.loads(path.read_text())
+    loaded = {}
+    for name, entry in index["cases"].items():
+        case = REGISTRATION_CASES_BY_NAME.get(name)
+        if case is None:
+            continue
+        if entry["settings"] != case.settings():
+            raise ValueError(f"registration fixture {name!r} was recorded with other settings; re-record it")
+        with np.load(Path(directory) / entry["file"]) as data:
+            inputs = {k[3:]: data[k] for k in data.files if k.startswith("in_")}
+            r_out = {k[2:]: data[k] for k in data.files if k.startswith("r_")}
+        loaded[name] = (inputs, r_out)
+    versions = {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
+    return versions, loaded
+
+
+def _why(case: RegistrationCase, mode: str) -> str:
+    if mode == "r":
+        return ("optimisers ported step by step; rounding amplified by the step conditioning "
+                "(smooth.morph: lambda 1e-10 on a rank-deficient Gauss-Newton Hessian)")
+    return ("nothing numerical differs from R here: the W basis has interior knots, so R's penalties "
+            "are exact too; same tolerance as the r mode")
+
+
+def registration_checks(
+    mode: str = "fixtures", directory: str | Path = FIXTURE_DIR, cases: list[str] | None = None
+) -> list[Check]:
+    """Checks of every registration case, live (R now) or against the fixtures."""
+    names = [c.name for c in REGISTRATION_CASES] if cases is None else list(cases)
+    if mode == "live":
+        pairs = {}
+        for name in names:
+            case = REGISTRATION_CASES_BY_NAME[name]
+            inputs = make_registration_inputs(case)
+            pairs[name] = (inputs, r_registration_case(case, inputs))
+    else:
+        pairs = load_registration_fixtures(directory)[1]
+    checks: list[Check] = []
+    for name in names:
+        case = REGISTRATION_CASES_BY_NAME[name]
+        if name not in pairs:
+            checks.append(Check(name, "fixture", "r", float("inf"), R_TOL, False, "no recorded fixture: re-record"))
+            continue
+        inputs, r_out = pairs[name]
+        for inprod in ("r", "exact") if case.exact_comparable else ("r",):
+            ours = py_registration_case(case, inputs, inprod)
+            for q in case.quantities():
+                diff = max_rel_diff(ours[q], r_out[q])
+                checks.append(Check(name, q, inprod, diff, R_TOL, bool(diff <= R_TOL), _why(case, inprod)))  # type: ignore[arg-type]
+    return checks
