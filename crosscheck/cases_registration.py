@@ -361,3 +361,79 @@ def registration_checks(
                 diff = max_rel_diff(ours[q], r_out[q])
                 checks.append(Check(name, q, inprod, diff, R_TOL, bool(diff <= R_TOL), _why(case, inprod)))  # type: ignore[arg-type]
     return checks
+
+
+# ---------------------------------------------------------------------------
+# scikit-fda's registration on the same curves (docs/skfda_to_r.md quotes these numbers)
+# ---------------------------------------------------------------------------
+
+
+def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
+    """R's recorded registrations next to scikit-fda's on the same simulated curves.
+
+    Run ``python -c "from crosscheck.cases_registration import skfda_comparison as c; print(c())"``.
+    Landmarks: R's ``landmarkreg`` against ``landmark_elastic_registration``
+    (keys ``landmark_*``, on ``landmark_gait_knee_w7`` and, with R's default
+    W, ``landmark_gait_knee``); shifts: R's ``register.fd(periodic=TRUE)``
+    against ``LeastSquaresShiftRegistration`` (keys ``shift_*``, on
+    ``register_gait_hip_periodic``). Warp and shift numbers are in % of the cycle.
+    """
+    import warnings
+
+    from skfda.preprocessing.registration import (
+        LeastSquaresShiftRegistration,
+        landmark_elastic_registration,
+        landmark_elastic_registration_warping,
+    )
+
+    from mocapfda import rfda
+
+    _, cases = load_registration_fixtures(directory)
+    out: dict[str, float] = {}
+    g = np.linspace(0.0, 100.0, 101)
+    for name, key in (("landmark_gait_knee_w7", "landmark"), ("landmark_gait_knee", "landmark_default")):
+        inputs, r_out = cases[name]
+        fd = rfda.smooth_basis(inputs["argvals"], inputs["y"], rfda.create_bspline_basis((0, 100), 23)).fd
+        xi, x0 = inputs["ximarks"], inputs["x0marks"]
+        r_reg = rfda.eval_fd(g, rfda.fd_from_r(fd.basis, r_out["regfd"]))
+        r_warp = rfda.fd_from_r(fd.basis, r_out["warpfd"])
+        grid = fd.to_grid(g)
+        sk_warp = landmark_elastic_registration_warping(grid, xi, location=x0).data_matrix[..., 0].T
+        sk_reg = landmark_elastic_registration(grid, xi, location=x0).data_matrix[..., 0].T
+        sk_at = np.column_stack([np.interp(x0, g, sk_warp[:, i]) for i in range(xi.shape[0])]).T
+        out[f"{key}_warp_max_abs_diff"] = float(np.abs(rfda.eval_fd(g, r_warp) - sk_warp).max())
+        out[f"{key}_registered_rel_diff"] = max_rel_diff(sk_reg, r_reg)
+        out[f"{key}_r_landmark_miss"] = float(np.abs(rfda.eval_fd(x0, r_warp).T - xi).max())
+        out[f"{key}_skfda_landmark_miss"] = float(np.abs(sk_at - xi).max())
+    inputs, r_out = cases["register_gait_hip_periodic"]
+    fd = rfda.smooth_basis(inputs["argvals"], inputs["y"], rfda.create_fourier_basis((0, 100), 15)).fd
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        runs = {
+            "default": LeastSquaresShiftRegistration(extrapolation="periodic"),
+            "converged": LeastSquaresShiftRegistration(extrapolation="periodic", max_iter=200, tol=1e-10),
+            "fixed_target": LeastSquaresShiftRegistration(
+                template=rfda.mean_fd(fd), extrapolation="periodic", max_iter=200, tol=1e-10
+            ),
+        }
+        deltas = {}
+        for k, reg in runs.items():
+            reg.fit_transform(fd)
+            deltas[k] = np.asarray(reg.deltas_, float)
+    r_shift = np.asarray(r_out["shift"], float).ravel()
+    r_crit1 = rfda.register_fd(rfda.mean_fd(fd), fd, periodic=True, crit=1, inprod="r")
+    rng = np.random.default_rng(REGISTRATION_CASES_BY_NAME["register_gait_hip_periodic"].seed)
+    truth = rng.uniform(-6, 6, REGISTRATION_CASES_BY_NAME["register_gait_hip_periodic"].n_curves)
+
+    def centred(v: np.ndarray) -> np.ndarray:  # shifts are defined up to a common phase
+        return v - v.mean()
+
+    out["shift_r_vs_skfda_default"] = float(np.abs(centred(r_shift) - centred(deltas["default"])).max())
+    out["shift_r_crit1_vs_skfda_fixed_target"] = float(np.abs(centred(r_crit1.shift) - centred(deltas["fixed_target"])).max())
+    out["shift_skfda_converged_common_drift"] = float(abs(deltas["converged"].mean()))
+    out["shift_r_vs_truth"] = float(np.abs(centred(r_shift) - centred(truth)).max())
+    out["shift_skfda_default_vs_truth"] = float(np.abs(centred(deltas["default"]) - centred(truth)).max())
+    # R's periodic register.fd also warps (W linear): slope of h at the ends, 1 for a pure shift
+    w = rfda.fd_from_r(rfda.create_bspline_basis((0, 100), 2, 2), np.asarray(r_out["Wfd"], float))
+    out["shift_r_warp_W_slope_max"] = float(np.abs(np.diff(rfda.coefs_to_r(w), axis=0)).max())
+    return out
