@@ -231,3 +231,61 @@ FDA_OK, FDA_WHY = r_status(require_fda=True)
 def test_live_r_registration_agrees() -> None:
     checks = registration_checks("live", cases=["register_gait_knee_crit1", "register_growth_velocity"])
     assert checks and all(c.passed for c in checks)
+
+
+def test_skfda_registration_differs_from_r_as_documented() -> None:
+    # the claims of docs/skfda_to_r.md, "Registration"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        from crosscheck.cases_registration import skfda_comparison
+
+        c = skfda_comparison()
+    assert c["landmark_skfda_landmark_miss"] < 1e-10 < c["landmark_r_landmark_miss"] < 1e-3
+    assert 1.0 < c["landmark_warp_max_abs_diff"] < 10.0
+    assert 1e-2 < c["landmark_registered_rel_diff"] < 0.2
+    assert c["landmark_default_warp_max_abs_diff"] > 10.0
+    assert c["landmark_default_registered_rel_diff"] > 0.1
+    assert 0.1 < c["shift_r_vs_skfda_default"] < 1.0
+    assert 0.1 < c["shift_r_crit1_vs_skfda_fixed_target"] < 1.0
+    assert c["shift_skfda_converged_common_drift"] > 1.0
+    assert c["shift_r_warp_W_slope_max"] > 0.05
+    assert max(c["shift_r_vs_truth"], c["shift_skfda_default_vs_truth"]) < 0.5
+
+
+_R_GROWTH_EXAMPLE = """
+function() {
+  # R's register.fd help example (Berkeley boys' growth velocities), as in man/register.fd.Rd
+  nage <- length(growth$age)
+  basis <- create.bspline.basis(range(growth$age), nage + 4, 6, growth$age)
+  hgt <- smooth.basis(growth$age, growth$hgtm, fdPar(fd(matrix(0, nage + 4, 1), basis), 2, 0.03))$fd
+  smBv <- deriv.fd(hgt, 1)[1:2]
+  Wbasis <- create.bspline.basis(range(growth$age), 4)
+  WP <- fdPar(fd(matrix(0, 4, 1), Wbasis), Lfdobj = 2, lambda = 0.01)
+  out <- utils::capture.output({
+    r0 <- register.fd(mean.fd(smBv), smBv, dbglev = 0)
+    r1 <- register.fd(mean.fd(smBv), smBv, WP, dbglev = 0)
+  })
+  list(age = growth$age, coefs = smBv$coefs, reg0 = r0$regfd$coefs, W0 = r0$Wfd$coefs,
+       reg1 = r1$regfd$coefs, W1 = r1$Wfd$coefs, warp1 = r1$warpfd$coefs)
+}
+"""
+
+
+@pytest.mark.live_r
+@pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}")
+def test_live_r_own_register_fd_example() -> None:
+    # the data stay in R: only the velocity curves' coefficients come over, nothing is stored
+    from crosscheck.rbridge import get_session
+    from mocapfda.rfda import coefs_to_r, fd_from_r, mean_fd
+
+    r = get_session()(_R_GROWTH_EXAMPLE)
+    age = np.asarray(r["age"], float)
+    basis = create_bspline_basis((age[0], age[-1]), norder=6, breaks=age)
+    fd = fd_from_r(basis, np.asarray(r["coefs"], float))
+    r0 = register_fd(mean_fd(fd), fd, inprod="r")
+    assert max_rel_diff(coefs_to_r(r0.regfd), r["reg0"]) < 1e-10
+    assert max_rel_diff(coefs_to_r(r0.Wfd), r["W0"]) < 1e-10
+    w = fdpar(create_bspline_basis((age[0], age[-1]), 4), 2, 0.01)
+    r1 = register_fd(mean_fd(fd), fd, w, inprod="r")
+    for ours, key in ((r1.regfd, "reg1"), (r1.Wfd, "W1"), (r1.warpfd, "warp1")):
+        assert max_rel_diff(coefs_to_r(ours), r[key]) < R_TOL
