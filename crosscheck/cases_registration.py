@@ -63,6 +63,10 @@ __all__ = [
     "make_registration_inputs",
     "py_registration_case",
     "r_registration_case",
+    "PORTING_SCRIPT_R",
+    "porting_inputs",
+    "r_porting_script",
+    "record_porting_fixture",
     "record_registration_fixtures",
     "registration_checks",
 ]
@@ -299,6 +303,7 @@ def record_registration_fixtures(out: str | Path = FIXTURE_DIR) -> Path:
         index["cases"][case.name] = {"file": f"{case.name}.npz", "settings": case.settings()}
     path = directory / "index.json"
     path.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n")
+    record_porting_fixture(directory / PORTING_FIXTURE.name)
     return path
 
 
@@ -437,3 +442,65 @@ def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
     w = rfda.fd_from_r(rfda.create_bspline_basis((0, 100), 2, 2), np.asarray(r_out["Wfd"], float))
     out["shift_r_warp_W_slope_max"] = float(np.abs(np.diff(rfda.coefs_to_r(w), axis=0)).max())
     return out
+
+
+# ---------------------------------------------------------------------------
+# the "Porting an R fda script" vignette: one R analysis, recorded with the cases above
+# ---------------------------------------------------------------------------
+
+PORTING_CASE = RegistrationCase(
+    "porting_script", "script", "gait_knee", 21, 10, ("bspline", 23, 4), 10.0, (7, 4, 1e-2)
+)
+
+# The R script of vignettes/porting_r_script.py, as an R user writes it (written for this project).
+PORTING_SCRIPT_R = """function(argvals, y, ximarks, x0marks) {
+  argvals <- as.vector(argvals); x0marks <- as.vector(x0marks)
+  # 1. smooth the knee cycles: cubic B-splines, roughness penalty on the acceleration
+  basis    <- create.bspline.basis(c(0, 100), nbasis = 23, norder = 4)
+  fdParobj <- fdPar(basis, Lfdobj = 2, lambda = 10)
+  fit      <- smooth.basis(argvals, y, fdParobj)
+  kneefd   <- fit$fd
+  rms      <- sqrt(colMeans((y - eval.fd(argvals, kneefd))^2))   # what plotfit.fd prints
+  # 2. landmark registration: toe-off to 60 %, swing peak to 72 %
+  Wbasis <- create.bspline.basis(c(0, 100), 7)
+  WfdPar <- fdPar(fd(matrix(0, 7, 1), Wbasis), 2, 1e-2)  # fdPar(Wbasis) would start from 7 curves
+  log    <- capture.output(reg <- landmarkreg(kneefd, ximarks, x0marks, WfdPar = WfdPar, WfdPar0 = WfdPar))
+  regfd  <- reg$regfd
+  # 3. functional PCA before and after registration
+  pca0 <- pca.fd(kneefd, nharm = 3)
+  pca  <- pca.fd(regfd, nharm = 3)
+  # 4. what plot.pca.fd(pca) draws: the mean +- 2 sqrt(eigenvalue) x harmonic at 128 points
+  x     <- seq(0, 100, length = 128)
+  meanv <- as.vector(eval.fd(x, pca$meanfd))
+  harmv <- eval.fd(x, pca$harmonics)
+  fac   <- 2 * sqrt(pca$values[1:3])
+  list(coefs = kneefd$coefs, df = fit$df, gcv = fit$gcv, rms = rms,
+       regcoefs = regfd$coefs, warpcoefs = reg$warpfd$coefs,
+       values0 = pca0$values, varprop0 = pca0$varprop,
+       values = pca$values, varprop = pca$varprop, harmonics = pca$harmonics$coefs,
+       scores = pca$scores, plot_plus = meanv + harmv %*% diag(fac), plot_minus = meanv - harmv %*% diag(fac))
+}"""
+
+PORTING_FIXTURE = FIXTURE_DIR / "porting_script.npz"
+
+
+def porting_inputs() -> dict[str, np.ndarray]:
+    """The simulated knee cycles of the vignette (seeded)."""
+    return make_registration_inputs(PORTING_CASE)
+
+
+def r_porting_script(inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Run :data:`PORTING_SCRIPT_R` in R now (needs R with fda)."""
+    from crosscheck.rbridge import get_session
+
+    keep = {k: inputs[k] for k in ("argvals", "y", "ximarks", "x0marks")}
+    out = get_session(require_fda=True)(PORTING_SCRIPT_R, **keep)
+    return {k: np.asarray(v, dtype=float) for k, v in out.items()}
+
+
+def record_porting_fixture(path: str | Path = PORTING_FIXTURE) -> Path:
+    """Record the vignette's R outputs (with its inputs) in one ``.npz``."""
+    inputs = porting_inputs()
+    r_out = r_porting_script(inputs)
+    np.savez_compressed(path, **({f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}))
+    return Path(path)

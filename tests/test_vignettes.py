@@ -13,6 +13,7 @@ from crosscheck.rbridge import r_status
 from vignettes._run import VIGNETTE_DIR, VIGNETTES, execute
 
 R_VIGNETTE = "validating_against_r.py"
+R_VIGNETTES = (R_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
 
 
 def _text_outputs(notebook) -> str:
@@ -41,7 +42,7 @@ def test_vignette_runs(name):
     assert "Traceback" not in text
     assert _images(notebook) >= 1, f"{name} drew no figure"
     assert seconds < 60, f"{name} took {seconds:.0f} s; vignettes must run in well under a minute"
-    if name == R_VIGNETTE:
+    if name in R_VIGNETTES:
         live, why = r_status(require_fda=True)
         if live:
             assert "R is live here" in text
