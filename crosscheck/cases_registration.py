@@ -55,17 +55,17 @@ from crosscheck.compare import Check, max_rel_diff
 
 __all__ = [
     "FIXTURE_DIR",
+    "PORTING_SCRIPT_R",
     "REGISTRATION_CASES",
     "REGISTRATION_CASES_BY_NAME",
     "R_TOL",
     "RegistrationCase",
     "load_registration_fixtures",
     "make_registration_inputs",
-    "py_registration_case",
-    "r_registration_case",
-    "PORTING_SCRIPT_R",
     "porting_inputs",
+    "py_registration_case",
     "r_porting_script",
+    "r_registration_case",
     "record_porting_fixture",
     "record_registration_fixtures",
     "registration_checks",
@@ -258,6 +258,7 @@ def py_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray], 
     t = np.asarray(inputs["argvals"], float)
     rng = (float(t[0]), float(t[-1]))
     bkind, nbasis, norder = case.basis
+    basis: Any
     if bkind == "fourier":
         basis = rfda.create_fourier_basis(rng, nbasis)
     elif bkind == "breaks":
@@ -298,7 +299,7 @@ def record_registration_fixtures(out: str | Path = FIXTURE_DIR) -> Path:
     for case in REGISTRATION_CASES:
         inputs = make_registration_inputs(case)
         r_out = r_registration_case(case, inputs)
-        arrays = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
+        arrays: dict[str, Any] = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
         np.savez_compressed(directory / f"{case.name}.npz", **arrays)
         index["cases"][case.name] = {"file": f"{case.name}.npz", "settings": case.settings()}
     path = directory / "index.json"
@@ -414,7 +415,7 @@ def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
     fd = rfda.smooth_basis(inputs["argvals"], inputs["y"], rfda.create_fourier_basis((0, 100), 15)).fd
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        runs = {
+        runs: dict[str, Any] = {
             "default": LeastSquaresShiftRegistration(extrapolation="periodic"),
             "converged": LeastSquaresShiftRegistration(extrapolation="periodic", max_iter=200, tol=1e-10),
             "fixed_target": LeastSquaresShiftRegistration(
@@ -502,5 +503,6 @@ def record_porting_fixture(path: str | Path = PORTING_FIXTURE) -> Path:
     """Record the vignette's R outputs (with its inputs) in one ``.npz``."""
     inputs = porting_inputs()
     r_out = r_porting_script(inputs)
-    np.savez_compressed(path, **({f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}))
+    arrays: dict[str, Any] = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
+    np.savez_compressed(path, **arrays)
     return Path(path)

@@ -75,7 +75,7 @@ def _level_points(lo: float, hi: float, j: int) -> NDArray[np.float64]:
         return np.array([lo, hi])
     tnm = 2.0 ** (j - 2)
     delta = (hi - lo) / tnm
-    return lo + delta / 2 + np.arange(int(tnm)) * delta
+    return np.asarray(lo + delta / 2 + np.arange(int(tnm)) * delta, dtype=float)
 
 
 class _Grid:

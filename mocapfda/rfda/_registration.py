@@ -232,9 +232,9 @@ def _newton_step(hmat: NDArray[np.float64], grad: NDArray[np.float64]) -> NDArra
     for such a basis is the monomials' (see ``inprod="r"``).
     """
     try:
-        return -np.linalg.solve(hmat, grad)
+        return np.asarray(-np.linalg.solve(hmat, grad), dtype=float)
     except np.linalg.LinAlgError:
-        return -np.linalg.lstsq(hmat, grad, rcond=None)[0]
+        return np.asarray(-np.linalg.lstsq(hmat, grad, rcond=None)[0], dtype=float)
 
 
 def _wfdpar(obj: FdPar | Basis | FDataBasis, name: str) -> tuple[FdPar, NDArray[np.float64]]:
@@ -648,7 +648,7 @@ def _newton_direction(flist: _Crit, hess: NDArray[np.float64]) -> NDArray[np.flo
     cosangle = -np.sum(flist.grad * deltac) / np.sqrt(np.sum(flist.grad**2) * np.sum(deltac**2))
     if cosangle < 1e-7:
         deltac = -flist.grad
-    return deltac
+    return np.asarray(deltac, dtype=float)
 
 
 def _stepchk(oldstep, cvec, deltac, limwrd, ind, climit, active):
