@@ -106,9 +106,15 @@ class RegistrationCase:
         """One line for the report."""
         w = "R's default W" if self.w is None else f"W B-spline({self.w[0]}, order {self.w[1]}), lambda={self.w[2]:g}"
         opts = ", ".join(f"{k}={v}" for k, v in self.options.items())
-        return (f"{self.kind} on simulated {self.design.replace('_', ' ')} curves ({self.n_curves}, seed {self.seed}), "
-                f"{w}{', ' + opts if opts else ''}" + ("" if self.exact_comparable else "; exact mode not compared "
-                "(R penalises this W with the monomials' penalty)"))
+        return (
+            f"{self.kind} on simulated {self.design.replace('_', ' ')} curves ({self.n_curves}, seed {self.seed}), "
+            f"{w}{', ' + opts if opts else ''}"
+            + (
+                ""
+                if self.exact_comparable
+                else "; exact mode not compared (R penalises this W with the monomials' penalty)"
+            )
+        )
 
     def quantities(self) -> tuple[str, ...]:
         """Names of the compared outputs."""
@@ -119,18 +125,45 @@ class RegistrationCase:
 
 REGISTRATION_CASES: tuple[RegistrationCase, ...] = (
     # R's default WfdPar (4 cubic B-splines, no interior knots): monomial penalty in R
-    RegistrationCase("landmark_gait_knee", "landmarkreg", "gait_knee", 11, 6, ("bspline", 23, 4), 0.0, None,
-                     exact_comparable=False),
+    RegistrationCase(
+        "landmark_gait_knee", "landmarkreg", "gait_knee", 11, 6, ("bspline", 23, 4), 0.0, None, exact_comparable=False
+    ),
     # W and inverse-W bases with interior knots (WfdPar0 = WfdPar): R's penalties are exact
-    RegistrationCase("landmark_gait_knee_w7", "landmarkreg", "gait_knee", 12, 5, ("bspline", 23, 4), 0.0,
-                     (7, 4, 1e-2)),
+    RegistrationCase("landmark_gait_knee_w7", "landmarkreg", "gait_knee", 12, 5, ("bspline", 23, 4), 0.0, (7, 4, 1e-2)),
     # R's own register.fd example settings (4-function W, lambda 0.01) on growth-like velocities
-    RegistrationCase("register_growth_velocity", "register_fd", "growth_velocity", 13, 3, ("breaks", 0, 6), 1e-2,
-                     (4, 4, 1e-2), exact_comparable=False),
-    RegistrationCase("register_gait_knee_crit1", "register_fd", "gait_knee", 14, 4, ("bspline", 23, 4), 0.0,
-                     (6, 4, 1e-4), {"crit": 1}),
-    RegistrationCase("register_gait_hip_periodic", "register_fd", "gait_hip_periodic", 15, 4, ("fourier", 15, 0),
-                     0.0, None, {"periodic": True}),
+    RegistrationCase(
+        "register_growth_velocity",
+        "register_fd",
+        "growth_velocity",
+        13,
+        3,
+        ("breaks", 0, 6),
+        1e-2,
+        (4, 4, 1e-2),
+        exact_comparable=False,
+    ),
+    RegistrationCase(
+        "register_gait_knee_crit1",
+        "register_fd",
+        "gait_knee",
+        14,
+        4,
+        ("bspline", 23, 4),
+        0.0,
+        (6, 4, 1e-4),
+        {"crit": 1},
+    ),
+    RegistrationCase(
+        "register_gait_hip_periodic",
+        "register_fd",
+        "gait_hip_periodic",
+        15,
+        4,
+        ("fourier", 15, 0),
+        0.0,
+        None,
+        {"periodic": True},
+    ),
 )
 REGISTRATION_CASES_BY_NAME = {c.name: c for c in REGISTRATION_CASES}
 
@@ -275,8 +308,12 @@ def py_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray], 
         reg = rfda.landmarkreg(fd, inputs["ximarks"], inputs["x0marks"], WfdPar=wpar, WfdPar0=wpar, inprod=inprod)
         return {k: rfda.coefs_to_r(getattr(reg, k)) for k in ("regfd", "warpfd", "warpinvfd", "Wfd")}
     res = rfda.register_fd(
-        rfda.mean_fd(fd), fd, wpar, periodic=bool(case.options.get("periodic", False)),
-        crit=int(case.options.get("crit", 2)), inprod=inprod,
+        rfda.mean_fd(fd),
+        fd,
+        wpar,
+        periodic=bool(case.options.get("periodic", False)),
+        crit=int(case.options.get("crit", 2)),
+        inprod=inprod,
     )
     out = {k: rfda.coefs_to_r(getattr(res, k)) for k in ("regfd", "warpfd", "Wfd")}
     out["shift"] = res.shift
@@ -335,10 +372,14 @@ def load_registration_fixtures(
 
 def _why(case: RegistrationCase, mode: str) -> str:
     if mode == "r":
-        return ("optimisers ported step by step; rounding amplified by the step conditioning "
-                "(smooth.morph: lambda 1e-10 on a rank-deficient Gauss-Newton Hessian)")
-    return ("nothing numerical differs from R here: the W basis has interior knots, so R's penalties "
-            "are exact too; same tolerance as the r mode")
+        return (
+            "optimisers ported step by step; rounding amplified by the step conditioning "
+            "(smooth.morph: lambda 1e-10 on a rank-deficient Gauss-Newton Hessian)"
+        )
+    return (
+        "nothing numerical differs from R here: the W basis has interior knots, so R's penalties "
+        "are exact too; same tolerance as the r mode"
+    )
 
 
 def registration_checks(
@@ -435,7 +476,9 @@ def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
         return v - v.mean()
 
     out["shift_r_vs_skfda_default"] = float(np.abs(centred(r_shift) - centred(deltas["default"])).max())
-    out["shift_r_crit1_vs_skfda_fixed_target"] = float(np.abs(centred(r_crit1.shift) - centred(deltas["fixed_target"])).max())
+    out["shift_r_crit1_vs_skfda_fixed_target"] = float(
+        np.abs(centred(r_crit1.shift) - centred(deltas["fixed_target"])).max()
+    )
     out["shift_skfda_converged_common_drift"] = float(abs(deltas["converged"].mean()))
     out["shift_r_vs_truth"] = float(np.abs(centred(r_shift) - centred(truth)).max())
     out["shift_skfda_default_vs_truth"] = float(np.abs(centred(deltas["default"]) - centred(truth)).max())
@@ -449,9 +492,7 @@ def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
 # the "Porting an R fda script" vignette: one R analysis, recorded with the cases above
 # ---------------------------------------------------------------------------
 
-PORTING_CASE = RegistrationCase(
-    "porting_script", "script", "gait_knee", 21, 10, ("bspline", 23, 4), 10.0, (7, 4, 1e-2)
-)
+PORTING_CASE = RegistrationCase("porting_script", "script", "gait_knee", 21, 10, ("bspline", 23, 4), 10.0, (7, 4, 1e-2))
 
 # The R script of vignettes/porting_r_script.py, as an R user writes it (written for this project).
 PORTING_SCRIPT_R = """function(argvals, y, ximarks, x0marks) {

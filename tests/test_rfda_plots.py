@@ -22,8 +22,11 @@ pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 def curves():
     rng = np.random.default_rng(4)
     t = np.linspace(0, 1, 41)
-    y = (np.sin(2 * np.pi * t)[:, None] * rng.normal(1, 0.3, 15) + np.cos(4 * np.pi * t)[:, None] * rng.normal(0, 0.2, 15)
-         + rng.normal(0, 0.05, (41, 15)))
+    y = (
+        np.sin(2 * np.pi * t)[:, None] * rng.normal(1, 0.3, 15)
+        + np.cos(4 * np.pi * t)[:, None] * rng.normal(0, 0.2, 15)
+        + rng.normal(0, 0.05, (41, 15))
+    )
     fit = smooth_basis(t, y, create_fourier_basis((0, 1), 7))
     return t, y, fit
 

@@ -76,8 +76,9 @@ def test_monfn_integrates_exp_w_and_mongrad_is_its_derivative() -> None:
     np.testing.assert_allclose(h, ref, rtol=0, atol=1e-6)  # R's cumulative trapezoid, >= 1024 steps
     eps = 1e-6
     g = mongrad(x, basis, coef)
-    numeric = np.column_stack([(monfn(x, basis, coef + eps * e) - monfn(x, basis, coef - eps * e)) / (2 * eps)
-                               for e in np.eye(5)])
+    numeric = np.column_stack(
+        [(monfn(x, basis, coef + eps * e) - monfn(x, basis, coef - eps * e)) / (2 * eps) for e in np.eye(5)]
+    )
     # mongrad integrates on R's finest grid (its convergence test is never passed before round 15),
     # monfn on the first converged one (round 11): their trapezoid errors differ by ~1e-6
     np.testing.assert_allclose(g, numeric, atol=1e-5)

@@ -61,13 +61,14 @@ with np.load(PORTING_FIXTURE) as data:
     recorded = {k[2:]: data[k] for k in data.files if k.startswith("r_")}
     recorded_inputs = {k[3:]: data[k] for k in data.files if k.startswith("in_")}
 inputs = porting_inputs()
-print("inputs equal the recorded ones:",
-      all(np.array_equal(inputs[k], recorded_inputs[k]) for k in recorded_inputs))
+print("inputs equal the recorded ones:", all(np.array_equal(inputs[k], recorded_inputs[k]) for k in recorded_inputs))
 if LIVE:
     print(f"R is live here: {why}")
     R = r_porting_script(inputs)
-    print("live R equals the recording to",
-          f"{max(max_rel_diff(R[k], recorded[k]) for k in recorded):.1e} (relative, worst quantity)")
+    print(
+        "live R equals the recording to",
+        f"{max(max_rel_diff(R[k], recorded[k]) for k in recorded):.1e} (relative, worst quantity)",
+    )
 else:
     print(f"skipped: live R ({why.split('. ')[0]}); using the R outputs recorded in {PORTING_FIXTURE.name}")
     R = recorded
@@ -105,6 +106,7 @@ print(PORTING_SCRIPT_R)
 # `inprod` chooses how integrals are taken: `"exact"` (the default, closed forms) or `"r"`
 # (R fda 6.3.0's own numerical scheme, to reproduce R). Both are run.
 
+
 # %%
 def port(mode: str) -> dict:
     basis = rfda.create_bspline_basis((0, 100), nbasis=23, norder=4)
@@ -124,11 +126,20 @@ def port(mode: str) -> dict:
     minus = np.column_stack([ax.get_lines()[2].get_ydata() for ax in fig.axes])
     return {
         "objects": {"kneefd": kneefd, "reg": reg, "pca0": pca0, "pca": pca, "plotfit": check, "pcafig": fig},
-        "coefs": rfda.coefs_to_r(kneefd), "df": fit.df, "gcv": fit.gcv, "rms": check.rms,
-        "regcoefs": rfda.coefs_to_r(regfd), "warpcoefs": rfda.coefs_to_r(reg.warpfd),
-        "values0": pca0.values, "varprop0": pca0.varprop,
-        "values": pca.values, "varprop": pca.varprop, "harmonics": rfda.coefs_to_r(pca.harmonics),
-        "scores": pca.scores, "plot_plus": plus, "plot_minus": minus,
+        "coefs": rfda.coefs_to_r(kneefd),
+        "df": fit.df,
+        "gcv": fit.gcv,
+        "rms": check.rms,
+        "regcoefs": rfda.coefs_to_r(regfd),
+        "warpcoefs": rfda.coefs_to_r(reg.warpfd),
+        "values0": pca0.values,
+        "varprop0": pca0.varprop,
+        "values": pca.values,
+        "varprop": pca.varprop,
+        "harmonics": rfda.coefs_to_r(pca.harmonics),
+        "scores": pca.scores,
+        "plot_plus": plus,
+        "plot_minus": minus,
     }
 
 
@@ -162,12 +173,16 @@ assert worst_r < 1e-8, "the r mode must reproduce R (crosscheck tolerance 1e-8)"
 # exact column shows on eigenvalues, harmonics, scores and the plotted curves.
 
 # %%
-exact_vs_r = {q: max_rel_diff(np.atleast_1d(np.asarray(ours["exact"][q], float)),
-                              np.atleast_1d(np.asarray(ours["r"][q], float))) for q in R}
+exact_vs_r = {
+    q: max_rel_diff(np.atleast_1d(np.asarray(ours["exact"][q], float)), np.atleast_1d(np.asarray(ours["r"][q], float)))
+    for q in R
+}
 check = pd.DataFrame({"exact vs R": table["inprod='exact'"], "exact vs r mode": pd.Series(exact_vs_r)})
 print(check.to_string(float_format=lambda v: f"{v:.1e}"))
-print("\nThe exact-mode distance to R equals mocapfda's own exact-vs-r distance, i.e. R's integration error:",
-      bool(np.allclose(check["exact vs R"], check["exact vs r mode"], rtol=0.05, atol=1e-9)))
+print(
+    "\nThe exact-mode distance to R equals mocapfda's own exact-vs-r distance, i.e. R's integration error:",
+    bool(np.allclose(check["exact vs R"], check["exact vs r mode"], rtol=0.05, atol=1e-9)),
+)
 
 # %% [markdown]
 # ## What registration did
@@ -191,12 +206,17 @@ for ax in axes:
     ax.set_xlabel("% of cycle")
 plt.show()
 
-vp = pd.DataFrame({"before registration": R["varprop0"], "after registration": R["varprop"],
-                   "after (Python, r)": ours["r"]["varprop"]}, index=["PC1", "PC2", "PC3"])
+vp = pd.DataFrame(
+    {
+        "before registration": R["varprop0"],
+        "after registration": R["varprop"],
+        "after (Python, r)": ours["r"]["varprop"],
+    },
+    index=["PC1", "PC2", "PC3"],
+)
 print((100 * vp).round(2).to_string())
 peak = np.linspace(50, 90, 801)
-print("swing peak of each registered cycle (%):",
-      np.round(peak[rfda.eval_fd(peak, o["reg"].regfd).argmax(axis=0)], 1))
+print("swing peak of each registered cycle (%):", np.round(peak[rfda.eval_fd(peak, o["reg"].regfd).argmax(axis=0)], 1))
 
 # %% [markdown]
 # `plot.pca.fd(pca)` on matplotlib: the mean (line) and the mean plus and minus two standard

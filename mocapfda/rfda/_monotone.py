@@ -92,7 +92,9 @@ class _Grid:
         return basis_matrix(self.basis, self.points(j))
 
 
-def _cumulate(points: list[NDArray[np.float64]], values: list[NDArray[np.float64]], x: NDArray[np.float64]) -> NDArray[np.float64]:
+def _cumulate(
+    points: list[NDArray[np.float64]], values: list[NDArray[np.float64]], x: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Sort the grid, cumulative trapezoid, linear interpolation at x (R's approx)."""
     t = np.concatenate(points)
     f = np.concatenate(values, axis=0)

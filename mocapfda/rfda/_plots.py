@@ -27,7 +27,9 @@ if TYPE_CHECKING:
 __all__ = ["PlotfitFd", "plot_pca_fd", "plotfit_fd"]
 
 
-def _figure(n_panels: int, n_cols: int | None = None, panel: tuple[float, float] = (4.5, 3.2)) -> tuple[Figure, list[Any]]:
+def _figure(
+    n_panels: int, n_cols: int | None = None, panel: tuple[float, float] = (4.5, 3.2)
+) -> tuple[Figure, list[Any]]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -136,7 +138,12 @@ def plot_pca_fd(
         if use_cycle:
             ax = axes[p]
             # R draws the mean itself with the plot type here (points when pointplot)
-            ax.plot(mean[:, 0], mean[:, 1], color="k", **({"marker": "o", "linestyle": "None", "markersize": 2} if pointplot else {}))
+            ax.plot(
+                mean[:, 0],
+                mean[:, 1],
+                color="k",
+                **({"marker": "o", "linestyle": "None", "markersize": 2} if pointplot else {}),
+            )
             ax.plot(up[:, 0], up[:, 1], color="k", **plus)
             ax.plot(down[:, 0], down[:, 1], color="k", **minus)
             ax.set_title(title, fontsize=9)
@@ -272,7 +279,11 @@ def plotfit_fd(
     ndigit = abs(math.floor(math.log10(positive.min())) - 1) if positive.size else 6
     fig, axes = _figure(order.size * nvar, n_cols=nvar if nvar > 1 else None)
     if ylim is None:
-        data = res[inside][:, order] if residual else np.concatenate([y3[inside][:, order].ravel(), yfine3[:, order].ravel()])
+        data = (
+            res[inside][:, order]
+            if residual
+            else np.concatenate([y3[inside][:, order].ravel(), yfine3[:, order].ravel()])
+        )
         ylim = (float(np.min(data)), float(np.max(data)))
     for p, i in enumerate(order):
         for v in range(nvar):

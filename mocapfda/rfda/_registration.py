@@ -89,8 +89,16 @@ class _MorphProblem:
         return f, grad, self.zmat.T @ hmat @ self.zmat
 
 
-def _lnsrch(prob: _MorphProblem, xold: NDArray[np.float64], fold: float, g: NDArray[np.float64], p: NDArray[np.float64],
-            stpmax: float = 10.0, itermax: int = 20, tolx: float = 1e-10) -> NDArray[np.float64]:
+def _lnsrch(
+    prob: _MorphProblem,
+    xold: NDArray[np.float64],
+    fold: float,
+    g: NDArray[np.float64],
+    p: NDArray[np.float64],
+    stpmax: float = 10.0,
+    itermax: int = 20,
+    tolx: float = 1e-10,
+) -> NDArray[np.float64]:
     """R's ``lnsrch_morph``: backtracking line search (quadratic, then cubic steps)."""
     alf = 1e-4
     psum = np.sqrt(np.sum(p**2))
@@ -193,8 +201,7 @@ def smooth_morph(
     lo, hi = domain_of(par.basis)
     if abs(xv[0] - lo) > 1e-7 or abs(xv[-1] - hi) > 1e-7:
         raise ValueError(
-            f"x must start and end at the W basis interval [{lo}, {hi}] (within 1e-7, as R); "
-            f"got {xv[0]} .. {xv[-1]}"
+            f"x must start and end at the W basis interval [{lo}, {hi}] (within 1e-7, as R); got {xv[0]} .. {xv[-1]}"
         )
     xv[0], xv[-1] = lo, hi
     wt = np.ones(xv.size)
@@ -251,7 +258,9 @@ def _wfdpar(obj: FdPar | Basis | FDataBasis, name: str) -> tuple[FdPar, NDArray[
     raise TypeError(f"{name} must be an FdPar, a Basis or an FDataBasis; got {type(obj).__name__}")
 
 
-def _normalised_warp(x: NDArray[np.float64], basis: Basis, coef: NDArray[np.float64], lim: tuple[float, float]) -> NDArray[np.float64]:
+def _normalised_warp(
+    x: NDArray[np.float64], basis: Basis, coef: NDArray[np.float64], lim: tuple[float, float]
+) -> NDArray[np.float64]:
     """monfn rescaled so that its first and last values are lim (landmarkreg's a + b h)."""
     h = monfn(x, basis, coef)
     b = (lim[1] - lim[0]) / (h[-1] - h[0])
@@ -491,7 +500,9 @@ def _shifty(x: NDArray[np.float64], y: NDArray[np.float64], shift: float) -> NDA
     return np.column_stack([np.interp(xs, x2, y2[:, j]) for j in range(y2.shape[1])])
 
 
-def _project_penalised(y: NDArray[np.float64], argvals: NDArray[np.float64], basis: Basis, mode: str) -> NDArray[np.float64]:
+def _project_penalised(
+    y: NDArray[np.float64], argvals: NDArray[np.float64], basis: Basis, mode: str
+) -> NDArray[np.float64]:
     """R's ``project.basis(y, argvals, basis, penalize=TRUE)``: (nbasis, ncols)."""
     bmat = basis_matrix(basis, argvals)
     gram = bmat.T @ bmat
@@ -539,12 +550,16 @@ class _RegisterCurve:
         for m, (j, k) in enumerate(self.pairs):
             if k == 0:
                 continue
-            d2[:, m] = self.width * (
-                2 * ffine * dfmax[j] * dfmax[k]
-                - fmax * (dffine[:, j] * dfmax[k] + dffine[:, k] * dfmax[j])
-                + fmax**2 * d2[:, m]
-                - ffine * fmax * d2fmax[m]
-            ) / fmax**3
+            d2[:, m] = (
+                self.width
+                * (
+                    2 * ffine * dfmax[j] * dfmax[k]
+                    - fmax * (dffine[:, j] * dfmax[k] + dffine[:, k] * dfmax[j])
+                    + fmax**2 * d2[:, m]
+                    - ffine * fmax * d2fmax[m]
+                )
+                / fmax**3
+            )
         return d2
 
     def register(self, hfine: NDArray[np.float64], cvec: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -818,7 +833,9 @@ def register_fd(
         raise TypeError(f"yfd must be an FDataBasis; got {type(yfd).__name__}")
     ybasis, nvar = split_basis(yfd)
     if nvar != 1:
-        raise ValueError("register_fd registers one variable; pass yfd.coordinates[j] (R's several-variable path is not ported)")
+        raise ValueError(
+            "register_fd registers one variable; pass yfd.coordinates[j] (R's several-variable path is not ported)"
+        )
     if crit not in (1, 2):
         raise ValueError(f"crit must be 1 (least squares) or 2 (R's eigenvalue criterion); got {crit!r}")
     if isinstance(iterlim, bool) or not isinstance(iterlim, (int, np.integer)) or iterlim < 1:
@@ -841,7 +858,10 @@ def register_fd(
 
     if WfdParobj is None:
         WfdParobj = fdpar(create_bspline_basis(yrange, 2, 2))
-    wpar, _ = _wfdpar(WfdParobj if not isinstance(WfdParobj, FDataBasis) else FDataBasis(WfdParobj.basis, WfdParobj.coefficients[:1]), "WfdParobj")
+    wpar, _ = _wfdpar(
+        WfdParobj if not isinstance(WfdParobj, FDataBasis) else FDataBasis(WfdParobj.basis, WfdParobj.coefficients[:1]),
+        "WfdParobj",
+    )
     wbasis = wpar.basis
     if not isinstance(wbasis, BSplineBasis):
         raise TypeError("the basis of W must be a B-spline basis (as R)")
@@ -882,8 +902,16 @@ def register_fd(
         if dbglev >= 1 and ncurve > 1:
             print(f"\n-------  Curve  {i + 1}  --------")
         prob = _RegisterCurve(
-            xfine, yall[:, [i]], y0all[:, [i if y0fd.n_samples > 1 else 0]], ybasis, wbasis, kmat,
-            periodic, crit, mode, ycoefs[:, i],
+            xfine,
+            yall[:, [i]],
+            y0all[:, [i if y0fd.n_samples > 1 else 0]],
+            ybasis,
+            wbasis,
+            kmat,
+            periodic,
+            crit,
+            mode,
+            ycoefs[:, i],
         )
         cvec = wcoef[i].copy()
         ffine, dffine, fmax, dfmax, hfine, dhfine = prob.warp(cvec)
