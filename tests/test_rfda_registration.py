@@ -290,3 +290,17 @@ def test_live_r_own_register_fd_example() -> None:
     r1 = register_fd(mean_fd(fd), fd, w, inprod="r")
     for ours, key in ((r1.regfd, "reg1"), (r1.Wfd, "W1"), (r1.warpfd, "warp1")):
         assert max_rel_diff(coefs_to_r(ours), r[key]) < R_TOL
+
+
+def test_register_fd_takes_starting_w_coefficients() -> None:
+    from skfda.representation.basis import FDataBasis
+
+    t = np.linspace(0, 1, 101)
+    fit = smooth_basis(t, np.c_[np.sin(2 * np.pi * t), np.sin(2 * np.pi * t**1.3)], create_bspline_basis((0, 1), 23)).fd
+    wb = create_bspline_basis((0, 1), 2, 2)
+    zero = register_fd(fit[0], fit[1], FDataBasis(wb, [[0.0, 0.0]]))
+    np.testing.assert_array_equal(zero.regfd.coefficients, register_fd(fit[0], fit[1]).regfd.coefficients)
+    started = register_fd(fit[0], fit[1], FDataBasis(wb, [[0.0, 0.3]]))
+    assert started.Wfd.coefficients[0, 1] != zero.Wfd.coefficients[0, 1]  # another path
+    with pytest.raises(ValueError, match="give 1 or 1"):
+        register_fd(fit[0], fit[1], FDataBasis(wb, np.zeros((3, 2))))

@@ -858,10 +858,8 @@ def register_fd(
 
     if WfdParobj is None:
         WfdParobj = fdpar(create_bspline_basis(yrange, 2, 2))
-    wpar, _ = _wfdpar(
-        WfdParobj if not isinstance(WfdParobj, FDataBasis) else FDataBasis(WfdParobj.basis, WfdParobj.coefficients[:1]),
-        "WfdParobj",
-    )
+    # an FDataBasis of W gives the starting coefficients (one curve, or one per curve), as R's fdPar(Wfd)
+    wpar = fdpar(split_basis(WfdParobj)[0]) if isinstance(WfdParobj, FDataBasis) else _wfdpar(WfdParobj, "WfdParobj")[0]
     wbasis = wpar.basis
     if not isinstance(wbasis, BSplineBasis):
         raise TypeError("the basis of W must be a B-spline basis (as R)")
