@@ -304,3 +304,39 @@ def test_register_fd_takes_starting_w_coefficients() -> None:
     assert started.Wfd.coefficients[0, 1] != zero.Wfd.coefficients[0, 1]  # another path
     with pytest.raises(ValueError, match="give 1 or 1"):
         register_fd(fit[0], fit[1], FDataBasis(wb, np.zeros((3, 2))))
+
+
+_R_LIP_DEMO = """
+function() {
+  # R fda's demo/lip.R, its landmark registration (the lip data stay in R). The demo passes
+  # WfdPar as the 4th positional argument, which is x0lim since fda 6 (R stops there): by name here.
+  lipfd <- smooth.basisPar(liptime, lip, 6, Lfdobj = int2Lfd(4), lambda = 1e-12)$fd
+  lipmeanmarks <- apply(lipmarks, 2, mean)
+  wbreaks <- c(0, lipmeanmarks, 0.35)
+  warpbasis <- create.bspline.basis(nbasis = 6, norder = 4, breaks = wbreaks)
+  WfdPar <- fdPar(fd(matrix(0, 6, 1), warpbasis), 2, 1e-4)
+  log <- utils::capture.output(reg <- landmarkreg(lipfd, as.matrix(lipmarks), lipmeanmarks, WfdPar = WfdPar))
+  list(coefs = lipfd$coefs, breaks = lipfd$basis$params, rangeval = lipfd$basis$rangeval,
+       norder = norder(lipfd$basis), marks = as.matrix(lipmarks), meanmarks = lipmeanmarks, wbreaks = wbreaks,
+       regfd = reg$regfd$coefs, warpfd = reg$warpfd$coefs, warpinvfd = reg$warpinvfd$coefs, Wfd = reg$Wfd$coefs)
+}
+"""
+
+
+@pytest.mark.live_r
+@pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}")
+def test_live_r_own_lip_demo_landmarkreg() -> None:
+    from crosscheck.rbridge import get_session
+    from mocapfda.rfda import coefs_to_r, fd_from_r
+
+    r = get_session()(_R_LIP_DEMO)
+    rng = tuple(float(v) for v in np.asarray(r["rangeval"], float))
+    inner = np.asarray(r["breaks"], float)
+    basis = create_bspline_basis(
+        rng, norder=int(np.asarray(r["norder"]).ravel()[0]), breaks=np.r_[rng[0], inner, rng[1]]
+    )
+    fd = fd_from_r(basis, np.asarray(r["coefs"], float))
+    w = fdpar(create_bspline_basis(rng, 6, 4, breaks=np.asarray(r["wbreaks"], float)), 2, 1e-4)
+    reg = landmarkreg(fd, np.asarray(r["marks"], float), np.asarray(r["meanmarks"], float), WfdPar=w, inprod="r")
+    for key in ("regfd", "warpfd", "warpinvfd", "Wfd"):
+        assert max_rel_diff(coefs_to_r(getattr(reg, key)), np.asarray(r[key], float)) < R_TOL, key
