@@ -197,6 +197,7 @@ def test_registration_inputs_are_checked() -> None:
 
 def test_recorded_r_registrations_are_reproduced() -> None:
     checks = registration_checks("fixtures")
+    assert {c.case for c in checks} == set(REGISTRATION_CASES_BY_NAME)
     assert len(checks) >= 20
     bad = [(c.case, c.quantity, c.inprod, c.max_rel_diff) for c in checks if not c.passed]
     assert not bad
