@@ -383,15 +383,18 @@ def _why(case: RegistrationCase, mode: str) -> str:
 
 
 def registration_checks(
-    mode: str = "fixtures", directory: str | Path = FIXTURE_DIR, cases: list[str] | None = None
+    mode: str = "fixtures",
+    directory: str | Path = FIXTURE_DIR,
+    cases: list[str] | None = None,
+    seed: int | None = None,
 ) -> list[Check]:
-    """Checks of every registration case, live (R now) or against the fixtures."""
+    """Checks of every registration case, live (R now; ``seed`` gives fresh inputs) or against the fixtures."""
     names = [c.name for c in REGISTRATION_CASES] if cases is None else list(cases)
     if mode == "live":
         pairs = {}
         for name in names:
             case = REGISTRATION_CASES_BY_NAME[name]
-            inputs = make_registration_inputs(case)
+            inputs = make_registration_inputs(case, seed)
             pairs[name] = (inputs, r_registration_case(case, inputs))
     else:
         pairs = load_registration_fixtures(directory)[1]

@@ -330,7 +330,7 @@ def run_parity(
                 checks += _basis_checks(case, rec.r_outputs)
     if registration:  # crosscheck/cases_registration.py: landmarkreg and register.fd
         try:
-            checks += registration_checks(used, Path(fixtures) / "registration", registration)
+            checks += registration_checks(used, Path(fixtures) / "registration", registration, seed)
         except FileNotFoundError as exc:
             checks.append(Check("registration", "fixture", "r", float("inf"), 0.0, False, str(exc)))
         descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
