@@ -305,7 +305,7 @@ def py_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray], 
         wnb, wno, wlam = case.w
         wpar = rfda.fdpar(rfda.create_bspline_basis(rng, wnb, wno), 2, wlam)
     if case.kind == "landmarkreg":
-        reg = rfda.landmarkreg(fd, inputs["ximarks"], inputs["x0marks"], WfdPar=wpar, WfdPar0=wpar, inprod=inprod)
+        reg = rfda.landmarkreg(fd, inputs["ximarks"], inputs["x0marks"], wfdpar=wpar, wfdpar0=wpar, inprod=inprod)
         return {k: rfda.coefs_to_r(getattr(reg, k)) for k in ("regfd", "warpfd", "warpinvfd", "Wfd")}
     res = rfda.register_fd(
         rfda.mean_fd(fd),

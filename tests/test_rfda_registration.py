@@ -111,7 +111,7 @@ def test_landmarkreg_moves_each_landmark_to_the_target() -> None:
     default = landmarkreg(fd, xi, x0, inprod="r")
     np.testing.assert_allclose(eval_fd(x0, default.warpfd).T, xi, atol=0.05)
     w = fdpar(create_bspline_basis((0, 100), 7), 2, 1e-2)
-    reg = landmarkreg(fd, xi, x0, WfdPar=w, WfdPar0=w, inprod="r")
+    reg = landmarkreg(fd, xi, x0, wfdpar=w, wfdpar0=w, inprod="r")
     # the warp maps target times to curve times: h(x0) = xi
     h = eval_fd(x0, reg.warpfd)
     np.testing.assert_allclose(h.T, xi, atol=0.01)
@@ -185,7 +185,7 @@ def test_registration_inputs_are_checked() -> None:
     with pytest.raises(ValueError, match="Fourier"):
         register_fd(fd, periodic=True)
     with pytest.raises(TypeError, match="B-spline"):
-        register_fd(fd, WfdParobj=create_fourier_basis((0, 100), 3))
+        register_fd(fd, wfdparobj=create_fourier_basis((0, 100), 3))
     with pytest.raises(ValueError, match="iterlim"):
         register_fd(fd, iterlim=0)
     with pytest.raises(ValueError, match="interval"):
@@ -341,3 +341,17 @@ def test_live_r_own_lip_demo_landmarkreg() -> None:
     reg = landmarkreg(fd, np.asarray(r["marks"], float), np.asarray(r["meanmarks"], float), WfdPar=w, inprod="r")
     for key in ("regfd", "warpfd", "warpinvfd", "Wfd"):
         assert max_rel_diff(coefs_to_r(getattr(reg, key)), np.asarray(r[key], float)) < R_TOL, key
+
+
+def test_r_argument_names_are_accepted_by_keyword() -> None:
+    t, fd, xi, x0 = _knee_case(2)
+    w = fdpar(create_bspline_basis((0, 100), 7), 2, 1e-2)
+    a = landmarkreg(fd, xi, x0, WfdPar=w, WfdPar0=w)
+    b = landmarkreg(fd, xi, x0, wfdpar=w, wfdpar0=w)
+    np.testing.assert_array_equal(a.regfd.coefficients, b.regfd.coefficients)
+    with pytest.raises(TypeError, match="both"):
+        landmarkreg(fd, xi, x0, WfdPar=w, wfdpar=w)
+    wb = create_bspline_basis((0, 100), 2, 2)
+    c = register_fd(fd[0], fd[1], WfdParobj=wb, crit=1)
+    d = register_fd(fd[0], fd[1], wfdparobj=wb, crit=1)
+    np.testing.assert_array_equal(c.Wfd.coefficients, d.Wfd.coefficients)

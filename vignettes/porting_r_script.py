@@ -96,7 +96,7 @@ print(PORTING_SCRIPT_R)
 # | `plotfit.fd(y, argvals, kneefd)` (prints the RMS residual per curve) | `rfda.plotfit_fd(y, argvals, kneefd)` (`.rms`, `.figure`) |
 # | `Wbasis <- create.bspline.basis(c(0, 100), 7)` | `Wbasis = rfda.create_bspline_basis((0, 100), 7)` |
 # | `WfdPar <- fdPar(fd(matrix(0, 7, 1), Wbasis), 2, 1e-2)` | `WfdPar = rfda.fdpar(Wbasis, 2, 1e-2)` (W starts at 0) |
-# | `reg <- landmarkreg(kneefd, ximarks, x0marks, WfdPar = WfdPar, WfdPar0 = WfdPar)` | `reg = rfda.landmarkreg(kneefd, ximarks, x0marks, WfdPar=WfdPar, WfdPar0=WfdPar, inprod=mode)` |
+# | `reg <- landmarkreg(kneefd, ximarks, x0marks, WfdPar = WfdPar, WfdPar0 = WfdPar)` | `reg = rfda.landmarkreg(kneefd, ximarks, x0marks, WfdPar=WfdPar, WfdPar0=WfdPar, inprod=mode)` (R's names by keyword; the Python names are `wfdpar`, `wfdpar0`) |
 # | `regfd <- reg$regfd`; `reg$warpfd` | `regfd = reg.regfd`; `reg.warpfd` |
 # | `pca <- pca.fd(regfd, nharm = 3)` | `pca = rfda.pca_fd(regfd, nharm=3, inprod=mode)` |
 # | `pca$values`, `pca$varprop`, `pca$scores`, `pca$harmonics$coefs` | `pca.values`, `pca.varprop`, `pca.scores`, `rfda.coefs_to_r(pca.harmonics)` |

@@ -34,6 +34,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, BSplineBasis, FDataBasis, FourierBasis
 
+from ._aliases import r_names
 from ._bases import basis_matrix, create_bspline_basis, domain_of
 from ._fdops import eval_fd, mean_fd
 from ._fdpar import FdPar, fdpar
@@ -144,11 +145,12 @@ def _lnsrch(
     return x
 
 
+@r_names(WfdPar="wfdpar")
 def smooth_morph(
     x: ArrayLike,
     y: ArrayLike,
     ylim: ArrayLike,
-    WfdPar: FdPar | Basis | FDataBasis,
+    wfdpar: FdPar | Basis | FDataBasis,
     conv: float = 1e-4,
     iterlim: int = 20,
     inprod: str = "exact",
@@ -156,7 +158,7 @@ def smooth_morph(
     """R's ``smooth.morph``: the W of a monotone map of ``x`` onto ``y`` within ``ylim``.
 
     The map is ``f(x) = ylim[0] + (ylim[1] - ylim[0]) * H(x) / H(xmax)`` with
-    ``H = integral exp W`` over the basis interval of ``WfdPar``; W minimises
+    ``H = integral exp W`` over the basis interval of ``wfdpar``; W minimises
     ``mean(wt (y - f(x))^2) + lambda c'Rc`` with weight 10 on the last point
     and coefficients summing to zero (R's ``zerobasis``).
 
@@ -167,9 +169,9 @@ def smooth_morph(
         W basis interval (within 1e-7, as R).
     ylim : (float, float)
         Interval of the values of the map.
-    WfdPar : FdPar, Basis or FDataBasis
-        Basis, operator and lambda of W; an ``FDataBasis`` gives the starting
-        coefficients (otherwise zero).
+    wfdpar : FdPar, Basis or FDataBasis
+        Basis, operator and lambda of W (R's ``WfdPar``, accepted by keyword);
+        an ``FDataBasis`` gives the starting coefficients (otherwise zero).
     conv, iterlim : float, int
         R's stopping rule: stop when the criterion changes by less than ``conv``.
     inprod : {"exact", "r"}
@@ -190,7 +192,7 @@ def smooth_morph(
     array([0. , 0.6, 1. ])
     """
     mode = check_mode(inprod)
-    par, coef0 = _wfdpar(WfdPar, "WfdPar")
+    par, coef0 = _wfdpar(wfdpar, "wfdpar")
     xv = np.asarray(x, float).ravel().copy()
     yv = np.asarray(y, float).ravel()
     if xv.size != yv.size:
@@ -307,13 +309,14 @@ def _default_wpar(rangeval: tuple[float, float], nmarks: int, what: str) -> FdPa
     return fdpar(create_bspline_basis(rangeval, nb), 2, 1e-10)
 
 
+@r_names(WfdPar="wfdpar", WfdPar0="wfdpar0")
 def landmarkreg(
     unregfd: FDataBasis,
     ximarks: ArrayLike,
     x0marks: ArrayLike,
     x0lim: ArrayLike | None = None,
-    WfdPar: FdPar | Basis | FDataBasis | None = None,
-    WfdPar0: FdPar | Basis | FDataBasis | None = None,
+    wfdpar: FdPar | Basis | FDataBasis | None = None,
+    wfdpar0: FdPar | Basis | FDataBasis | None = None,
     ylambda: float = 1e-10,
     inprod: str = "exact",
 ) -> LandmarkReg:
@@ -345,8 +348,9 @@ def landmarkreg(
         Target landmark times.
     x0lim : (float, float), optional
         Target interval; R's default is the curves' interval.
-    WfdPar, WfdPar0 : FdPar, Basis or FDataBasis, optional
-        W of the warp and of its inverse; R's default is a cubic B-spline basis
+    wfdpar, wfdpar0 : FdPar, Basis or FDataBasis, optional
+        W of the warp and of its inverse (R's ``WfdPar``, ``WfdPar0``, accepted by
+        keyword); R's default is a cubic B-spline basis
         with ``nmarks + 2`` functions, ``D^2`` penalty, lambda 1e-10 (so at
         least two landmarks, as in R).
     ylambda : float
@@ -396,9 +400,9 @@ def landmarkreg(
         raise ValueError(f"ximarks must lie strictly inside the curves' interval {rangeval}")
     if np.any(x0 <= lim0[0]) or np.any(x0 >= lim0[1]):
         raise ValueError(f"x0marks must lie strictly inside the target interval {lim0}")
-    wobj = _default_wpar(rangeval, x0.size, "WfdPar") if WfdPar is None else WfdPar
-    wobj0 = _default_wpar(lim0, x0.size, "WfdPar0") if WfdPar0 is None else WfdPar0
-    wpar, wpar0 = _wfdpar(wobj, "WfdPar")[0], _wfdpar(wobj0, "WfdPar0")[0]
+    wobj = _default_wpar(rangeval, x0.size, "wfdpar") if wfdpar is None else wfdpar
+    wobj0 = _default_wpar(lim0, x0.size, "wfdpar0") if wfdpar0 is None else wfdpar0
+    wpar, wpar0 = _wfdpar(wobj, "wfdpar")[0], _wfdpar(wobj0, "wfdpar0")[0]
 
     nbasis = ybasis.n_basis
     nfine = min(101, 10 * nbasis)
@@ -761,10 +765,11 @@ def _stepit(lm, ips, dblwrd, maxstep):
     return lm, ips, 2, dblwrd
 
 
+@r_names(WfdParobj="wfdparobj")
 def register_fd(
     y0fd: FDataBasis | None = None,
     yfd: FDataBasis | None = None,
-    WfdParobj: FdPar | Basis | FDataBasis | None = None,
+    wfdparobj: FdPar | Basis | FDataBasis | None = None,
     conv: float = 1e-4,
     iterlim: int = 20,
     dbglev: int = 0,
@@ -792,8 +797,9 @@ def register_fd(
         is not given the first argument is the curves and the target is their mean.
     yfd : FDataBasis
         Curves to register (one variable).
-    WfdParobj : FdPar, Basis or FDataBasis, optional
-        B-spline basis (order >= 2, >= 2 functions), operator and lambda of W;
+    wfdparobj : FdPar, Basis or FDataBasis, optional
+        (R's ``WfdParobj``, accepted by keyword.) B-spline basis (order >= 2,
+        >= 2 functions), operator and lambda of W;
         an ``FDataBasis`` gives starting coefficients (one curve, or one per
         curve). R's default: two order-2 B-splines (W linear), lambda 0.
     conv, iterlim : float, int
@@ -856,21 +862,21 @@ def register_fd(
     if domain_of(y0basis) != yrange:
         raise ValueError(f"y0fd's interval {domain_of(y0basis)} does not match yfd's {yrange}")
 
-    if WfdParobj is None:
-        WfdParobj = fdpar(create_bspline_basis(yrange, 2, 2))
+    if wfdparobj is None:
+        wfdparobj = fdpar(create_bspline_basis(yrange, 2, 2))
     # an FDataBasis of W gives the starting coefficients (one curve, or one per curve), as R's fdPar(Wfd)
-    wpar = fdpar(split_basis(WfdParobj)[0]) if isinstance(WfdParobj, FDataBasis) else _wfdpar(WfdParobj, "WfdParobj")[0]
+    wpar = fdpar(split_basis(wfdparobj)[0]) if isinstance(wfdparobj, FDataBasis) else _wfdpar(wfdparobj, "wfdparobj")[0]
     wbasis = wpar.basis
     if not isinstance(wbasis, BSplineBasis):
         raise TypeError("the basis of W must be a B-spline basis (as R)")
     if wbasis.n_basis < 2 or wbasis.order < 2:
         raise ValueError("W needs at least two B-spline functions of order >= 2 (as R)")
-    if isinstance(WfdParobj, FDataBasis):
-        w0 = np.asarray(WfdParobj.coefficients, float)
+    if isinstance(wfdparobj, FDataBasis):
+        w0 = np.asarray(wfdparobj.coefficients, float)
         if w0.shape[0] == 1:
             w0 = np.repeat(w0, ncurve, axis=0)
         elif w0.shape[0] != ncurve:
-            raise ValueError(f"WfdParobj has {w0.shape[0]} curves; give 1 or {ncurve}")
+            raise ValueError(f"wfdparobj has {w0.shape[0]} curves; give 1 or {ncurve}")
     else:
         w0 = np.zeros((ncurve, wbasis.n_basis))
     wcoef = w0.copy()
