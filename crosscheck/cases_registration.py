@@ -511,6 +511,7 @@ PORTING_SCRIPT_R = """function(argvals, y, ximarks, x0marks) {
   WfdPar <- fdPar(fd(matrix(0, 7, 1), Wbasis), 2, 1e-2)  # fdPar(Wbasis) would start from 7 curves
   log    <- capture.output(reg <- landmarkreg(kneefd, ximarks, x0marks, WfdPar = WfdPar, WfdPar0 = WfdPar))
   regfd  <- reg$regfd
+  velfd  <- deriv.fd(regfd, 1)                                     # knee angular velocity, deg / %
   # 3. functional PCA before and after registration
   pca0 <- pca.fd(kneefd, nharm = 3)
   pca  <- pca.fd(regfd, nharm = 3)
@@ -520,7 +521,7 @@ PORTING_SCRIPT_R = """function(argvals, y, ximarks, x0marks) {
   harmv <- eval.fd(x, pca$harmonics)
   fac   <- 2 * sqrt(pca$values[1:3])
   list(coefs = kneefd$coefs, df = fit$df, gcv = fit$gcv, rms = rms,
-       regcoefs = regfd$coefs, warpcoefs = reg$warpfd$coefs,
+       regcoefs = regfd$coefs, warpcoefs = reg$warpfd$coefs, velcoefs = velfd$coefs,
        values0 = pca0$values, varprop0 = pca0$varprop,
        values = pca$values, varprop = pca$varprop, harmonics = pca$harmonics$coefs,
        scores = pca$scores, plot_plus = meanv + harmv %*% diag(fac), plot_minus = meanv - harmv %*% diag(fac))

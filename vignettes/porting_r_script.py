@@ -16,7 +16,8 @@
 # A typical R fda analysis of gait cycles, and its port to Python line by line with
 # `mocapfda.rfda`: smooth the knee-flexion cycles (`smooth.basis`), check the fit
 # (`plotfit.fd`), register them on two landmarks, toe-off and the swing peak
-# (`landmarkreg`), and compare the functional principal components before and after
+# (`landmarkreg`), take the angular velocity of the registered cycles (`deriv.fd`),
+# and compare the functional principal components before and after
 # registration (`pca.fd`, `plot.pca.fd`). Every number R produces is compared with the
 # port, in both integration modes of `mocapfda.rfda`.
 #
@@ -98,6 +99,7 @@ print(PORTING_SCRIPT_R)
 # | `WfdPar <- fdPar(fd(matrix(0, 7, 1), Wbasis), 2, 1e-2)` | `WfdPar = rfda.fdpar(Wbasis, 2, 1e-2)` (W starts at 0) |
 # | `reg <- landmarkreg(kneefd, ximarks, x0marks, WfdPar = WfdPar, WfdPar0 = WfdPar)` | `reg = rfda.landmarkreg(kneefd, ximarks, x0marks, WfdPar=WfdPar, WfdPar0=WfdPar, inprod=mode)` (R's names by keyword; the Python names are `wfdpar`, `wfdpar0`) |
 # | `regfd <- reg$regfd`; `reg$warpfd` | `regfd = reg.regfd`; `reg.warpfd` |
+# | `velfd <- deriv.fd(regfd, 1)` | `velfd = rfda.deriv_fd(regfd, 1)` (R's derivative, projected back on the same basis) |
 # | `pca <- pca.fd(regfd, nharm = 3)` | `pca = rfda.pca_fd(regfd, nharm=3, inprod=mode)` |
 # | `pca$values`, `pca$varprop`, `pca$scores`, `pca$harmonics$coefs` | `pca.values`, `pca.varprop`, `pca.scores`, `rfda.coefs_to_r(pca.harmonics)` |
 # | `plot.pca.fd(pca)` | `rfda.plot_pca_fd(pca)` (returns the matplotlib figure) |
@@ -118,6 +120,7 @@ def port(mode: str) -> dict:
     WfdPar = rfda.fdpar(Wbasis, 2, 1e-2)
     reg = rfda.landmarkreg(kneefd, ximarks, x0marks, WfdPar=WfdPar, WfdPar0=WfdPar, inprod=mode)
     regfd = reg.regfd
+    velfd = rfda.deriv_fd(regfd, 1)
     pca0 = rfda.pca_fd(kneefd, nharm=3, inprod=mode)
     pca = rfda.pca_fd(regfd, nharm=3, inprod=mode)
     fig = rfda.plot_pca_fd(pca)
@@ -132,6 +135,7 @@ def port(mode: str) -> dict:
         "rms": check.rms,
         "regcoefs": rfda.coefs_to_r(regfd),
         "warpcoefs": rfda.coefs_to_r(reg.warpfd),
+        "velcoefs": rfda.coefs_to_r(velfd),
         "values0": pca0.values,
         "varprop0": pca0.varprop,
         "values": pca.values,
@@ -164,7 +168,7 @@ assert worst_r < 1e-8, "the r mode must reproduce R (crosscheck tolerance 1e-8)"
 # warps (integrated with R's own trapezoid-Romberg scheme and fitted with R's Newton
 # iteration, ported step for step) and its numerical inner products in `pca.fd`.
 #
-# With the default `inprod="exact"` the smoothing, the warps and the registered curves
+# With the default `inprod="exact"` the smoothing, the warps, the registered curves and their derivative
 # are R's as well (for these bases R's penalties are exact integrals too: the W basis
 # has interior knots). What differs is `pca.fd`: R integrates the cross products of the
 # harmonic and data bases (`Jmat`) and the scores numerically, with a Romberg iteration
