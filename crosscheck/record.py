@@ -21,6 +21,7 @@ from pathlib import Path
 
 from crosscheck.cases import BASIS_CASES, FIT_CASES, make_inputs
 from crosscheck.cases_fdops import FDOPS_CASES, record_fdops
+from crosscheck.cases_smooth import SMOOTH_CASES, record_smooth_fixtures
 from crosscheck.rbridge import RUnavailable, get_session
 from crosscheck.rside import r_basis_case, r_fit_case
 from crosscheck.store import DEFAULT_DIR, save_fixtures
@@ -49,6 +50,7 @@ def record_fixtures(out: str | Path = DEFAULT_DIR, only: str = "all") -> Path:
         recorded.append((case, inputs, r_fit_case(case, inputs)))
     for basis_case in BASIS_CASES:
         recorded.append((basis_case, None, r_basis_case(basis_case)))
+    record_smooth_fixtures(Path(out) / "smooth")  # smooth.basis arguments: crosscheck.cases_smooth
     return save_fixtures(out, session.versions.as_dict(), recorded)
 
 
@@ -86,10 +88,15 @@ def run(args: argparse.Namespace) -> int:
     total = (
         sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
     )
+    from crosscheck.cases_registration import REGISTRATION_CASES
+
     counts = (
-        f"{len(FDOPS_CASES)} function cases"
+        f"{len(REGISTRATION_CASES)} registration cases and the porting vignette's script"
+        if getattr(args, "only", "all") == "registration"
+        else f"{len(FDOPS_CASES)} function cases"
         if getattr(args, "only", "all") == "fdops"
-        else f"{len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases and {len(FDOPS_CASES)} function cases"
+        else f"{len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases, {len(FDOPS_CASES)} function cases "
+        f"and {len(SMOOTH_CASES)} smooth.basis-argument cases"
     )
     print(f"recorded {counts} into {index.parent} ({total / 1024:.0f} KiB)")
     return 0
