@@ -40,6 +40,14 @@ from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
 from ._lfd import harmonic_acceleration, int2lfd, lfd, vec2lfd
 from ._pca import PcaFd, pca_fd, varmx_pca_fd
+from ._plots import PlotfitFd, plot_pca_fd, plotfit_fd
+from ._registration import (
+    LandmarkReg,
+    RegisterFd,
+    landmarkreg,
+    register_fd,
+    smooth_morph,
+)
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
@@ -48,7 +56,10 @@ __all__ = [
     "DropIndBasis",
     "FdPar",
     "LambdaChoice",
+    "LandmarkReg",
     "PcaFd",
+    "PlotfitFd",
+    "RegisterFd",
     "SmoothBasisResult",
     "basis_matrix",
     "center_fd",
@@ -69,15 +80,20 @@ __all__ = [
     "inprod",
     "int2lfd",
     "lambda2gcv",
+    "landmarkreg",
     "lfd",
     "mean_fd",
     "optimise_lambda",
     "pca_fd",
+    "plot_pca_fd",
+    "plotfit_fd",
     "predict_fd",
     "project_basis",
     "r_names",
+    "register_fd",
     "smooth_basis",
     "smooth_basis_par",
+    "smooth_morph",
     "std_fd",
     "var_fd",
     "varmx_pca_fd",
