@@ -137,8 +137,8 @@ print(f"over the {per_subject.size} subjects: mean {per_subject.mean():.2f} %, S
 #
 # ## The modes: placement error *is* the dominant mode
 # For one subject and one variable (`VARIABLE`), the filter's f-PCA: a perturbation plot as R's
-# `plot.pca.fd` draws it (mean ± 2 √value_k · harmonic_k), the scree, and the scores of PC1 against
-# PC2 with the sessions labelled.
+# `plot.pca.fd` draws it (`rfda.plot_pca_fd`: the mean, and mean ± 2 √value_k · harmonic_k), the
+# scree, and the scores of PC1 against PC2 with the sessions labelled.
 
 # %%
 v = curves.variables.index(VARIABLE)
@@ -147,20 +147,14 @@ Xv = FDataGrid(curves.sessions[SUBJECT, :, :, v], grid_points=curves.argvals)
 fv = FPCAFilter(n_components=1, basis=basis).fit(Xv)
 pca = fv.pca_
 t = curves.argvals
-mean = rfda.eval_fd(t, pca.meanfd)[:, 0]
-harm = rfda.eval_fd(t, pca.harmonics)
-fig, axes = plt.subplots(1, 3, figsize=(11, 3.2), sharey=True)
-for k, ax in enumerate(axes):
-    step = 2 * np.sqrt(pca.values[k]) * harm[:, k]
-    ax.plot(t, mean, "k", lw=1.2, label="mean")
-    ax.plot(t, mean + step, color="tab:red", marker="+", markevery=5, lw=0.8, label="+ 2√value · harmonic")
-    ax.plot(t, mean - step, color="tab:blue", marker="_", markevery=5, lw=0.8, label="− 2√value · harmonic")
-    ax.set(title=f"{VARIABLE} PC{k + 1}: {100 * pca.varprop[k]:.1f} %", xlabel="stride (%)")
-axes[0].set_ylabel("deg")
-axes[0].legend(fontsize=7)
-fig.tight_layout()
-plt.show()
+# R's plot.pca.fd: '+' and '-' mark mean ± 2 √value · harmonic; plot_pca_fd returns the Figure (shown below)
+perturbation = rfda.plot_pca_fd(pca, nx=t, harm=[1, 2, 3])
+for ax in perturbation.axes:
+    ax.set(xlabel="stride (%)", ylabel=f"{VARIABLE} (deg)")
+perturbation.suptitle(f"Subject {SUBJECT}, {VARIABLE}: the first three modes")
+perturbation
 
+# %%
 modes = np.arange(1, fv.n_available_ + 1)
 share = pca.values[: modes.size] / pca.values.sum()
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
