@@ -1,0 +1,273 @@
+"""C3D files through ezc3d, checked as untrusted input."""
+
+from __future__ import annotations
+
+import os
+import struct
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mocapfda.io._recording import Event, Recording, mark_missing, unit_scale
+
+__all__ = ["read_c3d", "write_c3d"]
+
+# POINT parameters that list non-position outputs of the capture system's model
+_OUTPUT_GROUPS = ("ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS", "USERMOS")
+
+
+class C3DError(ValueError):
+    """A C3D file that cannot be read as it claims to be."""
+
+
+def _check_header(path: Path) -> int | None:
+    """Frame count from the 512-byte header, checked against the file size.
+
+    ezc3d trusts the header and reads what is there: a file cut short comes
+    back with fewer frames and no error, and a corrupted count can ask for a
+    huge allocation.  Checking the header first (Intel byte order, which every
+    modern exporter writes; other processors are left to ezc3d) catches both.
+    Returns the header's frame count, or None if the byte order is not Intel.
+    """
+    size = path.stat().st_size
+    if size < 512:
+        raise C3DError(f"{path}: not a C3D file ({size} bytes, shorter than the 512-byte header)")
+    with path.open("rb") as fh:
+        head = fh.read(512)
+        param_block = head[0]
+        if head[1] != 0x50 or param_block < 2:
+            raise C3DError(f"{path}: not a C3D file (bad header signature); is it another format?")
+        fh.seek(512 * (param_block - 1))
+        pstart = fh.read(4)
+    if len(pstart) < 4:
+        raise C3DError(f"{path}: truncated C3D file (the parameter section at block {param_block} is missing)")
+    if pstart[3] != 84:  # 84: Intel; 85: DEC, 86: MIPS (rare today; ezc3d reads them)
+        return None
+    n_points, n_analog, first, last, _gap = struct.unpack("<5H", head[2:12])
+    scale = struct.unpack("<f", head[12:16])[0]
+    data_start, analog_per_frame = struct.unpack("<2H", head[16:20])
+    rate = struct.unpack("<f", head[20:24])[0]
+    if not (np.isfinite(rate) and rate > 0):
+        raise C3DError(f"{path}: corrupted C3D header (frame rate {rate!r})")
+    if data_start < 2:
+        raise C3DError(f"{path}: corrupted C3D header (data start block {data_start})")
+    n_frames = last - first + 1
+    if n_frames <= 0:
+        return None  # long recordings keep the count in POINT:FRAMES only; checked after reading
+    word = 4 if scale < 0 else 2
+    per_frame = word * (4 * n_points + n_analog)
+    need = 512 * (data_start - 1) + per_frame * n_frames
+    if size < need:
+        raise C3DError(
+            f"{path}: truncated C3D file: the header announces {n_frames} frames "
+            f"({need} bytes) but the file has {size} bytes; copy it again from the source"
+        )
+    return n_frames
+
+
+def _param(params: Mapping, group: str, name: str, default: object = None) -> object:
+    try:
+        return params[group][name]["value"]
+    except KeyError:
+        return default
+
+
+def _events(params: Mapping) -> tuple[Event, ...]:
+    ev = params.get("EVENT")
+    if not ev:
+        return ()
+    used = int(np.asarray(_param(params, "EVENT", "USED", [0])).ravel()[0])
+    if used <= 0:
+        return ()
+    times = np.asarray(_param(params, "EVENT", "TIMES", []), dtype=np.float64)
+    if times.ndim != 2 or times.shape[0] != 2 or times.shape[1] < used:
+        raise C3DError(f"EVENT:TIMES has shape {times.shape}, expected (2, {used}) for {used} events")
+    labels = list(_param(params, "EVENT", "LABELS", [""] * used))  # type: ignore[call-overload]
+    contexts = list(_param(params, "EVENT", "CONTEXTS", [""] * used))  # type: ignore[call-overload]
+    labels += [""] * (used - len(labels))
+    contexts += [""] * (used - len(contexts))
+    seconds = times[0, :used] * 60.0 + times[1, :used]
+    return tuple(
+        sorted((Event(labels[k].strip(), contexts[k].strip(), float(seconds[k])) for k in range(used)), key=lambda e: e.time)
+    )
+
+
+def read_c3d(path: str | os.PathLike[str]) -> Recording:
+    """Read a C3D file's markers (in metres), rate, first frame and events.
+
+    Reading goes through `ezc3d <https://github.com/pyomeca/ezc3d>`_.  The file
+    is untrusted: its header is checked against the file size before ezc3d
+    reads it, and the frames ezc3d returns against the header's count (ezc3d
+    1.7.2 reads a 3 MB file cut at 40 kB as 13 frames without complaint).
+    Any failure is a :class:`ValueError` naming the file.
+
+    * Units: ``POINT:UNITS`` (mm, cm or m) converted to metres.
+    * Missing samples: a negative residual (ezc3d gives NaN there), NaN, or
+      exactly (0, 0, 0) become NaN; :attr:`Recording.missing` counts them.
+    * Points listed in ``POINT:ANGLES``/``FORCES``/``MOMENTS``/``POWERS``
+      and the ``POINT:TYPE_GROUPS`` Vicon writes (e.g. ``USERMOS``)
+      (e.g. Plug-in-Gait's ``RKneeAngles``) are not markers: they go to
+      :attr:`Recording.outputs` unconverted.
+    * Events: the EVENT group (label, context, time in seconds).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Recording
+
+    Examples
+    --------
+    >>> rec = read_c3d("tests/data/real/treadmill_events.c3d")  # doctest: +SKIP
+    >>> rec.rate, rec.first_frame, rec.events[0]                 # doctest: +SKIP
+    (100.0, 45, Event(label='Foot Strike', context='Right', time=0.5))
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{p}: no such file")
+    header_frames = _check_header(p)
+    try:
+        import ezc3d
+
+        c3d = ezc3d.c3d(str(p))
+    except Exception as exc:  # ezc3d raises RuntimeError/IndexError/... on bad files
+        raise C3DError(f"{p}: cannot read as C3D ({type(exc).__name__}: {exc})") from None
+    try:
+        return _from_ezc3d(c3d, p, header_frames)
+    except C3DError as exc:
+        msg = str(exc)
+        raise C3DError(msg if msg.startswith(str(p)) else f"{p}: {msg}") from None
+    except (KeyError, IndexError, TypeError, ValueError) as exc:
+        raise C3DError(f"{p}: inconsistent C3D parameters ({type(exc).__name__}: {exc})") from None
+
+
+def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
+    params = c3d["parameters"]
+    header = c3d["header"]["points"]
+    points = np.asarray(c3d["data"]["points"], dtype=np.float64)
+    labels = [str(s).strip() for s in _param(params, "POINT", "LABELS", [])]  # type: ignore[union-attr]
+    more = _param(params, "POINT", "LABELS2", None)
+    if more is not None:
+        labels += [str(s).strip() for s in more]  # type: ignore[union-attr]
+    n_frames = points.shape[2] if points.ndim == 3 else 0
+    expected = header_frames
+    frames_param = _param(params, "POINT", "FRAMES", None)
+    if frames_param is not None:
+        fp = int(np.asarray(frames_param, dtype=np.float64).ravel()[0])
+        if fp > 0 and (expected is None or fp > expected):
+            expected = fp  # > 65535 frames: the 16-bit header word overflows
+    if expected is not None and n_frames != expected:
+        raise C3DError(
+            f"truncated or corrupted C3D file: {n_frames} frames were read but the file announces {expected}; "
+            "copy it again from the source"
+        )
+    if n_frames < 2:
+        raise C3DError(f"holds {n_frames} frame(s); need at least 2")
+    n_points = points.shape[1]
+    if len(labels) < n_points:
+        labels += [f"point{k + 1}" for k in range(len(labels), n_points)]
+    rate = float(np.asarray(_param(params, "POINT", "RATE", [header["frame_rate"]])).ravel()[0])  # type: ignore[arg-type]
+    units = str(list(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"])[0]).strip() or "mm"  # type: ignore[call-overload]
+    scale = unit_scale(units, str(p))
+    outputs_names: set[str] = set()
+    # Vicon lists its point type groups in POINT:TYPE_GROUPS as (group, singular) pairs
+    type_groups = [str(g).strip() for g in (_param(params, "POINT", "TYPE_GROUPS", None) or [])][::2]  # type: ignore[union-attr]
+    for group in set(_OUTPUT_GROUPS) | {g for g in type_groups if g and g != "MODELED_MARKERS"}:
+        names = _param(params, "POINT", group, None)
+        if names:
+            outputs_names.update(str(s).strip() for s in names)  # type: ignore[union-attr]
+    xyz = np.moveaxis(points[:3], 0, -1)  # (n_points, n_frames, 3)
+    if np.isinf(xyz).any():
+        raise C3DError("corrupted C3D file: infinite point coordinates")
+    markers: dict[str, NDArray[np.float64]] = {}
+    outputs: dict[str, NDArray[np.float64]] = {}
+    for k in range(n_points):
+        name = labels[k]
+        if name in outputs_names:
+            outputs[name] = xyz[k].copy()
+            continue
+        if name in markers:
+            name = f"{name}#{k + 1}"  # duplicated labels stay apart
+        coords = mark_missing(xyz[k])
+        markers[name] = coords * scale
+    if not markers:
+        raise C3DError("holds no marker trajectories")
+    first = int(header["first_frame"]) + 1  # ezc3d reports the header's 1-based frame number minus one
+    return Recording(
+        markers,
+        rate=rate,
+        first_frame=first,
+        events=_events(params),
+        source=str(p),
+        units=units,
+        outputs=outputs,
+        meta={"format": "c3d", "header_frames": expected},
+    )
+
+
+def write_c3d(
+    path: str | os.PathLike[str],
+    markers: Mapping[str, NDArray[np.float64]],
+    rate: float,
+    *,
+    units: str = "mm",
+    events: Sequence[Event | tuple[str, str, float]] = (),
+    first_frame: int = 1,
+) -> Path:
+    """Write marker trajectories (metres) to a C3D file with ezc3d.
+
+    NaN samples are written as missing (negative residual), so they read back
+    as NaN.  The file is written to a temporary name in the same folder and
+    renamed when complete.
+
+    Parameters
+    ----------
+    path : str or path-like
+    markers : dict of str to ndarray, shape (n_frames, 3)
+        Positions in metres.
+    rate : float
+        Sampling rate (Hz).
+    units : {"mm", "m"}
+        Units stored in the file (converted from metres).
+    events : sequence of Event or (label, context, time)
+    first_frame : int
+        1-based number of the first frame.
+
+    Returns
+    -------
+    Path
+    """
+    import ezc3d
+
+    names = list(markers)
+    data = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_points, n_frames, 3)
+    scale = unit_scale(units, "write_c3d")
+    n_frames = data.shape[1]
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [float(rate)]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(names)
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = [units]
+    pts = np.ones((4, len(names), n_frames))
+    pts[:3] = np.moveaxis(data / scale, -1, 0)
+    c3d["data"]["points"] = pts
+    residuals = np.zeros((1, len(names), n_frames))
+    residuals[0][np.isnan(data[..., 0])] = -1.0
+    c3d["data"]["meta_points"] = {"residuals": residuals}
+    if first_frame != 1:
+        c3d["header"]["points"]["first_frame"] = int(first_frame) - 1
+    for e in events:
+        label, context, t = e
+        c3d.add_event(time=[0, float(t)], context=str(context), label=str(label))
+    out = Path(path)
+    tmp = out.with_name(f".{out.stem}.part{os.getpid()}.c3d")  # ezc3d appends .c3d otherwise
+    try:
+        c3d.write(str(tmp))
+        os.replace(tmp, out)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return out

@@ -1,0 +1,364 @@
+"""The :class:`Recording` type shared by all readers, gap filling and lab axes."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Event", "GapReport", "Recording", "fill_gaps", "to_lab_axes", "UNIT_SCALE"]
+
+#: metres per file unit
+UNIT_SCALE: dict[str, float] = {"m": 1.0, "cm": 0.01, "mm": 0.001}
+
+
+class Event(NamedTuple):
+    """One event of a recording (the C3D EVENT group's fields).
+
+    ``time`` is in seconds on the file's clock, where frame ``f`` (1-based, as
+    Vicon Nexus numbers them) is at ``(f - 1) / rate``; see
+    :meth:`Recording.event_frames`.
+    """
+
+    label: str
+    context: str
+    time: float
+
+
+def unit_scale(units: str, source: str) -> float:
+    """Metres per unit of ``units`` (``"mm"``, ``"cm"`` or ``"m"``)."""
+    key = str(units).strip().lower()
+    if key in ("meter", "meters", "metre", "metres"):
+        key = "m"
+    if key in ("millimeter", "millimeters", "millimetre", "millimetres"):
+        key = "mm"
+    try:
+        return UNIT_SCALE[key]
+    except KeyError:
+        raise ValueError(
+            f"{source}: unknown point units {units!r}; expected one of {', '.join(UNIT_SCALE)} "
+            "(pass units= to say what the file holds)"
+        ) from None
+
+
+def mark_missing(xyz: NDArray[np.float64]) -> NDArray[np.float64]:
+    """NaN wherever a sample is coded missing: any NaN coordinate, or exactly (0, 0, 0).
+
+    Several exporters (Vicon, Qualisys, Motive TRC files) write a missing marker
+    as the exact origin; a real marker is never exactly there in all three
+    coordinates, so treating it as missing is safe.
+    """
+    out = np.array(xyz, dtype=np.float64)
+    bad = np.isnan(out).any(axis=-1) | (out == 0.0).all(axis=-1)
+    out[bad] = np.nan
+    return out
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Marker trajectories of one trial, in metres, with rate, events and provenance.
+
+    Every reader of :mod:`mocapfda.io` returns one.  Missing samples are NaN in
+    all three coordinates.
+
+    Parameters
+    ----------
+    markers : dict of str to ndarray, shape (n_frames, 3)
+        Marker positions in metres (float64), in the axes given by ``axes``.
+    rate : float
+        Sampling rate in Hz.
+    first_frame : int
+        The file's number of the first frame (1-based, as Vicon Nexus shows it);
+        frame ``f`` is at time ``(f - 1) / rate``.
+    events : tuple of Event
+        Labelled events (e.g. ``Event("Foot Strike", "Right", 1.63)``).
+    source : str
+        Where the data came from (a path, or a description of a simulation).
+    units : str
+        The units the file held before conversion to metres.
+    axes : str
+        ``"file"`` for the file's own axes, ``"lab"`` once :func:`to_lab_axes`
+        has turned them into the package's lab frame (X progression, Z up).
+    outputs : dict of str to ndarray
+        Non-marker point data the exporting system computed, unconverted (e.g.
+        Plug-in-Gait's ``RKneeAngles`` in degrees), for comparison.
+    meta : dict
+        Anything else worth keeping (file header fields, gap reports).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rec = Recording({"A": np.zeros((3, 3)) + [0.1, 0.2, 0.3]}, rate=100.0)
+    >>> rec.n_frames, rec.marker_names, rec.missing
+    (3, ('A',), {'A': 0})
+    >>> rec.time
+    array([0.  , 0.01, 0.02])
+    """
+
+    markers: Mapping[str, NDArray[np.float64]]
+    rate: float
+    first_frame: int = 1
+    events: tuple[Event, ...] = ()
+    source: str = ""
+    units: str = "m"
+    axes: str = "file"
+    outputs: Mapping[str, NDArray[np.float64]] = field(default_factory=dict)
+    meta: Mapping[str, object] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.markers, Mapping) or not self.markers:
+            raise ValueError(f"{self.source or 'recording'}: no markers (markers must be a non-empty dict name -> (n_frames, 3))")
+        rate = float(self.rate)
+        if not (np.isfinite(rate) and rate > 0):
+            raise ValueError(f"{self.source or 'recording'}: the sampling rate must be positive, got {self.rate!r}")
+        object.__setattr__(self, "rate", rate)
+        clean: dict[str, NDArray[np.float64]] = {}
+        n = None
+        for name, xyz in self.markers.items():
+            a = np.asarray(xyz, dtype=np.float64)
+            if a.ndim != 2 or a.shape[1] != 3:
+                raise ValueError(f"{self.source or 'recording'}: marker {name!r} must have shape (n_frames, 3), got {a.shape}")
+            if n is None:
+                n = a.shape[0]
+            elif a.shape[0] != n:
+                raise ValueError(f"{self.source or 'recording'}: marker {name!r} has {a.shape[0]} frames, others {n}")
+            clean[str(name)] = a
+        object.__setattr__(self, "markers", clean)
+        object.__setattr__(self, "events", tuple(Event(str(e[0]), str(e[1]), float(e[2])) for e in self.events))
+
+    @property
+    def n_frames(self) -> int:
+        """Number of frames."""
+        return next(iter(self.markers.values())).shape[0]
+
+    @property
+    def marker_names(self) -> tuple[str, ...]:
+        """Marker labels in file order."""
+        return tuple(self.markers)
+
+    @property
+    def start_time(self) -> float:
+        """Time of the first frame on the file's clock (s)."""
+        return (self.first_frame - 1) / self.rate
+
+    @property
+    def time(self) -> NDArray[np.float64]:
+        """Time of each frame from the first one (s)."""
+        return np.arange(self.n_frames) / self.rate
+
+    @property
+    def missing(self) -> dict[str, int]:
+        """Number of missing (NaN) frames per marker."""
+        return {k: int(np.isnan(v[:, 0]).sum()) for k, v in self.markers.items()}
+
+    def event_frames(self, label: str, context: str | None = None) -> NDArray[np.float64]:
+        """Fractional frame indices (0 = first frame of the data) of the events with ``label``.
+
+        Parameters
+        ----------
+        label : str
+            E.g. ``"Foot Strike"`` (case-insensitive).
+        context : str, optional
+            E.g. ``"Right"`` (case-insensitive); any context if None.
+        """
+        lab = label.strip().lower()
+        ctx = None if context is None else context.strip().lower()
+        t = np.array(
+            sorted(e.time for e in self.events if e.label.strip().lower() == lab and (ctx is None or e.context.strip().lower() == ctx)),
+            dtype=np.float64,
+        )
+        return (t - self.start_time) * self.rate
+
+    def with_markers(self, markers: Mapping[str, NDArray[np.float64]], **changes: object) -> Recording:
+        """A copy with other markers (and any other field changed)."""
+        return replace(self, markers=dict(markers), **changes)  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------- gaps
+
+
+class GapReport(NamedTuple):
+    """Gaps of one marker: ``filled`` and ``left`` (still NaN) as (first frame, length) pairs."""
+
+    filled: tuple[tuple[int, int], ...]
+    left: tuple[tuple[int, int], ...]
+
+
+def _runs(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Starts and lengths of the runs of True in a 1-D mask."""
+    d = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts = np.flatnonzero(d == 1)
+    return starts, np.flatnonzero(d == -1) - starts
+
+
+def fill_gaps(recording: Recording, max_gap_s: float = 0.1) -> tuple[Recording, dict[str, GapReport]]:
+    """Fill gaps of at most ``max_gap_s`` with a cubic spline; longer ones stay NaN.
+
+    Each marker's observed samples are interpolated with
+    :class:`scipy.interpolate.CubicSpline` (not-a-knot ends), evaluated only at
+    the frames of gaps short enough to fill.  Gaps at the start or the end of
+    the recording are not filled (that would be extrapolation) and are reported
+    as left.
+
+    Parameters
+    ----------
+    recording : Recording
+    max_gap_s : float
+        Longest gap to fill, in seconds (default 0.1 s, the usual limit for
+        spline gap filling in gait labs).
+
+    Returns
+    -------
+    Recording, dict of str to GapReport
+        The filled recording and, per marker with gaps, what was filled and
+        what is left.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(20) / 100.0
+    >>> xyz = np.column_stack([t, t**2, t**3])
+    >>> xyz[5:8] = np.nan
+    >>> rec, report = fill_gaps(Recording({"A": xyz}, rate=100.0))
+    >>> report["A"].filled, rec.missing["A"]
+    (((5, 3),), 0)
+    >>> bool(np.allclose(rec.markers["A"][6], [0.06, 0.0036, 0.000216]))
+    True
+    """
+    from scipy.interpolate import CubicSpline
+
+    try:
+        limit = float(max_gap_s)
+    except (TypeError, ValueError):
+        raise TypeError(f"max_gap_s must be a number of seconds, got {max_gap_s!r}") from None
+    if not limit >= 0:
+        raise ValueError(f"max_gap_s must be >= 0 seconds, got {max_gap_s!r}")
+    max_frames = int(np.floor(limit * recording.rate + 1e-9))
+    out: dict[str, NDArray[np.float64]] = {}
+    report: dict[str, GapReport] = {}
+    for name, xyz in recording.markers.items():
+        miss = np.isnan(xyz[:, 0])
+        if not miss.any():
+            out[name] = xyz
+            continue
+        starts, lengths = _runs(miss)
+        n = xyz.shape[0]
+        interior = (starts > 0) & (starts + lengths < n)
+        fill = interior & (lengths <= max_frames)
+        filled = xyz.copy()
+        ok = np.flatnonzero(~miss)
+        if fill.any() and ok.size >= 4:
+            spline = CubicSpline(ok, xyz[ok], axis=0)
+            at = np.concatenate([np.arange(s, s + k) for s, k in zip(starts[fill], lengths[fill])])
+            filled[at] = spline(at)
+        else:
+            fill[:] = False
+        out[name] = filled
+        report[name] = GapReport(
+            tuple((int(s), int(k)) for s, k in zip(starts[fill], lengths[fill])),
+            tuple((int(s), int(k)) for s, k in zip(starts[~fill], lengths[~fill])),
+        )
+    meta = dict(recording.meta)
+    meta["gaps"] = {k: v._asdict() for k, v in report.items()}
+    return recording.with_markers(out, meta=meta), report
+
+
+# ---------------------------------------------------------------- lab axes
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def parse_axis(value: object, name: str) -> NDArray[np.float64]:
+    """Unit vector of a signed axis name ``x|y|z|-x|-y|-z`` (``+x`` also accepted)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of x, y, z, -x, -y, -z, got {value!r}")
+    s = value.strip().lower()
+    sign = -1.0 if s.startswith("-") else 1.0
+    key = s.lstrip("+-")
+    if key not in _AXES or len(s) - len(key) > 1:
+        raise ValueError(f"{name} must be one of x, y, z, -x, -y, -z, got {value!r}")
+    v = np.zeros(3)
+    v[_AXES[key]] = sign
+    return v
+
+
+def travel_direction(recording: Recording, up: ArrayLike) -> NDArray[np.float64]:
+    """Mean horizontal displacement (file axes, metres) of the markers from first to last seen frame."""
+    u = np.asarray(up, dtype=np.float64)
+    moves = []
+    for xyz in recording.markers.values():
+        ok = np.flatnonzero(~np.isnan(xyz[:, 0]))
+        if ok.size >= 2:
+            moves.append(xyz[ok[-1]] - xyz[ok[0]])
+    if not moves:
+        return np.zeros(3)
+    d = np.mean(moves, axis=0)
+    return d - (d @ u) * u
+
+
+def to_lab_axes(
+    recording: Recording,
+    up: str = "z",
+    forward: str = "x",
+    *,
+    min_travel_m: float = 0.3,
+) -> Recording:
+    """Turn a recording into the package's lab frame: X = progression, Z = up, Y = Z x X (left).
+
+    Parameters
+    ----------
+    recording : Recording
+    up : {"x", "y", "z", "-x", "-y", "-z"}
+        The file axis that points up (OpenSim TRC files: ``"y"``).
+    forward : {"x", "y", "z", "-x", "-y", "-z", "auto"}
+        The file axis of progression, or ``"auto"``: the signed horizontal axis
+        closest to the markers' mean travel from the first to the last frame.
+    min_travel_m : float
+        ``"auto"`` refuses when the mean travel is shorter than this (a
+        treadmill, a jump, a robot arm): say ``forward`` explicitly then.
+
+    Returns
+    -------
+    Recording
+        Same data with ``axes="lab"``; ``meta["lab_from_file"]`` holds the
+        (3, 3) rotation applied (lab = R @ file).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rec = Recording({"A": np.array([[0.0, 1.0, 0.0], [0.0, 1.0, -1.0]])}, rate=1.0)
+    >>> to_lab_axes(rec, up="y", forward="-z").markers["A"]
+    array([[0., 0., 1.],
+           [1., 0., 1.]])
+    >>> to_lab_axes(rec, up="y", forward="auto").markers["A"][1]   # travel along -z is forward
+    array([1., 0., 1.])
+    """
+    z = parse_axis(up, "up")
+    if isinstance(forward, str) and forward.strip().lower() == "auto":
+        travel = travel_direction(recording, z)
+        dist = float(np.linalg.norm(travel))
+        if dist < min_travel_m:
+            raise ValueError(
+                f"{recording.source or 'recording'}: forward='auto' cannot tell the direction of progression: "
+                f"the markers travel only {dist:.3f} m horizontally (less than {min_travel_m:g} m; a treadmill, "
+                "a jump or a static task); say forward='x' (or the file axis of progression) in the model's [lab] table"
+            )
+        k = int(np.argmax(np.abs(travel)))
+        x = np.zeros(3)
+        x[k] = np.sign(travel[k])
+    else:
+        x = parse_axis(forward, "forward")
+    if abs(float(x @ z)) > 0.5:
+        raise ValueError(f"forward ({forward!r}) and up ({up!r}) must be different axes")
+    y = np.cross(z, x)
+    lab_from_file = np.vstack([x, y, z])  # rows: lab axes in file coordinates
+    if np.allclose(lab_from_file, np.eye(3)):
+        markers = dict(recording.markers)
+    else:
+        markers = {k: v @ lab_from_file.T for k, v in recording.markers.items()}
+    meta = dict(recording.meta)
+    meta["lab_from_file"] = lab_from_file.tolist()
+    return recording.with_markers(markers, axes="lab", meta=meta)

@@ -1,0 +1,207 @@
+"""Readers of mocapfda.io: real files, round trips through files written here, untrusted input."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from mocapfda.io import (
+    Recording,
+    fill_gaps,
+    read_c3d,
+    read_csv,
+    read_recording,
+    read_trc,
+    to_lab_axes,
+    write_c3d,
+    write_trc,
+)
+
+REAL = Path(__file__).parent / "data" / "real"
+CMJ_C3D = REAL / "vicon_CMJ_kinem_kinet_emg.c3d"
+CMJ_CSV = REAL / "vicon_CMJ_kinem_kinet_emg.csv"
+TREADMILL = REAL / "treadmill_events.c3d"
+
+
+def _markers(n=40, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)[:, None] / 100.0
+    return {
+        "RHEE": np.hstack([0.3 + t, 0.1 + 0 * t, 0.05 + 0.02 * np.sin(6 * t)]) + rng.normal(0, 1e-4, (n, 3)),
+        "RTOE": np.hstack([0.5 + t, 0.12 + 0 * t, 0.03 + 0 * t]) + rng.normal(0, 1e-4, (n, 3)),
+    }
+
+
+# ---------------------------------------------------------------- real files
+
+
+def test_cmj_c3d_and_its_nexus_csv_export_give_the_same_markers():
+    c3d = read_c3d(CMJ_C3D)
+    csv = read_csv(CMJ_CSV)
+    assert (c3d.rate, csv.rate) == (200.0, 200.0)
+    assert c3d.units == csv.units == "mm"
+    assert c3d.n_frames == csv.n_frames == 1600
+    assert set(csv.marker_names) <= set(c3d.marker_names)
+    for name in csv.marker_names:
+        a, b = csv.markers[name], c3d.markers[name]
+        both = ~np.isnan(a[:, 0]) & ~np.isnan(b[:, 0])
+        if both.any():  # CSV keeps 6 decimals of mm: agreement to 1e-6 m
+            assert np.abs(a[both] - b[both]).max() < 1e-6, name
+            assert csv.missing[name] == c3d.missing[name], name
+    # metres, not millimetres: a standing subject's shoulder is about 1.4 m up
+    assert 1.2 < np.nanmean(c3d.markers["Right_Hombro"][:, 2]) < 1.6
+    # model outputs are not markers
+    assert "USERMO0" in c3d.outputs and "USERMO0" not in c3d.markers
+
+
+def test_treadmill_events_and_model_outputs():
+    rec = read_c3d(TREADMILL)
+    assert rec.rate == 100.0 and rec.first_frame == 45 and rec.n_frames == 1206
+    strikes = rec.event_frames("Foot Strike", "Right")
+    assert len(strikes) == 11 and len(rec.events) == 43
+    # the first right strike is at 0.50 s on the file's clock, frame 45 is at 0.44 s
+    assert strikes[0] == pytest.approx(6.0, abs=1e-4)
+    assert "RKneeAngles" in rec.outputs and "RKneeAngles" not in rec.markers
+    # the right heel is near its lowest at right foot strikes (within 2 cm of its minimum height)
+    heel = rec.markers["RHEE"][:, 2]
+    at = heel[np.round(strikes).astype(int)]
+    assert np.all(at - np.nanmin(heel) < 0.02)
+
+
+def test_forward_auto_refuses_a_treadmill():
+    rec = read_c3d(TREADMILL)
+    with pytest.raises(ValueError, match="cannot tell the direction of progression"):
+        to_lab_axes(rec, up="z", forward="auto")
+    lab = to_lab_axes(rec, up="z", forward="x")
+    assert lab.axes == "lab"
+
+
+# ---------------------------------------------------------------- round trips
+
+
+@pytest.mark.parametrize("units", ["mm", "m"])
+def test_c3d_round_trip_with_gaps_and_events(tmp_path, units):
+    m = _markers()
+    m["RHEE"][5:8] = np.nan  # NaN gap
+    m["RTOE"][10] = 0.0  # an exporter's (0, 0, 0)
+    path = write_c3d(tmp_path / "t.c3d", m, 100.0, units=units, events=[("Foot Strike", "Right", 0.12)], first_frame=3)
+    rec = read_c3d(path)
+    assert rec.units == units and rec.rate == 100.0 and rec.first_frame == 3
+    assert rec.missing == {"RHEE": 3, "RTOE": 1}
+    ok = ~np.isnan(m["RHEE"][:, 0])
+    # C3D stores float32: relative precision 6e-8
+    assert np.allclose(rec.markers["RHEE"][ok], m["RHEE"][ok], rtol=2e-7, atol=0)
+    assert rec.events[0].label == "Foot Strike" and rec.events[0].context == "Right"
+    # frame 3 is at 0.02 s, so 0.12 s is data index 10
+    assert rec.event_frames("foot strike", "right")[0] == pytest.approx(10.0, abs=1e-4)
+    assert not list(tmp_path.glob(".*"))  # no temporary left behind
+
+
+def test_trc_round_trip(tmp_path):
+    m = _markers()
+    m["RTOE"][3] = np.nan
+    rec = read_trc(write_trc(tmp_path / "t.trc", m, 100.0, units="mm"))
+    assert rec.missing == {"RHEE": 0, "RTOE": 1}
+    assert np.allclose(rec.markers["RHEE"], m["RHEE"], atol=1e-12)
+
+
+@pytest.mark.parametrize("sep", ["_", ".", " ", ":"])
+def test_wide_csv_spellings(tmp_path, sep):
+    m = _markers()
+    cols = {"time": np.arange(40) / 50.0}
+    for name, xyz in m.items():
+        for k, axis in enumerate("xyz" if sep == "." else "XYZ"):
+            cols[f"{name}{sep}{axis}"] = xyz[:, k] * 1000
+    pd.DataFrame(cols).to_csv(tmp_path / "t.csv", index=False)
+    rec = read_recording(tmp_path / "t.csv", units="mm")
+    assert rec.rate == pytest.approx(50.0)
+    assert np.allclose(rec.markers["RTOE"], m["RTOE"], atol=1e-12)
+
+
+def test_fill_gaps_short_filled_long_reported():
+    t = np.arange(100) / 100.0
+    xyz = np.column_stack([np.sin(t), np.cos(t), t**3])
+    gappy = xyz.copy()
+    gappy[20:25] = np.nan  # 0.05 s: filled
+    gappy[50:70] = np.nan  # 0.2 s: left
+    rec, report = fill_gaps(Recording({"A": gappy}, rate=100.0), max_gap_s=0.1)
+    assert report["A"].filled == ((20, 5),) and report["A"].left == ((50, 20),)
+    assert np.abs(rec.markers["A"][20:25] - xyz[20:25]).max() < 1e-6
+    assert np.isnan(rec.markers["A"][50:70]).all()
+    assert rec.missing["A"] == 20
+
+
+def test_lab_axes_opensim_y_up():
+    rec = Recording({"A": np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 4.0]])}, rate=1.0)
+    lab = to_lab_axes(rec, up="y", forward="z")
+    assert np.allclose(lab.markers["A"][0], [3.0, 1.0, 2.0])  # X=file z, Y=file x (left), Z=file y
+    with pytest.raises(ValueError, match="must be one of"):
+        to_lab_axes(rec, up="w")
+    with pytest.raises(ValueError, match="different axes"):
+        to_lab_axes(rec, up="z", forward="-z")
+
+
+# ---------------------------------------------------------------- untrusted files
+
+
+def test_truncated_c3d_is_one_clear_error(tmp_path):
+    cut = tmp_path / "cut.c3d"
+    cut.write_bytes(CMJ_C3D.read_bytes()[:40_000])
+    with pytest.raises(ValueError, match=r"cut\.c3d: truncated C3D file.*1600 frames"):
+        read_c3d(cut)
+
+
+def test_byte_flipped_c3d_never_crashes(tmp_path):
+    raw = bytearray(CMJ_C3D.read_bytes()[:200_000])
+    rng = np.random.default_rng(0)
+    outcomes = set()
+    for k in range(12):
+        bad = bytearray(raw)
+        at = rng.integers(0, 6000, size=8)  # header and parameter section
+        for i in at:
+            bad[i] ^= 0xFF
+        path = tmp_path / f"flip{k}.c3d"
+        path.write_bytes(bytes(bad))
+        try:
+            read_c3d(path)
+            outcomes.add("read")
+        except ValueError as exc:
+            assert str(path) in str(exc)
+            outcomes.add("error")
+    assert "error" in outcomes
+
+
+def test_not_a_c3d(tmp_path):
+    p = tmp_path / "x.c3d"
+    p.write_text("hello" * 200)
+    with pytest.raises(ValueError, match="not a C3D file"):
+        read_c3d(p)
+
+
+def test_ragged_trc_row(tmp_path):
+    path = write_trc(tmp_path / "t.trc", _markers(), 100.0)
+    lines = path.read_text().splitlines()
+    lines[8] = "\t".join(lines[8].split("\t")[:-2])
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match=r"line 9: ragged row"):
+        read_trc(path)
+
+
+def test_text_in_csv_number_column(tmp_path):
+    p = tmp_path / "t.csv"
+    p.write_text("time,A_X,A_Y,A_Z\n0,1,2,3\n0.01,1,oops,3\n0.02,1,2,3\n")
+    with pytest.raises(ValueError, match=r"line 3, column 3: 'oops' is not a number"):
+        read_csv(p, units="mm")
+
+
+def test_csv_needs_units_and_known_columns(tmp_path):
+    p = tmp_path / "t.csv"
+    p.write_text("time,A_X,A_Y,A_Z\n0,1,2,3\n0.01,1,2,3\n")
+    with pytest.raises(ValueError, match="does not say its units"):
+        read_csv(p)
+    p.write_text("time,A_X,A_Y,A_Z,comment\n0,1,2,3,a\n0.01,1,2,3,b\n")
+    with pytest.raises(ValueError, match="column 5 \\('comment'\\)"):
+        read_csv(p, units="mm")
