@@ -1,0 +1,497 @@
+"""The marker-model file: which markers make which segment, which joints, how to cut cycles.
+
+A model is a small TOML file (read with :mod:`tomllib`, ``tomli`` on Python
+3.10).  It is data: nothing in it is executed, and it is checked completely
+before any computing.  The schema::
+
+    [model]
+    name = "right knee"
+    [lab]                       # optional: the file's axes -> X progression, Z up
+    up = "z"                    # x|y|z|-x|-y|-z
+    forward = "auto"            # an axis as above, or "auto"
+    [virtual]                   # optional: points made from markers
+    PELVIS = { mean = ["LASI", "RASI", "LPSI", "RPSI"] }
+    KNEE_FRONT = { marker = "RKJC", offset = [0.1, 0, 0] }   # lab metres, after [lab]
+    [segments.thigh_r]          # the arguments of segment_frames, by marker name
+    z_start = "RKJC"
+    z_end = "RHJC"
+    plane = "RKneeMed"
+    plane_axis = "y"            # optional, as segment_frames
+    origin = "z_start"          # optional, as segment_frames
+    [joints.knee_r]
+    parent = "thigh_r"          # a segment, or "lab" for the laboratory frame
+    child = "shank_r"
+    sequence = "yxz"            # any of the 12 sequences
+    names = ["flexion", "adduction", "rotation"]
+    signs = [1, -1, -1]         # optional, one per angle
+    [cycles]
+    method = "events"           # "events" (from the file), "heel_contacts", or "extremum"
+    side = "right"              # events / heel_contacts
+    heel = "RHEE"               # heel_contacts
+    pelvis = "PELVIS"           # heel_contacts
+    # extremum: marker = "M1", axis = "z", kind = "max"
+    n_points = 101
+    normalisation = "linear"    # or "dtw"
+
+Optional keys beyond the issue's schema: ``[model] description``,
+``[lab] min_travel_m``, ``[gaps] max_gap_s`` (spline gap filling before
+anything else; default 0.1 s, 0 to switch it off), ``[segments.*]
+calibration = "static"`` (the segment's anatomical frame is the lab frame in
+a static standing trial: see :func:`mocapfda.sessions.static_calibration`),
+``[joints.*] unwrap`` (default true), ``[cycles] label`` (the event label,
+default ``"Foot Strike"``) and ``direction`` (heel_contacts' progression
+axis, default from the pelvis' travel).
+
+Virtual points (``[virtual]``): ``mean`` of markers, or one ``marker``, each
+with an optional ``offset`` (metres along the lab axes, applied after the
+``[lab]`` turn).  A virtual point may use virtual points defined above it.
+With an offset along a lab axis, or a marker of a neighbouring segment (a
+joint centre, say) as the plane point, two-marker segments work, as labs
+with sparse marker sets need.
+
+Examples
+--------
+>>> model = load_model("robot_arm")
+>>> model.name, list(model.segments), list(model.joints)
+('robot arm', ['rb1', 'rb2'], ['elbow'])
+>>> model.joints["elbow"].variables
+('elbow.flexion', 'elbow.phi', 'elbow.psi')
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import sys
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from mocapfda.angles import SEQUENCES
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = [
+    "BUILTIN_MODELS",
+    "CycleSpec",
+    "Joint",
+    "MarkerModel",
+    "ModelError",
+    "Segment",
+    "VirtualPoint",
+    "load_model",
+    "parse_model",
+    "read_model",
+]
+
+#: Models shipped with the package (``load_model(name)``), the simulations' marker sets.
+BUILTIN_MODELS: tuple[str, ...] = ("robot_arm", "lower_limb")
+
+LAB = "lab"
+_AXIS_NAMES = ("x", "y", "z", "-x", "-y", "-z", "+x", "+y", "+z")
+
+
+class ModelError(ValueError):
+    """A marker-model file that is not valid (the message names the key and the fix)."""
+
+
+@dataclass(frozen=True)
+class VirtualPoint:
+    """A point made from markers: the mean of ``markers`` plus ``offset`` (lab metres)."""
+
+    name: str
+    markers: tuple[str, ...]
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """The arguments of :func:`mocapfda.frames.segment_frames`, by point name."""
+
+    name: str
+    z_start: str
+    z_end: str
+    plane: str
+    plane_axis: str = "x"
+    origin: str = "z_start"
+    calibration: str | None = None
+
+    @property
+    def points(self) -> tuple[str, ...]:
+        """The point names the segment needs."""
+        return (self.z_start, self.z_end, self.plane)
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A joint: child segment relative to parent (or the lab), decomposed by ``sequence``."""
+
+    name: str
+    parent: str
+    child: str
+    sequence: str
+    names: tuple[str, str, str]
+    signs: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    unwrap: bool = True
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """Column names ``<joint>.<angle>`` of the joint's angles."""
+        return tuple(f"{self.name}.{n}" for n in self.names)
+
+
+@dataclass(frozen=True)
+class CycleSpec:
+    """How cycles are cut (``[cycles]``)."""
+
+    method: str
+    n_points: int = 101
+    normalisation: str = "linear"
+    side: str | None = None
+    label: str = "Foot Strike"
+    heel: str | None = None
+    pelvis: str | None = None
+    direction: str | None = None
+    marker: str | None = None
+    axis: str = "z"
+    kind: str = "max"
+
+
+@dataclass(frozen=True)
+class MarkerModel:
+    """A validated marker model (see the module docstring for the file's schema)."""
+
+    name: str
+    segments: Mapping[str, Segment]
+    joints: Mapping[str, Joint]
+    cycles: CycleSpec | None
+    virtual: Mapping[str, VirtualPoint] = field(default_factory=dict)
+    up: str | None = None
+    forward: str | None = None
+    min_travel_m: float = 0.3
+    max_gap_s: float = 0.1
+    description: str = ""
+    source: str = ""
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """All angle columns, joint by joint."""
+        return tuple(v for j in self.joints.values() for v in j.variables)
+
+    @property
+    def markers(self) -> tuple[str, ...]:
+        """The recorded markers the model needs (virtual points resolved), in first-use order."""
+        out: list[str] = []
+
+        def need(point: str) -> None:
+            if point in self.virtual:
+                for m in self.virtual[point].markers:
+                    need(m)
+            elif point not in out:
+                out.append(point)
+
+        for seg in self.segments.values():
+            for p in seg.points:
+                need(p)
+        if self.cycles is not None:
+            for p in (self.cycles.heel, self.cycles.pelvis, self.cycles.marker):
+                if p:
+                    need(p)
+        return tuple(out)
+
+    def check_markers(self, available: Iterable[str], source: str = "the recording") -> None:
+        """Raise :class:`ModelError` if a marker the model needs is not in ``available``.
+
+        The message names the model key, the marker and the closest labels in the file.
+        """
+        have = list(available)
+        have_set = set(have)
+        for key, point in self._uses():
+            for m in self._leaves(point):
+                if m not in have_set:
+                    close = difflib.get_close_matches(m, have, n=3, cutoff=0.4)
+                    hint = f"closest labels in the file: {', '.join(close)}" if close else f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
+                    raise ModelError(
+                        f"{self.source or 'model'}: {key} names marker {m!r}, which {source} lacks ({hint}); "
+                        "fix the model file or the file's labels"
+                    )
+
+    def _leaves(self, point: str) -> list[str]:
+        if point in self.virtual:
+            return [m for p in self.virtual[point].markers for m in self._leaves(p)]
+        return [point]
+
+    def _uses(self) -> list[tuple[str, str]]:
+        out = []
+        for seg in self.segments.values():
+            for k in ("z_start", "z_end", "plane"):
+                out.append((f"segments.{seg.name}.{k}", getattr(seg, k)))
+        if self.cycles is not None:
+            for k in ("heel", "pelvis", "marker"):
+                v = getattr(self.cycles, k)
+                if v:
+                    out.append((f"cycles.{k}", v))
+        return out
+
+
+# ---------------------------------------------------------------- parsing and validation
+
+_TOP = {"model", "lab", "virtual", "segments", "joints", "cycles", "gaps"}
+_MODEL_KEYS = {"name", "description"}
+_LAB_KEYS = {"up", "forward", "min_travel_m"}
+_GAP_KEYS = {"max_gap_s"}
+_SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration"}
+_JOINT_KEYS = {"parent", "child", "sequence", "names", "signs", "unwrap"}
+_CYCLE_KEYS = {"method", "side", "label", "heel", "pelvis", "direction", "marker", "axis", "kind", "n_points", "normalisation"}
+_VIRTUAL_KEYS = {"mean", "marker", "offset"}
+
+
+def _err(src: str, msg: str) -> ModelError:
+    return ModelError(f"{src}: {msg}")
+
+
+def _unknown(src: str, where: str, table: Mapping[str, Any], allowed: set[str]) -> None:
+    for key in table:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, sorted(allowed), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise _err(src, f"unknown key {where}{key!r}{hint}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _table(src: str, doc: Mapping[str, Any], key: str, required: bool = False) -> dict[str, Any]:
+    value = doc.get(key)
+    if value is None:
+        if required:
+            raise _err(src, f"missing table [{key}]")
+        return {}
+    if not isinstance(value, dict):
+        raise _err(src, f"[{key}] must be a table, got {type(value).__name__}")
+    return value
+
+
+def _string(src: str, where: str, value: object) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise _err(src, f"{where} must be a non-empty string, got {value!r}")
+    return value.strip()
+
+
+def _axis(src: str, where: str, value: object, auto: bool = False) -> str:
+    v = _string(src, where, value).lower()
+    if v in _AXIS_NAMES or (auto and v == "auto"):
+        return v
+    raise _err(src, f"{where} must be one of x, y, z, -x, -y, -z{' or auto' if auto else ''}, got {value!r}")
+
+
+def _number(src: str, where: str, value: object, lo: float = 0.0) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= lo:
+        raise _err(src, f"{where} must be a number >= {lo:g}, got {value!r}")
+    return float(value)
+
+
+def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
+    """Validate a parsed TOML document and build the :class:`MarkerModel`.
+
+    Raises
+    ------
+    ModelError
+        On the first problem: an unknown key (with the closest allowed one),
+        a missing required key, a joint naming an unknown segment, a bad
+        sequence, a bad axis, method or value.
+    """
+    src = source
+    _unknown(src, "", doc, _TOP)
+    meta = _table(src, doc, "model", required=True)
+    _unknown(src, "in [model]: ", meta, _MODEL_KEYS)
+    name = _string(src, "model.name", meta.get("name"))
+    lab = _table(src, doc, "lab")
+    _unknown(src, "in [lab]: ", lab, _LAB_KEYS)
+    up = _axis(src, "lab.up", lab["up"]) if "up" in lab else None
+    forward = _axis(src, "lab.forward", lab["forward"], auto=True) if "forward" in lab else None
+    if (up is None) != (forward is None):
+        raise _err(src, "[lab] needs both up and forward (or neither, to keep the file's axes)")
+    min_travel = _number(src, "lab.min_travel_m", lab.get("min_travel_m", 0.3))
+    gaps = _table(src, doc, "gaps")
+    _unknown(src, "in [gaps]: ", gaps, _GAP_KEYS)
+    max_gap = _number(src, "gaps.max_gap_s", gaps.get("max_gap_s", 0.1))
+
+    virtual: dict[str, VirtualPoint] = {}
+    for vname, spec in _table(src, doc, "virtual").items():
+        where = f"virtual.{vname}"
+        if not isinstance(spec, dict):
+            raise _err(src, f"{where} must be an inline table like {{ mean = [\"A\", \"B\"] }}")
+        _unknown(src, f"in {where}: ", spec, _VIRTUAL_KEYS)
+        if ("mean" in spec) == ("marker" in spec):
+            raise _err(src, f"{where} needs exactly one of mean = [...] or marker = \"...\"")
+        if "mean" in spec:
+            ms = spec["mean"]
+            if not isinstance(ms, list) or not ms or not all(isinstance(m, str) and m.strip() for m in ms):
+                raise _err(src, f"{where}.mean must be a non-empty list of marker names, got {ms!r}")
+            members = tuple(m.strip() for m in ms)
+        else:
+            members = (_string(src, f"{where}.marker", spec["marker"]),)
+        if vname in members:
+            raise _err(src, f"{where} uses itself")
+        offset = spec.get("offset", [0.0, 0.0, 0.0])
+        if (
+            not isinstance(offset, list)
+            or len(offset) != 3
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in offset)
+        ):
+            raise _err(src, f"{where}.offset must be three numbers (metres along lab X, Y, Z), got {offset!r}")
+        virtual[vname] = VirtualPoint(vname, members, tuple(float(v) for v in offset))  # type: ignore[arg-type]
+    names_so_far: set[str] = set()
+    for vname, vp in virtual.items():  # a virtual point may use only the ones above it
+        later = [m for m in vp.markers if m in virtual and m not in names_so_far]
+        if later:
+            raise _err(src, f"virtual.{vname} uses {later[0]!r}, defined later (or circularly); move it above")
+        names_so_far.add(vname)
+
+    segments: dict[str, Segment] = {}
+    seg_tables = _table(src, doc, "segments", required=True)
+    if not seg_tables:
+        raise _err(src, "[segments] is empty; define at least one segment")
+    for sname, spec in seg_tables.items():
+        where = f"segments.{sname}"
+        if sname == LAB:
+            raise _err(src, f"{where}: 'lab' is reserved for the laboratory frame")
+        if not isinstance(spec, dict):
+            raise _err(src, f"{where} must be a table")
+        _unknown(src, f"in [{where}]: ", spec, _SEG_KEYS)
+        for k in ("z_start", "z_end", "plane"):
+            if k not in spec:
+                raise _err(src, f"[{where}] lacks {k} (a marker or virtual point name)")
+        plane_axis = _string(src, f"{where}.plane_axis", spec.get("plane_axis", "x")).lower()
+        if plane_axis not in ("x", "y"):
+            raise _err(src, f"{where}.plane_axis must be 'x' or 'y', got {plane_axis!r}")
+        origin = _string(src, f"{where}.origin", spec.get("origin", "z_start"))
+        if origin not in ("z_start", "z_end", "midpoint", "plane"):
+            raise _err(src, f"{where}.origin must be z_start, z_end, midpoint or plane, got {origin!r}")
+        cal = spec.get("calibration")
+        if cal is not None and cal != "static":
+            raise _err(src, f"{where}.calibration must be \"static\" (or absent), got {cal!r}")
+        segments[sname] = Segment(
+            sname,
+            _string(src, f"{where}.z_start", spec["z_start"]),
+            _string(src, f"{where}.z_end", spec["z_end"]),
+            _string(src, f"{where}.plane", spec["plane"]),
+            plane_axis,
+            origin,
+            cal,
+        )
+
+    joints: dict[str, Joint] = {}
+    for jname, spec in _table(src, doc, "joints", required=True).items():
+        where = f"joints.{jname}"
+        if not isinstance(spec, dict):
+            raise _err(src, f"{where} must be a table")
+        _unknown(src, f"in [{where}]: ", spec, _JOINT_KEYS)
+        ends = []
+        for k in ("parent", "child"):
+            seg = _string(src, f"{where}.{k}", spec.get(k))
+            if seg != LAB and seg not in segments:
+                close = difflib.get_close_matches(seg, list(segments), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise _err(src, f"{where}.{k} names unknown segment {seg!r}{hint}; segments: {', '.join(segments)}, or 'lab'")
+            ends.append(seg)
+        if ends[0] == ends[1]:
+            raise _err(src, f"{where}: parent and child are the same segment {ends[0]!r}")
+        seq = _string(src, f"{where}.sequence", spec.get("sequence")).lower()
+        if seq not in SEQUENCES:
+            raise _err(src, f"{where}.sequence {spec.get('sequence')!r} is not one of the 12 sequences: {', '.join(SEQUENCES)}")
+        names = spec.get("names")
+        if not isinstance(names, list) or len(names) != 3 or not all(isinstance(n, str) and n.strip() for n in names):
+            raise _err(src, f"{where}.names must be three angle names, e.g. [\"flexion\", \"adduction\", \"rotation\"], got {names!r}")
+        if len(set(names)) != 3 or any("." in n for n in names):
+            raise _err(src, f"{where}.names must be three different names without dots, got {names!r}")
+        signs = spec.get("signs", [1, 1, 1])
+        if not isinstance(signs, list) or len(signs) != 3 or any(s not in (1, -1) or isinstance(s, bool) for s in signs):
+            raise _err(src, f"{where}.signs must be three of 1 or -1, got {signs!r}")
+        unwrap = spec.get("unwrap", True)
+        if not isinstance(unwrap, bool):
+            raise _err(src, f"{where}.unwrap must be true or false, got {unwrap!r}")
+        if "." in jname:
+            raise _err(src, f"joint name {jname!r} must not contain a dot (columns are <joint>.<angle>)")
+        joints[jname] = Joint(jname, ends[0], ends[1], seq, tuple(n.strip() for n in names), tuple(float(s) for s in signs), unwrap)  # type: ignore[arg-type]
+    if not joints:
+        raise _err(src, "[joints] is empty; define at least one joint")
+
+    cycles = None
+    cyc = _table(src, doc, "cycles")
+    if cyc:
+        _unknown(src, "in [cycles]: ", cyc, _CYCLE_KEYS)
+        method = _string(src, "cycles.method", cyc.get("method"))
+        if method not in ("events", "heel_contacts", "extremum"):
+            raise _err(src, f"cycles.method must be events, heel_contacts or extremum, got {method!r}")
+        n_points = cyc.get("n_points", 101)
+        if isinstance(n_points, bool) or not isinstance(n_points, int) or n_points < 2:
+            raise _err(src, f"cycles.n_points must be an integer >= 2, got {n_points!r}")
+        norm = _string(src, "cycles.normalisation", cyc.get("normalisation", "linear"))
+        if norm not in ("linear", "dtw"):
+            raise _err(src, f"cycles.normalisation must be linear or dtw, got {norm!r}")
+        side = cyc.get("side")
+        if side is not None:
+            side = _string(src, "cycles.side", side).lower()
+            if side not in ("left", "right"):
+                raise _err(src, f"cycles.side must be left or right, got {side!r}")
+        need = {"events": ("side",), "heel_contacts": ("heel", "pelvis"), "extremum": ("marker",)}[method]
+        for k in need:
+            if k not in cyc:
+                raise _err(src, f"cycles.method = {method!r} needs cycles.{k}")
+        kind = _string(src, "cycles.kind", cyc.get("kind", "max"))
+        if kind not in ("max", "min"):
+            raise _err(src, f"cycles.kind must be max or min, got {kind!r}")
+        axis = _string(src, "cycles.axis", cyc.get("axis", "z")).lower()
+        if axis not in ("x", "y", "z"):
+            raise _err(src, f"cycles.axis must be x, y or z, got {axis!r}")
+        cycles = CycleSpec(
+            method,
+            n_points,
+            norm,
+            side,
+            _string(src, "cycles.label", cyc.get("label", "Foot Strike")),
+            _string(src, "cycles.heel", cyc["heel"]) if "heel" in cyc else None,
+            _string(src, "cycles.pelvis", cyc["pelvis"]) if "pelvis" in cyc else None,
+            _axis(src, "cycles.direction", cyc["direction"]) if "direction" in cyc else None,
+            _string(src, "cycles.marker", cyc["marker"]) if "marker" in cyc else None,
+            axis,
+            kind,
+        )
+    return MarkerModel(
+        name, segments, joints, cycles, virtual, up, forward, min_travel, max_gap, str(meta.get("description", "")), source
+    )
+
+
+def read_model(path: str | os.PathLike[str]) -> MarkerModel:
+    """Read and validate a marker-model TOML file (see the module docstring).
+
+    Raises
+    ------
+    ModelError
+        If the file is missing, not TOML, or not a valid model; the message
+        names the file and the key.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelError(f"{p}: no such model file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError(f"{p}: cannot read the model file ({exc})") from None
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"{p}: not valid TOML ({exc})") from None
+    return parse_model(doc, str(p))
+
+
+def load_model(name_or_path: str | os.PathLike[str]) -> MarkerModel:
+    """A built-in model by name (:data:`BUILTIN_MODELS`), or a model file by path."""
+    if str(name_or_path) in BUILTIN_MODELS:
+        ref = resources.files("mocapfda.models").joinpath(f"{name_or_path}.toml")
+        return parse_model(tomllib.loads(ref.read_text(encoding="utf-8")), f"mocapfda/models/{name_or_path}.toml")
+    return read_model(name_or_path)

@@ -1,0 +1,1 @@
+"""Marker-model files shipped with mocapfda (``mocapfda.model.load_model(name)``)."""
