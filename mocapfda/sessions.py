@@ -556,15 +556,18 @@ def read_curves(path: str | os.PathLike[str]) -> pd.DataFrame:
     p = Path(path)
     if not p.is_file():
         raise ValueError(f"{p}: no such curves file")
+    if p.suffix not in (".parquet", ".csv"):
+        raise ValueError(f"{p}: curves tables are .parquet or .csv files")
     try:
         if p.suffix == ".parquet":
             df = pd.read_parquet(p, engine="pyarrow")
-        elif p.suffix == ".csv":
-            df = pd.read_csv(p, dtype={"subject": str, "session": str, "trial": str, "joint": str, "angle": str}, keep_default_na=False, na_values={"value": ["", "nan", "NaN"], "pct": [""], "cycle": [""]})
         else:
-            raise ValueError(f"{p}: curves tables are .parquet or .csv files")
-    except ValueError:
-        raise
+            df = pd.read_csv(
+                p,
+                dtype={"subject": str, "session": str, "trial": str, "joint": str, "angle": str},
+                keep_default_na=False,
+                na_values={"value": ["", "nan", "NaN"], "pct": [""], "cycle": [""]},
+            )
     except Exception as exc:  # pyarrow/pandas raise many types on a damaged file
         raise ValueError(f"{p}: cannot read the curves table ({type(exc).__name__}: {exc})") from None
     _check_table(df, str(p))

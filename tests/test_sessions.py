@@ -1,0 +1,131 @@
+"""The sessions pipeline: recordings -> angles -> cycles -> session curves, on real and simulated data."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from mocapfda.io import Recording, read_c3d
+from mocapfda.model import ModelError, load_model, read_model
+from mocapfda.sessions import (
+    COLUMNS,
+    SESSION_CYCLE,
+    curves_to_fdatagrid,
+    process_file,
+    process_recording,
+    read_curves,
+    recording_angles,
+    session_curves,
+    write_curves,
+)
+
+HERE = Path(__file__).parent
+TREADMILL = HERE / "data" / "real" / "treadmill_events.c3d"
+KNEE_MODEL = HERE / "data" / "models" / "treadmill_knee.toml"
+
+
+def _robot_recordings(n_sessions=2, frames=1200, seed=0):
+    from mocapfda.simulate.robot_arm import MARKER_NAMES, simulate_robot_arm
+
+    sim = simulate_robot_arm(n_sessions=n_sessions, radius_m=0.01, noise_mm=0.05, seed=seed)
+    recs = [
+        Recording({m: sim.markers[s, :frames, k] for k, m in enumerate(MARKER_NAMES)}, rate=sim.fs, source=f"sim{s}")
+        for s in range(n_sessions)
+    ]
+    return sim, recs
+
+
+def test_treadmill_knee_matches_plug_in_gait():
+    """Our knee angles from Plug-in-Gait's own segment axes equal its RKneeAngles (float32 storage)."""
+    rec = read_c3d(TREADMILL)
+    angles = recording_angles(rec, read_model(KNEE_MODEL))
+    pig = rec.outputs["RKneeAngles"]
+    ours = angles[["knee_r.flexion", "knee_r.adduction", "knee_r.rotation"]].to_numpy()
+    assert np.nanmax(np.abs(ours - pig)) < 1e-3
+    assert 60 < np.nanmax(ours[:, 0]) < 80  # swing-phase peak knee flexion
+
+
+def test_treadmill_cycles_from_file_events():
+    rec = read_c3d(TREADMILL)
+    table, report = process_file(TREADMILL, read_model(KNEE_MODEL), subject="S1", session="1", trial="walk")
+    strikes = rec.event_frames("Foot Strike", "Right")
+    assert report["cycles_found"] == len(strikes) - 1 == 10
+    assert report["cycles_kept"] == {"knee_r": 10} and report["dropped"] == []
+    assert list(table.columns) == list(COLUMNS)
+    assert set(table["cycle"]) == set(range(10)) and len(table) == 10 * 3 * 101
+    first = table[(table.cycle == 0) & (table.angle == "flexion")]["value"].to_numpy()
+    flex = rec.outputs["RKneeAngles"][:, 0]
+    assert first[0] == pytest.approx(flex[int(round(strikes[0]))], abs=1e-3)  # 0 % is the strike frame
+
+
+def test_a_cycle_touching_a_gap_is_dropped_and_counted():
+    rec = read_c3d(TREADMILL)
+    markers = dict(rec.markers)
+    gap = markers["RTIA"].copy()
+    # a 0.3 s gap (too long to fill) inside the third cycle
+    lo = int(rec.event_frames("Foot Strike", "Right")[2]) + 20
+    gap[lo : lo + 30] = np.nan
+    markers["RTIA"] = gap
+    res = process_recording(rec.with_markers(markers), read_model(KNEE_MODEL))
+    assert res.report["cycles_kept"] == {"knee_r": 9}
+    assert res.report["dropped"][0]["cycle"] == 2
+    assert res.report["gaps_left"]["RTIA"] == [[lo, 30]]
+    tab = res.table("S", "1", "t")
+    assert 2 not in set(tab["cycle"]) and not tab["value"].isna().any()
+    # a short gap is filled and costs nothing
+    gap[lo + 5 : lo + 30] = rec.markers["RTIA"][lo + 5 : lo + 30]
+    res = process_recording(rec.with_markers(markers), read_model(KNEE_MODEL))
+    assert res.report["cycles_kept"] == {"knee_r": 10}
+
+
+def test_model_marker_missing_is_checked_before_computing():
+    rec = read_c3d(TREADMILL)
+    markers = {k: v for k, v in rec.markers.items() if k != "RTIP"}
+    with pytest.raises(ModelError, match="segments.shank_r.z_end names marker 'RTIP'.*closest labels in the file: RTOP, RTIO, RTIL"):
+        process_recording(rec.with_markers(markers), read_model(KNEE_MODEL))
+
+
+def test_robot_arm_sessions_equal_the_experiment_path():
+    from mocapfda.experiments.robot_arm import CYCLE_MARKER, measure_angles, session_mean_cycles
+
+    sim, recs = _robot_recordings(frames=3000)
+    model = load_model("robot_arm")
+    table = pd.concat([process_recording(r, model).table("s", str(k), "t1") for k, r in enumerate(recs)])
+    fd = curves_to_fdatagrid(table, "elbow.flexion")
+    means, _ = session_mean_cycles(measure_angles(sim)[..., 0], sim.marker(CYCLE_MARKER)[..., 2], sim.fs)
+    assert fd.data_matrix.shape == (2, 101, 1)
+    assert np.abs(fd.data_matrix[..., 0] - means).max() < 1e-9
+    assert fd.sample_names == ("s/0", "s/1")
+
+
+def test_session_curve_is_the_mean_over_trials_cycles():
+    _, recs = _robot_recordings(frames=1500)
+    model = load_model("robot_arm")
+    a = process_recording(recs[0], model)
+    b = process_recording(recs[1], model)
+    table = pd.concat([a.table("s", "1", "t1"), b.table("s", "1", "t2")])
+    sess = session_curves(table)
+    assert set(sess["trial"]) == {""} and set(sess["cycle"]) == {SESSION_CYCLE}
+    pooled = np.concatenate([a.cycles, b.cycles])[:, :, 0]
+    got = sess[sess.angle == "flexion"]["value"].to_numpy()
+    assert np.allclose(got, pooled.mean(axis=0), atol=1e-12)
+    dtw = session_curves(table, normalisation="dtw")
+    assert len(dtw) == len(sess)
+
+
+@pytest.mark.parametrize("ext", [".parquet", ".csv"])
+def test_curves_round_trip(tmp_path, ext):
+    _, recs = _robot_recordings(n_sessions=1, frames=1000)
+    table = process_recording(recs[0], load_model("robot_arm")).table("S01", "007", "1")
+    path = write_curves(table, tmp_path / f"curves{ext}")
+    back = read_curves(path)
+    assert back["session"].iloc[0] == "007"  # labels stay strings
+    pd.testing.assert_frame_equal(back.reset_index(drop=True), table.reset_index(drop=True), check_dtype=False, atol=1e-12)
+    with pytest.raises(ValueError, match="lacks column"):
+        write_curves(table.drop(columns="pct"), tmp_path / "x.csv")
+    (tmp_path / "bad.parquet").write_bytes(b"PAR1 not really")
+    with pytest.raises(ValueError, match="cannot read the curves table"):
+        read_curves(tmp_path / "bad.parquet")
