@@ -1,0 +1,1 @@
+"""Subcommands on recorded files: ``angles``, ``curves``, ``filter`` (each ``add_arguments``/``run``)."""

@@ -1,0 +1,40 @@
+"""Shared bits of the file commands: model loading, reader options, one-line errors."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+#: exit status for a problem found before any work (bad model, output folder, arguments)
+EXIT_USAGE = 2
+#: exit status when some input files failed
+EXIT_FAILED = 1
+
+
+def add_model_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--model", required=True, metavar="MODEL.toml", help="marker-model file, or a built-in: robot_arm, lower_limb")
+    parser.add_argument("--units", choices=("mm", "cm", "m"), default=None, help="units of wide CSV tables (C3D, TRC and Nexus CSV say their own)")
+    parser.add_argument("--rate", type=float, default=None, help="sampling rate (Hz) of wide CSV tables without a time column")
+
+
+def reader_options(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if args.units is not None:
+        out["units"] = args.units
+    if args.rate is not None:
+        out["rate"] = args.rate
+    return out
+
+
+def say_error(message: str) -> None:
+    """One line on stderr."""
+    print(f"mocapfda: error: {' '.join(str(message).split())}", file=sys.stderr)
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception as one line; unexpected types keep their name."""
+    text = " ".join(str(exc).split())
+    if isinstance(exc, (ValueError, TypeError, OSError)):
+        return text
+    return f"internal error ({type(exc).__name__}: {text})"

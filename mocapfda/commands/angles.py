@@ -1,0 +1,77 @@
+"""Joint angles of one recording by a marker model: angles.csv and a figure."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+DESCRIPTION = """Joint angles of one recording (C3D, OpenSim TRC, CSV) by a marker model.
+
+Writes to --out:
+  angles.csv   a 'time' column (s) and one column per joint angle, '<joint>.<angle>'
+               (e.g. knee_r.flexion), degrees; empty (NaN) where a marker is missing
+  angles.png   the angles over time
+
+Short gaps are filled first (the model's [gaps] max_gap_s, default 0.1 s).
+Rerunning into a folder that already holds these files is refused unless --overwrite;
+files are written to a temporary name and renamed when complete.
+Exit status: 0 done, 1 the file could not be processed, 2 bad model/arguments/output folder."""
+
+OUTPUTS = ("angles.csv", "angles.png")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from mocapfda.commands._common import add_model_arguments
+
+    parser.add_argument("file", metavar="FILE", help="a .c3d, .trc or .csv recording")
+    add_model_arguments(parser)
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--static", metavar="FILE", default=None, help="static standing trial (models with calibration = \"static\")")
+    parser.add_argument("--overwrite", action="store_true", help="replace outputs of an earlier run in --out")
+
+
+def run(args: argparse.Namespace) -> int:
+    from mocapfda.cli import atomic_savefig, atomic_write_text, check_out_dir
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error
+    from mocapfda.model import load_model
+
+    try:
+        model = load_model(args.model)
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+    except ValueError as exc:
+        say_error(one_line(exc))
+        return EXIT_USAGE
+    try:
+        from mocapfda.io import read_recording
+        from mocapfda.sessions import recording_angles, static_calibration
+
+        opts = reader_options(args)
+        calibration = static_calibration(read_recording(args.static, **opts), model) if args.static else None
+        angles = recording_angles(read_recording(args.file, **opts), model, calibration=calibration)
+    except Exception as exc:  # a bad file: one line, never a traceback
+        say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
+        return EXIT_FAILED
+    atomic_write_text(out / "angles.csv", angles.to_csv(index=False, float_format="%.10g"))
+    _plot(angles, out / "angles.png", Path(args.file).name, atomic_savefig)
+    print(f"{args.file}: {len(angles)} frames, {angles.shape[1] - 1} angles -> {out / 'angles.csv'}")
+    return 0
+
+
+def _plot(angles, path, title, save) -> None:  # type: ignore[no-untyped-def]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    joints = list(dict.fromkeys(c.split(".")[0] for c in angles.columns[1:]))
+    fig, axes = plt.subplots(len(joints), 1, figsize=(8, 2.2 * len(joints)), sharex=True, squeeze=False)
+    for ax, joint in zip(axes[:, 0], joints):
+        for col in [c for c in angles.columns if c.startswith(joint + ".")]:
+            ax.plot(angles["time"], angles[col], lw=1, label=col.split(".", 1)[1])
+        ax.set_ylabel(f"{joint} (deg)")
+        ax.legend(loc="upper right", fontsize="small")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    save(fig, path, dpi=100)
+    plt.close(fig)

@@ -1,0 +1,194 @@
+"""Files -> cycles -> session curves: the tidy curves table of many recordings."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+DESCRIPTION = """Files -> joint angles -> cycles -> session curves, by a marker model.
+
+Which file is which subject/session/trial comes from --manifest (a CSV with columns
+file, subject, session, trial, and optionally static: the subject's static standing trial
+for models with calibration = "static"; relative paths are relative to the manifest), or
+from regexes on each path (--subject-re, --session-re, --trial-re: the first group, or
+the whole match; the trial defaults to the file name).
+
+Writes to --out:
+  curves.parquet, curves.csv  the tidy table of the cycles: subject, session, trial,
+                              cycle, joint, angle, pct (0-100), value (deg)
+  cycles.json                 per file: cycles found, kept per joint, dropped and why;
+                              and every file that failed, with the reason
+  <joint>.<angle>.png         the session curves (mean over each session's cycles)
+
+A bad file is one line on stderr naming it and what is wrong; the others go on, every
+failure is listed at the end and the exit status is 1 (--strict: stop at the first).
+The output folder is checked before any work. Rerunning into a folder that holds
+results is refused unless --overwrite (which replaces them; there is no resume).
+Every output is written to a temporary name and renamed when complete, so an
+interrupted run never leaves a truncated curves.parquet.
+Exit status: 0 all files done, 1 some failed, 2 bad model/arguments/output folder."""
+
+OUTPUTS = ("curves.parquet", "curves.csv", "cycles.json")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from mocapfda.commands._common import add_model_arguments
+
+    parser.add_argument("files", nargs="*", metavar="FILE", help="recordings (.c3d, .trc, .csv); or give --manifest")
+    add_model_arguments(parser)
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--manifest", metavar="CSV", default=None, help="CSV with columns file, subject, session, trial[, static]")
+    parser.add_argument("--subject-re", default=None, metavar="REGEX", help="subject from the path, e.g. '(S\\d+)'")
+    parser.add_argument("--session-re", default=None, metavar="REGEX", help="session from the path")
+    parser.add_argument("--trial-re", default=None, metavar="REGEX", help="trial from the path (default: the file name)")
+    parser.add_argument("--strict", action="store_true", help="stop at the first bad file")
+    parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_argument("--progress", choices=("auto", "on", "off"), default="auto", help="progress bar over files (auto: when stderr is a terminal)")
+
+
+def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
+    """(file, subject, session, trial, static) per input, from the manifest or the path regexes."""
+    import pandas as pd
+
+    from mocapfda.sessions import labels_from_path
+
+    if args.manifest:
+        m = Path(args.manifest)
+        if not m.is_file():
+            raise ValueError(f"--manifest {m}: no such file")
+        try:
+            df = pd.read_csv(m, dtype=str, keep_default_na=False)
+        except Exception as exc:
+            raise ValueError(f"--manifest {m}: cannot read as CSV ({exc})") from None
+        missing = [c for c in ("file", "subject", "session", "trial") if c not in df.columns]
+        if missing:
+            raise ValueError(f"--manifest {m}: lacks column(s) {missing}; it needs file, subject, session, trial[, static]")
+        rows = []
+        for k, r in df.iterrows():
+            if not str(r["file"]).strip():
+                raise ValueError(f"--manifest {m}: row {k + 2} has no file")
+            f = Path(r["file"])
+            f = f if f.is_absolute() else m.parent / f
+            s = str(r.get("static", "")).strip()
+            static = "" if not s else str(Path(s) if Path(s).is_absolute() else m.parent / s)
+            rows.append({"file": str(f), "subject": r["subject"], "session": r["session"], "trial": r["trial"], "static": static})
+        if args.files:
+            wanted = {str(Path(f).resolve()) for f in args.files}
+            rows = [r for r in rows if str(Path(r["file"]).resolve()) in wanted]
+        return rows
+    if not args.files:
+        raise ValueError("no input files: give FILE ... or --manifest CSV")
+    patterns = {k: v for k, v in (("subject", args.subject_re), ("session", args.session_re), ("trial", args.trial_re)) if v}
+    for key, pat in patterns.items():
+        import re
+
+        try:
+            re.compile(pat)
+        except re.error as exc:
+            raise ValueError(f"--{key}-re {pat!r}: not a valid regular expression ({exc})") from None
+    return [{"file": f, **labels_from_path(f, patterns), "static": ""} for f in args.files]
+
+
+def run(args: argparse.Namespace) -> int:
+    import sys
+
+    import pandas as pd
+    from tqdm.auto import tqdm
+
+    from mocapfda.cli import atomic_write_text, check_out_dir
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error
+    from mocapfda.io import read_recording
+    from mocapfda.model import load_model
+    from mocapfda.sessions import process_file, static_calibration, write_curves
+
+    try:
+        model = load_model(args.model)
+        if model.cycles is None:
+            raise ValueError(f"{model.source}: the model has no [cycles] table; say how to cut cycles")
+        jobs = _jobs(args)
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+    except ValueError as exc:
+        say_error(one_line(exc))
+        return EXIT_USAGE
+    opts = reader_options(args)
+    tables: list[pd.DataFrame] = []
+    reports: list[dict[str, Any]] = []
+    failures: list[dict[str, str]] = []
+    calibrations: dict[str, Any] = {}
+    disable = {"auto": None, "on": False, "off": True}[args.progress]
+    bar = tqdm(jobs, desc="files", unit="file", file=sys.stderr, disable=disable)
+    for job in bar:
+        try:
+            cal = None
+            if job["static"]:
+                if job["static"] not in calibrations:
+                    calibrations[job["static"]] = static_calibration(read_recording(job["static"], **opts), model)
+                cal = calibrations[job["static"]]
+            table, report = process_file(
+                job["file"], model, subject=job["subject"], session=job["session"], trial=job["trial"], calibration=cal, reader_options=opts
+            )
+        except Exception as exc:  # a bad file costs one line, never the run
+            text = one_line(exc)
+            if job["file"] not in text and not (job["static"] and job["static"] in text):
+                text = f"{job['file']}: {text}"
+            tqdm.write(f"mocapfda: FAILED {text}", file=sys.stderr)
+            failures.append({"file": job["file"], "error": text})
+            if args.strict:
+                break
+            continue
+        tables.append(table)
+        reports.append(report)
+    bar.close()
+    from mocapfda.sessions import COLUMNS
+
+    curves = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame({c: [] for c in COLUMNS})
+    if tables:
+        write_curves(curves, out / "curves.parquet")
+        write_curves(curves, out / "curves.csv")
+    summary = {
+        "model": model.source,
+        "files": len(jobs),
+        "processed": len(reports),
+        "failed": failures,
+        "per_file": reports,
+    }
+    atomic_write_text(out / "cycles.json", json.dumps(summary, indent=2) + "\n")
+    if tables and not args.no_figures:
+        _figures(curves, out, model.cycles.normalisation)
+    n_cycles = sum(r["cycles_found"] for r in reports)
+    print(f"{len(reports)} of {len(jobs)} files -> {n_cycles} cycles -> {out / 'curves.parquet'}")
+    if failures:
+        print(f"{len(failures)} file(s) failed" + (" (--strict: stopped at the first)" if args.strict else "") + ":", file=sys.stderr)
+        for f in failures:
+            print(f"  {f['error']}", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def _figures(curves: Any, out: Path, normalisation: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mocapfda.cli import atomic_savefig
+    from mocapfda.sessions import session_curves, variables_of
+
+    sess = session_curves(curves, normalisation=normalisation)
+    for var in variables_of(sess):
+        joint, angle = var.split(".", 1)
+        sel = sess[(sess.joint == joint) & (sess.angle == angle)]
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        for (subject, session), g in sel.groupby(["subject", "session"], sort=False):
+            ax.plot(g["pct"], g["value"], lw=1, label=f"{subject}/{session}")
+        ax.set_xlabel("% of cycle")
+        ax.set_ylabel(f"{var} (deg)")
+        ax.set_title(f"{var}: session curves")
+        if sel.groupby(["subject", "session"]).ngroups <= 12:
+            ax.legend(fontsize="x-small")
+        fig.tight_layout()
+        atomic_savefig(fig, out / f"{var}.png", dpi=100)
+        plt.close(fig)

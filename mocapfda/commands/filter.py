@@ -1,0 +1,161 @@
+"""The f-PCA filter (Haratian et al. 2014) on a curves table, per group and per variable."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+DESCRIPTION = """The f-PCA filter on a curves table (from `mocapfda curves`), per group and per variable.
+
+The session curves (the mean over each session's cycles; taken as they are if the table
+already holds session curves) of each group (--by subject: the sessions of one subject;
+--by none: all sessions together) are filtered variable by variable with FPCAFilter
+(keep the mean and the --components dominant modes).
+
+Writes to --out:
+  curves.parquet, curves.csv  the filtered session curves, same columns (trial "", cycle -1)
+  summary.json                between-session variance before and after, and its reduction,
+                              per variable and group
+  <joint>.<angle>.png         before/after figures (first group)
+
+The output folder is checked before any work; rerunning into a folder that holds results
+is refused unless --overwrite. Outputs are written to a temporary name and renamed.
+Exit status: 0 done, 1 a group could not be filtered, 2 bad arguments/input/output folder."""
+
+OUTPUTS = ("curves.parquet", "curves.csv", "summary.json")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("curves", metavar="CURVES", help="curves.parquet or curves.csv written by `mocapfda curves`")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--components", type=int, default=1, metavar="L", help="dominant modes kept (default 1; 0: the mean only)")
+    parser.add_argument("--by", choices=("subject", "none"), default="subject", help="filter each subject's sessions apart (default) or all together")
+    parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+
+
+def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[Any, dict[str, Any]]:
+    """Filter the session curves of a curves table; returns (filtered session curves, summary dict).
+
+    Parameters
+    ----------
+    table : DataFrame
+        A curves table (:data:`mocapfda.sessions.COLUMNS`); cycle rows are
+        averaged into session curves first (:func:`mocapfda.sessions.session_curves`).
+    components : int
+        Dominant modes kept by :class:`mocapfda.filter.FPCAFilter`.
+    by : {"subject", "none"}
+        Groups filtered apart.
+    """
+    import numpy as np
+    import pandas as pd
+
+    from mocapfda.filter import FPCAFilter
+    from mocapfda.metrics import between_session_variance
+    from mocapfda.sessions import COLUMNS, SESSION_CYCLE, SESSION_TRIAL, curves_to_fdatagrid, session_curves, variables_of
+
+    if isinstance(components, bool) or not isinstance(components, int) or components < 0:
+        raise ValueError(f"--components must be an integer >= 0, got {components!r}")
+    sess = session_curves(table)
+    groups = [("all", sess)] if by == "none" else [(str(s), g) for s, g in sess.groupby("subject", sort=False)]
+    out_rows = []
+    summary: dict[str, Any] = {"components": components, "by": by, "variables": {}}
+    for var in variables_of(sess):
+        per_group = {}
+        for name, g in groups:
+            fd = curves_to_fdatagrid(g, var)
+            if fd.n_samples < 2:
+                raise ValueError(f"group {name!r}, {var}: {fd.n_samples} session(s); the filter needs at least 2")
+            if np.isnan(fd.data_matrix).any():
+                raise ValueError(f"group {name!r}, {var}: a session curve has NaN (no cycle kept at some points)")
+            filtered = FPCAFilter(n_components=components).fit_transform(fd)
+            before = float(between_session_variance(fd))
+            after = float(between_session_variance(filtered))
+            per_group[name] = {
+                "sessions": int(fd.n_samples),
+                "variance_before": before,
+                "variance_after": after,
+                "reduction_pct": 100.0 * (1.0 - after / before) if before > 0 else None,
+            }
+            pct = fd.grid_points[0]
+            for k, label in enumerate(fd.sample_names):
+                subject, session = label.split("/", 1)
+                joint, angle = var.split(".", 1)
+                out_rows.append(
+                    pd.DataFrame(
+                        {
+                            "subject": subject,
+                            "session": session,
+                            "trial": SESSION_TRIAL,
+                            "cycle": SESSION_CYCLE,
+                            "joint": joint,
+                            "angle": angle,
+                            "pct": pct,
+                            "value": filtered.data_matrix[k, :, 0],
+                        }
+                    )
+                )
+        summary["variables"][var] = per_group
+    filtered_table = pd.concat(out_rows, ignore_index=True)[list(COLUMNS)] if out_rows else sess.iloc[:0]
+    return filtered_table, summary
+
+
+def run(args: argparse.Namespace) -> int:
+    from mocapfda.cli import atomic_write_text, check_out_dir
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, say_error
+    from mocapfda.sessions import read_curves, write_curves
+
+    try:
+        if args.components < 0:
+            raise ValueError(f"--components must be >= 0, got {args.components}")
+        table = read_curves(args.curves)
+        if table.empty:
+            raise ValueError(f"{args.curves}: the curves table is empty")
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+    except ValueError as exc:
+        say_error(one_line(exc))
+        return EXIT_USAGE
+    try:
+        filtered, summary = filter_table(table, args.components, args.by)
+    except Exception as exc:
+        say_error(one_line(exc))
+        return EXIT_FAILED
+    summary["input"] = str(args.curves)
+    write_curves(filtered, out / "curves.parquet")
+    write_curves(filtered, out / "curves.csv")
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    if not args.no_figures:
+        _figures(table, filtered, out)
+    for var, groups in summary["variables"].items():
+        red = [g["reduction_pct"] for g in groups.values() if g["reduction_pct"] is not None]
+        if red:
+            print(f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))")
+    return 0
+
+
+def _figures(before: Any, after: Any, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mocapfda.cli import atomic_savefig
+    from mocapfda.sessions import session_curves, variables_of
+
+    sess = session_curves(before)
+    first = str(sess["subject"].iloc[0])
+    for var in variables_of(after):
+        joint, angle = var.split(".", 1)
+        fig, axes = plt.subplots(1, 2, figsize=(9, 3.5), sharey=True)
+        for ax, tab, title in ((axes[0], sess, "before"), (axes[1], after, "after")):
+            sel = tab[(tab.joint == joint) & (tab.angle == angle) & (tab.subject == first)]
+            for _, g in sel.groupby("session", sort=False):
+                ax.plot(g["pct"], g["value"], lw=1)
+            ax.set_title(f"{title} (subject {first})")
+            ax.set_xlabel("% of cycle")
+        axes[0].set_ylabel(f"{var} (deg)")
+        fig.tight_layout()
+        atomic_savefig(fig, out / f"{var}.png", dpi=100)
+        plt.close(fig)
