@@ -474,6 +474,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
+    parser.add_argument(
+        "--write-c3d", type=Path, default=None, metavar="DIR",
+        help="also write the simulated trials (and a static trial per subject) as C3D files and a manifest.csv "
+        "for `mocapfda curves --model lower_limb`",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -515,4 +520,9 @@ def run(args: argparse.Namespace) -> int:
         written.append(plot_sessions(result, out / "figure6_after.png", after=True))
         written.append(plot_bands(result, out / "mean_sd_bands.png"))
     print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
+    if getattr(args, "write_c3d", None) is not None:
+        from mocapfda.simulate.gait import write_gait_c3d
+
+        manifest = write_gait_c3d(args.write_c3d, args.subjects, args.sessions, args.trials, args.radius_cm, args.seed)
+        print(f"wrote the trials as C3D files, listed in {manifest}")
     return 0

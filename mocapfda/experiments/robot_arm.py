@@ -278,6 +278,48 @@ def _check_run_args(radius_cm: float, n_sessions: int, noise_mm: float, n_points
         raise ValueError(f"noise_mm must be >= 0 (0 turns measurement noise off), got {noise_mm}")
 
 
+def simulate_radius(
+    radius_cm: float,
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    noise_mm: float = 0.05,
+    *,
+    geometry: RobotArmGeometry | None = None,
+    program: FlexionProgram | None = None,
+) -> tuple[RobotArmRecordings, RobotArmRecordings]:
+    """The reference session and the ``n_sessions`` perturbed ones of one radius (the run's seeds)."""
+    root = _root_seed(seed)
+    common = dict(noise_mm=noise_mm, geometry=geometry, program=program)
+    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
+    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
+    return ref, rec
+
+
+def write_robot_arm_c3d(
+    out: str | Path,
+    radii: tuple[float, ...] = (1.0, 2.0),
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    noise_mm: float = 0.05,
+    *,
+    geometry: RobotArmGeometry | None = None,
+) -> Path:
+    """Write the run's recordings as C3D files: ``<out>/r<radius>cm/<session>/T1.c3d`` (session ``ref``: the reference).
+
+    ``mocapfda curves --model robot_arm --manifest <out>/manifest.csv`` reads
+    them back (subject = the radius).  Returns the manifest's path.
+    """
+    from mocapfda.simulate.files import write_recordings
+
+    entries = []
+    for radius in radii:
+        ref, rec = simulate_radius(radius, n_sessions, seed, noise_mm, geometry=geometry)
+        subject = f"r{radius:g}cm"
+        entries.append((ref.recordings()[0], subject, "ref", "T1"))
+        entries += [(r, subject, f"{k + 1:02d}", "T1") for k, r in enumerate(rec.recordings())]
+    return write_recordings(out, entries)
+
+
 def robot_arm_session_curves(
     radius_cm: float,
     n_sessions: int = 10,
@@ -318,10 +360,7 @@ def robot_arm_session_curves(
     True
     """
     _check_run_args(radius_cm, n_sessions, noise_mm, n_points)
-    root = _root_seed(seed)
-    common = dict(noise_mm=noise_mm, geometry=geometry, program=program)
-    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
-    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
+    ref, rec = simulate_radius(radius_cm, n_sessions, seed, noise_mm, geometry=geometry, program=program)
 
     try:
         both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
@@ -663,6 +702,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "and the placement error is a pure constant offset)",
     )
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="directory for summary.json and figures")
+    parser.add_argument(
+        "--write-c3d", type=Path, default=None, metavar="DIR",
+        help="also write the simulated recordings as C3D files and a manifest.csv for `mocapfda curves --model robot_arm`",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -687,4 +730,10 @@ def run(args: argparse.Namespace) -> int:
     json_path = write_json(out / "summary.json", summary(result))
     fig_path = plot_curves(result, out / "robot_arm_curves.png")
     print(f"wrote {json_path} and {fig_path} ({time.perf_counter() - start:.1f} s)")
+    if getattr(args, "write_c3d", None) is not None:
+        manifest = write_robot_arm_c3d(
+            args.write_c3d, tuple(args.radius_cm), args.sessions, args.seed, args.noise_mm,
+            geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
+        )
+        print(f"wrote the recordings as C3D files, listed in {manifest}")
     return 0

@@ -29,8 +29,10 @@ sways 1.5 cm sideways, and its height keeps the lower foot on the floor
 
 from __future__ import annotations
 
+import os
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -323,6 +325,39 @@ def trial_markers(
     return markers if noise is None else markers + noise
 
 
+def trial_recordings(markers: NDArray[np.float64], model: LowerLimbModel, fs: float, source: str = "gait simulation") -> list:
+    """Marker arrays (n_trials, n_frames, n_markers, 3) as :class:`mocapfda.io.Recording` objects, one per trial."""
+    from mocapfda.io import Recording
+
+    return [
+        Recording(
+            {name: markers[k, :, j] for j, name in enumerate(model.marker_names)},
+            rate=fs,
+            source=f"{source}, trial {k}",
+            axes="lab",
+        )
+        for k in range(markers.shape[0])
+    ]
+
+
+def static_recording(model: LowerLimbModel, n_frames: int = 10, fs: float = 200.0, source: str = "gait simulation, static") -> object:
+    """A static standing trial: nominal markers with every segment frame equal to the lab axes.
+
+    This is the calibration trial of the shipped ``lower_limb`` model
+    (``calibration = "static"``): its technical frames give back the model's
+    calibration rotations (to rounding).
+    """
+    from mocapfda.io import Recording
+
+    rot = np.broadcast_to(np.eye(3), (n_frames, len(model.segment_markers), 3, 3))
+    pelvis = np.zeros((n_frames, 3))
+    origins = model.joint_centres(pelvis, rot)
+    pelvis[:, 2] = -_lowest_sole_point(model, origins, rot)
+    origins = model.joint_centres(pelvis, rot)
+    markers = model.markers(origins, rot)
+    return Recording({name: markers[:, j] for j, name in enumerate(model.marker_names)}, rate=fs, source=source, axes="lab")
+
+
 def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: Seed) -> NDArray[np.float64] | None:
     """Codamotion noise of the given shape (None when ``noise_mm`` is 0)."""
     if noise_mm is not None and not noise_mm > 0:
@@ -497,6 +532,71 @@ def _session_means(
     return out, counts
 
 
+def subject_markers(
+    subj: GaitSubject,
+    root: np.random.SeedSequence,
+    n_sessions: int,
+    n_trials: int,
+    radius_cm: float,
+    *,
+    duration_s: float = 5.0,
+    fs: float = 200.0,
+    noise_mm: float | None = None,
+) -> tuple[GaitTrials, NDArray[np.float64], NDArray[np.float64]]:
+    """One subject's trials and markers: (trials, nominal markers, placed markers), session-major trials.
+
+    The random streams are the children of ``root`` described in
+    :func:`gait_session_curves`, so the same root gives the same markers.
+    """
+    i = subj.index
+    model = subj.model
+    trials = simulate_trials(subj, n_sessions * n_trials, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
+    disp = placement_displacements(n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
+    nominal = trial_markers(trials, None, noise_mm=0.0)
+    placed = trial_markers(trials, np.repeat(disp, n_trials, axis=0), noise_mm=0.0)
+    # the same noise on both marker sets: they differ by the placement only
+    noise = _measurement_noise(nominal.shape, noise_mm, np.random.default_rng(_child(root, 3, i)))
+    if noise is not None:
+        nominal += noise
+        placed += noise
+    return trials, nominal, placed
+
+
+def write_gait_c3d(
+    out: str | os.PathLike[str],
+    n_subjects: int = 10,
+    n_sessions: int = 10,
+    n_trials: int = 6,
+    radius_cm: float = 2.0,
+    seed: Seed = 0,
+    *,
+    duration_s: float = 5.0,
+    fs: float = 200.0,
+    noise_mm: float | None = None,
+) -> Path:
+    """Write the trials :func:`gait_session_curves` measures (placed markers) as C3D files, with statics.
+
+    Layout ``<out>/S01/01/T1.c3d`` ..., a static standing trial per subject
+    (``<out>/S01/static.c3d``, for the ``lower_limb`` model's calibration) and
+    ``manifest.csv``; ``mocapfda curves --model lower_limb --manifest
+    <out>/manifest.csv`` reads them back.  Returns the manifest's path.
+    """
+    from mocapfda.simulate.files import write_recordings
+
+    root = _root_seed(seed)
+    subjects = draw_subjects(_positive_int(n_subjects, "n_subjects"), seed=np.random.default_rng(_child(root, 0)))
+    entries = []
+    statics = {}
+    for subj in subjects:
+        trials, _, placed = subject_markers(subj, root, n_sessions, n_trials, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm)
+        name = f"S{subj.index + 1:02d}"
+        statics[name] = static_recording(subj.model, fs=fs)
+        recs = trial_recordings(placed, subj.model, trials.fs, source=f"gait simulation, subject {name}")
+        for k, rec in enumerate(recs):
+            entries.append((rec, name, f"{k // n_trials + 1:02d}", f"T{k % n_trials + 1}"))
+    return write_recordings(out, entries, statics=statics)
+
+
 def gait_session_curves(
     n_subjects: int = 10,
     n_sessions: int = 10,
@@ -578,15 +678,7 @@ def gait_session_curves(
     for subj in bar:
         i = subj.index
         model = subj.model
-        trials = simulate_trials(subj, n_ses * n_tr, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
-        disp = placement_displacements(n_ses, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
-        nominal = trial_markers(trials, None, noise_mm=0.0)
-        placed = trial_markers(trials, np.repeat(disp, n_tr, axis=0), noise_mm=0.0)
-        # the same noise on both marker sets: they differ by the placement only
-        noise = _measurement_noise(nominal.shape, noise_mm, np.random.default_rng(_child(root, 3, i)))
-        if noise is not None:
-            nominal += noise
-            placed += noise
+        trials, nominal, placed = subject_markers(subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm)
         for markers, target in ((placed, sessions), (nominal, clean)):
             angles = model.angles_from_markers(markers, sequence=sequence)
             events, strides = _session_strides(angles, markers, model, trials.fs, n_pts)

@@ -372,6 +372,25 @@ class RobotArmRecordings:
     def fs(self) -> float:
         return self.program.fs
 
+    def recordings(self, source: str = "robot-arm simulation") -> list:
+        """One :class:`mocapfda.io.Recording` per session (markers in metres, lab axes).
+
+        The form every recording takes in the package: the pipeline
+        (:mod:`mocapfda.sessions` with the shipped ``robot_arm`` model) and
+        :func:`mocapfda.io.write_c3d` take it from here.
+        """
+        from mocapfda.io import Recording
+
+        return [
+            Recording(
+                {m: self.markers[s, :, k] for k, m in enumerate(self.marker_names)},
+                rate=self.fs,
+                source=f"{source}, session {s}",
+                axes="lab",
+            )
+            for s in range(self.n_sessions)
+        ]
+
     def marker(self, name: str) -> np.ndarray:
         """Trajectories of one marker, (n_sessions, n_frames, 3)."""
         if name not in self.marker_names:
