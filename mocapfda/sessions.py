@@ -307,7 +307,7 @@ class TrialResult:
 
     def table(self, subject: str, session: str, trial: str) -> pd.DataFrame:
         """The kept cycles as rows of the curves table."""
-        n_cycles, n_points, n_vars = self.cycles.shape
+        n_points = self.cycles.shape[1]
         pct = np.linspace(0.0, 100.0, n_points)
         joints = [v.split(".", 1) for v in self.variables]
         var_kept = np.repeat(self.kept, 3, axis=1)  # (n_cycles, n_vars): three angles per joint
@@ -568,7 +568,7 @@ def read_curves(path: str | os.PathLike[str]) -> pd.DataFrame:
                 keep_default_na=False,
                 na_values={"value": ["", "nan", "NaN"], "pct": [""], "cycle": [""]},
             )
-    except Exception as exc:  # pyarrow/pandas raise many types on a damaged file
+    except Exception as exc:  # noqa: BLE001 - pyarrow/pandas raise many types on a damaged file
         raise ValueError(f"{p}: cannot read the curves table ({type(exc).__name__}: {exc})") from None
     _check_table(df, str(p))
     try:

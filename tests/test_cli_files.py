@@ -13,7 +13,12 @@ import pytest
 from mocapfda.cli import main
 from mocapfda.io import Recording
 from mocapfda.model import load_model
-from mocapfda.sessions import curves_to_fdatagrid, process_recording, read_curves, static_calibration
+from mocapfda.sessions import (
+    curves_to_fdatagrid,
+    process_recording,
+    read_curves,
+    static_calibration,
+)
 
 HERE = Path(__file__).parent
 TREADMILL = HERE / "data" / "real" / "treadmill_events.c3d"
@@ -74,7 +79,7 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
 
 
 def test_bad_files_one_line_each_and_the_run_goes_on(robot_files, tmp_path, capsys):
-    root, manifest = robot_files
+    root, _ = robot_files
     files = sorted((root / "c3d").rglob("T1.c3d"))
     good = files[0]
     cut = tmp_path / "cut.c3d"

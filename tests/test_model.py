@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from mocapfda.io import Recording
-from mocapfda.model import BUILTIN_MODELS, ModelError, load_model, parse_model, read_model
+from mocapfda.model import (
+    BUILTIN_MODELS,
+    ModelError,
+    load_model,
+    parse_model,
+    read_model,
+)
 from mocapfda.sessions import model_points, recording_angles
 
 BASE = """

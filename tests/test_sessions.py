@@ -58,7 +58,7 @@ def test_treadmill_cycles_from_file_events():
     assert set(table["cycle"]) == set(range(10)) and len(table) == 10 * 3 * 101
     first = table[(table.cycle == 0) & (table.angle == "flexion")]["value"].to_numpy()
     flex = rec.outputs["RKneeAngles"][:, 0]
-    assert first[0] == pytest.approx(flex[int(round(strikes[0]))], abs=1e-3)  # 0 % is the strike frame
+    assert first[0] == pytest.approx(flex[round(strikes[0])], abs=1e-3)  # 0 % is the strike frame
 
 
 def test_a_cycle_touching_a_gap_is_dropped_and_counted():
@@ -89,7 +89,11 @@ def test_model_marker_missing_is_checked_before_computing():
 
 
 def test_robot_arm_sessions_equal_the_experiment_path():
-    from mocapfda.experiments.robot_arm import CYCLE_MARKER, measure_angles, session_mean_cycles
+    from mocapfda.experiments.robot_arm import (
+        CYCLE_MARKER,
+        measure_angles,
+        session_mean_cycles,
+    )
 
     sim, recs = _robot_recordings(frames=3000)
     model = load_model("robot_arm")

@@ -32,7 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mocapfda.cli import atomic_savefig, atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error
+    from mocapfda.commands._common import (
+        EXIT_FAILED,
+        EXIT_USAGE,
+        one_line,
+        reader_options,
+        say_error,
+    )
     from mocapfda.model import load_model
 
     try:
@@ -48,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         opts = reader_options(args)
         calibration = static_calibration(read_recording(args.static, **opts), model) if args.static else None
         angles = recording_angles(read_recording(args.file, **opts), model, calibration=calibration)
-    except Exception as exc:  # a bad file: one line, never a traceback
+    except Exception as exc:  # noqa: BLE001 - a bad file: one line, never a traceback
         say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
         return EXIT_FAILED
     atomic_write_text(out / "angles.csv", angles.to_csv(index=False, float_format="%.10g"))

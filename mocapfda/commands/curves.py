@@ -61,7 +61,7 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
             raise ValueError(f"--manifest {m}: no such file")
         try:
             df = pd.read_csv(m, dtype=str, keep_default_na=False)
-        except Exception as exc:
+        except Exception as exc:  # noqa: BLE001 - pandas raises many types on a bad CSV
             raise ValueError(f"--manifest {m}: cannot read as CSV ({exc})") from None
         missing = [c for c in ("file", "subject", "session", "trial") if c not in df.columns]
         if missing:
@@ -99,7 +99,13 @@ def run(args: argparse.Namespace) -> int:
     from tqdm.auto import tqdm
 
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error
+    from mocapfda.commands._common import (
+        EXIT_FAILED,
+        EXIT_USAGE,
+        one_line,
+        reader_options,
+        say_error,
+    )
     from mocapfda.io import read_recording
     from mocapfda.model import load_model
     from mocapfda.sessions import process_file, static_calibration, write_curves
@@ -130,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
             table, report = process_file(
                 job["file"], model, subject=job["subject"], session=job["session"], trial=job["trial"], calibration=cal, reader_options=opts
             )
-        except Exception as exc:  # a bad file costs one line, never the run
+        except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
             text = one_line(exc)
             if job["file"] not in text and not (job["static"] and job["static"] in text):
                 text = f"{job['file']}: {text}"

@@ -54,7 +54,14 @@ def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[
 
     from mocapfda.filter import FPCAFilter
     from mocapfda.metrics import between_session_variance
-    from mocapfda.sessions import COLUMNS, SESSION_CYCLE, SESSION_TRIAL, curves_to_fdatagrid, session_curves, variables_of
+    from mocapfda.sessions import (
+        COLUMNS,
+        SESSION_CYCLE,
+        SESSION_TRIAL,
+        curves_to_fdatagrid,
+        session_curves,
+        variables_of,
+    )
 
     if isinstance(components, bool) or not isinstance(components, int) or components < 0:
         raise ValueError(f"--components must be an integer >= 0, got {components!r}")
@@ -119,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     try:
         filtered, summary = filter_table(table, args.components, args.by)
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - one line, never a traceback
         say_error(one_line(exc))
         return EXIT_FAILED
     summary["input"] = str(args.curves)

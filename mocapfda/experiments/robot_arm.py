@@ -289,9 +289,9 @@ def simulate_radius(
 ) -> tuple[RobotArmRecordings, RobotArmRecordings]:
     """The reference session and the ``n_sessions`` perturbed ones of one radius (the run's seeds)."""
     root = _root_seed(seed)
-    common = dict(noise_mm=noise_mm, geometry=geometry, program=program)
-    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
-    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
+    common = {"noise_mm": noise_mm, "geometry": geometry, "program": program}
+    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))  # type: ignore[arg-type]
+    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))  # type: ignore[arg-type]
     return ref, rec
 
 

@@ -47,7 +47,7 @@ def _check_header(path: Path) -> int | None:
         return None
     n_points, n_analog, first, last, _gap = struct.unpack("<5H", head[2:12])
     scale = struct.unpack("<f", head[12:16])[0]
-    data_start, analog_per_frame = struct.unpack("<2H", head[16:20])
+    (data_start,) = struct.unpack("<H", head[16:18])
     rate = struct.unpack("<f", head[20:24])[0]
     if not (np.isfinite(rate) and rate > 0):
         raise C3DError(f"{path}: corrupted C3D header (frame rate {rate!r})")
@@ -134,7 +134,7 @@ def read_c3d(path: str | os.PathLike[str]) -> Recording:
         import ezc3d
 
         c3d = ezc3d.c3d(str(p))
-    except Exception as exc:  # ezc3d raises RuntimeError/IndexError/... on bad files
+    except Exception as exc:  # noqa: BLE001 - ezc3d raises RuntimeError/IndexError/... on bad files
         raise C3DError(f"{p}: cannot read as C3D ({type(exc).__name__}: {exc})") from None
     try:
         return _from_ezc3d(c3d, p, header_frames)
@@ -171,7 +171,7 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     if len(labels) < n_points:
         labels += [f"point{k + 1}" for k in range(len(labels), n_points)]
     rate = float(np.asarray(_param(params, "POINT", "RATE", [header["frame_rate"]])).ravel()[0])  # type: ignore[arg-type]
-    units = str(list(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"])[0]).strip() or "mm"  # type: ignore[call-overload]
+    units = str(next(iter(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"]))).strip() or "mm"  # type: ignore[call-overload]
     scale = unit_scale(units, str(p))
     outputs_names: set[str] = set()
     # Vicon lists its point type groups in POINT:TYPE_GROUPS as (group, singular) pairs

@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Event", "GapReport", "Recording", "fill_gaps", "to_lab_axes", "UNIT_SCALE"]
+__all__ = ["UNIT_SCALE", "Event", "GapReport", "Recording", "fill_gaps", "to_lab_axes"]
 
 #: metres per file unit
 UNIT_SCALE: dict[str, float] = {"m": 1.0, "cm": 0.01, "mm": 0.001}
