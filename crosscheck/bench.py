@@ -4,7 +4,9 @@ For each N (curves of 101 points, synthetic, seeded) it times smoothing +
 f-PCA with a 21-function Fourier basis and a 30-function cubic B-spline basis
 (lambda > 0, R's default operators, 4 harmonics) in mocapfda, scikit-fda and
 R fda; then the kinematics path (segment frames for two segments + one
-joint's angles over ``--frames`` frames) in mocapfda and its peers; and the
+joint's angles over ``--frames`` frames) in mocapfda and its peers; files to
+session curves (:mod:`crosscheck.bench_pipeline`, ``--pipeline-trials``)
+against a plain ezc3d + scipy script; and the
 peak memory of each mocapfda run against its input's size. It writes
 ``DIR/bench.json``, ``DIR/bench.md`` and the log-log plot ``DIR/bench_time.png``.
 
@@ -107,6 +109,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="auto: time R fda when it loads (else its column is null, with the reason); off: skip R")
     parser.add_argument("--no-memory", action="store_true",
                         help="skip the peak-memory measurements (each runs in a fresh Python process)")
+    parser.add_argument("--pipeline-trials", type=_non_negative_int, default=40,
+                        help="simulated C3D gait trials for the files-to-session-curves benchmark; 0 skips it (default 40)")
     parser.add_argument("--cases", default=",".join(c.name for c in FDA_CASES),
                         help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})")
 
@@ -364,6 +368,14 @@ def run(args: argparse.Namespace) -> int:
             cases.append(record)
             _print_progress(record)
 
+    pipeline = None
+    if getattr(args, "pipeline_trials", 0):
+        from crosscheck.bench_pipeline import pipeline_record
+
+        pipeline = pipeline_record(args.pipeline_trials, args.repeat, args.seed, notes)
+        print(f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
+              f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}")
+
     targets = evaluate_targets(cases)
     notes = _floor_note(cases) + notes
     machine = machine_info(r_info, load_at_start)
@@ -372,7 +384,14 @@ def run(args: argparse.Namespace) -> int:
         plot_times(out / _PLOT_NAME, cases)
         plot_name = _PLOT_NAME
     extra = {"repeat": args.repeat, "seed": args.seed, "targets": targets, "notes": notes}
+    if pipeline is not None:
+        extra["pipeline"] = pipeline
     write_json(out / "bench.json", machine, cases, extra)
     write_markdown(out / "bench.md", machine, cases, targets, notes, plot_name, args.repeat)
+    if pipeline is not None:
+        from crosscheck.bench_pipeline import markdown as pipeline_markdown
+
+        with (out / "bench.md").open("a") as fh:
+            fh.write(pipeline_markdown(pipeline))
     print(f"wrote {out / 'bench.json'} and {out / 'bench.md'}")
     return 0

@@ -1,0 +1,14 @@
+"""The files-to-session-curves benchmark: both sides do the same job (speed itself is for `python -m crosscheck bench`)."""
+
+from __future__ import annotations
+
+from crosscheck.bench_pipeline import markdown, pipeline_record
+
+
+def test_plain_script_and_mocapfda_give_the_same_session_curves() -> None:
+    record = pipeline_record(n_trials=4, repeat=1, seed=1)
+    assert record["n_trials"] == 4
+    assert record["max_abs_diff_deg"] < 1e-9
+    assert record["mocapfda_trials_per_s"] > 0 and record["plain_trials_per_s"] > 0
+    assert record["ratio_vs_plain"] == record["plain_s"] / record["mocapfda_s"]
+    assert "trials/s" in markdown(record)
