@@ -25,6 +25,7 @@ VIGNETTES = (
     "gait.py",
     "validating_against_r.py",
     "skfda_to_r.py",
+    "from_c3d_files.py",
 )
 
 

@@ -1,0 +1,166 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # From C3D files to filtered session curves
+#
+# A gait lab hands over a folder of C3D files: trials per subject and session. This vignette goes
+# from such files to joint angles, cycles, session curves and the f-PCA filter, first on a **real**
+# Vicon treadmill recording (shipped in `tests/data/real/`, MIT, from the `gaitalytics` package on
+# PyPI), then on a folder of **simulated** gait trials written as C3D files, where the truth is known.
+#
+# Three pieces do the work:
+#
+# * `mocapfda.io`: `read_c3d` / `read_trc` / `read_csv` give one `Recording` (markers in metres,
+#   rate, events, missing samples as NaN);
+# * a marker-model TOML file: which markers make which segment, which joints, how to cut cycles;
+# * `mocapfda.sessions` and the commands `mocapfda angles`, `curves`, `filter`.
+
+# %%
+import json
+import tempfile
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from mocapfda.cli import main as mocapfda
+from mocapfda.io import read_c3d
+from mocapfda.model import read_model
+from mocapfda.sessions import curves_to_fdatagrid, process_recording, read_curves, recording_angles
+
+TREADMILL = Path("tests/data/real/treadmill_events.c3d")
+MODEL = Path("tests/data/models/treadmill_knee.toml")
+work = Path(tempfile.mkdtemp(prefix="mocapfda-vignette-"))
+
+# %% [markdown]
+# ## 1. A real recording
+# The C3D file holds 62 markers in millimetres, Plug-in-Gait's model outputs (joint angles, forces:
+# these are kept apart from the markers, in `outputs`), and the EVENT group with foot strikes and
+# foot offs. The reader converts to metres, turns missing samples into NaN and checks the data it
+# read against the file's header (a truncated file is an error, not a short recording).
+
+# %%
+rec = read_c3d(TREADMILL)
+print(f"{rec.n_frames} frames at {rec.rate:g} Hz, first frame {rec.first_frame}, {len(rec.markers)} markers, "
+      f"{len(rec.outputs)} model outputs, {len(rec.events)} events")
+print("first events:", rec.events[:3])
+print("missing samples in markers:", sum(rec.missing.values()))
+
+# %% [markdown]
+# ## 2. The marker model
+# The model file names the markers of each segment as the arguments of `segment_frames`, the joints
+# with their angle sequence and names, and how cycles are cut. This one uses the femur and tibia
+# axis points Plug-in-Gait itself writes, and the file's own right foot strikes. It is checked
+# before anything is computed: a marker the file lacks is named together with the closest labels.
+
+# %%
+print(MODEL.read_text())
+model = read_model(MODEL)
+print("variables:", model.variables)
+
+# %% [markdown]
+# Our angles from those segment points reproduce Plug-in-Gait's own `RKneeAngles` (to the float32
+# precision a C3D file stores), which checks the reader, the lab axes, the frames and the `yxz`
+# decomposition at once.
+
+# %%
+angles = recording_angles(rec, model)
+pig = rec.outputs["RKneeAngles"]
+ours = angles[list(model.variables)].to_numpy()
+print(f"largest difference from Plug-in-Gait's knee angles: {np.nanmax(np.abs(ours - pig)):.1e} deg")
+
+res = process_recording(rec, model)
+print("cycles:", res.report["cycles_found"], "found,", res.report["cycles_kept"], "kept")
+pct = np.linspace(0, 100, res.cycles.shape[1])
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.2))
+axes[0].plot(angles["time"], angles["knee_r.flexion"], lw=1, label="mocapfda")
+axes[0].plot(angles["time"], pig[:, 0], "--", lw=1, label="Plug-in-Gait")
+axes[0].set(xlabel="time (s)", ylabel="knee flexion (deg)", xlim=(0, 4))
+axes[0].legend()
+axes[1].plot(pct, res.cycles[:, :, 0].T, lw=0.8)
+axes[1].set(xlabel="% of stride (right foot strike to the next)", ylabel="knee flexion (deg)", title="10 strides")
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# The same from the command line writes `angles.csv` (a `time` column and one column per angle) and
+# a figure:
+
+# %%
+status = mocapfda(["angles", "--model", str(MODEL), str(TREADMILL), "--out", str(work / "angles")])
+print("exit status", status, "->", sorted(p.name for p in (work / "angles").iterdir()))
+
+# %% [markdown]
+# ## 3. A folder of trials
+# The package's gait simulation writes its trials as C3D files (`mocapfda gait --write-c3d DIR`
+# does the same for the full design): here 2 subjects x 3 sessions x 2 trials, markers misplaced by
+# up to 2 cm in each session, a static standing trial per subject (the shipped `lower_limb` model
+# calibrates its anatomical frames from it) and a `manifest.csv` saying which file is which.
+
+# %%
+from mocapfda.simulate.gait import gait_session_curves, write_gait_c3d
+
+manifest = write_gait_c3d(work / "c3d", n_subjects=2, n_sessions=3, n_trials=2, seed=7)
+print(manifest.read_text().splitlines()[:4])
+
+# %% [markdown]
+# A damaged file among them costs one line and the run goes on (exit status 1 at the end, every
+# failure listed; `--strict` would stop at the first).
+
+# %%
+good = work / "c3d" / "S01" / "01" / "T1.c3d"
+(work / "broken.c3d").write_bytes(good.read_bytes()[:50_000])
+with manifest.open("a") as fh:
+    fh.write("../broken.c3d,S01,01,T9,S01/static.c3d\n")
+status = mocapfda(["curves", "--model", "lower_limb", "--manifest", str(manifest), "--out", str(work / "curves")])
+print("exit status", status)
+report = json.loads((work / "curves" / "cycles.json").read_text())
+print(report["processed"], "of", report["files"], "files processed; failed:", [Path(f["file"]).name for f in report["failed"]])
+
+# %% [markdown]
+# `curves.parquet` is the tidy table (subject, session, trial, cycle, joint, angle, pct, value).
+# `curves_to_fdatagrid` turns one variable into an `FDataGrid` of session curves (the mean of each
+# session's strides). Read back from the files, they equal the simulation's own in-memory session
+# curves up to the float32 precision of C3D:
+
+# %%
+table = read_curves(work / "curves" / "curves.parquet")
+print(table.head(3).to_string())
+sessions_fd = curves_to_fdatagrid(table, "knee.y")
+mem = gait_session_curves(n_subjects=2, n_sessions=3, n_trials=2, seed=7)
+k = mem.variables.index("knee_y")
+diff = np.abs(sessions_fd.data_matrix[..., 0] - mem.sessions[:, :, :, k].reshape(6, -1)).max()
+print(f"files vs in-memory session curves, knee_y: max |difference| = {diff:.1e} deg")
+
+# %% [markdown]
+# ## 4. The filter
+# `mocapfda filter` runs the f-PCA filter per subject and per variable on the session curves and
+# reports the between-session variance before and after. As the README's table says, the paper's
+# filter (keep the mean and the dominant mode) changes little here: across one subject's sessions
+# the placement errors *are* the dominant mode, so keeping it keeps them.
+
+# %%
+status = mocapfda(["filter", str(work / "curves" / "curves.parquet"), "--out", str(work / "filtered"), "--no-figures"])
+summary = json.loads((work / "filtered" / "summary.json").read_text())
+for var in ("hip.y", "knee.y", "ankle.y"):
+    for subject, g in summary["variables"][var].items():
+        print(f"{var:8s} {subject}: variance {g['variance_before']:.2f} -> {g['variance_after']:.2f} deg^2")
+
+filtered_fd = curves_to_fdatagrid(read_curves(work / "filtered" / "curves.parquet"), "knee.y")
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.2), sharey=True)
+for ax, fd, title in ((axes[0], sessions_fd, "session curves"), (axes[1], filtered_fd, "after the f-PCA filter")):
+    ax.plot(fd.grid_points[0], fd.data_matrix[:3, :, 0].T, lw=1)
+    ax.set(title=f"subject S01, knee_y: {title}", xlabel="% of stride")
+axes[0].set_ylabel("knee flexion (deg)")
+fig.tight_layout()
+plt.show()
