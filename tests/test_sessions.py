@@ -133,3 +133,21 @@ def test_curves_round_trip(tmp_path, ext):
     (tmp_path / "bad.parquet").write_bytes(b"PAR1 not really")
     with pytest.raises(ValueError, match="cannot read the curves table"):
         read_curves(tmp_path / "bad.parquet")
+
+
+def test_cmj_two_marker_shank_borrows_a_thigh_marker():
+    """Real jump: a shank from two joint centres plus the thigh's epicondyle; flexion-first sequence.
+
+    The capture system's own model reports a peak knee flexion of 103 deg on this jump (issue 11).
+    """
+    import warnings
+
+    from mocapfda.angles import GimbalLockWarning
+
+    rec = read_c3d(HERE / "data" / "real" / "vicon_CMJ_kinem_kinet_emg.c3d")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GimbalLockWarning)
+        angles = recording_angles(rec, read_model(HERE / "data" / "models" / "cmj_knee.toml"))
+    flexion = angles["knee_r.flexion"].to_numpy()
+    assert 100 < np.nanmax(flexion) < 106
+    assert np.nanmax(np.abs(angles["knee_r.adduction"])) < 20
