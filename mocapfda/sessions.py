@@ -41,7 +41,7 @@ from __future__ import annotations
 import os
 import re
 import warnings
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -385,13 +385,18 @@ def process_file(
     trial: str,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     reader_options: Mapping[str, Any] | None = None,
+    reader: Callable[..., Recording] | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One file to rows of the curves table and its report: a pure function of its arguments.
+
+    ``reader`` (default :func:`mocapfda.io.read_recording`) may be a
+    :class:`mocapfda.io.IsolatedReader`, which reads in a child process so a
+    reader crash on a corrupted file costs that file only.
 
     Raises ValueError (a bad file, a model that does not fit it) with a
     message naming the file.
     """
-    rec = read_recording(path, **dict(reader_options or {}))
+    rec = (reader or read_recording)(path, **dict(reader_options or {}))
     result = process_recording(rec, model, calibration=calibration)
     report = {"file": str(path), "subject": subject, "session": session, "trial": trial, **result.report}
     return result.table(subject, session, trial), report

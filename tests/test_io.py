@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from mocapfda.io import (
+    IsolatedReader,
     Recording,
     fill_gaps,
     read_c3d,
@@ -154,24 +155,45 @@ def test_truncated_c3d_is_one_clear_error(tmp_path):
         read_c3d(cut)
 
 
-def test_byte_flipped_c3d_never_crashes(tmp_path):
-    raw = bytearray(CMJ_C3D.read_bytes()[:200_000])
+def test_byte_flipped_c3d_never_crashes_the_run(tmp_path):
+    """Byte flips in the header and parameter section of a real file: each copy reads or is one clear error.
+
+    Read through IsolatedReader (as the commands do): ezc3d 1.7.2 segfaults on some
+    corrupted files that pass every check made before it reads them.
+    """
+    raw = CMJ_C3D.read_bytes()
     rng = np.random.default_rng(0)
-    outcomes = set()
-    for k in range(12):
+    outcomes = []
+    with IsolatedReader() as read:
+        for k in range(8):
+            bad = bytearray(raw)
+            for i in rng.integers(0, 15_000, size=4):  # header + parameter section (28 blocks)
+                bad[i] ^= int(rng.integers(1, 256))
+            path = tmp_path / f"flip{k}.c3d"
+            path.write_bytes(bytes(bad))
+            try:
+                outcomes.append(read(path).n_frames)
+            except ValueError as exc:
+                assert str(path) in str(exc) and "\n" not in str(exc)
+                outcomes.append("error")
+        # one byte that makes ezc3d 1.7.2 crash the interpreter (found by a byte-flip campaign)
         bad = bytearray(raw)
-        at = rng.integers(0, 6000, size=8)  # header and parameter section
-        for i in at:
-            bad[i] ^= 0xFF
-        path = tmp_path / f"flip{k}.c3d"
-        path.write_bytes(bytes(bad))
-        try:
-            read_c3d(path)
-            outcomes.add("read")
-        except ValueError as exc:
-            assert str(path) in str(exc)
-            outcomes.add("error")
+        bad[7792] = 193
+        crash = tmp_path / "crash.c3d"
+        crash.write_bytes(bytes(bad))
+        with pytest.raises(ValueError, match="crash.c3d"):
+            read(crash)
+        assert read(CMJ_C3D).n_frames == 1600  # the reader is back for the next file
     assert "error" in outcomes
+
+
+def test_corrupted_parameter_counts_are_refused_before_ezc3d(tmp_path):
+    raw = bytearray(CMJ_C3D.read_bytes())
+    at = raw.index(b"OFFSET")  # ANALOG:OFFSET renamed: ezc3d 1.7.2 would dereference it blindly
+    raw[at : at + 6] = b"OFFCET"
+    (tmp_path / "a.c3d").write_bytes(bytes(raw))
+    with pytest.raises(ValueError, match="ANALOG:OFFSET is missing"):
+        read_c3d(tmp_path / "a.c3d")
 
 
 def test_not_a_c3d(tmp_path):

@@ -48,12 +48,13 @@ def run(args: argparse.Namespace) -> int:
         say_error(one_line(exc))
         return EXIT_USAGE
     try:
-        from mocapfda.io import read_recording
+        from mocapfda.io import IsolatedReader
         from mocapfda.sessions import recording_angles, static_calibration
 
         opts = reader_options(args)
-        calibration = static_calibration(read_recording(args.static, **opts), model) if args.static else None
-        angles = recording_angles(read_recording(args.file, **opts), model, calibration=calibration)
+        with IsolatedReader() as read:  # a reader crash on a corrupted file is an error line, not a crash
+            calibration = static_calibration(read(args.static, **opts), model) if args.static else None
+            angles = recording_angles(read(args.file, **opts), model, calibration=calibration)
     except Exception as exc:  # noqa: BLE001 - a bad file: one line, never a traceback
         say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
         return EXIT_FAILED

@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
         reader_options,
         say_error,
     )
-    from mocapfda.io import read_recording
+    from mocapfda.io import IsolatedReader
     from mocapfda.model import load_model
     from mocapfda.sessions import process_file, static_calibration, write_curves
 
@@ -125,29 +125,34 @@ def run(args: argparse.Namespace) -> int:
     failures: list[dict[str, str]] = []
     calibrations: dict[str, Any] = {}
     disable = {"auto": None, "on": False, "off": True}[args.progress]
+    reader = IsolatedReader()  # a reader crash on a corrupted file costs that file, not the run
     bar = tqdm(jobs, desc="files", unit="file", file=sys.stderr, disable=disable)
-    for job in bar:
-        try:
-            cal = None
-            if job["static"]:
-                if job["static"] not in calibrations:
-                    calibrations[job["static"]] = static_calibration(read_recording(job["static"], **opts), model)
-                cal = calibrations[job["static"]]
-            table, report = process_file(
-                job["file"], model, subject=job["subject"], session=job["session"], trial=job["trial"], calibration=cal, reader_options=opts
-            )
-        except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
-            text = one_line(exc)
-            if job["file"] not in text and not (job["static"] and job["static"] in text):
-                text = f"{job['file']}: {text}"
-            tqdm.write(f"mocapfda: FAILED {text}", file=sys.stderr)
-            failures.append({"file": job["file"], "error": text})
-            if args.strict:
-                break
-            continue
-        tables.append(table)
-        reports.append(report)
-    bar.close()
+    try:
+        for job in bar:
+            try:
+                cal = None
+                if job["static"]:
+                    if job["static"] not in calibrations:
+                        calibrations[job["static"]] = static_calibration(reader(job["static"], **opts), model)
+                    cal = calibrations[job["static"]]
+                table, report = process_file(
+                    job["file"], model, subject=job["subject"], session=job["session"], trial=job["trial"],
+                    calibration=cal, reader_options=opts, reader=reader,
+                )
+            except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
+                text = one_line(exc)
+                if job["file"] not in text and not (job["static"] and job["static"] in text):
+                    text = f"{job['file']}: {text}"
+                tqdm.write(f"mocapfda: FAILED {text}", file=sys.stderr)
+                failures.append({"file": job["file"], "error": text})
+                if args.strict:
+                    break
+                continue
+            tables.append(table)
+            reports.append(report)
+    finally:
+        bar.close()
+        reader.close()
     from mocapfda.sessions import COLUMNS
 
     curves = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame({c: [] for c in COLUMNS})

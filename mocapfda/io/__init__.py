@@ -9,6 +9,7 @@ import os
 from pathlib import Path
 
 from mocapfda.io._c3d import C3DError, read_c3d, write_c3d
+from mocapfda.io._isolated import IsolatedReader
 from mocapfda.io._recording import Event, GapReport, Recording, fill_gaps, to_lab_axes
 from mocapfda.io._text import read_csv, read_trc, write_trc
 
@@ -16,6 +17,7 @@ __all__ = [
     "C3DError",
     "Event",
     "GapReport",
+    "IsolatedReader",
     "Recording",
     "fill_gaps",
     "read_c3d",

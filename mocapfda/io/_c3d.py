@@ -54,8 +54,28 @@ def _check_header(path: Path) -> int | None:
     if data_start < 2:
         raise C3DError(f"{path}: corrupted C3D header (data start block {data_start})")
     n_frames = last - first + 1
+    params = _walk_parameters(path, size)
+    used = _int_param(params, "POINT", "USED")
+    if used is not None and used != n_points:
+        raise C3DError(f"{path}: corrupted C3D file: the header says {n_points} points, POINT:USED says {used}")
+    frames_param = _int_param(params, "POINT", "FRAMES")
+    if frames_param is not None and frames_param > n_frames and n_frames != 65535 and last != 65535:
+        raise C3DError(f"{path}: corrupted C3D file: the header says {n_frames} frames, POINT:FRAMES says {frames_param}")
+    analog_used = _int_param(params, "ANALOG", "USED")
+    if analog_used:
+        # ezc3d 1.7.2 dereferences these without checking (a segmentation fault, not an error)
+        for name in ("SCALE", "OFFSET"):
+            entry = params.get(("ANALOG", name))
+            count = 0 if entry is None else (int(np.prod(entry[1])) if entry[1] else 1)
+            if count < analog_used:
+                raise C3DError(
+                    f"{path}: corrupted C3D file: ANALOG:USED is {analog_used} but ANALOG:{name} "
+                    + ("is missing" if entry is None else f"has {count} values")
+                )
     if n_frames <= 0:
-        return None  # long recordings keep the count in POINT:FRAMES only; checked after reading
+        if frames_param is None or frames_param <= 0:
+            raise C3DError(f"{path}: corrupted C3D header (first frame {first}, last frame {last})")
+        n_frames = frames_param  # long recordings keep the count in POINT:FRAMES only
     word = 4 if scale < 0 else 2
     per_frame = word * (4 * n_points + n_analog)
     need = 512 * (data_start - 1) + per_frame * n_frames
@@ -65,6 +85,83 @@ def _check_header(path: Path) -> int | None:
             f"({need} bytes) but the file has {size} bytes; copy it again from the source"
         )
     return n_frames
+
+
+_TYPES = {-1: 1, 1: 1, 2: 2, 4: 4}  # parameter type -> bytes per element (-1: char)
+
+
+def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, tuple[int, ...], bytes]]:
+    """Walk the parameter section (Intel byte order) and check its structure before ezc3d reads it.
+
+    A flipped byte in the parameter section can make ezc3d loop for minutes or
+    ask for gigabytes (a dimension, an offset, a frame count).  Every entry
+    must lie inside the section, with a known type and a size that fits.
+    Returns ``{(GROUP, NAME): (type, dims, raw bytes)}`` with group names resolved.
+    """
+    with path.open("rb") as fh:
+        head = fh.read(512)
+        start = 512 * (head[0] - 1)
+        fh.seek(start)
+        first = fh.read(4)
+        n_blocks = first[2]
+        section = first + fh.read(512 * n_blocks - 4) if n_blocks else first
+    if n_blocks == 0 or len(section) < 512 * n_blocks:
+        raise C3DError(f"{path}: truncated or corrupted C3D parameter section ({n_blocks} blocks announced)")
+    end = len(section)
+    pos = 4
+    groups: dict[int, str] = {}
+    raw: list[tuple[int, str, int, tuple[int, ...], bytes]] = []
+    for _ in range(100_000):
+        if pos + 2 > end:
+            break
+        n_len = struct.unpack("<b", section[pos : pos + 1])[0]
+        gid = struct.unpack("<b", section[pos + 1 : pos + 2])[0]
+        if n_len == 0 or gid == 0:
+            break
+        name_b = section[pos + 2 : pos + 2 + abs(n_len)]
+        if len(name_b) < abs(n_len) or not all(32 < b < 127 for b in name_b):
+            raise C3DError(f"{path}: corrupted C3D parameter section (bad name at byte {start + pos})")
+        at = pos + 2 + abs(n_len)
+        if at + 2 > end:
+            raise C3DError(f"{path}: corrupted C3D parameter section (entry runs past its end)")
+        offset = struct.unpack("<h", section[at : at + 2])[0]
+        if gid > 0:  # a parameter: type, dimensions, data
+            if at + 4 > end:
+                raise C3DError(f"{path}: corrupted C3D parameter section (entry runs past its end)")
+            ptype = struct.unpack("<b", section[at + 2 : at + 3])[0]
+            ndim = section[at + 3]
+            if ptype not in _TYPES or ndim > 7 or at + 4 + ndim > end:
+                raise C3DError(f"{path}: corrupted C3D parameter {name_b.decode()!r} (type {ptype}, {ndim} dimensions)")
+            dims = tuple(section[at + 4 : at + 4 + ndim])
+            nbytes = _TYPES[ptype] * int(np.prod(dims, dtype=np.int64)) if ndim else _TYPES[ptype]
+            data_at = at + 4 + ndim
+            if data_at + nbytes > end:
+                raise C3DError(f"{path}: corrupted C3D parameter {name_b.decode()!r}: its data run past the parameter section")
+            raw.append((gid, name_b.decode().upper(), ptype, dims, bytes(section[data_at : data_at + nbytes])))
+        else:
+            groups[-gid] = name_b.decode().upper()
+        if offset == 0:
+            break
+        nxt = at + offset
+        if nxt <= pos or nxt > end:
+            raise C3DError(f"{path}: corrupted C3D parameter section (an entry points outside it)")
+        pos = nxt
+    return {(groups.get(g, f"#{g}"), n): (t, d, b) for g, n, t, d, b in raw}
+
+
+def _int_param(params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], bytes]], group: str, name: str) -> int | None:
+    entry = params.get((group, name))
+    if entry is None:
+        return None
+    ptype, _, data = entry
+    if ptype == 2 and len(data) >= 2:
+        return int(struct.unpack("<H", data[:2])[0])
+    if ptype == 4 and len(data) >= 4:
+        v = struct.unpack("<f", data[:4])[0]
+        return int(v) if np.isfinite(v) else -1
+    if ptype == 1 and len(data) >= 1:
+        return int(data[0])
+    return None
 
 
 def _param(params: Mapping, group: str, name: str, default: object = None) -> object:
