@@ -87,7 +87,9 @@ def plain_session_curves(manifest: str | Path) -> dict[tuple[str, str], np.ndarr
             p = eye if parent == "lab" else rot[parent]
             c = rot[child]
             rel = np.swapaxes(p, -1, -2) @ c if parent != "lab" else c
-            angles.append(np.unwrap(Rotation.from_matrix(rel).as_euler(PLAIN_SEQUENCE, degrees=True), period=360.0, axis=0))
+            angles.append(
+                np.unwrap(Rotation.from_matrix(rel).as_euler(PLAIN_SEQUENCE, degrees=True), period=360.0, axis=0)
+            )
         ang = np.concatenate(angles, axis=1)
         pelvis = (m["RASI"] + m["LASI"] + m["SACR"]) / 3.0
         d = pelvis[-1] - pelvis[0]
@@ -121,12 +123,21 @@ def _ours(manifest: Path) -> Any:
     for row in man.itertuples():
         if row.static not in cal:
             cal[row.static] = static_calibration(read_recording(root / row.static), model)
-        table, _ = process_file(root / row.file, model, subject=row.subject, session=row.session, trial=row.trial, calibration=cal[row.static])
+        table, _ = process_file(
+            root / row.file,
+            model,
+            subject=row.subject,
+            session=row.session,
+            trial=row.trial,
+            calibration=cal[row.static],
+        )
         tables.append(table)
     return session_curves(pd.concat(tables, ignore_index=True))
 
 
-def pipeline_record(n_trials: int = 20, repeat: int = 3, seed: int = 0, notes: list[str] | None = None) -> dict[str, Any]:
+def pipeline_record(
+    n_trials: int = 20, repeat: int = 3, seed: int = 0, notes: list[str] | None = None
+) -> dict[str, Any]:
     """Time both on ``n_trials`` simulated C3D trials (2 subjects); the median of ``repeat`` runs each."""
     from mocapfda.simulate.gait import write_gait_c3d
     from mocapfda.simulate.gait_model import VARIABLES
@@ -149,7 +160,9 @@ def pipeline_record(n_trials: int = 20, repeat: int = 3, seed: int = 0, notes: l
     for (subject, session), curve in plain.items():  # type: ignore[union-attr]
         for k, var in enumerate(VARIABLES):
             joint, angle = var.split("_")
-            sel = ours[(ours.subject == subject) & (ours.session == session) & (ours.joint == joint) & (ours.angle == angle)]  # type: ignore[index]
+            sel = ours[
+                (ours.subject == subject) & (ours.session == session) & (ours.joint == joint) & (ours.angle == angle)
+            ]  # type: ignore[index]
             diff = max(diff, float(np.abs(sel["value"].to_numpy() - curve[:, k]).max()))
     med = {k: float(np.median(v)) for k, v in times.items()}
     rec = {
@@ -165,7 +178,9 @@ def pipeline_record(n_trials: int = 20, repeat: int = 3, seed: int = 0, notes: l
         "runs_s": times,
     }
     if notes is not None and diff > 1e-6:
-        notes.append(f"pipeline: mocapfda and the plain script differ by up to {diff:.2g} deg (different stride events?)")
+        notes.append(
+            f"pipeline: mocapfda and the plain script differ by up to {diff:.2g} deg (different stride events?)"
+        )
     return rec
 
 

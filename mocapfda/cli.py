@@ -95,7 +95,9 @@ def build_parser() -> argparse.ArgumentParser:
             name,
             help=help_text,
             description=getattr(module, "DESCRIPTION", module.__doc__.splitlines()[0]),
-            formatter_class=argparse.RawDescriptionHelpFormatter if hasattr(module, "DESCRIPTION") else argparse.HelpFormatter,
+            formatter_class=argparse.RawDescriptionHelpFormatter
+            if hasattr(module, "DESCRIPTION")
+            else argparse.HelpFormatter,
         )
         module.add_arguments(command)
         command.set_defaults(_run=module.run)

@@ -199,9 +199,9 @@ class MarkerModel:
             for p in seg.points:
                 need(p)
         if self.cycles is not None:
-            for p in (self.cycles.heel, self.cycles.pelvis, self.cycles.marker):
-                if p:
-                    need(p)
+            for maybe in (self.cycles.heel, self.cycles.pelvis, self.cycles.marker):
+                if maybe:
+                    need(maybe)
         return tuple(out)
 
     def check_markers(self, available: Iterable[str], source: str = "the recording") -> None:
@@ -215,7 +215,11 @@ class MarkerModel:
             for m in self._leaves(point):
                 if m not in have_set:
                     close = difflib.get_close_matches(m, have, n=3, cutoff=0.4)
-                    hint = f"closest labels in the file: {', '.join(close)}" if close else f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
+                    hint = (
+                        f"closest labels in the file: {', '.join(close)}"
+                        if close
+                        else f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
+                    )
                     raise ModelError(
                         f"{self.source or 'model'}: {key} names marker {m!r}, which {source} lacks ({hint}); "
                         "fix the model file or the file's labels"
@@ -247,7 +251,19 @@ _LAB_KEYS = {"up", "forward", "min_travel_m"}
 _GAP_KEYS = {"max_gap_s"}
 _SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration"}
 _JOINT_KEYS = {"parent", "child", "sequence", "names", "signs", "unwrap"}
-_CYCLE_KEYS = {"method", "side", "label", "heel", "pelvis", "direction", "marker", "axis", "kind", "n_points", "normalisation"}
+_CYCLE_KEYS = {
+    "method",
+    "side",
+    "label",
+    "heel",
+    "pelvis",
+    "direction",
+    "marker",
+    "axis",
+    "kind",
+    "n_points",
+    "normalisation",
+}
 _VIRTUAL_KEYS = {"mean", "marker", "offset"}
 
 
@@ -323,10 +339,10 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
     for vname, spec in _table(src, doc, "virtual").items():
         where = f"virtual.{vname}"
         if not isinstance(spec, dict):
-            raise _err(src, f"{where} must be an inline table like {{ mean = [\"A\", \"B\"] }}")
+            raise _err(src, f'{where} must be an inline table like {{ mean = ["A", "B"] }}')
         _unknown(src, f"in {where}: ", spec, _VIRTUAL_KEYS)
         if ("mean" in spec) == ("marker" in spec):
-            raise _err(src, f"{where} needs exactly one of mean = [...] or marker = \"...\"")
+            raise _err(src, f'{where} needs exactly one of mean = [...] or marker = "..."')
         if "mean" in spec:
             ms = spec["mean"]
             if not isinstance(ms, list) or not ms or not all(isinstance(m, str) and m.strip() for m in ms):
@@ -373,7 +389,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             raise _err(src, f"{where}.origin must be z_start, z_end, midpoint or plane, got {origin!r}")
         cal = spec.get("calibration")
         if cal is not None and cal != "static":
-            raise _err(src, f"{where}.calibration must be \"static\" (or absent), got {cal!r}")
+            raise _err(src, f'{where}.calibration must be "static" (or absent), got {cal!r}')
         segments[sname] = Segment(
             sname,
             _string(src, f"{where}.z_start", spec["z_start"]),
@@ -396,27 +412,40 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             if seg != LAB and seg not in segments:
                 close = difflib.get_close_matches(seg, list(segments), n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise _err(src, f"{where}.{k} names unknown segment {seg!r}{hint}; segments: {', '.join(segments)}, or 'lab'")
+                raise _err(
+                    src, f"{where}.{k} names unknown segment {seg!r}{hint}; segments: {', '.join(segments)}, or 'lab'"
+                )
             ends.append(seg)
         if ends[0] == ends[1]:
             raise _err(src, f"{where}: parent and child are the same segment {ends[0]!r}")
         seq = _string(src, f"{where}.sequence", spec.get("sequence")).lower()
         if seq not in SEQUENCES:
-            raise _err(src, f"{where}.sequence {spec.get('sequence')!r} is not one of the 12 sequences: {', '.join(SEQUENCES)}")
+            raise _err(
+                src, f"{where}.sequence {spec.get('sequence')!r} is not one of the 12 sequences: {', '.join(SEQUENCES)}"
+            )
         names = spec.get("names")
         if not isinstance(names, list) or len(names) != 3 or not all(isinstance(n, str) and n.strip() for n in names):
-            raise _err(src, f"{where}.names must be three angle names, e.g. [\"flexion\", \"adduction\", \"rotation\"], got {names!r}")
+            raise _err(
+                src,
+                f'{where}.names must be three angle names, e.g. ["flexion", "adduction", "rotation"], got {names!r}',
+            )
         if len(set(names)) != 3 or any("." in n for n in names):
             raise _err(src, f"{where}.names must be three different names without dots, got {names!r}")
         signs = spec.get("signs", [1, 1, 1])
-        if not isinstance(signs, list) or len(signs) != 3 or any(s not in (1, -1) or isinstance(s, bool) for s in signs):
+        if (
+            not isinstance(signs, list)
+            or len(signs) != 3
+            or any(s not in (1, -1) or isinstance(s, bool) for s in signs)
+        ):
             raise _err(src, f"{where}.signs must be three of 1 or -1, got {signs!r}")
         unwrap = spec.get("unwrap", True)
         if not isinstance(unwrap, bool):
             raise _err(src, f"{where}.unwrap must be true or false, got {unwrap!r}")
         if "." in jname:
             raise _err(src, f"joint name {jname!r} must not contain a dot (columns are <joint>.<angle>)")
-        joints[jname] = Joint(jname, ends[0], ends[1], seq, tuple(n.strip() for n in names), tuple(float(s) for s in signs), unwrap)  # type: ignore[arg-type]
+        a, b, c = (n.strip() for n in names)
+        sa, sb, sc = (float(s) for s in signs)
+        joints[jname] = Joint(jname, ends[0], ends[1], seq, (a, b, c), (sa, sb, sc), unwrap)
     if not joints:
         raise _err(src, "[joints] is empty; define at least one joint")
 
@@ -462,7 +491,17 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             kind,
         )
     return MarkerModel(
-        name, segments, joints, cycles, virtual, up, forward, min_travel, max_gap, str(meta.get("description", "")), source
+        name,
+        segments,
+        joints,
+        cycles,
+        virtual,
+        up,
+        forward,
+        min_travel,
+        max_gap,
+        str(meta.get("description", "")),
+        source,
     )
 
 

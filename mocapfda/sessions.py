@@ -128,7 +128,11 @@ def _technical_frames(points: Mapping[str, NDArray[np.float64]], model: MarkerMo
     out = {}
     for name, seg in model.segments.items():
         f = segment_frames(
-            points[seg.z_start], points[seg.z_end], points[seg.plane], origin=seg.origin, plane_axis=seg.plane_axis  # type: ignore[arg-type]
+            points[seg.z_start],
+            points[seg.z_end],
+            points[seg.plane],
+            origin=seg.origin,
+            plane_axis=seg.plane_axis,  # type: ignore[arg-type]
         )
         out[name] = np.asarray(f.rotation)
     return out
@@ -162,7 +166,9 @@ def static_calibration(static: Recording, model: MarkerModel) -> dict[str, NDArr
         r = frames[name]
         ok = np.isfinite(r).all(axis=(1, 2))
         if not ok.any():
-            raise ValueError(f"{static.source or 'static trial'}: segment {name!r} has no complete frame to calibrate from")
+            raise ValueError(
+                f"{static.source or 'static trial'}: segment {name!r} has no complete frame to calibrate from"
+            )
         mean = r[ok].mean(axis=0)
         u, _, vt = np.linalg.svd(mean)
         rot = u @ vt
@@ -266,8 +272,9 @@ def cycle_events(recording: Recording, model: MarkerModel) -> NDArray[np.float64
         return np.asarray(heel_contacts(heel, pelvis, recording.rate, direction=direction), dtype=np.float64)
     from mocapfda.cycles import find_cycle_events
 
-    signal = points[spec.marker][:, _AXIS[spec.axis]]  # type: ignore[index]
-    _need_finite(recording, {spec.marker: points[spec.marker]})  # type: ignore[dict-item]
+    marker = str(spec.marker)  # validated: extremum needs cycles.marker
+    signal = points[marker][:, _AXIS[spec.axis]]
+    _need_finite(recording, {marker: points[marker]})
     return np.asarray(find_cycle_events(signal, recording.rate, kind=spec.kind), dtype=np.float64)  # type: ignore[arg-type]
 
 
@@ -363,9 +370,11 @@ def process_recording(
     if events.size < 2:
         report["cycles_kept"] = dict.fromkeys(joints, 0)
         report["dropped"] = []
-        return TrialResult(np.empty((0, n_points, n_vars)), model.variables, events, np.zeros((0, len(joints)), bool), report)
+        return TrialResult(
+            np.empty((0, n_points, n_vars)), model.variables, events, np.zeros((0, len(joints)), bool), report
+        )
     cycles = time_normalise(angles, events, n_points)
-    touches = _spans_with_nan(angles, events).reshape(-1, len(joints), 3).any(axis=2)
+    touches = np.asarray(_spans_with_nan(angles, events).reshape(-1, len(joints), 3).any(axis=2), dtype=bool)
     kept = ~touches
     cycles[np.repeat(touches, 3, axis=1)[:, None, :].repeat(n_points, axis=1)] = np.nan
     report["cycles_kept"] = {j: int(kept[:, k].sum()) for k, j in enumerate(joints)}
@@ -447,9 +456,7 @@ def session_curves(table: pd.DataFrame, normalisation: str = "linear") -> pd.Dat
     if cyc.empty:
         return done.reset_index(drop=True)
     if normalisation == "linear":
-        means = (
-            cyc.groupby(["subject", "session", "joint", "angle", "pct"], sort=False)["value"].mean().reset_index()
-        )
+        means = cyc.groupby(["subject", "session", "joint", "angle", "pct"], sort=False)["value"].mean().reset_index()
     else:
         means = _dtw_session_means(cyc)
     means.insert(2, "trial", SESSION_TRIAL)
@@ -470,12 +477,25 @@ def _dtw_session_means(cyc: pd.DataFrame) -> pd.DataFrame:
         if pooled.shape[0] > 1:
             scale = pooled.std(axis=(0, 1))
             scale[scale == 0] = 1.0
-            res = dtw_normalise(pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10))
+            res = dtw_normalise(
+                pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10)
+            )
             pooled = np.asarray(res.warped) * scale
         mean = pooled.mean(axis=0)
         pct = np.sort(wide.index.get_level_values("pct").unique().to_numpy())
         for k, (joint, angle) in enumerate(wide.columns):
-            rows.append(pd.DataFrame({"subject": subject, "session": session, "joint": joint, "angle": angle, "pct": pct, "value": mean[:, k]}))
+            rows.append(
+                pd.DataFrame(
+                    {
+                        "subject": subject,
+                        "session": session,
+                        "joint": joint,
+                        "angle": angle,
+                        "pct": pct,
+                        "value": mean[:, k],
+                    }
+                )
+            )
     return pd.concat(rows, ignore_index=True)
 
 

@@ -55,7 +55,9 @@ def test_robot_arm_files_give_the_in_memory_curves(robot_files):
     ref, rec = simulate_radius(1.0, 3, 0)
     model = load_model("robot_arm")
     recs = [ref.recordings()[0]] + rec.recordings()
-    mem_tables = [process_recording(_as_stored(r), model).table("r1cm", s, "T1") for r, s in zip(recs, ["ref", "01", "02", "03"])]
+    mem_tables = [
+        process_recording(_as_stored(r), model).table("r1cm", s, "T1") for r, s in zip(recs, ["ref", "01", "02", "03"])
+    ]
     mem_fd = curves_to_fdatagrid(pd.concat(mem_tables), "elbow.flexion")
     assert np.abs(fd.data_matrix - mem_fd.data_matrix).max() < 1e-9
     report = json.loads((root / "out" / "cycles.json").read_text())
@@ -70,7 +72,21 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
 
     manifest = write_gait_c3d(tmp_path / "c3d", n_subjects=1, n_sessions=2, n_trials=1, seed=3)
     assert (tmp_path / "c3d" / "S01" / "static.c3d").is_file()
-    assert main(["curves", "--model", "lower_limb", "--manifest", str(manifest), "--out", str(tmp_path / "out"), "--no-figures"]) == 0
+    assert (
+        main(
+            [
+                "curves",
+                "--model",
+                "lower_limb",
+                "--manifest",
+                str(manifest),
+                "--out",
+                str(tmp_path / "out"),
+                "--no-figures",
+            ]
+        )
+        == 0
+    )
     table = read_curves(tmp_path / "out" / "curves.parquet")
     mem = gait_session_curves(n_subjects=1, n_sessions=2, n_trials=1, seed=3)
     for k, var in enumerate(mem.variables):
@@ -112,7 +128,22 @@ def test_output_folder_checked_before_work(robot_files, tmp_path, capsys):
     assert "is not a folder" in capsys.readouterr().err
     again = tmp_path / "again"
     shutil.copytree(out, again)
-    assert main(["curves", "--model", "robot_arm", "--manifest", str(manifest), "--out", str(again), "--overwrite", "--no-figures"]) == 0
+    assert (
+        main(
+            [
+                "curves",
+                "--model",
+                "robot_arm",
+                "--manifest",
+                str(manifest),
+                "--out",
+                str(again),
+                "--overwrite",
+                "--no-figures",
+            ]
+        )
+        == 0
+    )
     assert not [p for p in again.iterdir() if p.name.startswith(".")]  # no temporaries left
 
 
@@ -133,8 +164,21 @@ def test_path_regexes(tmp_path, robot_files):
     dst = tmp_path / "P07" / "visit2" / "walk_3.c3d"
     dst.parent.mkdir(parents=True)
     shutil.copy(src, dst)
-    argv = ["curves", "--model", "robot_arm", str(dst), "--subject-re", r"(P\d+)", "--session-re", r"visit(\d+)",
-            "--trial-re", r"walk_(\d+)", "--out", str(tmp_path / "out"), "--no-figures"]
+    argv = [
+        "curves",
+        "--model",
+        "robot_arm",
+        str(dst),
+        "--subject-re",
+        r"(P\d+)",
+        "--session-re",
+        r"visit(\d+)",
+        "--trial-re",
+        r"walk_(\d+)",
+        "--out",
+        str(tmp_path / "out"),
+        "--no-figures",
+    ]
     assert main(argv) == 0
     tab = read_curves(tmp_path / "out" / "curves.csv")
     assert tab[["subject", "session", "trial"]].drop_duplicates().values.tolist() == [["P07", "2", "3"]]
@@ -162,6 +206,14 @@ def test_filter_command(robot_files, tmp_path):
     after = curves_to_fdatagrid(filtered, "elbow.flexion").data_matrix
     assert np.allclose(before.mean(axis=0), after.mean(axis=0), atol=1e-8)
     assert main(["filter", str(tmp_path / "none.parquet"), "--out", str(tmp_path / "g")]) == 2
+    # a proportion of variance, and the remove-dominant reading
+    minor = tmp_path / "minor"
+    argv = ["filter", str(root / "out" / "curves.parquet"), "--out", str(minor), "--components", "0.9"]
+    assert main([*argv, "--keep", "minor", "--no-figures"]) == 0
+    summary = json.loads((minor / "summary.json").read_text())
+    assert summary["keep"] == "minor" and summary["components"] == 0.9
+    with pytest.raises(SystemExit):
+        main(["filter", "x.parquet", "--out", str(tmp_path / "h"), "--components", "1.5"])
 
 
 def test_interrupted_write_leaves_no_file(tmp_path, monkeypatch):

@@ -63,18 +63,46 @@ def test_base_model_reads(tmp_path):
     ("old", "new", "message"),
     [
         ('name = "knee"', 'name = "knee"\ncolour = "red"', r"unknown key in \[model\]: 'colour'"),
-        ('plane = "RKNE"', 'plane = "RKNE"\nplane_axes = "y"', r"unknown key .*'plane_axes' \(did you mean 'plane_axis'\?\)"),
-        ('[cycles]', '[cycle_s]\nx = 1\n[cycles]', r"unknown key 'cycle_s'"),
-        ('child = "shank_r"', 'child = "shank_l"', r"joints.knee_r.child names unknown segment 'shank_l' \(did you mean 'shank_r'\?\)"),
+        (
+            'plane = "RKNE"',
+            'plane = "RKNE"\nplane_axes = "y"',
+            r"unknown key .*'plane_axes' \(did you mean 'plane_axis'\?\)",
+        ),
+        ("[cycles]", "[cycle_s]\nx = 1\n[cycles]", r"unknown key 'cycle_s'"),
+        (
+            'child = "shank_r"',
+            'child = "shank_l"',
+            r"joints.knee_r.child names unknown segment 'shank_l' \(did you mean 'shank_r'\?\)",
+        ),
         ('sequence = "yxz"', 'sequence = "abc"', r"sequence 'abc' is not one of the 12 sequences"),
         ('sequence = "yxz"', 'sequence = "yxy "', None),  # a proper Euler sequence is fine
-        ('names = ["flexion", "adduction", "rotation"]', 'names = ["flexion", "adduction"]', r"names must be three angle names"),
-        ('names = ["flexion", "adduction", "rotation"]', 'names = ["flexion", "adduction", "rotation"]\nsigns = [1, 2, 1]', r"signs must be three of 1 or -1"),
+        (
+            'names = ["flexion", "adduction", "rotation"]',
+            'names = ["flexion", "adduction"]',
+            r"names must be three angle names",
+        ),
+        (
+            'names = ["flexion", "adduction", "rotation"]',
+            'names = ["flexion", "adduction", "rotation"]\nsigns = [1, 2, 1]',
+            r"signs must be three of 1 or -1",
+        ),
         ('method = "heel_contacts"', 'method = "peaks"', r"cycles.method must be events, heel_contacts or extremum"),
-        ('heel = "RHEE"\n', '', r"cycles.method = 'heel_contacts' needs cycles.heel"),
-        ('PELVIS = { mean = ["LASI", "RASI"] }', 'PELVIS = { mean = [] }', r"virtual.PELVIS.mean must be a non-empty list"),
-        ('PELVIS = { mean = ["LASI", "RASI"] }', 'PELVIS = { mean = ["A"], marker = "B" }', r"needs exactly one of mean"),
-        ('PELVIS = { mean = ["LASI", "RASI"] }', 'PELVIS = { mean = ["MID"] }\nMID = { marker = "LASI" }', r"defined later"),
+        ('heel = "RHEE"\n', "", r"cycles.method = 'heel_contacts' needs cycles.heel"),
+        (
+            'PELVIS = { mean = ["LASI", "RASI"] }',
+            "PELVIS = { mean = [] }",
+            r"virtual.PELVIS.mean must be a non-empty list",
+        ),
+        (
+            'PELVIS = { mean = ["LASI", "RASI"] }',
+            'PELVIS = { mean = ["A"], marker = "B" }',
+            r"needs exactly one of mean",
+        ),
+        (
+            'PELVIS = { mean = ["LASI", "RASI"] }',
+            'PELVIS = { mean = ["MID"] }\nMID = { marker = "LASI" }',
+            r"defined later",
+        ),
         ('plane = "RKNE"', 'plane = "RKNE"\nplane_axis = "z"', r"plane_axis must be 'x' or 'y'"),
         ('[model]\nname = "knee"', '[model]\nname = "knee"\n[lab]\nup = "q"\nforward = "x"', r"lab.up must be one of"),
         ('[model]\nname = "knee"', '[model]\nname = "knee"\n[lab]\nup = "z"', r"\[lab\] needs both up and forward"),
@@ -95,7 +123,9 @@ def test_each_model_error_is_one_clear_message(tmp_path, old, new, message):
 def test_missing_marker_names_key_marker_and_closest_labels(tmp_path):
     model = read_model(_write(tmp_path, BASE))
     have = ["RKJC", "RHJC", "R_KNE", "RKNEE", "RAJC", "RANK", "RHEE", "LASI", "RASI"]
-    with pytest.raises(ModelError, match=r"segments.thigh_r.plane names marker 'RKNE'.*closest labels in the file: (RKNEE|R_KNE)"):
+    with pytest.raises(
+        ModelError, match=r"segments.thigh_r.plane names marker 'RKNE'.*closest labels in the file: (RKNEE|R_KNE)"
+    ):
         model.check_markers(have, "walk01.c3d")
 
 
@@ -103,7 +133,7 @@ def test_missing_model_file_and_nothing_executed(tmp_path):
     with pytest.raises(ModelError, match="no such model file"):
         read_model(tmp_path / "nope.toml")
     # a string that would run if evaluated stays a (wrong) marker name
-    text = BASE.replace('plane = "RKNE"', 'plane = "__import__(\'os\').system(\'false\')"')
+    text = BASE.replace('plane = "RKNE"', "plane = \"__import__('os').system('false')\"")
     model = read_model(_write(tmp_path, text))
     with pytest.raises(ModelError, match="names marker"):
         model.check_markers(["RKJC"])
@@ -126,7 +156,13 @@ def test_two_marker_segment_with_a_virtual_plane_point():
     knee = np.tile([0.0, 0.0, 0.5], (n, 1))
     ankle = knee - 0.4 * np.column_stack([np.sin(tilt), 0 * tilt, np.cos(tilt)])
     rec = Recording(
-        {"RAJC": ankle, "RKJC": knee, "A": np.zeros((n, 3)), "B": np.tile([0, 0, 1.0], (n, 1)), "C": np.tile([1.0, 0, 0], (n, 1))},
+        {
+            "RAJC": ankle,
+            "RKJC": knee,
+            "A": np.zeros((n, 3)),
+            "B": np.tile([0, 0, 1.0], (n, 1)),
+            "C": np.tile([1.0, 0, 0], (n, 1)),
+        },
         rate=100.0,
     )
     pts = model_points(rec, model)
@@ -141,8 +177,19 @@ def test_signs_flip_angles():
     base = load_model("robot_arm")
     doc_signs = {
         "model": {"name": "r"},
-        "segments": {s.name: {"z_start": s.z_start, "z_end": s.z_end, "plane": s.plane, "plane_axis": "y"} for s in base.segments.values()},
-        "joints": {"elbow": {"parent": "rb1", "child": "rb2", "sequence": "xyz", "names": ["a", "b", "c"], "signs": [-1, 1, -1]}},
+        "segments": {
+            s.name: {"z_start": s.z_start, "z_end": s.z_end, "plane": s.plane, "plane_axis": "y"}
+            for s in base.segments.values()
+        },
+        "joints": {
+            "elbow": {
+                "parent": "rb1",
+                "child": "rb2",
+                "sequence": "xyz",
+                "names": ["a", "b", "c"],
+                "signs": [-1, 1, -1],
+            }
+        },
     }
     flipped = parse_model(doc_signs)
     doc_signs["joints"]["elbow"].pop("signs")

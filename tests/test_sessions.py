@@ -84,7 +84,9 @@ def test_a_cycle_touching_a_gap_is_dropped_and_counted():
 def test_model_marker_missing_is_checked_before_computing():
     rec = read_c3d(TREADMILL)
     markers = {k: v for k, v in rec.markers.items() if k != "RTIP"}
-    with pytest.raises(ModelError, match="segments.shank_r.z_end names marker 'RTIP'.*closest labels in the file: RTOP, RTIO, RTIL"):
+    with pytest.raises(
+        ModelError, match="segments.shank_r.z_end names marker 'RTIP'.*closest labels in the file: RTOP, RTIO, RTIL"
+    ):
         process_recording(rec.with_markers(markers), read_model(KNEE_MODEL))
 
 
@@ -127,7 +129,9 @@ def test_curves_round_trip(tmp_path, ext):
     path = write_curves(table, tmp_path / f"curves{ext}")
     back = read_curves(path)
     assert back["session"].iloc[0] == "007"  # labels stay strings
-    pd.testing.assert_frame_equal(back.reset_index(drop=True), table.reset_index(drop=True), check_dtype=False, atol=1e-12)
+    pd.testing.assert_frame_equal(
+        back.reset_index(drop=True), table.reset_index(drop=True), check_dtype=False, atol=1e-12
+    )
     with pytest.raises(ValueError, match="lacks column"):
         write_curves(table.drop(columns="pct"), tmp_path / "x.csv")
     (tmp_path / "bad.parquet").write_bytes(b"PAR1 not really")

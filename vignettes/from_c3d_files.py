@@ -51,8 +51,10 @@ work = Path(tempfile.mkdtemp(prefix="mocapfda-vignette-"))
 
 # %%
 rec = read_c3d(TREADMILL)
-print(f"{rec.n_frames} frames at {rec.rate:g} Hz, first frame {rec.first_frame}, {len(rec.markers)} markers, "
-      f"{len(rec.outputs)} model outputs, {len(rec.events)} events")
+print(
+    f"{rec.n_frames} frames at {rec.rate:g} Hz, first frame {rec.first_frame}, {len(rec.markers)} markers, "
+    f"{len(rec.outputs)} model outputs, {len(rec.events)} events"
+)
 print("first events:", rec.events[:3])
 print("missing samples in markers:", sum(rec.missing.values()))
 
@@ -125,7 +127,13 @@ with manifest.open("a") as fh:
 status = mocapfda(["curves", "--model", "lower_limb", "--manifest", str(manifest), "--out", str(work / "curves")])
 print("exit status", status)
 report = json.loads((work / "curves" / "cycles.json").read_text())
-print(report["processed"], "of", report["files"], "files processed; failed:", [Path(f["file"]).name for f in report["failed"]])
+print(
+    report["processed"],
+    "of",
+    report["files"],
+    "files processed; failed:",
+    [Path(f["file"]).name for f in report["failed"]],
+)
 
 # %% [markdown]
 # `curves.parquet` is the tidy table (subject, session, trial, cycle, joint, angle, pct, value).

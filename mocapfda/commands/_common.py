@@ -13,9 +13,18 @@ EXIT_FAILED = 1
 
 
 def add_model_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--model", required=True, metavar="MODEL.toml", help="marker-model file, or a built-in: robot_arm, lower_limb")
-    parser.add_argument("--units", choices=("mm", "cm", "m"), default=None, help="units of wide CSV tables (C3D, TRC and Nexus CSV say their own)")
-    parser.add_argument("--rate", type=float, default=None, help="sampling rate (Hz) of wide CSV tables without a time column")
+    parser.add_argument(
+        "--model", required=True, metavar="MODEL.toml", help="marker-model file, or a built-in: robot_arm, lower_limb"
+    )
+    parser.add_argument(
+        "--units",
+        choices=("mm", "cm", "m"),
+        default=None,
+        help="units of wide CSV tables (C3D, TRC and Nexus CSV say their own)",
+    )
+    parser.add_argument(
+        "--rate", type=float, default=None, help="sampling rate (Hz) of wide CSV tables without a time column"
+    )
 
 
 def reader_options(args: argparse.Namespace) -> dict[str, Any]:

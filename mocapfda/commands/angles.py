@@ -26,7 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="a .c3d, .trc or .csv recording")
     add_model_arguments(parser)
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    parser.add_argument("--static", metavar="FILE", default=None, help="static standing trial (models with calibration = \"static\")")
+    parser.add_argument(
+        "--static", metavar="FILE", default=None, help='static standing trial (models with calibration = "static")'
+    )
     parser.add_argument("--overwrite", action="store_true", help="replace outputs of an earlier run in --out")
 
 

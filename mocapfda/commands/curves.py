@@ -39,14 +39,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="*", metavar="FILE", help="recordings (.c3d, .trc, .csv); or give --manifest")
     add_model_arguments(parser)
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    parser.add_argument("--manifest", metavar="CSV", default=None, help="CSV with columns file, subject, session, trial[, static]")
+    parser.add_argument(
+        "--manifest", metavar="CSV", default=None, help="CSV with columns file, subject, session, trial[, static]"
+    )
     parser.add_argument("--subject-re", default=None, metavar="REGEX", help="subject from the path, e.g. '(S\\d+)'")
     parser.add_argument("--session-re", default=None, metavar="REGEX", help="session from the path")
-    parser.add_argument("--trial-re", default=None, metavar="REGEX", help="trial from the path (default: the file name)")
+    parser.add_argument(
+        "--trial-re", default=None, metavar="REGEX", help="trial from the path (default: the file name)"
+    )
     parser.add_argument("--strict", action="store_true", help="stop at the first bad file")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
-    parser.add_argument("--progress", choices=("auto", "on", "off"), default="auto", help="progress bar over files (auto: when stderr is a terminal)")
+    parser.add_argument(
+        "--progress",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="progress bar over files (auto: when stderr is a terminal)",
+    )
 
 
 def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
@@ -65,7 +74,9 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
             raise ValueError(f"--manifest {m}: cannot read as CSV ({exc})") from None
         missing = [c for c in ("file", "subject", "session", "trial") if c not in df.columns]
         if missing:
-            raise ValueError(f"--manifest {m}: lacks column(s) {missing}; it needs file, subject, session, trial[, static]")
+            raise ValueError(
+                f"--manifest {m}: lacks column(s) {missing}; it needs file, subject, session, trial[, static]"
+            )
         rows = []
         for k, r in df.iterrows():
             if not str(r["file"]).strip():
@@ -74,14 +85,24 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
             f = f if f.is_absolute() else m.parent / f
             s = str(r.get("static", "")).strip()
             static = "" if not s else str(Path(s) if Path(s).is_absolute() else m.parent / s)
-            rows.append({"file": str(f), "subject": r["subject"], "session": r["session"], "trial": r["trial"], "static": static})
+            rows.append(
+                {
+                    "file": str(f),
+                    "subject": r["subject"],
+                    "session": r["session"],
+                    "trial": r["trial"],
+                    "static": static,
+                }
+            )
         if args.files:
             wanted = {str(Path(f).resolve()) for f in args.files}
             rows = [r for r in rows if str(Path(r["file"]).resolve()) in wanted]
         return rows
     if not args.files:
         raise ValueError("no input files: give FILE ... or --manifest CSV")
-    patterns = {k: v for k, v in (("subject", args.subject_re), ("session", args.session_re), ("trial", args.trial_re)) if v}
+    patterns = {
+        k: v for k, v in (("subject", args.subject_re), ("session", args.session_re), ("trial", args.trial_re)) if v
+    }
     for key, pat in patterns.items():
         import re
 
@@ -136,8 +157,14 @@ def run(args: argparse.Namespace) -> int:
                         calibrations[job["static"]] = static_calibration(reader(job["static"], **opts), model)
                     cal = calibrations[job["static"]]
                 table, report = process_file(
-                    job["file"], model, subject=job["subject"], session=job["session"], trial=job["trial"],
-                    calibration=cal, reader_options=opts, reader=reader,
+                    job["file"],
+                    model,
+                    subject=job["subject"],
+                    session=job["session"],
+                    trial=job["trial"],
+                    calibration=cal,
+                    reader_options=opts,
+                    reader=reader,
                 )
             except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
                 text = one_line(exc)
@@ -172,7 +199,10 @@ def run(args: argparse.Namespace) -> int:
     n_cycles = sum(r["cycles_found"] for r in reports)
     print(f"{len(reports)} of {len(jobs)} files -> {n_cycles} cycles -> {out / 'curves.parquet'}")
     if failures:
-        print(f"{len(failures)} file(s) failed" + (" (--strict: stopped at the first)" if args.strict else "") + ":", file=sys.stderr)
+        print(
+            f"{len(failures)} file(s) failed" + (" (--strict: stopped at the first)" if args.strict else "") + ":",
+            file=sys.stderr,
+        )
         for f in failures:
             print(f"  {f['error']}", file=sys.stderr)
         return EXIT_FAILED

@@ -12,7 +12,8 @@ DESCRIPTION = """The f-PCA filter on a curves table (from `mocapfda curves`), pe
 The session curves (the mean over each session's cycles; taken as they are if the table
 already holds session curves) of each group (--by subject: the sessions of one subject;
 --by none: all sessions together) are filtered variable by variable with FPCAFilter
-(keep the mean and the --components dominant modes).
+(keep the mean and the --components dominant modes; --keep minor removes them instead).
+FPCAFilter's default basis (cubic B-splines) fits non-periodic curves too.
 
 Writes to --out:
   curves.parquet, curves.csv  the filtered session curves, same columns (trial "", cycle -1)
@@ -30,13 +31,47 @@ OUTPUTS = ("curves.parquet", "curves.csv", "summary.json")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("curves", metavar="CURVES", help="curves.parquet or curves.csv written by `mocapfda curves`")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    parser.add_argument("--components", type=int, default=1, metavar="L", help="dominant modes kept (default 1; 0: the mean only)")
-    parser.add_argument("--by", choices=("subject", "none"), default="subject", help="filter each subject's sessions apart (default) or all together")
+    parser.add_argument(
+        "--components",
+        type=_components,
+        default=1,
+        metavar="L",
+        help="dominant modes kept: an integer (default 1; 0: the mean only), or a proportion of variance in (0, 1)",
+    )
+    parser.add_argument(
+        "--keep",
+        choices=("dominant", "minor"),
+        default="dominant",
+        help="keep the mean and the L dominant modes (the paper's filter, default) or remove them (keep the rest)",
+    )
+    parser.add_argument(
+        "--by",
+        choices=("subject", "none"),
+        default="subject",
+        help="filter each subject's sessions apart (default) or all together",
+    )
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
 
 
-def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[Any, dict[str, Any]]:
+def _components(text: str) -> int | float:
+    """argparse type for --components: an int >= 0, or a float in (0, 1)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--components must be an integer >= 0 or a proportion in (0, 1), got {text!r}"
+        ) from None
+    if value.is_integer() and value >= 0 and "." not in text:
+        return int(value)
+    if 0 < value < 1:
+        return value
+    raise argparse.ArgumentTypeError(f"--components must be an integer >= 0 or a proportion in (0, 1), got {text!r}")
+
+
+def filter_table(
+    table: Any, components: int | float = 1, by: str = "subject", keep: str = "dominant"
+) -> tuple[Any, dict[str, Any]]:
     """Filter the session curves of a curves table; returns (filtered session curves, summary dict).
 
     Parameters
@@ -44,8 +79,11 @@ def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[
     table : DataFrame
         A curves table (:data:`mocapfda.sessions.COLUMNS`); cycle rows are
         averaged into session curves first (:func:`mocapfda.sessions.session_curves`).
-    components : int
-        Dominant modes kept by :class:`mocapfda.filter.FPCAFilter`.
+    components : int or float
+        ``n_components`` of :class:`mocapfda.filter.FPCAFilter`: a number of
+        dominant modes, or a proportion of variance in (0, 1).
+    keep : {"dominant", "minor"}
+        ``keep`` of :class:`mocapfda.filter.FPCAFilter`.
     by : {"subject", "none"}
         Groups filtered apart.
     """
@@ -63,12 +101,12 @@ def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[
         variables_of,
     )
 
-    if isinstance(components, bool) or not isinstance(components, int) or components < 0:
-        raise ValueError(f"--components must be an integer >= 0, got {components!r}")
+    if isinstance(components, bool) or not isinstance(components, (int, float)) or components < 0:
+        raise ValueError(f"components must be an integer >= 0 or a proportion in (0, 1), got {components!r}")
     sess = session_curves(table)
     groups = [("all", sess)] if by == "none" else [(str(s), g) for s, g in sess.groupby("subject", sort=False)]
     out_rows = []
-    summary: dict[str, Any] = {"components": components, "by": by, "variables": {}}
+    summary: dict[str, Any] = {"components": components, "keep": keep, "by": by, "variables": {}}
     for var in variables_of(sess):
         per_group = {}
         for name, g in groups:
@@ -77,7 +115,7 @@ def filter_table(table: Any, components: int = 1, by: str = "subject") -> tuple[
                 raise ValueError(f"group {name!r}, {var}: {fd.n_samples} session(s); the filter needs at least 2")
             if np.isnan(fd.data_matrix).any():
                 raise ValueError(f"group {name!r}, {var}: a session curve has NaN (no cycle kept at some points)")
-            filtered = FPCAFilter(n_components=components).fit_transform(fd)
+            filtered = FPCAFilter(n_components=components, keep=keep).fit_transform(fd)
             before = float(between_session_variance(fd))
             after = float(between_session_variance(filtered))
             per_group[name] = {
@@ -115,8 +153,6 @@ def run(args: argparse.Namespace) -> int:
     from mocapfda.sessions import read_curves, write_curves
 
     try:
-        if args.components < 0:
-            raise ValueError(f"--components must be >= 0, got {args.components}")
         table = read_curves(args.curves)
         if table.empty:
             raise ValueError(f"{args.curves}: the curves table is empty")
@@ -125,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
         say_error(one_line(exc))
         return EXIT_USAGE
     try:
-        filtered, summary = filter_table(table, args.components, args.by)
+        filtered, summary = filter_table(table, args.components, args.by, args.keep)
     except Exception as exc:  # noqa: BLE001 - one line, never a traceback
         say_error(one_line(exc))
         return EXIT_FAILED
@@ -138,7 +174,9 @@ def run(args: argparse.Namespace) -> int:
     for var, groups in summary["variables"].items():
         red = [g["reduction_pct"] for g in groups.values() if g["reduction_pct"] is not None]
         if red:
-            print(f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))")
+            print(
+                f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))"
+            )
     return 0
 
 

@@ -6,6 +6,7 @@ import os
 import struct
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,7 +61,9 @@ def _check_header(path: Path) -> int | None:
         raise C3DError(f"{path}: corrupted C3D file: the header says {n_points} points, POINT:USED says {used}")
     frames_param = _int_param(params, "POINT", "FRAMES")
     if frames_param is not None and frames_param > n_frames and n_frames != 65535 and last != 65535:
-        raise C3DError(f"{path}: corrupted C3D file: the header says {n_frames} frames, POINT:FRAMES says {frames_param}")
+        raise C3DError(
+            f"{path}: corrupted C3D file: the header says {n_frames} frames, POINT:FRAMES says {frames_param}"
+        )
     analog_used = _int_param(params, "ANALOG", "USED")
     if analog_used:
         # ezc3d 1.7.2 dereferences these without checking (a segmentation fault, not an error)
@@ -136,7 +139,9 @@ def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, 
             nbytes = _TYPES[ptype] * int(np.prod(dims, dtype=np.int64)) if ndim else _TYPES[ptype]
             data_at = at + 4 + ndim
             if data_at + nbytes > end:
-                raise C3DError(f"{path}: corrupted C3D parameter {name_b.decode()!r}: its data run past the parameter section")
+                raise C3DError(
+                    f"{path}: corrupted C3D parameter {name_b.decode()!r}: its data run past the parameter section"
+                )
             raw.append((gid, name_b.decode().upper(), ptype, dims, bytes(section[data_at : data_at + nbytes])))
         else:
             groups[-gid] = name_b.decode().upper()
@@ -149,7 +154,9 @@ def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, 
     return {(groups.get(g, f"#{g}"), n): (t, d, b) for g, n, t, d, b in raw}
 
 
-def _int_param(params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], bytes]], group: str, name: str) -> int | None:
+def _int_param(
+    params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], bytes]], group: str, name: str
+) -> int | None:
     entry = params.get((group, name))
     if entry is None:
         return None
@@ -164,7 +171,7 @@ def _int_param(params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], byte
     return None
 
 
-def _param(params: Mapping, group: str, name: str, default: object = None) -> object:
+def _param(params: Mapping, group: str, name: str, default: Any = None) -> Any:
     try:
         return params[group][name]["value"]
     except KeyError:
@@ -181,13 +188,16 @@ def _events(params: Mapping) -> tuple[Event, ...]:
     times = np.asarray(_param(params, "EVENT", "TIMES", []), dtype=np.float64)
     if times.ndim != 2 or times.shape[0] != 2 or times.shape[1] < used:
         raise C3DError(f"EVENT:TIMES has shape {times.shape}, expected (2, {used}) for {used} events")
-    labels = list(_param(params, "EVENT", "LABELS", [""] * used))  # type: ignore[call-overload]
-    contexts = list(_param(params, "EVENT", "CONTEXTS", [""] * used))  # type: ignore[call-overload]
+    labels = list(_param(params, "EVENT", "LABELS", [""] * used))
+    contexts = list(_param(params, "EVENT", "CONTEXTS", [""] * used))
     labels += [""] * (used - len(labels))
     contexts += [""] * (used - len(contexts))
     seconds = times[0, :used] * 60.0 + times[1, :used]
     return tuple(
-        sorted((Event(labels[k].strip(), contexts[k].strip(), float(seconds[k])) for k in range(used)), key=lambda e: e.time)
+        sorted(
+            (Event(labels[k].strip(), contexts[k].strip(), float(seconds[k])) for k in range(used)),
+            key=lambda e: e.time,
+        )
     )
 
 
@@ -246,10 +256,10 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     params = c3d["parameters"]
     header = c3d["header"]["points"]
     points = np.asarray(c3d["data"]["points"], dtype=np.float64)
-    labels = [str(s).strip() for s in _param(params, "POINT", "LABELS", [])]  # type: ignore[union-attr]
+    labels = [str(s).strip() for s in _param(params, "POINT", "LABELS", [])]
     more = _param(params, "POINT", "LABELS2", None)
     if more is not None:
-        labels += [str(s).strip() for s in more]  # type: ignore[union-attr]
+        labels += [str(s).strip() for s in more]
     n_frames = points.shape[2] if points.ndim == 3 else 0
     expected = header_frames
     frames_param = _param(params, "POINT", "FRAMES", None)
@@ -267,16 +277,16 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     n_points = points.shape[1]
     if len(labels) < n_points:
         labels += [f"point{k + 1}" for k in range(len(labels), n_points)]
-    rate = float(np.asarray(_param(params, "POINT", "RATE", [header["frame_rate"]])).ravel()[0])  # type: ignore[arg-type]
-    units = str(next(iter(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"]))).strip() or "mm"  # type: ignore[call-overload]
+    rate = float(np.asarray(_param(params, "POINT", "RATE", [header["frame_rate"]])).ravel()[0])
+    units = str(next(iter(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"]))).strip() or "mm"
     scale = unit_scale(units, str(p))
     outputs_names: set[str] = set()
     # Vicon lists its point type groups in POINT:TYPE_GROUPS as (group, singular) pairs
-    type_groups = [str(g).strip() for g in (_param(params, "POINT", "TYPE_GROUPS", None) or [])][::2]  # type: ignore[union-attr]
+    type_groups = [str(g).strip() for g in (_param(params, "POINT", "TYPE_GROUPS", None) or [])][::2]
     for group in set(_OUTPUT_GROUPS) | {g for g in type_groups if g and g != "MODELED_MARKERS"}:
         names = _param(params, "POINT", group, None)
         if names:
-            outputs_names.update(str(s).strip() for s in names)  # type: ignore[union-attr]
+            outputs_names.update(str(s).strip() for s in names)
     xyz = np.moveaxis(points[:3], 0, -1)  # (n_points, n_frames, 3)
     if np.isinf(xyz).any():
         raise C3DError("corrupted C3D file: infinite point coordinates")

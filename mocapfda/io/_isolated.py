@@ -50,7 +50,7 @@ class IsolatedReader:
     def __init__(self, timeout_s: float = 120.0) -> None:
         self.timeout_s = float(timeout_s)
         methods = mp.get_all_start_methods()
-        self._ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        self._ctx: Any = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
         self._proc: Any = None
         self._conn: Any = None
 

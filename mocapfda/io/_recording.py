@@ -110,7 +110,9 @@ class Recording:
 
     def __post_init__(self) -> None:
         if not isinstance(self.markers, Mapping) or not self.markers:
-            raise ValueError(f"{self.source or 'recording'}: no markers (markers must be a non-empty dict name -> (n_frames, 3))")
+            raise ValueError(
+                f"{self.source or 'recording'}: no markers (markers must be a non-empty dict name -> (n_frames, 3))"
+            )
         rate = float(self.rate)
         if not (np.isfinite(rate) and rate > 0):
             raise ValueError(f"{self.source or 'recording'}: the sampling rate must be positive, got {self.rate!r}")
@@ -120,7 +122,9 @@ class Recording:
         for name, xyz in self.markers.items():
             a = np.asarray(xyz, dtype=np.float64)
             if a.ndim != 2 or a.shape[1] != 3:
-                raise ValueError(f"{self.source or 'recording'}: marker {name!r} must have shape (n_frames, 3), got {a.shape}")
+                raise ValueError(
+                    f"{self.source or 'recording'}: marker {name!r} must have shape (n_frames, 3), got {a.shape}"
+                )
             if n is None:
                 n = a.shape[0]
             elif a.shape[0] != n:
@@ -167,7 +171,11 @@ class Recording:
         lab = label.strip().lower()
         ctx = None if context is None else context.strip().lower()
         t = np.array(
-            sorted(e.time for e in self.events if e.label.strip().lower() == lab and (ctx is None or e.context.strip().lower() == ctx)),
+            sorted(
+                e.time
+                for e in self.events
+                if e.label.strip().lower() == lab and (ctx is None or e.context.strip().lower() == ctx)
+            ),
             dtype=np.float64,
         )
         return (t - self.start_time) * self.rate

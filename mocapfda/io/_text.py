@@ -122,14 +122,14 @@ def read_trc(path: str | os.PathLike[str]) -> Recording:
         raise ValueError(f"{p}: {data.shape[0]} frame rows but NumFrames says {n_frames}; the file is truncated")
     if n_frames < 2:
         raise ValueError(f"{p}: holds {n_frames} frame(s); need at least 2")
-    markers = {
-        name: mark_missing(data[:, 2 + 3 * k : 5 + 3 * k]) * scale for k, name in enumerate(names)
-    }
+    markers = {name: mark_missing(data[:, 2 + 3 * k : 5 + 3 * k]) * scale for k, name in enumerate(names)}
     first = int(data[0, 0]) if np.isfinite(data[0, 0]) else 1
     return Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "trc"})
 
 
-def write_trc(path: str | os.PathLike[str], markers: dict[str, NDArray[np.float64]], rate: float, *, units: str = "mm") -> Path:
+def write_trc(
+    path: str | os.PathLike[str], markers: dict[str, NDArray[np.float64]], rate: float, *, units: str = "mm"
+) -> Path:
     """Write markers (metres) as an OpenSim TRC file; NaN samples are written as empty cells."""
     scale = unit_scale(units, "write_trc")
     names = list(markers)
