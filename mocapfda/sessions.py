@@ -59,6 +59,7 @@ __all__ = [
     "SESSION_TRIAL",
     "TrialResult",
     "curves_to_fdatagrid",
+    "mean_of_cycles",
     "cycle_events",
     "model_points",
     "prepare_recording",
@@ -465,23 +466,38 @@ def session_curves(table: pd.DataFrame, normalisation: str = "linear") -> pd.Dat
     return out.reset_index(drop=True)
 
 
-def _dtw_session_means(cyc: pd.DataFrame) -> pd.DataFrame:
-    from mocapfda.cycles import dtw_normalise
+def mean_of_cycles(pooled: NDArray[np.float64], normalisation: str = "linear") -> NDArray[np.float64]:
+    """The session curve from its pooled cycles (n_cycles, n_points, n_vars): their mean, optionally after DTW.
 
+    ``"dtw"``: the template is the session's own linear mean, so DTW only
+    removes the timing differences between its cycles (not between
+    sessions).  One warp serves all variables; each is scaled to unit SD so a
+    large-range variable (the knee) does not decide the warp alone (the warped
+    values are means of matched samples, so scaling back is exact).  The band
+    (10 % of the cycle) keeps warps physiological.
+    """
+    if normalisation not in ("linear", "dtw"):
+        raise ValueError(f"normalisation must be 'linear' or 'dtw', got {normalisation!r}")
+    if normalisation == "dtw" and pooled.shape[0] > 1:
+        from mocapfda.cycles import dtw_normalise
+
+        n_points = pooled.shape[1]
+        scale = pooled.std(axis=(0, 1))
+        scale[scale == 0] = 1.0
+        res = dtw_normalise(
+            pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10)
+        )
+        pooled = np.asarray(res.warped) * scale
+    return pooled.mean(axis=0)
+
+
+def _dtw_session_means(cyc: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (subject, session), g in cyc.groupby(["subject", "session"], sort=False):
         wide = g.pivot_table(index=["trial", "cycle", "pct"], columns=["joint", "angle"], values="value", sort=False)
         wide = wide.dropna()
         n_points = wide.index.get_level_values("pct").nunique()
-        pooled = wide.to_numpy().reshape(-1, n_points, wide.shape[1])
-        if pooled.shape[0] > 1:
-            scale = pooled.std(axis=(0, 1))
-            scale[scale == 0] = 1.0
-            res = dtw_normalise(
-                pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10)
-            )
-            pooled = np.asarray(res.warped) * scale
-        mean = pooled.mean(axis=0)
+        mean = mean_of_cycles(wide.to_numpy().reshape(-1, n_points, wide.shape[1]), "dtw")
         pct = np.sort(wide.index.get_level_values("pct").unique().to_numpy())
         for k, (joint, angle) in enumerate(wide.columns):
             rows.append(

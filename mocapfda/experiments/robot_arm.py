@@ -3,7 +3,9 @@
 Pipeline (Haratian et al. 2014, Sections II.B-C and III): for each placement
 error radius, a reference session (markers on their nominal spots) and N
 sessions with every marker moved by exactly r in its segment's plane
-(:mod:`mocapfda.simulate.robot_arm`) -> segment frames by Gram-Schmidt
+(:mod:`mocapfda.simulate.robot_arm`, as :class:`mocapfda.io.Recording`
+objects) -> the files pipeline :mod:`mocapfda.sessions` with the shipped
+``robot_arm`` marker model (``mocapfda/models/robot_arm.toml``): segment frames by Gram-Schmidt
 (:func:`mocapfda.frames.segment_frames`) -> flexion = first angle of the
 paper's R = Rx Ry Rz (:func:`mocapfda.angles.joint_angles`) -> cycles from
 maximal flexion to maximal flexion, found from marker #1's height
@@ -63,7 +65,7 @@ import argparse
 import itertools
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,7 +74,7 @@ import pandas as pd
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
-from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
+from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
     format_table,
@@ -86,11 +88,12 @@ from mocapfda.experiments._report import (
     write_json,
 )
 from mocapfda.filter import FPCAFilter
-from mocapfda.frames import segment_frames
+from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
+from mocapfda.model import MarkerModel, load_model
+from mocapfda.sessions import process_recording, recording_angles
 from mocapfda.simulate.noise import Seed, depth_sd_mm
 from mocapfda.simulate.robot_arm import (
-    PLANE_AXIS,
     FlexionProgram,
     RobotArmGeometry,
     RobotArmRecordings,
@@ -159,10 +162,12 @@ def measure_angles(
 ) -> np.ndarray:
     """Joint angles of RB2 relative to RB1 from the recorded markers, (n_sessions, n_frames, 3), degrees.
 
-    Frames by Gram-Schmidt from :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`
-    (all sessions in one vectorised call); angles decomposed with ``sequence``
-    (the paper's R = Rx Ry Rz by default), so column 0 is the flexion about
-    the hinge (X) axis.
+    Each session goes through the package's pipeline
+    (:func:`mocapfda.sessions.recording_angles`) with the shipped ``robot_arm``
+    marker model: frames by Gram-Schmidt from its segments (the markers of
+    :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`), angles decomposed with
+    ``sequence`` (the paper's R = Rx Ry Rz by default), so column 0 is the
+    flexion about the hinge (X) axis.
 
     Examples
     --------
@@ -170,14 +175,24 @@ def measure_angles(
     >>> bool(abs(measure_angles(rec)[0, :, 0] - rec.angle_deg).max() < 1e-9)
     True
     """
-    rotations = []
-    for body in ("rb1", "rb2"):
-        zs, ze, pl = (m.reshape(-1, 3) for m in recordings.frame_markers(body))
-        rotations.append(segment_frames(zs, ze, pl, plane_axis=PLANE_AXIS).rotation)
-    # no unwrapping: flexion stays within (-180, 180], and unwrapping would run
-    # across the boundaries between the concatenated sessions
-    angles = joint_angles(rotations[0], rotations[1], sequence, unwrap=False)
-    return angles.reshape(recordings.n_sessions, -1, 3)
+    model = robot_arm_model(sequence)
+    return np.stack(
+        [recording_angles(r, model)[list(model.variables)].to_numpy() for r in recordings.recordings()]
+    )
+
+
+def robot_arm_model(sequence: str | RotationSequence = PAPER_SEQUENCE, n_points: int = 101) -> MarkerModel:
+    """The shipped ``robot_arm`` marker model, with another angle sequence or cycle length if asked."""
+    model = load_model("robot_arm")
+    joints = {k: replace(j, sequence=sequence) for k, j in model.joints.items()}  # type: ignore[arg-type]
+    assert model.cycles is not None  # the shipped model cuts cycles
+    return replace(model, joints=joints, cycles=replace(model.cycles, n_points=n_points))
+
+
+def _session_curve(recording: Recording, model: MarkerModel) -> tuple[np.ndarray, int]:
+    """Mean flexion cycle of one session through the pipeline, and its number of cycles."""
+    result = process_recording(recording, model)
+    return mean_cycle(result.cycles[..., 0]), result.cycles.shape[0]
 
 
 def session_mean_cycles(
@@ -362,9 +377,11 @@ def robot_arm_session_curves(
     """
     _check_run_args(radius_cm, n_sessions, noise_mm, n_points)
     ref, rec = simulate_radius(radius_cm, n_sessions, seed, noise_mm, geometry=geometry, program=program)
+    model = robot_arm_model(n_points=n_points)
 
     try:
-        both_angles = measure_angles(ref)[..., 0], measure_angles(rec)[..., 0]
+        ref_flexion = measure_angles(ref)[0, :, 0]
+        (reference, _), *per_session = [_session_curve(r, model) for r in ref.recordings() + rec.recordings()]
     except ValueError as err:
         g = rec.geometry
         raise ValueError(
@@ -373,9 +390,8 @@ def robot_arm_session_curves(
             f"whose hinge_offset_m ({g.hinge_offset_m}) and plate_offset_m ({g.plate_offset_m}) exceed about "
             "three times the radius."
         ) from err
-    height = ref.marker(CYCLE_MARKER)[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
-    (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
-    sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
+    sessions = np.array([curve for curve, _ in per_session])
+    n_cycles = np.array([count for _, count in per_session])
     # the truth is cut at the programme's exact maximal-flexion times (fractional samples)
     truth = mean_cycle(time_normalise(ref.angle_deg, ref.max_flexion_times_s * ref.fs, n_points))
     return RobotArmCurves(
@@ -386,7 +402,7 @@ def robot_arm_session_curves(
         radius_cm=float(radius_cm),
         noise_mm=float(noise_mm),
         n_cycles=n_cycles,
-        reference_error_deg=float(np.max(np.abs(both_angles[0][0] - ref.angle_deg))),
+        reference_error_deg=float(np.max(np.abs(ref_flexion - ref.angle_deg))),
     )
 
 

@@ -474,37 +474,42 @@ class GaitSessionCurves:
         return self.sessions.shape[1]
 
 
-def _pelvis_point(markers: NDArray[np.float64], model: LowerLimbModel) -> NDArray[np.float64]:
-    idx = [model.marker_index(n) for n in model.segment_markers["pelvis"]]
-    return markers[..., idx, :].mean(axis=-2)
+def lower_limb_model(sequence: str | RotationSequence = "xyz", n_points: int = 101) -> object:
+    """The shipped ``lower_limb`` marker model, with another angle sequence or stride length if asked."""
+    from dataclasses import replace
+
+    from mocapfda.model import load_model
+
+    model = load_model("lower_limb")
+    joints = {k: replace(j, sequence=sequence) for k, j in model.joints.items()}
+    assert model.cycles is not None  # the shipped model cuts strides at heel contacts
+    return replace(model, joints=joints, cycles=replace(model.cycles, n_points=n_points))
 
 
 def _session_strides(
-    angles: NDArray[np.float64],
     markers: NDArray[np.float64],
-    model: LowerLimbModel,
+    subject_model: LowerLimbModel,
     fs: float,
-    n_points: int,
+    pipeline_model: object,
+    calibration: dict[str, NDArray[np.float64]],
 ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
-    """Per trial: detected contacts and the time-normalised strides (n_strides, n_points, 15)."""
-    from mocapfda.cycles import time_normalise
-    from mocapfda.gait_events import heel_contacts_batch
+    """Per trial, through :mod:`mocapfda.sessions`: detected contacts and the strides (n_strides, n_points, 15)."""
+    from mocapfda.sessions import process_recording
 
-    heel = markers[..., model.marker_index("RHEE"), :]
-    events = heel_contacts_batch(heel, _pelvis_point(markers, model), fs)
-    strides = []
-    for k, ev in enumerate(events):  # per trial: each has its own stride boundaries
-        if ev.size >= 2:
-            strides.append(np.asarray(time_normalise(angles[k], ev, n_points=n_points)))
-        else:
-            strides.append(np.empty((0, n_points, angles.shape[-1])))
+    events, strides = [], []
+    for rec in trial_recordings(markers, subject_model, fs):
+        result = process_recording(rec, pipeline_model, calibration=calibration)  # type: ignore[arg-type]
+        events.append(result.events)
+        strides.append(result.cycles)
     return events, strides
 
 
 def _session_means(
     strides: list[NDArray[np.float64]], n_sessions: int, n_trials: int, normalisation: str, n_points: int
 ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-    """Mean stride of each session (its trials' strides pooled), optionally after DTW."""
+    """Mean stride of each session (its trials' strides pooled; :func:`mocapfda.sessions.mean_of_cycles`)."""
+    from mocapfda.sessions import mean_of_cycles
+
     out = np.empty((n_sessions, n_points, strides[0].shape[-1]))
     counts = np.empty(n_sessions, dtype=np.intp)
     for s in range(n_sessions):
@@ -514,20 +519,7 @@ def _session_means(
                 f"session {s} has no complete stride (no two consecutive right heel contacts in any trial); "
                 "use longer trials or more trials per session"
             )
-        if normalisation == "dtw" and pooled.shape[0] > 1:
-            from mocapfda.cycles import dtw_normalise
-
-            # Template: the session's own linear mean, so DTW only removes the
-            # timing differences between its strides (not between sessions).
-            # One warp serves all 15 variables; each is scaled to unit SD so the
-            # knee's large range does not decide the warp alone (the warped
-            # values are means of matched samples, so scaling back is exact).
-            # The band (10 % of the stride) keeps warps physiological.
-            scale = pooled.std(axis=(0, 1))
-            scale[scale == 0] = 1.0
-            res = dtw_normalise(pooled / scale, pooled.mean(axis=0) / scale, n_points=n_points, window=max(1, n_points // 10))
-            pooled = np.asarray(res.warped) * scale
-        out[s] = pooled.mean(axis=0)
+        out[s] = mean_of_cycles(pooled, normalisation)
         counts[s] = pooled.shape[0]
     return out, counts
 
@@ -615,8 +607,11 @@ def gait_session_curves(
     """Simulate the paper's gait design and return each session's mean stride curves.
 
     Per subject: ``n_sessions x n_trials`` trials (vectorised) ->
-    markers with the session's placement error and Codamotion noise ->
-    segment frames and the 15 angles -> right heel contacts from the markers
+    markers with the session's placement error and Codamotion noise, as
+    :class:`mocapfda.io.Recording` objects -> the files pipeline
+    (:func:`mocapfda.sessions.process_recording`) with the shipped
+    ``lower_limb`` marker model, calibrated on the subject's static standing
+    trial (:func:`static_recording`): segment frames and the 15 angles -> right heel contacts from the markers
     (:func:`mocapfda.gait_events.heel_contacts`) -> strides between
     consecutive contacts, linearly time-normalised
     (:func:`mocapfda.cycles.time_normalise`), optionally warped to the
@@ -666,9 +661,11 @@ def gait_session_curves(
     root = _root_seed(seed)
     from tqdm.auto import tqdm
 
+    from mocapfda.sessions import static_calibration
     from mocapfda.simulate.gait_model import VARIABLES
 
     subjects = draw_subjects(n_sub, seed=np.random.default_rng(_child(root, 0)))
+    pipeline_model = lower_limb_model(sequence, n_pts)
     shape = (n_sub, n_ses, n_pts, len(VARIABLES))
     sessions, clean = np.empty(shape), np.empty(shape)
     truth_gen = np.empty((n_sub, n_pts, len(VARIABLES)))
@@ -679,9 +676,10 @@ def gait_session_curves(
         i = subj.index
         model = subj.model
         trials, nominal, placed = subject_markers(subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm)
+        # the subject's static standing trial calibrates the model's anatomical frames
+        calibration = static_calibration(static_recording(model, fs=fs), pipeline_model)  # type: ignore[arg-type]
         for markers, target in ((placed, sessions), (nominal, clean)):
-            angles = model.angles_from_markers(markers, sequence=sequence)
-            events, strides = _session_strides(angles, markers, model, trials.fs, n_pts)
+            events, strides = _session_strides(markers, model, trials.fs, pipeline_model, calibration)
             target[i], counts = _session_means(strides, n_ses, n_tr, normalisation, n_pts)
             if markers is placed:
                 n_strides[i] = counts
