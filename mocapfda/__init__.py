@@ -22,6 +22,19 @@ __version__ = "0.1.0"
 
 # public name -> module that defines it
 _EXPORTS: dict[str, str] = {
+    # files -> recordings -> session curves
+    "Recording": "mocapfda.io",
+    "read_c3d": "mocapfda.io",
+    "read_trc": "mocapfda.io",
+    "read_csv": "mocapfda.io",
+    "fill_gaps": "mocapfda.io",
+    "to_lab_axes": "mocapfda.io",
+    "read_model": "mocapfda.model",
+    "load_model": "mocapfda.model",
+    "process_file": "mocapfda.sessions",
+    "session_curves": "mocapfda.sessions",
+    "read_curves": "mocapfda.sessions",
+    "curves_to_fdatagrid": "mocapfda.sessions",
     # markers -> segment frames -> joint angles
     "segment_frames": "mocapfda.frames",
     "SegmentFrames": "mocapfda.frames",

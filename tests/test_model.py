@@ -200,3 +200,16 @@ def test_signs_flip_angles():
     rec = Recording({m: sim.markers[0, :200, k] for k, m in enumerate(MARKER_NAMES)}, rate=sim.fs)
     a, b = recording_angles(rec, plain), recording_angles(rec, flipped)
     assert np.array_equal(b["elbow.a"], -a["elbow.a"]) and np.array_equal(b["elbow.b"], a["elbow.b"])
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import mocapfda.io._recording
+    import mocapfda.model
+    import mocapfda.sessions
+
+    for module in (mocapfda.io._recording, mocapfda.model, mocapfda.sessions):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.failed == 0, module.__name__
+        assert result.attempted > 0, module.__name__
