@@ -155,3 +155,24 @@ def test_cmj_two_marker_shank_borrows_a_thigh_marker():
     flexion = angles["knee_r.flexion"].to_numpy()
     assert 100 < np.nanmax(flexion) < 106
     assert np.nanmax(np.abs(angles["knee_r.adduction"])) < 20
+
+
+def test_cmj_nexus_csv_export_gives_the_c3d_angles():
+    """Technical frames of the thigh and shank clusters (the CSV export has no joint centres)."""
+    from mocapfda.io import read_csv
+    from mocapfda.model import parse_model
+
+    doc = {
+        "model": {"name": "clusters"},
+        "segments": {
+            "thigh": {"z_start": "Right_MusloAI", "z_end": "Right_MusloAS", "plane": "Right_MusloPS"},
+            "shank": {"z_start": "Right_PiernaAI", "z_end": "Right_PiernaAS", "plane": "Right_PiernaPS"},
+        },
+        "joints": {"knee": {"parent": "thigh", "child": "shank", "sequence": "yxz", "names": ["a", "b", "c"]}},
+    }
+    model = parse_model(doc)
+    real = HERE / "data" / "real"
+
+    a = recording_angles(read_c3d(real / "vicon_CMJ_kinem_kinet_emg.c3d"), model)
+    b = recording_angles(read_csv(real / "vicon_CMJ_kinem_kinet_emg.csv"), model)
+    assert np.nanmax(np.abs(a.to_numpy() - b.to_numpy())) < 1e-3  # the CSV keeps 6 decimals of mm

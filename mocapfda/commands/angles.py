@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     except Exception as exc:  # noqa: BLE001 - a bad file: one line, never a traceback
         say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
         return EXIT_FAILED
-    atomic_write_text(out / "angles.csv", angles.to_csv(index=False, float_format="%.10g"))
+    atomic_write_text(out / "angles.csv", angles.to_csv(index=False, float_format="%.10g", na_rep="NaN"))
     _plot(angles, out / "angles.png", Path(args.file).name, atomic_savefig)
     print(f"{args.file}: {len(angles)} frames, {angles.shape[1] - 1} angles -> {out / 'angles.csv'}")
     return 0
