@@ -245,3 +245,12 @@ def test_static_calibration_recovers_the_gait_model():
     cal = static_calibration(static_recording(model), load_model("lower_limb"))
     for k, seg in enumerate(SEGMENTS):
         assert np.abs(cal[seg] - model.calibration[k]).max() < 1e-12
+
+
+def test_robot_arm_command_writes_c3d(tmp_path, capsys):
+    argv = ["robot-arm", "--radius-cm", "1", "--sessions", "2", "--out", str(tmp_path / "run")]
+    assert main([*argv, "--write-c3d", str(tmp_path / "c3d")]) == 0
+    manifest = pd.read_csv(tmp_path / "c3d" / "manifest.csv", dtype=str)
+    assert manifest[["subject", "session"]].values.tolist() == [["r1cm", "ref"], ["r1cm", "01"], ["r1cm", "02"]]
+    assert all((tmp_path / "c3d" / f).is_file() for f in manifest["file"])
+    assert "manifest.csv" in capsys.readouterr().out
