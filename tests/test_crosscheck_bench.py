@@ -289,7 +289,7 @@ def test_namespace_from_python_is_validated(tmp_path: Path) -> None:
 
 
 def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> None:
-    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "300", "--r", "off", "--no-memory",
+    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "300", "--r", "off", "--no-memory", "--pipeline-trials", "4",
                    "--out", str(tmp_path)])
     assert bench.run(args) == 0
     printed = capsys.readouterr().out
@@ -298,6 +298,7 @@ def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> 
     report = json.loads((tmp_path / "bench.json").read_text())
     assert set(report) >= {"machine", "cases", "targets"}
     assert {"cpu_model", "cpu_count", "numpy", "scipy", "blas", "r"} <= set(report["machine"])
+    assert report["pipeline"]["n_trials"] == 4 and report["pipeline"]["max_abs_diff_deg"] < 1e-9
     assert report["machine"]["r"] == {"available": False, "reason": "R disabled with --r off"}
     fda = [c for c in report["cases"] if c["family"] != "kinematics"]
     assert sorted((c["family"], c["n_curves"]) for c in fda) == sorted(
@@ -333,7 +334,7 @@ def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     ok, reason = r_availability()
     if not ok:
         pytest.skip(f"R fda not available: {reason}")
-    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "0", "--no-memory", "--cases", "fourier21",
+    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "0", "--no-memory", "--pipeline-trials", "0", "--cases", "fourier21",
                    "--out", str(tmp_path)])
     assert bench.run(args) == 0
     report = json.loads((tmp_path / "bench.json").read_text())
