@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
 from .._parallel import blas_single_threaded, for_each_block
+from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
@@ -718,6 +719,11 @@ def smooth_basis(
     >>> np.round(own.fd.coefficients[:, 1], 3) + 0.0
     array([0.707, 0.707])
     """
+    for name, value in (("argvals", argvals), ("y", y)):
+        arr = real_array(value, name, what="a real numeric array")  # numpy: "could not convert", ComplexWarning
+        if arr.size == 0:  # numpy would answer "cannot reshape array of size 0" from deep inside
+            raise ValueError(f"{name} is empty (shape {arr.shape}); pass at least one curve sampled at one point or more")
+
     mode = check_mode(inprod)
     meth = _check_method(method)
     par = as_fdpar(fdpar)
