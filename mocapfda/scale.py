@@ -64,6 +64,7 @@ __all__ = [
     "filter_dataset",
     "fpca_dataset",
     "read_dataset",
+    "write_dataset",
 ]
 
 #: the local Dask schedulers; any other ``scheduler`` string is a dask.distributed address
@@ -109,7 +110,9 @@ def dataset_partitions(root: str | os.PathLike[str]) -> list[tuple[str, Path]]:
         raise ValueError(f"{p}: not a curves dataset (a folder of subject=<S> partitions)")
     parts = sorted(d for d in p.iterdir() if d.is_dir() and d.name.startswith("subject="))
     if not parts:
-        raise ValueError(f"{p}: holds no subject=<S> partition; is it a dataset written by mocapfda curves --scheduler?")
+        raise ValueError(
+            f"{p}: holds no subject=<S> partition; is it a dataset written by mocapfda curves --scheduler?"
+        )
     return [(urllib.parse.unquote(d.name.split("=", 1)[1]), d) for d in parts]
 
 
@@ -125,6 +128,23 @@ def _read_partition(subject: str, folder: Path) -> pd.DataFrame:
     for c in ("session", "trial", "joint", "angle"):
         df[c] = df[c].astype(str)
     return df[list(COLUMNS)]
+
+
+def write_dataset(table: pd.DataFrame, root: str | os.PathLike[str], *, part: str = "part-0") -> Path:
+    """Write a curves table as a dataset partitioned by subject (one ``<part>.parquet`` per subject, atomically).
+
+    For tables made in memory (simulations, benchmarks) that the Dask paths
+    should read; ``mocapfda curves --scheduler`` writes its datasets itself.
+    """
+    from mocapfda.sessions import COLUMNS, _check_table
+
+    _check_table(table)
+    out = Path(root)
+    for subject, g in table[list(COLUMNS)].groupby("subject", sort=False):
+        d = _part_dir(out, str(subject))
+        d.mkdir(parents=True, exist_ok=True)
+        _atomic_parquet(g.drop(columns="subject").reset_index(drop=True), d / f"{part}.parquet")
+    return out
 
 
 def read_dataset(root: str | os.PathLike[str]) -> pd.DataFrame:
@@ -298,9 +318,7 @@ def _run_batch(
             cal = None
             if job.get("static"):
                 if job["static"] not in calibrations:
-                    calibrations[job["static"]] = static_calibration(
-                        read(job["static"], **dict(reader_options)), model
-                    )
+                    calibrations[job["static"]] = static_calibration(read(job["static"], **dict(reader_options)), model)
                 cal = calibrations[job["static"]]
             table, report = process_file(
                 job["file"],
@@ -430,16 +448,15 @@ def curves_dataset(
         ``per_file`` (the reports of :func:`mocapfda.sessions.process_file`),
         ``batches`` (run now), ``resumed`` (batches found done).
     """
-    jobs = [dict(j) for j in jobs]
-    for j in jobs:
+    jobs_in = jobs
+    jobs = todo_all = [dict(j) for j in jobs_in]
+    for j in todo_all:
         for k in ("file", "subject", "session", "trial"):
             if k not in j:
                 raise ValueError(f"a job lacks {k!r}: each needs file, subject, session, trial[, static]")
         j["file"] = str(Path(j["file"]).absolute())  # workers may run elsewhere
         j["static"] = str(Path(j["static"]).absolute()) if j.get("static") else ""
-    if batch_size is not None and (
-        isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1
-    ):
+    if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1):
         raise ValueError(f"batch_size must be a positive integer, got {batch_size!r}")
     out = Path(root)
     runner = _Runner(scheduler)  # checks the scheduler before touching the folder
@@ -468,7 +485,9 @@ def curves_dataset(
         def on_error(k: int, exc: BaseException) -> None:
             text = " ".join(str(exc).split()) or type(exc).__name__
             for j in batches[k]:
-                lost.append({"file": j["file"], "error": f"{j['file']}: the task failed ({type(exc).__name__}: {text})"})
+                lost.append(
+                    {"file": j["file"], "error": f"{j['file']}: the task failed ({type(exc).__name__}: {text})"}
+                )
             count[0] += 1
             if progress is not None:
                 progress(count[0], len(batches))

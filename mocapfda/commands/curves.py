@@ -28,6 +28,12 @@ The output folder is checked before any work. Rerunning into a folder that holds
 results is refused unless --overwrite (which replaces them; there is no resume).
 Every output is written to a temporary name and renamed when complete, so an
 interrupted run never leaves a truncated curves.parquet.
+With --scheduler (sync, threads, processes, or a dask.distributed scheduler's address such as
+tcp://host:8786; needs the `dask` extra) the files go to Dask tasks (--batch-size files each)
+and the workers write curves.parquet as a Parquet dataset folder partitioned by subject
+(curves.parquet/subject=<S>/part-*.parquet), never gathered in one process; cycles.json as
+above; no curves.csv and no figures. Such a run resumes: rerun into the same --out, finished
+batches are kept and only the files not yet done run (--overwrite starts afresh).
 Exit status: 0 all files done, 1 some failed, 2 bad model/arguments/output folder."""
 
 OUTPUTS = ("curves.parquet", "curves.csv", "cycles.json")
@@ -55,6 +61,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         choices=("auto", "on", "off"),
         default="auto",
         help="progress bar over files (auto: when stderr is a terminal)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="{sync,threads,processes,ADDRESS}",
+        help="run on Dask (a local scheduler, or a dask.distributed address): writes a dataset, resumes; "
+        "default: a plain in-process run",
+    )
+    parser.add_argument(
+        "--batch-size", type=int, default=None, metavar="N", help="files per Dask task (default: about 4 per core)"
     )
 
 
@@ -136,6 +152,10 @@ def run(args: argparse.Namespace) -> int:
         if model.cycles is None:
             raise ValueError(f"{model.source}: the model has no [cycles] table; say how to cut cycles")
         jobs = _jobs(args)
+        if args.scheduler is not None:  # Dask: the dataset path (mocapfda.scale)
+            from mocapfda.commands._scale import run_curves
+
+            return run_curves(args, model, jobs)
         out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
     except ValueError as exc:
         say_error(one_line(exc))

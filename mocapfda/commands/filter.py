@@ -23,6 +23,12 @@ Writes to --out:
 
 The output folder is checked before any work; rerunning into a folder that holds results
 is refused unless --overwrite. Outputs are written to a temporary name and renamed.
+With --scheduler (sync, threads, processes, or a dask.distributed address; needs the `dask`
+extra) CURVES may be the dataset folder of `mocapfda curves --scheduler`: each subject
+partition is one Dask task; with --by none the f-PCA runs out of core (per-partition sums,
+one small eigenproblem), and curves.parquet and scores.parquet are written per partition as
+dataset folders (no curves.csv, no figures). A dataset folder without --scheduler is read
+into memory and filtered as a table.
 Exit status: 0 done, 1 a group could not be filtered, 2 bad arguments/input/output folder."""
 
 OUTPUTS = ("curves.parquet", "curves.csv", "summary.json")
@@ -52,6 +58,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="{sync,threads,processes,ADDRESS}",
+        help="filter a curves dataset on Dask, one task per subject partition (default: in memory)",
+    )
 
 
 def _components(text: str) -> int | float:
@@ -152,8 +164,17 @@ def run(args: argparse.Namespace) -> int:
     from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, say_error
     from mocapfda.sessions import read_curves, write_curves
 
+    if args.scheduler is not None:  # Dask over a dataset (mocapfda.scale)
+        from mocapfda.commands._scale import run_filter
+
+        return run_filter(args)
     try:
-        table = read_curves(args.curves)
+        if Path(args.curves).is_dir():  # a dataset of `curves --scheduler`, small enough for memory
+            from mocapfda.scale import read_dataset
+
+            table = read_dataset(args.curves)
+        else:
+            table = read_curves(args.curves)
         if table.empty:
             raise ValueError(f"{args.curves}: the curves table is empty")
         out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
