@@ -111,6 +111,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="skip the peak-memory measurements (each runs in a fresh Python process)")
     parser.add_argument("--pipeline-trials", type=_non_negative_int, default=40,
                         help="simulated C3D gait trials for the files-to-session-curves benchmark; 0 skips it (default 40)")
+    parser.add_argument("--scale-trials", type=_non_negative_int, default=0,
+                        help="simulated C3D trials for the Dask files-to-curves benchmark (mocapfda.scale); 0 skips it")
+    parser.add_argument("--scale-curves", type=_non_negative_int, default=0,
+                        help="curves for the out-of-core f-PCA benchmark on Parquet (mocapfda.scale); 0 skips it")
     parser.add_argument("--cases", default=",".join(c.name for c in FDA_CASES),
                         help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})")
 
@@ -376,6 +380,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
               f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}")
 
+    scale = None
+    if getattr(args, "scale_trials", 0) or getattr(args, "scale_curves", 0):
+        from crosscheck.bench_scale import scale_record
+
+        scale = scale_record(args.scale_trials, args.scale_curves, args.seed, notes)
+
     targets = evaluate_targets(cases)
     notes = _floor_note(cases) + notes
     machine = machine_info(r_info, load_at_start)
@@ -386,6 +396,8 @@ def run(args: argparse.Namespace) -> int:
     extra = {"repeat": args.repeat, "seed": args.seed, "targets": targets, "notes": notes}
     if pipeline is not None:
         extra["pipeline"] = pipeline
+    if scale is not None:
+        extra["scale"] = scale
     write_json(out / "bench.json", machine, cases, extra)
     write_markdown(out / "bench.md", machine, cases, targets, notes, plot_name, args.repeat)
     if pipeline is not None:
@@ -393,5 +405,11 @@ def run(args: argparse.Namespace) -> int:
 
         with (out / "bench.md").open("a") as fh:
             fh.write(pipeline_markdown(pipeline))
+    if scale is not None:
+        from crosscheck.bench_scale import markdown as scale_markdown
+
+        with (out / "bench.md").open("a") as fh:
+            fh.write(scale_markdown(scale))
+        print(scale_markdown(scale))
     print(f"wrote {out / 'bench.json'} and {out / 'bench.md'}")
     return 0
