@@ -135,6 +135,18 @@ def write_dataset(table: pd.DataFrame, root: str | os.PathLike[str], *, part: st
 
     For tables made in memory (simulations, benchmarks) that the Dask paths
     should read; ``mocapfda curves --scheduler`` writes its datasets itself.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> table = pd.DataFrame({"subject": ["S1", "S1", "S2"], "session": "1", "trial": "", "cycle": -1,
+    ...                       "joint": "knee", "angle": "flexion", "pct": [0.0, 100.0, 0.0], "value": [1.0, 2.0, 3.0]})
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     root = write_dataset(table, tmp)
+    ...     names = [s for s, _ in dataset_partitions(root)]
+    ...     back = read_dataset(root)
+    >>> names, back["value"].tolist()
+    (['S1', 'S2'], [1.0, 2.0, 3.0])
     """
     from mocapfda.sessions import COLUMNS, _check_table
 
@@ -448,9 +460,8 @@ def curves_dataset(
         ``per_file`` (the reports of :func:`mocapfda.sessions.process_file`),
         ``batches`` (run now), ``resumed`` (batches found done).
     """
-    jobs_in = jobs
-    jobs = todo_all = [dict(j) for j in jobs_in]
-    for j in todo_all:
+    work: list[dict[str, str]] = [dict(j) for j in jobs]
+    for j in work:
         for k in ("file", "subject", "session", "trial"):
             if k not in j:
                 raise ValueError(f"a job lacks {k!r}: each needs file, subject, session, trial[, static]")
@@ -463,7 +474,7 @@ def curves_dataset(
     try:
         done = _prepare_root(out, model, overwrite)
         finished = {i for marker in done.values() for i in marker["jobs"]}
-        todo = [j for j in jobs if _identity(j) not in finished]
+        todo = [j for j in work if _identity(j) not in finished]
         if batch_size is None:
             cores = os.cpu_count() or 1
             if runner.client is not None:
@@ -497,7 +508,7 @@ def curves_dataset(
     finally:
         runner.close()
         _close_readers()
-    wanted = {_identity(j) for j in jobs}
+    wanted = {_identity(j) for j in work}
     reports = [r for m in markers for r in m["reports"]]
     failed = [f for m in markers for f in m["failed"]] + lost
     return {

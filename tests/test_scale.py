@@ -272,3 +272,12 @@ def test_local_cluster_both_steps_survive_a_killed_worker(gait, tmp_path):
         want_summary["variables"][var]["all"]["variance_after"], rel=1e-9
     )
     shutil.rmtree(tmp_path / "ds")
+
+
+def test_docstring_examples():
+    import doctest
+
+    import mocapfda.scale
+
+    result = doctest.testmod(mocapfda.scale, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0
