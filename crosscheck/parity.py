@@ -58,6 +58,10 @@ from crosscheck.cases_fdops import (
     fdops_inputs,
     load_fdops_fixtures,
 )
+from crosscheck.cases_registration import (
+    REGISTRATION_CASES_BY_NAME,
+    registration_checks,
+)
 from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
@@ -254,9 +258,13 @@ def run_parity(
     all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES + FDOPS_CASES}
     smooth_names = list(SMOOTH_CASES_BY_NAME)  # smooth.basis arguments: crosscheck.cases_smooth
     wanted = list(all_cases) + smooth_names if cases is None else list(cases)
+    # landmarkreg / register.fd: crosscheck.cases_registration
+    registration = [n for n in (REGISTRATION_CASES_BY_NAME if cases is None else wanted) if n in REGISTRATION_CASES_BY_NAME]
+    wanted = [name for name in wanted if name not in REGISTRATION_CASES_BY_NAME]
     unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
-        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases) + smooth_names}")
+        known = sorted(all_cases) + smooth_names + sorted(REGISTRATION_CASES_BY_NAME)
+        raise ValueError(f"unknown case(s) {unknown}; known: {known}")
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
@@ -352,6 +360,12 @@ def run_parity(
     smooth_dir = Path(fixtures) / "smooth"
     smooth_dir = smooth_dir if (smooth_dir / "index.json").is_file() else SMOOTH_FIXTURES
     checks += smooth_checks(used, [n for n in wanted if n in smooth_names], descriptions, smooth_dir)
+    if registration:  # crosscheck/cases_registration.py: landmarkreg and register.fd
+        try:
+            checks += registration_checks(used, Path(fixtures) / "registration", registration, seed)
+        except FileNotFoundError as exc:
+            checks.append(Check("registration", "fixture", "r", float("inf"), 0.0, False, str(exc)))
+        descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
     return ParityResult(
         mode=used,
         versions=versions,
