@@ -25,8 +25,8 @@ VIGNETTES = (
     "gait.py",
     "validating_against_r.py",
     "skfda_to_r.py",
-    "porting_r_script.py",
     "from_c3d_files.py",
+    "porting_r_script.py",
 )
 
 

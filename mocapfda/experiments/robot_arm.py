@@ -886,6 +886,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="also write the simulated recordings as C3D files and a manifest.csv for `mocapfda curves --model robot_arm`",
     )
 
+
 def _check_cli(args: argparse.Namespace) -> None:
     """Refuse, before computing, settings whose result would be meaningless (messages name the options)."""
     n_basis = fourier_n_basis(args.points)
