@@ -3,7 +3,9 @@
 Pipeline (Haratian et al. 2014, Sections II.B-C and III): for each placement
 error radius, a reference session (markers on their nominal spots) and N
 sessions with every marker moved by exactly r in its segment's plane
-(:mod:`mocapfda.simulate.robot_arm`) -> segment frames by Gram-Schmidt
+(:mod:`mocapfda.simulate.robot_arm`, as :class:`mocapfda.io.Recording`
+objects) -> the files pipeline :mod:`mocapfda.sessions` with the shipped
+``robot_arm`` marker model (``mocapfda/models/robot_arm.toml``): segment frames by Gram-Schmidt
 (:func:`mocapfda.frames.segment_frames`) -> flexion = first angle of the
 paper's R = Rx Ry Rz (:func:`mocapfda.angles.joint_angles`) -> cycles from
 maximal flexion to maximal flexion, found from marker #1's height
@@ -64,7 +66,7 @@ import argparse
 import itertools
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -73,7 +75,7 @@ import pandas as pd
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
-from mocapfda.angles import PAPER_SEQUENCE, RotationSequence, joint_angles
+from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
 from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
@@ -95,11 +97,12 @@ from mocapfda.experiments._report import (
     write_json,
 )
 from mocapfda.filter import FPCAFilter
-from mocapfda.frames import segment_frames
+from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
+from mocapfda.model import MarkerModel, load_model
+from mocapfda.sessions import process_recording, recording_angles
 from mocapfda.simulate.noise import Seed, depth_sd_mm
 from mocapfda.simulate.robot_arm import (
-    PLANE_AXIS,
     FlexionProgram,
     RobotArmGeometry,
     RobotArmRecordings,
@@ -170,10 +173,12 @@ def measure_angles(
 ) -> np.ndarray:
     """Joint angles of RB2 relative to RB1 from the recorded markers, (n_sessions, n_frames, 3), degrees.
 
-    Frames by Gram-Schmidt from :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`
-    (all sessions in one vectorised call); angles decomposed with ``sequence``
-    (the paper's R = Rx Ry Rz by default), so column 0 is the flexion about
-    the hinge (X) axis.
+    Each session goes through the package's pipeline
+    (:func:`mocapfda.sessions.recording_angles`) with the shipped ``robot_arm``
+    marker model: frames by Gram-Schmidt from its segments (the markers of
+    :data:`~mocapfda.simulate.robot_arm.FRAME_MARKERS`), angles decomposed with
+    ``sequence`` (the paper's R = Rx Ry Rz by default), so column 0 is the
+    flexion about the hinge (X) axis.
 
     Examples
     --------
@@ -181,14 +186,24 @@ def measure_angles(
     >>> bool(abs(measure_angles(rec)[0, :, 0] - rec.angle_deg).max() < 1e-9)
     True
     """
-    rotations = []
-    for body in ("rb1", "rb2"):
-        zs, ze, pl = (m.reshape(-1, 3) for m in recordings.frame_markers(body))
-        rotations.append(segment_frames(zs, ze, pl, plane_axis=PLANE_AXIS).rotation)
-    # no unwrapping: flexion stays within (-180, 180], and unwrapping would run
-    # across the boundaries between the concatenated sessions
-    angles = joint_angles(rotations[0], rotations[1], sequence, unwrap=False)
-    return angles.reshape(recordings.n_sessions, -1, 3)
+    model = robot_arm_model(sequence)
+    return np.stack(
+        [recording_angles(r, model)[list(model.variables)].to_numpy() for r in recordings.recordings()]
+    )
+
+
+def robot_arm_model(sequence: str | RotationSequence = PAPER_SEQUENCE, n_points: int = 101) -> MarkerModel:
+    """The shipped ``robot_arm`` marker model, with another angle sequence or cycle length if asked."""
+    model = load_model("robot_arm")
+    joints = {k: replace(j, sequence=sequence) for k, j in model.joints.items()}  # type: ignore[arg-type]
+    assert model.cycles is not None  # the shipped model cuts cycles
+    return replace(model, joints=joints, cycles=replace(model.cycles, n_points=n_points))
+
+
+def _session_curve(recording: Recording, model: MarkerModel) -> tuple[np.ndarray, int]:
+    """Mean flexion cycle of one session through the pipeline, and its number of cycles."""
+    result = process_recording(recording, model)
+    return mean_cycle(result.cycles[..., 0]), result.cycles.shape[0]
 
 
 def session_mean_cycles(
@@ -290,6 +305,48 @@ def _check_run_args(radius_cm: float, n_sessions: int, noise_mm: float, n_points
         raise ValueError(f"noise_mm must be >= 0 (0 turns measurement noise off), got {noise_mm}")
 
 
+def simulate_radius(
+    radius_cm: float,
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    noise_mm: float = 0.05,
+    *,
+    geometry: RobotArmGeometry | None = None,
+    program: FlexionProgram | None = None,
+) -> tuple[RobotArmRecordings, RobotArmRecordings]:
+    """The reference session and the ``n_sessions`` perturbed ones of one radius (the run's seeds)."""
+    root = _root_seed(seed)
+    common = {"noise_mm": noise_mm, "geometry": geometry, "program": program}
+    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))  # type: ignore[arg-type]
+    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))  # type: ignore[arg-type]
+    return ref, rec
+
+
+def write_robot_arm_c3d(
+    out: str | Path,
+    radii: tuple[float, ...] = (1.0, 2.0),
+    n_sessions: int = 10,
+    seed: Seed = 0,
+    noise_mm: float = 0.05,
+    *,
+    geometry: RobotArmGeometry | None = None,
+) -> Path:
+    """Write the run's recordings as C3D files: ``<out>/r<radius>cm/<session>/T1.c3d`` (session ``ref``: the reference).
+
+    ``mocapfda curves --model robot_arm --manifest <out>/manifest.csv`` reads
+    them back (subject = the radius).  Returns the manifest's path.
+    """
+    from mocapfda.simulate.files import write_recordings
+
+    entries = []
+    for radius in radii:
+        ref, rec = simulate_radius(radius, n_sessions, seed, noise_mm, geometry=geometry)
+        subject = f"r{radius:g}cm"
+        entries.append((ref.recordings()[0], subject, "ref", "T1"))
+        entries += [(r, subject, f"{k + 1:02d}", "T1") for k, r in enumerate(rec.recordings())]
+    return write_recordings(out, entries)
+
+
 def robot_arm_session_curves(
     radius_cm: float,
     n_sessions: int = 10,
@@ -330,10 +387,8 @@ def robot_arm_session_curves(
     True
     """
     _check_run_args(radius_cm, n_sessions, noise_mm, n_points)
-    root = _root_seed(seed)
-    common = dict(noise_mm=noise_mm, geometry=geometry, program=program)
-    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))
-    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))
+    ref, rec = simulate_radius(radius_cm, n_sessions, seed, noise_mm, geometry=geometry, program=program)
+    model = robot_arm_model(n_points=n_points)
 
     g = rec.geometry
     layout = (
@@ -341,7 +396,8 @@ def robot_arm_session_curves(
         "long axes)"
     )
     try:
-        ref_angles = measure_angles(ref)[..., 0]
+        ref_flexion = measure_angles(ref)[0, :, 0]
+        ((reference, _),) = [_session_curve(r, model) for r in ref.recordings()]
     except ValueError as err:
         # the reference markers sit on their nominal spots: only the noise can have made them collinear
         raise ValueError(
@@ -351,17 +407,15 @@ def robot_arm_session_curves(
             "Use a noise level of a few tenths of a mm (the paper's Codamotion: 0.05)."
         ) from err
     try:
-        rec_angles = measure_angles(rec)[..., 0]
+        per_session = [_session_curve(r, model) for r in rec.recordings()]
     except ValueError as err:
         raise ValueError(
             f"radius_cm={radius_cm} (--radius-cm) with noise_mm={noise_mm} (--noise-mm) is too large for {layout}: "
             "some perturbed markers became (nearly) collinear with a segment's long axis in some frames. Use a smaller "
             "radius or noise, or a RobotArmGeometry whose offsets exceed about three times the radius."
         ) from err
-    both_angles = ref_angles, rec_angles
-    height = ref.marker(CYCLE_MARKER)[..., 2], rec.marker(CYCLE_MARKER)[..., 2]
-    (reference,), _ = session_mean_cycles(both_angles[0], height[0], ref.fs, n_points)
-    sessions, n_cycles = session_mean_cycles(both_angles[1], height[1], rec.fs, n_points)
+    sessions = np.array([curve for curve, _ in per_session])
+    n_cycles = np.array([count for _, count in per_session])
     # the truth is cut at the programme's exact maximal-flexion times (fractional samples)
     truth = mean_cycle(time_normalise(ref.angle_deg, ref.max_flexion_times_s * ref.fs, n_points))
     return RobotArmCurves(
@@ -372,7 +426,7 @@ def robot_arm_session_curves(
         radius_cm=float(radius_cm),
         noise_mm=float(noise_mm),
         n_cycles=n_cycles,
-        reference_error_deg=float(np.max(np.abs(both_angles[0][0] - ref.angle_deg))),
+        reference_error_deg=float(np.max(np.abs(ref_flexion - ref.angle_deg))),
     )
 
 
@@ -827,6 +881,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
 
+    parser.add_argument(
+        "--write-c3d", type=Path, default=None, metavar="DIR",
+        help="also write the simulated recordings as C3D files and a manifest.csv for `mocapfda curves --model robot_arm`",
+    )
+
 
 def _check_cli(args: argparse.Namespace) -> None:
     """Refuse, before computing, settings whose result would be meaningless (messages name the options)."""
@@ -841,6 +900,8 @@ def _check_cli(args: argparse.Namespace) -> None:
     check_n_components(args.components, args.sessions, centering=not args.uncentred, n_basis=n_basis)
     if args.seed < 0:
         raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
+    if getattr(args, "write_c3d", None) is not None:
+        check_out_dir(args.write_c3d, create=False)  # the C3D folder too, before computing
 
 
 def run(args: argparse.Namespace) -> int:
@@ -901,6 +962,12 @@ def run(args: argparse.Namespace) -> int:
         print(format_seeds_table(seed_rows))
         print(EQ17_NOTE)
     print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
+    if getattr(args, "write_c3d", None) is not None:
+        manifest = write_robot_arm_c3d(
+            args.write_c3d, tuple(args.radius_cm), args.sessions, args.seed, args.noise_mm,
+            geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
+        )
+        print(f"wrote the recordings as C3D files, listed in {manifest}")
     return 0
 
 
