@@ -10,7 +10,7 @@ from typing import Any
 
 def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]]) -> int:
     """``mocapfda curves --scheduler ...``: files -> the Parquet dataset, cycles.json; exit status."""
-    from tqdm.auto import tqdm
+    from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
     from mocapfda.cli import atomic_write_text, check_out_dir
     from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error

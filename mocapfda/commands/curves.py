@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     import pandas as pd
-    from tqdm.auto import tqdm
+    from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
     from mocapfda.cli import atomic_write_text, check_out_dir
     from mocapfda.commands._common import (
