@@ -1,10 +1,17 @@
 """Cross-checks of mocapfda against R's fda package, through rpy2.
 
-Run from the repository root (the package is not installed by pip)::
+Installed with mocapfda (``pip install "mocapfda[crosscheck]"`` adds rpy2)::
 
+    python -m crosscheck compare --curves curves.parquet --variable knee_r.flexion \
+        --basis bspline:30:4 --lambda 1e-4 --nharm 4 --out DIR [--export-r DIR]
     python -m crosscheck parity --mode auto --out results/crosscheck
     python -m crosscheck record --out crosscheck/fixtures
     python -m crosscheck bench ...
+
+and from Python ``crosscheck.compare(argvals, y, basis, lfd=None, lambda_=0,
+nharm=2, centerfns=True, harmfdpar=None)`` (your curves against R fda, a tidy
+report) and ``crosscheck.export_r(..., out=DIR)`` (a plain-R script that
+checks mocapfda's numbers).
 
 Modules, in the order the data flows:
 
@@ -26,4 +33,21 @@ Modules, in the order the data flows:
     when R or fda is not available.
 ``parity`` / ``record`` / ``report``
     the subcommands and their json / markdown / figure output.
+``userdata`` / ``export``
+    ``compare`` on your own curves, and its plain-R twin ``export_r``.
 """
+
+from typing import Any
+
+# importing the module binds ``crosscheck.compare``; called, it runs
+# crosscheck.userdata.compare (see the end of compare.py)
+from crosscheck import compare
+
+__all__ = ["compare", "export_r"]
+
+
+def export_r(*args: Any, **kwargs: Any) -> Any:
+    """A plain-R script + data redoing an analysis: see :func:`crosscheck.export.export_r`."""
+    from crosscheck.export import export_r as _export_r
+
+    return _export_r(*args, **kwargs)

@@ -1,4 +1,4 @@
-"""``python -m crosscheck {parity,record,bench}`` (run from the repository root).
+"""``python -m crosscheck {parity,record,bench,compare}``.
 
 Examples
 --------
@@ -28,6 +28,10 @@ _COMMANDS: dict[str, tuple[str, str]] = {
         "record R fda's outputs for the fixed cases as fixtures",
     ),
     "bench": ("crosscheck.bench", "benchmarks side by side with R fda and scikit-fda"),
+    "compare": (
+        "crosscheck.userdata",
+        "your curves file against R fda (and --export-r: a plain-R script that checks mocapfda)",
+    ),
 }
 
 
@@ -43,7 +47,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         prog="python -m crosscheck", description=__doc__.splitlines()[0]
     )
     sub = parser.add_subparsers(
-        dest="command", required=True, metavar="{parity,record,bench}"
+        dest="command", required=True, metavar="{parity,record,bench,compare}"
     )
     chosen = next((a for a in (argv or []) if a in _COMMANDS), None)
     for name, (module, help_text) in _COMMANDS.items():

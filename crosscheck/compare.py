@@ -1,5 +1,9 @@
 """How far mocapfda and R agree, how far they may differ, and why.
 
+Called as a function, ``crosscheck.compare(argvals, y, basis, ...)`` compares
+*your* analysis with R fda (:func:`crosscheck.userdata.compare`); the helpers
+below are what every comparison uses.
+
 Relative difference
 -------------------
 For a quantity with R's array ``b`` and mocapfda's ``a`` (same shape)::
@@ -59,8 +63,10 @@ Examples
 
 from __future__ import annotations
 
+import sys
+import types
 from dataclasses import asdict, dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -345,3 +351,19 @@ def compare_quantity(
                 f"(aligned diff {aligned:.2e}): the sign rule differs from R's. " + why
             )
     return Check(case, quantity, mode, diff, tol, bool(diff <= tol), why)
+
+
+# ``crosscheck.compare`` is this module *and*, called, the comparison of the
+# user's own analysis (crosscheck.userdata.compare). A function of that name in
+# the package would be replaced by this module whenever the module is imported
+# (Python binds a submodule to its parent's attribute), and this module's name
+# is used across the harness; so the module itself is made callable.
+class _CallableModule(types.ModuleType):
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        """``crosscheck.compare(argvals, y, basis, ...)``: see :func:`crosscheck.userdata.compare`."""
+        from crosscheck.userdata import compare as compare_user_analysis
+
+        return compare_user_analysis(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule
