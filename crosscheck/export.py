@@ -199,7 +199,11 @@ def export_analysis(spec: Analysis, out: str | Path) -> Path:
         f"{ncurves} curves x {npts} points, variable(s) {', '.join(spec.variables)}; "
         f"basis {basis_label(spec.basis)}, lambda {spec.lambda_:g}, nharm {spec.nharm}, "
         f"{'centred' if spec.centerfns else 'uncentred'}"
-        + (f", harmfdpar {s['harmfdpar']}" if s["harmfdpar"] else "")
+        + (
+            f"; harmonics {s['harmfdpar']['basis']}, lambda {spec.harm_lambda:g}"
+            if s["harmfdpar"]
+            else ""
+        )
     )
     script = directory / SCRIPT_NAME
     script.write_text(

@@ -256,11 +256,11 @@ def curves_from_table(
 
     Examples
     --------
-    >>> rows = [("s1", 1, "knee_r", "flexion", p, c + p) for c in (0, 1) for p in (0.0, 50.0, 100.0)]
+    >>> rows = [("s1", c + 1, "knee_r", "flexion", p, c + p) for c in (0, 1) for p in (0.0, 50.0, 100.0)]
     >>> table = pd.DataFrame(rows, columns=["subject", "cycle", "joint", "angle", "pct", "value"])
     >>> argvals, y, names, curves = curves_from_table(table, "knee_r.flexion")
     >>> y.tolist(), curves
-    ([[0.0, 1.0], [50.0, 51.0], [100.0, 101.0]], ('subject=s1 cycle=1',))
+    ([[0.0, 1.0], [50.0, 51.0], [100.0, 101.0]], ('subject=s1 cycle=1', 'subject=s1 cycle=2'))
     """
     if not isinstance(table, pd.DataFrame):
         raise TypeError(f"table must be a pandas DataFrame, got {type(table).__name__}")
@@ -286,52 +286,37 @@ def curves_from_table(
         raise ValueError(
             f"variable(s) {unknown} not in the curves table; available: {available}"
         )
-    keys = [
-        c for c in table.columns if c not in _VARIABLE_COLUMNS + _VALUE_COLUMNS
-    ]
+    keys = [c for c in table.columns if c not in _VARIABLE_COLUMNS + _VALUE_COLUMNS]
     chosen = table.loc[name.isin(wanted)].assign(_variable=name[name.isin(wanted)])
+    if not keys:  # no key columns: the table holds one curve
+        chosen = chosen.assign(_curve="curve")
+        keys = ["_curve"]
     index = [*keys, "_variable", "pct"]
     if chosen.duplicated(index).any():
         raise ValueError(
             "the curves table has several values for one curve, variable and pct; key columns "
             f"{keys} do not identify a curve"
         )
-    wide = chosen.set_index(index)["value"].unstack("pct").sort_index(axis=1)
-    if wide.isna().to_numpy().any():
+    series = chosen.set_index(index)["value"]
+    pct = np.unique(chosen["pct"].to_numpy(dtype=float))
+    # rows: one per curve (sorted by its keys); columns: (variable, pct) in the order asked
+    wide = series.unstack(["_variable", "pct"]).reindex(
+        columns=pd.MultiIndex.from_product([wanted, pct], names=["_variable", "pct"])
+    )
+    values = wide.to_numpy(dtype=float)
+    if np.isnan(values).any():
         raise ValueError(
             "the curves are not all sampled at the same pct values (or a variable is missing "
             "for some curve); time-normalise them to one grid first"
         )
-    argvals = np.asarray(wide.columns, dtype=float)
-    # wide rows are (curve keys..., variable); R wants points x curves x variables
-    cube = wide.to_numpy(dtype=float)
-    if keys:
-        curve_index = wide.index.droplevel("_variable").unique()
-        labels = tuple(
-            " ".join(
-                f"{k}={v}"
-                for k, v in zip(keys, idx if isinstance(idx, tuple) else (idx,))
-            )
-            for idx in curve_index
-        )
-        pos = {
-            v: i
-            for i, v in enumerate(wide.index.get_level_values("_variable").unique())
-        }
-        curve_pos = curve_index.get_indexer(wide.index.droplevel("_variable"))
-    else:
-        labels = ("curve",)
-        curve_pos = np.zeros(len(wide), dtype=int)
-        pos = {v: i for i, v in enumerate(wide.index.unique())}
-    var_pos = np.array([pos[v] for v in wide.index.get_level_values("_variable")])
-    y = np.full((argvals.size, len(labels), len(wanted)), np.nan)
-    order = [list(pos).index(v) for v in wanted]
-    y[:, curve_pos, var_pos] = cube.T
-    if np.isnan(y).any():
-        raise ValueError(
-            "some curves lack one of the variables; compare variables recorded on the same curves"
-        )
-    y = y[:, :, order]
+    y = values.reshape(len(wide), len(wanted), pct.size).transpose(2, 0, 1)
+    labels = tuple(
+        "curve"
+        if keys == ["_curve"]
+        else " ".join(f"{k}={v}" for k, v in zip(keys, idx if isinstance(idx, tuple) else (idx,)))
+        for idx in wide.index
+    )
+    argvals = pct
     return argvals, (y[:, :, 0] if len(wanted) == 1 else y), tuple(wanted), labels
 
 
@@ -478,8 +463,11 @@ def prepare(
         grid = np.asarray(y.grid_points[0], dtype=float)
         data = np.moveaxis(np.asarray(y.data_matrix, dtype=float), 0, 1)
         values = data[..., 0] if data.shape[2] == 1 else data
-        names = tuple(y.coordinate_names) if values.ndim == 3 else (y.coordinate_names[0] or "y",)
-        names = tuple(n or f"var{i + 1}" for i, n in enumerate(names))
+        given: list[str | None] = list(y.coordinate_names)
+        if values.ndim == 2:
+            names = (given[0] or "y",)
+        else:
+            names = tuple(n or f"var{i + 1}" for i, n in enumerate(given))
     else:
         if argvals is None:
             raise ValueError("argvals is required when y is an array (R's points x curves)")
@@ -585,7 +573,7 @@ def _vec(values: Any) -> str:
     return "c(" + ", ".join(_num(v) for v in np.ravel(values)) + ")"
 
 
-def basis_label(basis: Basis) -> str:
+def basis_label(basis: Any) -> str:
     """``"fourier(21, period 1.0) on [0, 1]"`` / ``"bspline(30, order 4) on [0, 100]"``."""
     lo, hi = basis.domain_range[0]
     if isinstance(basis, FourierBasis):
@@ -601,12 +589,12 @@ def _lfd_label(lfd: LinearDifferentialOperator | None) -> str:
     return "weights " + ", ".join(f"{w:g}" for w in lfd_weights(lfd)) + " on D^0..D^m"
 
 
-def _r_basis(basis: Basis) -> str:
+def _r_basis(basis: Any) -> str:
     lo, hi = basis.domain_range[0]
     rng = f"c({_num(lo)}, {_num(hi)})"
     if isinstance(basis, FourierBasis):
         return f"create.fourier.basis({rng}, {basis.n_basis}, period = {_num(basis.period)})"
-    knots = np.asarray(basis.knots, dtype=float)
+    knots = np.asarray(basis.knots, dtype=np.float64)
     equal = np.linspace(lo, hi, knots.size)
     if knots.size == equal.size and np.allclose(knots, equal, rtol=0, atol=1e-13 * (hi - lo)):
         return f"create.bspline.basis({rng}, {basis.n_basis}, {basis.order})"
@@ -648,23 +636,29 @@ def r_analysis_code(spec: Analysis) -> str:
     centred = "TRUE" if spec.centerfns else "FALSE"
     lines += [
         "fit <- smooth.basis(argvals, y, fdParobj)",
-        f"pca <- pca.fd(fit$fd, nharm = {spec.nharm}, harmfdPar = harmfdPar, "
-        f"centerfns = {centred})",
+        (
+            f"pca <- pca.fd(fit$fd, nharm = {spec.nharm}, harmfdPar = harmfdPar, "
+            f"centerfns = {centred})"
+        ),
         "harm <- eval.fd(argvals, pca$harmonics)",
         "mu <- eval.fd(argvals, pca$meanfd)",
         "# the filter's reconstruction from pca.fd alone: mean (when centred) + scores x harmonics;",
         "# with several variables a curve's score on a mode is the sum of its per-variable parts",
-        "if (length(dim(y)) == 2) {",
-        "  filtered <- harm %*% t(pca$scores)",
-        f"  if ({centred}) filtered <- filtered + as.vector(mu)",
-        "} else {",
-        "  total <- apply(pca$scores, c(1, 2), sum)",
-        "  filtered <- array(0, dim(y))",
-        "  for (j in seq_len(dim(y)[3])) {",
-        "    filtered[, , j] <- harm[, , j] %*% t(total)",
-        f"    if ({centred}) filtered[, , j] <- filtered[, , j] + as.vector(mu[, 1, j])",
-        "  }",
-        "}",
+    ]
+    if spec.nvar == 1:
+        lines.append("filtered <- harm %*% t(pca$scores)")
+        if spec.centerfns:
+            lines.append("filtered <- filtered + as.vector(mu)")
+    else:
+        lines += [
+            "total <- apply(pca$scores, c(1, 2), sum)",
+            "filtered <- array(0, dim(y))",
+            "for (j in seq_len(dim(y)[3])) {",
+            "  filtered[, , j] <- harm[, , j] %*% t(total)"
+            + (" + as.vector(mu[, 1, j])" if spec.centerfns else ""),
+            "}",
+        ]
+    lines += [
         "out <- list(coefs = unname(fit$fd$coefs), df = fit$df, gcv = unname(fit$gcv),",
         "            values_on_grid = unname(eval.fd(argvals, fit$fd)),",
         "            pca_values = pca$values, varprop = pca$varprop,",
@@ -861,18 +855,24 @@ class Comparison:
         """The report as a Markdown document."""
         v = self.versions
         s = self.analysis.settings()
+        h = s["harmfdpar"]
+        harm = f"{h['basis']}, lambda {h['lambda']:g}" if h else "fdPar(basis) (lambda 0)"
         lines = [
             "# Your analysis: mocapfda vs R fda",
             "",
             f"- R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}",
             f"- curves: {s['n_curves']} x {s['n_points']} points, variable(s) {', '.join(s['variables'])}",
-            f"- basis {s['basis']}, Lfd {s['lfd']}, lambda {s['lambda']:g}, nharm {s['nharm']}, "
-            f"{'centred' if s['centerfns'] else 'uncentred'}, harmfdpar {s['harmfdpar'] or 'fdPar(basis) (lambda 0)'}",
+            (
+                f"- basis {s['basis']}, Lfd {s['lfd']}, lambda {s['lambda']:g}, nharm {s['nharm']}, "
+                f"{'centred' if s['centerfns'] else 'uncentred'}, harmonics {harm}"
+            ),
             f"- R warnings: {'; '.join(self.r_warnings) if self.r_warnings else 'none'}",
             f"- overall: **{'PASSED' if self.passed else 'FAILED'}**",
             "",
-            "max_rel_diff = max|mocapfda - R| / max|R| over the whole quantity. `r`: inprod='r' "
-            "(R's numerical integrals reproduced); `exact`: mocapfda's exact integrals.",
+            (
+                "max_rel_diff = max|mocapfda - R| / max|R| over the whole quantity. `r`: inprod='r' "
+                "(R's numerical integrals reproduced); `exact`: mocapfda's exact integrals."
+            ),
             "",
             "| quantity | mode | max_rel_diff | tolerance | passed | explanation |",
             "|---|---|---|---|---|---|",
