@@ -463,11 +463,11 @@ def prepare(
         grid = np.asarray(y.grid_points[0], dtype=float)
         data = np.moveaxis(np.asarray(y.data_matrix, dtype=float), 0, 1)
         values = data[..., 0] if data.shape[2] == 1 else data
-        given: list[str | None] = list(y.coordinate_names)
+        coordinate_names: list[str | None] = list(y.coordinate_names)
         if values.ndim == 2:
-            names = (given[0] or "y",)
+            names = (coordinate_names[0] or "y",)
         else:
-            names = tuple(n or f"var{i + 1}" for i, n in enumerate(given))
+            names = tuple(n or f"var{i + 1}" for i, n in enumerate(coordinate_names))
     else:
         if argvals is None:
             raise ValueError("argvals is required when y is an array (R's points x curves)")
