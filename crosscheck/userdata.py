@@ -1067,6 +1067,10 @@ def run(args: argparse.Namespace) -> int:
     if args.out is None and args.export_r is None:
         print(f"{prog}: give --out DIR (compare with R here) and/or --export-r DIR", file=sys.stderr)
         return 2
+    for option, value in (("--out", args.out), ("--export-r", args.export_r)):
+        if value is not None and Path(value).exists() and not Path(value).is_dir():
+            print(f"{prog}: {option} {value} exists and is not a directory", file=sys.stderr)
+            return 2
     try:
         argvals, y, names, curves = read_curves(args.curves, args.variables)
         spec_args: dict[str, Any] = {

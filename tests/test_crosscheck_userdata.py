@@ -223,6 +223,7 @@ def test_without_fda_the_cli_says_so_and_export_still_works(
         (["--variable", "knee_r.flexion", "--basis", "bspline:x"], "NBASIS must be an integer"),
         (["--variable", "knee_r.flexion", "--lambda", "-1"], "lambda_ must be a finite number >= 0"),
         ([], "choose the variable"),
+        (["--variable", "knee_r.flexion", "--export-r", "{tmp}/curves.csv"], "exists and is not a directory"),
     ],
 )
 def test_cli_bad_input_exits_2_with_one_line(
@@ -230,8 +231,10 @@ def test_cli_bad_input_exits_2_with_one_line(
 ) -> None:
     t, y = _curves(8, n_points=9, n_curves=4)
     _table(t, y, ("knee_r.flexion",)).to_csv(tmp_path / "curves.csv", index=False)
-    args = ["compare", "--curves", str(tmp_path / "curves.csv"), "--basis", "bspline:6", *extra]
-    assert main([*args, "--export-r", str(tmp_path / "r")]) == 2
+    extra = [e.replace("{tmp}", str(tmp_path)) for e in extra]
+    args = ["compare", "--curves", str(tmp_path / "curves.csv"), "--basis", "bspline:6", "--export-r",
+            str(tmp_path / "r"), *extra]
+    assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
     assert not (tmp_path / "r").exists()
@@ -328,3 +331,19 @@ def test_live_exported_script_reproduces_mocapfdas_numbers(tmp_path: Path) -> No
     numbers.to_csv(numbers_path, index=False, float_format="%.17g")
     bad = subprocess.run([RSCRIPT, str(script)], check=False, env=env, capture_output=True, text=True, timeout=120)
     assert bad.returncode == 1 and "DISAGREE: scores/r" in bad.stdout
+
+
+def test_cli_exports_a_points_x_curves_csv_with_every_option(tmp_path: Path) -> None:
+    t, y = _curves(12, n_points=21, n_curves=5)
+    wide = pd.DataFrame(y, columns=[f"trial{i}" for i in range(5)]).assign(time=t)
+    wide[["time", *wide.columns[:5]]].to_csv(tmp_path / "wide.csv", index=False, float_format="%.17g")
+    rc = main(["compare", "--curves", str(tmp_path / "wide.csv"), "--basis", "fourier:7", "--lambda", "0.5",
+               "--lfd", "2", "--nharm", "2", "--harm-lambda", "1e-3", "--uncentred", "--export-r", str(tmp_path / "r")])
+    assert rc == 0
+    np.testing.assert_array_equal(pd.read_csv(tmp_path / "r" / "y.csv").to_numpy(), y)
+    assert list(pd.read_csv(tmp_path / "r" / "y.csv").columns) == [f"trial{i}" for i in range(5)]
+    text = (tmp_path / "r" / SCRIPT_NAME).read_text()
+    assert "fdPar(basis, int2Lfd(2), 0.5)" in text and "harmfdPar <- fdPar(basis, lambda = 0.001)" in text
+    assert "centerfns = FALSE" in text
+    # with a harmonic penalty FPCAFilter (which has none) is not part of the comparison
+    assert "filtered_fpcafilter" not in set(pd.read_csv(tmp_path / "r" / "checks.csv")["quantity"])
