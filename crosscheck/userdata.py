@@ -495,8 +495,17 @@ def prepare(
         )
     if not np.all(np.isfinite(values)):
         raise ValueError("y has NaN or infinite values; fill or drop those curves first")
+    nvar = 1 if values.ndim == 2 else values.shape[2]
+    if variables is not None and not isinstance(y, pd.DataFrame):
+        # with an array or FDataGrid, `variables` only names the variables
+        given_names = (variables,) if isinstance(variables, str) else tuple(variables)
+        if len(given_names) != nvar:
+            raise ValueError(
+                f"variables names {len(given_names)} variable(s) but y has {nvar}"
+            )
+        names = tuple(str(n) for n in given_names)
     if names is None:
-        names = ("y",) if values.ndim == 2 else tuple(f"var{j + 1}" for j in range(values.shape[2]))
+        names = ("y",) if nvar == 1 else tuple(f"var{j + 1}" for j in range(nvar))
     if curves is None:
         curves = tuple(f"curve{i + 1}" for i in range(values.shape[1]))
     rangeval = (float(argv[0]), float(argv[-1]))
@@ -535,7 +544,6 @@ def prepare(
                 f"basis with its default operator, or mocapfda.rfda.fdpar(...); got {type(harmfdpar).__name__}"
             )
     n_harm_basis = (harm_basis or b).n_basis
-    nvar = 1 if values.ndim == 2 else values.shape[2]
     if (
         isinstance(nharm, bool)
         or not isinstance(nharm, numbers.Integral)
@@ -983,8 +991,9 @@ def compare(
         the harmonics on the data basis with its default operator; or a
         :func:`mocapfda.rfda.fdpar`.
     variables : str or sequence of str, optional
-        With a curves table: ``"joint.angle"`` name(s); several give a
-        multivariate analysis (R's 3-D arrays).
+        With a curves table: the ``"joint.angle"`` name(s) to compare;
+        several give a multivariate analysis (R's 3-D arrays). With an
+        array or FDataGrid: names for its variables (for the report).
 
     Returns
     -------

@@ -142,6 +142,9 @@ def test_array_fdatagrid_and_table_are_the_same_analysis() -> None:
     # the table sorts curves by their keys: same curves, possibly another order
     assert sorted(map(tuple, from_table.y[:, :, 0].T)) == sorted(map(tuple, y[:, :, 0].T))
     assert r_code_without_data(from_array) == r_code_without_data(from_table)
+    assert userdata.prepare(t, y, "fourier:11", variables=["knee", "hip"]).variables == ("knee", "hip")
+    with pytest.raises(ValueError, match="names 1 variable"):
+        userdata.prepare(t, y, "fourier:11", variables="knee")
     with pytest.raises(ValueError, match="argvals differ"):
         userdata.prepare(t + 1, grid, "fourier:11")
 
