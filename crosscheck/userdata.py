@@ -553,6 +553,14 @@ def prepare(
             f"nharm must be an integer from 1 to {nvar * n_harm_basis} (variables x harmonic "
             f"basis size), got {nharm!r}"
         )
+    n_curves = values.shape[1]
+    n_modes = min(nvar * n_harm_basis, n_curves - 1 if centerfns else n_curves)
+    if nharm > n_modes:
+        raise ValueError(
+            f"nharm={nharm} but only {n_modes} modes can be nonzero here (min(variables x nbasis, "
+            f"{'curves - 1, centred' if centerfns else 'curves, uncentred'})); harmonics beyond them are "
+            f"arbitrary in R and mocapfda alike and cannot be compared: use nharm <= {n_modes}"
+        )
     return Analysis(
         argvals=argv,
         y=np.ascontiguousarray(values),

@@ -114,6 +114,9 @@ def test_bad_arguments_are_refused_before_any_r() -> None:
         userdata.prepare(t, y, "bspline:12", lambda_=float("nan"))
     with pytest.raises(ValueError, match="nharm must be an integer from 1 to 12"):
         userdata.prepare(t, y, "bspline:12", nharm=13)
+    with pytest.raises(ValueError, match=r"nharm=9 but only 8 modes can be nonzero"):
+        userdata.prepare(t, y, "bspline:12", nharm=9)
+    assert userdata.prepare(t, y, "bspline:12", nharm=9, centerfns=False).nharm == 9
     with pytest.raises(ValueError, match="points x curves"):
         userdata.prepare(t, y.T, "bspline:12")
     with pytest.raises(ValueError, match="at least 2 curves"):
