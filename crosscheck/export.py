@@ -149,16 +149,12 @@ def export_analysis(spec: Analysis, out: str | Path) -> Path:
     directory.mkdir(parents=True, exist_ok=True)
     py_out = {mode: run_mocapfda(spec, mode) for mode in MODES}
 
-    pd.DataFrame({"argvals": spec.argvals}).to_csv(
-        directory / "argvals.csv", index=False, float_format=_FMT
-    )
+    pd.DataFrame({"argvals": spec.argvals}).to_csv(directory / "argvals.csv", index=False, float_format=_FMT)
     y = spec.y if spec.y.ndim == 3 else spec.y[:, :, None]
-    headers = [
-        c if spec.nvar == 1 else f"{c}|{v}" for v in spec.variables for c in spec.curves
-    ]
-    pd.DataFrame(
-        y.reshape(y.shape[0], -1, order="F"), columns=headers
-    ).to_csv(directory / "y.csv", index=False, float_format=_FMT)
+    headers = [c if spec.nvar == 1 else f"{c}|{v}" for v in spec.variables for c in spec.curves]
+    pd.DataFrame(y.reshape(y.shape[0], -1, order="F"), columns=headers).to_csv(
+        directory / "y.csv", index=False, float_format=_FMT
+    )
 
     numbers: list[pd.DataFrame] = []
     checks: list[dict[str, Any]] = []
@@ -167,9 +163,7 @@ def export_analysis(spec: Analysis, out: str | Path) -> Path:
             value = py_out[mode].get(quantity)
             if value is None:  # GCV of an interpolating fit; the filter with harmfdpar
                 continue
-            numbers.append(
-                pd.DataFrame({"quantity": quantity, "mode": mode, "value": _flat(value)})
-            )
+            numbers.append(pd.DataFrame({"quantity": quantity, "mode": mode, "value": _flat(value)}))
             tol, why = tolerance(
                 quantity,
                 mode,  # type: ignore[arg-type]
@@ -180,30 +174,18 @@ def export_analysis(spec: Analysis, out: str | Path) -> Path:
             if mode == "r":
                 tol = max(tol, SCRIPT_R_MODE_TOL)
                 why += "; the script allows 1e-8 for another machine's BLAS"
-            checks.append(
-                {"quantity": quantity, "mode": mode, "tolerance": tol, "explanation": why}
-            )
-    pd.concat(numbers, ignore_index=True).to_csv(
-        directory / "mocapfda_numbers.csv", index=False, float_format=_FMT
-    )
+            checks.append({"quantity": quantity, "mode": mode, "tolerance": tol, "explanation": why})
+    pd.concat(numbers, ignore_index=True).to_csv(directory / "mocapfda_numbers.csv", index=False, float_format=_FMT)
     pd.DataFrame(checks).to_csv(directory / "checks.csv", index=False)
 
     npts, ncurves = spec.y.shape[:2]
-    reshape = (
-        f"dim(y) <- c({npts}, {ncurves}, {spec.nvar})  # points x curves x variables\n"
-        if spec.nvar > 1
-        else ""
-    )
+    reshape = f"dim(y) <- c({npts}, {ncurves}, {spec.nvar})  # points x curves x variables\n" if spec.nvar > 1 else ""
     s = spec.settings()
     settings = (
         f"{ncurves} curves x {npts} points, variable(s) {', '.join(spec.variables)}; "
         f"basis {basis_label(spec.basis)}, lambda {spec.lambda_:g}, nharm {spec.nharm}, "
         f"{'centred' if spec.centerfns else 'uncentred'}"
-        + (
-            f"; harmonics {s['harmfdpar']['basis']}, lambda {spec.harm_lambda:g}"
-            if s["harmfdpar"]
-            else ""
-        )
+        + (f"; harmonics {s['harmfdpar']['basis']}, lambda {spec.harm_lambda:g}" if s["harmfdpar"] else "")
     )
     script = directory / SCRIPT_NAME
     script.write_text(

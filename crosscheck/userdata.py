@@ -151,9 +151,7 @@ class Analysis:
     @property
     def filter_applies(self) -> bool:
         """FPCAFilter has no harmonic penalty and uses the data basis."""
-        return self.harm_lambda == 0 and (
-            self.harm_basis is None or self.harm_basis == self.basis
-        )
+        return self.harm_lambda == 0 and (self.harm_basis is None or self.harm_basis == self.basis)
 
     def settings(self) -> dict[str, Any]:
         """The analysis as plain data (for the json report)."""
@@ -212,9 +210,7 @@ def parse_basis(spec: str, rangeval: tuple[float, float]) -> Basis:
     parts = spec.strip().lower().split(":")
     hint = "(e.g. bspline:30:4 or fourier:21)"
     if parts[0] not in ("bspline", "fourier"):
-        raise ValueError(
-            f"basis spec {spec!r}: the kind must be 'bspline' or 'fourier' {hint}"
-        )
+        raise ValueError(f"basis spec {spec!r}: the kind must be 'bspline' or 'fourier' {hint}")
     if not 2 <= len(parts) <= 3:
         raise ValueError(
             f"basis spec {spec!r}: expected KIND:NBASIS[:{'NORDER' if parts[0] == 'bspline' else 'PERIOD'}] {hint}"
@@ -222,9 +218,7 @@ def parse_basis(spec: str, rangeval: tuple[float, float]) -> Basis:
     try:
         nbasis = int(parts[1])
     except ValueError:
-        raise ValueError(
-            f"basis spec {spec!r}: NBASIS must be an integer, got {parts[1]!r} {hint}"
-        ) from None
+        raise ValueError(f"basis spec {spec!r}: NBASIS must be an integer, got {parts[1]!r} {hint}") from None
     try:
         if parts[0] == "bspline":
             norder = int(parts[2]) if len(parts) == 3 else 4
@@ -264,9 +258,7 @@ def curves_from_table(
     """
     if not isinstance(table, pd.DataFrame):
         raise TypeError(f"table must be a pandas DataFrame, got {type(table).__name__}")
-    missing = [
-        c for c in _VARIABLE_COLUMNS + _VALUE_COLUMNS if c not in table.columns
-    ]
+    missing = [c for c in _VARIABLE_COLUMNS + _VALUE_COLUMNS if c not in table.columns]
     if missing:
         raise ValueError(
             f"the curves table lacks column(s) {missing}; expected the table of `mocapfda curves` "
@@ -274,18 +266,14 @@ def curves_from_table(
         )
     wanted = [variables] if isinstance(variables, str) else list(variables)
     if not wanted or not all(isinstance(v, str) for v in wanted):
-        raise ValueError(
-            "name the variable(s) to compare as 'joint.angle', e.g. 'knee_r.flexion'"
-        )
+        raise ValueError("name the variable(s) to compare as 'joint.angle', e.g. 'knee_r.flexion'")
     if len(set(wanted)) != len(wanted):
         raise ValueError(f"variables repeat: {wanted}")
     name = table["joint"].astype(str) + "." + table["angle"].astype(str)
     available = sorted(set(name))
     unknown = [v for v in wanted if v not in available]
     if unknown:
-        raise ValueError(
-            f"variable(s) {unknown} not in the curves table; available: {available}"
-        )
+        raise ValueError(f"variable(s) {unknown} not in the curves table; available: {available}")
     keys = [c for c in table.columns if c not in _VARIABLE_COLUMNS + _VALUE_COLUMNS]
     chosen = table.loc[name.isin(wanted)].assign(_variable=name[name.isin(wanted)])
     if not keys:  # no key columns: the table holds one curve
@@ -349,31 +337,19 @@ def read_curves(
         )
     if set(_VARIABLE_COLUMNS + _VALUE_COLUMNS) <= set(table.columns):
         if variables is None or (not isinstance(variables, str) and not variables):
-            names = sorted(
-                set(table["joint"].astype(str) + "." + table["angle"].astype(str))
-            )
-            raise ValueError(
-                f"{p} is a curves table: choose the variable(s) to compare (--variable), one of {names}"
-            )
+            names = sorted(set(table["joint"].astype(str) + "." + table["angle"].astype(str)))
+            raise ValueError(f"{p} is a curves table: choose the variable(s) to compare (--variable), one of {names}")
         return curves_from_table(table, variables)
     if suffix == ".parquet":
-        raise ValueError(
-            f"{p} lacks the columns joint, angle, pct, value of `mocapfda curves`' table"
-        )
+        raise ValueError(f"{p} lacks the columns joint, angle, pct, value of `mocapfda curves`' table")
     if variables:
-        raise ValueError(
-            f"{p} is a points x curves CSV (first column argvals), not a curves table: drop --variable"
-        )
+        raise ValueError(f"{p} is a points x curves CSV (first column argvals), not a curves table: drop --variable")
     if table.shape[1] < 3:
-        raise ValueError(
-            f"{p}: a points x curves CSV needs the argvals column and at least two curve columns"
-        )
+        raise ValueError(f"{p}: a points x curves CSV needs the argvals column and at least two curve columns")
     try:
         values = table.to_numpy(dtype=float)
     except ValueError:
-        raise ValueError(
-            f"{p}: a points x curves CSV must be all numbers below its header row"
-        ) from None
+        raise ValueError(f"{p}: a points x curves CSV must be all numbers below its header row") from None
     return (
         values[:, 0],
         values[:, 1:],
@@ -382,9 +358,7 @@ def read_curves(
     )
 
 
-def _check_lfd(
-    lfd: object, basis: Basis, name: str
-) -> LinearDifferentialOperator | None:
+def _check_lfd(lfd: object, basis: Basis, name: str) -> LinearDifferentialOperator | None:
     """The operator, or ``None`` when it is R's default for the basis (fdPar's own)."""
     from mocapfda.rfda import fdpar
     from mocapfda.rfda._lfd import as_lfd, lfd_weights
@@ -422,9 +396,7 @@ def _check_lambda(value: object, name: str) -> float:
         or not np.isfinite(float(value))
         or float(value) < 0
     ):
-        raise ValueError(
-            f"{name} must be a finite number >= 0 (R's fdPar lambda), got {value!r}"
-        )
+        raise ValueError(f"{name} must be a finite number >= 0 (R's fdPar lambda), got {value!r}")
     return float(value)
 
 
@@ -453,9 +425,7 @@ def prepare(
     names: tuple[str, ...] | None = None
     if isinstance(y, pd.DataFrame):
         if variables is None:
-            raise ValueError(
-                "y is a curves table: pass variables='joint.angle' (one or several) to choose the curves"
-            )
+            raise ValueError("y is a curves table: pass variables='joint.angle' (one or several) to choose the curves")
         grid, values, names, curves = curves_from_table(y, variables)
     elif isinstance(y, FDataGrid):
         if y.dim_domain != 1:
@@ -476,9 +446,7 @@ def prepare(
     if grid is not None and argvals is not None:
         given = np.asarray(argvals, dtype=float).ravel()
         if given.shape != grid.shape or not np.allclose(given, grid, rtol=1e-12, atol=0):
-            raise ValueError(
-                "argvals differ from the grid that y carries; pass argvals=None to use y's own"
-            )
+            raise ValueError("argvals differ from the grid that y carries; pass argvals=None to use y's own")
     argv = np.asarray(grid if grid is not None else argvals, dtype=float)
     if argv.ndim != 1 or argv.size < 2:
         raise ValueError(f"argvals must be a 1-D array of >= 2 points, got shape {argv.shape}")
@@ -490,9 +458,7 @@ def prepare(
             f"(len(argvals)); got shape {values.shape}"
         )
     if values.shape[1] < 2:
-        raise ValueError(
-            f"f-PCA needs at least 2 curves, got {values.shape[1]}"
-        )
+        raise ValueError(f"f-PCA needs at least 2 curves, got {values.shape[1]}")
     if not np.all(np.isfinite(values)):
         raise ValueError("y has NaN or infinite values; fill or drop those curves first")
     nvar = 1 if values.ndim == 2 else values.shape[2]
@@ -500,9 +466,7 @@ def prepare(
         # with an array or FDataGrid, `variables` only names the variables
         given_names = (variables,) if isinstance(variables, str) else tuple(variables)
         if len(given_names) != nvar:
-            raise ValueError(
-                f"variables names {len(given_names)} variable(s) but y has {nvar}"
-            )
+            raise ValueError(f"variables names {len(given_names)} variable(s) but y has {nvar}")
         names = tuple(str(n) for n in given_names)
     if names is None:
         names = ("y",) if nvar == 1 else tuple(f"var{j + 1}" for j in range(nvar))
@@ -512,9 +476,7 @@ def prepare(
     b = _check_basis(basis, rangeval, "basis")
     lo, hi = b.domain_range[0]
     if argv[0] < lo or argv[-1] > hi:
-        raise ValueError(
-            f"argvals span [{argv[0]:g}, {argv[-1]:g}] but the basis covers [{lo:g}, {hi:g}]"
-        )
+        raise ValueError(f"argvals span [{argv[0]:g}, {argv[-1]:g}] but the basis covers [{lo:g}, {hi:g}]")
     if b.n_basis > argv.size and _check_lambda(lambda_, "lambda_") == 0:
         raise ValueError(
             f"the basis has {b.n_basis} functions but the curves only {argv.size} points: with "
@@ -544,14 +506,9 @@ def prepare(
                 f"basis with its default operator, or mocapfda.rfda.fdpar(...); got {type(harmfdpar).__name__}"
             )
     n_harm_basis = (harm_basis or b).n_basis
-    if (
-        isinstance(nharm, bool)
-        or not isinstance(nharm, numbers.Integral)
-        or not 1 <= int(nharm) <= nvar * n_harm_basis
-    ):
+    if isinstance(nharm, bool) or not isinstance(nharm, numbers.Integral) or not 1 <= int(nharm) <= nvar * n_harm_basis:
         raise ValueError(
-            f"nharm must be an integer from 1 to {nvar * n_harm_basis} (variables x harmonic "
-            f"basis size), got {nharm!r}"
+            f"nharm must be an integer from 1 to {nvar * n_harm_basis} (variables x harmonic basis size), got {nharm!r}"
         )
     n_curves = values.shape[1]
     n_modes = min(nvar * n_harm_basis, n_curves - 1 if centerfns else n_curves)
@@ -626,9 +583,7 @@ def _r_fdpar(basis_name: str, lfd: LinearDifferentialOperator | None, lam: float
     m = weights.size - 1
     if not np.any(weights[:-1]):
         return f"fdPar({basis_name}, int2Lfd({m}), {_num(lam)})"
-    return (
-        f"fdPar({basis_name}, vec2Lfd({_vec(weights[:-1])}, {basis_name}$rangeval), {_num(lam)})"
-    )
+    return f"fdPar({basis_name}, vec2Lfd({_vec(weights[:-1])}, {basis_name}$rangeval), {_num(lam)})"
 
 
 def r_analysis_code(spec: Analysis) -> str:
@@ -652,10 +607,7 @@ def r_analysis_code(spec: Analysis) -> str:
     centred = "TRUE" if spec.centerfns else "FALSE"
     lines += [
         "fit <- smooth.basis(argvals, y, fdParobj)",
-        (
-            f"pca <- pca.fd(fit$fd, nharm = {spec.nharm}, harmfdPar = harmfdPar, "
-            f"centerfns = {centred})"
-        ),
+        (f"pca <- pca.fd(fit$fd, nharm = {spec.nharm}, harmfdPar = harmfdPar, centerfns = {centred})"),
         "harm <- eval.fd(argvals, pca$harmonics)",
         "mu <- eval.fd(argvals, pca$meanfd)",
         "# the filter's reconstruction from pca.fd alone: mean (when centred) + scores x harmonics;",
@@ -670,8 +622,7 @@ def r_analysis_code(spec: Analysis) -> str:
             "total <- apply(pca$scores, c(1, 2), sum)",
             "filtered <- array(0, dim(y))",
             "for (j in seq_len(dim(y)[3])) {",
-            "  filtered[, , j] <- harm[, , j] %*% t(total)"
-            + (" + as.vector(mu[, 1, j])" if spec.centerfns else ""),
+            "  filtered[, , j] <- harm[, , j] %*% t(total)" + (" + as.vector(mu[, 1, j])" if spec.centerfns else ""),
             "}",
         ]
     lines += [
@@ -693,11 +644,7 @@ def run_r(spec: Analysis) -> tuple[dict[str, np.ndarray | None], list[str]]:
         rpy2, R or fda missing; the message says what to install.
     """
     session = get_session(require_fda=True)
-    code = (
-        "function(argvals, y) {\n  argvals <- as.vector(argvals)\n"
-        + r_analysis_code(spec)
-        + "\n  out\n}"
-    )
+    code = "function(argvals, y) {\n  argvals <- as.vector(argvals)\n" + r_analysis_code(spec) + "\n  out\n}"
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RWarning)
         out = session(code, argvals=spec.argvals, y=spec.y)
@@ -754,9 +701,7 @@ def run_mocapfda(spec: Analysis, mode: str) -> dict[str, np.ndarray | None]:
     }
     if spec.filter_applies:
         filt = FPCAFilter(n_components=spec.nharm, centerfns=spec.centerfns, inprod=mode)
-        out["filtered_fpcafilter"] = np.asarray(
-            rfda.eval_fd(t, filt.fit_transform(fit.fd)), dtype=float
-        )
+        out["filtered_fpcafilter"] = np.asarray(rfda.eval_fd(t, filt.fit_transform(fit.fd)), dtype=float)
     return out
 
 
@@ -897,9 +842,7 @@ class Comparison:
             diff = "-" if np.isnan(row.max_rel_diff) else f"{row.max_rel_diff:.1e}"
             tol = "-" if np.isnan(row.tolerance) else f"{row.tolerance:.0e}"
             ok = "-" if pd.isna(row.passed) else ("yes" if row.passed else "**NO**")
-            lines.append(
-                f"| {row.quantity} | {row.mode} | {diff} | {tol} | {ok} | {row.explanation} |"
-            )
+            lines.append(f"| {row.quantity} | {row.mode} | {diff} | {tol} | {ok} | {row.explanation} |")
         lines += ["", "![harmonics](harmonics.png)", ""]
         return "\n".join(lines)
 
@@ -1035,9 +978,7 @@ def compare(
     >>> ok
     True
     """
-    return compare_details(
-        argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables=variables
-    ).report
+    return compare_details(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables=variables).report
 
 
 # -------------------------------------------------------------------- CLI
@@ -1062,9 +1003,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--lambda", dest="lambda_", type=float, default=0.0, help="smoothing lambda (>= 0)")
     parser.add_argument("--lfd", type=int, default=None, help="penalised derivative order (default: R's fdPar default)")
     parser.add_argument("--nharm", type=int, default=2, help="harmonics of pca.fd (R's default 2)")
-    parser.add_argument(
-        "--harm-lambda", type=float, default=0.0, help="lambda of the harmonics (pca.fd's harmfdPar)"
-    )
+    parser.add_argument("--harm-lambda", type=float, default=0.0, help="lambda of the harmonics (pca.fd's harmfdPar)")
     parser.add_argument("--uncentred", action="store_true", help="pca.fd(centerfns = FALSE)")
     parser.add_argument("--out", default=None, help="directory for compare.json, compare.md, harmonics.png")
     parser.add_argument(

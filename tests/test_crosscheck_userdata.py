@@ -52,9 +52,7 @@ def _table(t: np.ndarray, y: np.ndarray, names: tuple[str, ...]) -> pd.DataFrame
             joint, angle = name.split(".")
             for p, pct in enumerate(t):
                 rows.append((subject, session, 1, cycle, joint, angle, pct, y3[p, c, v]))
-    table = pd.DataFrame(
-        rows, columns=["subject", "session", "trial", "cycle", "joint", "angle", "pct", "value"]
-    )
+    table = pd.DataFrame(rows, columns=["subject", "session", "trial", "cycle", "joint", "angle", "pct", "value"])
     return table.sample(frac=1.0, random_state=0).reset_index(drop=True)
 
 
@@ -80,7 +78,9 @@ def test_curves_table_gives_the_curves_it_was_built_from() -> None:
 def test_curves_table_bad_input_says_what_is_wrong() -> None:
     t, y = _curves(2, n_points=5, n_curves=3)
     table = _table(t, y, ("knee_r.flexion",))
-    with pytest.raises(ValueError, match=r"\['ankle_r.flexion'\] not in the curves table; available: \['knee_r.flexion'\]"):
+    with pytest.raises(
+        ValueError, match=r"\['ankle_r.flexion'\] not in the curves table; available: \['knee_r.flexion'\]"
+    ):
         userdata.curves_from_table(table, "ankle_r.flexion")
     with pytest.raises(ValueError, match="lacks column"):
         userdata.curves_from_table(table.drop(columns="pct"), "knee_r.flexion")
@@ -212,8 +212,19 @@ def test_without_fda_the_cli_says_so_and_export_still_works(
     t, y = _curves(7)
     table = _table(t, y, ("knee_r.flexion",))
     table.to_parquet(tmp_path / "curves.parquet")
-    args = ["compare", "--curves", str(tmp_path / "curves.parquet"), "--variable", "knee_r.flexion",
-            "--basis", "bspline:12:4", "--lambda", "1e-4", "--nharm", "3"]
+    args = [
+        "compare",
+        "--curves",
+        str(tmp_path / "curves.parquet"),
+        "--variable",
+        "knee_r.flexion",
+        "--basis",
+        "bspline:12:4",
+        "--lambda",
+        "1e-4",
+        "--nharm",
+        "3",
+    ]
     assert main([*args, "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "install.packages" in err[0] and err[0].startswith("crosscheck compare:")
@@ -238,8 +249,16 @@ def test_cli_bad_input_exits_2_with_one_line(
     t, y = _curves(8, n_points=9, n_curves=4)
     _table(t, y, ("knee_r.flexion",)).to_csv(tmp_path / "curves.csv", index=False)
     extra = [e.replace("{tmp}", str(tmp_path)) for e in extra]
-    args = ["compare", "--curves", str(tmp_path / "curves.csv"), "--basis", "bspline:6", "--export-r",
-            str(tmp_path / "r"), *extra]
+    args = [
+        "compare",
+        "--curves",
+        str(tmp_path / "curves.csv"),
+        "--basis",
+        "bspline:6",
+        "--export-r",
+        str(tmp_path / "r"),
+        *extra,
+    ]
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
@@ -305,9 +324,25 @@ def test_live_compare_on_random_curves(basis: str, lam: float, n_vars: int, harm
 def test_live_cli_on_a_curves_table_writes_the_report(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     t, y = _curves(20, n_vars=2)
     _table(t, y, ("knee_r.flexion", "hip_r.flexion")).to_parquet(tmp_path / "curves.parquet")
-    rc = main(["compare", "--curves", str(tmp_path / "curves.parquet"), "--variable", "knee_r.flexion",
-               "--variable", "hip_r.flexion", "--basis", "bspline:14:4", "--lambda", "1e-4", "--nharm", "4",
-               "--out", str(tmp_path / "out")])
+    rc = main(
+        [
+            "compare",
+            "--curves",
+            str(tmp_path / "curves.parquet"),
+            "--variable",
+            "knee_r.flexion",
+            "--variable",
+            "hip_r.flexion",
+            "--basis",
+            "bspline:14:4",
+            "--lambda",
+            "1e-4",
+            "--nharm",
+            "4",
+            "--out",
+            str(tmp_path / "out"),
+        ]
+    )
     assert rc == 0, capsys.readouterr()
     doc = json.loads((tmp_path / "out" / "compare.json").read_text())
     assert doc["passed"] and doc["settings"]["variables"] == ["knee_r.flexion", "hip_r.flexion"]
@@ -323,8 +358,9 @@ def test_live_exported_script_reproduces_mocapfdas_numbers(tmp_path: Path) -> No
     t, y = _curves(30, n_vars=2)
     script = export_r(t, y, "fourier:13", lambda_=1e-2, nharm=3, out=tmp_path / "ok")
     env = {**os.environ, "R_LIBS_USER": os.environ.get("R_LIBS_USER", "")}
-    done = subprocess.run([RSCRIPT, str(script)], check=False, env=env, capture_output=True, text=True, timeout=120,
-                          cwd=tmp_path)
+    done = subprocess.run(
+        [RSCRIPT, str(script)], check=False, env=env, capture_output=True, text=True, timeout=120, cwd=tmp_path
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     assert "ALL AGREE" in done.stdout
     agreement = pd.read_csv(tmp_path / "ok" / "agreement.csv")
@@ -343,8 +379,26 @@ def test_cli_exports_a_points_x_curves_csv_with_every_option(tmp_path: Path) -> 
     t, y = _curves(12, n_points=21, n_curves=5)
     wide = pd.DataFrame(y, columns=[f"trial{i}" for i in range(5)]).assign(time=t)
     wide[["time", *wide.columns[:5]]].to_csv(tmp_path / "wide.csv", index=False, float_format="%.17g")
-    rc = main(["compare", "--curves", str(tmp_path / "wide.csv"), "--basis", "fourier:7", "--lambda", "0.5",
-               "--lfd", "2", "--nharm", "2", "--harm-lambda", "1e-3", "--uncentred", "--export-r", str(tmp_path / "r")])
+    rc = main(
+        [
+            "compare",
+            "--curves",
+            str(tmp_path / "wide.csv"),
+            "--basis",
+            "fourier:7",
+            "--lambda",
+            "0.5",
+            "--lfd",
+            "2",
+            "--nharm",
+            "2",
+            "--harm-lambda",
+            "1e-3",
+            "--uncentred",
+            "--export-r",
+            str(tmp_path / "r"),
+        ]
+    )
     assert rc == 0
     np.testing.assert_array_equal(pd.read_csv(tmp_path / "r" / "y.csv").to_numpy(), y)
     assert list(pd.read_csv(tmp_path / "r" / "y.csv").columns) == [f"trial{i}" for i in range(5)]

@@ -65,8 +65,18 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
         shutil.copytree(ROOT / package, src / package, ignore=ignore)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH",)}
     _run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w",
-         str(tmp_path / "dist"), str(src)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(tmp_path / "dist"),
+            str(src),
+        ],
         cwd=tmp_path,
         env=env,
     )
