@@ -700,7 +700,7 @@ def run_mocapfda(spec: Analysis, mode: str) -> dict[str, np.ndarray | None]:
         "filtered": filtered,
     }
     if spec.filter_applies:
-        filt = FPCAFilter(n_components=spec.nharm, centerfns=spec.centerfns, inprod=mode)
+        filt = FPCAFilter(n_components=spec.nharm, centering=spec.centerfns, integration=mode)
         out["filtered_fpcafilter"] = np.asarray(rfda.eval_fd(t, filt.fit_transform(fit.fd)), dtype=float)
     return out
 
