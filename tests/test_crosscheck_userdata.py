@@ -8,6 +8,7 @@ install hint) runs wherever Rscript exists, as in CI.
 
 from __future__ import annotations
 
+import doctest
 import json
 import os
 import shutil
@@ -20,6 +21,7 @@ import pytest
 from skfda import FDataGrid
 
 import crosscheck
+import crosscheck.export
 from crosscheck import userdata
 from crosscheck.__main__ import main
 from crosscheck.export import SCRIPT_NAME, export_r
@@ -54,6 +56,12 @@ def _table(t: np.ndarray, y: np.ndarray, names: tuple[str, ...]) -> pd.DataFrame
                 rows.append((subject, session, 1, cycle, joint, angle, pct, y3[p, c, v]))
     table = pd.DataFrame(rows, columns=["subject", "session", "trial", "cycle", "joint", "angle", "pct", "value"])
     return table.sample(frac=1.0, random_state=0).reset_index(drop=True)
+
+
+@pytest.mark.parametrize("module", [userdata, crosscheck.export])
+def test_docstring_examples_run(module: object) -> None:
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)  # type: ignore[arg-type]
+    assert result.failed == 0 and result.attempted > 0
 
 
 # ----------------------------------------------------------------- inputs
