@@ -33,7 +33,10 @@ fx = load_fixtures()  # the recorded R outputs travel as package data
 t = np.linspace(0, 1, 21)
 y = np.sin(2 * np.pi * np.outer(t, [1.0, 1.2, 0.8, 1.1]))
 script = crosscheck.export_r(t, y, "fourier:5", nharm=1, out=tempfile.mkdtemp())
-print(json.dumps({"file": crosscheck.__file__, "fixtures": sorted(fx.cases),
+from pathlib import Path
+here = Path(crosscheck.__file__).parent
+files = sorted(str(p.relative_to(here)) for p in (here / "fixtures").rglob("*") if p.is_file())
+print(json.dumps({"file": crosscheck.__file__, "fixtures": sorted(fx.cases), "files": files,
                   "callable": callable(crosscheck.compare), "script": script.name}))
 """
 
@@ -99,6 +102,10 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     found = json.loads(done.stdout.strip().splitlines()[-1])
     assert Path(found["file"]).is_relative_to(target), found["file"]
     assert "robot1cm_fourier21_lam0" in found["fixtures"] and found["callable"]
+    # every recorded fixture of the repository travels in the wheel (subfolders too)
+    fixtures = ROOT / "crosscheck"
+    expected = sorted(str(p.relative_to(fixtures)) for p in (fixtures / "fixtures").rglob("*") if p.is_file())
+    assert found["files"] == expected
     assert found["script"] == "compare_with_mocapfda.R"
     helped = _run([str(python), "-m", "crosscheck", "compare", "--help"], cwd=outside, env=env)
     assert "--export-r" in helped.stdout
