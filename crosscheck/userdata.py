@@ -101,6 +101,7 @@ MODES: tuple[str, ...] = ("exact", "r")
 # The key columns of `mocapfda curves`' tidy table; joint + angle name the variable.
 _VALUE_COLUMNS = ("pct", "value")
 _VARIABLE_COLUMNS = ("joint", "angle")
+_SESSION_CYCLE = -1  # the cycle number of a session curve in the curves table
 
 
 @dataclass(frozen=True)
@@ -264,6 +265,15 @@ def curves_from_table(
             f"the curves table lacks column(s) {missing}; expected the table of `mocapfda curves` "
             "(subject, session, trial, cycle, joint, angle, pct, value)"
         )
+    if "cycle" in table.columns:
+        # `mocapfda curves` writes cycle rows (cycle >= 0), `mocapfda filter` session curves
+        # (cycle == -1, the mean of a session's cycles): never pool the two kinds
+        is_session = pd.to_numeric(table["cycle"], errors="coerce") == _SESSION_CYCLE
+        if is_session.any() and not is_session.all():
+            raise ValueError(
+                "the curves table holds both cycle curves and session curves (cycle == -1); compare "
+                "one kind: table[table.cycle == -1] for the session curves, table[table.cycle >= 0] for cycles"
+            )
     wanted = [variables] if isinstance(variables, str) else list(variables)
     if not wanted or not all(isinstance(v, str) for v in wanted):
         raise ValueError("name the variable(s) to compare as 'joint.angle', e.g. 'knee_r.flexion'")

@@ -94,6 +94,12 @@ def test_curves_table_bad_input_says_what_is_wrong() -> None:
         userdata.curves_from_table(table.drop(columns="pct"), "knee_r.flexion")
     with pytest.raises(ValueError, match="same pct values"):
         userdata.curves_from_table(table.iloc[1:], "knee_r.flexion")
+    sessions = table.groupby(["subject", "session", "joint", "angle", "pct"], as_index=False)["value"].mean()
+    mixed = pd.concat([table, sessions.assign(trial="", cycle=-1)], ignore_index=True)
+    with pytest.raises(ValueError, match="both cycle curves and session curves"):
+        userdata.curves_from_table(mixed, "knee_r.flexion")
+    only_sessions = userdata.curves_from_table(mixed[mixed.cycle == -1], "knee_r.flexion")[1]
+    assert only_sessions.shape == (5, 3)
     with pytest.raises(ValueError, match="several values for one curve"):
         userdata.curves_from_table(table.drop(columns="subject"), "knee_r.flexion")
 
