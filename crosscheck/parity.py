@@ -58,6 +58,7 @@ from crosscheck.cases_fdops import (
     fdops_inputs,
     load_fdops_fixtures,
 )
+from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
 from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
@@ -251,10 +252,11 @@ def run_parity(
     if mode not in ("auto", "live", "fixtures"):
         raise ValueError(f"mode must be 'auto', 'live' or 'fixtures', got {mode!r}")
     all_cases = {c.name: c for c in FIT_CASES + BASIS_CASES + FDOPS_CASES}
-    wanted = list(all_cases) if cases is None else list(cases)
-    unknown = [name for name in wanted if name not in all_cases]
+    smooth_names = list(SMOOTH_CASES_BY_NAME)  # smooth.basis arguments: crosscheck.cases_smooth
+    wanted = list(all_cases) + smooth_names if cases is None else list(cases)
+    unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
-        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases)}")
+        raise ValueError(f"unknown case(s) {unknown}; known: {sorted(all_cases) + smooth_names}")
     if mode == "auto":
         ok, why = r_status(require_fda=True)
         used = "live" if ok else "fixtures"
@@ -282,7 +284,7 @@ def run_parity(
         versions = session.versions.as_dict()
         from crosscheck.rside import r_basis_case, r_fit_case
 
-        for name in wanted:
+        for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
             if isinstance(case, FdopsCase):  # issue-12 functions (crosscheck/cases_fdops.py)
@@ -316,12 +318,12 @@ def run_parity(
         versions = dict(recorded.versions)
         note += f"; R outputs recorded {recorded.recorded}; the versions below are the recording's"
         fdops_recorded = {}
-        if any(isinstance(all_cases[n], FdopsCase) for n in wanted):
+        if any(isinstance(all_cases.get(n), FdopsCase) for n in wanted):
             try:
                 fdops_recorded = load_fdops_fixtures(Path(fixtures) / "fdops")[2]
             except FileNotFoundError:  # reported below as "no recorded fixture"
                 pass
-        for name in wanted:
+        for name in (n for n in wanted if n in all_cases):
             case = all_cases[name]
             descriptions[name] = case.describe()
             if isinstance(case, FdopsCase) and name in fdops_recorded:
@@ -347,6 +349,9 @@ def run_parity(
                 checks += _fit_checks(case, rec.inputs, rec.r_outputs, figures)
             else:
                 checks += _basis_checks(case, rec.r_outputs)
+    smooth_dir = Path(fixtures) / "smooth"
+    smooth_dir = smooth_dir if (smooth_dir / "index.json").is_file() else SMOOTH_FIXTURES
+    checks += smooth_checks(used, [n for n in wanted if n in smooth_names], descriptions, smooth_dir)
     return ParityResult(
         mode=used,
         versions=versions,

@@ -1033,9 +1033,16 @@ def run(args: argparse.Namespace) -> int:
     if args.out is None and args.export_r is None:
         print(f"{prog}: give --out DIR (compare with R here) and/or --export-r DIR", file=sys.stderr)
         return 2
+    from mocapfda.cli import check_out_dir
+
+    # the folders are checked before any work (mocapfda's one --out check), made only when written
     for option, value in (("--out", args.out), ("--export-r", args.export_r)):
-        if value is not None and Path(value).exists() and not Path(value).is_dir():
-            print(f"{prog}: {option} {value} exists and is not a directory", file=sys.stderr)
+        if value is None:
+            continue
+        try:
+            check_out_dir(value, create=False)
+        except ValueError as exc:
+            print(f"{prog}: {str(exc).replace('--out', option, 1)}", file=sys.stderr)
             return 2
     try:
         argvals, y, names, curves = read_curves(args.curves, args.variables)

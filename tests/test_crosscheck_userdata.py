@@ -254,7 +254,8 @@ def test_without_fda_the_cli_says_so_and_export_still_works(
         (["--variable", "knee_r.flexion", "--basis", "bspline:x"], "NBASIS must be an integer"),
         (["--variable", "knee_r.flexion", "--lambda", "-1"], "lambda_ must be a finite number >= 0"),
         ([], "choose the variable"),
-        (["--variable", "knee_r.flexion", "--export-r", "{tmp}/curves.csv"], "exists and is not a directory"),
+        (["--variable", "knee_r.flexion", "--export-r", "{tmp}/curves.csv"], "exists and is not a folder"),
+        (["--variable", "knee_r.flexion", "--export-r", ""], "--export-r is empty"),
     ],
 )
 def test_cli_bad_input_exits_2_with_one_line(
