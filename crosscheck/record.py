@@ -63,24 +63,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--only",
-        choices=("all", "fdops"),
+        choices=("all", "fdops", "registration"),
         default="all",
-        help="fdops: record only the issue-12 function cases (crosscheck/cases_fdops.py)",
+        help="fdops / registration: record only the issue-12 function cases (crosscheck/cases_fdops.py) "
+        "or the registration cases (crosscheck/cases_registration.py)",
     )
 
 
 def run(args: argparse.Namespace) -> int:
     """Record; exit status 0 on success, 2 when R or fda is missing."""
+    from crosscheck.cases_registration import record_registration_fixtures
+
     try:
-        index = record_fixtures(args.out, getattr(args, "only", "all"))
+        only = getattr(args, "only", "all")
+        if only == "registration":  # crosscheck/cases_registration.py, into out/registration
+            index = record_registration_fixtures(Path(args.out) / "registration")
+        else:
+            index = record_fixtures(args.out, only)
+            if only == "all":
+                record_registration_fixtures(Path(args.out) / "registration")
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2
     total = (
         sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
     )
+    from crosscheck.cases_registration import REGISTRATION_CASES
+
     counts = (
-        f"{len(FDOPS_CASES)} function cases"
+        f"{len(REGISTRATION_CASES)} registration cases and the porting vignette's script"
+        if getattr(args, "only", "all") == "registration"
+        else f"{len(FDOPS_CASES)} function cases"
         if getattr(args, "only", "all") == "fdops"
         else f"{len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases, {len(FDOPS_CASES)} function cases "
         f"and {len(SMOOTH_CASES)} smooth.basis-argument cases"
