@@ -212,6 +212,7 @@ def export_r(
     harmfdpar: Any = None,
     *,
     variables: str | Sequence[str] | None = None,
+    level: str = "session",
     out: str | Path,
 ) -> Path:
     """Write a self-contained R script + data redoing :func:`crosscheck.userdata.compare`'s analysis.
@@ -221,7 +222,7 @@ def export_r(
 
     Parameters
     ----------
-    argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables
+    argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables, level
         As :func:`crosscheck.userdata.compare`.
     out : path
         Directory to write into (created if needed).
@@ -231,5 +232,5 @@ def export_r(
     pathlib.Path
         The R script; run it with ``Rscript``.
     """
-    spec = prepare(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables)
+    spec = prepare(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables, level)
     return export_analysis(spec, out)

@@ -101,7 +101,6 @@ MODES: tuple[str, ...] = ("exact", "r")
 # The key columns of `mocapfda curves`' tidy table; joint + angle name the variable.
 _VALUE_COLUMNS = ("pct", "value")
 _VARIABLE_COLUMNS = ("joint", "angle")
-_SESSION_CYCLE = -1  # the cycle number of a session curve in the curves table
 
 
 @dataclass(frozen=True)
@@ -231,18 +230,24 @@ def parse_basis(spec: str, rangeval: tuple[float, float]) -> Basis:
 
 
 def curves_from_table(
-    table: pd.DataFrame, variables: str | Sequence[str]
+    table: pd.DataFrame, variables: str | Sequence[str], level: str = "session"
 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], tuple[str, ...]]:
     """Curves of the tidy ``mocapfda curves`` table in R's layout.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        Columns ``joint``, ``angle``, ``pct``, ``value`` and any key columns
-        (``subject``, ``session``, ``trial``, ``cycle``...): every combination
-        of the key columns present is one curve.
+        The table of ``mocapfda curves`` / ``mocapfda filter`` (columns
+        ``subject, session, trial, cycle, joint, angle, pct, value``), read
+        with :func:`mocapfda.sessions.curves_to_fdatagrid` at ``level``. A
+        table with only some of the key columns (``joint``, ``angle``,
+        ``pct``, ``value`` are required) is grouped instead: every
+        combination of the key columns present is one curve.
     variables : str or sequence of str
         ``"joint.angle"`` names, e.g. ``"knee_r.flexion"``.
+    level : {"session", "cycle"}
+        Full tables only: one curve per session (the session curves, or the
+        mean of each session's cycles) or one per cycle.
 
     Returns
     -------
@@ -265,15 +270,6 @@ def curves_from_table(
             f"the curves table lacks column(s) {missing}; expected the table of `mocapfda curves` "
             "(subject, session, trial, cycle, joint, angle, pct, value)"
         )
-    if "cycle" in table.columns:
-        # `mocapfda curves` writes cycle rows (cycle >= 0), `mocapfda filter` session curves
-        # (cycle == -1, the mean of a session's cycles): never pool the two kinds
-        is_session = pd.to_numeric(table["cycle"], errors="coerce") == _SESSION_CYCLE
-        if is_session.any() and not is_session.all():
-            raise ValueError(
-                "the curves table holds both cycle curves and session curves (cycle == -1); compare "
-                "one kind: table[table.cycle == -1] for the session curves, table[table.cycle >= 0] for cycles"
-            )
     wanted = [variables] if isinstance(variables, str) else list(variables)
     if not wanted or not all(isinstance(v, str) for v in wanted):
         raise ValueError("name the variable(s) to compare as 'joint.angle', e.g. 'knee_r.flexion'")
@@ -284,6 +280,19 @@ def curves_from_table(
     unknown = [v for v in wanted if v not in available]
     if unknown:
         raise ValueError(f"variable(s) {unknown} not in the curves table; available: {available}")
+    from mocapfda import sessions
+
+    if all(c in table.columns for c in sessions.COLUMNS):
+        return _curves_by_sessions_helper(table, wanted, level)
+    if "cycle" in table.columns:
+        # `mocapfda curves` writes cycle rows (cycle >= 0), `mocapfda filter` session curves
+        # (cycle == -1, the mean of a session's cycles): never pool the two kinds
+        is_session = pd.to_numeric(table["cycle"], errors="coerce") == sessions.SESSION_CYCLE
+        if is_session.any() and not is_session.all():
+            raise ValueError(
+                "the curves table holds both cycle curves and session curves (cycle == -1); compare "
+                "one kind: table[table.cycle == -1] for the session curves, table[table.cycle >= 0] for cycles"
+            )
     keys = [c for c in table.columns if c not in _VARIABLE_COLUMNS + _VALUE_COLUMNS]
     chosen = table.loc[name.isin(wanted)].assign(_variable=name[name.isin(wanted)])
     if not keys:  # no key columns: the table holds one curve
@@ -318,8 +327,46 @@ def curves_from_table(
     return argvals, (y[:, :, 0] if len(wanted) == 1 else y), tuple(wanted), labels
 
 
+def _curves_by_sessions_helper(
+    table: pd.DataFrame, wanted: list[str], level: str
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], tuple[str, ...]]:
+    """A full curves table through mocapfda.sessions.curves_to_fdatagrid, one variable at a time."""
+    from mocapfda.sessions import curves_to_fdatagrid
+
+    grids = []
+    for v in wanted:
+        g = curves_to_fdatagrid(table, v, level=level)
+        # curves_to_fdatagrid pivots with dropna=False, which also yields all-NaN samples for key
+        # combinations the table does not have (e.g. a session number only another subject has)
+        present = ~np.isnan(np.asarray(g.data_matrix, dtype=float)).all(axis=(1, 2))
+        grids.append(g if present.all() else g[np.flatnonzero(present)])
+    first = grids[0]
+    order = list(first.sample_names)
+    columns = []
+    for v, g in zip(wanted, grids):
+        names = list(g.sample_names)
+        if sorted(names) != sorted(order) or not np.array_equal(g.grid_points[0], first.grid_points[0]):
+            raise ValueError(
+                f"{v} and {wanted[0]} are not recorded on the same curves and pct values; "
+                "compare variables of the same curves"
+            )
+        # each variable's curves come in the table's first-seen order: align them by name
+        position = {n: i for i, n in enumerate(names)}
+        values = np.asarray(g.data_matrix, dtype=float)[..., 0]
+        columns.append(values[[position[n] for n in order]].T)
+    y = np.stack(columns, axis=2)
+    if np.isnan(y).any():
+        raise ValueError(
+            "the curves are not all sampled at the same pct values (or a variable is missing "
+            "for some curve); time-normalise them to one grid first"
+        )
+    argvals = np.asarray(first.grid_points[0], dtype=float)
+    labels = tuple(str(n) for n in first.sample_names)
+    return argvals, (y[:, :, 0] if len(wanted) == 1 else y), tuple(wanted), labels
+
+
 def read_curves(
-    path: str | Path, variables: str | Sequence[str] | None = None
+    path: str | Path, variables: str | Sequence[str] | None = None, level: str = "session"
 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], tuple[str, ...]]:
     """Curves from a file: the tidy table (``.parquet`` / ``.csv``) or a points x curves ``.csv``.
 
@@ -349,7 +396,7 @@ def read_curves(
         if variables is None or (not isinstance(variables, str) and not variables):
             names = sorted(set(table["joint"].astype(str) + "." + table["angle"].astype(str)))
             raise ValueError(f"{p} is a curves table: choose the variable(s) to compare (--variable), one of {names}")
-        return curves_from_table(table, variables)
+        return curves_from_table(table, variables, level)
     if suffix == ".parquet":
         raise ValueError(f"{p} lacks the columns joint, angle, pct, value of `mocapfda curves`' table")
     if variables:
@@ -420,6 +467,7 @@ def prepare(
     centerfns: bool = True,
     harmfdpar: Any = None,
     variables: str | Sequence[str] | None = None,
+    level: str = "session",
 ) -> Analysis:
     """Check the arguments of :func:`compare` and bring the curves to R's layout.
 
@@ -436,7 +484,7 @@ def prepare(
     if isinstance(y, pd.DataFrame):
         if variables is None:
             raise ValueError("y is a curves table: pass variables='joint.angle' (one or several) to choose the curves")
-        grid, values, names, curves = curves_from_table(y, variables)
+        grid, values, names, curves = curves_from_table(y, variables, level)
     elif isinstance(y, FDataGrid):
         if y.dim_domain != 1:
             raise ValueError(f"y must hold curves (dim_domain 1), got {y.dim_domain}")
@@ -896,9 +944,10 @@ def compare_details(
     harmfdpar: Any = None,
     *,
     variables: str | Sequence[str] | None = None,
+    level: str = "session",
 ) -> Comparison:
     """:func:`compare`, keeping both sides' numbers (:class:`Comparison`)."""
-    spec = prepare(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables)
+    spec = prepare(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables, level)
     r_out, r_warned = run_r(spec)  # first: without R this fails before any work
     py_out = {mode: run_mocapfda(spec, mode) for mode in MODES}
     report = report_rows(spec, r_out, py_out)
@@ -918,6 +967,7 @@ def compare(
     harmfdpar: Any = None,
     *,
     variables: str | Sequence[str] | None = None,
+    level: str = "session",
 ) -> pd.DataFrame:
     """Run your analysis in R fda and in mocapfda (both ``inprod`` modes) and compare.
 
@@ -955,6 +1005,10 @@ def compare(
         With a curves table: the ``"joint.angle"`` name(s) to compare;
         several give a multivariate analysis (R's 3-D arrays). With an
         array or FDataGrid: names for its variables (for the report).
+    level : {"session", "cycle"}, default "session"
+        With a curves table: one curve per session (its session curve, or
+        the mean of its cycles) or one per cycle
+        (:func:`mocapfda.sessions.curves_to_fdatagrid`).
 
     Returns
     -------
@@ -988,7 +1042,9 @@ def compare(
     >>> ok
     True
     """
-    return compare_details(argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables=variables).report
+    return compare_details(
+        argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables=variables, level=level
+    ).report
 
 
 # -------------------------------------------------------------------- CLI
@@ -1014,6 +1070,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--lfd", type=int, default=None, help="penalised derivative order (default: R's fdPar default)")
     parser.add_argument("--nharm", type=int, default=2, help="harmonics of pca.fd (R's default 2)")
     parser.add_argument("--harm-lambda", type=float, default=0.0, help="lambda of the harmonics (pca.fd's harmfdPar)")
+    parser.add_argument(
+        "--level",
+        choices=("session", "cycle"),
+        default="session",
+        help="curves table: one curve per session (session curve or mean of its cycles) or per cycle",
+    )
     parser.add_argument("--uncentred", action="store_true", help="pca.fd(centerfns = FALSE)")
     parser.add_argument("--out", default=None, help="directory for compare.json, compare.md, harmonics.png")
     parser.add_argument(
@@ -1045,7 +1107,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"{prog}: {str(exc).replace('--out', option, 1)}", file=sys.stderr)
             return 2
     try:
-        argvals, y, names, curves = read_curves(args.curves, args.variables)
+        argvals, y, names, curves = read_curves(args.curves, args.variables, args.level)
         spec_args: dict[str, Any] = {
             "lfd": args.lfd,
             "lambda_": args.lambda_,

@@ -70,17 +70,23 @@ def test_docstring_examples_run(module: object) -> None:
 def test_curves_table_gives_the_curves_it_was_built_from() -> None:
     t, y = _curves(1, n_points=11, n_curves=6, n_vars=2)
     table = _table(t, y, ("knee_r.flexion", "hip_r.flexion"))
-    argvals, got, names, labels = userdata.curves_from_table(table, ["hip_r.flexion", "knee_r.flexion"])
+    both = ["hip_r.flexion", "knee_r.flexion"]
+    argvals, got, names, labels = userdata.curves_from_table(table, both, level="cycle")
     np.testing.assert_array_equal(argvals, t)
     assert names == ("hip_r.flexion", "knee_r.flexion") and got.shape == (11, 6, 2)
-    # curves come sorted by their keys; find each built curve among them by its label
+    # find each built curve among them by its label (mocapfda.sessions' subject/session/trial/cycle)
     for c in range(6):
-        label = f"subject=s{c % 2} session={c // 2 % 2 + 1} trial=1 cycle={c // 4 + 1}"
-        k = labels.index(label)
+        k = labels.index(f"s{c % 2}/{c // 2 % 2 + 1}/1/{c // 4 + 1}")
         np.testing.assert_array_equal(got[:, k, 0], y[:, c, 1])
         np.testing.assert_array_equal(got[:, k, 1], y[:, c, 0])
-    one = userdata.curves_from_table(table, "knee_r.flexion")[1]
-    assert one.shape == (11, 6)
+    # session level (the default): one curve per session, the mean of its cycles
+    argvals, means, _, sessions = userdata.curves_from_table(table, both)
+    assert means.shape == (11, 4, 2)
+    k = sessions.index("s0/1")  # cycles 0 and 4 of the built curves
+    np.testing.assert_allclose(means[:, k, 1], (y[:, 0, 0] + y[:, 4, 0]) / 2, rtol=1e-13)
+    # a table with only some of the key columns: every combination present is one curve
+    partial = table.drop(columns=["trial"])
+    assert userdata.curves_from_table(partial, "knee_r.flexion")[1].shape == (11, 6)
 
 
 def test_curves_table_bad_input_says_what_is_wrong() -> None:
@@ -96,10 +102,16 @@ def test_curves_table_bad_input_says_what_is_wrong() -> None:
         userdata.curves_from_table(table.iloc[1:], "knee_r.flexion")
     sessions = table.groupby(["subject", "session", "joint", "angle", "pct"], as_index=False)["value"].mean()
     mixed = pd.concat([table, sessions.assign(trial="", cycle=-1)], ignore_index=True)
+    # a full table: the session curves are the session level, the cycles the cycle level
+    np.testing.assert_allclose(
+        userdata.curves_from_table(mixed, "knee_r.flexion")[1],
+        userdata.curves_from_table(table, "knee_r.flexion")[1],
+        rtol=1e-13,
+    )
+    assert userdata.curves_from_table(mixed, "knee_r.flexion", level="cycle")[1].shape == (5, 3)
+    # grouped by hand (not all key columns), the two kinds are never pooled
     with pytest.raises(ValueError, match="both cycle curves and session curves"):
-        userdata.curves_from_table(mixed, "knee_r.flexion")
-    only_sessions = userdata.curves_from_table(mixed[mixed.cycle == -1], "knee_r.flexion")[1]
-    assert only_sessions.shape == (5, 3)
+        userdata.curves_from_table(mixed.drop(columns="trial"), "knee_r.flexion")
     with pytest.raises(ValueError, match="several values for one curve"):
         userdata.curves_from_table(table.drop(columns="subject"), "knee_r.flexion")
 
@@ -153,7 +165,9 @@ def test_array_fdatagrid_and_table_are_the_same_analysis() -> None:
     grid = FDataGrid(np.moveaxis(y, 1, 0), grid_points=t, coordinate_names=("a.x", "b.x"))
     from_grid = userdata.prepare(None, grid, "fourier:11", lambda_=1e-3, nharm=3)
     table = _table(t, y, ("a.x", "b.x"))
-    from_table = userdata.prepare(None, table, "fourier:11", lambda_=1e-3, nharm=3, variables=["a.x", "b.x"])
+    from_table = userdata.prepare(
+        None, table, "fourier:11", lambda_=1e-3, nharm=3, variables=["a.x", "b.x"], level="cycle"
+    )
     np.testing.assert_array_equal(from_grid.y, from_array.y)
     assert from_grid.variables == ("a.x", "b.x")
     # the table sorts curves by their keys: same curves, possibly another order
@@ -348,6 +362,8 @@ def test_live_cli_on_a_curves_table_writes_the_report(tmp_path: Path, capsys: py
             "knee_r.flexion",
             "--variable",
             "hip_r.flexion",
+            "--level",
+            "cycle",
             "--basis",
             "bspline:14:4",
             "--lambda",
