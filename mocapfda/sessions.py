@@ -533,7 +533,7 @@ def curves_to_fdatagrid(table: pd.DataFrame, variable: str, *, level: str = "ses
     -------
     skfda.FDataGrid
         ``sample_names`` are ``"subject/session"`` (or
-        ``"subject/session/trial/cycle"``), in the table's order.
+        ``"subject/session/trial/cycle"``), sorted by those keys.
     """
     from skfda import FDataGrid
 
@@ -552,7 +552,15 @@ def curves_to_fdatagrid(table: pd.DataFrame, variable: str, *, level: str = "ses
         keys = ["subject", "session", "trial", "cycle"]
     else:
         raise ValueError(f"level must be 'session' or 'cycle', got {level!r}")
-    wide = sel.pivot_table(index=keys, columns="pct", values="value", sort=False, dropna=False)
+    if sel.duplicated(keys + ["pct"]).any():
+        raise ValueError(
+            f"the table has more than one value of {variable!r} for the same {', '.join(keys)} and pct; "
+            "pass a table with one row per curve and point (as mocapfda curves writes it)"
+        )
+    # unstack keeps NaN samples (a missing point stays missing) and makes only the curves
+    # that exist; pivot_table(dropna=False) would add the cross product of the key levels.
+    # Sorted by the keys, so the order does not depend on the order of the rows.
+    wide = sel.set_index(keys + ["pct"])["value"].unstack("pct").sort_index()
     wide = wide.reindex(columns=np.sort(wide.columns.to_numpy()))
     names = ["/".join(str(v) for v in (k if isinstance(k, tuple) else (k,))) for k in wide.index]
     return FDataGrid(

@@ -176,3 +176,41 @@ def test_cmj_nexus_csv_export_gives_the_c3d_angles():
     a = recording_angles(read_c3d(real / "vicon_CMJ_kinem_kinet_emg.c3d"), model)
     b = recording_angles(read_csv(real / "vicon_CMJ_kinem_kinet_emg.csv"), model)
     assert np.nanmax(np.abs(a.to_numpy() - b.to_numpy())) < 1e-3  # the CSV keeps 6 decimals of mm
+
+
+def _tidy(rows):
+    pct = np.linspace(0.0, 100.0, 5)
+    return pd.DataFrame(
+        [
+            {
+                "subject": sub,
+                "session": ses,
+                "trial": "",
+                "cycle": SESSION_CYCLE,
+                "joint": "knee_r",
+                "angle": "flexion",
+                "pct": p,
+                "value": off + p / 10.0,
+            }
+            for sub, ses, off in rows
+            for p in pct
+        ]
+    )
+
+
+def test_curves_to_fdatagrid_makes_only_the_curves_that_exist():
+    # s0 has one session, s1 two: three curves, not the 2 x 2 cross product of the key levels
+    table = _tidy([("s1", "2", 2.0), ("s0", "1", 0.0), ("s1", "1", 1.0)])
+    table.loc[3, "value"] = np.nan  # a missing point stays missing
+    fd = curves_to_fdatagrid(table, "knee_r.flexion")
+    assert fd.sample_names == ("s0/1", "s1/1", "s1/2")  # sorted by the keys, whatever the rows' order
+    values = fd.data_matrix[..., 0]
+    assert not np.isnan(values[:2]).any()
+    assert np.isnan(values[2, 3]) and np.isnan(values).sum() == 1
+    np.testing.assert_allclose(values[1], 1.0 + np.linspace(0, 10, 5))
+
+
+def test_curves_to_fdatagrid_refuses_duplicate_rows():
+    table = _tidy([("s0", "1", 0.0)])
+    with pytest.raises(ValueError, match="more than one value"):
+        curves_to_fdatagrid(pd.concat([table, table]), "knee_r.flexion")
