@@ -335,11 +335,7 @@ def _curves_by_sessions_helper(
 
     grids = []
     for v in wanted:
-        g = curves_to_fdatagrid(table, v, level=level)
-        # curves_to_fdatagrid pivots with dropna=False, which also yields all-NaN samples for key
-        # combinations the table does not have (e.g. a session number only another subject has)
-        present = ~np.isnan(np.asarray(g.data_matrix, dtype=float)).all(axis=(1, 2))
-        grids.append(g if present.all() else g[np.flatnonzero(present)])
+        grids.append(curves_to_fdatagrid(table, v, level=level))
     first = grids[0]
     order = list(first.sample_names)
     columns = []

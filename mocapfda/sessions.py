@@ -533,7 +533,7 @@ def curves_to_fdatagrid(table: pd.DataFrame, variable: str, *, level: str = "ses
     -------
     skfda.FDataGrid
         ``sample_names`` are ``"subject/session"`` (or
-        ``"subject/session/trial/cycle"``), sorted by those keys.
+        ``"subject/session/trial/cycle"``), in the order the table first has them.
     """
     from skfda import FDataGrid
 
@@ -559,9 +559,10 @@ def curves_to_fdatagrid(table: pd.DataFrame, variable: str, *, level: str = "ses
         )
     # unstack keeps NaN samples (a missing point stays missing) and makes only the curves
     # that exist; pivot_table(dropna=False) would add the cross product of the key levels.
-    # Sorted by the keys, so the order does not depend on the order of the rows.
-    wide = sel.set_index(keys + ["pct"])["value"].unstack("pct").sort_index()
-    wide = wide.reindex(columns=np.sort(wide.columns.to_numpy()))
+    wide = sel.set_index(keys + ["pct"])["value"].unstack("pct")
+    first_seen = sel[keys].drop_duplicates()
+    index = pd.MultiIndex.from_frame(first_seen) if len(keys) > 1 else pd.Index(first_seen[keys[0]])
+    wide = wide.reindex(index=index, columns=np.sort(wide.columns.to_numpy()))
     names = ["/".join(str(v) for v in (k if isinstance(k, tuple) else (k,))) for k in wide.index]
     return FDataGrid(
         wide.to_numpy(dtype=np.float64),

@@ -103,11 +103,11 @@ def test_curves_table_bad_input_says_what_is_wrong() -> None:
     sessions = table.groupby(["subject", "session", "joint", "angle", "pct"], as_index=False)["value"].mean()
     mixed = pd.concat([table, sessions.assign(trial="", cycle=-1)], ignore_index=True)
     # a full table: the session curves are the session level, the cycles the cycle level
-    np.testing.assert_allclose(
-        userdata.curves_from_table(mixed, "knee_r.flexion")[1],
-        userdata.curves_from_table(table, "knee_r.flexion")[1],
-        rtol=1e-13,
-    )
+    _, y_mixed, _, names_mixed = userdata.curves_from_table(mixed, "knee_r.flexion")
+    _, y_cycles, _, names_cycles = userdata.curves_from_table(table, "knee_r.flexion")
+    assert sorted(names_mixed) == sorted(names_cycles)  # each in its table's order
+    at = [list(names_cycles).index(n) for n in names_mixed]
+    np.testing.assert_allclose(y_mixed, y_cycles[:, at], rtol=1e-13)
     assert userdata.curves_from_table(mixed, "knee_r.flexion", level="cycle")[1].shape == (5, 3)
     # grouped by hand (not all key columns), the two kinds are never pooled
     with pytest.raises(ValueError, match="both cycle curves and session curves"):

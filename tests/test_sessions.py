@@ -203,11 +203,11 @@ def test_curves_to_fdatagrid_makes_only_the_curves_that_exist():
     table = _tidy([("s1", "2", 2.0), ("s0", "1", 0.0), ("s1", "1", 1.0)])
     table.loc[3, "value"] = np.nan  # a missing point stays missing
     fd = curves_to_fdatagrid(table, "knee_r.flexion")
-    assert fd.sample_names == ("s0/1", "s1/1", "s1/2")  # sorted by the keys, whatever the rows' order
+    assert fd.sample_names == ("s1/2", "s0/1", "s1/1")  # the table's order
     values = fd.data_matrix[..., 0]
-    assert not np.isnan(values[:2]).any()
-    assert np.isnan(values[2, 3]) and np.isnan(values).sum() == 1
-    np.testing.assert_allclose(values[1], 1.0 + np.linspace(0, 10, 5))
+    assert not np.isnan(values[1:]).any()
+    assert np.isnan(values[0, 3]) and np.isnan(values).sum() == 1
+    np.testing.assert_allclose(values[2], 1.0 + np.linspace(0, 10, 5))
 
 
 def test_curves_to_fdatagrid_refuses_duplicate_rows():
