@@ -148,7 +148,7 @@ def _cluster() -> Any:
     import distributed
 
     cluster = distributed.LocalCluster(
-        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0", silence_logs=40
     )
     return cluster, distributed.Client(cluster)
 
