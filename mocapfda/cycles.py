@@ -18,7 +18,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal as sps
 
-__all__ = ["DTWResult", "dtw_normalise", "find_cycle_events", "mean_cycle", "time_normalise"]
+__all__ = [
+    "DTWResult",
+    "ImplausibleEventsError",
+    "dtw_normalise",
+    "find_cycle_events",
+    "mean_cycle",
+    "time_normalise",
+]
+
+
+class ImplausibleEventsError(ValueError):
+    """Events (or cycles) were found, but do not look like the repeated movement asked for.
+
+    Raised instead of returning them, e.g. for a recording that is not
+    walking, or a signal with no clear period; the message names the check
+    that failed.  A ``ValueError``, so existing ``except ValueError`` still works.
+    """
 
 
 # ---------------------------------------------------------------- events
@@ -102,6 +118,7 @@ def find_cycle_events(
     prominence: float | None = None,
     smooth_hz: float | None = None,
     refine: bool = True,
+    check: bool = True,
 ) -> NDArray[np.float64] | NDArray[np.intp]:
     """Cycle events: the maxima (or minima) of a signal, one per cycle.
 
@@ -122,6 +139,18 @@ def find_cycle_events(
        prominence test and twin peaks of one cycle the distance test.
     4. With ``refine=True`` move each event to the vertex of the parabola through
        the three filtered samples around it (sub-sample precision).
+    5. With ``check=True`` refuse a signal with no clear period
+       (:class:`ImplausibleEventsError`): an estimated period shorter than
+       ``MIN_PERIOD_SAMPLES`` (8) samples, or cycles whose depths (mean of the
+       two bounding peaks minus the lowest value between them, on the
+       filtered signal) vary with a coefficient of variation above
+       ``MAX_DEPTH_CV`` (0.15).  A repeated movement gives a few per cent even
+       when its speed varies (0.000 on the robot arm at 90 % speed variation,
+       0.01 on a noisy chirp); noise gives 0.2-0.35, however it is low-passed
+       (white noise at 200 Hz: a "period" of 3 samples and hundreds of
+       events).  The interval between events is *not* checked: a movement
+       whose speed varies has irregular intervals (coefficient of variation
+       0.77 on the robot arm at 90 % speed variation).
 
     Parameters
     ----------
@@ -139,6 +168,8 @@ def find_cycle_events(
         Low-pass cut-off in Hz (``np.inf`` for none).
     refine : bool
         Return float sub-sample positions (default) or integer sample indices.
+    check : bool
+        Refuse signals without a clear period (step 5).
 
     Returns
     -------
@@ -146,6 +177,13 @@ def find_cycle_events(
         Event positions in samples (float with ``refine=True``, else int), increasing.
         Fewer than two events is possible (e.g. a short recording); the
         normalisation functions then raise.
+
+    Raises
+    ------
+    ImplausibleEventsError
+        (a ValueError) with ``check=True``, when the signal has no clear period.
+    ValueError
+        Bad input, or a period that cannot be estimated.
 
     Examples
     --------
@@ -192,7 +230,37 @@ def find_cycle_events(
     else:
         prominence = _positive(prominence, "prominence")
     peaks, _ = sps.find_peaks(y, distance=max(1.0, distance), prominence=prominence)
+    if check:
+        _check_cycles(y, peaks, period)
     return _parabolic_peaks(y, peaks) if refine else peaks
+
+
+#: A cycle resolved by fewer samples than this is noise (or sampled far too slowly).
+MIN_PERIOD_SAMPLES = 8
+#: Coefficient of variation of cycle depths above this: no clear period (see find_cycle_events).
+MAX_DEPTH_CV = 0.15
+
+
+def _check_cycles(y: NDArray[np.float64], peaks: NDArray[np.intp], period: float) -> None:
+    """Raise ImplausibleEventsError when the peaks of ``y`` do not delimit similar cycles."""
+    if np.isfinite(period) and period < MIN_PERIOD_SAMPLES:
+        raise ImplausibleEventsError(
+            f"find_cycle_events: no clear period: the dominant period is {period:.1f} samples (fewer than "
+            f"{MIN_PERIOD_SAMPLES}), which is noise rather than a repeated movement; check the signal "
+            "(a coordinate that moves with the cycle), or pass check=False to get the raw peaks"
+        )
+    if peaks.size < 3:
+        return
+    lows = np.minimum.reduceat(y, peaks)[:-1]  # lowest value in [peaks[i], peaks[i+1])
+    depth = 0.5 * (y[peaks[:-1]] + y[peaks[1:]]) - lows
+    cv = float(depth.std() / depth.mean()) if depth.mean() > 0 else np.inf
+    if cv > MAX_DEPTH_CV:
+        raise ImplausibleEventsError(
+            f"find_cycle_events: no clear period: the {depth.size} cycles found differ in depth by a "
+            f"coefficient of variation of {cv:.2f} (a repeated movement gives a few per cent; accepted up to "
+            f"{MAX_DEPTH_CV}); the signal looks like noise. Check the signal, set min_period_s / prominence, "
+            "or pass check=False to get the raw peaks"
+        )
 
 
 # ---------------------------------------------------------------- linear normalisation

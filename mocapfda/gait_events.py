@@ -1,35 +1,97 @@
-"""Heel-contact (initial contact) detection from marker trajectories.
+"""Gait events from marker trajectories: heel strikes and toe-offs, overground and on a treadmill.
 
-The rule is the coordinate-based one of Zeni, Richards and Higginson (Gait &
-Posture 27, 2008): at initial contact the heel is furthest in front of the
-pelvis, so heel contacts are the maxima of
+Method
+------
+The coordinate-based rules of Zeni, Richards and Higginson, "Two simple methods
+for determining gait events during treadmill and overground walking using
+kinematic data" (Gait & Posture 27(4), 2008): along the horizontal direction of
+progression ``d``,
 
-    s(t) = (heel(t) - pelvis(t)) . d
+* **heel strike** (initial contact) is a maximum of the heel's lead over the
+  pelvis, ``(heel(t) - pelvis(t)) . d``: the foot is furthest in front;
+* **toe-off** is a minimum of the toe's lead, ``(toe(t) - pelvis(t)) . d``: the
+  foot is furthest behind.
 
-where ``d`` is the horizontal direction of progression (estimated from the
-pelvis' mean velocity unless given).  Compared with heel-height or heel-
-velocity rules it needs no floor level or threshold, and its peaks are large
-(half a step length) next to marker noise.  On this package's gait simulation
-it lands within about 0.02 stride of the model's known contacts (see
-``tests/test_gait_events.py``).
+We use it rather than the foot-velocity algorithm of O'Connor et al. (Gait &
+Posture 25(3), 2007) because positions *relative to the pelvis* are the same
+on a treadmill and overground (the belt moves the foot and the pelvis stays,
+or the pelvis moves and the foot stays: the difference is the same), it needs
+no floor height, velocity threshold or belt speed, and its extrema are half a
+step length tall next to millimetre marker noise.  Each extremum is refined to
+sub-frame precision by a parabola through the three samples around it.
 
-Robustness to noise: the signal is low-pass filtered (zero-phase Butterworth,
-``smooth_hz``) before peak picking, peaks must be at least 60 % of the dominant
-stride period apart (estimated from the autocorrelation of ``s`` unless
-``min_stride_s`` is given) and lie in the upper half of the signal's range,
-and each peak is refined to sub-frame precision by a
-parabola through the three samples around it.
+Direction of progression (when ``direction`` is not given), see
+:func:`walking_direction`: overground, the pelvis' horizontal travel over the
+trial (when it exceeds the feet's swing about the pelvis); on a treadmill (the
+pelvis drifts a few cm, either way), the axis along which the feet swing about
+the pelvis, signed by the swing/stance asymmetry: a foot moves forward
+relative to the pelvis fast and briefly (swing, ~40 % of the stride) and
+backwards slowly and long (stance, ~60 %), so the heel's velocity relative
+to the pelvis is skewed towards the front.  When neither cue is clear the
+functions raise and ask for ``direction=``.
+
+Plausibility (``check=True``, see :func:`check_gait_events`): strikes and
+toe-offs alternate on each foot, left and right strikes alternate, strides
+last 0.5-3.0 s (cadence 40-240 steps/min), every stride is within
+0.67-1.5 x the median stride, the heel signal repeats (autocorrelation at the
+stride lag at least 0.5) and, with both feet, the feet swing in antiphase.
+Input that is not walking -- a countermovement jump, noise -- raises
+:class:`~mocapfda.cycles.ImplausibleEventsError` (a ``ValueError``) naming
+the check that failed, instead of returning events.
+
+Accuracy on a real recording (``tests/data/real/treadmill_events.c3d``,
+Vicon, instrumented treadmill, 100 Hz, 10-11 strides per foot, against the
+file's own Foot Strike / Foot Off events; measured by
+``python -m tests.test_gait_events_real``; ``+`` means our event is later):
+
+=================  ====================  ====================
+event              mean error            max abs error
+=================  ====================  ====================
+heel strike        -0.6 frames (-6 ms)   2.0 frames (20 ms)
+toe-off            +0.1 frames (+1 ms)   2.4 frames (24 ms)
+=================  ====================  ====================
+
+(the file's events agree with its force plates to about a frame).  On the
+simulated walks of :mod:`mocapfda.simulate.walking` (treadmill and
+overground, either direction along either axis, varying speed) the events
+land within 25 ms of the simulation's known contacts.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import butter, find_peaks, sosfiltfilt
 
-__all__ = ["heel_contacts", "heel_contacts_batch", "progression_signal"]
+from mocapfda.cycles import ImplausibleEventsError
+
+__all__ = [
+    "GaitEvents",
+    "ImplausibleEventsError",
+    "check_gait_events",
+    "gait_events",
+    "heel_contacts",
+    "heel_contacts_batch",
+    "progression_signal",
+    "walking_direction",
+]
+
+#: Human walking (and running) strides: cadence 40-240 steps/min.
+STRIDE_TIME_RANGE_S: tuple[float, float] = (0.5, 3.0)
+#: A stride further than this factor from the trial's median stride is irregular.
+_IRREGULAR = 1.5
+#: |skewness| of the feet's relative velocity below this is not a direction cue
+#: (walking gives 0.4-1.0, see walking_direction).
+_MIN_SKEW = 0.15
+#: Normalised autocorrelation of the heel signal at the stride lag (walking: > 0.8).
+_MIN_PERIODICITY = 0.5
+
+_SIDES = ("left", "right")
 
 
 def _as_track(x: ArrayLike, name: str) -> NDArray[np.float64]:
@@ -40,21 +102,197 @@ def _as_track(x: ArrayLike, name: str) -> NDArray[np.float64]:
     if a.ndim < 2 or a.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (n_frames, 3) (laboratory X, Y, Z per frame), got {a.shape}")
     if not np.isfinite(a).all():
-        raise ValueError(f"{name} contains NaN or inf; fill marker gaps (e.g. interpolate) before detecting contacts")
+        raise ValueError(f"{name} contains NaN or inf; fill marker gaps (e.g. interpolate) before detecting events")
     return a
 
 
+def _rate(fs: object) -> float:
+    try:
+        rate = float(fs)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise TypeError(f"fs must be a number (Hz), got {fs!r}") from None
+    if not (np.isfinite(rate) and rate > 0):
+        raise ValueError(f"fs must be a positive sampling rate in Hz, got {fs!r}")
+    return rate
+
+
+def _given_direction(direction: ArrayLike) -> NDArray[np.float64]:
+    """Unit horizontal vector from a user's ``direction`` (Z is up)."""
+    try:
+        d = np.asarray(direction, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise TypeError(f"direction must be a numeric 3-vector, e.g. [1, 0, 0], got {direction!r}") from None
+    if d.shape != (3,):
+        raise ValueError(f"direction must be a 3-vector, got shape {d.shape}")
+    if not np.isfinite(d).all():
+        raise ValueError(f"direction must be finite, got {d.tolist()}")
+    if not np.any(d):
+        raise ValueError(
+            "direction is zero ([0, 0, 0]); pass the walking direction as a horizontal vector, "
+            "e.g. direction=[1, 0, 0] for walking towards +X"
+        )
+    h = d.copy()
+    h[2] = 0.0
+    norm = np.linalg.norm(h)
+    if not norm > 1e-9 * np.linalg.norm(d):
+        raise ValueError(
+            f"direction {d.tolist()} is vertical; the direction of progression is horizontal "
+            "(laboratory Z is up), e.g. direction=[1, 0, 0]"
+        )
+    return h / norm
+
+
+def _dominant_period(x: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
+    """(lag in frames, normalised autocorrelation there) of the highest autocorrelation peak beyond ``min_lag``.
+
+    (NaN, 0) if there is none within two thirds of the recording.
+    """
+    y = x - x.mean()
+    n = y.shape[0]
+    spec = np.fft.rfft(y, 2 * n)
+    ac = np.fft.irfft(spec * np.conj(spec))[: 2 * n // 3]
+    if not ac[0] > 0:
+        return np.nan, 0.0
+    peaks, _ = find_peaks(ac)
+    peaks = peaks[peaks >= min_lag]
+    if not peaks.size:
+        return np.nan, 0.0
+    # the lag from the biased estimate (it decays with the lag, so one stride
+    # beats two); the periodicity from the unbiased one (each lag averaged
+    # over the n - lag products it has), 1 for an exactly repeating signal
+    best = int(peaks[np.argmax(ac[peaks])])
+    return float(best), float(ac[best] / (n - best) / (ac[0] / n))
+
+
+def _skewness(v: NDArray[np.float64]) -> float:
+    v = v - v.mean()
+    m2 = float(np.mean(v**2))
+    return float(np.mean(v**3) / m2**1.5) if m2 > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class _Direction:
+    unit: NDArray[np.float64]
+    source: str
+
+
+def _infer_direction(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]]) -> _Direction:
+    """See :func:`walking_direction` (inputs already validated, same shape)."""
+    rel = np.stack([f - pelvis for f in feet])[..., :2]  # (n_feet, n_frames, 2): horizontal only
+    n = pelvis.shape[0]
+    centred = rel - rel.mean(axis=1, keepdims=True)
+    cov = np.einsum("fti,ftj->ij", centred, centred) / (len(feet) * n)
+    evals, evecs = np.linalg.eigh(cov)  # ascending
+    if not evals[1] > 0:
+        raise ValueError(
+            "cannot tell the direction of progression: the feet do not move relative to the pelvis; "
+            "pass direction=[1, 0, 0] (or the walkway direction) explicitly"
+        )
+    axis = evecs[:, 1]
+    swing = 4.0 * np.sqrt(evals[1])  # ~ peak-to-peak excursion of the feet about the pelvis
+    travel = pelvis[-1, :2] - pelvis[0, :2]
+    # the feet's speed relative to the pelvis along the swing axis, over ~4 % of a stride
+    along = centred @ axis  # (n_feet, n_frames)
+    period, _ = _dominant_period(along.mean(axis=0) if len(feet) == 1 else along[0], min_lag=4)
+    lag = max(1, int(round(0.04 * period))) if np.isfinite(period) else max(1, n // 100)
+    vel = along[:, 2 * lag :] - along[:, : -2 * lag]
+    skew = float(np.mean([_skewness(v) for v in vel]))
+    foot_sign = np.sign(skew) if abs(skew) >= _MIN_SKEW else 0.0
+    if np.linalg.norm(travel) > swing:
+        unit = np.array([travel[0], travel[1], 0.0]) / np.linalg.norm(travel)
+        if foot_sign != 0 and foot_sign * float(unit[:2] @ axis) < -0.5:
+            raise ValueError(
+                "cannot tell the direction of progression: the pelvis travels one way but the feet swing "
+                "as if walking the other way (walking backwards?); pass direction= explicitly"
+            )
+        return _Direction(unit, "pelvis travel")
+    if evals[0] > 0.5 * evals[1]:
+        raise ValueError(
+            "cannot tell the direction of progression: the pelvis hardly moves (treadmill?) and the feet "
+            "do not swing along one horizontal axis; pass direction=[1, 0, 0] (or the walking direction) "
+            "explicitly"
+        )
+    if foot_sign == 0:
+        raise ValueError(
+            "cannot tell the direction of progression: the pelvis hardly moves (treadmill?) and the feet's "
+            f"forward and backward swings look alike (skewness {skew:+.2f} of their velocity about the "
+            "pelvis; walking gives at least 0.4); pass direction= explicitly, e.g. direction=[1, 0, 0]"
+        )
+    unit = np.array([axis[0], axis[1], 0.0]) * foot_sign
+    return _Direction(unit, "foot swing")
+
+
+def walking_direction(pelvis: ArrayLike, *feet: ArrayLike) -> NDArray[np.float64]:
+    """Horizontal unit direction of progression, from the pelvis and one or more foot markers.
+
+    Two cues, so that overground and treadmill walking both work without
+    being told the direction:
+
+    1. **Overground**: if the pelvis' horizontal travel from the first to the
+       last frame is longer than the feet's swing about the pelvis (about
+       4 standard deviations of their relative position), the direction is
+       that travel.  If the feet clearly swing the other way (walking
+       backwards), it raises instead of guessing.
+    2. **Treadmill** (the pelvis stays, or drifts a few cm either way): the
+       axis along which the feet swing about the pelvis (principal axis of
+       their horizontal relative positions), pointing to where the feet move
+       *fast*: relative to the pelvis a foot swings forward in ~40 % of the
+       stride and goes back in stance in ~60 %, so its relative velocity is
+       skewed forwards (skewness 0.4-1.0 in walking).  If the skewness is
+       below 0.15, or the feet do not swing along one axis, it raises and
+       asks for ``direction=``.
+
+    Parameters
+    ----------
+    pelvis : array_like, shape (n_frames, 3)
+        A pelvis point (e.g. the mean of the ASIS and PSIS markers), laboratory
+        coordinates with Z up; any length unit.
+    *feet : array_like, shape (n_frames, 3)
+        Heel and/or toe markers (at least one).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Unit vector with zero Z component.
+
+    Examples
+    --------
+    On a treadmill: the pelvis stays put, the heel moves forward (+Y) fast and
+    back slowly:
+
+    >>> t = np.arange(1000) / 100.0
+    >>> phase = (t / 1.1) % 1.0
+    >>> lead = np.where(phase < 0.6, 0.3 - phase, -0.3 + 1.5 * (phase - 0.6))  # stance, then swing
+    >>> pelvis = np.column_stack([0 * t, 0.002 * t, 0 * t + 1.0])
+    >>> heel = pelvis + np.column_stack([0 * t, lead, 0 * t - 0.9])
+    >>> walking_direction(pelvis, heel).round(6) + 0.0
+    array([0., 1., 0.])
+    """
+    p = _as_track(pelvis, "pelvis")
+    if p.ndim != 2:
+        raise ValueError(f"pelvis must have shape (n_frames, 3), got {p.shape}")
+    if not feet:
+        raise TypeError("walking_direction needs at least one foot marker (heel or toe) after the pelvis")
+    tracks = [_as_track(f, f"feet[{k}]") for k, f in enumerate(feet)]
+    for k, f in enumerate(tracks):
+        if f.shape != p.shape:
+            raise ValueError(f"feet[{k}] has shape {f.shape} but pelvis has {p.shape}; they must match")
+    if p.shape[0] < 8:
+        raise ValueError(f"need at least 8 frames to tell the walking direction, got {p.shape[0]}")
+    return _infer_direction(p, tracks).unit
+
+
 def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike | None = None) -> NDArray[np.float64]:
-    """Heel position in front of the pelvis along the direction of progression (metres).
+    """Heel position in front of the pelvis along the direction of progression (input units).
 
     Parameters
     ----------
     heel, pelvis : array_like, shape (..., n_frames, 3)
-        Heel marker and a pelvis point (e.g. the mean of the ASIS and sacrum
-        markers) in laboratory coordinates; leading axes are trials.
+        Heel (or toe) marker and a pelvis point (e.g. the mean of the ASIS and
+        sacrum markers) in laboratory coordinates; leading axes are trials.
     direction : array_like, shape (3,), optional
-        Direction of progression; default, per trial, the horizontal (X-Y)
-        part of the pelvis' displacement from the first to the last frame.
+        Direction of progression (its horizontal part is used); default, per
+        trial, :func:`walking_direction` of the pelvis and this marker.
 
     Returns
     -------
@@ -65,7 +303,7 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
     >>> t = np.linspace(0, 2, 5)[:, None]
     >>> pelvis = np.hstack([1.2 * t, 0 * t, 0 * t + 1])
     >>> heel = pelvis + [0.3, 0.0, -0.9]
-    >>> progression_signal(heel, pelvis).round(6)
+    >>> progression_signal(heel, pelvis, direction=[1, 0, 0]).round(6)
     array([0.3, 0.3, 0.3, 0.3, 0.3])
     """
     h = _as_track(heel, "heel")
@@ -75,37 +313,106 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
             f"heel and pelvis must have the same shape (same number of frames), got {h.shape} and {p.shape}"
         )
     if direction is None:
-        d = p[..., -1, :] - p[..., 0, :]
-        d[..., 2] = 0.0
+        flat_h, flat_p = h.reshape(-1, *h.shape[-2:]), p.reshape(-1, *p.shape[-2:])
+        if flat_h.shape[1] < 8:
+            raise ValueError(f"need at least 8 frames to tell the walking direction, got {flat_h.shape[1]}")
+        unit = np.stack([_infer_direction(pp, [hh]).unit for hh, pp in zip(flat_h, flat_p)])
+        unit = unit.reshape(h.shape[:-2] + (3,))
     else:
-        d = np.asarray(direction, dtype=np.float64).reshape(-1)
-        if d.shape != (3,):
-            raise ValueError(f"direction must be a 3-vector, got shape {d.shape}")
-    norm = np.linalg.norm(d, axis=-1, keepdims=True)
-    if not np.all(norm > 0):
-        raise ValueError(
-            "cannot tell the direction of progression: the pelvis does not move horizontally; "
-            "pass direction=[1, 0, 0] (or the walkway direction) explicitly"
-        )
-    unit = d / norm
+        unit = _given_direction(direction)
     return np.einsum("...fi,...i->...f", h - p, unit)
 
 
-def _dominant_periods(signals: NDArray[np.float64], min_lag: int) -> NDArray[np.float64]:
-    """Per row, the lag (frames) of the highest autocorrelation peak beyond ``min_lag`` (NaN if none)."""
-    x = signals - signals.mean(axis=-1, keepdims=True)
-    n = x.shape[-1]
-    spec = np.fft.rfft(x, 2 * n, axis=-1)
-    ac = np.fft.irfft(spec * np.conj(spec), axis=-1)[:, : 2 * n // 3]
-    out = np.full(x.shape[0], np.nan)
-    for k, row in enumerate(ac):  # per trial: 1-D peak search on the autocorrelation
-        if row[0] <= 0:
-            continue
-        peaks, _ = find_peaks(row)
-        peaks = peaks[peaks >= min_lag]
-        if peaks.size:
-            out[k] = peaks[np.argmax(row[peaks])]
-    return out
+@lru_cache(maxsize=16)
+def _lowpass(cutoff_hz: float, rate: float) -> NDArray[np.float64]:
+    return butter(4, cutoff_hz, fs=rate, output="sos")
+
+
+def _check_smooth(smooth_hz: float | None, rate: float) -> None:
+    if smooth_hz is None:
+        return
+    try:
+        ok = 0 < float(smooth_hz) < rate / 2
+    except (TypeError, ValueError):
+        raise TypeError(f"smooth_hz must be a number (Hz) or None, got {smooth_hz!r}") from None
+    if not ok:
+        raise ValueError(f"smooth_hz must be in (0, fs/2) = (0, {rate / 2}), got {smooth_hz!r}")
+
+
+def _smooth(s: NDArray[np.float64], smooth_hz: float | None, rate: float) -> NDArray[np.float64]:
+    if smooth_hz is None:
+        return s
+    _check_smooth(smooth_hz, rate)
+    sos = _lowpass(float(smooth_hz), rate)
+    n = s.shape[-1]
+    # filtfilt pads by reflection; short recordings get a shorter pad
+    return sosfiltfilt(sos, s, axis=-1, padlen=min(3 * (2 * sos.shape[0] + 1), n - 1))
+
+
+def _extrema(row: NDArray[np.float64], distance: float, kind: Literal["max", "min"]) -> NDArray[np.float64]:
+    """Sub-frame maxima (or minima) in the upper (lower) half of the range, ``distance`` frames apart."""
+    y = row if kind == "max" else -row
+    n = y.shape[0]
+    # a height threshold (upper half of the range) rather than a prominence:
+    # prominence is measured against the recording's ends, so it would reject
+    # a genuine event a few frames before the last sample
+    peaks, _ = find_peaks(y, distance=max(1.0, float(distance)), height=0.5 * (y.min() + y.max()))
+    peaks = peaks[(peaks > 0) & (peaks < n - 1)]
+    # parabola through (k-1, k, k+1): vertex offset in (-1/2, 1/2) frames
+    y0, y1, y2 = y[peaks - 1], y[peaks], y[peaks + 1]
+    denom = y0 - 2.0 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = np.where(denom < 0, 0.5 * (y0 - y2) / denom, 0.0)
+    return peaks + np.clip(offset, -0.5, 0.5)
+
+
+def _stride_frames(s: NDArray[np.float64], rate: float, min_stride_s: float | None) -> tuple[float, float, float]:
+    """(minimum peak distance, stride period, periodicity) in frames for one signal."""
+    period, periodicity = _dominant_period(s, min_lag=max(2, int(0.3 * rate)))
+    if min_stride_s is None:
+        distance = 0.5 * rate if np.isnan(period) else 0.6 * period
+    else:
+        if not min_stride_s > 0:
+            raise ValueError(f"min_stride_s must be positive (seconds), got {min_stride_s!r}")
+        distance = min_stride_s * rate
+    return distance, period, periodicity
+
+
+def _check_strikes(strikes: NDArray[np.float64], rate: float, periodicity: float, side: str) -> list[str]:
+    """Names of the failed checks for one foot's strikes (empty list: plausible)."""
+    failed = []
+    if periodicity < _MIN_PERIODICITY:
+        failed.append(
+            f"{side}: the heel's lead over the pelvis does not repeat (autocorrelation {periodicity:.2f} at the "
+            f"best stride lag; walking gives > 0.8)"
+        )
+    if strikes.size < 2:
+        failed.append(f"{side}: fewer than two heel strikes ({strikes.size}), so not one whole stride")
+        return failed
+    strides = np.diff(strikes) / rate
+    lo, hi = STRIDE_TIME_RANGE_S
+    out = np.flatnonzero((strides < lo) | (strides > hi))
+    if out.size:
+        failed.append(
+            f"{side}: stride time(s) {np.round(strides[out], 2).tolist()} s outside the human range "
+            f"{lo}-{hi} s (cadence 40-240 steps/min)"
+        )
+    med = float(np.median(strides))
+    odd = np.flatnonzero((strides > _IRREGULAR * med) | (strides < med / _IRREGULAR))
+    if odd.size:
+        failed.append(
+            f"{side}: irregular strides: {np.round(strides[odd], 2).tolist()} s against a median of {med:.2f} s "
+            f"(each stride must be within {1 / _IRREGULAR:.2f}-{_IRREGULAR:.2f} x the median)"
+        )
+    return failed
+
+
+def _raise_if(failed: list[str], what: str) -> None:
+    if failed:
+        raise ImplausibleEventsError(
+            f"{what} do not look like walking: " + "; ".join(failed) + ". Check the markers (heel, toe, pelvis) "
+            "and that the recording is walking; to get the raw extrema anyway pass check=False"
+        )
 
 
 def heel_contacts(
@@ -116,23 +423,33 @@ def heel_contacts(
     direction: ArrayLike | None = None,
     smooth_hz: float | None = 6.0,
     min_stride_s: float | None = None,
+    check: bool = True,
 ) -> NDArray[np.float64]:
-    """Initial-contact frames of one foot, as fractional frame indices.
+    """Heel-strike (initial-contact) frames of one foot, as fractional frame indices.
+
+    The Zeni et al. (2008) rule (see the module docstring); for heel strikes
+    *and* toe-offs of both feet use :func:`gait_events`.
 
     Parameters
     ----------
     heel, pelvis : array_like, shape (n_frames, 3)
-        Heel marker of the foot of interest and a pelvis point, metres.
+        Heel marker of the foot of interest and a pelvis point, any length unit.
     fs : float
         Sampling rate (Hz).
     direction : array_like, shape (3,), optional
-        Direction of progression (see :func:`progression_signal`).
+        Direction of progression; default :func:`walking_direction` of the
+        pelvis and the heel (pelvis travel overground, the heel's swing on a
+        treadmill).
     smooth_hz : float or None
         Cut-off of the zero-phase 4th-order Butterworth low-pass applied first
         (None: no filtering).  Walking kinematics live below ~6 Hz.
     min_stride_s : float, optional
         Shortest plausible stride (s); default 60 % of the dominant period of
         the signal (autocorrelation), or 0.5 s if no period is found.
+    check : bool
+        Refuse input that does not look like walking: heel signal not
+        periodic, fewer than two strikes, strides outside 0.5-3.0 s or
+        irregular (see :func:`check_gait_events`).
 
     Returns
     -------
@@ -143,9 +460,11 @@ def heel_contacts(
 
     Raises
     ------
+    ImplausibleEventsError
+        (a ValueError) with ``check=True``, when the result is not walking.
     ValueError
-        Bad shapes, NaNs, non-positive ``fs``, or a stationary pelvis without
-        ``direction``.
+        Bad shapes, NaNs, non-positive ``fs``, a zero ``direction``, or a
+        direction that cannot be told without ``direction=``.
 
     Examples
     --------
@@ -161,7 +480,7 @@ def heel_contacts(
     """
     _check_single(heel, "heel")
     return heel_contacts_batch(
-        heel, pelvis, fs, direction=direction, smooth_hz=smooth_hz, min_stride_s=min_stride_s
+        heel, pelvis, fs, direction=direction, smooth_hz=smooth_hz, min_stride_s=min_stride_s, check=check
     )[0]
 
 
@@ -172,11 +491,6 @@ def _check_single(x: ArrayLike, name: str) -> None:
         )
 
 
-@lru_cache(maxsize=16)
-def _lowpass(cutoff_hz: float, rate: float) -> NDArray[np.float64]:
-    return butter(4, cutoff_hz, fs=rate, output="sos")
-
-
 def heel_contacts_batch(
     heel: ArrayLike,
     pelvis: ArrayLike,
@@ -185,15 +499,16 @@ def heel_contacts_batch(
     direction: ArrayLike | None = None,
     smooth_hz: float | None = 6.0,
     min_stride_s: float | None = None,
+    check: bool = True,
 ) -> list[NDArray[np.float64]]:
     """:func:`heel_contacts` for many trials of the same length at once.
 
     Parameters
     ----------
     heel, pelvis : array_like, shape (n_trials, n_frames, 3) or (n_frames, 3)
-    fs, direction, smooth_hz, min_stride_s
-        As in :func:`heel_contacts`; the filtering and period estimate are
-        vectorised over trials, only the peak picking loops.
+    fs, direction, smooth_hz, min_stride_s, check
+        As in :func:`heel_contacts`; the filtering is vectorised over trials,
+        the direction, period estimate and peak picking loop over them.
 
     Returns
     -------
@@ -210,42 +525,248 @@ def heel_contacts_batch(
     >>> [(f / fs).round(2).tolist() for f in found]
     [[0.25, 1.25, 2.25], [0.75, 1.75, 2.75]]
     """
-    try:
-        rate = float(fs)
-    except (TypeError, ValueError):
-        raise TypeError(f"fs must be a number (Hz), got {fs!r}") from None
-    if not (np.isfinite(rate) and rate > 0):
-        raise ValueError(f"fs must be a positive sampling rate in Hz, got {fs!r}")
-    s = progression_signal(heel, pelvis, direction)
-    s = s.reshape(-1, s.shape[-1])
-    n = s.shape[-1]
-    if n < 3:
-        raise ValueError(f"need at least 3 frames to find contacts, got {n}")
-    if smooth_hz is not None:
-        if not (0 < smooth_hz < rate / 2):
-            raise ValueError(f"smooth_hz must be in (0, fs/2) = (0, {rate / 2}), got {smooth_hz!r}")
-        sos = _lowpass(float(smooth_hz), rate)
-        # filtfilt pads by reflection; short recordings get a shorter pad
-        s = sosfiltfilt(sos, s, axis=-1, padlen=min(3 * (2 * sos.shape[0] + 1), n - 1))
-    if min_stride_s is None:
-        periods = _dominant_periods(s, min_lag=max(2, int(0.3 * rate)))
-        distances = np.where(np.isnan(periods), 0.5 * rate, 0.6 * periods)
+    rate = _rate(fs)
+    _check_smooth(smooth_hz, rate)
+    if min_stride_s is not None and not min_stride_s > 0:
+        raise ValueError(f"min_stride_s must be positive (seconds), got {min_stride_s!r}")
+    h = _as_track(heel, "heel")
+    p = _as_track(pelvis, "pelvis")
+    if h.shape != p.shape:
+        raise ValueError(
+            f"heel and pelvis must have the same shape (same number of frames), got {h.shape} and {p.shape}"
+        )
+    if h.shape[-2] < 3:
+        raise ValueError(f"need at least 3 frames to find contacts, got {h.shape[-2]}")
+    if direction is None:
+        # overground this is the pelvis' travel, as Zeni et al.; the feet decide on a treadmill
+        s = progression_signal(h, p)
     else:
-        if not min_stride_s > 0:
-            raise ValueError(f"min_stride_s must be positive (seconds), got {min_stride_s!r}")
-        distances = np.full(s.shape[0], min_stride_s * rate)
-    # a height threshold (upper half of the range) rather than a prominence:
-    # prominence is measured against the recording's ends, so it would reject
-    # a genuine contact a few frames before the last sample
-    heights = 0.5 * (s.min(axis=-1) + s.max(axis=-1))
+        s = progression_signal(h, p, direction)
+    s = _smooth(s.reshape(-1, s.shape[-1]), smooth_hz, rate)
     out = []
-    for row, distance, height in zip(s, distances, heights):  # per trial: 1-D peak search
-        peaks, _ = find_peaks(row, distance=max(1.0, float(distance)), height=height)
-        peaks = peaks[(peaks > 0) & (peaks < n - 1)]
-        # parabola through (k-1, k, k+1): vertex offset in (-1/2, 1/2) frames
-        y0, y1, y2 = row[peaks - 1], row[peaks], row[peaks + 1]
-        denom = y0 - 2.0 * y1 + y2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            offset = np.where(denom < 0, 0.5 * (y0 - y2) / denom, 0.0)
-        out.append(peaks + np.clip(offset, -0.5, 0.5))
+    for k, row in enumerate(s):  # per trial: 1-D period estimate and peak search
+        distance, _, periodicity = _stride_frames(row, rate, min_stride_s)
+        strikes = _extrema(row, distance, "max")
+        if check:
+            _raise_if(_check_strikes(strikes, rate, periodicity, "heel" if s.shape[0] == 1 else f"trial {k}"),
+                      "the heel contacts")
+        out.append(strikes)
     return out
+
+
+@dataclass(frozen=True)
+class GaitEvents:
+    """Heel strikes and toe-offs per foot, as fractional frame indices.
+
+    Attributes
+    ----------
+    strikes, toe_offs : dict {"left", "right"} -> ndarray of float
+        Increasing frame indices (``/ fs`` for seconds) of each foot's heel
+        strikes and toe-offs; only the feet given are present.
+    fs : float
+        Sampling rate (Hz).
+    direction : ndarray, shape (3,)
+        The horizontal unit direction of progression used.
+    direction_source : {"given", "pelvis travel", "foot swing"}
+        Where it came from (see :func:`walking_direction`).
+    """
+
+    strikes: Mapping[str, NDArray[np.float64]]
+    toe_offs: Mapping[str, NDArray[np.float64]]
+    fs: float
+    direction: NDArray[np.float64]
+    direction_source: str
+    periodicity: Mapping[str, float] = field(default_factory=dict)
+
+    def labelled(self) -> list[tuple[float, str, str]]:
+        """All events as ``(time_s, context, label)`` sorted by time, in the C3D EVENT group's words.
+
+        Context is ``"Left"``/``"Right"``, label ``"Foot Strike"``/``"Foot Off"``.
+        """
+        rows = [
+            (float(f) / self.fs, side.capitalize(), label)
+            for kind, label in ((self.strikes, "Foot Strike"), (self.toe_offs, "Foot Off"))
+            for side, frames in kind.items()
+            for f in frames
+        ]
+        return sorted(rows)
+
+
+def _alternate(first: NDArray[np.float64], second: NDArray[np.float64]) -> bool:
+    """Whether exactly one ``second`` event lies between consecutive ``first`` events (edges excepted)."""
+    if first.size < 2:
+        return True
+    counts = np.diff(np.searchsorted(second, first))
+    return bool(np.all(counts == 1))
+
+
+def check_gait_events(events: GaitEvents) -> None:
+    """Raise :class:`~mocapfda.cycles.ImplausibleEventsError` unless ``events`` look like walking.
+
+    The checks, each named in the message when it fails:
+
+    * per foot: the heel signal repeats (normalised autocorrelation at the
+      stride lag >= 0.5; walking > 0.8); at least two strikes; stride times
+      within 0.5-3.0 s (cadence 40-240 steps/min, slow pathological walking
+      to running); each stride within 0.67-1.5 x the median (walking varies
+      by a few per cent, and changes of speed within a trial by less than
+      this);
+    * per foot: strikes and toe-offs alternate (exactly one toe-off between
+      consecutive strikes, one strike between consecutive toe-offs), and
+      each toe-off falls at 30-85 % of its stride (stance: ~60 % walking,
+      ~35 % running);
+    * both feet: left and right strikes alternate.
+
+    Parameters
+    ----------
+    events : GaitEvents
+
+    Examples
+    --------
+    >>> ev = GaitEvents({"right": np.array([10.0, 110.0, 210.0])}, {"right": np.array([70.0, 170.0])},
+    ...                 100.0, np.array([1.0, 0, 0]), "given", {"right": 0.9})
+    >>> check_gait_events(ev)  # strides of 1 s, toe-off at 60 %: fine
+    >>> bad = GaitEvents({"right": np.array([10.0, 30.0, 210.0])}, {"right": np.array([70.0, 170.0])},
+    ...                  100.0, np.array([1.0, 0, 0]), "given", {"right": 0.9})
+    >>> check_gait_events(bad)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mocapfda.cycles.ImplausibleEventsError: the gait events do not look like walking: right: stride time(s) [0.2] s ...
+    """
+    rate = events.fs
+    failed: list[str] = []
+    for side, hs in events.strikes.items():
+        failed += _check_strikes(hs, rate, events.periodicity.get(side, 1.0), side)
+        to = events.toe_offs.get(side)
+        if to is None or hs.size < 2:
+            continue
+        if not (_alternate(hs, to) and _alternate(to, hs)):
+            failed.append(f"{side}: heel strikes and toe-offs do not alternate")
+            continue
+        # stance fraction of each stride that has a toe-off inside it
+        idx = np.searchsorted(hs, to) - 1
+        inside = (idx >= 0) & (idx < hs.size - 1)
+        frac = (to[inside] - hs[idx[inside]]) / (hs[idx[inside] + 1] - hs[idx[inside]])
+        bad = np.flatnonzero((frac < 0.3) | (frac > 0.85))
+        if bad.size:
+            failed.append(
+                f"{side}: toe-off at {np.round(100 * frac[bad]).astype(int).tolist()} % of the stride "
+                "(walking ~60 %, running ~35 %; accepted 30-85 %)"
+            )
+    if len(events.strikes) == 2:
+        left, right = events.strikes["left"], events.strikes["right"]
+        if not (_alternate(left, right) and _alternate(right, left)):
+            failed.append("left and right heel strikes do not alternate")
+    _raise_if(failed, "the gait events")
+
+
+def gait_events(
+    pelvis: ArrayLike,
+    fs: float,
+    *,
+    left_heel: ArrayLike | None = None,
+    left_toe: ArrayLike | None = None,
+    right_heel: ArrayLike | None = None,
+    right_toe: ArrayLike | None = None,
+    direction: ArrayLike | None = None,
+    smooth_hz: float | None = 6.0,
+    check: bool = True,
+) -> GaitEvents:
+    """Heel strikes and toe-offs of each foot (Zeni et al. 2008), overground or on a treadmill.
+
+    Parameters
+    ----------
+    pelvis : array_like, shape (n_frames, 3)
+        A pelvis point, e.g. the mean of LASI, RASI, LPSI, RPSI (or the
+        sacrum), laboratory coordinates with Z up; any length unit.
+    fs : float
+        Sampling rate (Hz).
+    left_heel, left_toe, right_heel, right_toe : array_like, shape (n_frames, 3), optional
+        Heel and toe (e.g. second metatarsal head) markers.  A foot's strikes
+        need its heel, its toe-offs its toe; give at least one heel.
+    direction : array_like, shape (3,), optional
+        Direction of progression (its horizontal part); default
+        :func:`walking_direction` of the pelvis and all the given foot markers.
+    smooth_hz : float or None
+        Zero-phase 4th-order Butterworth low-pass cut-off applied to the
+        signals before finding extrema (None: none).
+    check : bool
+        Run :func:`check_gait_events` (and refuse the toe-offs' own
+        non-walking signs) before returning.
+
+    Returns
+    -------
+    GaitEvents
+
+    Raises
+    ------
+    ImplausibleEventsError
+        (a ValueError) with ``check=True``, naming what is not walking-like.
+    ValueError
+        Bad shapes, NaNs, a zero or vertical ``direction``, or an ambiguous
+        direction (then pass ``direction=``).
+
+    Examples
+    --------
+    >>> from mocapfda.simulate.walking import simulate_walking
+    >>> walk = simulate_walking(duration_s=6.0, fs=100.0, direction="-y", seed=1)
+    >>> ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+    >>> ev.direction.round(3) + 0.0
+    array([ 0., -1.,  0.])
+    >>> err = ev.strikes["right"][:, None] - walk.strikes["right"][None, :] * walk.fs
+    >>> bool(np.abs(err).min(axis=1).max() < 5)  # frames (50 ms)
+    True
+    """
+    rate = _rate(fs)
+    _check_smooth(smooth_hz, rate)
+    p = _as_track(pelvis, "pelvis")
+    if p.ndim != 2:
+        raise ValueError(f"pelvis must have shape (n_frames, 3), got {p.shape}")
+    given = {
+        name: _as_track(x, name)
+        for name, x in (("left_heel", left_heel), ("left_toe", left_toe), ("right_heel", right_heel),
+                        ("right_toe", right_toe))
+        if x is not None
+    }
+    for name, x in given.items():
+        if x.shape != p.shape:
+            raise ValueError(f"{name} has shape {x.shape} but pelvis has {p.shape}; they must match")
+    if not any(name.endswith("heel") for name in given):
+        raise ValueError("gait_events needs at least one heel marker (left_heel= or right_heel=)")
+    if p.shape[0] < 8:
+        raise ValueError(f"need at least 8 frames to find gait events, got {p.shape[0]}")
+    if direction is None:
+        found = _infer_direction(p, list(given.values()))
+        unit, source = found.unit, found.source
+    else:
+        unit, source = _given_direction(direction), "given"
+    names = list(given)
+    signals = _smooth(np.stack([(given[n] - p) @ unit for n in names]), smooth_hz, rate)
+    sig = dict(zip(names, signals))
+    strikes: dict[str, NDArray[np.float64]] = {}
+    toe_offs: dict[str, NDArray[np.float64]] = {}
+    periodicity: dict[str, float] = {}
+    for side in _SIDES:
+        heel = sig.get(f"{side}_heel")
+        toe = sig.get(f"{side}_toe")
+        if heel is None:
+            if toe is not None:
+                raise ValueError(f"{side}_toe given without {side}_heel; toe-offs are cut into strides by strikes")
+            continue
+        distance, _, periodicity[side] = _stride_frames(heel, rate, None)
+        strikes[side] = _extrema(heel, distance, "max")
+        if toe is not None:
+            toe_offs[side] = _extrema(toe, distance, "min")
+    events = GaitEvents(strikes, toe_offs, rate, unit, source, periodicity)
+    if check:
+        failed: list[str] = []
+        if "left_heel" in sig and "right_heel" in sig:
+            r = float(np.corrcoef(sig["left_heel"], sig["right_heel"])[0, 1])
+            if r > -0.3:
+                failed.append(
+                    f"the left and right heels do not swing in antiphase (correlation {r:+.2f} of their lead "
+                    "over the pelvis; walking gives about -0.9)"
+                )
+        _raise_if(failed, "the gait events")
+        check_gait_events(events)
+    return events

@@ -456,7 +456,8 @@ def _session_strides(
     from mocapfda.gait_events import heel_contacts_batch
 
     heel = markers[..., model.marker_index("RHEE"), :]
-    events = heel_contacts_batch(heel, _pelvis_point(markers, model), fs)
+    # check=False: simulated walking is walking; a too-short trial is reported below as "no complete stride"
+    events = heel_contacts_batch(heel, _pelvis_point(markers, model), fs, check=False)
     strides = []
     for k, ev in enumerate(events):  # per trial: each has its own stride boundaries
         if ev.size >= 2:
