@@ -284,15 +284,29 @@ def _interp_rows(x: NDArray[np.float64], pos: NDArray[np.float64]) -> NDArray[np
     return x[i0] + w * (x[i0 + 1] - x[i0])
 
 
+def _is_trial_list(x: object, events: object) -> bool:
+    """Whether (x, events) are per-trial lists: events a list/tuple of 1-D event arrays."""
+    if not isinstance(events, (list, tuple)) or not events:
+        return False
+    return all(np.ndim(e) == 1 for e in events) and isinstance(x, (list, tuple))
+
+
 def time_normalise(
-    x: ArrayLike,
-    events: ArrayLike,
+    x: ArrayLike | Sequence[ArrayLike],
+    events: ArrayLike | Sequence[ArrayLike],
     n_points: int = 101,
     *,
     fs: float | None = None,
     endpoint: bool = True,
 ) -> NDArray[np.float64]:
     """Resample each cycle ``[events[i], events[i+1]]`` to ``n_points`` samples.
+
+    Several trials of different lengths at once: pass ``x`` as a list of
+    trials and ``events`` as a list with one event array per trial; the
+    cycles of all trials come back stacked in trial order (trial ``k``
+    contributes ``len(events[k]) - 1`` cycles), ready for :func:`mean_cycle`.
+    A trial whose events delimit no cycle (fewer than two) contributes none;
+    errors name the trial.
 
     Linear time normalisation: sample ``p`` of cycle ``i`` is ``x`` linearly
     interpolated at ``events[i] + u_p (events[i+1] - events[i])``, with
@@ -308,9 +322,10 @@ def time_normalise(
 
     Parameters
     ----------
-    x : array_like, shape (n_frames,) or (n_frames, n_vars, ...)
-        The recording; NaN frames propagate into the cycles that use them.
-    events : array_like, shape (n_events,)
+    x : array_like, shape (n_frames,) or (n_frames, n_vars, ...), or a list of such trials
+        The recording(s); NaN frames propagate into the cycles that use them.
+        Trials in a list may differ in length, not in their trailing shape.
+    events : array_like, shape (n_events,), or a list of them (one per trial)
         Increasing event positions in samples (floats allowed, e.g. from
         :func:`find_cycle_events`), or in seconds if ``fs`` is given.
     n_points : int
@@ -324,6 +339,7 @@ def time_normalise(
     Returns
     -------
     ndarray, shape (n_events - 1, n_points) + x.shape[1:]
+        (for a list of trials: (sum over trials of n_events - 1, n_points) + trailing shape)
 
     Examples
     --------
@@ -335,8 +351,26 @@ def time_normalise(
     >>> time_normalise(x, [2, 5, 9], n_points=2, endpoint=False)
     array([[ 4. , 12.5],
            [25. , 49. ]])
+
+    Two trials of different lengths, two and one cycles:
+
+    >>> trials = [np.arange(10.0), np.arange(7.0) * 2]
+    >>> cycles = time_normalise(trials, [[0, 4, 8], [2, 6]], n_points=3)
+    >>> cycles
+    array([[ 0.,  2.,  4.],
+           [ 4.,  6.,  8.],
+           [ 4.,  8., 12.]])
+    >>> mean_cycle(cycles)
+    array([2.66666667, 5.33333333, 8.        ])
     """
     n_points = _check_n_points(n_points)
+    if _is_trial_list(x, events):
+        return _time_normalise_trials(x, events, n_points, fs=fs, endpoint=endpoint)  # type: ignore[arg-type]
+    if isinstance(events, (list, tuple)) and events and all(np.ndim(e) == 1 for e in events):
+        raise ValueError(
+            f"events must be 1-D (one position per event) for a single trial, got a list of {len(events)} "
+            "event array(s); for several trials pass x as a list of trials too (one per event array)"
+        )
     try:
         arr = np.asarray(x, dtype=np.float64)
         ev = np.asarray(events, dtype=np.float64)
@@ -372,17 +406,60 @@ def time_normalise(
     return _interp_rows(arr, pos)
 
 
+def _time_normalise_trials(
+    trials: Sequence[ArrayLike],
+    events: Sequence[ArrayLike],
+    n_points: int,
+    *,
+    fs: float | None,
+    endpoint: bool,
+) -> NDArray[np.float64]:
+    if len(trials) != len(events):
+        raise ValueError(
+            f"x has {len(trials)} trial(s) but events has {len(events)} event array(s); pass one per trial"
+        )
+    out = []
+    tail = None
+    for k, (xk, ek) in enumerate(zip(trials, events)):
+        try:
+            arr = np.asarray(xk, dtype=np.float64)
+            ev = np.asarray(ek, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"trial {k}: x and events must be numeric arrays ({exc})") from None
+        if tail is None:
+            tail = arr.shape[1:]
+        elif arr.shape[1:] != tail:
+            raise ValueError(
+                f"trial {k} has shape {arr.shape} but trial 0 has trailing shape {tail}; trials may differ in "
+                "length (frames), not in their variables"
+            )
+        if ev.shape[0] < 2:
+            continue  # no whole cycle in this trial
+        try:
+            out.append(time_normalise(arr, ev, n_points, fs=fs, endpoint=endpoint))
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"trial {k}: {exc}") from None
+    if not out:
+        raise ValueError(
+            "no trial has 2 or more events, so there is no cycle to normalise; check the event detection"
+        )
+    return np.concatenate(out, axis=0)
+
+
 # ---------------------------------------------------------------- mean cycle
 
 
-def mean_cycle(cycles: ArrayLike) -> NDArray[np.float64]:
+def mean_cycle(cycles: ArrayLike | Sequence[ArrayLike]) -> NDArray[np.float64]:
     """NaN-aware mean over cycles.
 
     Parameters
     ----------
-    cycles : array_like, shape (n_cycles, n_points, ...)
-        E.g. the output of :func:`time_normalise`.  NaN samples are left out of
-        the mean at their time point; a time point missing in every cycle is NaN.
+    cycles : array_like, shape (n_cycles, n_points, ...), or a list of such arrays
+        E.g. the output of :func:`time_normalise` (of one trial or of a list
+        of trials); a list of per-trial cycle arrays (different numbers of
+        cycles) is pooled, every cycle weighing the same.  NaN samples are
+        left out of the mean at their time point; a time point missing in
+        every cycle is NaN.
 
     Returns
     -------
@@ -400,6 +477,15 @@ def mean_cycle(cycles: ArrayLike) -> NDArray[np.float64]:
     >>> mean_cycle([[0.0, 1.0, 2.0], [2.0, np.nan, 4.0]])
     array([1., 1., 3.])
     """
+    if isinstance(cycles, (list, tuple)) and cycles and all(np.ndim(c) >= 2 for c in cycles):
+        # per-trial stacks of cycles: pool them (each must have the same points and variables)
+        shapes = {np.shape(c)[1:] for c in cycles}
+        if len(shapes) != 1:
+            raise ValueError(
+                f"the cycle arrays in the list differ in shape after the cycle axis ({sorted(shapes)}); "
+                "normalise them with the same n_points"
+            )
+        cycles = np.concatenate([np.asarray(c, dtype=np.float64) for c in cycles], axis=0)
     try:
         c = np.asarray(cycles, dtype=np.float64)
     except (TypeError, ValueError) as exc:

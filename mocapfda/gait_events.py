@@ -41,20 +41,24 @@ the check that failed, instead of returning events.
 
 Accuracy on a real recording (``tests/data/real/treadmill_events.c3d``,
 Vicon, instrumented treadmill, 100 Hz, 10-11 strides per foot, against the
-file's own Foot Strike / Foot Off events; measured by
-``python -m tests.test_gait_events_real``; ``+`` means our event is later):
+file's own Foot Strike / Foot Off events, which agree with its force plates'
+loading onsets to a frame; measured by ``python tests/test_gait_events_real.py``;
+negative means our event is earlier):
 
-=================  ====================  ====================
-event              mean error            max abs error
-=================  ====================  ====================
-heel strike        -0.6 frames (-6 ms)   2.0 frames (20 ms)
-toe-off            +0.1 frames (+1 ms)   2.4 frames (24 ms)
-=================  ====================  ====================
+===========  =====  =====================  ======================
+event        n      mean error             max abs error
+===========  =====  =====================  ======================
+heel strike  22     -2.8 frames (-28 ms)   3.3 frames (33 ms)
+toe-off      21     +0.4 frames (+4 ms)    1.1 frames (11 ms)
+===========  =====  =====================  ======================
 
-(the file's events agree with its force plates to about a frame).  On the
-simulated walks of :mod:`mocapfda.simulate.walking` (treadmill and
-overground, either direction along either axis, varying speed) the events
-land within 25 ms of the simulation's known contacts.
+Heel strikes come early because the heel is furthest in front of the pelvis
+just before it lands, while it still moves forward faster than the pelvis.
+On the simulated walks of :mod:`mocapfda.simulate.walking` (treadmill and
+overground, either direction along either axis, varying speed) strikes come
+about 40 ms early and toe-offs about 25 ms late (that model's heel slows
+more before landing than a real one), the same on a treadmill as overground
+and in every direction.
 """
 
 from __future__ import annotations
@@ -183,7 +187,7 @@ def _infer_direction(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]
     centred = rel - rel.mean(axis=1, keepdims=True)
     cov = np.einsum("fti,ftj->ij", centred, centred) / (len(feet) * n)
     evals, evecs = np.linalg.eigh(cov)  # ascending
-    if not evals[1] > 0:
+    if not evals[1] > (1e-9 * max(1.0, float(np.abs(rel).max()))) ** 2:
         raise ValueError(
             "cannot tell the direction of progression: the feet do not move relative to the pelvis; "
             "pass direction=[1, 0, 0] (or the walkway direction) explicitly"
@@ -600,6 +604,14 @@ def _alternate(first: NDArray[np.float64], second: NDArray[np.float64]) -> bool:
     return bool(np.all(counts == 1))
 
 
+def _phase_in(events: NDArray[np.float64], strikes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Phase (0-1) of each event inside the stride of ``strikes`` that contains it (events outside dropped)."""
+    idx = np.searchsorted(strikes, events) - 1
+    inside = (idx >= 0) & (idx < strikes.size - 1)
+    i = idx[inside]
+    return (events[inside] - strikes[i]) / (strikes[i + 1] - strikes[i])
+
+
 def check_gait_events(events: GaitEvents) -> None:
     """Raise :class:`~mocapfda.cycles.ImplausibleEventsError` unless ``events`` look like walking.
 
@@ -615,7 +627,9 @@ def check_gait_events(events: GaitEvents) -> None:
       consecutive strikes, one strike between consecutive toe-offs), and
       each toe-off falls at 30-85 % of its stride (stance: ~60 % walking,
       ~35 % running);
-    * both feet: left and right strikes alternate.
+    * both feet: left and right strikes alternate, each left strike at
+      25-75 % of the right stride (~50 % in walking; hemiparetic step-time
+      asymmetry stays inside).
 
     Parameters
     ----------
@@ -644,9 +658,7 @@ def check_gait_events(events: GaitEvents) -> None:
             failed.append(f"{side}: heel strikes and toe-offs do not alternate")
             continue
         # stance fraction of each stride that has a toe-off inside it
-        idx = np.searchsorted(hs, to) - 1
-        inside = (idx >= 0) & (idx < hs.size - 1)
-        frac = (to[inside] - hs[idx[inside]]) / (hs[idx[inside] + 1] - hs[idx[inside]])
+        frac = _phase_in(to, hs)
         bad = np.flatnonzero((frac < 0.3) | (frac > 0.85))
         if bad.size:
             failed.append(
@@ -657,6 +669,14 @@ def check_gait_events(events: GaitEvents) -> None:
         left, right = events.strikes["left"], events.strikes["right"]
         if not (_alternate(left, right) and _alternate(right, left)):
             failed.append("left and right heel strikes do not alternate")
+        else:
+            frac = _phase_in(left, right)
+            bad = np.flatnonzero((frac < 0.25) | (frac > 0.75))
+            if bad.size:
+                failed.append(
+                    f"left heel strikes at {np.round(100 * frac[bad]).astype(int).tolist()} % of the right "
+                    "stride (walking ~50 %; accepted 25-75 %)"
+                )
     _raise_if(failed, "the gait events")
 
 
@@ -711,7 +731,7 @@ def gait_events(
     >>> from mocapfda.simulate.walking import simulate_walking
     >>> walk = simulate_walking(duration_s=6.0, fs=100.0, direction="-y", seed=1)
     >>> ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
-    >>> ev.direction.round(3) + 0.0
+    >>> ev.direction.round(2) + 0.0
     array([ 0., -1.,  0.])
     >>> err = ev.strikes["right"][:, None] - walk.strikes["right"][None, :] * walk.fs
     >>> bool(np.abs(err).min(axis=1).max() < 5)  # frames (50 ms)

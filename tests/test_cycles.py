@@ -335,3 +335,79 @@ def test_robot_arm_events_survive_strong_speed_variation(speed_variation: float)
         events = find_cycle_events(z, rec.fs, kind="max")
         assert events.shape == truth.shape
         assert np.abs(events - truth).max() < 1.0
+
+
+# ---------------------------------------------------------------- signals with no clear period
+
+
+def test_white_noise_is_refused() -> None:
+    from mocapfda.cycles import ImplausibleEventsError
+
+    z = np.random.default_rng(0).standard_normal(1000)
+    with pytest.raises(ImplausibleEventsError, match="no clear period.*3.6 samples"):
+        find_cycle_events(z, FS)
+    assert find_cycle_events(z, FS, check=False).size == 212  # what it used to return
+
+
+@pytest.mark.parametrize("cutoff_hz", [40.0, 10.0, 3.0])
+def test_low_passed_noise_is_refused(cutoff_hz: float) -> None:
+    from scipy import signal as sps
+
+    from mocapfda.cycles import ImplausibleEventsError
+
+    z = np.random.default_rng(int(cutoff_hz)).standard_normal(3000)
+    z = sps.sosfiltfilt(sps.butter(4, cutoff_hz, fs=FS, output="sos"), z)
+    with pytest.raises(ImplausibleEventsError, match="no clear period"):
+        find_cycle_events(z, FS)
+
+
+def test_refusal_is_a_value_error_and_explicit_settings_are_checked_too() -> None:
+    z = np.random.default_rng(3).standard_normal(2000)
+    with pytest.raises(ValueError, match="differ in depth"):
+        find_cycle_events(z, FS, min_period_s=0.5, smooth_hz=5.0)
+
+
+# ---------------------------------------------------------------- lists of trials
+
+
+def test_time_normalise_list_of_unequal_trials_and_mean_cycle() -> None:
+    rng = np.random.default_rng(5)
+    trials, events, expected = [], [], []
+    for k, n in enumerate((900, 1300, 700)):
+        t = np.arange(n) / FS
+        period = 1.0 + 0.1 * k
+        x = np.column_stack([np.cos(2 * np.pi * t / period), np.sin(2 * np.pi * t / period)])
+        x += rng.normal(0, 1e-3, x.shape)
+        ev = find_cycle_events(x[:, 0], FS)
+        trials.append(x)
+        events.append(ev)
+        expected.append(time_normalise(x, ev, 51))
+    cycles = time_normalise(trials, events, 51)
+    assert cycles.shape == (sum(e.size - 1 for e in events), 51, 2)
+    np.testing.assert_array_equal(cycles, np.concatenate(expected))
+    # every cycle is one period of cos/sin from its maximum: the mean is one too
+    u = np.linspace(0, 1, 51)
+    np.testing.assert_allclose(mean_cycle(cycles), np.column_stack([np.cos(2 * np.pi * u), np.sin(2 * np.pi * u)]),
+                               atol=0.02)
+    # mean over a list of per-trial cycle arrays pools them
+    np.testing.assert_allclose(mean_cycle(expected), mean_cycle(cycles), atol=1e-15)
+    # in seconds
+    np.testing.assert_allclose(time_normalise(trials, [e / FS for e in events], 51, fs=FS), cycles, atol=1e-9)
+
+
+def test_time_normalise_list_errors_name_the_trial() -> None:
+    a, b = np.zeros((100, 2)), np.zeros((80, 2))
+    with pytest.raises(ValueError, match="trial 1: events must lie within the recording"):
+        time_normalise([a, b], [[0, 50, 99], [0, 90]], 11)
+    with pytest.raises(ValueError, match="x has 2 trial.*events has 1"):
+        time_normalise([a, b], [[0, 50]], 11)
+    with pytest.raises(ValueError, match="trial 1 has shape .* trailing shape"):
+        time_normalise([a, np.zeros((80, 3))], [[0, 50], [0, 40]], 11)
+    with pytest.raises(ValueError, match="no trial has 2 or more events"):
+        time_normalise([a, b], [[10], []], 11)
+    with pytest.raises(ValueError, match="pass x as a list of trials"):
+        time_normalise(a, [[0, 50], [0, 40]], 11)
+    # a trial with one event contributes no cycle, the others still do
+    assert time_normalise([a, b], [[0, 50, 99], [3]], 11).shape == (2, 11, 2)
+    with pytest.raises(ValueError, match="differ in shape after the cycle axis"):
+        mean_cycle([np.zeros((2, 11)), np.zeros((3, 12))])

@@ -1,0 +1,227 @@
+"""Heel strikes and toe-offs on simulated walking (mocapfda.simulate.walking): treadmill with belt and
+pelvis drift, overground in either direction along either axis at varying speed; and every refusal.
+
+Tolerance on the simulation: every known event found once and nothing else,
+strikes within 50 ms and toe-offs within 35 ms of the known instants.  The
+simulated heel slows before landing, so its lead over the pelvis peaks ~40 ms
+before contact (toe-offs ~25 ms late); what the tolerance excludes is a wrong
+direction (the events then move by a third of a stride, 300+ ms) or a
+missed / extra event (half a stride between feet).  The same walk must give
+the same events in every direction and on a treadmill (to a frame).
+"""
+
+from __future__ import annotations
+
+import doctest
+
+import numpy as np
+import pytest
+
+import mocapfda.gait_events
+import mocapfda.simulate.walking
+from mocapfda.cycles import ImplausibleEventsError
+from mocapfda.gait_events import (
+    GaitEvents,
+    check_gait_events,
+    gait_events,
+    heel_contacts,
+    progression_signal,
+    walking_direction,
+)
+from mocapfda.simulate.walking import simulate_walking
+
+CASES = {
+    "overground +x": dict(direction="+x"),
+    "overground -x faster": dict(direction="-x", speed_change=0.3),
+    "overground +y slower": dict(direction="+y", speed=1.4, speed_change=-0.3),
+    "overground -y": dict(direction="-y", speed=1.0, stride_s=1.2),
+    "overground 200 deg": dict(direction=200.0, speed=1.5, stride_s=1.0),
+    "treadmill +x drift back": dict(treadmill=True, drift_m=-0.03),
+    "treadmill -y drift back": dict(treadmill=True, direction="-y", drift_m=-0.05),
+    "treadmill +y drift forward": dict(treadmill=True, direction="+y", drift_m=0.04, speed=0.9),
+    "treadmill -x": dict(treadmill=True, direction="-x", drift_m=-0.03, noise_mm=2.0),
+}
+
+
+def _match(found_s: np.ndarray, known_s: np.ndarray, fs: float) -> np.ndarray:
+    """Errors (s) found - known; asserts a one-to-one match (edge events may be missing)."""
+    d = found_s[:, None] - known_s[None, :]
+    near = np.abs(d) < 0.25
+    # a detection may match nothing only within 0.1 s of an end (its event lies outside the recording)
+    inner = (found_s > 0.1) & (found_s < found_s.max() - 0.1) if found_s.size else found_s > 0
+    assert np.all(near.sum(axis=1)[inner] == 1), "a detection matches no known event (or two)"
+    assert np.all(near.sum(axis=1) <= 1)
+    assert np.all(near.sum(axis=0) <= 1), "a known event is matched twice"
+    # a known event is only missing if it is within a quarter stride of an end
+    missed = known_s[near.sum(axis=0) == 0]
+    assert np.all((missed < 0.3) | (missed > (found_s.max() + 0.3))), missed
+    return d[near]
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_events_match_the_simulation(name: str) -> None:
+    walk = simulate_walking(seed=len(name), **CASES[name])
+    ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+    np.testing.assert_allclose(ev.direction, walk.direction, atol=0.02)
+    assert ev.direction_source == ("foot swing" if walk.treadmill else "pelvis travel")
+    for side in ("left", "right"):
+        e_hs = _match(ev.strikes[side] / walk.fs, walk.strikes[side], walk.fs)
+        e_to = _match(ev.toe_offs[side] / walk.fs, walk.toe_offs[side], walk.fs)
+        assert e_hs.size >= 5 and e_to.size >= 5
+        assert np.abs(e_hs).max() < 0.050
+        assert np.abs(e_to).max() < 0.035
+
+
+def test_same_walk_same_events_in_every_direction_and_on_a_treadmill() -> None:
+    ref = None
+    for kw in (dict(direction="+x"), dict(direction="-x"), dict(direction="+y"), dict(direction="-y"),
+               dict(direction=123.0), dict(treadmill=True, direction="-y"), dict(treadmill=True, direction="+x")):
+        walk = simulate_walking(seed=5, noise_mm=0.0, **kw)
+        ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+        got = np.concatenate([ev.strikes["right"], ev.toe_offs["left"]])
+        if ref is None:
+            ref = got
+        np.testing.assert_allclose(got, ref, atol=1.0)  # frames
+
+
+def test_heel_contacts_on_the_treadmill_and_batch() -> None:
+    walk = simulate_walking(seed=2, treadmill=True, direction="-x", drift_m=-0.03)
+    one = heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs)
+    _match(one / walk.fs, walk.strikes["right"], walk.fs)
+    # given the direction, the same
+    np.testing.assert_allclose(heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs, direction=[-1, 0, 0]), one, atol=0.05)
+
+
+def test_labelled_events_are_sorted_c3d_words() -> None:
+    walk = simulate_walking(seed=1, duration_s=5.0)
+    ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+    rows = ev.labelled()
+    times = [r[0] for r in rows]
+    assert times == sorted(times)
+    assert {r[1] for r in rows} == {"Left", "Right"} and {r[2] for r in rows} == {"Foot Strike", "Foot Off"}
+    assert len(rows) == sum(v.size for v in ev.strikes.values()) + sum(v.size for v in ev.toe_offs.values())
+
+
+# ---------------------------------------------------------------- refusals
+
+
+def _symmetric_treadmill(n: int = 1000, fs: float = 100.0):
+    """Feet swinging sinusoidally about a still pelvis: forward and back look alike."""
+    t = np.arange(n) / fs
+    pelvis = np.column_stack([0 * t, 0 * t, 0 * t + 1.0])
+    lead = 0.3 * np.sin(2 * np.pi * t / 1.1)
+    right = pelvis + np.column_stack([lead, 0 * t - 0.1, 0 * t - 0.9])
+    left = pelvis + np.column_stack([-lead, 0 * t + 0.1, 0 * t - 0.9])
+    return pelvis, left, right, fs
+
+
+def test_ambiguous_direction_asks_for_direction() -> None:
+    pelvis, left, right, fs = _symmetric_treadmill()
+    with pytest.raises(ValueError, match="cannot tell the direction.*pass direction="):
+        gait_events(pelvis, fs, left_heel=left, right_heel=right)
+    with pytest.raises(ValueError, match="cannot tell the direction.*pass direction="):
+        heel_contacts(right, pelvis, fs)
+    with pytest.raises(ValueError, match="forward and backward swings look alike"):
+        walking_direction(pelvis, left, right)
+    # told, it works: strikes at the maxima of the lead
+    ev = gait_events(pelvis, fs, left_heel=left, right_heel=right, direction=[1, 0, 0])
+    np.testing.assert_allclose(ev.strikes["right"][:3] / fs, 0.275 + 1.1 * np.arange(3), atol=0.01)
+    assert ev.direction_source == "given"
+
+
+def test_walking_backwards_is_ambiguous() -> None:
+    walk = simulate_walking(seed=3, direction="+x")
+    flip = np.array([-1.0, 1.0, 1.0])
+    # mirror the feet's motion about the pelvis but keep the pelvis' travel: feet swing "the other way"
+    feet = {k: (v - walk.pelvis) * flip + walk.pelvis for k, v in walk.feet.items()}
+    with pytest.raises(ValueError, match="walking backwards"):
+        gait_events(walk.pelvis, walk.fs, **feet)
+
+
+def test_zero_and_vertical_direction() -> None:
+    walk = simulate_walking(seed=0, duration_s=4.0)
+    with pytest.raises(ValueError, match=r"direction is zero \(\[0, 0, 0\]\)"):
+        gait_events(walk.pelvis, walk.fs, **walk.feet, direction=[0, 0, 0])
+    with pytest.raises(ValueError, match="direction is zero"):
+        heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs, direction=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="is vertical"):
+        progression_signal(walk.markers["RHEE"], walk.pelvis, direction=[0, 0, 2])
+    with pytest.raises(ValueError, match="3-vector"):
+        gait_events(walk.pelvis, walk.fs, **walk.feet, direction=[1, 0])
+
+
+def test_still_feet_cannot_give_a_direction() -> None:
+    pelvis = np.tile([0.0, 0.0, 1.0], (300, 1))
+    with pytest.raises(ValueError, match="feet do not move relative to the pelvis"):
+        heel_contacts(pelvis + [0.1, 0, -0.9], pelvis, 100.0)
+
+
+def test_noise_is_not_walking() -> None:
+    rng = np.random.default_rng(0)
+    pelvis = np.tile([0.0, 0.0, 1.0], (1000, 1)) + rng.normal(0, 0.001, (1000, 3))
+    heel = pelvis + [0.1, 0.0, -0.9] + rng.normal(0, 0.01, (1000, 3))
+    with pytest.raises(ImplausibleEventsError, match="do not look like walking"):
+        heel_contacts(heel, pelvis, 100.0, direction=[1, 0, 0])
+
+
+def test_feet_in_phase_are_not_walking() -> None:
+    """Both feet moving together (a hop, a jump): refused with the antiphase check named."""
+    walk = simulate_walking(seed=4)
+    feet = dict(walk.feet)
+    feet["left_heel"] = walk.markers["RHEE"] + [0.0, 0.18, 0.0]
+    feet["left_toe"] = walk.markers["RTOE"] + [0.0, 0.18, 0.0]
+    with pytest.raises(ImplausibleEventsError, match="antiphase"):
+        gait_events(walk.pelvis, walk.fs, **feet)
+
+
+def test_check_names_each_failure() -> None:
+    d, good = np.array([1.0, 0, 0]), {"right": 0.95, "left": 0.95}
+    hs = np.array([10.0, 120.0, 230.0, 340.0])
+    to = hs[:-1] + 66.0
+    check_gait_events(GaitEvents({"right": hs}, {"right": to}, 100.0, d, "given", good))
+    cases = [
+        ({"right": hs}, {"right": to[:1]}, good, "do not alternate"),
+        ({"right": hs}, {"right": hs[:-1] + 10.0}, good, r"toe-off at \[9, 9, 9\] % of the stride"),
+        ({"right": hs * 4}, {}, good, "outside the human range"),
+        ({"right": np.array([10.0, 120.0, 230.0, 420.0])}, {}, good, "irregular strides"),
+        ({"right": hs}, {}, {"right": 0.1}, "does not repeat"),
+        ({"right": hs[:1]}, {}, good, "fewer than two heel strikes"),
+        ({"right": hs, "left": hs + 5.0}, {}, good, r"left heel strikes at \[5, 5, 5\] % of the right stride"),
+        ({"right": hs, "left": np.array([40.0, 60.0, 300.0])}, {}, good, "left and right heel strikes do not alternate"),
+    ]
+    for strikes, offs, periodicity, pattern in cases:
+        with pytest.raises(ImplausibleEventsError, match=pattern):
+            check_gait_events(GaitEvents(strikes, offs, 100.0, d, "given", periodicity))
+
+
+def test_bad_arguments() -> None:
+    walk = simulate_walking(seed=0, duration_s=3.0)
+    with pytest.raises(ValueError, match="at least one heel"):
+        gait_events(walk.pelvis, walk.fs, right_toe=walk.markers["RTOE"])
+    with pytest.raises(ValueError, match="right_toe given without right_heel"):
+        gait_events(walk.pelvis, walk.fs, left_heel=walk.markers["LHEE"], right_toe=walk.markers["RTOE"])
+    with pytest.raises(ValueError, match="left_heel has shape"):
+        gait_events(walk.pelvis, walk.fs, left_heel=walk.markers["LHEE"][:-1])
+    with pytest.raises(ValueError, match="positive sampling rate"):
+        gait_events(walk.pelvis, -1.0, **walk.feet)
+    with pytest.raises(ValueError, match="smooth_hz"):
+        gait_events(walk.pelvis, walk.fs, **walk.feet, smooth_hz=80.0)
+    with pytest.raises(TypeError, match="at least one foot marker"):
+        walking_direction(walk.pelvis)
+    with pytest.raises(ValueError, match="stance must be"):
+        simulate_walking(stance=0.9)
+    with pytest.raises(ValueError, match="direction must be one of"):
+        simulate_walking(direction="north")
+
+
+def test_same_seed_same_walk() -> None:
+    a, b = simulate_walking(seed=9), simulate_walking(seed=9)
+    np.testing.assert_array_equal(a.markers["RHEE"], b.markers["RHEE"])
+    np.testing.assert_array_equal(a.strikes["left"], b.strikes["left"])
+    assert not np.array_equal(a.markers["RHEE"], simulate_walking(seed=10).markers["RHEE"])
+
+
+@pytest.mark.parametrize("module", [mocapfda.gait_events, mocapfda.simulate.walking])
+def test_doctests(module) -> None:
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0
