@@ -33,8 +33,9 @@ proper Euler sequences.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,11 +49,14 @@ from mocapfda.frames import (
 )
 
 __all__ = [
+    "CLINICAL_SEQUENCES",
     "PAPER_SEQUENCE",
     "SEQUENCES",
+    "BranchSwitchWarning",
     "GimbalLockWarning",
     "RotationSequence",
     "angles_to_rotation",
+    "avoiding_sequence",
     "joint_angles",
     "relative_rotation",
     "rotation_to_angles",
@@ -75,6 +79,19 @@ class GimbalLockWarning(UserWarning):
 
     There the first and third angles are ill-conditioned (only their sum or
     difference is well defined); consider another sequence.
+    """
+
+
+class BranchSwitchWarning(GimbalLockWarning):
+    """The decomposition switched branch: the joint rotated through the sequence's singularity.
+
+    Seen as the first and third angles swinging by about 180 degrees while the
+    middle one turns back near +-90 (Cardan) or 0/180 (Euler), also when the
+    middle angle passes the singularity between two frames or a few degrees
+    away from it (so that :class:`GimbalLockWarning`'s tolerance misses it).
+    The message names the frames and a sequence that avoids it
+    (:func:`avoiding_sequence`).  A subclass of :class:`GimbalLockWarning`,
+    so filters for that catch this too.
     """
 
 
@@ -109,7 +126,48 @@ class RotationSequence:
 
 
 #: The paper's equation (4): ``R = Rx(theta) Ry(phi) Rz(psi)``, intrinsic "xyz".
+#:
+#: Safe where the rotation about the *middle* axis (Y) stays well inside
+#: +-90 degrees, or the large rotation is about X: the paper's robot arm
+#: (130 degrees of flexion about the hinge, X, the first angle) and walking
+#: in the simulated lower-limb model (flexion about Y: knee up to ~65, hip
+#: -10..+35 degrees).  Not safe for knee or hip flexion beyond ~80 degrees
+#: (squats, jumps, stairs, sitting): there the middle angle folds back at 90
+#: and the other two swing by ~180 (a :class:`BranchSwitchWarning`); use
+#: :data:`CLINICAL_SEQUENCES`.
 PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
+
+#: Clinical (flexion-first) intrinsic sequences per joint, in the package's
+#: segment axes (X anterior, Y to the subject's left, Z up / along the limb,
+#: as in :mod:`mocapfda.simulate.gait_model` and the paper), child relative to
+#: parent:
+#:
+#: ========  ======  ===========================================================
+#: joint     seq     angles, in order
+#: ========  ======  ===========================================================
+#: hip       "yxz"   flexion, ab/adduction, internal/external rotation
+#: knee      "yxz"   flexion, varus/valgus, internal/external rotation
+#: ankle     "yxz"   dorsi/plantarflexion, inversion/eversion, int./ext. rotation
+#: pelvis    "zxy"   rotation, obliquity, tilt (pelvis relative to the lab)
+#: foot      "zyx"   progression (heading), pitch, roll (foot relative to the lab)
+#: ========  ======  ===========================================================
+#:
+#: Hip, knee and ankle: the joint coordinate system of Grood and Suntay (J
+#: Biomech Eng 1983) as adopted by the ISB (Wu et al., J Biomech 2002):
+#: flexion about the proximal segment's medio-lateral axis, rotation about
+#: the distal segment's long axis, ab/adduction about the floating axis
+#: between them, which is intrinsic "yxz" in these axes (the ISB letters
+#: differ: its Z is medio-lateral and Y the long axis).  The large rotation
+#: comes first, where an intrinsic Cardan sequence has no range limit; the
+#: middle (ab/adduction) stays small, far from the +-90 singularity.
+#: Pelvis: rotation-obliquity-tilt as argued by Baker (Gait Posture 2001);
+#: Plug-in Gait reports tilt first ("yxz"); pelvic angles are small in
+#: walking, so either is safe there.  Foot: heading first, so the foot
+#: progression angle is the first angle; the middle (pitch) would reach 90
+#: only with the foot vertical.
+CLINICAL_SEQUENCES: Mapping[str, str] = MappingProxyType(
+    {"hip": "yxz", "knee": "yxz", "ankle": "yxz", "pelvis": "zxy", "foot": "zyx"}
+)
 
 
 def _resolve(sequence: str | RotationSequence, intrinsic: bool | None) -> tuple[str, bool]:
@@ -360,26 +418,133 @@ def _unwrap(x: NDArray[np.float64]) -> None:
         x[ok] = y
 
 
+def avoiding_sequence(sequence: str, intrinsic: bool = True) -> str:
+    """The intrinsic Cardan sequence that puts the rotation which hit the singularity first.
+
+    A branch switch of ``sequence`` means the joint turned far about its
+    *middle* axis (Cardan: past +-90 degrees) or stayed near the first
+    axis (Euler: middle near 0 or 180).  The first angle of an intrinsic
+    Cardan sequence has no range limit, so the suggestion starts with that
+    axis: middle axis first for Cardan (``"xyz"`` -> ``"yxz"``, the
+    clinical knee sequence in the lab's axes), first axis then the middle
+    for Euler (``"zxz"`` -> ``"zxy"``).
+
+    Examples
+    --------
+    >>> avoiding_sequence("xyz"), avoiding_sequence("zxz"), avoiding_sequence("xyz", intrinsic=False)
+    ('yxz', 'zxy', 'yzx')
+    """
+    seq = _check_sequence(sequence)
+    seq = seq if intrinsic else seq[::-1]  # extrinsic "ijk" is intrinsic "kji"
+    if seq[0] != seq[2]:
+        return seq[1] + seq[0] + seq[2]
+    rest = ({"x", "y", "z"} - {seq[0], seq[1]}).pop()
+    return seq[0] + seq[1] + rest
+
+
+#: Frames whose middle angle is within this of the singular value count as "near" it
+#: when looking for branch switches (well beyond the gimbal warning's 3 degrees: a
+#: joint that passes the singularity a few degrees away still swings the other two angles).
+_BRANCH_ZONE_DEG = 30.0
+#: Both outer angles must change by more than this across a visit near the singularity.
+_BRANCH_JUMP = np.deg2rad(90.0)
+#: ... while the middle angle changes by at most this per frame (a sampled motion):
+#: independent rotations, one per frame, swing every angle and are no branch switch.
+_BRANCH_MAX_STEP = np.deg2rad(15.0)
+
+
+def _branch_switches(ang: NDArray[np.float64], cond: NDArray[np.float64]) -> list[tuple[int, int, int, float, float]]:
+    """Passages near the singularity across which the first and third angles both swing by > 90 degrees.
+
+    ``ang`` (3, n) wrapped radians, ``cond`` |cos b| (Cardan) or |sin b| (Euler).
+    Each closest approach to the singularity (a minimum of ``cond`` within
+    30 degrees of it, prominence 0.03) is one candidate; the outer angles'
+    changes are summed from the last frame before it to the first frame
+    after it where ``cond`` peaks again or leaves the zone.  So a joint that
+    passes the singularity and comes back (two switches inside one visit)
+    shows both, and one that passes it between two frames (the minimum then
+    spans the two) too.  The middle angle must move by at most 15 degrees
+    per frame there (a sampled motion, not unrelated rotations).  Returns ``(first, last, closest, change_a,
+    change_c)`` per switch (frames, radians).
+    """
+    from scipy.signal import find_peaks
+
+    edge = float(np.sin(np.deg2rad(_BRANCH_ZONE_DEG)))
+    with np.errstate(invalid="ignore"):
+        zone = cond < edge  # NaN frames are not in the zone
+    if not zone.any():
+        return []
+    n = zone.shape[0]
+    capped = np.where(zone, cond, edge)
+    # minima of cond = peaks of -cond; the padding lets the first or last frame be one
+    closest, _ = find_peaks(np.concatenate([[-edge], -capped, [-edge]]), prominence=0.03)
+    closest = closest - 1
+    if not closest.size:
+        return []
+    tops, _ = find_peaks(capped, prominence=0.03)
+    # the recording's ends bound too (a minimum there is dropped below: not seen on both sides)
+    bounds = np.union1d(np.union1d(np.flatnonzero(~zone), tops), [0, n - 1])
+    pos = np.searchsorted(bounds, closest)
+    lo = bounds[np.maximum(pos - 1, 0)]
+    hi = bounds[np.minimum(pos, bounds.size - 1)]
+
+    def change(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        step = np.diff(x)
+        step = (step + np.pi) % (2.0 * np.pi) - np.pi  # each frame-to-frame change wrapped to [-pi, pi)
+        total = np.concatenate([[0.0], np.cumsum(np.nan_to_num(step))])
+        return total[hi] - total[lo]
+
+    da, dc = change(ang[0]), change(ang[2])
+    hit = np.flatnonzero((np.abs(da) > _BRANCH_JUMP) & (np.abs(dc) > _BRANCH_JUMP))
+    out = []
+    for k in hit:  # few: one per passage near the singularity
+        # seen on both sides, and a sampled motion (not unrelated rotations): the middle angle moves smoothly
+        if lo[k] < closest[k] < hi[k] and np.nanmax(np.abs(np.diff(ang[1, lo[k] : hi[k] + 1]))) <= _BRANCH_MAX_STEP:
+            out.append((int(lo[k]), int(hi[k]), int(closest[k]), float(da[k]), float(dc[k])))
+    return out
+
+
 def _finish(
     ang: NDArray[np.float64],
     cond: NDArray[np.float64],
     seq: str,
+    intrinsic: bool,
     *,
     degrees: bool,
     unwrap: bool,
     gimbal_tol_deg: float,
     stacklevel: int,
 ) -> NDArray[np.float64]:
-    """Gimbal warning, unwrapping and units (the parts that need the whole series) on ``ang`` (3, n)."""
+    """Gimbal / branch warnings, unwrapping and units (the parts that need the whole series) on ``ang`` (3, n)."""
     # |cos b| (Cardan) or |sin b| (Euler) below sin(tol) <=> b within tol of the singular value.
     near = np.flatnonzero(cond < np.sin(np.deg2rad(gimbal_tol_deg)))
+    switches = _branch_switches(ang, cond) if ang.shape[1] > 1 else []
+    kind = "+-90" if seq[0] != seq[2] else "0 or 180"
+    parts = []
+    if switches:
+        better = avoiding_sequence(seq, intrinsic)
+        where = "; ".join(
+            f"frames {a}-{b} (closest at frame {c}, middle angle {np.rad2deg(ang[1, c]):.1f}; first angle "
+            f"{np.rad2deg(da):+.0f}, third {np.rad2deg(dc):+.0f} degrees)"
+            for a, b, c, da, dc in switches[:5]
+        ) + (f"; ... ({len(switches)} in total)" if len(switches) > 5 else "")
+        parts.append(
+            f"decomposition branch switch: the middle angle of sequence {seq!r} turns back near {kind} while the "
+            f"first and third angles swing by about 180 degrees, in {where}. The joint rotated through the "
+            f"sequence's singularity, which {seq!r} cannot follow (the middle angle folds back). Use "
+            f"sequence={better!r} (intrinsic), which puts that rotation first; for lower-limb joints see "
+            "mocapfda.angles.CLINICAL_SEQUENCES."
+        )
     if near.size:
-        kind = "+-90" if seq[0] != seq[2] else "0 or 180"
-        warnings.warn(
+        parts.append(
             f"gimbal lock: the middle angle of sequence {seq!r} is within {gimbal_tol_deg:g} degrees of {kind} "
             f"in frames {_describe_indices(near)}; the first and third angles are ill-conditioned there "
-            "(where exactly singular the third angle is set to 0). Consider another sequence.",
-            GimbalLockWarning,
+            "(where exactly singular the third angle is set to 0). Consider another sequence."
+        )
+    if parts:
+        warnings.warn(
+            " ".join(parts),
+            BranchSwitchWarning if switches else GimbalLockWarning,
             stacklevel=stacklevel,
         )
     if unwrap and ang.shape[1] > 1:
@@ -515,7 +680,7 @@ def rotation_to_angles(
             _decompose_block(lambda row, col, slot: blk[:, row, col], seq, intr, ang[:, lo:hi], cond[lo:hi], scratch)
 
     for_each_block(n, work)
-    out = _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
+    out = _finish(ang, cond, seq, intr, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
     return out[0] if single else out
 
 
@@ -606,4 +771,4 @@ def joint_angles(
             _decompose_block(entry, seq, intr, ang[:, lo:hi], cond[lo:hi], scratch)
 
     for_each_block(n, work)
-    return _finish(ang, cond, seq, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)
+    return _finish(ang, cond, seq, intr, degrees=degrees, unwrap=unwrap, gimbal_tol_deg=tol, stacklevel=3)

@@ -25,8 +25,14 @@ Conventions (the package's, and the paper's laboratory axes):
   decomposed with the paper's equation (4), ``R = Rx(x) Ry(y) Rz(z)``
   (intrinsic ``"xyz"``, ``mocapfda.angles.PAPER_SEQUENCE``), angles in degrees.
   We keep the paper's order rather than a clinical flexion-first order because
-  the experiment reproduces the paper's 15 variables; the middle (Y, sagittal)
-  angle stays far from the +-90 degree gimbal lock in walking.
+  the experiment reproduces the paper's 15 variables; it is safe here because
+  the middle (Y, sagittal) angle stays far from the +-90 degree singularity in
+  walking (at most ~65 degrees, knee flexion in swing; checked in
+  ``tests/test_angles_branches.py``).  For recordings that flex further
+  (stairs, squats, jumps) use ``sequence="clinical"``
+  (:data:`mocapfda.angles.CLINICAL_SEQUENCES`, flexion first: ``"yxz"`` for
+  hip, knee and ankle in these axes), which :meth:`LowerLimbModel.angles_from_markers`
+  accepts and returns in the same x, y, z variable order.
 * Signs follow the right-hand rule about the laboratory-aligned axes, so for
   the right leg: ``hip_y`` < 0 is hip *flexion*, ``knee_y`` > 0 is knee
   flexion, ``ankle_y`` < 0 is dorsiflexion, ``pelvis_y`` > 0 is anterior tilt,
@@ -494,13 +500,38 @@ class LowerLimbModel:
         tech = _technical_rotation(m.reshape(m.shape[:-2] + (len(SEGMENTS), 3, 3)))
         return tech @ self.calibration
 
-    def angles_from_rotations(self, rotations: NDArray[np.float64], *, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
+    def angles_from_rotations(
+        self, rotations: NDArray[np.float64], *, sequence: str | RotationSequence | Mapping[str, str] = "xyz"
+    ) -> NDArray[np.float64]:
         """The 15 right-side variables (degrees) from segment frames (..., 7, 3, 3) -> (..., 15).
 
         Angle series are unwrapped along the frames axis (the last of the
         leading axes) of each trial separately.
+
+        ``sequence`` is one sequence for every joint (default the paper's
+        ``"xyz"``, columns in the sequence's order), or ``"clinical"`` for
+        :data:`mocapfda.angles.CLINICAL_SEQUENCES` (flexion first for hip,
+        knee and ankle), or a mapping joint -> Cardan sequence; per-joint
+        sequences come back in axis order, so ``knee_y`` is still the
+        rotation about Y (flexion), decomposed flexion-first.
         """
-        from mocapfda.angles import joint_angles
+        from mocapfda.angles import CLINICAL_SEQUENCES, joint_angles
+
+        per_joint: Mapping[str, str] | None = None
+        if isinstance(sequence, str) and sequence == "clinical":
+            per_joint = CLINICAL_SEQUENCES
+        elif isinstance(sequence, Mapping):
+            per_joint = sequence
+            unknown = set(per_joint) - set(JOINTS)
+            missing = set(JOINTS) - set(per_joint)
+            if unknown or missing:
+                raise ValueError(
+                    f"sequence mapping must name exactly the joints {JOINTS}; unknown {sorted(unknown)}, "
+                    f"missing {sorted(missing)}"
+                )
+            for joint, seq in per_joint.items():
+                if not isinstance(seq, str) or sorted(seq) != ["x", "y", "z"]:
+                    raise ValueError(f"sequence for {joint!r} must be a Cardan sequence such as 'yxz', got {seq!r}")
 
         lead = rotations.shape[:-3]
         n_frames = lead[-1] if lead else 1
@@ -513,13 +544,21 @@ class LowerLimbModel:
             rp = eye if parent is None else flat[:, parent]
             # all trials in one call; unwrapping is done per trial below, so no
             # 360-degree jump can leak from one trial into the next
-            out[:, 3 * j : 3 * j + 3] = joint_angles(rp, flat[:, child], sequence, unwrap=False)
+            if per_joint is None:
+                out[:, 3 * j : 3 * j + 3] = joint_angles(rp, flat[:, child], sequence, unwrap=False)  # type: ignore[arg-type]
+            else:
+                seq = per_joint[JOINTS[j]]
+                ang = joint_angles(rp, flat[:, child], seq, unwrap=False)
+                out[:, [3 * j + AXES.index(ax) for ax in seq]] = ang  # back to axis order x, y, z
         out = out.reshape(r.shape[0], n_frames, 15)
         out = np.unwrap(out, period=360.0, axis=1)
         return out.reshape(lead + (15,))
 
-    def angles_from_markers(self, markers: ArrayLike, *, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
-        """The 15 right-side variables (degrees) from markers (..., n_frames, n_markers, 3)."""
+    def angles_from_markers(
+        self, markers: ArrayLike, *, sequence: str | RotationSequence | Mapping[str, str] = "xyz"
+    ) -> NDArray[np.float64]:
+        """The 15 right-side variables (degrees) from markers (..., n_frames, n_markers, 3); ``sequence`` as in
+        :meth:`angles_from_rotations`."""
         return self.angles_from_rotations(self.rotations_from_markers(markers), sequence=sequence)
 
 

@@ -1,0 +1,168 @@
+"""Decomposition branch switches (the joint rotating through a sequence's singularity), the clinical
+sequences, and a real countermovement jump whose knee flexes past 90 degrees."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mocapfda.angles import (
+    CLINICAL_SEQUENCES,
+    PAPER_SEQUENCE,
+    SEQUENCES,
+    BranchSwitchWarning,
+    GimbalLockWarning,
+    angles_to_rotation,
+    avoiding_sequence,
+    joint_angles,
+    rotation_to_angles,
+)
+from mocapfda.frames import segment_frames
+
+CMJ = Path(__file__).parent / "data" / "real" / "vicon_CMJ_kinem_kinet_emg.c3d"
+
+
+def _flexion(peak: float, n: int = 200) -> np.ndarray:
+    """Rotations flexing about Y from 0 to ``peak`` and back, with a little ab/adduction and rotation."""
+    y = peak * np.sin(np.linspace(0, np.pi, n))
+    return angles_to_rotation(np.column_stack([y, 4.0 + 0 * y, -6.0 + 0.05 * y]), "yxz")
+
+
+def test_flexion_past_90_with_the_paper_sequence_warns_with_frames_and_the_fix() -> None:
+    r = _flexion(115.0)
+    with pytest.warns(BranchSwitchWarning) as record:
+        got = rotation_to_angles(r, PAPER_SEQUENCE)
+    assert len(record) == 1
+    msg = str(record[0].message)
+    assert "sequence='yxz'" in msg and "branch switch" in msg
+    # two passages (going past 90 and coming back), each named by its frames
+    assert msg.count("closest at frame") == 2
+    frames = [int(s.split(",")[0]) for s in msg.split("closest at frame ")[1:]]
+    y = 115.0 * np.sin(np.linspace(0, np.pi, 200))
+    for f in frames:
+        assert abs(y[f] - 90.0) < 3.0  # where the true flexion crosses 90
+    assert got[:, 1].max() < 90.0  # the folded middle angle never shows the 115
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        clinical = rotation_to_angles(r, CLINICAL_SEQUENCES["knee"])
+    np.testing.assert_allclose(clinical[:, 0].max(), 115.0, atol=0.01)
+
+
+def test_passing_90_between_two_frames_is_caught_where_the_gimbal_tolerance_is_not() -> None:
+    # the true middle angle jumps 85 -> 95 between frames 3 and 4: never within 3 degrees of 90
+    y = np.array([60.0, 70.0, 80.0, 85.0, 95.0, 100.0, 110.0, 100.0, 95.0, 85.0, 80.0])
+    r = angles_to_rotation(np.column_stack([5.0 + 0 * y, y, 3.0 + 0 * y]), "xyz")
+    with pytest.warns(BranchSwitchWarning, match=r"closest at frame [34],.*sequence='yxz'") as record:
+        back = rotation_to_angles(r, "xyz")
+    assert "gimbal lock:" not in str(record[0].message)  # the tolerance really misses it
+    assert np.abs(back[:, 1]).max() <= 85.0 + 1e-9
+    # and the switch is visible: first and third angles jump by ~180 between frames 3 and 4
+    np.testing.assert_allclose(np.abs(back[4, [0, 2]] - back[3, [0, 2]]), 180.0, atol=1.0)
+
+
+def test_euler_sequence_through_zero() -> None:
+    b = np.array([30.0, 20.0, 10.0, 4.0, -4.0, -10.0, -20.0, -30.0])  # through 0 (Euler's singularity)
+    r = angles_to_rotation(np.column_stack([40.0 + 0 * b, b, -25.0 + 0 * b]), "zxz")
+    with pytest.warns(BranchSwitchWarning, match="near 0 or 180.*sequence='zxy'"):
+        rotation_to_angles(r, "zxz")
+
+
+@pytest.mark.parametrize("peak", [60.0, 80.0])
+def test_no_warning_below_the_singularity(peak: float) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rotation_to_angles(_flexion(peak), PAPER_SEQUENCE)
+
+
+def test_large_rotation_about_the_first_axis_is_safe() -> None:
+    # the robot arm: 130 degrees of flexion about X, the paper sequence's first axis
+    x = 130.0 * np.sin(np.linspace(0, np.pi, 300))
+    r = angles_to_rotation(np.column_stack([x, 2.0 + 0 * x, 1.0 + 0 * x]), PAPER_SEQUENCE)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        np.testing.assert_allclose(rotation_to_angles(r, PAPER_SEQUENCE)[:, 0], x, atol=1e-9)
+
+
+def test_unrelated_rotations_are_not_branch_switches() -> None:
+    from scipy.spatial.transform import Rotation
+
+    r = Rotation.random(500, random_state=np.random.default_rng(3)).as_matrix()
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        rotation_to_angles(r, "xyz")
+    assert not any(issubclass(w.category, BranchSwitchWarning) for w in record)
+
+
+def test_branch_warning_is_a_gimbal_warning_and_joint_angles_warns_too() -> None:
+    assert issubclass(BranchSwitchWarning, GimbalLockWarning)
+    r = _flexion(120.0)
+    with pytest.warns(GimbalLockWarning, match="branch switch"):
+        joint_angles(np.eye(3), r)
+
+
+def test_avoiding_sequence_and_clinical_table() -> None:
+    for seq in SEQUENCES:
+        better = avoiding_sequence(seq)
+        assert better in SEQUENCES and better[0] != better[2]  # always a Cardan sequence
+    assert avoiding_sequence("xyz") == CLINICAL_SEQUENCES["knee"] == "yxz"
+    assert set(CLINICAL_SEQUENCES) == {"pelvis", "hip", "knee", "ankle", "foot"}
+    # flexion (about Y in the lab's axes) is the first angle for the three lower-limb joints
+    assert all(CLINICAL_SEQUENCES[j][0] == "y" for j in ("hip", "knee", "ankle"))
+
+
+def _cmj_knee():
+    ezc3d = pytest.importorskip("ezc3d")
+    c = ezc3d.c3d(str(CMJ))
+    labels = c["parameters"]["POINT"]["LABELS"]["value"]
+    pts = c["data"]["points"][:3].transpose(2, 1, 0) / 1000.0
+
+    def m(name: str) -> np.ndarray:
+        return pts[:, labels.index(name)]
+
+    # Z up the limb, Y medial (to the subject's left for the right leg) from the medial markers, X forward
+    thigh = segment_frames(m("RKJC"), m("RHJC"), m("Right_KneeInt"), plane_axis="y")
+    shank = segment_frames(m("RAJC"), m("RKJC"), m("Right_AnkleInt"), plane_axis="y")
+    return thigh, shank
+
+
+def test_real_jump_knee_past_90() -> None:
+    thigh, shank = _cmj_knee()
+    with pytest.warns(BranchSwitchWarning, match="sequence='yxz'") as record:
+        paper = joint_angles(thigh, shank, PAPER_SEQUENCE)
+    assert paper[:, 1].max() < 90.0  # flexion is the middle angle and folds back
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        clinical = joint_angles(thigh, shank, CLINICAL_SEQUENCES["knee"])
+    # Vicon's own model reports 103 degrees of knee flexion for this jump (issue 11)
+    assert 100.0 < clinical[:, 0].max() < 107.0
+    assert np.abs(clinical[:, 1]).max() < 20.0  # varus/valgus stays small
+    # the warning names the frames of the deepest flexion
+    deepest = int(np.argmax(clinical[:, 0]))
+    named = [int(s.split(",")[0]) for s in str(record[0].message).split("closest at frame ")[1:]]
+    assert min(named) < deepest < max(named)
+
+
+def test_simulated_lower_limb_model_paper_sequence_is_safe_and_clinical_agrees() -> None:
+    """The built-in gait model keeps the paper's sequence; check it is safe there, and offer the clinical one."""
+    from mocapfda.simulate.gait import draw_subjects, simulate_trials, trial_markers
+
+    subj = draw_subjects(1, seed=2)[0]
+    trials = simulate_trials(subj, 1, seed=5)
+    markers = trial_markers(trials, None, noise_mm=0.0, seed=0)[0]
+    model = subj.model
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no gimbal or branch warning in walking
+        paper = model.angles_from_markers(markers)
+        clinical = model.angles_from_markers(markers, sequence="clinical")
+    middle = paper[:, 1::3]  # the Y (middle) angle of every joint
+    assert np.abs(middle).max() < 70.0  # far from +-90: the paper's sequence is safe in walking
+    knee_y = 7  # VARIABLES.index("knee_y")
+    assert clinical[:, knee_y].max() > 50.0  # knee flexion in swing, in the same column
+    # out-of-plane angles are small in walking, so the two decompositions nearly agree in the sagittal
+    # plane for pelvis, hip, knee and ankle (the foot's pitch differs more: heading is large there)
+    np.testing.assert_allclose(clinical[:, [1, 4, 7, 10]], paper[:, [1, 4, 7, 10]], atol=2.0)
+    with pytest.raises(ValueError, match="missing"):
+        model.angles_from_markers(markers, sequence={"knee": "yxz"})
