@@ -197,8 +197,8 @@ def _infer_direction(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]
     travel = pelvis[-1, :2] - pelvis[0, :2]
     # the feet's speed relative to the pelvis along the swing axis, over ~4 % of a stride
     along = centred @ axis  # (n_feet, n_frames)
-    period, _ = _dominant_period(along.mean(axis=0) if len(feet) == 1 else along[0], min_lag=4)
-    lag = max(1, int(round(0.04 * period))) if np.isfinite(period) else max(1, n // 100)
+    period, _ = _dominant_period(along[0], min_lag=4)
+    lag = max(1, round(0.04 * period)) if np.isfinite(period) else max(1, n // 100)
     vel = along[:, 2 * lag :] - along[:, : -2 * lag]
     skew = float(np.mean([_skewness(v) for v in vel]))
     foot_sign = np.sign(skew) if abs(skew) >= _MIN_SKEW else 0.0

@@ -31,15 +31,15 @@ from mocapfda.gait_events import (
 from mocapfda.simulate.walking import simulate_walking
 
 CASES = {
-    "overground +x": dict(direction="+x"),
-    "overground -x faster": dict(direction="-x", speed_change=0.3),
-    "overground +y slower": dict(direction="+y", speed=1.4, speed_change=-0.3),
-    "overground -y": dict(direction="-y", speed=1.0, stride_s=1.2),
-    "overground 200 deg": dict(direction=200.0, speed=1.5, stride_s=1.0),
-    "treadmill +x drift back": dict(treadmill=True, drift_m=-0.03),
-    "treadmill -y drift back": dict(treadmill=True, direction="-y", drift_m=-0.05),
-    "treadmill +y drift forward": dict(treadmill=True, direction="+y", drift_m=0.04, speed=0.9),
-    "treadmill -x": dict(treadmill=True, direction="-x", drift_m=-0.03, noise_mm=2.0),
+    "overground +x": {"direction": "+x"},
+    "overground -x faster": {"direction": "-x", "speed_change": 0.3},
+    "overground +y slower": {"direction": "+y", "speed": 1.4, "speed_change": -0.3},
+    "overground -y": {"direction": "-y", "speed": 1.0, "stride_s": 1.2},
+    "overground 200 deg": {"direction": 200.0, "speed": 1.5, "stride_s": 1.0},
+    "treadmill +x drift back": {"treadmill": True, "drift_m": -0.03},
+    "treadmill -y drift back": {"treadmill": True, "direction": "-y", "drift_m": -0.05},
+    "treadmill +y drift forward": {"treadmill": True, "direction": "+y", "drift_m": 0.04, "speed": 0.9},
+    "treadmill -x": {"treadmill": True, "direction": "-x", "drift_m": -0.03, "noise_mm": 2.0},
 }
 
 
@@ -74,8 +74,8 @@ def test_events_match_the_simulation(name: str) -> None:
 
 def test_same_walk_same_events_in_every_direction_and_on_a_treadmill() -> None:
     ref = None
-    for kw in (dict(direction="+x"), dict(direction="-x"), dict(direction="+y"), dict(direction="-y"),
-               dict(direction=123.0), dict(treadmill=True, direction="-y"), dict(treadmill=True, direction="+x")):
+    for kw in ({"direction": "+x"}, {"direction": "-x"}, {"direction": "+y"}, {"direction": "-y"},
+               {"direction": 123.0}, {"treadmill": True, "direction": "-y"}, {"treadmill": True, "direction": "+x"}):
         walk = simulate_walking(seed=5, noise_mm=0.0, **kw)
         ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
         got = np.concatenate([ev.strikes["right"], ev.toe_offs["left"]])

@@ -197,7 +197,7 @@ def simulate_walking(
         angle = np.deg2rad(_DIRECTIONS[direction.lower()])
     else:
         angle = np.deg2rad(float(direction))
-    n = int(round(duration_s * fs))
+    n = round(duration_s * fs)
     t = np.arange(n) / fs
     foot = 0.2
     lead = 0.25  # heel in front of the pelvis at strike (m)
@@ -246,8 +246,8 @@ def simulate_walking(
         markers[f"{side}HEE"] = to_lab(hx - shift, y0 + 0.3 * sway, 0.03 + hz)
         markers[f"{side}TOE"] = to_lab(tx - shift, y0 + 0.3 * sway + np.sign(y0) * 0.02, 0.02 + tz)
     if noise_mm:
-        for name in markers:
-            markers[name] = markers[name] + rng.normal(0.0, noise_mm / 1000.0, markers[name].shape)
+        for name, value in markers.items():
+            markers[name] = value + rng.normal(0.0, noise_mm / 1000.0, value.shape)
     pelvis = np.mean([markers[k] for k in ("LASI", "RASI", "LPSI", "RPSI")], axis=0)
 
     def inside(x: NDArray[np.float64]) -> NDArray[np.float64]:
