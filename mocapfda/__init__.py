@@ -31,11 +31,14 @@ _EXPORTS: dict[str, str] = {
     "joint_angles": "mocapfda.angles",
     "SEQUENCES": "mocapfda.angles",
     "PAPER_SEQUENCE": "mocapfda.angles",
-    # cycles
+    "CLINICAL_SEQUENCES": "mocapfda.angles",
+    # cycles and gait events
     "find_cycle_events": "mocapfda.cycles",
     "time_normalise": "mocapfda.cycles",
     "dtw_normalise": "mocapfda.cycles",
     "mean_cycle": "mocapfda.cycles",
+    "ImplausibleEventsError": "mocapfda.cycles",
+    "heel_contacts": "mocapfda.gait_events",
     # R-compatible functional data core
     "fdpar": "mocapfda.rfda",
     "FdPar": "mocapfda.rfda",
