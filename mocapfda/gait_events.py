@@ -90,7 +90,8 @@ STRIDE_TIME_RANGE_S: tuple[float, float] = (0.5, 3.0)
 #: A stride further than this factor from the trial's median stride is irregular.
 _IRREGULAR = 1.5
 #: |skewness| of the feet's relative velocity below this is not a direction cue
-#: (walking gives 0.4-1.0, see walking_direction).
+#: (0.6-1.0 per marker on the real treadmill walk of the tests, 1.0-1.5 in
+#: mocapfda.simulate.walking; see walking_direction).
 _MIN_SKEW = 0.15
 #: Normalised autocorrelation of the heel signal at the stride lag (walking: > 0.8).
 _MIN_PERIODICITY = 0.5
@@ -187,29 +188,34 @@ def _infer_direction(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]
     centred = rel - rel.mean(axis=1, keepdims=True)
     cov = np.einsum("fti,ftj->ij", centred, centred) / (len(feet) * n)
     evals, evecs = np.linalg.eigh(cov)  # ascending
-    if not evals[1] > (1e-9 * max(1.0, float(np.abs(rel).max()))) ** 2:
-        raise ValueError(
-            "cannot tell the direction of progression: the feet do not move relative to the pelvis; "
-            "pass direction=[1, 0, 0] (or the walkway direction) explicitly"
-        )
+    tiny = 1e-9 * max(1.0, float(np.abs(rel).max()), float(np.abs(pelvis).max()))
+    moving_feet = bool(evals[1] > tiny**2)
     axis = evecs[:, 1]
-    swing = 4.0 * np.sqrt(evals[1])  # ~ peak-to-peak excursion of the feet about the pelvis
+    swing = 4.0 * np.sqrt(max(float(evals[1]), 0.0))  # ~ peak-to-peak excursion of the feet about the pelvis
     travel = pelvis[-1, :2] - pelvis[0, :2]
-    # the feet's speed relative to the pelvis along the swing axis, over ~4 % of a stride
-    along = centred @ axis  # (n_feet, n_frames)
-    period, _ = _dominant_period(along[0], min_lag=4)
-    lag = max(1, round(0.04 * period)) if np.isfinite(period) else max(1, n // 100)
-    vel = along[:, 2 * lag :] - along[:, : -2 * lag]
-    skew = float(np.mean([_skewness(v) for v in vel]))
-    foot_sign = np.sign(skew) if abs(skew) >= _MIN_SKEW else 0.0
-    if np.linalg.norm(travel) > swing:
-        unit = np.array([travel[0], travel[1], 0.0]) / np.linalg.norm(travel)
+    foot_sign, skew = 0.0, 0.0
+    if moving_feet:
+        # the feet's speed relative to the pelvis along the swing axis, over ~4 % of a stride
+        along = centred @ axis  # (n_feet, n_frames)
+        period, _ = _dominant_period(along[0], min_lag=4)
+        lag = max(1, round(0.04 * period)) if np.isfinite(period) else max(1, n // 100)
+        vel = along[:, 2 * lag :] - along[:, : -2 * lag]
+        skew = float(np.mean([_skewness(v) for v in vel]))
+        foot_sign = float(np.sign(skew)) if abs(skew) >= _MIN_SKEW else 0.0
+    distance = float(np.linalg.norm(travel))
+    if distance > max(swing, tiny):
+        unit = np.array([travel[0], travel[1], 0.0]) / distance
         if foot_sign != 0 and foot_sign * float(unit[:2] @ axis) < -0.5:
             raise ValueError(
                 "cannot tell the direction of progression: the pelvis travels one way but the feet swing "
                 "as if walking the other way (walking backwards?); pass direction= explicitly"
             )
         return _Direction(unit, "pelvis travel")
+    if not moving_feet:
+        raise ValueError(
+            "cannot tell the direction of progression: the pelvis does not travel and the feet do not move "
+            "relative to it; pass direction=[1, 0, 0] (or the walkway direction) explicitly"
+        )
     if evals[0] > 0.5 * evals[1]:
         raise ValueError(
             "cannot tell the direction of progression: the pelvis hardly moves (treadmill?) and the feet "
@@ -220,7 +226,7 @@ def _infer_direction(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]
         raise ValueError(
             "cannot tell the direction of progression: the pelvis hardly moves (treadmill?) and the feet's "
             f"forward and backward swings look alike (skewness {skew:+.2f} of their velocity about the "
-            "pelvis; walking gives at least 0.4); pass direction= explicitly, e.g. direction=[1, 0, 0]"
+            "pelvis; a real treadmill walk gives 0.6-1.0); pass direction= explicitly, e.g. direction=[1, 0, 0]"
         )
     unit = np.array([axis[0], axis[1], 0.0]) * foot_sign
     return _Direction(unit, "foot swing")
@@ -242,8 +248,8 @@ def walking_direction(pelvis: ArrayLike, *feet: ArrayLike) -> NDArray[np.float64
        their horizontal relative positions), pointing to where the feet move
        *fast*: relative to the pelvis a foot swings forward in ~40 % of the
        stride and goes back in stance in ~60 %, so its relative velocity is
-       skewed forwards (skewness 0.4-1.0 in walking).  If the skewness is
-       below 0.15, or the feet do not swing along one axis, it raises and
+       skewed forwards (skewness 0.6-1.0 per heel or toe marker on the
+       real treadmill walk of the tests).  If the skewness is below 0.15, or the feet do not swing along one axis, it raises and
        asks for ``direction=``.
 
     Parameters
@@ -281,8 +287,8 @@ def walking_direction(pelvis: ArrayLike, *feet: ArrayLike) -> NDArray[np.float64
     for k, f in enumerate(tracks):
         if f.shape != p.shape:
             raise ValueError(f"feet[{k}] has shape {f.shape} but pelvis has {p.shape}; they must match")
-    if p.shape[0] < 8:
-        raise ValueError(f"need at least 8 frames to tell the walking direction, got {p.shape[0]}")
+    if p.shape[0] < 3:
+        raise ValueError(f"need at least 3 frames to tell the walking direction, got {p.shape[0]}")
     return _infer_direction(p, tracks).unit
 
 
@@ -307,7 +313,7 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
     >>> t = np.linspace(0, 2, 5)[:, None]
     >>> pelvis = np.hstack([1.2 * t, 0 * t, 0 * t + 1])
     >>> heel = pelvis + [0.3, 0.0, -0.9]
-    >>> progression_signal(heel, pelvis, direction=[1, 0, 0]).round(6)
+    >>> progression_signal(heel, pelvis).round(6)  # direction: the pelvis' travel, +X
     array([0.3, 0.3, 0.3, 0.3, 0.3])
     """
     h = _as_track(heel, "heel")
@@ -318,8 +324,8 @@ def progression_signal(heel: ArrayLike, pelvis: ArrayLike, direction: ArrayLike 
         )
     if direction is None:
         flat_h, flat_p = h.reshape(-1, *h.shape[-2:]), p.reshape(-1, *p.shape[-2:])
-        if flat_h.shape[1] < 8:
-            raise ValueError(f"need at least 8 frames to tell the walking direction, got {flat_h.shape[1]}")
+        if flat_h.shape[1] < 3:
+            raise ValueError(f"need at least 3 frames to tell the walking direction, got {flat_h.shape[1]}")
         unit = np.stack([_infer_direction(pp, [hh]).unit for hh, pp in zip(flat_h, flat_p)])
         unit = unit.reshape(h.shape[:-2] + (3,))
     else:

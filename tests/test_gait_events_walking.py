@@ -152,7 +152,7 @@ def test_zero_and_vertical_direction() -> None:
 
 def test_still_feet_cannot_give_a_direction() -> None:
     pelvis = np.tile([0.0, 0.0, 1.0], (300, 1))
-    with pytest.raises(ValueError, match="feet do not move relative to the pelvis"):
+    with pytest.raises(ValueError, match="does not travel and the feet do not move relative to it"):
         heel_contacts(pelvis + [0.1, 0, -0.9], pelvis, 100.0)
 
 
