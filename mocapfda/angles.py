@@ -457,50 +457,61 @@ def _branch_switches(ang: NDArray[np.float64], cond: NDArray[np.float64]) -> lis
     """Passages near the singularity across which the first and third angles both swing by > 90 degrees.
 
     ``ang`` (3, n) wrapped radians, ``cond`` |cos b| (Cardan) or |sin b| (Euler).
-    Each closest approach to the singularity (a minimum of ``cond`` within
-    30 degrees of it, prominence 0.03) is one candidate; the outer angles'
-    changes are summed from the last frame before it to the first frame
-    after it where ``cond`` peaks again or leaves the zone.  So a joint that
-    passes the singularity and comes back (two switches inside one visit)
-    shows both, and one that passes it between two frames (the minimum then
-    spans the two) too.  The middle angle must move by at most 15 degrees
-    per frame there (a sampled motion, not unrelated rotations).  Returns ``(first, last, closest, change_a,
-    change_c)`` per switch (frames, radians).
+    A *visit* is a run of consecutive frames within 30 degrees of the
+    singularity (``cond < sin 30``) whose middle angle moves by at most 15
+    degrees per frame (a sampled motion, not unrelated rotations), taken with
+    the frame on either side, which must be outside the zone (so the motion
+    is seen on both sides).  Each closest approach inside a visit (a minimum
+    of ``cond``, prominence 0.03) is one candidate; the outer angles'
+    changes are summed from the frame before it to the frame after it where
+    ``cond`` peaks again or leaves the zone.  So a joint that passes the
+    singularity and comes back (two switches inside one visit) shows both,
+    and one that passes it between two frames (the minimum then spans the
+    two) too.  Returns ``(first, last, closest, change_a, change_c)`` per
+    switch (frames, radians).
     """
     from scipy.signal import find_peaks
 
     edge = float(np.sin(np.deg2rad(_BRANCH_ZONE_DEG)))
+    n = cond.shape[0]
     with np.errstate(invalid="ignore"):
         zone = cond < edge  # NaN frames are not in the zone
-    if not zone.any():
+        smooth = np.abs(np.diff(ang[1])) <= _BRANCH_MAX_STEP  # NaN steps are not smooth
+    if not zone[1:-1].any():
         return []
-    n = zone.shape[0]
-    capped = np.where(zone, cond, edge)
-    # minima of cond = peaks of -cond; the padding lets the first or last frame be one
-    closest, _ = find_peaks(np.concatenate([[-edge], -capped, [-edge]]), prominence=0.03)
-    closest = closest - 1
+    # visits: zone runs linked by smooth steps, including the smooth steps in and out of the zone
+    link = zone[:-1] & zone[1:] & smooth
+    first = np.flatnonzero(zone & ~np.concatenate([[False], link]))
+    last = np.flatnonzero(zone & ~np.concatenate([link, [False]]))
+    # step in from outside the zone (or the recording starts in it), and out likewise
+    ok = (first == 0) | (~zone[first - 1] & smooth[first - 1])
+    ok &= (last == n - 1) | (~zone[np.minimum(last + 1, n - 1)] & smooth[np.minimum(last, n - 2)])
+    first, last = first[ok], last[ok]
+    if not first.size:
+        return []
+    # the visits' frames (with the outside frame each side), one after the other: a short array
+    starts, stops = np.maximum(first - 1, 0), np.minimum(last + 1, n - 1)
+    frames = np.concatenate([np.arange(f, e + 1) for f, e in zip(starts, stops)])
+    values = np.minimum(cond[frames], edge)  # outside frames read as the zone's edge
+    closest, _ = find_peaks(-values, prominence=0.03)  # minima of cond
     if not closest.size:
         return []
-    tops, _ = find_peaks(capped, prominence=0.03)
-    # the recording's ends bound too (a minimum there is dropped below: not seen on both sides)
-    bounds = np.union1d(np.union1d(np.flatnonzero(~zone), tops), [0, n - 1])
+    tops, _ = find_peaks(values, prominence=0.03)
+    ends = np.cumsum(stops - starts + 1)
+    visit_ends = np.concatenate([ends - (stops - starts + 1), ends - 1])  # first and last position of each visit
+    bounds = np.union1d(np.union1d(np.flatnonzero(values >= edge), tops), visit_ends)
     pos = np.searchsorted(bounds, closest)
-    lo = bounds[np.maximum(pos - 1, 0)]
-    hi = bounds[np.minimum(pos, bounds.size - 1)]
+    inside = (pos > 0) & (pos < bounds.size) & ~np.isin(closest, bounds)  # seen on both sides
+    closest, pos = closest[inside], pos[inside]
+    lo, hi, at = frames[bounds[pos - 1]], frames[bounds[pos]], frames[closest]
 
-    def change(x: NDArray[np.float64]) -> NDArray[np.float64]:
-        step = np.diff(x)
-        step = (step + np.pi) % (2.0 * np.pi) - np.pi  # each frame-to-frame change wrapped to [-pi, pi)
-        total = np.concatenate([[0.0], np.cumsum(np.nan_to_num(step))])
-        return total[hi] - total[lo]
-
-    da, dc = change(ang[0]), change(ang[2])
-    hit = np.flatnonzero((np.abs(da) > _BRANCH_JUMP) & (np.abs(dc) > _BRANCH_JUMP))
     out = []
-    for k in hit:  # few: one per passage near the singularity
-        # seen on both sides, and a sampled motion (not unrelated rotations): the middle angle moves smoothly
-        if lo[k] < closest[k] < hi[k] and np.nanmax(np.abs(np.diff(ang[1, lo[k] : hi[k] + 1]))) <= _BRANCH_MAX_STEP:
-            out.append((int(lo[k]), int(hi[k]), int(closest[k]), float(da[k]), float(dc[k])))
+    for a, b, c in zip(lo, hi, at):  # few: one per closest approach
+        # frame-to-frame changes wrapped to [-pi, pi), summed across the approach
+        step = (np.diff(ang[[0, 2], a : b + 1], axis=1) + np.pi) % (2.0 * np.pi) - np.pi
+        da, dc = np.nansum(step, axis=1)
+        if abs(da) > _BRANCH_JUMP and abs(dc) > _BRANCH_JUMP:
+            out.append((int(a), int(b), int(c), float(da), float(dc)))
     return out
 
 
