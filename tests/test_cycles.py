@@ -387,8 +387,9 @@ def test_time_normalise_list_of_unequal_trials_and_mean_cycle() -> None:
     np.testing.assert_array_equal(cycles, np.concatenate(expected))
     # every cycle is one period of cos/sin from its maximum: the mean is one too
     u = np.linspace(0, 1, 51)
-    np.testing.assert_allclose(mean_cycle(cycles), np.column_stack([np.cos(2 * np.pi * u), np.sin(2 * np.pi * u)]),
-                               atol=0.02)
+    np.testing.assert_allclose(
+        mean_cycle(cycles), np.column_stack([np.cos(2 * np.pi * u), np.sin(2 * np.pi * u)]), atol=0.02
+    )
     # mean over a list of per-trial cycle arrays pools them
     np.testing.assert_allclose(mean_cycle(expected), mean_cycle(cycles), atol=1e-15)
     # in seconds

@@ -173,7 +173,12 @@ if __name__ == "__main__":
     table = error_table(rec)
     for kind in ("Foot Strike", "Foot Off"):
         both = np.concatenate([table[f"{kind} left"], table[f"{kind} right"]])
-        for name, e in ((f"{kind} left", table[f"{kind} left"]), (f"{kind} right", table[f"{kind} right"]),
-                        (f"{kind} both", both)):
-            print(f"{name:<18}{e.size:>4}{e.mean():>15.2f}{e.mean() * ms:>11.1f}{np.abs(e).max():>18.2f}"
-                  f"{np.abs(e).max() * ms:>10.1f}")
+        for name, e in (
+            (f"{kind} left", table[f"{kind} left"]),
+            (f"{kind} right", table[f"{kind} right"]),
+            (f"{kind} both", both),
+        ):
+            print(
+                f"{name:<18}{e.size:>4}{e.mean():>15.2f}{e.mean() * ms:>11.1f}{np.abs(e).max():>18.2f}"
+                f"{np.abs(e).max() * ms:>10.1f}"
+            )

@@ -74,8 +74,15 @@ def test_events_match_the_simulation(name: str) -> None:
 
 def test_same_walk_same_events_in_every_direction_and_on_a_treadmill() -> None:
     ref = None
-    for kw in ({"direction": "+x"}, {"direction": "-x"}, {"direction": "+y"}, {"direction": "-y"},
-               {"direction": 123.0}, {"treadmill": True, "direction": "-y"}, {"treadmill": True, "direction": "+x"}):
+    for kw in (
+        {"direction": "+x"},
+        {"direction": "-x"},
+        {"direction": "+y"},
+        {"direction": "-y"},
+        {"direction": 123.0},
+        {"treadmill": True, "direction": "-y"},
+        {"treadmill": True, "direction": "+x"},
+    ):
         walk = simulate_walking(seed=5, noise_mm=0.0, **kw)
         ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
         got = np.concatenate([ev.strikes["right"], ev.toe_offs["left"]])
@@ -89,7 +96,9 @@ def test_heel_contacts_on_the_treadmill_and_batch() -> None:
     one = heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs)
     _match(one / walk.fs, walk.strikes["right"], walk.fs)
     # given the direction, the same
-    np.testing.assert_allclose(heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs, direction=[-1, 0, 0]), one, atol=0.05)
+    np.testing.assert_allclose(
+        heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs, direction=[-1, 0, 0]), one, atol=0.05
+    )
 
 
 def test_labelled_events_are_sorted_c3d_words() -> None:
@@ -187,7 +196,12 @@ def test_check_names_each_failure() -> None:
         ({"right": hs}, {}, {"right": 0.1}, "does not repeat"),
         ({"right": hs[:1]}, {}, good, "fewer than two heel strikes"),
         ({"right": hs, "left": hs + 5.0}, {}, good, r"left heel strikes at \[5, 5, 5\] % of the right stride"),
-        ({"right": hs, "left": np.array([40.0, 60.0, 300.0])}, {}, good, "left and right heel strikes do not alternate"),
+        (
+            {"right": hs, "left": np.array([40.0, 60.0, 300.0])},
+            {},
+            good,
+            "left and right heel strikes do not alternate",
+        ),
     ]
     for strikes, offs, periodicity, pattern in cases:
         with pytest.raises(ImplausibleEventsError, match=pattern):

@@ -77,8 +77,13 @@ class SimulatedWalk:
         return {"left_heel": m["LHEE"], "left_toe": m["LTOE"], "right_heel": m["RHEE"], "right_toe": m["RTOE"]}
 
 
-def _quintic(s: NDArray[np.float64], x0: NDArray[np.float64], x1: NDArray[np.float64],
-             v0: NDArray[np.float64], v1: NDArray[np.float64]) -> NDArray[np.float64]:
+def _quintic(
+    s: NDArray[np.float64],
+    x0: NDArray[np.float64],
+    x1: NDArray[np.float64],
+    v0: NDArray[np.float64],
+    v1: NDArray[np.float64],
+) -> NDArray[np.float64]:
     """Quintic Hermite on s in [0, 1]: positions x0 -> x1, slopes v0, v1 (per unit s), zero end curvature."""
     s2, s3 = s * s, s * s * s
     h0 = 1 - 10 * s3 + 15 * s3 * s - 6 * s3 * s2
@@ -91,8 +96,14 @@ def _minjerk(s: NDArray[np.float64]) -> NDArray[np.float64]:
     return 10 * s**3 - 15 * s**4 + 6 * s**5
 
 
-def _foot_track(t: NDArray[np.float64], hs: NDArray[np.float64], stance: float, foot: float,
-                footprint: NDArray[np.float64], hs_speed: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+def _foot_track(
+    t: NDArray[np.float64],
+    hs: NDArray[np.float64],
+    stance: float,
+    foot: float,
+    footprint: NDArray[np.float64],
+    hs_speed: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], ...]:
     """Heel (x, z) and toe (x, z) along the progression axis in the ground (belt) frame.
 
     ``hs`` are this foot's strike times (covering the whole of ``t``),
@@ -193,7 +204,9 @@ def simulate_walking(
         raise ValueError(f"stance must be in (0.45, 0.8) of the stride, got {stance!r}")
     if isinstance(direction, str):
         if direction.lower() not in _DIRECTIONS:
-            raise ValueError(f"direction must be one of {sorted(_DIRECTIONS)} or an angle in degrees, got {direction!r}")
+            raise ValueError(
+                f"direction must be one of {sorted(_DIRECTIONS)} or an angle in degrees, got {direction!r}"
+            )
         angle = np.deg2rad(_DIRECTIONS[direction.lower()])
     else:
         angle = np.deg2rad(float(direction))
@@ -231,7 +244,9 @@ def simulate_walking(
     pelvis_x = x_pelvis_ground - shift
     c, s = np.cos(angle), np.sin(angle)
 
-    def to_lab(along: NDArray[np.float64], lateral: NDArray[np.float64] | float, z: NDArray[np.float64] | float) -> NDArray[np.float64]:
+    def to_lab(
+        along: NDArray[np.float64], lateral: NDArray[np.float64] | float, z: NDArray[np.float64] | float
+    ) -> NDArray[np.float64]:
         along = np.broadcast_to(along, t.shape)
         lateral = np.broadcast_to(lateral, t.shape)
         return np.column_stack([c * along - s * lateral, s * along + c * lateral, np.broadcast_to(z, t.shape)])
@@ -259,7 +274,10 @@ def simulate_walking(
         pelvis=pelvis,
         markers=markers,
         strikes={"left": inside(left), "right": inside(right)},
-        toe_offs={"left": inside(left[:-1] + stance * np.diff(left)), "right": inside(right[:-1] + stance * np.diff(right))},
+        toe_offs={
+            "left": inside(left[:-1] + stance * np.diff(left)),
+            "right": inside(right[:-1] + stance * np.diff(right)),
+        },
         direction=np.array([c, s, 0.0]),
         treadmill=bool(treadmill),
     )
