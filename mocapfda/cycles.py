@@ -144,13 +144,20 @@ def find_cycle_events(
        ``MIN_PERIOD_SAMPLES`` (8) samples, or cycles whose depths (mean of the
        two bounding peaks minus the lowest value between them, on the
        filtered signal) vary with a coefficient of variation above
-       ``MAX_DEPTH_CV`` (0.15).  A repeated movement gives a few per cent even
-       when its speed varies (0.000 on the robot arm at 90 % speed variation,
-       0.01 on a noisy chirp); noise gives 0.2-0.35, however it is low-passed
-       (white noise at 200 Hz: a "period" of 3 samples and hundreds of
-       events).  The interval between events is *not* checked: a movement
-       whose speed varies has irregular intervals (coefficient of variation
-       0.77 on the robot arm at 90 % speed variation).
+       ``MAX_DEPTH_CV`` (0.15) *and* a detrended filtered signal that does
+       not repeat one median cycle later (autocorrelation below
+       ``MIN_REPEAT``, 0.4).  Measured: white or low-passed noise (cut-offs
+       1-40 Hz at 200 Hz) gives depth CVs 0.19-0.34 with autocorrelations
+       -0.18-0.21 (white noise: a "period" of 3 samples and hundreds of
+       events); a repeated movement gives depth CVs of a few per cent even
+       when its speed varies (0.004 on the robot arm at 50 and 90 % speed
+       variation, whose autocorrelations are only 0.04 and 0.30), foot
+       markers of the real treadmill walk at most 0.04, and its pelvis
+       markers, whose alternate steps differ, up to 0.21 but with
+       autocorrelations of at least 0.57.  The interval between events is
+       *not* checked: a movement whose speed varies has irregular intervals
+       (coefficient of variation 0.77 on the robot arm at 90 % speed
+       variation).
 
     Parameters
     ----------
@@ -237,8 +244,10 @@ def find_cycle_events(
 
 #: A cycle resolved by fewer samples than this is noise (or sampled far too slowly).
 MIN_PERIOD_SAMPLES = 8
-#: Coefficient of variation of cycle depths above this: no clear period (see find_cycle_events).
+#: Coefficient of variation of cycle depths above this ...
 MAX_DEPTH_CV = 0.15
+#: ... together with an autocorrelation below this at the median cycle: no clear period (see find_cycle_events).
+MIN_REPEAT = 0.4
 
 
 def _check_cycles(y: NDArray[np.float64], peaks: NDArray[np.intp], period: float) -> None:
@@ -254,12 +263,22 @@ def _check_cycles(y: NDArray[np.float64], peaks: NDArray[np.intp], period: float
     lows = np.minimum.reduceat(y, peaks)[:-1]  # lowest value in [peaks[i], peaks[i+1])
     depth = 0.5 * (y[peaks[:-1]] + y[peaks[1:]]) - lows
     cv = float(depth.std() / depth.mean()) if depth.mean() > 0 else np.inf
-    if cv > MAX_DEPTH_CV:
+    if cv <= MAX_DEPTH_CV:
+        return
+    # uneven depths alone are not enough (alternate steps of a pelvis marker differ by ~20 %):
+    # the signal must also fail to repeat itself one cycle later
+    z = sps.detrend(y)
+    lag = max(1, int(round(float(np.median(np.diff(peaks))))))
+    n = z.shape[0]
+    energy = float(z @ z)
+    repeat = float(z[:-lag] @ z[lag:]) / (n - lag) / (energy / n) if energy > 0 and lag < n else 0.0
+    if repeat < MIN_REPEAT:
         raise ImplausibleEventsError(
             f"find_cycle_events: no clear period: the {depth.size} cycles found differ in depth by a "
-            f"coefficient of variation of {cv:.2f} (a repeated movement gives a few per cent; accepted up to "
-            f"{MAX_DEPTH_CV}); the signal looks like noise. Check the signal, set min_period_s / prominence, "
-            "or pass check=False to get the raw peaks"
+            f"coefficient of variation of {cv:.2f} (accepted up to {MAX_DEPTH_CV}) and the signal does not "
+            f"repeat one cycle later (autocorrelation {repeat:.2f} at the median cycle, {lag} samples; "
+            f"accepted from {MIN_REPEAT}); it looks like noise. Check the signal, set min_period_s / "
+            "prominence, or pass check=False to get the raw peaks"
         )
 
 

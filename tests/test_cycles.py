@@ -412,3 +412,18 @@ def test_time_normalise_list_errors_name_the_trial() -> None:
     assert time_normalise([a, b], [[0, 50, 99], [3]], 11).shape == (2, 11, 2)
     with pytest.raises(ValueError, match="differ in shape after the cycle axis"):
         mean_cycle([np.zeros((2, 11)), np.zeros((3, 12))])
+
+
+def test_real_treadmill_markers_are_cyclic() -> None:
+    """Uneven cycle depths alone do not refuse: the pelvis' alternate steps differ but repeat."""
+    from pathlib import Path
+
+    ezc3d = pytest.importorskip("ezc3d")
+    c = ezc3d.c3d(str(Path(__file__).parent / "data" / "real" / "treadmill_events.c3d"))
+    labels = c["parameters"]["POINT"]["LABELS"]["value"]
+    points = c["data"]["points"][:3].transpose(2, 1, 0) / 1000.0
+    for name in ("RHEE", "LMT2", "LASIS", "RPSIS"):
+        for axis in (1, 2):  # along the belt and vertical
+            for kind in ("max", "min"):
+                events = find_cycle_events(points[:, labels.index(name), axis], 100.0, kind=kind)
+                assert events.size >= 9, (name, axis, kind)
