@@ -18,6 +18,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal as sps
 
+from mocapfda._validate import real_array
+
 __all__ = [
     "DTWResult",
     "ImplausibleEventsError",
@@ -201,10 +203,7 @@ def find_cycle_events(
     >>> find_cycle_events(z, fs).round(3)         # the maximum at sample 0 is an endpoint, not a peak
     array([200., 400., 600., 800.])
     """
-    try:
-        x = np.asarray(signal, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"signal must be a 1-D numeric array ({exc})") from None
+    x = real_array(signal, "signal", what="a 1-D numeric array")
     if x.ndim != 1:
         raise ValueError(
             f"signal must be a 1-D numeric array (one value per frame), got shape {np.shape(signal)}; "
@@ -390,11 +389,8 @@ def time_normalise(
             f"events must be 1-D (one position per event) for a single trial, got a list of {len(events)} "
             "event array(s); for several trials pass x as a list of trials too (one per event array)"
         )
-    try:
-        arr = np.asarray(x, dtype=np.float64)
-        ev = np.asarray(events, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"x and events must be numeric arrays ({exc})") from None
+    arr = real_array(x, "x", what="a numeric array (n_frames, ...)")
+    ev = real_array(events, "events", what="a numeric array of event frames")
     if arr.ndim < 1 or arr.shape[0] < 2:
         raise ValueError(f"x must have shape (n_frames, ...) with at least 2 frames, got {arr.shape}")
     if ev.ndim != 1:
@@ -440,11 +436,8 @@ def _time_normalise_trials(
     out = []
     tail = None
     for k, (xk, ek) in enumerate(zip(trials, events)):
-        try:
-            arr = np.asarray(xk, dtype=np.float64)
-            ev = np.asarray(ek, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise TypeError(f"trial {k}: x and events must be numeric arrays ({exc})") from None
+        arr = real_array(xk, f"x[{k}] (trial {k})", what="a numeric array (n_frames, ...)")
+        ev = real_array(ek, f"events[{k}] (trial {k})", what="a numeric array of event frames")
         if tail is None:
             tail = arr.shape[1:]
         elif arr.shape[1:] != tail:
@@ -504,11 +497,8 @@ def mean_cycle(cycles: ArrayLike | Sequence[ArrayLike]) -> NDArray[np.float64]:
                 f"the cycle arrays in the list differ in shape after the cycle axis ({sorted(shapes)}); "
                 "normalise them with the same n_points"
             )
-        cycles = np.concatenate([np.asarray(c, dtype=np.float64) for c in cycles], axis=0)
-    try:
-        c = np.asarray(cycles, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"cycles must be a numeric array (n_cycles, n_points, ...) ({exc})") from None
+        cycles = np.concatenate([real_array(c, f"cycles[{k}]") for k, c in enumerate(cycles)], axis=0)
+    c = real_array(cycles, "cycles", what="a numeric array (n_cycles, n_points, ...)")
     if c.ndim < 2 or c.shape[0] < 1 or c.shape[1] < 1:
         raise ValueError(f"cycles must have shape (n_cycles, n_points, ...) with at least one cycle, got {c.shape}")
     nan = np.isnan(c)
@@ -554,7 +544,7 @@ def _as_cycle_stack(
         raise ValueError(f"{name} is empty; pass at least one cycle")
     out = []
     for k, item in enumerate(items):
-        a = np.asarray(item, dtype=np.float64)
+        a = real_array(item, f"{name}[{k}]", what="a numeric array (n_samples,) or (n_samples, n_vars)")
         if a.ndim == 1:
             a = a[:, None]
         if a.ndim != 2 or a.shape[0] < 2:
