@@ -601,6 +601,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
 
+    parser.add_argument(
+        "--write-c3d", type=Path, default=None, metavar="DIR",
+        help="also write the simulated trials (and a static trial per subject) as C3D files and a manifest.csv "
+        "for `mocapfda curves --model lower_limb`",
+    )
 
 def _check_cli(args: argparse.Namespace) -> None:
     """Refuse, before simulating, options whose result would be meaningless (messages name the options)."""
@@ -696,6 +701,11 @@ def run(args: argparse.Namespace) -> int:
         print(format_seeds_table(seed_rows, variable=None))
         print(EQ17_NOTE)
     print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
+    if getattr(args, "write_c3d", None) is not None:
+        from mocapfda.simulate.gait import write_gait_c3d
+
+        manifest = write_gait_c3d(args.write_c3d, args.subjects, args.sessions, args.trials, args.radius_cm, args.seed)
+        print(f"wrote the trials as C3D files, listed in {manifest}")
     return 0
 
 
