@@ -20,7 +20,23 @@ from scipy import signal as sps
 
 from mocapfda._validate import real_array
 
-__all__ = ["DTWResult", "dtw_normalise", "find_cycle_events", "mean_cycle", "time_normalise"]
+__all__ = [
+    "DTWResult",
+    "ImplausibleEventsError",
+    "dtw_normalise",
+    "find_cycle_events",
+    "mean_cycle",
+    "time_normalise",
+]
+
+
+class ImplausibleEventsError(ValueError):
+    """Events (or cycles) were found, but do not look like the repeated movement asked for.
+
+    Raised instead of returning them, e.g. for a recording that is not
+    walking, or a signal with no clear period; the message names the check
+    that failed.  A ``ValueError``, so existing ``except ValueError`` still works.
+    """
 
 
 # ---------------------------------------------------------------- events
@@ -104,6 +120,7 @@ def find_cycle_events(
     prominence: float | None = None,
     smooth_hz: float | None = None,
     refine: bool = True,
+    check: bool = True,
 ) -> NDArray[np.float64] | NDArray[np.intp]:
     """Cycle events: the maxima (or minima) of a signal, one per cycle.
 
@@ -124,6 +141,25 @@ def find_cycle_events(
        prominence test and twin peaks of one cycle the distance test.
     4. With ``refine=True`` move each event to the vertex of the parabola through
        the three filtered samples around it (sub-sample precision).
+    5. With ``check=True`` refuse a signal with no clear period
+       (:class:`ImplausibleEventsError`): an estimated period shorter than
+       ``MIN_PERIOD_SAMPLES`` (8) samples, or cycles whose depths (mean of the
+       two bounding peaks minus the lowest value between them, on the
+       filtered signal) vary with a coefficient of variation above
+       ``MAX_DEPTH_CV`` (0.15) *and* a detrended filtered signal that does
+       not repeat one median cycle later (autocorrelation below
+       ``MIN_REPEAT``, 0.4).  Measured: white or low-passed noise (cut-offs
+       1-40 Hz at 200 Hz) gives depth CVs 0.19-0.34 with autocorrelations
+       -0.18-0.21 (white noise: a "period" of 3 samples and hundreds of
+       events); a repeated movement gives depth CVs of a few per cent even
+       when its speed varies (0.004 on the robot arm at 50 and 90 % speed
+       variation, whose autocorrelations are only 0.04 and 0.30), foot
+       markers of the real treadmill walk at most 0.04, and its pelvis
+       markers, whose alternate steps differ, up to 0.21 but with
+       autocorrelations of at least 0.57.  The interval between events is
+       *not* checked: a movement whose speed varies has irregular intervals
+       (coefficient of variation 0.77 on the robot arm at 90 % speed
+       variation).
 
     Parameters
     ----------
@@ -141,6 +177,8 @@ def find_cycle_events(
         Low-pass cut-off in Hz (``np.inf`` for none).
     refine : bool
         Return float sub-sample positions (default) or integer sample indices.
+    check : bool
+        Refuse signals without a clear period (step 5).
 
     Returns
     -------
@@ -148,6 +186,13 @@ def find_cycle_events(
         Event positions in samples (float with ``refine=True``, else int), increasing.
         Fewer than two events is possible (e.g. a short recording); the
         normalisation functions then raise.
+
+    Raises
+    ------
+    ImplausibleEventsError
+        (a ValueError) with ``check=True``, when the signal has no clear period.
+    ValueError
+        Bad input, or a period that cannot be estimated.
 
     Examples
     --------
@@ -191,7 +236,49 @@ def find_cycle_events(
     else:
         prominence = _positive(prominence, "prominence")
     peaks, _ = sps.find_peaks(y, distance=max(1.0, distance), prominence=prominence)
+    if check:
+        _check_cycles(y, peaks, period)
     return _parabolic_peaks(y, peaks) if refine else peaks
+
+
+#: A cycle resolved by fewer samples than this is noise (or sampled far too slowly).
+MIN_PERIOD_SAMPLES = 8
+#: Coefficient of variation of cycle depths above this ...
+MAX_DEPTH_CV = 0.15
+#: ... together with an autocorrelation below this at the median cycle: no clear period (see find_cycle_events).
+MIN_REPEAT = 0.4
+
+
+def _check_cycles(y: NDArray[np.float64], peaks: NDArray[np.intp], period: float) -> None:
+    """Raise ImplausibleEventsError when the peaks of ``y`` do not delimit similar cycles."""
+    if np.isfinite(period) and period < MIN_PERIOD_SAMPLES:
+        raise ImplausibleEventsError(
+            f"find_cycle_events: no clear period: the dominant period is {period:.1f} samples (fewer than "
+            f"{MIN_PERIOD_SAMPLES}), which is noise rather than a repeated movement; check the signal "
+            "(a coordinate that moves with the cycle), or pass check=False to get the raw peaks"
+        )
+    if peaks.size < 3:
+        return
+    lows = np.minimum.reduceat(y, peaks)[:-1]  # lowest value in [peaks[i], peaks[i+1])
+    depth = 0.5 * (y[peaks[:-1]] + y[peaks[1:]]) - lows
+    cv = float(depth.std() / depth.mean()) if depth.mean() > 0 else np.inf
+    if cv <= MAX_DEPTH_CV:
+        return
+    # uneven depths alone are not enough (alternate steps of a pelvis marker differ by ~20 %):
+    # the signal must also fail to repeat itself one cycle later
+    z = sps.detrend(y)
+    lag = max(1, int(round(float(np.median(np.diff(peaks))))))
+    n = z.shape[0]
+    energy = float(z @ z)
+    repeat = float(z[:-lag] @ z[lag:]) / (n - lag) / (energy / n) if energy > 0 and lag < n else 0.0
+    if repeat < MIN_REPEAT:
+        raise ImplausibleEventsError(
+            f"find_cycle_events: no clear period: the {depth.size} cycles found differ in depth by a "
+            f"coefficient of variation of {cv:.2f} (accepted up to {MAX_DEPTH_CV}) and the signal does not "
+            f"repeat one cycle later (autocorrelation {repeat:.2f} at the median cycle, {lag} samples; "
+            f"accepted from {MIN_REPEAT}); it looks like noise. Check the signal, set min_period_s / "
+            "prominence, or pass check=False to get the raw peaks"
+        )
 
 
 # ---------------------------------------------------------------- linear normalisation
@@ -215,15 +302,29 @@ def _interp_rows(x: NDArray[np.float64], pos: NDArray[np.float64]) -> NDArray[np
     return x[i0] + w * (x[i0 + 1] - x[i0])
 
 
+def _is_trial_list(x: object, events: object) -> bool:
+    """Whether (x, events) are per-trial lists: events a list/tuple of 1-D event arrays."""
+    if not isinstance(events, (list, tuple)) or not events:
+        return False
+    return all(np.ndim(e) == 1 for e in events) and isinstance(x, (list, tuple))
+
+
 def time_normalise(
-    x: ArrayLike,
-    events: ArrayLike,
+    x: ArrayLike | Sequence[ArrayLike],
+    events: ArrayLike | Sequence[ArrayLike],
     n_points: int = 101,
     *,
     fs: float | None = None,
     endpoint: bool = True,
 ) -> NDArray[np.float64]:
     """Resample each cycle ``[events[i], events[i+1]]`` to ``n_points`` samples.
+
+    Several trials of different lengths at once: pass ``x`` as a list of
+    trials and ``events`` as a list with one event array per trial; the
+    cycles of all trials come back stacked in trial order (trial ``k``
+    contributes ``len(events[k]) - 1`` cycles), ready for :func:`mean_cycle`.
+    A trial whose events delimit no cycle (fewer than two) contributes none;
+    errors name the trial.
 
     Linear time normalisation: sample ``p`` of cycle ``i`` is ``x`` linearly
     interpolated at ``events[i] + u_p (events[i+1] - events[i])``, with
@@ -239,9 +340,10 @@ def time_normalise(
 
     Parameters
     ----------
-    x : array_like, shape (n_frames,) or (n_frames, n_vars, ...)
-        The recording; NaN frames propagate into the cycles that use them.
-    events : array_like, shape (n_events,)
+    x : array_like, shape (n_frames,) or (n_frames, n_vars, ...), or a list of such trials
+        The recording(s); NaN frames propagate into the cycles that use them.
+        Trials in a list may differ in length, not in their trailing shape.
+    events : array_like, shape (n_events,), or a list of them (one per trial)
         Increasing event positions in samples (floats allowed, e.g. from
         :func:`find_cycle_events`), or in seconds if ``fs`` is given.
     n_points : int
@@ -255,6 +357,7 @@ def time_normalise(
     Returns
     -------
     ndarray, shape (n_events - 1, n_points) + x.shape[1:]
+        (for a list of trials: (sum over trials of n_events - 1, n_points) + trailing shape)
 
     Examples
     --------
@@ -266,8 +369,26 @@ def time_normalise(
     >>> time_normalise(x, [2, 5, 9], n_points=2, endpoint=False)
     array([[ 4. , 12.5],
            [25. , 49. ]])
+
+    Two trials of different lengths, two and one cycles:
+
+    >>> trials = [np.arange(10.0), np.arange(7.0) * 2]
+    >>> cycles = time_normalise(trials, [[0, 4, 8], [2, 6]], n_points=3)
+    >>> cycles
+    array([[ 0.,  2.,  4.],
+           [ 4.,  6.,  8.],
+           [ 4.,  8., 12.]])
+    >>> mean_cycle(cycles)
+    array([2.66666667, 5.33333333, 8.        ])
     """
     n_points = _check_n_points(n_points)
+    if _is_trial_list(x, events):
+        return _time_normalise_trials(x, events, n_points, fs=fs, endpoint=endpoint)  # type: ignore[arg-type]
+    if isinstance(events, (list, tuple)) and events and all(np.ndim(e) == 1 for e in events):
+        raise ValueError(
+            f"events must be 1-D (one position per event) for a single trial, got a list of {len(events)} "
+            "event array(s); for several trials pass x as a list of trials too (one per event array)"
+        )
     arr = real_array(x, "x", what="a numeric array (n_frames, ...)")
     ev = real_array(events, "events", what="a numeric array of event frames")
     if arr.ndim < 1 or arr.shape[0] < 2:
@@ -300,17 +421,57 @@ def time_normalise(
     return _interp_rows(arr, pos)
 
 
+def _time_normalise_trials(
+    trials: Sequence[ArrayLike],
+    events: Sequence[ArrayLike],
+    n_points: int,
+    *,
+    fs: float | None,
+    endpoint: bool,
+) -> NDArray[np.float64]:
+    if len(trials) != len(events):
+        raise ValueError(
+            f"x has {len(trials)} trial(s) but events has {len(events)} event array(s); pass one per trial"
+        )
+    out = []
+    tail = None
+    for k, (xk, ek) in enumerate(zip(trials, events)):
+        arr = real_array(xk, f"x[{k}] (trial {k})", what="a numeric array (n_frames, ...)")
+        ev = real_array(ek, f"events[{k}] (trial {k})", what="a numeric array of event frames")
+        if tail is None:
+            tail = arr.shape[1:]
+        elif arr.shape[1:] != tail:
+            raise ValueError(
+                f"trial {k} has shape {arr.shape} but trial 0 has trailing shape {tail}; trials may differ in "
+                "length (frames), not in their variables"
+            )
+        if ev.shape[0] < 2:
+            continue  # no whole cycle in this trial
+        try:
+            out.append(time_normalise(arr, ev, n_points, fs=fs, endpoint=endpoint))
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"trial {k}: {exc}") from None
+    if not out:
+        raise ValueError(
+            "no trial has 2 or more events, so there is no cycle to normalise; check the event detection"
+        )
+    return np.concatenate(out, axis=0)
+
+
 # ---------------------------------------------------------------- mean cycle
 
 
-def mean_cycle(cycles: ArrayLike) -> NDArray[np.float64]:
+def mean_cycle(cycles: ArrayLike | Sequence[ArrayLike]) -> NDArray[np.float64]:
     """NaN-aware mean over cycles.
 
     Parameters
     ----------
-    cycles : array_like, shape (n_cycles, n_points, ...)
-        E.g. the output of :func:`time_normalise`.  NaN samples are left out of
-        the mean at their time point; a time point missing in every cycle is NaN.
+    cycles : array_like, shape (n_cycles, n_points, ...), or a list of such arrays
+        E.g. the output of :func:`time_normalise` (of one trial or of a list
+        of trials); a list of per-trial cycle arrays (different numbers of
+        cycles) is pooled, every cycle weighing the same.  NaN samples are
+        left out of the mean at their time point; a time point missing in
+        every cycle is NaN.
 
     Returns
     -------
@@ -328,6 +489,15 @@ def mean_cycle(cycles: ArrayLike) -> NDArray[np.float64]:
     >>> mean_cycle([[0.0, 1.0, 2.0], [2.0, np.nan, 4.0]])
     array([1., 1., 3.])
     """
+    if isinstance(cycles, (list, tuple)) and cycles and all(np.ndim(c) >= 2 for c in cycles):
+        # per-trial stacks of cycles: pool them (each must have the same points and variables)
+        shapes = {np.shape(c)[1:] for c in cycles}
+        if len(shapes) != 1:
+            raise ValueError(
+                f"the cycle arrays in the list differ in shape after the cycle axis ({sorted(shapes)}); "
+                "normalise them with the same n_points"
+            )
+        cycles = np.concatenate([real_array(c, f"cycles[{k}]") for k, c in enumerate(cycles)], axis=0)
     c = real_array(cycles, "cycles", what="a numeric array (n_cycles, n_points, ...)")
     if c.ndim < 2 or c.shape[0] < 1 or c.shape[1] < 1:
         raise ValueError(f"cycles must have shape (n_cycles, n_points, ...) with at least one cycle, got {c.shape}")

@@ -71,5 +71,6 @@ def test_bad_arguments():
         gait_session_curves(**SMALL, n_points=1)
     with pytest.raises(TypeError, match="seed must be an int"):
         gait_session_curves(**SMALL, seed=None)
-    with pytest.raises(ValueError, match="no complete stride"):
+    # a 1-s trial holds no whole stride: refused by the gait-event check (or, with check=False, here)
+    with pytest.raises(ValueError, match="no complete stride|not one whole stride"):
         gait_session_curves(**SMALL, duration_s=1.0)
