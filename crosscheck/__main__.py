@@ -43,12 +43,8 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     argv : sequence of str, optional
         Used to find the chosen subcommand so that only its options are loaded.
     """
-    parser = argparse.ArgumentParser(
-        prog="python -m crosscheck", description=__doc__.splitlines()[0]
-    )
-    sub = parser.add_subparsers(
-        dest="command", required=True, metavar="{parity,record,bench,compare}"
-    )
+    parser = argparse.ArgumentParser(prog="python -m crosscheck", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{parity,record,bench,compare}")
     chosen = next((a for a in (argv or []) if a in _COMMANDS), None)
     for name, (module, help_text) in _COMMANDS.items():
         p = sub.add_parser(name, help=help_text)

@@ -102,29 +102,67 @@ def _positive_int(text: str) -> int:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``bench`` subcommand's options to ``parser``."""
-    parser.add_argument("--sizes", type=_positive_int_list, default=[1000, 10000, 100000],
-                        help="comma-separated numbers of curves (default 1000,10000,100000)")
-    parser.add_argument("--repeat", type=_positive_int, default=7,
-                        help="timed rounds, after one warm-up round; each round times every implementation once "
-                             "on the same data, ratios are taken per round and their median reported (default 7)")
+    parser.add_argument(
+        "--sizes",
+        type=_positive_int_list,
+        default=[1000, 10000, 100000],
+        help="comma-separated numbers of curves (default 1000,10000,100000)",
+    )
+    parser.add_argument(
+        "--repeat",
+        type=_positive_int,
+        default=7,
+        help="timed rounds, after one warm-up round; each round times every implementation once "
+        "on the same data, ratios are taken per round and their median reported (default 7)",
+    )
     parser.add_argument("--out", required=True, help="directory for bench.json, bench.md and the plot")
     parser.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the synthetic data (default 0)")
-    parser.add_argument("--frames", type=_non_negative_int, default=1_000_000,
-                        help="frames for the kinematics benchmark; 0 skips it (default 1000000)")
-    parser.add_argument("--peer-frames", type=_positive_int, default=100_000,
-                        help="at most this many frames for slow kinematics peers (kineticstoolkit; default 100000)")
-    parser.add_argument("--r", choices=("auto", "off"), default="auto",
-                        help="auto: time R fda when it loads (else its column is null, with the reason); off: skip R")
-    parser.add_argument("--no-memory", action="store_true",
-                        help="skip the peak-memory measurements (each runs in a fresh Python process)")
-    parser.add_argument("--pipeline-trials", type=_non_negative_int, default=40,
-                        help="simulated C3D gait trials for the files-to-session-curves benchmark; 0 skips it (default 40)")
-    parser.add_argument("--scale-trials", type=_non_negative_int, default=0,
-                        help="simulated C3D trials for the Dask files-to-curves benchmark (mocapfda.scale); 0 skips it")
-    parser.add_argument("--scale-curves", type=_non_negative_int, default=0,
-                        help="curves for the out-of-core f-PCA benchmark on Parquet (mocapfda.scale); 0 skips it")
-    parser.add_argument("--cases", default=",".join(c.name for c in FDA_CASES),
-                        help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})")
+    parser.add_argument(
+        "--frames",
+        type=_non_negative_int,
+        default=1_000_000,
+        help="frames for the kinematics benchmark; 0 skips it (default 1000000)",
+    )
+    parser.add_argument(
+        "--peer-frames",
+        type=_positive_int,
+        default=100_000,
+        help="at most this many frames for slow kinematics peers (kineticstoolkit; default 100000)",
+    )
+    parser.add_argument(
+        "--r",
+        choices=("auto", "off"),
+        default="auto",
+        help="auto: time R fda when it loads (else its column is null, with the reason); off: skip R",
+    )
+    parser.add_argument(
+        "--no-memory",
+        action="store_true",
+        help="skip the peak-memory measurements (each runs in a fresh Python process)",
+    )
+    parser.add_argument(
+        "--pipeline-trials",
+        type=_non_negative_int,
+        default=40,
+        help="simulated C3D gait trials for the files-to-session-curves benchmark; 0 skips it (default 40)",
+    )
+    parser.add_argument(
+        "--scale-trials",
+        type=_non_negative_int,
+        default=0,
+        help="simulated C3D trials for the Dask files-to-curves benchmark (mocapfda.scale); 0 skips it",
+    )
+    parser.add_argument(
+        "--scale-curves",
+        type=_non_negative_int,
+        default=0,
+        help="curves for the out-of-core f-PCA benchmark on Parquet (mocapfda.scale); 0 skips it",
+    )
+    parser.add_argument(
+        "--cases",
+        default=",".join(c.name for c in FDA_CASES),
+        help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})",
+    )
 
 
 def _select_cases(text: str) -> list[FdaCase]:
@@ -276,8 +314,7 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
         notes.append(f"kinematics peer {name}: {reason}")
         print(notes[-1])
     subsets = {
-        name: markers.head(min(args.frames, args.peer_frames)) if slow else markers
-        for name, (_, slow) in peers.items()
+        name: markers.head(min(args.frames, args.peer_frames)) if slow else markers for name, (_, slow) in peers.items()
     }
     runners = {"mocapfda": ours_fn, **{name: build(subsets[name]) for name, (build, _) in peers.items()}}
     timings = median_times(runners, args.repeat)
@@ -295,37 +332,39 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
         # paired per round: (our frames/s) / (their frames/s) = (their s / their frames) * (our frames / our s)
         vs_peer = paired_ratio([t * args.frames / subset.n_frames for t in theirs.runs_s], ours.runs_s)
         assert vs_peer is not None
-        records.append({
-            "name": f"kinematics_vs_{name.split()[0]}",
-            "family": "kinematics",
-            "label": "segment frames x 2 + joint angles (intrinsic xyz)",
-            "n_curves": None,
-            "n_frames": args.frames,
-            "mocapfda_s": ours.median_s,
-            "skfda_s": None,
-            "rfda_s": None,
-            "ratio_vs_skfda": None,
-            "ratio_vs_r": None,
-            "peer": name,
-            "peer_s": theirs.median_s,
-            "peer_n_frames": subset.n_frames,
-            "mocapfda_frames_per_s": ours_rate,
-            "peer_frames_per_s": their_rate,
-            "ratio_vs_peer": vs_peer["median"],
-            "ratio_vs_peer_spread": [vs_peer["min"], vs_peer["max"]],
-            "mocapfda_spread_s": _spread(ours),
-            "peer_spread_s": _spread(theirs),
-            "mocapfda_peak_bytes": peak,
-            "input_bytes": markers.nbytes,
-            "peak_over_input": None if peak is None else peak / markers.nbytes,
-            "memory": mem or None,
-            "runs_s": {"mocapfda": ours.runs_s, "peer": theirs.runs_s},
-            "load_average_after": load,
-            "angle_error_deg": {
-                "mocapfda": angle_error_deg(ours.result, markers.angles_deg),
-                "peer": angle_error_deg(theirs.result, subset.angles_deg),
-            },
-        })
+        records.append(
+            {
+                "name": f"kinematics_vs_{name.split()[0]}",
+                "family": "kinematics",
+                "label": "segment frames x 2 + joint angles (intrinsic xyz)",
+                "n_curves": None,
+                "n_frames": args.frames,
+                "mocapfda_s": ours.median_s,
+                "skfda_s": None,
+                "rfda_s": None,
+                "ratio_vs_skfda": None,
+                "ratio_vs_r": None,
+                "peer": name,
+                "peer_s": theirs.median_s,
+                "peer_n_frames": subset.n_frames,
+                "mocapfda_frames_per_s": ours_rate,
+                "peer_frames_per_s": their_rate,
+                "ratio_vs_peer": vs_peer["median"],
+                "ratio_vs_peer_spread": [vs_peer["min"], vs_peer["max"]],
+                "mocapfda_spread_s": _spread(ours),
+                "peer_spread_s": _spread(theirs),
+                "mocapfda_peak_bytes": peak,
+                "input_bytes": markers.nbytes,
+                "peak_over_input": None if peak is None else peak / markers.nbytes,
+                "memory": mem or None,
+                "runs_s": {"mocapfda": ours.runs_s, "peer": theirs.runs_s},
+                "load_average_after": load,
+                "angle_error_deg": {
+                    "mocapfda": angle_error_deg(ours.result, markers.angles_deg),
+                    "peer": angle_error_deg(theirs.result, subset.angles_deg),
+                },
+            }
+        )
     return records
 
 
@@ -334,11 +373,15 @@ def _print_progress(record: dict[str, Any]) -> None:
         return "   -   " if v is None else f"{v:7.4f}"
 
     if record["family"] == "kinematics":
-        print(f"{record['name']:>28} frames={record['n_frames']:>8}  mocapfda {s(record['mocapfda_s'])} s  "
-              f"{record['peer']} {s(record['peer_s'])} s ({record['peer_n_frames']} frames)")
+        print(
+            f"{record['name']:>28} frames={record['n_frames']:>8}  mocapfda {s(record['mocapfda_s'])} s  "
+            f"{record['peer']} {s(record['peer_s'])} s ({record['peer_n_frames']} frames)"
+        )
     else:
-        print(f"{record['family']:>12} N={record['n_curves']:>7}  mocapfda {s(record['mocapfda_s'])} s  "
-              f"scikit-fda {s(record['skfda_s'])} s  R {s(record['rfda_s'])} s  floor {s(record['floor_s'])} s")
+        print(
+            f"{record['family']:>12} N={record['n_curves']:>7}  mocapfda {s(record['mocapfda_s'])} s  "
+            f"scikit-fda {s(record['skfda_s'])} s  R {s(record['rfda_s'])} s  floor {s(record['floor_s'])} s"
+        )
 
 
 def _floor_note(cases: list[dict[str, Any]]) -> list[str]:
@@ -379,10 +422,14 @@ def _load_note(loads: list[list[float] | None], cpus: int | None) -> tuple[bool 
     peak = max(ones)
     if peak <= cpus:
         return False, peak, None
-    return True, peak, (
-        f"LOAD: the 1-minute load average reached {peak:.2f} on {cpus} usable CPUs during this run: other work "
-        "competed for the cores, so absolute times are inflated; the paired ratios (same round, same load) "
-        "are the numbers to read, with their spread."
+    return (
+        True,
+        peak,
+        (
+            f"LOAD: the 1-minute load average reached {peak:.2f} on {cpus} usable CPUs during this run: other work "
+            "competed for the cores, so absolute times are inflated; the paired ratios (same round, same load) "
+            "are the numbers to read, with their spread."
+        ),
     )
 
 
@@ -452,8 +499,10 @@ def run(args: argparse.Namespace) -> int:
         from crosscheck.bench_pipeline import pipeline_record
 
         pipeline = pipeline_record(args.pipeline_trials, args.repeat, args.seed, notes)
-        print(f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
-              f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}")
+        print(
+            f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
+            f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}"
+        )
 
     scale = None
     if getattr(args, "scale_trials", 0) or getattr(args, "scale_curves", 0):

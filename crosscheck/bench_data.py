@@ -212,13 +212,9 @@ def make_markers(n_frames: int, seed: int | np.random.Generator = 0, fs: float =
     time = np.arange(n_frames) / fs
     phase = 2 * np.pi * 1.0 * time + rng.uniform(0, 2 * np.pi)
     # parent (thigh) orientation in the laboratory, intrinsic xyz degrees
-    parent_deg = np.stack(
-        [25 * np.sin(phase), 5 * np.sin(phase + 1.0), 10 + 3 * np.cos(phase)], axis=1
-    )
+    parent_deg = np.stack([25 * np.sin(phase), 5 * np.sin(phase + 1.0), 10 + 3 * np.cos(phase)], axis=1)
     parent_deg += rng.normal(0.0, 0.5, size=3)
-    rel_deg = np.stack(
-        [35 - 35 * np.cos(phase + 0.5), 4 * np.sin(phase), -6 + 5 * np.sin(2 * phase)], axis=1
-    )
+    rel_deg = np.stack([35 - 35 * np.cos(phase + 0.5), 4 * np.sin(phase), -6 + 5 * np.sin(2 * phase)], axis=1)
     r_parent = Rotation.from_euler("XYZ", parent_deg, degrees=True).as_matrix()
     r_rel = Rotation.from_euler("XYZ", rel_deg, degrees=True).as_matrix()
     r_child = r_parent @ r_rel

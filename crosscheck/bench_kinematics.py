@@ -56,7 +56,9 @@ def mocapfda_callable(markers: Markers) -> Runner:
     return run
 
 
-def _numpy_frames(z_start: NDArray[np.float64], z_end: NDArray[np.float64], plane: NDArray[np.float64]) -> NDArray[np.float64]:
+def _numpy_frames(
+    z_start: NDArray[np.float64], z_end: NDArray[np.float64], plane: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Gram-Schmidt frames the obvious numpy way; columns are X, Y, Z."""
     z = z_end - z_start
     z /= np.linalg.norm(z, axis=1, keepdims=True)
@@ -86,7 +88,9 @@ def _ktk_callable(markers: Markers) -> Runner:
     def homogeneous(a: NDArray[np.float64], w: float) -> NDArray[np.float64]:
         return np.concatenate([a, np.full((a.shape[0], 1), w)], axis=1)
 
-    def frames(z_start: NDArray[np.float64], z_end: NDArray[np.float64], plane: NDArray[np.float64]) -> NDArray[np.float64]:
+    def frames(
+        z_start: NDArray[np.float64], z_end: NDArray[np.float64], plane: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
         return ktk.geometry.create_transform_series(
             positions=homogeneous(z_start, 1.0),
             z=homogeneous(z_end - z_start, 0.0),
@@ -116,9 +120,7 @@ def kinematics_peers() -> tuple[dict[str, tuple[Callable[[Markers], Runner], boo
 
     import scipy
 
-    peers: dict[str, tuple[Callable[[Markers], Runner], bool]] = {
-        f"scipy {scipy.__version__}": (scipy_callable, False)
-    }
+    peers: dict[str, tuple[Callable[[Markers], Runner], bool]] = {f"scipy {scipy.__version__}": (scipy_callable, False)}
     missing: dict[str, str] = {}
     try:
         import kineticstoolkit  # noqa: F401 - import check only

@@ -168,8 +168,9 @@ def measure_in_subprocess(case: str, n: int, seed: int, timeout_s: float = 600.0
         The child failed; the message carries its stderr.
     """
     cmd = [sys.executable, "-m", "crosscheck.bench_memory", "--case", case, "--n", str(n), "--seed", str(seed)]
-    done = subprocess.run(cmd, cwd=_REPO_ROOT, capture_output=True, text=True, timeout=timeout_s, check=False,
-                          env=_child_env())
+    done = subprocess.run(
+        cmd, cwd=_REPO_ROOT, capture_output=True, text=True, timeout=timeout_s, check=False, env=_child_env()
+    )
     if done.returncode != 0:
         last = done.stderr.strip().splitlines()[-1:] or ["no error output"]
         raise RuntimeError(f"memory measurement of {case} (n={n}) failed in the child process: {last[0]}")

@@ -37,8 +37,13 @@ TARGETS: tuple[tuple[str, str, str, str, float], ...] = (
     ("Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000", "fourier21", "mocapfda_s", "<=", 0.08),
     ("Fourier: >= 3x faster than scikit-fda", "fourier21", "ratio_vs_skfda", ">=", 3.0),
     ("Fourier: smooth + pca_fd within 2.5x of the floor (one dense matmul)", "fourier21", "ratio_vs_floor", "<=", 2.5),
-    ("B-spline: smooth + pca_fd within 2.5x of the floor (the banded product)", "bspline30", "ratio_vs_floor",
-     "<=", 2.5),
+    (
+        "B-spline: smooth + pca_fd within 2.5x of the floor (the banded product)",
+        "bspline30",
+        "ratio_vs_floor",
+        "<=",
+        2.5,
+    ),
     ("Fourier: > 10x faster than R fda", "fourier21", "ratio_vs_r", ">", 10.0),
     ("B-spline: >= 3x faster than scikit-fda", "bspline30", "ratio_vs_skfda", ">=", 3.0),
     ("Fourier: peak memory <= 3x input", "fourier21", "peak_over_input", "<=", 3.0),
@@ -148,16 +153,15 @@ def evaluate_targets(cases: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """
     out = []
     for text, name, field, op, threshold in TARGETS:
-        matches = [
-            c for c in cases
-            if c["family"] == name and (name == "kinematics" or c.get("n_curves") == TARGET_N)
-        ]
+        matches = [c for c in cases if c["family"] == name and (name == "kinematics" or c.get("n_curves") == TARGET_N)]
         value = matches[0].get(field) if matches else None
-        out.append({
-            "target": text,
-            "measured": value,
-            "met": None if value is None else _compare(float(value), op, threshold),
-        })
+        out.append(
+            {
+                "target": text,
+                "measured": value,
+                "met": None if value is None else _compare(float(value), op, threshold),
+            }
+        )
     return out
 
 
@@ -257,8 +261,12 @@ def plot_times(path: Path, cases: Sequence[dict[str, Any]]) -> None:
 
     families = [f for f in dict.fromkeys(c["family"] for c in cases) if f != "kinematics"]
     fig, axes = plt.subplots(1, max(len(families), 1), figsize=(5.5 * max(len(families), 1), 4), squeeze=False)
-    series = (("mocapfda_s", "mocapfda", "o-"), ("skfda_s", "scikit-fda", "s-"),
-              ("rfda_s", "R fda", "^-"), ("floor_s", "one BLAS pass (floor)", "k:"))
+    series = (
+        ("mocapfda_s", "mocapfda", "o-"),
+        ("skfda_s", "scikit-fda", "s-"),
+        ("rfda_s", "R fda", "^-"),
+        ("floor_s", "one BLAS pass (floor)", "k:"),
+    )
     for ax, family in zip(axes[0], families):
         rows = sorted((c for c in cases if c["family"] == family), key=lambda c: c["n_curves"])
         for field, label, style in series:
@@ -287,13 +295,17 @@ def write_markdown(
     """Write ``bench.md``: what is compared and timed, the tables, the plot."""
     r = machine["r"]
     r_line = (
-        f"R {r.get('r_version')}, fda {r.get('fda_version')}, rpy2 {r.get('rpy2_version')}, "
-        f"R BLAS `{r.get('blas')}`" if r.get("available", True) else f"R fda not used: {r.get('reason')}"
+        f"R {r.get('r_version')}, fda {r.get('fda_version')}, rpy2 {r.get('rpy2_version')}, R BLAS `{r.get('blas')}`"
+        if r.get("available", True)
+        else f"R fda not used: {r.get('reason')}"
     )
-    blas = "; ".join(
-        f"{b.get('internal_api')} {b.get('version')} ({b.get('num_threads')} threads, {b.get('architecture')})"
-        for b in machine["blas"]
-    ) or "unknown"
+    blas = (
+        "; ".join(
+            f"{b.get('internal_api')} {b.get('version')} ({b.get('num_threads')} threads, {b.get('architecture')})"
+            for b in machine["blas"]
+        )
+        or "unknown"
+    )
     lines = [
         "# mocapfda benchmark",
         "",
@@ -308,11 +320,14 @@ def write_markdown(
         "(> 1: mocapfda faster), taken round by round (paired: both under the same load) and reported as the "
         "median over rounds [min-max]; on a shared machine these paired ratios, not the absolute times, are "
         "what carries over. "
-        + (f"**The 1-minute load average reached {machine.get('load_max_1min')} on {machine['cpus_usable']} "
-           "CPUs during the run (above the core count: other work competed).**"
-           if machine.get("load_above_cores") else
-           "The 1-minute load average stayed at or below the core count during the run."
-           if machine.get("load_above_cores") is False else ""),
+        + (
+            f"**The 1-minute load average reached {machine.get('load_max_1min')} on {machine['cpus_usable']} "
+            "CPUs during the run (above the core count: other work competed).**"
+            if machine.get("load_above_cores")
+            else "The 1-minute load average stayed at or below the core count during the run."
+            if machine.get("load_above_cores") is False
+            else ""
+        ),
         "",
         "## Smoothing + f-PCA",
         "",
@@ -320,7 +335,7 @@ def write_markdown(
         "array), the same basis span (21 Fourier functions of period 1, or 30 cubic B-splines with equally "
         "spaced knots, on [0, 1]), the same lambda > 0 and R's default operator (harmonic acceleration / D^2), "
         "then f-PCA of the centred fits with 4 harmonics and no harmonic penalty, scores included. "
-        "Timed: mocapfda `fdpar` + `smooth_basis(inprod=\"exact\")` + `pca_fd` on the (points, curves) array; "
+        'Timed: mocapfda `fdpar` + `smooth_basis(inprod="exact")` + `pca_fd` on the (points, curves) array; '
         "scikit-fda `FDataGrid` construction from the (curves, points) array + `BasisSmoother.fit_transform` + "
         "`FPCA(4).fit_transform`; R `fdPar` + `smooth.basis` + `pca.fd` inside R's `system.time` (the rpy2 "
         "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "

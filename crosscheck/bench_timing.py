@@ -132,8 +132,7 @@ def median_times(
                 seconds = clock() - start
             runs[name].append(float(seconds))
     return {
-        name: Timing(median_s=float(statistics.median(r)), runs_s=r, result=results[name])
-        for name, r in runs.items()
+        name: Timing(median_s=float(statistics.median(r)), runs_s=r, result=results[name]) for name, r in runs.items()
     }
 
 

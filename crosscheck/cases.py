@@ -75,13 +75,9 @@ class BasisSpec:
 
     def __post_init__(self) -> None:
         if self.kind not in ("fourier", "bspline"):
-            raise ValueError(
-                f"basis kind must be 'fourier' or 'bspline', got {self.kind!r}"
-            )
+            raise ValueError(f"basis kind must be 'fourier' or 'bspline', got {self.kind!r}")
         if self.nbasis < 1 or (self.kind == "bspline" and self.nbasis < self.norder):
-            raise ValueError(
-                f"nbasis={self.nbasis} is too small for a {self.kind} basis of order {self.norder}"
-            )
+            raise ValueError(f"nbasis={self.nbasis} is too small for a {self.kind} basis of order {self.norder}")
 
     def label(self) -> str:
         """Short human label, e.g. ``"Fourier(21)"`` or ``"B-spline(20, order 4)"``."""
@@ -190,16 +186,10 @@ class Source:
 
 
 SOURCES: dict[str, Source] = {
-    "robot_arm_1cm": Source(
-        "robot arm, 1 cm placement error", "mocapfda.experiments.robot_arm"
-    ),
-    "robot_arm_2cm": Source(
-        "robot arm, 2 cm placement error", "mocapfda.experiments.robot_arm"
-    ),
+    "robot_arm_1cm": Source("robot arm, 1 cm placement error", "mocapfda.experiments.robot_arm"),
+    "robot_arm_2cm": Source("robot arm, 2 cm placement error", "mocapfda.experiments.robot_arm"),
     "gait": Source("gait sessions, several joint angles", "mocapfda.experiments.gait"),
-    "synthetic": Source(
-        "synthetic seeded curves (SYNTHETIC, not a mocapfda simulation)", None
-    ),
+    "synthetic": Source("synthetic seeded curves (SYNTHETIC, not a mocapfda simulation)", None),
 }
 
 
@@ -221,14 +211,10 @@ def _as_seed(seed: Seed) -> int:
         return int(seed.integers(0, 2**31 - 1))
     if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
         return int(seed)
-    raise TypeError(
-        f"seed must be an int or a numpy Generator, got {type(seed).__name__}"
-    )
+    raise TypeError(f"seed must be an int or a numpy Generator, got {type(seed).__name__}")
 
 
-def _robot_arm(
-    radius_cm: float, seed: int, **kwargs: Any
-) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+def _robot_arm(radius_cm: float, seed: int, **kwargs: Any) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     from mocapfda.experiments.robot_arm import robot_arm_session_curves
 
     curves = robot_arm_session_curves(radius_cm, seed=seed, **kwargs)
@@ -240,9 +226,7 @@ def _robot_arm(
     )
 
 
-def _gait(
-    seed: int, variables: tuple[str, ...] = (), **kwargs: Any
-) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+def _gait(seed: int, variables: tuple[str, ...] = (), **kwargs: Any) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     from mocapfda.experiments.gait import gait_session_curves
 
     curves = gait_session_curves(seed=seed, **kwargs)
@@ -266,15 +250,9 @@ def _synthetic(
     rng = np.random.default_rng(seed)
     t = np.linspace(0.0, 1.0, n_points)
     k = np.arange(1, 4)
-    modes = np.concatenate(
-        [np.sin(2 * np.pi * np.outer(t, k)), np.cos(2 * np.pi * np.outer(t, k))], axis=1
-    )
-    amp = (
-        rng.normal(size=(n_vars, modes.shape[1], n_curves)) / np.r_[k, k][None, :, None]
-    )
-    y = np.einsum("pm,vmc->pcv", modes, amp) + 0.05 * rng.normal(
-        size=(n_points, n_curves, n_vars)
-    )
+    modes = np.concatenate([np.sin(2 * np.pi * np.outer(t, k)), np.cos(2 * np.pi * np.outer(t, k))], axis=1)
+    amp = rng.normal(size=(n_vars, modes.shape[1], n_curves)) / np.r_[k, k][None, :, None]
+    y = np.einsum("pm,vmc->pcv", modes, amp) + 0.05 * rng.normal(size=(n_points, n_curves, n_vars))
     y += 10 * np.arange(1, n_vars + 1)  # distinct means so uncentred differs
     names = tuple(f"var{j + 1}" for j in range(n_vars))
     return t, (y[:, :, 0] if n_vars == 1 else y), names
@@ -296,9 +274,7 @@ def make_inputs(case: FitCase, seed: Seed | None = None) -> CaseInputs:
     seed_int = _as_seed(case.seed if seed is None else seed)
     ok, why = source_available(case.source)
     if not ok:
-        raise ValueError(
-            f"case {case.name!r} needs {why}; use the fixtures or another case"
-        )
+        raise ValueError(f"case {case.name!r} needs {why}; use the fixtures or another case")
     if case.source in ("robot_arm_1cm", "robot_arm_2cm"):
         radius = 1.0 if case.source == "robot_arm_1cm" else 2.0
         argvals, y, names = _robot_arm(radius, seed_int, **case.source_args)
@@ -307,13 +283,9 @@ def make_inputs(case: FitCase, seed: Seed | None = None) -> CaseInputs:
     elif case.source == "synthetic":
         argvals, y, names = _synthetic(seed_int, **case.source_args)
     else:
-        raise ValueError(
-            f"unknown source {case.source!r}; choose one of {sorted(SOURCES)}"
-        )
+        raise ValueError(f"unknown source {case.source!r}; choose one of {sorted(SOURCES)}")
     rangeval = case.basis.rangeval or (float(argvals[0]), float(argvals[-1]))
-    return CaseInputs(
-        argvals=argvals, y=y, rangeval=rangeval, seed=seed_int, variables=names
-    )
+    return CaseInputs(argvals=argvals, y=y, rangeval=rangeval, seed=seed_int, variables=names)
 
 
 # Lambdas are in the sources' time units (robot arm and gait: % of cycle,
@@ -329,12 +301,8 @@ _GAIT = {
     "variables": ("hip_y", "knee_y", "ankle_y"),
 }
 FIT_CASES: tuple[FitCase, ...] = (
-    FitCase(
-        "robot1cm_fourier21_lam0", "robot_arm_1cm", _F21, 0.0, 0.0, 3, True, False, 101
-    ),
-    FitCase(
-        "robot2cm_fourier21_pen", "robot_arm_2cm", _F21, 100.0, 10.0, 3, True, True, 102
-    ),
+    FitCase("robot1cm_fourier21_lam0", "robot_arm_1cm", _F21, 0.0, 0.0, 3, True, False, 101),
+    FitCase("robot2cm_fourier21_pen", "robot_arm_2cm", _F21, 100.0, 10.0, 3, True, True, 102),
     FitCase(
         "robot1cm_bspline23_pen_uncentred",
         "robot_arm_1cm",
@@ -401,7 +369,5 @@ FIT_CASES_BY_NAME: dict[str, FitCase] = {case.name: case for case in FIT_CASES}
 BASIS_CASES: tuple[BasisCase, ...] = (
     BasisCase("basis_fourier19", BasisSpec("fourier", 19, rangeval=(0.0, 1.0))),
     BasisCase("basis_fourier21", BasisSpec("fourier", 21, rangeval=(0.0, 1.0))),
-    BasisCase(
-        "basis_bspline_cubic20", BasisSpec("bspline", 20, 4, rangeval=(0.0, 1.0))
-    ),
+    BasisCase("basis_bspline_cubic20", BasisSpec("bspline", 20, 4, rangeval=(0.0, 1.0))),
 )

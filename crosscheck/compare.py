@@ -177,9 +177,7 @@ def _pair(ours: np.ndarray, theirs: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     if a.size == b.size == 1:
         return a.reshape(1), b.reshape(1)
     if a.shape != b.shape:
-        raise ValueError(
-            f"shapes differ: mocapfda {a.shape} vs R {b.shape}; both sides must use R's layout"
-        )
+        raise ValueError(f"shapes differ: mocapfda {a.shape} vs R {b.shape}; both sides must use R's layout")
     return a, b
 
 
@@ -206,9 +204,7 @@ def max_rel_diff(ours: np.ndarray, theirs: np.ndarray) -> float:
     return diff / scale if scale > 0 else diff
 
 
-def sign_aligned_rel_diff(
-    ours: np.ndarray, theirs: np.ndarray, axis: int = 1
-) -> tuple[float, list[int]]:
+def sign_aligned_rel_diff(ours: np.ndarray, theirs: np.ndarray, axis: int = 1) -> tuple[float, list[int]]:
     """The relative difference after flipping whole harmonics to match R.
 
     Harmonics and scores carry the harmonic index on ``axis`` (R's layouts
@@ -259,15 +255,11 @@ def tolerance(
     """
     known = _SMOOTH_QUANTITIES | _PCA_QUANTITIES | _BASIS_QUANTITIES
     if quantity not in known:
-        raise ValueError(
-            f"unknown quantity {quantity!r}; expected one of {sorted(known)}"
-        )
+        raise ValueError(f"unknown quantity {quantity!r}; expected one of {sorted(known)}")
     if mode not in ("exact", "r"):
         raise ValueError(f"mode must be 'exact' or 'r', got {mode!r}")
     if basis_kind not in ("fourier", "bspline"):
-        raise ValueError(
-            f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}"
-        )
+        raise ValueError(f"basis_kind must be 'fourier' or 'bspline', got {basis_kind!r}")
     if mode == "r":
         if quantity in _R_MODE_FLOOR:
             floor, reason = _R_MODE_FLOOR[quantity]
@@ -291,8 +283,7 @@ def tolerance(
     elif quantity == "penalty_default":
         numeric = fourier
         reasons.append(
-            "harmonic acceleration is not a plain derivative, so fourierpen falls back to numerical inprod: "
-            + romberg
+            "harmonic acceleration is not a plain derivative, so fourierpen falls back to numerical inprod: " + romberg
             if fourier
             else "bsplinepen integrates D2 of the piecewise polynomials exactly"
         )
@@ -307,9 +298,7 @@ def tolerance(
         else:
             reasons.append("lambda=0: smooth.basis uses basis values only, no integral")
         if quantity in _PCA_QUANTITIES:
-            reasons.append(
-                f"pca.fd's Jmat=inprod(harmbasis, basis) and scores=inprod(fd, harmfd): {romberg}"
-            )
+            reasons.append(f"pca.fd's Jmat=inprod(harmbasis, basis) and scores=inprod(fd, harmfd): {romberg}")
             if pca_lambda > 0 and fourier:
                 reasons.append("its harmonic-acceleration penalty too")
             reasons.append("values divide by N on both sides (no 1/N vs N-1)")
@@ -340,10 +329,7 @@ def compare_quantity(
         diff = max_rel_diff(ours, theirs)
     except ValueError as exc:
         return Check(case, quantity, mode, float("inf"), tol, False, f"{exc}")
-    if (
-        quantity in ("harmonics", "scores", "varmx_harmonics", "varmx_scores")
-        and diff > tol
-    ):
+    if quantity in ("harmonics", "scores", "varmx_harmonics", "varmx_scores") and diff > tol:
         aligned, flipped = sign_aligned_rel_diff(ours, theirs, axis=1)
         if flipped and aligned <= tol:
             why = (

@@ -90,9 +90,7 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
 
     basis = make_basis(spec, rangeval)
     lfd = rfda.fdpar(basis).lfd
-    gram = max_rel_diff(
-        rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact")
-    )
+    gram = max_rel_diff(rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact"))
     pen = max_rel_diff(
         rfda.eval_penalty(basis, lfd, inprod="r"),
         rfda.eval_penalty(basis, lfd, inprod="exact"),
@@ -105,9 +103,7 @@ def _with_r_warnings(fun: Callable[..., T], *args: object) -> tuple[T, str]:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RWarning)
         value = fun(*args)
-    messages = sorted(
-        {str(w.message) for w in caught if issubclass(w.category, RWarning)}
-    )
+    messages = sorted({str(w.message) for w in caught if issubclass(w.category, RWarning)})
     for w in caught:  # re-issue: recording must not swallow them
         warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     return value, (f"; {'; '.join(messages)}" if messages else "")
@@ -164,11 +160,7 @@ def _fit_checks(
                     # matches R, this number is the whole exact-vs-R difference
                     own = max_rel_diff(py_out[quantity], outputs["r"][quantity])
                     why += f" [mocapfda exact vs its r mode: {own:.1e}]"
-            checks.append(
-                compare_quantity(
-                    case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why
-                )
-            )
+            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why))
         for quantity in (q for q in r_out if q not in py_out):
             checks.append(
                 Check(
@@ -216,11 +208,7 @@ def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
             continue
         for quantity, theirs in r_out.items():
             tol, why = tolerance(quantity, mode, basis_kind=case.basis.kind)
-            checks.append(
-                compare_quantity(
-                    case.name, quantity, mode, py_out[quantity], theirs, tol, why
-                )
-            )
+            checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], theirs, tol, why))
     return checks
 
 
@@ -259,7 +247,9 @@ def run_parity(
     smooth_names = list(SMOOTH_CASES_BY_NAME)  # smooth.basis arguments: crosscheck.cases_smooth
     wanted = list(all_cases) + smooth_names if cases is None else list(cases)
     # landmarkreg / register.fd: crosscheck.cases_registration
-    registration = [n for n in (REGISTRATION_CASES_BY_NAME if cases is None else wanted) if n in REGISTRATION_CASES_BY_NAME]
+    registration = [
+        n for n in (REGISTRATION_CASES_BY_NAME if cases is None else wanted) if n in REGISTRATION_CASES_BY_NAME
+    ]
     wanted = [name for name in wanted if name not in REGISTRATION_CASES_BY_NAME]
     unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
@@ -276,12 +266,8 @@ def run_parity(
     else:
         used, note = mode, f"{mode} requested"
     if used == "fixtures" and seed is not None:
-        raise ValueError(
-            "--seed makes fresh inputs, which needs R: use --mode live, or drop --seed"
-        )
-    if seed is not None and (
-        not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)
-    ):
+        raise ValueError("--seed makes fresh inputs, which needs R: use --mode live, or drop --seed")
+    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
         raise TypeError(f"seed must be an int, got {type(seed).__name__}")
 
     checks: list[Check] = []
@@ -307,11 +293,7 @@ def run_parity(
                 try:
                     inputs = make_inputs(case, seed)
                 except ValueError as exc:
-                    checks.append(
-                        Check(
-                            name, "inputs", "exact", float("inf"), 0.0, False, str(exc)
-                        )
-                    )
+                    checks.append(Check(name, "inputs", "exact", float("inf"), 0.0, False, str(exc)))
                     continue
                 descriptions[name] += _input_note(inputs)
                 r_out, r_warned = _with_r_warnings(r_fit_case, case, inputs)
@@ -385,17 +367,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default="auto",
         help="live: run R now; fixtures: recorded R outputs; auto: live if R and fda load",
     )
-    parser.add_argument(
-        "--seed", type=int, default=None, help="fresh inputs from this seed (live only)"
-    )
+    parser.add_argument("--seed", type=int, default=None, help="fresh inputs from this seed (live only)")
     parser.add_argument(
         "--out",
         required=True,
         help="directory for crosscheck.json, crosscheck.md and figures",
     )
-    parser.add_argument(
-        "--fixtures", default=str(DEFAULT_DIR), help="recorded fixtures directory"
-    )
+    parser.add_argument("--fixtures", default=str(DEFAULT_DIR), help="recorded fixtures directory")
     parser.add_argument(
         "--case",
         action="append",
@@ -410,26 +388,20 @@ def run(args: argparse.Namespace) -> int:
     from crosscheck.rbridge import RUnavailable
 
     try:
-        result = run_parity(
-            mode=args.mode, seed=args.seed, fixtures=args.fixtures, cases=args.cases
-        )
+        result = run_parity(mode=args.mode, seed=args.seed, fixtures=args.fixtures, cases=args.cases)
     except (ValueError, TypeError, FileNotFoundError, RUnavailable) as exc:
         print(f"crosscheck parity: {exc}", file=sys.stderr)
         return 2
     paths = write_report(result, args.out)
     v = result.versions
     print(f"mode: {result.mode} ({result.note})")
-    print(
-        f"R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}"
-    )
+    print(f"R {v.get('r_version')}, fda {v.get('fda_version')}, rpy2 {v.get('rpy2_version')}")
     from crosscheck.report import markdown_table
 
     print(markdown_table(result.checks))
     failed = [c for c in result.checks if not c.passed]
     for c in failed:
-        print(
-            f"FAILED {c.case} {c.quantity} [{c.inprod}]: {c.max_rel_diff:.2e} > {c.tolerance:.1e}: {c.why}"
-        )
+        print(f"FAILED {c.case} {c.quantity} [{c.inprod}]: {c.max_rel_diff:.2e} > {c.tolerance:.1e}: {c.why}")
     print(
         f"{'PASSED' if result.passed else 'FAILED'}: {len(result.checks) - len(failed)}/{len(result.checks)} "
         f"checks; report in {paths['md']}"

@@ -49,16 +49,12 @@ def _filtered_from_pca(case: FitCase, pca, argvals: np.ndarray) -> np.ndarray:
     if harm.ndim == 2:
         out = harm @ scores.T
     else:
-        total = scores.sum(
-            axis=2
-        )  # a replication's score on a mode: sum over variables
+        total = scores.sum(axis=2)  # a replication's score on a mode: sum over variables
         out = np.einsum("phv,nh->pnv", harm, total)
     return out + mean if case.centerfns else out
 
 
-def _filtered_by_fpcafilter(
-    case: FitCase, fit_fd, argvals: np.ndarray, mode: str
-) -> np.ndarray:
+def _filtered_by_fpcafilter(case: FitCase, fit_fd, argvals: np.ndarray, mode: str) -> np.ndarray:
     """:class:`mocapfda.FPCAFilter` keeping ``nharm`` modes, on the smoothed curves."""
     from mocapfda import rfda
     from mocapfda.filter import FPCAFilter
@@ -99,9 +95,7 @@ def py_fit_case(case: FitCase, inputs: CaseInputs, mode: str) -> dict[str, np.nd
         "filtered": _filtered_from_pca(case, pca, argvals),
     }
     if case.pca_lambda == 0:  # the filter has no harmonic penalty
-        out["filtered_fpcafilter"] = _filtered_by_fpcafilter(
-            case, fit.fd, argvals, mode
-        )
+        out["filtered_fpcafilter"] = _filtered_by_fpcafilter(case, fit.fd, argvals, mode)
     if case.varimax:
         rot = rfda.varmx_pca_fd(pca)
         out["varmx_harmonics"] = rfda.coefs_to_r(rot.harmonics)
@@ -118,7 +112,5 @@ def py_basis_case(case: BasisCase, mode: str) -> dict[str, np.ndarray]:
     return {
         "gram_inprod": np.asarray(rfda.inprod(basis, basis, inprod=mode), float),
         "gram_penalty": np.asarray(rfda.eval_penalty(basis, 0, inprod=mode), float),
-        "penalty_default": np.asarray(
-            rfda.eval_penalty(basis, default_lfd, inprod=mode), float
-        ),
+        "penalty_default": np.asarray(rfda.eval_penalty(basis, default_lfd, inprod=mode), float),
     }

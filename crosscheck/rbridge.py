@@ -155,9 +155,7 @@ def _import_rpy2() -> tuple[Any, Any, str]:
         from rpy2 import robjects
         from rpy2.robjects import default_converter, numpy2ri
     except ImportError as exc:
-        raise RUnavailable(
-            f"rpy2 could not be imported ({exc}). {INSTALL_HELP}"
-        ) from exc
+        raise RUnavailable(f"rpy2 could not be imported ({exc}). {INSTALL_HELP}") from exc
     except Exception as exc:
         raise RUnavailable(
             f"rpy2 is installed but could not start R ({type(exc).__name__}: {exc}). {INSTALL_HELP}"
@@ -186,9 +184,7 @@ def _require_package(robjects: Any, package: str, r_version: str) -> None:
     """Attach an R package, or raise :class:`RUnavailable` saying how to install it."""
     if not package.replace(".", "").isalnum():
         raise ValueError(f"not an R package name: {package!r}")
-    installed = bool(
-        robjects.r(f'isTRUE(requireNamespace("{package}", quietly = TRUE))')[0]
-    )
+    installed = bool(robjects.r(f'isTRUE(requireNamespace("{package}", quietly = TRUE))')[0])
     if not installed:
         raise RUnavailable(
             f"R {r_version} is available but the R package {package} is not installed "
@@ -236,9 +232,7 @@ class RSession:
         self._robjects = robjects
         self._converter = converter
         with _R_LOCK, _console_as_warnings():
-            r_version = str(
-                robjects.r("paste(R.version$major, R.version$minor, sep = '.')")[0]
-            )
+            r_version = str(robjects.r("paste(R.version$major, R.version$minor, sep = '.')")[0])
             fda_version: str | None = None
             if require_fda:
                 _require_package(robjects, "fda", r_version)
@@ -265,22 +259,16 @@ class RSession:
         callable
         """
         if not isinstance(code, str) or not code.strip():
-            raise TypeError(
-                "code must be a non-empty string of R source evaluating to a function"
-            )
+            raise TypeError("code must be a non-empty string of R source evaluating to a function")
         from rpy2.robjects.conversion import localconverter
 
         with _R_LOCK, localconverter(self._converter), _console_as_warnings():
             try:
                 fun = self._robjects.r(code)
             except Exception as exc:  # rpy2's RRuntimeError on a parse error
-                raise RError(
-                    f"R could not evaluate the function source: {exc}"
-                ) from exc
+                raise RError(f"R could not evaluate the function source: {exc}") from exc
             if not isinstance(fun, self._robjects.functions.Function):
-                raise TypeError(
-                    f"R code does not evaluate to a function: {code[:60]!r}"
-                )
+                raise TypeError(f"R code does not evaluate to a function: {code[:60]!r}")
             wrapped = self._capture(fun)
 
         def call(*args: Any, **kwargs: Any) -> Any:

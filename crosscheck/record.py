@@ -85,9 +85,7 @@ def run(args: argparse.Namespace) -> int:
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2
-    total = (
-        sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
-    )
+    total = sum(p.stat().st_size for p in index.parent.glob("*.npz")) + index.stat().st_size
     from crosscheck.cases_registration import REGISTRATION_CASES
 
     counts = (

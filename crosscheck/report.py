@@ -53,11 +53,7 @@ class ParityResult:
     @property
     def sign_flips(self) -> list[str]:
         """Checks that agreed only after negating harmonics (R's sign rule not matched)."""
-        return [
-            f"{c.case}/{c.quantity}/{c.inprod}"
-            for c in self.checks
-            if "SIGN FLIP" in c.why
-        ]
+        return [f"{c.case}/{c.quantity}/{c.inprod}" for c in self.checks if "SIGN FLIP" in c.why]
 
     @property
     def passed(self) -> bool:
@@ -94,9 +90,7 @@ def markdown_table(checks: list[Check]) -> str:
     for (quantity, mode), group in rows.items():
         worst = max(
             group,
-            key=lambda c: (
-                (c.max_rel_diff / c.tolerance) if c.tolerance else c.max_rel_diff
-            ),
+            key=lambda c: (c.max_rel_diff / c.tolerance) if c.tolerance else c.max_rel_diff,
         )
         ok = sum(c.passed for c in group)
         lines.append(
@@ -131,9 +125,7 @@ def _figure(fig: FigureData, path: Path) -> None:
     fig_, axes = plt.subplots(1, nvar, figsize=(4.5 * nvar, 3.5), squeeze=False)
     for j, ax in enumerate(axes[0]):
         for k in range(r.shape[1]):
-            line = ax.plot(
-                fig.argvals, r[:, k, j], lw=3, alpha=0.4, label=f"R PC{k + 1}"
-            )[0]
+            line = ax.plot(fig.argvals, r[:, k, j], lw=3, alpha=0.4, label=f"R PC{k + 1}")[0]
             ax.plot(
                 fig.argvals,
                 p[:, k, j],

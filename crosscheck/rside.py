@@ -116,9 +116,7 @@ function(kind, rangeval, nbasis, norder) {
 )
 
 
-def _basis_args(
-    basis_kind: str, rangeval: tuple[float, float], nbasis: int, norder: int
-) -> dict[str, Any]:
+def _basis_args(basis_kind: str, rangeval: tuple[float, float], nbasis: int, norder: int) -> dict[str, Any]:
     return {
         "kind": basis_kind,
         "rangeval": np.asarray(rangeval, dtype=float),
@@ -150,9 +148,7 @@ def r_fit_case(case: FitCase, inputs: CaseInputs) -> dict[str, np.ndarray]:
         nharm=int(case.nharm),
         centerfns=bool(case.centerfns),
         varimax=bool(case.varimax),
-        **_basis_args(
-            case.basis.kind, inputs.rangeval, case.basis.nbasis, case.basis.norder
-        ),
+        **_basis_args(case.basis.kind, inputs.rangeval, case.basis.nbasis, case.basis.norder),
     )
     return {key: np.asarray(value, dtype=float) for key, value in out.items()}
 
@@ -168,9 +164,7 @@ def r_basis_case(case: BasisCase) -> dict[str, np.ndarray]:
     return {key: np.asarray(value, dtype=float) for key, value in out.items()}
 
 
-def r_spline_design(
-    knots: np.ndarray, x: np.ndarray, order: int, deriv: int = 0
-) -> np.ndarray:
+def r_spline_design(knots: np.ndarray, x: np.ndarray, order: int, deriv: int = 0) -> np.ndarray:
     """Base R's ``splines::splineDesign(knots, x, ord, derivs)``: (len(x), n_basis).
 
     Needs only base R (the splines package ships with R), not fda.

@@ -62,9 +62,7 @@ class Fixtures:
 def save_fixtures(
     directory: str | Path,
     versions: dict[str, str | None],
-    recorded: list[
-        tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]
-    ],
+    recorded: list[tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]],
 ) -> Path:
     """Write ``index.json`` and one ``.npz`` per case; returns the index path."""
     out = Path(directory)
@@ -130,9 +128,7 @@ def load_fixtures(
             "on a machine with R and fda"
         )
     index = json.loads(path.read_text())
-    definitions = {
-        c.name: c for c in (cases if cases is not None else FIT_CASES + BASIS_CASES)
-    }
+    definitions = {c.name: c for c in (cases if cases is not None else FIT_CASES + BASIS_CASES)}
     loaded: dict[str, RecordedCase] = {}
     for name, entry in index["cases"].items():
         if name not in definitions:
@@ -157,6 +153,4 @@ def load_fixtures(
             )
         loaded[name] = RecordedCase(case=case, inputs=inputs, r_outputs=r_outputs)
     versions = {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
-    return Fixtures(
-        versions=versions, recorded=str(index.get("recorded")), cases=loaded
-    )
+    return Fixtures(versions=versions, recorded=str(index.get("recorded")), cases=loaded)

@@ -217,9 +217,7 @@ def relative_rotation(r_parent: ArrayLike, r_child: ArrayLike) -> NDArray[np.flo
     p, sp = _as_rotations(r_parent, "r_parent")
     c, sc = _as_rotations(r_child, "r_child")
     if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
-        raise ValueError(
-            f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
-        )
+        raise ValueError(f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}")
     out = np.matmul(np.swapaxes(p, 1, 2), c)
     return out[0] if (sp and sc) else out
 
@@ -753,9 +751,7 @@ def joint_angles(
     p, _ = _as_rotations(r_parent.rotation if isinstance(r_parent, SegmentFrames) else r_parent, "r_parent")
     c, _ = _as_rotations(r_child.rotation if isinstance(r_child, SegmentFrames) else r_child, "r_child")
     if p.shape[0] != c.shape[0] and 1 not in (p.shape[0], c.shape[0]):
-        raise ValueError(
-            f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}"
-        )
+        raise ValueError(f"r_parent and r_child must have the same number of frames, got {p.shape[0]} and {c.shape[0]}")
     if check:
         _check_rotations(p, "r_parent")
         _check_rotations(c, "r_child")

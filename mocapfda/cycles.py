@@ -452,9 +452,7 @@ def _time_normalise_trials(
         except (TypeError, ValueError) as exc:
             raise type(exc)(f"trial {k}: {exc}") from None
     if not out:
-        raise ValueError(
-            "no trial has 2 or more events, so there is no cycle to normalise; check the event detection"
-        )
+        raise ValueError("no trial has 2 or more events, so there is no cycle to normalise; check the event detection")
     return np.concatenate(out, axis=0)
 
 
@@ -504,9 +502,7 @@ def mean_cycle(cycles: ArrayLike | Sequence[ArrayLike]) -> NDArray[np.float64]:
     nan = np.isnan(c)
     empty = nan.reshape(c.shape[0], -1).all(axis=1)
     if empty.any():
-        raise ValueError(
-            f"cycle(s) {np.flatnonzero(empty).tolist()} are entirely NaN; drop them before averaging"
-        )
+        raise ValueError(f"cycle(s) {np.flatnonzero(empty).tolist()} are entirely NaN; drop them before averaging")
     count = (~nan).sum(axis=0)
     total = np.where(nan, 0.0, c).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -548,7 +544,9 @@ def _as_cycle_stack(
         if a.ndim == 1:
             a = a[:, None]
         if a.ndim != 2 or a.shape[0] < 2:
-            raise ValueError(f"{name}[{k}] must have shape (n_samples,) or (n_samples, n_vars) with n_samples >= 2, got {a.shape}")
+            raise ValueError(
+                f"{name}[{k}] must have shape (n_samples,) or (n_samples, n_vars) with n_samples >= 2, got {a.shape}"
+            )
         if not np.isfinite(a).all():
             raise ValueError(f"{name}[{k}] contains NaN or inf; DTW needs complete cycles (fill or drop it)")
         if a.shape[0] != n_points:
@@ -675,9 +673,7 @@ def dtw_normalise(
     else:
         tmpl = _as_cycle_stack([template], n_points, "template")[0][0]
         if tmpl.shape[1] != stack.shape[2]:
-            raise ValueError(
-                f"template has {tmpl.shape[1]} variable(s) but the cycles have {stack.shape[2]}"
-            )
+            raise ValueError(f"template has {tmpl.shape[1]} variable(s) but the cycles have {stack.shape[2]}")
     if window is None:
         band = n_points
     else:

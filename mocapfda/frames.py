@@ -156,9 +156,7 @@ class SegmentFrames:
     def _points(self, points: ArrayLike) -> NDArray[np.float64]:
         p = as_points(points, "points")
         if p.shape[0] not in (1, len(self)):
-            raise ValueError(
-                f"points must have one row per frame ({len(self)}) or a single row, got {p.shape[0]} rows"
-            )
+            raise ValueError(f"points must have one row per frame ({len(self)}) or a single row, got {p.shape[0]} rows")
         return p
 
     def to_local(self, points: ArrayLike) -> NDArray[np.float64]:
@@ -176,7 +174,9 @@ class SegmentFrames:
         return np.einsum("njk,nk->nj", self.rotation, np.broadcast_to(p, self.origin.shape)) + self.origin
 
 
-def dot3(a: NDArray[np.float64], b: NDArray[np.float64], out: NDArray[np.float64], tmp: NDArray[np.float64]) -> NDArray[np.float64]:
+def dot3(
+    a: NDArray[np.float64], b: NDArray[np.float64], out: NDArray[np.float64], tmp: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """``out = a[0] b[0] + a[1] b[1] + a[2] b[2]`` for (3, m) component stacks, without temporaries.
 
     The block kernels pass every intermediate through ``out=`` buffers: numpy

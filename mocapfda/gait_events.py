@@ -558,8 +558,10 @@ def heel_contacts_batch(
         distance, _, periodicity = _stride_frames(row, rate, min_stride_s)
         strikes = _extrema(row, distance, "max")
         if check:
-            _raise_if(_check_strikes(strikes, rate, periodicity, "heel" if s.shape[0] == 1 else f"trial {k}"),
-                      "the heel contacts")
+            _raise_if(
+                _check_strikes(strikes, rate, periodicity, "heel" if s.shape[0] == 1 else f"trial {k}"),
+                "the heel contacts",
+            )
         out.append(strikes)
     return out
 
@@ -750,8 +752,12 @@ def gait_events(
         raise ValueError(f"pelvis must have shape (n_frames, 3), got {p.shape}")
     given = {
         name: _as_track(x, name)
-        for name, x in (("left_heel", left_heel), ("left_toe", left_toe), ("right_heel", right_heel),
-                        ("right_toe", right_toe))
+        for name, x in (
+            ("left_heel", left_heel),
+            ("left_toe", left_toe),
+            ("right_heel", right_heel),
+            ("right_toe", right_toe),
+        )
         if x is not None
     }
     for name, x in given.items():

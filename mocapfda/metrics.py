@@ -72,9 +72,7 @@ def _as_samples(x: ArrayLike | FDataGrid, name: str, *, check_layout: bool = Fal
         if not has_vars:
             data = data[..., np.newaxis]
     if data.shape[0] == 0 or data.shape[1] == 0:
-        raise ValueError(
-            f"{name} is empty (shape {data.shape}); pass at least one curve with at least one sample"
-        )
+        raise ValueError(f"{name} is empty (shape {data.shape}); pass at least one curve with at least one sample")
     _check_finite(data, name)
     return data, has_vars
 
@@ -314,7 +312,11 @@ def rmse(curves: ArrayLike | FDataGrid, truth: ArrayLike | FDataGrid | FDataBasi
     truth_arr = None if isinstance(truth, (FDataGrid, FDataBasis)) else real_array(truth, "truth")
     if truth_arr is not None and truth_arr.ndim == input_ndim:
         # Same rank as the curves: one truth per curve, so shapes must agree exactly.
-        target = np.asarray(truth_arr, dtype=float).reshape(data.shape[0], -1, data.shape[2]) if truth_arr.shape == data.shape[: input_ndim] else None
+        target = (
+            np.asarray(truth_arr, dtype=float).reshape(data.shape[0], -1, data.shape[2])
+            if truth_arr.shape == data.shape[:input_ndim]
+            else None
+        )
         if target is None:
             raise ValueError(
                 f"truth with one curve per row must have the curves' shape {data.shape[:input_ndim]}, "

@@ -57,8 +57,19 @@ def test_writes_summary_with_the_documented_keys(tmp_path: Path, capsys: pytest.
 
 def test_noise_off_gives_reference_at_rounding_level(tmp_path: Path):
     out = tmp_path / "clean"
-    argv = ["--radius-cm", "2", "--sessions", "3", "--noise-mm", "0", "--components", "2", "--uncentred",
-            "--hinge-marker-on", "rb2"]
+    argv = [
+        "--radius-cm",
+        "2",
+        "--sessions",
+        "3",
+        "--noise-mm",
+        "0",
+        "--components",
+        "2",
+        "--uncentred",
+        "--hinge-marker-on",
+        "rb2",
+    ]
     assert _run(argv + ["--out", str(out)]) == 0
     data = json.loads((out / "summary.json").read_text())
     assert data["reference_error_deg"] < 1e-9

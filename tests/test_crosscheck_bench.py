@@ -38,8 +38,15 @@ from crosscheck.bench_report import evaluate_targets
 from crosscheck.bench_timing import SelfTimed, median_time, median_times, paired_ratio
 
 CASE_KEYS = {
-    "name", "n_curves", "mocapfda_s", "skfda_s", "rfda_s", "ratio_vs_skfda", "ratio_vs_r",
-    "mocapfda_peak_bytes", "input_bytes",
+    "name",
+    "n_curves",
+    "mocapfda_s",
+    "skfda_s",
+    "rfda_s",
+    "ratio_vs_skfda",
+    "ratio_vs_r",
+    "mocapfda_peak_bytes",
+    "input_bytes",
 }
 
 
@@ -249,12 +256,21 @@ def test_child_env_puts_this_interpreters_lib_first(monkeypatch: pytest.MonkeyPa
 def test_targets_are_judged_at_n_100000_only() -> None:
     cases = [
         {"family": "fourier21", "n_curves": 1000, "mocapfda_s": 0.001, "ratio_vs_skfda": 99.0},
-        {"family": "fourier21", "n_curves": 100_000, "mocapfda_s": 0.09, "ratio_vs_skfda": 3.0,
-         "ratio_vs_r": None, "peak_over_input": 1.2},
+        {
+            "family": "fourier21",
+            "n_curves": 100_000,
+            "mocapfda_s": 0.09,
+            "ratio_vs_skfda": 3.0,
+            "ratio_vs_r": None,
+            "peak_over_input": 1.2,
+        },
     ]
     by_target = {t["target"]: t for t in evaluate_targets(cases)}
     assert by_target["Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000"] == {
-        "target": "Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000", "measured": 0.09, "met": False}
+        "target": "Fourier: mocapfda smooth + pca_fd <= 0.08 s at N=100000",
+        "measured": 0.09,
+        "met": False,
+    }
     assert by_target["Fourier: >= 3x faster than scikit-fda"]["met"] is True
     assert by_target["Fourier: > 10x faster than R fda"]["met"] is None  # R absent: not judged
     assert by_target["B-spline: >= 3x faster than scikit-fda"]["met"] is None  # not run
@@ -289,8 +305,23 @@ def test_namespace_from_python_is_validated(tmp_path: Path) -> None:
 
 
 def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> None:
-    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "300", "--r", "off", "--no-memory", "--pipeline-trials", "4",
-                   "--out", str(tmp_path)])
+    args = _parse(
+        [
+            "--sizes",
+            "40",
+            "--repeat",
+            "2",
+            "--frames",
+            "300",
+            "--r",
+            "off",
+            "--no-memory",
+            "--pipeline-trials",
+            "4",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert bench.run(args) == 0
     printed = capsys.readouterr().out
     assert "R fda column is null: R disabled with --r off" in printed
@@ -301,8 +332,7 @@ def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> 
     assert report["pipeline"]["n_trials"] == 4 and report["pipeline"]["max_abs_diff_deg"] < 1e-9
     assert report["machine"]["r"] == {"available": False, "reason": "R disabled with --r off"}
     fda = [c for c in report["cases"] if c["family"] != "kinematics"]
-    assert sorted((c["family"], c["n_curves"]) for c in fda) == sorted(
-        (case.name, 40) for case in FDA_CASES)
+    assert sorted((c["family"], c["n_curves"]) for c in fda) == sorted((case.name, 40) for case in FDA_CASES)
     for c in report["cases"]:
         assert CASE_KEYS <= set(c)
         assert c["rfda_s"] is None and c["ratio_vs_r"] is None
@@ -334,8 +364,23 @@ def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     ok, reason = r_availability()
     if not ok:
         pytest.skip(f"R fda not available: {reason}")
-    args = _parse(["--sizes", "40", "--repeat", "2", "--frames", "0", "--no-memory", "--pipeline-trials", "0", "--cases", "fourier21",
-                   "--out", str(tmp_path)])
+    args = _parse(
+        [
+            "--sizes",
+            "40",
+            "--repeat",
+            "2",
+            "--frames",
+            "0",
+            "--no-memory",
+            "--pipeline-trials",
+            "0",
+            "--cases",
+            "fourier21",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert bench.run(args) == 0
     report = json.loads((tmp_path / "bench.json").read_text())
     (case,) = report["cases"]

@@ -75,9 +75,7 @@ def test_recorded_cases_cover_the_issue() -> None:
     cases = FIT_CASES
     assert {"robot_arm_1cm", "robot_arm_2cm", "gait"} <= {c.source for c in cases}
     assert {c.basis.kind for c in cases} == {"fourier", "bspline"}
-    assert any(c.smooth_lambda == 0 for c in cases) and any(
-        c.smooth_lambda > 0 for c in cases
-    )
+    assert any(c.smooth_lambda == 0 for c in cases) and any(c.smooth_lambda > 0 for c in cases)
     assert any(c.pca_lambda > 0 for c in cases)
     assert {c.centerfns for c in cases} == {True, False}
     assert any(c.varimax for c in cases)
@@ -97,9 +95,7 @@ def test_stale_fixture_asks_to_re_record(tmp_path: Path) -> None:
         {"r_version": "x", "fda_version": "y", "rpy2_version": "z"},
         [(case, inputs, {"df": np.array([3.0])})],
     )
-    changed = FitCase(
-        case.name, case.source, BasisSpec("fourier", 13), 0.0, 0.0, 3, True, False, 0
-    )
+    changed = FitCase(case.name, case.source, BasisSpec("fourier", 13), 0.0, 0.0, 3, True, False, 0)
     with pytest.raises(ValueError, match="re-record"):
         load_fixtures(tmp_path, cases=(changed,))
     with pytest.raises(FileNotFoundError, match="crosscheck record"):
@@ -165,9 +161,7 @@ def test_r_mode_agrees_near_1e10_and_exact_mode_is_explained(
     assert all("Romberg" in c["why"] or "nothing numerical" in c["why"] for c in exact)
 
 
-def test_harness_catches_a_wrong_mocapfda(
-    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
-) -> None:
+def test_harness_catches_a_wrong_mocapfda(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     real = pyside.py_fit_case
 
     def perturbed(case, inputs, mode):  # coefficients off by one part in a million
@@ -201,9 +195,7 @@ def test_harness_catches_a_wrong_mocapfda(
 def test_auto_uses_fixtures_without_r_and_says_so(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(
-        parity, "r_status", lambda require_fda=True: (False, "fda missing. install it")
-    )
+    monkeypatch.setattr(parity, "r_status", lambda require_fda=True: (False, "fda missing. install it"))
     result = parity.run_parity("auto", cases=["basis_fourier19"])
     assert result.mode == "fixtures"
     assert "unavailable" in result.note and "fda missing" in result.note
@@ -217,10 +209,7 @@ def test_parity_argument_errors(tmp_path: Path) -> None:
         parity.run_parity("fixtures", cases=["no_such_case"])
     with pytest.raises(ValueError, match="--seed"):
         parity.run_parity("fixtures", seed=3)
-    assert (
-        main(["parity", "--mode", "fixtures", "--seed", "3", "--out", str(tmp_path)])
-        == 2
-    )
+    assert main(["parity", "--mode", "fixtures", "--seed", "3", "--out", str(tmp_path)]) == 2
 
 
 def test_bench_is_dispatched_lazily(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -240,9 +229,7 @@ def test_max_rel_diff_definition() -> None:
     theirs = np.array([[0.0, 4.0], [-2.0, 1.0]])
     ours = theirs + np.array([[1e-3, 0.0], [0.0, -2e-3]])
     assert max_rel_diff(ours, theirs) == pytest.approx(2e-3 / 4.0, rel=1e-12)
-    assert max_rel_diff(np.array([1e-3]), np.array([0.0])) == pytest.approx(
-        1e-3
-    )  # absolute at zero
+    assert max_rel_diff(np.array([1e-3]), np.array([0.0])) == pytest.approx(1e-3)  # absolute at zero
     assert max_rel_diff(np.array([np.nan]), np.array([1.0])) == float("inf")
     with pytest.raises(ValueError, match="shapes differ"):
         max_rel_diff(np.ones((2, 3)), np.ones((3, 2)))

@@ -33,11 +33,7 @@ def test_live_parity_with_a_fresh_seed_passes() -> None:
     result = run_parity("live", seed=20261212, cases=cases)
     assert result.mode == "live" and result.versions["fda_version"]
     assert result.note == "live requested"
-    failed = [
-        (c.case, c.quantity, c.inprod, c.max_rel_diff)
-        for c in result.checks
-        if not c.passed
-    ]
+    failed = [(c.case, c.quantity, c.inprod, c.max_rel_diff) for c in result.checks if not c.passed]
     assert not failed
     # fresh inputs really were fresh: the recorded seeds differ
     assert all("seed 20261212" in result.cases[name] for name in cases[:3])
@@ -53,17 +49,13 @@ def test_recorded_fixtures_reproduce_in_r_now() -> None:
         rec = fx.cases[name]
         now = r_fit_case(rec.case, rec.inputs)
         for key, value in rec.r_outputs.items():
-            np.testing.assert_allclose(
-                now[key], value, rtol=0, atol=1e-12 * max(1.0, np.abs(value).max())
-            )
+            np.testing.assert_allclose(now[key], value, rtol=0, atol=1e-12 * max(1.0, np.abs(value).max()))
     rec = fx.cases["basis_bspline_cubic20"]
     for key, value in r_basis_case(rec.case).items():
         np.testing.assert_array_equal(value, rec.r_outputs[key])
 
 
-def test_record_writes_loadable_fixtures(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_record_writes_loadable_fixtures(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from crosscheck import record
     from crosscheck.cases import BASIS_CASES, FIT_CASES_BY_NAME
     from crosscheck.store import load_fixtures

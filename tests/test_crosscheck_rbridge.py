@@ -22,9 +22,7 @@ from crosscheck.rbridge import (
 )
 
 R_OK, R_WHY = r_status(require_fda=False)
-needs_r = pytest.mark.skipif(
-    not R_OK, reason=f"R cannot be loaded through rpy2: {R_WHY}"
-)
+needs_r = pytest.mark.skipif(not R_OK, reason=f"R cannot be loaded through rpy2: {R_WHY}")
 
 
 def test_install_help_names_every_piece() -> None:
@@ -41,25 +39,17 @@ def test_install_help_names_every_piece() -> None:
 def test_missing_rpy2_is_one_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
     # a None entry in sys.modules makes `import rpy2` raise ImportError
     monkeypatch.setitem(sys.modules, "rpy2", None)
-    with pytest.raises(
-        RUnavailable, match=r"rpy2 could not be imported.*r-base-core.*rpy2==3\.5\.17"
-    ):
+    with pytest.raises(RUnavailable, match=r"rpy2 could not be imported.*r-base-core.*rpy2==3\.5\.17"):
         rbridge._import_rpy2()
 
 
 @needs_r
 def test_missing_r_package_says_how_to_install() -> None:
     session = get_session(require_fda=False)
-    with pytest.raises(
-        RUnavailable, match=r'install\.packages\("notAnInstalledPkg123"\)'
-    ):
-        rbridge._require_package(
-            session._robjects, "notAnInstalledPkg123", session.versions.r
-        )
+    with pytest.raises(RUnavailable, match=r'install\.packages\("notAnInstalledPkg123"\)'):
+        rbridge._require_package(session._robjects, "notAnInstalledPkg123", session.versions.r)
     with pytest.raises(ValueError, match="not an R package name"):
-        rbridge._require_package(
-            session._robjects, "x); system('ls')", session.versions.r
-        )
+        rbridge._require_package(session._robjects, "x); system('ls')", session.versions.r)
 
 
 @needs_r
@@ -77,9 +67,7 @@ def test_versions_are_reported() -> None:
 def test_arrays_round_trip_with_r_layout() -> None:
     rng = np.random.default_rng(4)
     cube = rng.normal(size=(3, 4, 2))
-    out = get_session(require_fda=False)(
-        "function(a) list(d = dim(a), v = a[2, 3, 1], s = a * 2)", cube
-    )
+    out = get_session(require_fda=False)("function(a) list(d = dim(a), v = a[2, 3, 1], s = a * 2)", cube)
     assert out["d"].tolist() == [3, 4, 2]
     assert out["v"][0] == cube[1, 2, 0]
     np.testing.assert_array_equal(out["s"], 2 * cube)
@@ -87,9 +75,7 @@ def test_arrays_round_trip_with_r_layout() -> None:
 
 @needs_r
 def test_r_warning_becomes_python_warning_with_r_message() -> None:
-    f = get_session(require_fda=False).function(
-        'function(x) { warning("x is suspicious: ", x); x + 1 }'
-    )
+    f = get_session(require_fda=False).function('function(x) { warning("x is suspicious: ", x); x + 1 }')
     with pytest.warns(RWarning, match="x is suspicious: 3"):
         out = f(3.0)
     assert out[0] == 4.0
@@ -115,9 +101,7 @@ def test_r_messages_and_console_output_become_warnings_not_console_lines(
 
 @needs_r
 def test_r_error_becomes_exception_with_r_message() -> None:
-    f = get_session(require_fda=False).function(
-        'function(k) if (k > 1) stop("k must be <= 1, got ", k) else k'
-    )
+    f = get_session(require_fda=False).function('function(k) if (k > 1) stop("k must be <= 1, got ", k) else k')
     assert f(1.0)[0] == 1.0
     with pytest.raises(RError, match="k must be <= 1, got 2"):
         f(2.0)
@@ -158,9 +142,7 @@ def test_no_global_numpy_conversion_is_left_active() -> None:
 _BREAKS = np.array([0.0, 0.1, 0.35, 0.5, 0.8, 1.0])
 
 
-def _skfda_and_r(
-    order: int, deriv: int, x: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def _skfda_and_r(order: int, deriv: int, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     from skfda.representation.basis import BSplineBasis
 
     from crosscheck.rside import r_spline_design
@@ -173,9 +155,7 @@ def _skfda_and_r(
 
 
 @needs_r
-@pytest.mark.parametrize(
-    ("order", "deriv"), [(o, d) for o in (2, 3, 4, 5) for d in range(min(o, 3))]
-)
+@pytest.mark.parametrize(("order", "deriv"), [(o, d) for o in (2, 3, 4, 5) for d in range(min(o, 3))])
 def test_bspline_values_match_r_splinedesign(order: int, deriv: int) -> None:
     x = np.concatenate([np.linspace(0.0, 1.0, 37), _BREAKS])
     if deriv == order - 1:
@@ -243,7 +223,11 @@ def test_python_children_still_work_after_r_is_loaded() -> None:
     )
     env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
     proc = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-        cwd=Path(__file__).resolve().parents[1], env=env,
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=Path(__file__).resolve().parents[1],
+        env=env,
     )
     assert proc.returncode == 0, proc.stderr

@@ -136,7 +136,10 @@ def test_sweep_rows_agree_with_single_runs(structured):
 
     curves, _ = structured
     rows = sweep(curves, components=(1,), centring=(True,), remove=(False, True), n_basis=11)
-    assert [(r["n_components"], r["centerfns"], r["remove_dominant"]) for r in rows] == [(1, True, False), (1, True, True)]
+    assert [(r["n_components"], r["centerfns"], r["remove_dominant"]) for r in rows] == [
+        (1, True, False),
+        (1, True, True),
+    ]
     for r in rows:
         single = run_gait(curves=curves, n_components=1, n_basis=11, remove_dominant=r["remove_dominant"])
         assert r["mean_reduction_pct"] == pytest.approx(single.mean_reduction_pct, rel=1e-12)

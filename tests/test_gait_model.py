@@ -124,9 +124,7 @@ def test_fourier_design_and_phase_shift_against_closed_forms():
     c = rng.normal(size=(12, 13))
     shifted = shift_phase(c, 0.13)
     grid = np.linspace(0, 1, 50)
-    np.testing.assert_allclose(
-        normative_angles(grid, shifted), normative_angles(grid - 0.13, c), atol=1e-12
-    )
+    np.testing.assert_allclose(normative_angles(grid, shifted), normative_angles(grid - 0.13, c), atol=1e-12)
 
 
 def test_generating_cycle_is_periodic_and_matches_first_trial_truth(subject):

@@ -142,7 +142,9 @@ def test_rmse_per_curve_truth_and_multivariate_loop() -> None:
     truth = rng.normal(size=(4, 6, 2))
     expected = np.zeros(2)
     for v in range(2):
-        expected[v] = np.mean([math.sqrt(sum((curves[i, j, v] - truth[i, j, v]) ** 2 for j in range(6)) / 6) for i in range(4)])
+        expected[v] = np.mean(
+            [math.sqrt(sum((curves[i, j, v] - truth[i, j, v]) ** 2 for j in range(6)) / 6) for i in range(4)]
+        )
     np.testing.assert_allclose(rmse(curves, truth), expected, rtol=1e-12)
     single = truth[0]
     expected_single = np.array(

@@ -40,7 +40,14 @@ def _quad_gram(b1, b2, w1, w2, points=None):
 
 CASES = [
     ("fourier D0", FourierBasis((0, 1), 5), FourierBasis((0, 1), 5), [1], [1], None),
-    ("fourier period!=width D1", FourierBasis((0, 1), 5, period=0.8), FourierBasis((0, 1), 5, period=0.8), [0, 1], [0, 1], None),
+    (
+        "fourier period!=width D1",
+        FourierBasis((0, 1), 5, period=0.8),
+        FourierBasis((0, 1), 5, period=0.8),
+        [0, 1],
+        [0, 1],
+        None,
+    ),
     ("bspline D2", BSplineBasis((0, 1), 6), BSplineBasis((0, 1), 6), [0, 0, 1], [0, 0, 1], [1 / 3, 2 / 3]),
     ("bspline x fourier", BSplineBasis((0, 1), 5, order=3), FourierBasis((0, 1), 5), [1], [0, 1], [0.5]),
     ("two bsplines", BSplineBasis((0, 1), 5, order=3), BSplineBasis((0, 1), 6, order=4), [1], [1], [1 / 3, 0.5, 2 / 3]),
@@ -78,8 +85,17 @@ def test_fd_inner_products_are_coefficient_sandwiches():
     b = BSplineBasis((0, 1), 7)
     c1, c2 = rng.normal(size=(3, 7)), rng.normal(size=(2, 7))
     f1, f2 = FDataBasis(b, c1), FDataBasis(b, c2)
-    ref = np.array([[quad(lambda t: f1(np.array([t]))[i, 0, 0] * f2(np.array([t]))[j, 0, 0], 0, 1,
-                          points=[0.25, 0.5, 0.75])[0] for j in range(2)] for i in range(3)])
+    ref = np.array(
+        [
+            [
+                quad(lambda t: f1(np.array([t]))[i, 0, 0] * f2(np.array([t]))[j, 0, 0], 0, 1, points=[0.25, 0.5, 0.75])[
+                    0
+                ]
+                for j in range(2)
+            ]
+            for i in range(3)
+        ]
+    )
     np.testing.assert_allclose(inprod(f1, f2), ref, atol=1e-10)
 
 

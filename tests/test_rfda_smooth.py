@@ -1,6 +1,5 @@
 """smooth_basis against direct least-squares solutions computed in the test."""
 
-
 import numpy as np
 import pytest
 from skfda.representation.basis import BSplineBasis, FourierBasis, VectorValuedBasis
@@ -227,18 +226,28 @@ def test_weight_matrix_is_generalised_least_squares():
     assert fit.sse == pytest.approx(((y - phi @ expected) ** 2).sum(), rel=1e-9)
     # a diagonal matrix is the weight vector; the identity is no weights
     diag = np.diag(np.diag(w))
-    np.testing.assert_allclose(smooth_basis(T, y, basis, wtvec=diag).fd.coefficients,
-                               smooth_basis(T, y, basis, wtvec=np.diag(w)).fd.coefficients, rtol=1e-12, atol=1e-13)
-    np.testing.assert_array_equal(smooth_basis(T, y, basis, wtvec=np.eye(T.size)).fd.coefficients,
-                                  smooth_basis(T, y, basis).fd.coefficients)
+    np.testing.assert_allclose(
+        smooth_basis(T, y, basis, wtvec=diag).fd.coefficients,
+        smooth_basis(T, y, basis, wtvec=np.diag(w)).fd.coefficients,
+        rtol=1e-12,
+        atol=1e-13,
+    )
+    np.testing.assert_array_equal(
+        smooth_basis(T, y, basis, wtvec=np.eye(T.size)).fd.coefficients, smooth_basis(T, y, basis).fd.coefficients
+    )
     # R repeats a single weight
-    np.testing.assert_allclose(smooth_basis(T, y, basis, wtvec=3.0).fd.coefficients,
-                               smooth_basis(T, y, basis).fd.coefficients, rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(
+        smooth_basis(T, y, basis, wtvec=3.0).fd.coefficients,
+        smooth_basis(T, y, basis).fd.coefficients,
+        rtol=1e-12,
+        atol=1e-13,
+    )
 
 
 @pytest.mark.parametrize("weights", [None, "vector", "matrix"])
-@pytest.mark.parametrize("basis, lam", [(FourierBasis((0, 1), 9), 1e-6), (BSplineBasis((0, 1), 12), 1e-4),
-                                        (BSplineBasis((0, 1), 12), 0.0)])
+@pytest.mark.parametrize(
+    "basis, lam", [(FourierBasis((0, 1), 9), 1e-6), (BSplineBasis((0, 1), 12), 1e-4), (BSplineBasis((0, 1), 12), 0.0)]
+)
 def test_qr_method_gives_the_cholesky_fit(weights, basis, lam):
     y = _data(3, seed=7)
     w = {None: None, "vector": np.random.default_rng(8).uniform(0.5, 2.0, T.size), "matrix": _spd(T.size, 1)}[weights]
@@ -271,8 +280,9 @@ def test_matrix_argvals_fit_each_curve_at_its_own_points(method):
     w = rng.uniform(0.5, 2, n)
     fit = smooth_basis(tt, y, par, wtvec=w, method=method)
     singles = [smooth_basis(tt[:, i], y[:, i], par, wtvec=w, method=method) for i in range(m)]
-    np.testing.assert_allclose(coefs_to_r(fit.fd), np.column_stack([coefs_to_r(s.fd)[:, 0] for s in singles]),
-                               rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(
+        coefs_to_r(fit.fd), np.column_stack([coefs_to_r(s.fd)[:, 0] for s in singles]), rtol=1e-10, atol=1e-12
+    )
     np.testing.assert_allclose(fit.gcv, [s.gcv[0] for s in singles], rtol=1e-9)
     assert fit.sse == pytest.approx(sum(s.sse for s in singles), rel=1e-9)
     # R (smooth.basis2) returns the first curve's df and y2cMap
@@ -282,12 +292,16 @@ def test_matrix_argvals_fit_each_curve_at_its_own_points(method):
     y3 = np.stack([y, 2 * y], axis=2)
     fit3 = smooth_basis(tt, y3, par, method=method)
     assert coefs_to_r(fit3.fd).shape == (8, m, 2) and fit3.gcv.shape == (m, 2)
-    np.testing.assert_allclose(coefs_to_r(fit3.fd)[:, :, 1], 2 * coefs_to_r(smooth_basis(tt, y, par, method=method).fd),
-                               rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(
+        coefs_to_r(fit3.fd)[:, :, 1], 2 * coefs_to_r(smooth_basis(tt, y, par, method=method).fd), rtol=1e-10, atol=1e-12
+    )
     own3 = smooth_basis(np.stack([tt, tt[:, ::-1]], axis=2), y3, par, method=method)
-    np.testing.assert_allclose(coefs_to_r(own3.fd)[:, 0, 1],
-                               coefs_to_r(smooth_basis(tt[:, -1], 2 * y[:, 0], par, method=method).fd)[:, 0],
-                               rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(
+        coefs_to_r(own3.fd)[:, 0, 1],
+        coefs_to_r(smooth_basis(tt[:, -1], 2 * y[:, 0], par, method=method).fd)[:, 0],
+        rtol=1e-10,
+        atol=1e-12,
+    )
     # the same points for every curve: the one-system path, same numbers
     same = smooth_basis(np.tile(tt[:, :1], (1, m)), y, par)
     np.testing.assert_array_equal(same.fd.coefficients, smooth_basis(tt[:, 0], y, par).fd.coefficients)

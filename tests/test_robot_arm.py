@@ -419,8 +419,9 @@ def test_docstring_examples_run():
 def test_sweep_uses_the_same_sessions_as_the_run():
     from mocapfda.experiments.robot_arm import run_robot_arm, sweep_robot_arm
 
-    df = sweep_robot_arm(radii=(1.0, 2.0), seeds=(3,), components=(1, 2), centerfns=(True, False),
-                         noise_mm=(0.05,), n_sessions=5)
+    df = sweep_robot_arm(
+        radii=(1.0, 2.0), seeds=(3,), components=(1, 2), centerfns=(True, False), noise_mm=(0.05,), n_sessions=5
+    )
     assert len(df) == 2 * 2 * 2
     for centred in (True, False):
         res = run_robot_arm(radii=(1.0, 2.0), n_sessions=5, seed=3, components=2, centerfns=centred)

@@ -94,7 +94,8 @@ def test_grid_path_uses_simpson_weights():
 
 
 @pytest.mark.parametrize(
-    "basis, op", [(BSplineBasis((0, 1), 15), LinearDifferentialOperator(2)), (FourierBasis((0, 1), 11), harmonic_acceleration(1.0))]
+    "basis, op",
+    [(BSplineBasis((0, 1), 15), LinearDifferentialOperator(2)), (FourierBasis((0, 1), 11), harmonic_acceleration(1.0))],
 )
 def test_basis_smoother_equals_exact_smooth_basis(basis, op):
     t = np.linspace(0, 1, 41)
@@ -110,7 +111,9 @@ def test_gcv_scorer_is_not_rs_gcv():
     t = np.linspace(0, 1, 41)
     y = np.sin(2 * np.pi * t)[:, None] * [1.0, 1.5, 0.7] + np.random.default_rng(5).normal(0, 0.2, (41, 3))
     basis, lam = BSplineBasis((0, 1), 15), 1e-5
-    smoother = BasisSmoother(basis, smoothing_parameter=lam, regularization=L2Regularization(LinearDifferentialOperator(2)))
+    smoother = BasisSmoother(
+        basis, smoothing_parameter=lam, regularization=L2Regularization(LinearDifferentialOperator(2))
+    )
     grid = FDataGrid(y.T, t)
     smoother.fit(grid)
     score = LinearSmootherGeneralizedCVScorer()(smoother, grid, grid)

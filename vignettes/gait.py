@@ -56,8 +56,10 @@ VARIABLE = "hip_x"  # the variable whose modes are drawn
 curves = gait_session_curves(n_subjects=10, n_sessions=10, n_trials=6, radius_cm=2.0, seed=SEED)
 print("sessions:", curves.sessions.shape, "variables:", ", ".join(curves.variables))
 errors_ms = curves.contact_error_frames / curves.settings["fs"] * 1000
-print(f"heel contacts: {errors_ms.size} matched, detection error mean {errors_ms.mean():+.1f} ms, "
-      f"max |error| {np.abs(errors_ms).max():.1f} ms")
+print(
+    f"heel contacts: {errors_ms.size} matched, detection error mean {errors_ms.mean():+.1f} ms, "
+    f"max |error| {np.abs(errors_ms).max():.1f} ms"
+)
 
 # %% [markdown]
 # ## Figures 5 and 6 redrawn
@@ -102,11 +104,15 @@ panels(result.filtered, f"Subject {SUBJECT}, ten sessions after the filter, cent
 # %%
 table = pd.DataFrame([r.__dict__ for r in result.rows]).set_index("variable")
 table["paper_reduction_pct"] = [PAPER_REDUCTION_PCT.get(v, np.nan) for v in table.index]
-table = table[["before", "after", "reduction_pct", "paper_reduction_pct", "truth_rmse_before_deg", "truth_rmse_after_deg"]]
+table = table[
+    ["before", "after", "reduction_pct", "paper_reduction_pct", "truth_rmse_before_deg", "truth_rmse_after_deg"]
+]
 print(table.to_string(float_format=lambda v: f"{v:.2f}", na_rep="-"))
 ratio_of_means = 100 * (table.before.mean() - table.after.mean()) / table.before.mean()
-print(f"\nmean over the 15 variables of the per-variable reductions: {result.mean_reduction_pct:.2f} % "
-      f"(paper: {PAPER_REDUCTION_PCT['mean']} %)")
+print(
+    f"\nmean over the 15 variables of the per-variable reductions: {result.mean_reduction_pct:.2f} % "
+    f"(paper: {PAPER_REDUCTION_PCT['mean']} %)"
+)
 print(f"reduction of the mean variance (the 'before' and 'after' columns averaged first): {ratio_of_means:.2f} %")
 
 # %% [markdown]
@@ -126,9 +132,11 @@ after_s = np.array([between_session_variance(s, ddof=1) for s in result.filtered
 per_subject = (100 * (before_s - after_s) / before_s).mean(axis=1)
 half = stats.t.ppf(0.975, per_subject.size - 1) * per_subject.std(ddof=1) / np.sqrt(per_subject.size)
 print("mean reduction over the 15 variables, per subject (%):", np.round(per_subject, 2))
-print(f"over the {per_subject.size} subjects: mean {per_subject.mean():.2f} %, SD {per_subject.std(ddof=1):.2f}, "
-      f"range {per_subject.min():.2f}-{per_subject.max():.2f}, 95 % CI of the mean "
-      f"{per_subject.mean() - half:.2f}-{per_subject.mean() + half:.2f} %")
+print(
+    f"over the {per_subject.size} subjects: mean {per_subject.mean():.2f} %, SD {per_subject.std(ddof=1):.2f}, "
+    f"range {per_subject.min():.2f}-{per_subject.max():.2f}, 95 % CI of the mean "
+    f"{per_subject.mean() - half:.2f}-{per_subject.mean() + half:.2f} %"
+)
 
 # %% [markdown]
 # The spread over seeds (whole new designs) is what `mocapfda gait --seeds 10` measures
@@ -184,13 +192,22 @@ for j, name in enumerate(curves.variables):
     sessions_j = curves.sessions[SUBJECT, :, :, j]
     error_j = sessions_j - curves.sessions_clean[SUBJECT, :, :, j]
     f = FPCAFilter(n_components=1, basis=basis).fit(FDataGrid(sessions_j, grid_points=t))
-    rows.append({"variable": name, "PC1 varprop (%)": 100 * f.pca_.varprop[0],
-                 "placement share of the variance (%)": 100 * between_session_variance(error_j) / between_session_variance(sessions_j),
-                 "corr(PC1 score, mean placement error)": np.corrcoef(f.pca_.scores[:, 0], error_j.mean(axis=1))[0, 1]})
+    rows.append(
+        {
+            "variable": name,
+            "PC1 varprop (%)": 100 * f.pca_.varprop[0],
+            "placement share of the variance (%)": 100
+            * between_session_variance(error_j)
+            / between_session_variance(sessions_j),
+            "corr(PC1 score, mean placement error)": np.corrcoef(f.pca_.scores[:, 0], error_j.mean(axis=1))[0, 1],
+        }
+    )
 modes_table = pd.DataFrame(rows).set_index("variable")
 print(modes_table.to_string(float_format=lambda x: f"{x:.3f}"))
-print(f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} of 15 variables; "
-      f"PC1 carries {modes_table.iloc[:, 0].min():.0f}-{modes_table.iloc[:, 0].max():.0f} % of the variance")
+print(
+    f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} of 15 variables; "
+    f"PC1 carries {modes_table.iloc[:, 0].min():.0f}-{modes_table.iloc[:, 0].max():.0f} % of the variance"
+)
 
 # %% [markdown]
 # The between-session variance is placement error (the share is about 100 %: the clean sessions
@@ -209,8 +226,10 @@ print(f"|corr| >= 0.95 for {int((modes_table.iloc[:, 2].abs() >= 0.95).sum())} o
 # look like the paper's.
 
 # %%
-grid = pd.DataFrame(sweep(curves, components=(1, 2, 3), centring=(True, False))
-                    + sweep(curves, components=(1, 2, 3), centring=(True,), remove=(True,)))
+grid = pd.DataFrame(
+    sweep(curves, components=(1, 2, 3), centring=(True, False))
+    + sweep(curves, components=(1, 2, 3), centring=(True,), remove=(True,))
+)
 print(grid.round(2).to_string(index=False))
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -229,9 +248,11 @@ for ax in axes:
 fig.tight_layout()
 plt.show()
 one = grid[(grid["n_components"] == 1) & grid["remove_dominant"]].iloc[0]
-print(f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
-      f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
-      f"{one['truth_rmse_after_deg']:.2f} deg")
+print(
+    f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
+    f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
+    f"{one['truth_rmse_after_deg']:.2f} deg"
+)
 
 # %% [markdown]
 # ## The modelling choices: basis size and smoothing
@@ -245,16 +266,23 @@ y = curves.sessions[SUBJECT, :, :, v].T  # R layout: points x sessions
 gcv = rfda.lambda2gcv(log_lams, t, y, par).sum(axis=1)
 best = rfda.optimise_lambda(t, y, par, bounds=(-4.0, 4.0))
 shift = rfda.eval_fd(t, rfda.smooth_basis(t, y, rfda.fdpar(basis, lambda_=best.lambda_)).fd) - rfda.eval_fd(
-    t, rfda.smooth_basis(t, y, par).fd)
+    t, rfda.smooth_basis(t, y, par).fd
+)
 inside = (log_lams >= -2) & (log_lams <= 2)
-print(f"{VARIABLE}: total GCV changes by {100 * (gcv[inside].max() / gcv[inside].min() - 1):.1f} % over log10 lambda "
-      f"in [-2, 2]; optimum log10 lambda {best.log10_lambda:.2f}; that fit differs from lambda = 0 by at most "
-      f"{np.abs(shift).max():.3f} deg")
+print(
+    f"{VARIABLE}: total GCV changes by {100 * (gcv[inside].max() / gcv[inside].min() - 1):.1f} % over log10 lambda "
+    f"in [-2, 2]; optimum log10 lambda {best.log10_lambda:.2f}; that fit differs from lambda = 0 by at most "
+    f"{np.abs(shift).max():.3f} deg"
+)
 fig, ax = plt.subplots(figsize=(6.5, 3.3))
 ax.plot(log_lams, gcv, "o-", ms=3)
 ax.axvline(best.log10_lambda, color="grey", ls=":", label="optimise_lambda")
-ax.set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.1 * gcv.max()),
-       title=f"GCV, subject {SUBJECT} {VARIABLE}, Fourier({DEFAULT_N_BASIS})")
+ax.set(
+    xlabel="log10 lambda",
+    ylabel="total GCV (deg²)",
+    ylim=(0, 1.1 * gcv.max()),
+    title=f"GCV, subject {SUBJECT} {VARIABLE}, Fourier({DEFAULT_N_BASIS})",
+)
 ax.legend(fontsize=8)
 fig.tight_layout()
 plt.show()
@@ -265,12 +293,19 @@ plt.show()
 # functions, for the paper's filter and its complement (L = 1, centred; 21 is the sweep's):
 
 # %%
-by_basis = pd.DataFrame([r | {"n_basis": nb} for nb in (11, 41)
-                         for r in sweep(curves, components=(1,), centring=(True,), n_basis=nb, remove=(False, True))]
-                        + [r | {"n_basis": DEFAULT_N_BASIS} for r in grid.to_dict("records")
-                           if r["n_components"] == 1 and r["centerfns"]]).sort_values(["remove_dominant", "n_basis"])
-print(by_basis[["n_basis", "remove_dominant", "mean_reduction_pct", "truth_rmse_after_deg"]]
-      .round(2).to_string(index=False))
+by_basis = pd.DataFrame(
+    [
+        r | {"n_basis": nb}
+        for nb in (11, 41)
+        for r in sweep(curves, components=(1,), centring=(True,), n_basis=nb, remove=(False, True))
+    ]
+    + [r | {"n_basis": DEFAULT_N_BASIS} for r in grid.to_dict("records") if r["n_components"] == 1 and r["centerfns"]]
+).sort_values(["remove_dominant", "n_basis"])
+print(
+    by_basis[["n_basis", "remove_dominant", "mean_reduction_pct", "truth_rmse_after_deg"]]
+    .round(2)
+    .to_string(index=False)
+)
 
 # %% [markdown]
 # ## Linear time normalisation or dynamic time warping
@@ -290,9 +325,11 @@ contacts = heel_contacts_batch(markers[..., model.marker_index("RHEE"), :], pelv
 k = curves.variables.index("knee_y")
 linear = np.concatenate([time_normalise(a[:, k], ev, n_points=101) for a, ev in zip(angles, contacts)])
 warped = np.asarray(dtw_normalise(linear, linear.mean(axis=0), n_points=101, window=10).warped)
-print(f"{linear.shape[0]} strides; pointwise SD across strides, mean over the stride: linear "
-      f"{linear.std(axis=0, ddof=1).mean():.2f} deg, DTW {warped.std(axis=0, ddof=1).mean():.2f} deg; "
-      f"the two mean curves differ by at most {np.abs(linear.mean(axis=0) - warped.mean(axis=0)).max():.2f} deg")
+print(
+    f"{linear.shape[0]} strides; pointwise SD across strides, mean over the stride: linear "
+    f"{linear.std(axis=0, ddof=1).mean():.2f} deg, DTW {warped.std(axis=0, ddof=1).mean():.2f} deg; "
+    f"the two mean curves differ by at most {np.abs(linear.mean(axis=0) - warped.mean(axis=0)).max():.2f} deg"
+)
 
 # the strides differ by tenths of a degree on a 0-55 degree curve: drawn as stride minus mean stride
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)

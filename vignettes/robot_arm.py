@@ -67,7 +67,9 @@ RADIUS_CM = 2.0  # the walk-through's placement error
 
 # %%
 reference = simulate_robot_arm(1, 0.0, seed=np.random.SeedSequence(SEED, spawn_key=(0,)))
-sessions = simulate_robot_arm(10, RADIUS_CM / 100, seed=np.random.SeedSequence(SEED, spawn_key=(1, round(RADIUS_CM * 10_000))))
+sessions = simulate_robot_arm(
+    10, RADIUS_CM / 100, seed=np.random.SeedSequence(SEED, spawn_key=(1, round(RADIUS_CM * 10_000)))
+)
 print("markers:", sessions.marker_names, "array", sessions.markers.shape, "(sessions, frames, markers, xyz)")
 print("frame markers (z_start, z_end, plane):", FRAME_MARKERS)
 
@@ -141,8 +143,10 @@ events = mocapfda.find_cycle_events(sessions.marker("m1")[0, :, 2], sessions.fs,
 print(f"{len(events)} maximal-flexion events found; true events: {len(sessions.max_flexion_times_s)}")
 pct = np.linspace(0, 100, 101)
 experiment = robot_arm_session_curves(RADIUS_CM, n_sessions=10, seed=SEED)
-print(f"step by step vs robot_arm_session_curves(2.0, seed={SEED}): max |difference| "
-      f"{max(np.abs(curves - experiment.sessions).max(), np.abs(ref_curve - experiment.reference).max()):.1e} deg")
+print(
+    f"step by step vs robot_arm_session_curves(2.0, seed={SEED}): max |difference| "
+    f"{max(np.abs(curves - experiment.sessions).max(), np.abs(ref_curve - experiment.reference).max()):.1e} deg"
+)
 
 # %% [markdown]
 # ## 4. The f-PCA filter
@@ -160,11 +164,15 @@ filt = mocapfda.FPCAFilter(n_components=1, basis=FOURIER51).fit(X)
 filtered = filt.transform(X).data_matrix[..., 0]
 before = mocapfda.variation_from_reference(curves, ref_curve)
 after = mocapfda.variation_from_reference(filtered, ref_curve)
-print(f"variation from the reference: {before:.2f} -> {after:.2f} deg, "
-      f"a reduction of {100 * (before - after) / before:.1f} % (paper, 2 cm: {PAPER_TABLE_I[2.0][0]} -> "
-      f"{PAPER_TABLE_I[2.0][1]} deg, {100 * (1 - PAPER_TABLE_I[2.0][1] / PAPER_TABLE_I[2.0][0]):.1f} %)")
-print(f"the filter moves the session curves by {np.abs(filtered - curves).mean():.2f} deg on average "
-      f"(at most {np.abs(filtered - curves).max():.2f} deg)")
+print(
+    f"variation from the reference: {before:.2f} -> {after:.2f} deg, "
+    f"a reduction of {100 * (before - after) / before:.1f} % (paper, 2 cm: {PAPER_TABLE_I[2.0][0]} -> "
+    f"{PAPER_TABLE_I[2.0][1]} deg, {100 * (1 - PAPER_TABLE_I[2.0][1] / PAPER_TABLE_I[2.0][0]):.1f} %)"
+)
+print(
+    f"the filter moves the session curves by {np.abs(filtered - curves).mean():.2f} deg on average "
+    f"(at most {np.abs(filtered - curves).max():.2f} deg)"
+)
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
 for ax, data, title in zip(axes, (curves, filtered), ("before the filter", "after (centred, L = 1)")):
@@ -247,8 +255,10 @@ deviations = (curves - curves.mean(axis=0)).T  # (points, sessions)
 print(f"between-session deviations explained by 1, cos θ, sin θ: {100 * share_in_span(deviations):.3f} %")
 print("share of each harmonic in that span (%):", [round(float(100 * share_in_span(harm[:, k])), 2) for k in range(4)])
 print(f"share of PC1 that is a constant offset: {100 * harm[:, 0].mean() ** 2 / np.mean(harm[:, 0] ** 2):.1f} %")
-print(f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % of the between-session variance; "
-      f"L = 1 keeps {100 * varprop_all[0]:.1f} % of it")
+print(
+    f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % of the between-session variance; "
+    f"L = 1 keeps {100 * varprop_all[0]:.1f} % of it"
+)
 
 # %% [markdown]
 # So the between-session variation is (almost all of it) the placement-error shape, and its first
@@ -266,12 +276,19 @@ print(f"the first {n_show} modes carry {100 * varprop_all[:n_show].sum():.2f} % 
 # %%
 choices = []
 for label, n_components in [(f"L = {L}", L) for L in (0, 1, 2, 3)] + [
-        (f"variance >= {p:g}", p) for p in (0.5, 0.8, 0.9, 0.95, 0.99)]:
+    (f"variance >= {p:g}", p) for p in (0.5, 0.8, 0.9, 0.95, 0.99)
+]:
     f = mocapfda.FPCAFilter(n_components, basis=FOURIER51).fit(X)
     a = mocapfda.variation_from_reference(f.transform(X).data_matrix[..., 0], ref_curve)
-    choices.append({"setting": label, "L": f.n_components_,
-                    "variance kept (%)": 100 * varprop_all[: f.n_components_].sum(),
-                    "after (deg)": a, "reduction (%)": 100 * (before - a) / before})
+    choices.append(
+        {
+            "setting": label,
+            "L": f.n_components_,
+            "variance kept (%)": 100 * varprop_all[: f.n_components_].sum(),
+            "after (deg)": a,
+            "reduction (%)": 100 * (before - a) / before,
+        }
+    )
 print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.2f}"))
 
 # %% [markdown]
@@ -296,22 +313,38 @@ print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.
 seed_rows, seed_records = seeds_robot_arm(seeds=tuple(range(N_SEEDS)))
 print(format_seeds_table(seed_rows))
 more = sweep_robot_arm(seeds=tuple(range(N_SEEDS)), components=(2, 3), centerfns=(True, False), noise_mm=(0.05,))
-runs = pd.concat([
-    pd.DataFrame(seed_records).assign(
-        L=lambda d: np.where(d.reading.str.startswith("mean only"), 0, 1),
-        centred=lambda d: ~d.reading.str.startswith("uncentred"),
-        keep=lambda d: np.where(d.reading.str.contains("remove"), "minor", "dominant")),
-    more.assign(reading=lambda d: np.where(d.centerfns, "centred", "uncentred") + ", keep L=" + d.components.astype(str),
-                L=more.components, centred=more.centerfns, keep="dominant"),
-], ignore_index=True)[["seed", "radius_cm", "reading", "L", "centred", "keep", "before_deg", "after_deg", "reduction_pct"]]
+runs = pd.concat(
+    [
+        pd.DataFrame(seed_records).assign(
+            L=lambda d: np.where(d.reading.str.startswith("mean only"), 0, 1),
+            centred=lambda d: ~d.reading.str.startswith("uncentred"),
+            keep=lambda d: np.where(d.reading.str.contains("remove"), "minor", "dominant"),
+        ),
+        more.assign(
+            reading=lambda d: np.where(d.centerfns, "centred", "uncentred") + ", keep L=" + d.components.astype(str),
+            L=more.components,
+            centred=more.centerfns,
+            keep="dominant",
+        ),
+    ],
+    ignore_index=True,
+)[["seed", "radius_cm", "reading", "L", "centred", "keep", "before_deg", "after_deg", "reduction_pct"]]
 
 
 def spread(values):
     """mean, SD, range and a 95 % t-interval for the mean over seeds."""
     v = np.asarray(values, dtype=float)
     half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
-    return pd.Series({"mean": v.mean(), "SD": v.std(ddof=1), "min": v.min(), "max": v.max(),
-                      "95% CI low": v.mean() - half, "95% CI high": v.mean() + half})
+    return pd.Series(
+        {
+            "mean": v.mean(),
+            "SD": v.std(ddof=1),
+            "min": v.min(),
+            "max": v.max(),
+            "95% CI low": v.mean() - half,
+            "95% CI high": v.mean() + half,
+        }
+    )
 
 
 # %%
@@ -319,14 +352,19 @@ by_reading = runs.groupby(["reading", "radius_cm"], sort=False).reduction_pct.ap
 print(f"reduction of the variation from the reference (%), {N_SEEDS} seeds:")
 print(by_reading.to_string(float_format=lambda v: f"{v:.1f}"))
 paper = runs[runs.reading.str.startswith("paper")]
-rank = {r: int(paper[paper.radius_cm == r].set_index("seed").reduction_pct.rank(ascending=False)[SEED])
-        for r in (1.0, 2.0)}
-print(f"seed {SEED} (sections 1-6) ranks {rank[1.0]} of {N_SEEDS} at 1 cm and {rank[2.0]} of {N_SEEDS} at 2 cm "
-      "by the paper's-filter reduction (1 = largest)")
+rank = {
+    r: int(paper[paper.radius_cm == r].set_index("seed").reduction_pct.rank(ascending=False)[SEED]) for r in (1.0, 2.0)
+}
+print(
+    f"seed {SEED} (sections 1-6) ranks {rank[1.0]} of {N_SEEDS} at 1 cm and {rank[2.0]} of {N_SEEDS} at 2 cm "
+    "by the paper's-filter reduction (1 = largest)"
+)
 keeping = runs[(runs.keep == "dominant") & (runs.L >= 1)]
 worst = keeping.loc[keeping.reduction_pct.idxmax()]
-print(f"largest reduction in any seed by a reading that keeps the dominant mode: {worst.reduction_pct:.1f} % "
-      f"({worst.reading}, {worst.radius_cm:g} cm, seed {worst.seed})")
+print(
+    f"largest reduction in any seed by a reading that keeps the dominant mode: {worst.reduction_pct:.1f} % "
+    f"({worst.reading}, {worst.radius_cm:g} cm, seed {worst.seed})"
+)
 
 # %% [markdown]
 # Read as a statistician would: with the paper's filter (centred, keep L = 1) the reduction is a few
@@ -344,18 +382,43 @@ for (centred, radius), g in runs[runs.keep == "dominant"].groupby(["centred", "r
     m = g.groupby("L").reduction_pct.agg(["mean", "std"])
     shift = (-0.08 if radius == 1.0 else 0.08) + (0.0 if centred else 0.02)
     ax.scatter(g.L + shift, g.reduction_pct, s=6, color=colours[radius], alpha=0.3)
-    ax.errorbar(m.index + shift, m["mean"], yerr=m["std"], fmt="o-" if centred else "s", ms=5, capsize=3,
-                color=colours[radius], mfc="white" if not centred else colours[radius],
-                label=f"{'centred' if centred else 'uncentred'}, {radius:g} cm")
+    ax.errorbar(
+        m.index + shift,
+        m["mean"],
+        yerr=m["std"],
+        fmt="o-" if centred else "s",
+        ms=5,
+        capsize=3,
+        color=colours[radius],
+        mfc="white" if not centred else colours[radius],
+        label=f"{'centred' if centred else 'uncentred'}, {radius:g} cm",
+    )
 for radius, (b, a) in PAPER_TABLE_I.items():
-    ax.axhline(100 * (1 - a / b), color=colours[radius], ls=":", lw=1.2, label=f"paper, {radius:g} cm: {100 * (1 - a / b):.1f} %")
+    ax.axhline(
+        100 * (1 - a / b),
+        color=colours[radius],
+        ls=":",
+        lw=1.2,
+        label=f"paper, {radius:g} cm: {100 * (1 - a / b):.1f} %",
+    )
 rm = runs[(runs.keep == "minor") & runs.centred]
 for radius, g in rm.groupby("radius_cm"):
-    ax.errorbar([1.3 + (0.08 if radius == 2.0 else 0)], [g.reduction_pct.mean()], yerr=[g.reduction_pct.std()],
-                fmt="D", color=colours[radius], capsize=3, label=f"centred, remove mode 1, {radius:g} cm")
+    ax.errorbar(
+        [1.3 + (0.08 if radius == 2.0 else 0)],
+        [g.reduction_pct.mean()],
+        yerr=[g.reduction_pct.std()],
+        fmt="D",
+        color=colours[radius],
+        capsize=3,
+        label=f"centred, remove mode 1, {radius:g} cm",
+    )
 ax.set_xticks([0, 1, 2, 3], ["0 (mean only)", "1", "2", "3"])
-ax.set(xlabel="modes kept L", ylabel="reduction of variation (%)", ylim=(-5, 100),
-       title=f"Filter settings over {N_SEEDS} seeds (dots: seeds; bars: mean ± SD)")
+ax.set(
+    xlabel="modes kept L",
+    ylabel="reduction of variation (%)",
+    ylim=(-5, 100),
+    title=f"Filter settings over {N_SEEDS} seeds (dots: seeds; bars: mean ± SD)",
+)
 ax.legend(fontsize=7, ncol=2, loc="upper right")
 fig.tight_layout()
 plt.show()
@@ -374,17 +437,27 @@ best = rfda.optimise_lambda(pct, curves.T, par51, bounds=(-4.0, 4.0))
 fit0 = rfda.smooth_basis(pct, curves.T, par51)
 fit_best = rfda.smooth_basis(pct, curves.T, rfda.fdpar(FOURIER51, lambda_=best.lambda_))
 shift = rfda.eval_fd(pct, fit_best.fd) - rfda.eval_fd(pct, fit0.fd)
-print(f"GCV-optimal log10 lambda {best.log10_lambda:.2f} (df {best.df:.1f}; lambda = 0: df {fit0.df:.0f}); "
-      f"total GCV {best.gcv:.3g} there vs {gcv[0]:.3g} at log10 lambda -4")
-print(f"per-curve GCV ~ residual variance: sqrt(GCV / {curves.shape[0]}) = {np.sqrt(best.gcv / curves.shape[0]):.3f} deg")
-print(f"the GCV-optimal fit differs from the lambda = 0 fit by at most {np.abs(shift).max():.3f} deg "
-      f"(RMS {np.sqrt(np.mean(shift**2)):.3f} deg); the placement errors are degrees")
+print(
+    f"GCV-optimal log10 lambda {best.log10_lambda:.2f} (df {best.df:.1f}; lambda = 0: df {fit0.df:.0f}); "
+    f"total GCV {best.gcv:.3g} there vs {gcv[0]:.3g} at log10 lambda -4"
+)
+print(
+    f"per-curve GCV ~ residual variance: sqrt(GCV / {curves.shape[0]}) = {np.sqrt(best.gcv / curves.shape[0]):.3f} deg"
+)
+print(
+    f"the GCV-optimal fit differs from the lambda = 0 fit by at most {np.abs(shift).max():.3f} deg "
+    f"(RMS {np.sqrt(np.mean(shift**2)):.3f} deg); the placement errors are degrees"
+)
 
 fig, ax = plt.subplots(figsize=(6.5, 3.5))
 ax.plot(log_lams, gcv, "o-", ms=3)
 ax.axvline(best.log10_lambda, color="grey", ls=":", label="optimise_lambda")
-ax.set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.1 * gcv.max()),
-       title="GCV of the 2 cm sessions, Fourier(51), harmonic acceleration")
+ax.set(
+    xlabel="log10 lambda",
+    ylabel="total GCV (deg²)",
+    ylim=(0, 1.1 * gcv.max()),
+    title="GCV of the 2 cm sessions, Fourier(51), harmonic acceleration",
+)
 ax.legend(fontsize=8)
 fig.tight_layout()
 plt.show()
@@ -412,12 +485,17 @@ for seed in range(5):
                 a = mocapfda.variation_from_reference(out, c.reference)
                 sens.append(dict(seed=seed, radius_cm=radius, n_basis=n_basis, lam=lam, reduction=100 * (b - a) / b))
 sens = pd.DataFrame(sens)
-print(sens.pivot_table(index=["radius_cm", "n_basis"], columns="lam", values="reduction", aggfunc="mean")
-      .rename(columns=lambda v: f"lambda {v:g}").to_string(float_format=lambda v: f"{v:.2f}"))
+print(
+    sens.pivot_table(index=["radius_cm", "n_basis"], columns="lam", values="reduction", aggfunc="mean")
+    .rename(columns=lambda v: f"lambda {v:g}")
+    .to_string(float_format=lambda v: f"{v:.2f}")
+)
 spread_basis = sens.groupby(["seed", "radius_cm"]).reduction.agg(lambda v: v.max() - v.min())
-print(f"largest change of the reduction across these bases and lambdas, within one seed and radius: "
-      f"{spread_basis.max():.2f} points (seed-to-seed SD of the same reduction: "
-      f"{paper.groupby('radius_cm').reduction_pct.std().min():.1f}-{paper.groupby('radius_cm').reduction_pct.std().max():.1f})")
+print(
+    f"largest change of the reduction across these bases and lambdas, within one seed and radius: "
+    f"{spread_basis.max():.2f} points (seed-to-seed SD of the same reduction: "
+    f"{paper.groupby('radius_cm').reduction_pct.std().min():.1f}-{paper.groupby('radius_cm').reduction_pct.std().max():.1f})"
+)
 
 # %% [markdown]
 # ## 9. Against the truth
@@ -430,7 +508,10 @@ print(f"largest change of the reduction across these bases and lambdas, within o
 truth_gap = experiment.sessions.mean(axis=0) - experiment.truth
 print(f"2 cm, seed {SEED}: mean session error vs truth, averaged over the cycle: {np.mean(np.abs(truth_gap)):.2f} deg")
 per_seed = pd.DataFrame(seed_records)
-mean_only = (per_seed[per_seed.reading.str.startswith("mean only")]
-             .groupby("radius_cm")[["truth_before_deg", "truth_after_deg"]].mean())
+mean_only = (
+    per_seed[per_seed.reading.str.startswith("mean only")]
+    .groupby("radius_cm")[["truth_before_deg", "truth_after_deg"]]
+    .mean()
+)
 print("mean over seeds of the variation from the programmed angle, before and with the mean only (deg):")
 print(mean_only.to_string(float_format=lambda v: f"{v:.2f}"))

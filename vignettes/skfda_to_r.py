@@ -91,7 +91,9 @@ sk_scores = fpca.transform(Xb)
 fit = rfda.smooth_basis(t, curves.sessions.T, basis)
 pca = rfda.pca_fd(fit.fd, nharm=n_harm)
 
-print(f"same coefficients from to_basis and smooth_basis: max rel diff {rel_diff(Xb.coefficients, fit.fd.coefficients):.1e}")
+print(
+    f"same coefficients from to_basis and smooth_basis: max rel diff {rel_diff(Xb.coefficients, fit.fd.coefficients):.1e}"
+)
 
 # %% [markdown]
 # ## 3. Eigenvalues: 1/(N−1) against 1/N
@@ -112,8 +114,10 @@ eig = pd.DataFrame(
     index=[f"PC{k + 1}" for k in range(n_harm)],
 )
 print(eig.to_string(float_format=lambda v: f"{v:.6g}"))
-print(f"values:  max rel diff of explained_variance_ x (N-1)/N = {rel_diff(eig['x (N-1)/N'], pca.values[:n_harm]):.1e}"
-      f"  (without the factor: {rel_diff(fpca.explained_variance_, pca.values[:n_harm]):.1e} = 1/(N-1))")
+print(
+    f"values:  max rel diff of explained_variance_ x (N-1)/N = {rel_diff(eig['x (N-1)/N'], pca.values[:n_harm]):.1e}"
+    f"  (without the factor: {rel_diff(fpca.explained_variance_, pca.values[:n_harm]):.1e} = 1/(N-1))"
+)
 print(f"varprop: max rel diff = {rel_diff(fpca.explained_variance_ratio_, pca.varprop):.1e}")
 
 # %% [markdown]
@@ -127,6 +131,7 @@ print(f"varprop: max rel diff = {rel_diff(fpca.explained_variance_ratio_, pca.va
 #   (`eigvecc[, sumvecc < 0] <- -eigvecc[, sumvecc < 0]`), and `pca_fd` does the same.
 #
 # So to bring scikit-fda's components to R's convention, recompute `u` and apply R's rule:
+
 
 # %%
 def r_sign_rule(coefficients: np.ndarray, gram: np.ndarray) -> np.ndarray:
@@ -189,14 +194,25 @@ for seed in range(4):
             fd_b = rfda.smooth_basis(c.argvals, c.sessions.T, b).fd
             sk = FPCA(n_components=n_harm).fit(fd_b)
             flips = r_sign_rule(sk.components_.coefficients, b.gram_matrix()) < 0
-            agree = rel_diff(sk.components_.coefficients * np.where(flips, -1, 1)[:, None],
-                             rfda.pca_fd(fd_b, nharm=n_harm).harmonics.coefficients)
-            rows.append(dict(seed=seed, radius_cm=radius, basis=type(b).__name__,
-                             flipped=[k + 1 for k in np.flatnonzero(flips)], rel_diff_after=agree))
+            agree = rel_diff(
+                sk.components_.coefficients * np.where(flips, -1, 1)[:, None],
+                rfda.pca_fd(fd_b, nharm=n_harm).harmonics.coefficients,
+            )
+            rows.append(
+                dict(
+                    seed=seed,
+                    radius_cm=radius,
+                    basis=type(b).__name__,
+                    flipped=[k + 1 for k in np.flatnonzero(flips)],
+                    rel_diff_after=agree,
+                )
+            )
 flip_table = pd.DataFrame(rows)
 print(flip_table.to_string(index=False, float_format=lambda v: f"{v:.1e}"))
-print(f"harmonics flipped: {sum(map(len, flip_table.flipped))} of {n_harm * len(flip_table)}; "
-      f"worst difference after R's rule: {flip_table.rel_diff_after.max():.1e}")
+print(
+    f"harmonics flipped: {sum(map(len, flip_table.flipped))} of {n_harm * len(flip_table)}; "
+    f"worst difference after R's rule: {flip_table.rel_diff_after.max():.1e}"
+)
 
 # %% [markdown]
 # ## 5. `centering=False` is not `centerfns=FALSE`
@@ -281,10 +297,14 @@ fpca_grid = FPCA(n_components=n_harm).fit(X)
 w = quadrature_weights(t, "simpson")
 h = t[1] - t[0]
 print("first Simpson weights / (h/3):", np.round(w[:7] / (h / 3), 6))
-print(f"grid_eigenvalues with Simpson weights vs FPCA on the grid: max rel diff "
-      f"{rel_diff(grid_eigenvalues(X.data_matrix[..., 0], t, 'simpson'), fpca_grid.explained_variance_ * (N - 1) / N):.1e}")
-print(f"raw grid FPCA vs pca_fd on the B-spline fit: eigenvalue max rel diff "
-      f"{rel_diff(fpca_grid.explained_variance_ * (N - 1) / N, pca.values[:n_harm]):.1e}")
+print(
+    f"grid_eigenvalues with Simpson weights vs FPCA on the grid: max rel diff "
+    f"{rel_diff(grid_eigenvalues(X.data_matrix[..., 0], t, 'simpson'), fpca_grid.explained_variance_ * (N - 1) / N):.1e}"
+)
+print(
+    f"raw grid FPCA vs pca_fd on the B-spline fit: eigenvalue max rel diff "
+    f"{rel_diff(fpca_grid.explained_variance_ * (N - 1) / N, pca.values[:n_harm]):.1e}"
+)
 
 rows = []
 for n_points in (11, 21, 41, 81, 101, 161, 321):
@@ -292,14 +312,17 @@ for n_points in (11, 21, 41, 81, 101, 161, 321):
     values = rfda.eval_fd(tg, fit.fd).T  # the B-spline fits on this grid, (N, n_points)
     for rule, label in (("simpson", "Simpson (skfda default)"), ("trapezoid", "trapezoid")):
         ev = grid_eigenvalues(values, tg, rule)
-        rows.append(dict(n_points=n_points, rule=label, PC1=abs(ev[0] / pca.values[0] - 1),
-                         PC3=abs(ev[2] / pca.values[2] - 1)))
+        rows.append(
+            dict(n_points=n_points, rule=label, PC1=abs(ev[0] / pca.values[0] - 1), PC3=abs(ev[2] / pca.values[2] - 1))
+        )
 quad = pd.DataFrame(rows)
 # the same check with the Fourier fit: its curves are trigonometric polynomials of degree 10
 fd_f = rfda.smooth_basis(t, curves.sessions.T, FourierBasis((0.0, 100.0), n_basis=21)).fd
 ev_f = FPCA(n_components=n_harm).fit(FDataGrid(rfda.eval_fd(t, fd_f).T, grid_points=t)).explained_variance_
-print(f"Fourier(21) fit on the 101-point grid, Simpson: eigenvalue max rel diff "
-      f"{rel_diff(ev_f * (N - 1) / N, rfda.pca_fd(fd_f, nharm=n_harm).values[:n_harm]):.1e}")
+print(
+    f"Fourier(21) fit on the 101-point grid, Simpson: eigenvalue max rel diff "
+    f"{rel_diff(ev_f * (N - 1) / N, rfda.pca_fd(fd_f, nharm=n_harm).values[:n_harm]):.1e}"
+)
 print("relative eigenvalue error of the grid FPCA against pca_fd's exact integrals:")
 print(quad.pivot(index="n_points", columns="rule", values=["PC1", "PC3"]).to_string(float_format=lambda v: f"{v:.1e}"))
 
@@ -307,8 +330,11 @@ fig, ax = plt.subplots(figsize=(6.5, 3.8))
 for (rule, group), marker in zip(quad.groupby("rule"), "os"):
     ax.loglog(group.n_points, group.PC1, marker + "-", label=f"{rule}, PC1")
     ax.loglog(group.n_points, group.PC3, marker + ":", label=f"{rule}, PC3")
-ax.set(xlabel="grid points", ylabel="|grid eigenvalue / exact - 1|",
-       title="Grid FPCA on the fitted curves: quadrature error only")
+ax.set(
+    xlabel="grid points",
+    ylabel="|grid eigenvalue / exact - 1|",
+    title="Grid FPCA on the fitted curves: quadrature error only",
+)
 ax.legend(fontsize=8)
 plt.show()
 
@@ -336,12 +362,15 @@ plt.show()
 # %%
 fbasis = FourierBasis((0.0, 100.0), n_basis=21)
 par = rfda.fdpar(fbasis)  # R's default operator: (2 pi / 100)^2 D + D^3
-smoother = BasisSmoother(fbasis, smoothing_parameter=100.0, regularization=L2Regularization(par.lfd),
-                         method="cholesky").fit(X)
+smoother = BasisSmoother(
+    fbasis, smoothing_parameter=100.0, regularization=L2Regularization(par.lfd), method="cholesky"
+).fit(X)
 fit100 = rfda.smooth_basis(t, curves.sessions.T, rfda.fdpar(fbasis, lambda_=100.0))
 hat_r = rfda.basis_matrix(fbasis, t) @ fit100.y2cmap
-print(f"lambda = 100: df skfda {np.trace(smoother.hat_matrix_):.6f}, R {fit100.df:.6f}; "
-      f"hat matrices max |diff| {np.abs(smoother.hat_matrix_ - hat_r).max():.1e}")
+print(
+    f"lambda = 100: df skfda {np.trace(smoother.hat_matrix_):.6f}, R {fit100.df:.6f}; "
+    f"hat matrices max |diff| {np.abs(smoother.hat_matrix_ - hat_r).max():.1e}"
+)
 
 
 def r_gcv_from_skfda(smoother: BasisSmoother, X: FDataGrid) -> float:
@@ -351,8 +380,10 @@ def r_gcv_from_skfda(smoother: BasisSmoother, X: FDataGrid) -> float:
     return float(np.sum((resid**2).sum(axis=1) / n) / (1.0 - np.trace(smoother.hat_matrix_) / n) ** 2)
 
 
-print(f"R's GCV from scikit-fda's smoother {r_gcv_from_skfda(smoother, X):.6e}; lambda2gcv "
-      f"{rfda.lambda2gcv(2.0, t, curves.sessions.T, par).sum():.6e}")
+print(
+    f"R's GCV from scikit-fda's smoother {r_gcv_from_skfda(smoother, X):.6e}; lambda2gcv "
+    f"{rfda.lambda2gcv(2.0, t, curves.sessions.T, par).sum():.6e}"
+)
 
 # %%
 log_lams = np.linspace(-2.0, 5.0, 29)
@@ -365,12 +396,22 @@ sk_gcv = -search.cv_results_["mean_test_score"]
 r_total = rfda.lambda2gcv(log_lams, t, curves.sessions.T, par).sum(axis=1)
 dfs = np.array([rfda.smooth_basis(t, curves.sessions.T, rfda.fdpar(fbasis, lambda_=10.0**v)).df for v in log_lams])
 best_r = rfda.optimise_lambda(t, curves.sessions.T, par, bounds=(-2.0, 5.0))
-gcv_table = pd.DataFrame({"log10 lambda": log_lams, "R total GCV": r_total, "R mean per curve": r_total / N,
-                          "skfda GCV score": sk_gcv, "skfda / R mean": sk_gcv / (r_total / N),
-                          "df": dfs, "(1 - df/n)^-2": (1.0 - dfs / t.size) ** -2})
+gcv_table = pd.DataFrame(
+    {
+        "log10 lambda": log_lams,
+        "R total GCV": r_total,
+        "R mean per curve": r_total / N,
+        "skfda GCV score": sk_gcv,
+        "skfda / R mean": sk_gcv / (r_total / N),
+        "df": dfs,
+        "(1 - df/n)^-2": (1.0 - dfs / t.size) ** -2,
+    }
+)
 print(gcv_table.iloc[::4].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-print(f"R-GCV-optimal log10 lambda (optimise_lambda): {best_r.log10_lambda:.3f} (df {best_r.df:.2f}); "
-      f"on the grid: {log_lams[np.argmin(r_total)]:.2f}")
+print(
+    f"R-GCV-optimal log10 lambda (optimise_lambda): {best_r.log10_lambda:.3f} (df {best_r.df:.2f}); "
+    f"on the grid: {log_lams[np.argmin(r_total)]:.2f}"
+)
 print(f"scikit-fda's search picks log10 lambda {np.log10(search.best_params_['smoothing_parameter']):.2f}")
 
 # Each criterion relative to its own minimum, on a linear axis and up to log10 lambda = 3 (beyond,
@@ -378,7 +419,9 @@ print(f"scikit-fda's search picks log10 lambda {np.log10(search.best_params_['sm
 shown = log_lams <= 3
 fig, ax = plt.subplots(figsize=(7, 3.8))
 ax.plot(log_lams[shown], (r_total / r_total.min())[shown], "o-", ms=3, label="R: sum of the per-curve GCV")
-ax.plot(log_lams[shown], (sk_gcv / sk_gcv.min())[shown], "s-", ms=3, label="scikit-fda: -LinearSmootherGeneralizedCVScorer")
+ax.plot(
+    log_lams[shown], (sk_gcv / sk_gcv.min())[shown], "s-", ms=3, label="scikit-fda: -LinearSmootherGeneralizedCVScorer"
+)
 ax.axvline(best_r.log10_lambda, color="C0", ls=":", label="R optimum (optimise_lambda)")
 ax.axvline(np.log10(search.best_params_["smoothing_parameter"]), color="C1", ls=":", label="scikit-fda optimum (grid)")
 ax.set(xlabel="log10 lambda", ylabel="criterion / its minimum", title="Same smoother, two GCV criteria (linear axis)")

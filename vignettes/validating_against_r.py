@@ -67,8 +67,11 @@ def max_rel_diff(ours, theirs) -> float:
 def flipped_harmonics(ours, theirs) -> list[int]:
     """Harmonics (1-based columns of R's layout) that match R better with the opposite sign."""
     ours, theirs = np.asarray(ours, dtype=float), np.asarray(theirs, dtype=float)
-    return [k + 1 for k in range(ours.shape[1])
-            if np.abs(ours[:, k] + theirs[:, k]).max() < np.abs(ours[:, k] - theirs[:, k]).max()]
+    return [
+        k + 1
+        for k in range(ours.shape[1])
+        if np.abs(ours[:, k] + theirs[:, k]).max() < np.abs(ours[:, k] - theirs[:, k]).max()
+    ]
 
 
 FORCED_OFF = os.environ.get("MOCAPFDA_VIGNETTE_R", "").lower() == "off"
@@ -80,8 +83,10 @@ fixtures = load_fixtures()
 if LIVE:
     print(f"R is live here: {why}")
 else:
-    print(f"skipped: live R ({why.split('. ')[0]}); showing the recorded fixtures instead "
-          f"(R {fixtures.versions['r_version']}, fda {fixtures.versions['fda_version']}, recorded {fixtures.recorded})")
+    print(
+        f"skipped: live R ({why.split('. ')[0]}); showing the recorded fixtures instead "
+        f"(R {fixtures.versions['r_version']}, fda {fixtures.versions['fda_version']}, recorded {fixtures.recorded})"
+    )
 
 
 def run_r(code: str, fixture_case: str, keys: tuple[str, ...], **args) -> dict[str, np.ndarray]:
@@ -135,8 +140,9 @@ function(argvals, y, lam) {
 r_fit = run_r(R_SMOOTH, case.name, ("coefs", "df", "gcv"), argvals=argvals, y=y, lam=case.smooth_lambda)
 
 basis = rfda.create_fourier_basis((0.0, 100.0), 21)
-fits = {mode: rfda.smooth_basis(argvals, y, rfda.fdpar(basis, lambda_=case.smooth_lambda), inprod=mode)
-        for mode in MODES}
+fits = {
+    mode: rfda.smooth_basis(argvals, y, rfda.fdpar(basis, lambda_=case.smooth_lambda), inprod=mode) for mode in MODES
+}
 ours = {mode: {"coefs": rfda.coefs_to_r(f.fd), "df": f.df, "gcv": f.gcv} for mode, f in fits.items()}
 
 smooth_table = pd.DataFrame(
@@ -187,11 +193,15 @@ print(f"mocapfda inprod='r' vs R's eval.penalty:  {max_rel_diff(ours_pen['r'], r
 
 # %%
 per_curve = {m: fits[m].gcv for m in MODES}
-print(f"per-curve GCV at lambda = 100: rel diff exact {max_rel_diff(per_curve['exact'], r_fit['gcv']):.1e}, "
-      f"r {max_rel_diff(per_curve['r'], r_fit['gcv']):.1e}")
+print(
+    f"per-curve GCV at lambda = 100: rel diff exact {max_rel_diff(per_curve['exact'], r_fit['gcv']):.1e}, "
+    f"r {max_rel_diff(per_curve['r'], r_fit['gcv']):.1e}"
+)
 ours_at_2 = rfda.lambda2gcv(2.0, argvals, y, rfda.fdpar(basis), inprod="r")
-print(f"lambda2gcv(2) per curve, as R's: rel diff to R's smooth.basis gcv {max_rel_diff(ours_at_2, r_fit['gcv']):.1e}; "
-      f"their sum, R {r_fit['gcv'].sum():.10e} | mocapfda {ours_at_2.sum():.10e}")
+print(
+    f"lambda2gcv(2) per curve, as R's: rel diff to R's smooth.basis gcv {max_rel_diff(ours_at_2, r_fit['gcv']):.1e}; "
+    f"their sum, R {r_fit['gcv'].sum():.10e} | mocapfda {ours_at_2.sum():.10e}"
+)
 
 grid = np.linspace(-2.0, 5.0, 29)
 ours_gcv = {m: rfda.lambda2gcv(grid, argvals, y, rfda.fdpar(basis), inprod=m).sum(axis=1) for m in MODES}
@@ -207,36 +217,62 @@ function(argvals, y, grid) {
 """
 if LIVE:
     r_gcv = get_session(require_fda=True).function(R_GCV)(argvals=argvals, y=y, grid=grid)
-    print(f"R's lambda2gcv(2, ...) returns {np.size(r_gcv['per_curve_at_2'])} numbers (one per curve); "
-          f"mocapfda's {ours_at_2.size}, rel diff {max_rel_diff(ours_at_2, np.ravel(r_gcv['per_curve_at_2'])):.1e}")
-    scan = pd.DataFrame({"log10 lambda": grid, "R sum(lambda2gcv)": r_gcv["gcv"],
-                         **{f"rel diff {m}": np.abs(ours_gcv[m] / r_gcv["gcv"] - 1) for m in MODES}})
+    print(
+        f"R's lambda2gcv(2, ...) returns {np.size(r_gcv['per_curve_at_2'])} numbers (one per curve); "
+        f"mocapfda's {ours_at_2.size}, rel diff {max_rel_diff(ours_at_2, np.ravel(r_gcv['per_curve_at_2'])):.1e}"
+    )
+    scan = pd.DataFrame(
+        {
+            "log10 lambda": grid,
+            "R sum(lambda2gcv)": r_gcv["gcv"],
+            **{f"rel diff {m}": np.abs(ours_gcv[m] / r_gcv["gcv"] - 1) for m in MODES},
+        }
+    )
     print(scan.iloc[::4].to_string(index=False, float_format=lambda v: f"{v:.3e}"))
-    print(f"optimum log10 lambda: R optimize {np.ravel(r_gcv['best_log10'])[0]:.4f} | mocapfda exact "
-          f"{best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}")
+    print(
+        f"optimum log10 lambda: R optimize {np.ravel(r_gcv['best_log10'])[0]:.4f} | mocapfda exact "
+        f"{best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}"
+    )
 else:
     r_gcv = None
-    print("skipped: the R GCV scan needs live R (fixtures hold R's per-curve GCV at lambda = 100 only, "
-          "compared above); showing mocapfda's scan alone")
+    print(
+        "skipped: the R GCV scan needs live R (fixtures hold R's per-curve GCV at lambda = 100 only, "
+        "compared above); showing mocapfda's scan alone"
+    )
     print(f"optimum log10 lambda: mocapfda exact {best['exact'].log10_lambda:.4f} | r {best['r'].log10_lambda:.4f}")
 
 inside = (grid >= -2) & (grid <= 2)
 flat = 100 * (ours_gcv["r"][inside].max() / ours_gcv["r"][inside].min() - 1)
-print(f"total GCV over log10 lambda in [-2, 2]: max/min - 1 = {flat:.1f} % (inprod='r', i.e. R's numbers); "
-      f"over the whole scan [-2, 5]: {100 * (ours_gcv['r'].max() / ours_gcv['r'].min() - 1):.0f} %")
+print(
+    f"total GCV over log10 lambda in [-2, 2]: max/min - 1 = {flat:.1f} % (inprod='r', i.e. R's numbers); "
+    f"over the whole scan [-2, 5]: {100 * (ours_gcv['r'].max() / ours_gcv['r'].min() - 1):.0f} %"
+)
 
 shown = grid <= 3  # beyond, the oversmoothed fits' GCV climbs by orders of magnitude and flattens the rest
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
 if r_gcv is not None:
-    axes[0].plot(grid[shown], np.asarray(r_gcv["gcv"], dtype=float)[shown], "o", ms=7, mfc="none", color="k", label="R sum(lambda2gcv)")
+    axes[0].plot(
+        grid[shown],
+        np.asarray(r_gcv["gcv"], dtype=float)[shown],
+        "o",
+        ms=7,
+        mfc="none",
+        color="k",
+        label="R sum(lambda2gcv)",
+    )
 for m, style in zip(MODES, ("-", "--")):
     axes[0].plot(grid[shown], ours_gcv[m][shown], style, label=f"mocapfda, inprod='{m}'")
     if r_gcv is not None:
-        axes[1].semilogy(grid, np.maximum(np.abs(ours_gcv[m] / r_gcv["gcv"] - 1), 1e-17), style, marker=".",
-                         label=f"inprod='{m}'")
+        axes[1].semilogy(
+            grid, np.maximum(np.abs(ours_gcv[m] / r_gcv["gcv"] - 1), 1e-17), style, marker=".", label=f"inprod='{m}'"
+        )
 axes[0].axvline(best["exact"].log10_lambda, color="grey", ls=":", label="optimise_lambda")
-axes[0].set(xlabel="log10 lambda", ylabel="total GCV (deg²)", ylim=(0, 1.2 * ours_gcv["r"][shown].max()),
-            title="GCV over lambda (linear axis, log10 lambda <= 3)")
+axes[0].set(
+    xlabel="log10 lambda",
+    ylabel="total GCV (deg²)",
+    ylim=(0, 1.2 * ours_gcv["r"][shown].max()),
+    title="GCV over lambda (linear axis, log10 lambda <= 3)",
+)
 axes[0].legend(fontsize=8)
 if r_gcv is not None:
     axes[1].set(xlabel="log10 lambda", ylabel="|mocapfda / R - 1|", title="relative difference from R")
@@ -283,24 +319,45 @@ function(argvals, y, smooth_lambda, pca_lambda, nharm) {
 }
 """
 pca_keys = ("pca_values", "varprop", "scores", "harmonics", "harmonics_on_grid", "varmx_harmonics", "varmx_scores")
-r_pca = run_r(R_PCA, case.name, pca_keys, argvals=argvals, y=y, smooth_lambda=case.smooth_lambda,
-              pca_lambda=case.pca_lambda, nharm=case.nharm)
+r_pca = run_r(
+    R_PCA,
+    case.name,
+    pca_keys,
+    argvals=argvals,
+    y=y,
+    smooth_lambda=case.smooth_lambda,
+    pca_lambda=case.pca_lambda,
+    nharm=case.nharm,
+)
 
 pcas, ours_pca = {}, {}
 for m in MODES:
     pcas[m] = rfda.pca_fd(fits[m].fd, nharm=case.nharm, harmfdpar=rfda.fdpar(basis, lambda_=case.pca_lambda), inprod=m)
     rot = rfda.varmx_pca_fd(pcas[m])
-    ours_pca[m] = {"pca_values": pcas[m].values, "varprop": pcas[m].varprop, "scores": pcas[m].scores,
-                   "harmonics": rfda.coefs_to_r(pcas[m].harmonics),
-                   "harmonics_on_grid": rfda.eval_fd(argvals, pcas[m].harmonics),
-                   "varmx_harmonics": rfda.coefs_to_r(rot.harmonics), "varmx_scores": rot.scores}
-pca_table = pd.DataFrame({f"rel diff, inprod='{m}'": {q: max_rel_diff(ours_pca[m][q], r_pca[q]) for q in pca_keys}
-                          for m in MODES})
+    ours_pca[m] = {
+        "pca_values": pcas[m].values,
+        "varprop": pcas[m].varprop,
+        "scores": pcas[m].scores,
+        "harmonics": rfda.coefs_to_r(pcas[m].harmonics),
+        "harmonics_on_grid": rfda.eval_fd(argvals, pcas[m].harmonics),
+        "varmx_harmonics": rfda.coefs_to_r(rot.harmonics),
+        "varmx_scores": rot.scores,
+    }
+pca_table = pd.DataFrame(
+    {f"rel diff, inprod='{m}'": {q: max_rel_diff(ours_pca[m][q], r_pca[q]) for q in pca_keys} for m in MODES}
+)
 pca_table["harmonics flipped to match R"] = [
-    flipped_harmonics(ours_pca["exact"][q], r_pca[q]) if q in ("scores", "harmonics", "varmx_harmonics", "varmx_scores") else "-"
+    flipped_harmonics(ours_pca["exact"][q], r_pca[q])
+    if q in ("scores", "harmonics", "varmx_harmonics", "varmx_scores")
+    else "-"
     for q in pca_keys
 ]
-print("values (first 4): R", np.round(r_pca["pca_values"][:4], 4), "| mocapfda exact", np.round(pcas["exact"].values[:4], 4))
+print(
+    "values (first 4): R",
+    np.round(r_pca["pca_values"][:4], 4),
+    "| mocapfda exact",
+    np.round(pcas["exact"].values[:4], 4),
+)
 print(pca_table.to_string(float_format=lambda v: f"{v:.1e}"))
 
 # %% [markdown]
@@ -311,8 +368,14 @@ print(pca_table.to_string(float_format=lambda v: f"{v:.1e}"))
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
 for j in range(case.nharm):
     line = axes[0].plot(argvals, r_pca["harmonics_on_grid"][:, j], lw=4, alpha=0.35, label=f"R PC{j + 1}")[0]
-    axes[0].plot(argvals, ours_pca["exact"]["harmonics_on_grid"][:, j], "--", color=line.get_color(), lw=1.2,
-                 label=f"mocapfda PC{j + 1}")
+    axes[0].plot(
+        argvals,
+        ours_pca["exact"]["harmonics_on_grid"][:, j],
+        "--",
+        color=line.get_color(),
+        lw=1.2,
+        label=f"mocapfda PC{j + 1}",
+    )
     for m, style in zip(MODES, ("-", ":")):
         d = np.abs(ours_pca[m]["harmonics_on_grid"][:, j] - r_pca["harmonics_on_grid"][:, j])
         axes[1].semilogy(argvals, np.maximum(d, 1e-18), style, color=line.get_color(), label=f"PC{j + 1}, {m}")
@@ -368,8 +431,13 @@ print(f"mocapfda inprod='r' equals R's inprod bit for bit in {equal} of {r_gram.
 err = np.abs(r_gram - exact_gram)
 fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
 im = ax.imshow(np.log10(np.maximum(err, 1e-17)), cmap="viridis")
-ax.set(title="R's inprod Gram matrix: |R − exact|", xlabel="basis function j", ylabel="basis function i",
-       xticks=range(0, 20, 4), yticks=range(0, 20, 4))
+ax.set(
+    title="R's inprod Gram matrix: |R − exact|",
+    xlabel="basis function j",
+    ylabel="basis function i",
+    xticks=range(0, 20, 4),
+    yticks=range(0, 20, 4),
+)
 fig.colorbar(im, ax=ax, label="log10 |difference| (floor 1e-17)")
 plt.show()
 
@@ -403,12 +471,22 @@ centred = v - v.mean(axis=1, keepdims=True)
 sw = np.sqrt(trap)[:, None]
 brute = {ddof: np.linalg.eigvalsh((sw * centred) @ (sw * centred).T / (n_curves - ddof))[::-1][:3] for ddof in (0, 1)}
 ours0 = rfda.pca_fd(rfda.smooth_basis(inputs0.argvals, inputs0.y, basis).fd, nharm=3).values[:3]
-print(pd.DataFrame({"R pca.fd values": r0["pca_values"][:3], "brute force, divisor N": brute[0],
-                    "brute force, divisor N-1": brute[1], "mocapfda pca_fd": ours0},
-                   index=["PC1", "PC2", "PC3"]).to_string(float_format=lambda v: f"{v:.6f}"))
-print(f"R vs divisor N: {max_rel_diff(brute[0], r0['pca_values'][:3]):.1e}; "
-      f"R vs divisor N-1: {max_rel_diff(brute[1], r0['pca_values'][:3]):.1e}; "
-      f"mocapfda vs R: {max_rel_diff(ours0, r0['pca_values'][:3]):.1e}")
+print(
+    pd.DataFrame(
+        {
+            "R pca.fd values": r0["pca_values"][:3],
+            "brute force, divisor N": brute[0],
+            "brute force, divisor N-1": brute[1],
+            "mocapfda pca_fd": ours0,
+        },
+        index=["PC1", "PC2", "PC3"],
+    ).to_string(float_format=lambda v: f"{v:.6f}")
+)
+print(
+    f"R vs divisor N: {max_rel_diff(brute[0], r0['pca_values'][:3]):.1e}; "
+    f"R vs divisor N-1: {max_rel_diff(brute[1], r0['pca_values'][:3]):.1e}; "
+    f"mocapfda vs R: {max_rel_diff(ours0, r0['pca_values'][:3]):.1e}"
+)
 
 # %% [markdown]
 # ### Signs
@@ -441,26 +519,42 @@ print(f"passed={check.passed}, max_rel_diff={check.max_rel_diff:.2f}: {check.why
 # %%
 result = run_parity(mode="fixtures" if FORCED_OFF else "auto")
 if result.mode != "live":
-    print(f"skipped: live parity ({why.split('. ')[0]}); compared with the R outputs recorded {fixtures.recorded} instead")
-print(f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
-      + (f"; {result.note}" if result.note else ""))
+    print(
+        f"skipped: live parity ({why.split('. ')[0]}); compared with the R outputs recorded {fixtures.recorded} instead"
+    )
+print(
+    f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
+    + (f"; {result.note}" if result.note else "")
+)
 every_check = pd.DataFrame([c.as_dict() for c in result.checks])
-print(f"{'PASSED' if result.passed else 'FAILED'}: {int(every_check.passed.sum())}/{len(every_check)} checks "
-      f"over {every_check.case.nunique()} cases")
+print(
+    f"{'PASSED' if result.passed else 'FAILED'}: {int(every_check.passed.sum())}/{len(every_check)} checks "
+    f"over {every_check.case.nunique()} cases"
+)
 ours_cases = every_check.case.isin(FIT_CASES_BY_NAME) | every_check.case.str.startswith("basis_")
 checks, other = every_check[ours_cases], every_check[~ours_cases]
 n_fit = int(checks.case.isin(FIT_CASES_BY_NAME).groupby(checks.case).first().sum())
-print(f"this vignette's functions: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit cases and "
-      f"{checks.case.nunique() - n_fit} basis cases")
+print(
+    f"this vignette's functions: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit cases and "
+    f"{checks.case.nunique() - n_fit} basis cases"
+)
 if len(other):
-    print(f"other R functions: {int(other.passed.sum())}/{len(other)} checks over {other.case.nunique()} cases, "
-          f"largest difference / tolerance {(other.max_rel_diff / other.tolerance).max():.2f}")
+    print(
+        f"other R functions: {int(other.passed.sum())}/{len(other)} checks over {other.case.nunique()} cases, "
+        f"largest difference / tolerance {(other.max_rel_diff / other.tolerance).max():.2f}"
+    )
 r_mode = checks[checks.inprod == "r"]
-print(f"inprod='r', this vignette's functions: largest difference {r_mode.max_rel_diff.max():.1e} "
-      f"({r_mode.loc[r_mode.max_rel_diff.idxmax(), 'quantity']})")
-summary = (checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
-           .sort_values("ratio").groupby(["quantity", "inprod"], sort=False).tail(1)
-           .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"]))
+print(
+    f"inprod='r', this vignette's functions: largest difference {r_mode.max_rel_diff.max():.1e} "
+    f"({r_mode.loc[r_mode.max_rel_diff.idxmax(), 'quantity']})"
+)
+summary = (
+    checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
+    .sort_values("ratio")
+    .groupby(["quantity", "inprod"], sort=False)
+    .tail(1)
+    .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"])
+)
 order = [q for q in checks.quantity.unique() if q in summary.index]
 print("worst case per quantity and mode:")
 print(summary.loc[order].to_string(float_format=lambda v: f"{v:.1e}"))
@@ -478,8 +572,9 @@ for offset, (m, marker) in zip((-0.17, 0.17), zip(MODES, "os")):
     pos = np.array([order.index(q) for q in sub.quantity]) + offset
     ax.scatter(np.maximum(sub.max_rel_diff, 1e-17), pos, marker=marker, s=18, alpha=0.7, label=f"inprod='{m}'")
     tol = sub.groupby("quantity").tolerance.max()
-    ax.scatter(tol.values, [order.index(q) + offset for q in tol.index], marker="|", s=120, lw=2,
-               color=f"C{MODES.index(m)}")
+    ax.scatter(
+        tol.values, [order.index(q) + offset for q in tol.index], marker="|", s=120, lw=2, color=f"C{MODES.index(m)}"
+    )
 ax.set_xscale("log")
 ax.set_yticks(range(len(order)), order)
 ax.invert_yaxis()
@@ -497,8 +592,9 @@ fig, axes = plt.subplots(1, n_var, figsize=(4 * n_var, 3.3), sharey=True)
 for j, ax in enumerate(np.atleast_1d(axes)):
     for kk in range(gait_fig.r_harmonics.shape[1]):
         line = ax.plot(gait_fig.argvals, gait_fig.r_harmonics[:, kk, j], lw=4, alpha=0.35)[0]
-        ax.plot(gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2,
-                label=f"PC{kk + 1}")
+        ax.plot(
+            gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2, label=f"PC{kk + 1}"
+        )
     ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
 np.atleast_1d(axes)[0].set_ylabel("harmonic (unit L2 norm over the variables, 1/√%)")
 np.atleast_1d(axes)[0].legend(fontsize=8)
@@ -517,20 +613,31 @@ for name in checks.case.unique():
         continue
     spec = FIT_CASES_BY_NAME[name].basis
     rangeval = fixtures.cases[name].inputs.rangeval
-    b = (rfda.create_fourier_basis(rangeval, spec.nbasis) if spec.kind == "fourier"
-         else rfda.create_bspline_basis(rangeval, spec.nbasis, spec.norder))
+    b = (
+        rfda.create_fourier_basis(rangeval, spec.nbasis)
+        if spec.kind == "fourier"
+        else rfda.create_bspline_basis(rangeval, spec.nbasis, spec.norder)
+    )
     gram0 = rfda.eval_penalty(b, 0)
     predicted = np.abs(np.linalg.solve(gram0, rfda.inprod(b, b, inprod="r") - gram0)).max()
     measured = checks[(checks.case == name) & (checks.quantity == "harmonics") & (checks.inprod == "exact")]
-    rows.append(dict(case=name, basis=spec.label(), predicted_G_inv_dJ=predicted,
-                     harmonics_rel_diff=float(measured.max_rel_diff.iloc[0])))
+    rows.append(
+        dict(
+            case=name,
+            basis=spec.label(),
+            predicted_G_inv_dJ=predicted,
+            harmonics_rel_diff=float(measured.max_rel_diff.iloc[0]),
+        )
+    )
 prediction = pd.DataFrame(rows).sort_values("predicted_G_inv_dJ")
 prediction["measured / predicted"] = prediction.harmonics_rel_diff / prediction.predicted_G_inv_dJ
 print(prediction.to_string(index=False, float_format=lambda v: f"{v:.1e}"))
 above = prediction[prediction["measured / predicted"] > 1]
-print(f"measured <= predicted in {len(prediction) - len(above)} of {len(prediction)} cases; "
-      f"measured/predicted from {prediction['measured / predicted'].min():.1e} to {prediction['measured / predicted'].max():.2f}"
-      + (f"; above the prediction: {', '.join(above.case)}" if len(above) else ""))
+print(
+    f"measured <= predicted in {len(prediction) - len(above)} of {len(prediction)} cases; "
+    f"measured/predicted from {prediction['measured / predicted'].min():.1e} to {prediction['measured / predicted'].max():.2f}"
+    + (f"; above the prediction: {', '.join(above.case)}" if len(above) else "")
+)
 rank = prediction[["predicted_G_inv_dJ", "harmonics_rel_diff"]].rank()
 print(f"rank correlation of predicted and measured: {rank.corr().iloc[0, 1]:.2f}")
 

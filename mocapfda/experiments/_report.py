@@ -106,9 +106,7 @@ def format_table(
     widths = [max([len(headers[j])] + [len(c[j]) for c in cells]) for j in range(len(headers))]
 
     def line(values: Sequence[str], align_numbers: bool) -> str:
-        out = [
-            v.rjust(w) if (align_numbers and num) else v.ljust(w) for v, w, num in zip(values, widths, numeric)
-        ]
+        out = [v.rjust(w) if (align_numbers and num) else v.ljust(w) for v, w, num in zip(values, widths, numeric)]
         return "  ".join(out).rstrip()
 
     lines = [line(headers, True), line(["-" * w for w in widths], False)]
@@ -350,9 +348,7 @@ EQ17_NOTE = (
 )
 
 
-def over_seeds(
-    records: Iterable[Mapping[str, Any]], by: Sequence[str], values: Sequence[str]
-) -> list[dict[str, Any]]:
+def over_seeds(records: Iterable[Mapping[str, Any]], by: Sequence[str], values: Sequence[str]) -> list[dict[str, Any]]:
     """Group per-seed records by the ``by`` keys (first-seen order) and summarise each value over seeds.
 
     Parameters
@@ -441,8 +437,7 @@ def check_n_components(
         raise ValueError(
             f"--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions has "
             f"at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
-            "(0 keeps the sessions' mean only)"
-            + (", or more --sessions" if available < n_basis else "")
+            "(0 keeps the sessions' mean only)" + (", or more --sessions" if available < n_basis else "")
         )
     if n_components == available and keep == "dominant":
         fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))

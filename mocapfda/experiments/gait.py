@@ -277,8 +277,15 @@ def run_gait(
     """
     if curves is None:
         curves = gait_session_curves(
-            n_subjects, n_sessions, n_trials, radius_cm, seed, n_points, normalisation,
-            noise_mm=noise_mm, progress=progress,
+            n_subjects,
+            n_sessions,
+            n_trials,
+            radius_cm,
+            seed,
+            n_points,
+            normalisation,
+            noise_mm=noise_mm,
+            progress=progress,
         )
     if curves.n_sessions < 2:
         raise ValueError(f"need at least 2 sessions per subject to filter and compare them, got {curves.n_sessions}")
@@ -332,9 +339,7 @@ def sweep(
                         "mean_reduction_pct": mean_red,
                         "truth_rmse_before_deg": float(np.mean([r.truth_rmse_before_deg for r in rows])),
                         "truth_rmse_after_deg": float(np.mean([r.truth_rmse_after_deg for r in rows])),
-                        "n_closer_to_truth": int(
-                            sum(r.truth_rmse_after_deg < r.truth_rmse_before_deg for r in rows)
-                        ),
+                        "n_closer_to_truth": int(sum(r.truth_rmse_after_deg < r.truth_rmse_before_deg for r in rows)),
                     }
                 )
     return out
@@ -390,12 +395,22 @@ def seeds_gait(
         c = curves.pop(seed, None)
         if c is None:
             c = gait_session_curves(
-                n_subjects, n_sessions, n_trials, radius_cm, seed, n_points, normalisation,
-                noise_mm=noise_mm, progress=progress,
+                n_subjects,
+                n_sessions,
+                n_trials,
+                radius_cm,
+                seed,
+                n_points,
+                normalisation,
+                noise_mm=noise_mm,
+                progress=progress,
             )
         for reading in readings(n_components):
             filtered = filter_sessions(
-                c, n_components=reading.n_components, centering=reading.centering, n_basis=n_basis,
+                c,
+                n_components=reading.n_components,
+                centering=reading.centering,
+                n_basis=n_basis,
                 remove_dominant=reading.keep == "minor",
             )
             rows, mean_red = evaluate(c, filtered)
@@ -436,8 +451,14 @@ def format_seeds_table(rows: list[dict[str, Any]], *, variable: str | None = "me
     body = []
     for head, r in zip(lead, chosen):
         paper = PAPER_REDUCTION_PCT.get(r["variable"])
-        line = head + [r["before"], r["after"], r["reduction_pct"], paper, r["truth_rmse_before_deg"],
-                       r["truth_rmse_after_deg"]]
+        line = head + [
+            r["before"],
+            r["after"],
+            r["reduction_pct"],
+            paper,
+            r["truth_rmse_before_deg"],
+            r["truth_rmse_after_deg"],
+        ]
         body.append([c.format(f) if isinstance(c, Interval) else c for c, f in zip(line, fmts)])
     if markdown:
         return format_markdown_table(headers, body, floatfmt=".2f")
@@ -452,15 +473,23 @@ def format_table_gait(result: GaitResult) -> str:
     headers = ["variable", "var before", "var after", "reduction %", "paper %", "RMSE truth before", "RMSE truth after"]
     body = [
         [
-            r.variable, r.before, r.after, r.reduction_pct, PAPER_REDUCTION_PCT.get(r.variable),
-            r.truth_rmse_before_deg, r.truth_rmse_after_deg,
+            r.variable,
+            r.before,
+            r.after,
+            r.reduction_pct,
+            PAPER_REDUCTION_PCT.get(r.variable),
+            r.truth_rmse_before_deg,
+            r.truth_rmse_after_deg,
         ]
         for r in result.rows
     ]
     body.append(
         [
-            "mean", np.mean([r.before for r in result.rows]), np.mean([r.after for r in result.rows]),
-            result.mean_reduction_pct, PAPER_REDUCTION_PCT["mean"],
+            "mean",
+            np.mean([r.before for r in result.rows]),
+            np.mean([r.after for r in result.rows]),
+            result.mean_reduction_pct,
+            PAPER_REDUCTION_PCT["mean"],
             np.mean([r.truth_rmse_before_deg for r in result.rows]),
             np.mean([r.truth_rmse_after_deg for r in result.rows]),
         ]
@@ -498,7 +527,11 @@ def summary(result: GaitResult, extra: dict[str, Any] | None = None) -> dict[str
         "mean_reduction_pct": result.mean_reduction_pct,
         "paper_reduction_pct": dict(PAPER_REDUCTION_PCT),
         "settings": result.settings,
-        "strides_per_session": {"min": int(c.n_strides.min()), "mean": float(c.n_strides.mean()), "max": int(c.n_strides.max())},
+        "strides_per_session": {
+            "min": int(c.n_strides.min()),
+            "mean": float(c.n_strides.mean()),
+            "max": int(c.n_strides.max()),
+        },
         "heel_contact_error_ms": _contact_summary(c),
     }
     if extra:
@@ -542,7 +575,8 @@ def plot_bands(result: GaitResult, path: str | Path, *, subject: int = 0) -> Pat
         # the "before" mean is drawn wider: centred f-PCA keeps the mean, so the
         # two means coincide and the narrower "after" line sits on top
         for data, colour, label, width in (
-            (c.sessions, "tab:red", "before", 2.5), (result.filtered, "tab:blue", "after", 1.0)
+            (c.sessions, "tab:red", "before", 2.5),
+            (result.filtered, "tab:blue", "after", 1.0),
         ):
             d = data[subject, :, :, v]
             m, s = d.mean(axis=0), d.std(axis=0, ddof=1)
@@ -563,37 +597,57 @@ def plot_bands(result: GaitResult, path: str | Path, *, subject: int = 0) -> Pat
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``mocapfda gait``."""
     parser.add_argument("--subjects", type=positive_int, default=10, metavar="N", help="subjects (default 10)")
-    parser.add_argument("--sessions", type=positive_int, default=10, metavar="N", help="sessions per subject (default 10)")
-    parser.add_argument("--trials", type=positive_int, default=6, metavar="N", help="walking trials per session (default 6)")
     parser.add_argument(
-        "--radius-cm", type=nonnegative_float, default=2.0, metavar="R",
+        "--sessions", type=positive_int, default=10, metavar="N", help="sessions per subject (default 10)"
+    )
+    parser.add_argument(
+        "--trials", type=positive_int, default=6, metavar="N", help="walking trials per session (default 6)"
+    )
+    parser.add_argument(
+        "--radius-cm",
+        type=nonnegative_float,
+        default=2.0,
+        metavar="R",
         help="placement errors uniform within this radius in cm (default 2)",
     )
     parser.add_argument("--components", type=positive_int, default=1, metavar="L", help="f-PCA modes kept (default 1)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
-    parser.add_argument("--points", type=positive_int, default=101, metavar="P", help="samples per stride (default 101)")
     parser.add_argument(
-        "--basis", type=positive_int, default=DEFAULT_N_BASIS, metavar="K",
+        "--points", type=positive_int, default=101, metavar="P", help="samples per stride (default 101)"
+    )
+    parser.add_argument(
+        "--basis",
+        type=positive_int,
+        default=DEFAULT_N_BASIS,
+        metavar="K",
         help=f"odd number of Fourier basis functions (default {DEFAULT_N_BASIS})",
     )
     parser.add_argument(
-        "--normalisation", choices=NORMALISATIONS, default="linear",
+        "--normalisation",
+        choices=NORMALISATIONS,
+        default="linear",
         help="time normalisation of strides: linear (default) or DTW to the session mean",
     )
     parser.add_argument(
-        "--uncentred", action="store_true",
+        "--uncentred",
+        action="store_true",
         help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
     )
     parser.add_argument(
-        "--remove-dominant", action="store_true",
+        "--remove-dominant",
+        action="store_true",
         help="remove the L dominant modes instead of keeping them (NOT the paper's filter; a diagnostic)",
     )
     parser.add_argument(
-        "--sweep", action="store_true",
+        "--sweep",
+        action="store_true",
         help="also tabulate L = 1, 2, 3, centred and uncentred, keeping and removing the dominant modes",
     )
     parser.add_argument(
-        "--seeds", type=positive_int, default=1, metavar="K",
+        "--seeds",
+        type=positive_int,
+        default=1,
+        metavar="K",
         help="also run seeds S..S+K-1 and report every figure as mean and 95 %% interval over them, for the "
         "paper's filter and each reading of its ambiguities (writes seeds.md, a markdown table); default 1",
     )
@@ -602,10 +656,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
 
     parser.add_argument(
-        "--write-c3d", type=Path, default=None, metavar="DIR",
+        "--write-c3d",
+        type=Path,
+        default=None,
+        metavar="DIR",
         help="also write the simulated trials (and a static trial per subject) as C3D files and a manifest.csv "
         "for `mocapfda curves --model lower_limb`",
     )
+
 
 def _check_cli(args: argparse.Namespace) -> None:
     """Refuse, before simulating, options whose result would be meaningless (messages name the options)."""
@@ -624,11 +682,12 @@ def _check_cli(args: argparse.Namespace) -> None:
             f"fit; pass --points {args.basis} or more (default 101), or a smaller odd --basis (>= 3)"
         )
     if args.sessions < 2:
-        raise ValueError(
-            f"--sessions {args.sessions}: need at least 2 sessions per subject to filter and compare them"
-        )
+        raise ValueError(f"--sessions {args.sessions}: need at least 2 sessions per subject to filter and compare them")
     check_n_components(
-        args.components, args.sessions, centering=not args.uncentred, n_basis=args.basis,
+        args.components,
+        args.sessions,
+        centering=not args.uncentred,
+        n_basis=args.basis,
         keep="minor" if args.remove_dominant else "dominant",
     )
 
@@ -645,16 +704,33 @@ def run(args: argparse.Namespace) -> int:
         _check_cli(args)
         out = check_out_dir(args.out, create=False)  # made only when the results are written
         result = run_gait(
-            args.subjects, args.sessions, args.trials, args.radius_cm, args.components, args.seed,
-            centerfns=not args.uncentred, n_points=args.points, n_basis=args.basis,
-            normalisation=args.normalisation, remove_dominant=args.remove_dominant, progress=not args.no_progress,
+            args.subjects,
+            args.sessions,
+            args.trials,
+            args.radius_cm,
+            args.components,
+            args.seed,
+            centerfns=not args.uncentred,
+            n_points=args.points,
+            n_basis=args.basis,
+            normalisation=args.normalisation,
+            remove_dominant=args.remove_dominant,
+            progress=not args.no_progress,
         )
         seed_rows: list[dict[str, Any]] = []
         if args.seeds > 1:
             seed_rows, _ = seeds_gait(
-                seed_range(args.seed, args.seeds), args.subjects, args.sessions, args.trials, args.radius_cm,
-                args.components, n_points=args.points, n_basis=args.basis, normalisation=args.normalisation,
-                curves={args.seed: result.curves}, progress=not args.no_progress,
+                seed_range(args.seed, args.seeds),
+                args.subjects,
+                args.sessions,
+                args.trials,
+                args.radius_cm,
+                args.components,
+                n_points=args.points,
+                n_basis=args.basis,
+                normalisation=args.normalisation,
+                curves={args.seed: result.curves},
+                progress=not args.no_progress,
             )
     except ValueError as err:
         print(f"mocapfda gait: error: {err}", file=sys.stderr)
@@ -683,14 +759,22 @@ def run(args: argparse.Namespace) -> int:
         written.append(plot_bands(result, out / "mean_sd_bands.png"))
     print(format_table_gait(result))
     if sweep_rows:
-        print("\nSweep over L, centring, and keeping (the paper) or removing the L dominant modes (means over the 15 variables):")
+        print(
+            "\nSweep over L, centring, and keeping (the paper) or removing the L dominant modes (means over the 15 variables):"
+        )
         print(
             format_table(
                 ["L", "centred", "modes", "reduction %", "RMSE truth before", "RMSE truth after", "closer to truth"],
                 [
-                    [r["n_components"], str(r["centerfns"]), "removed" if r["remove_dominant"] else "kept",
-                     r["mean_reduction_pct"], r["truth_rmse_before_deg"], r["truth_rmse_after_deg"],
-                     f"{r['n_closer_to_truth']}/15"]
+                    [
+                        r["n_components"],
+                        str(r["centerfns"]),
+                        "removed" if r["remove_dominant"] else "kept",
+                        r["mean_reduction_pct"],
+                        r["truth_rmse_before_deg"],
+                        r["truth_rmse_after_deg"],
+                        f"{r['n_closer_to_truth']}/15",
+                    ]
                     for r in sweep_rows
                 ],
             )
@@ -724,5 +808,8 @@ def _seeds_markdown(args: argparse.Namespace, rows: list[dict[str, Any]]) -> str
         f"Gait, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, mean between-session "
         f"variance (deg^2) and RMSE against the truth (deg), means over the 15 variables; mean [95 % interval of "
         f"the mean] over seeds {args.seed}..{args.seed + args.seeds - 1} (`{command}`).\n\n"
-        + format_seeds_table(rows, markdown=True) + "\n\n" + EQ17_NOTE + "\n"
+        + format_seeds_table(rows, markdown=True)
+        + "\n\n"
+        + EQ17_NOTE
+        + "\n"
     )

@@ -168,9 +168,7 @@ def _radius_key(radius_cm: float) -> int:
 # --------------------------------------------------------------------------- markers -> curves
 
 
-def measure_angles(
-    recordings: RobotArmRecordings, sequence: str | RotationSequence = PAPER_SEQUENCE
-) -> np.ndarray:
+def measure_angles(recordings: RobotArmRecordings, sequence: str | RotationSequence = PAPER_SEQUENCE) -> np.ndarray:
     """Joint angles of RB2 relative to RB1 from the recorded markers, (n_sessions, n_frames, 3), degrees.
 
     Each session goes through the package's pipeline
@@ -187,9 +185,7 @@ def measure_angles(
     True
     """
     model = robot_arm_model(sequence)
-    return np.stack(
-        [recording_angles(r, model)[list(model.variables)].to_numpy() for r in recordings.recordings()]
-    )
+    return np.stack([recording_angles(r, model)[list(model.variables)].to_numpy() for r in recordings.recordings()])
 
 
 def robot_arm_model(sequence: str | RotationSequence = PAPER_SEQUENCE, n_points: int = 101) -> MarkerModel:
@@ -476,7 +472,9 @@ def filter_sessions(
     X = curves.to_fdatagrid()
     size = fourier_n_basis(X.grid_points[0].size) if n_basis is None else n_basis
     if size < 1 or size % 2 == 0:
-        raise ValueError(f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}.")
+        raise ValueError(
+            f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}."
+        )
     basis = FourierBasis(domain_range=X.domain_range[0], n_basis=size)
     filt = FPCAFilter(n_components=components, centering=centerfns, keep=keep, basis=basis)
     return filt.fit_transform(X).data_matrix[..., 0]
@@ -560,9 +558,7 @@ def run_robot_arm(
     root = _root_seed(seed)
     rows, all_curves, filtered = [], [], []
     for r in radii:
-        curves = robot_arm_session_curves(
-            r, n_sessions, root, noise_mm, n_points, geometry=geometry, program=program
-        )
+        curves = robot_arm_session_curves(r, n_sessions, root, noise_mm, n_points, geometry=geometry, program=program)
         after = filter_sessions(curves, components, centerfns=centerfns, n_basis=n_basis)
         before_v = variation_from_reference(curves.sessions, curves.reference)
         after_v = variation_from_reference(after, curves.reference)
@@ -745,8 +741,17 @@ def seeds_robot_arm(
 
 def format_seeds_table(rows: list[dict[str, Any]], *, markdown: bool = False) -> str:
     """The over-seeds table: one line per (radius, reading), each figure as ``mean [95 % interval]``."""
-    headers = ["radius", "reading", "before", "after", "reduction %", "paper red. %", "truth before", "truth after",
-               "truth red. %"]
+    headers = [
+        "radius",
+        "reading",
+        "before",
+        "after",
+        "reduction %",
+        "paper red. %",
+        "truth before",
+        "truth after",
+        "truth red. %",
+    ]
     body = []
     for row in rows:
         paper = PAPER_TABLE_I.get(row["radius_cm"])
@@ -849,7 +854,11 @@ def plot_curves(result: RobotArmResult, path: str | Path) -> Path:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``mocapfda robot-arm``."""
     parser.add_argument(
-        "--radius-cm", type=nonnegative_float, nargs="+", default=[1.0, 2.0], metavar="R",
+        "--radius-cm",
+        type=nonnegative_float,
+        nargs="+",
+        default=[1.0, 2.0],
+        metavar="R",
         help="placement error radii in cm (default: 1 2, as the paper's Table I)",
     )
     parser.add_argument(
@@ -857,32 +866,47 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
     parser.add_argument(
-        "--components", type=nonnegative_int, default=1, metavar="L",
+        "--components",
+        type=nonnegative_int,
+        default=1,
+        metavar="L",
         help="f-PCA modes kept (default 1); 0 keeps the sessions' mean only (centred f-PCA only)",
     )
     parser.add_argument(
-        "--noise-mm", type=nonnegative_float, default=0.05, metavar="X",
+        "--noise-mm",
+        type=nonnegative_float,
+        default=0.05,
+        metavar="X",
         help="lateral measurement-noise SD in mm; depth SD is 6X (default 0.05 -> 0.3 mm); 0 turns noise off",
     )
     parser.add_argument("--points", type=positive_int, default=101, metavar="P", help="samples per cycle (default 101)")
     parser.add_argument(
-        "--uncentred", action="store_true",
+        "--uncentred",
+        action="store_true",
         help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
     )
     parser.add_argument(
-        "--hinge-marker-on", choices=("rb1", "rb2"), default="rb1",
+        "--hinge-marker-on",
+        choices=("rb1", "rb2"),
+        default="rb1",
         help="body a displaced hinge marker is stuck to (default rb1; with rb2 every segment frame is rigid "
         "and the placement error is a pure constant offset)",
     )
     parser.add_argument(
-        "--seeds", type=positive_int, default=1, metavar="K",
+        "--seeds",
+        type=positive_int,
+        default=1,
+        metavar="K",
         help="also run seeds S..S+K-1 and report every figure as mean and 95 %% interval over them, for the "
         "paper's filter and each reading of its ambiguities (writes seeds.md, a markdown table); default 1",
     )
     parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
 
     parser.add_argument(
-        "--write-c3d", type=Path, default=None, metavar="DIR",
+        "--write-c3d",
+        type=Path,
+        default=None,
+        metavar="DIR",
         help="also write the simulated recordings as C3D files and a manifest.csv for `mocapfda curves --model robot_arm`",
     )
 
@@ -958,13 +982,19 @@ def run(args: argparse.Namespace) -> int:
     written.append(plot_curves(result, out / "robot_arm_curves.png"))
     print(format_table_i(result))
     if seed_rows:
-        print(f"\nOver seeds {args.seed}..{args.seed + args.seeds - 1}: mean [95 % interval of the mean], every reading")
+        print(
+            f"\nOver seeds {args.seed}..{args.seed + args.seeds - 1}: mean [95 % interval of the mean], every reading"
+        )
         print(format_seeds_table(seed_rows))
         print(EQ17_NOTE)
     print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
     if getattr(args, "write_c3d", None) is not None:
         manifest = write_robot_arm_c3d(
-            args.write_c3d, tuple(args.radius_cm), args.sessions, args.seed, args.noise_mm,
+            args.write_c3d,
+            tuple(args.radius_cm),
+            args.sessions,
+            args.seed,
+            args.noise_mm,
             geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
         )
         print(f"wrote the recordings as C3D files, listed in {manifest}")

@@ -40,9 +40,7 @@ __all__ = [
 def _check_range(rangeval: ArrayLike) -> tuple[float, float]:
     rng = real_array(rangeval, "rangeval", what="two numbers (lower, upper)").ravel()
     if rng.shape != (2,) or not np.all(np.isfinite(rng)) or rng[0] >= rng[1]:
-        raise ValueError(
-            f"rangeval must be two finite increasing numbers (lower, upper); got {rangeval!r}"
-        )
+        raise ValueError(f"rangeval must be two finite increasing numbers (lower, upper); got {rangeval!r}")
     return float(rng[0]), float(rng[1])
 
 
@@ -110,13 +108,20 @@ def _as_rangeval(rangeval: ArrayLike) -> tuple[float, float]:
 
 @overload
 def create_bspline_basis(
-    rangeval: ArrayLike | None = ..., nbasis: int | None = ..., norder: int = ...,
-    breaks: ArrayLike | None = ..., dropind: None = ...,
+    rangeval: ArrayLike | None = ...,
+    nbasis: int | None = ...,
+    norder: int = ...,
+    breaks: ArrayLike | None = ...,
+    dropind: None = ...,
 ) -> BSplineBasis: ...
 @overload
 def create_bspline_basis(
-    rangeval: ArrayLike | None = ..., nbasis: int | None = ..., norder: int = ...,
-    breaks: ArrayLike | None = ..., *, dropind: ArrayLike,
+    rangeval: ArrayLike | None = ...,
+    nbasis: int | None = ...,
+    norder: int = ...,
+    breaks: ArrayLike | None = ...,
+    *,
+    dropind: ArrayLike,
 ) -> DropIndBasis: ...
 def create_bspline_basis(
     rangeval: ArrayLike | None = None,
@@ -174,7 +179,9 @@ def create_bspline_basis(
             )
         breaks = real_array(rangeval, "rangeval", what="numbers (a range or breakpoints)").ravel()
         if np.any(np.diff(breaks) < 0):
-            raise ValueError("a rangeval of more than two numbers is taken as breaks and must be non-decreasing; sort it")
+            raise ValueError(
+                "a rangeval of more than two numbers is taken as breaks and must be non-decreasing; sort it"
+            )
         rangeval = (breaks[0], breaks[-1])
     if rangeval is None:
         if breaks is None:
@@ -193,8 +200,7 @@ def create_bspline_basis(
         expected = brk.size + norder - 2
         if nbasis is not None and nbasis != expected:
             raise ValueError(
-                f"nbasis = {nbasis} does not match len(breaks) + norder - 2 = {expected}; "
-                "drop nbasis or change breaks"
+                f"nbasis = {nbasis} does not match len(breaks) + norder - 2 = {expected}; drop nbasis or change breaks"
             )
         full = BSplineBasis(domain_range=(lo, hi), n_basis=expected, order=int(norder), knots=brk)
     else:
@@ -339,7 +345,7 @@ def undrop(basis: Basis) -> tuple[Basis, NDArray[np.int_] | None]:
 
 def domain_of(basis: Basis) -> tuple[float, float]:
     """The (lower, upper) interval of a one-dimensional basis."""
-    (lo, hi), = basis.domain_range
+    ((lo, hi),) = basis.domain_range
     return float(lo), float(hi)
 
 
@@ -457,5 +463,3 @@ def max_frequency(basis: Basis) -> float:
     if isinstance(basis, FourierBasis):
         return 2.0 * np.pi / float(basis.period) * ((basis.n_basis - 1) // 2)
     return 0.0
-
-

@@ -35,9 +35,7 @@ def _like(fd: FDataBasis, cube: NDArray[np.float64]) -> FDataBasis:
 
 
 @r_names
-def eval_fd(
-    evalarg: ArrayLike, fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 0
-) -> NDArray[np.float64]:
+def eval_fd(evalarg: ArrayLike, fdobj: FDataBasis, lfd: int | LinearDifferentialOperator = 0) -> NDArray[np.float64]:
     """R's ``eval.fd``: values of ``L x`` at points, in R's layout.
 
     Parameters
@@ -92,8 +90,7 @@ def eval_fd(
     n_points, n_cols = x.shape
     if n_cols != cube.shape[0]:
         raise ValueError(
-            f"a matrix evalarg needs one column per curve: it has {n_cols} columns but fdobj "
-            f"has {cube.shape[0]} curves"
+            f"a matrix evalarg needs one column per curve: it has {n_cols} columns but fdobj has {cube.shape[0]} curves"
         )
     ok = np.isfinite(x)
     if np.any(ok.sum(axis=0) == 0):

@@ -45,8 +45,7 @@ def _rmode():  # imported lazily: it is optional and written separately
         from . import _rmode as module
     except ImportError as exc:  # pragma: no cover - depends on the checkout
         raise NotImplementedError(
-            "inprod='r' needs mocapfda.rfda._rmode, which is not available in this "
-            "installation; use inprod='exact'"
+            "inprod='r' needs mocapfda.rfda._rmode, which is not available in this installation; use inprod='exact'"
         ) from exc
     return module
 
@@ -67,7 +66,9 @@ def gram(
     return exact_gram(b1, b2, op1, op2)
 
 
-def _selection(basis: Basis | None, coef: NDArray[np.float64] | None) -> tuple[Basis | None, NDArray[np.float64] | None]:
+def _selection(
+    basis: Basis | None, coef: NDArray[np.float64] | None
+) -> tuple[Basis | None, NDArray[np.float64] | None]:
     """A dropind basis as (full basis, full-basis R-layout coefficients); others unchanged."""
     if basis is None:
         return None, coef
@@ -133,9 +134,7 @@ def cross(
     return mat
 
 
-def penalty(
-    basis: Basis, lfd: int | LinearDifferentialOperator = 0, mode: str = "exact"
-) -> NDArray[np.float64]:
+def penalty(basis: Basis, lfd: int | LinearDifferentialOperator = 0, mode: str = "exact") -> NDArray[np.float64]:
     """R's ``eval.penalty(basis, Lfd)``: symmetric (K, K) penalty (Gram for ``lfd=0``)."""
     op = as_lfd(lfd)
     full, keep = undrop(basis)

@@ -69,8 +69,9 @@ class LambdaChoice:
 class _GcvCurve:
     """R's per-curve GCV as a function of log10(lambda), reusing basis values and penalty."""
 
-    def __init__(self, argvals: ArrayLike, y: ArrayLike, fdpar: FdPar | Basis | FDataBasis,
-                 wtvec: ArrayLike | None, inprod: str):
+    def __init__(
+        self, argvals: ArrayLike, y: ArrayLike, fdpar: FdPar | Basis | FDataBasis, wtvec: ArrayLike | None, inprod: str
+    ):
         par = as_fdpar(fdpar)
         for name, value in (("argvals", argvals), ("y", y)):
             if real_array(value, name, what="a real numeric array").size == 0:
@@ -176,11 +177,12 @@ def optimise_lambda(
     grid = np.linspace(lo, hi, n_grid)
     values = np.array([curve.total(v)[0] for v in grid])
     if not np.any(np.isfinite(values)):
-        raise ValueError("GCV is undefined (df >= n) over the whole bounds; use fewer basis functions or larger lambdas")
+        raise ValueError(
+            "GCV is undefined (df >= n) over the whole bounds; use fewer basis functions or larger lambdas"
+        )
     i = int(np.nanargmin(values))
     left, right = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
-    res = minimize_scalar(lambda v: curve.total(v)[0], bounds=(left, right), method="bounded",
-                          options={"xatol": 1e-6})
+    res = minimize_scalar(lambda v: curve.total(v)[0], bounds=(left, right), method="bounded", options={"xatol": 1e-6})
     best_x, best_g = (float(res.x), float(res.fun)) if res.fun <= values[i] else (float(grid[i]), float(values[i]))
     return LambdaChoice(
         lambda_=10.0**best_x,

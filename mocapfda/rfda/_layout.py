@@ -100,8 +100,7 @@ def fd_from_r(basis: Basis, coefs: ArrayLike) -> FDataBasis:
         arr = arr[:, None]
     if arr.ndim not in (2, 3) or arr.shape[0] != basis.n_basis:
         raise ValueError(
-            f"coefs must be (nbasis, ncurves[, nvar]) with nbasis = {basis.n_basis}; "
-            f"got shape {arr.shape}"
+            f"coefs must be (nbasis, ncurves[, nvar]) with nbasis = {basis.n_basis}; got shape {arr.shape}"
         )
     if arr.ndim == 2:
         return FDataBasis(basis, arr.T)

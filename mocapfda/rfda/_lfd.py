@@ -51,8 +51,7 @@ def _check_weight(weight: object, j: int) -> Weight:
         return weight
     if isinstance(weight, (bool, np.bool_)) or not isinstance(weight, numbers.Real):
         raise TypeError(
-            f"weight {j} must be a number or a one-curve FDataBasis (R's fd weight); "
-            f"got {type(weight).__name__}"
+            f"weight {j} must be a number or a one-curve FDataBasis (R's fd weight); got {type(weight).__name__}"
         )
     if not np.isfinite(float(weight)):
         raise ValueError(f"weight {j} must be finite; got {weight!r}")
@@ -98,9 +97,7 @@ def lfd(nderiv: int, bwtlist: Sequence[float | FDataBasis | None] | None = None)
         bwtlist = [bwtlist]
     items = list(bwtlist)
     if len(items) != m:
-        raise ValueError(
-            f"bwtlist must have nderiv = {m} entries (weights of D^0 .. D^{m - 1}); got {len(items)}"
-        )
+        raise ValueError(f"bwtlist must have nderiv = {m} entries (weights of D^0 .. D^{m - 1}); got {len(items)}")
     weights = [0.0 if w is None else _check_weight(w, j) for j, w in enumerate(items)]
     return LinearDifferentialOperator(weights=[*weights, 1.0])
 
@@ -148,7 +145,6 @@ def vec2lfd(bwtvec: ArrayLike, rangeval: ArrayLike = (0.0, 1.0)) -> LinearDiffer
     return LinearDifferentialOperator(weights=[*(float(v) for v in arr), 1.0])
 
 
-
 def harmonic_acceleration(period: float | Basis) -> LinearDifferentialOperator:
     """The harmonic acceleration operator ``omega^2 D + D^3``, ``omega = 2 pi / period``.
 
@@ -174,8 +170,10 @@ def harmonic_acceleration(period: float | Basis) -> LinearDifferentialOperator:
     if isinstance(period, FourierBasis):
         value = float(period.period)
     elif isinstance(period, Basis):
-        raise TypeError("harmonic_acceleration takes a period or a FourierBasis; "
-                        f"got a {type(period).__name__}: pass its period explicitly")
+        raise TypeError(
+            "harmonic_acceleration takes a period or a FourierBasis; "
+            f"got a {type(period).__name__}: pass its period explicitly"
+        )
     else:
         value = real_number(period, "period", hint="; pass the period of the curves, e.g. 100 for 0..100 %")
     if value <= 0:

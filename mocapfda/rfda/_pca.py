@@ -110,7 +110,9 @@ def pca_fd(
     hbasis = par.basis
     nh = hbasis.n_basis
     if isinstance(nharm, bool) or not isinstance(nharm, (int, np.integer)) or not 1 <= nharm <= nvar * nh:
-        raise ValueError(f"nharm must be an integer between 1 and {nvar * nh} (variables x harmonic basis size); got {nharm!r}")
+        raise ValueError(
+            f"nharm must be an integer between 1 and {nvar * nh} (variables x harmonic basis size); got {nharm!r}"
+        )
     if not isinstance(centerfns, (bool, np.bool_)):
         raise TypeError(f"centerfns must be True or False; got {centerfns!r}")
 
@@ -146,8 +148,7 @@ def _pca(
         bad = np.flatnonzero(~np.isfinite(cube.reshape(nrep, -1)).all(axis=1))
         shown = ", ".join(str(i) for i in bad[:5]) + (f", ... ({bad.size} in total)" if bad.size > 5 else "")
         raise ValueError(
-            f"fdobj has NaN or infinite coefficients in curve(s) [{shown}]; drop or refit those curves "
-            "before pca_fd"
+            f"fdobj has NaN or infinite coefficients in curve(s) [{shown}]; drop or refit those curves before pca_fd"
         )
     meanfd = FDataBasis(fdobj.basis, mean.reshape(1, -1))  # R's mean.fd
     # The harmonics' metric, from eval.penalty as in R's pca.fd.

@@ -279,8 +279,7 @@ def _as_rbasis(basis: object, name: str = "basis") -> _RBasis:
         )
     if basis.dim_domain != 1 or basis.dim_codomain != 1:
         raise ValueError(
-            f"{name} must be a univariate basis (R's inprod works on one "
-            "variable); call r_inprod once per variable.",
+            f"{name} must be a univariate basis (R's inprod works on one variable); call r_inprod once per variable.",
         )
     lo, hi = (float(v) for v in basis.domain_range[0])
     if isinstance(basis, FourierBasis):
@@ -288,13 +287,19 @@ def _as_rbasis(basis: object, name: str = "basis") -> _RBasis:
     if isinstance(basis, BSplineBasis):
         knots = tuple(float(k) for k in basis.knots)
         return _RBasis(
-            "bspline", (lo, hi), basis.n_basis, knots[1:-1], int(basis.order),
+            "bspline",
+            (lo, hi),
+            basis.n_basis,
+            knots[1:-1],
+            int(basis.order),
         )
     if isinstance(basis, ConstantBasis):
         return _RBasis("const", (lo, hi), 1, ())
     if isinstance(basis, MonomialBasis):
         return _RBasis(
-            "monom", (lo, hi), basis.n_basis,
+            "monom",
+            (lo, hi),
+            basis.n_basis,
             tuple(float(e) for e in range(basis.n_basis)),
         )
     raise TypeError(
@@ -328,8 +333,7 @@ def _weight_to_r(weight: object, j: int) -> tuple[_RBasis, NDArray] | None:
     if isinstance(weight, FDataBasis):
         if weight.n_samples != 1 or weight.dim_codomain != 1:
             raise ValueError(
-                f"weight {j} of the operator must be one univariate function "
-                f"(got {weight.n_samples} samples).",
+                f"weight {j} of the operator must be one univariate function (got {weight.n_samples} samples).",
             )
         coefs = np.asarray(weight.coefficients[0], dtype=float)
         if np.all(coefs == 0.0):
@@ -349,13 +353,10 @@ def _as_rlfd(lfd: object, name: str = "lfd") -> _RLfd:
         return _RLfd(int(lfd), (None,) * int(lfd))
     if not isinstance(lfd, LinearDifferentialOperator):
         raise TypeError(
-            f"{name} must be an int derivative order or a "
-            f"LinearDifferentialOperator, got {type(lfd).__name__}.",
+            f"{name} must be an int derivative order or a LinearDifferentialOperator, got {type(lfd).__name__}.",
         )
     *lower, leading = lfd.weights
-    lead_ok = (
-        isinstance(leading, numbers.Real) and float(leading) == 1.0
-    ) or (
+    lead_ok = (isinstance(leading, numbers.Real) and float(leading) == 1.0) or (
         isinstance(leading, FDataBasis)
         and isinstance(leading.basis, ConstantBasis)
         and leading.n_samples == 1
@@ -484,7 +485,7 @@ def _seq_matmul(a: NDArray, b: NDArray) -> NDArray:
     """
     out = a[:, :1] * b[:1, :]
     for col in range(1, a.shape[1]):
-        out = out + a[:, col:col + 1] * b[col:col + 1, :]
+        out = out + a[:, col : col + 1] * b[col : col + 1, :]
     return out
 
 
@@ -530,8 +531,7 @@ def _as_points(evalarg: ArrayLike) -> NDArray:
     x = np.asarray(evalarg, dtype=float)
     if x.ndim != 1:
         raise ValueError(
-            f"evalarg must be a 1-D array of points, got shape {x.shape}; "
-            "flatten it first.",
+            f"evalarg must be a 1-D array of points, got shape {x.shape}; flatten it first.",
         )
     if not np.all(np.isfinite(x)):
         raise ValueError("evalarg contains NaN or infinite values; remove them.")
@@ -582,7 +582,7 @@ def _crossprod_fd(
     chunk = max(1, _CHUNK_ELEMENTS // max(r1 * r2, r1 + r2))
     acc = np.zeros((r1, r2))
     for start in range(0, x.size, chunk):
-        xs = x[start:start + chunk]
+        xs = x[start : start + chunk]
         f1 = _eval_fd(xs, rb1, c1, L1)
         f2 = _eval_fd(xs, rb2, c2, L2)
         prods = f1[:, :, None] * f2[:, None, :]
@@ -633,7 +633,7 @@ def _romberg(lo: float, hi: float, crossprod_at: Callable[[NDArray], NDArray]) -
         chs = width * crossprod_at(x) / tnm
         s.append((s[-1] + chs) / 2)
         if it >= 5:
-            est, dy = _neville_at_zero(h[it - 5:it], s[it - 5:it])
+            est, dy = _neville_at_zero(h[it - 5 : it], s[it - 5 : it])
             errval = float(np.max(np.abs(dy)))
             ssqval = float(np.max(np.abs(est)))
             crit = errval / ssqval if ssqval > 0 else errval
@@ -688,8 +688,7 @@ def _split_fd(obj: object, coef: ArrayLike | None, name: str) -> tuple[_RBasis, 
     if isinstance(obj, FDataBasis):
         if coef is not None:
             raise ValueError(
-                f"{name} is an FDataBasis, which carries its own coefficients; "
-                f"do not pass coef for it as well.",
+                f"{name} is an FDataBasis, which carries its own coefficients; do not pass coef for it as well.",
             )
         if obj.dim_codomain != 1:
             raise ValueError(
@@ -763,8 +762,7 @@ def r_inprod(
             raise ValueError(f"rng must be increasing (lo < hi), got {rng}.")
     if lo < range1[0] or hi > range1[1]:
         raise ValueError(
-            f"rng {(lo, hi)} lies outside basis1's range {range1} "
-            "(R: 'Limits of integration are inadmissible.').",
+            f"rng {(lo, hi)} lies outside basis1's range {range1} (R: 'Limits of integration are inadmissible.').",
         )
     nrep1 = rb1.nbasis if c1 is None else c1.shape[1]
     nrep2 = rb2.nbasis if c2 is None else c2.shape[1]
@@ -877,7 +875,8 @@ def _bspline_exact(rb: _RBasis, nderiv: int) -> NDArray:
     factorial = np.cumprod(np.concatenate([[1.0], powers[1:]]))
     # taylor[k, f, p] = B_f^(m+p)(left_k) / p!
     taylor = np.stack(
-        [spline(left, nu=nderiv + p) / factorial[p] for p in powers], axis=-1,
+        [spline(left, nu=nderiv + p) / factorial[p] for p in powers],
+        axis=-1,
     )
     expo = powers[:, None] + powers[None, :] + 1
     hilbert = delta[:, None, None] ** expo / expo  # int_0^delta u^(p+q) du
@@ -972,8 +971,7 @@ def r_eval_penalty(
         rng_t = (float(rng[0]), float(rng[1]))
         if not (rb.rangeval[0] <= rng_t[0] < rng_t[1] <= rb.rangeval[1]):
             raise ValueError(
-                f"rng {rng} must be an increasing sub-range of the basis range "
-                f"{rb.rangeval}.",
+                f"rng {rng} must be an increasing sub-range of the basis range {rb.rangeval}.",
             )
     if rb.type == "bspline":
         pen = _bsplinepen(rb, L, rng_t)

@@ -157,8 +157,9 @@ def _check_weights(wtvec: ArrayLike | None, n: int) -> NDArray[np.float64] | Non
         if not np.allclose(w, w.T, rtol=1e-12, atol=1e-14 * np.abs(w).max()):
             raise ValueError("the weight matrix wtvec must be symmetric (R takes it as a covariance-like SPD matrix)")
         if np.linalg.eigvalsh(w).min() <= 0:
-            raise ValueError("the weight matrix wtvec is not positive definite (R's 'Weight matrix is not positive "
-                             "definite.')")
+            raise ValueError(
+                "the weight matrix wtvec is not positive definite (R's 'Weight matrix is not positive definite.')"
+            )
         return None if np.array_equal(w, np.eye(n)) else w
     if w.ndim == 2 and 1 in w.shape:
         w = w.ravel()
@@ -280,7 +281,9 @@ class _SmoothSystem:
             self._penmat = penalty_memo(self.par.basis, self.par.lfd, self.mode)
         return self._penmat
 
-    def solve(self, lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64] | None]:
+    def solve(
+        self, lam: float
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64] | None]:
         """(inverse of the normal matrix, y2cmap, df, lambda used, penalty or None).
 
         In the interpolating case (n = nbasis, lambda = 0) the first entry maps
@@ -374,7 +377,9 @@ class _SmoothSystem:
             )
         return ""
 
-    def fit(self, y2d: NDArray[np.float64], lam: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
+    def fit(
+        self, y2d: NDArray[np.float64], lam: float
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
         """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
         # The K x K algebra is tiny: BLAS threads only add start-up and
         # spin-wait costs to it (measured on a busy 2-core machine: eigh and
@@ -409,7 +414,14 @@ class _SmoothSystem:
             for_each_block(n_cols, work, _BLOCK)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
-    def _plain_work(self, y2d: NDArray[np.float64], binv: NDArray[np.float64], phiphi: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
+    def _plain_work(
+        self,
+        y2d: NDArray[np.float64],
+        binv: NDArray[np.float64],
+        phiphi: NDArray[np.float64],
+        coefs_t: NDArray[np.float64],
+        sse: NDArray[np.float64],
+    ) -> _Work:
         """Unit weights, normal equations: the hot path."""
         product = self.left("phiw")
         binv_t = np.ascontiguousarray(binv.T)
@@ -428,7 +440,14 @@ class _SmoothSystem:
 
         return work
 
-    def _weighted_work(self, y2d: NDArray[np.float64], binv: NDArray[np.float64], phiphi: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
+    def _weighted_work(
+        self,
+        y2d: NDArray[np.float64],
+        binv: NDArray[np.float64],
+        phiphi: NDArray[np.float64],
+        coefs_t: NDArray[np.float64],
+        sse: NDArray[np.float64],
+    ) -> _Work:
         product, unweighted = self.left("phiw"), self.left("phi")
         binv_t = np.ascontiguousarray(binv.T)
 
@@ -443,7 +462,13 @@ class _SmoothSystem:
 
         return work
 
-    def _direct_work(self, y2d: NDArray[np.float64], cmap: NDArray[np.float64], coefs_t: NDArray[np.float64], sse: NDArray[np.float64]) -> _Work:
+    def _direct_work(
+        self,
+        y2d: NDArray[np.float64],
+        cmap: NDArray[np.float64],
+        coefs_t: NDArray[np.float64],
+        sse: NDArray[np.float64],
+    ) -> _Work:
         """Coefficients as one map of y (QR method, interpolation); SSE from explicit residuals."""
         product = _LeftProduct(cmap)
 
@@ -457,7 +482,14 @@ class _SmoothSystem:
 
         return work
 
-    def _guard(self, block: NDArray[np.float64], yy: NDArray[np.float64], coefs: NDArray[np.float64], lo: int, sse: NDArray[np.float64]) -> None:
+    def _guard(
+        self,
+        block: NDArray[np.float64],
+        yy: NDArray[np.float64],
+        coefs: NDArray[np.float64],
+        lo: int,
+        sse: NDArray[np.float64],
+    ) -> None:
         """Expanding the square loses about ``eps ||y||^2 / SSE`` in relative precision.
 
         Columns where that could exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``)
@@ -587,8 +619,10 @@ def _fit_batch(
         try:
             coefs = np.linalg.solve(phis, y.T[:, :, None])[:, :, 0]
         except np.linalg.LinAlgError:
-            raise ValueError("the basis matrix at some curve's points is singular; use fewer basis functions "
-                             "or add a penalty (lambda_ > 0)") from None
+            raise ValueError(
+                "the basis matrix at some curve's points is singular; use fewer basis functions "
+                "or add a penalty (lambda_ > 0)"
+            ) from None
         resid = y - np.einsum("bnk,bk->nb", phis, coefs)
         return coefs, np.einsum("ij,ij->j", resid, resid), np.full(b, float(k)), False
     pen = system.penmat() if lam > 0 else np.zeros((k, k))
@@ -620,7 +654,9 @@ def _fit_batch(
     return coefs, np.einsum("ij,ij->j", resid, resid), dfs, capped
 
 
-def _qr_batch(phis: NDArray[np.float64], y: NDArray[np.float64], system: _SmoothSystem, lam: float) -> NDArray[np.float64]:
+def _qr_batch(
+    phis: NDArray[np.float64], y: NDArray[np.float64], system: _SmoothSystem, lam: float
+) -> NDArray[np.float64]:
     """R's method="qr" for a batch of curves with their own basis matrices (b, n, K)."""
     b, n, k = phis.shape
     fac = _wtfac(system.w, n)
@@ -635,8 +671,10 @@ def _qr_batch(phis: NDArray[np.float64], y: NDArray[np.float64], system: _Smooth
         vals, vecs = vals[::-1], vecs[:, ::-1]
         neiglow = k - (len(system.par.lfd.weights) - 1)
         if neiglow < 1 or vals[neiglow - 1] <= 0:
-            raise ValueError("Eigenvalue(NBASIS-NDERIV) of penalty matrix is not positive; check penalty matrix "
-                             "(R's smooth.basis, method='qr'). Use method='chol' or another operator")
+            raise ValueError(
+                "Eigenvalue(NBASIS-NDERIV) of penalty matrix is not positive; check penalty matrix "
+                "(R's smooth.basis, method='qr'). Use method='chol' or another operator"
+            )
         penfac = (vecs[:, :neiglow] * np.sqrt(vals[:neiglow])).T * np.sqrt(lam)
         aug = np.concatenate([aug, np.broadcast_to(penfac, (b,) + penfac.shape)], axis=1)
     q, r = np.linalg.qr(aug)
@@ -722,7 +760,9 @@ def smooth_basis(
     for name, value in (("argvals", argvals), ("y", y)):
         arr = real_array(value, name, what="a real numeric array")  # numpy: "could not convert", ComplexWarning
         if arr.size == 0:  # numpy would answer "cannot reshape array of size 0" from deep inside
-            raise ValueError(f"{name} is empty (shape {arr.shape}); pass at least one curve sampled at one point or more")
+            raise ValueError(
+                f"{name} is empty (shape {arr.shape}); pass at least one curve sampled at one point or more"
+            )
 
     mode = check_mode(inprod)
     meth = _check_method(method)

@@ -136,7 +136,9 @@ def draw_subjects(n_subjects: int = 10, seed: Seed = 0) -> tuple[GaitSubject, ..
         stride_time = rng.normal(*_STRIDE_TIME)
         stride_length = height * rng.normal(*_STRIDE_LENGTH_PER_HEIGHT)
         coef.flags.writeable = False
-        out.append(GaitSubject(i, sex, float(height), build_model(height), coef, float(stride_time), float(stride_length)))
+        out.append(
+            GaitSubject(i, sex, float(height), build_model(height), coef, float(stride_time), float(stride_length))
+        )
     return tuple(out)
 
 
@@ -241,11 +243,17 @@ def simulate_trials(
     return GaitTrials(float(fs), time, phase, right, rot, origins, tuple(contacts), stride_time, speed, model)
 
 
-def _lowest_sole_point(model: LowerLimbModel, origins: NDArray[np.float64], rot: NDArray[np.float64]) -> NDArray[np.float64]:
+def _lowest_sole_point(
+    model: LowerLimbModel, origins: NDArray[np.float64], rot: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Height of the lowest of the feet's heel, ball and toe-tip sole points."""
     a = model.anthropometry
     sole = np.array(
-        [[-0.22 * a.foot, 0.0, -a.ankle_height], [0.55 * a.foot, 0.0, -a.ankle_height], [0.78 * a.foot, 0.0, -a.ankle_height]]
+        [
+            [-0.22 * a.foot, 0.0, -a.ankle_height],
+            [0.55 * a.foot, 0.0, -a.ankle_height],
+            [0.78 * a.foot, 0.0, -a.ankle_height],
+        ]
     )
     z = []
     for foot in (3, 6):  # right and left foot segments
@@ -325,7 +333,9 @@ def trial_markers(
     return markers if noise is None else markers + noise
 
 
-def trial_recordings(markers: NDArray[np.float64], model: LowerLimbModel, fs: float, source: str = "gait simulation") -> list:
+def trial_recordings(
+    markers: NDArray[np.float64], model: LowerLimbModel, fs: float, source: str = "gait simulation"
+) -> list:
     """Marker arrays (n_trials, n_frames, n_markers, 3) as :class:`mocapfda.io.Recording` objects, one per trial."""
     from mocapfda.io import Recording
 
@@ -340,7 +350,9 @@ def trial_recordings(markers: NDArray[np.float64], model: LowerLimbModel, fs: fl
     ]
 
 
-def static_recording(model: LowerLimbModel, n_frames: int = 10, fs: float = 200.0, source: str = "gait simulation, static") -> object:
+def static_recording(
+    model: LowerLimbModel, n_frames: int = 10, fs: float = 200.0, source: str = "gait simulation, static"
+) -> object:
     """A static standing trial: nominal markers with every segment frame equal to the lab axes.
 
     This is the calibration trial of the shipped ``lower_limb`` model
@@ -355,7 +367,9 @@ def static_recording(model: LowerLimbModel, n_frames: int = 10, fs: float = 200.
     pelvis[:, 2] = -_lowest_sole_point(model, origins, rot)
     origins = model.joint_centres(pelvis, rot)
     markers = model.markers(origins, rot)
-    return Recording({name: markers[:, j] for j, name in enumerate(model.marker_names)}, rate=fs, source=source, axes="lab")
+    return Recording(
+        {name: markers[:, j] for j, name in enumerate(model.marker_names)}, rate=fs, source=source, axes="lab"
+    )
 
 
 def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: Seed) -> NDArray[np.float64] | None:
@@ -366,7 +380,9 @@ def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: See
     return codamotion_noise(shape, seed=seed, **kwargs)
 
 
-def generating_cycle(subject: GaitSubject, n_points: int = 101, sequence: str | RotationSequence = "xyz") -> NDArray[np.float64]:
+def generating_cycle(
+    subject: GaitSubject, n_points: int = 101, sequence: str | RotationSequence = "xyz"
+) -> NDArray[np.float64]:
     """The subject's 15 true variables over one stride, shape (n_points, 15), degrees.
 
     With the default ``"xyz"`` the 12 generated angles are the subject's
@@ -542,8 +558,12 @@ def subject_markers(
     """
     i = subj.index
     model = subj.model
-    trials = simulate_trials(subj, n_sessions * n_trials, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs)
-    disp = placement_displacements(n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i)))
+    trials = simulate_trials(
+        subj, n_sessions * n_trials, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs
+    )
+    disp = placement_displacements(
+        n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i))
+    )
     nominal = trial_markers(trials, None, noise_mm=0.0)
     placed = trial_markers(trials, np.repeat(disp, n_trials, axis=0), noise_mm=0.0)
     # the same noise on both marker sets: they differ by the placement only
@@ -580,7 +600,9 @@ def write_gait_c3d(
     entries = []
     statics = {}
     for subj in subjects:
-        trials, _, placed = subject_markers(subj, root, n_sessions, n_trials, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm)
+        trials, _, placed = subject_markers(
+            subj, root, n_sessions, n_trials, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm
+        )
         name = f"S{subj.index + 1:02d}"
         statics[name] = static_recording(subj.model, fs=fs)
         recs = trial_recordings(placed, subj.model, trials.fs, source=f"gait simulation, subject {name}")
@@ -675,7 +697,9 @@ def gait_session_curves(
     for subj in bar:
         i = subj.index
         model = subj.model
-        trials, nominal, placed = subject_markers(subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm)
+        trials, nominal, placed = subject_markers(
+            subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm
+        )
         # the subject's static standing trial calibrates the model's anatomical frames
         calibration = static_calibration(static_recording(model, fs=fs), pipeline_model)  # type: ignore[arg-type]
         for markers, target in ((placed, sessions), (nominal, clean)):
@@ -704,8 +728,15 @@ def gait_session_curves(
     truth_markers = clean.mean(axis=1)
     truth_markers.flags.writeable = False
     return GaitSessionCurves(
-        argvals, VARIABLES, sessions, clean, truth_markers, truth_gen, n_strides,
-        np.concatenate(contact_errors) if contact_errors else np.empty(0), settings,
+        argvals,
+        VARIABLES,
+        sessions,
+        clean,
+        truth_markers,
+        truth_gen,
+        n_strides,
+        np.concatenate(contact_errors) if contact_errors else np.empty(0),
+        settings,
     )
 
 

@@ -115,7 +115,21 @@ NORMATIVE_FOURIER: Mapping[str, tuple[float, ...]] = MappingProxyType(
         "knee_z": (-0.700, -0.808, 6.611, 0.077, 0.524, -0.324, -0.413, -0.191, -0.026, -0.037, 0.005, -0.005, -0.004),
         "ankle_x": (0.832, -0.395, -5.569, 0.094, 0.573, 1.440, -0.114, -0.089, -0.392, 0.045, 0.125, 0.054, -0.013),
         "ankle_y": (0.734, -2.054, 5.174, 1.144, -8.130, -2.735, 0.556, 3.011, 0.062, -0.446, -1.371, 0.063, 0.671),
-        "ankle_z": (-14.003, -0.592, 5.055, -0.103, -2.285, -0.382, 0.398, 0.100, -0.015, -0.013, 0.008, -0.002, -0.003),
+        "ankle_z": (
+            -14.003,
+            -0.592,
+            5.055,
+            -0.103,
+            -2.285,
+            -0.382,
+            0.398,
+            0.100,
+            -0.015,
+            -0.013,
+            0.008,
+            -0.002,
+            -0.003,
+        ),
     }
 )
 
@@ -124,9 +138,7 @@ NORMATIVE_FOURIER: Mapping[str, tuple[float, ...]] = MappingProxyType(
 #: the thigh's long axis backwards at the top, a negative rotation about +Y;
 #: knee flexion is positive about +Y; dorsiflexion lifts the toe, negative
 #: about +Y; right-side-up pelvic obliquity is negative about +X.
-CLINICAL_TO_MODEL_SIGN: NDArray[np.float64] = np.array(
-    [-1, 1, 1, 1, -1, 1, 1, 1, 1, 1, -1, 1], dtype=np.float64
-)
+CLINICAL_TO_MODEL_SIGN: NDArray[np.float64] = np.array([-1, 1, 1, 1, -1, 1, 1, 1, 1, 1, -1, 1], dtype=np.float64)
 CLINICAL_TO_MODEL_SIGN.flags.writeable = False
 
 #: Sign flips turning right-leg model angles into the mirrored left leg's

@@ -76,9 +76,7 @@ def as_generator(seed: Seed) -> np.random.Generator:
     """
     if isinstance(seed, np.random.Generator):
         return seed
-    if isinstance(seed, bool) or not (
-        seed is None or isinstance(seed, (numbers.Integral, np.random.SeedSequence))
-    ):
+    if isinstance(seed, bool) or not (seed is None or isinstance(seed, (numbers.Integral, np.random.SeedSequence))):
         raise TypeError(
             f"seed must be an int, a numpy.random.Generator, a numpy.random.SeedSequence or None, "
             f"got {type(seed).__name__}; pass e.g. seed=0 for reproducible numbers"
