@@ -141,7 +141,8 @@ function(argvals, y, evalmat, grid, w0coef) {
   wl <- Lfd(2, list(fd(w0coef, create.monomial.basis(rng, 2)), fd(0, create.constant.basis(rng))))
   b10 <- create.bspline.basis(rng, 10)
   smw <- smooth.basis(argvals, y, fdPar(b10, wl, 1e-5))
-  bdrop <- create.bspline.basis(rng, 10, dropind = c(1, 10))
+  # fda 6.3.0's basisfd tests any(diff(dropind)) on doubles and warns for every dropind of length > 1
+  bdrop <- suppressWarnings(create.bspline.basis(rng, 10, dropind = c(1, 10)))
   smd <- smooth.basis(argvals, y, fdPar(bdrop, 2, 1e-5))
   pd <- pca.fd(smd$fd, nharm = 2)
   mb <- create.monomial.basis(rng, 4)

@@ -232,6 +232,10 @@ class RSession:
         self._robjects = robjects
         self._converter = converter
         with _R_LOCK, _console_as_warnings():
+            # R defers warnings raised outside a captured call (warn = 0) and prints them as
+            # "Warning messages:" when the process ends, past every capture. warn = 1 prints them
+            # at once, while the console is routed into RWarning.
+            robjects.r("options(warn = 1)")
             r_version = str(robjects.r("paste(R.version$major, R.version$minor, sep = '.')")[0])
             fda_version: str | None = None
             if require_fda:

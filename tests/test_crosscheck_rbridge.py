@@ -231,3 +231,11 @@ def test_python_children_still_work_after_r_is_loaded() -> None:
         env=env,
     )
     assert proc.returncode == 0, proc.stderr
+
+
+@needs_r
+def test_r_prints_warnings_at_once_so_none_wait_for_the_end_of_the_run() -> None:
+    # with R's default warn = 0, a warning raised outside a captured call (e.g. by library())
+    # is deferred and printed as "Warning messages:" when the process ends, past pytest's capture
+    warn = get_session(require_fda=False)("function() getOption('warn')")
+    assert float(np.asarray(warn).ravel()[0]) == 1.0
