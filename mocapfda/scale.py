@@ -316,8 +316,8 @@ def _run_batch(
     root: str,
 ) -> dict[str, Any]:
     """A task: the files of one batch -> one Parquet part per subject, then the batch's marker."""
-    from mocapfda.commands._common import one_line
-    from mocapfda.sessions import process_file, static_calibration
+    from mocapfda.commands._common import job_error
+    from mocapfda.sessions import process_job
 
     out = Path(root)
     tables: list[pd.DataFrame] = []
@@ -327,25 +327,11 @@ def _run_batch(
     read = _reader()
     for job in jobs:
         try:
-            cal = None
-            if job.get("static"):
-                if job["static"] not in calibrations:
-                    calibrations[job["static"]] = static_calibration(read(job["static"], **dict(reader_options)), model)
-                cal = calibrations[job["static"]]
-            table, report = process_file(
-                job["file"],
-                model,
-                subject=job["subject"],
-                session=job["session"],
-                trial=job["trial"],
-                calibration=cal,
-                reader_options=reader_options,
-                reader=read,
+            table, report = process_job(
+                job, model, calibrations=calibrations, reader_options=reader_options, reader=read
             )
         except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the batch
-            text = one_line(exc)
-            if job["file"] not in text and not (job.get("static") and job["static"] in text):
-                text = f"{job['file']}: {text}"
+            text = job_error(job, exc)
             failures.append({"file": job["file"], "error": text})
             continue
         tables.append(table)

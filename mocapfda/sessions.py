@@ -64,6 +64,7 @@ __all__ = [
     "model_points",
     "prepare_recording",
     "process_file",
+    "process_job",
     "process_recording",
     "read_curves",
     "recording_angles",
@@ -410,6 +411,41 @@ def process_file(
     result = process_recording(rec, model, calibration=calibration)
     report = {"file": str(path), "subject": subject, "session": session, "trial": trial, **result.report}
     return result.table(subject, session, trial), report
+
+
+def process_job(
+    job: Mapping[str, str],
+    model: MarkerModel,
+    *,
+    calibrations: dict[str, Mapping[str, NDArray[np.float64]]],
+    reader_options: Mapping[str, Any] | None = None,
+    reader: Callable[..., Recording] | None = None,
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """One manifest row (file, subject, session, trial[, static]) through :func:`process_file`.
+
+    A row's ``static`` trial is read and turned into its calibration once, then
+    kept in ``calibrations`` (keyed by path) for the rows that share it. The
+    one place that does this for the in-process ``mocapfda curves`` and for
+    its Dask tasks.
+    """
+    read = reader or read_recording
+    opts = dict(reader_options or {})
+    cal = None
+    static = job.get("static")
+    if static:
+        if static not in calibrations:
+            calibrations[static] = static_calibration(read(static, **opts), model)
+        cal = calibrations[static]
+    return process_file(
+        job["file"],
+        model,
+        subject=job["subject"],
+        session=job["session"],
+        trial=job["trial"],
+        calibration=cal,
+        reader_options=opts,
+        reader=read,
+    )
 
 
 # ---------------------------------------------------------------- session curves

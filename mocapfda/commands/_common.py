@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
 from typing import Any
 
 #: exit status for a problem found before any work (bad model, output folder, arguments)
@@ -39,6 +40,14 @@ def reader_options(args: argparse.Namespace) -> dict[str, Any]:
 def say_error(message: str) -> None:
     """One line on stderr."""
     print(f"mocapfda: error: {' '.join(str(message).split())}", file=sys.stderr)
+
+
+def job_error(job: Mapping[str, str], exc: BaseException) -> str:
+    """A failed manifest row as one line that names its file (or its static trial)."""
+    text = one_line(exc)
+    if job["file"] not in text and not (job.get("static") and job["static"] in text):
+        text = f"{job['file']}: {text}"
+    return text
 
 
 def one_line(exc: BaseException) -> str:

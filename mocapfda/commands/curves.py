@@ -139,13 +139,14 @@ def run(args: argparse.Namespace) -> int:
     from mocapfda.commands._common import (
         EXIT_FAILED,
         EXIT_USAGE,
+        job_error,
         one_line,
         reader_options,
         say_error,
     )
     from mocapfda.io import IsolatedReader
     from mocapfda.model import load_model
-    from mocapfda.sessions import process_file, static_calibration, write_curves
+    from mocapfda.sessions import process_job, write_curves
 
     try:
         model = load_model(args.model)
@@ -171,25 +172,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         for job in bar:
             try:
-                cal = None
-                if job["static"]:
-                    if job["static"] not in calibrations:
-                        calibrations[job["static"]] = static_calibration(reader(job["static"], **opts), model)
-                    cal = calibrations[job["static"]]
-                table, report = process_file(
-                    job["file"],
-                    model,
-                    subject=job["subject"],
-                    session=job["session"],
-                    trial=job["trial"],
-                    calibration=cal,
-                    reader_options=opts,
-                    reader=reader,
-                )
+                table, report = process_job(job, model, calibrations=calibrations, reader_options=opts, reader=reader)
             except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
-                text = one_line(exc)
-                if job["file"] not in text and not (job["static"] and job["static"] in text):
-                    text = f"{job['file']}: {text}"
+                text = job_error(job, exc)
                 tqdm.write(f"mocapfda: FAILED {text}", file=sys.stderr)
                 failures.append({"file": job["file"], "error": text})
                 if args.strict:
