@@ -335,17 +335,7 @@ def smooth_checks(
         elif name in recorded:
             inputs, r_out = recorded[name]
         else:
-            checks.append(
-                Check(
-                    name,
-                    "fixture",
-                    "exact",
-                    float("inf"),
-                    0.0,
-                    False,
-                    f"no recorded fixture for {name}: re-run `python -m crosscheck record`",
-                )
-            )
+            checks.append(Check.missing_fixture(name))
             continue
         checks += smooth_checks_for(case, r_out, inputs)
     return checks

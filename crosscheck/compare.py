@@ -169,6 +169,19 @@ class Check:
         """Plain dict for json."""
         return asdict(self)
 
+    @classmethod
+    def missing_fixture(cls, case: str) -> Check:
+        """The failed check of a case that has no recorded fixture."""
+        return cls(
+            case,
+            "fixture",
+            "exact",
+            float("inf"),
+            0.0,
+            False,
+            f"no recorded fixture for {case}: re-run `python -m crosscheck record`",
+        )
+
 
 def _pair(ours: np.ndarray, theirs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     a = np.asarray(ours, dtype=float)

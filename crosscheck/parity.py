@@ -320,17 +320,7 @@ def run_parity(
                 checks += fdops_checks(case, *fdops_recorded[name])
                 continue
             if name not in recorded.cases and name not in fdops_recorded:
-                checks.append(
-                    Check(
-                        name,
-                        "fixture",
-                        "exact",
-                        float("inf"),
-                        0.0,
-                        False,
-                        f"no recorded fixture for {name}: re-run `python -m crosscheck record`",
-                    )
-                )
+                checks.append(Check.missing_fixture(name))
                 continue
             rec = recorded.cases[name]
             if isinstance(case, FitCase):

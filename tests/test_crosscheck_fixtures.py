@@ -301,3 +301,12 @@ def test_live_and_record_without_r_exit_2_with_install_help(
     err = capsys.readouterr().err
     assert err.count('install.packages("fda")') >= 2 and "rpy2==3.5.17" in err
     assert not (tmp_path / "f" / "index.json").exists()
+
+
+def test_a_case_without_a_fixture_fails_and_says_how_to_record_it() -> None:
+    from crosscheck.compare import Check
+
+    check = Check.missing_fixture("some_case")
+    assert (check.case, check.quantity, check.passed) == ("some_case", "fixture", False)
+    assert check.max_rel_diff == float("inf")
+    assert "python -m crosscheck record" in check.why
