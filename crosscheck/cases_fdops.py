@@ -425,9 +425,7 @@ def fdops_checks(case: FdopsCase, inputs: dict[str, np.ndarray], r_out: dict[str
         try:
             outputs[mode] = py_fdops_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
-            checks.append(
-                Check(case.name, "all", mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}")
-            )
+            checks.append(Check.raised(case.name, "all", mode, exc))
     for mode, py_out in outputs.items():
         for quantity, theirs in r_out.items():
             if quantity.startswith(_INPUT):

@@ -233,17 +233,7 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
         try:
             ours = py_smooth_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a failing mocapfda is a failed check, reported
-            checks.append(
-                Check(
-                    case.name,
-                    "smooth_basis",
-                    mode,
-                    float("inf"),
-                    0.0,
-                    False,
-                    f"mocapfda raised {type(exc).__name__}: {exc}",
-                )
-            )
+            checks.append(Check.raised(case.name, "smooth_basis", mode, exc))
             continue
         for quantity, theirs in r_out.items():
             # y2cMap maps y to the coefficients: it carries the coefficients' tolerance and reason

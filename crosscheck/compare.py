@@ -170,6 +170,11 @@ class Check:
         return asdict(self)
 
     @classmethod
+    def raised(cls, case: str, quantity: str, mode: Mode, exc: BaseException) -> Check:
+        """The failed check of a mocapfda step that raised: reported with its message, never a crash."""
+        return cls(case, quantity, mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}")
+
+    @classmethod
     def missing_fixture(cls, case: str) -> Check:
         """The failed check of a case that has no recorded fixture."""
         return cls(

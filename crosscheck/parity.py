@@ -129,17 +129,7 @@ def _fit_checks(
         try:
             outputs[mode] = py_fit_case(case, inputs, mode)
         except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported with its message
-            checks.append(
-                Check(
-                    case.name,
-                    "all",
-                    mode,
-                    float("inf"),
-                    0.0,
-                    False,
-                    f"mocapfda raised {type(exc).__name__}: {exc}",
-                )
-            )
+            checks.append(Check.raised(case.name, "all", mode, exc))
     for mode, py_out in outputs.items():
         for quantity in py_out:
             # the filter's output is compared with the same R reconstruction
@@ -194,17 +184,7 @@ def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
         try:
             py_out = py_basis_case(case, mode)
         except Exception as exc:  # noqa: BLE001
-            checks.append(
-                Check(
-                    case.name,
-                    "all",
-                    mode,
-                    float("inf"),
-                    0.0,
-                    False,
-                    f"mocapfda raised {type(exc).__name__}: {exc}",
-                )
-            )
+            checks.append(Check.raised(case.name, "all", mode, exc))
             continue
         for quantity, theirs in r_out.items():
             tol, why = tolerance(quantity, mode, basis_kind=case.basis.kind)

@@ -192,12 +192,18 @@ def test_angles_command_on_the_real_treadmill(tmp_path):
     assert (tmp_path / "angles.png").stat().st_size > 0
 
 
-def test_filter_command(robot_files, tmp_path):
+def test_filter_command(robot_files, tmp_path, capsys):
     root, _ = robot_files
     out = tmp_path / "f"
     assert main(["filter", str(root / "out" / "curves.parquet"), "--out", str(out), "--components", "1"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     group = summary["variables"]["elbow.flexion"]["r1cm"]
+    # the printed line is the summary's reduction, for the one group
+    said = capsys.readouterr().out
+    assert (
+        f"elbow.flexion: between-session variance reduced by {group['reduction_pct']:.1f} % (mean over 1 group(s))"
+        in said
+    )
     assert group["sessions"] == 4 and group["variance_after"] < group["variance_before"]
     filtered = read_curves(out / "curves.parquet")
     assert set(filtered["cycle"]) == {-1} and set(filtered["trial"]) == {""}

@@ -310,3 +310,11 @@ def test_a_case_without_a_fixture_fails_and_says_how_to_record_it() -> None:
     assert (check.case, check.quantity, check.passed) == ("some_case", "fixture", False)
     assert check.max_rel_diff == float("inf")
     assert "python -m crosscheck record" in check.why
+
+
+def test_a_mocapfda_step_that_raises_is_a_failed_check_with_its_message() -> None:
+    from crosscheck.compare import Check
+
+    check = Check.raised("case", "all", "r", ValueError("bad basis"))
+    assert (check.case, check.quantity, check.inprod, check.passed) == ("case", "all", "r", False)
+    assert check.why == "mocapfda raised ValueError: bad basis"

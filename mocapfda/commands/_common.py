@@ -56,3 +56,13 @@ def one_line(exc: BaseException) -> str:
     if isinstance(exc, (ValueError, TypeError, OSError)):
         return text
     return f"internal error ({type(exc).__name__}: {text})"
+
+
+def print_reductions(summary: dict[str, Any]) -> None:
+    """One line per variable of a filter summary: the mean between-session variance reduction over its groups."""
+    for var, groups in summary["variables"].items():
+        red = [g["reduction_pct"] for g in groups.values() if g["reduction_pct"] is not None]
+        if red:
+            print(
+                f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))"
+            )

@@ -62,7 +62,7 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
 def run_filter(args: argparse.Namespace) -> int:
     """``mocapfda filter DATASET --scheduler ...``: the filter over a dataset, written per partition."""
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, say_error
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, print_reductions, say_error
     from mocapfda.scale import dataset_partitions, filter_dataset
 
     try:
@@ -81,10 +81,5 @@ def run_filter(args: argparse.Namespace) -> int:
     summary["input"] = str(args.curves)
     summary["scheduler"] = str(args.scheduler)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
-    for var, groups in summary["variables"].items():
-        red = [g["reduction_pct"] for g in groups.values() if g["reduction_pct"] is not None]
-        if red:
-            print(
-                f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))"
-            )
+    print_reductions(summary)
     return 0

@@ -161,7 +161,7 @@ def filter_table(
 
 def run(args: argparse.Namespace) -> int:
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, say_error
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, print_reductions, say_error
     from mocapfda.sessions import read_curves, write_curves
 
     if args.scheduler is not None:  # Dask over a dataset (mocapfda.scale)
@@ -192,12 +192,7 @@ def run(args: argparse.Namespace) -> int:
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     if not args.no_figures:
         _figures(table, filtered, out)
-    for var, groups in summary["variables"].items():
-        red = [g["reduction_pct"] for g in groups.values() if g["reduction_pct"] is not None]
-        if red:
-            print(
-                f"{var}: between-session variance reduced by {sum(red) / len(red):.1f} % (mean over {len(red)} group(s))"
-            )
+    print_reductions(summary)
     return 0
 
 
