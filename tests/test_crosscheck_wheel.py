@@ -94,7 +94,10 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     (own_site,) = target.glob("lib/python*/site-packages")
     (own_site / "outer.pth").write_text("\n".join(site.getsitepackages()) + "\n")
     base_pip = [str(python), "-m", "pip"]
-    _run([*base_pip, "install", "--no-deps", "-q", str(wheel)], cwd=tmp_path, env=env)
+    # --ignore-installed: when this interpreter already has mocapfda installed (as CI's
+    # `pip install .` leaves it), pip would call the wheel "already satisfied" and skip it;
+    # this installs into the venv without touching the outer copy
+    _run([*base_pip, "install", "--no-deps", "--ignore-installed", "-q", str(wheel)], cwd=tmp_path, env=env)
 
     outside = tmp_path / "elsewhere"
     outside.mkdir()
