@@ -12,9 +12,9 @@ per session.
   model validation, gap filling, the tidy table) and
   :func:`mocapfda.sessions.session_curves`.
 * plain: what one writes by hand with ezc3d, numpy and
-  ``scipy.spatial.transform.Rotation`` (``as_euler("XYZ")`` is the intrinsic
-  ``"xyz"`` sequence), ``scipy.signal`` for the contacts, ``np.interp`` for the
-  normalisation; no checks.
+  ``scipy.spatial.transform.Rotation`` (``as_euler("YXZ")`` is the intrinsic
+  ``"yxz"`` sequence: the model's clinical sequences), ``scipy.signal`` for the
+  contacts, ``np.interp`` for the normalisation; no checks.
 
 The record gives trials per second for each, in one run, their ratio, and the
 largest difference between the two sets of session curves.
@@ -29,10 +29,11 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PLAIN_SEQUENCE", "pipeline_record", "plain_session_curves"]
+__all__ = ["PLAIN_SEQUENCES", "pipeline_record", "plain_session_curves"]
 
-#: scipy's name for the intrinsic x-y-z sequence the lower-limb model uses
-PLAIN_SEQUENCE = "XYZ"
+#: scipy's names for the intrinsic sequences the lower-limb model uses, per joint (pelvis, hip, knee,
+#: ankle, foot): written out here, not read from mocapfda, so the plain script stays independent
+PLAIN_SEQUENCES = ("ZXY", "YXZ", "YXZ", "YXZ", "YXZ")
 
 _SEGMENTS = {
     "pelvis": ("RASI", "LASI", "SACR"),
@@ -83,13 +84,12 @@ def plain_session_curves(manifest: str | Path) -> dict[tuple[str, str], np.ndarr
         rot = {s: f @ calib[row.static][s] for s, f in _frames(m).items()}
         eye = np.eye(3)
         angles = []
-        for parent, child in _JOINTS:
+        for (parent, child), seq in zip(_JOINTS, PLAIN_SEQUENCES):
             p = eye if parent == "lab" else rot[parent]
             c = rot[child]
             rel = np.swapaxes(p, -1, -2) @ c if parent != "lab" else c
-            angles.append(
-                np.unwrap(Rotation.from_matrix(rel).as_euler(PLAIN_SEQUENCE, degrees=True), period=360.0, axis=0)
-            )
+            ang = np.unwrap(Rotation.from_matrix(rel).as_euler(seq, degrees=True), period=360.0, axis=0)
+            angles.append(ang[:, [seq.index(a) for a in "XYZ"]])  # columns back in x, y, z order
         ang = np.concatenate(angles, axis=1)
         pelvis = (m["RASI"] + m["LASI"] + m["SACR"]) / 3.0
         d = pelvis[-1] - pelvis[0]

@@ -130,12 +130,16 @@ class RotationSequence:
 #:
 #: Safe where the rotation about the *middle* axis (Y) stays well inside
 #: +-90 degrees, or the large rotation is about X: the paper's robot arm
-#: (130 degrees of flexion about the hinge, X, the first angle) and walking
-#: in the simulated lower-limb model (flexion about Y: knee up to ~65, hip
+#: (130 degrees of flexion about the hinge, X, the first angle), and hip,
+#: knee and ankle in level walking (flexion about Y: knee up to ~65, hip
 #: -10..+35 degrees).  Not safe for knee or hip flexion beyond ~80 degrees
 #: (squats, jumps, stairs, sitting): there the middle angle folds back at 90
-#: and the other two swing by ~180 (a :class:`BranchSwitchWarning`); use
-#: :data:`CLINICAL_SEQUENCES`.
+#: and the other two swing by ~180 (a :class:`BranchSwitchWarning`); nor for
+#: the foot relative to the lab, whose pitch (the middle angle here) reaches
+#: 70-85 degrees in swing in the simulated gait (checked in
+#: ``tests/test_angles_branches.py``), where the first and third angles are
+#: then ill-conditioned and swing by tens of degrees.  Use
+#: :data:`CLINICAL_SEQUENCES` (the built-in ``lower_limb`` model does).
 PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
 
 #: Clinical (flexion-first) intrinsic sequences per joint, in the package's
@@ -150,7 +154,7 @@ PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
 #: knee      "yxz"   flexion, varus/valgus, internal/external rotation
 #: ankle     "yxz"   dorsi/plantarflexion, inversion/eversion, int./ext. rotation
 #: pelvis    "zxy"   rotation, obliquity, tilt (pelvis relative to the lab)
-#: foot      "zyx"   progression (heading), pitch, roll (foot relative to the lab)
+#: foot      "yxz"   pitch, roll, progression (foot relative to the lab)
 #: ========  ======  ===========================================================
 #:
 #: Hip, knee and ankle: the joint coordinate system of Grood and Suntay (J
@@ -163,11 +167,14 @@ PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
 #: middle (ab/adduction) stays small, far from the +-90 singularity.
 #: Pelvis: rotation-obliquity-tilt as argued by Baker (Gait Posture 2001);
 #: Plug-in Gait reports tilt first ("yxz"); pelvic angles are small in
-#: walking, so either is safe there.  Foot: heading first, so the foot
-#: progression angle is the first angle; the middle (pitch) would reach 90
-#: only with the foot vertical.
+#: walking, so either is safe there.  Foot: pitch first, like the other
+#: joints' sagittal angle, because the foot's pitch in the lab is its large
+#: rotation (toe-off and swing: 60-80 degrees in the simulated gait), so it
+#: must not be the middle angle, as it is in "zyx" or the paper's "xyz",
+#: where heading and roll then swing by 30-60 degrees; with "yxz" the middle
+#: (roll) stays within about 25 degrees.
 CLINICAL_SEQUENCES: Mapping[str, str] = MappingProxyType(
-    {"hip": "yxz", "knee": "yxz", "ankle": "yxz", "pelvis": "zxy", "foot": "zyx"}
+    {"hip": "yxz", "knee": "yxz", "ankle": "yxz", "pelvis": "zxy", "foot": "yxz"}
 )
 
 

@@ -145,24 +145,38 @@ def test_real_jump_knee_past_90() -> None:
     assert min(named) < deepest < max(named)
 
 
-def test_simulated_lower_limb_model_paper_sequence_is_safe_and_clinical_agrees() -> None:
-    """The built-in gait model keeps the paper's sequence; check it is safe there, and offer the clinical one."""
+def test_built_in_lower_limb_model_uses_the_clinical_sequences() -> None:
+    from mocapfda.model import load_model
+
+    model = load_model("lower_limb")
+    for name, joint in model.joints.items():
+        assert joint.sequence == CLINICAL_SEQUENCES[name]
+        assert joint.names == tuple(joint.sequence)  # <joint>.<axis>, listed in the sequence's order
+
+
+def test_simulated_walking_clinical_sequences_keep_the_middle_angle_small_the_paper_foot_does_not() -> None:
+    """Walking through the simulated lower-limb model (default: clinical sequences) against the paper's xyz."""
     from mocapfda.simulate.gait import draw_subjects, simulate_trials, trial_markers
 
-    subj = draw_subjects(1, seed=2)[0]
-    trials = simulate_trials(subj, 1, seed=5)
-    markers = trial_markers(trials, None, noise_mm=0.0, seed=0)[0]
-    model = subj.model
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # no gimbal or branch warning in walking
-        paper = model.angles_from_markers(markers)
-        clinical = model.angles_from_markers(markers, sequence="clinical")
-    middle = paper[:, 1::3]  # the Y (middle) angle of every joint
-    assert np.abs(middle).max() < 70.0  # far from +-90: the paper's sequence is safe in walking
-    knee_y = 7  # VARIABLES.index("knee_y")
-    assert clinical[:, knee_y].max() > 50.0  # knee flexion in swing, in the same column
-    # out-of-plane angles are small in walking, so the two decompositions nearly agree in the sagittal
-    # plane for pelvis, hip, knee and ankle (the foot's pitch differs more: heading is large there)
-    np.testing.assert_allclose(clinical[:, [1, 4, 7, 10]], paper[:, [1, 4, 7, 10]], atol=2.0)
+    joints = ("pelvis", "hip", "knee", "ankle", "foot")
+    for subj in draw_subjects(3, seed=2):
+        markers = trial_markers(simulate_trials(subj, 1, seed=5), None, noise_mm=0.0, seed=0)[0]
+        model = subj.model
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no gimbal or branch warning in walking
+            clinical = model.angles_from_markers(markers)
+            paper = model.angles_from_markers(markers, sequence="xyz")
+        middle = [clinical[:, 3 * j + "xyz".index(CLINICAL_SEQUENCES[name][1])] for j, name in enumerate(joints)]
+        assert np.abs(middle).max() < 35.0  # every joint's middle angle far from +-90
+        knee_y = 7  # VARIABLES.index("knee_y")
+        assert clinical[:, knee_y].max() > 50.0  # knee flexion in swing, in its axis column
+        # hip, knee and ankle: the paper's middle (sagittal) angle stays below 70, so it is safe there,
+        # and both decompositions nearly agree in the sagittal plane (out-of-plane angles are small)
+        assert np.abs(paper[:, [4, 7, 10]]).max() < 70.0
+        np.testing.assert_allclose(clinical[:, [1, 4, 7, 10]], paper[:, [1, 4, 7, 10]], atol=2.0)
+        # the foot in the lab: with its large pitch in the middle (xyz) heading and roll become
+        # ill-conditioned and swing over at least 1.5 times the range they have pitch-first
+        for col in (12, 14):
+            assert np.ptp(paper[:, col]) > 1.5 * np.ptp(clinical[:, col])
     with pytest.raises(ValueError, match="missing"):
         model.angles_from_markers(markers, sequence={"knee": "yxz"})

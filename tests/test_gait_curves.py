@@ -56,12 +56,15 @@ def test_placement_error_raises_between_session_variance(small):
     assert np.all(placed > 5 * clean)
 
 
-def test_dtw_normalisation_runs_and_stays_close_to_linear(small):
-    d = gait_session_curves(**SMALL, seed=4, normalisation="dtw")
+def test_dtw_normalisation_runs_and_stays_close_to_linear():
+    # two trials per session: their strides differ in timing (each trial has its own speed), so DTW
+    # has something to align; the strides of one simulated trial share one timing and DTW keeps them
+    linear = gait_session_curves(**{**SMALL, "n_trials": 2}, seed=5)
+    d = gait_session_curves(**{**SMALL, "n_trials": 2}, seed=5, normalisation="dtw")
     assert d.settings["normalisation"] == "dtw"
-    rms = np.sqrt(np.mean((d.sessions - small.sessions) ** 2, axis=(0, 1, 2)))
+    rms = np.sqrt(np.mean((d.sessions - linear.sessions) ** 2, axis=(0, 1, 2)))
     assert rms.max() < 3.0  # warps within a 10 % band only fine-tune the timing
-    assert np.abs(d.sessions - small.sessions).max() > 1e-6  # but do change the curves
+    assert np.abs(d.sessions - linear.sessions).max(axis=(0, 2, 3)).min() > 1e-3  # but do change every session
 
 
 def test_bad_arguments():
@@ -74,3 +77,28 @@ def test_bad_arguments():
     # a 1-s trial holds no whole stride: refused by the gait-event check (or, with check=False, here)
     with pytest.raises(ValueError, match="no complete stride|not one whole stride"):
         gait_session_curves(**SMALL, duration_s=1.0)
+
+
+def test_clinical_by_default_and_the_papers_xyz_by_name(small):
+    """The analysis sequence changes the decomposition, not the column meaning: knee_y is flexion in both."""
+    from mocapfda.simulate.gait import lower_limb_model
+
+    assert small.settings["sequence"] == "clinical"
+    paper = gait_session_curves(**SMALL, seed=4, sequence="xyz")
+    assert paper.settings["sequence"] == "xyz"
+    knee_y = paper.variables.index("knee_y")
+    # the same rotations decomposed two ways: flexion about Y agrees to a few degrees (the out-of-plane
+    # angles, up to ~10 degrees with misplaced markers, are what the two orders split differently)
+    np.testing.assert_allclose(paper.sessions[..., knee_y], small.sessions[..., knee_y], atol=5.0)
+    assert np.abs(paper.sessions - small.sessions).max() > 1.0  # but the decompositions do differ
+    model = lower_limb_model("xyz")
+    assert {j.sequence for j in model.joints.values()} == {"xyz"}
+    assert model.variables[:3] == ("pelvis.x", "pelvis.y", "pelvis.z")
+    mixed = lower_limb_model({"pelvis": "zxy", "hip": "yxz", "knee": "xyz", "ankle": "yxz", "foot": "yxz"})
+    assert mixed.joints["knee"].names == ("x", "y", "z") and mixed.joints["hip"].names == ("y", "x", "z")
+    with pytest.raises(ValueError, match="must name exactly the joints"):
+        lower_limb_model({"knee": "yxz"})
+    from mocapfda.angles import RotationSequence
+
+    with pytest.raises(ValueError, match="intrinsic sequences only.*'zyx'"):
+        lower_limb_model(RotationSequence("xyz", intrinsic=False))

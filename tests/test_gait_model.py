@@ -46,16 +46,27 @@ def test_clean_markers_give_back_generating_angles(trials):
     assert np.abs(angles[..., :12] - trials.angles).max() < 1e-9
 
 
+def _scipy_order(seq: str) -> list[int]:
+    return ["xyz".index(c) for c in seq]
+
+
 def test_foot_angles_equal_composed_joint_rotations_by_scipy(trials):
-    # independent composition: scipy's intrinsic "XYZ" is R = Rx Ry Rz (the paper's eq. 4)
+    # independent composition with scipy's intrinsic (upper-case) sequences, in the clinical
+    # orders: pelvis "ZXY", hip, knee and ankle "YXZ"; the generated angles are in x, y, z order
     gen = trials.angles[0]
     composed = Rotation.identity(gen.shape[0])
-    for j in range(4):  # pelvis (lab), hip, knee, ankle
-        composed = composed * Rotation.from_euler("XYZ", gen[:, 3 * j : 3 * j + 3], degrees=True)
-    expected = composed.as_euler("XYZ", degrees=True)
+    for j, seq in enumerate(("zxy", "yxz", "yxz", "yxz")):  # pelvis (lab), hip, knee, ankle
+        composed = composed * Rotation.from_euler(
+            seq.upper(), gen[:, 3 * j : 3 * j + 3][:, _scipy_order(seq)], degrees=True
+        )
+    expected = np.empty((gen.shape[0], 3))
+    expected[:, _scipy_order("yxz")] = composed.as_euler("YXZ", degrees=True)  # the foot, pitch first
     markers = trial_markers(trials, None, noise_mm=0.0)[:1]
     foot = trials.model.angles_from_markers(markers)[0, :, 12:]
     assert np.abs(foot - expected).max() < 1e-9
+    # the paper's sequence stays available by name, decomposing the same rotations
+    paper = trials.model.angles_from_markers(markers, sequence="xyz")[0, :, 12:]
+    assert np.abs(paper - composed.as_euler("XYZ", degrees=True)).max() < 1e-9
 
 
 def test_segment_lengths_follow_winter_ratios(trials, subject):

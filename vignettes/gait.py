@@ -48,7 +48,9 @@ VARIABLE = "hip_x"  # the variable whose modes are drawn
 # %% [markdown]
 # ## Simulate the full design once
 # Lower-limb model → marker trajectories with session-specific placement errors and Codamotion
-# noise → segment frames by Gram-Schmidt → joint angles (R = Rx·Ry·Rz) → right heel contacts detected
+# noise → segment frames by Gram-Schmidt → joint angles in the clinical sequences (flexion or pitch
+# first; the paper's R = Rx·Ry·Rz would put the foot's 70-85° swing pitch in the middle, next to its
+# singularity, see `mocapfda.angles.CLINICAL_SEQUENCES`) → right heel contacts detected
 # from the markers → strides, linearly time-normalised → each session's curve is the mean over its
 # trials' strides. The arrays are `(subjects, sessions, points, variables)`.
 
@@ -140,8 +142,8 @@ print(
 
 # %% [markdown]
 # The spread over seeds (whole new designs) is what `mocapfda gait --seeds 10` measures
-# (`seeds_gait`; the README's gait table comes from it): it runs the design ten times, about fifteen
-# minutes, too long for a vignette.
+# (`seeds_gait`; the README's gait table comes from it): it runs the design ten times, about three
+# minutes on two cores, too long for a vignette.
 #
 # ## The modes: placement error *is* the dominant mode
 # For one subject and one variable (`VARIABLE`), the filter's f-PCA: a perturbation plot as R's

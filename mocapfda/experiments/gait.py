@@ -4,7 +4,9 @@ Pipeline (Haratian et al. 2014, Sections II.B-C and III): ten subjects, ten
 sessions of marker wearing each, six 5-s walking trials per session at 200 Hz,
 markers re-placed before every session with random errors within 2 cm
 (:func:`mocapfda.simulate.gait.gait_session_curves`: lower-limb model,
-Gram-Schmidt segment frames, the paper's R = Rx Ry Rz angles, heel contacts
+Gram-Schmidt segment frames, clinical-sequence angles (flexion or pitch
+first: :data:`mocapfda.angles.CLINICAL_SEQUENCES`; the paper's R = Rx Ry Rz
+puts the foot's large swing pitch in the middle, near its singularity), heel contacts
 from the markers, strides between consecutive right heel contacts, linear time
 normalisation, each session's curve the mean over its trials' strides) ->
 per subject and per variable, the ten session curves as a scikit-fda

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -381,14 +382,15 @@ def _measurement_noise(shape: tuple[int, ...], noise_mm: float | None, seed: See
 
 
 def generating_cycle(
-    subject: GaitSubject, n_points: int = 101, sequence: str | RotationSequence = "xyz"
+    subject: GaitSubject, n_points: int = 101, sequence: str | RotationSequence | Mapping[str, str] = "clinical"
 ) -> NDArray[np.float64]:
     """The subject's 15 true variables over one stride, shape (n_points, 15), degrees.
 
-    With the default ``"xyz"`` the 12 generated angles are the subject's
-    Fourier curves themselves; every variable is decomposed from the composed
-    segment rotations, so the foot angles (and, for another ``sequence``, all
-    angles) are the model's exact values.
+    With the default ``"clinical"`` (the sequences the normative curves
+    compose in) the 12 generated angles are the subject's Fourier curves
+    themselves; every variable is decomposed from the composed segment
+    rotations, so the foot angles (and, for another ``sequence``, all angles)
+    are the model's exact values.
 
     Examples
     --------
@@ -490,16 +492,48 @@ class GaitSessionCurves:
         return self.sessions.shape[1]
 
 
-def lower_limb_model(sequence: str | RotationSequence = "xyz", n_points: int = 101) -> object:
-    """The shipped ``lower_limb`` marker model, with another angle sequence or stride length if asked."""
+def lower_limb_model(sequence: str | RotationSequence | Mapping[str, str] = "clinical", n_points: int = 101) -> object:
+    """The shipped ``lower_limb`` marker model, with other angle sequences or stride length if asked.
+
+    ``sequence``: ``"clinical"`` (the model as shipped), one intrinsic
+    sequence for every joint (e.g. the paper's ``"xyz"``), or a mapping joint
+    -> sequence.  Angles keep their axis names (``knee.y`` is the rotation
+    about Y), listed in each joint's sequence order.
+    """
     from dataclasses import replace
 
     from mocapfda.model import load_model
 
     model = load_model("lower_limb")
-    joints = {k: replace(j, sequence=sequence) for k, j in model.joints.items()}
     assert model.cycles is not None  # the shipped model cuts strides at heel contacts
-    return replace(model, joints=joints, cycles=replace(model.cycles, n_points=n_points))
+    model = replace(model, cycles=replace(model.cycles, n_points=n_points))
+    if isinstance(sequence, str) and sequence == "clinical":
+        return model
+    if isinstance(sequence, Mapping):
+        unknown = set(sequence) - set(model.joints)
+        if unknown or set(model.joints) - set(sequence):
+            raise ValueError(
+                f"sequence mapping must name exactly the joints {sorted(model.joints)}, got {sorted(sequence)}"
+            )
+        per_joint = dict(sequence)
+    else:
+        seq = str(getattr(sequence, "sequence", sequence))
+        if getattr(sequence, "intrinsic", True) is not True:
+            raise ValueError(
+                f"the marker model decomposes intrinsic sequences only; got the extrinsic {sequence}: pass the "
+                f"reversed string {seq[::-1]!r}, its intrinsic equivalent"
+            )
+        per_joint = {name: seq for name in model.joints}
+    joints = {k: replace(j, sequence=per_joint[k], names=tuple(per_joint[k])) for k, j in model.joints.items()}
+    return replace(model, joints=joints)
+
+
+def _axis_order(pipeline_model: object) -> list[int]:
+    """Columns of the pipeline's ``<joint>.<axis>`` variables in :data:`VARIABLES` order (x, y, z per joint)."""
+    from mocapfda.simulate.gait_model import VARIABLES
+
+    names = list(pipeline_model.variables)  # type: ignore[attr-defined]
+    return [names.index(v.replace("_", ".")) for v in VARIABLES]
 
 
 def _session_strides(
@@ -513,10 +547,11 @@ def _session_strides(
     from mocapfda.sessions import process_recording
 
     events, strides = [], []
+    columns = _axis_order(pipeline_model)
     for rec in trial_recordings(markers, subject_model, fs):
         result = process_recording(rec, pipeline_model, calibration=calibration)  # type: ignore[arg-type]
         events.append(result.events)
-        strides.append(result.cycles)
+        strides.append(result.cycles[..., columns])
     return events, strides
 
 
@@ -623,7 +658,7 @@ def gait_session_curves(
     duration_s: float = 5.0,
     fs: float = 200.0,
     noise_mm: float | None = None,
-    sequence: str | RotationSequence = "xyz",
+    sequence: str | RotationSequence | Mapping[str, str] = "clinical",
     progress: bool = False,
 ) -> GaitSessionCurves:
     """Simulate the paper's gait design and return each session's mean stride curves.
@@ -657,8 +692,13 @@ def gait_session_curves(
         Trial length (s) and sampling rate (Hz): 5 s at 200 Hz as the paper.
     noise_mm : float, optional
         Lateral noise SD (mm), default Codamotion's 0.05 (0.3 mm in depth); 0: none.
-    sequence : str or RotationSequence
-        Angle sequence (default the paper's ``"xyz"``, R = Rx Ry Rz).
+    sequence : str, RotationSequence or mapping
+        Angle sequences of the analysis: ``"clinical"`` (default, the shipped
+        model's :data:`mocapfda.angles.CLINICAL_SEQUENCES`), one sequence for
+        every joint (the paper's ``"xyz"``, R = Rx Ry Rz: its foot pitch is the
+        middle angle and comes near 90 degrees in swing for some subjects), or
+        a mapping joint -> sequence.  The simulated subjects compose their
+        angles clinically whatever the analysis uses.
     progress : bool
         Show a tqdm progress bar over subjects on stderr.
 
@@ -720,7 +760,7 @@ def gait_session_curves(
         "duration_s": float(duration_s),
         "fs": float(fs),
         "noise_mm": noise_mm,
-        "sequence": str(getattr(sequence, "sequence", sequence)),
+        "sequence": dict(sequence) if isinstance(sequence, Mapping) else str(getattr(sequence, "sequence", sequence)),
     }
     argvals = np.linspace(0.0, 100.0, n_pts)
     for arr in (sessions, clean, truth_gen, n_strides):

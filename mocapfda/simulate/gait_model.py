@@ -22,17 +22,18 @@ Conventions (the package's, and the paper's laboratory axes):
   foot      right foot relative to the laboratory
   ========  =============================================
 
-  decomposed with the paper's equation (4), ``R = Rx(x) Ry(y) Rz(z)``
-  (intrinsic ``"xyz"``, ``mocapfda.angles.PAPER_SEQUENCE``), angles in degrees.
-  We keep the paper's order rather than a clinical flexion-first order because
-  the experiment reproduces the paper's 15 variables; it is safe here because
-  the middle (Y, sagittal) angle stays far from the +-90 degree singularity in
-  walking (at most ~65 degrees, knee flexion in swing; checked in
-  ``tests/test_angles_branches.py``).  For recordings that flex further
-  (stairs, squats, jumps) use ``sequence="clinical"``
-  (:data:`mocapfda.angles.CLINICAL_SEQUENCES`, flexion first: ``"yxz"`` for
-  hip, knee and ankle in these axes), which :meth:`LowerLimbModel.angles_from_markers`
-  accepts and returns in the same x, y, z variable order.
+  composed and decomposed with the clinical sequences
+  (:data:`mocapfda.angles.CLINICAL_SEQUENCES`: ``"yxz"``, flexion or pitch
+  first, for hip, knee, ankle and foot; ``"zxy"`` for the pelvis), angles in
+  degrees, always reported in x, y, z order per joint: the paper's 15
+  variables, each the rotation about one axis.  The paper's equation (4),
+  ``R = Rx(x) Ry(y) Rz(z)`` (intrinsic ``"xyz"``,
+  ``mocapfda.angles.PAPER_SEQUENCE``), stays available by name
+  (``sequence="xyz"``); it is safe for hip, knee and ankle in walking (their
+  middle, sagittal angle stays below ~65 degrees) but not for the foot
+  relative to the laboratory, whose pitch reaches 70-85 degrees in swing:
+  there, with pitch the middle angle, heading and roll swing by tens of
+  degrees (checked in ``tests/test_angles_branches.py``).
 * Signs follow the right-hand rule about the laboratory-aligned axes, so for
   the right leg: ``hip_y`` < 0 is hip *flexion*, ``knee_y`` > 0 is knee
   flexion, ``ankle_y`` < 0 is dorsiflexion, ``pelvis_y`` > 0 is anterior tilt,
@@ -418,7 +419,11 @@ class LowerLimbModel:
     # -- kinematics -------------------------------------------------------------------------
 
     def segment_rotations(
-        self, right: ArrayLike, left: ArrayLike | None = None, *, sequence: str | RotationSequence = "xyz"
+        self,
+        right: ArrayLike,
+        left: ArrayLike | None = None,
+        *,
+        sequence: str | RotationSequence | Mapping[str, str] = "clinical",
     ) -> NDArray[np.float64]:
         """Segment orientations from generated angles, shape (..., 7, 3, 3).
 
@@ -426,22 +431,39 @@ class LowerLimbModel:
         ----------
         right : array_like, shape (..., 12)
             Pelvis, right hip, knee and ankle angles (degrees, model signs,
-            :data:`GENERATED_VARIABLES` order).
+            :data:`GENERATED_VARIABLES` order: x, y, z per joint).
         left : array_like, shape (..., 9), optional
             Left hip, knee and ankle angles in *right-leg* signs (the mirror is
             applied here); default: the right leg's, i.e. a symmetric stance.
-        sequence : str
-            Intrinsic Cardan sequence the angles are given in.
+        sequence : str, RotationSequence or mapping
+            The sequence the angles compose in: ``"clinical"`` (default,
+            :data:`mocapfda.angles.CLINICAL_SEQUENCES`: the normative curves
+            are clinical angles, flexion first), one sequence for every joint
+            (the paper's ``"xyz"``: then ``right`` is in the sequence's order),
+            or a mapping joint -> Cardan sequence (angles still in x, y, z order).
         """
         from mocapfda.angles import angles_to_rotation
 
         right = np.asarray(right, dtype=np.float64)
         left = right[..., 3:] if left is None else np.asarray(left, dtype=np.float64)
         lead = right.shape[:-1]
+        # mirroring in the sagittal plane negates the x and z angles of any sequence
         mirrored = left.reshape(lead + (3, 3)) * _MIRROR
         ang = np.concatenate([right.reshape(lead + (4, 3)), mirrored], axis=-2)  # pelvis, r hip/knee/ankle, l ...
-        rel = np.asarray(angles_to_rotation(ang.reshape(-1, 3), sequence, degrees=True))
-        rel = rel.reshape(lead + (7, 3, 3))
+        per_joint = _per_joint_sequences(sequence, JOINTS[:4])
+        if per_joint is None:
+            rel = np.asarray(angles_to_rotation(ang.reshape(-1, 3), sequence, degrees=True))  # type: ignore[arg-type]
+            rel = rel.reshape(lead + (7, 3, 3))
+        else:
+            rel = np.empty(lead + (7, 3, 3))
+            slots = ("pelvis", "hip", "knee", "ankle", "hip", "knee", "ankle")
+            for seq in set(per_joint.values()):
+                # all slots that compose in this sequence in one call, angles in its order
+                idx = [k for k, joint in enumerate(slots) if per_joint[joint] == seq]
+                sub = ang[..., idx, :][..., [AXES.index(c) for c in seq]]
+                rel[..., idx, :, :] = np.asarray(angles_to_rotation(sub.reshape(-1, 3), seq, degrees=True)).reshape(
+                    lead + (len(idx), 3, 3)
+                )
         out = np.empty_like(rel)
         out[..., 0, :, :] = rel[..., 0, :, :]
         for first in (1, 4):  # chain pelvis -> thigh -> shank -> foot for each leg
@@ -513,37 +535,27 @@ class LowerLimbModel:
         return tech @ self.calibration
 
     def angles_from_rotations(
-        self, rotations: NDArray[np.float64], *, sequence: str | RotationSequence | Mapping[str, str] = "xyz"
+        self,
+        rotations: NDArray[np.float64],
+        *,
+        sequence: str | RotationSequence | Mapping[str, str] = "clinical",
     ) -> NDArray[np.float64]:
         """The 15 right-side variables (degrees) from segment frames (..., 7, 3, 3) -> (..., 15).
 
         Angle series are unwrapped along the frames axis (the last of the
         leading axes) of each trial separately.
 
-        ``sequence`` is one sequence for every joint (default the paper's
-        ``"xyz"``, columns in the sequence's order), or ``"clinical"`` for
-        :data:`mocapfda.angles.CLINICAL_SEQUENCES` (flexion first for hip,
-        knee and ankle), or a mapping joint -> Cardan sequence; per-joint
-        sequences come back in axis order, so ``knee_y`` is still the
-        rotation about Y (flexion), decomposed flexion-first.
+        ``sequence`` is ``"clinical"`` (default:
+        :data:`mocapfda.angles.CLINICAL_SEQUENCES`, flexion or pitch first for
+        hip, knee, ankle and foot, rotation first for the pelvis), a mapping
+        joint -> Cardan sequence, or one sequence for every joint (the paper's
+        ``"xyz"``; columns then in the sequence's order).  Per-joint
+        sequences come back in axis order, so ``knee_y`` is the rotation
+        about Y (flexion) whichever sequence decomposed it.
         """
-        from mocapfda.angles import CLINICAL_SEQUENCES, joint_angles
+        from mocapfda.angles import joint_angles
 
-        per_joint: Mapping[str, str] | None = None
-        if isinstance(sequence, str) and sequence == "clinical":
-            per_joint = CLINICAL_SEQUENCES
-        elif isinstance(sequence, Mapping):
-            per_joint = sequence
-            unknown = set(per_joint) - set(JOINTS)
-            missing = set(JOINTS) - set(per_joint)
-            if unknown or missing:
-                raise ValueError(
-                    f"sequence mapping must name exactly the joints {JOINTS}; unknown {sorted(unknown)}, "
-                    f"missing {sorted(missing)}"
-                )
-            for joint, seq in per_joint.items():
-                if not isinstance(seq, str) or sorted(seq) != ["x", "y", "z"]:
-                    raise ValueError(f"sequence for {joint!r} must be a Cardan sequence such as 'yxz', got {seq!r}")
+        per_joint = _per_joint_sequences(sequence, JOINTS)
 
         lead = rotations.shape[:-3]
         n_frames = lead[-1] if lead else 1
@@ -567,11 +579,37 @@ class LowerLimbModel:
         return out.reshape(lead + (15,))
 
     def angles_from_markers(
-        self, markers: ArrayLike, *, sequence: str | RotationSequence | Mapping[str, str] = "xyz"
+        self, markers: ArrayLike, *, sequence: str | RotationSequence | Mapping[str, str] = "clinical"
     ) -> NDArray[np.float64]:
         """The 15 right-side variables (degrees) from markers (..., n_frames, n_markers, 3); ``sequence`` as in
         :meth:`angles_from_rotations`."""
         return self.angles_from_rotations(self.rotations_from_markers(markers), sequence=sequence)
+
+
+def _per_joint_sequences(
+    sequence: str | RotationSequence | Mapping[str, str], joints: tuple[str, ...]
+) -> Mapping[str, str] | None:
+    """``sequence`` as joint -> Cardan sequence (``"clinical"`` or a mapping), or None for one sequence for all.
+
+    A mapping must name every one of ``joints`` (it may name the others of
+    :data:`JOINTS` too) and nothing else.
+    """
+    from mocapfda.angles import CLINICAL_SEQUENCES
+
+    if isinstance(sequence, str) and sequence == "clinical":
+        return CLINICAL_SEQUENCES
+    if not isinstance(sequence, Mapping):
+        return None
+    unknown = set(sequence) - set(JOINTS)
+    missing = set(joints) - set(sequence)
+    if unknown or missing:
+        raise ValueError(
+            f"sequence mapping must name the joints {joints}; unknown {sorted(unknown)}, missing {sorted(missing)}"
+        )
+    for joint, seq in sequence.items():
+        if not isinstance(seq, str) or sorted(seq) != ["x", "y", "z"]:
+            raise ValueError(f"sequence for {joint!r} must be a Cardan sequence such as 'yxz', got {seq!r}")
+    return sequence
 
 
 def build_model(height_m: float) -> LowerLimbModel:
