@@ -29,7 +29,12 @@ class OutputFolderError(ValueError):
 
 
 def check_out_dir(
-    out: str | Path, outputs: tuple[str, ...] = (), *, overwrite: bool = True, create: bool = True
+    out: str | Path,
+    outputs: tuple[str, ...] = (),
+    *,
+    overwrite: bool = True,
+    create: bool = True,
+    inputs: tuple[str | Path, ...] = (),
 ) -> Path:
     """Check an output folder before any work starts; the one check every subcommand's ``--out`` gets.
 
@@ -40,6 +45,10 @@ def check_out_dir(
     ``create=False`` creates nothing, and the run makes the folder when it
     writes its results (:func:`make_out_dir`), so a run that fails while
     computing leaves no empty folder behind (the experiments do this).
+    ``inputs``: files or folders the run reads; an output that is one of
+    them, or holds one, is refused even with ``overwrite`` (replacing it
+    would destroy the input, e.g. ``mocapfda filter out/curves.parquet --out
+    out --overwrite``).
 
     Writability is probed by creating (and removing) a temporary folder in the
     deepest existing ancestor, which is what the run will do; permission bits
@@ -71,6 +80,14 @@ def check_out_dir(
         raise OutputFolderError(
             f"--out {path}: {ancestor} is a file, so no folder can be made under it; pick another --out"
         )
+    for name in outputs:
+        target = (path / name).resolve()
+        for given in inputs:
+            source = Path(given).resolve()
+            if source == target or target in source.parents:
+                raise OutputFolderError(
+                    f"--out {path}: its {name} is the input {given}, which the run would replace; pick another --out"
+                )
     present = [name for name in outputs if (path / name).exists()]
     if present and not overwrite:
         raise OutputFolderError(

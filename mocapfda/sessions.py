@@ -226,9 +226,14 @@ def _angles_array(
     for k, joint in enumerate(model.joints.values()):
         parent = eye if joint.parent == LAB else rot[joint.parent]
         child = eye if joint.child == LAB else rot[joint.child]
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", GimbalLockWarning)
             ang = joint_angles(parent, child, joint.sequence, unwrap=joint.unwrap)
+        for w in caught:
+            # joint_angles does not know which of the model's joints it decomposed: say it here,
+            # so a five-joint model's warning points at the one joint to change
+            message = f"{rec.source}: joint {joint.name!r} ({joint.parent} -> {joint.child}): {w.message}"
+            warnings.warn(message, w.category, stacklevel=2)
         out[:, 3 * k : 3 * k + 3] = ang * np.asarray(joint.signs)
     return out
 

@@ -222,6 +222,25 @@ def test_filter_command(robot_files, tmp_path, capsys):
         main(["filter", "x.parquet", "--out", str(tmp_path / "h"), "--components", "1.5"])
 
 
+def test_filter_into_the_folder_of_its_input_is_refused_even_with_overwrite(robot_files, tmp_path, capsys):
+    root, _ = robot_files
+    work = tmp_path / "work"
+    shutil.copytree(root / "out", work)
+    source = work / "curves.parquet"
+    before = source.read_bytes()
+    capsys.readouterr()
+    assert main(["filter", str(source), "--out", str(work), "--overwrite", "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert f"its curves.parquet is the input {source}" in err and "pick another --out" in err
+    assert source.read_bytes() == before  # the cycle table is untouched
+    # a recording in the output folder of `angles`, under the name angles.csv, likewise
+    rec = tmp_path / "angles.csv"
+    rec.write_text("time,A_X,A_Y,A_Z\n0,1,2,3\n")
+    argv = ["angles", str(rec), "--model", "robot_arm", "--out", str(tmp_path), "--overwrite"]
+    assert main(argv) == 2
+    assert "is the input" in capsys.readouterr().err
+
+
 def test_interrupted_write_leaves_no_file(tmp_path, monkeypatch):
     from mocapfda import sessions
 

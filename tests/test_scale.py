@@ -74,6 +74,12 @@ def test_dataset_equals_the_in_process_table_and_names_the_bad_file(gait, tmp_pa
     assert report["processed"] == 6 and [f["file"] for f in report["failed"]] == [str(bad)]
     # the in-memory filter reads the dataset folder too
     assert main(["filter", str(ds), "--out", str(tmp_path / "f"), "--no-figures"]) == 0
+    # the dataset filter never replaces its own input, even with --overwrite
+    capsys.readouterr()
+    argv = ["filter", str(ds), "--out", str(tmp_path / "out"), "--scheduler", "sync", "--by", "none", "--overwrite"]
+    assert main(argv) == 2
+    assert "is the input" in capsys.readouterr().err
+    assert sorted(p.name for p in ds.glob("subject=*")) == ["subject=S01", "subject=S02"]
 
 
 def test_interrupted_run_continues_without_duplicates(gait, tmp_path):

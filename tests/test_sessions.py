@@ -155,6 +155,15 @@ def test_cmj_two_marker_shank_borrows_a_thigh_marker():
     flexion = angles["knee_r.flexion"].to_numpy()
     assert 100 < np.nanmax(flexion) < 106
     assert np.nanmax(np.abs(angles["knee_r.adduction"])) < 20
+    # the paper's xyz on the same joint: the warning says which joint of the model switched branch
+    from dataclasses import replace
+
+    from mocapfda.angles import BranchSwitchWarning
+
+    model = read_model(HERE / "data" / "models" / "cmj_knee.toml")
+    paper = replace(model, joints={k: replace(j, sequence="xyz") for k, j in model.joints.items()})
+    with pytest.warns(BranchSwitchWarning, match=r"joint 'knee_r' \(thigh_r -> shank_r\): .*sequence='yxz'"):
+        recording_angles(rec, paper)
 
 
 def test_cmj_nexus_csv_export_gives_the_c3d_angles():

@@ -67,7 +67,12 @@ def run_filter(args: argparse.Namespace) -> int:
 
     try:
         dataset_partitions(args.curves)
-        out = check_out_dir(args.out, ("curves.parquet", "scores.parquet", "summary.json"), overwrite=args.overwrite)
+        out = check_out_dir(
+            args.out,
+            ("curves.parquet", "scores.parquet", "summary.json"),
+            overwrite=args.overwrite,
+            inputs=(args.curves,),
+        )
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE

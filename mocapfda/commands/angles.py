@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         model = load_model(args.model)
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.file,))
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE

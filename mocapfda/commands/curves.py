@@ -157,7 +157,9 @@ def run(args: argparse.Namespace) -> int:
             from mocapfda.commands._scale import run_curves
 
             return run_curves(args, model, jobs)
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+        inputs = tuple(p for job in jobs for p in (job["file"], job["static"]) if p)
+        inputs += (args.manifest,) if args.manifest else ()
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=inputs)
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE

@@ -177,7 +177,7 @@ def run(args: argparse.Namespace) -> int:
             table = read_curves(args.curves)
         if table.empty:
             raise ValueError(f"{args.curves}: the curves table is empty")
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite)
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.curves,))
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE
