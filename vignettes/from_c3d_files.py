@@ -172,3 +172,58 @@ for ax, fd, title in ((axes[0], sessions_fd, "session curves"), (axes[1], filter
 axes[0].set_ylabel("knee flexion (deg)")
 fig.tight_layout()
 plt.show()
+
+# %% [markdown]
+# ## 5. A fitted filter on a new session
+# A lab that has recorded a subject several times can fit the filter on those sessions and apply
+# it to the next one: `FPCAFilter` is a scikit-learn transformer, so `fit` learns the sessions'
+# mean and modes and `transform` treats a session it has not seen. Here one subject, eight
+# sessions written as C3D files: fitted on the first seven, applied to the eighth. The simulation
+# also measured each session with the markers on their nominal spots (`sessions_clean`), so the
+# new session's error against its own clean-marker curve is known before and after. Both
+# readings of the paper: keep the dominant mode (its text) or remove it (`keep="minor"`, its
+# equation 17).
+
+# %%
+from mocapfda.filter import FPCAFilter
+
+one = write_gait_c3d(work / "one", n_subjects=1, n_sessions=8, n_trials=1, seed=11)
+status = mocapfda(
+    ["curves", "--model", "lower_limb", "--manifest", str(one), "--out", str(work / "one-curves"), "--no-figures"]
+)
+knee = curves_to_fdatagrid(read_curves(work / "one-curves" / "curves.parquet"), "knee.y")
+fitted_on, new_session = knee[:7], knee[7:]
+print("sessions:", knee.sample_names, "-> fit on the first 7, apply to", new_session.sample_names[0])
+clean = gait_session_curves(n_subjects=1, n_sessions=8, n_trials=1, seed=11)
+clean_new = clean.sessions_clean[0, 7, :, clean.variables.index("knee_y")]
+
+
+def rms_from_clean(fd):
+    return float(np.sqrt(np.mean((fd.data_matrix[0, :, 0] - clean_new) ** 2)))
+
+
+treated = {}
+for keep in ("dominant", "minor"):
+    filt = FPCAFilter(n_components=1, keep=keep).fit(fitted_on)
+    treated[keep] = filt.transform(new_session)
+    print(
+        f"keep={keep!r:11s} new session, RMS error against its clean-marker curve: "
+        f"{rms_from_clean(new_session):.2f} -> {rms_from_clean(treated[keep]):.2f} deg"
+    )
+
+fig, ax = plt.subplots(figsize=(6, 3.2))
+ax.plot(knee.grid_points[0], clean_new, "k", lw=2, label="clean markers (truth)")
+ax.plot(knee.grid_points[0], new_session.data_matrix[0, :, 0], lw=1, label="new session as measured")
+for keep, style in (("dominant", "--"), ("minor", ":")):
+    ax.plot(knee.grid_points[0], treated[keep].data_matrix[0, :, 0], style, lw=1.5, label=f"transform, keep={keep!r}")
+ax.set(xlabel="% of stride", ylabel="knee flexion (deg)", title="S01, session 08, knee_y")
+ax.legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# Removing the mode learnt from the seven sessions takes a large part of the new session's
+# placement error away, because a new placement error is, to a good approximation, another
+# draw along the same few directions; keeping the dominant mode, as the paper's text has it,
+# keeps that error. Seven sessions of one subject are few to learn a mode from, and one new
+# session is one draw: the gait vignette and `mocapfda gait --seeds 10` give the spread.
