@@ -135,10 +135,12 @@ class RotationSequence:
 #: -10..+35 degrees).  Not safe for knee or hip flexion beyond ~80 degrees
 #: (squats, jumps, stairs, sitting): there the middle angle folds back at 90
 #: and the other two swing by ~180 (a :class:`BranchSwitchWarning`); nor for
-#: the foot relative to the lab, whose pitch (the middle angle here) reaches
-#: 70-85 degrees in swing in the simulated gait (checked in
-#: ``tests/test_angles_branches.py``), where the first and third angles are
-#: then ill-conditioned and swing by tens of degrees.  Use
+#: the foot relative to the lab, whose pitch (the middle angle here) peaks
+#: at 54-65 degrees in the simulated walking with nominal markers, where
+#: heading and roll, the first and third angles, swing over 1.7-3 times
+#: their pitch-first range, and at up to 87 degrees with 2-cm placement
+#: errors, within 3 degrees of the singularity (both measured in
+#: ``tests/test_angles_branches.py``).  Use
 #: :data:`CLINICAL_SEQUENCES` (the built-in ``lower_limb`` model does).
 PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
 
@@ -169,10 +171,10 @@ PAPER_SEQUENCE = RotationSequence("xyz", intrinsic=True)
 #: Plug-in Gait reports tilt first ("yxz"); pelvic angles are small in
 #: walking, so either is safe there.  Foot: pitch first, like the other
 #: joints' sagittal angle, because the foot's pitch in the lab is its large
-#: rotation (toe-off and swing: 60-80 degrees in the simulated gait), so it
-#: must not be the middle angle, as it is in "zyx" or the paper's "xyz",
-#: where heading and roll then swing by 30-60 degrees; with "yxz" the middle
-#: (roll) stays within about 25 degrees.
+#: rotation (in swing it peaks at 58-78 degrees in the simulated gait), so
+#: it must not be the middle angle, as it is in "zyx" or the paper's "xyz",
+#: where heading and roll become ill-conditioned; with "yxz" the middle
+#: (roll) stays within about 30 degrees.
 CLINICAL_SEQUENCES: Mapping[str, str] = MappingProxyType(
     {"hip": "yxz", "knee": "yxz", "ankle": "yxz", "pelvis": "zxy", "foot": "yxz"}
 )

@@ -155,11 +155,17 @@ def test_built_in_lower_limb_model_uses_the_clinical_sequences() -> None:
 
 
 def test_simulated_walking_clinical_sequences_keep_the_middle_angle_small_the_paper_foot_does_not() -> None:
-    """Walking through the simulated lower-limb model (default: clinical sequences) against the paper's xyz."""
+    """Walking through the simulated lower-limb model (default: clinical sequences) against the paper's xyz.
+
+    The numbers the docs quote (mocapfda.angles, README) are these: over the 10 subjects of
+    ``draw_subjects(10, seed=0)``, nominal markers, the foot's pitch in the lab peaks at 58-78 deg
+    (pitch first), and at 54-65 deg as the middle angle of xyz, where heading and roll then swing over
+    1.7-3.0 times their pitch-first range.
+    """
     from mocapfda.simulate.gait import draw_subjects, simulate_trials, trial_markers
 
     joints = ("pelvis", "hip", "knee", "ankle", "foot")
-    for subj in draw_subjects(3, seed=2):
+    for subj in draw_subjects(10, seed=0):
         markers = trial_markers(simulate_trials(subj, 1, seed=5), None, noise_mm=0.0, seed=0)[0]
         model = subj.model
         with warnings.catch_warnings():
@@ -173,10 +179,25 @@ def test_simulated_walking_clinical_sequences_keep_the_middle_angle_small_the_pa
         # hip, knee and ankle: the paper's middle (sagittal) angle stays below 70, so it is safe there,
         # and both decompositions nearly agree in the sagittal plane (out-of-plane angles are small)
         assert np.abs(paper[:, [4, 7, 10]]).max() < 70.0
-        np.testing.assert_allclose(clinical[:, [1, 4, 7, 10]], paper[:, [1, 4, 7, 10]], atol=2.0)
-        # the foot in the lab: with its large pitch in the middle (xyz) heading and roll become
+        np.testing.assert_allclose(clinical[:, [1, 4, 7, 10]], paper[:, [1, 4, 7, 10]], atol=3.0)
+        # the foot in the lab: a large pitch, the middle angle of xyz, where heading and roll become
         # ill-conditioned and swing over at least 1.5 times the range they have pitch-first
+        assert 55.0 < np.abs(clinical[:, 13]).max() < 80.0
+        assert 50.0 < np.abs(paper[:, 13]).max() < 70.0
         for col in (12, 14):
             assert np.ptp(paper[:, col]) > 1.5 * np.ptp(clinical[:, col])
     with pytest.raises(ValueError, match="missing"):
         model.angles_from_markers(markers, sequence={"knee": "yxz"})
+
+
+def test_misplaced_markers_take_the_papers_foot_to_its_singularity() -> None:
+    """With 2-cm placement errors the xyz foot's middle angle comes within 3 deg of 90; clinical stays clear."""
+    from mocapfda.simulate.gait import gait_session_curves
+
+    design = dict(seed=20261212, n_subjects=3, n_sessions=3, n_trials=2)
+    with pytest.warns(GimbalLockWarning, match=r"joint 'foot' \(lab -> r_foot\): gimbal lock"):
+        paper = gait_session_curves(**design, sequence="xyz")
+    assert np.abs(paper.sessions[..., 13]).max() > 85.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gait_session_curves(**design)

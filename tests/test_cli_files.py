@@ -89,9 +89,36 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
     )
     table = read_curves(tmp_path / "out" / "curves.parquet")
     mem = gait_session_curves(n_subjects=1, n_sessions=2, n_trials=1, seed=3)
+    # the simulation's own float64 curves: equal up to C3D's float32 storage (measured: 9e-5 deg at most)
     for k, var in enumerate(mem.variables):
         fd = curves_to_fdatagrid(table, var.replace("_", "."))
-        assert np.abs(fd.data_matrix[..., 0] - mem.sessions[0, :, :, k]).max() < 1e-3, var
+        assert np.abs(fd.data_matrix[..., 0] - mem.sessions[0, :, :, k]).max() < 2e-4, var
+    # the same recordings as stored (float32 mm), static trial included, through the in-memory pipeline:
+    # identical to 1e-9 deg, so the files path adds nothing but the storage rounding
+    from mocapfda.sessions import session_curves
+    from mocapfda.simulate.gait import (
+        _child,
+        _root_seed,
+        draw_subjects,
+        static_recording,
+        subject_markers,
+        trial_recordings,
+    )
+
+    root = _root_seed(3)
+    subj = draw_subjects(1, seed=np.random.default_rng(_child(root, 0)))[0]
+    trials, _, placed = subject_markers(subj, root, 2, 1, 2.0)
+    model = load_model("lower_limb")
+    calibration = static_calibration(_as_stored(static_recording(subj.model)), model)
+    tables = [
+        process_recording(_as_stored(rec), model, calibration=calibration).table("S01", f"{k + 1:02d}", "T1")
+        for k, rec in enumerate(trial_recordings(placed, subj.model, trials.fs))
+    ]
+    replay = session_curves(pd.concat(tables, ignore_index=True))
+    for var in model.variables:
+        files_fd, replay_fd = curves_to_fdatagrid(table, var), curves_to_fdatagrid(replay, var)
+        assert files_fd.sample_names == replay_fd.sample_names
+        assert np.abs(files_fd.data_matrix - replay_fd.data_matrix).max() < 1e-9, var
 
 
 def test_bad_files_one_line_each_and_the_run_goes_on(robot_files, tmp_path, capsys):

@@ -49,8 +49,8 @@ VARIABLE = "hip_x"  # the variable whose modes are drawn
 # ## Simulate the full design once
 # Lower-limb model → marker trajectories with session-specific placement errors and Codamotion
 # noise → segment frames by Gram-Schmidt → joint angles in the clinical sequences (flexion or pitch
-# first; the paper's R = Rx·Ry·Rz would put the foot's 70-85° swing pitch in the middle, next to its
-# singularity, see `mocapfda.angles.CLINICAL_SEQUENCES`) → right heel contacts detected
+# first; the paper's R = Rx·Ry·Rz would put the foot's large swing pitch in the middle, where
+# misplaced markers take it to the singularity, see `mocapfda.angles.CLINICAL_SEQUENCES`) → right heel contacts detected
 # from the markers → strides, linearly time-normalised → each session's curve is the mean over its
 # trials' strides. The arrays are `(subjects, sessions, points, variables)`.
 

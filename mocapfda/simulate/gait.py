@@ -696,7 +696,7 @@ def gait_session_curves(
         Angle sequences of the analysis: ``"clinical"`` (default, the shipped
         model's :data:`mocapfda.angles.CLINICAL_SEQUENCES`), one sequence for
         every joint (the paper's ``"xyz"``, R = Rx Ry Rz: its foot pitch is the
-        middle angle and comes near 90 degrees in swing for some subjects), or
+        middle angle, up to 87 degrees in swing with misplaced markers: gimbal lock), or
         a mapping joint -> sequence.  The simulated subjects compose their
         angles clinically whatever the analysis uses.
     progress : bool

@@ -31,9 +31,10 @@ Conventions (the package's, and the paper's laboratory axes):
   ``mocapfda.angles.PAPER_SEQUENCE``), stays available by name
   (``sequence="xyz"``); it is safe for hip, knee and ankle in walking (their
   middle, sagittal angle stays below ~65 degrees) but not for the foot
-  relative to the laboratory, whose pitch reaches 70-85 degrees in swing:
-  there, with pitch the middle angle, heading and roll swing by tens of
-  degrees (checked in ``tests/test_angles_branches.py``).
+  relative to the laboratory, whose pitch peaks at 54-65 degrees as the
+  middle angle of ``"xyz"`` (nominal markers; up to 87 degrees, a gimbal-lock
+  warning, under 2-cm placement errors): heading and roll then become
+  ill-conditioned (measured in ``tests/test_angles_branches.py``).
 * Signs follow the right-hand rule about the laboratory-aligned axes, so for
   the right leg: ``hip_y`` < 0 is hip *flexion*, ``knee_y`` > 0 is knee
   flexion, ``ankle_y`` < 0 is dorsiflexion, ``pelvis_y`` > 0 is anterior tilt,
