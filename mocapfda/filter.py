@@ -46,13 +46,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda import FDataBasis, FDataGrid
-from skfda.representation.basis import Basis, BSplineBasis, VectorValuedBasis
+from skfda.representation.basis import Basis, BSplineBasis, FourierBasis, VectorValuedBasis
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
 
-__all__ = ["FPCAFilter", "default_n_basis"]
+__all__ = ["FPCAFilter", "PeriodicMisfitWarning", "default_n_basis"]
 
 _FloatArray = NDArray[np.float64]
 
@@ -64,7 +64,29 @@ _THRESHOLD_SLACK = 1e-12
 # reach and jump curves sampled at 101 points to well under 0.01 deg.
 _MAX_DEFAULT_N_BASIS = 50
 
+# A periodic basis on curves whose ends differ: warn when some curve's ends differ by more than
+# _END_JUMP_SHARE of the variable's range, the fit's error near the ends is more than _END_MISFIT_SHARE
+# of that range, AND more than _END_MISFIT_RATIO times its typical error inside (a systematic misfit at
+# the ends, not noise). Measured: stance-phase knee curves (6 -> 43 deg) are missed near the ends by
+# ~50 % of their range; the simulated gait cycles' Fourier fits by at most 2 %.
+_END_JUMP_SHARE = 0.10
+_END_MISFIT_SHARE = 0.05
+_END_MISFIT_RATIO = 3.0
+
 _KEEP = ("dominant", "minor")
+
+
+class PeriodicMisfitWarning(UserWarning):
+    """A periodic (Fourier) basis was fitted to curves whose two ends differ.
+
+    A Fourier basis forces the same value at both ends of the domain, so on
+    curves that start and end at different values (a stance phase, a reach)
+    its fit is off at the ends by about half the difference, and the modes
+    are learnt from that misfit. Use a B-spline basis (``basis=None``, the
+    default), or cut the curves so that their ends agree.
+    """
+
+
 _INTEGRATION = ("exact", "r")
 
 
@@ -422,6 +444,8 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
             y = y[..., 0]
         result = rfda.smooth_basis(grid, y, par)
         fd = result.fd
+        if isinstance(scalar, FourierBasis):
+            _warn_periodic_misfit(data, fd, np.asarray(rfda.basis_matrix(scalar, grid), dtype=float))
         self._scalar_basis = scalar
         self.basis_ = fd.basis
         self.grid_points_ = grid
@@ -721,3 +745,41 @@ def _out_dtype(values: Any) -> Any:
     """The input's floating dtype (float32 stays float32); float64 for anything else."""
     dtype = np.asarray(values).dtype
     return dtype if np.issubdtype(dtype, np.floating) else np.float64
+
+
+def _warn_periodic_misfit(data: _FloatArray, fd: FDataBasis, phi: _FloatArray) -> None:
+    """Warn (:class:`PeriodicMisfitWarning`) when a Fourier fit misses non-periodic curves at their ends."""
+    import warnings
+
+    n, n_points, n_vars = data.shape
+    if n_points < 8:  # too few points to tell the ends from the inside
+        return
+    coef = np.asarray(fd.coefficients, dtype=float).reshape(n, n_vars, -1)
+    resid = np.abs(np.einsum("pk,nvk->npv", phi, coef) - data)
+    spread = np.ptp(data, axis=(0, 1))  # each variable's range over all curves
+    # the ends as the first and last 5 % of the points, averaged, so one noisy sample decides nothing;
+    # a periodic fit's misfit there spreads over several points (its ripple), noise does not
+    k = max(2, n_points // 20)
+    jump = np.abs(data[:, -k:, :].mean(axis=1) - data[:, :k, :].mean(axis=1))  # (n, n_vars)
+    at_ends = np.maximum(resid[:, :k, :].mean(axis=1), resid[:, -k:, :].mean(axis=1))
+    # the inside's typical error, robust to the ripple a misfit spreads into it: 1.4826 x median = SD for noise
+    inside = 1.4826 * np.median(resid[:, k:-k, :], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bad = (
+            (jump > _END_JUMP_SHARE * spread)
+            & (at_ends > _END_MISFIT_SHARE * spread)
+            & (at_ends > _END_MISFIT_RATIO * inside)
+            & (spread > 0)
+        )
+    if not bad.any():
+        return
+    curve, var = np.unravel_index(int(np.argmax(np.where(bad, at_ends, -np.inf))), bad.shape)
+    warnings.warn(
+        f"the Fourier basis is periodic but {int(bad.sum())} curve(s) end at another value than they start "
+        f"(curve {curve}{f', variable {var}' if n_vars > 1 else ''}: {data[curve, 0, var]:.4g} -> "
+        f"{data[curve, -1, var]:.4g}); the fit misses them near the ends by {at_ends[curve, var]:.3g} on average "
+        f"({100 * at_ends[curve, var] / spread[var]:.0f} % of the curves' range), and the modes are learnt from "
+        "that misfit. Use a B-spline basis (basis=None, the default) or cut the curves so their ends agree.",
+        PeriodicMisfitWarning,
+        stacklevel=3,
+    )

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import pickle
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,7 @@ from sklearn.model_selection import GridSearchCV, KFold
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted
 
-from mocapfda.filter import FPCAFilter
+from mocapfda.filter import FPCAFilter, PeriodicMisfitWarning
 
 estimator_checks = pytest.importorskip("sklearn.utils.estimator_checks")
 
@@ -336,9 +337,23 @@ def test_default_basis_fits_non_periodic_curves_within_a_tenth_of_a_degree() -> 
     misfit = np.abs(filt.transform(X).data_matrix - X.data_matrix)
     assert misfit.max() < 0.1, misfit.max()
     assert misfit[:, [0, -1]].max() < 0.1  # ends included
-    # not vacuous: the old default (Fourier, 51 functions) misses the ends by degrees
+    # not vacuous: the old default (Fourier, 51 functions) misses the ends by degrees, and says so
     fourier = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51))
-    assert np.abs(fourier.fit(X).transform(X).data_matrix - X.data_matrix)[:, [0, -1]].max() > 5
+    with pytest.warns(PeriodicMisfitWarning, match=r"end at another value.*misses them near the ends by"):
+        fourier.fit(X)
+    assert np.abs(fourier.transform(X).data_matrix - X.data_matrix)[:, [0, -1]].max() > 5
+
+
+def test_fourier_on_periodic_or_noisy_curves_does_not_warn() -> None:
+    rng = np.random.default_rng(4)
+    t = np.linspace(0, 100, 101)
+    fourier = FourierBasis((0, 100), n_basis=21)
+    cycles = 30 * np.sin(2 * np.pi * t / 100 + rng.normal(0, 0.2, size=(8, 1))) + rng.normal(0, 0.3, size=(8, 101))
+    noise = rng.normal(size=(8, 101))  # the ends differ, but no more than the inside: nothing systematic
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PeriodicMisfitWarning)
+        for y in (cycles, noise):
+            FPCAFilter(basis=fourier).fit(FDataGrid(y, grid_points=t))
 
 
 REAL = Path(__file__).parent / "data" / "real" / "treadmill_events.c3d"
@@ -373,11 +388,15 @@ def test_default_basis_fits_real_knee_curves(phase: str) -> None:
     assert X.n_samples >= 8
     filt = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False).fit(X)
     assert np.abs(filt.transform(X).data_matrix - X.data_matrix).max() < 0.1
+    fourier = FPCAFilter(n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51))
     if phase == "stance":
-        fourier = FPCAFilter(
-            n_components=X.n_samples - 1, keep_residual=False, basis=FourierBasis((0, 100), n_basis=51)
-        )
-        assert np.abs(fourier.fit(X).transform(X).data_matrix - X.data_matrix).max() > 5
+        with pytest.warns(PeriodicMisfitWarning):
+            fourier.fit(X)
+        assert np.abs(fourier.transform(X).data_matrix - X.data_matrix).max() > 5
+    else:  # whole strides of the real walk start and end near the same angle: a Fourier basis is fine
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", PeriodicMisfitWarning)
+            fourier.fit(X)
 
 
 def test_docstring_examples_run() -> None:

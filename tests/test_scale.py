@@ -251,18 +251,25 @@ def test_local_cluster_both_steps_survive_a_killed_worker(gait, tmp_path):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        pids = list(client.run(os.getpid).values())
-        killed: list[int] = []
+        pids = client.run(os.getpid)  # worker address -> pid
+        killed: list[tuple[int, tuple[str, ...]]] = []
 
         def kill_one(done: int, total: int) -> None:
-            if not killed:  # after the first batch: the other worker is busy, one is killed mid-task
-                os.kill(pids[0], signal.SIGKILL)
-                killed.append(pids[0])
+            if killed:
+                return
+            # after the first batch: kill a worker that holds a task right now, so that task must be rerun
+            busy = {addr: keys for addr, keys in client.processing().items() if keys}
+            if busy:
+                addr, keys = next(iter(busy.items()))
+                os.kill(pids[addr], signal.SIGKILL)
+                killed.append((pids[addr], tuple(str(k) for k in keys)))
 
         result = curves_dataset(
             jobs, load_model("lower_limb"), tmp_path / "ds", scheduler=client, batch_size=1, progress=kill_one
         )
-        assert killed and result["failed"] == [] and result["processed"] == 6
+        # a worker died holding a task, and still every file was processed once and none failed
+        assert killed and killed[0][1], "no worker was busy when one was to be killed"
+        assert result["failed"] == [] and result["processed"] == 6
         got = _sorted(read_dataset(tmp_path / "ds"))
         pd.testing.assert_frame_equal(got, _sorted(mem), check_dtype=False)
         summary = filter_dataset(
