@@ -181,14 +181,24 @@ def _restore_loader_path(before: str | None) -> None:
 
 
 def _require_package(robjects: Any, package: str, r_version: str) -> None:
-    """Attach an R package, or raise :class:`RUnavailable` saying how to install it."""
+    """Attach an R package, or raise :class:`RUnavailable` saying where R looked and how to fix it.
+
+    The message lists R's ``.libPaths()`` and, besides the install help, how
+    to point R at a library that already holds the package (``R_LIBS_USER``).
+    """
     if not package.replace(".", "").isalnum():
         raise ValueError(f"not an R package name: {package!r}")
     installed = bool(robjects.r(f'isTRUE(requireNamespace("{package}", quietly = TRUE))')[0])
     if not installed:
+        # R looks only in .libPaths(): a package installed in another library is "not installed" to it
+        paths = [str(p) for p in robjects.r(".libPaths()")]
         raise RUnavailable(
-            f"R {r_version} is available but the R package {package} is not installed "
-            f'(in R: install.packages("{package}")). ' + INSTALL_HELP
+            f"R {r_version} is available but the R package {package} is not installed in the libraries R "
+            f"searches (.libPaths(): {', '.join(paths)}); to install it, in R: "
+            f'install.packages("{package}"). If {package} is installed in another library, point R '
+            "at it instead of reinstalling: set R_LIBS_USER=/path/to/that/library (R skips a folder that does "
+            "not exist) before starting Python "
+            "(or add it with .libPaths() in ~/.Rprofile). " + INSTALL_HELP
         )
     robjects.r(f"suppressPackageStartupMessages(library({package}))")
 

@@ -61,6 +61,7 @@ from crosscheck.rbridge import RWarning, get_session
 __all__ = [
     "QUANTITIES",
     "REPORT_COLUMNS",
+    "ROUNDING_LEVEL",
     "Analysis",
     "Comparison",
     "add_arguments",
@@ -467,7 +468,11 @@ def prepare(
 ) -> Analysis:
     """Check the arguments of :func:`compare` and bring the curves to R's layout.
 
-    See :func:`compare` for the parameters.
+    See :func:`compare` for the parameters. Besides the arguments themselves,
+    the curves are checked to determine ``nharm`` modes: mocapfda's
+    ``pca.fd`` runs once here, and an eigenvalue below :data:`ROUNDING_LEVEL`
+    times the first among the ``nharm`` kept is refused (ValueError naming
+    the ``nharm`` to use).
 
     Returns
     -------
@@ -572,7 +577,7 @@ def prepare(
             f"{'curves - 1, centred' if centerfns else 'curves, uncentred'})); harmonics beyond them are "
             f"arbitrary in R and mocapfda alike and cannot be compared: use nharm <= {n_modes}"
         )
-    return Analysis(
+    spec = Analysis(
         argvals=argv,
         y=np.ascontiguousarray(values),
         variables=names,
@@ -585,6 +590,65 @@ def prepare(
         harm_basis=harm_basis,
         harm_lfd=harm_lfd,
         harm_lambda=harm_lambda,
+    )
+    _check_modes_determined(spec)
+    return spec
+
+
+# An eigenvalue of pca.fd below this fraction of the first is floating-point
+# rounding, not data. Rounding leaves the eigenvalues of a K x K symmetric
+# eigenproblem within about K * eps of the largest (eps = 2.2e-16), so 1e-12 is
+# above that for any K up to 4500 (variables x harmonic basis size); the null
+# eigenvalues of rank-deficient curves sit at 5e-17 (R) and 1.3e-16 (mocapfda)
+# of the first (7 phase-shifted sines on 0..100, bspline:12, lambda 1e-4). A
+# mode at 1e-12 of the first has an amplitude of 1e-6 of it, far below what
+# motion capture resolves, so no mode that carries signal is refused.
+ROUNDING_LEVEL = 1e-12
+
+
+def _determined_modes(spec: Analysis) -> tuple[int, np.ndarray]:
+    """How many f-PCA modes the data determine, and pca.fd's eigenvalues relative to the first.
+
+    Runs mocapfda's ``smooth.basis`` -> ``pca.fd`` (exact integrals: the rank
+    of the curves does not depend on how the integrals are computed) and
+    counts the eigenvalues above :data:`ROUNDING_LEVEL` times the first.
+    Curves that do not vary at all are refused by :func:`mocapfda.rfda.pca_fd`
+    itself (ValueError).
+
+    Returns
+    -------
+    (int, ndarray)
+        The number of determined modes and every eigenvalue divided by the first.
+    """
+    from mocapfda import rfda
+
+    harm_basis = spec.basis if spec.harm_basis is None else spec.harm_basis
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the comparison itself runs these steps again, and warns there
+        fit = rfda.smooth_basis(spec.argvals, spec.y, rfda.fdpar(spec.basis, lfd=spec.lfd, lambda_=spec.lambda_))
+        pca = rfda.pca_fd(
+            fit.fd,
+            nharm=spec.nharm,
+            harmfdpar=rfda.fdpar(harm_basis, lfd=spec.harm_lfd, lambda_=spec.harm_lambda),
+            centerfns=spec.centerfns,
+        )
+    relative = np.asarray(pca.values, dtype=float) / float(pca.values[0])
+    below = np.flatnonzero(~(relative > ROUNDING_LEVEL))
+    return (int(below[0]) if below.size else relative.size), relative
+
+
+def _check_modes_determined(spec: Analysis) -> None:
+    """Refuse an ``nharm`` beyond the modes the data determine (see :data:`ROUNDING_LEVEL`)."""
+    k, relative = _determined_modes(spec)
+    if spec.nharm <= k:
+        return
+    around = " around their mean" if spec.centerfns else ""
+    raise ValueError(
+        f"nharm={spec.nharm} but the data determine only {k} mode(s): pca.fd's eigenvalue {k + 1} is "
+        f"{relative[k]:.1e} of the first, at floating-point rounding level (below {ROUNDING_LEVEL:g}; the "
+        f"curves vary{around} in only {k} dimension(s)). Harmonic {k + 1} onwards would be null-space vectors "
+        "picked by rounding, different in R and mocapfda, and R's numerical scores of the determined harmonics "
+        f"move with them; use nharm={k} (--nharm {k} on the command line)"
     )
 
 
@@ -762,6 +826,28 @@ def run_mocapfda(spec: Analysis, mode: str) -> dict[str, np.ndarray | None]:
 # ----------------------------------------------------------------- report
 
 
+# What rounding leaves of an eigenvector is about eps / (its relative eigen-gap),
+# in the harmonics and in what is computed from them.
+_EPS = float(np.finfo(float).eps)
+_GAP_QUANTITIES = frozenset({"harmonics", "scores", "filtered", "filtered_fpcafilter"})
+
+
+def _smallest_eigen_gap(values: np.ndarray, nharm: int) -> tuple[float, int] | None:
+    """The smallest gap between a kept eigenvalue and its neighbours, relative to the first; and its harmonic.
+
+    Examples
+    --------
+    >>> _smallest_eigen_gap(np.array([4.0, 1.0, 1e-9, 0.0]), 3)
+    (2.5e-10, 3)
+    """
+    if values.size < 2 or not values[0] > 0:
+        return None
+    rel = values / values[0]
+    gaps = [min(abs(rel[j] - rel[i]) for i in (j - 1, j + 1) if 0 <= i < rel.size) for j in range(min(nharm, rel.size))]
+    j = int(np.argmin(gaps))
+    return float(gaps[j]), j + 1
+
+
 def _not_compared(quantity: str, mode: str, why: str) -> dict[str, Any]:
     return {
         "quantity": quantity,
@@ -780,6 +866,9 @@ def report_rows(
 ) -> pd.DataFrame:
     """The tidy report: one row per quantity and mode (see :data:`REPORT_COLUMNS`)."""
     rows: list[dict[str, Any]] = []
+    values = py_out["r"].get("pca_values")
+    gap = None if values is None else _smallest_eigen_gap(np.asarray(values, dtype=float), spec.nharm)
+    harmonics_tol = tolerance("harmonics", "r", basis_kind=spec.basis_kind)[0]
     for mode in MODES:
         ours = py_out[mode]
         for quantity in QUANTITIES:
@@ -822,6 +911,13 @@ def report_rows(
                     )
                 if spec.lfd is not None or spec.harm_lfd is not None:
                     why += " [a user operator: the tolerance assumes R's default operator, so it may be loose]"
+            elif quantity in _GAP_QUANTITIES and gap is not None and _EPS / gap[0] > harmonics_tol:
+                why += (
+                    f" [the kept harmonics' smallest relative eigen-gap is {gap[0]:.1e} (harmonic {gap[1]}): "
+                    f"rounding amplified by its inverse can reach about {_EPS / gap[0]:.0e} in the harmonics "
+                    f"(above their tolerance {harmonics_tol:g}; less in the scores and curves made from them); "
+                    "the data barely determine that harmonic]"
+                )
             check = compare_quantity("your data", quantity, mode, mine, theirs, tol, why)  # type: ignore[arg-type]
             rows.append(
                 {
@@ -991,7 +1087,11 @@ def compare(
     lambda_ : float, default 0
         Smoothing parameter, >= 0.
     nharm : int, default 2
-        Harmonics of ``pca.fd`` (R's default 2); the filter keeps as many.
+        Harmonics of ``pca.fd`` (R's default 2); the filter keeps as many. At
+        most the number of modes the data determine: a harmonic whose
+        eigenvalue is at rounding level (below :data:`ROUNDING_LEVEL` times the
+        first, as for curves that vary in fewer dimensions than ``nharm``) is
+        refused, since R and mocapfda would each pick it by rounding.
     centerfns : bool, default True
     harmfdpar : None, float or FdPar
         ``None`` is R's ``fdPar(fdobj)`` (lambda 0); a float is a lambda for
@@ -1018,7 +1118,8 @@ def compare(
     Raises
     ------
     ValueError, TypeError
-        Bad input (unknown variable, unparsable basis spec, negative lambda, ...).
+        Bad input (unknown variable, unparsable basis spec, negative lambda,
+        ``nharm`` beyond the modes the data determine, ...), before R runs.
     crosscheck.rbridge.RUnavailable
         R, rpy2 or fda missing (the message says what to install); use
         :func:`crosscheck.export.export_r` to check with R elsewhere.

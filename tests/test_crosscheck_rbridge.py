@@ -7,6 +7,7 @@ bridge itself.
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -50,6 +51,45 @@ def test_missing_r_package_says_how_to_install() -> None:
         rbridge._require_package(session._robjects, "notAnInstalledPkg123", session.versions.r)
     with pytest.raises(ValueError, match="not an R package name"):
         rbridge._require_package(session._robjects, "x); system('ls')", session.versions.r)
+
+
+@needs_r
+def test_missing_r_package_names_rs_libraries_and_how_to_point_r_at_another(tmp_path: Path) -> None:
+    """A package installed in a library R does not search is "not installed" to R: say where R looked.
+
+    In a fresh interpreter (R reads R_LIBS_USER only when it starts) with R_LIBS_USER set to an
+    empty library, the message lists that library among R's .libPaths() and says how to point R at
+    the library that holds the package, besides the install help.
+    """
+    import os
+    import subprocess
+
+    library = tmp_path / "my-R-library"
+    library.mkdir()
+    code = (
+        "from crosscheck import rbridge\n"
+        "s = rbridge.get_session(require_fda=False)\n"
+        "try:\n"
+        "    rbridge._require_package(s._robjects, 'notAnInstalledPkg123', s.versions.r)\n"
+        "except rbridge.RUnavailable as exc:\n"
+        "    print(exc)\n"
+    )
+    env = {**os.environ, "R_LIBS_USER": str(library)}
+    proc = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=Path(__file__).resolve().parents[1],
+        env=env,
+    )
+    assert proc.returncode == 0, proc.stderr
+    message = proc.stdout
+    assert "notAnInstalledPkg123 is not installed in the libraries R searches" in message
+    listed = message.split(".libPaths(): ", 1)[1].split(";", 1)[0].split(", ")
+    assert str(library.resolve()) in [str(Path(p).resolve()) for p in listed]
+    assert "R_LIBS_USER=/path/to/that/library" in message and ".libPaths() in ~/.Rprofile" in message
+    assert 'install.packages("notAnInstalledPkg123")' in message and INSTALL_HELP in message
 
 
 @needs_r

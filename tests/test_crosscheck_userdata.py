@@ -159,6 +159,77 @@ def test_bad_arguments_are_refused_before_any_r() -> None:
         userdata.prepare(t, y, "bspline:12", lfd=LinearDifferentialOperator(weights=[0.0, 0.0, 2.0]))
 
 
+def _phase_shifted_sines(seed: int, n_curves: int = 7, third: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Pure sines with random phases on 0..100 (a sin + b cos: rank 2), plus ``third`` x a third shape."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 100.0, 51)
+    s = 2 * np.pi * t / 100
+    y = np.sin(s[:, None] + rng.uniform(0, 2 * np.pi, n_curves))
+    return t, y + third * np.outer(np.sin(3 * s), rng.normal(size=n_curves))
+
+
+def test_harmonics_the_data_do_not_determine_are_refused_before_any_r(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # rank-2 curves: pca.fd's third eigenvalue is rounding, so harmonic 3 would be a null-space
+    # vector picked by rounding (R's and mocapfda's differ), and R's scores move with it
+    _no_r(monkeypatch)  # refused up front: the R side is never reached
+    t, y = _phase_shifted_sines(0)
+    for centerfns, around in ((True, "around their mean "), (False, "")):
+        with pytest.raises(ValueError, match=r"nharm=3 but the data determine only 2 mode\(s\)") as info:
+            userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=3, centerfns=centerfns)
+        message = str(info.value)
+        assert f"vary {around}in only 2 dimension" in message and "rounding level (below 1e-12" in message
+        assert "use nharm=2 (--nharm 2 on the command line)" in message
+        rel = float(message.split("eigenvalue 3 is ")[1].split(" of the first")[0])
+        assert 0 <= rel < 1e-14  # the rounding level the threshold's comment quotes, far below 1e-12
+        assert userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=2, centerfns=centerfns).nharm == 2
+    with pytest.raises(ValueError, match="determine only 2 mode"):
+        crosscheck.compare(t, y, "bspline:12", lambda_=1e-4, nharm=3)
+    with pytest.raises(ValueError, match="determine only 2 mode"):
+        export_r(t, y, "bspline:12", lambda_=1e-4, nharm=3, out=tmp_path / "r")
+    assert not (tmp_path / "r").exists()
+    # several variables: the curves of both vary in the same 2 dimensions
+    with pytest.raises(ValueError, match="determine only 2 mode"):
+        userdata.prepare(t, np.stack([y, 3 * y + 1], axis=2), "fourier:9", nharm=3)
+    # a third shape at 1e-3 of the others is small but real data (eigenvalue ~1e-6 of the first): kept
+    t, y3 = _phase_shifted_sines(0, third=1e-3)
+    assert userdata.prepare(t, y3, "bspline:12", lambda_=1e-4, nharm=3).nharm == 3
+    # the command line: exit 2, one line naming the nharm to use, nothing written
+    pd.DataFrame(y, columns=[f"c{i}" for i in range(7)]).assign(t=t)[["t", *[f"c{i}" for i in range(7)]]].to_csv(
+        tmp_path / "pts.csv", index=False, float_format="%.17g"
+    )
+    args = ["compare", "--curves", str(tmp_path / "pts.csv"), "--basis", "bspline:12", "--lambda", "1e-4"]
+    out = ["--out", str(tmp_path / "out"), "--export-r", str(tmp_path / "r")]
+    assert main([*args, "--nharm", "3", *out]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("crosscheck compare: nharm=3") and "--nharm 2" in err[0]
+    assert not (tmp_path / "out").exists() and not (tmp_path / "r").exists()
+    assert main([*args, "--nharm", "2", "--export-r", str(tmp_path / "r")]) == 0
+
+
+def test_a_barely_determined_harmonic_is_named_in_the_r_mode_explanations() -> None:
+    # a third shape at 1e-5 of the others: eigenvalue 3 is ~1e-10 of the first, above the rounding
+    # level (kept), but rounding amplified by 1/gap (~2e-6) exceeds the r-mode harmonics tolerance
+    def explanations(third: float, nharm: int) -> pd.Series:
+        t, y = _phase_shifted_sines(1, third=third)
+        spec = userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=nharm)
+        ours = {mode: userdata.run_mocapfda(spec, mode) for mode in userdata.MODES}
+        report = userdata.report_rows(spec, dict(ours["r"]), ours)  # R's side: any numbers will do here
+        return report.set_index(["quantity", "mode"])["explanation"]
+
+    noted = explanations(1e-5, 3)
+    for quantity in ("harmonics", "scores", "filtered", "filtered_fpcafilter"):
+        assert "smallest relative eigen-gap is" in noted[quantity, "r"] and "(harmonic 3)" in noted[quantity, "r"]
+        assert "eigen-gap is" not in noted[quantity, "exact"]
+    assert "eigen-gap is" not in noted["pca_values", "r"]
+    rel_gap = float(noted["harmonics", "r"].split("eigen-gap is ")[1].split(" ")[0])
+    assert 1e-12 < rel_gap < 1e-9
+    # well separated modes (a third shape at 1e-2, nharm 3; or nharm 2): no note
+    for third, nharm in ((1e-2, 3), (1e-5, 2)):
+        assert not explanations(third, nharm).str.contains("eigen-gap is").any()
+
+
 def test_array_fdatagrid_and_table_are_the_same_analysis() -> None:
     t, y = _curves(4, n_vars=2)
     from_array = userdata.prepare(t, y, "fourier:11", lambda_=1e-3, nharm=3)
@@ -346,6 +417,16 @@ def test_live_compare_on_random_curves(basis: str, lam: float, n_vars: int, harm
     assert exact["harmonics"] > 1e-9
     skipped = set(report.loc[report["passed"].isna(), "quantity"])
     assert skipped == ({"filtered_fpcafilter"} if harm else set())
+
+
+@live
+@pytest.mark.live_r
+def test_live_compare_on_rank_deficient_curves_with_the_modes_they_determine() -> None:
+    # nharm=3 is refused on these rank-2 curves (above); nharm=2, the modes they determine, agrees with R
+    t, y = _phase_shifted_sines(0)
+    report = crosscheck.compare(t, y, "bspline:12", lambda_=1e-4, nharm=2)
+    assert report["passed"].notna().all() and report["passed"].all(), report
+    assert report.query("mode == 'r'")["max_rel_diff"].max() < 1e-9
 
 
 @live

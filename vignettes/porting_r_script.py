@@ -25,7 +25,9 @@
 # a loading-response bump and a swing peak whose timing is moved per cycle by a
 # monotone time warp through each cycle's toe-off (56-64 % of the cycle) and swing peak
 # (9-15 % later), with a random amplitude and 0.5° noise. The landmark times are known
-# from the simulation, as they would be from force plates and the angle curve.
+# from the simulation, as they would be from force plates and the angle curve. They
+# stand in for fda's own growth and weather analyses because fda's data sets are not
+# redistributed with this package: nothing from the fda package is committed here.
 #
 # **R.** The R script runs live through the `crosscheck` harness's rpy2 bridge when R
 # and fda are installed; otherwise the vignette uses the R outputs recorded with the
