@@ -330,6 +330,13 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
     forward = _axis(src, "lab.forward", lab["forward"], auto=True) if "forward" in lab else None
     if (up is None) != (forward is None):
         raise _err(src, "[lab] needs both up and forward (or neither, to keep the file's axes)")
+    if up is not None and forward is not None and forward != "auto" and up.lstrip("+-") == forward.lstrip("+-"):
+        raise _err(
+            src,
+            f"lab.forward = {forward!r} and lab.up = {up!r} are the same file axis; forward must be a horizontal "
+            f"axis of the file (one of {', '.join(a for a in ('x', 'y', 'z') if a != up.lstrip('+-'))}, with a sign), "
+            'or "auto"',
+        )
     min_travel = _number(src, "lab.min_travel_m", lab.get("min_travel_m", 0.3))
     gaps = _table(src, doc, "gaps")
     _unknown(src, "in [gaps]: ", gaps, _GAP_KEYS)

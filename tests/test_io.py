@@ -227,3 +227,82 @@ def test_csv_needs_units_and_known_columns(tmp_path):
     p.write_text("time,A_X,A_Y,A_Z,comment\n0,1,2,3,a\n0.01,1,2,3,b\n")
     with pytest.raises(ValueError, match="column 5 \\('comment'\\)"):
         read_csv(p, units="mm")
+
+
+_CURVES_SCRIPT = """import sys
+import mocapfda.cli
+
+{indent}sys.exit(mocapfda.cli.main(["curves", "--model", {model!r}, {file!r}, "--out", {out!r},
+{indent}    "--subject-re", "(treadmill)", "--session-re", "(events)", "--trial-re", "(c3d)",
+{indent}    "--progress", "off", "--no-figures"]))
+"""
+
+
+def _run_script(tmp_path: Path, name: str, guarded: bool) -> tuple[object, Path]:
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / f"out_{name}"
+    body = _CURVES_SCRIPT.format(
+        indent="    " if guarded else "",
+        model=str(Path(__file__).parent / "data" / "models" / "treadmill_knee.toml"),
+        file=str(TREADMILL),
+        out=str(out),
+    )
+    if guarded:
+        body = body.replace("\n    sys.exit", '\nif __name__ == "__main__":\n    sys.exit', 1)
+    script = tmp_path / f"{name}.py"
+    script.write_text(body)
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])}
+    proc = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
+    return proc, out
+
+
+def test_reader_that_cannot_start_is_named_not_blamed_on_the_file(tmp_path):
+    """A script calling mocapfda.cli.main without the __main__ guard: the reader's child re-imports it (issue 10).
+
+    Before, every good file was reported as corrupted; now the run stops with one error naming the guard.
+    """
+    proc, out = _run_script(tmp_path, "unguarded", guarded=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode == 2, text
+    assert "the file reader's child process could not start" in proc.stderr
+    assert 'without the `if __name__ == "__main__":` guard' in proc.stderr
+    assert "corrupted" not in text and "FAILED" not in text
+    assert not (out / "cycles.json").exists()  # the run stopped: no per-file failure report
+    # the same script with the guard reads the same file
+    proc, out = _run_script(tmp_path, "guarded", guarded=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "could not start" not in proc.stderr and (out / "curves.parquet").exists()
+
+
+def test_reader_start_timeout_is_a_start_error_not_a_file_error():
+    from mocapfda.io import ReaderStartError
+
+    with IsolatedReader(start_timeout_s=0.0) as read:
+        with pytest.raises(ReaderStartError, match=r"did not report ready within 0 s.*__main__") as info:
+            read(TREADMILL)
+    assert str(TREADMILL) not in str(info.value) and "corrupted" not in str(info.value)
+
+
+@pytest.mark.parametrize("command", ["curves", "angles"])
+def test_commands_stop_once_when_the_reader_cannot_start(command, tmp_path, capsys, monkeypatch):
+    from mocapfda.cli import main
+    from mocapfda.io import ReaderStartError
+
+    def refuse(self):
+        raise ReaderStartError("the file reader's child process could not start (test)")
+
+    monkeypatch.setattr(IsolatedReader, "_start", refuse)
+    model = str(Path(__file__).parent / "data" / "models" / "treadmill_knee.toml")
+    argv = [command, "--model", model, str(TREADMILL), str(CMJ_C3D), "--out", str(tmp_path / "o")]
+    if command == "curves":
+        argv += ["--subject-re", "(\\w+)_", "--session-re", "(\\w+)", "--trial-re", "(c3d)", "--progress", "off"]
+    else:
+        argv = argv[:4] + argv[5:]  # angles takes one file
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("could not start") == 1 and "FAILED" not in err and "corrupted" not in err

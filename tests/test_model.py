@@ -106,6 +106,17 @@ def test_base_model_reads(tmp_path):
         ('plane = "RKNE"', 'plane = "RKNE"\nplane_axis = "z"', r"plane_axis must be 'x' or 'y'"),
         ('[model]\nname = "knee"', '[model]\nname = "knee"\n[lab]\nup = "q"\nforward = "x"', r"lab.up must be one of"),
         ('[model]\nname = "knee"', '[model]\nname = "knee"\n[lab]\nup = "z"', r"\[lab\] needs both up and forward"),
+        (
+            '[model]\nname = "knee"',
+            '[model]\nname = "knee"\n[lab]\nup = "z"\nforward = "-z"',
+            r"lab.forward = '-z' and lab.up = 'z' are the same file axis; .*one of x, y, with a sign\), or \"auto\"",
+        ),
+        (
+            '[model]\nname = "knee"',
+            '[model]\nname = "knee"\n[lab]\nup = "-Y"\nforward = "+y"',
+            r"lab.forward = '\+y' and lab.up = '-y' are the same file axis; .*one of x, z,",
+        ),
+        ('[model]\nname = "knee"', '[model]\nname = "knee"\n[lab]\nup = "y"\nforward = "-z"', None),
         ('plane = "RKNE"', 'plane = "RKNE"\nz_start = "X"', r"not valid TOML"),
     ],
 )

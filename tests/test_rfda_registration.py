@@ -192,6 +192,40 @@ def test_registration_inputs_are_checked() -> None:
         smooth_morph([0.1, 0.5, 1], [0, 0.5, 1], (0, 1), create_bspline_basis((0, 1), 4))
 
 
+def test_registration_refuses_unordered_landmarks_and_w_on_another_interval() -> None:
+    # R checks none of these; decreasing target landmarks gave a nearly flat warp without a word (issue 12)
+    _t, fd, xi, x0 = _knee_case(2)
+    with pytest.raises(ValueError, match=r"x0marks must be strictly increasing.*\[72.0, 60.0\].*Sort them"):
+        landmarkreg(fd, xi[:, ::-1], x0[::-1])
+    with pytest.raises(ValueError, match="x0marks must be strictly increasing"):
+        landmarkreg(fd, xi, [60.0, 60.0])
+    swapped = xi.copy()
+    swapped[1] = swapped[1, ::-1]
+    with pytest.raises(ValueError, match=r"ximarks must be strictly increasing.*1 row\(s\).*row 1"):
+        landmarkreg(fd, swapped, x0)
+    with pytest.raises(ValueError, match="ximarks must be strictly increasing.*row 0"):
+        landmarkreg(fd[0], xi[0, ::-1], x0)  # one curve, its landmarks as a vector
+    with pytest.raises(ValueError, match=r"x0lim \(0.0, 90.0\) is not the curves' interval \(0.0, 100.0\)"):
+        landmarkreg(fd, xi, [50.0, 60.0], x0lim=(0, 90))
+    on_200 = fdpar(create_bspline_basis((0, 200), 7), 2, 1e-2)
+    on_100 = fdpar(create_bspline_basis((0, 100), 7), 2, 1e-2)
+    with pytest.raises(ValueError, match=r"basis of wfdpar \(W\) is on \(0.0, 200.0\).*curves are on \(0.0, 100.0\)"):
+        landmarkreg(fd, xi, x0, wfdpar=on_200, wfdpar0=on_100)
+    with pytest.raises(ValueError, match=r"basis of wfdpar0 \(W\) is on \(0.0, 200.0\)"):
+        landmarkreg(fd, xi, x0, wfdpar=on_100, wfdpar0=on_200)
+    with pytest.raises(ValueError, match=r"basis of wfdpar \(W\) is on \(0.0, 200.0\)"):
+        landmarkreg(fd, xi, x0, WfdPar=create_bspline_basis((0, 200), 7))  # R's name, a bare basis
+    with pytest.raises(ValueError, match=r"basis of wfdparobj \(W\) is on \(0.0, 200.0\)"):
+        register_fd(fd[0], fd[1], wfdparobj=create_bspline_basis((0, 200), 2, 2), crit=1)
+    from skfda.representation.basis import FDataBasis
+
+    with pytest.raises(ValueError, match=r"basis of wfdparobj \(W\) is on \(-1.0, 100.0\)"):
+        register_fd(fd[0], fd[1], wfdparobj=FDataBasis(create_bspline_basis((-1, 100), 2, 2), [[0.0, 0.0]]))
+    # the interval given as x0lim explicitly, and W bases on it, still register
+    ok = landmarkreg(fd, xi, x0, x0lim=(0, 100), wfdpar=on_100, wfdpar0=on_100)
+    np.testing.assert_allclose(eval_fd(x0, ok.warpfd).T, xi, atol=0.05)
+
+
 # ------------------------------------------------------------- against R
 
 

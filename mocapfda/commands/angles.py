@@ -15,7 +15,8 @@ Writes to --out:
 Short gaps are filled first (the model's [gaps] max_gap_s, default 0.1 s).
 Rerunning into a folder that already holds these files is refused unless --overwrite;
 files are written to a temporary name and renamed when complete.
-Exit status: 0 done, 1 the file could not be processed, 2 bad model/arguments/output folder."""
+Exit status: 0 done, 1 the file could not be processed, 2 bad model/arguments/output folder, or the file
+reader's child process could not start (a script without the `if __name__ == "__main__":` guard)."""
 
 OUTPUTS = ("angles.csv", "angles.png")
 
@@ -50,13 +51,16 @@ def run(args: argparse.Namespace) -> int:
         say_error(one_line(exc))
         return EXIT_USAGE
     try:
-        from mocapfda.io import IsolatedReader
+        from mocapfda.io import IsolatedReader, ReaderStartError
         from mocapfda.sessions import recording_angles, static_calibration
 
         opts = reader_options(args)
         with IsolatedReader() as read:  # a reader crash on a corrupted file is an error line, not a crash
             calibration = static_calibration(read(args.static, **opts), model) if args.static else None
             angles = recording_angles(read(args.file, **opts), model, calibration=calibration)
+    except ReaderStartError as exc:  # not the file's fault: say so, without naming it as the culprit
+        say_error(str(exc))
+        return EXIT_USAGE
     except Exception as exc:  # noqa: BLE001 - a bad file: one line, never a traceback
         say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
         return EXIT_FAILED

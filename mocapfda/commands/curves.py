@@ -34,7 +34,8 @@ and the workers write curves.parquet as a Parquet dataset folder partitioned by 
 (curves.parquet/subject=<S>/part-*.parquet), never gathered in one process; cycles.json as
 above; no curves.csv and no figures. Such a run resumes: rerun into the same --out, finished
 batches are kept and only the files not yet done run (--overwrite starts afresh).
-Exit status: 0 all files done, 1 some failed, 2 bad model/arguments/output folder."""
+Exit status: 0 all files done, 1 some failed, 2 bad model/arguments/output folder, or the file reader's
+child process could not start (a script without the `if __name__ == "__main__":` guard)."""
 
 OUTPUTS = ("curves.parquet", "curves.csv", "cycles.json")
 
@@ -144,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
         reader_options,
         say_error,
     )
-    from mocapfda.io import IsolatedReader
+    from mocapfda.io import IsolatedReader, ReaderStartError
     from mocapfda.model import load_model
     from mocapfda.sessions import process_job, write_curves
 
@@ -175,6 +176,9 @@ def run(args: argparse.Namespace) -> int:
         for job in bar:
             try:
                 table, report = process_job(job, model, calibrations=calibrations, reader_options=opts, reader=reader)
+            except ReaderStartError as exc:  # not the file's fault, and every file would fail the same: stop
+                say_error(str(exc))
+                return EXIT_USAGE
             except Exception as exc:  # noqa: BLE001 - a bad file costs one line, never the run
                 text = job_error(job, exc)
                 tqdm.write(f"mocapfda: FAILED {text}", file=sys.stderr)

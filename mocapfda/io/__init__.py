@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 
 from mocapfda.io._c3d import C3DError, read_c3d, write_c3d
-from mocapfda.io._isolated import IsolatedReader
+from mocapfda.io._isolated import IsolatedReader, ReaderStartError
 from mocapfda.io._recording import Event, GapReport, Recording, fill_gaps, to_lab_axes
 from mocapfda.io._text import read_csv, read_trc, write_trc
 
@@ -18,6 +18,7 @@ __all__ = [
     "Event",
     "GapReport",
     "IsolatedReader",
+    "ReaderStartError",
     "Recording",
     "fill_gaps",
     "read_c3d",

@@ -260,6 +260,20 @@ def _wfdpar(obj: FdPar | Basis | FDataBasis, name: str) -> tuple[FdPar, NDArray[
     raise TypeError(f"{name} must be an FdPar, a Basis or an FDataBasis; got {type(obj).__name__}")
 
 
+_RANGE_TOL = 1e-7  # R's smooth.morph: x may miss the W basis interval by this much
+
+
+def _check_w_range(wbasis: Basis, rangeval: tuple[float, float], name: str, tol: float) -> None:
+    """Refuse a W basis whose interval is not the curves' (a warp must map the curves' interval onto itself)."""
+    wrange = domain_of(wbasis)
+    if max(abs(wrange[0] - rangeval[0]), abs(wrange[1] - rangeval[1])) > tol:
+        raise ValueError(
+            f"the basis of {name} (W) is on {wrange} but the curves are on {rangeval}: a warp maps the curves' "
+            f"interval onto itself, so W must be defined over it. Build W's basis on {rangeval}: "
+            f"create_bspline_basis({rangeval}, nbasis)"
+        )
+
+
 def _normalised_warp(
     x: NDArray[np.float64], basis: Basis, coef: NDArray[np.float64], lim: tuple[float, float]
 ) -> NDArray[np.float64]:
@@ -326,8 +340,11 @@ def landmarkreg(
     ``h_i`` fixing the interval ends is fitted by :func:`smooth_morph`; the
     curve is resampled at ``h_i^{-1}`` (found with a second ``smooth_morph``)
     on ``min(101, 10 nbasis)`` points, and the registered curves are smoothed
-    with ``fdpar(basis, 2, ylambda)``. As in R 6.3.0, ``x0lim`` other than the
-    curves' interval stops in the inverse fit (R's "out of bounds" error).
+    with ``fdpar(basis, 2, ylambda)``. R 6.3.0 fits both warps over the
+    curves' interval, so an ``x0lim`` other than it, or a W basis on another
+    interval, stops there (R's "out of bounds" error); mocapfda refuses them
+    before computing, as it refuses landmarks that are not strictly increasing
+    in time (R does not check them and returns a nearly flat warp).
     One deviation: a curve whose landmarks already equal the target's is left
     unwarped, where R stops with "Initial slope not negative".
 
@@ -343,14 +360,16 @@ def landmarkreg(
         Curves to register (one variable).
     ximarks : array_like, shape (ncurves, nmarks)
         Landmark times of each curve (a vector for one curve), strictly inside
-        the interval.
+        the interval, each row strictly increasing (in the order of ``x0marks``).
     x0marks : array_like, shape (nmarks,)
-        Target landmark times.
+        Target landmark times, strictly increasing.
     x0lim : (float, float), optional
-        Target interval; R's default is the curves' interval.
+        Target interval; R's default is the curves' interval, the only one
+        R 6.3.0 can register onto (within 1e-7).
     wfdpar, wfdpar0 : FdPar, Basis or FDataBasis, optional
         W of the warp and of its inverse (R's ``WfdPar``, ``WfdPar0``, accepted by
-        keyword); R's default is a cubic B-spline basis
+        keyword), on a basis over the curves' interval (within 1e-7, as R's
+        ``smooth.morph``); R's default is a cubic B-spline basis
         with ``nmarks + 2`` functions, ``D^2`` penalty, lambda 1e-10 (so at
         least two landmarks, as in R).
     ylambda : float
@@ -384,6 +403,13 @@ def landmarkreg(
     lim0 = rangeval if x0lim is None else tuple(float(v) for v in np.asarray(x0lim, float).ravel())
     if len(lim0) != 2 or not lim0[0] < lim0[1]:
         raise ValueError(f"x0lim must be two increasing numbers; got {x0lim!r}")
+    if max(abs(lim0[0] - rangeval[0]), abs(lim0[1] - rangeval[1])) > _RANGE_TOL:
+        raise ValueError(
+            f"x0lim {lim0} is not the curves' interval {rangeval}: R fda 6.3.0's landmarkreg fits the warps over "
+            "the curves' interval and stops for any other target interval. Leave x0lim out and give x0marks on "
+            f"the curves' interval {rangeval} (rescale them if they were measured on another)"
+        )
+    lim0 = rangeval
     xi = np.asarray(ximarks, dtype=float)
     if xi.ndim == 1:
         xi = xi[None, :]
@@ -396,6 +422,18 @@ def landmarkreg(
         raise ValueError(f"ximarks has {xi.shape[0]} rows but unregfd has {unregfd.n_samples} curves")
     if not (np.all(np.isfinite(xi)) and np.all(np.isfinite(x0))):
         raise ValueError("ximarks and x0marks must be finite")
+    if np.any(np.diff(x0) <= 0):
+        raise ValueError(
+            f"x0marks must be strictly increasing (the target's landmarks in time order); got {x0.tolist()}. "
+            "Sort them, and put the columns of ximarks (each curve's landmarks) in the same order"
+        )
+    bad = np.flatnonzero(np.any(np.diff(xi, axis=1) <= 0, axis=1))
+    if bad.size:
+        raise ValueError(
+            f"each row of ximarks must be strictly increasing (one curve's landmarks in time order, in the order "
+            f"of x0marks); {bad.size} row(s) are not, the first is row {bad[0]}: {xi[bad[0]].tolist()}. "
+            "Check those curves' landmarks, or drop the curves"
+        )
     if np.any(xi <= rangeval[0]) or np.any(xi >= rangeval[1]):
         raise ValueError(f"ximarks must lie strictly inside the curves' interval {rangeval}")
     if np.any(x0 <= lim0[0]) or np.any(x0 >= lim0[1]):
@@ -403,6 +441,8 @@ def landmarkreg(
     wobj = _default_wpar(rangeval, x0.size, "wfdpar") if wfdpar is None else wfdpar
     wobj0 = _default_wpar(lim0, x0.size, "wfdpar0") if wfdpar0 is None else wfdpar0
     wpar, wpar0 = _wfdpar(wobj, "wfdpar")[0], _wfdpar(wobj0, "wfdpar0")[0]
+    _check_w_range(wpar.basis, rangeval, "wfdpar", _RANGE_TOL)
+    _check_w_range(wpar0.basis, rangeval, "wfdpar0", _RANGE_TOL)
 
     nbasis = ybasis.n_basis
     nfine = min(101, 10 * nbasis)
@@ -799,7 +839,7 @@ def register_fd(
         Curves to register (one variable).
     wfdparobj : FdPar, Basis or FDataBasis, optional
         (R's ``WfdParobj``, accepted by keyword.) B-spline basis (order >= 2,
-        >= 2 functions), operator and lambda of W;
+        >= 2 functions) on the curves' interval, operator and lambda of W;
         an ``FDataBasis`` gives starting coefficients (one curve, or one per
         curve). R's default: two order-2 B-splines (W linear), lambda 0.
     conv, iterlim : float, int
@@ -871,6 +911,7 @@ def register_fd(
         raise TypeError("the basis of W must be a B-spline basis (as R)")
     if wbasis.n_basis < 2 or wbasis.order < 2:
         raise ValueError("W needs at least two B-spline functions of order >= 2 (as R)")
+    _check_w_range(wbasis, yrange, "wfdparobj", 0.0)  # exact, as R compares y0fd's interval with yfd's
     if isinstance(wfdparobj, FDataBasis):
         w0 = np.asarray(wfdparobj.coefficients, float)
         if w0.shape[0] == 1:
