@@ -232,6 +232,8 @@ def test_csv_needs_units_and_known_columns(tmp_path):
 _CURVES_SCRIPT = """import sys
 import mocapfda.cli
 
+with open({runs!r}, "a") as fh:  # one line per execution of the script's top level
+    fh.write("ran\\n")
 {indent}sys.exit(mocapfda.cli.main(["curves", "--model", {model!r}, {file!r}, "--out", {out!r},
 {indent}    "--subject-re", "(treadmill)", "--session-re", "(events)", "--trial-re", "(c3d)",
 {indent}    "--progress", "off", "--no-figures"]))
@@ -249,6 +251,7 @@ def _run_script(tmp_path: Path, name: str, guarded: bool) -> tuple[object, Path]
         model=str(Path(__file__).parent / "data" / "models" / "treadmill_knee.toml"),
         file=str(TREADMILL),
         out=str(out),
+        runs=str(tmp_path / f"{name}.runs"),
     )
     if guarded:
         body = body.replace("\n    sys.exit", '\nif __name__ == "__main__":\n    sys.exit', 1)
@@ -261,29 +264,29 @@ def _run_script(tmp_path: Path, name: str, guarded: bool) -> tuple[object, Path]
     return proc, out
 
 
-def test_reader_that_cannot_start_is_named_not_blamed_on_the_file(tmp_path):
-    """A script calling mocapfda.cli.main without the __main__ guard: the reader's child re-imports it (issue 10).
+def test_a_script_without_the_main_guard_reads_its_files_and_runs_once(tmp_path):
+    """A script calling mocapfda.cli.main at its top level, without the __main__ guard (issue 10).
 
-    Before, every good file was reported as corrupted; now the run stops with one error naming the guard.
+    A multiprocessing child (spawn, forkserver) imports the calling script again: before, every good
+    file was then reported as corrupted, and the script's top level ran a second time in the child.
+    The reader's child is a fresh interpreter now, so the script works and runs once.
     """
-    proc, out = _run_script(tmp_path, "unguarded", guarded=False)
-    text = proc.stdout + proc.stderr
-    assert proc.returncode == 2, text
-    assert "the file reader's child process could not start" in proc.stderr
-    assert 'without the `if __name__ == "__main__":` guard' in proc.stderr
-    assert "corrupted" not in text and "FAILED" not in text
-    assert not (out / "cycles.json").exists()  # the run stopped: no per-file failure report
-    # the same script with the guard reads the same file
-    proc, out = _run_script(tmp_path, "guarded", guarded=True)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "could not start" not in proc.stderr and (out / "curves.parquet").exists()
+    for name, guarded in (("unguarded", False), ("guarded", True)):
+        proc, out = _run_script(tmp_path, name, guarded=guarded)
+        text = proc.stdout + proc.stderr
+        assert proc.returncode == 0, text
+        assert "corrupted" not in text and "FAILED" not in text and "could not start" not in text
+        assert (out / "curves.parquet").exists()
+        assert (tmp_path / f"{name}.runs").read_text().splitlines() == ["ran"]  # the top level ran once
 
 
 def test_reader_start_timeout_is_a_start_error_not_a_file_error():
     from mocapfda.io import ReaderStartError
 
     with IsolatedReader(start_timeout_s=0.0) as read:
-        with pytest.raises(ReaderStartError, match=r"did not report ready within 0 s.*__main__") as info:
+        with pytest.raises(
+            ReaderStartError, match=r"did not report ready within 0 s.*not a fault of the files"
+        ) as info:
             read(TREADMILL)
     assert str(TREADMILL) not in str(info.value) and "corrupted" not in str(info.value)
 
@@ -306,3 +309,13 @@ def test_commands_stop_once_when_the_reader_cannot_start(command, tmp_path, caps
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("could not start") == 1 and "FAILED" not in err and "corrupted" not in err
+
+
+def test_isolated_reader_doctest(monkeypatch):
+    import doctest
+
+    import mocapfda.io._isolated
+
+    monkeypatch.chdir(Path(__file__).parents[1])  # the example reads the shipped real recording
+    result = doctest.testmod(mocapfda.io._isolated)
+    assert result.attempted >= 2 and result.failed == 0

@@ -16,7 +16,7 @@ Short gaps are filled first (the model's [gaps] max_gap_s, default 0.1 s).
 Rerunning into a folder that already holds these files is refused unless --overwrite;
 files are written to a temporary name and renamed when complete.
 Exit status: 0 done, 1 the file could not be processed, 2 bad model/arguments/output folder, or the file
-reader's child process could not start (a script without the `if __name__ == "__main__":` guard)."""
+reader's child process could not start (a Python that cannot import mocapfda.io in a fresh process)."""
 
 OUTPUTS = ("angles.csv", "angles.png")
 

@@ -35,7 +35,7 @@ and the workers write curves.parquet as a Parquet dataset folder partitioned by 
 above; no curves.csv and no figures. Such a run resumes: rerun into the same --out, finished
 batches are kept and only the files not yet done run (--overwrite starts afresh).
 Exit status: 0 all files done, 1 some failed, 2 bad model/arguments/output folder, or the file reader's
-child process could not start (a script without the `if __name__ == "__main__":` guard)."""
+child process could not start (a Python that cannot import mocapfda.io in a fresh process)."""
 
 OUTPUTS = ("curves.parquet", "curves.csv", "cycles.json")
 

@@ -2,25 +2,54 @@
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
+import subprocess
+import sys
 import time
+from multiprocessing.connection import Connection
+from pathlib import Path
 from typing import Any
 
 from mocapfda.io._recording import Recording
 
 __all__ = ["IsolatedReader", "ReaderStartError"]
 
-_GUARD_HINT = (
-    "The likely cause: a script that runs mocapfda (mocapfda.cli.main, IsolatedReader) at its top level "
-    'without the `if __name__ == "__main__":` guard; the reader\'s child process imports the script again and '
-    "fails there, as with multiprocessing. Put the script's code under that guard (or run the mocapfda command). "
-    "This is not a fault of the files"
-)
+# The child is a fresh interpreter running this, not a multiprocessing child: multiprocessing's spawn and
+# forkserver import the caller's __main__ again in the child, which runs a script's top-level code a
+# second time (writing its files again, calling mocapfda again) when it lacks the __main__ guard.
+_CHILD = "import sys; from mocapfda.io._isolated import _child_main; _child_main(int(sys.argv[1]), int(sys.argv[2]))"
 
 
 class ReaderStartError(RuntimeError):
     """The reader's child process could not start: a problem of the run, not of any file; the run stops."""
+
+
+class _Duplex:
+    """Two one-way pipes as one connection: pickled messages, ``poll`` with a timeout."""
+
+    def __init__(self, read_fd: int, write_fd: int) -> None:
+        self._in = Connection(read_fd, writable=False)
+        self._out = Connection(write_fd, readable=False)
+
+    def send(self, obj: Any) -> None:
+        self._out.send(obj)
+
+    def recv(self) -> Any:
+        return self._in.recv()
+
+    def poll(self, timeout: float) -> bool:
+        return self._in.poll(timeout)
+
+    def close(self) -> None:
+        for c in (self._in, self._out):
+            try:
+                c.close()
+            except OSError:  # pragma: no cover - already closed
+                pass
+
+
+def _child_main(read_fd: int, write_fd: int) -> None:  # pragma: no cover - runs in the child
+    _serve(_Duplex(read_fd, write_fd))
 
 
 def _serve(conn: Any) -> None:  # pragma: no cover - runs in the child
@@ -53,16 +82,19 @@ class IsolatedReader:
     reads them (a byte-flip campaign on a real file hit both).  Reading in a
     child process turns either into a ``ValueError`` naming the file: a crash
     ends the child, which is started again for the next file; a read that
-    takes longer than ``timeout_s`` kills it.  The child starts once (with
-    ``forkserver`` where available) and serves every file, so the cost is the
-    transfer of the arrays.
+    takes longer than ``timeout_s`` kills it.  The child starts once and
+    serves every file, so the cost is the transfer of the arrays.
 
-    The child says it is ready before any file is sent. If it never does (it
-    died while starting, typically because the calling script lacks the
-    ``if __name__ == "__main__":`` guard and the child re-imports it), the
-    call raises :class:`ReaderStartError`, which names that cause: no file is
-    reported as corrupted, and the commands stop the run there rather than
-    read in-process, which would drop the crash isolation without a word.
+    The child is a fresh interpreter (``sys.executable``, the parent's
+    ``mocapfda`` first on its path) talking over two pipes, not a
+    ``multiprocessing`` child: those import the calling script again, so a
+    script without the ``if __name__ == "__main__":`` guard would run twice.
+    Here no guard is needed.  The child says it is ready before any file is
+    sent; if it never does, the call raises :class:`ReaderStartError`, which
+    says so: no file is reported as corrupted, and the commands stop the run
+    there rather than read in-process, which would drop the crash isolation
+    without a word.  Needs a POSIX system (Linux, macOS), where file
+    descriptors can be handed to a child.
 
     Parameters
     ----------
@@ -73,41 +105,51 @@ class IsolatedReader:
 
     Examples
     --------
-    >>> with IsolatedReader() as read:                                  # doctest: +SKIP
+    >>> with IsolatedReader() as read:
     ...     rec = read("tests/data/real/treadmill_events.c3d")
+    >>> rec.rate
+    100.0
     """
 
     def __init__(self, timeout_s: float = 120.0, start_timeout_s: float = 120.0) -> None:
         self.timeout_s = float(timeout_s)
         self.start_timeout_s = float(start_timeout_s)
-        methods = mp.get_all_start_methods()
-        self._ctx: Any = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
-        self._proc: Any = None
+        self._proc: subprocess.Popen[bytes] | None = None
         self._conn: Any = None
 
     def _start(self) -> None:
-        parent, child = self._ctx.Pipe()
-        proc = self._ctx.Process(target=_serve, args=(child,), daemon=True, name="mocapfda-reader")
+        to_child_r, to_child_w = os.pipe()
+        from_child_r, from_child_w = os.pipe()
+        env = dict(os.environ)
+        here = str(Path(__file__).resolve().parents[2])  # the folder holding this mocapfda package
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (here, env.get("PYTHONPATH", "")) if p)
         try:
-            proc.start()
-        except (RuntimeError, OSError, EOFError) as exc:  # e.g. multiprocessing's "bootstrapping phase" error
-            parent.close()
-            child.close()
+            proc = subprocess.Popen(
+                [sys.executable, "-c", _CHILD, str(to_child_r), str(from_child_w)],
+                pass_fds=(to_child_r, from_child_w),
+                stdin=subprocess.DEVNULL,
+                env=env,
+            )
+        except OSError as exc:
+            for fd in (to_child_r, to_child_w, from_child_r, from_child_w):
+                os.close(fd)
             raise ReaderStartError(
-                f"the file reader's child process could not start ({type(exc).__name__}: "
-                f"{' '.join(str(exc).split())[:160]}). {_GUARD_HINT}"
+                f"the file reader's child process could not start ({exc.strerror or exc}; {sys.executable}). "
+                "This is not a fault of the files"
             ) from None
-        child.close()
-        self._proc, self._conn = proc, parent
+        os.close(to_child_r)  # the child's ends: only the child holds them now, so its exit shows as EOF
+        os.close(from_child_w)
+        conn = _Duplex(from_child_r, to_child_w)
+        self._proc, self._conn = proc, conn
         msg: Any = None
         ended = False
         deadline = time.monotonic() + self.start_timeout_s
         try:
             while time.monotonic() < deadline:
-                if parent.poll(0.1):
-                    msg = parent.recv()
+                if conn.poll(0.1):
+                    msg = conn.recv()
                     break
-                if not proc.is_alive():
+                if proc.poll() is not None:
                     ended = True
                     break
         except (EOFError, OSError):  # the child's end closed: it is ending
@@ -117,12 +159,18 @@ class IsolatedReader:
         if isinstance(msg, tuple) and msg and msg[0] == "start-error":
             why = f"it failed while importing mocapfda.io: {msg[1]}"
         elif ended:
-            proc.join(timeout=5)
-            why = f"it ended before reporting ready, exit code {proc.exitcode}"
+            try:
+                code = proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:  # pragma: no cover - the pipe closed but the process lingers
+                code = None
+            why = f"it ended before reporting ready, exit code {code}"
         else:
             why = f"it did not report ready within {self.start_timeout_s:g} s"
         self._stop(kill=True)
-        raise ReaderStartError(f"the file reader's child process could not start ({why}). {_GUARD_HINT}")
+        raise ReaderStartError(
+            f"the file reader's child process could not start ({why}; {sys.executable} -c 'import mocapfda.io' "
+            "must work in this environment). This is not a fault of the files"
+        )
 
     def _stop(self, kill: bool = False) -> None:
         if self._proc is None:
@@ -134,10 +182,11 @@ class IsolatedReader:
                 self._conn.send(None)
         except (OSError, ValueError):
             pass
-        self._proc.join(timeout=5)
-        if self._proc.is_alive():
+        try:
+            self._proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
             self._proc.kill()
-            self._proc.join(timeout=5)
+            self._proc.wait(timeout=5)
         self._conn.close()
         self._proc = self._conn = None
 
@@ -147,7 +196,9 @@ class IsolatedReader:
         Raises :class:`ReaderStartError` (not about the file) if the reader's
         child process cannot start.
         """
-        if self._proc is None or not self._proc.is_alive():
+        if self._proc is None or self._proc.poll() is not None:
+            if self._proc is not None:  # ended after an earlier file: release its pipes first
+                self._stop(kill=True)
             self._start()
         try:
             self._conn.send((str(path), options))
@@ -156,7 +207,12 @@ class IsolatedReader:
                 raise ValueError(f"{path}: reading took longer than {self.timeout_s:g} s (a corrupted file?); skipped")
             status, payload = self._conn.recv()
         except (EOFError, OSError, BrokenPipeError):
-            code = self._proc.exitcode if self._proc is not None else None
+            code = None
+            if self._proc is not None:
+                try:
+                    code = self._proc.wait(timeout=5)
+                except subprocess.TimeoutExpired:  # pragma: no cover - its pipe closed, the process lingers
+                    pass
             self._stop(kill=True)
             raise ValueError(
                 f"{path}: the file reader crashed on this file (exit code {code}); the file is corrupted "
