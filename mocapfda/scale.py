@@ -280,22 +280,18 @@ _READERS: dict[tuple[int, int], Any] = {}  # (pid, thread) -> IsolatedReader, re
 
 
 def _reader() -> Any:
-    """The reader for a task: a child-process reader where this process may have children.
+    """The reader for a task: a child-process reader, so a crashing file costs that file, not the worker.
 
     One :class:`~mocapfda.io.IsolatedReader` per thread, reused by every task
-    that thread runs (starting one costs a process). Dask's distributed
-    workers are daemonic processes, which cannot start children; there the
-    worker itself is the isolation (a reader crash kills the worker, the
-    scheduler reruns its tasks and, after the allowed failures, the batch's
-    files are reported as lost).
+    that thread runs (starting one costs a process). It starts its child with
+    ``subprocess``, not ``multiprocessing``, so it works in Dask's distributed
+    workers too, which are daemonic processes (``multiprocessing`` refuses
+    children there). A child whose worker dies sees its pipe close and ends.
     """
-    import multiprocessing as mp
     import threading
 
-    from mocapfda.io import IsolatedReader, read_recording
+    from mocapfda.io import IsolatedReader
 
-    if mp.current_process().daemon:
-        return read_recording
     key = (os.getpid(), threading.get_ident())
     if key not in _READERS:
         _READERS[key] = IsolatedReader()
