@@ -67,6 +67,14 @@ __all__ = ["add_arguments", "run"]
 
 _PLOT_NAME = "bench_time.png"
 
+# Seconds of idle before every timed run, the same for every implementation
+# (see median_times): OpenBLAS's workers spin-wait after a threaded call (the
+# dense floor, scikit-fda), and the implementation timed next would otherwise
+# share the cores with them (measured once at 100 000 curves, load 1.1 on 2
+# CPUs: mocapfda right after the dense floor, 60.9 ms without a pause, 52.5 ms
+# after 20 ms of it).
+_SETTLE_S = 0.05
+
 
 def _positive_int_list(text: str) -> list[int]:
     """argparse type: ``"1000,10000"`` -> ``[1000, 10000]``, each >= 1."""
@@ -243,7 +251,7 @@ def _fda_record(
         runners["band_floor"] = band
     if r_curves is not None:
         runners["rfda"] = r_curves.runner(case)
-    timings = median_times(runners, args.repeat)
+    timings = median_times(runners, args.repeat, settle_s=_SETTLE_S)
     ours, theirs, floor, r_t = (timings.get(k) for k in ("mocapfda", "skfda", "floor", "rfda"))
     assert theirs is not None and floor is not None
     # The floor of a round: the faster of the dense matmul and (B-splines) the banded product.
@@ -317,7 +325,7 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
         name: markers.head(min(args.frames, args.peer_frames)) if slow else markers for name, (_, slow) in peers.items()
     }
     runners = {"mocapfda": ours_fn, **{name: build(subsets[name]) for name, (build, _) in peers.items()}}
-    timings = median_times(runners, args.repeat)
+    timings = median_times(runners, args.repeat, settle_s=_SETTLE_S)
     ours = timings["mocapfda"]
     mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
     from crosscheck.bench_report import load_average

@@ -93,6 +93,8 @@ def median_times(
     *,
     warmup: int = 1,
     clock: Callable[[], float] = time.perf_counter,
+    settle_s: float = 0.0,
+    sleep: Callable[[float], None] = time.sleep,
 ) -> dict[str, Timing]:
     """Time several implementations of one job, interleaved round by round.
 
@@ -100,6 +102,13 @@ def median_times(
     see the same background load on a shared machine; the median over
     ``repeat`` rounds is then taken per implementation. Warm-up rounds come
     first, untimed. A :class:`SelfTimed` runner reports its own seconds.
+
+    ``settle_s`` seconds of sleep come before every timed run (after its
+    garbage collection, outside the timed region), the same for every
+    implementation: OpenBLAS's worker threads spin-wait for a while after
+    a multi-threaded call, so without a pause whatever runs right after a
+    BLAS-threaded implementation shares the cores with threads that are
+    still spinning.
 
     Examples
     --------
@@ -115,6 +124,8 @@ def median_times(
         raise ValueError(f"warmup must be an int >= 0, got {warmup!r}")
     if not runners:
         raise ValueError("runners must name at least one implementation to time")
+    if not settle_s >= 0:
+        raise ValueError(f"settle_s must be >= 0 seconds, got {settle_s!r}")
     runs: dict[str, list[float]] = {name: [] for name in runners}
     results: dict[str, Any] = dict.fromkeys(runners)
     for round_no in range(warmup + repeat):
@@ -124,6 +135,8 @@ def median_times(
                 results[name] = runner.fn()[1] if isinstance(runner, SelfTimed) else runner()
                 continue
             gc.collect()
+            if settle_s > 0:
+                sleep(settle_s)
             if isinstance(runner, SelfTimed):
                 seconds, results[name] = runner.fn()
             else:

@@ -18,7 +18,8 @@ from typing import Any
 __all__ = ["blas_single_threaded", "for_each_block", "n_threads", "threaded"]
 
 _POOL: tuple[tuple[int, int], ThreadPoolExecutor] | None = None  # ((pid, threads), pool)
-_BLAS: Any = None  # threadpoolctl controller, made on first use (after numpy's BLAS is loaded)
+# threadpoolctl's controllers of the BLAS libraries, found on first use (after numpy's BLAS is loaded)
+_BLAS: list[Any] | None = None
 
 
 def n_threads() -> int:
@@ -75,14 +76,32 @@ def blas_single_threaded(active: bool = True) -> Iterator[None]:
     Without it each of our threads would start BLAS's threads too and the
     cores would be oversubscribed (measured on 2 cores: the threaded basis
     fit of 100 000 curves took 43 ms with BLAS threads, 22 ms without).
+    The BLAS libraries are looked up once (threadpoolctl); entering and
+    leaving then costs two calls into each of them (about 3 us), where
+    ``threadpool_limits`` re-reads every library's state (about 0.2 ms, paid
+    several times per smoothing and f-PCA call).
     """
-    global _BLAS
     if not active:
         yield
         return
+    libs = _blas_libraries()
+    saved = [lib.get_num_threads() for lib in libs]
+    for lib, n in zip(libs, saved):
+        if n != 1:
+            lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, n in zip(libs, saved):
+            if n != 1:
+                lib.set_num_threads(n)
+
+
+def _blas_libraries() -> list[Any]:
+    """threadpoolctl's controllers of the loaded BLAS libraries, found on first use."""
+    global _BLAS
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController
 
-        _BLAS = ThreadpoolController()
-    with _BLAS.limit(limits=1, user_api="blas"):
-        yield
+        _BLAS = list(ThreadpoolController().select(user_api="blas").lib_controllers)
+    return list(_BLAS)

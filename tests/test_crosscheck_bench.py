@@ -91,6 +91,16 @@ def test_median_times_interleaves_rounds_and_trusts_self_timed_runners() -> None
     assert out["inside"].runs_s == [0.125, 0.125] and out["inside"].result == "r"
 
 
+def test_median_times_settles_before_every_timed_run_only() -> None:
+    events: list[object] = []
+    runners = {"a": lambda: events.append("a"), "b": SelfTimed(lambda: (events.append("b"), (1.0, None))[1])}
+    median_times(runners, 2, warmup=1, settle_s=0.25, sleep=events.append, clock=lambda: 0.0)
+    # warm-up round without pauses, then a pause before each of the 2 x 2 timed runs
+    assert events == ["a", "b"] + [0.25, "a", 0.25, "b"] * 2
+    with pytest.raises(ValueError, match="settle_s must be >= 0"):
+        median_times(runners, 1, settle_s=-1.0)
+
+
 def test_paired_ratio_is_taken_round_by_round() -> None:
     # a slow round slows both: the per-round ratio stays 2, the ratio of the medians would not
     out = paired_ratio([2.0, 20.0, 4.0, 2.2], [1.0, 10.0, 2.0, 1.0])

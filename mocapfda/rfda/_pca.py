@@ -190,14 +190,20 @@ def _pca(
     if mode == "exact":
         jdata = gram_memo(basis, hbasis, mode)  # (K, nh)
         # <c_i - m, h> = c_i'B - m'B with B = J h: one (N, K) x (K, nharm)
-        # product per variable on the data as given (the second and last
-        # pass over them), no centred copy of them
+        # product per variable on the data as given (the last pass over
+        # them, in blocks on the thread pool), no centred copy of them
+        bmats = [jdata @ harmcoef[:, v, :].T for v in range(nvar)]
+        offsets = [mean[0, v] @ bmats[v] if centerfns else None for v in range(nvar)]
         scores = np.empty((nrep, nharm, nvar))
-        for v in range(nvar):
-            b = jdata @ harmcoef[:, v, :].T
-            scores[:, :, v] = cube[:, v, :] @ b
-            if centerfns:
-                scores[:, :, v] -= mean[0, v] @ b
+
+        def work(lo: int, hi: int) -> None:
+            for v in range(nvar):
+                block = cube[lo:hi, v, :] @ bmats[v]
+                if offsets[v] is not None:
+                    block -= offsets[v]
+                scores[lo:hi, :, v] = block
+
+        for_each_block(nrep, work, _ROWS)
     else:
         # R's numerical inprod stops on a test of the integrand itself, so it
         # must see the centred curves that R's pca.fd integrates
