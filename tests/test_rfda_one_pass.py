@@ -139,3 +139,41 @@ def test_remembered_matrices_are_fresh_copies_and_equal_recomputed_ones():
     # another operator, another basis: other matrices
     assert not np.array_equal(_memo.penalty_memo(basis, 1, "exact"), again)
     assert _memo.penalty_memo(BSplineBasis((0, 1), 10), 2, "exact").shape == (10, 10)
+
+
+@pytest.mark.parametrize("threads", ["1", "2"])
+@pytest.mark.parametrize("centred", [True, False])
+def test_blocked_scores_of_several_variables_match_the_plain_product(threads, centred, monkeypatch):
+    """Scores in blocks on the pool (an uneven last block) equal (C_v - m_v) J h_v per variable."""
+    from mocapfda.rfda import fd_from_r
+
+    monkeypatch.setenv("MOCAPFDA_NUM_THREADS", threads)
+    monkeypatch.setattr(_pca, "_ROWS", 300)
+    basis = BSplineBasis((0, 1), 12)
+    coef = np.stack([_curves(1337, seed=5)[::9][:12], _curves(1337, seed=6)[::9][:12]], axis=2)  # (12, N, 2)
+    pca = pca_fd(fd_from_r(basis, coef), nharm=3, centerfns=centred)
+    gram = inprod(basis, basis)
+    harm = coefs_to_r(pca.harmonics)  # (12, 3, 2)
+    for v in range(2):
+        c = coef[:, :, v].T
+        cc = c - c.mean(axis=0) if centred else c
+        _close(pca.scores[:, :, v], cc @ gram @ harm[:, :, v], 1e-12)
+
+
+def test_blas_single_threaded_nests_and_restores_the_thread_counts():
+    from threadpoolctl import threadpool_info
+
+    from mocapfda._parallel import blas_single_threaded
+
+    def counts():
+        return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+
+    before = counts()
+    with blas_single_threaded():
+        assert set(counts()) == {1}
+        with blas_single_threaded():
+            assert set(counts()) == {1}
+        assert set(counts()) == {1}  # the inner block restores what it found: one thread
+        with blas_single_threaded(active=False):
+            assert set(counts()) == {1}
+    assert counts() == before
