@@ -399,7 +399,8 @@ class _SmoothSystem:
         if direct is not None:
             work = self._direct_work(y2d, direct, coefs_t, sse)
         elif self.w is None:
-            work = self._plain_work(y2d, binv, phiphi, coefs_t, sse)
+            bmat = self.b0 if pen is None else self.b0 + lam_used * pen  # what solve() factorised
+            work = self._plain_work(y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse)
         else:
             work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
         # One pass over y, a block of columns at a time: while a block is in
@@ -417,26 +418,36 @@ class _SmoothSystem:
     def _plain_work(
         self,
         y2d: NDArray[np.float64],
-        binv: NDArray[np.float64],
+        y2cmap: NDArray[np.float64],
+        bmat: NDArray[np.float64],
         phiphi: NDArray[np.float64],
         coefs_t: NDArray[np.float64],
         sse: NDArray[np.float64],
     ) -> _Work:
-        """Unit weights, normal equations: the hot path."""
-        product = self.left("phiw")
-        binv_t = np.ascontiguousarray(binv.T)
-        # c'(2 Phi'y - Phi'Phi c) with c = Binv D is D'(2 Binv - Binv G Binv) D:
-        # one K x K matrix, so the SSE needs a single product with D.
-        amat = 2.0 * binv - binv @ phiphi @ binv
-        amat = (amat + amat.T) / 2.0
+        """Unit weights, normal equations: the hot path.
+
+        The coefficients are one BLAS product of the block with ``y2cmap =
+        B^-1 Phi'`` (K x n, dense for every basis). Measured in the loop over
+        100 000 curves on one thread, that product took about what ``Phi'y``
+        alone did (14-17 ms), while ``Phi'y`` by band products (13 ms) plus
+        ``B^-1 (Phi'y)`` for 30 B-splines (11-14 ms: a (b x 30) x (30 x 30)
+        product runs at a third of BLAS's speed) took about twice that; the
+        whole pass took 4-5 % less CPU time than with ``Phi'y`` first (8
+        alternating runs, each faster). The SSE is ``||y||^2 - c'(2B - G)c``
+        with ``G = Phi'Phi``: the same expanded square as ``||y||^2 -
+        2c'Phi'y + c'Gc``, since ``Phi'y = Bc``.
+        """
+        cmap = np.ascontiguousarray(y2cmap)
+        mmat = 2.0 * bmat - phiphi
+        mmat = (mmat + mmat.T) / 2.0
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
-            yy = _sumsq(block)
-            dmat = product(block)  # R's Dmat = Phi'W y, (K, b)
-            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])  # (Binv Dmat)', R's coef, in place
-            sse[lo:hi] = yy - np.einsum("ij,ij->j", dmat, amat @ dmat)
-            self._guard(block, yy, coefs, lo, sse)
+            coefs = cmap @ block  # (K, b), R's coef
+            yy = _sumsq(block)  # after the product: 7% less CPU time than before it (one thread, in the loop)
+            coefs_t[lo:hi] = coefs.T  # curves x K, the layout FDataBasis keeps
+            sse[lo:hi] = yy - np.einsum("ij,ij->j", coefs, mmat @ coefs)
+            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
         return work
 
