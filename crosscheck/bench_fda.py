@@ -202,11 +202,12 @@ def band_floor_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[n
 
     A B-spline basis has at most ``norder`` non-zero functions at each point,
     so the one pass over the data needs only about ``2 * norder * n_points *
-    n_curves`` flops: what is left is reading y once. This runs exactly the
-    banded product mocapfda's ``smooth_basis`` uses (groups of points, each a
+    n_curves`` flops: what is left is reading y once. This runs the banded
+    product of mocapfda's ``_smooth._LeftProduct`` (groups of points, each a
     small BLAS matmul on the block in cache, blocks on the shared thread pool
-    with BLAS on one thread), without the sums of squares, the solve or the
-    f-PCA. ``None`` for a basis without band structure (Fourier).
+    with BLAS on one thread; ``smooth_basis`` uses it for weighted fits),
+    without the sums of squares, the solve or the f-PCA. ``None`` for a basis
+    without band structure (Fourier).
     """
     from mocapfda._parallel import blas_single_threaded, for_each_block, threaded
     from mocapfda.rfda import _smooth

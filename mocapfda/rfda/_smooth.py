@@ -403,10 +403,12 @@ class _SmoothSystem:
             work = self._plain_work(y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse)
         else:
             work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
-        # One pass over y, a block of columns at a time: while a block is in
-        # cache, its Phi'W y (the only n_points-long product), ||y||^2 and any
-        # explicit residuals are all taken from it, so y crosses memory once
-        # and no temporary grows with the number of curves. Blocks run on the
+        # One pass over y, a block of columns at a time: from each block its
+        # one n_points-long product (y2cmap y with unit weights, Phi'W y
+        # otherwise), ||y||^2 and any explicit residuals are taken, and no
+        # temporary grows with the number of curves (the block does not stay
+        # in L2 through OpenBLAS's packing, so ||y||^2 reads it again from
+        # memory: see crosscheck/README.md). Blocks run on the
         # shared thread pool (the sums of squares are numpy loops, single-
         # threaded on their own), with BLAS kept to one thread meanwhile; with
         # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
