@@ -216,7 +216,8 @@ def band_floor_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[n
     product = _smooth._LeftProduct(basis_matrix(_mocapfda_basis(case), curves.argvals).T)
     if not product.banded:
         return None
-    y, n, block = curves.y, curves.n_curves, _smooth._BLOCK
+    y, n = curves.y, curves.n_curves
+    block = _smooth._block_size(n)  # the blocks smooth_basis takes
     out = np.empty((case.nbasis, n))
 
     def work(lo: int, hi: int) -> None:

@@ -172,10 +172,11 @@ def test_many_curves_in_threaded_blocks_match_one_thread_and_least_squares(monke
     """Enough curves for several blocks on the thread pool: the same numbers as one thread."""
     from mocapfda.rfda import _smooth
 
-    n_curves = 4 * _smooth._BLOCK + 37  # uneven last block
+    n_curves = 4 * _smooth._MIN_BLOCK + 37  # five blocks, an uneven last one
+    assert _smooth._block_size(n_curves) == _smooth._MIN_BLOCK
     y = _data(n_curves, seed=3)
     # one near-perfect fit (SSE ~ 1e-20 ||y||^2): the explicit-residual path inside a block
-    y[:, 5 * _smooth._BLOCK // 2] = 1e4 + np.random.default_rng(4).normal(0, 1e-6, T.size)
+    y[:, 5 * _smooth._MIN_BLOCK // 2] = 1e4 + np.random.default_rng(4).normal(0, 1e-6, T.size)
     basis = BSplineBasis((0, 1), 12)
     par = fdpar(basis, lambda_=1e-5)
     monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
@@ -196,7 +197,7 @@ def test_many_curves_in_threaded_blocks_match_one_thread_and_least_squares(monke
 def test_nan_in_a_late_threaded_block_is_reported(monkeypatch):
     from mocapfda.rfda import _smooth
 
-    y = _data(4 * _smooth._BLOCK + 1)
+    y = _data(4 * _smooth._MIN_BLOCK + 1)
     y[3, -1] = np.nan
     monkeypatch.setenv("MOCAPFDA_NUM_THREADS", "2")
     with pytest.raises(ValueError, match="y contains NaN or infinite values"):

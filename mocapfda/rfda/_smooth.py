@@ -22,10 +22,19 @@ from ._memo import penalty_memo
 
 __all__ = ["SmoothBasisResult", "smooth_basis"]
 
-# Columns of y fitted per block: big enough for BLAS efficiency, small enough
-# that a block of 101-point curves (1.6 MB) stays in cache for the products
-# taken from it, and the n x ncurves fitted-value matrix is never held in memory.
-_BLOCK = 2048
+# Columns of y fitted per block (_block_size): about an eighth of them, at
+# least _MIN_BLOCK and at most _BLOCK, so that two threads share eight blocks
+# and no n x ncurves temporary is ever held. Long blocks pay because the pass
+# is bound by reading y from memory, and a block's rows are read as runs of
+# its width: measured on a quiet 2-core machine, 100 000 curves, two threads,
+# smooth_basis took 41.5 / 44.8 ms (Fourier 21 / B-spline 30) with blocks of
+# 2048, 31.1 / 31.9 with 8192, 29.9 / 30.1 with 12 500, 27.3 / 29.2 with
+# 16 384 and 27.7 / 29.3 with 25 000; on one thread the width changed
+# nothing (33-41 ms either way). No width keeps a block in L2 through
+# OpenBLAS's packing of it, so the sums of squares read it again anyway.
+_MIN_BLOCK = 2048
+_BLOCK = 16384
+_BLOCKS_PER_PASS = 8
 
 # Curves with their own sampling points (matrix argvals) fitted per batch:
 # their basis matrices (batch x n_points x nbasis) are held at once.
@@ -43,6 +52,11 @@ _BAND_ROWS = 8
 _BAND_PAYS = 0.5
 
 _METHODS = ("chol", "qr")
+
+
+def _block_size(n_cols: int) -> int:
+    """Columns per block of a pass over ``n_cols`` columns (see ``_BLOCK``)."""
+    return min(max(-(-n_cols // _BLOCKS_PER_PASS), _MIN_BLOCK), _BLOCK)
 
 # What a pass runs on each block of columns: work(lo, hi).
 _Work = Callable[[int, int], None]
@@ -414,7 +428,7 @@ class _SmoothSystem:
         # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
         # two BLAS threads of a busy 2-core machine and 0.3 ms on one.
         with blas_single_threaded():
-            for_each_block(n_cols, work, _BLOCK)
+            for_each_block(n_cols, work, _block_size(n_cols))
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
     def _plain_work(
