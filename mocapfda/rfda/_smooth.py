@@ -58,6 +58,7 @@ def _block_size(n_cols: int) -> int:
     """Columns per block of a pass over ``n_cols`` columns (see ``_BLOCK``)."""
     return min(max(-(-n_cols // _BLOCKS_PER_PASS), _MIN_BLOCK), _BLOCK)
 
+
 # What a pass runs on each block of columns: work(lo, hi).
 _Work = Callable[[int, int], None]
 
