@@ -177,3 +177,21 @@ def test_blas_single_threaded_nests_and_restores_the_thread_counts():
         with blas_single_threaded(active=False):
             assert set(counts()) == {1}
     assert counts() == before
+
+
+@pytest.mark.parametrize("basis, lam", CASES[:2])
+def test_coefficients_laid_out_k_by_curves_give_the_same_pca_as_row_major(basis, lam, monkeypatch):
+    """smooth_basis writes its coefficients K x curves (Fortran order); pca_fd reads either layout alike."""
+    from skfda.representation.basis import FDataBasis
+
+    monkeypatch.setattr(_smooth, "_BLOCK", 256)
+    monkeypatch.setattr(_pca, "_ROWS", 300)
+    fit = smooth_basis(T, _curves(3 * 256 + 11, seed=7), fdpar(basis, lambda_=lam))
+    coefs = fit.fd.coefficients
+    assert coefs.flags.f_contiguous and not coefs.flags.c_contiguous
+    rows = FDataBasis(basis, np.ascontiguousarray(coefs))
+    for centred in (True, False):
+        a, b = pca_fd(fit.fd, nharm=3, centerfns=centred), pca_fd(rows, nharm=3, centerfns=centred)
+        _close(a.values, b.values, 1e-13)
+        _close(a.scores, b.scores, 1e-12)
+        _close(a.harmonics.coefficients, b.harmonics.coefficients, 1e-11)

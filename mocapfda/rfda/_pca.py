@@ -250,8 +250,23 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     # allocation per block (5 % less CPU time at 100 000 x 30, one thread).
     local = threading.local()
 
+    # smooth_basis's coefficients are laid out K x curves (Fortran order):
+    # then the blocks are taken as (P, rows) slices of that layout.
+    columns = flat.T if flat.flags.f_contiguous and not flat.flags.c_contiguous else None
+
     def work(lo: int, hi: int) -> None:
         with np.errstate(invalid="ignore", over="ignore"):  # NaN/inf curves are reported by the caller
+            i = lo // _ROWS
+            if columns is not None:
+                block_t = columns[:, lo:hi]
+                if centred:
+                    buf = getattr(local, "buf", None)
+                    if buf is None:
+                        buf = local.buf = np.empty((p, min(n, _ROWS)))
+                    block_t = np.subtract(block_t, shift[:, None], out=buf[:, : hi - lo])
+                np.matmul(block_t, ones[: hi - lo], out=sums[i])
+                np.matmul(block_t, block_t.T, out=prods[i])
+                return
             if centred:
                 buf = getattr(local, "buf", None)
                 if buf is None:
@@ -259,7 +274,6 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
                 block = np.subtract(flat[lo:hi], shift, out=buf[: hi - lo])
             else:
                 block = flat[lo:hi]
-            i = lo // _ROWS
             np.matmul(ones[: hi - lo], block, out=sums[i])  # BLAS: faster than block.sum(axis=0) on a tall block
             np.matmul(block.T, block, out=prods[i])
 

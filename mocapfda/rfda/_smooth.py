@@ -408,7 +408,9 @@ class _SmoothSystem:
             elif interpolating:
                 direct = y2cmap
         n_cols = y2d.shape[1]
-        coefs_t = np.empty((n_cols, self.nbasis))  # curves x K: the layout FDataBasis stores
+        # curves x K as FDataBasis stores it, laid out K x curves (Fortran
+        # order): each block's coefficients are written by BLAS in place
+        coefs_t = np.empty((self.nbasis, n_cols)).T
         sse = np.empty(n_cols)
         phiphi = self.phi.T @ self.phi
         if direct is not None:
@@ -460,9 +462,8 @@ class _SmoothSystem:
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
-            coefs = cmap @ block  # (K, b), R's coef
+            coefs = np.matmul(cmap, block, out=coefs_t[lo:hi].T)  # (K, b), R's coef, in place
             yy = _sumsq(block)  # after the product: 7% less CPU time than before it (one thread, in the loop)
-            coefs_t[lo:hi] = coefs.T  # curves x K, the layout FDataBasis keeps
             sse[lo:hi] = yy - np.einsum("ij,ij->j", coefs, mmat @ coefs)
             self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
@@ -477,16 +478,14 @@ class _SmoothSystem:
         sse: NDArray[np.float64],
     ) -> _Work:
         product, unweighted = self.left("phiw"), self.left("phi")
-        binv_t = np.ascontiguousarray(binv.T)
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
             yy = _sumsq(block)
             dmat = product(block)
-            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])
-            c = coefs.T
+            c = np.matmul(binv, dmat, out=coefs_t[lo:hi].T)  # (K, b), in place
             sse[lo:hi] = yy - np.einsum("ij,ij->j", c, 2.0 * unweighted(block) - phiphi @ c)
-            self._guard(block, yy, coefs, lo, sse)
+            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
         return work
 
@@ -504,7 +503,7 @@ class _SmoothSystem:
             block = y2d[:, lo:hi]
             _sumsq(block)  # the finiteness check
             coefs = product(block)
-            coefs_t[lo:hi] = coefs.T
+            coefs_t[lo:hi].T[...] = coefs
             resid = block - self.phi @ coefs
             sse[lo:hi] = np.einsum("ij,ij->j", resid, resid)
 
