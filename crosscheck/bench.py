@@ -228,6 +228,11 @@ def _spread(timing: Timing | None) -> list[float] | None:
     return None if timing is None else [min(timing.runs_s), max(timing.runs_s)]
 
 
+def _floor_kind(dense: Timing, band: Timing | None) -> str:
+    """The floor that was faster over the rounds (median); each round's floor is the faster in that round."""
+    return "dense matmul" if band is None or dense.median_s <= band.median_s else "banded product"
+
+
 def _paired(num: Timing | None, den: Timing | None) -> dict[str, Any] | None:
     return None if num is None or den is None else paired_ratio(num.runs_s, den.runs_s)
 
@@ -287,7 +292,7 @@ def _fda_record(
         "ratio_vs_skfda_spread": None if vs_skfda is None else [vs_skfda["min"], vs_skfda["max"]],
         "ratio_vs_r_spread": None if vs_r is None else [vs_r["min"], vs_r["max"]],
         "rfda_null_reason": None if r_curves is not None else r_reason,
-        "floor_kind": "dense matmul" if band_t is None else "banded product",
+        "floor_kind": _floor_kind(floor, band_t),
         "floor_s": floor_best.median_s,
         "dense_floor_s": floor.median_s,
         "band_floor_s": None if band_t is None else band_t.median_s,

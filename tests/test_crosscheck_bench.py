@@ -129,6 +129,15 @@ def test_band_floor_is_the_banded_product_and_only_for_b_splines() -> None:
     np.testing.assert_allclose(band_floor_callable(bspline, curves)(), phi.T @ curves.y, rtol=1e-12, atol=1e-12)
 
 
+def test_floor_kind_names_the_faster_floor() -> None:
+    from crosscheck.bench_timing import Timing
+
+    dense, band = Timing(0.0106, [0.0106], None), Timing(0.0201, [0.0201], None)
+    assert bench._floor_kind(dense, band) == "dense matmul"  # a B-spline case where the dense matmul won
+    assert bench._floor_kind(band, dense) == "banded product"
+    assert bench._floor_kind(dense, None) == "dense matmul"
+
+
 def test_median_times_needs_a_runner() -> None:
     with pytest.raises(ValueError, match="at least one implementation"):
         median_times({}, 3)
