@@ -67,6 +67,14 @@ __all__ = ["add_arguments", "run"]
 
 _PLOT_NAME = "bench_time.png"
 
+# Seconds of idle before every timed run, the same for every implementation
+# (see median_times): OpenBLAS's workers spin-wait after a threaded call (the
+# dense floor, scikit-fda), and the implementation timed next would otherwise
+# share the cores with them (measured once at 100 000 curves, load 1.1 on 2
+# CPUs: mocapfda right after the dense floor, 60.9 ms without a pause, 52.5 ms
+# after 20 ms of it).
+_SETTLE_S = 0.05
+
 
 def _positive_int_list(text: str) -> list[int]:
     """argparse type: ``"1000,10000"`` -> ``[1000, 10000]``, each >= 1."""
@@ -220,6 +228,11 @@ def _spread(timing: Timing | None) -> list[float] | None:
     return None if timing is None else [min(timing.runs_s), max(timing.runs_s)]
 
 
+def _floor_kind(dense: Timing, band: Timing | None) -> str:
+    """The floor that was faster over the rounds (median); each round's floor is the faster in that round."""
+    return "dense matmul" if band is None or dense.median_s <= band.median_s else "banded product"
+
+
 def _paired(num: Timing | None, den: Timing | None) -> dict[str, Any] | None:
     return None if num is None or den is None else paired_ratio(num.runs_s, den.runs_s)
 
@@ -243,7 +256,7 @@ def _fda_record(
         runners["band_floor"] = band
     if r_curves is not None:
         runners["rfda"] = r_curves.runner(case)
-    timings = median_times(runners, args.repeat)
+    timings = median_times(runners, args.repeat, settle_s=_SETTLE_S)
     ours, theirs, floor, r_t = (timings.get(k) for k in ("mocapfda", "skfda", "floor", "rfda"))
     assert theirs is not None and floor is not None
     # The floor of a round: the faster of the dense matmul and (B-splines) the banded product.
@@ -279,7 +292,7 @@ def _fda_record(
         "ratio_vs_skfda_spread": None if vs_skfda is None else [vs_skfda["min"], vs_skfda["max"]],
         "ratio_vs_r_spread": None if vs_r is None else [vs_r["min"], vs_r["max"]],
         "rfda_null_reason": None if r_curves is not None else r_reason,
-        "floor_kind": "dense matmul" if band_t is None else "banded product",
+        "floor_kind": _floor_kind(floor, band_t),
         "floor_s": floor_best.median_s,
         "dense_floor_s": floor.median_s,
         "band_floor_s": None if band_t is None else band_t.median_s,
@@ -317,7 +330,7 @@ def _kinematics_records(args: argparse.Namespace, notes: list[str]) -> list[dict
         name: markers.head(min(args.frames, args.peer_frames)) if slow else markers for name, (_, slow) in peers.items()
     }
     runners = {"mocapfda": ours_fn, **{name: build(subsets[name]) for name, (build, _) in peers.items()}}
-    timings = median_times(runners, args.repeat)
+    timings = median_times(runners, args.repeat, settle_s=_SETTLE_S)
     ours = timings["mocapfda"]
     mem = _memory("kinematics", args.frames, args.seed, not args.no_memory, notes)
     from crosscheck.bench_report import load_average

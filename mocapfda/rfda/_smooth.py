@@ -22,10 +22,19 @@ from ._memo import penalty_memo
 
 __all__ = ["SmoothBasisResult", "smooth_basis"]
 
-# Columns of y fitted per block: big enough for BLAS efficiency, small enough
-# that a block of 101-point curves (1.6 MB) stays in cache for the products
-# taken from it, and the n x ncurves fitted-value matrix is never held in memory.
-_BLOCK = 2048
+# Columns of y fitted per block (_block_size): about an eighth of them, at
+# least _MIN_BLOCK and at most _BLOCK, so that two threads share eight blocks
+# and no n x ncurves temporary is ever held. Long blocks pay because the pass
+# is bound by reading y from memory, and a block's rows are read as runs of
+# its width: measured on a quiet 2-core machine, 100 000 curves, two threads,
+# smooth_basis took 41.5 / 44.8 ms (Fourier 21 / B-spline 30) with blocks of
+# 2048, 31.1 / 31.9 with 8192, 29.9 / 30.1 with 12 500, 27.3 / 29.2 with
+# 16 384 and 27.7 / 29.3 with 25 000; on one thread the width changed
+# nothing (33-41 ms either way). No width keeps a block in L2 through
+# OpenBLAS's packing of it, so the sums of squares read it again anyway.
+_MIN_BLOCK = 2048
+_BLOCK = 16384
+_BLOCKS_PER_PASS = 8
 
 # Curves with their own sampling points (matrix argvals) fitted per batch:
 # their basis matrices (batch x n_points x nbasis) are held at once.
@@ -43,6 +52,12 @@ _BAND_ROWS = 8
 _BAND_PAYS = 0.5
 
 _METHODS = ("chol", "qr")
+
+
+def _block_size(n_cols: int) -> int:
+    """Columns per block of a pass over ``n_cols`` columns (see ``_BLOCK``)."""
+    return min(max(-(-n_cols // _BLOCKS_PER_PASS), _MIN_BLOCK), _BLOCK)
+
 
 # What a pass runs on each block of columns: work(lo, hi).
 _Work = Callable[[int, int], None]
@@ -393,50 +408,64 @@ class _SmoothSystem:
             elif interpolating:
                 direct = y2cmap
         n_cols = y2d.shape[1]
-        coefs_t = np.empty((n_cols, self.nbasis))  # curves x K: the layout FDataBasis stores
+        # curves x K as FDataBasis stores it, laid out K x curves (Fortran
+        # order): each block's coefficients are written by BLAS in place
+        coefs_t = np.empty((self.nbasis, n_cols)).T
         sse = np.empty(n_cols)
         phiphi = self.phi.T @ self.phi
         if direct is not None:
             work = self._direct_work(y2d, direct, coefs_t, sse)
         elif self.w is None:
-            work = self._plain_work(y2d, binv, phiphi, coefs_t, sse)
+            bmat = self.b0 if pen is None else self.b0 + lam_used * pen  # what solve() factorised
+            work = self._plain_work(y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse)
         else:
             work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
-        # One pass over y, a block of columns at a time: while a block is in
-        # cache, its Phi'W y (the only n_points-long product), ||y||^2 and any
-        # explicit residuals are all taken from it, so y crosses memory once
-        # and no temporary grows with the number of curves. Blocks run on the
+        # One pass over y, a block of columns at a time: from each block its
+        # one n_points-long product (y2cmap y with unit weights, Phi'W y
+        # otherwise), ||y||^2 and any explicit residuals are taken, and no
+        # temporary grows with the number of curves (the block does not stay
+        # in L2 through OpenBLAS's packing, so ||y||^2 reads it again from
+        # memory: see crosscheck/README.md). Blocks run on the
         # shared thread pool (the sums of squares are numpy loops, single-
         # threaded on their own), with BLAS kept to one thread meanwhile; with
         # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
         # two BLAS threads of a busy 2-core machine and 0.3 ms on one.
         with blas_single_threaded():
-            for_each_block(n_cols, work, _BLOCK)
+            for_each_block(n_cols, work, _block_size(n_cols))
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
     def _plain_work(
         self,
         y2d: NDArray[np.float64],
-        binv: NDArray[np.float64],
+        y2cmap: NDArray[np.float64],
+        bmat: NDArray[np.float64],
         phiphi: NDArray[np.float64],
         coefs_t: NDArray[np.float64],
         sse: NDArray[np.float64],
     ) -> _Work:
-        """Unit weights, normal equations: the hot path."""
-        product = self.left("phiw")
-        binv_t = np.ascontiguousarray(binv.T)
-        # c'(2 Phi'y - Phi'Phi c) with c = Binv D is D'(2 Binv - Binv G Binv) D:
-        # one K x K matrix, so the SSE needs a single product with D.
-        amat = 2.0 * binv - binv @ phiphi @ binv
-        amat = (amat + amat.T) / 2.0
+        """Unit weights, normal equations: the hot path.
+
+        The coefficients are one BLAS product of the block with ``y2cmap =
+        B^-1 Phi'`` (K x n, dense for every basis). Measured in the loop over
+        100 000 curves on one thread, that product took about what ``Phi'y``
+        alone did (14-17 ms), while ``Phi'y`` by band products (13 ms) plus
+        ``B^-1 (Phi'y)`` for 30 B-splines (11-14 ms: a (b x 30) x (30 x 30)
+        product runs at a third of BLAS's speed) took about twice that; the
+        whole pass took 4-5 % less CPU time than with ``Phi'y`` first (8
+        alternating runs, each faster). The SSE is ``||y||^2 - c'(2B - G)c``
+        with ``G = Phi'Phi``: the same expanded square as ``||y||^2 -
+        2c'Phi'y + c'Gc``, since ``Phi'y = Bc``.
+        """
+        cmap = np.ascontiguousarray(y2cmap)
+        mmat = 2.0 * bmat - phiphi
+        mmat = (mmat + mmat.T) / 2.0
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
-            yy = _sumsq(block)
-            dmat = product(block)  # R's Dmat = Phi'W y, (K, b)
-            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])  # (Binv Dmat)', R's coef, in place
-            sse[lo:hi] = yy - np.einsum("ij,ij->j", dmat, amat @ dmat)
-            self._guard(block, yy, coefs, lo, sse)
+            coefs = np.matmul(cmap, block, out=coefs_t[lo:hi].T)  # (K, b), R's coef, in place
+            yy = _sumsq(block)  # after the product: 7% less CPU time than before it (one thread, in the loop)
+            sse[lo:hi] = yy - np.einsum("ij,ij->j", coefs, mmat @ coefs)
+            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
         return work
 
@@ -449,16 +478,14 @@ class _SmoothSystem:
         sse: NDArray[np.float64],
     ) -> _Work:
         product, unweighted = self.left("phiw"), self.left("phi")
-        binv_t = np.ascontiguousarray(binv.T)
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
             yy = _sumsq(block)
             dmat = product(block)
-            coefs = np.matmul(dmat.T, binv_t, out=coefs_t[lo:hi])
-            c = coefs.T
+            c = np.matmul(binv, dmat, out=coefs_t[lo:hi].T)  # (K, b), in place
             sse[lo:hi] = yy - np.einsum("ij,ij->j", c, 2.0 * unweighted(block) - phiphi @ c)
-            self._guard(block, yy, coefs, lo, sse)
+            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
         return work
 
@@ -476,7 +503,7 @@ class _SmoothSystem:
             block = y2d[:, lo:hi]
             _sumsq(block)  # the finiteness check
             coefs = product(block)
-            coefs_t[lo:hi] = coefs.T
+            coefs_t[lo:hi].T[...] = coefs
             resid = block - self.phi @ coefs
             sse[lo:hi] = np.einsum("ij,ij->j", resid, resid)
 
