@@ -6,6 +6,7 @@ bridge itself.
 
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
@@ -24,6 +25,18 @@ from crosscheck.rbridge import (
 
 R_OK, R_WHY = r_status(require_fda=False)
 needs_r = pytest.mark.skipif(not R_OK, reason=f"R cannot be loaded through rpy2: {R_WHY}")
+
+
+def _run_python(code: str, env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    """``python -c code`` from the repository root in a fresh interpreter with ``env``."""
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=Path(__file__).resolve().parents[1],
+        env=env,
+    )
 
 
 def test_install_help_names_every_piece() -> None:
@@ -62,7 +75,6 @@ def test_missing_r_package_names_rs_libraries_and_how_to_point_r_at_another(tmp_
     the library that holds the package, besides the install help.
     """
     import os
-    import subprocess
 
     library = tmp_path / "my-R-library"
     library.mkdir()
@@ -75,14 +87,7 @@ def test_missing_r_package_names_rs_libraries_and_how_to_point_r_at_another(tmp_
         "    print(exc)\n"
     )
     env = {**os.environ, "R_LIBS_USER": str(library)}
-    proc = subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=Path(__file__).resolve().parents[1],
-        env=env,
-    )
+    proc = _run_python(code, env)
     assert proc.returncode == 0, proc.stderr
     message = proc.stdout
     assert "notAnInstalledPkg123 is not installed in the libraries R searches" in message
@@ -247,8 +252,6 @@ def test_python_children_still_work_after_r_is_loaded() -> None:
     starts R.
     """
     import os
-    import subprocess
-    from pathlib import Path
 
     code = (
         "import os, subprocess, sys\n"
@@ -262,14 +265,7 @@ def test_python_children_still_work_after_r_is_loaded() -> None:
         "sys.exit(subprocess.run([sys.executable, '-c', 'import numpy']).returncode)\n"
     )
     env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
-    proc = subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=Path(__file__).resolve().parents[1],
-        env=env,
-    )
+    proc = _run_python(code, env)
     assert proc.returncode == 0, proc.stderr
 
 
