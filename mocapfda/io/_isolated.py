@@ -20,6 +20,14 @@ __all__ = ["IsolatedReader", "ReaderStartError"]
 _CHILD = "import sys; from mocapfda.io._isolated import _child_main; _child_main(int(sys.argv[1]), int(sys.argv[2]))"
 
 
+def _default_paths() -> set[str]:
+    """The site-packages folders a fresh interpreter puts on its path without being told."""
+    import site
+
+    paths = list(site.getsitepackages()) + [site.getusersitepackages()]
+    return {str(Path(p).resolve()) for p in paths}
+
+
 class ReaderStartError(RuntimeError):
     """The reader's child process could not start: a problem of the run, not of any file; the run stops."""
 
@@ -122,7 +130,10 @@ class IsolatedReader:
         from_child_r, from_child_w = os.pipe()
         env = dict(os.environ)
         here = str(Path(__file__).resolve().parents[2])  # the folder holding this mocapfda package
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (here, env.get("PYTHONPATH", "")) if p)
+        if here not in _default_paths():
+            # a source checkout or a path the caller added: the child must import this same mocapfda
+            # (a site-packages folder is on its path anyway, and must not go ahead of the standard library)
+            env["PYTHONPATH"] = os.pathsep.join(p for p in (here, env.get("PYTHONPATH", "")) if p)
         try:
             proc = subprocess.Popen(
                 [sys.executable, "-c", _CHILD, str(to_child_r), str(from_child_w)],
