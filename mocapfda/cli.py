@@ -80,6 +80,13 @@ def check_out_dir(
         raise OutputFolderError(
             f"--out {path}: {ancestor} is a file, so no folder can be made under it; pick another --out"
         )
+    folder = path.resolve()
+    for given in inputs:
+        source = Path(given).resolve()
+        if source.is_dir() and (folder == source or source in folder.parents):
+            raise OutputFolderError(
+                f"--out {path}: is inside the input {given}, whose contents the run would change; pick another --out"
+            )
     for name in outputs:
         target = (path / name).resolve()
         for given in inputs:

@@ -781,5 +781,5 @@ def _warn_periodic_misfit(data: _FloatArray, fd: FDataBasis, phi: _FloatArray) -
         f"({100 * at_ends[curve, var] / spread[var]:.0f} % of the curves' range), and the modes are learnt from "
         "that misfit. Use a B-spline basis (basis=None, the default) or cut the curves so their ends agree.",
         PeriodicMisfitWarning,
-        stacklevel=3,
+        stacklevel=4,  # the caller of fit / fit_transform
     )

@@ -319,3 +319,15 @@ def test_isolated_reader_doctest(monkeypatch):
     monkeypatch.chdir(Path(__file__).parents[1])  # the example reads the shipped real recording
     result = doctest.testmod(mocapfda.io._isolated)
     assert result.attempted >= 2 and result.failed == 0
+
+
+def test_a_mocapfda_folder_in_the_current_directory_does_not_shadow_the_readers_own(tmp_path, monkeypatch):
+    # e.g. running an installed mocapfda from inside a clone of an older version
+    stub = tmp_path / "mocapfda" / "io"
+    stub.mkdir(parents=True)
+    (tmp_path / "mocapfda" / "__init__.py").write_text("")
+    (stub / "__init__.py").write_text("raise ImportError('the shadow mocapfda in the current directory')\n")
+    monkeypatch.chdir(tmp_path)
+    with IsolatedReader() as read:
+        rec = read(TREADMILL)
+    assert rec.rate == 100.0

@@ -79,7 +79,13 @@ def test_dataset_equals_the_in_process_table_and_names_the_bad_file(gait, tmp_pa
     argv = ["filter", str(ds), "--out", str(tmp_path / "out"), "--scheduler", "sync", "--by", "none", "--overwrite"]
     assert main(argv) == 2
     assert "is the input" in capsys.readouterr().err
-    assert sorted(p.name for p in ds.glob("subject=*")) == ["subject=S01", "subject=S02"]
+    # nor writes its results into the input dataset's own folder
+    assert main(["filter", str(ds), "--out", str(ds), "--scheduler", "sync", "--no-figures"]) == 2
+    assert "is inside the input" in capsys.readouterr().err
+    assert sorted(p.name for p in ds.iterdir() if not p.name.startswith(("_", "."))) == [
+        "subject=S01",
+        "subject=S02",
+    ]
 
 
 def test_interrupted_run_continues_without_duplicates(gait, tmp_path):

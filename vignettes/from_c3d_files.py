@@ -191,6 +191,7 @@ one = write_gait_c3d(work / "one", n_subjects=1, n_sessions=8, n_trials=1, seed=
 status = mocapfda(
     ["curves", "--model", "lower_limb", "--manifest", str(one), "--out", str(work / "one-curves"), "--no-figures"]
 )
+assert status == 0, f"mocapfda curves exited with {status}"
 knee = curves_to_fdatagrid(read_curves(work / "one-curves" / "curves.parquet"), "knee.y")
 fitted_on, new_session = knee[:7], knee[7:]
 print("sessions:", knee.sample_names, "-> fit on the first 7, apply to", new_session.sample_names[0])
@@ -227,3 +228,8 @@ plt.show()
 # draw along the same few directions; keeping the dominant mode, as the paper's text has it,
 # keeps that error. Seven sessions of one subject are few to learn a mode from, and one new
 # session is one draw: the gait vignette and `mocapfda gait --seeds 10` give the spread.
+
+# %%
+import shutil
+
+shutil.rmtree(work)  # the vignette's files were written to a temporary folder: leave nothing behind

@@ -21,7 +21,10 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
             raise ValueError("--strict stops at the first bad file, which only the in-process run does; drop one")
         if args.batch_size is not None and args.batch_size < 1:
             raise ValueError(f"--batch-size must be a positive integer, got {args.batch_size}")
-        out = check_out_dir(args.out, (), overwrite=args.overwrite)  # the dataset resumes; see curves_dataset
+        inputs = tuple(p for job in jobs for p in (job["file"], job["static"]) if p)
+        inputs += (args.manifest,) if args.manifest else ()
+        # the dataset resumes (see curves_dataset); --overwrite replaces curves.parquet/, never an input
+        out = check_out_dir(args.out, ("curves.parquet",), overwrite=True, inputs=inputs)
         disable = {"auto": None, "on": False, "off": True}[args.progress]
         bar = tqdm(total=None, desc="batches", unit="batch", file=sys.stderr, disable=disable)
 

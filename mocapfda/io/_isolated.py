@@ -17,7 +17,12 @@ __all__ = ["IsolatedReader", "ReaderStartError"]
 # The child is a fresh interpreter running this, not a multiprocessing child: multiprocessing's spawn and
 # forkserver import the caller's __main__ again in the child, which runs a script's top-level code a
 # second time (writing its files again, calling mocapfda again) when it lacks the __main__ guard.
-_CHILD = "import sys; from mocapfda.io._isolated import _child_main; _child_main(int(sys.argv[1]), int(sys.argv[2]))"
+# `del sys.path[0]`: -c puts the current folder first, where another mocapfda (a clone) would win over
+# the caller's; the caller's own folder comes through PYTHONPATH when it is not a site folder.
+_CHILD = (
+    "import sys; del sys.path[0]; "
+    "from mocapfda.io._isolated import _child_main; _child_main(int(sys.argv[1]), int(sys.argv[2]))"
+)
 
 
 def _default_paths() -> set[str]:
@@ -57,7 +62,37 @@ class _Duplex:
 
 
 def _child_main(read_fd: int, write_fd: int) -> None:  # pragma: no cover - runs in the child
+    import signal
+
+    # Ctrl-C is the parent's to handle: it stops the child itself, with no second traceback from here
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _serve(_Duplex(read_fd, write_fd))
+
+
+class _SpawnedChild:  # pragma: no cover - Windows only, where a child cannot be handed file descriptors
+    """A ``multiprocessing`` spawn child behind the part of ``subprocess.Popen``'s interface used here."""
+
+    def __init__(self) -> None:
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")
+        parent, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_serve, args=(child,), daemon=True, name="mocapfda-reader")
+        self._proc.start()
+        child.close()
+        self.conn = parent
+
+    def poll(self) -> int | None:
+        return None if self._proc.is_alive() else self._proc.exitcode
+
+    def wait(self, timeout: float | None = None) -> int | None:
+        self._proc.join(timeout)
+        if self._proc.is_alive():
+            raise subprocess.TimeoutExpired("mocapfda-reader", timeout or 0.0)
+        return self._proc.exitcode
+
+    def kill(self) -> None:
+        self._proc.kill()
 
 
 def _serve(conn: Any) -> None:  # pragma: no cover - runs in the child
@@ -101,8 +136,9 @@ class IsolatedReader:
     sent; if it never does, the call raises :class:`ReaderStartError`, which
     says so: no file is reported as corrupted, and the commands stop the run
     there rather than read in-process, which would drop the crash isolation
-    without a word.  Needs a POSIX system (Linux, macOS), where file
-    descriptors can be handed to a child.
+    without a word.  On Windows, where file descriptors cannot be handed
+    to a child, it falls back to a ``multiprocessing`` spawn child (there
+    the calling script needs the guard).
 
     Parameters
     ----------
@@ -122,10 +158,20 @@ class IsolatedReader:
     def __init__(self, timeout_s: float = 120.0, start_timeout_s: float = 120.0) -> None:
         self.timeout_s = float(timeout_s)
         self.start_timeout_s = float(start_timeout_s)
-        self._proc: subprocess.Popen[bytes] | None = None
+        self._proc: Any = None  # subprocess.Popen, or _SpawnedChild on Windows
         self._conn: Any = None
 
     def _start(self) -> None:
+        if os.name == "nt":  # pragma: no cover - no pass_fds on Windows: a multiprocessing child there
+            try:
+                spawned = _SpawnedChild()
+            except (RuntimeError, OSError) as exc:
+                raise ReaderStartError(
+                    f"the file reader's child process could not start ({exc}); on Windows, a script that runs "
+                    'mocapfda must keep its code under `if __name__ == "__main__":`. This is not a fault of the files'
+                ) from None
+            self._wait_ready(spawned, spawned.conn)
+            return
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
         env = dict(os.environ)
@@ -150,7 +196,10 @@ class IsolatedReader:
             ) from None
         os.close(to_child_r)  # the child's ends: only the child holds them now, so its exit shows as EOF
         os.close(from_child_w)
-        conn = _Duplex(from_child_r, to_child_w)
+        self._wait_ready(proc, _Duplex(from_child_r, to_child_w))
+
+    def _wait_ready(self, proc: Any, conn: Any) -> None:
+        """Keep the started child and wait for its ready message; ReaderStartError if it does not come."""
         self._proc, self._conn = proc, conn
         msg: Any = None
         ended = False
