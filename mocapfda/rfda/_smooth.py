@@ -430,8 +430,11 @@ class _SmoothSystem:
         # threaded on their own), with BLAS kept to one thread meanwhile; with
         # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
         # two BLAS threads of a busy 2-core machine and 0.3 ms on one.
+        # The direct (QR, interpolating) path forms explicit residuals, two n_points x block temporaries
+        # per thread: it keeps the narrow blocks, where those stay small.
+        block = _MIN_BLOCK if direct is not None else _block_size(n_cols)
         with blas_single_threaded():
-            for_each_block(n_cols, work, _block_size(n_cols))
+            for_each_block(n_cols, work, block)
         return coefs_t, sse, df, lam_used, y2cmap, pen
 
     def _plain_work(
