@@ -311,3 +311,13 @@ def test_robot_arm_command_writes_c3d(tmp_path, capsys):
     ]
     assert all((tmp_path / "c3d" / f).is_file() for f in manifest["file"])
     assert "manifest.csv" in capsys.readouterr().out
+
+
+def test_a_failure_line_leads_with_the_recording_even_when_the_model_file_is_at_fault(tmp_path, capsys):
+    rec = tmp_path / "S1_01_T1.csv"
+    rec.write_text("time,A_X,A_Y,A_Z\n0,1,2,3\n0.01,1,2,3\n")
+    argv = ["curves", "--model", "robot_arm", str(rec), "--units", "mm", "--out", str(tmp_path / "o")]
+    capsys.readouterr()
+    assert main([*argv, "--progress", "off"]) == 1
+    err = capsys.readouterr().err
+    assert f"FAILED {rec}: " in err and "robot_arm.toml: segments." in err and "names marker" in err

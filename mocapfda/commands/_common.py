@@ -43,9 +43,14 @@ def say_error(message: str) -> None:
 
 
 def job_error(job: Mapping[str, str], exc: BaseException) -> str:
-    """A failed manifest row as one line that names its file (or its static trial)."""
+    """A failed manifest row as one line that starts with its file (or its static trial, when that failed).
+
+    A message that names the file only further on (a model-file error such as "model.toml: segments.x
+    names marker 'm4', which FILE lacks") gets the file in front too, so every failure line leads with
+    the recording it is about.
+    """
     text = one_line(exc)
-    if job["file"] not in text and not (job.get("static") and job["static"] in text):
+    if not text.startswith(job["file"]) and not (job.get("static") and text.startswith(job["static"])):
         text = f"{job['file']}: {text}"
     return text
 
