@@ -309,6 +309,7 @@ def test_commands_stop_once_when_the_reader_cannot_start(command, tmp_path, caps
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("could not start") == 1 and "FAILED" not in err and "corrupted" not in err
+    assert not (tmp_path / "o").exists()  # stopped before any result: no empty output folder
 
 
 def test_isolated_reader_doctest(monkeypatch):

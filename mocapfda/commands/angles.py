@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mocapfda.cli import atomic_savefig, atomic_write_text, check_out_dir
+    from mocapfda.cli import atomic_savefig, atomic_write_text, check_out_dir, make_out_dir
     from mocapfda.commands._common import (
         EXIT_FAILED,
         EXIT_USAGE,
@@ -46,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         model = load_model(args.model)
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.file,))
+        # made when the result is written: a file that fails leaves no empty folder behind
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.file,), create=False)
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE
@@ -64,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
     except Exception as exc:  # noqa: BLE001 - a bad file: one line, never a traceback
         say_error(f"{args.file}: {one_line(exc)}" if str(args.file) not in str(exc) else one_line(exc))
         return EXIT_FAILED
+    make_out_dir(out)
     atomic_write_text(out / "angles.csv", angles.to_csv(index=False, float_format="%.10g", na_rep="NaN"))
     _plot(angles, out / "angles.png", Path(args.file).name, atomic_savefig)
     print(f"{args.file}: {len(angles)} frames, {angles.shape[1] - 1} angles -> {out / 'angles.csv'}")

@@ -136,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
     import pandas as pd
     from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
-    from mocapfda.cli import atomic_write_text, check_out_dir
+    from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
     from mocapfda.commands._common import (
         EXIT_FAILED,
         EXIT_USAGE,
@@ -160,7 +160,8 @@ def run(args: argparse.Namespace) -> int:
             return run_curves(args, model, jobs)
         inputs = tuple(p for job in jobs for p in (job["file"], job["static"]) if p)
         inputs += (args.manifest,) if args.manifest else ()
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=inputs)
+        # made when the first result is written, so a run stopped before that leaves no empty folder
+        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=inputs, create=False)
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE
@@ -194,6 +195,7 @@ def run(args: argparse.Namespace) -> int:
     from mocapfda.sessions import COLUMNS
 
     curves = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame({c: [] for c in COLUMNS})
+    make_out_dir(out)
     if tables:
         write_curves(curves, out / "curves.parquet")
         write_curves(curves, out / "curves.csv")
