@@ -81,16 +81,14 @@ def check_out_dir(
             f"--out {path}: {ancestor} is a file, so no folder can be made under it; pick another --out"
         )
     folder = path.resolve()
+    targets = {name: (path / name).resolve() for name in outputs}
     for given in inputs:
         source = Path(given).resolve()
         if source.is_dir() and (folder == source or source in folder.parents):
             raise OutputFolderError(
                 f"--out {path}: is inside the input {given}, whose contents the run would change; pick another --out"
             )
-    for name in outputs:
-        target = (path / name).resolve()
-        for given in inputs:
-            source = Path(given).resolve()
+        for name, target in targets.items():
             if source == target or target in source.parents:
                 raise OutputFolderError(
                     f"--out {path}: its {name} is the input {given}, which the run would replace; pick another --out"

@@ -444,8 +444,9 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
             y = y[..., 0]
         result = rfda.smooth_basis(grid, y, par)
         fd = result.fd
+        phi = np.asarray(rfda.basis_matrix(scalar, grid), dtype=float)  # (n_points, K), as smooth_basis
         if isinstance(scalar, FourierBasis):
-            _warn_periodic_misfit(data, fd, np.asarray(rfda.basis_matrix(scalar, grid), dtype=float))
+            _warn_periodic_misfit(data, fd, phi)
         self._scalar_basis = scalar
         self.basis_ = fd.basis
         self.grid_points_ = grid
@@ -453,7 +454,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         # y2cmap maps sampled values to coefficients; reusing it makes the fit
         # of new curves identical to smooth_basis on them, without refitting.
         self._y2cmap = np.asarray(result.y2cmap, dtype=float)
-        self._phi = np.asarray(rfda.basis_matrix(scalar, grid), dtype=float)  # (n_points, K), as smooth_basis
+        self._phi = phi
         return fd
 
     def _fit_basis(self, X: FDataBasis) -> FDataBasis:

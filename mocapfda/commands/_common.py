@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 #: exit status for a problem found before any work (bad model, output folder, arguments)
@@ -40,6 +40,12 @@ def reader_options(args: argparse.Namespace) -> dict[str, Any]:
 def say_error(message: str) -> None:
     """One line on stderr."""
     print(f"mocapfda: error: {' '.join(str(message).split())}", file=sys.stderr)
+
+
+def job_inputs(jobs: Sequence[Mapping[str, str]], manifest: str | None) -> tuple[str, ...]:
+    """Every file a curves run reads (recordings, static trials, the manifest): no output may replace one."""
+    files = tuple(p for job in jobs for p in (job["file"], job.get("static", "")) if p)
+    return files + ((manifest,) if manifest else ())
 
 
 def job_error(job: Mapping[str, str], exc: BaseException) -> str:

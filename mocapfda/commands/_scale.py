@@ -13,7 +13,7 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
     from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, reader_options, say_error
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, job_inputs, one_line, reader_options, say_error
     from mocapfda.scale import curves_dataset
 
     try:
@@ -21,10 +21,8 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
             raise ValueError("--strict stops at the first bad file, which only the in-process run does; drop one")
         if args.batch_size is not None and args.batch_size < 1:
             raise ValueError(f"--batch-size must be a positive integer, got {args.batch_size}")
-        inputs = tuple(p for job in jobs for p in (job["file"], job["static"]) if p)
-        inputs += (args.manifest,) if args.manifest else ()
         # the dataset resumes (see curves_dataset); --overwrite replaces curves.parquet/, never an input
-        out = check_out_dir(args.out, ("curves.parquet",), overwrite=True, inputs=inputs)
+        out = check_out_dir(args.out, ("curves.parquet",), overwrite=True, inputs=job_inputs(jobs, args.manifest))
         disable = {"auto": None, "on": False, "off": True}[args.progress]
         bar = tqdm(total=None, desc="batches", unit="batch", file=sys.stderr, disable=disable)
 

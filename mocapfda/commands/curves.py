@@ -141,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
         EXIT_FAILED,
         EXIT_USAGE,
         job_error,
+        job_inputs,
         one_line,
         reader_options,
         say_error,
@@ -158,10 +159,10 @@ def run(args: argparse.Namespace) -> int:
             from mocapfda.commands._scale import run_curves
 
             return run_curves(args, model, jobs)
-        inputs = tuple(p for job in jobs for p in (job["file"], job["static"]) if p)
-        inputs += (args.manifest,) if args.manifest else ()
         # made when the first result is written, so a run stopped before that leaves no empty folder
-        out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=inputs, create=False)
+        out = check_out_dir(
+            args.out, OUTPUTS, overwrite=args.overwrite, inputs=job_inputs(jobs, args.manifest), create=False
+        )
     except ValueError as exc:
         say_error(one_line(exc))
         return EXIT_USAGE

@@ -40,7 +40,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mocapfda.simulate.gait_model import (
+    JOINTS,
     LowerLimbModel,
+    _per_joint_sequences,
     build_model,
     normative_angles,
     normative_coefficients,
@@ -507,16 +509,9 @@ def lower_limb_model(sequence: str | RotationSequence | Mapping[str, str] = "cli
     model = load_model("lower_limb")
     assert model.cycles is not None  # the shipped model cuts strides at heel contacts
     model = replace(model, cycles=replace(model.cycles, n_points=n_points))
-    if isinstance(sequence, str) and sequence == "clinical":
-        return model
-    if isinstance(sequence, Mapping):
-        unknown = set(sequence) - set(model.joints)
-        if unknown or set(model.joints) - set(sequence):
-            raise ValueError(
-                f"sequence mapping must name exactly the joints {sorted(model.joints)}, got {sorted(sequence)}"
-            )
-        per_joint = dict(sequence)
-    else:
+    # the shipped model's joints are the simulation's JOINTS: one check of a per-joint mapping for both
+    per_joint = _per_joint_sequences(sequence, JOINTS)
+    if per_joint is None:
         seq = str(getattr(sequence, "sequence", sequence))
         if getattr(sequence, "intrinsic", True) is not True:
             raise ValueError(
@@ -525,6 +520,7 @@ def lower_limb_model(sequence: str | RotationSequence | Mapping[str, str] = "cli
             )
         per_joint = {name: seq for name in model.joints}
     joints = {k: replace(j, sequence=per_joint[k], names=tuple(per_joint[k])) for k, j in model.joints.items()}
+    # "clinical" gives the model as shipped (its file uses CLINICAL_SEQUENCES: tested)
     return replace(model, joints=joints)
 
 

@@ -604,8 +604,11 @@ def _per_joint_sequences(
     unknown = set(sequence) - set(JOINTS)
     missing = set(joints) - set(sequence)
     if unknown or missing:
+        optional = [j for j in JOINTS if j not in joints]
         raise ValueError(
-            f"sequence mapping must name the joints {joints}; unknown {sorted(unknown)}, missing {sorted(missing)}"
+            f"sequence mapping must name exactly the joints {joints}"
+            + (f" (and may name {optional})" if optional else "")
+            + f"; unknown {sorted(unknown)}, missing {sorted(missing)}"
         )
     for joint, seq in sequence.items():
         if not isinstance(seq, str) or sorted(seq) != ["x", "y", "z"]:
