@@ -36,8 +36,11 @@ script = crosscheck.export_r(t, y, "fourier:5", nharm=1, out=tempfile.mkdtemp())
 from pathlib import Path
 here = Path(crosscheck.__file__).parent
 files = sorted(str(p.relative_to(here)) for p in (here / "fixtures").rglob("*") if p.is_file())
+from mocapfda.rfda._compiled import kernel_name
+import mocapfda
 print(json.dumps({"file": crosscheck.__file__, "fixtures": sorted(fx.cases), "files": files,
-                  "callable": callable(crosscheck.compare), "script": script.name}))
+                  "callable": callable(crosscheck.compare), "script": script.name, "kernel": kernel_name(),
+                  "mocapfda": mocapfda.__file__}))
 """
 
 
@@ -61,9 +64,9 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     # build from a copy so the worktree gets no build/ or egg-info litter
     src = tmp_path / "src"
     src.mkdir()
-    for name in ("pyproject.toml", "README.md", "LICENSE"):
+    for name in ("pyproject.toml", "setup.py", "README.md", "LICENSE"):
         shutil.copy(ROOT / name, src / name)
-    ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.so", "*.pyd")  # the wheel builds its own kernels
     for package in ("mocapfda", "crosscheck"):
         shutil.copytree(ROOT / package, src / package, ignore=ignore)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH",)}
@@ -110,5 +113,11 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     expected = sorted(str(p.relative_to(fixtures)) for p in (fixtures / "fixtures").rglob("*") if p.is_file())
     assert found["files"] == expected
     assert found["script"] == "compare_with_mocapfda.R"
+    assert Path(found["mocapfda"]).is_relative_to(target), found["mocapfda"]
+    # the wheel builds its C kernels wherever this checkout has them built (the same compiler)
+    from mocapfda.rfda import _compiled
+
+    if _compiled._built is not None:
+        assert found["kernel"] == "c"
     helped = _run([str(python), "-m", "crosscheck", "compare", "--help"], cwd=outside, env=env)
     assert "--export-r" in helped.stdout

@@ -195,3 +195,151 @@ def test_coefficients_laid_out_k_by_curves_give_the_same_pca_as_row_major(basis,
         _close(a.values, b.values, 1e-13)
         _close(a.scores, b.scores, 1e-12)
         _close(a.harmonics.coefficients, b.harmonics.coefficients, 1e-11)
+
+
+# --- the compiled kernels (mocapfda/rfda/_kernels.c) against the numpy paths ---------------------------------
+
+from mocapfda.rfda import _compiled  # noqa: E402
+
+needs_kernels = pytest.mark.skipif(
+    _compiled._built is None, reason="mocapfda was installed without its C kernels (no C compiler at install time)"
+)
+
+
+def _both(monkeypatch, run):
+    """``run()`` with the numpy paths, then with the compiled kernels."""
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "numpy")
+    plain = run()
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")
+    assert _compiled.kernel_name() == "c"
+    return plain, run()
+
+
+@needs_kernels
+@pytest.mark.parametrize("basis, lam", CASES)
+@pytest.mark.parametrize("n_curves", [1, 7, 8, 9, 16, 127, 128, 129, 1000])
+def test_compiled_smoothing_and_pca_equal_the_numpy_paths(basis, lam, n_curves, monkeypatch):
+    """Every tail the kernels handle (a partial tile of 8, a partial chunk of 128) gives numpy's numbers."""
+    monkeypatch.setattr(_smooth, "_BLOCK", 256)  # several blocks, an uneven last one
+    monkeypatch.setattr(_pca, "_ROWS", 300)
+    y = _curves(n_curves, seed=11)
+
+    def run():
+        fit = smooth_basis(T, y, fdpar(basis, lambda_=lam))
+        pca = pca_fd(fit.fd, nharm=min(3, basis.n_basis), centerfns=True) if n_curves > 1 else None
+        return fit, pca
+
+    (fit0, pca0), (fit1, pca1) = _both(monkeypatch, run)
+    assert fit1.fd.coefficients.flags.f_contiguous or n_curves == 1
+    _close(fit1.fd.coefficients, fit0.fd.coefficients, 1e-13)
+    coef, sse, _, _ = _reference_smooth(y, basis, lam, fdpar(basis, lambda_=lam).lfd)
+    bound = 50 * np.finfo(float).eps * (y**2).sum(axis=0) / sse  # the expanded square's own bound
+    assert np.all(np.abs(fit1.gcv / fit0.gcv - 1) <= 2 * bound)
+    if pca0 is not None:
+        _close(pca1.values, pca0.values, 1e-12)
+        _close(pca1.scores, pca0.scores, 1e-12)
+        _close(pca1.meanfd.coefficients, pca0.meanfd.coefficients, 1e-13)
+
+
+@needs_kernels
+def test_compiled_moments_keep_the_shift_against_cancellation():
+    """The kernel shifts in cache: a mean 1e6 times the spread keeps its digits, as the numpy path does."""
+    rng = np.random.default_rng(4)
+    coef = np.asfortranarray(1e3 + rng.normal(0, 1e-3, (9000, 7)))  # smooth_basis's layout
+    mean, second = _pca._moments(coef, True)
+    centred = coef - coef.mean(axis=0)
+    _close(second, centred.T @ centred / coef.shape[0], 1e-12)
+    _close(mean, coef.mean(axis=0), 1e-14)
+    mean_u, second_u = _pca._moments(coef, False)
+    _close(second_u, coef.T @ coef / coef.shape[0], 1e-14)
+
+
+@needs_kernels
+@pytest.mark.parametrize("centred", [True, False])
+def test_compiled_scores_of_several_variables_equal_the_numpy_path(centred, monkeypatch):
+    from skfda.representation.basis import FDataBasis, VectorValuedBasis
+
+    basis = BSplineBasis((0, 1), 12)
+    rng = np.random.default_rng(12)
+    coefs = np.asfortranarray(rng.normal(size=(1001, 24)) + 5.0)  # two variables, curves with unit stride
+    fd = FDataBasis(VectorValuedBasis([basis, basis]), coefs)
+    plain, fast = _both(monkeypatch, lambda: pca_fd(fd, nharm=3, centerfns=centred))
+    _close(fast.values, plain.values, 1e-12)
+    _close(fast.scores, plain.scores, 1e-12)
+
+
+@needs_kernels
+def test_layouts_the_kernels_do_not_read_take_the_numpy_path_with_the_same_result(monkeypatch):
+    """Reversed rows, strided columns, Fortran order: no kernel call, and numpy's numbers."""
+    basis = FourierBasis((0, 1), 21)
+    big = _curves(600, seed=13)
+    calls = []
+    real = _compiled._built.smooth_pass
+    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a: (calls.append(1), real(*a))[1])
+    for y in (np.asfortranarray(big), big[:, ::2], big[::-1][::-1][:, 5:]):
+        monkeypatch.setenv("MOCAPFDA_KERNEL", "numpy")
+        plain = smooth_basis(T, y, fdpar(basis, lambda_=1e-8))
+        monkeypatch.setenv("MOCAPFDA_KERNEL", "c")
+        calls.clear()
+        fast = smooth_basis(T, y, fdpar(basis, lambda_=1e-8))
+        assert bool(calls) == _compiled.unit_stride_columns(y)
+        _close(fast.fd.coefficients, plain.fd.coefficients, 1e-13)
+    assert calls  # the last one, a column slice of a C-ordered array, is read in place by the kernel
+
+
+@needs_kernels
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_the_compiled_pass_reports_non_finite_values_as_the_numpy_path_does(bad, monkeypatch):
+    y = _curves(300, seed=14)
+    y[50, 123] = bad
+    for kernel in ("numpy", "c"):
+        monkeypatch.setenv("MOCAPFDA_KERNEL", kernel)
+        with pytest.raises(ValueError, match="y contains NaN or infinite values"):
+            smooth_basis(T, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8))
+
+
+@needs_kernels
+def test_the_kernels_refuse_arrays_they_cannot_read():
+    k = _compiled._built
+    y, cmapt, m2 = np.ones((5, 4)), np.ones((5, 3)), np.eye(3)
+    coefs, yy, quad = np.empty((3, 4)), np.empty(4), np.empty(4)
+    with pytest.raises(ValueError, match="y must be a 2-D float64 array with unit stride"):
+        k.smooth_pass(y.astype(np.float32), cmapt, m2, coefs, yy, quad)
+    with pytest.raises(ValueError, match="y must be a 2-D float64 array with unit stride"):
+        k.smooth_pass(np.asfortranarray(y), cmapt, m2, coefs, yy, quad)
+    with pytest.raises(ValueError, match="shapes must be"):
+        k.smooth_pass(y, cmapt, m2, np.empty((3, 5)), yy, quad)
+    with pytest.raises(ValueError, match="read-only"):  # an output the kernel would write
+        ro = np.empty((3, 4))
+        ro.flags.writeable = False
+        k.smooth_pass(y, cmapt, m2, ro, yy, quad)
+    with pytest.raises(ValueError, match="moments: shapes must be"):
+        k.moments(np.ones((3, 10)), np.zeros(2), np.empty((3, 3)), np.empty(3))
+    with pytest.raises(ValueError, match="scores: shapes must be"):
+        k.scores(np.ones((3, 10)), np.ones((3, 2)), np.zeros(2), np.empty((10, 3)))
+
+
+def test_kernel_choice_is_checked(monkeypatch):
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "fortran")
+    with pytest.raises(ValueError, match="MOCAPFDA_KERNEL must be 'c' or 'numpy'"):
+        _compiled.kernel_name()
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")
+    monkeypatch.setattr(_compiled, "_built", None)
+    with pytest.raises(RuntimeError, match="installed without its C kernels"):
+        _compiled.kernels()
+    monkeypatch.delenv("MOCAPFDA_KERNEL")
+    assert _compiled.kernel_name() == "numpy"  # no kernels built: the numpy paths, silently
+
+
+def test_the_kernels_are_built_where_a_c_compiler_is():
+    """The extension is optional; a machine with a compiler (CI's) must not lose it without notice."""
+    import shutil
+    import sysconfig
+
+    compiler = (sysconfig.get_config_var("CC") or "cc").split()[0]
+    if shutil.which(compiler) is None:
+        pytest.skip(f"no C compiler ({compiler}) here: mocapfda runs its numpy paths")
+    assert _compiled._built is not None, (
+        f"a C compiler ({compiler}) is here, but mocapfda.rfda._kernels was not built: install with "
+        "`pip install -e .` (the tests import the source tree) and read the build log"
+    )

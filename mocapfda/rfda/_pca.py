@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -12,6 +13,7 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
 from ._aliases import r_names
+from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross
 from ._layout import coef_cube, split_basis
@@ -196,15 +198,27 @@ def _pca(
         bmats = [jdata @ harmcoef[:, v, :].T for v in range(nvar)]
         offsets = [mean[0, v] @ bmats[v] if centerfns else None for v in range(nvar)]
         scores = np.empty((nrep, nharm, nvar))
+        compiled = kernels()
+        if compiled is not None and all(unit_stride_columns(cube[:, v, :].T) for v in range(nvar)):
+            # smooth_basis's layout (curves with unit stride): the compiled kernel, no BLAS on the pool
+            bmats_c = [np.ascontiguousarray(bm) for bm in bmats]
+            offsets_c = [np.zeros(nharm) if off is None else np.ascontiguousarray(off) for off in offsets]
 
-        def work(lo: int, hi: int) -> None:
-            for v in range(nvar):
-                block = cube[lo:hi, v, :] @ bmats[v]
-                if offsets[v] is not None:
-                    block -= offsets[v]
-                scores[lo:hi, :, v] = block
+            def work(lo: int, hi: int) -> None:
+                for v in range(nvar):
+                    compiled.scores(cube[lo:hi, v, :].T, bmats_c[v], offsets_c[v], scores[lo:hi, :, v])
 
-        for_each_block(nrep, work, _ROWS)
+            for_each_block(nrep, work, max(_ROWS, -(-nrep // 8)))
+        else:
+
+            def work(lo: int, hi: int) -> None:
+                for v in range(nvar):
+                    block = cube[lo:hi, v, :] @ bmats[v]
+                    if offsets[v] is not None:
+                        block -= offsets[v]
+                    scores[lo:hi, :, v] = block
+
+            for_each_block(nrep, work, _ROWS)
     else:
         # R's numerical inprod stops on a test of the integrand itself, so it
         # must see the centred curves that R's pca.fd integrates
@@ -253,6 +267,9 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     # smooth_basis's coefficients are laid out K x curves (Fortran order):
     # then the blocks are taken as (P, rows) slices of that layout.
     columns = flat.T if flat.flags.f_contiguous and not flat.flags.c_contiguous else None
+    compiled = kernels()
+    if columns is not None and compiled is not None and unit_stride_columns(columns):
+        return _compiled_moments(compiled, columns, shift, centred)
 
     def work(lo: int, hi: int) -> None:
         with np.errstate(invalid="ignore", over="ignore"):  # NaN/inf curves are reported by the caller
@@ -284,6 +301,35 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     if centred:
         second -= np.outer(d, d)
     return mean, second
+
+
+def _compiled_moments(
+    compiled: Any, columns: NDArray[np.float64], shift: NDArray[np.float64], centred: bool
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`_moments` by the compiled kernel: each block's shifted Gram matrix and sums from one read.
+
+    The kernel forms ``c - s`` in cache instead of in a shifted copy, and calls
+    no BLAS, so its blocks share the thread pool without contention (OpenBLAS
+    calls from two threads at once slowed each other down here: a 21 x 4096
+    Gram matrix took 2.8x as long per call). Partial sums are added in block order.
+    """
+    p, n = columns.shape
+    block = max(_ROWS, -(-n // 8))
+    starts = range(0, n, block)
+    sums = np.empty((len(starts), p))
+    prods = np.zeros((len(starts), p, p))
+
+    def work(lo: int, hi: int) -> None:
+        i = lo // block
+        compiled.moments(columns[:, lo:hi], shift, prods[i], sums[i])
+
+    for_each_block(n, work, block)
+    lower = prods.sum(axis=0) / n  # the kernel fills the lower triangle
+    second = np.tril(lower) + np.tril(lower, -1).T
+    d = sums.sum(axis=0) / n
+    if centred:
+        second -= np.outer(d, d)
+    return shift + d, second
 
 
 # R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.

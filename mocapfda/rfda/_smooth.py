@@ -15,6 +15,7 @@ from .._parallel import blas_single_threaded, for_each_block
 from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
+from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
@@ -462,6 +463,22 @@ class _SmoothSystem:
         cmap = np.ascontiguousarray(y2cmap)
         mmat = 2.0 * bmat - phiphi
         mmat = (mmat + mmat.T) / 2.0
+        compiled = kernels()
+        if compiled is not None and unit_stride_columns(y2d):
+            # c'Mc from the lower triangle, each off-diagonal term counted twice
+            m2 = np.ascontiguousarray(np.tril(mmat) * (2.0 - np.eye(mmat.shape[0])))
+            cmapt = np.ascontiguousarray(y2cmap.T)
+
+            def work_c(lo: int, hi: int) -> None:
+                block = y2d[:, lo:hi]
+                yy = np.empty(hi - lo)
+                out = sse[lo:hi]
+                compiled.smooth_pass(block, cmapt, m2, coefs_t[lo:hi].T, yy, out)  # out = c'Mc
+                _check_finite(yy, block)
+                np.subtract(yy, out, out=out)
+                self._guard(block, yy, coefs_t[lo:hi], lo, sse)
+
+            return work_c
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
@@ -535,9 +552,17 @@ class _SmoothSystem:
 def _sumsq(block: NDArray[np.float64]) -> NDArray[np.float64]:
     """Per-column ``||y||^2`` of a block; raises on NaN/inf (they propagate into it)."""
     yy = np.einsum("ij,ij->j", block, block)
+    _check_finite(yy, block)
+    return yy
+
+
+def _check_finite(yy: NDArray[np.float64], block: NDArray[np.float64]) -> None:
+    """Raise if the block has NaN/inf; ``yy``, its per-column ``||y||^2``, is the cheap first test.
+
+    (``yy`` can also overflow to inf on finite values of about 1e154, hence the second test.)
+    """
     if not np.isfinite(yy).all() and not np.isfinite(block).all():
         raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
-    return yy
 
 
 def _gcv(
