@@ -70,10 +70,12 @@ _PLOT_NAME = "bench_time.png"
 # Seconds of idle before every timed run, the same for every implementation
 # (see median_times): OpenBLAS's workers spin-wait after a threaded call (the
 # dense floor, scikit-fda), and the implementation timed next would otherwise
-# share the cores with them (measured once at 100 000 curves, load 1.1 on 2
-# CPUs: mocapfda right after the dense floor, 60.9 ms without a pause, 52.5 ms
-# after 20 ms of it).
-_SETTLE_S = 0.05
+# share the cores with them. They spin for about 2^28 cycles (OpenBLAS's
+# default THREAD_TIMEOUT), some 0.1 s: measured on 2 CPUs, 100 000 curves,
+# mocapfda's compiled smoothing pass right after a threaded matmul took
+# 21.6 / 27.1 / 17.1 / 17.0 / 15.8 ms after 0.03 / 0.06 / 0.1 / 0.2 / 0.4 s
+# of pause, and 17.0 ms with no threaded BLAS call before it.
+_SETTLE_S = 0.2
 
 
 def _positive_int_list(text: str) -> list[int]:
@@ -245,10 +247,15 @@ def _fda_record(
     r_reason: str,
     notes: list[str],
 ) -> dict[str, Any]:
+    from mocapfda.rfda._compiled import kernel_name
+
     runners: dict[str, Callable[[], Any] | SelfTimed] = {}
     ours_fn = _try_build(lambda: mocapfda_callable(case, curves), "mocapfda", notes)
+    kernel = kernel_name()
     if ours_fn is not None:
         runners["mocapfda"] = ours_fn
+        if kernel == "c":  # the numpy paths in the same rounds: what the kernels gain
+            runners["mocapfda_numpy"] = mocapfda_callable(case, curves, kernel="numpy")
     runners["skfda"] = skfda_callable(case, curves)
     runners["floor"] = floor_callable(case, curves)
     band = _try_build(lambda: band_floor_callable(case, curves), "banded floor", notes)
@@ -264,6 +271,8 @@ def _fda_record(
     floor_runs = floor.runs_s if band_t is None else [min(a, b) for a, b in zip(floor.runs_s, band_t.runs_s)]
     floor_best = Timing(median_s=float(np.median(floor_runs)), runs_s=floor_runs, result=None)
     vs_skfda, vs_r, vs_floor = _paired(theirs, ours), _paired(r_t, ours), _paired(ours, floor_best)
+    numpy_t = timings.get("mocapfda_numpy")
+    numpy_vs_kernel = _paired(numpy_t, ours)
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
     ours_s = ours.median_s if ours else None
     r_s = r_t.median_s if r_t else None
@@ -284,6 +293,14 @@ def _fda_record(
         "skfda_s": theirs.median_s,
         "rfda_s": r_s,
         "mocapfda_spread_s": _spread(ours),
+        # "c": smooth_basis and pca_fd ran the compiled kernels; "numpy": their numpy paths
+        "kernel": kernel,
+        "mocapfda_numpy_s": numpy_t.median_s if numpy_t else None,
+        "mocapfda_numpy_spread_s": _spread(numpy_t),
+        "numpy_over_kernel": None if numpy_vs_kernel is None else numpy_vs_kernel["median"],
+        "numpy_over_kernel_spread": None
+        if numpy_vs_kernel is None
+        else [numpy_vs_kernel["min"], numpy_vs_kernel["max"]],
         "skfda_spread_s": _spread(theirs),
         "rfda_spread_s": _spread(r_t),
         # speed-ups: median over rounds of the per-round ratio, with its spread

@@ -18,7 +18,8 @@ Every library gets the same job, built to mean the same thing:
 What is timed (per call, see :mod:`crosscheck.bench_timing`):
 
 * mocapfda: ``fdpar`` + ``smooth_basis(..., inprod="exact")`` + ``pca_fd`` on
-  the ``(n_points, n_curves)`` array;
+  the ``(n_points, n_curves)`` array, with its compiled kernels where they
+  are built, and with its numpy paths in the same rounds (``kernel="numpy"``);
 * scikit-fda: ``FDataGrid`` construction from the ``(n_curves, n_points)``
   array + ``BasisSmoother(...).fit_transform`` + ``FPCA(4).fit_transform``;
 * R fda: ``fdPar`` + ``smooth.basis`` + ``pca.fd``, timed inside R (see
@@ -130,22 +131,45 @@ def _mocapfda_basis(case: FdaCase) -> Any:
     return case.skfda_basis()
 
 
-def mocapfda_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.float64]]:
+def mocapfda_callable(
+    case: FdaCase, curves: Curves, kernel: Literal["default", "numpy"] = "default"
+) -> Callable[[], NDArray[np.float64]]:
     """Zero-argument callable: mocapfda ``smooth_basis`` + ``pca_fd`` (exact mode).
 
-    Returns the first ``nharm`` eigenvalues (R's ``values``, divided by N).
+    ``kernel="numpy"`` runs mocapfda's numpy paths even where its compiled
+    kernels are built (``MOCAPFDA_KERNEL=numpy`` around the call), to time
+    both in the same rounds. Returns the first ``nharm`` eigenvalues (R's
+    ``values``, divided by N).
     """
+    import os
+
     from mocapfda.rfda import fdpar, pca_fd, smooth_basis
 
+    if kernel not in ("default", "numpy"):
+        raise ValueError(f"kernel must be 'default' or 'numpy', got {kernel!r}")
     basis = _mocapfda_basis(case)
     argvals, y = curves.argvals, curves.y
 
-    def run() -> NDArray[np.float64]:
+    def fit_and_pca() -> NDArray[np.float64]:
         fit = smooth_basis(argvals, y, fdpar(basis, lambda_=case.lambda_), inprod="exact")
         pca = pca_fd(fit.fd, nharm=case.nharm, centerfns=True)
         return np.asarray(pca.values[: case.nharm], dtype=float)
 
-    return run
+    if kernel == "default":
+        return fit_and_pca
+
+    def numpy_paths() -> NDArray[np.float64]:
+        saved = os.environ.get("MOCAPFDA_KERNEL")
+        os.environ["MOCAPFDA_KERNEL"] = "numpy"
+        try:
+            return fit_and_pca()
+        finally:
+            if saved is None:
+                del os.environ["MOCAPFDA_KERNEL"]
+            else:
+                os.environ["MOCAPFDA_KERNEL"] = saved
+
+    return numpy_paths
 
 
 def skfda_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.float64]]:

@@ -198,8 +198,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
     """The markdown table of the smoothing + f-PCA cases: medians [min-max over rounds]."""
     rows = [
         "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
-        "| peak MB | input MB | peak/input |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| numpy path s | numpy/kernels | peak MB | input MB | peak/input |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for c in cases:
         if c["family"] == "kinematics":
@@ -214,6 +214,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
             f"{_with_spread(c['ratio_vs_skfda'], c.get('ratio_vs_skfda_spread'), True)} | "
             f"{_with_spread(c['ratio_vs_r'], c.get('ratio_vs_r_spread'), True)} | {floor} | "
             f"{_with_spread(c['ratio_vs_floor'], c.get('ratio_vs_floor_spread'), True)} | "
+            f"{_with_spread(c.get('mocapfda_numpy_s'), c.get('mocapfda_numpy_spread_s'))} | "
+            f"{_with_spread(c.get('numpy_over_kernel'), c.get('numpy_over_kernel_spread'), True)} | "
             f"{_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
             f"{'-' if c['peak_over_input'] is None else format(c['peak_over_input'], '.2f')} |"
         )
@@ -335,7 +337,11 @@ def write_markdown(
         "array), the same basis span (21 Fourier functions of period 1, or 30 cubic B-splines with equally "
         "spaced knots, on [0, 1]), the same lambda > 0 and R's default operator (harmonic acceleration / D^2), "
         "then f-PCA of the centred fits with 4 harmonics and no harmonic penalty, scores included. "
-        'Timed: mocapfda `fdpar` + `smooth_basis(inprod="exact")` + `pca_fd` on the (points, curves) array; '
+        'Timed: mocapfda `fdpar` + `smooth_basis(inprod="exact")` + `pca_fd` on the (points, curves) array, '
+        "with its compiled one-pass kernels where they are built (*mocapfda s*; this run's kernels: "
+        + (", ".join(sorted({str(c.get("kernel")) for c in cases if c["family"] != "kinematics"})) or "-")
+        + ") and, in the same rounds, with its numpy paths (*numpy path s*, MOCAPFDA_KERNEL=numpy; "
+        "empty where the kernels were not built); "
         "scikit-fda `FDataGrid` construction from the (curves, points) array + `BasisSmoother.fit_transform` + "
         "`FPCA(4).fit_transform`; R `fdPar` + `smooth.basis` + `pca.fd` inside R's `system.time` (the rpy2 "
         "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "
