@@ -137,9 +137,9 @@ one_pass(const double *y, Py_ssize_t n, Py_ssize_t ldy, Py_ssize_t b, const doub
         for (Py_ssize_t i = 0; i < n; i++) {
             const double *row = y + i * ldy + j;
             if (w == CHUNK) {
-                /* the next chunk of this row, while this one is copied */
-                __builtin_prefetch(row + CHUNK, 0, 1);
-                __builtin_prefetch(row + CHUNK + 8, 0, 1);
+                /* the next chunk of this row, while this one is copied (prefetcht2: into L2; a
+                   non-temporal hint, prefetchnta, made the moments kernel 2.5x slower) */
+                for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(row + CHUNK + q, 0, 1);
                 for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) ST(pk + (t * n + i) * TILE, LD(row + t * TILE));
             } else {
                 for (Py_ssize_t t = 0; t < ntiles; t++) {
