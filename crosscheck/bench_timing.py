@@ -98,10 +98,14 @@ def median_times(
 ) -> dict[str, Timing]:
     """Time several implementations of one job, interleaved round by round.
 
-    Each round runs every implementation once, in order, so that all of them
-    see the same background load on a shared machine; the median over
-    ``repeat`` rounds is then taken per implementation. Warm-up rounds come
-    first, untimed. A :class:`SelfTimed` runner reports its own seconds.
+    Each round runs every implementation once, so that all of them see the
+    same background load on a shared machine; the median over ``repeat``
+    rounds is then taken per implementation. The order rotates by one place
+    each round (round ``r`` starts with implementation ``r mod k``), so each
+    one follows each of the others equally often over ``k`` rounds and no
+    ratio always carries the same neighbour's after-effects (a heavy peer's
+    freed memory, its caches). Warm-up rounds come first, untimed. A
+    :class:`SelfTimed` runner reports its own seconds.
 
     ``settle_s`` seconds of sleep come before every timed run (after its
     garbage collection, outside the timed region), the same for every
@@ -112,7 +116,7 @@ def median_times(
 
     Examples
     --------
-    >>> ticks = iter([0.0, 2.0, 2.0, 3.0])
+    >>> ticks = iter([0.0, 2.0, 2.0, 3.0])  # "a" reads the clock; round 2 runs "b" first
     >>> out = median_times({"a": lambda: "x", "b": SelfTimed(lambda: (0.5, "y"))}, 2, warmup=0,
     ...                    clock=lambda: next(ticks))
     >>> out["a"].runs_s, out["b"].runs_s, out["b"].result
@@ -128,8 +132,11 @@ def median_times(
         raise ValueError(f"settle_s must be >= 0 seconds, got {settle_s!r}")
     runs: dict[str, list[float]] = {name: [] for name in runners}
     results: dict[str, Any] = dict.fromkeys(runners)
+    names = list(runners)
     for round_no in range(warmup + repeat):
-        for name, runner in runners.items():
+        shift = round_no % len(names)
+        for name in names[shift:] + names[:shift]:
+            runner = runners[name]
             results[name] = None  # free the previous output before the next run allocates its own
             if round_no < warmup:
                 results[name] = runner.fn()[1] if isinstance(runner, SelfTimed) else runner()

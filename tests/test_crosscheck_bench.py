@@ -86,7 +86,8 @@ def test_median_times_interleaves_rounds_and_trusts_self_timed_runners() -> None
         "inside": SelfTimed(lambda: (order.append("inside"), (0.125, "r"))[1]),
     }
     out = median_times(runners, 2, warmup=1, clock=lambda: next(ticks))
-    assert order == ["wall", "inside"] * 3  # one warm-up round, then two timed rounds
+    # one warm-up round, then two timed rounds, the order rotated by one each round
+    assert order == ["wall", "inside", "inside", "wall", "wall", "inside"]
     assert out["wall"].runs_s == [4.0, 1.0] and out["wall"].median_s == 2.5
     assert out["inside"].runs_s == [0.125, 0.125] and out["inside"].result == "r"
 
@@ -95,8 +96,8 @@ def test_median_times_settles_before_every_timed_run_only() -> None:
     events: list[object] = []
     runners = {"a": lambda: events.append("a"), "b": SelfTimed(lambda: (events.append("b"), (1.0, None))[1])}
     median_times(runners, 2, warmup=1, settle_s=0.25, sleep=events.append, clock=lambda: 0.0)
-    # warm-up round without pauses, then a pause before each of the 2 x 2 timed runs
-    assert events == ["a", "b"] + [0.25, "a", 0.25, "b"] * 2
+    # warm-up round without pauses, then a pause before each of the 2 x 2 timed runs (rotated order)
+    assert events == ["a", "b"] + [0.25, "b", 0.25, "a"] + [0.25, "a", 0.25, "b"]
     with pytest.raises(ValueError, match="settle_s must be >= 0"):
         median_times(runners, 1, settle_s=-1.0)
 
