@@ -32,7 +32,8 @@ __all__ = ["SmoothBasisResult", "smooth_basis"]
 # 2048, 31.1 / 31.9 with 8192, 29.9 / 30.1 with 12 500, 27.3 / 29.2 with
 # 16 384 and 27.7 / 29.3 with 25 000; on one thread the width changed
 # nothing (33-41 ms either way). No width keeps a block in L2 through
-# OpenBLAS's packing of it, so the sums of squares read it again anyway.
+# OpenBLAS's packing of it, so on the numpy path the sums of squares read it
+# again anyway; the compiled kernel (_kernels.c) takes both from one read.
 _MIN_BLOCK = 2048
 _BLOCK = 16384
 _BLOCKS_PER_PASS = 8
@@ -424,9 +425,10 @@ class _SmoothSystem:
         # One pass over y, a block of columns at a time: from each block its
         # one n_points-long product (y2cmap y with unit weights, Phi'W y
         # otherwise), ||y||^2 and any explicit residuals are taken, and no
-        # temporary grows with the number of curves (the block does not stay
-        # in L2 through OpenBLAS's packing, so ||y||^2 reads it again from
-        # memory: see crosscheck/README.md). Blocks run on the
+        # temporary grows with the number of curves (on the numpy path the
+        # block does not stay in L2 through OpenBLAS's packing, so ||y||^2
+        # reads it again from memory; the compiled kernel of the unit-weight
+        # path reads it once: see crosscheck/README.md). Blocks run on the
         # shared thread pool (the sums of squares are numpy loops, single-
         # threaded on their own), with BLAS kept to one thread meanwhile; with
         # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
@@ -449,7 +451,10 @@ class _SmoothSystem:
     ) -> _Work:
         """Unit weights, normal equations: the hot path.
 
-        The coefficients are one BLAS product of the block with ``y2cmap =
+        Where the compiled kernels are built and y's curves have unit stride,
+        ``_kernels.smooth_pass`` gives each block's coefficients, ``||y||^2``
+        and ``c'Mc`` from one read of it. Otherwise (the numpy path):
+        the coefficients are one BLAS product of the block with ``y2cmap =
         B^-1 Phi'`` (K x n, dense for every basis). Measured in the loop over
         100 000 curves on one thread, that product took about what ``Phi'y``
         alone did (14-17 ms), while ``Phi'y`` by band products (13 ms) plus
