@@ -336,20 +336,37 @@ get(PyObject *obj, Py_buffer *view, int writable, int ndim, const char *name)
     return 0;
 }
 
+/* get() for the first `count` arguments; on failure the views taken so far are released. */
+static int
+get_all(PyObject **o, Py_buffer *v, int count, const char *const *names, const int *dims, const int *writes)
+{
+    for (int i = 0; i < count; i++)
+        if (get(o[i], &v[i], writes[i], dims[i], names[i]) < 0) {
+            while (i-- > 0) PyBuffer_Release(&v[i]);
+            return -1;
+        }
+    return 0;
+}
+
+/* Release the views; None when the call succeeded (ok), NULL with the exception set otherwise. */
+static PyObject *
+release(Py_buffer *v, int count, int ok)
+{
+    for (int i = 0; i < count; i++) PyBuffer_Release(&v[i]);
+    if (!ok) return NULL;
+    Py_RETURN_NONE;
+}
+
 static PyObject *
 py_smooth_pass(PyObject *self, PyObject *args)
 {
     (void)self;
     PyObject *o[6];
     if (!PyArg_ParseTuple(args, "OOOOOO:smooth_pass", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5])) return NULL;
-    static const char *names[6] = {"y", "cmapt", "m2", "coefs", "yy", "quad"};
-    static const int dims[6] = {2, 2, 2, 2, 1, 1};
-    static const int writes[6] = {0, 0, 0, 1, 1, 1};
+    static const char *const names[6] = {"y", "cmapt", "m2", "coefs", "yy", "quad"};
+    static const int dims[6] = {2, 2, 2, 2, 1, 1}, writes[6] = {0, 0, 0, 1, 1, 1};
     Py_buffer v[6];
-    int got = 0;
-    PyObject *result = NULL;
-    for (; got < 6; got++)
-        if (get(o[got], &v[got], writes[got], dims[got], names[got]) < 0) goto done;
+    if (get_all(o, v, 6, names, dims, writes) < 0) return NULL;
     Py_ssize_t n = v[0].shape[0], b = v[0].shape[1], K = v[1].shape[1];
     if (v[1].shape[0] != n || v[2].shape[0] != K || v[2].shape[1] != K || v[3].shape[0] != K ||
         v[3].shape[1] != b || v[4].shape[0] != b || v[5].shape[0] != b || n < 1 || K < 1 ||
@@ -357,28 +374,23 @@ py_smooth_pass(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError,
                         "smooth_pass: shapes must be y (n, b), cmapt (n, K) and m2 (K, K) row-major, coefs (K, b), "
                         "yy and quad (b,)");
-        goto done;
+        return release(v, 6, 0);
     }
     /* 64-byte aligned: a tile's row is one cache line (unaligned, every load would span two) */
     double *pk = aligned_alloc(64, sizeof(double) * CHUNK * (size_t)n);
     double *ct = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)K);
-    if (pk == NULL || ct == NULL) {
-        free(pk);
-        free(ct);
+    int ok = pk != NULL && ct != NULL;
+    if (ok) {
+        Py_BEGIN_ALLOW_THREADS
+        one_pass(v[0].buf, n, v[0].strides[0] / 8, b, v[1].buf, K, v[2].buf, v[3].buf, v[3].strides[0] / 8,
+                 v[4].buf, v[5].buf, pk, ct);
+        Py_END_ALLOW_THREADS
+    } else {
         PyErr_NoMemory();
-        goto done;
     }
-    Py_BEGIN_ALLOW_THREADS
-    one_pass(v[0].buf, n, v[0].strides[0] / 8, b, v[1].buf, K, v[2].buf, v[3].buf, v[3].strides[0] / 8, v[4].buf,
-             v[5].buf, pk, ct);
-    Py_END_ALLOW_THREADS
     free(pk);
     free(ct);
-    result = Py_None;
-    Py_INCREF(result);
-done:
-    for (int i = 0; i < got; i++) PyBuffer_Release(&v[i]);
-    return result;
+    return release(v, 6, ok);
 }
 
 static PyObject *
@@ -387,39 +399,30 @@ py_moments(PyObject *self, PyObject *args)
     (void)self;
     PyObject *o[4];
     if (!PyArg_ParseTuple(args, "OOOO:moments", &o[0], &o[1], &o[2], &o[3])) return NULL;
-    static const char *names[4] = {"x", "shift", "gram", "sums"};
-    static const int dims[4] = {2, 1, 2, 1};
-    static const int writes[4] = {0, 0, 1, 1};
+    static const char *const names[4] = {"x", "shift", "gram", "sums"};
+    static const int dims[4] = {2, 1, 2, 1}, writes[4] = {0, 0, 1, 1};
     Py_buffer v[4];
-    int got = 0;
-    PyObject *result = NULL;
-    for (; got < 4; got++)
-        if (get(o[got], &v[got], writes[got], dims[got], names[got]) < 0) goto done;
+    if (get_all(o, v, 4, names, dims, writes) < 0) return NULL;
     Py_ssize_t P = v[0].shape[0], b = v[0].shape[1];
     if (v[1].shape[0] != P || v[2].shape[0] != P || v[2].shape[1] != P || v[2].strides[0] != 8 * P ||
         v[3].shape[0] != P || P < 1) {
         PyErr_SetString(PyExc_ValueError, "moments: shapes must be x (P, b), shift (P,), gram (P, P) row-major, sums (P,)");
-        goto done;
+        return release(v, 4, 0);
     }
     Py_ssize_t P4 = (P + 3) / 4 * 4, nb = P4 / 4;
     double *d = aligned_alloc(64, sizeof(double) * (size_t)(P4 * MCHUNK));
     double *acc = aligned_alloc(64, sizeof(double) * TILE * (size_t)(nb * (nb + 1) / 2 * 16 + P4));
-    if (d == NULL || acc == NULL) {
-        free(d);
-        free(acc);
+    int ok = d != NULL && acc != NULL;
+    if (ok) {
+        Py_BEGIN_ALLOW_THREADS
+        moments(v[0].buf, P, v[0].strides[0] / 8, b, v[1].buf, v[2].buf, v[3].buf, d, acc);
+        Py_END_ALLOW_THREADS
+    } else {
         PyErr_NoMemory();
-        goto done;
     }
-    Py_BEGIN_ALLOW_THREADS
-    moments(v[0].buf, P, v[0].strides[0] / 8, b, v[1].buf, v[2].buf, v[3].buf, d, acc);
-    Py_END_ALLOW_THREADS
     free(d);
     free(acc);
-    result = Py_None;
-    Py_INCREF(result);
-done:
-    for (int i = 0; i < got; i++) PyBuffer_Release(&v[i]);
-    return result;
+    return release(v, 4, ok);
 }
 
 static PyObject *
@@ -428,39 +431,32 @@ py_scores(PyObject *self, PyObject *args)
     (void)self;
     PyObject *o[4];
     if (!PyArg_ParseTuple(args, "OOOO:scores", &o[0], &o[1], &o[2], &o[3])) return NULL;
+    static const char *const names[3] = {"x", "bmat", "offset"};
+    static const int dims[3] = {2, 2, 1}, writes[3] = {0, 0, 0};
     Py_buffer v[4];
-    int got = 0;
-    PyObject *result = NULL;
-    static const char *names[3] = {"x", "bmat", "offset"};
-    static const int dims[3] = {2, 2, 1};
-    for (; got < 3; got++)
-        if (get(o[got], &v[got], 0, dims[got], names[got]) < 0) goto done;
+    if (get_all(o, v, 3, names, dims, writes) < 0) return NULL;
     /* out: any strides that are whole float64 steps */
-    if (PyObject_GetBuffer(o[3], &v[3], PyBUF_STRIDES | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) goto done;
-    got = 4;
-    Py_ssize_t P = v[0].shape[0], b = v[0].shape[1], H = v[1].ndim == 2 ? v[1].shape[1] : 0;
+    if (PyObject_GetBuffer(o[3], &v[3], PyBUF_STRIDES | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) return release(v, 3, 0);
+    Py_ssize_t P = v[0].shape[0], b = v[0].shape[1], H = v[1].shape[1];
     if (v[3].ndim != 2 || v[3].itemsize != 8 || v[3].format == NULL || strcmp(v[3].format, "d") != 0 ||
         v[3].strides[0] % 8 != 0 || v[3].strides[1] % 8 != 0 || v[3].shape[0] != b || v[3].shape[1] != H ||
         v[1].shape[0] != P || v[1].strides[0] != 8 * H || v[2].shape[0] != H || P < 1 || H < 1) {
         PyErr_SetString(PyExc_ValueError, "scores: shapes must be x (P, b), bmat (P, H) row-major, offset (H,), "
                                           "out (b, H) float64");
-        goto done;
+        return release(v, 4, 0);
     }
     double *st = aligned_alloc(64, sizeof(double) * TILE * (size_t)H);
-    if (st == NULL) {
+    int ok = st != NULL;
+    if (ok) {
+        Py_BEGIN_ALLOW_THREADS
+        scores(v[0].buf, P, v[0].strides[0] / 8, b, v[1].buf, H, v[2].buf, v[3].buf, v[3].strides[0] / 8,
+               v[3].strides[1] / 8, st);
+        Py_END_ALLOW_THREADS
+    } else {
         PyErr_NoMemory();
-        goto done;
     }
-    Py_BEGIN_ALLOW_THREADS
-    scores(v[0].buf, P, v[0].strides[0] / 8, b, v[1].buf, H, v[2].buf, v[3].buf, v[3].strides[0] / 8,
-           v[3].strides[1] / 8, st);
-    Py_END_ALLOW_THREADS
     free(st);
-    result = Py_None;
-    Py_INCREF(result);
-done:
-    for (int i = 0; i < got; i++) PyBuffer_Release(&v[i]);
-    return result;
+    return release(v, 4, ok);
 }
 
 static PyMethodDef methods[] = {
