@@ -126,9 +126,9 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     from mocapfda.rfda import _compiled
 
     if _compiled._built is not None:
-        assert found["kernel"] == "c"
         # the wheel's own extension, not this checkout's (an editable install's finder would also serve it)
         assert Path(found["kernels_file"]).is_relative_to(target), found["kernels_file"]
+        assert found["kernel"] == _compiled.kernel_name()  # the same CPU: the same choice
     helped = _run([str(python), "-m", "crosscheck", "compare", "--help"], cwd=outside, env=env)
     assert "--export-r" in helped.stdout
 

@@ -331,6 +331,30 @@ def test_kernel_choice_is_checked(monkeypatch):
     assert _compiled.kernel_name() == "numpy"  # no kernels built: the numpy paths, silently
 
 
+@needs_kernels
+def test_the_kernels_run_by_default_only_on_cpus_with_avx512(monkeypatch):
+    """Elsewhere their 64-byte vectors are emulated and slower than numpy's BLAS path."""
+    monkeypatch.delenv("MOCAPFDA_KERNEL", raising=False)
+    monkeypatch.setattr(_compiled._built, "avx512", 0)
+    assert _compiled.kernel_name() == "numpy"
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")  # asked for: they run all the same
+    assert _compiled.kernel_name() == "c"
+    monkeypatch.setattr(_compiled._built, "avx512", 1)
+    monkeypatch.delenv("MOCAPFDA_KERNEL")
+    assert _compiled.kernel_name() == "c"
+
+
+@needs_kernels
+def test_unaligned_input_takes_the_numpy_path_with_the_same_result(monkeypatch):
+    """numpy exports an unaligned float64 array as "=d", which the kernels refuse: they must not be called."""
+    raw = bytearray(101 * 203 * 8 + 1)
+    y = np.frombuffer(raw, np.float64, offset=1, count=101 * 203).reshape(101, 203)
+    y[...] = _curves(203, seed=15)
+    assert not y.flags.aligned and not _compiled.unit_stride_columns(y)
+    plain, fast = _both(monkeypatch, lambda: smooth_basis(T, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8)))
+    _close(fast.fd.coefficients, plain.fd.coefficients, 1e-15)
+
+
 def test_the_kernels_are_built_where_a_c_compiler_is():
     """The extension is optional; a machine with a compiler (CI's) must not lose it without notice."""
     import shutil

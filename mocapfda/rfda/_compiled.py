@@ -23,6 +23,11 @@ __all__ = ["kernel_name", "kernels", "unit_stride_columns"]
 def kernels() -> ModuleType | None:
     """The compiled kernels module, or ``None`` when the numpy paths are to run.
 
+    By default the kernels run where they are built and the CPU has AVX-512:
+    they hold 64-byte vectors, which other CPUs emulate (an SSE2 or AVX2 build
+    measured 10-40x slower than the numpy path). ``MOCAPFDA_KERNEL=c`` runs
+    them anyway, ``MOCAPFDA_KERNEL=numpy`` never.
+
     Raises
     ------
     ValueError
@@ -38,7 +43,11 @@ def kernels() -> ModuleType | None:
             "MOCAPFDA_KERNEL=c, but mocapfda was installed without its C kernels (no C compiler at install "
             "time); reinstall with one, or unset MOCAPFDA_KERNEL to use the numpy paths"
         )
-    return None if choice == "numpy" else _built
+    if choice == "numpy":
+        return None
+    if choice == "c" or (_built is not None and bool(getattr(_built, "avx512", False))):
+        return _built
+    return None
 
 
 def kernel_name() -> str:
@@ -56,11 +65,13 @@ def unit_stride_columns(a: object) -> bool:
     """Whether a 2-D float64 array has the layout the kernels read: unit stride along its columns (axis 1).
 
     Its rows may be any whole, non-negative number of float64 apart (a block of
-    columns of a larger array qualifies); anything else takes the numpy path.
+    columns of a larger array qualifies), and it must be aligned; anything else
+    takes the numpy path.
     """
     import numpy as np
 
     if not isinstance(a, np.ndarray) or a.ndim != 2 or a.dtype != np.float64:
         return False
     rows, cols = a.strides
-    return cols == a.itemsize and rows >= 0 and rows % a.itemsize == 0
+    # aligned: the kernels load float64 from it (numpy exports an unaligned array as "=d", which they refuse)
+    return a.flags.aligned and cols == a.itemsize and rows >= 0 and rows % a.itemsize == 0

@@ -17,11 +17,11 @@
  * stored. Each tile holds TILE = 8 curves, one 64-byte vector of doubles per
  * point (AVX-512 register; two AVX2 or four SSE2 registers on smaller CPUs).
  *
- * On x86-64 Linux with GCC the kernel is compiled for AVX-512, AVX2+FMA and
- * the baseline, and the loader picks one for the CPU it runs on (ifunc);
- * elsewhere it is compiled for the baseline of the build. The extension is
- * optional: without a C compiler mocapfda uses its numpy path, which gives the
- * same numbers to rounding (tests/test_rfda_one_pass.py).
+ * On x86-64 Linux with GCC the kernel is compiled for AVX-512 and for the
+ * baseline, and the loader picks one for the CPU it runs on (ifunc); mocapfda
+ * uses the kernels only where the CPU has AVX-512 (see MULTIVERSION). The
+ * extension is optional: without a C compiler mocapfda uses its numpy path,
+ * which gives the same numbers to rounding (tests/test_rfda_one_pass.py).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -36,11 +36,18 @@ typedef double v8d __attribute__((vector_size(64), aligned(8)));
 #define CHUNK 128  /* curves packed at a time */
 #define GROUP 16   /* most coefficients accumulated in registers at once (one tile: 16 of 32 AVX-512 registers) */
 #define PAIR_GROUP 13 /* the same for two tiles: 26 accumulators, two tiles' values and a coefficient */
+/* the switch statements below have a case for every group size up to these */
+_Static_assert(GROUP == 16 && PAIR_GROUP == 13, "add switch cases for the new group sizes");
 
+/* The kernels hold 64-byte vectors: native on AVX-512, emulated (and slower than numpy's BLAS path,
+   measured 10-40x on an SSE2 or AVX2 build) elsewhere. So they are compiled for AVX-512 beside the
+   baseline, and the module tells Python (`avx512`) whether this CPU has it; mocapfda uses them only there. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
-#define MULTIVERSION __attribute__((target_clones("avx512f", "arch=haswell", "default")))
+#define MULTIVERSION __attribute__((target_clones("avx512f", "default")))
+#define HAVE_AVX512() (__builtin_cpu_init(), __builtin_cpu_supports("avx512f"))
 #else
 #define MULTIVERSION
+#define HAVE_AVX512() 0
 #endif
 
 /* Coefficients k0 .. k0+g-1 of one packed tile (pk: n x TILE) into ct (K x TILE). */
@@ -478,5 +485,10 @@ static struct PyModuleDef module = {
 PyMODINIT_FUNC
 PyInit__kernels(void)
 {
-    return PyModule_Create(&module);
+    PyObject *m = PyModule_Create(&module);
+    if (m != NULL && PyModule_AddIntConstant(m, "avx512", HAVE_AVX512() ? 1 : 0) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
 }
