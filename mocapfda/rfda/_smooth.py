@@ -465,7 +465,6 @@ class _SmoothSystem:
         with ``G = Phi'Phi``: the same expanded square as ``||y||^2 -
         2c'Phi'y + c'Gc``, since ``Phi'y = Bc``.
         """
-        cmap = np.ascontiguousarray(y2cmap)
         mmat = 2.0 * bmat - phiphi
         mmat = (mmat + mmat.T) / 2.0
         compiled = kernels()
@@ -484,6 +483,8 @@ class _SmoothSystem:
                 self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
             return work_c
+
+        cmap = np.ascontiguousarray(y2cmap)
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
