@@ -128,7 +128,8 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     if _compiled._built is not None:
         # the wheel's own extension, not this checkout's (an editable install's finder would also serve it)
         assert Path(found["kernels_file"]).is_relative_to(target), found["kernels_file"]
-        assert found["kernel"] == _compiled.kernel_name()  # the same CPU: the same choice
+        # the same CPU, the same default choice (the venv's run does not see MOCAPFDA_KERNEL)
+        assert found["kernel"] == ("c" if getattr(_compiled._built, "avx512", 0) else "numpy")
     helped = _run([str(python), "-m", "crosscheck", "compare", "--help"], cwd=outside, env=env)
     assert "--export-r" in helped.stdout
 
