@@ -5,7 +5,8 @@
  *
  * from a single read of y. numpy cannot do this: BLAS's product and numpy's
  * sum of squares are two calls, and the block does not stay in cache between
- * them, so y is read from memory twice (see crosscheck/README.md, "One pass").
+ * them, so y is read from memory twice (see crosscheck/README.md, "What
+ * smooth_basis + pca_fd do").
  *
  * The layout is smooth_basis's: y is (n_points, n_curves) with unit stride
  * along the curves (each point a row), the coefficients (K, n_curves) with
@@ -34,8 +35,8 @@ typedef double v8d __attribute__((vector_size(64), aligned(8)));
 
 #define TILE 8     /* curves per tile: one vector */
 #define CHUNK 128  /* curves packed at a time */
-#define GROUP 16   /* most coefficients accumulated in registers at once (one tile: 16 of 32 AVX-512 registers) */
-#define PAIR_GROUP 13 /* the same for two tiles: 26 accumulators, two tiles' values and a coefficient */
+#define GROUP 16   /* most harmonics accumulated in registers at once by scores() (one tile: 16 of 32 registers) */
+#define PAIR_GROUP 13 /* most coefficients of two tiles at once: 26 accumulators, two tiles' values, a coefficient */
 /* the switch statements below have a case for every group size up to these */
 _Static_assert(GROUP == 16 && PAIR_GROUP == 13, "add switch cases for the new group sizes");
 
@@ -50,21 +51,8 @@ _Static_assert(GROUP == 16 && PAIR_GROUP == 13, "add switch cases for the new gr
 #define HAVE_AVX512() 0
 #endif
 
-/* Coefficients k0 .. k0+g-1 of one packed tile (pk: n x TILE) into ct (K x TILE). */
-static inline __attribute__((always_inline)) void
-group(const double *pk, Py_ssize_t n, const double *cmapt, Py_ssize_t K, Py_ssize_t k0, const int g, double *ct)
-{
-    v8d acc[GROUP];
-    for (int r = 0; r < g; r++) acc[r] = (v8d){0};
-    for (Py_ssize_t i = 0; i < n; i++) {
-        v8d v = LD(pk + i * TILE);
-        const double *cp = cmapt + i * K + k0;
-        for (int r = 0; r < g; r++) acc[r] += cp[r] * v;
-    }
-    for (int r = 0; r < g; r++) ST(ct + (k0 + r) * TILE, acc[r]);
-}
-
-/* The same for two tiles at once: each coefficient of y2cmap is loaded once for both (half the loads). */
+/* Coefficients k0 .. k0+g-1 of two packed tiles (pk0, pk1: n x TILE each) into ct0, ct1 (K x TILE): each
+   coefficient of y2cmap is loaded once for both tiles (half the loads of one tile at a time). */
 static inline __attribute__((always_inline)) void
 group2(const double *pk0, const double *pk1, Py_ssize_t n, const double *cmapt, Py_ssize_t K, Py_ssize_t k0,
        const int g, double *ct0, double *ct1)
@@ -135,7 +123,7 @@ MULTIVERSION static void
 one_pass(const double *y, Py_ssize_t n, Py_ssize_t ldy, Py_ssize_t b, const double *cmapt, Py_ssize_t K,
          const double *m2, double *coefs, Py_ssize_t ldc, double *yy, double *quad, double *pk, double *ct)
 {
-    const Py_ssize_t gsize = group_size(K, GROUP), psize = group_size(K, PAIR_GROUP);
+    const Py_ssize_t psize = group_size(K, PAIR_GROUP);
     double *ct0 = ct, *ct1 = ct + K * TILE;
     for (Py_ssize_t j = 0; j < b; j += CHUNK) {
         Py_ssize_t w = b - j < CHUNK ? b - j : CHUNK;
@@ -156,38 +144,27 @@ one_pass(const double *y, Py_ssize_t n, Py_ssize_t ldy, Py_ssize_t b, const doub
                 }
             }
         }
+        /* tiles in pairs; an odd last one (a partial chunk only) is paired with itself and stored once */
         for (Py_ssize_t t = 0; t < ntiles; t += 2) {
-            const double *p0 = pk + t * n * TILE, *p1 = p0 + n * TILE;
+            int pair = t + 1 < ntiles;
+            const double *p0 = pk + t * n * TILE, *p1 = pair ? p0 + n * TILE : p0;
             Py_ssize_t col = j + t * TILE;
-            Py_ssize_t have0 = w - t * TILE < TILE ? w - t * TILE : TILE;
-            if (t + 1 < ntiles) {
-                for (Py_ssize_t k0 = 0; k0 < K; k0 += psize) {
-                    switch (K - k0 < psize ? K - k0 : psize) {
+            for (Py_ssize_t k0 = 0; k0 < K; k0 += psize) {
+                switch (K - k0 < psize ? K - k0 : psize) {
 #define CASE(x) \
     case x:     \
         group2(p0, p1, n, cmapt, K, k0, x, ct0, ct1); \
         break;
-                        CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7)
-                        CASE(8) CASE(9) CASE(10) CASE(11) CASE(12) CASE(13)
+                    CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7)
+                    CASE(8) CASE(9) CASE(10) CASE(11) CASE(12) CASE(13)
 #undef CASE
-                    }
                 }
+            }
+            Py_ssize_t have0 = w - t * TILE < TILE ? w - t * TILE : TILE;
+            finish(p0, n, K, m2, ct0, have0, coefs + col, ldc, yy + col, quad + col);
+            if (pair) {
                 Py_ssize_t have1 = w - (t + 1) * TILE < TILE ? w - (t + 1) * TILE : TILE;
-                finish(p0, n, K, m2, ct0, have0, coefs + col, ldc, yy + col, quad + col);
                 finish(p1, n, K, m2, ct1, have1, coefs + col + TILE, ldc, yy + col + TILE, quad + col + TILE);
-            } else {
-                for (Py_ssize_t k0 = 0; k0 < K; k0 += gsize) {
-                    switch (K - k0 < gsize ? K - k0 : gsize) {
-#define CASE(x) \
-    case x:     \
-        group(p0, n, cmapt, K, k0, x, ct0); \
-        break;
-                        CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7) CASE(8)
-                        CASE(9) CASE(10) CASE(11) CASE(12) CASE(13) CASE(14) CASE(15) CASE(16)
-#undef CASE
-                    }
-                }
-                finish(p0, n, K, m2, ct0, have0, coefs + col, ldc, yy + col, quad + col);
             }
         }
     }
