@@ -142,6 +142,7 @@ def mocapfda_callable(
     ``values``, divided by N).
     """
     import os
+    from unittest import mock
 
     from mocapfda.rfda import fdpar, pca_fd, smooth_basis
 
@@ -159,15 +160,8 @@ def mocapfda_callable(
         return fit_and_pca
 
     def numpy_paths() -> NDArray[np.float64]:
-        saved = os.environ.get("MOCAPFDA_KERNEL")
-        os.environ["MOCAPFDA_KERNEL"] = "numpy"
-        try:
+        with mock.patch.dict(os.environ, {"MOCAPFDA_KERNEL": "numpy"}):  # restored after, as it was
             return fit_and_pca()
-        finally:
-            if saved is None:
-                del os.environ["MOCAPFDA_KERNEL"]
-            else:
-                os.environ["MOCAPFDA_KERNEL"] = saved
 
     return numpy_paths
 

@@ -38,16 +38,16 @@ def kernels() -> ModuleType | None:
     choice = os.environ.get("MOCAPFDA_KERNEL", "").strip().lower()
     if choice not in ("", "c", "numpy"):
         raise ValueError(f"MOCAPFDA_KERNEL must be 'c' or 'numpy' (or unset); got {choice!r}")
-    if choice == "c" and _built is None:
-        raise RuntimeError(
-            "MOCAPFDA_KERNEL=c, but mocapfda was installed without its C kernels (no C compiler at install "
-            "time); reinstall with one, or unset MOCAPFDA_KERNEL to use the numpy paths"
-        )
     if choice == "numpy":
         return None
-    if choice == "c" or (_built is not None and bool(getattr(_built, "avx512", False))):
+    if choice == "c":
+        if _built is None:
+            raise RuntimeError(
+                "MOCAPFDA_KERNEL=c, but mocapfda was installed without its C kernels (no C compiler at install "
+                "time); reinstall with one, or unset MOCAPFDA_KERNEL to use the numpy paths"
+            )
         return _built
-    return None
+    return _built if _built is not None and bool(getattr(_built, "avx512", False)) else None
 
 
 def kernel_name() -> str:

@@ -208,7 +208,7 @@ def _pca(
                 for v in range(nvar):
                     compiled.scores(cube[lo:hi, v, :].T, bmats_c[v], offsets_c[v], scores[lo:hi, :, v])
 
-            for_each_block(nrep, work, max(_ROWS, -(-nrep // 8)))
+            for_each_block(nrep, work, _kernel_block(nrep))
         else:
 
             def work(lo: int, hi: int) -> None:
@@ -264,12 +264,12 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     # allocation per block (5 % less CPU time at 100 000 x 30, one thread).
     local = threading.local()
 
+    compiled = kernels()
+    if compiled is not None and unit_stride_columns(flat.T):  # smooth_basis's K x curves layout, or a slice of it
+        return _compiled_moments(compiled, flat.T, shift, centred)
     # smooth_basis's coefficients are laid out K x curves (Fortran order):
     # then the blocks are taken as (P, rows) slices of that layout.
     columns = flat.T if flat.flags.f_contiguous and not flat.flags.c_contiguous else None
-    compiled = kernels()
-    if columns is not None and compiled is not None and unit_stride_columns(columns):
-        return _compiled_moments(compiled, columns, shift, centred)
 
     def work(lo: int, hi: int) -> None:
         with np.errstate(invalid="ignore", over="ignore"):  # NaN/inf curves are reported by the caller
@@ -303,6 +303,11 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     return mean, second
 
 
+def _kernel_block(n: int) -> int:
+    """Curves per block for the compiled kernels: an eighth of them (no BLAS calls to amortise), at least _ROWS."""
+    return max(_ROWS, -(-n // 8))
+
+
 def _compiled_moments(
     compiled: Any, columns: NDArray[np.float64], shift: NDArray[np.float64], centred: bool
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -314,7 +319,7 @@ def _compiled_moments(
     Gram matrix took 2.8x as long per call). Partial sums are added in block order.
     """
     p, n = columns.shape
-    block = max(_ROWS, -(-n // 8))
+    block = _kernel_block(n)
     starts = range(0, n, block)
     sums = np.empty((len(starts), p))
     prods = np.zeros((len(starts), p, p))
