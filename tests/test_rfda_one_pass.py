@@ -275,7 +275,7 @@ def test_layouts_the_kernels_do_not_read_take_the_numpy_path_with_the_same_resul
     big = _curves(600, seed=13)
     calls = []
     real = _compiled._built.smooth_pass
-    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a: (calls.append(1), real(*a))[1])
+    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append(1), real(*a, **k))[1])
     for y in (np.asfortranarray(big), big[:, ::2], big[::-1][::-1][:, 5:]):
         monkeypatch.setenv("MOCAPFDA_KERNEL", "numpy")
         plain = smooth_basis(T, y, fdpar(basis, lambda_=1e-8))
@@ -304,15 +304,34 @@ def test_the_kernels_refuse_arrays_they_cannot_read():
     y, cmapt, m2 = np.ones((5, 4)), np.ones((5, 3)), np.eye(3)
     coefs, yy, quad = np.empty((3, 4)), np.empty(4), np.empty(4)
     with pytest.raises(ValueError, match="y must be a 2-D float64 array with unit stride"):
-        k.smooth_pass(y.astype(np.float32), cmapt, m2, coefs, yy, quad)
+        k.smooth_pass(y.astype(np.float32), cmapt, m2, coefs, yy, quad, 2)
     with pytest.raises(ValueError, match="y must be a 2-D float64 array with unit stride"):
-        k.smooth_pass(np.asfortranarray(y), cmapt, m2, coefs, yy, quad)
+        k.smooth_pass(np.asfortranarray(y), cmapt, m2, coefs, yy, quad, 2)
     with pytest.raises(ValueError, match="shapes must be"):
-        k.smooth_pass(y, cmapt, m2, np.empty((3, 5)), yy, quad)
+        k.smooth_pass(y, cmapt, m2, np.empty((3, 5)), yy, quad, 2)
     with pytest.raises(ValueError, match="read-only"):  # an output the kernel would write
         ro = np.empty((3, 4))
         ro.flags.writeable = False
-        k.smooth_pass(y, cmapt, m2, ro, yy, quad)
+        k.smooth_pass(y, cmapt, m2, ro, yy, quad, 2)
+    with pytest.raises(ValueError, match="bw must be between 0 and K - 1 = 2, got 3"):
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 3)
+    with pytest.raises(TypeError, match="shift, gram and sums together"):
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, shift=np.zeros(3))
+    with pytest.raises(ValueError, match="shapes must be"):  # moments of the wrong size
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, shift=np.zeros(2), gram=np.empty((3, 3)), sums=np.empty(3))
+    # folded: 5 points, 3 even rows and 2 odd ones
+    mape, mapo = np.ones((3, 2)), np.ones((2, 1))
+    comb = np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, -1.0], [1.0, 1.0, 0.0, 0.0]])
+    k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo, comb=comb)  # accepted as it is
+    with pytest.raises(TypeError, match="cmapo and comb together"):
+        k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo)
+    for bad in (2.0, -1.0, 0.5):  # an index past its part, negative, or not whole
+        wrong = comb.copy()
+        wrong[2, 0] = bad
+        with pytest.raises(ValueError, match="valid indices"):
+            k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo, comb=wrong)
+    with pytest.raises(ValueError, match="shapes must be"):  # the even map must have n - n // 2 rows
+        k.smooth_pass(y, np.ones((2, 2)), m2, coefs, yy, quad, 2, cmapo=mapo, comb=comb)
     with pytest.raises(ValueError, match="moments: shapes must be"):
         k.moments(np.ones((3, 10)), np.zeros(2), np.empty((3, 3)), np.empty(3))
     with pytest.raises(ValueError, match="scores: shapes must be"):
@@ -367,3 +386,161 @@ def test_the_kernels_are_built_where_a_c_compiler_is():
         f"a C compiler ({compiler}) is here, but mocapfda.rfda._kernels was not built: install with "
         "`pip install -e .` (the tests import the source tree) and read the build log"
     )
+
+
+# --- the folded product over mirror pairs of points, and the moments taken in the pass ----------------------
+
+
+def _signed_mirror_map(k, n, seed):
+    """A random K x n map with the mirror symmetry (columns reversed = rows permuted and signed), by construction."""
+    rng = np.random.default_rng(seed)
+    perm, sign = np.arange(k), np.ones(k)
+    # rows 0/1 and 2/3 swap (signs +1 and -1), row 4 is its own mirror and odd, the rest even
+    perm[[0, 1, 2, 3]] = [1, 0, 3, 2]
+    sign[[2, 3, 4]] = -1.0
+    a = rng.normal(size=(k, n))
+    # impose: a[p(j)] = s_j a[j][::-1]; for p(j) = j this makes a[j] (anti)symmetric
+    for j in range(k):
+        p = perm[j]
+        if p > j:
+            a[p] = sign[j] * a[j][::-1]
+        elif p == j:
+            a[j] = (a[j] + sign[j] * a[j][::-1]) / 2.0
+    return a
+
+
+@pytest.mark.parametrize("n", [2, 3, 6, 7, 101])
+def test_mirror_fold_reproduces_the_map_by_its_even_and_odd_parts(n):
+    a = _signed_mirror_map(7, n, seed=n)
+    fold = _smooth.mirror_fold(a)
+    assert fold is not None
+    mape, mapo, comb = fold
+    h = n // 2
+    assert mape.shape[0] == n - h and mapo.shape[0] == h and mape.shape[1] + mapo.shape[1] < 2 * 7
+    y = np.random.default_rng(1).normal(size=(n, 9))
+    even = np.vstack([y[:h] + y[::-1][:h], y[h : n - h]])
+    odd = y[:h] - y[::-1][:h]
+    u, v = mape.T @ even, mapo.T @ odd
+    u = np.vstack([u, np.zeros((1, 9))])  # weight-0 entries may name row 0 of an empty part
+    v = np.vstack([v, np.zeros((1, 9))])
+    c = np.stack([r[1] * u[int(r[0])] + r[3] * v[int(r[2])] for r in comb])
+    _close(c, a @ y, 1e-14)
+
+
+def test_mirror_fold_refuses_maps_without_the_symmetry():
+    a = _signed_mirror_map(7, 11, seed=0)
+    assert _smooth.mirror_fold(a) is not None
+    a[5, 2] += 1e-9 * np.abs(a).max()  # far above rounding
+    assert _smooth.mirror_fold(a) is None
+    assert _smooth.mirror_fold(np.random.default_rng(0).normal(size=(5, 11))) is None
+    assert _smooth.mirror_fold(np.zeros((3, 11))) is None
+    assert _smooth.mirror_fold(np.ones((3, 1))) is None  # one point has no pairs
+
+
+@needs_kernels
+@pytest.mark.parametrize("basis, lam", CASES)
+@pytest.mark.parametrize("points", [101, 100])
+def test_the_folded_pass_gives_the_unfolded_numbers(basis, lam, points, monkeypatch):
+    """Equally spaced points on the basis interval fold; the results are the dense kernel's to rounding."""
+    t = np.linspace(0.0, 1.0, points)
+    y = _curves(300, seed=5)[:points]
+    calls = []
+    real = _compiled._built.smooth_pass
+    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append(k), real(*a, **k))[1])
+    folded = smooth_basis(t, y, fdpar(basis, lambda_=lam))
+    assert calls and all("cmapo" in k for k in calls)  # it did fold
+    assert calls[0]["gram"].shape == (basis.n_basis,) * 2  # and took the moments
+    monkeypatch.setattr(_smooth, "mirror_fold", lambda _: None)
+    calls.clear()
+    dense = smooth_basis(t, y, fdpar(basis, lambda_=lam))
+    assert calls and not any("cmapo" in k for k in calls)
+    _close(folded.fd.coefficients, dense.fd.coefficients, 1e-13)
+    bound = 50 * np.finfo(float).eps * (y**2).sum(axis=0) / (dense.gcv * (points - dense.df) ** 2 / points)
+    assert np.all(np.abs(folded.gcv / dense.gcv - 1) <= 2 * bound)
+
+
+@needs_kernels
+def test_unequal_points_and_bands_reach_the_kernel_as_they_are(monkeypatch):
+    """Points with no mirror pairs are not folded; c'Mc runs over B-splines' band (norder - 1) only."""
+    calls = []
+    real = _compiled._built.smooth_pass
+    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append((a, k)), real(*a, **k))[1])
+    y = _curves(50, seed=2)
+    warped = T**1.3
+    smooth_basis(warped, y, fdpar(BSplineBasis((0, 1), 30), lambda_=1e-4))
+    ((args, kw),) = calls
+    assert "cmapo" not in kw and args[6] == 3  # cubic B-splines: M has 3 off-diagonals
+    calls.clear()
+    smooth_basis(T, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8))
+    ((args, kw),) = calls
+    assert "cmapo" in kw and args[6] == 20  # Fourier: dense M
+
+
+@pytest.mark.parametrize("kernel", ["numpy", "c"])
+def test_smooth_basis_coefficients_are_read_only(kernel, monkeypatch):
+    if kernel == "c" and _compiled._built is None:
+        pytest.skip("mocapfda was installed without its C kernels (no C compiler at install time)")
+    monkeypatch.setenv("MOCAPFDA_KERNEL", kernel)
+    fit = smooth_basis(T, _curves(20), fdpar(FourierBasis((0, 1), 9), lambda_=1e-6))
+    coefs = fit.fd.coefficients
+    assert not coefs.flags.writeable and not coefs.base.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        coefs[0, 0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        coefs.base[0, 0] = 1.0
+    own = fit.fd.copy(coefficients=coefs.copy())  # the way to change them
+    own.coefficients[0, 0] = 1.0
+    assert own.coefficients[0, 0] == 1.0 and coefs[0, 0] != 1.0
+
+
+@needs_kernels
+@pytest.mark.parametrize("centred, level", [(True, 60.0), (False, 60.0), (True, 1e6)])
+def test_pca_fd_from_the_moments_of_the_pass_equals_its_own_pass(centred, level, monkeypatch):
+    """pca_fd on smooth_basis's fd uses the pass's moments; on a copy, its own: the same numbers.
+
+    A mean 1e6 times the spread keeps the eigenvalues' digits (the shifted moments); the scores
+    ``c'B - m'B`` themselves lose ``eps * level`` to cancellation, on either path.
+    """
+    from mocapfda.rfda import _coefmoments
+
+    monkeypatch.setattr(_smooth, "_BLOCK", 256)  # several blocks, each its own partial moments
+    y = _curves(1001, seed=9, level=level)
+    fit = smooth_basis(T, y, fdpar(BSplineBasis((0, 1), 30), lambda_=1e-4))
+    assert _coefmoments.recall(fit.fd.coefficients) is not None
+    again = fit.fd.copy(coefficients=np.array(fit.fd.coefficients))
+    assert _coefmoments.recall(again.coefficients) is None
+    used = []
+    real = _pca._moments
+    monkeypatch.setattr(_pca, "_moments", lambda *a: (used.append(1), real(*a))[1])
+    fast = pca_fd(fit.fd, nharm=3, centerfns=centred)
+    assert not used  # no pass of its own
+    plain = pca_fd(again, nharm=3, centerfns=centred)
+    assert used
+    _close(fast.values, plain.values, 1e-12)
+    _close(fast.scores, plain.scores, 1e-12 * max(1.0, level / 1e3))
+    _close(fast.meanfd.coefficients, plain.meanfd.coefficients, 1e-14)
+    vals, _, _, _ = _reference_pca(fit.fd.coefficients.T, BSplineBasis((0, 1), 30), 3, centred)
+    _close(fast.values[:3], vals[:3], 1e-10)
+
+
+def test_the_kept_moments_go_with_their_array():
+    import gc
+
+    from mocapfda.rfda import _coefmoments
+
+    coefs = np.asfortranarray(np.random.default_rng(0).normal(size=(40, 3)))
+    shift = coefs[:5].mean(axis=0)
+    d = coefs - shift
+    moments = _coefmoments.CoefMoments(shift, d.sum(axis=0), d.T @ d, 40)
+    _coefmoments.remember(coefs, moments)
+    assert _coefmoments.recall(coefs) is moments and not coefs.flags.writeable
+    mean, second = moments.mean_and_second(True)
+    _close(mean, coefs.mean(axis=0), 1e-14)
+    _close(second, np.cov(coefs.T, bias=True), 1e-13)
+    _close(moments.mean_and_second(False)[1], coefs.T @ coefs / 40, 1e-14)
+    key = id(coefs)
+    del coefs
+    gc.collect()
+    assert key not in _coefmoments._KNOWN
+    with pytest.raises(ValueError, match="do not fit"):
+        _coefmoments.remember(np.zeros((39, 3)), moments)

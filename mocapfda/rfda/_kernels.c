@@ -74,35 +74,85 @@ group2(const double *pk0, const double *pk1, Py_ssize_t n, const double *cmapt, 
     }
 }
 
-/* ||y||^2 (from the packed tile), c'Mc and the stores of one tile whose coefficients are in ct (K x TILE). */
-static inline __attribute__((always_inline)) void
-finish(const double *p, Py_ssize_t n, Py_ssize_t K, const double *m2, const double *ct, Py_ssize_t have,
-       double *coefs, Py_ssize_t ldc, double *yy, double *quad)
+/*
+ * Second moments of coefficient vectors (pca_fd), shifted by s (a pilot mean) so that the centred moments
+ * stay exact to rounding where the mean is large against the spread. A chunk of curves is held shifted in
+ * d (P3 x MW, row k the chunk's values of coefficient k, rows past P zero), and the lower triangle of its
+ * Gram matrix is taken in GR x GR blocks of vector accumulators in registers (gemm's register blocking, as
+ * BLAS does; 3 x 3 blocks, exact for P = 21 and P = 30, made fewer products but ran 10-30 % slower), then
+ * added into vacc once per chunk. vacc holds nb (nb + 1) / 2 blocks of GR x GR
+ * vectors, then P3 vectors of sums; the eight lanes of each entry are added at the end (mom_finish).
+ */
+#define GR 4 /* rows of a register block; P is padded to a multiple */
+#define MCHUNK 256
+
+static inline Py_ssize_t
+mom_vectors(Py_ssize_t P)
 {
-    v8d ss = {0};
-    for (Py_ssize_t i = 0; i < n; i++) {
-        v8d v = LD(p + i * TILE);
-        ss += v * v;
-    }
-    /* c'Mc = sum_k c_k (M_kk c_k + sum_{l<k} 2 M_kl c_l) */
-    v8d q = {0};
-    for (Py_ssize_t k = 0; k < K; k++) {
-        v8d ck = LD(ct + k * TILE);
-        v8d mk = m2[k * K + k] * ck;
-        for (Py_ssize_t l = 0; l < k; l++) mk += m2[k * K + l] * LD(ct + l * TILE);
-        q += ck * mk;
-    }
-    if (have == TILE) {
-        for (Py_ssize_t k = 0; k < K; k++) ST(coefs + k * ldc, LD(ct + k * TILE));
-        ST(yy, ss);
-        ST(quad, q);
-    } else {
-        for (Py_ssize_t c = 0; c < have; c++) {
-            for (Py_ssize_t k = 0; k < K; k++) coefs[k * ldc + c] = ct[k * TILE + c];
-            yy[c] = ss[c];
-            quad[c] = q[c];
+    Py_ssize_t nb = (P + GR - 1) / GR;
+    return nb * (nb + 1) / 2 * GR * GR + nb * GR;
+}
+
+/* Add the Gram blocks of the first `width` columns (a multiple of TILE) of d (row stride MW) into vacc. */
+static inline __attribute__((always_inline)) void
+gram_chunk(const double *restrict d, Py_ssize_t nb, Py_ssize_t MW, Py_ssize_t width, double *restrict vacc)
+{
+    double *blk = vacc;
+    for (Py_ssize_t kb = 0; kb < nb; kb++) {
+        const double *r0 = d + GR * kb * MW;
+        for (Py_ssize_t lb = 0; lb < kb; lb++, blk += GR * GR * TILE) {
+            const double *c0 = d + GR * lb * MW;
+            v8d a[GR][GR];
+            for (int r = 0; r < GR; r++)
+                for (int c = 0; c < GR; c++) a[r][c] = (v8d){0};
+            for (Py_ssize_t t = 0; t < width; t += TILE) {
+                v8d dk[GR], dl[GR];
+                for (int r = 0; r < GR; r++) dk[r] = LD(r0 + r * MW + t);
+                for (int c = 0; c < GR; c++) dl[c] = LD(c0 + c * MW + t);
+                for (int r = 0; r < GR; r++)
+                    for (int c = 0; c < GR; c++) a[r][c] += dk[r] * dl[c];
+            }
+            for (int r = 0; r < GR; r++)
+                for (int c = 0; c < GR; c++) ST(blk + (r * GR + c) * TILE, LD(blk + (r * GR + c) * TILE) + a[r][c]);
         }
+        /* the diagonal block: its lower triangle only */
+        v8d a[GR][GR];
+        for (int r = 0; r < GR; r++)
+            for (int c = 0; c <= r; c++) a[r][c] = (v8d){0};
+        for (Py_ssize_t t = 0; t < width; t += TILE) {
+            v8d dk[GR];
+            for (int r = 0; r < GR; r++) dk[r] = LD(r0 + r * MW + t);
+            for (int r = 0; r < GR; r++)
+                for (int c = 0; c <= r; c++) a[r][c] += dk[r] * dk[c];
+        }
+        for (int r = 0; r < GR; r++)
+            for (int c = 0; c <= r; c++) ST(blk + (r * GR + c) * TILE, LD(blk + (r * GR + c) * TILE) + a[r][c]);
+        blk += GR * GR * TILE;
     }
+}
+
+/* gram (P x P row-major, lower triangle) and sums (P,) from the lanes of vacc. */
+static void
+mom_finish(const double *vacc, Py_ssize_t P, double *gram, double *sums)
+{
+    Py_ssize_t nb = (P + GR - 1) / GR;
+    const double *sacc = vacc + nb * (nb + 1) / 2 * GR * GR * TILE;
+    for (Py_ssize_t k = 0; k < P; k++) {
+        double total = 0.0;
+        for (int c = 0; c < TILE; c++) total += sacc[k * TILE + c];
+        sums[k] = total;
+    }
+    const double *blk = vacc;
+    for (Py_ssize_t kb = 0; kb < nb; kb++)
+        for (Py_ssize_t lb = 0; lb <= kb; lb++, blk += GR * GR * TILE)
+            for (int r = 0; r < GR; r++)
+                for (int c = 0; c < GR; c++) {
+                    Py_ssize_t k = GR * kb + r, l = GR * lb + c;
+                    if (k >= P || l > k) continue;
+                    double g = 0.0;
+                    for (int e = 0; e < TILE; e++) g += blk[(r * GR + c) * TILE + e];
+                    gram[k * P + l] = g;
+                }
 }
 
 /* Balanced groups of at most `most` coefficients: 21 = 11 + 10, not 16 + 5. */
@@ -114,92 +164,220 @@ group_size(Py_ssize_t K, Py_ssize_t most)
 }
 
 /*
- * y: (n, b) with row stride ldy; cmapt: (n, K) row-major (y2cmap transposed);
- * m2: (K, K) row-major, the lower triangle of M with its off-diagonal doubled;
- * coefs: (K, b) with row stride ldc; yy, quad: (b,).
- * pk: CHUNK * n doubles, ct: 2 * K * TILE doubles (scratch, 64-byte aligned).
+ * What one pass reads and writes. Folded (h > 0), the points come in mirror pairs (i, n-1-i) and the map
+ * has the basis' mirror symmetry (smooth_basis checks both): with e_i = y_i + y_{n-1-i} (and the middle
+ * point, n odd) and o_i = y_i - y_{n-1-i}, the even part u = mape' e and the odd part v = mapo' o hold
+ * every coefficient, c_j = we_j u_{ie_j} + wo_j v_{io_j} (comb), for half the multiply-adds of c = map' y.
  */
-MULTIVERSION static void
-one_pass(const double *y, Py_ssize_t n, Py_ssize_t ldy, Py_ssize_t b, const double *cmapt, Py_ssize_t K,
-         const double *m2, double *coefs, Py_ssize_t ldc, double *yy, double *quad, double *pk, double *ct)
+typedef struct {
+    const double *y;     /* (n, b), row stride ldy */
+    Py_ssize_t n, ldy, b;
+    Py_ssize_t h;        /* mirror pairs of points when folded, else 0 */
+    const double *mape;  /* (ne, ke) row-major: the map (transposed) of y, or of e when folded */
+    Py_ssize_t ne, ke;
+    const double *mapo;  /* (h, ko) row-major: the map of o (folded only) */
+    Py_ssize_t ko;
+    const double *comb;  /* (K, 4): ie, we, io, wo per coefficient (folded only; small integers as doubles) */
+    Py_ssize_t K;
+    const double *m2;    /* (K, K): the lower triangle of M, off-diagonal doubled, bandwidth bw */
+    Py_ssize_t bw;
+    double *coefs;       /* (K, b), row stride ldc */
+    Py_ssize_t ldc;
+    double *yy, *quad;   /* (b,) */
+    const double *shift; /* (K,): the moments of the coefficients are wanted (else NULL) */
+} pass_t;
+
+/* The map's products with the packed rows of two tiles (pk0, pk1: rows x TILE each) into u0, u1. */
+static inline __attribute__((always_inline)) void
+product2(const double *pk0, const double *pk1, Py_ssize_t rows, const double *map, Py_ssize_t k, double *u0,
+         double *u1)
 {
-    const Py_ssize_t psize = group_size(K, PAIR_GROUP);
-    double *ct0 = ct, *ct1 = ct + K * TILE;
-    for (Py_ssize_t j = 0; j < b; j += CHUNK) {
-        Py_ssize_t w = b - j < CHUNK ? b - j : CHUNK;
-        Py_ssize_t ntiles = (w + TILE - 1) / TILE;
-        /* pack: tile t, point i holds curves j + TILE t .. j + TILE t + 7 */
-        for (Py_ssize_t i = 0; i < n; i++) {
-            const double *row = y + i * ldy + j;
-            if (w == CHUNK) {
-                /* the next chunk of this row, while this one is copied (prefetcht2: into L2; a
-                   non-temporal hint, prefetchnta, made the moments kernel 2.5x slower) */
-                for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(row + CHUNK + q, 0, 1);
-                for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) ST(pk + (t * n + i) * TILE, LD(row + t * TILE));
-            } else {
-                for (Py_ssize_t t = 0; t < ntiles; t++) {
-                    double *dst = pk + (t * n + i) * TILE;
-                    Py_ssize_t have = w - t * TILE < TILE ? w - t * TILE : TILE;
-                    for (Py_ssize_t c = 0; c < TILE; c++) dst[c] = c < have ? row[t * TILE + c] : 0.0;
-                }
-            }
-        }
-        /* tiles in pairs; an odd last one (a partial chunk only) is paired with itself and stored once */
-        for (Py_ssize_t t = 0; t < ntiles; t += 2) {
-            int pair = t + 1 < ntiles;
-            const double *p0 = pk + t * n * TILE, *p1 = pair ? p0 + n * TILE : p0;
-            Py_ssize_t col = j + t * TILE;
-            for (Py_ssize_t k0 = 0; k0 < K; k0 += psize) {
-                switch (K - k0 < psize ? K - k0 : psize) {
+    if (k == 0) return; /* folded, with no odd (or even) coefficients */
+    const Py_ssize_t psize = group_size(k, PAIR_GROUP);
+    for (Py_ssize_t k0 = 0; k0 < k; k0 += psize) {
+        switch (k - k0 < psize ? k - k0 : psize) {
 #define CASE(x) \
     case x:     \
-        group2(p0, p1, n, cmapt, K, k0, x, ct0, ct1); \
+        group2(pk0, pk1, rows, map, k, k0, x, u0, u1); \
         break;
-                    CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7)
-                    CASE(8) CASE(9) CASE(10) CASE(11) CASE(12) CASE(13)
+            CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7)
+            CASE(8) CASE(9) CASE(10) CASE(11) CASE(12) CASE(13)
 #undef CASE
+        }
+    }
+}
+
+/* Pack a chunk of w curves: tile t, packed row r holds curves j + TILE t .. j + TILE t + 7 of row r (folded:
+   of e, rows 0 .. ne - 1, then of o); past the last curve, zeros. */
+static inline __attribute__((always_inline)) void
+pack(const pass_t *a, Py_ssize_t j, Py_ssize_t w, double *pk)
+{
+    const Py_ssize_t n = a->n, ntiles = (w + TILE - 1) / TILE;
+    const Py_ssize_t rows = a->h > 0 ? a->ne : n; /* packed rows read from one row of y each */
+    for (Py_ssize_t i = 0; i < rows; i++) {
+        const double *row = a->y + i * a->ldy + j;
+        /* folded: pairs i < h combine with their mirror row; the middle row (n odd) is copied */
+        const double *mir = a->h > 0 && i < a->h ? a->y + (n - 1 - i) * a->ldy + j : NULL;
+        if (w == CHUNK) {
+            /* the next chunk of the rows, while this one is copied (prefetcht2: into L2; a
+               non-temporal hint, prefetchnta, made the moments kernel 2.5x slower) */
+            for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(row + CHUNK + q, 0, 1);
+            if (mir == NULL) {
+                for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) ST(pk + (t * n + i) * TILE, LD(row + t * TILE));
+            } else {
+                for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(mir + CHUNK + q, 0, 1);
+                for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) {
+                    v8d p = LD(row + t * TILE), m = LD(mir + t * TILE);
+                    ST(pk + (t * n + i) * TILE, p + m);
+                    ST(pk + (t * n + a->ne + i) * TILE, p - m);
                 }
             }
-            Py_ssize_t have0 = w - t * TILE < TILE ? w - t * TILE : TILE;
-            finish(p0, n, K, m2, ct0, have0, coefs + col, ldc, yy + col, quad + col);
-            if (pair) {
-                Py_ssize_t have1 = w - (t + 1) * TILE < TILE ? w - (t + 1) * TILE : TILE;
-                finish(p1, n, K, m2, ct1, have1, coefs + col + TILE, ldc, yy + col + TILE, quad + col + TILE);
+        } else {
+            for (Py_ssize_t t = 0; t < ntiles; t++) {
+                Py_ssize_t have = w - t * TILE < TILE ? w - t * TILE : TILE;
+                double *dst = pk + (t * n + i) * TILE, *dsto = pk + (t * n + a->ne + i) * TILE;
+                for (Py_ssize_t c = 0; c < TILE; c++) {
+                    double p = c < have ? row[t * TILE + c] : 0.0, m = c < have && mir ? mir[t * TILE + c] : 0.0;
+                    if (mir == NULL) {
+                        dst[c] = p;
+                    } else {
+                        dst[c] = p + m;
+                        dsto[c] = p - m;
+                    }
+                }
             }
         }
     }
 }
 
-/*
- * pca_fd's moments of a block of coefficient vectors, without a shifted copy of
- * them in memory: x: (P, b) with row stride ldx (unit stride along the curves),
- * shift: (P,); gram (P x P, row-major, lower triangle filled) = sum_j (x_j - s)
- * (x_j - s)', sums (P,) = sum_j (x_j - s). Shifting by s (pca_fd passes a pilot
- * mean) before the products keeps the centred moments exact to rounding where
- * the mean is large against the spread.
- *
- * A chunk of MCHUNK curves is shifted into dch (P4 x MCHUNK, P4 = P rounded up
- * to 4, zero padded: 48 KB for P = 21), then the lower triangle of its Gram
- * matrix is taken in 4 x 4 blocks, sixteen vector accumulators in registers
- * per block (gemm's register blocking, as BLAS does), added into vacc once
- * per chunk. The eight lanes of each entry are added at the end.
- */
-#define MCHUNK 256
+/* ||y||^2 (from the packed tile p), c'Mc and the stores of one tile whose coefficients are in ct (K x TILE).
+   c'Mc costs K (bw + 1) products (B-splines: bw = norder - 1), not K (K + 1) / 2.
+   With a->shift, the shifted coefficients also go to dcol (K rows, stride CHUNK; zero past `have`)
+   and their sums into sacc, for the chunk's moments. */
+static inline __attribute__((always_inline)) void
+finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ssize_t have, double *dcol,
+       double *sacc)
+{
+    const Py_ssize_t K = a->K;
+    const double *m2 = a->m2;
+    v8d ss = {0};
+    if (a->h > 0) { /* y_i^2 + y_{n-1-i}^2 = (e_i^2 + o_i^2) / 2 */
+        for (Py_ssize_t i = 0; i < a->h; i++) {
+            v8d e = LD(p + i * TILE), o = LD(p + (a->ne + i) * TILE);
+            ss += e * e + o * o;
+        }
+        ss *= 0.5;
+        if (a->ne > a->h) {
+            v8d mid = LD(p + a->h * TILE);
+            ss += mid * mid;
+        }
+    } else {
+        for (Py_ssize_t i = 0; i < a->n; i++) {
+            v8d v = LD(p + i * TILE);
+            ss += v * v;
+        }
+    }
+    /* c'Mc = sum_k c_k (M_kk c_k + sum_{l<k} 2 M_kl c_l) */
+    v8d q = {0};
+    for (Py_ssize_t k = 0; k < K; k++) {
+        v8d ck = LD(ct + k * TILE);
+        v8d mk = m2[k * K + k] * ck;
+        for (Py_ssize_t l = k > a->bw ? k - a->bw : 0; l < k; l++) mk += m2[k * K + l] * LD(ct + l * TILE);
+        q += ck * mk;
+    }
+    if (a->shift != NULL) {
+        v8d lanes = {0};
+        for (Py_ssize_t c = 0; c < have; c++) lanes[c] = 1.0; /* 0 past the last curve of a partial tile */
+        for (Py_ssize_t k = 0; k < K; k++) {
+            v8d dk = (LD(ct + k * TILE) - a->shift[k]) * lanes;
+            ST(dcol + k * CHUNK, dk);
+            ST(sacc + k * TILE, LD(sacc + k * TILE) + dk);
+        }
+    }
+    double *coefs = a->coefs + col;
+    if (have == TILE) {
+        for (Py_ssize_t k = 0; k < K; k++) ST(coefs + k * a->ldc, LD(ct + k * TILE));
+        ST(a->yy + col, ss);
+        ST(a->quad + col, q);
+    } else {
+        for (Py_ssize_t c = 0; c < have; c++) {
+            for (Py_ssize_t k = 0; k < K; k++) coefs[k * a->ldc + c] = ct[k * TILE + c];
+            a->yy[col + c] = ss[c];
+            a->quad[col + c] = q[c];
+        }
+    }
+}
 
+/* Folded: the coefficients of a tile from its even and odd parts, by the comb table. */
+static inline __attribute__((always_inline)) void
+combine(const pass_t *a, const double *ue, const double *uo, double *ct)
+{
+    for (Py_ssize_t k = 0; k < a->K; k++) {
+        const double *r = a->comb + 4 * k;
+        ST(ct + k * TILE, r[1] * LD(ue + (Py_ssize_t)r[0] * TILE) + r[3] * LD(uo + (Py_ssize_t)r[2] * TILE));
+    }
+}
+
+/*
+ * The pass over the b curves. pk: CHUNK * n doubles; ct: 2 K TILE doubles; folded, ue and uo: 2 ke TILE and
+ * 2 ko TILE doubles (scratch, 64-byte aligned). With a->shift, also the moments of the coefficients, as
+ * moments() gives them, into vacc (mom_vectors(K) vectors, zeroed), through d (K rounded up to GR rows x
+ * CHUNK, zeroed): each chunk's coefficients are still in cache, so pca_fd's moments cost arithmetic but no
+ * read of memory.
+ */
+MULTIVERSION static void
+one_pass(const pass_t *a, double *pk, double *ct, double *ue, double *uo, double *d, double *vacc)
+{
+    const Py_ssize_t n = a->n, K = a->K, nb = (K + GR - 1) / GR;
+    double *sacc = vacc == NULL ? NULL : vacc + nb * (nb + 1) / 2 * GR * GR * TILE;
+    double *ct0 = ct, *ct1 = ct + K * TILE;
+    for (Py_ssize_t j = 0; j < a->b; j += CHUNK) {
+        Py_ssize_t w = a->b - j < CHUNK ? a->b - j : CHUNK;
+        Py_ssize_t ntiles = (w + TILE - 1) / TILE;
+        pack(a, j, w, pk);
+        /* tiles in pairs; an odd last one (a partial chunk only) is paired with itself and stored once */
+        for (Py_ssize_t t = 0; t < ntiles; t += 2) {
+            int pair = t + 1 < ntiles;
+            const double *p0 = pk + t * n * TILE, *p1 = pair ? p0 + n * TILE : p0;
+            if (a->h > 0) {
+                product2(p0, p1, a->ne, a->mape, a->ke, ue, ue + a->ke * TILE);
+                product2(p0 + a->ne * TILE, p1 + a->ne * TILE, a->h, a->mapo, a->ko, uo, uo + a->ko * TILE);
+                combine(a, ue, uo, ct0);
+                combine(a, ue + a->ke * TILE, uo + a->ko * TILE, ct1);
+            } else {
+                product2(p0, p1, n, a->mape, K, ct0, ct1);
+            }
+            Py_ssize_t col = j + t * TILE;
+            Py_ssize_t have0 = w - t * TILE < TILE ? w - t * TILE : TILE;
+            finish(a, p0, ct0, col, have0, d + t * TILE, sacc);
+            if (pair) {
+                Py_ssize_t have1 = w - (t + 1) * TILE < TILE ? w - (t + 1) * TILE : TILE;
+                finish(a, p1, ct1, col + TILE, have1, d + (t + 1) * TILE, sacc);
+            }
+        }
+        if (a->shift != NULL) gram_chunk(d, nb, CHUNK, ntiles * TILE, vacc);
+    }
+}
+
+/*
+ * pca_fd's moments of a block of coefficient vectors, without a shifted copy of them in memory:
+ * x: (P, b) with row stride ldx (unit stride along the curves), shift: (P,); gram (P x P, row-major, lower
+ * triangle filled) = sum_j (x_j - s)(x_j - s)', sums (P,) = sum_j (x_j - s).
+ * d: P3 x MCHUNK and vacc: mom_vectors(P) vectors (scratch, 64-byte aligned).
+ */
 MULTIVERSION static void
 moments(const double *restrict x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const double *restrict shift,
-        double *restrict gram, double *restrict sums, double *restrict dch, double *restrict vacc)
+        double *restrict gram, double *restrict sums, double *restrict d, double *restrict vacc)
 {
-    const Py_ssize_t P4 = (P + 3) / 4 * 4, nb = P4 / 4;
-    const Py_ssize_t nvec = nb * (nb + 1) / 2 * 16 + P4; /* 16 vectors per block, then the sums */
-    for (Py_ssize_t p = 0; p < nvec; p++) ST(vacc + p * TILE, (v8d){0});
-    memset(dch, 0, sizeof(double) * (size_t)(P4 * MCHUNK));
-    double *restrict sacc = vacc + (nvec - P4) * TILE;
+    const Py_ssize_t nb = (P + GR - 1) / GR;
+    for (Py_ssize_t p = 0; p < mom_vectors(P); p++) ST(vacc + p * TILE, (v8d){0});
+    memset(d, 0, sizeof(double) * (size_t)(nb * GR * MCHUNK));
+    double *restrict sacc = vacc + nb * (nb + 1) / 2 * GR * GR * TILE;
     for (Py_ssize_t j = 0; j < b; j += MCHUNK) {
         Py_ssize_t w = b - j < MCHUNK ? b - j : MCHUNK;
         for (Py_ssize_t k = 0; k < P; k++) {
             const double *row = x + k * ldx + j;
-            double *dst = dch + k * MCHUNK;
+            double *dst = d + k * MCHUNK;
             double s = shift[k];
             if (w == MCHUNK) {
                 for (Py_ssize_t c = 0; c < MCHUNK; c += TILE) {
@@ -213,44 +391,9 @@ moments(const double *restrict x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, co
             for (Py_ssize_t c = 0; c < MCHUNK; c += TILE) sk += LD(dst + c);
             ST(sacc + k * TILE, sk);
         }
-        double *blk = vacc;
-        for (Py_ssize_t kb = 0; kb < nb; kb++) {
-            const double *r0 = dch + 4 * kb * MCHUNK;
-            for (Py_ssize_t lb = 0; lb <= kb; lb++, blk += 16 * TILE) {
-                const double *c0 = dch + 4 * lb * MCHUNK;
-                v8d a[4][4];
-                for (int r = 0; r < 4; r++)
-                    for (int c = 0; c < 4; c++) a[r][c] = (v8d){0};
-                for (Py_ssize_t t = 0; t < MCHUNK; t += TILE) {
-                    v8d dk[4], dl[4];
-                    for (int r = 0; r < 4; r++) dk[r] = LD(r0 + r * MCHUNK + t);
-                    for (int c = 0; c < 4; c++) dl[c] = LD(c0 + c * MCHUNK + t);
-                    for (int r = 0; r < 4; r++)
-                        for (int c = 0; c < 4; c++) a[r][c] += dk[r] * dl[c];
-                }
-                for (int r = 0; r < 4; r++)
-                    for (int c = 0; c < 4; c++) ST(blk + (r * 4 + c) * TILE, LD(blk + (r * 4 + c) * TILE) + a[r][c]);
-            }
-        }
+        gram_chunk(d, nb, MCHUNK, (w + TILE - 1) / TILE * TILE, vacc);
     }
-    for (Py_ssize_t k = 0; k < P; k++) {
-        v8d sk = LD(sacc + k * TILE);
-        double total = 0.0;
-        for (int c = 0; c < TILE; c++) total += sk[c];
-        sums[k] = total;
-    }
-    const double *blk = vacc;
-    for (Py_ssize_t kb = 0; kb < nb; kb++)
-        for (Py_ssize_t lb = 0; lb <= kb; lb++, blk += 16 * TILE)
-            for (int r = 0; r < 4; r++)
-                for (int c = 0; c < 4; c++) {
-                    Py_ssize_t k = 4 * kb + r, l = 4 * lb + c;
-                    if (k >= P || l > k) continue;
-                    v8d v = LD(blk + (r * 4 + c) * TILE);
-                    double g = 0.0;
-                    for (int e = 0; e < TILE; e++) g += v[e];
-                    gram[k * P + l] = g;
-                }
+    mom_finish(vacc, P, gram, sums);
 }
 
 /*
@@ -342,39 +485,135 @@ release(Py_buffer *v, int count, int ok)
 }
 
 static PyObject *
-py_smooth_pass(PyObject *self, PyObject *args)
+py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
 {
     (void)self;
-    PyObject *o[6];
-    if (!PyArg_ParseTuple(args, "OOOOOO:smooth_pass", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5])) return NULL;
-    static const char *const names[6] = {"y", "cmapt", "m2", "coefs", "yy", "quad"};
-    static const int dims[6] = {2, 2, 2, 2, 1, 1}, writes[6] = {0, 0, 0, 1, 1, 1};
-    Py_buffer v[6];
-    if (get_all(o, v, 6, names, dims, writes) < 0) return NULL;
-    Py_ssize_t n = v[0].shape[0], b = v[0].shape[1], K = v[1].shape[1];
-    if (v[1].shape[0] != n || v[2].shape[0] != K || v[2].shape[1] != K || v[3].shape[0] != K ||
-        v[3].shape[1] != b || v[4].shape[0] != b || v[5].shape[0] != b || n < 1 || K < 1 ||
-        v[1].strides[0] != 8 * K || v[2].strides[0] != 8 * K) {
+    static char *kwlist[] = {"y", "cmapt", "m2", "coefs", "yy", "quad", "bw", "shift", "gram", "sums", "cmapo",
+                             "comb", NULL};
+    PyObject *o[11] = {NULL};
+    Py_ssize_t bw;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOn|OOOOO:smooth_pass", kwlist, &o[0], &o[1], &o[2], &o[3],
+                                     &o[4], &o[5], &bw, &o[6], &o[7], &o[8], &o[9], &o[10]))
+        return NULL;
+    int moments = o[6] != NULL && o[6] != Py_None, folded = o[9] != NULL && o[9] != Py_None;
+    if (moments && (o[7] == NULL || o[7] == Py_None || o[8] == NULL || o[8] == Py_None)) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: give shift, gram and sums together, or none of them");
+        return NULL;
+    }
+    if (folded && (o[10] == NULL || o[10] == Py_None)) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: give cmapo and comb together, or neither");
+        return NULL;
+    }
+    static const char *const names[11] = {"y", "coefs", "yy", "quad", "m2", "cmapt", "cmapo", "comb", "shift",
+                                           "gram", "sums"};
+    static const int dims[11] = {2, 2, 1, 1, 2, 2, 2, 2, 1, 2, 1}, writes[11] = {0, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1};
+    /* in the order of names: the six always given, then the optional groups */
+    PyObject *obj[11] = {o[0], o[3], o[4], o[5], o[2], o[1], o[9], o[10], o[6], o[7], o[8]};
+    Py_buffer v[11];
+    int count = 6;
+    if (get_all(obj, v, 6, names, dims, writes) < 0) return NULL;
+    if (folded) {
+        if (get_all(obj + 6, v + 6, 2, names + 6, dims + 6, writes + 6) < 0) return release(v, 6, 0);
+        count = 8;
+    }
+    if (moments) {
+        if (get_all(obj + 8, v + count, 3, names + 8, dims + 8, writes + 8) < 0) return release(v, count, 0);
+        count += 3;
+    }
+    Py_buffer *vy = &v[0], *vc = &v[1], *vyy = &v[2], *vq = &v[3], *vm2 = &v[4], *vme = &v[5];
+    Py_buffer *vmo = folded ? &v[6] : NULL, *vcomb = folded ? &v[7] : NULL;
+    Py_buffer *vs = moments ? &v[count - 3] : NULL, *vg = moments ? &v[count - 2] : NULL;
+    Py_buffer *vsum = moments ? &v[count - 1] : NULL;
+    pass_t a = {0};
+    a.y = vy->buf;
+    a.n = vy->shape[0];
+    a.ldy = vy->strides[0] / 8;
+    a.b = vy->shape[1];
+    a.K = vc->shape[0];
+    a.coefs = vc->buf;
+    a.ldc = vc->strides[0] / 8;
+    a.yy = vyy->buf;
+    a.quad = vq->buf;
+    a.m2 = vm2->buf;
+    a.bw = bw;
+    a.mape = vme->buf;
+    a.ne = vme->shape[0];
+    a.ke = vme->shape[1];
+    Py_ssize_t K = a.K, n = a.n;
+    int bad = vc->shape[1] != a.b || vyy->shape[0] != a.b || vq->shape[0] != a.b || n < 1 || K < 1 ||
+              vm2->shape[0] != K || vm2->shape[1] != K || vm2->strides[0] != 8 * K || vme->strides[0] != 8 * a.ke;
+    if (folded) {
+        a.h = n / 2;
+        a.mapo = vmo->buf;
+        a.ko = vmo->shape[1];
+        a.comb = vcomb->buf;
+        bad = bad || n < 2 || a.ne != n - a.h || vmo->shape[0] != a.h || vmo->strides[0] != 8 * a.ko ||
+              vcomb->shape[0] != K || vcomb->shape[1] != 4 || vcomb->strides[0] != 32 || (a.ke < 1 && a.ko < 1);
+        for (Py_ssize_t k = 0; !bad && k < K; k++) { /* every index names a row of its part */
+            const double *r = a.comb + 4 * k;
+            bad = !(r[0] >= 0 && r[0] < (a.ke > 0 ? a.ke : 1) && r[0] == (double)(Py_ssize_t)r[0] && r[2] >= 0 &&
+                    r[2] < (a.ko > 0 ? a.ko : 1) && r[2] == (double)(Py_ssize_t)r[2] && (a.ke > 0 || r[1] == 0) &&
+                    (a.ko > 0 || r[3] == 0));
+        }
+    } else {
+        bad = bad || a.ne != n || a.ke != K;
+    }
+    if (moments) {
+        a.shift = vs->buf;
+        bad = bad || vs->shape[0] != K || vg->shape[0] != K || vg->shape[1] != K || vg->strides[0] != 8 * K ||
+              vsum->shape[0] != K;
+    }
+    if (bad) {
         PyErr_SetString(PyExc_ValueError,
-                        "smooth_pass: shapes must be y (n, b), cmapt (n, K) and m2 (K, K) row-major, coefs (K, b), "
-                        "yy and quad (b,)");
-        return release(v, 6, 0);
+                        "smooth_pass: shapes must be y (n, b), coefs (K, b), yy and quad (b,), m2 (K, K) and cmapt "
+                        "(n, K) row-major; folded, cmapt (n - n // 2, ke), cmapo (n // 2, ko) and comb (K, 4) "
+                        "row-major with valid indices; with moments, shift (K,), gram (K, K) row-major and sums (K,)");
+        return release(v, count, 0);
+    }
+    if (bw < 0 || bw >= K) {
+        PyErr_Format(PyExc_ValueError, "smooth_pass: bw must be between 0 and K - 1 = %zd, got %zd", K - 1, bw);
+        return release(v, count, 0);
     }
     /* 64-byte aligned: a tile's row is one cache line (unaligned, every load would span two) */
     double *pk = aligned_alloc(64, sizeof(double) * CHUNK * (size_t)n);
     double *ct = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)K);
+    double *ue = NULL, *uo = NULL, *d = NULL, *vacc = NULL;
     int ok = pk != NULL && ct != NULL;
+    if (ok && folded) {
+        ue = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)(a.ke > 0 ? a.ke : 1));
+        uo = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)(a.ko > 0 ? a.ko : 1));
+        ok = ue != NULL && uo != NULL;
+        if (ok) { /* a part with no coefficients is read with weight 0 */
+            memset(ue, 0, sizeof(double) * 2 * TILE * (size_t)(a.ke > 0 ? a.ke : 1));
+            memset(uo, 0, sizeof(double) * 2 * TILE * (size_t)(a.ko > 0 ? a.ko : 1));
+        }
+    }
+    if (ok && moments) {
+        size_t dsize = sizeof(double) * (size_t)((K + GR - 1) / GR * GR * CHUNK);
+        size_t vsize = sizeof(double) * TILE * (size_t)mom_vectors(K);
+        d = aligned_alloc(64, dsize);
+        vacc = aligned_alloc(64, vsize);
+        ok = d != NULL && vacc != NULL;
+        if (ok) {
+            memset(d, 0, dsize);
+            memset(vacc, 0, vsize);
+        }
+    }
     if (ok) {
         Py_BEGIN_ALLOW_THREADS
-        one_pass(v[0].buf, n, v[0].strides[0] / 8, b, v[1].buf, K, v[2].buf, v[3].buf, v[3].strides[0] / 8,
-                 v[4].buf, v[5].buf, pk, ct);
+        one_pass(&a, pk, ct, ue, uo, d, vacc);
+        if (moments) mom_finish(vacc, K, vg->buf, vsum->buf);
         Py_END_ALLOW_THREADS
     } else {
         PyErr_NoMemory();
     }
     free(pk);
     free(ct);
-    return release(v, 6, ok);
+    free(ue);
+    free(uo);
+    free(d);
+    free(vacc);
+    return release(v, count, ok);
 }
 
 static PyObject *
@@ -393,9 +632,8 @@ py_moments(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "moments: shapes must be x (P, b), shift (P,), gram (P, P) row-major, sums (P,)");
         return release(v, 4, 0);
     }
-    Py_ssize_t P4 = (P + 3) / 4 * 4, nb = P4 / 4;
-    double *d = aligned_alloc(64, sizeof(double) * (size_t)(P4 * MCHUNK));
-    double *acc = aligned_alloc(64, sizeof(double) * TILE * (size_t)(nb * (nb + 1) / 2 * 16 + P4));
+    double *d = aligned_alloc(64, sizeof(double) * (size_t)((P + GR - 1) / GR * GR * MCHUNK));
+    double *acc = aligned_alloc(64, sizeof(double) * TILE * (size_t)mom_vectors(P));
     int ok = d != NULL && acc != NULL;
     if (ok) {
         Py_BEGIN_ALLOW_THREADS
@@ -449,9 +687,12 @@ static PyMethodDef methods[] = {
      "over the columns x_j of x (P, b). Releases the GIL."},
     {"scores", py_scores, METH_VARARGS,
      "scores(x, bmat, offset, out): out[j, h] = sum_k x[k, j] bmat[k, h] - offset[h] for x (P, b). Releases the GIL."},
-    {"smooth_pass", py_smooth_pass, METH_VARARGS,
-     "smooth_pass(y, cmapt, m2, coefs, yy, quad): coefs = cmapt.T @ y, yy = ||y||^2 and quad = c'Mc per column, "
-     "from one read of y (m2: the lower triangle of M, off-diagonal doubled). Releases the GIL."},
+    {"smooth_pass", (PyCFunction)(void (*)(void))py_smooth_pass, METH_VARARGS | METH_KEYWORDS,
+     "smooth_pass(y, cmapt, m2, coefs, yy, quad, bw, shift=None, gram=None, sums=None, cmapo=None, comb=None): "
+     "coefs = cmapt.T @ y, yy = ||y||^2 and quad = c'Mc per column, from one read of y (m2: the lower triangle of "
+     "M, off-diagonal doubled, bandwidth bw). With shift, gram and sums, also moments(coefs, shift, gram, sums); "
+     "with cmapo and comb, folded over the mirror pairs of points (cmapt then maps their sums, cmapo their "
+     "differences, comb combines the two). Releases the GIL."},
     {NULL, NULL, 0, NULL},
 };
 

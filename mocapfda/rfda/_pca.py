@@ -13,6 +13,7 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
 from ._aliases import r_names
+from ._coefmoments import recall
 from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross
@@ -144,8 +145,13 @@ def _pca(
     nrep = cube.shape[0]
     hbasis = par.basis
     nh = hbasis.n_basis
-    # One pass over the coefficients for the mean and the second moment.
-    mean, wmat = _moments(cube.reshape(nrep, -1), bool(centerfns))
+    # One pass over the coefficients for the mean and the second moment, unless
+    # smooth_basis's compiled pass took them already (read-only coefficients).
+    known = recall(fdobj.coefficients) if nvar == 1 else None
+    if known is not None:
+        mean, wmat = known.mean_and_second(bool(centerfns))
+    else:
+        mean, wmat = _moments(cube.reshape(nrep, -1), bool(centerfns))
     mean = mean.reshape((1,) + cube.shape[1:])
     if not np.isfinite(mean).all():  # any NaN/inf coefficient reaches the mean: one cheap test
         bad = np.flatnonzero(~np.isfinite(cube.reshape(nrep, -1)).all(axis=1))

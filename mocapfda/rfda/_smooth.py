@@ -15,6 +15,7 @@ from .._parallel import blas_single_threaded, for_each_block
 from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
+from ._coefmoments import CoefMoments, freeze, remember
 from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
@@ -54,6 +55,15 @@ _BAND_ROWS = 8
 _BAND_PAYS = 0.5
 
 _METHODS = ("chol", "qr")
+
+# Curves whose coefficients give the pilot mean that the coefficient moments are shifted by.
+_PILOT = 128
+
+# A map is folded over mirror pairs of points (mirror_fold) only where its mirror symmetry holds to this
+# fraction of its largest entry; 1e-13 keeps the folded coefficients within ~1e-13 of the unfolded ones.
+# Measured asymmetry: 2e-15 to 1.5e-14 for 21 Fourier and 30 B-spline maps on 51-101 equally spaced points
+# (lambda up to 1e-4), up to 5e-9 for heavily smoothed (ill-conditioned) ones, 0.2 for unequal points.
+_MIRROR_TOL = 1e-13
 
 
 def _block_size(n_cols: int) -> int:
@@ -395,9 +405,21 @@ class _SmoothSystem:
         return ""
 
     def fit(
-        self, y2d: NDArray[np.float64], lam: float
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
-        """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
+        self, y2d: NDArray[np.float64], lam: float, moments: bool = False
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.float64],
+        float,
+        float,
+        NDArray[np.float64],
+        NDArray[np.float64] | None,
+        CoefMoments | None,
+    ]:
+        """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty, moments).
+
+        ``moments``: also the coefficient moments pca_fd needs, where the
+        compiled pass can take them on the way (else the last item is ``None``).
+        """
         # The K x K algebra is tiny: BLAS threads only add start-up and
         # spin-wait costs to it (measured on a busy 2-core machine: eigh and
         # triangular solves of 30 x 30 took 8 ms with 2 threads, 0.2 ms with one).
@@ -415,11 +437,15 @@ class _SmoothSystem:
         coefs_t = np.empty((self.nbasis, n_cols)).T
         sse = np.empty(n_cols)
         phiphi = self.phi.T @ self.phi
+        block = _MIN_BLOCK if direct is not None else _block_size(n_cols)
+        collect: Callable[[], CoefMoments] | None = None
         if direct is not None:
             work = self._direct_work(y2d, direct, coefs_t, sse)
         elif self.w is None:
             bmat = self.b0 if pen is None else self.b0 + lam_used * pen  # what solve() factorised
-            work = self._plain_work(y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse)
+            work, collect = self._plain_work(
+                y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse, block if moments else None
+            )
         else:
             work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
         # One pass over y, a block of columns at a time: from each block its
@@ -435,10 +461,9 @@ class _SmoothSystem:
         # two BLAS threads of a busy 2-core machine and 0.3 ms on one.
         # The direct (QR, interpolating) path forms explicit residuals, two n_points x block temporaries
         # per thread: it keeps the narrow blocks, where those stay small.
-        block = _MIN_BLOCK if direct is not None else _block_size(n_cols)
         with blas_single_threaded():
             for_each_block(n_cols, work, block)
-        return coefs_t, sse, df, lam_used, y2cmap, pen
+        return coefs_t, sse, df, lam_used, y2cmap, pen, None if collect is None else collect()
 
     def _plain_work(
         self,
@@ -448,8 +473,9 @@ class _SmoothSystem:
         phiphi: NDArray[np.float64],
         coefs_t: NDArray[np.float64],
         sse: NDArray[np.float64],
-    ) -> _Work:
-        """Unit weights, normal equations: the hot path.
+        moment_block: int | None = None,
+    ) -> tuple[_Work, Callable[[], CoefMoments] | None]:
+        """Unit weights, normal equations: the hot path; (work, the moments' collector or None).
 
         Where the compiled kernels are built and y's curves have unit stride,
         ``_kernels.smooth_pass`` gives each block's coefficients, ``||y||^2``
@@ -469,20 +495,41 @@ class _SmoothSystem:
         mmat = (mmat + mmat.T) / 2.0
         compiled = kernels()
         if compiled is not None and unit_stride_columns(y2d):
-            # c'Mc from the lower triangle, each off-diagonal term counted twice
+            # c'Mc from the lower triangle, each off-diagonal term counted twice, over its band
             m2 = np.ascontiguousarray(np.tril(mmat) * (2.0 - np.eye(mmat.shape[0])))
-            cmapt = np.ascontiguousarray(y2cmap.T)
+            rows, cols = np.nonzero(m2)
+            bw = int((rows - cols).max()) if rows.size else 0
+            fold = mirror_fold(y2cmap)
+            maps: dict[str, NDArray[np.float64]] = {}
+            if fold is None:
+                cmapt = np.ascontiguousarray(y2cmap.T)
+            else:
+                cmapt, maps["cmapo"], maps["comb"] = fold
+            nk, n_cols = y2cmap.shape[0], y2d.shape[1]
+            if moment_block is not None:
+                # the pilot mean of the shift: the coefficients of the first curves (see _pca._moments)
+                shift = (y2cmap @ y2d[:, : min(n_cols, _PILOT)]).mean(axis=1)
+                blocks = len(range(0, n_cols, moment_block))
+                grams, sums = np.zeros((blocks, nk, nk)), np.zeros((blocks, nk))
 
             def work_c(lo: int, hi: int) -> None:
                 block = y2d[:, lo:hi]
                 yy = np.empty(hi - lo)
                 out = sse[lo:hi]
-                compiled.smooth_pass(block, cmapt, m2, coefs_t[lo:hi].T, yy, out)  # out = c'Mc
+                extra = dict(maps)
+                if moment_block is not None:
+                    i = lo // moment_block
+                    extra.update(shift=shift, gram=grams[i], sums=sums[i])
+                compiled.smooth_pass(block, cmapt, m2, coefs_t[lo:hi].T, yy, out, bw, **extra)  # out = c'Mc
                 _check_finite(yy, block)
                 np.subtract(yy, out, out=out)
                 self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
-            return work_c
+            def collect() -> CoefMoments:
+                lower = grams.sum(axis=0)  # the kernel fills the lower triangles; blocks added in order
+                return CoefMoments(shift, sums.sum(axis=0), np.tril(lower) + np.tril(lower, -1).T, n_cols)
+
+            return work_c, (collect if moment_block is not None else None)
 
         cmap = np.ascontiguousarray(y2cmap)
 
@@ -493,7 +540,7 @@ class _SmoothSystem:
             sse[lo:hi] = yy - np.einsum("ij,ij->j", coefs, mmat @ coefs)
             self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
-        return work
+        return work, None
 
     def _weighted_work(
         self,
@@ -553,6 +600,68 @@ class _SmoothSystem:
         if bad.size:
             resid = block[:, bad] - self.phi @ coefs[bad].T
             out[bad] = np.einsum("ij,ij->j", resid, resid)
+
+
+def mirror_fold(
+    y2cmap: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None:
+    """The maps of the compiled pass's folded product, where ``y2cmap`` (K x n) has a mirror symmetry; else None.
+
+    Equally spaced points on a basis' whole interval (a time-normalised
+    cycle) come in mirror pairs ``t_i + t_{n-1-i} = a + b``, and R's Fourier
+    and B-spline bases on symmetric knots map into themselves under the
+    mirror: ``phi_j(a + b - t) = s_j phi_{p(j)}(t)`` (``p`` swaps B-spline
+    ``j`` and ``K-1-j``, and keeps each Fourier function, with the sign of
+    its parity). The penalties are mirror-invariant, so then ``y2cmap``'s
+    columns reversed equal its rows permuted and signed. With ``e_i = y_i +
+    y_{n-1-i}`` (and the middle point, n odd) and ``o_i = y_i - y_{n-1-i}``,
+    every coefficient is an even part (a map of e) plus an odd part (a map of
+    o), and the partners of a pair share theirs: ``c_j = u + v``,
+    ``c_{p(j)} = s (u - v)``. That is half the multiply-adds of ``y2cmap @
+    y``, like the even/odd split of a real FFT. The symmetry is found on the
+    matrix itself, so it holds for whatever basis has it (to ``_MIRROR_TOL``).
+
+    Returns ``(mape, mapo, comb)``: ``mape`` (n - n//2, ke) maps e, ``mapo``
+    (n//2, ko) maps o (both transposed, row-major), and row j of ``comb`` (K,
+    4) is (index into the even parts, its weight, index into the odd parts,
+    its weight), the indices as exact small floats, for the kernel.
+    """
+    k, n = y2cmap.shape
+    if n < 2:
+        return None
+    rev = y2cmap[:, ::-1]
+    # partner of each row: the row its mirror image is closest to, up to sign
+    cross = rev @ y2cmap.T
+    norms = np.einsum("ij,ij->i", y2cmap, y2cmap)
+    partner = (norms[:, None] + norms[None, :] - 2.0 * np.abs(cross)).argmin(axis=1)
+    sign = np.sign(cross[np.arange(k), partner])
+    scale = float(np.abs(y2cmap).max())
+    if (
+        scale == 0.0
+        or not np.array_equal(partner[partner], np.arange(k))
+        or np.any(sign == 0.0)
+        or np.any(sign != sign[partner])
+        or float(np.abs(rev - sign[:, None] * y2cmap[partner]).max()) > _MIRROR_TOL * scale
+    ):
+        return None
+    h = n // 2
+    first, last = y2cmap[:, :h], y2cmap[:, : n - 1 - h : -1]  # columns i and n-1-i, i < h
+    even = np.hstack([(first + last) / 2.0, y2cmap[:, h : n - h]])  # with the middle point, n odd
+    odd = (first - last) / 2.0
+    rows = np.arange(k)
+    lead = partner >= rows  # the rows that hold a pair's (or their own) parts
+    own = partner == rows  # their own mirror: even (s = 1) or odd (s = -1) only
+    has_even, has_odd = lead & ~(own & (sign < 0)), lead & ~(own & (sign > 0))
+    src = np.where(lead, rows, partner)  # whose parts each row is made of: c_p = s (u - v)
+    w_even = np.where(has_even[src], np.where(lead, 1.0, sign), 0.0)
+    w_odd = np.where(has_odd[src], np.where(lead, 1.0, -sign), 0.0)
+    i_even, i_odd = np.cumsum(has_even) - 1, np.cumsum(has_odd) - 1
+    comb = np.column_stack(
+        [np.where(w_even != 0, i_even[src], 0), w_even, np.where(w_odd != 0, i_odd[src], 0), w_odd]
+    ).astype(float)
+    mape = np.ascontiguousarray(even[has_even].T)
+    mapo = np.ascontiguousarray(odd[has_odd].T)
+    return mape, mapo, comb
 
 
 def _sumsq(block: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -650,6 +759,7 @@ def _smooth_own_points(
     if capped:
         warnings.warn("lambda reduced to prevent overflow for some curves (as R's smooth.basis)", stacklevel=3)
     fd = _assemble(par.basis, coefs_t, shape, "F")
+    freeze(fd.coefficients)
     return SmoothBasisResult(
         fd=fd,
         df=df0,
@@ -838,9 +948,13 @@ def smooth_basis(
     t = _check_argvals(argvals, par.basis)
     y2d, shape, order = _check_y(y, t.size)
     system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode, meth)
-    coefs_t, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
+    coefs_t, sse_cols, df, lam_used, y2cmap, pen, moments = system.fit(y2d, par.lambda_, moments=len(shape) <= 2)
+    fd = _assemble(par.basis, coefs_t, shape, order)
+    if moments is not None:
+        remember(fd.coefficients, moments)  # for pca_fd: one pass over the coefficients less
+    freeze(fd.coefficients)
     return SmoothBasisResult(
-        fd=_assemble(par.basis, coefs_t, shape, order),
+        fd=fd,
         df=df,
         gcv=_gcv(sse_cols, df, t.size, shape, order),
         sse=float(sse_cols.sum()),
