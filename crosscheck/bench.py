@@ -55,6 +55,7 @@ from crosscheck.bench_fda import (
     band_floor_callable,
     floor_callable,
     mocapfda_callable,
+    read_floor_callable,
     rel_diff,
     skfda_callable,
 )
@@ -261,6 +262,7 @@ def _fda_record(
     band = _try_build(lambda: band_floor_callable(case, curves), "banded floor", notes)
     if band is not None:
         runners["band_floor"] = band
+    runners["read"] = read_floor_callable(curves)
     if r_curves is not None:
         runners["rfda"] = r_curves.runner(case)
     timings = median_times(runners, args.repeat, settle_s=_SETTLE_S)
@@ -271,6 +273,8 @@ def _fda_record(
     floor_runs = floor.runs_s if band_t is None else [min(a, b) for a, b in zip(floor.runs_s, band_t.runs_s)]
     floor_best = Timing(median_s=float(np.median(floor_runs)), runs_s=floor_runs, result=None)
     vs_skfda, vs_r, vs_floor = _paired(theirs, ours), _paired(r_t, ours), _paired(ours, floor_best)
+    read_t = timings.get("read")
+    vs_read = _paired(ours, read_t)
     numpy_t = timings.get("mocapfda_numpy")
     numpy_vs_kernel = _paired(numpy_t, ours)
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
@@ -315,6 +319,10 @@ def _fda_record(
         "band_floor_s": None if band_t is None else band_t.median_s,
         "ratio_vs_floor": None if vs_floor is None else vs_floor["median"],
         "ratio_vs_floor_spread": None if vs_floor is None else [vs_floor["min"], vs_floor["max"]],
+        # one read of y and nothing else: what a one-pass method cannot beat
+        "read_s": None if read_t is None else read_t.median_s,
+        "ratio_vs_read": None if vs_read is None else vs_read["median"],
+        "ratio_vs_read_spread": None if vs_read is None else [vs_read["min"], vs_read["max"]],
         "mocapfda_peak_bytes": peak,
         "input_bytes": int(curves.y.nbytes),
         "peak_over_input": None if peak is None else peak / curves.y.nbytes,
@@ -436,11 +444,19 @@ def _floor_note(cases: list[dict[str, Any]]) -> list[str]:
                 f"{band_gflop:.2f} GFLOP) took {big['band_floor_s']:.4f} s"
             )
         lo, hi = big["ratio_vs_floor_spread"]
-        notes.append(
-            text + f". The floor of each round is the faster of the two ({big['floor_kind']} here, median "
+        text += (
+            f". The floor of each round is the faster of the two ({big['floor_kind']} here, median "
             f"{big['floor_s']:.4f} s); mocapfda took {big['ratio_vs_floor']:.2f}x it (paired rounds, "
             f"min-max {lo:.2f}-{hi:.2f})."
         )
+        if big.get("ratio_vs_read") is not None:
+            rlo, rhi = big["ratio_vs_read_spread"]
+            text += (
+                f" One read of y and nothing else (per-curve sums, on the same threads) took "
+                f"{big['read_s']:.4f} s; mocapfda took {big['ratio_vs_read']:.2f}x that (min-max "
+                f"{rlo:.2f}-{rhi:.2f})."
+            )
+        notes.append(text)
     return notes
 
 

@@ -54,6 +54,7 @@ __all__ = [
     "band_floor_callable",
     "floor_callable",
     "mocapfda_callable",
+    "read_floor_callable",
     "rel_diff",
     "skfda_callable",
 ]
@@ -244,6 +245,31 @@ def band_floor_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[n
     def run() -> NDArray[np.float64]:
         with blas_single_threaded(threaded(n, block)):
             for_each_block(n, work, block)
+        return out
+
+    return run
+
+
+def read_floor_callable(curves: Curves) -> Callable[[], NDArray[np.float64]]:
+    """One read of the data and nothing else: per-curve sums of y, in smooth_basis's blocks on its threads.
+
+    What no one-pass method can beat: once the products no longer bound the
+    pass (mocapfda's banded B-spline and folded Fourier products do a fifth
+    and a half of the dense matmul's multiply-adds), reading y from memory
+    is what is left. Reported beside the matmul floor, not as the target.
+    """
+    from mocapfda._parallel import for_each_block
+    from mocapfda.rfda import _smooth
+
+    y, n = curves.y, curves.n_curves
+    block = _smooth._block_size(n)
+    out = np.empty(n)
+
+    def work(lo: int, hi: int) -> None:
+        np.add.reduce(y[:, lo:hi], axis=0, out=out[lo:hi])  # row after row: a streaming read
+
+    def run() -> NDArray[np.float64]:
+        for_each_block(n, work, block)
         return out
 
     return run

@@ -198,8 +198,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
     """The markdown table of the smoothing + f-PCA cases: medians [min-max over rounds]."""
     rows = [
         "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
-        "| numpy path s | numpy/kernels | peak MB | input MB | peak/input |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| one read s | mocapfda/read | numpy path s | numpy/kernels | peak MB | input MB | peak/input |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for c in cases:
         if c["family"] == "kinematics":
@@ -214,6 +214,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
             f"{_with_spread(c['ratio_vs_skfda'], c.get('ratio_vs_skfda_spread'), True)} | "
             f"{_with_spread(c['ratio_vs_r'], c.get('ratio_vs_r_spread'), True)} | {floor} | "
             f"{_with_spread(c['ratio_vs_floor'], c.get('ratio_vs_floor_spread'), True)} | "
+            f"{_with_spread(c.get('read_s'), None)} | "
+            f"{_with_spread(c.get('ratio_vs_read'), c.get('ratio_vs_read_spread'), True)} | "
             f"{_with_spread(c.get('mocapfda_numpy_s'), c.get('mocapfda_numpy_spread_s'))} | "
             f"{_with_spread(c.get('numpy_over_kernel'), c.get('numpy_over_kernel_spread'), True)} | "
             f"{_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
@@ -347,8 +349,10 @@ def write_markdown(
         "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "
         "untimed, everywhere. *floor*: the single pass over the data any linear smoother needs, timed in the same "
         "round: one `(nbasis x 101) @ (101 x N)` BLAS matmul on the same array, or, for B-splines, the faster "
-        "of that and the banded product `Phi' y` (at most norder non-zero functions per point; the product "
-        "mocapfda's smooth_basis runs, alone). Peak memory: mocapfda run in a fresh process, "
+        "of that and the banded product `Phi' y` (at most norder non-zero functions per point, by numpy's "
+        "grouped band products: mocapfda's weighted smooth_basis path, alone). *one read*: per-curve sums of y "
+        "on the same threads, nothing else: what no one-pass method can beat, shown beside the floor (not "
+        "the target). Peak memory: mocapfda run in a fresh process, "
         "after a warm-up, as the peak RSS increase (includes BLAS buffers and the outputs).",
         "",
         fda_table(cases),

@@ -130,6 +130,13 @@ def test_band_floor_is_the_banded_product_and_only_for_b_splines() -> None:
     np.testing.assert_allclose(band_floor_callable(bspline, curves)(), phi.T @ curves.y, rtol=1e-12, atol=1e-12)
 
 
+def test_read_floor_reads_every_value_once() -> None:
+    from crosscheck.bench_fda import read_floor_callable
+
+    curves = make_curves(5000, seed=1)  # several blocks of smooth_basis's width
+    np.testing.assert_allclose(read_floor_callable(curves)(), curves.y.sum(axis=0), rtol=1e-13)
+
+
 def test_floor_kind_names_the_faster_floor() -> None:
     from crosscheck.bench_timing import Timing
 
@@ -367,6 +374,9 @@ def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> 
         assert c["agreement"]["values_rel_diff_mocapfda_vs_skfda"] < 1e-8
     bspline = next(c for c in fda if c["family"] == "bspline30")
     assert bspline["band_floor_s"] > 0 and bspline["floor_s"] <= bspline["dense_floor_s"]
+    for c in fda:  # one read of y, paired like the rest
+        reads = [a / b for a, b in zip(c["runs_s"]["mocapfda"], c["runs_s"]["read"])]
+        assert c["read_s"] > 0 and c["ratio_vs_read"] == pytest.approx(float(np.median(reads)))
     assert report["machine"]["load_above_cores"] in (True, False)
     kin = [c for c in report["cases"] if c["family"] == "kinematics"]
     assert kin and all(c["n_frames"] == 300 and c["angle_error_deg"]["mocapfda"] < 1e-9 for c in kin)

@@ -438,42 +438,61 @@ def test_mirror_fold_refuses_maps_without_the_symmetry():
 
 
 @needs_kernels
-@pytest.mark.parametrize("basis, lam", CASES)
+@pytest.mark.parametrize(
+    "basis, lam, mode",
+    [
+        (FourierBasis((0, 1), 21), 1e-8, "folded"),
+        (BSplineBasis((0, 1), 30), 1e-4, "banded"),  # cond(B) 45
+        (BSplineBasis((0, 1), 30), 1e-3, "banded"),  # cond(B) 3.7e2, under _BAND_COND
+        (BSplineBasis((0, 1), 30), 1e-2, "unbanded"),  # cond(B) 2.9e3: the map (folded where it can be)
+        (BSplineBasis((0, 1), 12), 0.0, "folded"),  # long supports: banded would not pay
+    ],
+)
 @pytest.mark.parametrize("points", [101, 100])
-def test_the_folded_pass_gives_the_unfolded_numbers(basis, lam, points, monkeypatch):
-    """Equally spaced points on the basis interval fold; the results are the dense kernel's to rounding."""
+def test_the_folded_and_banded_passes_give_the_dense_numbers(basis, lam, mode, points, monkeypatch):
+    """Each product the kernel can take gives the dense map's coefficients and SSE to rounding."""
     t = np.linspace(0.0, 1.0, points)
     y = _curves(300, seed=5)[:points]
     calls = []
     real = _compiled._built.smooth_pass
     monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append(k), real(*a, **k))[1])
-    folded = smooth_basis(t, y, fdpar(basis, lambda_=lam))
-    assert calls and all("cmapo" in k for k in calls)  # it did fold
-    assert calls[0]["gram"].shape == (basis.n_basis,) * 2  # and took the moments
+    fast = smooth_basis(t, y, fdpar(basis, lambda_=lam))
+    taken = {"folded": "cmapo", "banded": "bmap"}
+    assert calls and all((taken[mode] in k) if mode in taken else "bmap" not in k for k in calls)
+    assert calls[0]["gram"].shape == (basis.n_basis,) * 2  # it took the moments too
     monkeypatch.setattr(_smooth, "mirror_fold", lambda _: None)
+    monkeypatch.setattr(_smooth, "band_plan", lambda *_: None)
     calls.clear()
     dense = smooth_basis(t, y, fdpar(basis, lambda_=lam))
-    assert calls and not any("cmapo" in k for k in calls)
-    _close(folded.fd.coefficients, dense.fd.coefficients, 1e-13)
-    bound = 50 * np.finfo(float).eps * (y**2).sum(axis=0) / (dense.gcv * (points - dense.df) ** 2 / points)
-    assert np.all(np.abs(folded.gcv / dense.gcv - 1) <= 2 * bound)
+    assert calls and not any(set(taken.values()) & set(k) for k in calls)
+    _close(fast.fd.coefficients, dense.fd.coefficients, 1e-13)
+    # SSE = ||y||^2 - c'Mc magnifies a relative change of the coefficients by ||y||^2 / SSE: the GCV
+    # agree to what the coefficients do, times that (the bound of the kernel-against-numpy test, plus it)
+    apart = np.abs(fast.fd.coefficients - dense.fd.coefficients).max() / np.abs(dense.fd.coefficients).max()
+    sse = dense.gcv * (points - dense.df) ** 2 / points
+    bound = (50 * np.finfo(float).eps + 4 * apart) * (y**2).sum(axis=0) / sse
+    assert np.all(np.abs(fast.gcv / dense.gcv - 1) <= 2 * bound)
 
 
-@needs_kernels
-def test_unequal_points_and_bands_reach_the_kernel_as_they_are(monkeypatch):
-    """Points with no mirror pairs are not folded; c'Mc runs over B-splines' band (norder - 1) only."""
-    calls = []
-    real = _compiled._built.smooth_pass
-    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append((a, k)), real(*a, **k))[1])
-    y = _curves(50, seed=2)
-    warped = T**1.3
-    smooth_basis(warped, y, fdpar(BSplineBasis((0, 1), 30), lambda_=1e-4))
-    ((args, kw),) = calls
-    assert "cmapo" not in kw and args[6] == 3  # cubic B-splines: M has 3 off-diagonals
-    calls.clear()
-    smooth_basis(T, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8))
-    ((args, kw),) = calls
-    assert "cmapo" in kw and args[6] == 20  # Fourier: dense M
+def test_band_plan_holds_the_supports_and_the_factor():
+    basis = BSplineBasis((0, 1), 30)
+    phi = basis_matrix(basis, T)
+    bmat = phi.T @ phi + 1e-4 * eval_penalty(basis, 2)
+    bmap, blo, lband = _smooth.band_plan(phi, bmat)
+    lo = blo.astype(int)
+    assert np.array_equal(lo, blo) and np.all(lo + bmap.shape[1] <= T.size) and lband.shape == (4, 30)
+    rebuilt = np.zeros_like(phi)
+    for j in range(30):
+        rebuilt[lo[j] : lo[j] + bmap.shape[1], j] = bmap[j]
+    assert np.array_equal(rebuilt, phi)  # every non-zero of Phi, and nothing else
+    low = np.zeros((30, 30))
+    for d in range(4):
+        low += np.diag(lband[d, : 30 - d], -d)
+    _close(low @ low.T, bmat, 1e-14)
+    # dense bases, and functions with no data, are not banded
+    fourier = FourierBasis((0, 1), 21)
+    assert _smooth.band_plan(basis_matrix(fourier, T), np.eye(21)) is None
+    assert _smooth.band_plan(basis_matrix(basis, T[:40]), bmat) is None
 
 
 @pytest.mark.parametrize("kernel", ["numpy", "c"])

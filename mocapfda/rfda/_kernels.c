@@ -185,6 +185,13 @@ typedef struct {
     Py_ssize_t ldc;
     double *yy, *quad;   /* (b,) */
     const double *shift; /* (K,): the moments of the coefficients are wanted (else NULL) */
+    /* banded (bmap not NULL): basis functions of compact support (B-splines), c = B^-1 (Phi'y) */
+    const double *bmap;  /* (K, blen) row-major: Phi[blo_j + i, j] for i < blen (zero past its support) */
+    Py_ssize_t blen;
+    const double *blo;   /* (K,): the first point of each support (small integers as doubles) */
+    const double *lband; /* (lbw + 1, K): the banded Cholesky factor of B, lband[d K + j] = L[j + d, j] */
+    Py_ssize_t lbw;
+    const double *linv;  /* (K,): 1 / L[j, j] */
 } pass_t;
 
 /* The map's products with the packed rows of two tiles (pk0, pk1: rows x TILE each) into u0, u1. */
@@ -308,6 +315,67 @@ finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ss
     }
 }
 
+/*
+ * Banded: the coefficients of two tiles as B^-1 (Phi'y). Phi'y over each basis function's support only
+ * (n norder products per curve for B-splines, against n K for the dense map), two tiles and four functions
+ * at once for independent chains, then the two triangular solves with B's banded Cholesky factor
+ * (2 K (lbw + 1) products). ct0, ct1: K x TILE each.
+ */
+static inline __attribute__((always_inline)) void
+banded2(const pass_t *a, const double *p0, const double *p1, double *ct0, double *ct1)
+{
+    const Py_ssize_t K = a->K, L = a->blen, bw = a->lbw;
+    Py_ssize_t j = 0;
+    for (; j + 4 <= K; j += 4) {
+        v8d s0[4] = {{0}}, s1[4] = {{0}};
+        for (int r = 0; r < 4; r++) {
+            const double *vals = a->bmap + (j + r) * L;
+            const Py_ssize_t lo = (Py_ssize_t)a->blo[j + r];
+            const double *q0 = p0 + lo * TILE, *q1 = p1 + lo * TILE;
+            for (Py_ssize_t i = 0; i < L; i++) {
+                s0[r] += vals[i] * LD(q0 + i * TILE);
+                s1[r] += vals[i] * LD(q1 + i * TILE);
+            }
+        }
+        for (int r = 0; r < 4; r++) {
+            ST(ct0 + (j + r) * TILE, s0[r]);
+            ST(ct1 + (j + r) * TILE, s1[r]);
+        }
+    }
+    for (; j < K; j++) {
+        v8d s0 = {0}, s1 = {0};
+        const double *vals = a->bmap + j * L;
+        const Py_ssize_t lo = (Py_ssize_t)a->blo[j];
+        for (Py_ssize_t i = 0; i < L; i++) {
+            s0 += vals[i] * LD(p0 + (lo + i) * TILE);
+            s1 += vals[i] * LD(p1 + (lo + i) * TILE);
+        }
+        ST(ct0 + j * TILE, s0);
+        ST(ct1 + j * TILE, s1);
+    }
+    const double *lb = a->lband;
+    for (Py_ssize_t k = 0; k < K; k++) { /* L z = Phi'y */
+        v8d z0 = LD(ct0 + k * TILE), z1 = LD(ct1 + k * TILE);
+        for (Py_ssize_t d = 1; d <= bw && d <= k; d++) {
+            double l = lb[d * K + k - d];
+            z0 -= l * LD(ct0 + (k - d) * TILE);
+            z1 -= l * LD(ct1 + (k - d) * TILE);
+        }
+        ST(ct0 + k * TILE, z0 * a->linv[k]);
+        ST(ct1 + k * TILE, z1 * a->linv[k]);
+    }
+    for (Py_ssize_t k = K - 1; k >= 0; k--) { /* L' c = z */
+        v8d c0 = LD(ct0 + k * TILE), c1 = LD(ct1 + k * TILE);
+        for (Py_ssize_t d = 1; d <= bw && k + d < K; d++) {
+            double l = lb[d * K + k];
+            c0 -= l * LD(ct0 + (k + d) * TILE);
+            c1 -= l * LD(ct1 + (k + d) * TILE);
+        }
+        ST(ct0 + k * TILE, c0 * a->linv[k]);
+        ST(ct1 + k * TILE, c1 * a->linv[k]);
+    }
+}
+
 /* Folded: the coefficients of a tile from its even and odd parts, by the comb table. */
 static inline __attribute__((always_inline)) void
 combine(const pass_t *a, const double *ue, const double *uo, double *ct)
@@ -339,7 +407,9 @@ one_pass(const pass_t *a, double *pk, double *ct, double *ue, double *uo, double
         for (Py_ssize_t t = 0; t < ntiles; t += 2) {
             int pair = t + 1 < ntiles;
             const double *p0 = pk + t * n * TILE, *p1 = pair ? p0 + n * TILE : p0;
-            if (a->h > 0) {
+            if (a->bmap != NULL) {
+                banded2(a, p0, p1, ct0, ct1);
+            } else if (a->h > 0) {
                 product2(p0, p1, a->ne, a->mape, a->ke, ue, ue + a->ke * TILE);
                 product2(p0 + a->ne * TILE, p1 + a->ne * TILE, a->h, a->mapo, a->ko, uo, uo + a->ko * TILE);
                 combine(a, ue, uo, ct0);
@@ -488,14 +558,24 @@ static PyObject *
 py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
 {
     (void)self;
-    static char *kwlist[] = {"y", "cmapt", "m2", "coefs", "yy", "quad", "bw", "shift", "gram", "sums", "cmapo",
-                             "comb", NULL};
-    PyObject *o[11] = {NULL};
+    static char *kwlist[] = {"y",    "cmapt", "m2",    "coefs", "yy",   "quad", "bw",    "shift",
+                             "gram", "sums",  "cmapo", "comb",  "bmap", "blo",  "lband", NULL};
+    PyObject *o[14] = {NULL};
     Py_ssize_t bw;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOn|OOOOO:smooth_pass", kwlist, &o[0], &o[1], &o[2], &o[3],
-                                     &o[4], &o[5], &bw, &o[6], &o[7], &o[8], &o[9], &o[10]))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOn|OOOOOOOO:smooth_pass", kwlist, &o[0], &o[1], &o[2],
+                                     &o[3], &o[4], &o[5], &bw, &o[6], &o[7], &o[8], &o[9], &o[10], &o[11], &o[12],
+                                     &o[13]))
         return NULL;
     int moments = o[6] != NULL && o[6] != Py_None, folded = o[9] != NULL && o[9] != Py_None;
+    int banded = o[11] != NULL && o[11] != Py_None;
+    if (banded && (o[12] == NULL || o[12] == Py_None || o[13] == NULL || o[13] == Py_None)) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: give bmap, blo and lband together, or none of them");
+        return NULL;
+    }
+    if (banded && folded) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: a pass is banded (bmap) or folded (cmapo), not both");
+        return NULL;
+    }
     if (moments && (o[7] == NULL || o[7] == Py_None || o[8] == NULL || o[8] == Py_None)) {
         PyErr_SetString(PyExc_TypeError, "smooth_pass: give shift, gram and sums together, or none of them");
         return NULL;
@@ -504,26 +584,37 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
         PyErr_SetString(PyExc_TypeError, "smooth_pass: give cmapo and comb together, or neither");
         return NULL;
     }
-    static const char *const names[11] = {"y", "coefs", "yy", "quad", "m2", "cmapt", "cmapo", "comb", "shift",
-                                           "gram", "sums"};
-    static const int dims[11] = {2, 2, 1, 1, 2, 2, 2, 2, 1, 2, 1}, writes[11] = {0, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1};
+    static const char *const names[14] = {"y",    "coefs", "yy",  "quad", "m2",   "cmapt", "cmapo",
+                                           "comb", "bmap",  "blo", "lband", "shift", "gram", "sums"};
+    static const int dims[14] = {2, 2, 1, 1, 2, 2, 2, 2, 2, 1, 2, 1, 2, 1};
+    static const int writes[14] = {0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1};
     /* in the order of names: the six always given, then the optional groups */
-    PyObject *obj[11] = {o[0], o[3], o[4], o[5], o[2], o[1], o[9], o[10], o[6], o[7], o[8]};
-    Py_buffer v[11];
+    PyObject *obj[14] = {o[0], o[3], o[4], o[5], o[2], o[1], o[9], o[10], o[11], o[12], o[13], o[6], o[7], o[8]};
+    Py_buffer v[14];
     int count = 6;
     if (get_all(obj, v, 6, names, dims, writes) < 0) return NULL;
+    Py_buffer *vmo = NULL, *vcomb = NULL, *vbm = NULL, *vblo = NULL, *vlb = NULL, *vs = NULL, *vg = NULL, *vsum = NULL;
     if (folded) {
-        if (get_all(obj + 6, v + 6, 2, names + 6, dims + 6, writes + 6) < 0) return release(v, 6, 0);
-        count = 8;
+        if (get_all(obj + 6, v + count, 2, names + 6, dims + 6, writes + 6) < 0) return release(v, count, 0);
+        vmo = &v[count];
+        vcomb = &v[count + 1];
+        count += 2;
+    }
+    if (banded) {
+        if (get_all(obj + 8, v + count, 3, names + 8, dims + 8, writes + 8) < 0) return release(v, count, 0);
+        vbm = &v[count];
+        vblo = &v[count + 1];
+        vlb = &v[count + 2];
+        count += 3;
     }
     if (moments) {
-        if (get_all(obj + 8, v + count, 3, names + 8, dims + 8, writes + 8) < 0) return release(v, count, 0);
+        if (get_all(obj + 11, v + count, 3, names + 11, dims + 11, writes + 11) < 0) return release(v, count, 0);
+        vs = &v[count];
+        vg = &v[count + 1];
+        vsum = &v[count + 2];
         count += 3;
     }
     Py_buffer *vy = &v[0], *vc = &v[1], *vyy = &v[2], *vq = &v[3], *vm2 = &v[4], *vme = &v[5];
-    Py_buffer *vmo = folded ? &v[6] : NULL, *vcomb = folded ? &v[7] : NULL;
-    Py_buffer *vs = moments ? &v[count - 3] : NULL, *vg = moments ? &v[count - 2] : NULL;
-    Py_buffer *vsum = moments ? &v[count - 1] : NULL;
     pass_t a = {0};
     a.y = vy->buf;
     a.n = vy->shape[0];
@@ -558,6 +649,19 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     } else {
         bad = bad || a.ne != n || a.ke != K;
     }
+    if (banded) {
+        a.bmap = vbm->buf;
+        a.blen = vbm->shape[1];
+        a.blo = vblo->buf;
+        a.lband = vlb->buf;
+        a.lbw = vlb->shape[0] - 1;
+        bad = bad || vbm->shape[0] != K || vbm->strides[0] != 8 * a.blen || a.blen < 1 || a.blen > n ||
+              vblo->shape[0] != K || vlb->shape[1] != K || vlb->strides[0] != 8 * K || a.lbw >= K;
+        for (Py_ssize_t k = 0; !bad && k < K; k++) { /* each support inside the points, each pivot positive */
+            double lo = a.blo[k];
+            bad = !(lo >= 0 && lo <= (double)(n - a.blen) && lo == (double)(Py_ssize_t)lo && a.lband[k] > 0);
+        }
+    }
     if (moments) {
         a.shift = vs->buf;
         bad = bad || vs->shape[0] != K || vg->shape[0] != K || vg->shape[1] != K || vg->strides[0] != 8 * K ||
@@ -567,7 +671,9 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
         PyErr_SetString(PyExc_ValueError,
                         "smooth_pass: shapes must be y (n, b), coefs (K, b), yy and quad (b,), m2 (K, K) and cmapt "
                         "(n, K) row-major; folded, cmapt (n - n // 2, ke), cmapo (n // 2, ko) and comb (K, 4) "
-                        "row-major with valid indices; with moments, shift (K,), gram (K, K) row-major and sums (K,)");
+                        "row-major with valid indices; banded, bmap (K, blen <= n) and lband (lbw + 1 <= K, K) "
+                        "row-major, blo (K,) with whole starts in [0, n - blen] and a positive diagonal; with "
+                        "moments, shift (K,), gram (K, K) row-major and sums (K,)");
         return release(v, count, 0);
     }
     if (bw < 0 || bw >= K) {
@@ -577,8 +683,14 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     /* 64-byte aligned: a tile's row is one cache line (unaligned, every load would span two) */
     double *pk = aligned_alloc(64, sizeof(double) * CHUNK * (size_t)n);
     double *ct = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)K);
-    double *ue = NULL, *uo = NULL, *d = NULL, *vacc = NULL;
+    double *ue = NULL, *uo = NULL, *d = NULL, *vacc = NULL, *linv = NULL;
     int ok = pk != NULL && ct != NULL;
+    if (ok && banded) {
+        linv = malloc(sizeof(double) * (size_t)K);
+        ok = linv != NULL;
+        for (Py_ssize_t k = 0; ok && k < K; k++) linv[k] = 1.0 / a.lband[k];
+        a.linv = linv;
+    }
     if (ok && folded) {
         ue = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)(a.ke > 0 ? a.ke : 1));
         uo = aligned_alloc(64, sizeof(double) * 2 * TILE * (size_t)(a.ko > 0 ? a.ko : 1));
@@ -613,6 +725,7 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     free(uo);
     free(d);
     free(vacc);
+    free(linv);
     return release(v, count, ok);
 }
 
@@ -688,11 +801,13 @@ static PyMethodDef methods[] = {
     {"scores", py_scores, METH_VARARGS,
      "scores(x, bmat, offset, out): out[j, h] = sum_k x[k, j] bmat[k, h] - offset[h] for x (P, b). Releases the GIL."},
     {"smooth_pass", (PyCFunction)(void (*)(void))py_smooth_pass, METH_VARARGS | METH_KEYWORDS,
-     "smooth_pass(y, cmapt, m2, coefs, yy, quad, bw, shift=None, gram=None, sums=None, cmapo=None, comb=None): "
+     "smooth_pass(y, cmapt, m2, coefs, yy, quad, bw, shift=None, gram=None, sums=None, cmapo=None, comb=None, "
+     "bmap=None, blo=None, lband=None): "
      "coefs = cmapt.T @ y, yy = ||y||^2 and quad = c'Mc per column, from one read of y (m2: the lower triangle of "
      "M, off-diagonal doubled, bandwidth bw). With shift, gram and sums, also moments(coefs, shift, gram, sums); "
      "with cmapo and comb, folded over the mirror pairs of points (cmapt then maps their sums, cmapo their "
-     "differences, comb combines the two). Releases the GIL."},
+     "differences, comb combines the two); with bmap, blo and lband, banded: coefs = B^-1 (Phi'y) with Phi's "
+     "columns on their supports (bmap, blo) and B's banded Cholesky factor (lband). Releases the GIL."},
     {NULL, NULL, 0, NULL},
 };
 

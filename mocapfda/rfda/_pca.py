@@ -206,15 +206,13 @@ def _pca(
         scores = np.empty((nrep, nharm, nvar))
         compiled = kernels()
         if compiled is not None and all(unit_stride_columns(cube[:, v, :].T) for v in range(nvar)):
-            # smooth_basis's layout (curves with unit stride): the compiled kernel, no BLAS on the pool
-            bmats_c = [np.ascontiguousarray(bm) for bm in bmats]
-            offsets_c = [np.zeros(nharm) if off is None else np.ascontiguousarray(off) for off in offsets]
-
-            def work(lo: int, hi: int) -> None:
-                for v in range(nvar):
-                    compiled.scores(cube[lo:hi, v, :].T, bmats_c[v], offsets_c[v], scores[lo:hi, :, v])
-
-            for_each_block(nrep, work, _kernel_block(nrep))
+            # smooth_basis's layout (curves with unit stride): the compiled kernel, on the calling thread.
+            # It is bound by the read of the coefficients, which one thread already streams: measured at
+            # 100 000 x 21 it took 1.0-1.8 ms alone and 1.3-3.2 ms on the pool (waking its threads costs
+            # more than the second core gives)
+            for v in range(nvar):
+                off = np.zeros(nharm) if offsets[v] is None else np.ascontiguousarray(offsets[v])
+                compiled.scores(cube[:, v, :].T, np.ascontiguousarray(bmats[v]), off, scores[:, :, v])
         else:
 
             def work(lo: int, hi: int) -> None:

@@ -65,6 +65,11 @@ _PILOT = 128
 # (lambda up to 1e-4), up to 5e-9 for heavily smoothed (ill-conditioned) ones, 0.2 for unequal points.
 _MIRROR_TOL = 1e-13
 
+# The banded pass (band_plan) runs only where cond(B) is below this: it and the dense map y2cmap @ y
+# then agree to about eps * cond(B) (measured: 2e-15 for 30 cubic B-splines on 101 points, lambda = 1e-4,
+# cond 45); the SSE, an expanded square, magnifies that by ||y||^2 / SSE (GCV 2e-11 apart at cond 2.9e3).
+_BAND_COND = 1e3
+
 
 def _block_size(n_cols: int) -> int:
     """Columns per block of a pass over ``n_cols`` columns (see ``_BLOCK``)."""
@@ -499,8 +504,11 @@ class _SmoothSystem:
             m2 = np.ascontiguousarray(np.tril(mmat) * (2.0 - np.eye(mmat.shape[0])))
             rows, cols = np.nonzero(m2)
             bw = int((rows - cols).max()) if rows.size else 0
-            fold = mirror_fold(y2cmap)
             maps: dict[str, NDArray[np.float64]] = {}
+            band = band_plan(self.phi, bmat)
+            fold = mirror_fold(y2cmap) if band is None else None
+            if band is not None:
+                maps["bmap"], maps["blo"], maps["lband"] = band
             if fold is None:
                 cmapt = np.ascontiguousarray(y2cmap.T)
             else:
@@ -600,6 +608,49 @@ class _SmoothSystem:
         if bad.size:
             resid = block[:, bad] - self.phi @ coefs[bad].T
             out[bad] = np.einsum("ij,ij->j", resid, resid)
+
+
+def band_plan(
+    phi: NDArray[np.float64], bmat: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None:
+    """The banded pass's operands where the basis functions have short supports (B-splines); else None.
+
+    With ``Phi`` non-zero on a few points per function and ``B = Phi'Phi +
+    lambda R`` banded, ``c = B^-1 (Phi'y)`` costs ``K blen`` products for
+    ``Phi'y`` (``blen`` the longest support, in points) and ``2 K (lbw + 1)``
+    for the two banded triangular solves, against ``n K`` for the dense map
+    ``y2cmap @ y`` (30 cubic B-splines on 101 points: about 720 against
+    3030). Taken only where that is under half the dense cost, and where
+    ``B`` is well-conditioned (``_BAND_COND``): the two orders of the same
+    algebra then agree to rounding (``eps * cond(B)``).
+
+    Returns ``(bmap, blo, lband)``: ``bmap[j, i] = Phi[blo_j + i, j]`` (K,
+    blen), the first points ``blo`` (K,) as exact small floats, and ``B``'s
+    lower banded Cholesky factor ``lband[d, j] = L[j + d, j]`` (lbw + 1, K).
+    """
+    n, k = phi.shape
+    nonzero = phi != 0.0
+    if not nonzero.any(axis=0).all():
+        return None  # a function without data: the penalty alone holds it, the dense map copes
+    lo = nonzero.argmax(axis=0)
+    blen = int((n - nonzero[::-1].argmax(axis=0) - lo).max())
+    rows, cols = np.nonzero(np.tril(bmat))
+    lbw = int((rows - cols).max())
+    if k * blen + 2 * k * (lbw + 1) > 0.5 * n * k:
+        return None
+    lo = np.minimum(lo, n - blen)  # every window inside the points (zeros past a support)
+    bmap = np.ascontiguousarray(phi[lo[:, None] + np.arange(blen), np.arange(k)[:, None]])
+    ab = np.zeros((lbw + 1, k))
+    for d in range(lbw + 1):
+        ab[d, : k - d] = np.diagonal(bmat, -d)
+    try:
+        lband = scipy.linalg.cholesky_banded(ab, lower=True)
+    except np.linalg.LinAlgError:
+        return None
+    eig = scipy.linalg.eigvals_banded(ab, lower=True)
+    if not eig.min() > 0.0 or eig.max() > _BAND_COND * eig.min():
+        return None
+    return bmap, lo.astype(float), np.ascontiguousarray(lband)
 
 
 def mirror_fold(
