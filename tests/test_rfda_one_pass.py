@@ -325,11 +325,30 @@ def test_the_kernels_refuse_arrays_they_cannot_read():
     k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo, comb=comb)  # accepted as it is
     with pytest.raises(TypeError, match="cmapo and comb together"):
         k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo)
-    for bad in (2.0, -1.0, 0.5):  # an index past its part, negative, or not whole
+    for bad in (2.0, -1.0, 0.5, np.nan):  # an index past its part, negative, not whole, not a number
         wrong = comb.copy()
         wrong[2, 0] = bad
-        with pytest.raises(ValueError, match="valid indices"):
+        with pytest.raises(ValueError, match="comb's indices must be whole and name rows"):
             k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo, comb=wrong)
+    with pytest.raises(TypeError, match="cmapo and comb together"):
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, comb=comb)
+    with pytest.raises(TypeError, match="shift, gram and sums together"):  # outputs without their shift
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, gram=np.empty((3, 3)), sums=np.empty(3))
+    # banded: 3 functions on windows of 3 of the 5 points, a diagonal factor
+    bmap, blo, lband = np.ones((3, 3)), np.array([0.0, 1.0, 2.0]), np.ones((1, 3))
+    k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, bmap=bmap, blo=blo, lband=lband)  # accepted as it is
+    np.testing.assert_allclose(coefs, np.stack([y[0:3].sum(0), y[1:4].sum(0), y[2:5].sum(0)]))
+    with pytest.raises(TypeError, match="bmap, blo and lband together"):
+        k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, bmap=bmap, blo=blo)
+    with pytest.raises(TypeError, match="banded .* or folded .*, not both"):
+        k.smooth_pass(y, mape, m2, coefs, yy, quad, 2, cmapo=mapo, comb=comb, bmap=bmap, blo=blo, lband=lband)
+    for wrong_lo, wrong_l in (
+        (np.array([0.0, 1.0, 3.0]), lband),
+        (np.array([0.0, 0.5, 2.0]), lband),
+        (blo, np.array([[1.0, 0.0, 1.0]])),
+    ):  # past the points, not whole, a zero pivot
+        with pytest.raises(ValueError, match="blo's starts whole"):
+            k.smooth_pass(y, cmapt, m2, coefs, yy, quad, 2, bmap=bmap, blo=wrong_lo, lband=wrong_l)
     with pytest.raises(ValueError, match="shapes must be"):  # the even map must have n - n // 2 rows
         k.smooth_pass(y, np.ones((2, 2)), m2, coefs, yy, quad, 2, cmapo=mapo, comb=comb)
     with pytest.raises(ValueError, match="moments: shapes must be"):

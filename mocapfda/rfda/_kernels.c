@@ -228,11 +228,14 @@ pack(const pass_t *a, Py_ssize_t j, Py_ssize_t w, double *pk)
         if (w == CHUNK) {
             /* the next chunk of the rows, while this one is copied (prefetcht2: into L2; a
                non-temporal hint, prefetchnta, made the moments kernel 2.5x slower) */
-            for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(row + CHUNK + q, 0, 1);
+            const int next = j + 2 * CHUNK <= a->b; /* a whole chunk follows: no address past the row */
+            if (next)
+                for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(row + CHUNK + q, 0, 1);
             if (mir == NULL) {
                 for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) ST(pk + (t * n + i) * TILE, LD(row + t * TILE));
             } else {
-                for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(mir + CHUNK + q, 0, 1);
+                if (next)
+                    for (Py_ssize_t q = 0; q < CHUNK; q += 8) __builtin_prefetch(mir + CHUNK + q, 0, 1);
                 for (Py_ssize_t t = 0; t < CHUNK / TILE; t++) {
                     v8d p = LD(row + t * TILE), m = LD(mir + t * TILE);
                     ST(pk + (t * n + i) * TILE, p + m);
@@ -293,10 +296,9 @@ finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ss
         q += ck * mk;
     }
     if (a->shift != NULL) {
-        v8d lanes = {0};
-        for (Py_ssize_t c = 0; c < have; c++) lanes[c] = 1.0; /* 0 past the last curve of a partial tile */
         for (Py_ssize_t k = 0; k < K; k++) {
-            v8d dk = (LD(ct + k * TILE) - a->shift[k]) * lanes;
+            v8d dk = LD(ct + k * TILE) - a->shift[k];
+            for (Py_ssize_t c = have; c < TILE; c++) dk[c] = 0.0; /* past the last curve of a partial tile */
             ST(dcol + k * CHUNK, dk);
             ST(sacc + k * TILE, LD(sacc + k * TILE) + dk);
         }
@@ -328,15 +330,18 @@ banded2(const pass_t *a, const double *p0, const double *p1, double *ct0, double
     Py_ssize_t j = 0;
     for (; j + 4 <= K; j += 4) {
         v8d s0[4] = {{0}}, s1[4] = {{0}};
+        const double *vals[4], *q0[4], *q1[4];
         for (int r = 0; r < 4; r++) {
-            const double *vals = a->bmap + (j + r) * L;
             const Py_ssize_t lo = (Py_ssize_t)a->blo[j + r];
-            const double *q0 = p0 + lo * TILE, *q1 = p1 + lo * TILE;
-            for (Py_ssize_t i = 0; i < L; i++) {
-                s0[r] += vals[i] * LD(q0 + i * TILE);
-                s1[r] += vals[i] * LD(q1 + i * TILE);
-            }
+            vals[r] = a->bmap + (j + r) * L;
+            q0[r] = p0 + lo * TILE;
+            q1[r] = p1 + lo * TILE;
         }
+        for (Py_ssize_t i = 0; i < L; i++) /* eight independent chains */
+            for (int r = 0; r < 4; r++) {
+                s0[r] += vals[r][i] * LD(q0[r] + i * TILE);
+                s1[r] += vals[r][i] * LD(q1[r] + i * TILE);
+            }
         for (int r = 0; r < 4; r++) {
             ST(ct0 + (j + r) * TILE, s0[r]);
             ST(ct1 + (j + r) * TILE, s1[r]);
@@ -354,9 +359,11 @@ banded2(const pass_t *a, const double *p0, const double *p1, double *ct0, double
         ST(ct1 + j * TILE, s1);
     }
     const double *lb = a->lband;
+    /* the solves run down a chain: each unknown's nearest neighbour is subtracted last, so that the
+       chain waits on one product per step */
     for (Py_ssize_t k = 0; k < K; k++) { /* L z = Phi'y */
         v8d z0 = LD(ct0 + k * TILE), z1 = LD(ct1 + k * TILE);
-        for (Py_ssize_t d = 1; d <= bw && d <= k; d++) {
+        for (Py_ssize_t d = bw < k ? bw : k; d >= 1; d--) {
             double l = lb[d * K + k - d];
             z0 -= l * LD(ct0 + (k - d) * TILE);
             z1 -= l * LD(ct1 + (k - d) * TILE);
@@ -366,7 +373,7 @@ banded2(const pass_t *a, const double *p0, const double *p1, double *ct0, double
     }
     for (Py_ssize_t k = K - 1; k >= 0; k--) { /* L' c = z */
         v8d c0 = LD(ct0 + k * TILE), c1 = LD(ct1 + k * TILE);
-        for (Py_ssize_t d = 1; d <= bw && k + d < K; d++) {
+        for (Py_ssize_t d = bw < K - 1 - k ? bw : K - 1 - k; d >= 1; d--) {
             double l = lb[d * K + k];
             c0 -= l * LD(ct0 + (k + d) * TILE);
             c1 -= l * LD(ct1 + (k + d) * TILE);
@@ -436,8 +443,8 @@ one_pass(const pass_t *a, double *pk, double *ct, double *ue, double *uo, double
  * d: P3 x MCHUNK and vacc: mom_vectors(P) vectors (scratch, 64-byte aligned).
  */
 MULTIVERSION static void
-moments(const double *restrict x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const double *restrict shift,
-        double *restrict gram, double *restrict sums, double *restrict d, double *restrict vacc)
+moments(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const double *shift, double *gram, double *sums,
+        double *restrict d, double *restrict vacc)
 {
     const Py_ssize_t nb = (P + GR - 1) / GR;
     for (Py_ssize_t p = 0; p < mom_vectors(P); p++) ST(vacc + p * TILE, (v8d){0});
@@ -451,7 +458,7 @@ moments(const double *restrict x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, co
             double s = shift[k];
             if (w == MCHUNK) {
                 for (Py_ssize_t c = 0; c < MCHUNK; c += TILE) {
-                    __builtin_prefetch(row + MCHUNK + c, 0, 1); /* this row's next chunk */
+                    if (j + 2 * MCHUNK <= b) __builtin_prefetch(row + MCHUNK + c, 0, 1); /* the row's next chunk */
                     ST(dst + c, LD(row + c) - s);
                 }
             } else {
@@ -473,14 +480,14 @@ moments(const double *restrict x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, co
  * GROUP harmonics accumulated in registers at once.
  */
 static inline __attribute__((always_inline)) void
-score_group(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t col, const double *bmat, Py_ssize_t H,
-            Py_ssize_t h0, const int g, double *st)
+score_group(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t col, Py_ssize_t b, const double *bmat,
+            Py_ssize_t H, Py_ssize_t h0, const int g, double *st)
 {
     v8d acc[GROUP];
     for (int r = 0; r < g; r++) acc[r] = (v8d){0};
     for (Py_ssize_t k = 0; k < P; k++) {
         const double *row = x + k * ldx + col;
-        __builtin_prefetch(row + 8 * TILE, 0, 1);
+        if (col + 9 * TILE <= b) __builtin_prefetch(row + 8 * TILE, 0, 1);
         v8d v = LD(row);
         const double *bp = bmat + k * H + h0;
         for (int r = 0; r < g; r++) acc[r] += bp[r] * v;
@@ -499,7 +506,7 @@ scores(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const double
             switch (H - h0 < gsize ? H - h0 : gsize) {
 #define CASE(x_) \
     case x_:     \
-        score_group(x, P, ldx, j, bmat, H, h0, x_, st); \
+        score_group(x, P, ldx, j, b, bmat, H, h0, x_, st); \
         break;
                 CASE(1) CASE(2) CASE(3) CASE(4) CASE(5) CASE(6) CASE(7) CASE(8)
                 CASE(9) CASE(10) CASE(11) CASE(12) CASE(13) CASE(14) CASE(15) CASE(16)
@@ -566,22 +573,28 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
                                      &o[3], &o[4], &o[5], &bw, &o[6], &o[7], &o[8], &o[9], &o[10], &o[11], &o[12],
                                      &o[13]))
         return NULL;
-    int moments = o[6] != NULL && o[6] != Py_None, folded = o[9] != NULL && o[9] != Py_None;
-    int banded = o[11] != NULL && o[11] != Py_None;
-    if (banded && (o[12] == NULL || o[12] == Py_None || o[13] == NULL || o[13] == Py_None)) {
-        PyErr_SetString(PyExc_TypeError, "smooth_pass: give bmap, blo and lband together, or none of them");
-        return NULL;
-    }
-    if (banded && folded) {
-        PyErr_SetString(PyExc_TypeError, "smooth_pass: a pass is banded (bmap) or folded (cmapo), not both");
-        return NULL;
-    }
-    if (moments && (o[7] == NULL || o[7] == Py_None || o[8] == NULL || o[8] == Py_None)) {
+    /* each optional group is given whole or not at all */
+#define GIVEN(i) (o[i] != NULL && o[i] != Py_None)
+    int with_moments = GIVEN(6) + GIVEN(7) + GIVEN(8), folded = GIVEN(9) + GIVEN(10);
+    int banded = GIVEN(11) + GIVEN(12) + GIVEN(13);
+#undef GIVEN
+    if (with_moments % 3 != 0) {
         PyErr_SetString(PyExc_TypeError, "smooth_pass: give shift, gram and sums together, or none of them");
         return NULL;
     }
-    if (folded && (o[10] == NULL || o[10] == Py_None)) {
+    if (folded % 2 != 0) {
         PyErr_SetString(PyExc_TypeError, "smooth_pass: give cmapo and comb together, or neither");
+        return NULL;
+    }
+    if (banded % 3 != 0) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: give bmap, blo and lband together, or none of them");
+        return NULL;
+    }
+    with_moments = with_moments > 0;
+    folded = folded > 0;
+    banded = banded > 0;
+    if (banded && folded) {
+        PyErr_SetString(PyExc_TypeError, "smooth_pass: a pass is banded (bmap) or folded (cmapo), not both");
         return NULL;
     }
     static const char *const names[14] = {"y",    "coefs", "yy",  "quad", "m2",   "cmapt", "cmapo",
@@ -607,7 +620,7 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
         vlb = &v[count + 2];
         count += 3;
     }
-    if (moments) {
+    if (with_moments) {
         if (get_all(obj + 11, v + count, 3, names + 11, dims + 11, writes + 11) < 0) return release(v, count, 0);
         vs = &v[count];
         vg = &v[count + 1];
@@ -631,6 +644,8 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     a.ne = vme->shape[0];
     a.ke = vme->shape[1];
     Py_ssize_t K = a.K, n = a.n;
+    double *combc = NULL, *bloc = NULL; /* private copies of the index tables */
+    int bad_table = 0;
     int bad = vc->shape[1] != a.b || vyy->shape[0] != a.b || vq->shape[0] != a.b || n < 1 || K < 1 ||
               vm2->shape[0] != K || vm2->shape[1] != K || vm2->strides[0] != 8 * K || vme->strides[0] != 8 * a.ke;
     if (folded) {
@@ -640,11 +655,21 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
         a.comb = vcomb->buf;
         bad = bad || n < 2 || a.ne != n - a.h || vmo->shape[0] != a.h || vmo->strides[0] != 8 * a.ko ||
               vcomb->shape[0] != K || vcomb->shape[1] != 4 || vcomb->strides[0] != 32 || (a.ke < 1 && a.ko < 1);
+        if (!bad) { /* a private copy: checked here, it is what the pass reads after the GIL is released */
+            combc = malloc(sizeof(double) * 4 * (size_t)K);
+            if (combc == NULL) {
+                release(v, count, 0);
+                return PyErr_NoMemory();
+            }
+            memcpy(combc, vcomb->buf, sizeof(double) * 4 * (size_t)K);
+            a.comb = combc;
+        }
         for (Py_ssize_t k = 0; !bad && k < K; k++) { /* every index names a row of its part */
             const double *r = a.comb + 4 * k;
-            bad = !(r[0] >= 0 && r[0] < (a.ke > 0 ? a.ke : 1) && r[0] == (double)(Py_ssize_t)r[0] && r[2] >= 0 &&
-                    r[2] < (a.ko > 0 ? a.ko : 1) && r[2] == (double)(Py_ssize_t)r[2] && (a.ke > 0 || r[1] == 0) &&
-                    (a.ko > 0 || r[3] == 0));
+            bad_table = !(r[0] >= 0 && r[0] < (a.ke > 0 ? a.ke : 1) && r[0] == (double)(Py_ssize_t)r[0] &&
+                          r[2] >= 0 && r[2] < (a.ko > 0 ? a.ko : 1) && r[2] == (double)(Py_ssize_t)r[2] &&
+                          (a.ke > 0 || r[1] == 0) && (a.ko > 0 || r[3] == 0));
+            bad = bad_table;
         }
     } else {
         bad = bad || a.ne != n || a.ke != K;
@@ -657,26 +682,48 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
         a.lbw = vlb->shape[0] - 1;
         bad = bad || vbm->shape[0] != K || vbm->strides[0] != 8 * a.blen || a.blen < 1 || a.blen > n ||
               vblo->shape[0] != K || vlb->shape[1] != K || vlb->strides[0] != 8 * K || a.lbw >= K;
+        if (!bad) { /* a private copy, as comb's */
+            bloc = malloc(sizeof(double) * (size_t)K);
+            if (bloc == NULL) {
+                free(combc);
+                release(v, count, 0);
+                return PyErr_NoMemory();
+            }
+            memcpy(bloc, vblo->buf, sizeof(double) * (size_t)K);
+            a.blo = bloc;
+        }
         for (Py_ssize_t k = 0; !bad && k < K; k++) { /* each support inside the points, each pivot positive */
             double lo = a.blo[k];
-            bad = !(lo >= 0 && lo <= (double)(n - a.blen) && lo == (double)(Py_ssize_t)lo && a.lband[k] > 0);
+            bad_table = !(lo >= 0 && lo <= (double)(n - a.blen) && lo == (double)(Py_ssize_t)lo && a.lband[k] > 0);
+            bad = bad_table;
         }
     }
-    if (moments) {
+    if (with_moments) {
         a.shift = vs->buf;
         bad = bad || vs->shape[0] != K || vg->shape[0] != K || vg->shape[1] != K || vg->strides[0] != 8 * K ||
               vsum->shape[0] != K;
     }
+    if (bad_table) {
+        PyErr_SetString(PyExc_ValueError,
+                        "smooth_pass: comb's indices must be whole and name rows of the even and odd maps (weight 0 "
+                        "where a part is empty), blo's starts whole in [0, n - blen], and lband's diagonal positive");
+        free(combc);
+        free(bloc);
+        return release(v, count, 0);
+    }
     if (bad) {
+        free(combc);
+        free(bloc);
         PyErr_SetString(PyExc_ValueError,
                         "smooth_pass: shapes must be y (n, b), coefs (K, b), yy and quad (b,), m2 (K, K) and cmapt "
                         "(n, K) row-major; folded, cmapt (n - n // 2, ke), cmapo (n // 2, ko) and comb (K, 4) "
-                        "row-major with valid indices; banded, bmap (K, blen <= n) and lband (lbw + 1 <= K, K) "
-                        "row-major, blo (K,) with whole starts in [0, n - blen] and a positive diagonal; with "
-                        "moments, shift (K,), gram (K, K) row-major and sums (K,)");
+                        "row-major; banded, bmap (K, blen <= n), blo (K,) and lband (lbw + 1 <= K, K) row-major; "
+                        "with moments, shift (K,), gram (K, K) row-major and sums (K,)");
         return release(v, count, 0);
     }
     if (bw < 0 || bw >= K) {
+        free(combc);
+        free(bloc);
         PyErr_Format(PyExc_ValueError, "smooth_pass: bw must be between 0 and K - 1 = %zd, got %zd", K - 1, bw);
         return release(v, count, 0);
     }
@@ -700,7 +747,7 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
             memset(uo, 0, sizeof(double) * 2 * TILE * (size_t)(a.ko > 0 ? a.ko : 1));
         }
     }
-    if (ok && moments) {
+    if (ok && with_moments) {
         size_t dsize = sizeof(double) * (size_t)((K + GR - 1) / GR * GR * CHUNK);
         size_t vsize = sizeof(double) * TILE * (size_t)mom_vectors(K);
         d = aligned_alloc(64, dsize);
@@ -714,7 +761,7 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     if (ok) {
         Py_BEGIN_ALLOW_THREADS
         one_pass(&a, pk, ct, ue, uo, d, vacc);
-        if (moments) mom_finish(vacc, K, vg->buf, vsum->buf);
+        if (with_moments) mom_finish(vacc, K, vg->buf, vsum->buf);
         Py_END_ALLOW_THREADS
     } else {
         PyErr_NoMemory();
@@ -726,6 +773,8 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     free(d);
     free(vacc);
     free(linv);
+    free(combc);
+    free(bloc);
     return release(v, count, ok);
 }
 
