@@ -24,7 +24,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["SelfTimed", "Timing", "median_time", "median_times", "paired_ratio"]
+__all__ = ["SelfTimed", "Timing", "median_time", "median_times", "paired_ratio", "round_orders"]
 
 
 @dataclass(frozen=True)
@@ -100,12 +100,14 @@ def median_times(
 
     Each round runs every implementation once, so that all of them see the
     same background load on a shared machine; the median over ``repeat``
-    rounds is then taken per implementation. The order rotates by one place
-    each round (round ``r`` starts with implementation ``r mod k``), so each
-    one follows each of the others equally often over ``k`` rounds and no
-    ratio always carries the same neighbour's after-effects (a heavy peer's
-    freed memory, its caches). Warm-up rounds come first, untimed. A
-    :class:`SelfTimed` runner reports its own seconds.
+    rounds is then taken per implementation. The orders of the rounds are
+    the rows of a Williams design (:func:`round_orders`): over ``k`` rounds
+    (``2k`` for an odd number ``k`` of implementations) each one follows
+    each of the others equally often, so no ratio always carries the same
+    neighbour's after-effects (a heavy peer's freed memory, its caches).
+    Rotating one fixed order would not do that: it keeps every
+    implementation behind the same neighbour in every round. Warm-up rounds
+    come first, untimed. A :class:`SelfTimed` runner reports its own seconds.
 
     ``settle_s`` seconds of sleep come before every timed run (after its
     garbage collection, outside the timed region), the same for every
@@ -133,9 +135,9 @@ def median_times(
     runs: dict[str, list[float]] = {name: [] for name in runners}
     results: dict[str, Any] = dict.fromkeys(runners)
     names = list(runners)
+    orders = round_orders(len(names))
     for round_no in range(warmup + repeat):
-        shift = round_no % len(names)
-        for name in names[shift:] + names[:shift]:
+        for name in (names[i] for i in orders[round_no % len(orders)]):
             runner = runners[name]
             results[name] = None  # free the previous output before the next run allocates its own
             if round_no < warmup:
@@ -154,6 +156,31 @@ def median_times(
     return {
         name: Timing(median_s=float(statistics.median(r)), runs_s=r, result=results[name]) for name, r in runs.items()
     }
+
+
+def round_orders(k: int) -> list[list[int]]:
+    """A Williams design for ``k`` implementations: the orders of successive rounds.
+
+    Row ``i`` is the first row ``0, 1, k-1, 2, k-2, ...`` plus ``i`` (mod
+    ``k``); for odd ``k`` the reversed rows follow. Within the rows each
+    implementation comes right after each other one equally often (once for
+    even ``k``, twice over the ``2k`` rows for odd ``k``), the balance of
+    first-order carry-over effects that crossover trials use.
+
+    Examples
+    --------
+    >>> round_orders(4)
+    [[0, 1, 3, 2], [1, 2, 0, 3], [2, 3, 1, 0], [3, 0, 2, 1]]
+    >>> round_orders(1), round_orders(2)
+    ([[0]], [[0, 1], [1, 0]])
+    """
+    if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+        raise ValueError(f"k must be an int >= 1, got {k!r}")
+    first = [0]
+    for j in range(1, k):
+        first.append((j + 1) // 2 if j % 2 else k - j // 2)
+    rows = [[(v + i) % k for v in first] for i in range(k)]
+    return rows if k % 2 == 0 or k == 1 else rows + [row[::-1] for row in rows]
 
 
 def paired_ratio(numerator: list[float], denominator: list[float]) -> dict[str, Any] | None:

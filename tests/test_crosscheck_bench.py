@@ -35,7 +35,7 @@ from crosscheck.bench_kinematics import (
 )
 from crosscheck.bench_memory import _child_env, measure_in_subprocess
 from crosscheck.bench_report import evaluate_targets
-from crosscheck.bench_timing import SelfTimed, median_time, median_times, paired_ratio
+from crosscheck.bench_timing import SelfTimed, median_time, median_times, paired_ratio, round_orders
 
 CASE_KEYS = {
     "name",
@@ -86,7 +86,7 @@ def test_median_times_interleaves_rounds_and_trusts_self_timed_runners() -> None
         "inside": SelfTimed(lambda: (order.append("inside"), (0.125, "r"))[1]),
     }
     out = median_times(runners, 2, warmup=1, clock=lambda: next(ticks))
-    # one warm-up round, then two timed rounds, the order rotated by one each round
+    # one warm-up round, then two timed rounds, in the orders of round_orders(2)
     assert order == ["wall", "inside", "inside", "wall", "wall", "inside"]
     assert out["wall"].runs_s == [4.0, 1.0] and out["wall"].median_s == 2.5
     assert out["inside"].runs_s == [0.125, 0.125] and out["inside"].result == "r"
@@ -96,10 +96,31 @@ def test_median_times_settles_before_every_timed_run_only() -> None:
     events: list[object] = []
     runners = {"a": lambda: events.append("a"), "b": SelfTimed(lambda: (events.append("b"), (1.0, None))[1])}
     median_times(runners, 2, warmup=1, settle_s=0.25, sleep=events.append, clock=lambda: 0.0)
-    # warm-up round without pauses, then a pause before each of the 2 x 2 timed runs (rotated order)
+    # warm-up round without pauses, then a pause before each of the 2 x 2 timed runs (round_orders(2))
     assert events == ["a", "b"] + [0.25, "b", 0.25, "a"] + [0.25, "a", 0.25, "b"]
     with pytest.raises(ValueError, match="settle_s must be >= 0"):
         median_times(runners, 1, settle_s=-1.0)
+
+
+@pytest.mark.parametrize("k", range(1, 9))
+def test_round_orders_put_each_implementation_after_each_other_equally_often(k: int) -> None:
+    from collections import Counter
+
+    rows = round_orders(k)
+    assert len(rows) == (k if k % 2 == 0 or k == 1 else 2 * k)
+    assert all(sorted(row) == list(range(k)) for row in rows)
+    follows = Counter((row[i], row[i + 1]) for row in rows for i in range(k - 1))
+    assert len(follows) == k * (k - 1) and len(set(follows.values())) <= 1  # every ordered pair, as often
+    for bad in (0, -1, 2.0, True):
+        with pytest.raises(ValueError, match="k must be an int >= 1"):
+            round_orders(bad)  # type: ignore[arg-type]
+
+
+def test_median_times_follows_the_design_round_by_round() -> None:
+    order: list[str] = []
+    runners = {name: (lambda n=name: order.append(n)) for name in "abcd"}
+    median_times(runners, 4, warmup=0, clock=lambda: 0.0)
+    assert [order[i : i + 4] for i in range(0, 16, 4)] == [["abcd"[j] for j in row] for row in round_orders(4)]
 
 
 def test_paired_ratio_is_taken_round_by_round() -> None:

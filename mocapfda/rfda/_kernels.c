@@ -93,7 +93,8 @@ mom_vectors(Py_ssize_t P)
     return nb * (nb + 1) / 2 * GR * GR + nb * GR;
 }
 
-/* Add the Gram blocks of the first `width` columns (a multiple of TILE) of d (row stride MW) into vacc. */
+/* Add the Gram blocks and the row sums of the first `width` columns (a multiple of TILE) of d (row stride MW)
+   into vacc. */
 static inline __attribute__((always_inline)) void
 gram_chunk(const double *restrict d, Py_ssize_t nb, Py_ssize_t MW, Py_ssize_t width, double *restrict vacc)
 {
@@ -115,18 +116,24 @@ gram_chunk(const double *restrict d, Py_ssize_t nb, Py_ssize_t MW, Py_ssize_t wi
             for (int r = 0; r < GR; r++)
                 for (int c = 0; c < GR; c++) ST(blk + (r * GR + c) * TILE, LD(blk + (r * GR + c) * TILE) + a[r][c]);
         }
-        /* the diagonal block: its lower triangle only */
-        v8d a[GR][GR];
-        for (int r = 0; r < GR; r++)
+        /* the diagonal block: its lower triangle only, and the sums of its rows */
+        v8d a[GR][GR], sk[GR];
+        for (int r = 0; r < GR; r++) {
+            sk[r] = (v8d){0};
             for (int c = 0; c <= r; c++) a[r][c] = (v8d){0};
+        }
         for (Py_ssize_t t = 0; t < width; t += TILE) {
             v8d dk[GR];
             for (int r = 0; r < GR; r++) dk[r] = LD(r0 + r * MW + t);
-            for (int r = 0; r < GR; r++)
+            for (int r = 0; r < GR; r++) {
+                sk[r] += dk[r];
                 for (int c = 0; c <= r; c++) a[r][c] += dk[r] * dk[c];
+            }
         }
         for (int r = 0; r < GR; r++)
             for (int c = 0; c <= r; c++) ST(blk + (r * GR + c) * TILE, LD(blk + (r * GR + c) * TILE) + a[r][c]);
+        double *sacc = vacc + nb * (nb + 1) / 2 * GR * GR * TILE + GR * kb * TILE;
+        for (int r = 0; r < GR; r++) ST(sacc + r * TILE, LD(sacc + r * TILE) + sk[r]);
         blk += GR * GR * TILE;
     }
 }
@@ -262,11 +269,10 @@ pack(const pass_t *a, Py_ssize_t j, Py_ssize_t w, double *pk)
 
 /* ||y||^2 (from the packed tile p), c'Mc and the stores of one tile whose coefficients are in ct (K x TILE).
    c'Mc costs K (bw + 1) products (B-splines: bw = norder - 1), not K (K + 1) / 2.
-   With a->shift, the shifted coefficients also go to dcol (K rows, stride CHUNK; zero past `have`)
-   and their sums into sacc, for the chunk's moments. */
+   With a->shift, the shifted coefficients also go to dcol (K rows, stride CHUNK; zero past `have`), for the
+   chunk's moments. */
 static inline __attribute__((always_inline)) void
-finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ssize_t have, double *dcol,
-       double *sacc)
+finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ssize_t have, double *dcol)
 {
     const Py_ssize_t K = a->K;
     const double *m2 = a->m2;
@@ -300,7 +306,6 @@ finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ss
             v8d dk = LD(ct + k * TILE) - a->shift[k];
             for (Py_ssize_t c = have; c < TILE; c++) dk[c] = 0.0; /* past the last curve of a partial tile */
             ST(dcol + k * CHUNK, dk);
-            ST(sacc + k * TILE, LD(sacc + k * TILE) + dk);
         }
     }
     double *coefs = a->coefs + col;
@@ -404,7 +409,6 @@ MULTIVERSION static void
 one_pass(const pass_t *a, double *pk, double *ct, double *ue, double *uo, double *d, double *vacc)
 {
     const Py_ssize_t n = a->n, K = a->K, nb = (K + GR - 1) / GR;
-    double *sacc = vacc == NULL ? NULL : vacc + nb * (nb + 1) / 2 * GR * GR * TILE;
     double *ct0 = ct, *ct1 = ct + K * TILE;
     for (Py_ssize_t j = 0; j < a->b; j += CHUNK) {
         Py_ssize_t w = a->b - j < CHUNK ? a->b - j : CHUNK;
@@ -426,10 +430,10 @@ one_pass(const pass_t *a, double *pk, double *ct, double *ue, double *uo, double
             }
             Py_ssize_t col = j + t * TILE;
             Py_ssize_t have0 = w - t * TILE < TILE ? w - t * TILE : TILE;
-            finish(a, p0, ct0, col, have0, d + t * TILE, sacc);
+            finish(a, p0, ct0, col, have0, d + t * TILE);
             if (pair) {
                 Py_ssize_t have1 = w - (t + 1) * TILE < TILE ? w - (t + 1) * TILE : TILE;
-                finish(a, p1, ct1, col + TILE, have1, d + (t + 1) * TILE, sacc);
+                finish(a, p1, ct1, col + TILE, have1, d + (t + 1) * TILE);
             }
         }
         if (a->shift != NULL) gram_chunk(d, nb, CHUNK, ntiles * TILE, vacc);
@@ -449,7 +453,6 @@ moments(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const doubl
     const Py_ssize_t nb = (P + GR - 1) / GR;
     for (Py_ssize_t p = 0; p < mom_vectors(P); p++) ST(vacc + p * TILE, (v8d){0});
     memset(d, 0, sizeof(double) * (size_t)(nb * GR * MCHUNK));
-    double *restrict sacc = vacc + nb * (nb + 1) / 2 * GR * GR * TILE;
     for (Py_ssize_t j = 0; j < b; j += MCHUNK) {
         Py_ssize_t w = b - j < MCHUNK ? b - j : MCHUNK;
         for (Py_ssize_t k = 0; k < P; k++) {
@@ -464,9 +467,6 @@ moments(const double *x, Py_ssize_t P, Py_ssize_t ldx, Py_ssize_t b, const doubl
             } else {
                 for (Py_ssize_t c = 0; c < MCHUNK; c++) dst[c] = c < w ? row[c] - s : 0.0;
             }
-            v8d sk = LD(sacc + k * TILE);
-            for (Py_ssize_t c = 0; c < MCHUNK; c += TILE) sk += LD(dst + c);
-            ST(sacc + k * TILE, sk);
         }
         gram_chunk(d, nb, MCHUNK, (w + TILE - 1) / TILE * TILE, vacc);
     }
