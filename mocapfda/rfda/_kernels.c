@@ -18,6 +18,12 @@
  * stored. Each tile holds TILE = 8 curves, one 64-byte vector of doubles per
  * point (AVX-512 register; two AVX2 or four SSE2 registers on smaller CPUs).
  *
+ * The product takes one of three forms (smooth_basis picks it, see _smooth.py): the dense map; folded
+ * over mirror pairs of points, for a map with the basis' mirror symmetry (half the multiply-adds); or
+ * banded, for basis functions of short support (B-splines): Phi'y over each support, then B's banded
+ * Cholesky solves. The same pass can also form the coefficients' shifted moments for pca_fd, from each
+ * chunk of coefficients while it is in cache.
+ *
  * On x86-64 Linux with GCC the kernel is compiled for AVX-512 and for the
  * baseline, and the loader picks one for the CPU it runs on (ifunc); mocapfda
  * uses the kernels only where the CPU has AVX-512 (see MULTIVERSION). The

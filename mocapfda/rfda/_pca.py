@@ -92,6 +92,13 @@ def pca_fd(
     -------
     PcaFd
 
+    Notes
+    -----
+    On ``smooth_basis``'s own (read-only) coefficients the mean and second
+    moment come from the moments its compiled pass kept (``_coefmoments``),
+    and this pass over the coefficients is skipped; any other array is read
+    here. The numbers are the same to rounding (tested).
+
     Examples
     --------
     >>> from skfda.representation.basis import FourierBasis

@@ -953,6 +953,12 @@ def smooth_basis(
     -------
     SmoothBasisResult
         ``fd``, ``df``, ``gcv``, ``sse``, ``y2cmap``, ``penmat``, ``lambda_``.
+        ``fd.coefficients`` is read-only (R's values cannot be changed in place
+        either): where the compiled kernel runs, the moments ``pca_fd`` needs
+        are taken in the same pass and kept for that very array, so that
+        ``pca_fd(fit.fd)`` reads the coefficients once, for its scores. To
+        change coefficients, copy them:
+        ``fd.copy(coefficients=fd.coefficients.copy())``.
 
     Raises
     ------
