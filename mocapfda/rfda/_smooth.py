@@ -619,10 +619,10 @@ def band_plan(
     lambda R`` banded, ``c = B^-1 (Phi'y)`` costs ``K blen`` products for
     ``Phi'y`` (``blen`` the longest support, in points) and ``2 K (lbw + 1)``
     for the two banded triangular solves, against ``n K`` for the dense map
-    ``y2cmap @ y`` (30 cubic B-splines on 101 points: about 720 against
-    3030). Taken only where that is under half the dense cost, and where
-    ``B`` is well-conditioned (``_BAND_COND``): the two orders of the same
-    algebra then agree to rounding (``eps * cond(B)``).
+    ``y2cmap @ y`` (30 cubic B-splines on 101 points: 690 against 3030).
+    Taken only where that is under half the dense cost, and where ``B`` is
+    well-conditioned (``_BAND_COND``): the two orders of the same algebra
+    then agree to rounding (``eps * cond(B)``).
 
     Returns ``(bmap, blo, lband)``: ``bmap[j, i] = Phi[blo_j + i, j]`` (K,
     blen), the first points ``blo`` (K,) as exact small floats, and ``B``'s
