@@ -558,6 +558,21 @@ get_all(PyObject **o, Py_buffer *v, int count, const char *const *names, const i
     return 0;
 }
 
+/* The views of arguments first .. first + size - 1, appended at v + *count; NULL with the exception set (and
+   every view taken so far released) when one cannot be read. */
+static Py_buffer *
+take_group(PyObject **obj, Py_buffer *v, int *count, int first, int size, const char *const *names, const int *dims,
+           const int *writes)
+{
+    Py_buffer *group = v + *count;
+    if (get_all(obj + first, group, size, names + first, dims + first, writes + first) < 0) {
+        for (int i = 0; i < *count; i++) PyBuffer_Release(&v[i]);
+        return NULL;
+    }
+    *count += size;
+    return group;
+}
+
 /* Release the views; None when the call succeeded (ok), NULL with the exception set otherwise. */
 static PyObject *
 release(Py_buffer *v, int count, int ok)
@@ -612,27 +627,13 @@ py_smooth_pass(PyObject *self, PyObject *args, PyObject *kwargs)
     Py_buffer v[14];
     int count = 6;
     if (get_all(obj, v, 6, names, dims, writes) < 0) return NULL;
-    Py_buffer *vmo = NULL, *vcomb = NULL, *vbm = NULL, *vblo = NULL, *vlb = NULL, *vs = NULL, *vg = NULL, *vsum = NULL;
-    if (folded) {
-        if (get_all(obj + 6, v + count, 2, names + 6, dims + 6, writes + 6) < 0) return release(v, count, 0);
-        vmo = &v[count];
-        vcomb = &v[count + 1];
-        count += 2;
-    }
-    if (banded) {
-        if (get_all(obj + 8, v + count, 3, names + 8, dims + 8, writes + 8) < 0) return release(v, count, 0);
-        vbm = &v[count];
-        vblo = &v[count + 1];
-        vlb = &v[count + 2];
-        count += 3;
-    }
-    if (with_moments) {
-        if (get_all(obj + 11, v + count, 3, names + 11, dims + 11, writes + 11) < 0) return release(v, count, 0);
-        vs = &v[count];
-        vg = &v[count + 1];
-        vsum = &v[count + 2];
-        count += 3;
-    }
+    /* the optional groups' views follow, each group's together: (cmapo, comb), (bmap, blo, lband), (shift, ...) */
+    Py_buffer *vmo = NULL, *vbm = NULL, *vs = NULL;
+    if (folded && (vmo = take_group(obj, v, &count, 6, 2, names, dims, writes)) == NULL) return NULL;
+    if (banded && (vbm = take_group(obj, v, &count, 8, 3, names, dims, writes)) == NULL) return NULL;
+    if (with_moments && (vs = take_group(obj, v, &count, 11, 3, names, dims, writes)) == NULL) return NULL;
+    Py_buffer *vcomb = vmo ? vmo + 1 : NULL, *vblo = vbm ? vbm + 1 : NULL, *vlb = vbm ? vbm + 2 : NULL;
+    Py_buffer *vg = vs ? vs + 1 : NULL, *vsum = vs ? vs + 2 : NULL;
     Py_buffer *vy = &v[0], *vc = &v[1], *vyy = &v[2], *vq = &v[3], *vm2 = &v[4], *vme = &v[5];
     pass_t a = {0};
     a.y = vy->buf;
