@@ -470,6 +470,7 @@ def test_mirror_fold_refuses_maps_without_the_symmetry():
 @pytest.mark.parametrize("points", [101, 100])
 def test_the_folded_and_banded_passes_give_the_dense_numbers(basis, lam, mode, points, monkeypatch):
     """Each product the kernel can take gives the dense map's coefficients and SSE to rounding."""
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")  # the kernel path even where the suite runs with numpy
     t = np.linspace(0.0, 1.0, points)
     y = _curves(300, seed=5)[:points]
     calls = []
@@ -514,6 +515,28 @@ def test_band_plan_holds_the_supports_and_the_factor():
     assert _smooth.band_plan(basis_matrix(basis, T[:40]), bmat) is None
 
 
+@needs_kernels
+def test_unequal_points_and_bands_reach_the_kernel_as_they_are(monkeypatch):
+    """Points with no mirror pairs are not folded (B-splines still banded); c'Mc runs over M's band only."""
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")  # the kernel path even where the suite runs with numpy
+    calls = []
+    real = _compiled._built.smooth_pass
+    monkeypatch.setattr(_compiled._built, "smooth_pass", lambda *a, **k: (calls.append((a, k)), real(*a, **k))[1])
+    y = _curves(50, seed=2)
+    warped = T**1.3
+    smooth_basis(warped, y, fdpar(BSplineBasis((0, 1), 30), lambda_=1e-4))
+    ((args, kw),) = calls
+    assert "cmapo" not in kw and "bmap" in kw and args[6] == 3  # cubic B-splines: M has 3 off-diagonals
+    calls.clear()
+    smooth_basis(warped, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8))
+    ((args, kw),) = calls
+    assert "cmapo" not in kw and "bmap" not in kw and args[6] == 20  # Fourier on warped points: dense map, dense M
+    calls.clear()
+    smooth_basis(T, y, fdpar(FourierBasis((0, 1), 21), lambda_=1e-8))
+    ((args, kw),) = calls
+    assert "cmapo" in kw and args[6] == 20  # equally spaced: folded
+
+
 @pytest.mark.parametrize("kernel", ["numpy", "c"])
 def test_smooth_basis_coefficients_are_read_only(kernel, monkeypatch):
     if kernel == "c" and _compiled._built is None:
@@ -540,6 +563,8 @@ def test_pca_fd_from_the_moments_of_the_pass_equals_its_own_pass(centred, level,
     ``c'B - m'B`` themselves lose ``eps * level`` to cancellation, on either path.
     """
     from mocapfda.rfda import _coefmoments
+
+    monkeypatch.setenv("MOCAPFDA_KERNEL", "c")  # the kernel path even where the suite runs with numpy
 
     monkeypatch.setattr(_smooth, "_BLOCK", 256)  # several blocks, each its own partial moments
     y = _curves(1001, seed=9, level=level)
