@@ -39,6 +39,24 @@ class CoefMoments:
     gram: NDArray[np.float64]
     n: int
 
+    @classmethod
+    def from_blocks(
+        cls,
+        shift: NDArray[np.float64],
+        sums: NDArray[np.float64],
+        grams: NDArray[np.float64],
+        n: int,
+        lower: bool = False,
+    ) -> CoefMoments:
+        """The moments from per-block partial sums (blocks, K) and Gram matrices (blocks, K, K), added in block order.
+
+        ``lower``: each Gram matrix holds its lower triangle only (the compiled kernels').
+        """
+        gram = grams.sum(axis=0)
+        if lower:
+            gram = np.tril(gram) + np.tril(gram, -1).T
+        return cls(shift, sums.sum(axis=0), gram, n)
+
     def mean_and_second(self, centred: bool) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(mean, second moment / N): centred ``sum (c - m)(c - m)' / N``, or uncentred ``sum c c' / N``."""
         d = self.sums / self.n

@@ -13,7 +13,7 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
 from ._aliases import r_names
-from ._coefmoments import recall
+from ._coefmoments import CoefMoments, recall
 from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross
@@ -267,6 +267,9 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     n, p = flat.shape
     with np.errstate(invalid="ignore", over="ignore"):
         shift = flat[:_ROWS].mean(axis=0) if centred else np.zeros(p)
+    compiled = kernels()
+    if compiled is not None and unit_stride_columns(flat.T):  # smooth_basis's K x curves layout, or a slice of it
+        return _compiled_moments(compiled, flat.T, shift, centred)
     starts = range(0, n, _ROWS)
     sums = np.empty((len(starts), p))
     prods = np.empty((len(starts), p, p))
@@ -274,10 +277,6 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     # One shifted-block buffer per pool thread for this call, not one
     # allocation per block (5 % less CPU time at 100 000 x 30, one thread).
     local = threading.local()
-
-    compiled = kernels()
-    if compiled is not None and unit_stride_columns(flat.T):  # smooth_basis's K x curves layout, or a slice of it
-        return _compiled_moments(compiled, flat.T, shift, centred)
     # smooth_basis's coefficients are laid out K x curves (Fortran order):
     # then the blocks are taken as (P, rows) slices of that layout.
     columns = flat.T if flat.flags.f_contiguous and not flat.flags.c_contiguous else None
@@ -306,12 +305,7 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
             np.matmul(block.T, block, out=prods[i])
 
     for_each_block(n, work, _ROWS)
-    d = sums.sum(axis=0) / n
-    mean = shift + d
-    second = prods.sum(axis=0) / n
-    if centred:
-        second -= np.outer(d, d)
-    return mean, second
+    return CoefMoments.from_blocks(shift, sums, prods, n).mean_and_second(centred)
 
 
 def _kernel_block(n: int) -> int:
@@ -340,12 +334,7 @@ def _compiled_moments(
         compiled.moments(columns[:, lo:hi], shift, prods[i], sums[i])
 
     for_each_block(n, work, block)
-    lower = prods.sum(axis=0) / n  # the kernel fills the lower triangle
-    second = np.tril(lower) + np.tril(lower, -1).T
-    d = sums.sum(axis=0) / n
-    if centred:
-        second -= np.outer(d, d)
-    return shift + d, second
+    return CoefMoments.from_blocks(shift, sums, prods, n, lower=True).mean_and_second(centred)
 
 
 # R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.

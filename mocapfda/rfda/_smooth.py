@@ -502,8 +502,7 @@ class _SmoothSystem:
         if compiled is not None and unit_stride_columns(y2d):
             # c'Mc from the lower triangle, each off-diagonal term counted twice, over its band
             m2 = np.ascontiguousarray(np.tril(mmat) * (2.0 - np.eye(mmat.shape[0])))
-            rows, cols = np.nonzero(m2)
-            bw = int((rows - cols).max()) if rows.size else 0
+            bw = _lower_bandwidth(m2)
             maps: dict[str, NDArray[np.float64]] = {}
             band = band_plan(self.phi, bmat)
             fold = mirror_fold(y2cmap) if band is None else None
@@ -534,8 +533,7 @@ class _SmoothSystem:
                 self._guard(block, yy, coefs_t[lo:hi], lo, sse)
 
             def collect() -> CoefMoments:
-                lower = grams.sum(axis=0)  # the kernel fills the lower triangles; blocks added in order
-                return CoefMoments(shift, sums.sum(axis=0), np.tril(lower) + np.tril(lower, -1).T, n_cols)
+                return CoefMoments.from_blocks(shift, sums, grams, n_cols, lower=True)
 
             return work_c, (collect if moment_block is not None else None)
 
@@ -610,6 +608,12 @@ class _SmoothSystem:
             out[bad] = np.einsum("ij,ij->j", resid, resid)
 
 
+def _lower_bandwidth(a: NDArray[np.float64]) -> int:
+    """How far below its diagonal a square matrix has non-zeros (0 for a diagonal or zero matrix)."""
+    rows, cols = np.nonzero(np.tril(a))
+    return int((rows - cols).max()) if rows.size else 0
+
+
 def band_plan(
     phi: NDArray[np.float64], bmat: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None:
@@ -634,8 +638,7 @@ def band_plan(
         return None  # a function without data: the penalty alone holds it, the dense map copes
     lo = nonzero.argmax(axis=0)
     blen = int((n - nonzero[::-1].argmax(axis=0) - lo).max())
-    rows, cols = np.nonzero(np.tril(bmat))
-    lbw = int((rows - cols).max())
+    lbw = _lower_bandwidth(bmat)
     if k * blen + 2 * k * (lbw + 1) > 0.5 * n * k:
         return None
     lo = np.minimum(lo, n - blen)  # every window inside the points (zeros past a support)
@@ -1008,8 +1011,9 @@ def smooth_basis(
     coefs_t, sse_cols, df, lam_used, y2cmap, pen, moments = system.fit(y2d, par.lambda_, moments=len(shape) <= 2)
     fd = _assemble(par.basis, coefs_t, shape, order)
     if moments is not None:
-        remember(fd.coefficients, moments)  # for pca_fd: one pass over the coefficients less
-    freeze(fd.coefficients)
+        remember(fd.coefficients, moments)  # read-only, and kept for pca_fd: one pass over the coefficients less
+    else:
+        freeze(fd.coefficients)
     return SmoothBasisResult(
         fd=fd,
         df=df,
