@@ -328,46 +328,47 @@ finish(const pass_t *a, const double *p, const double *ct, Py_ssize_t col, Py_ss
     }
 }
 
+/* Banded: Phi'y for functions j .. j + g - 1 of two tiles, each over its support: 2 g independent chains. */
+static inline __attribute__((always_inline)) void
+support_sums(const pass_t *a, const double *p0, const double *p1, Py_ssize_t j, const int g, double *ct0, double *ct1)
+{
+    v8d s0[4], s1[4];
+    const double *vals[4], *q0[4], *q1[4];
+    for (int r = 0; r < g; r++) {
+        const Py_ssize_t lo = (Py_ssize_t)a->blo[j + r];
+        s0[r] = s1[r] = (v8d){0};
+        vals[r] = a->bmap + (j + r) * a->blen;
+        q0[r] = p0 + lo * TILE;
+        q1[r] = p1 + lo * TILE;
+    }
+    for (Py_ssize_t i = 0; i < a->blen; i++)
+        for (int r = 0; r < g; r++) {
+            s0[r] += vals[r][i] * LD(q0[r] + i * TILE);
+            s1[r] += vals[r][i] * LD(q1[r] + i * TILE);
+        }
+    for (int r = 0; r < g; r++) {
+        ST(ct0 + (j + r) * TILE, s0[r]);
+        ST(ct1 + (j + r) * TILE, s1[r]);
+    }
+}
+
 /*
  * Banded: the coefficients of two tiles as B^-1 (Phi'y). Phi'y over each basis function's support only
- * (n norder products per curve for B-splines, against n K for the dense map), two tiles and four functions
- * at once for independent chains, then the two triangular solves with B's banded Cholesky factor
- * (2 K (lbw + 1) products). ct0, ct1: K x TILE each.
+ * (n norder products per curve for B-splines, against n K for the dense map), four functions at a time,
+ * then the two triangular solves with B's banded Cholesky factor (2 K (lbw + 1) products). ct0, ct1: K x
+ * TILE each.
  */
 static inline __attribute__((always_inline)) void
 banded2(const pass_t *a, const double *p0, const double *p1, double *ct0, double *ct1)
 {
-    const Py_ssize_t K = a->K, L = a->blen, bw = a->lbw;
-    Py_ssize_t j = 0;
-    for (; j + 4 <= K; j += 4) {
-        v8d s0[4] = {{0}}, s1[4] = {{0}};
-        const double *vals[4], *q0[4], *q1[4];
-        for (int r = 0; r < 4; r++) {
-            const Py_ssize_t lo = (Py_ssize_t)a->blo[j + r];
-            vals[r] = a->bmap + (j + r) * L;
-            q0[r] = p0 + lo * TILE;
-            q1[r] = p1 + lo * TILE;
+    const Py_ssize_t K = a->K, bw = a->lbw;
+    for (Py_ssize_t j = 0; j < K; j += 4) {
+        switch (K - j < 4 ? K - j : 4) {
+        case 1: support_sums(a, p0, p1, j, 1, ct0, ct1); break;
+        case 2: support_sums(a, p0, p1, j, 2, ct0, ct1); break;
+        case 3: support_sums(a, p0, p1, j, 3, ct0, ct1); break;
+        default: support_sums(a, p0, p1, j, 4, ct0, ct1);
         }
-        for (Py_ssize_t i = 0; i < L; i++) /* eight independent chains */
-            for (int r = 0; r < 4; r++) {
-                s0[r] += vals[r][i] * LD(q0[r] + i * TILE);
-                s1[r] += vals[r][i] * LD(q1[r] + i * TILE);
-            }
-        for (int r = 0; r < 4; r++) {
-            ST(ct0 + (j + r) * TILE, s0[r]);
-            ST(ct1 + (j + r) * TILE, s1[r]);
-        }
-    }
-    for (; j < K; j++) {
-        v8d s0 = {0}, s1 = {0};
-        const double *vals = a->bmap + j * L;
-        const Py_ssize_t lo = (Py_ssize_t)a->blo[j];
-        for (Py_ssize_t i = 0; i < L; i++) {
-            s0 += vals[i] * LD(p0 + (lo + i) * TILE);
-            s1 += vals[i] * LD(p1 + (lo + i) * TILE);
-        }
-        ST(ct0 + j * TILE, s0);
-        ST(ct1 + j * TILE, s1);
     }
     const double *lb = a->lband;
     /* the solves run down a chain: each unknown's nearest neighbour is subtracted last, so that the
