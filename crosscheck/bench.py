@@ -248,15 +248,10 @@ def _fda_record(
     r_reason: str,
     notes: list[str],
 ) -> dict[str, Any]:
-    from mocapfda.rfda._compiled import kernel_name
-
     runners: dict[str, Callable[[], Any] | SelfTimed] = {}
     ours_fn = _try_build(lambda: mocapfda_callable(case, curves), "mocapfda", notes)
-    kernel = kernel_name()
     if ours_fn is not None:
         runners["mocapfda"] = ours_fn
-        if kernel == "c":  # the numpy paths in the same rounds: what the kernels gain
-            runners["mocapfda_numpy"] = mocapfda_callable(case, curves, kernel="numpy")
     runners["skfda"] = skfda_callable(case, curves)
     runners["floor"] = floor_callable(case, curves)
     band = _try_build(lambda: band_floor_callable(case, curves), "banded floor", notes)
@@ -275,8 +270,6 @@ def _fda_record(
     vs_skfda, vs_r, vs_floor = _paired(theirs, ours), _paired(r_t, ours), _paired(ours, floor_best)
     read_t = timings.get("read")
     vs_read = _paired(ours, read_t)
-    numpy_t = timings.get("mocapfda_numpy")
-    numpy_vs_kernel = _paired(numpy_t, ours)
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
     ours_s = ours.median_s if ours else None
     r_s = r_t.median_s if r_t else None
@@ -297,14 +290,8 @@ def _fda_record(
         "skfda_s": theirs.median_s,
         "rfda_s": r_s,
         "mocapfda_spread_s": _spread(ours),
-        # "c": smooth_basis and pca_fd ran the compiled kernels; "numpy": their numpy paths
-        "kernel": kernel,
-        "mocapfda_numpy_s": numpy_t.median_s if numpy_t else None,
-        "mocapfda_numpy_spread_s": _spread(numpy_t),
-        "numpy_over_kernel": None if numpy_vs_kernel is None else numpy_vs_kernel["median"],
-        "numpy_over_kernel_spread": None
-        if numpy_vs_kernel is None
-        else [numpy_vs_kernel["min"], numpy_vs_kernel["max"]],
+        # mocapfda has one engine (numpy over BLAS); which vector code ran is in the run's "cpu" record
+        "engine": "numpy",
         "skfda_spread_s": _spread(theirs),
         "rfda_spread_s": _spread(r_t),
         # speed-ups: median over rounds of the per-round ratio, with its spread

@@ -18,8 +18,7 @@ Every library gets the same job, built to mean the same thing:
 What is timed (per call, see :mod:`crosscheck.bench_timing`):
 
 * mocapfda: ``fdpar`` + ``smooth_basis(..., inprod="exact")`` + ``pca_fd`` on
-  the ``(n_points, n_curves)`` array, with its compiled kernels where they
-  are built, and with its numpy paths in the same rounds (``kernel="numpy"``);
+  the ``(n_points, n_curves)`` array (its one engine: numpy over BLAS);
 * scikit-fda: ``FDataGrid`` construction from the ``(n_curves, n_points)``
   array + ``BasisSmoother(...).fit_transform`` + ``FPCA(4).fit_transform``;
 * R fda: ``fdPar`` + ``smooth.basis`` + ``pca.fd``, timed inside R (see
@@ -132,23 +131,13 @@ def _mocapfda_basis(case: FdaCase) -> Any:
     return case.skfda_basis()
 
 
-def mocapfda_callable(
-    case: FdaCase, curves: Curves, kernel: Literal["default", "numpy"] = "default"
-) -> Callable[[], NDArray[np.float64]]:
+def mocapfda_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.float64]]:
     """Zero-argument callable: mocapfda ``smooth_basis`` + ``pca_fd`` (exact mode).
 
-    ``kernel="numpy"`` runs mocapfda's numpy paths even where its compiled
-    kernels are built (``MOCAPFDA_KERNEL=numpy`` around the call), to time
-    both in the same rounds. Returns the first ``nharm`` eigenvalues (R's
-    ``values``, divided by N).
+    Returns the first ``nharm`` eigenvalues (R's ``values``, divided by N).
     """
-    import os
-    from unittest import mock
-
     from mocapfda.rfda import fdpar, pca_fd, smooth_basis
 
-    if kernel not in ("default", "numpy"):
-        raise ValueError(f"kernel must be 'default' or 'numpy', got {kernel!r}")
     basis = _mocapfda_basis(case)
     argvals, y = curves.argvals, curves.y
 
@@ -157,14 +146,7 @@ def mocapfda_callable(
         pca = pca_fd(fit.fd, nharm=case.nharm, centerfns=True)
         return np.asarray(pca.values[: case.nharm], dtype=float)
 
-    if kernel == "default":
-        return fit_and_pca
-
-    def numpy_paths() -> NDArray[np.float64]:
-        with mock.patch.dict(os.environ, {"MOCAPFDA_KERNEL": "numpy"}):  # restored after, as it was
-            return fit_and_pca()
-
-    return numpy_paths
+    return fit_and_pca
 
 
 def skfda_callable(case: FdaCase, curves: Curves) -> Callable[[], NDArray[np.float64]]:

@@ -88,6 +88,21 @@ def _blas_info() -> list[dict[str, Any]]:
     return [{k: lib.get(k) for k in keep} for lib in threadpool_info()]
 
 
+def cpu_vector_features() -> list[str]:
+    """The vector instruction sets this CPU has, as numpy detects them at run time (AVX2, AVX512F, ASIMD, ...).
+
+    With the BLAS core type (``blas`` -> ``architecture``: OpenBLAS picks its kernels by CPU features at
+    load time, and ``OPENBLAS_CORETYPE=Haswell`` makes an AVX-512 machine run its AVX2 kernels), it says
+    which vector code mocapfda's one engine ran.
+    """
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # pragma: no cover - numpy < 2 or another layout
+        return []
+    prefixes = ("SSE4", "AVX", "FMA", "ASIMD", "NEON", "SVE", "VSX", "VX")
+    return sorted(k for k, v in features.items() if v and k.startswith(prefixes))
+
+
 def load_average() -> list[float] | None:
     """1, 5 and 15 minute load averages (None where the OS has none)."""
     try:
@@ -135,6 +150,8 @@ def machine_info(r_info: dict[str, Any], load_at_start: list[float] | None = Non
         "kineticstoolkit": version("kineticstoolkit"),
         "mocapfda_commit": _git_commit(),
         "blas": _blas_info(),
+        "cpu_vector_features": cpu_vector_features(),
+        "engine": "numpy",
         "load_average_start": load_at_start,
         "load_average_end": load_average(),
         "r": r_info,
@@ -198,8 +215,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
     """The markdown table of the smoothing + f-PCA cases: medians [min-max over rounds]."""
     rows = [
         "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
-        "| one read s | mocapfda/read | numpy path s | numpy/kernels | peak MB | input MB | peak/input |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| one read s | mocapfda/read | peak MB | input MB | peak/input |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for c in cases:
         if c["family"] == "kinematics":
@@ -216,8 +233,6 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
             f"{_with_spread(c['ratio_vs_floor'], c.get('ratio_vs_floor_spread'), True)} | "
             f"{_with_spread(c.get('read_s'), None)} | "
             f"{_with_spread(c.get('ratio_vs_read'), c.get('ratio_vs_read_spread'), True)} | "
-            f"{_with_spread(c.get('mocapfda_numpy_s'), c.get('mocapfda_numpy_spread_s'))} | "
-            f"{_with_spread(c.get('numpy_over_kernel'), c.get('numpy_over_kernel_spread'), True)} | "
             f"{_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
             f"{'-' if c['peak_over_input'] is None else format(c['peak_over_input'], '.2f')} |"
         )
@@ -315,7 +330,8 @@ def write_markdown(
         "",
         f"Machine: {machine['cpu_model']}, {machine['cpus_usable']} usable CPUs; Python {machine['python']}, "
         f"numpy {machine['numpy']}, scipy {machine['scipy']}, scikit-fda {machine['scikit-fda']}; "
-        f"numpy BLAS: {blas}. {r_line}. mocapfda commit {machine['mocapfda_commit']}, {machine['date_utc']}. "
+        f"numpy BLAS: {blas}; CPU vector features {', '.join(machine.get('cpu_vector_features') or []) or 'unknown'} "
+        f"(mocapfda's engine: {machine.get('engine', 'numpy')}). {r_line}. mocapfda commit {machine['mocapfda_commit']}, {machine['date_utc']}. "
         f"Load average (1, 5, 15 min) at start {machine['load_average_start']}, at end "
         f"{machine['load_average_end']} (on {machine['cpus_usable']} CPUs: above that, other work competed).",
         "",
@@ -340,10 +356,8 @@ def write_markdown(
         "spaced knots, on [0, 1]), the same lambda > 0 and R's default operator (harmonic acceleration / D^2), "
         "then f-PCA of the centred fits with 4 harmonics and no harmonic penalty, scores included. "
         'Timed: mocapfda `fdpar` + `smooth_basis(inprod="exact")` + `pca_fd` on the (points, curves) array, '
-        "with its compiled one-pass kernels where they are built (*mocapfda s*; this run's kernels: "
-        + (", ".join(sorted({str(c.get("kernel")) for c in cases if c["family"] != "kinematics"})) or "-")
-        + ") and, in the same rounds, with its numpy paths (*numpy path s*, MOCAPFDA_KERNEL=numpy; "
-        "empty where the kernels were not built); "
+        "(its one engine, numpy over BLAS: the vector code that ran is the machine section's BLAS core and "
+        "numpy's CPU features); "
         "scikit-fda `FDataGrid` construction from the (curves, points) array + `BasisSmoother.fit_transform` + "
         "`FPCA(4).fit_transform`; R `fdPar` + `smooth.basis` + `pca.fd` inside R's `system.time` (the rpy2 "
         "transfer of the array into R and of the results back is *not* timed). Basis objects are built once, "

@@ -18,7 +18,6 @@ import sys
 import venv
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 pytestmark = pytest.mark.slow
@@ -37,12 +36,10 @@ script = crosscheck.export_r(t, y, "fourier:5", nharm=1, out=tempfile.mkdtemp())
 from pathlib import Path
 here = Path(crosscheck.__file__).parent
 files = sorted(str(p.relative_to(here)) for p in (here / "fixtures").rglob("*") if p.is_file())
-from mocapfda.rfda import _compiled
-from mocapfda.rfda._compiled import kernel_name
 import mocapfda
 print(json.dumps({"file": crosscheck.__file__, "fixtures": sorted(fx.cases), "files": files,
-                  "callable": callable(crosscheck.compare), "script": script.name, "kernel": kernel_name(),
-                  "mocapfda": mocapfda.__file__, "kernels_file": getattr(_compiled._built, "__file__", None)}))
+                  "callable": callable(crosscheck.compare), "script": script.name,
+                  "mocapfda": mocapfda.__file__}))
 """
 
 
@@ -58,17 +55,17 @@ def _can_build_offline() -> bool:
     return all(importlib.util.find_spec(m) is not None for m in ("setuptools", "wheel"))
 
 
-def _wheel_in_venv(tmp_path: Path, build_env: dict[str, str] | None = None) -> tuple[Path, Path, dict[str, str]]:
-    """Build the wheel from a copy of the checkout, install it into a fresh venv: (venv, its python, env)."""
+def _wheel_in_venv(tmp_path: Path) -> tuple[Path, Path, dict[str, str], Path]:
+    """Build the wheel from a copy of the checkout, install it into a fresh venv: (venv, its python, env, wheel)."""
     # build from a copy so the worktree gets no build/ or egg-info litter
     src = tmp_path / "src"
     src.mkdir()
-    for name in ("pyproject.toml", "setup.py", "README.md", "LICENSE"):
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
         shutil.copy(ROOT / name, src / name)
-    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.so", "*.pyd")  # the wheel builds its own kernels
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.so", "*.pyd")
     for package in ("mocapfda", "crosscheck"):
         shutil.copytree(ROOT / package, src / package, ignore=ignore)
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "MOCAPFDA_KERNEL")}
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     _run(
         [
             sys.executable,
@@ -83,7 +80,7 @@ def _wheel_in_venv(tmp_path: Path, build_env: dict[str, str] | None = None) -> t
             str(src),
         ],
         cwd=tmp_path,
-        env={**env, **(build_env or {})},
+        env=env,
     )
     (wheel,) = (tmp_path / "dist").glob("mocapfda-*.whl")
 
@@ -101,7 +98,7 @@ def _wheel_in_venv(tmp_path: Path, build_env: dict[str, str] | None = None) -> t
     # install leaves it), pip would call the wheel "already satisfied" and skip it;
     # this installs into the venv without touching the outer copy
     _run([*base_pip, "install", "--no-deps", "--ignore-installed", "-q", str(wheel)], cwd=tmp_path, env=env)
-    return target, python, env
+    return target, python, env, wheel
 
 
 @pytest.mark.skipif(
@@ -109,7 +106,9 @@ def _wheel_in_venv(tmp_path: Path, build_env: dict[str, str] | None = None) -> t
     reason="setuptools/wheel not installed here; building the wheel would download them",
 )
 def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> None:
-    target, python, env = _wheel_in_venv(tmp_path)
+    target, python, env, wheel = _wheel_in_venv(tmp_path)
+    # one engine, pure Python over numpy: the same wheel for every CPU and platform
+    assert wheel.name.endswith("-py3-none-any.whl"), wheel.name
     outside = tmp_path / "elsewhere"
     outside.mkdir()
     done = _run([str(python), "-c", _PROBE], cwd=outside, env=env)
@@ -122,42 +121,5 @@ def test_installed_wheel_carries_crosscheck_and_its_fixtures(tmp_path: Path) -> 
     assert found["files"] == expected
     assert found["script"] == "compare_with_mocapfda.R"
     assert Path(found["mocapfda"]).is_relative_to(target), found["mocapfda"]
-    # the wheel builds its C kernels wherever this checkout has them built (the same compiler)
-    from mocapfda.rfda import _compiled
-
-    if _compiled._built is not None:
-        # the wheel's own extension, not this checkout's (an editable install's finder would also serve it)
-        assert Path(found["kernels_file"]).is_relative_to(target), found["kernels_file"]
-        # the same CPU, the same default choice (the venv's run does not see MOCAPFDA_KERNEL)
-        assert found["kernel"] == ("c" if getattr(_compiled._built, "avx512", 0) else "numpy")
     helped = _run([str(python), "-m", "crosscheck", "compare", "--help"], cwd=outside, env=env)
     assert "--export-r" in helped.stdout
-
-
-_SMOOTH_PROBE = """
-import json
-import numpy as np
-from skfda.representation.basis import FourierBasis
-from mocapfda.rfda import pca_fd, smooth_basis
-from mocapfda.rfda._compiled import kernel_name
-t = np.linspace(0, 1, 101)
-y = np.sin(2 * np.pi * np.outer(t, np.linspace(1, 2, 300))) + np.random.default_rng(0).normal(0, 0.1, (101, 300))
-pca = pca_fd(smooth_basis(t, y, FourierBasis((0, 1), 9)).fd, nharm=2)
-print(json.dumps({"kernel": kernel_name(), "values": pca.values[:2].tolist()}))
-"""
-
-
-@pytest.mark.skipif(
-    not _can_build_offline(),
-    reason="setuptools/wheel not installed here; building the wheel would download them",
-)
-def test_a_build_without_a_c_compiler_installs_and_runs_the_numpy_paths(tmp_path: Path) -> None:
-    """The kernels are an optional extension: with no working compiler the wheel still builds, and gives numpy's numbers."""
-    target, python, env = _wheel_in_venv(tmp_path, build_env={"CC": "/bin/false", "LDSHARED": "/bin/false"})
-    assert not list(target.rglob("_kernels*.so"))
-    outside = tmp_path / "elsewhere"
-    outside.mkdir()
-    found = json.loads(_run([str(python), "-c", _SMOOTH_PROBE], cwd=outside, env=env).stdout.strip().splitlines()[-1])
-    assert found["kernel"] == "numpy"
-    here = json.loads(_run([sys.executable, "-c", _SMOOTH_PROBE], cwd=outside, env=env).stdout.strip().splitlines()[-1])
-    np.testing.assert_allclose(found["values"], here["values"], rtol=1e-12)

@@ -427,7 +427,7 @@ def seeds_gait(
                 }
                 for r in rows
             ]
-            means = {k: float(np.mean([row[k] for row in per_variable])) for k in SEED_VALUES}
+            means = {k: float(np.mean(np.asarray([row[k] for row in per_variable], dtype=float))) for k in SEED_VALUES}
             means["reduction_pct"] = mean_red
             for row in per_variable + [{"variable": "mean", **means}]:
                 records.append({"seed": int(seed), "reading": reading.label, "paper": reading.is_paper, **row})

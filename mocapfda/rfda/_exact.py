@@ -80,9 +80,24 @@ def _orthonormal_fourier(basis: Basis) -> bool:
     return bool(np.isclose(float(basis.period), hi - lo, rtol=1e-14, atol=0.0))
 
 
+def _lowest_order(lfd: LinearDifferentialOperator) -> int:
+    """The lowest derivative order among an operator's nonzero terms: it sets the degree of ``L phi``.
+
+    ``vec2lfd([w0, 0])`` is ``D^2 + w0 D^0``: its image of a cubic B-spline is
+    cubic, not linear, so sizing the rule from the highest order alone
+    under-integrates it.
+    """
+    orders = [j for j, _ in lfd_terms(lfd)]
+    return min(orders) if orders else lfd_order(lfd)
+
+
 def _quadrature_nodes(
     b1: Basis, b2: Basis, d1: int, d2: int, weight_bases: tuple[Basis, ...] = ()
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Gauss-Legendre nodes and weights on every knot interval, exact for the products of ``L phi``.
+
+    ``d1``, ``d2``: the lowest derivative order of each operator's terms (see :func:`_lowest_order`).
+    """
     lo, hi = domain_of(b1)
     brk = np.unique(np.concatenate([breakpoints(b) for b in (b1, b2, *weight_bases)]))
     brk = brk[(brk >= lo) & (brk <= hi)]
@@ -128,7 +143,7 @@ def exact_gram(
         a2 = _fourier_lfd_coefs(b2, lfd2)
         k = min(b1.n_basis, b2.n_basis)
         return a1[:k].T @ a2[:k]
-    x, wt = _quadrature_nodes(b1, b2, lfd_order(lfd1), lfd_order(lfd2), wbases)
+    x, wt = _quadrature_nodes(b1, b2, _lowest_order(lfd1), _lowest_order(lfd2), wbases)
     v1 = apply_lfd_matrix(b1, x, lfd1)
     v2 = apply_lfd_matrix(b2, x, lfd2)
     return v1.T @ (wt[:, None] * v2)

@@ -85,7 +85,7 @@ class _GcvCurve:
         """(GCV per curve in the shape of R's ``smooth.basis(...)$gcv``, df); ``inf`` where ``df >= n``."""
         if not np.isfinite(log10lambda):
             raise ValueError(f"log10 lambda must be finite; got {log10lambda!r}")
-        _, sse, df, _, _, _, _ = self.system.fit(self.y2d, 10.0 ** float(log10lambda))
+        _, sse, df, _, _, _ = self.system.fit(self.y2d, 10.0 ** float(log10lambda))
         # R returns NULL there; inf keeps a grid rectangular and loses every minimum search
         return _gcv(sse, df, self.n, self.shape, self.order, undefined=np.inf), df
 

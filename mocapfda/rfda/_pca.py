@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -13,8 +12,6 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._parallel import blas_single_threaded, for_each_block
 from ._aliases import r_names
-from ._coefmoments import CoefMoments, recall
-from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode, cross
 from ._layout import coef_cube, split_basis
@@ -92,13 +89,6 @@ def pca_fd(
     -------
     PcaFd
 
-    Notes
-    -----
-    On ``smooth_basis``'s own (read-only) coefficients the mean and second
-    moment come from the moments its compiled pass kept (``_coefmoments``),
-    and this pass over the coefficients is skipped; any other array is read
-    here. The numbers are the same to rounding (tested).
-
     Examples
     --------
     >>> from skfda.representation.basis import FourierBasis
@@ -152,13 +142,8 @@ def _pca(
     nrep = cube.shape[0]
     hbasis = par.basis
     nh = hbasis.n_basis
-    # One pass over the coefficients for the mean and the second moment, unless
-    # smooth_basis's compiled pass took them already (read-only coefficients).
-    known = recall(fdobj.coefficients) if nvar == 1 else None
-    if known is not None:
-        mean, wmat = known.mean_and_second(bool(centerfns))
-    else:
-        mean, wmat = _moments(cube.reshape(nrep, -1), bool(centerfns))
+    # One pass over the coefficients for the mean and the second moment.
+    mean, wmat = _moments(cube.reshape(nrep, -1), bool(centerfns))
     mean = mean.reshape((1,) + cube.shape[1:])
     if not np.isfinite(mean).all():  # any NaN/inf coefficient reaches the mean: one cheap test
         bad = np.flatnonzero(~np.isfinite(cube.reshape(nrep, -1)).all(axis=1))
@@ -211,25 +196,15 @@ def _pca(
         bmats = [jdata @ harmcoef[:, v, :].T for v in range(nvar)]
         offsets = [mean[0, v] @ bmats[v] if centerfns else None for v in range(nvar)]
         scores = np.empty((nrep, nharm, nvar))
-        compiled = kernels()
-        if compiled is not None and all(unit_stride_columns(cube[:, v, :].T) for v in range(nvar)):
-            # smooth_basis's layout (curves with unit stride): the compiled kernel, on the calling thread.
-            # It is bound by the read of the coefficients, which one thread already streams: measured at
-            # 100 000 x 21 it took 1.0-1.8 ms alone and 1.3-3.2 ms on the pool (waking its threads costs
-            # more than the second core gives)
+
+        def work(lo: int, hi: int) -> None:
             for v in range(nvar):
-                off = np.zeros(nharm) if offsets[v] is None else np.ascontiguousarray(offsets[v])
-                compiled.scores(cube[:, v, :].T, np.ascontiguousarray(bmats[v]), off, scores[:, :, v])
-        else:
+                block = cube[lo:hi, v, :] @ bmats[v]
+                if offsets[v] is not None:
+                    block -= offsets[v]
+                scores[lo:hi, :, v] = block
 
-            def work(lo: int, hi: int) -> None:
-                for v in range(nvar):
-                    block = cube[lo:hi, v, :] @ bmats[v]
-                    if offsets[v] is not None:
-                        block -= offsets[v]
-                    scores[lo:hi, :, v] = block
-
-            for_each_block(nrep, work, _ROWS)
+        for_each_block(nrep, work, _ROWS)
     else:
         # R's numerical inprod stops on a test of the integrand itself, so it
         # must see the centred curves that R's pca.fd integrates
@@ -267,9 +242,6 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     n, p = flat.shape
     with np.errstate(invalid="ignore", over="ignore"):
         shift = flat[:_ROWS].mean(axis=0) if centred else np.zeros(p)
-    compiled = kernels()
-    if compiled is not None and unit_stride_columns(flat.T):  # smooth_basis's K x curves layout, or a slice of it
-        return _compiled_moments(compiled, flat.T, shift, centred)
     starts = range(0, n, _ROWS)
     sums = np.empty((len(starts), p))
     prods = np.empty((len(starts), p, p))
@@ -305,36 +277,12 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
             np.matmul(block.T, block, out=prods[i])
 
     for_each_block(n, work, _ROWS)
-    return CoefMoments.from_blocks(shift, sums, prods, n).mean_and_second(centred)
-
-
-def _kernel_block(n: int) -> int:
-    """Curves per block for the compiled kernels: an eighth of them (no BLAS calls to amortise), at least _ROWS."""
-    return max(_ROWS, -(-n // 8))
-
-
-def _compiled_moments(
-    compiled: Any, columns: NDArray[np.float64], shift: NDArray[np.float64], centred: bool
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """:func:`_moments` by the compiled kernel: each block's shifted Gram matrix and sums from one read.
-
-    The kernel forms ``c - s`` in cache instead of in a shifted copy, and calls
-    no BLAS, so its blocks share the thread pool without contention (OpenBLAS
-    calls from two threads at once slowed each other down here: a 21 x 4096
-    Gram matrix took 2.8x as long per call). Partial sums are added in block order.
-    """
-    p, n = columns.shape
-    block = _kernel_block(n)
-    starts = range(0, n, block)
-    sums = np.empty((len(starts), p))
-    prods = np.zeros((len(starts), p, p))
-
-    def work(lo: int, hi: int) -> None:
-        i = lo // block
-        compiled.moments(columns[:, lo:hi], shift, prods[i], sums[i])
-
-    for_each_block(n, work, block)
-    return CoefMoments.from_blocks(shift, sums, prods, n, lower=True).mean_and_second(centred)
+    # partial sums added in block order: the same numbers on any number of threads
+    d = sums.sum(axis=0) / n
+    second = prods.sum(axis=0) / n
+    if centred:
+        second = second - np.outer(d, d)
+    return shift + d, second
 
 
 # R's varmx treats |tan 4 phi| (or |cot 4 phi|) below this as zero.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -15,8 +16,6 @@ from .._parallel import blas_single_threaded, for_each_block
 from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
-from ._coefmoments import CoefMoments, freeze, remember
-from ._compiled import kernels, unit_stride_columns
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
@@ -33,8 +32,7 @@ __all__ = ["SmoothBasisResult", "smooth_basis"]
 # 2048, 31.1 / 31.9 with 8192, 29.9 / 30.1 with 12 500, 27.3 / 29.2 with
 # 16 384 and 27.7 / 29.3 with 25 000; on one thread the width changed
 # nothing (33-41 ms either way). No width keeps a block in L2 through
-# OpenBLAS's packing of it, so on the numpy path the sums of squares read it
-# again anyway; the compiled kernel (_kernels.c) takes both from one read.
+# OpenBLAS's packing of it, so the sums of squares read it again.
 _MIN_BLOCK = 2048
 _BLOCK = 16384
 _BLOCKS_PER_PASS = 8
@@ -43,8 +41,15 @@ _BLOCKS_PER_PASS = 8
 # their basis matrices (batch x n_points x nbasis) are held at once.
 _EACH_BLOCK = 512
 
-# Expanded-square SSE is trusted only while SSE >= _CANCEL * ||y||^2 (see _sse).
-_CANCEL = 1e-5
+# The SSE of a fit, ||y - Phi c||^2, is taken as the expanded square ||y||^2 - c'(2B - G)c (no n x curves
+# residual) only where its estimated rounding error is below this fraction of the SSE; elsewhere from explicit
+# residuals (see _SSEGuard).
+_SSE_RTOL = 1e-10
+
+# Fits with cond(B) above this take their map y2cmap = B^-1 Phi'W refined against B formed in twice the working
+# precision (_ExactNormal), and their SSE from explicit residuals: the float map carries an error of about
+# eps * cond(B), which reaches df and, when lambda > 0, the SSE at first order. Below it that is under 2e-12.
+_REFINE_COND = 1e4
 
 # R caps lambda * ||penalty|| / ||Phi'W Phi|| at this value (smooth.basis1).
 _R_COND_CAP = 1e12
@@ -55,20 +60,6 @@ _BAND_ROWS = 8
 _BAND_PAYS = 0.5
 
 _METHODS = ("chol", "qr")
-
-# Curves whose coefficients give the pilot mean that the coefficient moments are shifted by.
-_PILOT = 128
-
-# A map is folded over mirror pairs of points (mirror_fold) only where its mirror symmetry holds to this
-# fraction of its largest entry; 1e-13 keeps the folded coefficients within ~1e-13 of the unfolded ones.
-# Measured asymmetry: 2e-15 to 1.5e-14 for 21 Fourier and 30 B-spline maps on 51-101 equally spaced points
-# (lambda up to 1e-4), up to 5e-9 for heavily smoothed (ill-conditioned) ones, 0.2 for unequal points.
-_MIRROR_TOL = 1e-13
-
-# The banded pass (band_plan) runs only where cond(B) is below this: it and the dense map y2cmap @ y
-# then agree to about eps * cond(B) (measured: 2e-15 for 30 cubic B-splines on 101 points, lambda = 1e-4,
-# cond 45); the SSE, an expanded square, magnifies that by ||y||^2 / SSE (GCV 2e-11 apart at cond 2.9e3).
-_BAND_COND = 1e3
 
 
 def _block_size(n_cols: int) -> int:
@@ -292,6 +283,9 @@ class _SmoothSystem:
         self.b0 = self.phiw.T @ self.phi
         self._penmat: NDArray[np.float64] | None = None
         self._left: dict[str, _LeftProduct] = {}
+        # set by solve(): cond(B), and B in twice the precision where that is above _REFINE_COND
+        self.cond = 1.0
+        self.exact: _ExactNormal | None = None
 
     @property
     def n(self) -> int:
@@ -323,6 +317,7 @@ class _SmoothSystem:
         """
         n, k = self.n, self.nbasis
         pen = None
+        self.cond, self.exact = 1.0, None
         if lam > 0:
             pen = self.penmat()
             if self.method == "chol":  # R caps lambda in its Cholesky branch only
@@ -360,7 +355,15 @@ class _SmoothSystem:
             ) from None
         binv = scipy.linalg.cho_solve(factor, np.eye(k), check_finite=False)
         y2cmap = binv @ self.phiw.T
-        df = float(np.einsum("ij,ji->", y2cmap, self.phi))
+        eig = np.linalg.eigvalsh(bmat)
+        self.cond = float(eig[-1] / eig[0]) if eig[0] > 0 else np.inf
+        if self.cond > _REFINE_COND:
+            self.exact = _ExactNormal(self.phiw, self.phi, float(lam), pen, factor)
+            binv = self.exact.refine(binv, np.eye(k))
+            y2cmap = self.exact.refine(y2cmap, self.phiw.T)
+            df = _exact_trace(y2cmap, self.phi)
+        else:
+            df = float(np.einsum("ij,ji->", y2cmap, self.phi))
         return binv, y2cmap, df, float(lam), pen
 
     def qr_map(self, lam: float) -> NDArray[np.float64]:
@@ -410,21 +413,9 @@ class _SmoothSystem:
         return ""
 
     def fit(
-        self, y2d: NDArray[np.float64], lam: float, moments: bool = False
-    ) -> tuple[
-        NDArray[np.float64],
-        NDArray[np.float64],
-        float,
-        float,
-        NDArray[np.float64],
-        NDArray[np.float64] | None,
-        CoefMoments | None,
-    ]:
-        """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty, moments).
-
-        ``moments``: also the coefficient moments pca_fd needs, where the
-        compiled pass can take them on the way (else the last item is ``None``).
-        """
+        self, y2d: NDArray[np.float64], lam: float
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
+        """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
         # The K x K algebra is tiny: BLAS threads only add start-up and
         # spin-wait costs to it (measured on a busy 2-core machine: eigh and
         # triangular solves of 30 x 30 took 8 ms with 2 threads, 0.2 ms with one).
@@ -434,137 +425,96 @@ class _SmoothSystem:
             direct = None
             if self.method == "qr" and not interpolating:
                 direct = self.qr_map(lam_used)
-            elif interpolating:
+                if self.exact is not None:  # the same exact solution as the normal equations'
+                    direct = self.exact.refine(direct, self.phiw.T)
+            elif interpolating or self.exact is not None:
+                # ill-conditioned (cond(B) > _REFINE_COND): the refined map and explicit residuals
                 direct = y2cmap
+            guard = None if direct is not None else _SSEGuard(self, pen, lam_used, y2cmap)
         n_cols = y2d.shape[1]
         # curves x K as FDataBasis stores it, laid out K x curves (Fortran
         # order): each block's coefficients are written by BLAS in place
         coefs_t = np.empty((self.nbasis, n_cols)).T
         sse = np.empty(n_cols)
-        phiphi = self.phi.T @ self.phi
         block = _MIN_BLOCK if direct is not None else _block_size(n_cols)
-        collect: Callable[[], CoefMoments] | None = None
         if direct is not None:
             work = self._direct_work(y2d, direct, coefs_t, sse)
         elif self.w is None:
-            bmat = self.b0 if pen is None else self.b0 + lam_used * pen  # what solve() factorised
-            work, collect = self._plain_work(
-                y2d, y2cmap, (bmat + bmat.T) / 2.0, phiphi, coefs_t, sse, block if moments else None
-            )
+            assert guard is not None
+            work = self._plain_work(y2d, y2cmap, coefs_t, sse, guard)
         else:
-            work = self._weighted_work(y2d, binv, phiphi, coefs_t, sse)
+            assert guard is not None
+            work = self._weighted_work(y2d, binv, coefs_t, sse, guard)
         # One pass over y, a block of columns at a time: from each block its
         # one n_points-long product (y2cmap y with unit weights, Phi'W y
         # otherwise), ||y||^2 and any explicit residuals are taken, and no
-        # temporary grows with the number of curves (on the numpy path the
-        # block does not stay in L2 through OpenBLAS's packing, so ||y||^2
-        # reads it again from memory; the compiled kernel of the unit-weight
-        # path reads it once: see crosscheck/README.md). Blocks run on the
-        # shared thread pool (the sums of squares are numpy loops, single-
-        # threaded on their own), with BLAS kept to one thread meanwhile; with
-        # fewer blocks than that too: a 21 x 101 x 1000 product took 21 ms on
-        # two BLAS threads of a busy 2-core machine and 0.3 ms on one.
+        # temporary grows with the number of curves (the block does not stay
+        # in L2 through OpenBLAS's packing, so ||y||^2 reads it again from
+        # memory: see crosscheck/README.md). Blocks run on the shared thread
+        # pool (the sums of squares are numpy loops, single-threaded on their
+        # own), with BLAS kept to one thread meanwhile; with fewer blocks than
+        # that too: a 21 x 101 x 1000 product took 21 ms on two BLAS threads of
+        # a busy 2-core machine and 0.3 ms on one.
         # The direct (QR, interpolating) path forms explicit residuals, two n_points x block temporaries
         # per thread: it keeps the narrow blocks, where those stay small.
         with blas_single_threaded():
             for_each_block(n_cols, work, block)
-        return coefs_t, sse, df, lam_used, y2cmap, pen, None if collect is None else collect()
+        return coefs_t, sse, df, lam_used, y2cmap, pen
 
     def _plain_work(
         self,
         y2d: NDArray[np.float64],
         y2cmap: NDArray[np.float64],
-        bmat: NDArray[np.float64],
-        phiphi: NDArray[np.float64],
         coefs_t: NDArray[np.float64],
         sse: NDArray[np.float64],
-        moment_block: int | None = None,
-    ) -> tuple[_Work, Callable[[], CoefMoments] | None]:
-        """Unit weights, normal equations: the hot path; (work, the moments' collector or None).
+        guard: _SSEGuard,
+    ) -> _Work:
+        """Unit weights, normal equations: the hot path.
 
-        Where the compiled kernels are built and y's curves have unit stride,
-        ``_kernels.smooth_pass`` gives each block's coefficients, ``||y||^2``
-        and ``c'Mc`` from one read of it. Otherwise (the numpy path):
-        the coefficients are one BLAS product of the block with ``y2cmap =
+        The coefficients are one BLAS product of the block with ``y2cmap =
         B^-1 Phi'`` (K x n, dense for every basis). Measured in the loop over
         100 000 curves on one thread, that product took about what ``Phi'y``
         alone did (14-17 ms), while ``Phi'y`` by band products (13 ms) plus
         ``B^-1 (Phi'y)`` for 30 B-splines (11-14 ms: a (b x 30) x (30 x 30)
-        product runs at a third of BLAS's speed) took about twice that; the
-        whole pass took 4-5 % less CPU time than with ``Phi'y`` first (8
-        alternating runs, each faster). The SSE is ``||y||^2 - c'(2B - G)c``
-        with ``G = Phi'Phi``: the same expanded square as ``||y||^2 -
-        2c'Phi'y + c'Gc``, since ``Phi'y = Bc``.
+        product runs at a third of BLAS's speed) took about twice that. The
+        SSE is ``||y||^2 - c'(2B - G)c`` with ``G = Phi'Phi``: the expanded
+        square ``||y||^2 - 2c'Phi'y + c'Gc`` with ``Phi'y = Bc``, checked by
+        :class:`_SSEGuard`.
         """
-        mmat = 2.0 * bmat - phiphi
-        mmat = (mmat + mmat.T) / 2.0
-        compiled = kernels()
-        if compiled is not None and unit_stride_columns(y2d):
-            # c'Mc from the lower triangle, each off-diagonal term counted twice, over its band
-            m2 = np.ascontiguousarray(np.tril(mmat) * (2.0 - np.eye(mmat.shape[0])))
-            bw = _lower_bandwidth(m2)
-            maps: dict[str, NDArray[np.float64]] = {}
-            band = band_plan(self.phi, bmat)
-            fold = mirror_fold(y2cmap) if band is None else None
-            if band is not None:
-                maps["bmap"], maps["blo"], maps["lband"] = band
-            if fold is None:
-                cmapt = np.ascontiguousarray(y2cmap.T)
-            else:
-                cmapt, maps["cmapo"], maps["comb"] = fold
-            nk, n_cols = y2cmap.shape[0], y2d.shape[1]
-            if moment_block is not None:
-                # the pilot mean of the shift: the coefficients of the first curves (see _pca._moments)
-                shift = (y2cmap @ y2d[:, : min(n_cols, _PILOT)]).mean(axis=1)
-                blocks = len(range(0, n_cols, moment_block))
-                grams, sums = np.zeros((blocks, nk, nk)), np.zeros((blocks, nk))
-
-            def work_c(lo: int, hi: int) -> None:
-                block = y2d[:, lo:hi]
-                yy = np.empty(hi - lo)
-                out = sse[lo:hi]
-                extra = dict(maps)
-                if moment_block is not None:
-                    i = lo // moment_block
-                    extra.update(shift=shift, gram=grams[i], sums=sums[i])
-                compiled.smooth_pass(block, cmapt, m2, coefs_t[lo:hi].T, yy, out, bw, **extra)  # out = c'Mc
-                _check_finite(yy, block)
-                np.subtract(yy, out, out=out)
-                self._guard(block, yy, coefs_t[lo:hi], lo, sse)
-
-            def collect() -> CoefMoments:
-                return CoefMoments.from_blocks(shift, sums, grams, n_cols, lower=True)
-
-            return work_c, (collect if moment_block is not None else None)
-
         cmap = np.ascontiguousarray(y2cmap)
+        mmat = 2.0 * guard.bmat - guard.gram
+        mmat = (mmat + mmat.T) / 2.0
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
             coefs = np.matmul(cmap, block, out=coefs_t[lo:hi].T)  # (K, b), R's coef, in place
             yy = _sumsq(block)  # after the product: 7% less CPU time than before it (one thread, in the loop)
-            sse[lo:hi] = yy - np.einsum("ij,ij->j", coefs, mmat @ coefs)
-            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
+            cmc = np.einsum("ij,ij->j", coefs, mmat @ coefs)
+            sse[lo:hi] = yy - cmc
+            guard.check(block, coefs, yy, cmc, sse[lo:hi], substituted=True)
 
-        return work, None
+        return work
 
     def _weighted_work(
         self,
         y2d: NDArray[np.float64],
         binv: NDArray[np.float64],
-        phiphi: NDArray[np.float64],
         coefs_t: NDArray[np.float64],
         sse: NDArray[np.float64],
+        guard: _SSEGuard,
     ) -> _Work:
+        """Weights: ``c = B^-1 Phi'W y``; the unweighted SSE as ``||y||^2 - c'(2 Phi'y - G c)``."""
         product, unweighted = self.left("phiw"), self.left("phi")
+        gram = guard.gram
 
         def work(lo: int, hi: int) -> None:
             block = y2d[:, lo:hi]
             yy = _sumsq(block)
             dmat = product(block)
             c = np.matmul(binv, dmat, out=coefs_t[lo:hi].T)  # (K, b), in place
-            sse[lo:hi] = yy - np.einsum("ij,ij->j", c, 2.0 * unweighted(block) - phiphi @ c)
-            self._guard(block, yy, coefs_t[lo:hi], lo, sse)
+            cmc = np.einsum("ij,ij->j", c, 2.0 * unweighted(block) - gram @ c)
+            sse[lo:hi] = yy - cmc
+            guard.check(block, c, yy, cmc, sse[lo:hi], substituted=False)
 
         return work
 
@@ -588,134 +538,143 @@ class _SmoothSystem:
 
         return work
 
-    def _guard(
+
+class _SSEGuard:
+    """When the expanded-square SSE of a block's columns can be trusted; explicit residuals where not.
+
+    ``||y||^2 - c'(2B - G)c`` (``Phi'y`` replaced by ``Bc``) saves the
+    n x curves residual, but it is exact only where ``c`` solves the normal
+    equations exactly. In floating point ``c = fl(y2cmap y)`` misses them,
+    which reaches the SSE at first order where the map's residual ``B y2cmap - Phi'`` is not small,
+    and the subtraction itself loses ``eps (||y||^2 + |c'Mc|)``.
+    With ``Phi'y`` taken directly (the weighted path) only the second term
+    remains. A column's expanded square is kept where that error estimate is
+    below ``_SSE_RTOL`` of its value; elsewhere the SSE is taken from explicit
+    residuals ``||y - Phi c||^2``. (Fits with ``cond(B) > _REFINE_COND`` do not
+    come here: they take the refined map and explicit residuals throughout.)
+    """
+
+    def __init__(
+        self, system: _SmoothSystem, pen: NDArray[np.float64] | None, lam: float, y2cmap: NDArray[np.float64]
+    ):
+        self.system = system
+        bmat = system.b0 if pen is None else system.b0 + lam * pen  # what solve() factorised
+        self.bmat = (bmat + bmat.T) / 2.0
+        self.gram = system.phi.T @ system.phi
+        self.eps = float(np.finfo(float).eps)
+        # c'(Bc - Phi'y) = c'(B y2cmap - Phi')y + c'B (c - y2cmap y): the map's residual, and the rounding of
+        # the product that forms c (a backward-stable solve keeps the first near eps ||B|| ||y2cmap|| too)
+        resid = self.bmat @ y2cmap - system.phiw.T
+        self.map_error = float(
+            np.linalg.norm(resid, 2) + self.eps * np.linalg.norm(self.bmat, 2) * np.linalg.norm(y2cmap, 2)
+        )
+
+    def check(
         self,
         block: NDArray[np.float64],
-        yy: NDArray[np.float64],
         coefs: NDArray[np.float64],
-        lo: int,
-        sse: NDArray[np.float64],
+        yy: NDArray[np.float64],
+        cmc: NDArray[np.float64],
+        out: NDArray[np.float64],
+        substituted: bool,
     ) -> None:
-        """Expanding the square loses about ``eps ||y||^2 / SSE`` in relative precision.
+        """Recompute ``out`` from explicit residuals where the expanded square is not trusted (``coefs``: (K, b)).
 
-        Columns where that could exceed ~1e-11 (SSE below ``_CANCEL * ||y||^2``)
-        are recomputed from explicit residuals (cheap: the block is still in cache).
+        The estimate, ``4 eps (||y||^2 + |c'Mc|)`` plus (substituted) ``2 e ||c|| ||y||`` with ``e`` the
+        map's error above, measured 10-80x above the actual error on the bench's curves (actual: median
+        1.3e-12 / 4e-13 of the SSE, Fourier 21 / B-spline 30), so ``_SSE_RTOL = 1e-10`` keeps it near 1e-11.
         """
-        out = sse[lo : lo + block.shape[1]]
-        bad = np.flatnonzero(out < _CANCEL * yy)
+        err = (yy + np.abs(cmc)) * (4.0 * self.eps)
+        if substituted:
+            err += (2.0 * self.map_error) * np.sqrt(np.einsum("ij,ij->j", coefs, coefs) * yy)
+        bad = np.flatnonzero(~(err <= _SSE_RTOL * out))
         if bad.size:
-            resid = block[:, bad] - self.phi @ coefs[bad].T
+            resid = block[:, bad] - self.system.phi @ coefs[:, bad]
             out[bad] = np.einsum("ij,ij->j", resid, resid)
 
 
-def _lower_bandwidth(a: NDArray[np.float64]) -> int:
-    """How far below its diagonal a square matrix has non-zeros (0 for a diagonal or zero matrix)."""
-    rows, cols = np.nonzero(np.tril(a))
-    return int((rows - cols).max()) if rows.size else 0
+def _two_prod(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``a * b = p + e`` exactly (Dekker's product, elementwise; no FMA needed)."""
+    p = a * b
+    split = 134217729.0  # 2^27 + 1
+    ta, tb = split * a, split * b
+    ah = ta - (ta - a)
+    bh = tb - (tb - b)
+    al, bl = a - ah, b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
-def band_plan(
-    phi: NDArray[np.float64], bmat: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None:
-    """The banded pass's operands where the basis functions have short supports (B-splines); else None.
+class _Sum2:
+    """A sum of products carried in twice the working precision (Ogita, Rump and Oishi's Dot2, vectorised)."""
 
-    With ``Phi`` non-zero on a few points per function and ``B = Phi'Phi +
-    lambda R`` banded, ``c = B^-1 (Phi'y)`` costs ``K blen`` products for
-    ``Phi'y`` (``blen`` the longest support, in points) and ``2 K (lbw + 1)``
-    for the two banded triangular solves, against ``n K`` for the dense map
-    ``y2cmap @ y`` (30 cubic B-splines on 101 points: 690 against 3030).
-    Taken only where that is under half the dense cost, and where ``B`` is
-    well-conditioned (``_BAND_COND``): the two orders of the same algebra
-    then agree to rounding (``eps * cond(B)``).
+    def __init__(self, start: NDArray[np.float64]):
+        self.s = np.array(start, dtype=float)
+        self.c = np.zeros_like(self.s)
 
-    Returns ``(bmap, blo, lband)``: ``bmap[j, i] = Phi[blo_j + i, j]`` (K,
-    blen), the first points ``blo`` (K,) as exact small floats, and ``B``'s
-    lower banded Cholesky factor ``lband[d, j] = L[j + d, j]`` (lbw + 1, K).
+    def add(self, x: NDArray[np.float64]) -> None:
+        s = self.s + x
+        z = s - self.s
+        self.c += (self.s - (s - z)) + (x - z)
+        self.s = s
+
+    def add_product(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
+        p, e = _two_prod(a, b)
+        self.add(p)
+        self.c += e
+
+    def pair(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        hi = self.s + self.c
+        return hi, (self.s - hi) + self.c
+
+
+class _ExactNormal:
+    """``B = Phi'W Phi + lambda R`` as the exact function of its float inputs, to refine maps ``B^-1 X``.
+
+    At cond(B) of 1e8-1e10 (growth-like knots, order-6 B-splines, D^4
+    penalties) the float solution ``B^-1 Phi'W`` is off by ``eps cond(B)``,
+    and so are df and the GCV (measured: 7e-4 from a 40-digit reference,
+    where R was 1.5e-5 off). Forming ``B`` in twice the working precision
+    and refining the map with residuals taken in that precision (mixed-
+    precision iterative refinement, which converges where ``eps cond(B) <
+    1``) gives the map of the exact problem to working precision: GCV within
+    ~1e-13 of the reference in the same cases. Everything is K x K or
+    K x n (the curves never pass through it), so it costs nothing beside
+    the pass over y.
     """
-    n, k = phi.shape
-    nonzero = phi != 0.0
-    if not nonzero.any(axis=0).all():
-        return None  # a function without data: the penalty alone holds it, the dense map copes
-    lo = nonzero.argmax(axis=0)
-    blen = int((n - nonzero[::-1].argmax(axis=0) - lo).max())
-    lbw = _lower_bandwidth(bmat)
-    if k * blen + 2 * k * (lbw + 1) > 0.5 * n * k:
-        return None
-    lo = np.minimum(lo, n - blen)  # every window inside the points (zeros past a support)
-    bmap = np.ascontiguousarray(phi[lo[:, None] + np.arange(blen), np.arange(k)[:, None]])
-    ab = np.zeros((lbw + 1, k))
-    for d in range(lbw + 1):
-        ab[d, : k - d] = np.diagonal(bmat, -d)
-    try:
-        lband = scipy.linalg.cholesky_banded(ab, lower=True)
-    except np.linalg.LinAlgError:
-        return None
-    eig = scipy.linalg.eigvals_banded(ab, lower=True)
-    if not eig.min() > 0.0 or eig.max() > _BAND_COND * eig.min():
-        return None
-    return bmap, lo.astype(float), np.ascontiguousarray(lband)
 
-
-def mirror_fold(
-    y2cmap: NDArray[np.float64],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None:
-    """The maps of the compiled pass's folded product, where ``y2cmap`` (K x n) has a mirror symmetry; else None.
-
-    Equally spaced points on a basis' whole interval (a time-normalised
-    cycle) come in mirror pairs ``t_i + t_{n-1-i} = a + b``, and R's Fourier
-    and B-spline bases on symmetric knots map into themselves under the
-    mirror: ``phi_j(a + b - t) = s_j phi_{p(j)}(t)`` (``p`` swaps B-spline
-    ``j`` and ``K-1-j``, and keeps each Fourier function, with the sign of
-    its parity). The penalties are mirror-invariant, so then ``y2cmap``'s
-    columns reversed equal its rows permuted and signed. With ``e_i = y_i +
-    y_{n-1-i}`` (and the middle point, n odd) and ``o_i = y_i - y_{n-1-i}``,
-    every coefficient is an even part (a map of e) plus an odd part (a map of
-    o), and the partners of a pair share theirs: ``c_j = u + v``,
-    ``c_{p(j)} = s (u - v)``. That is half the multiply-adds of ``y2cmap @
-    y``, like the even/odd split of a real FFT. The symmetry is found on the
-    matrix itself, so it holds for whatever basis has it (to ``_MIRROR_TOL``).
-
-    Returns ``(mape, mapo, comb)``: ``mape`` (n - n//2, ke) maps e, ``mapo``
-    (n//2, ko) maps o (both transposed, row-major), and row j of ``comb`` (K,
-    4) is (index into the even parts, its weight, index into the odd parts,
-    its weight), the indices as exact small floats, for the kernel.
-    """
-    k, n = y2cmap.shape
-    if n < 2:
-        return None
-    rev = y2cmap[:, ::-1]
-    # partner of each row: the row its mirror image is closest to, up to sign
-    cross = rev @ y2cmap.T
-    norms = np.einsum("ij,ij->i", y2cmap, y2cmap)
-    partner = (norms[:, None] + norms[None, :] - 2.0 * np.abs(cross)).argmin(axis=1)
-    sign = np.sign(cross[np.arange(k), partner])
-    scale = float(np.abs(y2cmap).max())
-    if (
-        scale == 0.0
-        or not np.array_equal(partner[partner], np.arange(k))
-        or np.any(sign == 0.0)
-        or np.any(sign != sign[partner])
-        or float(np.abs(rev - sign[:, None] * y2cmap[partner]).max()) > _MIRROR_TOL * scale
+    def __init__(
+        self,
+        phiw: NDArray[np.float64],
+        phi: NDArray[np.float64],
+        lam: float,
+        pen: NDArray[np.float64] | None,
+        factor: tuple[NDArray[np.float64], bool],
     ):
-        return None
-    h = n // 2
-    first, last = y2cmap[:, :h], y2cmap[:, : n - 1 - h : -1]  # columns i and n-1-i, i < h
-    even = np.hstack([(first + last) / 2.0, y2cmap[:, h : n - h]])  # with the middle point, n odd
-    odd = (first - last) / 2.0
-    rows = np.arange(k)
-    lead = partner >= rows  # the rows that hold a pair's (or their own) parts
-    own = partner == rows  # their own mirror: even (s = 1) or odd (s = -1) only
-    has_even, has_odd = lead & ~(own & (sign < 0)), lead & ~(own & (sign > 0))
-    src = np.where(lead, rows, partner)  # whose parts each row is made of: c_p = s (u - v)
-    w_even = np.where(has_even[src], np.where(lead, 1.0, sign), 0.0)
-    w_odd = np.where(has_odd[src], np.where(lead, 1.0, -sign), 0.0)
-    i_even, i_odd = np.cumsum(has_even) - 1, np.cumsum(has_odd) - 1
-    comb = np.column_stack(
-        [np.where(w_even != 0, i_even[src], 0), w_even, np.where(w_odd != 0, i_odd[src], 0), w_odd]
-    ).astype(float)
-    mape = np.ascontiguousarray(even[has_even].T)
-    mapo = np.ascontiguousarray(odd[has_odd].T)
-    return mape, mapo, comb
+        k = phi.shape[1]
+        acc = _Sum2(np.zeros((k, k)))
+        for i in range(phi.shape[0]):
+            acc.add_product(phiw[i][:, None], phi[i][None, :])
+        if pen is not None and lam > 0:
+            acc.add_product(np.full((k, k), lam), pen)
+        self.hi, self.lo = acc.pair()
+        self.factor = factor
+
+    def refine(self, m: NDArray[np.float64], rhs: NDArray[np.float64], steps: int = 3) -> NDArray[np.float64]:
+        """``B^-1 rhs`` refined from the estimate ``m`` (K x p)."""
+        for _ in range(steps):
+            acc = _Sum2(rhs)
+            for j in range(self.hi.shape[1]):
+                acc.add_product(-self.hi[:, j : j + 1], m[j : j + 1, :])
+            acc.add(-(self.lo @ m))
+            resid = acc.s + acc.c
+            m = m + scipy.linalg.cho_solve(self.factor, resid, check_finite=False)
+        return m
+
+
+def _exact_trace(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+    """``trace(a @ b)`` correctly rounded (the products split exactly, summed by ``math.fsum``)."""
+    p, e = _two_prod(a, b.T)
+    return math.fsum(np.concatenate([p.ravel(), e.ravel()]).tolist())
 
 
 def _sumsq(block: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -813,7 +772,6 @@ def _smooth_own_points(
     if capped:
         warnings.warn("lambda reduced to prevent overflow for some curves (as R's smooth.basis)", stacklevel=3)
     fd = _assemble(par.basis, coefs_t, shape, "F")
-    freeze(fd.coefficients)
     return SmoothBasisResult(
         fd=fd,
         df=df0,
@@ -956,12 +914,13 @@ def smooth_basis(
     -------
     SmoothBasisResult
         ``fd``, ``df``, ``gcv``, ``sse``, ``y2cmap``, ``penmat``, ``lambda_``.
-        ``fd.coefficients`` is read-only (R's values cannot be changed in place
-        either): where the compiled kernel runs, the moments ``pca_fd`` needs
-        are taken in the same pass and kept for that very array, so that
-        ``pca_fd(fit.fd)`` reads the coefficients once, for its scores. To
-        change coefficients, copy them:
-        ``fd.copy(coefficients=fd.coefficients.copy())``.
+        ``sse`` and ``gcv`` hold at any conditioning of the fit: the SSE is
+        taken from explicit residuals wherever the cheaper expanded square
+        could be off by more than ``1e-10`` of it (``_SSEGuard``), and fits
+        with ``cond(B) > 1e4`` take ``y2cmap`` refined against ``B`` formed in
+        twice the working precision, with explicit residuals throughout
+        (``_ExactNormal``: GCV within ~1e-13 of a 40-digit reference at
+        cond(B) up to 1e12, where R's is up to 4e-4 off).
 
     Raises
     ------
@@ -1008,12 +967,8 @@ def smooth_basis(
     t = _check_argvals(argvals, par.basis)
     y2d, shape, order = _check_y(y, t.size)
     system = _SmoothSystem(t, par, _check_weights(wtvec, t.size), mode, meth)
-    coefs_t, sse_cols, df, lam_used, y2cmap, pen, moments = system.fit(y2d, par.lambda_, moments=len(shape) <= 2)
+    coefs_t, sse_cols, df, lam_used, y2cmap, pen = system.fit(y2d, par.lambda_)
     fd = _assemble(par.basis, coefs_t, shape, order)
-    if moments is not None:
-        remember(fd.coefficients, moments)  # read-only, and kept for pca_fd: one pass over the coefficients less
-    else:
-        freeze(fd.coefficients)
     return SmoothBasisResult(
         fd=fd,
         df=df,
