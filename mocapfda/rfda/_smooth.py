@@ -554,9 +554,7 @@ class _SSEGuard:
     come here: they take the refined map and explicit residuals throughout.)
     """
 
-    def __init__(
-        self, system: _SmoothSystem, pen: NDArray[np.float64] | None, lam: float, y2cmap: NDArray[np.float64]
-    ):
+    def __init__(self, system: _SmoothSystem, pen: NDArray[np.float64] | None, lam: float, y2cmap: NDArray[np.float64]):
         self.system = system
         bmat = system.b0 if pen is None else system.b0 + lam * pen  # what solve() factorised
         self.bmat = (bmat + bmat.T) / 2.0
