@@ -18,6 +18,10 @@ from pathlib import Path
 _COMMANDS = {
     "robot-arm": ("mocapfda.experiments.robot_arm", "the paper's robot-arm experiment (Table I)"),
     "gait": ("mocapfda.experiments.gait", "the paper's gait experiment (Figures 5 and 6)"),
+    "change": (
+        "mocapfda.experiments.change",
+        "placement error removed and real change kept, every filter side by side (gait simulation)",
+    ),
     "angles": ("mocapfda.commands.angles", "joint angles of one recording (C3D, TRC, CSV) by a marker model"),
     "curves": ("mocapfda.commands.curves", "files -> cycles -> session curves (curves.parquet)"),
     "filter": ("mocapfda.commands.filter", "the f-PCA filter on a curves table, per group and variable"),

@@ -51,8 +51,16 @@ from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
+from mocapfda.placement import PlacementFilter, placement_share
 
-__all__ = ["FPCAFilter", "PeriodicMisfitWarning", "default_n_basis"]
+__all__ = [
+    "FPCAFilter",
+    "PeriodicMisfitWarning",
+    "PlacementFilter",
+    "default_n_basis",
+    "loso_n_components",
+    "placement_share",
+]
 
 _FloatArray = NDArray[np.float64]
 
@@ -784,3 +792,75 @@ def _warn_periodic_misfit(data: _FloatArray, fd: FDataBasis, phi: _FloatArray) -
         PeriodicMisfitWarning,
         stacklevel=4,  # the caller of fit / fit_transform
     )
+
+
+def loso_n_components(X: FDataGrid, max_components: int = 4, **filter_params: Any) -> tuple[int, _FloatArray]:
+    """Choose the number of f-PCA modes by leave-one-session-out cross-validation.
+
+    Each session in turn is left out; :class:`FPCAFilter` (``filter_params``, centred by default) is fitted
+    on the others; the held-out session's scores on the first L modes are estimated from half of its
+    points (every other sample) and its other half predicted from them, and the other way round. The
+    prediction error summed over sessions, for L = 0 .. ``max_components``, is the CV curve; the choice is
+    its minimum. Predicting points the scores were not estimated from is what makes the curve turn up
+    again: reconstructing the whole held-out session from its own scores only ever improves with L.
+
+    What it measures is how many modes the *sessions* have that are predictable (smooth, shared
+    structure) rather than noise. Placement error is such structure, so with placement error alone it
+    keeps about as many modes as the error has (1-3 on the gait simulation); a real change adds one.
+    It says how many modes there are, not which of them are error: used to choose how many to *remove*
+    (``keep="minor"``), it removes a real change with the error (:mod:`mocapfda.experiments.change`).
+
+    Parameters
+    ----------
+    X : FDataGrid
+        The sessions' curves (at least 3 sessions and 4 points), one variable.
+    max_components : int, default 4
+        The largest L tried (capped at the number of sessions minus 2).
+    **filter_params
+        Passed to :class:`FPCAFilter` (``basis``, ``centering``, ...).
+
+    Returns
+    -------
+    (int, ndarray of shape (max_components + 1,))
+        The chosen L and the CV errors for L = 0, 1, ...
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 41)
+    >>> rng = np.random.default_rng(0)
+    >>> X = FDataGrid(np.sin(2 * np.pi * t) + rng.normal(0, 1, (8, 1)) * np.cos(2 * np.pi * t)
+    ...               + rng.normal(0, 0.05, (8, 41)), grid_points=t)
+    >>> loso_n_components(X, basis=FourierBasis((0, 1), 7))[0]
+    1
+    """
+    if not isinstance(X, FDataGrid):
+        raise TypeError(f"X must be an FDataGrid of session curves, got {type(X).__name__}")
+    if X.dim_codomain != 1:
+        raise ValueError("loso_n_components works on one variable at a time; pass X.coordinates[i]")
+    n = X.n_samples
+    if n < 3:
+        raise ValueError(f"cross-validation over sessions needs at least 3 sessions, got {n}")
+    grid = np.asarray(X.grid_points[0], dtype=float)
+    if grid.size < 4:
+        raise ValueError(f"cross-validation over points needs at least 4 points per curve, got {grid.size}")
+    if isinstance(max_components, bool) or not isinstance(max_components, (int, np.integer)) or max_components < 0:
+        raise ValueError(f"max_components must be an integer >= 0, got {max_components!r}")
+    top = min(int(max_components), n - 2)
+    data = np.asarray(X.data_matrix[..., 0], dtype=float)
+    halves = (np.arange(grid.size) % 2 == 0, np.arange(grid.size) % 2 == 1)
+    errors = np.zeros(top + 1)
+    for s in range(n):
+        rest = FDataGrid(np.delete(data, s, axis=0), grid_points=grid)
+        filt = FPCAFilter(top, **filter_params).fit(rest)
+        mean = filt.mean_(grid)[0, :, 0]
+        modes = filt.components_(grid)[..., 0].T if top else np.zeros((grid.size, 0))  # (points, top)
+        dev = data[s] - mean
+        for L in range(top + 1):
+            for fit_on, predict in (halves, halves[::-1]):
+                if L:
+                    scores, *_ = np.linalg.lstsq(modes[fit_on, :L], dev[fit_on], rcond=None)
+                    pred = modes[predict, :L] @ scores
+                else:
+                    pred = 0.0
+                errors[L] += float(np.sum((dev[predict] - pred) ** 2))
+    return int(np.argmin(errors)), errors

@@ -14,6 +14,7 @@ failed time normalisation).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal, overload
 
 import numpy as np
@@ -22,7 +23,7 @@ from skfda import FDataBasis, FDataGrid
 
 from mocapfda._validate import real_array
 
-__all__ = ["between_session_variance", "rmse", "variation_from_reference"]
+__all__ = ["FilterScore", "between_session_variance", "filter_score", "rmse", "variation_from_reference"]
 
 _FloatArray = NDArray[np.float64]
 
@@ -328,3 +329,163 @@ def rmse(curves: ArrayLike | FDataGrid, truth: ArrayLike | FDataGrid | FDataBasi
         target = _as_reference(truth, "truth", data.shape[1], data.shape[2], _grid_of(curves))
     per_curve = np.sqrt(((data - target) ** 2).mean(axis=1))  # (n_curves, n_vars)
     return _unwrap(per_curve.mean(axis=0), has_vars)
+
+
+@dataclass(frozen=True)
+class FilterScore:
+    """What a filter did to sessions whose placement error and real change are both known (:func:`filter_score`).
+
+    Attributes
+    ----------
+    error_removed : ndarray, shape (n_vars,)
+        Share of the placement error's between-session spread that the filter removed (1 = all; 0 = none;
+        negative: it added spread). NaN for a variable without placement error.
+    change_kept : ndarray, shape (n_vars,)
+        The filtered between-session change projected on the true one, as a share of it (1 = kept whole,
+        0 = removed). NaN for a variable without real change.
+    rmse_between : ndarray, shape (n_vars,)
+        RMS of the filtered sessions' deviations from their mean against the truth's (degrees): the
+        between-session error left, the part any filter can act on.
+    rmse_truth : ndarray, shape (n_vars,)
+        RMS of filtered minus true session curves, the error common to all sessions included.
+    rmse_floor : ndarray, shape (n_vars,)
+        RMS of the mean placement error over sessions: the part of ``rmse_truth`` no filter can remove
+        without an anatomical reference.
+    error_removed_all, change_kept_all : float
+        The same two shares pooled over the variables (over those with a change, for the second).
+    """
+
+    error_removed: _FloatArray
+    change_kept: _FloatArray
+    rmse_between: _FloatArray
+    rmse_truth: _FloatArray
+    rmse_floor: _FloatArray
+    error_removed_all: float
+    change_kept_all: float
+
+
+def _groups(x: ArrayLike, name: str, shape: tuple[int, ...] | None) -> _FloatArray:
+    """``x`` as (n_groups, n_sessions, n_points, n_vars); ``shape`` the first argument's, to match."""
+    arr = real_array(x, name)
+    if arr.ndim == 2:
+        arr = arr[None, :, :, None]
+    elif arr.ndim == 3:
+        arr = arr[None]
+    elif arr.ndim != 4:
+        raise ValueError(
+            f"{name} must have shape (n_sessions, n_points), (n_sessions, n_points, n_vars) or "
+            f"(n_groups, n_sessions, n_points, n_vars) (groups: subjects); got {arr.shape}"
+        )
+    if shape is not None and arr.shape != shape:
+        raise ValueError(f"{name} has shape {arr.shape} but measured has {shape}: pass the same sessions")
+    _check_finite(arr, name)
+    return arr
+
+
+def filter_score(
+    measured: ArrayLike,
+    filtered: ArrayLike,
+    clean: ArrayLike,
+    change: ArrayLike | None = None,
+    filtered_without_change: ArrayLike | None = None,
+) -> FilterScore:
+    """Placement error removed and real change kept, for sessions where both are known.
+
+    With ``X`` the measured sessions, ``C`` the same sessions measured with perfectly placed markers (the
+    truth, real change included), ``D`` the real change itself and ``F`` the filtered sessions, and
+    ``dZ = Z - mean over sessions of Z`` (per group and variable; sums run over groups, sessions and
+    points)::
+
+        change_kept   k = sum <dF, dD> / sum <dD, dD>
+        error_removed r = 1 - sum |dF - dC - (k - 1) dD|^2 / sum |dX - dC|^2
+
+    ``k`` is the filtered change projected on the true one. Given ``filtered_without_change`` (the same
+    filter on ``X - D``: the same sessions without the change), the filtered change is taken as the
+    difference of the two outputs, ``dF - dF0``, which takes the placement error's chance correlation
+    with the change out of ``k`` (with few subjects that noise is large: a filter that does nothing would
+    otherwise score anything from 0.5 to 1.5); without it, ``dF`` itself. ``r`` compares the between-session error left
+    with the placement error's spread ``X - C``; the change the filter lost is charged to ``k`` only
+    (``(k - 1) dD`` is taken out of the residual), so the two numbers do not count one loss twice. Both
+    use deviations from the session mean because the mean placement error over sessions is not
+    identifiable from the sessions alone (no filter that sees only them can remove it); its size is
+    ``rmse_floor``, and ``rmse_truth`` includes it.
+
+    Parameters
+    ----------
+    measured, filtered, clean : array_like
+        ``(n_sessions, n_points)``, ``(n_sessions, n_points, n_vars)`` or ``(n_groups, n_sessions,
+        n_points, n_vars)`` (groups: subjects, each with its own sessions), all the same shape.
+    change : array_like, optional
+        The real change ``D`` in each session, same shape (``GaitSessionCurves.change_truth``); omitted:
+        none (``change_kept`` is NaN).
+    filtered_without_change : array_like, optional
+        The same filter's output on ``measured - change`` (recommended; see above).
+
+    Returns
+    -------
+    FilterScore
+
+    Examples
+    --------
+    Sessions that differ by a constant offset each (placement-like) and, in the second half, by a bump:
+
+    >>> t = np.linspace(0, 1, 101)
+    >>> bump = 4 * np.exp(-0.5 * ((t - 0.75) / 0.06) ** 2)
+    >>> change = np.stack([0 * t, 0 * t, bump, bump])
+    >>> clean = 20 * np.sin(2 * np.pi * t) + change
+    >>> measured = clean + np.array([[-2.0], [1.0], [0.5], [1.5]])
+    >>> s = filter_score(measured, measured - measured.mean(axis=1, keepdims=True) + measured.mean(), clean, change)
+    >>> round(float(s.error_removed[0]), 3), round(float(s.change_kept[0]), 3)
+    (0.961, 0.789)
+
+    Subtracting each session's mean removes the offsets, and the bump's mean with them: 21 % of the bump's
+    energy (``mean(b)^2 / mean(b^2)``) is lost from the change, and comes back as a new offset between the
+    sessions, which is error.
+    >>> s = filter_score(measured, np.broadcast_to(measured.mean(axis=0), measured.shape), clean, change)
+    >>> round(float(s.change_kept[0]), 3)  # the sessions' mean keeps no change at all
+    0.0
+    """
+    x = _groups(measured, "measured", None)
+    f = _groups(filtered, "filtered", x.shape)
+    c = _groups(clean, "clean", x.shape)
+    d = np.zeros_like(x) if change is None else _groups(change, "change", x.shape)
+    f0 = (
+        None
+        if filtered_without_change is None
+        else _groups(filtered_without_change, "filtered_without_change", x.shape)
+    )
+    if f0 is not None and change is None:
+        raise ValueError("filtered_without_change needs change (the sessions' real change) too")
+    if x.shape[1] < 2:
+        raise ValueError(f"filter_score needs at least 2 sessions per group, got {x.shape[1]}")
+
+    def dev(z: _FloatArray) -> _FloatArray:
+        return z - z.mean(axis=1, keepdims=True)
+
+    dx, df, dc, dd = dev(x), dev(f), dev(c), dev(d)
+    dchange = df if f0 is None else df - dev(f0)  # the filtered change
+    axes = (0, 1, 2)
+    dd2 = np.sum(dd * dd, axis=axes)
+    has_change = dd2 > 1e-12 * np.maximum(np.sum(dc * dc, axis=axes), 1e-300)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        kept = np.where(has_change, np.sum(dchange * dd, axis=axes) / np.where(has_change, dd2, 1.0), np.nan)
+    k = np.where(has_change, kept, 1.0)
+    resid = df - dc - (k - 1.0) * dd
+    err = np.sum((dx - dc) ** 2, axis=axes)
+    left = np.sum(resid**2, axis=axes)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        removed = np.where(err > 0, 1.0 - left / np.where(err > 0, err, 1.0), np.nan)
+    count = x.shape[0] * x.shape[1] * x.shape[2]
+    floor = np.sqrt(np.mean((x - c).mean(axis=1) ** 2, axis=(0, 1)))
+    total_err = float(err.sum())
+    return FilterScore(
+        error_removed=removed,
+        change_kept=kept,
+        rmse_between=np.sqrt(np.sum((df - dc) ** 2, axis=axes) / count),
+        rmse_truth=np.sqrt(np.mean((f - c) ** 2, axis=axes)),
+        rmse_floor=floor,
+        error_removed_all=float("nan") if total_err == 0 else 1.0 - float(left.sum()) / total_err,
+        change_kept_all=float(np.sum((dchange * dd)[..., has_change]) / dd2[has_change].sum())
+        if has_change.any()
+        else float("nan"),
+    )

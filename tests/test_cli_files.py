@@ -321,3 +321,24 @@ def test_a_failure_line_leads_with_the_recording_even_when_the_model_file_is_at_
     assert main([*argv, "--progress", "off"]) == 1
     err = capsys.readouterr().err
     assert f"FAILED {rec}: " in err and "robot_arm.toml: segments." in err and "names marker" in err
+
+
+def test_filter_command_with_the_placement_method(robot_files, tmp_path, capsys):
+    root, _ = robot_files
+    source = str(root / "out" / "curves.parquet")
+    out = tmp_path / "placement"
+    argv = ["filter", source, "--out", str(out), "--method", "placement", "--model", "robot_arm", "--no-figures"]
+    assert main(argv) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["method"] == "placement" and set(summary["placement_share"]["r1cm"]) == {"elbow"}
+    share = summary["placement_share"]["r1cm"]["elbow"]
+    assert 0.0 < share <= 1.0
+    before = curves_to_fdatagrid(read_curves(source), "elbow.flexion").data_matrix
+    after = curves_to_fdatagrid(read_curves(out / "curves.parquet"), "elbow.flexion").data_matrix
+    assert after.shape == before.shape and np.var(after, axis=0).mean() < np.var(before, axis=0).mean()
+    capsys.readouterr()
+    # angles not named by their axes need the model that computed them: refused, with what to do
+    assert main(["filter", source, "--out", str(tmp_path / "nomodel"), "--method", "placement"]) == 1
+    assert "pass --model" in capsys.readouterr().err
+    assert main([*argv[:3], str(tmp_path / "dask"), *argv[4:], "--scheduler", "sync"]) == 2
+    assert "in memory only" in capsys.readouterr().err

@@ -51,6 +51,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="keep the mean and the L dominant modes (the paper's filter, default) or remove them (keep the rest)",
     )
     parser.add_argument(
+        "--method",
+        choices=("fpca", "placement"),
+        default="fpca",
+        help="fpca: the paper's f-PCA filter per variable (default); placement: undo each session's constant "
+        "segment rotations per joint (PlacementFilter, robust), which keeps real changes rotations cannot express",
+    )
+    parser.add_argument(
+        "--model",
+        default=None,
+        metavar="MODEL",
+        help="--method placement: the marker model (a built-in name or a .toml file) the angles were computed "
+        "with, for each joint's sequence, angle names, signs and parent; default: clinical sequences, angles "
+        "named by their axes (x, y, z)",
+    )
+    parser.add_argument(
         "--by",
         choices=("subject", "none"),
         default="subject",
@@ -82,7 +97,12 @@ def _components(text: str) -> int | float:
 
 
 def filter_table(
-    table: Any, components: int | float = 1, by: str = "subject", keep: str = "dominant"
+    table: Any,
+    components: int | float = 1,
+    by: str = "subject",
+    keep: str = "dominant",
+    method: str = "fpca",
+    model: Any = None,
 ) -> tuple[Any, dict[str, Any]]:
     """Filter the session curves of a curves table; returns (filtered session curves, summary dict).
 
@@ -98,6 +118,12 @@ def filter_table(
         ``keep`` of :class:`mocapfda.filter.FPCAFilter`.
     by : {"subject", "none"}
         Groups filtered apart.
+    method : {"fpca", "placement"}
+        The f-PCA filter per variable, or :func:`mocapfda.placement.filter_joints` per joint (robust
+        :class:`~mocapfda.placement.PlacementFilter`; ``components`` and ``keep`` are then unused).
+    model : MarkerModel, optional
+        For ``method="placement"``: the model the angles were computed with
+        (:func:`mocapfda.placement.joint_angles_of`).
     """
     import numpy as np
     import pandas as pd
@@ -115,11 +141,19 @@ def filter_table(
 
     if isinstance(components, bool) or not isinstance(components, (int, float)) or components < 0:
         raise ValueError(f"components must be an integer >= 0 or a proportion in (0, 1), got {components!r}")
+    if method not in ("fpca", "placement"):
+        raise ValueError(f"method must be 'fpca' or 'placement', got {method!r}")
     sess = session_curves(table)
     groups = [("all", sess)] if by == "none" else [(str(s), g) for s, g in sess.groupby("subject", sort=False)]
     out_rows = []
-    summary: dict[str, Any] = {"components": components, "keep": keep, "by": by, "variables": {}}
-    for var in variables_of(sess):
+    summary: dict[str, Any] = {"method": method, "by": by, "variables": {}}
+    if method == "fpca":
+        summary.update(components=components, keep=keep)
+    variables = variables_of(sess)
+    placed: dict[str, dict[str, Any]] = {}
+    if method == "placement":
+        placed, summary["placement_share"] = _placement_groups(groups, variables, model)
+    for var in variables:
         per_group = {}
         for name, g in groups:
             fd = curves_to_fdatagrid(g, var)
@@ -127,7 +161,10 @@ def filter_table(
                 raise ValueError(f"group {name!r}, {var}: {fd.n_samples} session(s); the filter needs at least 2")
             if np.isnan(fd.data_matrix).any():
                 raise ValueError(f"group {name!r}, {var}: a session curve has NaN (no cycle kept at some points)")
-            filtered = FPCAFilter(n_components=components, keep=keep).fit_transform(fd)
+            if method == "placement":
+                filtered = fd.copy(data_matrix=placed[name][var][..., None])
+            else:
+                filtered = FPCAFilter(n_components=components, keep=keep).fit_transform(fd)
             before = float(between_session_variance(fd))
             after = float(between_session_variance(filtered))
             per_group[name] = {
@@ -159,11 +196,48 @@ def filter_table(
     return filtered_table, summary
 
 
+def _placement_groups(
+    groups: list[tuple[str, Any]], variables: list[str], model: Any
+) -> tuple[dict[str, dict[str, Any]], dict[str, dict[str, float]]]:
+    """Every group's sessions through the placement filter, joint by joint: ({group: {variable: (sessions,
+    points)}}, {group: {joint: placement share}})."""
+    import numpy as np
+
+    from mocapfda.placement import filter_joints, joint_angles_of
+    from mocapfda.sessions import curves_to_fdatagrid
+
+    joints = joint_angles_of(model)
+    covered = {f"{j}.{n}" for j, spec in joints.items() for n in spec.names}
+    if not covered & set(variables):
+        hint = "pass --model with the marker model the angles were computed with" if model is None else ""
+        raise ValueError(
+            f"no joint of the table has the three angles the placement filter needs ({', '.join(variables[:6])} "
+            f"...); {hint or 'check that the model is the one the curves were computed with'}"
+        )
+    out: dict[str, dict[str, Any]] = {}
+    shares: dict[str, dict[str, float]] = {}
+    for name, g in groups:
+        grids = [curves_to_fdatagrid(g, v) for v in variables]
+        order = list(grids[0].sample_names)
+        if any(list(fd.sample_names) != order for fd in grids):
+            raise ValueError(f"group {name!r}: the variables do not have the same sessions; the placement filter "
+                             "needs every angle of a joint in every session")  # fmt: skip
+        stack = np.stack([fd.data_matrix[..., 0] for fd in grids], axis=-1)
+        if np.isnan(stack).any():
+            raise ValueError(f"group {name!r}: a session curve has NaN (no cycle kept at some points)")
+        filtered, shares[name] = filter_joints(stack, variables, joints)
+        out[name] = {v: filtered[..., k] for k, v in enumerate(variables)}
+    return out, shares
+
+
 def run(args: argparse.Namespace) -> int:
     from mocapfda.cli import atomic_write_text, check_out_dir
     from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, print_reductions, say_error
     from mocapfda.sessions import read_curves, write_curves
 
+    if args.scheduler is not None and args.method != "fpca":
+        say_error("--method placement runs in memory only; drop --scheduler (a subject's sessions are small)")
+        return EXIT_USAGE
     if args.scheduler is not None:  # Dask over a dataset (mocapfda.scale)
         from mocapfda.commands._scale import run_filter
 
@@ -182,7 +256,12 @@ def run(args: argparse.Namespace) -> int:
         say_error(one_line(exc))
         return EXIT_USAGE
     try:
-        filtered, summary = filter_table(table, args.components, args.by, args.keep)
+        model = None
+        if args.method == "placement" and args.model is not None:
+            from mocapfda.model import load_model
+
+            model = load_model(args.model)
+        filtered, summary = filter_table(table, args.components, args.by, args.keep, args.method, model)
     except Exception as exc:  # noqa: BLE001 - one line, never a traceback
         say_error(one_line(exc))
         return EXIT_FAILED

@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from mocapfda.simulate.change import SessionChange
 from mocapfda.simulate.gait_model import (
     JOINTS,
     LowerLimbModel,
@@ -195,8 +196,14 @@ def simulate_trials(
     *,
     duration_s: float = 5.0,
     fs: float = 200.0,
+    change: SessionChange | None = None,
+    change_weights: NDArray[np.float64] | None = None,
 ) -> GaitTrials:
     """Walk a subject through ``n_trials`` trials (vectorised over trials and frames).
+
+    ``change`` (a :class:`~mocapfda.simulate.change.SessionChange`) is added to the right leg's generated
+    angle, ``change_weights[k]`` of it in trial ``k`` (shape (n_trials,)); the random draws do not depend
+    on it, so the same seed gives the same trials with and without the change.
 
     Examples
     --------
@@ -221,6 +228,9 @@ def simulate_trials(
 
     phase = phase0[:, None] + time[None, :] / stride_time[:, None]
     right = normative_angles(phase, coef[:, None])
+    if change is not None:
+        w = np.broadcast_to(np.asarray(1.0 if change_weights is None else change_weights, dtype=float), (n_tr,))
+        right[..., change.column] += w[:, None] * change.delta(phase, coef[:, None])
     # the left leg runs half a stride behind, with the same curves
     left = normative_angles(phase + 0.5, coef[:, None])[..., 3:]
     model = subject.model
@@ -471,6 +481,10 @@ class GaitSessionCurves:
         contact of the perturbed recordings.
     settings : dict
         The arguments of the run.
+    change_truth : ndarray or None, same shape as ``sessions``
+        With a real change (``change=`` of :func:`gait_session_curves`): the measured change itself,
+        ``sessions_clean`` minus the same clean sessions simulated without the change (same trials,
+        same noise); ``sessions - sessions_clean`` is the placement error alone. None without a change.
     """
 
     argvals: NDArray[np.float64]
@@ -482,6 +496,7 @@ class GaitSessionCurves:
     n_strides: NDArray[np.intp]
     contact_error_frames: NDArray[np.float64]
     settings: dict
+    change_truth: NDArray[np.float64] | None = None
 
     @property
     def n_subjects(self) -> int:
@@ -581,16 +596,25 @@ def subject_markers(
     duration_s: float = 5.0,
     fs: float = 200.0,
     noise_mm: float | None = None,
+    change: SessionChange | None = None,
 ) -> tuple[GaitTrials, NDArray[np.float64], NDArray[np.float64]]:
     """One subject's trials and markers: (trials, nominal markers, placed markers), session-major trials.
 
     The random streams are the children of ``root`` described in
-    :func:`gait_session_curves`, so the same root gives the same markers.
+    :func:`gait_session_curves`, so the same root gives the same markers;
+    ``change`` adds a real change to the sessions it names (the same draws otherwise).
     """
     i = subj.index
     model = subj.model
+    weights = None if change is None else np.repeat(change.weights(n_sessions), n_trials)
     trials = simulate_trials(
-        subj, n_sessions * n_trials, seed=np.random.default_rng(_child(root, 1, i)), duration_s=duration_s, fs=fs
+        subj,
+        n_sessions * n_trials,
+        seed=np.random.default_rng(_child(root, 1, i)),
+        duration_s=duration_s,
+        fs=fs,
+        change=change,
+        change_weights=weights,
     )
     disp = placement_displacements(
         n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i))
@@ -656,6 +680,7 @@ def gait_session_curves(
     noise_mm: float | None = None,
     sequence: str | RotationSequence | Mapping[str, str] = "clinical",
     progress: bool = False,
+    change: SessionChange | None = None,
 ) -> GaitSessionCurves:
     """Simulate the paper's gait design and return each session's mean stride curves.
 
@@ -697,6 +722,10 @@ def gait_session_curves(
         angles clinically whatever the analysis uses.
     progress : bool
         Show a tqdm progress bar over subjects on stderr.
+    change : SessionChange, optional
+        A real between-session change of one right-leg angle (:mod:`mocapfda.simulate.change`), applied
+        to the walking itself; the measured change is returned apart as ``change_truth`` (the clean
+        sessions are simulated a second time without it, about 1.5x the run time).
 
     Returns
     -------
@@ -716,6 +745,10 @@ def gait_session_curves(
         raise ValueError(f"n_points must be at least 2 (both ends of the stride), got {n_pts}")
     if normalisation not in NORMALISATIONS:
         raise ValueError(f"normalisation must be one of {NORMALISATIONS}, got {normalisation!r}")
+    if change is not None:
+        if not isinstance(change, SessionChange):
+            raise TypeError(f"change must be a mocapfda.simulate.change.SessionChange, got {type(change).__name__}")
+        change.weights(n_ses)  # at least 2 sessions
     root = _root_seed(seed)
     from tqdm import tqdm  # the plain bar: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
@@ -726,6 +759,7 @@ def gait_session_curves(
     pipeline_model = lower_limb_model(sequence, n_pts)
     shape = (n_sub, n_ses, n_pts, len(VARIABLES))
     sessions, clean = np.empty(shape), np.empty(shape)
+    unchanged = np.empty(shape) if change is not None else None
     truth_gen = np.empty((n_sub, n_pts, len(VARIABLES)))
     n_strides = np.empty((n_sub, n_ses), dtype=np.intp)
     contact_errors: list[NDArray[np.float64]] = []
@@ -734,11 +768,17 @@ def gait_session_curves(
         i = subj.index
         model = subj.model
         trials, nominal, placed = subject_markers(
-            subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm
+            subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm, change=change
         )
         # the subject's static standing trial calibrates the model's anatomical frames
         calibration = static_calibration(static_recording(model, fs=fs), pipeline_model)  # type: ignore[arg-type]
-        for markers, target in ((placed, sessions), (nominal, clean)):
+        runs = [(placed, sessions), (nominal, clean)]
+        if unchanged is not None:  # the same clean trials without the change: the change's truth
+            _, nominal_unchanged, _ = subject_markers(
+                subj, root, n_ses, n_tr, radius_cm, duration_s=duration_s, fs=fs, noise_mm=noise_mm
+            )
+            runs.append((nominal_unchanged, unchanged))
+        for markers, target in runs:
             events, strides = _session_strides(markers, model, trials.fs, pipeline_model, calibration)
             target[i], counts = _session_means(strides, n_ses, n_tr, normalisation, n_pts)
             if markers is placed:
@@ -757,12 +797,17 @@ def gait_session_curves(
         "fs": float(fs),
         "noise_mm": noise_mm,
         "sequence": dict(sequence) if isinstance(sequence, Mapping) else str(getattr(sequence, "sequence", sequence)),
+        "change": None if change is None else dict(vars(change)),
     }
     argvals = np.linspace(0.0, 100.0, n_pts)
     for arr in (sessions, clean, truth_gen, n_strides):
         arr.flags.writeable = False
     truth_markers = clean.mean(axis=1)
     truth_markers.flags.writeable = False
+    change_truth = None
+    if unchanged is not None:
+        change_truth = clean - unchanged
+        change_truth.flags.writeable = False
     return GaitSessionCurves(
         argvals,
         VARIABLES,
@@ -773,6 +818,7 @@ def gait_session_curves(
         n_strides,
         np.concatenate(contact_errors) if contact_errors else np.empty(0),
         settings,
+        change_truth,
     )
 
 

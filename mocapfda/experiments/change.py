@@ -1,0 +1,358 @@
+"""Does the filter keep what matters? Placement error removed and real change kept, every method side by side.
+
+The paper's experiments, and this package's until now, measured the filters on sessions that differ by
+placement error alone, where a filter that collapses the sessions onto their mean wins by construction. Here
+the gait simulation (:func:`mocapfda.simulate.gait.gait_session_curves`) carries a real change between
+sessions as well (:class:`mocapfda.simulate.change.SessionChange`: a phase-local flexion change, an offset,
+a timing or amplitude change, in the later sessions, progressively, or in one session), applied to the
+walking itself, so it reaches the markers and every measured angle, and both truths are kept apart: the
+placement error is the measured minus the clean sessions, the change the clean sessions minus the same
+clean sessions simulated without it. Each method is scored by :func:`mocapfda.metrics.filter_score`:
+
+* **error removed**: the share of the placement error's between-session spread the method removes;
+* **change kept**: the method's change (its output minus its output on the same sessions without the
+  change) projected on the true change, as a share of it;
+* **RMSE between**: the between-session error left (deg), and **detected**: the share of subjects whose
+  changed variable shows a session effect (:func:`mocapfda.inference.session_effect_test`, later vs earlier
+  sessions, p < 0.05) after the method; without a change, the false-positive rate.
+
+The mean placement error over sessions is not identifiable from the sessions (nothing separates it from the
+subject's true curve), so every measure uses deviations from the session mean; its size is reported apart
+(``rmse_floor``). For the same reason a constant real change (``offset``) is indistinguishable from
+placement error to every method here: it is in the table to show that, not as a failure to fix.
+
+Methods: no filter; each session's constant offset removed; the sessions' mean; the f-PCA filter as the
+paper's text reads (centred, keep the mean and L = 1 dominant mode), as its equation 17 reads (remove
+L = 1, and L = 2), and removing as many modes as leave-one-session-out cross-validation finds
+(:func:`mocapfda.filter.loso_n_components`); the placement filter (:class:`mocapfda.filter.PlacementFilter`:
+each session's constant segment rotations undone), least squares and robust (the default).
+
+Examples
+--------
+>>> rows = run_change(["swing-bump"], seeds=[0], n_subjects=1, n_sessions=4, n_trials=1,
+...                   methods=["no filter", "mean only", "placement (robust)"])
+>>> [(r["method"], round(r["change_kept"].mean, 2)) for r in rows]  # doctest: +SKIP
+[('no filter', 1.0), ('mean only', 0.0), ('placement (robust)', ...)]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from skfda import FDataGrid
+from skfda.representation.basis import FourierBasis
+
+from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.experiments._report import (
+    Interval,
+    format_markdown_table,
+    format_table,
+    interval_95,
+    new_figure,
+    nonnegative_float,
+    positive_int,
+    save_figure,
+    seed_range,
+    seed_rows_jsonable,
+    write_json,
+)
+from mocapfda.experiments.gait import DEFAULT_N_BASIS, filter_sessions
+from mocapfda.filter import loso_n_components
+from mocapfda.inference import session_effect_test
+from mocapfda.metrics import filter_score
+from mocapfda.placement import filter_joints, joint_angles_of
+from mocapfda.simulate.change import SessionChange
+from mocapfda.simulate.gait import GaitSessionCurves, gait_session_curves, lower_limb_model
+
+__all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
+
+#: The changes the experiment knows by name (all of right knee flexion, ``knee_y``; None: no change).
+CHANGES: dict[str, SessionChange | None] = {
+    "none": None,
+    "swing-bump": SessionChange("bump", "knee_y", 4.0),
+    "small-bump": SessionChange("bump", "knee_y", 1.5),
+    "wide-bump": SessionChange("bump", "knee_y", 4.0, width=0.15),
+    "stance-bump": SessionChange("bump", "knee_y", 4.0, centre=0.15),
+    "timing": SessionChange("timing", "knee_y", 3.0),
+    "amplitude": SessionChange("amplitude", "knee_y", 10.0),
+    "progressive": SessionChange("bump", "knee_y", 4.0, sessions="progressive"),
+    "one-session": SessionChange("bump", "knee_y", 4.0, sessions="one"),
+    "offset": SessionChange("offset", "knee_y", 3.0),
+}
+
+
+_Method = Callable[[GaitSessionCurves, NDArray[np.float64]], tuple[NDArray[np.float64], dict[str, float]]]
+
+
+def _with(curves: GaitSessionCurves, sessions: NDArray[np.float64]) -> GaitSessionCurves:
+    return dataclasses.replace(curves, sessions=sessions)
+
+
+def _no_filter(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    return x.copy(), {}
+
+
+def _offset(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    # each session moved by its own mean over the cycle onto the sessions' mean level
+    return x - x.mean(axis=2, keepdims=True) + x.mean(axis=(1, 2), keepdims=True), {}
+
+
+def _mean_only(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    return np.broadcast_to(x.mean(axis=1, keepdims=True), x.shape).copy(), {}
+
+
+def _fpca(n_components: int, remove: bool) -> _Method:
+    def method(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+        return filter_sessions(_with(curves, x), n_components=n_components, remove_dominant=remove), {}
+
+    return method
+
+
+def _fpca_cv(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    """Remove as many dominant modes as leave-one-session-out CV finds, per subject and variable."""
+    from mocapfda.filter import FPCAFilter
+
+    grid = curves.argvals
+    basis = FourierBasis(domain_range=(float(grid[0]), float(grid[-1])), n_basis=DEFAULT_N_BASIS)
+    out = np.empty_like(x)
+    chosen = []
+    for i in range(x.shape[0]):
+        for v in range(x.shape[3]):
+            fd = FDataGrid(x[i, :, :, v], grid_points=grid)
+            n_modes, _ = loso_n_components(fd, 4, basis=basis)
+            chosen.append(n_modes)
+            out[i, :, :, v] = FPCAFilter(n_modes, keep="minor", basis=basis).fit_transform(fd).data_matrix[..., 0]
+    return out, {"mean_L": float(np.mean(chosen))}
+
+
+def _placement(robust: bool) -> _Method:
+    def method(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+        out = np.empty_like(x)
+        shares = []
+        # the shipped model's joints (sequences, angle names, which joints hang off the lab), unless the run
+        # analysed with other sequences
+        joints = joint_angles_of(lower_limb_model(curves.settings.get("sequence", "clinical")))
+        for i in range(x.shape[0]):
+            out[i], share = filter_joints(x[i], curves.variables, joints, robust=robust)
+            shares.append(np.mean(list(share.values())))
+        return out, {"placement_share": float(np.mean(shares))}
+
+    return method
+
+
+#: Every method, in table order.
+METHODS: dict[str, _Method] = {
+    "no filter": _no_filter,
+    "session offset": _offset,
+    "mean only": _mean_only,
+    "f-PCA keep L=1 (paper's text)": _fpca(1, remove=False),
+    "f-PCA remove L=1 (eq. 17)": _fpca(1, remove=True),
+    "f-PCA remove L=2": _fpca(2, remove=True),
+    "f-PCA remove L=CV": _fpca_cv,
+    "placement (least squares)": _placement(robust=False),
+    "placement (robust)": _placement(robust=True),
+}
+
+#: What each seed's record holds, summarised over seeds.
+VALUES = ("error_removed", "change_kept", "rmse_between", "detected")
+
+
+def _groups(curves: GaitSessionCurves, change: SessionChange | None) -> NDArray[np.intp]:
+    """Later (1) and earlier (0) sessions: the labels the session-effect test compares."""
+    n = curves.n_sessions
+    if change is not None:
+        return (change.weights(n) >= 0.5).astype(np.intp)
+    return (np.arange(n) >= n // 2).astype(np.intp)
+
+
+def _p_value(sessions: NDArray[np.float64], labels: NDArray[np.intp], seed: int) -> float:
+    try:
+        return session_effect_test(sessions, labels, 499, seed=seed).p_value
+    except ValueError:  # identical sessions (the sessions' mean): no effect can show
+        return 1.0
+
+
+def score_run(
+    curves: GaitSessionCurves, change: SessionChange | None, methods: Sequence[str], seed: int = 0
+) -> list[dict[str, Any]]:
+    """One record per method for one simulated run (:func:`mocapfda.metrics.filter_score` and the test)."""
+    x = np.asarray(curves.sessions)
+    c = np.asarray(curves.sessions_clean)
+    d = None if curves.change_truth is None else np.asarray(curves.change_truth)
+    column = curves.variables.index(change.variable) if change is not None else curves.variables.index("knee_y")
+    labels = _groups(curves, change)
+    records = []
+    for name in methods:
+        f, extra = METHODS[name](curves, x)
+        f0 = None if d is None else METHODS[name](curves, x - d)[0]
+        score = filter_score(x, f, c, d, f0)
+        p = [_p_value(f[i, :, :, column], labels, seed) for i in range(x.shape[0])]
+        records.append(
+            {
+                "method": name,
+                "error_removed": 100.0 * score.error_removed_all,
+                "change_kept": 100.0 * score.change_kept_all if d is not None else float("nan"),
+                "rmse_between": float(np.mean(score.rmse_between)),
+                "rmse_truth": float(np.mean(score.rmse_truth)),
+                "rmse_floor": float(np.mean(score.rmse_floor)),
+                "detected": 100.0 * float(np.mean(np.asarray(p) < 0.05)),
+                **extra,
+            }
+        )
+    return records
+
+
+def run_change(
+    changes: Sequence[str],
+    seeds: Sequence[int],
+    n_subjects: int = 5,
+    n_sessions: int = 10,
+    n_trials: int = 3,
+    radius_cm: float = 2.0,
+    methods: Sequence[str] | None = None,
+    progress: bool = False,
+) -> list[dict[str, Any]]:
+    """Every (change, method) over the seeds: rows of :func:`mocapfda.experiments._report.over_seeds`."""
+    names = list(METHODS) if methods is None else list(methods)
+    unknown = [m for m in names if m not in METHODS] + [c for c in changes if c not in CHANGES]
+    if unknown:
+        raise ValueError(
+            f"unknown method(s) or change(s) {unknown}; methods: {list(METHODS)}; changes: {list(CHANGES)}"
+        )
+    records = []
+    for change_name in changes:
+        change = CHANGES[change_name]
+        for seed in seeds:
+            start = time.perf_counter()
+            curves = gait_session_curves(n_subjects, n_sessions, n_trials, radius_cm, seed=seed, change=change)
+            for rec in score_run(curves, change, names, seed=seed):
+                records.append({"change": change_name, "seed": seed, **rec})
+            if progress:
+                print(f"  {change_name}, seed {seed}: {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    rows: list[dict[str, Any]] = []
+    for key in dict.fromkeys((r["change"], r["method"]) for r in records):
+        recs = [r for r in records if (r["change"], r["method"]) == key]
+        row: dict[str, Any] = {"change": key[0], "method": key[1], "seeds": [r["seed"] for r in recs]}
+        for v in VALUES:  # each value where it is defined (change kept: not without a change)
+            vals = [r[v] for r in recs]
+            row[v] = None if all(np.isnan(vals)) else interval_95(vals)
+        for v in ("mean_L", "placement_share"):
+            if v in recs[0]:
+                row[v] = interval_95([r[v] for r in recs])
+        rows.append(row)
+    return rows
+
+
+def format_rows(rows: Sequence[dict[str, Any]], *, markdown: bool = False) -> str:
+    """The table: every change and method, mean [95 % interval of the mean] over seeds."""
+    headers = ["change", "method", "error removed %", "change kept %", "RMSE between (deg)", "detected %"]
+    body = [
+        [
+            r["change"],
+            r["method"] + (f" (L = {r['mean_L'].mean:.1f})" if r.get("mean_L") is not None else ""),
+            r["error_removed"],
+            r["change_kept"],
+            r["rmse_between"],
+            r["detected"],
+        ]
+        for r in rows
+    ]
+    if markdown:
+        return format_markdown_table(headers, body, floatfmt=".1f")
+    text = [[c.format(".1f") if isinstance(c, Interval) else ("-" if c is None else c) for c in b] for b in body]
+    return format_table(headers, text)
+
+
+def plot_tradeoff(rows: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """Error removed (x) against change kept (y), one point per method, one panel per change, with intervals."""
+    changes = [
+        c for c in dict.fromkeys(r["change"] for r in rows) if any(r["change_kept"] for r in rows if r["change"] == c)
+    ]
+    fig, axes = new_figure(1, max(len(changes), 1), panel_size=(4.2, 3.8))
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    colours = {m: f"C{k % 10}" for k, m in enumerate(methods)}
+    for ax, change in zip(axes.ravel(), changes, strict=False):
+        for r in rows:
+            if r["change"] != change or r["change_kept"] is None:
+                continue
+            ex, ky = r["error_removed"], r["change_kept"]
+            xerr = None if np.isnan(ex.low) else [[ex.mean - ex.low], [ex.high - ex.mean]]
+            yerr = None if np.isnan(ky.low) else [[ky.mean - ky.low], [ky.high - ky.mean]]
+            ax.errorbar(ex.mean, ky.mean, xerr=xerr, yerr=yerr, fmt="o", color=colours[r["method"]], label=r["method"])
+        ax.axvline(90, color="0.6", lw=0.8, ls="--")
+        ax.axhline(90, color="0.6", lw=0.8, ls="--")
+        ax.set(title=change, xlabel="placement error removed (%)", ylabel="real change kept (%)")
+    handles, labels = axes.ravel()[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.subplots_adjust(bottom=0.3)
+    return save_figure(fig, path)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``mocapfda change``."""
+    parser.add_argument(
+        "--changes",
+        default="none,swing-bump,timing,amplitude,progressive,offset",
+        metavar="NAMES",
+        help=f"comma-separated changes (default: none,swing-bump,timing,amplitude,progressive,offset); known: {', '.join(CHANGES)}",
+    )
+    parser.add_argument("--seeds", type=positive_int, default=5, metavar="K", help="seeds S..S+K-1 (default 5)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (default 0)")
+    parser.add_argument("--subjects", type=positive_int, default=5, metavar="N", help="subjects (default 5)")
+    parser.add_argument("--sessions", type=positive_int, default=10, metavar="N", help="sessions (default 10)")
+    parser.add_argument("--trials", type=positive_int, default=3, metavar="N", help="trials per session (default 3)")
+    parser.add_argument(
+        "--radius-cm", type=nonnegative_float, default=2.0, metavar="R", help="placement radius, cm (default 2)"
+    )
+    parser.add_argument("--methods", default=None, metavar="NAMES", help="comma-separated methods (default: all)")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figure")
+    parser.add_argument("--no-progress", action="store_true", help="no per-run timings on stderr")
+    parser.add_argument("--out", required=True, metavar="DIR", help="folder for change.md, summary.json, tradeoff.png")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run from parsed CLI options: write change.md, summary.json and the figure, then print the table."""
+    start = time.perf_counter()
+    try:
+        changes = [c.strip() for c in args.changes.split(",") if c.strip()]
+        methods = None if args.methods is None else [m.strip() for m in args.methods.split(",") if m.strip()]
+        if not changes:
+            raise ValueError("--changes names no change")
+        if args.sessions < 3:
+            raise ValueError(
+                f"--sessions must be at least 3 (a change needs sessions before and after), got {args.sessions}"
+            )
+        out = check_out_dir(args.out, create=False)
+        seeds = seed_range(args.seed, args.seeds)
+        rows = run_change(
+            changes, seeds, args.subjects, args.sessions, args.trials, args.radius_cm, methods, not args.no_progress
+        )
+    except ValueError as err:
+        print(f"mocapfda change: error: {err}", file=sys.stderr)
+        return 2
+    make_out_dir(out)
+    head = (
+        f"Gait simulation, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, placement "
+        f"error within {args.radius_cm:g} cm, real change in right knee flexion; mean [95 % interval of the mean] "
+        f"over seeds {seeds[0]}..{seeds[-1]} (`mocapfda change`).\n\n"
+    )
+    md = out / "change.md"
+    settings = {k: v for k, v in vars(args).items() if isinstance(v, (int, float, str, bool, type(None)))}
+    md.write_text(head + format_rows(rows, markdown=True) + "\n", encoding="utf-8")
+    written = [
+        md,
+        write_json(out / "summary.json", {"settings": settings, "rows": seed_rows_jsonable(rows)}),
+    ]
+    if not args.no_figures and any(r["change_kept"] is not None for r in rows):  # no change: nothing to plot
+        written.append(plot_tradeoff(rows, out / "tradeoff.png"))
+    print(format_rows(rows))
+    print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
+    return 0

@@ -1,0 +1,381 @@
+"""A filter built from the physics of marker placement error: undo each session's constant segment rotations.
+
+A marker moved on a rigid segment turns that segment's measured frame by a fixed small rotation for the whole
+session. A joint's measured rotation is the relative rotation of its two segments, ``R = P' D``, so with the
+proximal frame off by ``Q_p`` and the distal by ``Q_d`` the session measures ``R_s(t) = Q_p' R(t) Q_d``: the
+true rotation with one constant rotation on each side. Its three Cardan angles then change by terms in a small
+space (a constant offset per angle plus cross-talk that follows the session's own angles), not by an arbitrary
+curve. :class:`PlacementFilter` estimates, per session, the two constant rotations ``A_s, B_s`` that bring its
+rotations closest to a reference (``A_s R_s(t) B_s ~ Rbar(t)``, six parameters per joint and session) and returns
+the angles of ``A_s R_s(t) B_s``. What two constant rotations cannot express (a phase-local change of
+flexion, a change of timing or amplitude) survives; what they can (a constant offset) is removed, whether it
+came from the markers or from the subject: without an anatomical reference the two cannot be told apart.
+
+Prior work this follows and differs from: Rivest (2005, J Biomech 38: 1604-1611) corrects knee axis
+misalignment by estimating constant rotations of the joint's axes that minimise cross-talk within one
+trial; Baudet et al. (2014, PLoS ONE 9: e102098) remove cross-talk by rotating the flexion axis onto the first
+principal component of the angles; Haratian et al. (2014) filter the between-session modes of the angle curves
+(:class:`mocapfda.filter.FPCAFilter`). Here the rotations are estimated *between sessions* (each session aligned
+to the sessions' reference), which is what placement error changes, and the fit is robust by default (Tukey's
+biweight over the cycle, iteratively reweighted): placement error moves the whole cycle in the shape its
+rotations dictate, a real change usually moves part of it, and down-weighting the part of the cycle a session
+does not share with the others keeps that part out of the estimated rotations. The reference is the sessions'
+own chordal mean, re-estimated from the aligned sessions (generalised Procrustes), with the mean rotation
+correction held at the identity: the error common to all sessions is not identifiable and stays.
+
+One joint at a time (three angles); segment rotations are not shared between the joints of one segment here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation
+from skfda import FDataGrid
+from sklearn.base import BaseEstimator, TransformerMixin
+from sklearn.utils.validation import check_is_fitted
+
+from mocapfda._validate import check_finite, real_array
+from mocapfda.angles import angles_to_rotation, rotation_to_angles
+
+__all__ = ["JointAngles", "PlacementFilter", "filter_joints", "joint_angles_of", "placement_share"]
+
+_FloatArray = NDArray[np.float64]
+
+# The MAD-to-SD factor of the robust scale.
+_MAD_SD = 1.4826
+
+
+def _polar(m: _FloatArray) -> _FloatArray:
+    """The rotations closest to each (…, 3, 3) matrix (orthogonal Procrustes, det +1)."""
+    u, _, vt = np.linalg.svd(m)
+    d = np.sign(np.linalg.det(u @ vt))
+    u = u.copy()
+    u[..., :, 2] *= d[..., None]
+    return u @ vt
+
+
+def _chordal_mean(r: _FloatArray, axis: int = 0) -> _FloatArray:
+    """The chordal L2 mean of rotations along ``axis``: the rotation closest to their arithmetic mean."""
+    return _polar(r.mean(axis=axis))
+
+
+class PlacementFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
+    """Undo each session's constant proximal and distal segment rotations of one joint.
+
+    Parameters
+    ----------
+    sequence : str, default "yxz"
+        The Cardan sequence the angles were computed with (mocapfda's clinical
+        knee, hip and ankle sequence; ``"zxy"`` for the pelvis).
+    columns : str, default "xyz"
+        Which axis each of the input's three columns is an angle about
+        (mocapfda's curves tables keep ``<joint>_x, _y, _z``).
+    intrinsic : bool, default True
+        The sequence's convention (:class:`mocapfda.angles.RotationSequence`).
+    proximal : bool, default True
+        Estimate the proximal rotation ``A_s``. False for a segment's orientation in the laboratory (the
+        pelvis, the foot's progression angles): no marker moves the lab's frame, so ``A_s = I``, and three
+        parameters fewer leave more of a real change alone.
+    robust : bool, default True
+        Tukey's biweight over the cycle (module docstring): the lab-safe setting, which keeps phase-local
+        real changes out of the estimated rotations. False: plain least squares.
+    tukey_c : float, default 2.0
+        The biweight's cut-off in robust SDs (MAD of the cycle's residuals): points of the cycle further
+        from the reference get no weight. Smaller keeps more of a phase-local change; the textbook 4.685
+        (95 % efficiency for normal errors) let 15-20 % of a 4-degree swing bump into the rotations in the
+        gait simulation (:mod:`mocapfda.experiments.change` compares them).
+    max_iter : int, default 30
+        Gauss-Newton (and, robust, reweighting) steps per estimate.
+    n_reference_iter : int, default 3
+        Re-estimations of the reference from the aligned sessions in ``fit``.
+
+    Attributes
+    ----------
+    reference_ : ndarray, shape (n_points, 3, 3)
+        The reference rotations ``Rbar(t)`` the sessions are aligned to.
+    proximal_, distal_ : ndarray, shape (n_sessions, 3, 3)
+        ``A_s`` and ``B_s`` of the sessions given to ``fit``.
+    placement_share_ : float
+        The share of the fitted sessions' between-session spread that the rotations explain
+        (:func:`placement_share`).
+
+    Examples
+    --------
+    >>> from mocapfda.angles import angles_to_rotation, rotation_to_angles
+    >>> t = np.linspace(0, 1, 101)
+    >>> true = np.column_stack([2 * np.sin(2 * np.pi * t), 30 + 25 * np.sin(2 * np.pi * t), np.zeros_like(t)])
+    >>> r = angles_to_rotation(true[:, [1, 0, 2]], "yxz")
+    >>> tilt = angles_to_rotation([[3.0, -2.0, 1.0]], "yxz")[0]
+    >>> sessions = np.stack([true, rotation_to_angles(tilt.T @ r, "yxz")[:, [1, 0, 2]]])
+    >>> out = PlacementFilter().fit_transform(sessions)
+    >>> bool(np.abs(out[0] - out[1]).max() < 1e-6)  # the tilt is undone; only the common error stays
+    True
+    """
+
+    def __init__(
+        self,
+        sequence: str = "yxz",
+        columns: str = "xyz",
+        intrinsic: bool = True,
+        proximal: bool = True,
+        robust: bool = True,
+        tukey_c: float = 2.0,
+        max_iter: int = 30,
+        n_reference_iter: int = 3,
+    ):
+        self.sequence = sequence
+        self.columns = columns
+        self.intrinsic = intrinsic
+        self.proximal = proximal
+        self.robust = robust
+        self.tukey_c = tukey_c
+        self.max_iter = max_iter
+        self.n_reference_iter = n_reference_iter
+
+    # --- input and output -------------------------------------------------------------------------------
+
+    def _check_params(self) -> None:
+        for name in ("sequence", "columns"):
+            value = getattr(self, name)
+            if not isinstance(value, str) or sorted(value) != ["x", "y", "z"]:
+                raise ValueError(f"{name} must name the axes x, y, z once each (e.g. 'yxz'), got {value!r}")
+        for name in ("intrinsic", "proximal", "robust"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise TypeError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        c = self.tukey_c
+        if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (np.isfinite(c) and c > 0):
+            raise ValueError(f"tukey_c must be a positive number of robust SDs, got {c!r}")
+        for name, low in (("max_iter", 1), ("n_reference_iter", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+
+    def _angles(self, x: ArrayLike | FDataGrid) -> tuple[_FloatArray, FDataGrid | None]:
+        grid = x if isinstance(x, FDataGrid) else None
+        raw = grid.data_matrix if grid is not None else x
+        data = real_array(raw, "X", what="a numeric array or an FDataGrid")
+        if data.ndim != 3 or data.shape[2] != 3:
+            raise ValueError(
+                "X must hold one joint's three angles per session: shape (n_sessions, n_points, 3) or an FDataGrid "
+                f"with three outputs; got shape {data.shape}. Filter each joint on its own"
+            )
+        if data.shape[1] < 2:
+            raise ValueError(f"X needs at least 2 points per curve, got {data.shape[1]}")
+        check_finite(data, "X", hint="fill or drop gaps before filtering")
+        return data, grid
+
+    def _rotations(self, angles: _FloatArray) -> _FloatArray:
+        order = [self.columns.index(a) for a in self.sequence]  # sequence order from the input's columns
+        flat = angles[..., order].reshape(-1, 3)
+        return angles_to_rotation(flat, self.sequence, intrinsic=self.intrinsic).reshape(angles.shape[:2] + (3, 3))
+
+    def _to_angles(self, rot: _FloatArray, like: _FloatArray) -> _FloatArray:
+        back = [self.sequence.index(a) for a in self.columns]
+        n_s, n_t = rot.shape[:2]
+        out = np.empty((n_s, n_t, 3))
+        for s in range(n_s):  # per session: unwrapping runs along each curve
+            seq = rotation_to_angles(rot[s], self.sequence, intrinsic=self.intrinsic, check=False)
+            out[s] = seq[:, back]
+        # keep each angle on the input's branch (a 360 deg wrap is the same rotation)
+        out += 360.0 * np.round((like - out).mean(axis=1, keepdims=True) / 360.0)
+        return out
+
+    # --- estimation ---------------------------------------------------------------------------------------
+
+    def _align(self, rot: _FloatArray, ref: _FloatArray) -> tuple[_FloatArray, _FloatArray]:
+        """(A_s, B_s) per session: minimise sum_t w_t |log(Rbar(t)' A R_s(t) B)|^2 (weights: Tukey if robust).
+
+        Gauss-Newton on the six small-rotation parameters: with ``e_t`` the rotation vector of
+        ``Rbar_t' A R_s(t) B``, turning A by ``a`` and B by ``b`` changes it by ``Rbar_t' a + b`` to first
+        order, a weighted linear least-squares problem per session (its minimum-norm solution where the
+        two are not separately identifiable: a joint that turns about one axis only). Alternating
+        Procrustes steps instead crawled along that valley (200 steps to converge on a knee).
+        """
+        n_s, n_t = rot.shape[:2]
+        a = np.broadcast_to(np.eye(3), (n_s, 3, 3)).copy()
+        b = a.copy()
+        w = np.ones((n_s, n_t))
+        ref_t = np.swapaxes(ref, 1, 2)  # Rbar_t'
+        n_par = 6 if self.proximal else 3
+        jac = np.concatenate([ref_t, np.broadcast_to(np.eye(3), ref_t.shape)], axis=2)[..., 6 - n_par :]  # (t, 3, p)
+        for _ in range(int(self.max_iter)):
+            resid_rot = ref_t[None] @ a[:, None] @ rot @ b[:, None]
+            e = Rotation.from_matrix(resid_rot.reshape(-1, 3, 3)).as_rotvec().reshape(n_s, n_t, 3)
+            if self.robust:
+                size = np.linalg.norm(e, axis=2)
+                scale = _MAD_SD * np.median(size, axis=1, keepdims=True)
+                u = size / np.maximum(float(self.tukey_c) * scale, 1e-12)
+                w = np.where(u < 1.0, (1.0 - u**2) ** 2, 0.0)
+            normal = np.einsum("st,tip,tiq->spq", w, jac, jac)
+            grad = np.einsum("st,tip,sti->sp", w, jac, e)
+            step = -np.einsum("spq,sq->sp", np.linalg.pinv(normal, rcond=1e-10, hermitian=True), grad)
+            if self.proximal:
+                a = Rotation.from_rotvec(step[:, :3]).as_matrix() @ a
+            b = b @ Rotation.from_rotvec(step[:, -3:]).as_matrix()
+            if np.abs(step).max() < 1e-10:
+                break
+        return a, b
+
+    def fit(self, X: ArrayLike | FDataGrid, y: Any = None) -> PlacementFilter:
+        """Estimate the reference from the sessions and each session's two rotations.
+
+        Parameters
+        ----------
+        X : array_like (n_sessions, n_points, 3) or FDataGrid
+            One joint's angles (degrees) in every session, on a common time-normalised grid.
+        y : ignored
+        """
+        self._check_params()
+        angles, _ = self._angles(X)
+        if angles.shape[0] < 2:
+            raise ValueError(f"PlacementFilter needs at least 2 sessions to compare, got {angles.shape[0]}")
+        rot = self._rotations(angles)
+        ref = _chordal_mean(rot, axis=0)
+        a = b = np.broadcast_to(np.eye(3), (rot.shape[0], 3, 3))
+        for _ in range(int(self.n_reference_iter) + 1):
+            a, b = self._align(rot, ref)
+            # hold the mean correction at the identity: the error common to all sessions is not identifiable
+            if self.proximal:
+                a = _chordal_mean(a, axis=0).T[None] @ a
+            b = b @ _chordal_mean(b, axis=0).T[None]
+            ref = _chordal_mean(a[:, None] @ rot @ b[:, None], axis=0)
+        self.reference_ = ref
+        self.proximal_, self.distal_ = a, b
+        self.n_points_ = angles.shape[1]
+        aligned = self._to_angles(a[:, None] @ rot @ b[:, None], angles)
+        self.placement_share_ = _share(angles, aligned)
+        return self
+
+    def transform(self, X: ArrayLike | FDataGrid) -> _FloatArray | FDataGrid:
+        """Each session's angles with its own two rotations, estimated against the reference, undone."""
+        check_is_fitted(self, "reference_")
+        self._check_params()
+        angles, grid = self._angles(X)
+        if angles.shape[1] != self.n_points_:
+            raise ValueError(f"X has {angles.shape[1]} points per curve but the filter was fitted on {self.n_points_}")
+        rot = self._rotations(angles)
+        a, b = self._align(rot, self.reference_)
+        out = self._to_angles(a[:, None] @ rot @ b[:, None], angles)
+        if grid is not None:
+            return grid.copy(data_matrix=out)
+        return out
+
+
+def _share(before: _FloatArray, after: _FloatArray) -> float:
+    """1 - (between-session sum of squares after) / (before), pooled over points and angles."""
+    dev_b = before - before.mean(axis=0)
+    dev_a = after - after.mean(axis=0)
+    total = float(np.sum(dev_b**2))
+    return float("nan") if total == 0.0 else 1.0 - float(np.sum(dev_a**2)) / total
+
+
+def placement_share(
+    X: ArrayLike | FDataGrid,
+    sequence: str = "yxz",
+    columns: str = "xyz",
+    intrinsic: bool = True,
+    proximal: bool = True,
+) -> float:
+    """How much of one joint's between-session spread constant segment rotations explain (0 to 1).
+
+    The diagnostic for a lab without the truth: the least-squares :class:`PlacementFilter` (no down-weighting)
+    is fitted, and the share of the between-session sum of squares it removes is returned. Near 1: the
+    sessions differ the way misplaced markers make them differ (and a constant real change would look the
+    same); well below 1: part of the spread is something rotations cannot express (a phase-local or timing
+    change, or noise), which a placement filter leaves in place.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 51)
+    >>> base = np.column_stack([np.zeros_like(t), 30 + 25 * np.sin(2 * np.pi * t), np.zeros_like(t)])
+    >>> offsets = np.stack([base + [0.0, d, 0.0] for d in (-2.0, 0.0, 2.0)])
+    >>> round(placement_share(offsets), 6)
+    1.0
+    """
+    return PlacementFilter(sequence, columns, intrinsic, proximal, robust=False).fit(X).placement_share_
+
+
+@dataclass(frozen=True)
+class JointAngles:
+    """How one joint's three angle variables were computed: what :func:`filter_joints` needs to undo rotations.
+
+    ``names`` are the variables' angle names in the order of ``sequence`` (``names[k]`` is the angle about
+    axis ``sequence[k]``), ``signs`` the model's sign per angle, ``proximal`` False for a joint whose parent
+    is the laboratory.
+    """
+
+    sequence: str
+    names: tuple[str, str, str]
+    signs: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    proximal: bool = True
+    intrinsic: bool = True
+
+
+def joint_angles_of(model: Any = None, sequences: dict[str, str] | None = None) -> dict[str, JointAngles]:
+    """The :class:`JointAngles` of every joint of a marker model, or of joints named by axis (``<joint>_x``).
+
+    With ``model`` (a :class:`mocapfda.model.MarkerModel`): its joints' sequences, angle names and signs,
+    and ``proximal = parent != "lab"``. Without: ``sequences`` (default
+    :data:`mocapfda.angles.CLINICAL_SEQUENCES`), angles named by their axes, signs +1, proximal.
+    """
+    if model is not None:
+        return {
+            name: JointAngles(
+                j.sequence, tuple(j.names), (float(j.signs[0]), float(j.signs[1]), float(j.signs[2])), j.parent != "lab"
+            )
+            for name, j in model.joints.items()
+        }
+    from mocapfda.angles import CLINICAL_SEQUENCES
+
+    seqs = dict(CLINICAL_SEQUENCES) if sequences is None else dict(sequences)
+    return {joint: JointAngles(seq, (seq[0], seq[1], seq[2])) for joint, seq in seqs.items()}
+
+
+def filter_joints(
+    sessions: ArrayLike,
+    variables: tuple[str, ...] | list[str],
+    joints: dict[str, JointAngles],
+    **params: Any,
+) -> tuple[_FloatArray, dict[str, float]]:
+    """:class:`PlacementFilter` on every joint of one subject's sessions; (filtered, placement share per joint).
+
+    Parameters
+    ----------
+    sessions : array_like, shape (n_sessions, n_points, n_vars)
+    variables : sequence of str
+        ``<joint>.<angle>`` (or ``<joint>_<angle>``) per column.
+    joints : mapping joint -> JointAngles
+        :func:`joint_angles_of`; a joint whose three angles are not all among ``variables`` is refused, and
+        variables of joints not named are returned unchanged.
+    **params
+        Other :class:`PlacementFilter` parameters (``robust``, ``tukey_c``, ...).
+    """
+    data = real_array(sessions, "sessions")
+    if data.ndim != 3 or data.shape[2] != len(variables):
+        raise ValueError(
+            f"sessions must be (n_sessions, n_points, n_vars) with one variable name per column; got shape "
+            f"{data.shape} and {len(variables)} names"
+        )
+    index = {v.replace("_", ".", 1) if "." not in v else v: k for k, v in enumerate(variables)}
+    out = data.copy()
+    shares: dict[str, float] = {}
+    for joint, spec in joints.items():
+        wanted = [f"{joint}.{n}" for n in spec.names]
+        found = [w for w in wanted if w in index]
+        if not found:
+            continue
+        if len(found) != 3:
+            raise ValueError(
+                f"joint {joint!r}: the placement filter needs all three of its angles {wanted}; the table has {found}"
+            )
+        cols = [index[w] for w in wanted]
+        signs = np.asarray(spec.signs, dtype=float)
+        raw = data[:, :, cols] * signs  # signs are +-1: the model's angles back to the sequence's
+        filt = PlacementFilter(spec.sequence, spec.sequence, spec.intrinsic, proximal=spec.proximal, **params)
+        out[:, :, cols] = filt.fit_transform(raw) * signs
+        shares[joint] = filt.placement_share_
+    return out, shares
