@@ -51,12 +51,13 @@ from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
-from mocapfda.placement import PlacementFilter, placement_share
+from mocapfda.placement import PlacementFilter, PlacementSpaceFilter, placement_share
 
 __all__ = [
     "FPCAFilter",
     "PeriodicMisfitWarning",
     "PlacementFilter",
+    "PlacementSpaceFilter",
     "default_n_basis",
     "loso_n_components",
     "placement_share",

@@ -41,7 +41,14 @@ from sklearn.utils.validation import check_is_fitted
 from mocapfda._validate import check_finite, real_array
 from mocapfda.angles import angles_to_rotation, rotation_to_angles
 
-__all__ = ["JointAngles", "PlacementFilter", "filter_joints", "joint_angles_of", "placement_share"]
+__all__ = [
+    "JointAngles",
+    "PlacementFilter",
+    "PlacementSpaceFilter",
+    "filter_joints",
+    "joint_angles_of",
+    "placement_share",
+]
 
 _FloatArray = NDArray[np.float64]
 
@@ -325,7 +332,11 @@ def joint_angles_of(model: Any = None, sequences: dict[str, str] | None = None) 
     if model is not None:
         return {
             name: JointAngles(
-                j.sequence, tuple(j.names), (float(j.signs[0]), float(j.signs[1]), float(j.signs[2])), j.parent != "lab"
+                str(getattr(j.sequence, "sequence", j.sequence)),  # a string or a RotationSequence
+                tuple(j.names),
+                (float(j.signs[0]), float(j.signs[1]), float(j.signs[2])),
+                j.parent != "lab",
+                bool(getattr(j.sequence, "intrinsic", True)),
             )
             for name, j in model.joints.items()
         }
@@ -339,9 +350,13 @@ def filter_joints(
     sessions: ArrayLike,
     variables: tuple[str, ...] | list[str],
     joints: dict[str, JointAngles],
+    space: bool = False,
     **params: Any,
 ) -> tuple[_FloatArray, dict[str, float]]:
     """:class:`PlacementFilter` on every joint of one subject's sessions; (filtered, placement share per joint).
+
+    ``space=True``: :class:`PlacementSpaceFilter` instead (offsets and cross-talk of the joint's own
+    flexion, which also covers shared and sliding markers); its share is computed the same way.
 
     Parameters
     ----------
@@ -373,9 +388,147 @@ def filter_joints(
                 f"joint {joint!r}: the placement filter needs all three of its angles {wanted}; the table has {found}"
             )
         cols = [index[w] for w in wanted]
+        if space:
+            space_filter = PlacementSpaceFilter(**params)
+            out[:, :, cols] = space_filter.fit_transform(data[:, :, cols])
+            shares[joint] = _share(data[:, :, cols], out[:, :, cols])
+            continue
         signs = np.asarray(spec.signs, dtype=float)
         raw = data[:, :, cols] * signs  # signs are +-1: the model's angles back to the sequence's
         filt = PlacementFilter(spec.sequence, spec.sequence, spec.intrinsic, proximal=spec.proximal, **params)
         out[:, :, cols] = filt.fit_transform(raw) * signs
         shares[joint] = filt.placement_share_
     return out, shares
+
+
+class PlacementSpaceFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
+    """Remove from each session only what lies in the placement space: offsets and cross-talk of its own motion.
+
+    To first order a misplaced marker changes each angle of a joint by ``a + b cos(theta(t)) + c sin(theta(t))``,
+    with ``theta`` the joint's dominant angle (its flexion) in the same session: a constant offset from a
+    frame turned about the flexion axis, and cross-talk that follows the flexion from a frame turned about
+    another axis. The same form also covers what :class:`PlacementFilter`'s rigid rotations cannot: a marker
+    that two segments share, or one that slides with the skin as the joint flexes (the robot arm's hinge
+    marker). Per session and angle, the deviation from the sessions' reference is regressed on those three
+    functions (Tukey's biweight by default, as :class:`PlacementFilter`), and only the fitted part is
+    removed; the mean correction over sessions is held at zero (the common error is not identifiable).
+
+    Parameters
+    ----------
+    dominant : int or None, default None
+        The column of the dominant angle; None: the one whose reference curve has the largest range.
+    robust : bool, default True
+    tukey_c : float, default 2.0
+    n_iter : int, default 3
+        Re-estimations of the reference from the corrected sessions.
+
+    Attributes
+    ----------
+    reference_ : ndarray, shape (n_points, n_angles)
+    coef_ : ndarray, shape (n_sessions, n_angles, 3)
+        ``(a, b, c)`` removed from each session given to ``fit``.
+    dominant_ : int
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 101)
+    >>> theta = 65 - 65 * np.cos(2 * np.pi * t)
+    >>> err = np.array([[0.5, -1.0, 0.3], [-0.2, 0.4, 0.8], [0.0, 0.6, -0.9]])
+    >>> r = np.radians(theta)
+    >>> X = np.stack([theta + a + b * np.cos(r) + c * np.sin(r) for a, b, c in err])[..., None]
+    >>> out = PlacementSpaceFilter(robust=False).fit_transform(X)
+    >>> bool(np.abs(out - out.mean(axis=0)).max() < 0.05)  # first order: the small second-order rest stays
+    True
+    """
+
+    def __init__(self, dominant: int | None = None, robust: bool = True, tukey_c: float = 2.0, n_iter: int = 3):
+        self.dominant = dominant
+        self.robust = robust
+        self.tukey_c = tukey_c
+        self.n_iter = n_iter
+
+    def _data(self, x: ArrayLike | FDataGrid) -> tuple[_FloatArray, FDataGrid | None]:
+        grid = x if isinstance(x, FDataGrid) else None
+        data = real_array(grid.data_matrix if grid is not None else x, "X", what="a numeric array or an FDataGrid")
+        if data.ndim == 2:
+            data = data[..., None]
+        if data.ndim != 3 or data.shape[1] < 4:
+            raise ValueError(
+                f"X must be (n_sessions, n_points) or (n_sessions, n_points, n_angles) with at least 4 points, "
+                f"got shape {data.shape}"
+            )
+        check_finite(data, "X", hint="fill or drop gaps before filtering")
+        return data, grid
+
+    def _check_params(self) -> None:
+        if not isinstance(self.robust, (bool, np.bool_)):
+            raise TypeError(f"robust must be True or False, got {self.robust!r}")
+        c = self.tukey_c
+        if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (np.isfinite(c) and c > 0):
+            raise ValueError(f"tukey_c must be a positive number of robust SDs, got {c!r}")
+        if isinstance(self.n_iter, bool) or not isinstance(self.n_iter, (int, np.integer)) or self.n_iter < 1:
+            raise ValueError(f"n_iter must be an integer >= 1, got {self.n_iter!r}")
+
+    def _fit_sessions(self, data: _FloatArray, ref: _FloatArray, dom: int) -> _FloatArray:
+        """(a, b, c) per session and angle: the placement-space fit of ``data - ref``."""
+        r = np.radians(data[:, :, dom])
+        design = np.stack([np.ones_like(r), np.cos(r), np.sin(r)], axis=2)  # (s, t, 3)
+        dev = data - ref[None]  # (s, t, v)
+        w = np.ones(dev.shape)
+        coef = np.zeros((data.shape[0], data.shape[2], 3))
+        for _ in range(20 if self.robust else 1):
+            normal = np.einsum("stv,stp,stq->svpq", w, design, design)
+            rhs = np.einsum("stv,stp,stv->svp", w, design, dev)
+            coef = np.linalg.solve(normal + 1e-12 * np.eye(3), rhs[..., None])[..., 0]
+            if not self.robust:
+                break
+            resid = np.abs(dev - np.einsum("stp,svp->stv", design, coef))
+            scale = _MAD_SD * np.median(resid, axis=1, keepdims=True)
+            u = resid / np.maximum(float(self.tukey_c) * scale, 1e-12)
+            w = np.where(u < 1.0, (1.0 - u**2) ** 2, 0.0)
+        return coef
+
+    def _removed(self, data: _FloatArray, coef: _FloatArray, dom: int) -> _FloatArray:
+        r = np.radians(data[:, :, dom])
+        design = np.stack([np.ones_like(r), np.cos(r), np.sin(r)], axis=2)
+        return np.einsum("stp,svp->stv", design, coef)
+
+    def fit(self, X: ArrayLike | FDataGrid, y: Any = None) -> PlacementSpaceFilter:
+        """Estimate the reference and each session's placement-space terms."""
+        self._check_params()
+        data, _ = self._data(X)
+        if data.shape[0] < 2:
+            raise ValueError(f"PlacementSpaceFilter needs at least 2 sessions to compare, got {data.shape[0]}")
+        ref = data.mean(axis=0)
+        if self.dominant is None:
+            dom = int(np.argmax(np.ptp(ref, axis=0)))
+        else:
+            if isinstance(self.dominant, bool) or not isinstance(self.dominant, (int, np.integer)):
+                raise ValueError(f"dominant must be a column index or None, got {self.dominant!r}")
+            if not 0 <= self.dominant < data.shape[2]:
+                raise ValueError(f"dominant={self.dominant} but X has {data.shape[2]} angle column(s)")
+            dom = int(self.dominant)
+        coef = np.zeros((data.shape[0], data.shape[2], 3))
+        for _ in range(int(self.n_iter)):
+            coef = self._fit_sessions(data, ref, dom)
+            removed = self._removed(data, coef, dom)
+            removed -= removed.mean(axis=0)  # the mean correction stays at zero
+            ref = (data - removed).mean(axis=0)
+        self.reference_, self.coef_, self.dominant_ = ref, coef, dom
+        self.n_points_ = data.shape[1]
+        return self
+
+    def transform(self, X: ArrayLike | FDataGrid) -> _FloatArray | FDataGrid:
+        """Each session minus its own placement-space terms against the reference."""
+        check_is_fitted(self, "reference_")
+        self._check_params()
+        data, grid = self._data(X)
+        if data.shape[1] != self.n_points_ or data.shape[2] != self.reference_.shape[1]:
+            raise ValueError(
+                f"X has shape {data.shape[1:]} per session but the filter was fitted on {self.reference_.shape}"
+            )
+        coef = self._fit_sessions(data, self.reference_, self.dominant_)
+        out = data - self._removed(data, coef, self.dominant_)
+        if isinstance(X, FDataGrid):
+            return X.copy(data_matrix=out)
+        return out[..., 0] if np.asarray(X).ndim == 2 else out

@@ -294,3 +294,113 @@ def test_change_experiment_scores_every_method_and_the_command_writes_its_files(
     assert [r["method"] for r in summary["rows"]] == ["no filter", "session offset"]
     assert (out / "change.md").read_text().count("| none |") == 2 and (out / "tradeoff.png").exists() is False
     assert main(["change", "--changes", "nope", "--out", str(tmp_path / "x")]) == 2
+
+
+# --- the robot arm with a change, and the placement-space filter ---------------------------------------------
+
+
+def test_robot_arm_change_reaches_the_markers_and_only_the_sessions_it_names() -> None:
+    from mocapfda.simulate.robot_arm import simulate_robot_arm
+
+    change = SessionChange("bump", "flexion", 4.0, centre=0.25, width=0.05)
+    plain = simulate_robot_arm(4, 0.01, seed=1)
+    changed = simulate_robot_arm(4, 0.01, seed=1, change=change)
+    np.testing.assert_array_equal(plain.markers[:2], changed.markers[:2])  # sessions 0-1 carry none
+    assert np.abs(plain.markers[2:] - changed.markers[2:]).max() > 1e-3
+    extra = changed.session_angle_deg - plain.session_angle_deg
+    assert extra[:2].max() == 0.0 and extra[2:].max() == pytest.approx(4.0, abs=1e-3)
+    with pytest.raises(ValueError, match="variable='flexion'"):
+        simulate_robot_arm(2, 0.01, seed=1, change=SessionChange("bump", "knee_y", 4.0))
+    with pytest.raises(ValueError, match="within \\[0, 180\\)"):
+        simulate_robot_arm(2, 0.01, seed=1, change=SessionChange("offset", "flexion", -5.0, sessions="one"))
+
+
+def test_robot_arm_change_curves_keep_both_truths() -> None:
+    from mocapfda.experiments.change import robot_arm_change_curves
+
+    change = SessionChange("bump", "flexion", 4.0, centre=0.25, width=0.05)
+    cc = robot_arm_change_curves(change, seed=2, n_sessions=4, radius_cm=1.0)
+    assert cc.sessions.shape == (1, 4, 101, 3) and cc.variables[0] == "elbow_flexion"
+    truth = cc.change_truth[0, :, :, 0]
+    # measured: the change itself, spread a little by cycles of unequal length (the programme speeds up and slows)
+    assert np.abs(truth[:2]).max() < 1e-6 and 3.5 < truth[2:].max() < 5.5
+    # cycles run from maximal flexion (programme phase 0.5): the bump at phase 0.25 sits at 75 % of them
+    assert 65 < cc.argvals[np.argmax(truth[2])] < 85
+    assert cc.joints["elbow"].sequence == "xyz" and cc.joints["elbow"].proximal  # the arm's RB1, not the lab
+
+
+def test_placement_space_filter_removes_offsets_and_crosstalk_of_the_own_flexion() -> None:
+    from mocapfda.filter import PlacementSpaceFilter
+
+    theta = 65 - 65 * np.cos(2 * np.pi * T)
+    r = np.radians(theta)
+    rng = np.random.default_rng(4)
+    coef = rng.normal(0, 1, (6, 3))
+    base = np.column_stack([theta, 0.2 * np.sin(2 * np.pi * T), 0.1 * np.cos(2 * np.pi * T)])
+    terms = coef[:, None, 0] + coef[:, None, 1] * np.cos(r) + coef[:, None, 2] * np.sin(r)
+    sessions = base[None] + np.stack([terms, 0.3 * terms, -0.5 * terms], axis=2)
+    filt = PlacementSpaceFilter(robust=False).fit(sessions)
+    assert filt.dominant_ == 0
+    out = filt.transform(sessions)
+    spread = np.sqrt(np.mean((sessions - sessions.mean(axis=0)) ** 2))
+    # what is left is second order in the error (theta itself moves with it): a few % of the spread
+    assert np.sqrt(np.mean((out - out.mean(axis=0)) ** 2)) < 0.05 * spread
+    # the mean correction is held at zero: the common error stays in the sessions' mean
+    np.testing.assert_allclose(out.mean(axis=0), sessions.mean(axis=0), atol=0.05 * spread)
+    assert PlacementSpaceFilter().fit_transform(sessions[..., 0]).shape == (6, T.size)  # one angle
+    with pytest.raises(ValueError, match="dominant=3"):
+        PlacementSpaceFilter(dominant=3).fit(sessions)
+    with pytest.raises(ValueError, match="at least 2 sessions"):
+        PlacementSpaceFilter().fit(sessions[:1])
+
+
+def test_filter_joints_follows_the_models_names_signs_and_parents() -> None:
+    from mocapfda.placement import JointAngles, filter_joints, joint_angles_of
+
+    true = _joint_motion()
+    sessions, _, _ = _misplace(true, 5, seed=3)
+    # the model's angles: named, in sequence order (y, x, z), the second one sign-flipped
+    as_model = np.stack([sessions[..., 1], -sessions[..., 0], sessions[..., 2]], axis=-1)
+    spec = {"knee": JointAngles("yxz", ("flexion", "adduction", "rotation"), (1.0, -1.0, 1.0))}
+    names = ("knee.flexion", "knee.adduction", "knee.rotation")
+    out, shares = filter_joints(as_model, names, spec, robust=False)
+    assert shares["knee"] == pytest.approx(1.0, abs=1e-9) and np.abs(out - out.mean(axis=0)).max() < 1e-6
+    with pytest.raises(ValueError, match="all three of its angles"):
+        filter_joints(as_model[..., :2], names[:2], spec)
+    from mocapfda.model import load_model
+
+    lower = joint_angles_of(load_model("lower_limb"))
+    assert not lower["pelvis"].proximal and not lower["foot"].proximal and lower["knee"].proximal
+    assert lower["knee"].names == ("y", "x", "z") and lower["knee"].sequence == "yxz"
+
+
+def test_removing_the_dominant_mode_reduces_the_variance_by_pc1s_share() -> None:
+    """Why variance reduction cannot judge the filter: "remove L = 1" reduces it by PC1's share, by construction."""
+    from skfda.representation.basis import FourierBasis
+
+    from mocapfda.filter import FPCAFilter
+    from mocapfda.metrics import between_session_variance
+    from mocapfda.simulate.gait import gait_session_curves
+
+    c = gait_session_curves(n_subjects=2, n_sessions=6, n_trials=1, seed=4)
+    basis = FourierBasis((0, 100), 21)
+    for i in range(2):
+        for v in range(15):
+            fd = FDataGrid(c.sessions[i, :, :, v], grid_points=c.argvals)
+            filt = FPCAFilter(1, keep="minor", basis=basis)
+            out = filt.fit_transform(fd)
+            reduction = 1 - between_session_variance(out) / between_session_variance(fd)
+            # the grid's mean variance against the basis' L2 metric: the same up to the fit and the quadrature
+            assert reduction == pytest.approx(filt.explained_variance_ratio_[0], abs=0.01)
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["mocapfda.placement", "mocapfda.inference", "mocapfda.simulate.change", "mocapfda.metrics", "mocapfda.filter"],
+)
+def test_doctests_of_the_new_modules(name) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0

@@ -23,6 +23,7 @@ VIGNETTE_DIR = Path(__file__).resolve().parent
 VIGNETTES = (
     "robot_arm.py",
     "gait.py",
+    "keeps_what_matters.py",
     "validating_against_r.py",
     "skfda_to_r.py",
     "from_c3d_files.py",

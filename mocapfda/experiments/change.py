@@ -42,6 +42,7 @@ import dataclasses
 import sys
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -68,9 +69,9 @@ from mocapfda.experiments.gait import DEFAULT_N_BASIS, filter_sessions
 from mocapfda.filter import loso_n_components
 from mocapfda.inference import session_effect_test
 from mocapfda.metrics import filter_score
-from mocapfda.placement import filter_joints, joint_angles_of
-from mocapfda.simulate.change import SessionChange
-from mocapfda.simulate.gait import GaitSessionCurves, gait_session_curves, lower_limb_model
+from mocapfda.placement import JointAngles, filter_joints, joint_angles_of
+from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
+from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
 
 __all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
 
@@ -89,34 +90,125 @@ CHANGES: dict[str, SessionChange | None] = {
 }
 
 
-_Method = Callable[[GaitSessionCurves, NDArray[np.float64]], tuple[NDArray[np.float64], dict[str, float]]]
+@dataclass(frozen=True)
+class ChangeCurves:
+    """Session curves with both truths, for either simulation (the arrays are (groups, sessions, points, vars)).
+
+    ``sessions_clean`` are the same sessions measured with perfectly placed markers (the change included),
+    ``change_truth`` the change itself (None without one); ``joints`` says how each joint's angles were
+    computed (:func:`mocapfda.placement.joint_angles_of`); ``changed`` is the variable the session-effect
+    test looks at.
+    """
+
+    argvals: NDArray[np.float64]
+    variables: tuple[str, ...]
+    sessions: NDArray[np.float64]
+    sessions_clean: NDArray[np.float64]
+    change_truth: NDArray[np.float64] | None
+    joints: dict[str, JointAngles]
+    changed: str
+
+    @property
+    def n_subjects(self) -> int:
+        return self.sessions.shape[0]
+
+    @property
+    def n_sessions(self) -> int:
+        return self.sessions.shape[1]
 
 
-def _with(curves: GaitSessionCurves, sessions: NDArray[np.float64]) -> GaitSessionCurves:
+def gait_change_curves(
+    change: SessionChange | None,
+    seed: int,
+    n_subjects: int = 5,
+    n_sessions: int = 10,
+    n_trials: int = 3,
+    radius_cm: float = 2.0,
+) -> ChangeCurves:
+    """The gait simulation with a real change (:func:`mocapfda.simulate.gait.gait_session_curves`)."""
+    g = gait_session_curves(n_subjects, n_sessions, n_trials, radius_cm, seed=seed, change=change)
+    return ChangeCurves(
+        g.argvals,
+        g.variables,
+        np.asarray(g.sessions),
+        np.asarray(g.sessions_clean),
+        None if g.change_truth is None else np.asarray(g.change_truth),
+        joint_angles_of(lower_limb_model(g.settings.get("sequence", "clinical"))),
+        "knee_y" if change is None else change.variable,
+    )
+
+
+def robot_arm_change_curves(
+    change: SessionChange | None, seed: int, n_sessions: int = 10, radius_cm: float = 2.0, noise_mm: float = 0.05
+) -> ChangeCurves:
+    """The robot arm with a real change of its programmed flexion (``variable="flexion"``), one group.
+
+    The sessions, the same sessions with the markers on their nominal spots (same noise), and those without
+    the change, each through the files pipeline with the shipped ``robot_arm`` model (all three angles).
+    """
+    from mocapfda.experiments.robot_arm import robot_arm_model
+    from mocapfda.sessions import process_recording
+    from mocapfda.simulate.robot_arm import simulate_robot_arm
+
+    model = robot_arm_model()
+    stream = np.random.SeedSequence(seed)
+    zeros = np.zeros((n_sessions, 5, 3))
+
+    def curves(radius_m: float, with_change: bool) -> NDArray[np.float64]:
+        rec = simulate_robot_arm(
+            n_sessions,
+            radius_m,
+            noise_mm=noise_mm,
+            displacements=None if radius_m else zeros,
+            seed=np.random.default_rng(stream),
+            change=change if with_change else None,
+        )
+        return np.stack([process_recording(r, model).cycles.mean(axis=0) for r in rec.recordings()])
+
+    measured = curves(radius_cm / 100.0, True)
+    clean = curves(0.0, True)
+    truth = None if change is None else clean - curves(0.0, False)
+    variables = tuple(v.replace(".", "_") for v in model.variables)
+    n_points = measured.shape[1]
+    return ChangeCurves(
+        np.linspace(0.0, 100.0, n_points),
+        variables,
+        measured[None],
+        clean[None],
+        None if truth is None else truth[None],
+        joint_angles_of(model),
+        variables[0],
+    )
+
+
+_Method = Callable[[ChangeCurves, NDArray[np.float64]], tuple[NDArray[np.float64], dict[str, float]]]
+
+
+def _with(curves: ChangeCurves, sessions: NDArray[np.float64]) -> ChangeCurves:
     return dataclasses.replace(curves, sessions=sessions)
 
 
-def _no_filter(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+def _no_filter(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
     return x.copy(), {}
 
 
-def _offset(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+def _offset(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
     # each session moved by its own mean over the cycle onto the sessions' mean level
     return x - x.mean(axis=2, keepdims=True) + x.mean(axis=(1, 2), keepdims=True), {}
 
 
-def _mean_only(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+def _mean_only(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
     return np.broadcast_to(x.mean(axis=1, keepdims=True), x.shape).copy(), {}
 
 
 def _fpca(n_components: int, remove: bool) -> _Method:
-    def method(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    def method(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
         return filter_sessions(_with(curves, x), n_components=n_components, remove_dominant=remove), {}
 
     return method
 
 
-def _fpca_cv(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+def _fpca_cv(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
     """Remove as many dominant modes as leave-one-session-out CV finds, per subject and variable."""
     from mocapfda.filter import FPCAFilter
 
@@ -133,15 +225,12 @@ def _fpca_cv(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray
     return out, {"mean_L": float(np.mean(chosen))}
 
 
-def _placement(robust: bool) -> _Method:
-    def method(curves: GaitSessionCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+def _placement(robust: bool, space: bool = False) -> _Method:
+    def method(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
         out = np.empty_like(x)
         shares = []
-        # the shipped model's joints (sequences, angle names, which joints hang off the lab), unless the run
-        # analysed with other sequences
-        joints = joint_angles_of(lower_limb_model(curves.settings.get("sequence", "clinical")))
         for i in range(x.shape[0]):
-            out[i], share = filter_joints(x[i], curves.variables, joints, robust=robust)
+            out[i], share = filter_joints(x[i], curves.variables, curves.joints, space=space, robust=robust)
             shares.append(np.mean(list(share.values())))
         return out, {"placement_share": float(np.mean(shares))}
 
@@ -159,13 +248,14 @@ METHODS: dict[str, _Method] = {
     "f-PCA remove L=CV": _fpca_cv,
     "placement (least squares)": _placement(robust=False),
     "placement (robust)": _placement(robust=True),
+    "placement space (robust)": _placement(robust=True, space=True),
 }
 
 #: What each seed's record holds, summarised over seeds.
 VALUES = ("error_removed", "change_kept", "rmse_between", "detected")
 
 
-def _groups(curves: GaitSessionCurves, change: SessionChange | None) -> NDArray[np.intp]:
+def _groups(curves: ChangeCurves, change: SessionChange | None) -> NDArray[np.intp]:
     """Later (1) and earlier (0) sessions: the labels the session-effect test compares."""
     n = curves.n_sessions
     if change is not None:
@@ -181,13 +271,13 @@ def _p_value(sessions: NDArray[np.float64], labels: NDArray[np.intp], seed: int)
 
 
 def score_run(
-    curves: GaitSessionCurves, change: SessionChange | None, methods: Sequence[str], seed: int = 0
+    curves: ChangeCurves, change: SessionChange | None, methods: Sequence[str], seed: int = 0
 ) -> list[dict[str, Any]]:
     """One record per method for one simulated run (:func:`mocapfda.metrics.filter_score` and the test)."""
     x = np.asarray(curves.sessions)
     c = np.asarray(curves.sessions_clean)
     d = None if curves.change_truth is None else np.asarray(curves.change_truth)
-    column = curves.variables.index(change.variable) if change is not None else curves.variables.index("knee_y")
+    column = curves.variables.index(curves.changed)
     labels = _groups(curves, change)
     records = []
     for name in methods:
@@ -210,6 +300,27 @@ def score_run(
     return records
 
 
+EXPERIMENTS = ("gait", "robot-arm")
+
+
+def change_curves(
+    experiment: str,
+    change: SessionChange | None,
+    seed: int,
+    n_subjects: int = 5,
+    n_sessions: int = 10,
+    n_trials: int = 3,
+    radius_cm: float = 2.0,
+) -> ChangeCurves:
+    """One simulated run of either experiment; on the robot arm the change is of its programmed flexion."""
+    if experiment == "gait":
+        return gait_change_curves(change, seed, n_subjects, n_sessions, n_trials, radius_cm)
+    if experiment == "robot-arm":
+        robot = None if change is None else dataclasses.replace(change, variable=ROBOT_FLEXION)
+        return robot_arm_change_curves(robot, seed, n_sessions, radius_cm)
+    raise ValueError(f"experiment must be one of {EXPERIMENTS}, got {experiment!r}")
+
+
 def run_change(
     changes: Sequence[str],
     seeds: Sequence[int],
@@ -219,8 +330,13 @@ def run_change(
     radius_cm: float = 2.0,
     methods: Sequence[str] | None = None,
     progress: bool = False,
+    experiment: str = "gait",
 ) -> list[dict[str, Any]]:
-    """Every (change, method) over the seeds: rows of :func:`mocapfda.experiments._report.over_seeds`."""
+    """Every (change, method) over the seeds, each value as mean and 95 % interval of the mean.
+
+    ``experiment``: ``"gait"`` (``n_subjects`` groups of ``n_sessions``) or ``"robot-arm"`` (one group of
+    ``n_sessions`` per seed; ``n_subjects`` and ``n_trials`` unused).
+    """
     names = list(METHODS) if methods is None else list(methods)
     unknown = [m for m in names if m not in METHODS] + [c for c in changes if c not in CHANGES]
     if unknown:
@@ -232,7 +348,7 @@ def run_change(
         change = CHANGES[change_name]
         for seed in seeds:
             start = time.perf_counter()
-            curves = gait_session_curves(n_subjects, n_sessions, n_trials, radius_cm, seed=seed, change=change)
+            curves = change_curves(experiment, change, seed, n_subjects, n_sessions, n_trials, radius_cm)
             for rec in score_run(curves, change, names, seed=seed):
                 records.append({"change": change_name, "seed": seed, **rec})
             if progress:
@@ -304,6 +420,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAMES",
         help=f"comma-separated changes (default: none,swing-bump,timing,amplitude,progressive,offset); known: {', '.join(CHANGES)}",
     )
+    parser.add_argument(
+        "--experiment",
+        choices=EXPERIMENTS,
+        default="gait",
+        help="gait (default: the change in right knee flexion) or robot-arm (in its programmed flexion)",
+    )
     parser.add_argument("--seeds", type=positive_int, default=5, metavar="K", help="seeds S..S+K-1 (default 5)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (default 0)")
     parser.add_argument("--subjects", type=positive_int, default=5, metavar="N", help="subjects (default 5)")
@@ -333,16 +455,33 @@ def run(args: argparse.Namespace) -> int:
         out = check_out_dir(args.out, create=False)
         seeds = seed_range(args.seed, args.seeds)
         rows = run_change(
-            changes, seeds, args.subjects, args.sessions, args.trials, args.radius_cm, methods, not args.no_progress
+            changes,
+            seeds,
+            args.subjects,
+            args.sessions,
+            args.trials,
+            args.radius_cm,
+            methods,
+            not args.no_progress,
+            args.experiment,
         )
     except ValueError as err:
         print(f"mocapfda change: error: {err}", file=sys.stderr)
         return 2
     make_out_dir(out)
+    if args.experiment == "gait":
+        design = (
+            f"Gait simulation, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, placement "
+            f"error within {args.radius_cm:g} cm, real change in right knee flexion"
+        )
+    else:
+        design = (
+            f"Robot arm, {args.sessions} sessions, every marker moved by {args.radius_cm:g} cm, real change in the "
+            "programmed flexion"
+        )
     head = (
-        f"Gait simulation, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, placement "
-        f"error within {args.radius_cm:g} cm, real change in right knee flexion; mean [95 % interval of the mean] "
-        f"over seeds {seeds[0]}..{seeds[-1]} (`mocapfda change`).\n\n"
+        f"{design}; mean [95 % interval of the mean] over seeds {seeds[0]}..{seeds[-1]} "
+        f"(`mocapfda change --experiment {args.experiment}`).\n\n"
     )
     md = out / "change.md"
     settings = {k: v for k, v in vars(args).items() if isinstance(v, (int, float, str, bool, type(None)))}

@@ -59,7 +59,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -161,8 +161,24 @@ class GaitResult:
     settings: dict = field(default_factory=dict)
 
 
+class SessionArrays(Protocol):
+    """What :func:`filter_sessions` reads: the grid, the (subjects, sessions, points, variables) curves."""
+
+    @property
+    def argvals(self) -> NDArray[np.float64]: ...
+
+    @property
+    def sessions(self) -> NDArray[np.float64]: ...
+
+    @property
+    def variables(self) -> tuple[str, ...]: ...
+
+    @property
+    def n_subjects(self) -> int: ...
+
+
 def filter_sessions(
-    curves: GaitSessionCurves,
+    curves: SessionArrays,
     *,
     n_components: int = 1,
     centerfns: bool = True,

@@ -23,6 +23,7 @@ change in the last), ``"one"`` (the last session only).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,9 +31,11 @@ from numpy.typing import NDArray
 
 from mocapfda.simulate.gait_model import GENERATED_VARIABLES, normative_angles, shift_phase
 
-__all__ = ["CHANGE_KINDS", "CHANGE_SESSIONS", "SessionChange"]
+__all__ = ["CHANGE_KINDS", "CHANGE_SESSIONS", "ROBOT_FLEXION", "SessionChange"]
 
 CHANGE_KINDS = ("bump", "offset", "timing", "amplitude")
+#: The robot arm's one programmed angle, as a ``variable``.
+ROBOT_FLEXION = "flexion"
 CHANGE_SESSIONS = ("later", "progressive", "one")
 
 
@@ -45,7 +48,8 @@ class SessionChange:
     kind : {"bump", "offset", "timing", "amplitude"}
         The shape (module docstring).
     variable : str
-        One of :data:`~mocapfda.simulate.gait_model.GENERATED_VARIABLES` (``"knee_y"``: knee flexion).
+        One of :data:`~mocapfda.simulate.gait_model.GENERATED_VARIABLES` (``"knee_y"``: knee flexion), or
+        ``"flexion"``: the robot arm's programmed flexion (:func:`mocapfda.simulate.robot_arm.simulate_robot_arm`).
     size : float
         Degrees (bump peak, offset), percent of the stride (timing), or percent of the amplitude (amplitude).
     centre, width : float
@@ -73,9 +77,10 @@ class SessionChange:
     def __post_init__(self) -> None:
         if self.kind not in CHANGE_KINDS:
             raise ValueError(f"kind must be one of {CHANGE_KINDS}, got {self.kind!r}")
-        if self.variable not in GENERATED_VARIABLES:
+        if self.variable not in GENERATED_VARIABLES + (ROBOT_FLEXION,):
             raise ValueError(
-                f"variable must be a generated gait angle, one of {GENERATED_VARIABLES}, got {self.variable!r}"
+                f"variable must be a generated gait angle, one of {GENERATED_VARIABLES}, or {ROBOT_FLEXION!r} "
+                f"(the robot arm), got {self.variable!r}"
             )
         if self.sessions not in CHANGE_SESSIONS:
             raise ValueError(f"sessions must be one of {CHANGE_SESSIONS}, got {self.sessions!r}")
@@ -88,7 +93,9 @@ class SessionChange:
 
     @property
     def column(self) -> int:
-        """Index of the changed variable among the generated angles."""
+        """Index of the changed variable among the generated gait angles."""
+        if self.variable == ROBOT_FLEXION:
+            raise ValueError("the robot arm's flexion is not a generated gait angle")
         return GENERATED_VARIABLES.index(self.variable)
 
     def weights(self, n_sessions: int) -> NDArray[np.float64]:
@@ -104,10 +111,31 @@ class SessionChange:
         return w
 
     def delta(self, phase: NDArray[np.float64], coefficients: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The full change of the variable (degrees) at ``phase``, for curves with these Fourier coefficients.
+        """The full change of a gait variable (degrees) at ``phase``, for curves with these Fourier coefficients.
 
         ``coefficients``: (..., 12, 2H + 1), broadcasting against ``phase`` (per-trial curves); the
         timing and amplitude changes depend on the curve they change.
+        """
+        coef = np.asarray(coefficients, dtype=float)
+
+        def curve(p: NDArray[np.float64]) -> NDArray[np.float64]:
+            return normative_angles(p, coef)[..., self.column]
+
+        def delayed(p: NDArray[np.float64], d: float) -> NDArray[np.float64]:
+            return normative_angles(p, shift_phase(coef, d))[..., self.column]
+
+        return self.delta_of(np.asarray(phase, dtype=float), curve, coef[..., self.column, 0], delayed)
+
+    def delta_of(
+        self,
+        phase: NDArray[np.float64],
+        curve: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+        mean: float | NDArray[np.float64],
+        delayed: Callable[[NDArray[np.float64], float], NDArray[np.float64]] | None = None,
+    ) -> NDArray[np.float64]:
+        """The full change of any cyclic curve: ``curve(phase)`` (phase in cycles), its mean over a cycle.
+
+        ``delayed(p, d)`` is the curve delayed by ``d`` cycles (default ``curve(p - d)``).
         """
         p = np.asarray(phase, dtype=float)
         if self.kind == "bump":
@@ -115,9 +143,8 @@ class SessionChange:
             return self.size * np.exp(-0.5 * (d / self.width) ** 2)
         if self.kind == "offset":
             return np.full(p.shape, float(self.size))
-        coef = np.asarray(coefficients, dtype=float)
-        own = normative_angles(p, coef)[..., self.column]
+        own = curve(p)
         if self.kind == "timing":
-            return normative_angles(p, shift_phase(coef, self.size / 100.0))[..., self.column] - own
-        mean = coef[..., self.column, 0]
+            later = curve(p - self.size / 100.0) if delayed is None else delayed(p, self.size / 100.0)
+            return later - own
         return (own - mean) * (self.size / 100.0)

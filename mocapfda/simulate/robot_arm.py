@@ -63,6 +63,7 @@ from typing import Literal
 
 import numpy as np
 
+from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.noise import Seed, as_generator, codamotion_noise
 
 __all__ = [
@@ -337,7 +338,9 @@ class RobotArmRecordings:
     markers : ndarray, shape (n_sessions, n_frames, n_markers, 3)
         Measured marker positions in the laboratory (metres), noise included.
     angle_deg : ndarray, shape (n_frames,)
-        The programmed flexion (the truth), the same in every session.
+        The programmed flexion (the truth), the same in every session (without ``change``).
+    session_angle_deg : ndarray, shape (n_sessions, n_frames)
+        Each session's flexion: ``angle_deg`` plus the session's share of ``change``.
     time_s : ndarray, shape (n_frames,)
     local_positions : ndarray, shape (n_sessions, n_markers, 3)
         Where each marker was actually stuck, in its body's local frame.
@@ -363,6 +366,7 @@ class RobotArmRecordings:
     geometry: RobotArmGeometry
     program: FlexionProgram
     marker_names: tuple[str, ...] = field(default=MARKER_NAMES)
+    session_angle_deg: np.ndarray | None = None
 
     @property
     def n_sessions(self) -> int:
@@ -410,8 +414,10 @@ def _forward_kinematics(
 ) -> np.ndarray:
     """Lab positions (n_sessions, n_frames, n_markers, 3) of markers fixed at ``local`` in their bodies."""
     moving = np.array([b == "rb2" for b in bodies])
-    theta = np.deg2rad(angle_deg)[:, None] * moving[None, :]  # (n_frames, n_markers): RB1 markers see 0
-    c, s = np.cos(theta)[None], np.sin(theta)[None]
+    theta = np.deg2rad(angle_deg)[..., :, None] * moving  # (..., n_frames, n_markers): RB1 markers see 0
+    c, s = np.cos(theta), np.sin(theta)
+    if c.ndim == 2:  # one flexion for every session
+        c, s = c[None], s[None]
     x, y, z = (local[:, None, :, i] for i in range(3))  # each (n_sessions, 1, n_markers)
     # Rx(theta) about the hinge axis written out per component (cheaper than a 3x3 product)
     rotated = np.stack(np.broadcast_arrays(x, c * y - s * z, s * y + c * z), axis=-1)
@@ -427,6 +433,7 @@ def simulate_robot_arm(
     program: FlexionProgram | None = None,
     displacements: np.ndarray | None = None,
     seed: Seed = None,
+    change: SessionChange | None = None,
 ) -> RobotArmRecordings:
     """Simulate ``n_sessions`` recordings of the robot arm with markers moved by ``radius_m``.
 
@@ -448,6 +455,10 @@ def simulate_robot_arm(
         then stay 0 and is recorded as the largest displacement.
     seed : int, Generator, SeedSequence or None
         One stream: the placements are drawn first, then the noise.
+    change : SessionChange, optional
+        A real change of the programmed flexion between sessions (``variable="flexion"``; its phase is
+        the programme's cycle, 0 at extension, 0.5 at maximal flexion), the session's share of it by
+        :meth:`~mocapfda.simulate.change.SessionChange.weights`; the random draws do not depend on it.
 
     Returns
     -------
@@ -485,7 +496,28 @@ def simulate_robot_arm(
         radius_m = float(np.linalg.norm(moved, axis=-1).max())
     local = nominal + moved
     angle = program.angle_deg()
-    markers = _forward_kinematics(local, geometry.marker_bodies(), angle, np.asarray(geometry.hinge_position_m))
+    per_session = np.broadcast_to(angle, (n_sessions, angle.size))
+    if change is not None:
+        if change.variable != ROBOT_FLEXION:
+            raise ValueError(f"the robot arm's change must be of variable={ROBOT_FLEXION!r}, got {change.variable!r}")
+        cycles = program.phase(program.time()) / (2 * np.pi)
+
+        def curve(p: np.ndarray) -> np.ndarray:
+            return program.range_deg * (1 - np.cos(2 * np.pi * p)) / 2
+
+        delta = change.delta_of(cycles, curve, program.range_deg / 2)
+        per_session = angle + change.weights(n_sessions)[:, None] * delta
+        if per_session.min() < 0 or per_session.max() >= 180:
+            raise ValueError(
+                f"the change takes the flexion to [{per_session.min():.1f}, {per_session.max():.1f}] deg; "
+                "it must stay within [0, 180) (use a smaller size)"
+            )
+    markers = _forward_kinematics(
+        local,
+        geometry.marker_bodies(),
+        per_session if change is not None else angle,
+        np.asarray(geometry.hinge_position_m),
+    )
     markers += codamotion_noise(markers.shape, lateral_mm=noise_mm, depth_axis=1, seed=rng)
     return RobotArmRecordings(
         markers=markers,
@@ -498,4 +530,5 @@ def simulate_robot_arm(
         noise_mm=float(noise_mm),
         geometry=geometry,
         program=program,
+        session_angle_deg=np.array(per_session),
     )
