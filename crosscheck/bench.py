@@ -170,6 +170,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="curves for the out-of-core f-PCA benchmark on Parquet (mocapfda.scale); 0 skips it",
     )
     parser.add_argument(
+        "--avx2",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="also time mocapfda with OpenBLAS's AVX2 (Haswell) kernels in a worker process, in the same rounds: "
+        "auto (default) where the CPU has AVX-512 (elsewhere the run already is the AVX2 or another path), on, off",
+    )
+    parser.add_argument(
         "--cases",
         default=",".join(c.name for c in FDA_CASES),
         help=f"comma-separated smoothing cases (default {','.join(c.name for c in FDA_CASES)})",
@@ -196,6 +203,8 @@ def _validate(args: argparse.Namespace) -> None:
         raise ValueError(f"frames must be an int >= 0 (0 skips kinematics), got {args.frames!r}")
     if args.r not in ("auto", "off"):
         raise ValueError(f"r must be 'auto' or 'off', got {args.r!r}")
+    if getattr(args, "avx2", "auto") not in ("auto", "on", "off"):
+        raise ValueError(f"avx2 must be 'auto', 'on' or 'off', got {args.avx2!r}")
 
 
 def _try_build(build: Callable[[], Callable[[], Any]], what: str, notes: list[str]) -> Callable[[], Any] | None:
@@ -247,11 +256,14 @@ def _fda_record(
     r_curves: RCurves | None,
     r_reason: str,
     notes: list[str],
+    avx2: Any = None,
 ) -> dict[str, Any]:
     runners: dict[str, Callable[[], Any] | SelfTimed] = {}
     ours_fn = _try_build(lambda: mocapfda_callable(case, curves), "mocapfda", notes)
     if ours_fn is not None:
         runners["mocapfda"] = ours_fn
+    if avx2 is not None:
+        runners["mocapfda_avx2"] = avx2.runner(case.name)
     runners["skfda"] = skfda_callable(case, curves)
     runners["floor"] = floor_callable(case, curves)
     band = _try_build(lambda: band_floor_callable(case, curves), "banded floor", notes)
@@ -270,6 +282,8 @@ def _fda_record(
     vs_skfda, vs_r, vs_floor = _paired(theirs, ours), _paired(r_t, ours), _paired(ours, floor_best)
     read_t = timings.get("read")
     vs_read = _paired(ours, read_t)
+    avx2_t = timings.get("mocapfda_avx2")
+    avx2_vs_floor = _paired(avx2_t, floor_best)
     mem = _memory(case.name, curves.n_curves, args.seed, not args.no_memory and ours is not None, notes)
     ours_s = ours.median_s if ours else None
     r_s = r_t.median_s if r_t else None
@@ -290,8 +304,13 @@ def _fda_record(
         "skfda_s": theirs.median_s,
         "rfda_s": r_s,
         "mocapfda_spread_s": _spread(ours),
-        # mocapfda has one engine (numpy over BLAS); which vector code ran is in the run's "cpu" record
+        # mocapfda has one engine (numpy over BLAS); which vector code ran is in the run's machine record
         "engine": "numpy",
+        # the same job with OpenBLAS's AVX2 (Haswell) kernels, in a worker process, in the same rounds
+        "mocapfda_avx2_s": avx2_t.median_s if avx2_t else None,
+        "avx2_blas": None if avx2 is None else avx2.blas,
+        "avx2_ratio_vs_floor": None if avx2_vs_floor is None else avx2_vs_floor["median"],
+        "avx2_ratio_vs_floor_spread": None if avx2_vs_floor is None else [avx2_vs_floor["min"], avx2_vs_floor["max"]],
         "skfda_spread_s": _spread(theirs),
         "rfda_spread_s": _spread(r_t),
         # speed-ups: median over rounds of the per-round ratio, with its spread
@@ -514,13 +533,21 @@ def run(args: argparse.Namespace) -> int:
             from crosscheck.bench_r import RCurves
 
             r_curves = RCurves(curves)
+        avx2 = None
+        from crosscheck.bench_avx2 import AVX2Worker, has_avx512
+
+        mode = getattr(args, "avx2", "auto")
+        if mode == "on" or (mode == "auto" and has_avx512()):
+            avx2 = AVX2Worker(n, args.seed)
         try:
             for case in fda_cases:
-                cases.append(_fda_record(case, curves, args, r_curves, r_reason, notes))
+                cases.append(_fda_record(case, curves, args, r_curves, r_reason, notes, avx2))
                 _print_progress(cases[-1])
         finally:
             if r_curves is not None:
                 r_curves.close()
+            if avx2 is not None:
+                avx2.close()
         del curves
     if args.frames:
         for record in _kinematics_records(args, notes):

@@ -215,8 +215,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
     """The markdown table of the smoothing + f-PCA cases: medians [min-max over rounds]."""
     rows = [
         "| case | N | mocapfda s | scikit-fda s | R fda s | vs skfda | vs R | floor s | mocapfda/floor "
-        "| one read s | mocapfda/read | peak MB | input MB | peak/input |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| one read s | mocapfda/read | AVX2 path s | AVX2 path/floor | peak MB | input MB | peak/input |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for c in cases:
         if c["family"] == "kinematics":
@@ -233,6 +233,8 @@ def fda_table(cases: Sequence[dict[str, Any]]) -> str:
             f"{_with_spread(c['ratio_vs_floor'], c.get('ratio_vs_floor_spread'), True)} | "
             f"{_with_spread(c.get('read_s'), None)} | "
             f"{_with_spread(c.get('ratio_vs_read'), c.get('ratio_vs_read_spread'), True)} | "
+            f"{_with_spread(c.get('mocapfda_avx2_s'), None)} | "
+            f"{_with_spread(c.get('avx2_ratio_vs_floor'), c.get('avx2_ratio_vs_floor_spread'), True)} | "
             f"{_mb(c['mocapfda_peak_bytes'])} | {_mb(c['input_bytes'])} | "
             f"{'-' if c['peak_over_input'] is None else format(c['peak_over_input'], '.2f')} |"
         )

@@ -532,3 +532,86 @@ class PlacementSpaceFilter(TransformerMixin, BaseEstimator):  # type: ignore[mis
         if isinstance(X, FDataGrid):
             return X.copy(data_matrix=out)
         return out[..., 0] if np.asarray(X).ndim == 2 else out
+
+
+def baudet_crosstalk(angles: ArrayLike, flexion: int = 1, adduction: int = 0) -> _FloatArray:
+    """Baudet et al. (2014, PLoS ONE 9: e102098): remove knee cross-talk by PCA of the flexion-adduction plane.
+
+    Implemented from the published description: per curve, the (flexion, adduction) samples over the cycle
+    are centred and their first principal axis found; a flexion axis misaligned by ``alpha`` tilts that axis
+    by ``alpha`` away from the flexion coordinate, so both coordinates are rotated back by ``-alpha``. It
+    corrects cross-talk within each curve (no reference between sessions) and leaves offsets alone.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n_curves, n_points, n_angles)
+    flexion, adduction : int
+        The columns of flexion and adduction (mocapfda's ``knee_y`` and ``knee_x``: 1 and 0).
+
+    Returns
+    -------
+    ndarray, the same shape: the two columns rotated, the others as given.
+    """
+    data = real_array(angles, "angles")
+    if data.ndim != 3 or max(flexion, adduction) >= data.shape[2] or flexion == adduction:
+        raise ValueError("angles must be (n_curves, n_points, n_angles) with distinct flexion and adduction columns")
+    check_finite(data, "angles")
+    out = data.copy()
+    f, a = data[:, :, flexion], data[:, :, adduction]
+    fc, ac = f - f.mean(axis=1, keepdims=True), a - a.mean(axis=1, keepdims=True)
+    # first principal axis of each curve's (f, a) cloud: alpha = atan2(v_a, v_f), half the angle of the covariance
+    sff, saa, sfa = (fc * fc).sum(axis=1), (ac * ac).sum(axis=1), (fc * ac).sum(axis=1)
+    alpha = 0.5 * np.arctan2(2.0 * sfa, sff - saa)
+    c, s = np.cos(alpha)[:, None], np.sin(alpha)[:, None]
+    out[:, :, flexion] = c * f + s * a
+    out[:, :, adduction] = -s * f + c * a
+    return out
+
+
+def rivest_alignment(angles: ArrayLike, sequence: str = "yxz", columns: str = "xyz", flexion: str = "y") -> _FloatArray:
+    """Rivest (2005, J Biomech 38: 1604-1611): realign the knee's axes so that it moves most like a hinge.
+
+    Implemented from the published description's principle: per curve, the constant rotation of the distal
+    frame about its two non-flexion axes (two parameters: a turn about the flexion axis itself changes only
+    the flexion offset, which the criterion cannot see) that makes the two secondary angles vary least over
+    the cycle (the knee's
+    flexion axis misaligned makes flexion leak into them) is estimated by least squares
+    (:func:`scipy.optimize.least_squares`) and undone. Within each curve, with no reference between sessions;
+    a constant offset about the flexion axis is not identifiable and is left alone.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n_curves, n_points, 3)
+        One joint's three angles in ``columns`` order, computed with ``sequence``.
+    sequence, columns : str
+        As :class:`PlacementFilter`.
+    flexion : str
+        The flexion axis (its angle is not in the criterion).
+
+    Returns
+    -------
+    ndarray, the same shape.
+    """
+    from scipy.optimize import least_squares
+
+    filt = PlacementFilter(sequence, columns)
+    filt._check_params()
+    data, _ = filt._angles(angles)
+    rot = filt._rotations(data)
+    if flexion not in ("x", "y", "z"):
+        raise ValueError(f"flexion must be the axis 'x', 'y' or 'z', got {flexion!r}")
+    secondary = [k for k, axis in enumerate(columns) if axis != flexion]
+    others = np.eye(3)[["xyz".index(a) for a in "xyz" if a != flexion]]  # (2, 3): the proximal frame's other axes
+    out = np.empty_like(data)
+    for i in range(data.shape[0]):
+
+        def turn(p: _FloatArray, r: _FloatArray = rot[i]) -> _FloatArray:
+            return Rotation.from_rotvec(p @ others).as_matrix() @ r
+
+        def resid(p: _FloatArray, k: int = i) -> _FloatArray:
+            sec = filt._to_angles(turn(p)[None], data[k : k + 1])[0][:, secondary]
+            return (sec - sec.mean(axis=0)).ravel()
+
+        fit = least_squares(resid, np.zeros(2), x_scale=0.05)
+        out[i] = filt._to_angles(turn(fit.x)[None], data[i : i + 1])[0]
+    return out

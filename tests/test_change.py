@@ -404,3 +404,24 @@ def test_doctests_of_the_new_modules(name) -> None:
 
     result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_the_published_corrections_undo_the_cross_talk_they_model() -> None:
+    from mocapfda.placement import baudet_crosstalk, rivest_alignment
+
+    flex = 30 + 28 * np.sin(2 * np.pi * T)
+    # Baudet: a pure flexion seen through a flexion axis tilted by 6 degrees leaks into adduction
+    alpha = np.radians(6.0)
+    mixed = np.stack([np.column_stack([np.sin(alpha) * flex, np.cos(alpha) * flex, 0 * T])])  # (1, t, [add, flex, rot])
+    fixed = baudet_crosstalk(mixed, flexion=1, adduction=0)
+    np.testing.assert_allclose(fixed[0, :, 0], 0.0, atol=1e-9)
+    np.testing.assert_allclose(fixed[0, :, 1], flex, atol=1e-9)
+    # Rivest: a hinge (secondary angles constant) seen from a proximal frame turned about x and z
+    hinge = np.column_stack([2.0 + 0 * T, flex, -1.0 + 0 * T])  # x, y, z columns; flexion about y
+    r = Rotation.from_rotvec(np.radians([4.0, 0.0, -3.0])).as_matrix() @ angles_to_rotation(hinge[:, [1, 0, 2]], "yxz")
+    seen = rotation_to_angles(r, "yxz")[:, [1, 0, 2]][None]
+    assert seen[0, :, 0].std() > 0.1  # the misalignment makes the secondary angles move with flexion
+    back = rivest_alignment(seen, "yxz", "xyz", flexion="y")
+    assert back[0, :, 0].std() < 1e-4 and back[0, :, 2].std() < 1e-4
+    with pytest.raises(ValueError, match="distinct flexion and adduction"):
+        baudet_crosstalk(mixed, flexion=1, adduction=1)

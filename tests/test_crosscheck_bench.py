@@ -441,3 +441,24 @@ def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     # R computed the same eigenvalues (R integrates numerically: not to machine precision)
     assert case["agreement"]["values_rel_diff_mocapfda_vs_r"] < 1e-6
     assert report["machine"]["r"]["fda_version"]
+
+
+def test_the_avx2_path_is_timed_in_a_worker_with_openblas_haswell_kernels(tmp_path: Path) -> None:
+    """--avx2 on: the worker loads OpenBLAS's Haswell (AVX2) kernels and gives the in-process numbers."""
+    args = _parse(
+        ["--sizes", "30", "--repeat", "2", "--frames", "0", "--r", "off", "--no-memory", "--pipeline-trials", "0",
+         "--avx2", "on", "--cases", "fourier21", "--out", str(tmp_path)]
+    )  # fmt: skip
+    assert bench.run(args) == 0
+    report = json.loads((tmp_path / "bench.json").read_text())
+    (case,) = [c for c in report["cases"] if c["family"] == "fourier21"]
+    assert set(case["avx2_blas"]) == {"Haswell"} and case["mocapfda_avx2_s"] > 0  # numpy's and scipy's OpenBLAS
+    assert len(case["runs_s"]["mocapfda_avx2"]) == 2 and case["avx2_ratio_vs_floor"] > 0
+    assert report["machine"]["engine"] == "numpy" and "AVX2" in report["machine"]["cpu_vector_features"]
+    assert "AVX2 path/floor" in (tmp_path / "bench.md").read_text()
+    # off: no worker, no column values
+    args = _parse(["--sizes", "30", "--repeat", "1", "--frames", "0", "--r", "off", "--no-memory",
+                   "--pipeline-trials", "0", "--avx2", "off", "--cases", "fourier21", "--out", str(tmp_path / "o")])  # fmt: skip
+    assert bench.run(args) == 0
+    (case,) = json.loads((tmp_path / "o" / "bench.json").read_text())["cases"]
+    assert case["mocapfda_avx2_s"] is None and case["avx2_blas"] is None

@@ -31,15 +31,14 @@
 # %%
 import matplotlib.pyplot as plt
 
-from mocapfda.experiments.change import METHODS, score_run
+from mocapfda.experiments.change import METHODS, gait_change_curves, score_run
 from mocapfda.filter import PlacementFilter, placement_share
 from mocapfda.inference import session_effect_test
 from mocapfda.simulate.change import SessionChange
-from mocapfda.simulate.gait import gait_session_curves
 
 SEED = 0
 CHANGE = SessionChange("bump", "knee_y", 4.0, centre=0.75, width=0.06)  # later half of the sessions
-curves = gait_session_curves(n_subjects=3, n_sessions=10, n_trials=2, radius_cm=2.0, seed=SEED, change=CHANGE)
+curves = gait_change_curves(CHANGE, SEED, n_subjects=3, n_sessions=10, n_trials=2, radius_cm=2.0)
 knee = curves.variables.index("knee_y")
 pct = curves.argvals
 print("sessions:", curves.sessions.shape, "(subjects, sessions, points, variables)")
@@ -71,22 +70,28 @@ plt.show()
 # the paper's readings (keep the mean and L = 1 dominant mode, as its text says; remove the L dominant
 # modes, as its equation 17 reads; L chosen by leave-one-session-out cross-validation), and the
 # placement filter (`PlacementFilter`: each session's constant segment rotations undone, least squares
-# and robust). *Detected*: the share of subjects whose knee flexion shows a session effect (later
+# and robust), the placement-space filter (`PlacementSpaceFilter`: offsets and cross-talk of the joint's
+# own flexion), and two published cross-talk corrections of the knee within each session (Baudet et al.
+# 2014, Rivest 2005; they touch the knee only, so their error removed is over all 15 variables small by
+# construction). *Detected*: the share of subjects whose knee flexion shows a session effect (later
 # against earlier sessions, permutation test, p < 0.05) after the method.
 
 # %%
 records = score_run(curves, CHANGE, list(METHODS), seed=SEED)
-print(f"{'method':32s} {'error removed %':>16s} {'change kept %':>14s} {'RMSE between':>13s} {'detected %':>11s}")
+print(f"{'method':44s} {'error removed %':>16s} {'change kept %':>14s} {'RMSE between':>13s} {'detected %':>11s}")
 for r in records:
     print(
-        f"{r['method']:32s} {r['error_removed']:16.1f} {r['change_kept']:14.1f} {r['rmse_between']:13.2f} "
+        f"{r['method']:44s} {r['error_removed']:16.1f} {r['change_kept']:14.1f} {r['rmse_between']:13.2f} "
         f"{r['detected']:11.0f}"
     )
 
 # %%
 fig, ax = plt.subplots(figsize=(6.5, 4.5))
+markers = "os^"
 for k, r in enumerate(records):
-    ax.scatter(r["error_removed"], r["change_kept"], color=f"C{k}", s=40, label=r["method"])
+    ax.scatter(
+        r["error_removed"], r["change_kept"], color=f"C{k % 10}", marker=markers[k // 10], s=40, label=r["method"]
+    )
 ax.axvline(90, color="0.6", ls="--", lw=0.8)
 ax.axhline(90, color="0.6", ls="--", lw=0.8)
 ax.set(xlabel="placement error removed (%)", ylabel="real change kept (%)", xlim=(-5, 105), ylim=(-5, 110))
@@ -103,7 +108,11 @@ plt.show()
 # energy) and puts that back as a new offset between sessions. Only the robust placement filter keeps
 # the upper-right corner: it can undo only what a constant rotation of a segment can do, and it
 # down-weights the part of the cycle where a session departs from the others in a way no rotation
-# explains.
+# explains. The placement-space filter, made for markers that segments share or that slide as the joint
+# flexes (the robot arm's hinge marker), is too flexible for the knee: cosine and sine of the knee's own
+# flexion follow a swing bump closely, and it takes most of the bump with the error. The two published
+# corrections work within each session on cross-talk alone: they keep the change and leave the
+# between-session error where it was.
 #
 # Two things no method here can do, by construction: remove the mean placement error common to all
 # sessions (nothing in the sessions separates it from the subject's true curve), and keep a constant

@@ -25,7 +25,11 @@ Methods: no filter; each session's constant offset removed; the sessions' mean; 
 paper's text reads (centred, keep the mean and L = 1 dominant mode), as its equation 17 reads (remove
 L = 1, and L = 2), and removing as many modes as leave-one-session-out cross-validation finds
 (:func:`mocapfda.filter.loso_n_components`); the placement filter (:class:`mocapfda.filter.PlacementFilter`:
-each session's constant segment rotations undone), least squares and robust (the default).
+each session's constant segment rotations undone), least squares and robust (the default), and the
+placement-space filter (:class:`mocapfda.filter.PlacementSpaceFilter`: offsets and cross-talk of the
+joint's own flexion); and two published corrections of the changed joint's cross-talk, each within one
+session: Baudet et al. (2014, the flexion axis onto the first principal axis of flexion-adduction) and Rivest
+(2005, the distal axes turned so the joint moves most like a hinge).
 
 Examples
 --------
@@ -69,7 +73,7 @@ from mocapfda.experiments.gait import DEFAULT_N_BASIS, filter_sessions
 from mocapfda.filter import loso_n_components
 from mocapfda.inference import session_effect_test
 from mocapfda.metrics import filter_score
-from mocapfda.placement import JointAngles, filter_joints, joint_angles_of
+from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
 
@@ -237,6 +241,30 @@ def _placement(robust: bool, space: bool = False) -> _Method:
     return method
 
 
+def _changed_joint(curves: ChangeCurves) -> tuple[list[int], str]:
+    """The changed variable's joint: its columns in sequence order, and its sequence."""
+    joint = curves.changed.rsplit("_", 1)[0]
+    spec = curves.joints[joint]
+    return [curves.variables.index(f"{joint}_{n}") for n in spec.names], spec.sequence
+
+
+def _literature(which: str) -> _Method:
+    """Baudet et al. 2014 or Rivest 2005 on the changed joint (the knee; the robot's elbow), per session."""
+
+    def method(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
+        cols, sequence = _changed_joint(curves)
+        out = x.copy()
+        for i in range(x.shape[0]):
+            block = x[i][:, :, cols]  # sequence order: flexion first in both models
+            if which == "baudet":
+                out[i][:, :, cols] = baudet_crosstalk(block, flexion=0, adduction=1)
+            else:
+                out[i][:, :, cols] = rivest_alignment(block, sequence, sequence, flexion=sequence[0])
+        return out, {}
+
+    return method
+
+
 #: Every method, in table order.
 METHODS: dict[str, _Method] = {
     "no filter": _no_filter,
@@ -249,6 +277,8 @@ METHODS: dict[str, _Method] = {
     "placement (least squares)": _placement(robust=False),
     "placement (robust)": _placement(robust=True),
     "placement space (robust)": _placement(robust=True, space=True),
+    "Baudet 2014 (cross-talk PCA; changed joint)": _literature("baudet"),
+    "Rivest 2005 (hinge axes; changed joint)": _literature("rivest"),
 }
 
 #: What each seed's record holds, summarised over seeds.
