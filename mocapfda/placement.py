@@ -55,6 +55,9 @@ _FloatArray = NDArray[np.float64]
 # The MAD-to-SD factor of the robust scale.
 _MAD_SD = 1.4826
 
+# PlacementFilter's Gauss-Newton steps skip directions whose curvature is below this share of the largest.
+_WEAK = 1e-6
+
 
 def _polar(m: _FloatArray) -> _FloatArray:
     """The rotations closest to each (…, 3, 3) matrix (orthogonal Procrustes, det +1)."""
@@ -63,6 +66,21 @@ def _polar(m: _FloatArray) -> _FloatArray:
     u = u.copy()
     u[..., :, 2] *= d[..., None]
     return u @ vt
+
+
+def _tukey_weights(size: _FloatArray, c: float) -> _FloatArray:
+    """Tukey's biweight of residual sizes over the cycle (axis 1), the scale their MAD-based robust SD."""
+    scale = _MAD_SD * np.median(size, axis=1, keepdims=True)
+    u = size / np.maximum(float(c) * scale, 1e-12)
+    return np.where(u < 1.0, (1.0 - u**2) ** 2, 0.0)
+
+
+def _check_robust(robust: object, tukey_c: object) -> None:
+    if not isinstance(robust, (bool, np.bool_)):
+        raise TypeError(f"robust must be True or False, got {robust!r}")
+    c = tukey_c
+    if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (np.isfinite(c) and c > 0):
+        raise ValueError(f"tukey_c must be a positive number of robust SDs, got {c!r}")
 
 
 def _chordal_mean(r: _FloatArray, axis: int = 0) -> _FloatArray:
@@ -150,12 +168,10 @@ class PlacementFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
             value = getattr(self, name)
             if not isinstance(value, str) or sorted(value) != ["x", "y", "z"]:
                 raise ValueError(f"{name} must name the axes x, y, z once each (e.g. 'yxz'), got {value!r}")
-        for name in ("intrinsic", "proximal", "robust"):
+        for name in ("intrinsic", "proximal"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise TypeError(f"{name} must be True or False, got {getattr(self, name)!r}")
-        c = self.tukey_c
-        if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (np.isfinite(c) and c > 0):
-            raise ValueError(f"tukey_c must be a positive number of robust SDs, got {c!r}")
+        _check_robust(self.robust, self.tukey_c)
         for name, low in (("max_iter", 1), ("n_reference_iter", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
@@ -198,8 +214,9 @@ class PlacementFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
 
         Gauss-Newton on the six small-rotation parameters: with ``e_t`` the rotation vector of
         ``Rbar_t' A R_s(t) B``, turning A by ``a`` and B by ``b`` changes it by ``Rbar_t' a + b`` to first
-        order, a weighted linear least-squares problem per session (its minimum-norm solution where the
-        two are not separately identifiable: a joint that turns about one axis only). Alternating
+        order, a weighted linear least-squares problem per session, solved without the directions the
+        data hardly determine (A and B turning oppositely about the axis of a joint that turns about one
+        axis only). Alternating
         Procrustes steps instead crawled along that valley (200 steps to converge on a knee).
         """
         n_s, n_t = rot.shape[:2]
@@ -213,13 +230,14 @@ class PlacementFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
             resid_rot = ref_t[None] @ a[:, None] @ rot @ b[:, None]
             e = Rotation.from_matrix(resid_rot.reshape(-1, 3, 3)).as_rotvec().reshape(n_s, n_t, 3)
             if self.robust:
-                size = np.linalg.norm(e, axis=2)
-                scale = _MAD_SD * np.median(size, axis=1, keepdims=True)
-                u = size / np.maximum(float(self.tukey_c) * scale, 1e-12)
-                w = np.where(u < 1.0, (1.0 - u**2) ** 2, 0.0)
+                w = _tukey_weights(np.linalg.norm(e, axis=2), float(self.tukey_c))
             normal = np.einsum("st,tip,tiq->spq", w, jac, jac)
             grad = np.einsum("st,tip,sti->sp", w, jac, e)
-            step = -np.einsum("spq,sq->sp", np.linalg.pinv(normal, rcond=1e-10, hermitian=True), grad)
+            # Directions the data hardly determine (A and B turning oppositely about the axis of a joint
+            # that is nearly a hinge) get no step: relative curvature below _WEAK. Minimum-norm steps
+            # with a smaller cut let A and B drift along that valley by tens of degrees and, as the
+            # joint is not quite a hinge, distort its other angles (seen on the robot arm).
+            step = -np.einsum("spq,sq->sp", np.linalg.pinv(normal, rcond=_WEAK, hermitian=True), grad)
             if self.proximal:
                 a = Rotation.from_rotvec(step[:, :3]).as_matrix() @ a
             b = b @ Rotation.from_rotvec(step[:, -3:]).as_matrix()
@@ -461,11 +479,7 @@ class PlacementSpaceFilter(TransformerMixin, BaseEstimator):  # type: ignore[mis
         return data, grid
 
     def _check_params(self) -> None:
-        if not isinstance(self.robust, (bool, np.bool_)):
-            raise TypeError(f"robust must be True or False, got {self.robust!r}")
-        c = self.tukey_c
-        if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (np.isfinite(c) and c > 0):
-            raise ValueError(f"tukey_c must be a positive number of robust SDs, got {c!r}")
+        _check_robust(self.robust, self.tukey_c)
         if isinstance(self.n_iter, bool) or not isinstance(self.n_iter, (int, np.integer)) or self.n_iter < 1:
             raise ValueError(f"n_iter must be an integer >= 1, got {self.n_iter!r}")
 
@@ -482,10 +496,7 @@ class PlacementSpaceFilter(TransformerMixin, BaseEstimator):  # type: ignore[mis
             coef = np.linalg.solve(normal + 1e-12 * np.eye(3), rhs[..., None])[..., 0]
             if not self.robust:
                 break
-            resid = np.abs(dev - np.einsum("stp,svp->stv", design, coef))
-            scale = _MAD_SD * np.median(resid, axis=1, keepdims=True)
-            u = resid / np.maximum(float(self.tukey_c) * scale, 1e-12)
-            w = np.where(u < 1.0, (1.0 - u**2) ** 2, 0.0)
+            w = _tukey_weights(np.abs(dev - np.einsum("stp,svp->stv", design, coef)), float(self.tukey_c))
         return coef
 
     def _removed(self, data: _FloatArray, coef: _FloatArray, dom: int) -> _FloatArray:

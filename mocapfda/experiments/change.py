@@ -332,6 +332,13 @@ def score_run(
 
 EXPERIMENTS = ("gait", "robot-arm")
 
+#: ``mocapfda change``'s changes when ``--changes`` is not given (the robot's flexion starts at 0 deg, so an
+#: amplitude change would take it below; a timing change moves its cycle events with it, so it is invisible).
+DEFAULT_CHANGES = {
+    "gait": ("none", "swing-bump", "small-bump", "timing", "amplitude", "progressive", "offset"),
+    "robot-arm": ("none", "swing-bump", "progressive", "one-session", "offset"),
+}
+
 
 def change_curves(
     experiment: str,
@@ -446,9 +453,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``mocapfda change``."""
     parser.add_argument(
         "--changes",
-        default="none,swing-bump,timing,amplitude,progressive,offset",
+        default=None,
         metavar="NAMES",
-        help=f"comma-separated changes (default: none,swing-bump,timing,amplitude,progressive,offset); known: {', '.join(CHANGES)}",
+        help="comma-separated changes (default: gait "
+        + ",".join(DEFAULT_CHANGES["gait"])
+        + "; robot-arm "
+        + ",".join(DEFAULT_CHANGES["robot-arm"])
+        + f"); known: {', '.join(CHANGES)}",
     )
     parser.add_argument(
         "--experiment",
@@ -474,7 +485,8 @@ def run(args: argparse.Namespace) -> int:
     """Run from parsed CLI options: write change.md, summary.json and the figure, then print the table."""
     start = time.perf_counter()
     try:
-        changes = [c.strip() for c in args.changes.split(",") if c.strip()]
+        text = ",".join(DEFAULT_CHANGES[args.experiment]) if args.changes is None else args.changes
+        changes = [c.strip() for c in text.split(",") if c.strip()]
         methods = None if args.methods is None else [m.strip() for m in args.methods.split(",") if m.strip()]
         if not changes:
             raise ValueError("--changes names no change")
