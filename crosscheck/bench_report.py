@@ -275,13 +275,13 @@ def targets_table(targets: Sequence[dict[str, Any]]) -> str:
 
 def plot_times(path: Path, cases: Sequence[dict[str, Any]]) -> None:
     """Log-log plot of time against N, one panel per basis."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: switching the process to Agg would turn off every
+    # inline figure of a notebook that runs this after (the from_c3d_files vignette lost two)
+    from matplotlib.figure import Figure
 
     families = [f for f in dict.fromkeys(c["family"] for c in cases) if f != "kinematics"]
-    fig, axes = plt.subplots(1, max(len(families), 1), figsize=(5.5 * max(len(families), 1), 4), squeeze=False)
+    fig = Figure(figsize=(5.5 * max(len(families), 1), 4))
+    axes = fig.subplots(1, max(len(families), 1), squeeze=False)
     series = (
         ("mocapfda_s", "mocapfda", "o-"),
         ("skfda_s", "scikit-fda", "s-"),
@@ -301,7 +301,6 @@ def plot_times(path: Path, cases: Sequence[dict[str, Any]]) -> None:
         ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def write_markdown(

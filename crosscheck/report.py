@@ -114,15 +114,15 @@ def _detail_table(checks: list[Check]) -> str:
 
 
 def _figure(fig: FigureData, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: switching the process to Agg would turn off every
+    # inline figure of a notebook that runs this after (the from_c3d_files vignette lost two)
+    from matplotlib.figure import Figure
 
     r = fig.r_harmonics if fig.r_harmonics.ndim == 3 else fig.r_harmonics[:, :, None]
     p = fig.py_harmonics if fig.py_harmonics.ndim == 3 else fig.py_harmonics[:, :, None]
     nvar = r.shape[2]
-    fig_, axes = plt.subplots(1, nvar, figsize=(4.5 * nvar, 3.5), squeeze=False)
+    fig_ = Figure(figsize=(4.5 * nvar, 3.5))
+    axes = fig_.subplots(1, nvar, squeeze=False)
     for j, ax in enumerate(axes[0]):
         for k in range(r.shape[1]):
             line = ax.plot(fig.argvals, r[:, k, j], lw=3, alpha=0.4, label=f"R PC{k + 1}")[0]
@@ -142,7 +142,6 @@ def _figure(fig: FigureData, path: Path) -> None:
     axes[0][0].legend(fontsize=7)
     fig_.tight_layout()
     fig_.savefig(path, dpi=110)
-    plt.close(fig_)
 
 
 def write_report(result: ParityResult, out: str | Path) -> dict[str, Path]:

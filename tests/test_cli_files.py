@@ -342,3 +342,36 @@ def test_filter_command_with_the_placement_method(robot_files, tmp_path, capsys)
     assert "pass --model" in capsys.readouterr().err
     assert main([*argv[:3], str(tmp_path / "dask"), *argv[4:], "--scheduler", "sync"]) == 2
     assert "in memory only" in capsys.readouterr().err
+
+
+def test_filter_refuses_components_that_keep_every_mode(robot_files, tmp_path, capsys):
+    """Two sessions have one centred mode: keeping it keeps everything, which must not pass as a 0 % result."""
+    from mocapfda.sessions import write_curves
+
+    root, _ = robot_files
+    table = read_curves(root / "out" / "curves.parquet")
+    two = table[table["session"].isin(sorted(set(table["session"]))[:2])]
+    source = tmp_path / "two.parquet"
+    write_curves(two, source)
+    capsys.readouterr()
+    assert main(["filter", str(source), "--out", str(tmp_path / "f"), "--components", "1", "--no-figures"]) == 1
+    err = capsys.readouterr().err
+    assert "keeps every mode of variation" in err and "--keep minor" in err
+    # removing the one mode, or keeping the mean only, is a real filter
+    assert main(["filter", str(source), "--out", str(tmp_path / "m"), "--keep", "minor", "--no-figures"]) == 0
+    assert main(["filter", str(source), "--out", str(tmp_path / "z"), "--components", "0", "--no-figures"]) == 0
+
+
+def test_commands_draw_without_switching_the_matplotlib_backend(robot_files, tmp_path, monkeypatch):
+    """A notebook's inline backend must survive `mocapfda angles/curves/filter` run in its process."""
+    import matplotlib
+
+    root, manifest = robot_files
+    calls = []
+    monkeypatch.setattr(matplotlib, "use", lambda *a, **k: calls.append(a))
+    before = matplotlib.get_backend()
+    c3d = sorted((root / "c3d").rglob("*.c3d"))[0]
+    assert main(["angles", "--model", "robot_arm", str(c3d), "--out", str(tmp_path / "a")]) == 0
+    assert main(["filter", str(root / "out" / "curves.parquet"), "--out", str(tmp_path / "f")]) == 0
+    assert (tmp_path / "a" / "angles.png").stat().st_size > 1000 and list((tmp_path / "f").glob("*.png"))
+    assert calls == [] and matplotlib.get_backend() == before

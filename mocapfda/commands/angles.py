@@ -73,13 +73,13 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _plot(angles, path, title, save) -> None:  # type: ignore[no-untyped-def]
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: switching the process to Agg would turn off every
+    # inline figure of a notebook that runs this after (the from_c3d_files vignette lost two)
+    from matplotlib.figure import Figure
 
     joints = list(dict.fromkeys(c.split(".")[0] for c in angles.columns[1:]))
-    fig, axes = plt.subplots(len(joints), 1, figsize=(8, 2.2 * len(joints)), sharex=True, squeeze=False)
+    fig = Figure(figsize=(8, 2.2 * len(joints)))
+    axes = fig.subplots(len(joints), 1, sharex=True, squeeze=False)
     for ax, joint in zip(axes[:, 0], joints):
         for col in [c for c in angles.columns if c.startswith(joint + ".")]:
             ax.plot(angles["time"], angles[col], lw=1, label=col.split(".", 1)[1])
@@ -89,4 +89,3 @@ def _plot(angles, path, title, save) -> None:  # type: ignore[no-untyped-def]
     fig.suptitle(title)
     fig.tight_layout()
     save(fig, path, dpi=100)
-    plt.close(fig)

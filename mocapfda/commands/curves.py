@@ -224,10 +224,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _figures(curves: Any, out: Path, normalisation: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: switching the process to Agg would turn off every
+    # inline figure of a notebook that runs this after (the from_c3d_files vignette lost two)
+    from matplotlib.figure import Figure
 
     from mocapfda.cli import atomic_savefig
     from mocapfda.sessions import session_curves, variables_of
@@ -236,7 +235,8 @@ def _figures(curves: Any, out: Path, normalisation: str) -> None:
     for var in variables_of(sess):
         joint, angle = var.split(".", 1)
         sel = sess[(sess.joint == joint) & (sess.angle == angle)]
-        fig, ax = plt.subplots(figsize=(6, 3.5))
+        fig = Figure(figsize=(6, 3.5))
+        ax = fig.subplots()
         for (subject, session), g in sel.groupby(["subject", "session"], sort=False):
             ax.plot(g["pct"], g["value"], lw=1, label=f"{subject}/{session}")
         ax.set_xlabel("% of cycle")
@@ -246,4 +246,3 @@ def _figures(curves: Any, out: Path, normalisation: str) -> None:
             ax.legend(fontsize="x-small")
         fig.tight_layout()
         atomic_savefig(fig, out / f"{var}.png", dpi=100)
-        plt.close(fig)

@@ -128,7 +128,8 @@ def filter_table(
     import numpy as np
     import pandas as pd
 
-    from mocapfda.filter import FPCAFilter
+    from mocapfda.experiments._report import check_n_components
+    from mocapfda.filter import FPCAFilter, default_n_basis
     from mocapfda.metrics import between_session_variance
     from mocapfda.sessions import (
         COLUMNS,
@@ -164,6 +165,15 @@ def filter_table(
             if method == "placement":
                 filtered = fd.copy(data_matrix=placed[name][var][..., None])
             else:
+                if isinstance(components, int):  # a number of modes: refuse one that keeps them all
+                    check_n_components(
+                        components,
+                        fd.n_samples,
+                        centering=True,
+                        n_basis=default_n_basis(len(fd.grid_points[0])),
+                        keep=keep,
+                        where=f"group {name!r}, {var}: ",
+                    )
                 filtered = FPCAFilter(n_components=components, keep=keep).fit_transform(fd)
             before = float(between_session_variance(fd))
             after = float(between_session_variance(filtered))
@@ -276,10 +286,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _figures(before: Any, after: Any, out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: switching the process to Agg would turn off every
+    # inline figure of a notebook that runs this after (the from_c3d_files vignette lost two)
+    from matplotlib.figure import Figure
 
     from mocapfda.cli import atomic_savefig
     from mocapfda.sessions import session_curves, variables_of
@@ -288,7 +297,8 @@ def _figures(before: Any, after: Any, out: Path) -> None:
     first = str(sess["subject"].iloc[0])
     for var in variables_of(after):
         joint, angle = var.split(".", 1)
-        fig, axes = plt.subplots(1, 2, figsize=(9, 3.5), sharey=True)
+        fig = Figure(figsize=(9, 3.5))
+        axes = fig.subplots(1, 2, sharey=True)
         for ax, tab, title in ((axes[0], sess, "before"), (axes[1], after, "after")):
             sel = tab[(tab.joint == joint) & (tab.angle == angle) & (tab.subject == first)]
             for _, g in sel.groupby("session", sort=False):
@@ -298,4 +308,3 @@ def _figures(before: Any, after: Any, out: Path) -> None:
         axes[0].set_ylabel(f"{var} (deg)")
         fig.tight_layout()
         atomic_savefig(fig, out / f"{var}.png", dpi=100)
-        plt.close(fig)

@@ -412,7 +412,13 @@ def format_markdown_table(headers: Sequence[str], rows: Iterable[Sequence[Any]],
 
 
 def check_n_components(
-    n_components: int, n_sessions: int, *, centering: bool, n_basis: int, keep: str = "dominant"
+    n_components: int,
+    n_sessions: int,
+    *,
+    centering: bool,
+    n_basis: int,
+    keep: str = "dominant",
+    where: str = "",
 ) -> None:
     """Refuse, before any computing, an ``L`` that keeps every mode (the filter would change nothing).
 
@@ -421,7 +427,8 @@ def check_n_components(
     returns the sessions unchanged, so a 0 % reduction would be printed beside
     the paper's numbers without meaning anything (with ``keep="minor"``,
     removing every mode leaves the mean: allowed). The message names the CLI
-    options.
+    options; ``where`` (e.g. ``"group 'S01', knee.flexion: "``) says the
+    sessions come from data, and asks for more of them instead of ``--sessions``.
 
     Examples
     --------
@@ -433,16 +440,23 @@ def check_n_components(
     """
     available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
     kind = "centred" if centering else "uncentred"
+    more = "more sessions" if where else "more --sessions"
     if n_components > available:
         raise ValueError(
-            f"--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions has "
-            f"at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
-            "(0 keeps the sessions' mean only)" + (", or more --sessions" if available < n_basis else "")
+            f"{where}--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions "
+            f"has at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
+            "(0 keeps the sessions' mean only)" + (f", or {more}" if available < n_basis else "")
         )
     if n_components == available and keep == "dominant":
         fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))
+        sessions = f"{n_sessions} sessions" if where else f"--sessions {n_sessions}"
+        ask = f"{n_sessions + 1} or more sessions" if where else f"--sessions {n_sessions + 1} or more"
         raise ValueError(
-            f"--components {n_components} with --sessions {n_sessions} keeps every mode of variation ({kind} "
+            f"{where}--components {n_components} with {sessions} keeps every mode of variation ({kind} "
             f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
-            f"--sessions {n_sessions + 1} or more, or --components {fewer}"
+            f"{ask}, --components {fewer}, or --keep minor"
+            if where
+            else f"--components {n_components} with {sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"{ask}, or --components {fewer}"
         )
