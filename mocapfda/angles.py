@@ -54,6 +54,7 @@ __all__ = [
     "PAPER_SEQUENCE",
     "SEQUENCES",
     "BranchSwitchWarning",
+    "FarBranchWarning",
     "GimbalLockWarning",
     "RotationSequence",
     "angles_to_rotation",
@@ -80,6 +81,18 @@ class GimbalLockWarning(UserWarning):
 
     There the first and third angles are ill-conditioned (only their sum or
     difference is well defined); consider another sequence.
+    """
+
+
+class FarBranchWarning(GimbalLockWarning):
+    """The joint's middle rotation stays beyond (or near) the sequence's singularity for most of the recording.
+
+    A Cardan middle angle is kept within +-90 degrees; a joint whose middle rotation is really beyond 90
+    for the whole trial (axes of two segments defined differently, e.g. a model whose thigh's Z is the
+    pelvis' Y) is decomposed on the other branch: first and third angles near +-180 and a middle angle
+    folded back, with no crossing for :class:`BranchSwitchWarning` to see. Raised when the first and third
+    angles are both beyond 135 degrees in more than half the frames, or the middle angle within 15 degrees
+    of its singular value there; the message names a sequence to try.
     """
 
 
@@ -519,6 +532,29 @@ def _branch_switches(ang: NDArray[np.float64], cond: NDArray[np.float64]) -> lis
     return out
 
 
+def _far_branch(
+    ang: NDArray[np.float64], cond: NDArray[np.float64], seq: str, intrinsic: bool, kind: str, stacklevel: int
+) -> None:
+    """:class:`FarBranchWarning` where most frames sit on the far branch or near the singularity."""
+    outer = (np.abs(ang[0]) > np.deg2rad(135.0)) & (np.abs(ang[2]) > np.deg2rad(135.0))
+    close = cond < np.sin(np.deg2rad(15.0))
+    for share, what in (
+        (outer.mean(), "its first and third angles are both beyond 135 degrees"),
+        (close.mean(), f"its middle angle is within 15 degrees of {kind}"),
+    ):
+        if share > 0.5:
+            better = avoiding_sequence(seq, intrinsic)
+            warnings.warn(
+                f"sequence {seq!r}: in {100 * share:.0f} % of the frames {what}, so the joint's middle rotation "
+                f"is near or beyond the sequence's singularity for most of the recording and the angles are "
+                f"on a branch that reads far from the clinical ones (no crossing shows it). Check that the two "
+                f"segments' axes follow one convention, or use sequence={better!r} (intrinsic)",
+                FarBranchWarning,
+                stacklevel=stacklevel,
+            )
+            return
+
+
 def _finish(
     ang: NDArray[np.float64],
     cond: NDArray[np.float64],
@@ -562,6 +598,8 @@ def _finish(
             BranchSwitchWarning if switches else GimbalLockWarning,
             stacklevel=stacklevel,
         )
+    elif ang.shape[1] > 1:
+        _far_branch(ang, cond, seq, intrinsic, kind, stacklevel + 1)
     if unwrap and ang.shape[1] > 1:
         _unwrap(ang[0])
         _unwrap(ang[2])

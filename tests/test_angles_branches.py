@@ -201,3 +201,28 @@ def test_misplaced_markers_take_the_papers_foot_to_its_singularity() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         gait_session_curves(**design)
+
+
+def test_far_branch_warning_when_the_middle_rotation_stays_beyond_or_near_the_singularity():
+    """No crossing, so no BranchSwitchWarning: the whole trial on the far branch (issue 24: hips 64-67 deg off)."""
+    import warnings
+
+    from mocapfda.angles import FarBranchWarning, GimbalLockWarning, angles_to_rotation, rotation_to_angles
+
+    t = np.linspace(0, 1, 200)
+
+    def decompose(middle):
+        true = np.column_stack([5 * np.sin(2 * np.pi * t), middle, 3 * np.cos(2 * np.pi * t)])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            out = rotation_to_angles(angles_to_rotation(true, "xyz"), "xyz")
+        return out, [w for w in caught if issubclass(w.category, GimbalLockWarning)]
+
+    out, caught = decompose(115 + 10 * np.sin(2 * np.pi * t))  # beyond 90 all the time
+    assert [w.category for w in caught] == [FarBranchWarning]
+    assert "beyond 135 degrees" in str(caught[0].message) and "sequence='yxz'" in str(caught[0].message)
+    assert np.all(np.abs(out[:, 0]) > 135)  # the far branch: what the warning is about
+    _, caught = decompose(82 + 3 * np.sin(2 * np.pi * t))  # near 90 all the time, never within 3 degrees
+    assert [w.category for w in caught] == [FarBranchWarning] and "within 15 degrees" in str(caught[0].message)
+    _, caught = decompose(30 + 30 * np.sin(2 * np.pi * t))  # level walking: nothing to say
+    assert caught == []
