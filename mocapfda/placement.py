@@ -291,11 +291,15 @@ class PlacementFilter(TransformerMixin, BaseEstimator):  # type: ignore[misc]
 
 
 def _share(before: _FloatArray, after: _FloatArray) -> float:
-    """1 - (between-session sum of squares after) / (before), pooled over points and angles."""
-    dev_b = before - before.mean(axis=0)
-    dev_a = after - after.mean(axis=0)
-    total = float(np.sum(dev_b**2))
-    return float("nan") if total == 0.0 else 1.0 - float(np.sum(dev_a**2)) / total
+    """1 - (between-session variance after) / (before), pooled over points and angles."""
+    from mocapfda.metrics import between_session_variance
+
+    def pooled(x: _FloatArray) -> float:
+        # an FDataGrid: its layout is never second-guessed (many sessions of few points are fine)
+        return float(np.sum(between_session_variance(FDataGrid(x, grid_points=np.arange(x.shape[1])))))
+
+    total = pooled(before)
+    return float("nan") if total == 0.0 else 1.0 - pooled(after) / total
 
 
 def placement_share(

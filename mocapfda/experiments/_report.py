@@ -348,7 +348,12 @@ EQ17_NOTE = (
 )
 
 
-def over_seeds(records: Iterable[Mapping[str, Any]], by: Sequence[str], values: Sequence[str]) -> list[dict[str, Any]]:
+def over_seeds(
+    records: Iterable[Mapping[str, Any]],
+    by: Sequence[str],
+    values: Sequence[str],
+    optional: Sequence[str] = (),
+) -> list[dict[str, Any]]:
     """Group per-seed records by the ``by`` keys (first-seen order) and summarise each value over seeds.
 
     Parameters
@@ -359,6 +364,10 @@ def over_seeds(records: Iterable[Mapping[str, Any]], by: Sequence[str], values: 
         Keys that name a group (e.g. radius and reading).
     values : sequence of str
         Keys summarised by :func:`interval_95`.
+    optional : sequence of str
+        Those of ``values`` a group may lack: missing from its records, or NaN in every seed (a quantity
+        undefined there, e.g. a change kept where there is no change), give ``None``; NaN in some seeds
+        only is still an error.
 
     Returns
     -------
@@ -381,7 +390,8 @@ def over_seeds(records: Iterable[Mapping[str, Any]], by: Sequence[str], values: 
         row: dict[str, Any] = dict(zip(by, key))
         row["seeds"] = [rec["seed"] for rec in recs]
         for v in values:
-            row[v] = interval_95(rec[v] for rec in recs)
+            got = [rec.get(v, math.nan) for rec in recs] if v in optional else [rec[v] for rec in recs]
+            row[v] = None if v in optional and all(math.isnan(x) for x in got) else interval_95(got)
         out.append(row)
     return out
 

@@ -60,9 +60,9 @@ from mocapfda.experiments._report import (
     Interval,
     format_markdown_table,
     format_table,
-    interval_95,
     new_figure,
     nonnegative_float,
+    over_seeds,
     positive_int,
     save_figure,
     seed_range,
@@ -76,6 +76,7 @@ from mocapfda.metrics import filter_score
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
+from mocapfda.simulate.noise import as_generator
 
 __all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
 
@@ -155,7 +156,7 @@ def robot_arm_change_curves(
     from mocapfda.simulate.robot_arm import simulate_robot_arm
 
     model = robot_arm_model()
-    stream = np.random.SeedSequence(seed)
+    stream = np.random.SeedSequence(seed)  # one stream, restarted: the three runs draw the same placements and noise
     zeros = np.zeros((n_sessions, 5, 3))
 
     def curves(radius_m: float, with_change: bool) -> NDArray[np.float64]:
@@ -164,7 +165,7 @@ def robot_arm_change_curves(
             radius_m,
             noise_mm=noise_mm,
             displacements=None if radius_m else zeros,
-            seed=np.random.default_rng(stream),
+            seed=as_generator(stream),
             change=change if with_change else None,
         )
         return np.stack([process_recording(r, model).cycles.mean(axis=0) for r in rec.recordings()])
@@ -285,7 +286,7 @@ METHODS: dict[str, _Method] = {
 VALUES = ("error_removed", "change_kept", "rmse_between", "detected")
 
 
-def _groups(curves: ChangeCurves, change: SessionChange | None) -> NDArray[np.intp]:
+def _labels(curves: ChangeCurves, change: SessionChange | None) -> NDArray[np.intp]:
     """Later (1) and earlier (0) sessions: the labels the session-effect test compares."""
     n = curves.n_sessions
     if change is not None:
@@ -308,7 +309,7 @@ def score_run(
     c = np.asarray(curves.sessions_clean)
     d = None if curves.change_truth is None else np.asarray(curves.change_truth)
     column = curves.variables.index(curves.changed)
-    labels = _groups(curves, change)
+    labels = _labels(curves, change)
     records = []
     for name in methods:
         f, extra = METHODS[name](curves, x)
@@ -390,18 +391,9 @@ def run_change(
                 records.append({"change": change_name, "seed": seed, **rec})
             if progress:
                 print(f"  {change_name}, seed {seed}: {time.perf_counter() - start:.0f} s", file=sys.stderr)
-    rows: list[dict[str, Any]] = []
-    for key in dict.fromkeys((r["change"], r["method"]) for r in records):
-        recs = [r for r in records if (r["change"], r["method"]) == key]
-        row: dict[str, Any] = {"change": key[0], "method": key[1], "seeds": [r["seed"] for r in recs]}
-        for v in VALUES:  # each value where it is defined (change kept: not without a change)
-            vals = [r[v] for r in recs]
-            row[v] = None if all(np.isnan(vals)) else interval_95(vals)
-        for v in ("mean_L", "placement_share"):
-            if v in recs[0]:
-                row[v] = interval_95([r[v] for r in recs])
-        rows.append(row)
-    return rows
+    # change kept is undefined without a change; mean L and the placement share belong to some methods only
+    extras = ("mean_L", "placement_share")
+    return over_seeds(records, ["change", "method"], VALUES + extras, optional=("change_kept",) + extras)
 
 
 def format_rows(rows: Sequence[dict[str, Any]], *, markdown: bool = False) -> str:

@@ -283,7 +283,10 @@ class _SmoothSystem:
         self.b0 = self.phiw.T @ self.phi
         self._penmat: NDArray[np.float64] | None = None
         self._left: dict[str, _LeftProduct] = {}
-        # set by solve(): cond(B), and B in twice the precision where that is above _REFINE_COND
+        # set by solve(): B as factorised (symmetrised), its largest eigenvalue and cond(B), and B in twice the
+        # precision where cond(B) is above _REFINE_COND
+        self.bmat: NDArray[np.float64] | None = None
+        self.norm_b = 0.0
         self.cond = 1.0
         self.exact: _ExactNormal | None = None
 
@@ -356,6 +359,7 @@ class _SmoothSystem:
         binv = scipy.linalg.cho_solve(factor, np.eye(k), check_finite=False)
         y2cmap = binv @ self.phiw.T
         eig = np.linalg.eigvalsh(bmat)
+        self.bmat, self.norm_b = bmat, float(eig[-1])
         self.cond = float(eig[-1] / eig[0]) if eig[0] > 0 else np.inf
         if self.cond > _REFINE_COND:
             self.exact = _ExactNormal(self.phiw, self.phi, float(lam), pen, factor)
@@ -430,7 +434,7 @@ class _SmoothSystem:
             elif interpolating or self.exact is not None:
                 # ill-conditioned (cond(B) > _REFINE_COND): the refined map and explicit residuals
                 direct = y2cmap
-            guard = None if direct is not None else _SSEGuard(self, pen, lam_used, y2cmap)
+            guard = None if direct is not None else _SSEGuard(self, y2cmap)
         n_cols = y2d.shape[1]
         # curves x K as FDataBasis stores it, laid out K x curves (Fortran
         # order): each block's coefficients are written by BLAS in place
@@ -554,18 +558,16 @@ class _SSEGuard:
     come here: they take the refined map and explicit residuals throughout.)
     """
 
-    def __init__(self, system: _SmoothSystem, pen: NDArray[np.float64] | None, lam: float, y2cmap: NDArray[np.float64]):
+    def __init__(self, system: _SmoothSystem, y2cmap: NDArray[np.float64]):
+        assert system.bmat is not None  # solve() ran
         self.system = system
-        bmat = system.b0 if pen is None else system.b0 + lam * pen  # what solve() factorised
-        self.bmat = (bmat + bmat.T) / 2.0
-        self.gram = system.phi.T @ system.phi
+        self.bmat = system.bmat  # what solve() factorised
+        self.gram = system.b0 if system.w is None else system.phi.T @ system.phi  # G = Phi'Phi
         self.eps = float(np.finfo(float).eps)
         # c'(Bc - Phi'y) = c'(B y2cmap - Phi')y + c'B (c - y2cmap y): the map's residual, and the rounding of
         # the product that forms c (a backward-stable solve keeps the first near eps ||B|| ||y2cmap|| too)
         resid = self.bmat @ y2cmap - system.phiw.T
-        self.map_error = float(
-            np.linalg.norm(resid, 2) + self.eps * np.linalg.norm(self.bmat, 2) * np.linalg.norm(y2cmap, 2)
-        )
+        self.map_error = float(np.linalg.norm(resid, 2) + self.eps * system.norm_b * np.linalg.norm(y2cmap, 2))
 
     def check(
         self,
