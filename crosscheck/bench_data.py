@@ -26,30 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
-__all__ = ["Curves", "Markers", "as_generator", "make_curves", "make_markers"]
+from mocapfda._seeds import as_generator
+
+__all__ = ["Curves", "Markers", "make_curves", "make_markers"]
 
 #: Points per curve: one per percent of a time-normalised cycle, 0 % to 100 %.
 N_POINTS = 101
-
-
-def as_generator(seed: int | np.random.Generator) -> np.random.Generator:
-    """A numpy Generator from an int seed (or the Generator itself).
-
-    Examples
-    --------
-    >>> float(as_generator(3).random()) == float(as_generator(3).random())
-    True
-    """
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(
-            f"seed must be an int or a numpy.random.Generator, got {type(seed).__name__}; "
-            "pass e.g. seed=0 for reproducible benchmark data"
-        )
-    if seed < 0:
-        raise ValueError(f"seed must be a non-negative int, got {seed}")
-    return np.random.default_rng(int(seed))
 
 
 def _check_count(value: int, name: str) -> int:

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mocapfda._validate import check_finite, real_array
-from mocapfda.simulate.noise import Seed, as_generator
+from mocapfda._seeds import Seed, as_generator
 
 __all__ = ["SessionTest", "session_effect_test"]
 

@@ -96,17 +96,16 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
     # the same recordings as stored (float32 mm), static trial included, through the in-memory pipeline:
     # identical to 1e-9 deg, so the files path adds nothing but the storage rounding
     from mocapfda.sessions import session_curves
+    from mocapfda._seeds import child, root_seed
     from mocapfda.simulate.gait import (
-        _child,
-        _root_seed,
         draw_subjects,
         static_recording,
         subject_markers,
         trial_recordings,
     )
 
-    root = _root_seed(3)
-    subj = draw_subjects(1, seed=np.random.default_rng(_child(root, 0)))[0]
+    root = root_seed(3)
+    subj = draw_subjects(1, seed=np.random.default_rng(child(root, 0)))[0]
     trials, _, placed = subject_markers(subj, root, 2, 1, 2.0)
     model = load_model("lower_limb")
     calibration = static_calibration(_as_stored(static_recording(subj.model)), model)

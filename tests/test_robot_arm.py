@@ -94,7 +94,7 @@ def test_noise_is_seeded_and_off_at_zero():
 )
 def test_noise_rejects_bad_input(kwargs, exc, match):
     with pytest.raises(exc, match=match):
-        codamotion_noise(**kwargs)
+        codamotion_noise(**{"seed": 0, **kwargs})
 
 
 # --------------------------------------------------------------------------- programme and geometry

@@ -76,7 +76,7 @@ from mocapfda.metrics import filter_score
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
-from mocapfda.simulate.noise import as_generator
+from mocapfda._seeds import as_generator
 
 __all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
 

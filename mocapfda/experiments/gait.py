@@ -91,7 +91,7 @@ from mocapfda.simulate.gait import (
     gait_session_curves,
 )
 from mocapfda.simulate.gait_model import AXES, JOINTS
-from mocapfda.simulate.noise import Seed
+from mocapfda._seeds import Seed
 
 __all__ = [
     "PAPER_REDUCTION_PCT",

@@ -101,7 +101,8 @@ from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
 from mocapfda.model import MarkerModel, load_model
 from mocapfda.sessions import process_recording, recording_angles
-from mocapfda.simulate.noise import Seed, depth_sd_mm
+from mocapfda._seeds import Seed, child, root_seed
+from mocapfda.simulate.noise import depth_sd_mm
 from mocapfda.simulate.robot_arm import (
     FlexionProgram,
     RobotArmGeometry,
@@ -137,28 +138,6 @@ CYCLE_MARKER = "m1"
 
 
 # --------------------------------------------------------------------------- seeds
-
-
-def _root_seed(seed: Seed) -> np.random.SeedSequence:
-    """The run's root SeedSequence (a Generator contributes one draw, so it is consumed once)."""
-    if isinstance(seed, np.random.SeedSequence):
-        return seed
-    if isinstance(seed, np.random.Generator):
-        return np.random.SeedSequence(int(seed.integers(2**63)))
-    if seed is None or isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(
-            f"seed must be an int, a numpy.random.Generator or a numpy.random.SeedSequence, got {seed!r}; "
-            "the experiment is reproducible only with an explicit seed"
-        )
-    if seed < 0:
-        raise ValueError(f"seed must be a non-negative int, got {seed}")
-    return np.random.SeedSequence(int(seed))
-
-
-def _child(root: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
-    # Keyed like SeedSequence.spawn, but the key is ours (not a spawn counter), so a
-    # child's stream depends only on (root, key): radii are independent of each other.
-    return np.random.SeedSequence(root.entropy, spawn_key=tuple(root.spawn_key) + key)
 
 
 def _radius_key(radius_cm: float) -> int:
@@ -311,10 +290,10 @@ def simulate_radius(
     program: FlexionProgram | None = None,
 ) -> tuple[RobotArmRecordings, RobotArmRecordings]:
     """The reference session and the ``n_sessions`` perturbed ones of one radius (the run's seeds)."""
-    root = _root_seed(seed)
+    root = root_seed(seed)
     common = {"noise_mm": noise_mm, "geometry": geometry, "program": program}
-    ref = simulate_robot_arm(1, 0.0, **common, seed=_child(root, 0))  # type: ignore[arg-type]
-    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=_child(root, 1, _radius_key(radius_cm)))  # type: ignore[arg-type]
+    ref = simulate_robot_arm(1, 0.0, **common, seed=child(root, 0))  # type: ignore[arg-type]
+    rec = simulate_robot_arm(n_sessions, radius_cm / 100.0, **common, seed=child(root, 1, _radius_key(radius_cm)))  # type: ignore[arg-type]
     return ref, rec
 
 
@@ -555,7 +534,7 @@ def run_robot_arm(
         raise ValueError("radii must hold at least one radius in cm, e.g. (1.0, 2.0)")
     if len(set(radii)) != len(radii):
         raise ValueError(f"radii must be distinct, got {radii}")
-    root = _root_seed(seed)
+    root = root_seed(seed)
     rows, all_curves, filtered = [], [], []
     for r in radii:
         curves = robot_arm_session_curves(r, n_sessions, root, noise_mm, n_points, geometry=geometry, program=program)

@@ -48,7 +48,8 @@ from mocapfda.simulate.gait_model import (
     normative_angles,
     normative_coefficients,
 )
-from mocapfda.simulate.noise import Seed, as_generator, codamotion_noise
+from mocapfda._seeds import Seed, as_generator, child, root_seed
+from mocapfda.simulate.noise import codamotion_noise
 
 if TYPE_CHECKING:
     from mocapfda.angles import RotationSequence
@@ -431,28 +432,6 @@ def _positive_int(value: object, name: str) -> int:
 NORMALISATIONS = ("linear", "dtw")
 
 
-def _root_seed(seed: Seed) -> np.random.SeedSequence:
-    """The run's root SeedSequence (a Generator contributes one draw)."""
-    if isinstance(seed, np.random.SeedSequence):
-        return seed
-    if isinstance(seed, np.random.Generator):
-        return np.random.SeedSequence(int(seed.integers(2**63)))
-    if seed is None or isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(
-            f"seed must be an int, a numpy.random.Generator or a numpy.random.SeedSequence, got {seed!r}; "
-            "the experiment is reproducible only with an explicit seed"
-        )
-    if seed < 0:
-        raise ValueError(f"seed must be a non-negative int, got {seed}")
-    return np.random.SeedSequence(int(seed))
-
-
-def _child(root: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
-    # keyed children: subject i's trials depend on (root, i) only, not on how
-    # many subjects the run has
-    return np.random.SeedSequence(root.entropy, spawn_key=tuple(root.spawn_key) + key)
-
-
 @dataclass(frozen=True)
 class GaitSessionCurves:
     """Session curves of the gait experiment, with their truths.
@@ -610,19 +589,19 @@ def subject_markers(
     trials = simulate_trials(
         subj,
         n_sessions * n_trials,
-        seed=np.random.default_rng(_child(root, 1, i)),
+        seed=np.random.default_rng(child(root, 1, i)),
         duration_s=duration_s,
         fs=fs,
         change=change,
         change_weights=weights,
     )
     disp = placement_displacements(
-        n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(_child(root, 2, i))
+        n_sessions, model.n_markers, radius_cm, seed=np.random.default_rng(child(root, 2, i))
     )
     nominal = trial_markers(trials, None, noise_mm=0.0)
     placed = trial_markers(trials, np.repeat(disp, n_trials, axis=0), noise_mm=0.0)
     # the same noise on both marker sets: they differ by the placement only
-    noise = _measurement_noise(nominal.shape, noise_mm, np.random.default_rng(_child(root, 3, i)))
+    noise = _measurement_noise(nominal.shape, noise_mm, np.random.default_rng(child(root, 3, i)))
     if noise is not None:
         nominal += noise
         placed += noise
@@ -650,8 +629,8 @@ def write_gait_c3d(
     """
     from mocapfda.simulate.files import write_recordings
 
-    root = _root_seed(seed)
-    subjects = draw_subjects(_positive_int(n_subjects, "n_subjects"), seed=np.random.default_rng(_child(root, 0)))
+    root = root_seed(seed)
+    subjects = draw_subjects(_positive_int(n_subjects, "n_subjects"), seed=np.random.default_rng(child(root, 0)))
     entries = []
     statics = {}
     for subj in subjects:
@@ -749,13 +728,13 @@ def gait_session_curves(
         if not isinstance(change, SessionChange):
             raise TypeError(f"change must be a mocapfda.simulate.change.SessionChange, got {type(change).__name__}")
         change.weights(n_ses)  # at least 2 sessions
-    root = _root_seed(seed)
+    root = root_seed(seed)
     from tqdm import tqdm  # the plain bar: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
     from mocapfda.sessions import static_calibration
     from mocapfda.simulate.gait_model import VARIABLES
 
-    subjects = draw_subjects(n_sub, seed=np.random.default_rng(_child(root, 0)))
+    subjects = draw_subjects(n_sub, seed=np.random.default_rng(child(root, 0)))
     pipeline_model = lower_limb_model(sequence, n_pts)
     shape = (n_sub, n_ses, n_pts, len(VARIABLES))
     sessions, clean = np.empty(shape), np.empty(shape)

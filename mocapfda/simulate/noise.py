@@ -1,4 +1,4 @@
-"""Measurement noise of a Codamotion-like optical system, and seed handling for the simulations.
+"""Measurement noise of a Codamotion-like optical system, for the simulations.
 
 The paper (Section II.A) quotes the Codamotion unit's resolution at 3 m: about
 0.05 mm laterally (horizontally and vertically in the image) and about 0.3 mm in
@@ -30,13 +30,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mocapfda._seeds import Seed, as_generator
+
 __all__ = [
     "DEPTH_MM",
     "DEPTH_TO_LATERAL",
     "LATERAL_MM",
-    "Seed",
     "add_codamotion_noise",
-    "as_generator",
     "codamotion_noise",
     "depth_sd_mm",
 ]
@@ -47,44 +47,6 @@ LATERAL_MM: float = 0.05
 DEPTH_MM: float = 0.3
 #: Depth SD per unit of lateral SD; the ratio of the two quoted resolutions (0.3 / 0.05).
 DEPTH_TO_LATERAL: float = DEPTH_MM / LATERAL_MM
-
-#: What every random function in mocapfda accepts as ``seed``.
-Seed = int | np.random.Generator | np.random.SeedSequence | None
-
-
-def as_generator(seed: Seed) -> np.random.Generator:
-    """Turn a ``seed`` argument into a ``numpy.random.Generator``.
-
-    Parameters
-    ----------
-    seed : int, numpy.random.Generator, numpy.random.SeedSequence or None
-        An int or a SeedSequence gives a fresh generator (same seed, same
-        numbers); a Generator is used as it is (its state advances, so the caller
-        controls the stream); None draws fresh OS entropy (not reproducible: pass
-        an int for reproducible results).
-
-    Returns
-    -------
-    numpy.random.Generator
-
-    Examples
-    --------
-    >>> a = as_generator(3).normal(size=2)
-    >>> b = as_generator(3).normal(size=2)
-    >>> bool((a == b).all())
-    True
-    """
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if isinstance(seed, bool) or not (seed is None or isinstance(seed, (numbers.Integral, np.random.SeedSequence))):
-        raise TypeError(
-            f"seed must be an int, a numpy.random.Generator, a numpy.random.SeedSequence or None, "
-            f"got {type(seed).__name__}; pass e.g. seed=0 for reproducible numbers"
-        )
-    if isinstance(seed, numbers.Integral) and seed < 0:
-        raise ValueError(f"seed must be a non-negative int, got {seed}")
-    return np.random.default_rng(seed)
-
 
 def _check_sd(name: str, value: float) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -122,7 +84,7 @@ def codamotion_noise(
     lateral_mm: float = LATERAL_MM,
     depth_mm: float | None = None,
     depth_axis: int = 1,
-    seed: Seed = None,
+    seed: Seed,
 ) -> np.ndarray:
     """Draw Codamotion-like measurement noise, in metres.
 
@@ -140,7 +102,7 @@ def codamotion_noise(
         :func:`depth_sd_mm`.
     depth_axis : {0, 1, 2}, default 1
         Which laboratory axis points away from the camera unit (the paper's Y).
-    seed : int, Generator, SeedSequence or None
+    seed : int, Generator or SeedSequence
         Randomness, see :func:`as_generator`.
 
     Returns
@@ -184,7 +146,7 @@ def add_codamotion_noise(
     lateral_mm: float = LATERAL_MM,
     depth_mm: float | None = None,
     depth_axis: int = 1,
-    seed: Seed = None,
+    seed: Seed,
 ) -> np.ndarray:
     """Return ``points`` (metres, last axis X, Y, Z) plus :func:`codamotion_noise` of the same shape.
 

@@ -64,7 +64,8 @@ from typing import Literal
 import numpy as np
 
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
-from mocapfda.simulate.noise import Seed, as_generator, codamotion_noise
+from mocapfda._seeds import Seed, as_generator
+from mocapfda.simulate.noise import codamotion_noise
 
 __all__ = [
     "FRAME_MARKERS",
@@ -266,7 +267,7 @@ class FlexionProgram:
         return (lo + hi) / 2
 
 
-def placement_displacements(n_sessions: int, n_markers: int, radius_m: float, *, seed: Seed = None) -> np.ndarray:
+def placement_displacements(n_sessions: int, n_markers: int, radius_m: float, *, seed: Seed) -> np.ndarray:
     """Random placement errors: each marker moved by exactly ``radius_m`` in its segment's plane.
 
     Parameters
@@ -432,7 +433,7 @@ def simulate_robot_arm(
     geometry: RobotArmGeometry | None = None,
     program: FlexionProgram | None = None,
     displacements: np.ndarray | None = None,
-    seed: Seed = None,
+    seed: Seed,
     change: SessionChange | None = None,
 ) -> RobotArmRecordings:
     """Simulate ``n_sessions`` recordings of the robot arm with markers moved by ``radius_m``.

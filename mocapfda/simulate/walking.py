@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mocapfda.simulate.noise import Seed, as_generator
+from mocapfda._seeds import Seed, as_generator
 
 __all__ = ["SimulatedWalk", "simulate_walking"]
 
