@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mocapfda._validate import check_finite, real_array
 from mocapfda._seeds import Seed, as_generator
+from mocapfda._validate import check_finite, real_array
 
 __all__ = ["SessionTest", "session_effect_test"]
 

@@ -95,8 +95,8 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
         assert np.abs(fd.data_matrix[..., 0] - mem.sessions[0, :, :, k]).max() < 2e-4, var
     # the same recordings as stored (float32 mm), static trial included, through the in-memory pipeline:
     # identical to 1e-9 deg, so the files path adds nothing but the storage rounding
-    from mocapfda.sessions import session_curves
     from mocapfda._seeds import child, root_seed
+    from mocapfda.sessions import session_curves
     from mocapfda.simulate.gait import (
         draw_subjects,
         static_recording,

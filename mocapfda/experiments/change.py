@@ -55,6 +55,7 @@ from numpy.typing import NDArray
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
+from mocapfda._seeds import as_generator
 from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     Interval,
@@ -76,7 +77,6 @@ from mocapfda.metrics import filter_score
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
-from mocapfda._seeds import as_generator
 
 __all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
 

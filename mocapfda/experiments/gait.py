@@ -66,6 +66,7 @@ from numpy.typing import NDArray
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
+from mocapfda._seeds import Seed
 from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     EQ17_NOTE,
@@ -91,7 +92,6 @@ from mocapfda.simulate.gait import (
     gait_session_curves,
 )
 from mocapfda.simulate.gait_model import AXES, JOINTS
-from mocapfda._seeds import Seed
 
 __all__ = [
     "PAPER_REDUCTION_PCT",

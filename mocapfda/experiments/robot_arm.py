@@ -75,6 +75,7 @@ import pandas as pd
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
+from mocapfda._seeds import Seed, child, root_seed
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
 from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
@@ -101,7 +102,6 @@ from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
 from mocapfda.model import MarkerModel, load_model
 from mocapfda.sessions import process_recording, recording_angles
-from mocapfda._seeds import Seed, child, root_seed
 from mocapfda.simulate.noise import depth_sd_mm
 from mocapfda.simulate.robot_arm import (
     FlexionProgram,

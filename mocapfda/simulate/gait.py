@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from mocapfda._seeds import Seed, as_generator, child, root_seed
 from mocapfda.simulate.change import SessionChange
 from mocapfda.simulate.gait_model import (
     JOINTS,
@@ -48,7 +49,6 @@ from mocapfda.simulate.gait_model import (
     normative_angles,
     normative_coefficients,
 )
-from mocapfda._seeds import Seed, as_generator, child, root_seed
 from mocapfda.simulate.noise import codamotion_noise
 
 if TYPE_CHECKING:

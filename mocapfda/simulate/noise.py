@@ -48,6 +48,7 @@ DEPTH_MM: float = 0.3
 #: Depth SD per unit of lateral SD; the ratio of the two quoted resolutions (0.3 / 0.05).
 DEPTH_TO_LATERAL: float = DEPTH_MM / LATERAL_MM
 
+
 def _check_sd(name: str, value: float) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number of millimetres, got {type(value).__name__}")

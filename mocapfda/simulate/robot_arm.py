@@ -63,8 +63,8 @@ from typing import Literal
 
 import numpy as np
 
-from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda._seeds import Seed, as_generator
+from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.noise import codamotion_noise
 
 __all__ = [
