@@ -99,3 +99,36 @@ __all__ = [
     "varmx_pca_fd",
     "vec2lfd",
 ]
+
+# issue 25: the rest of R fda's analyses (monotone and positive smoothing, CCA, PDA, small helpers, plots)
+from ._fdextra import df2lambda, fd, fd2list, lambda2df, sd_fd, smooth_fdpar, with_fdnames
+from ._monsmooth import FitState, SmoothMonotone, SmoothPos, eval_monfd, eval_posfd, smooth_monotone, smooth_pos
+from ._porting import missing_attribute as _missing_attribute
+from ._porting import resolve as _resolve
+
+__all__ += [
+    "FitState",
+    "SmoothMonotone",
+    "SmoothPos",
+    "df2lambda",
+    "eval_monfd",
+    "eval_posfd",
+    "fd",
+    "fd2list",
+    "lambda2df",
+    "sd_fd",
+    "smooth_fdpar",
+    "smooth_monotone",
+    "smooth_pos",
+    "with_fdnames",
+]
+
+
+def __getattr__(name: str) -> object:
+    """R's dotted names reach their port (``getattr(rfda, "smooth.basis")``); an R function that is not
+    here is an AttributeError that says so and points to the porting table (docs/porting.md)."""
+    defined = set(globals())
+    target = _resolve(name, defined)
+    if target is not None:
+        return globals()[target]
+    raise AttributeError(_missing_attribute(name, defined))
