@@ -100,26 +100,36 @@ __all__ = [
     "vec2lfd",
 ]
 
-# issue 25: the rest of R fda's analyses (monotone and positive smoothing, CCA, PDA, small helpers, plots)
+# issue 25: the rest of R fda's analyses (monotone and positive smoothing, CCA, small helpers, plots)
+# and the porting table behind the AttributeError for what R has and mocapfda lacks
+from ._cca import CcaFd, cca_fd, varmx_cca_fd
 from ._fdextra import df2lambda, fd, fd2list, lambda2df, sd_fd, smooth_fdpar, with_fdnames
 from ._monsmooth import FitState, SmoothMonotone, SmoothPos, eval_monfd, eval_posfd, smooth_monotone, smooth_pos
+from ._plots2 import plot_cca_fd, plot_fd, plotreg_fd, plotscores
 from ._porting import missing_attribute as _missing_attribute
 from ._porting import resolve as _resolve
 
 __all__ += [
+    "CcaFd",
     "FitState",
     "SmoothMonotone",
     "SmoothPos",
+    "cca_fd",
     "df2lambda",
     "eval_monfd",
     "eval_posfd",
     "fd",
     "fd2list",
     "lambda2df",
+    "plot_cca_fd",
+    "plot_fd",
+    "plotreg_fd",
+    "plotscores",
     "sd_fd",
     "smooth_fdpar",
     "smooth_monotone",
     "smooth_pos",
+    "varmx_cca_fd",
     "with_fdnames",
 ]
 

@@ -247,7 +247,7 @@ def lambda2df(
     >>> from mocapfda.rfda import create_bspline_basis
     >>> b = create_bspline_basis((0, 1), 8)
     >>> t = np.linspace(0, 1, 50)
-    >>> lambda2df(t, b), round(lambda2df(t, b, lambda_=1e10), 4)  # a straight line at large lambda
+    >>> lambda2df(t, b), round(lambda2df(t, b, lambda_=1e6), 4)  # a straight line at large lambda
     (8.0, 2.0)
     """
     t, w = _check_df_inputs(argvals, basis, wtvec)

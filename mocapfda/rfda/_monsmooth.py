@@ -285,10 +285,17 @@ def _check_options(conv: float, iterlim: int, dbglev: int) -> tuple[float, int]:
 
 
 def _lstsq_weighted(x: NDArray[np.float64], y: NDArray[np.float64], w: NDArray[np.float64]) -> NDArray[np.float64]:
-    """R's ``lsfit(x, y, wt=w, intercept=FALSE)$coef`` (QR least squares of sqrt(w) x, sqrt(w) y)."""
+    """R's ``lsfit(x, y, wt=w, intercept=FALSE)$coef``: Householder QR of sqrt(w) x, as R's LINPACK dqrdc2.
+
+    A QR (not numpy's SVD-based lstsq) so that rounding follows R's where the
+    criterion is flat in W (covariates in ``zmat``) and small differences grow
+    over the iterations.
+    """
+    import scipy.linalg
+
     r = np.sqrt(w)
-    coef, *_ = np.linalg.lstsq(x * r[:, None], y * r, rcond=None)
-    return np.asarray(coef)
+    q, rr = np.linalg.qr(x * r[:, None])
+    return np.asarray(scipy.linalg.solve_triangular(rr, q.T @ (y * r)))
 
 
 # ---------------------------------------------------------------- monotone smoothing
