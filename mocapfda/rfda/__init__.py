@@ -105,6 +105,7 @@ __all__ = [
 from ._cca import CcaFd, cca_fd, varmx_cca_fd
 from ._fdextra import df2lambda, fd, fd2list, lambda2df, sd_fd, smooth_fdpar, with_fdnames
 from ._monsmooth import FitState, SmoothMonotone, SmoothPos, eval_monfd, eval_posfd, smooth_monotone, smooth_pos
+from ._pda import PdaFd, pda_fd
 from ._plots2 import plot_cca_fd, plot_fd, plotreg_fd, plotscores
 from ._porting import missing_attribute as _missing_attribute
 from ._porting import resolve as _resolve
@@ -112,6 +113,7 @@ from ._porting import resolve as _resolve
 __all__ += [
     "CcaFd",
     "FitState",
+    "PdaFd",
     "SmoothMonotone",
     "SmoothPos",
     "cca_fd",
@@ -121,6 +123,7 @@ __all__ += [
     "fd",
     "fd2list",
     "lambda2df",
+    "pda_fd",
     "plot_cca_fd",
     "plot_fd",
     "plotreg_fd",

@@ -145,7 +145,10 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "odesolv": (None, "ODE solution for pda.fd's eigen analysis: scipy.integrate.solve_ivp"),
     "pca.fd": ("pca_fd", "returns a PcaFd dataclass"),
     "pcaPACE": (None, _PACE),
-    "pda.fd": ("pda_fd", ""),
+    "pda.fd": (
+        "pda_fd",
+        "no forcing functions (awtlist, ufdlist) and no fixed weights (estimate=FALSE); weights come back as FDataBasis",
+    ),
     "pda.overlay": (None, "plot of pda.fd's discriminant over time; not ported with pda_fd yet"),
     "phaseplanePlot": (None, "phase-plane plot (velocity against acceleration); plot_fd of deriv_fd pairs"),
     "polintmat": (None, "Neville extrapolation, private to the monotone-function code"),
