@@ -490,3 +490,75 @@ def test_plots_draw_the_values() -> None:
 def test_new_names_return_scikit_fda_objects() -> None:
     b = rf.create_bspline_basis((0, 1), 6)
     assert isinstance(rf.fd(np.zeros(6), b), FDataBasis)
+
+
+# ---------------------------------------------------------------- PDA
+
+
+def test_pda_fd_known_answer_and_bad_input() -> None:
+    # x'' = -omega^2 x is solved exactly by sin and cos: the weight of x is omega^2, that of x' zero
+    t = np.linspace(0, 1, 401)
+    omega = 3 * np.pi
+    b = rf.create_bspline_basis((0, 1), 60, 7)
+    x = rf.fd(rf.project_basis(np.column_stack([np.sin(omega * t), np.cos(omega * t), np.sin(omega * t + 1)]), t, b), b)
+    const = rf.create_constant_basis((0, 1))
+    res = rf.pda_fd(x, [const, const])
+    assert abs(res.bwtlist[0].coefficients[0, 0] / omega**2 - 1) < 1e-6
+    assert abs(res.bwtlist[1].coefficients[0, 0]) < 1e-4
+    assert np.max(np.abs(rf.eval_fd(t, res.resfdlist[0]))) < 1e-3 * omega**2
+    with pytest.raises(ValueError, match="forcing functions"):
+        rf.pda_fd(x, [const, const], awtlist=[const])
+    with pytest.raises(ValueError, match="no coefficient functions"):
+        rf.pda_fd(x, [])
+    with pytest.raises(TypeError, match="FdPar"):
+        rf.pda_fd(x, ["basis"])
+    with pytest.raises(TypeError, match="xfdlist"):
+        rf.pda_fd(np.zeros(3), [const])  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="range"):
+        rf.pda_fd(x, [rf.create_constant_basis((0, 2))])
+    with pytest.raises(ValueError, match="Length of BWTLIST"):
+        rf.pda_fd([x, x], [[[const], [const]]])
+    with pytest.raises(ValueError, match="same order"):
+        rf.pda_fd([x, x], [[[const], [const, const]], [[const], [const]]])
+    with pytest.raises(ValueError, match="same curves"):
+        rf.pda_fd([x, x[:2]], [[[const], [const]], [[const], [const]]])
+
+
+@pytest.mark.live_r
+@live
+@pytest.mark.parametrize(("nb", "nbw", "lam"), [(60, 11, 1e-8), (40, 7, 1e-4)])
+def test_pda_fd_matches_r_on_handwriting(nb: int, nbw: int, lam: float) -> None:
+    o = _r(
+        """function(nb, nbw, lam) {
+      fdatime <- seq(0, 2.3, len = 1401); rg <- c(0, 2.3)
+      b <- create.bspline.basis(rg, nb, 6)
+      X <- smooth.basis(fdatime, handwrit[, 1:5, 1], b)$fd; Y <- smooth.basis(fdatime, handwrit[, 1:5, 2], b)$fd
+      p <- fdPar(fd(matrix(0, nbw, 1), create.bspline.basis(rg, nbw, 4)), 1, lam)
+      pl <- list(p, p)
+      res <- pda.fd(list(X, Y), list(list(pl, pl), list(pl, pl)))
+      uni <- pda.fd(X, list(p, p))
+      list(X = X$coefs, Y = Y$coefs,
+           b = sapply(1:2, function(i) sapply(1:2, function(k) sapply(1:2, function(j) res$bwtlist[[i]][[k]][[j]]$fd$coefs))),
+           r1 = res$resfdlist[[1]]$coefs, u = sapply(1:2, function(j) uni$bwtlist[[j]]$fd$coefs),
+           ur = uni$resfdlist[[1]]$coefs)
+    }"""
+    )(nb, nbw, lam)
+    b = rf.create_bspline_basis((0, 2.3), nb, 6)
+    xfd, yfd = rf.fd(o["X"], b), rf.fd(o["Y"], b)
+    p = rf.fdpar(rf.create_bspline_basis((0, 2.3), nbw, 4), 1, lam)
+    res = rf.pda_fd([xfd, yfd], [[[p, p], [p, p]], [[p, p], [p, p]]], inprod="r")
+    rb = np.asarray(o["b"]).reshape(nbw, 2, 2, 2, order="F")  # coefficient, order j, variable k, equation i
+    mine = np.stack(
+        [
+            np.stack([np.stack([rf.coefs_to_r(res.bwtlist[i][k][j])[:, 0] for j in range(2)], 1) for k in range(2)], 2)
+            for i in range(2)
+        ],
+        3,
+    )
+    # the same trapezoid normal equations: measured 4e-14 of the weights' size
+    np.testing.assert_allclose(mine, rb, rtol=0, atol=1e-10 * np.abs(rb).max())
+    np.testing.assert_allclose(rf.coefs_to_r(res.resfdlist[0]), o["r1"], rtol=0, atol=1e-10 * np.abs(o["r1"]).max())
+    uni = rf.pda_fd(xfd, [p, p], inprod="r")
+    u = np.column_stack([rf.coefs_to_r(w)[:, 0] for w in uni.bwtlist])
+    np.testing.assert_allclose(u, o["u"], rtol=0, atol=1e-10 * np.abs(o["u"]).max())
+    np.testing.assert_allclose(rf.coefs_to_r(uni.resfdlist[0]), o["ur"], rtol=0, atol=1e-10 * np.abs(o["ur"]).max())
