@@ -562,3 +562,25 @@ def test_pda_fd_matches_r_on_handwriting(nb: int, nbw: int, lam: float) -> None:
     u = np.column_stack([rf.coefs_to_r(w)[:, 0] for w in uni.bwtlist])
     np.testing.assert_allclose(u, o["u"], rtol=0, atol=1e-10 * np.abs(o["u"]).max())
     np.testing.assert_allclose(rf.coefs_to_r(uni.resfdlist[0]), o["ur"], rtol=0, atol=1e-10 * np.abs(o["ur"]).max())
+
+
+def test_fdnames_reach_the_curves_of_data2fd_and_smooth_basis_par() -> None:
+    t = np.linspace(0, 1, 11)
+    y = np.column_stack([np.sin(2 * np.pi * t), np.cos(2 * np.pi * t)])
+    names = ["Time (s)", ["left", "right"], "Angle (deg)"]
+    fit = rf.smooth_basis_par(t, y, lambda_=1e-6, fdnames=names)
+    assert fit.fd.sample_names == ("left", "right") and fit.fd.argument_names == ("Time (s)",)
+    np.testing.assert_array_equal(fit.fd.coefficients, rf.smooth_basis_par(t, y, lambda_=1e-6).fd.coefficients)
+    assert rf.data2fd(t, y, fdnames=names).coordinate_names == ("Angle (deg)",)
+    with pytest.raises(ValueError, match="three entries"):
+        rf.data2fd(t, y, fdnames=["t"])
+
+
+@pytest.mark.parametrize("name", ["_cca", "_fdextra", "_monsmooth", "_pda", "_plots2", "_porting"])
+def test_doctests_of_the_new_modules(name: str) -> None:
+    import doctest
+    import importlib
+
+    module = importlib.import_module(f"mocapfda.rfda.{name}")
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0 and result.attempted > 0

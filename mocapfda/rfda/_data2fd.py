@@ -5,6 +5,10 @@ Both build the ``fdPar`` themselves and call :func:`smooth_basis`, as R does.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 from skfda.misc.operators import LinearDifferentialOperator
@@ -12,6 +16,7 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from ._aliases import r_names
 from ._bases import create_bspline_basis, domain_of
+from ._fdextra import with_fdnames
 from ._fdpar import FdPar, fdpar
 from ._smooth import SmoothBasisResult, smooth_basis
 
@@ -61,6 +66,7 @@ def smooth_basis_par(
     lambda_: float = 0.0,
     wtvec: ArrayLike | None = None,
     inprod: str = "exact",
+    fdnames: Sequence[Any] | Mapping[str, Any] | None = None,
 ) -> SmoothBasisResult:
     """R's ``smooth.basisPar``: :func:`smooth_basis` with the ``fdPar`` built from its parts.
 
@@ -84,8 +90,11 @@ def smooth_basis_par(
         Weights of the points.
     inprod : {"exact", "r"}
         Integration of the penalty, as in :func:`smooth_basis`.
+    fdnames : list of three, optional
+        R's names of the argument, the curves and the variables, given to the
+        result's fd (see :func:`fd` and :func:`with_fdnames`).
 
-    R's ``estimate``, ``penmat``, ``fdnames``, ``covariates``, ``method`` and
+    R's ``estimate``, ``penmat``, ``covariates``, ``method`` and
     ``dfscale`` are not taken (``method`` and matrix ``argvals``/``wtvec`` are
     :func:`smooth_basis`'s).
 
@@ -105,7 +114,10 @@ def smooth_basis_par(
     t = _argvals_vector(argvals)
     basis = _basis_from(fdobj, t, "fdobj")
     par = fdpar(basis, lfd, lambda_)
-    return smooth_basis(t, y, par, wtvec=wtvec, inprod=inprod)
+    result = smooth_basis(t, y, par, wtvec=wtvec, inprod=inprod)
+    if fdnames is None:
+        return result
+    return dataclasses.replace(result, fd=with_fdnames(result.fd, fdnames))  # R's fdnames= (see fd())
 
 
 @r_names
@@ -116,6 +128,7 @@ def data2fd(
     nderiv: int | LinearDifferentialOperator | None = None,
     lambda_: float | None = None,
     inprod: str = "exact",
+    fdnames: Sequence[Any] | Mapping[str, Any] | None = None,
 ) -> FDataBasis:
     """R's ``Data2fd``: discrete values to an fd object with a light roughness penalty.
 
@@ -141,6 +154,8 @@ def data2fd(
     lambda_ : float, optional
         Default ``3e-8 / (max(argvals) - min(argvals))``, as R.
     inprod : {"exact", "r"}
+    fdnames : list of three, optional
+        R's names of the argument, the curves and the variables (see :func:`fd`).
 
     R's guesses for swapped ``argvals`` and ``y`` (it prints a message and
     swaps them when the shapes suggest so) are **not** reproduced: ``y``'s
@@ -174,4 +189,4 @@ def data2fd(
         if width <= 0:
             raise ValueError("argvals span no interval (all equal); R's default lambda divides by their range")
         lambda_ = 3e-8 / width
-    return smooth_basis_par(t, y, basisobj, nderiv, lambda_, inprod=inprod).fd
+    return smooth_basis_par(t, y, basisobj, nderiv, lambda_, inprod=inprod, fdnames=fdnames).fd
