@@ -9,6 +9,15 @@ identical bases; see :func:`coefs_to_r` and :func:`fd_from_r`).
 Integrals come in two modes, chosen by ``inprod=``: ``"exact"`` (closed forms
 and exact quadrature; the default, more accurate than R) and ``"r"`` (R fda
 6.3.0's own numerical scheme, to reproduce R's numbers).
+
+Namespace rule: R fda's functions live here, in ``mocapfda.rfda``, and only
+here; the top-level ``mocapfda`` package holds the motion-capture pipeline and
+none of them (``from mocapfda import rfda``). Every function R fda 6.3.0
+exports is listed in ``docs/porting.md`` (ported, ported with differences,
+planned, or not ported and why; generated from ``_porting.PORTING``). Asking
+this module for an R function it lacks (``rfda.fRegress``, ``rfda.fdPar``)
+raises an AttributeError that names the port or the reason and points to that
+table; R's dotted names reach their port by ``getattr(rfda, "smooth.basis")``.
 """
 
 from __future__ import annotations
