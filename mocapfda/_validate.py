@@ -5,7 +5,8 @@ kind, unusable values) with a message that names the argument, says what is
 wrong and what to do. Modules with their own, more specific checks keep them;
 these cover what numpy would otherwise answer from deep inside (a
 ``ComplexWarning``, "Mean of empty slice", "invalid value encountered in cos",
-an ``OverflowError``).
+an ``OverflowError``). :func:`one_line` and :func:`job_error` are the one wording of a failure
+as a single line, for the commands and the Dask workers alike.
 
 Examples
 --------
@@ -19,12 +20,13 @@ TypeError: markers is complex (dtype complex128); positions, angles and curves a
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["check_finite", "check_not_empty", "real_array", "real_number"]
+__all__ = ["check_finite", "check_not_empty", "job_error", "one_line", "real_array", "real_number"]
 
 
 def real_array(value: Any, name: str, *, what: str = "a numeric array") -> NDArray[np.float64]:
@@ -94,3 +96,24 @@ def check_finite(arr: NDArray[np.float64], name: str, *, allow_nan: bool = False
         first = np.argwhere(bad)[0]
         where = int(first[0]) if first.size == 1 else tuple(int(i) for i in first)
         raise ValueError(f"{name} has {int(bad.sum())} {kind} values (first at index {where}); {hint or fix}")
+
+
+def job_error(job: Mapping[str, str], exc: BaseException) -> str:
+    """A failed manifest row as one line that starts with its file (or its static trial, when that failed).
+
+    A message that names the file only further on (a model-file error such as "model.toml: segments.x
+    names marker 'm4', which FILE lacks") gets the file in front too, so every failure line leads with
+    the recording it is about.
+    """
+    text = one_line(exc)
+    if not text.startswith(job["file"]) and not (job.get("static") and text.startswith(job["static"])):
+        text = f"{job['file']}: {text}"
+    return text
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception as one line; unexpected types keep their name."""
+    text = " ".join(str(exc).split())
+    if isinstance(exc, (ValueError, TypeError, OSError)):
+        return text
+    return f"internal error ({type(exc).__name__}: {text})"

@@ -41,7 +41,7 @@ Design decisions (also in the class docstring):
 from __future__ import annotations
 
 import numbers
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,11 +55,14 @@ from mocapfda.placement import PlacementFilter, PlacementSpaceFilter, placement_
 
 __all__ = [
     "FPCAFilter",
+    "Keep",
     "PeriodicMisfitWarning",
     "PlacementFilter",
     "PlacementSpaceFilter",
+    "check_n_components",
     "default_n_basis",
     "loso_n_components",
+    "periodic_basis",
     "placement_share",
 ]
 
@@ -69,8 +72,7 @@ _FloatArray = NDArray[np.float64]
 # "exactly" (e.g. 0.85 from modes of 0.6 and 0.25) must count as hit.
 _THRESHOLD_SLACK = 1e-12
 
-# Upper bound for the default B-spline basis: 50 cubic B-splines follow gait,
-# reach and jump curves sampled at 101 points to well under 0.01 deg.
+# Upper bound for the default B-spline basis (default_n_basis says why).
 _MAX_DEFAULT_N_BASIS = 50
 
 # A periodic basis on curves whose ends differ: warn when some curve's ends differ by more than
@@ -82,7 +84,9 @@ _END_JUMP_SHARE = 0.10
 _END_MISFIT_SHARE = 0.05
 _END_MISFIT_RATIO = 3.0
 
-_KEEP = ("dominant", "minor")
+#: The two readings of "keep" (:class:`FPCAFilter`'s ``keep``).
+Keep = Literal["dominant", "minor"]
+_KEEP: tuple[Keep, ...] = ("dominant", "minor")
 
 
 class PeriodicMisfitWarning(UserWarning):
@@ -99,19 +103,23 @@ class PeriodicMisfitWarning(UserWarning):
 _INTEGRATION = ("exact", "r")
 
 
-def default_n_basis(n_points: int) -> int:
-    """Number of B-spline functions of the default basis for curves of ``n_points`` samples.
+def default_n_basis(n_points: int, *, periodic: bool = False) -> int:
+    """The number of basis functions mocapfda fits to curves of ``n_points`` samples: one rule.
 
-    About half the points (``n_points // 2``), at least ``min(n_points, 4)``
-    and at most 50. Half the points keeps the least-squares fit well
-    determined (two samples per coefficient, so it does not interpolate
-    noise); the default basis is cubic (order 4), or of order ``n_basis``
-    when fewer than 4 functions fit the points.
+    About half the points, so the least-squares fit stays well determined (two samples per
+    coefficient: it does not interpolate noise). B-splines (the filter's default basis):
+    ``n_points // 2``, at least ``min(n_points, 4)`` and at most 50; the basis is cubic (order
+    4), or of order ``n_basis`` when fewer than 4 functions fit the points. ``periodic=True``
+    (a Fourier basis: a constant plus sine/cosine pairs, so an odd number):
+    ``2 * (n_points // 4) + 1``, at most 51. 50 cubic B-splines (or 51 Fourier functions)
+    follow gait, reach and jump curves sampled at 101 points to well under 0.01 deg.
 
     Parameters
     ----------
     n_points : int
-        Number of sample points per curve (at least 2).
+        Number of sample points per curve (at least 2; 1 with ``periodic``).
+    periodic : bool
+        The size of a Fourier basis instead of a B-spline one.
 
     Returns
     -------
@@ -119,21 +127,99 @@ def default_n_basis(n_points: int) -> int:
 
     Examples
     --------
-    >>> default_n_basis(101)
-    50
-    >>> default_n_basis(21)
-    10
-    >>> default_n_basis(3)
-    3
+    >>> default_n_basis(101), default_n_basis(21), default_n_basis(3)
+    (50, 10, 3)
+    >>> default_n_basis(101, periodic=True), default_n_basis(21, periodic=True), default_n_basis(3, periodic=True)
+    (51, 11, 1)
     """
+    if periodic:
+        if n_points < 1:
+            raise ValueError(f"curves need at least 1 sample point to fit a Fourier basis, got {n_points}.")
+        return min(2 * (int(n_points) // 4) + 1, _MAX_DEFAULT_N_BASIS + 1)
     if n_points < 2:
         raise ValueError(f"curves need at least 2 sample points to fit a basis, got {n_points}.")
     return min(max(n_points // 2, min(n_points, 4)), _MAX_DEFAULT_N_BASIS)
 
 
+def check_n_components(
+    n_components: int,
+    n_sessions: int,
+    *,
+    centering: bool,
+    n_basis: int,
+    keep: str = "dominant",
+    where: str = "",
+) -> None:
+    """Refuse, before any computing, an ``L`` that keeps every mode (the filter would change nothing).
+
+    Centred f-PCA of N sessions on K basis functions has ``min(K, N - 1)``
+    modes that can be nonzero, uncentred ``min(K, N)``. Keeping all of them
+    returns the sessions unchanged, so a 0 % reduction would be printed beside
+    the paper's numbers without meaning anything (with ``keep="minor"``,
+    removing every mode leaves the mean: allowed). The message names the CLI
+    options; ``where`` (e.g. ``"group 'S01', knee.flexion: "``) says the
+    sessions come from data, and asks for more of them instead of ``--sessions``.
+
+    Examples
+    --------
+    >>> check_n_components(1, 10, centering=True, n_basis=51)
+    >>> check_n_components(1, 2, centering=True, n_basis=51)
+    Traceback (most recent call last):
+    ...
+    ValueError: --components 1 with --sessions 2 keeps every mode of variation (centred f-PCA of 2 sessions has at most 1), so the filter would change nothing; pass --sessions 3 or more, or --components 0 (keep the sessions' mean only)
+    """
+    available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
+    kind = "centred" if centering else "uncentred"
+    more = "more sessions" if where else "more --sessions"
+    if n_components > available:
+        raise ValueError(
+            f"{where}--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions "
+            f"has at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
+            "(0 keeps the sessions' mean only)" + (f", or {more}" if available < n_basis else "")
+        )
+    if n_components == available and keep == "dominant":
+        fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))
+        sessions = f"{n_sessions} sessions" if where else f"--sessions {n_sessions}"
+        ask = f"{n_sessions + 1} or more sessions" if where else f"--sessions {n_sessions + 1} or more"
+        raise ValueError(
+            f"{where}--components {n_components} with {sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"{ask}, --components {fewer}, or --keep minor"
+            if where
+            else f"--components {n_components} with {sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"{ask}, or --components {fewer}"
+        )
+
+
 def default_basis(domain_range: tuple[float, float], n_basis: int) -> BSplineBasis:
     """The filter's default basis: ``n_basis`` B-splines of order ``min(4, n_basis)``, equal knots."""
     return BSplineBasis(domain_range=domain_range, n_basis=n_basis, order=min(4, n_basis))
+
+
+def periodic_basis(
+    domain_range: tuple[float, float], n_basis: int | None = None, *, n_points: int = 101
+) -> FourierBasis:
+    """A Fourier basis for periodic cycles (the robot arm's, the gait stride's) over ``domain_range``.
+
+    ``n_basis`` None: :func:`default_n_basis` ``(n_points, periodic=True)``. Refuses an even
+    number or fewer than 1 (a Fourier basis is a constant plus sine/cosine pairs).
+
+    Examples
+    --------
+    >>> periodic_basis((0.0, 100.0), 21).n_basis
+    21
+    >>> periodic_basis((0.0, 100.0), 20)
+    Traceback (most recent call last):
+    ...
+    ValueError: n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got 20
+    """
+    size = default_n_basis(n_points, periodic=True) if n_basis is None else n_basis
+    if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1 or size % 2 == 0:
+        raise ValueError(
+            f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}"
+        )
+    return FourierBasis(domain_range=(float(domain_range[0]), float(domain_range[1])), n_basis=int(size))
 
 
 class FPCAFilter(TransformerMixin, BaseEstimator):

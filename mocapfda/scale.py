@@ -51,11 +51,14 @@ import urllib.parse
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:  # scikit-fda only where the filter runs: workers that only read files stay light
+    from mocapfda.filter import Keep
 
 __all__ = [
     "LOCAL_SCHEDULERS",
@@ -312,7 +315,7 @@ def _run_batch(
     root: str,
 ) -> dict[str, Any]:
     """A task: the files of one batch -> one Parquet part per subject, then the batch's marker."""
-    from mocapfda.commands._common import job_error
+    from mocapfda._validate import job_error
     from mocapfda.sessions import process_job
 
     out = Path(root)
@@ -585,8 +588,8 @@ def _surrogate(n: int, mean: NDArray[np.float64], ss: NDArray[np.float64]) -> ND
 def fpca_dataset(
     root: str | os.PathLike[str],
     *,
-    components: int | float = 1,
-    keep: str = "dominant",
+    n_components: int | float = 1,
+    keep: Keep = "dominant",
     scheduler: Any = "threads",
     n_basis: int | None = None,
 ) -> dict[str, Any]:
@@ -628,10 +631,14 @@ def fpca_dataset(
         n_avail = min(mean.size, n - 1)
         if n < 2:
             raise ValueError(f"{var}: {n} session(s) in the dataset; the filter needs at least 2")
-        if isinstance(components, (int, np.integer)) and not isinstance(components, bool) and components > n_avail:
-            raise ValueError(f"{var}: components={components} but only {n_avail} modes exist ({n} sessions)")
+        if (
+            isinstance(n_components, (int, np.integer))
+            and not isinstance(n_components, bool)
+            and n_components > n_avail
+        ):
+            raise ValueError(f"{var}: n_components={n_components} but only {n_avail} modes exist ({n} sessions)")
         basis, _, _ = _fit_map(tuple(a["grid"]), n_basis)
-        filt = FPCAFilter(n_components=components, keep=keep).fit(FDataBasis(basis, _surrogate(n, mean, ss)))
+        filt = FPCAFilter(n_components=n_components, keep=keep).fit(FDataBasis(basis, _surrogate(n, mean, ss)))
         fitted[var] = {"filter": filt, "n": int(n), "grid": a["grid"]}
     return fitted
 
@@ -696,8 +703,8 @@ def filter_dataset(
     root: str | os.PathLike[str],
     out: str | os.PathLike[str],
     *,
-    components: int | float = 1,
-    keep: str = "dominant",
+    n_components: int | float = 1,
+    keep: Keep = "dominant",
     by: str = "none",
     scheduler: Any = "threads",
     n_basis: int | None = None,
@@ -712,7 +719,7 @@ def filter_dataset(
         Folder for ``curves.parquet/`` (filtered session curves) and, with
         ``by="none"``, ``scores.parquet/`` (subject, session, joint, angle,
         component, score), each partitioned by subject like the input.
-    components, keep
+    n_components, keep
         As :class:`mocapfda.filter.FPCAFilter`'s ``n_components`` and ``keep``.
     by : {"none", "subject"}
         ``"none"``: one filter per variable over every session of the
@@ -737,7 +744,7 @@ def filter_dataset(
     for name in ("curves.parquet", "scores.parquet"):
         if (dest / name).exists():
             shutil.rmtree(dest / name) if (dest / name).is_dir() else (dest / name).unlink()
-    summary: dict[str, Any] = {"components": components, "keep": keep, "by": by, "variables": {}}
+    summary: dict[str, Any] = {"n_components": n_components, "keep": keep, "by": by, "variables": {}}
     errors: list[str] = []
     if by == "subject":
         results: dict[int, Any] = {}
@@ -745,7 +752,7 @@ def filter_dataset(
         try:
             runner.map(
                 _filter_partition,
-                [(s, str(d), components, keep, str(dest)) for s, d in parts],
+                [(s, str(d), n_components, keep, str(dest)) for s, d in parts],
                 lambda k, r: results.__setitem__(k, r),
                 lambda k, e: errors.append(str(e)),
             )
@@ -757,7 +764,7 @@ def filter_dataset(
             for var, groups in results[k]["variables"].items():
                 summary["variables"].setdefault(var, {}).update(groups)
         return summary
-    fitted = fpca_dataset(root, components=components, keep=keep, scheduler=scheduler, n_basis=n_basis)
+    fitted = fpca_dataset(root, n_components=n_components, keep=keep, scheduler=scheduler, n_basis=n_basis)
     acc: dict[str, dict[str, Any]] = {}
 
     def on_done(k: int, res: dict[str, Any]) -> None:
@@ -796,12 +803,12 @@ def filter_dataset(
     return summary
 
 
-def _filter_partition(subject: str, folder: str, components: Any, keep: str, out: str) -> dict[str, Any]:
+def _filter_partition(subject: str, folder: str, n_components: Any, keep: Keep, out: str) -> dict[str, Any]:
     """A task of ``by="subject"``: the in-memory filter on one partition, written back."""
-    from mocapfda.commands.filter import filter_table
+    from mocapfda.pipeline import filter_table
 
     table = _read_partition(subject, Path(folder))
-    filtered, summary = filter_table(table, components, "subject", keep)
+    filtered, summary = filter_table(table, n_components, "subject", keep)
     d = _part_dir(Path(out) / "curves.parquet", subject)
     d.mkdir(parents=True, exist_ok=True)
     _atomic_parquet(filtered.drop(columns="subject"), d / "part-0.parquet")

@@ -243,7 +243,7 @@ def test_filter_command(robot_files, tmp_path, capsys):
     argv = ["filter", str(root / "out" / "curves.parquet"), "--out", str(minor), "--components", "0.9"]
     assert main([*argv, "--keep", "minor", "--no-figures"]) == 0
     summary = json.loads((minor / "summary.json").read_text())
-    assert summary["keep"] == "minor" and summary["components"] == 0.9
+    assert summary["keep"] == "minor" and summary["n_components"] == 0.9
     with pytest.raises(SystemExit):
         main(["filter", "x.parquet", "--out", str(tmp_path / "h"), "--components", "1.5"])
 

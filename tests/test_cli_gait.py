@@ -43,7 +43,7 @@ def test_summary_json_contract(cli_run):
     assert s["mean_reduction_pct"] == pytest.approx(np.mean([r["reduction_pct"] for r in s["rows"]]), rel=1e-12)
     st = s["settings"]
     assert (st["n_subjects"], st["n_sessions"], st["n_trials"], st["seed"]) == (1, 3, 1, 3)
-    assert (st["radius_cm"], st["n_components"], st["centerfns"]) == (2.0, 1, True)
+    assert (st["radius_cm"], st["n_components"], st["centering"]) == (2.0, 1, True)
 
 
 def test_summary_matches_the_python_api(cli_run):

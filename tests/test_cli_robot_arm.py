@@ -43,7 +43,7 @@ def test_writes_summary_with_the_documented_keys(tmp_path: Path, capsys: pytest.
         assert row["reduction_pct"] == pytest.approx(100 * (row["before_deg"] - row["after_deg"]) / row["before_deg"])
         assert row["before_deg"] > 0 and row["truth_before_deg"] > 0
     s = data["settings"]
-    assert (s["n_sessions"], s["seed"], s["components"], s["noise_lateral_mm"]) == (4, 3, 1, 0.05)
+    assert (s["n_sessions"], s["seed"], s["n_components"], s["noise_lateral_mm"]) == (4, 3, 1, 0.05)
     assert s["noise_depth_mm"] == pytest.approx(0.3)
     # with noise on, the reference differs from the programme by a little noise, not by nothing
     assert 1e-4 < data["reference_error_deg"] < 0.5
@@ -74,7 +74,7 @@ def test_noise_off_gives_reference_at_rounding_level(tmp_path: Path):
     data = json.loads((out / "summary.json").read_text())
     assert data["reference_error_deg"] < 1e-9
     assert [row["radius_cm"] for row in data["rows"]] == [2.0]
-    assert data["settings"]["centerfns"] is False and data["settings"]["components"] == 2
+    assert data["settings"]["centering"] is False and data["settings"]["n_components"] == 2
     assert data["settings"]["geometry"]["hinge_marker_body"] == "rb2"
 
 

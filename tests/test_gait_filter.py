@@ -5,9 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mocapfda.experiments.gait import evaluate, filter_sessions, run_gait
+from mocapfda.experiments.gait import evaluate, run_gait
+from mocapfda.filter import periodic_basis
+from mocapfda.pipeline import filter_sessions as pipeline_filter
 from mocapfda.simulate.gait import GaitSessionCurves
 from mocapfda.simulate.gait_model import VARIABLES
+
+
+def filter_sessions(curves, *, n_components=1, centering=True, n_basis=11, keep="dominant"):
+    # the experiment's filter: the pipeline's, on n_basis Fourier functions over the stride
+    basis = periodic_basis((curves.argvals[0], curves.argvals[-1]), n_basis)
+    return pipeline_filter(
+        curves.sessions, curves.argvals, n_components=n_components, keep=keep, centering=centering, basis=basis
+    )
+
 
 T = np.linspace(0.0, 100.0, 101)
 W = 2 * np.pi * T / 100.0
@@ -57,7 +68,7 @@ def structured():
 
 def test_keeping_the_dominant_mode_removes_exactly_the_other(structured):
     curves, big_part = structured
-    out = filter_sessions(curves, n_components=1, centerfns=True, n_basis=11)
+    out = filter_sessions(curves, n_components=1, centering=True, n_basis=11)
     expected = curves.truth_markers[:, None] + big_part  # the scores are centred, so the mean is the truth
     np.testing.assert_allclose(out, expected, atol=1e-8)
 
@@ -65,9 +76,9 @@ def test_keeping_the_dominant_mode_removes_exactly_the_other(structured):
 def test_keeping_every_mode_is_the_identity(structured):
     curves, _ = structured
     n_ses = curves.n_sessions
-    out = filter_sessions(curves, n_components=n_ses - 1, centerfns=True, n_basis=11)
+    out = filter_sessions(curves, n_components=n_ses - 1, centering=True, n_basis=11)
     np.testing.assert_allclose(out, curves.sessions, atol=1e-8)
-    out = filter_sessions(curves, n_components=n_ses, centerfns=False, n_basis=11)
+    out = filter_sessions(curves, n_components=n_ses, centering=False, n_basis=11)
     np.testing.assert_allclose(out, curves.sessions, atol=1e-8)
 
 
@@ -113,9 +124,9 @@ def test_metrics_match_brute_force_loops(structured):
 def test_run_gait_on_given_curves_and_bad_arguments(structured):
     curves, _ = structured
     res = run_gait(curves=curves, n_components=1, n_basis=11)
-    assert res.settings["n_components"] == 1 and res.settings["centerfns"] is True
+    assert res.settings["n_components"] == 1 and res.settings["centering"] is True
     assert res.filtered.shape == curves.sessions.shape
-    with pytest.raises(ValueError, match="n_basis must be an odd number"):
+    with pytest.raises(ValueError, match="n_basis must be an odd int"):
         filter_sessions(curves, n_basis=10)
     with pytest.raises(ValueError, match="n_components must be a positive int"):
         run_gait(curves=curves, n_components=0)
@@ -126,7 +137,7 @@ def test_run_gait_on_given_curves_and_bad_arguments(structured):
 
 def test_removing_the_dominant_mode_leaves_truth_plus_the_small_mode(structured):
     curves, big_part = structured
-    out = filter_sessions(curves, n_components=1, n_basis=11, remove_dominant=True)
+    out = filter_sessions(curves, n_components=1, n_basis=11, keep="minor")
     small_part = curves.sessions - curves.truth_markers[:, None] - big_part
     np.testing.assert_allclose(out, curves.truth_markers[:, None] + small_part, atol=1e-8)
 
@@ -135,13 +146,13 @@ def test_sweep_rows_agree_with_single_runs(structured):
     from mocapfda.experiments.gait import sweep
 
     curves, _ = structured
-    rows = sweep(curves, components=(1,), centring=(True,), remove=(False, True), n_basis=11)
-    assert [(r["n_components"], r["centerfns"], r["remove_dominant"]) for r in rows] == [
-        (1, True, False),
-        (1, True, True),
+    rows = sweep(curves, n_components=(1,), centering=(True,), keep=("dominant", "minor"), n_basis=11)
+    assert [(r["n_components"], r["centering"], r["keep"]) for r in rows] == [
+        (1, True, "dominant"),
+        (1, True, "minor"),
     ]
     for r in rows:
-        single = run_gait(curves=curves, n_components=1, n_basis=11, remove_dominant=r["remove_dominant"])
+        single = run_gait(curves=curves, n_components=1, n_basis=11, keep=r["keep"])
         assert r["mean_reduction_pct"] == pytest.approx(single.mean_reduction_pct, rel=1e-12)
         assert r["truth_rmse_after_deg"] == pytest.approx(np.mean([x.truth_rmse_after_deg for x in single.rows]))
     # keeping the big mode leaves its variance; removing it leaves the small one's

@@ -355,7 +355,7 @@ def test_filter_reduces_variation_as_an_independent_grid_fpca_does(default_resul
 def test_keeping_every_mode_leaves_the_variation_unchanged():
     from mocapfda.experiments.robot_arm import run_robot_arm
 
-    res = run_robot_arm(radii=(1.0,), n_sessions=4, seed=2, components=3)  # centred: N - 1 = 3 modes
+    res = run_robot_arm(radii=(1.0,), n_sessions=4, seed=2, n_components=3)  # centred: N - 1 = 3 modes
     row = res.rows[0]
     np.testing.assert_allclose(res.filtered[0], res.curves[0].sessions, atol=1e-8)
     assert row.reduction_pct == pytest.approx(0.0, abs=1e-6)
@@ -364,7 +364,7 @@ def test_keeping_every_mode_leaves_the_variation_unchanged():
 def test_uncentred_filter_matches_independent_grid_fpca():
     from mocapfda.experiments.robot_arm import run_robot_arm
 
-    res = run_robot_arm(radii=(2.0,), n_sessions=6, seed=4, centerfns=False, noise_mm=0.0)
+    res = run_robot_arm(radii=(2.0,), n_sessions=6, seed=4, centering=False, noise_mm=0.0)
     c, after = res.curves[0], res.filtered[0]
     brute = _grid_pca_filter(c.sessions, c.argvals, 1, centred=False)
     assert _variation(after, c.reference) == pytest.approx(_variation(brute, c.reference), abs=0.02)
@@ -393,7 +393,7 @@ def test_radius_seeds_are_independent_and_reproducible(default_result):
         (dict(noise_mm=-0.5), ValueError, "noise_mm"),
         (dict(seed=1.5), TypeError, "seed"),
         (dict(seed=None), TypeError, "seed"),
-        (dict(components=-1), ValueError, "n_components must be >= 0"),
+        (dict(n_components=-1), ValueError, "n_components must be >= 0"),
         (dict(radii=(6.0,)), ValueError, "too large for the arm's marker layout"),
     ],
 )
@@ -420,13 +420,13 @@ def test_sweep_uses_the_same_sessions_as_the_run():
     from mocapfda.experiments.robot_arm import run_robot_arm, sweep_robot_arm
 
     df = sweep_robot_arm(
-        radii=(1.0, 2.0), seeds=(3,), components=(1, 2), centerfns=(True, False), noise_mm=(0.05,), n_sessions=5
+        radii=(1.0, 2.0), seeds=(3,), n_components=(1, 2), centering=(True, False), noise_mm=(0.05,), n_sessions=5
     )
     assert len(df) == 2 * 2 * 2
     for centred in (True, False):
-        res = run_robot_arm(radii=(1.0, 2.0), n_sessions=5, seed=3, components=2, centerfns=centred)
+        res = run_robot_arm(radii=(1.0, 2.0), n_sessions=5, seed=3, n_components=2, centering=centred)
         for row in res.rows:
-            hit = df[(df.radius_cm == row.radius_cm) & (df.centerfns == centred) & (df.components == 2)]
+            hit = df[(df.radius_cm == row.radius_cm) & (df.centering == centred) & (df.n_components == 2)]
             assert hit.before_deg.item() == row.before_deg and hit.after_deg.item() == row.after_deg
     # filter settings are compared on identical sessions: one "before" per (seed, radius)
     assert df.groupby("radius_cm").before_deg.nunique().tolist() == [1, 1]

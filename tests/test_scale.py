@@ -162,13 +162,13 @@ def test_out_of_core_fpca_equals_in_memory_pca_fd(tmp_path):
     from skfda import FDataBasis
 
     from mocapfda import rfda
-    from mocapfda.commands.filter import filter_table
+    from mocapfda.pipeline import filter_table
     from mocapfda.scale import _fit_map, filter_dataset, fpca_dataset, read_dataset, write_dataset
     from mocapfda.sessions import curves_to_fdatagrid
 
     table = _session_table(n_subjects=7, n_sessions=5, seed=2)
     ds = write_dataset(table, tmp_path / "ds")
-    fitted = fpca_dataset(ds, components=2, scheduler="sync")
+    fitted = fpca_dataset(ds, n_components=2, scheduler="sync")
     for var in ("knee_r.flexion", "hip_r.flexion"):
         # in memory: the same fit (smooth_basis's map on the filter's basis), then pca_fd on all curves
         fd = curves_to_fdatagrid(table.sort_values(["subject", "session"], kind="stable"), var)
@@ -182,7 +182,7 @@ def test_out_of_core_fpca_equals_in_memory_pca_fd(tmp_path):
         assert np.abs(h - r).max() < 1e-10 * np.abs(r).max()
         assert np.abs(np.asarray(pca.meanfd.coefficients) - np.asarray(ref.meanfd.coefficients)).max() < 1e-10
         fitted[var]["ref_scores"] = ref.scores[:, :2]
-    summary = filter_dataset(ds, tmp_path / "f", components=2, by="none", scheduler="sync")
+    summary = filter_dataset(ds, tmp_path / "f", n_components=2, by="none", scheduler="sync")
     scores = read_dataset_scores(tmp_path / "f" / "scores.parquet")
     for var in ("knee_r.flexion", "hip_r.flexion"):
         joint, angle = var.split(".")
@@ -200,7 +200,7 @@ def test_out_of_core_fpca_equals_in_memory_pca_fd(tmp_path):
         for key in ("variance_before", "variance_after"):
             assert summary["variables"][var]["all"][key] == pytest.approx(g["all"][key], rel=1e-10)
     # by subject: every partition through the in-memory filter, written back
-    sub = filter_dataset(ds, tmp_path / "g", components=1, by="subject", scheduler="threads")
+    sub = filter_dataset(ds, tmp_path / "g", n_components=1, by="subject", scheduler="threads")
     want, want_summary = filter_table(table, 1, "subject")
     got = read_dataset(tmp_path / "g" / "curves.parquet")
     a, b = want.sort_values(k).reset_index(drop=True), got.sort_values(k).reset_index(drop=True)
@@ -231,8 +231,8 @@ def test_bad_arguments_are_clear(tmp_path, gait, capsys):
         curves_dataset([], load_model("robot_arm"), tmp_path / "b", scheduler="sync")
     table = _session_table(2, 2, 0)
     write_dataset(table, tmp_path / "c")
-    with pytest.raises(ValueError, match="components=9"):
-        fpca_dataset(tmp_path / "c", components=9, scheduler="sync")
+    with pytest.raises(ValueError, match="n_components=9"):
+        fpca_dataset(tmp_path / "c", n_components=9, scheduler="sync")
     _, _, args, _ = gait
     assert main([*args, "--out", str(tmp_path / "d"), "--scheduler", "sync", "--strict"]) == 2
     assert "--strict" in capsys.readouterr().err
@@ -241,8 +241,8 @@ def test_bad_arguments_are_clear(tmp_path, gait, capsys):
 @pytest.mark.slow
 def test_local_cluster_both_steps_survive_a_killed_worker(gait, tmp_path):
     distributed = pytest.importorskip("distributed")
-    from mocapfda.commands.filter import filter_table
     from mocapfda.model import load_model
+    from mocapfda.pipeline import filter_table
     from mocapfda.scale import curves_dataset, filter_dataset, read_dataset
 
     root, manifest, _, mem = gait
@@ -279,7 +279,7 @@ def test_local_cluster_both_steps_survive_a_killed_worker(gait, tmp_path):
         got = _sorted(read_dataset(tmp_path / "ds"))
         pd.testing.assert_frame_equal(got, _sorted(mem), check_dtype=False)
         summary = filter_dataset(
-            tmp_path / "ds", tmp_path / "f", components=1, by="none", scheduler=cluster.scheduler_address
+            tmp_path / "ds", tmp_path / "f", n_components=1, by="none", scheduler=cluster.scheduler_address
         )
     want, want_summary = filter_table(mem, 1, "none")
     out = read_dataset(tmp_path / "f" / "curves.parquet")

@@ -222,20 +222,21 @@ print(
 # ## L, centring, and keeping or removing the dominant modes
 # The sweep below, on the same sessions: the paper's filter (keep the L dominant modes, centred or
 # uncentred), and the complement, which keeps the mean and *removes* the L dominant modes
-# (`FPCAFilter(keep="minor")`; `remove=(True,)` in `sweep`, `--remove-dominant` on the CLI). Equation
+# (`FPCAFilter(keep="minor")`; `keep=("minor",)` in `sweep`, `--remove-dominant` on the CLI). Equation
 # 17 of the paper names the sum of the minor modes `x^(filtered)` while its text says the dominant
 # mode is kept: removing is the literal reading of that term, and it is the reading whose numbers
 # look like the paper's.
 
 # %%
 grid = pd.DataFrame(
-    sweep(curves, components=(1, 2, 3), centring=(True, False))
-    + sweep(curves, components=(1, 2, 3), centring=(True,), remove=(True,))
+    sweep(curves, n_components=(1, 2, 3), centering=(True, False))
+    + sweep(curves, n_components=(1, 2, 3), centering=(True,), keep=("minor",))
 )
 print(grid.round(2).to_string(index=False))
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-for (remove, centred), group in grid.groupby(["remove_dominant", "centerfns"]):
+for (kept, centred), group in grid.groupby(["keep", "centering"]):
+    remove = kept == "minor"
     label = f"{'remove' if remove else 'keep'} L dominant, {'centred' if centred else 'uncentred'}"
     style = "s--" if remove else ("o-" if centred else "^-")
     axes[0].plot(group["n_components"], group["mean_reduction_pct"], style, label=label)
@@ -249,7 +250,7 @@ for ax in axes:
     ax.legend(fontsize=7)
 fig.tight_layout()
 plt.show()
-one = grid[(grid["n_components"] == 1) & grid["remove_dominant"]].iloc[0]
+one = grid[(grid["n_components"] == 1) & (grid["keep"] == "minor")].iloc[0]
 print(
     f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
     f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
@@ -299,15 +300,11 @@ by_basis = pd.DataFrame(
     [
         r | {"n_basis": nb}
         for nb in (11, 41)
-        for r in sweep(curves, components=(1,), centring=(True,), n_basis=nb, remove=(False, True))
+        for r in sweep(curves, n_components=(1,), centering=(True,), n_basis=nb, keep=("dominant", "minor"))
     ]
-    + [r | {"n_basis": DEFAULT_N_BASIS} for r in grid.to_dict("records") if r["n_components"] == 1 and r["centerfns"]]
-).sort_values(["remove_dominant", "n_basis"])
-print(
-    by_basis[["n_basis", "remove_dominant", "mean_reduction_pct", "truth_rmse_after_deg"]]
-    .round(2)
-    .to_string(index=False)
-)
+    + [r | {"n_basis": DEFAULT_N_BASIS} for r in grid.to_dict("records") if r["n_components"] == 1 and r["centering"]]
+).sort_values(["keep", "n_basis"])
+print(by_basis[["n_basis", "keep", "mean_reduction_pct", "truth_rmse_after_deg"]].round(2).to_string(index=False))
 
 # %% [markdown]
 # ## Linear time normalisation or dynamic time warping

@@ -312,7 +312,7 @@ print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.
 # %%
 seed_rows, seed_records = seeds_robot_arm(seeds=tuple(range(N_SEEDS)))
 print(format_seeds_table(seed_rows))
-more = sweep_robot_arm(seeds=tuple(range(N_SEEDS)), components=(2, 3), centerfns=(True, False), noise_mm=(0.05,))
+more = sweep_robot_arm(seeds=tuple(range(N_SEEDS)), n_components=(2, 3), centering=(True, False), noise_mm=(0.05,))
 runs = pd.concat(
     [
         pd.DataFrame(seed_records).assign(
@@ -321,9 +321,9 @@ runs = pd.concat(
             keep=lambda d: np.where(d.reading.str.contains("remove"), "minor", "dominant"),
         ),
         more.assign(
-            reading=lambda d: np.where(d.centerfns, "centred", "uncentred") + ", keep L=" + d.components.astype(str),
-            L=more.components,
-            centred=more.centerfns,
+            reading=lambda d: np.where(d.centering, "centred", "uncentred") + ", keep L=" + d.n_components.astype(str),
+            L=more.n_components,
+            centred=more.centering,
             keep="dominant",
         ),
     ],

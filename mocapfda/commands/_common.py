@@ -48,27 +48,6 @@ def job_inputs(jobs: Sequence[Mapping[str, str]], manifest: str | None) -> tuple
     return files + ((manifest,) if manifest else ())
 
 
-def job_error(job: Mapping[str, str], exc: BaseException) -> str:
-    """A failed manifest row as one line that starts with its file (or its static trial, when that failed).
-
-    A message that names the file only further on (a model-file error such as "model.toml: segments.x
-    names marker 'm4', which FILE lacks") gets the file in front too, so every failure line leads with
-    the recording it is about.
-    """
-    text = one_line(exc)
-    if not text.startswith(job["file"]) and not (job.get("static") and text.startswith(job["static"])):
-        text = f"{job['file']}: {text}"
-    return text
-
-
-def one_line(exc: BaseException) -> str:
-    """An exception as one line; unexpected types keep their name."""
-    text = " ".join(str(exc).split())
-    if isinstance(exc, (ValueError, TypeError, OSError)):
-        return text
-    return f"internal error ({type(exc).__name__}: {text})"
-
-
 def print_reductions(summary: dict[str, Any]) -> None:
     """One line per variable of a filter summary: the mean between-session variance reduction over its groups."""
     for var, groups in summary["variables"].items():

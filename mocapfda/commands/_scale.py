@@ -12,8 +12,9 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
     """``mocapfda curves --scheduler ...``: files -> the Parquet dataset, cycles.json; exit status."""
     from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
+    from mocapfda._validate import one_line
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, job_inputs, one_line, reader_options, say_error
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, job_inputs, reader_options, say_error
     from mocapfda.scale import curves_dataset
 
     try:
@@ -62,8 +63,9 @@ def run_curves(args: argparse.Namespace, model: Any, jobs: list[dict[str, str]])
 
 def run_filter(args: argparse.Namespace) -> int:
     """``mocapfda filter DATASET --scheduler ...``: the filter over a dataset, written per partition."""
+    from mocapfda._validate import one_line
     from mocapfda.cli import atomic_write_text, check_out_dir
-    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, one_line, print_reductions, say_error
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, print_reductions, say_error
     from mocapfda.scale import dataset_partitions, filter_dataset
 
     try:
@@ -79,7 +81,7 @@ def run_filter(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     try:
         summary = filter_dataset(
-            args.curves, out, components=args.components, keep=args.keep, by=args.by, scheduler=args.scheduler
+            args.curves, out, n_components=args.components, keep=args.keep, by=args.by, scheduler=args.scheduler
         )
     except Exception as exc:  # noqa: BLE001 - one line, never a traceback
         say_error(one_line(exc))

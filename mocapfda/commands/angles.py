@@ -34,14 +34,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from mocapfda._validate import one_line
     from mocapfda.cli import atomic_savefig, atomic_write_text, check_out_dir, make_out_dir
-    from mocapfda.commands._common import (
-        EXIT_FAILED,
-        EXIT_USAGE,
-        one_line,
-        reader_options,
-        say_error,
-    )
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, reader_options, say_error
     from mocapfda.model import load_model
 
     try:

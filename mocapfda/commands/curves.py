@@ -136,16 +136,9 @@ def run(args: argparse.Namespace) -> int:
     import pandas as pd
     from tqdm import tqdm  # plain bar on stderr: tqdm.auto warns (IProgress) in kernels without ipywidgets
 
+    from mocapfda._validate import job_error, one_line
     from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
-    from mocapfda.commands._common import (
-        EXIT_FAILED,
-        EXIT_USAGE,
-        job_error,
-        job_inputs,
-        one_line,
-        reader_options,
-        say_error,
-    )
+    from mocapfda.commands._common import EXIT_FAILED, EXIT_USAGE, job_inputs, reader_options, say_error
     from mocapfda.io import IsolatedReader, ReaderStartError
     from mocapfda.model import load_model
     from mocapfda.sessions import process_job, write_curves

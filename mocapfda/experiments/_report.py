@@ -25,8 +25,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-if TYPE_CHECKING:  # matplotlib is imported lazily: `mocapfda --help` must stay fast
+if TYPE_CHECKING:  # matplotlib and scikit-fda are imported lazily: `mocapfda --help` must stay fast
     from matplotlib.figure import Figure
+
+    from mocapfda.filter import Keep
 
 __all__ = [
     "CONFIDENCE",
@@ -34,7 +36,6 @@ __all__ = [
     "MISSING",
     "Interval",
     "Reading",
-    "check_n_components",
     "format_markdown_table",
     "format_table",
     "interval_95",
@@ -302,7 +303,7 @@ class Reading:
     label: str
     n_components: int
     centering: bool
-    keep: str  # "dominant" (the paper's text) or "minor" (eq. 17's x^(filtered))
+    keep: Keep  # "dominant" (the paper's text) or "minor" (eq. 17's x^(filtered))
 
     @property
     def is_paper(self) -> bool:
@@ -419,54 +420,3 @@ def format_markdown_table(headers: Sequence[str], rows: Iterable[Sequence[Any]],
             raise ValueError(f"every row needs {len(headers)} cells (one per header), got {len(cells)}: {r!r}")
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
-
-
-def check_n_components(
-    n_components: int,
-    n_sessions: int,
-    *,
-    centering: bool,
-    n_basis: int,
-    keep: str = "dominant",
-    where: str = "",
-) -> None:
-    """Refuse, before any computing, an ``L`` that keeps every mode (the filter would change nothing).
-
-    Centred f-PCA of N sessions on K basis functions has ``min(K, N - 1)``
-    modes that can be nonzero, uncentred ``min(K, N)``. Keeping all of them
-    returns the sessions unchanged, so a 0 % reduction would be printed beside
-    the paper's numbers without meaning anything (with ``keep="minor"``,
-    removing every mode leaves the mean: allowed). The message names the CLI
-    options; ``where`` (e.g. ``"group 'S01', knee.flexion: "``) says the
-    sessions come from data, and asks for more of them instead of ``--sessions``.
-
-    Examples
-    --------
-    >>> check_n_components(1, 10, centering=True, n_basis=51)
-    >>> check_n_components(1, 2, centering=True, n_basis=51)
-    Traceback (most recent call last):
-    ...
-    ValueError: --components 1 with --sessions 2 keeps every mode of variation (centred f-PCA of 2 sessions has at most 1), so the filter would change nothing; pass --sessions 3 or more, or --components 0 (keep the sessions' mean only)
-    """
-    available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
-    kind = "centred" if centering else "uncentred"
-    more = "more sessions" if where else "more --sessions"
-    if n_components > available:
-        raise ValueError(
-            f"{where}--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions "
-            f"has at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
-            "(0 keeps the sessions' mean only)" + (f", or {more}" if available < n_basis else "")
-        )
-    if n_components == available and keep == "dominant":
-        fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))
-        sessions = f"{n_sessions} sessions" if where else f"--sessions {n_sessions}"
-        ask = f"{n_sessions + 1} or more sessions" if where else f"--sessions {n_sessions + 1} or more"
-        raise ValueError(
-            f"{where}--components {n_components} with {sessions} keeps every mode of variation ({kind} "
-            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
-            f"{ask}, --components {fewer}, or --keep minor"
-            if where
-            else f"--components {n_components} with {sessions} keeps every mode of variation ({kind} "
-            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
-            f"{ask}, or --components {fewer}"
-        )

@@ -53,7 +53,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from skfda import FDataGrid
-from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import as_generator
 from mocapfda.cli import check_out_dir, make_out_dir
@@ -70,10 +69,11 @@ from mocapfda.experiments._report import (
     seed_rows_jsonable,
     write_json,
 )
-from mocapfda.experiments.gait import DEFAULT_N_BASIS, filter_sessions
-from mocapfda.filter import loso_n_components
+from mocapfda.experiments.gait import DEFAULT_N_BASIS
+from mocapfda.filter import Keep, loso_n_components, periodic_basis
 from mocapfda.inference import session_effect_test
 from mocapfda.metrics import filter_score
+from mocapfda.pipeline import filter_sessions
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
@@ -189,10 +189,6 @@ def robot_arm_change_curves(
 _Method = Callable[[ChangeCurves, NDArray[np.float64]], tuple[NDArray[np.float64], dict[str, float]]]
 
 
-def _with(curves: ChangeCurves, sessions: NDArray[np.float64]) -> ChangeCurves:
-    return dataclasses.replace(curves, sessions=sessions)
-
-
 def _no_filter(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
     return x.copy(), {}
 
@@ -208,7 +204,10 @@ def _mean_only(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np
 
 def _fpca(n_components: int, remove: bool) -> _Method:
     def method(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], dict[str, float]]:
-        return filter_sessions(_with(curves, x), n_components=n_components, remove_dominant=remove), {}
+        grid = curves.argvals
+        basis = periodic_basis((grid[0], grid[-1]), DEFAULT_N_BASIS)
+        keep: Keep = "minor" if remove else "dominant"
+        return filter_sessions(x, grid, n_components=n_components, keep=keep, basis=basis), {}
 
     return method
 
@@ -218,7 +217,7 @@ def _fpca_cv(curves: ChangeCurves, x: NDArray[np.float64]) -> tuple[NDArray[np.f
     from mocapfda.filter import FPCAFilter
 
     grid = curves.argvals
-    basis = FourierBasis(domain_range=(float(grid[0]), float(grid[-1])), n_basis=DEFAULT_N_BASIS)
+    basis = periodic_basis((grid[0], grid[-1]), DEFAULT_N_BASIS)
     out = np.empty_like(x)
     chosen = []
     for i in range(x.shape[0]):

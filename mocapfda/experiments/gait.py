@@ -39,7 +39,7 @@ the L dominant modes keeps them: centred, L = 1 removes only ~5 % of the
 between-session variance and moves sessions ~4 % closer to the truth;
 uncentred L = 1 removes ~33 % (it folds offsets into the common shape) but
 moves some variables away from the truth.  Removing the dominant mode instead
-(``remove_dominant=True``, not the paper's method) removes ~95 % and halves
+(``keep="minor"``, not the paper's method) removes ~95 % and halves
 the error against the truth; no filter that only pulls sessions together can
 remove the error common to all sessions (``truth_rmse_session_mean_deg``).
 
@@ -59,19 +59,17 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from skfda import FDataGrid
-from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import Seed
 from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     EQ17_NOTE,
     Interval,
-    check_n_components,
     format_markdown_table,
     format_table,
     new_figure,
@@ -84,8 +82,9 @@ from mocapfda.experiments._report import (
     seed_rows_jsonable,
     write_json,
 )
-from mocapfda.filter import FPCAFilter
+from mocapfda.filter import Keep, check_n_components, periodic_basis
 from mocapfda.metrics import between_session_variance, rmse
+from mocapfda.pipeline import filter_sessions
 from mocapfda.simulate.gait import (
     NORMALISATIONS,
     GaitSessionCurves,
@@ -99,7 +98,6 @@ __all__ = [
     "GaitRow",
     "add_arguments",
     "evaluate",
-    "filter_sessions",
     "format_seeds_table",
     "format_table_gait",
     "plot_bands",
@@ -161,68 +159,15 @@ class GaitResult:
     settings: dict = field(default_factory=dict)
 
 
-class SessionArrays(Protocol):
-    """What :func:`filter_sessions` reads: the grid, the (subjects, sessions, points, variables) curves."""
-
-    @property
-    def argvals(self) -> NDArray[np.float64]: ...
-
-    @property
-    def sessions(self) -> NDArray[np.float64]: ...
-
-    @property
-    def variables(self) -> tuple[str, ...]: ...
-
-    @property
-    def n_subjects(self) -> int: ...
-
-
-def filter_sessions(
-    curves: SessionArrays,
-    *,
-    n_components: int = 1,
-    centerfns: bool = True,
-    n_basis: int = DEFAULT_N_BASIS,
-    remove_dominant: bool = False,
-    centering: bool | None = None,
+def _filter(
+    curves: GaitSessionCurves, *, n_components: int, centering: bool, n_basis: int, keep: Keep
 ) -> NDArray[np.float64]:
-    """The f-PCA filter per subject and per variable over the sessions.
-
-    Each (subject, variable) lot of ``n_sessions`` curves becomes an
-    ``FDataGrid`` on the stride (0-100 %) and is filtered by
-    ``FPCAFilter(n_components, centering=centerfns, keep=..., basis=FourierBasis((0, 100), n_basis))``.
-
-    Parameters
-    ----------
-    remove_dominant : bool
-        False (the paper's filter): ``keep="dominant"``, keep the L dominant
-        modes.  True: ``keep="minor"``, each curve minus its L dominant modes
-        (see :class:`~mocapfda.filter.FPCAFilter`).  Not the paper's filter as
-        its text describes it, but the literal reading of its equation (17)
-        and the one that reproduces its numbers here, because in this
-        simulation the dominant modes *are* the placement error (see the
-        module docstring).
-    centering : bool, optional
-        FPCAFilter's spelling of ``centerfns``; when given it wins.
-
-    Returns
-    -------
-    ndarray, shape like ``curves.sessions``
-    """
-    if centering is not None:
-        centerfns = centering
-    if n_basis % 2 == 0 or n_basis < 3:
-        raise ValueError(f"n_basis must be an odd number >= 3 (a Fourier basis), got {n_basis}")
-    argvals = curves.argvals
-    basis = FourierBasis(domain_range=(float(argvals[0]), float(argvals[-1])), n_basis=n_basis)
-    keep = "minor" if remove_dominant else "dominant"
-    out = np.empty_like(curves.sessions)
-    for i in range(curves.n_subjects):
-        for v in range(len(curves.variables)):
-            grid = FDataGrid(curves.sessions[i, :, :, v], grid_points=argvals)
-            filt = FPCAFilter(n_components, centering=centerfns, keep=keep, basis=basis)
-            out[i, :, :, v] = filt.fit_transform(grid).data_matrix[..., 0]
-    return out
+    # the experiment's basis: n_basis Fourier functions over the stride (its cycles are periodic)
+    grid = curves.argvals
+    basis = periodic_basis((grid[0], grid[-1]), n_basis)
+    return filter_sessions(
+        curves.sessions, grid, n_components=n_components, keep=keep, centering=centering, basis=basis
+    )
 
 
 def evaluate(curves: GaitSessionCurves, filtered: NDArray[np.float64]) -> tuple[tuple[GaitRow, ...], float]:
@@ -264,12 +209,12 @@ def run_gait(
     n_components: int = 1,
     seed: Seed = 0,
     *,
-    centerfns: bool = True,
+    centering: bool = True,
     n_points: int = 101,
     n_basis: int = DEFAULT_N_BASIS,
     normalisation: str = "linear",
     noise_mm: float | None = None,
-    remove_dominant: bool = False,
+    keep: Keep = "dominant",
     curves: GaitSessionCurves | None = None,
     progress: bool = False,
 ) -> GaitResult:
@@ -281,13 +226,13 @@ def run_gait(
         See :func:`mocapfda.simulate.gait.gait_session_curves`.
     n_components : int
         L, the f-PCA modes kept (the paper keeps the most dominant: 1).
-    centerfns : bool
+    centering : bool
         Centred f-PCA (default, R's ``pca.fd``) or uncentred (the paper's eq. 11).
     n_basis : int
         Odd number of Fourier functions for the session curves.
-    remove_dominant : bool
-        Remove the L dominant modes instead of keeping them (not the paper's
-        filter; see :func:`filter_sessions`).
+    keep : {"dominant", "minor"}
+        Keep the L dominant modes (the paper's filter) or remove them (``"minor"``: the
+        literal reading of the paper's eq. 17; see :class:`~mocapfda.filter.FPCAFilter`).
     curves : GaitSessionCurves, optional
         Reuse simulated curves (then the simulation arguments are ignored).
     progress : bool
@@ -309,17 +254,15 @@ def run_gait(
         raise ValueError(f"need at least 2 sessions per subject to filter and compare them, got {curves.n_sessions}")
     if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)) or n_components < 1:
         raise ValueError(f"n_components must be a positive int, got {n_components!r}")
-    filtered = filter_sessions(
-        curves, n_components=int(n_components), centerfns=centerfns, n_basis=n_basis, remove_dominant=remove_dominant
-    )
+    filtered = _filter(curves, n_components=int(n_components), centering=centering, n_basis=n_basis, keep=keep)
     rows, mean_red = evaluate(curves, filtered)
     settings = dict(curves.settings)
     settings.update(
         {
             "n_components": int(n_components),
-            "centerfns": bool(centerfns),
+            "centering": bool(centering),
             "n_basis": int(n_basis),
-            "remove_dominant": bool(remove_dominant),
+            "keep": keep,
         }
     )
     return GaitResult(rows, mean_red, curves, filtered, settings)
@@ -327,33 +270,31 @@ def run_gait(
 
 def sweep(
     curves: GaitSessionCurves,
-    components: tuple[int, ...] = (1, 2, 3),
-    centring: tuple[bool, ...] = (True, False),
+    n_components: tuple[int, ...] = (1, 2, 3),
+    centering: tuple[bool, ...] = (True, False),
     n_basis: int = DEFAULT_N_BASIS,
-    remove: tuple[bool, ...] = (False,),
+    keep: tuple[Keep, ...] = ("dominant",),
 ) -> list[dict[str, Any]]:
     """Mean reduction and truth RMSE (over variables) for several L, centrings and keep/remove.
 
     Returns
     -------
     list of dict
-        Keys ``n_components``, ``centerfns``, ``remove_dominant``, ``mean_reduction_pct``,
+        Keys ``n_components``, ``centering``, ``keep``, ``mean_reduction_pct``,
         ``truth_rmse_before_deg``, ``truth_rmse_after_deg`` (means over the 15
         variables), ``n_closer_to_truth`` (variables whose truth RMSE fell).
     """
     out = []
-    for rem in remove:
-        for centred in centring:
-            for n_comp in components:
-                filtered = filter_sessions(
-                    curves, n_components=n_comp, centerfns=centred, n_basis=n_basis, remove_dominant=rem
-                )
+    for kept in keep:
+        for centred in centering:
+            for n_comp in n_components:
+                filtered = _filter(curves, n_components=n_comp, centering=centred, n_basis=n_basis, keep=kept)
                 rows, mean_red = evaluate(curves, filtered)
                 out.append(
                     {
                         "n_components": n_comp,
-                        "centerfns": centred,
-                        "remove_dominant": rem,
+                        "centering": centred,
+                        "keep": kept,
                         "mean_reduction_pct": mean_red,
                         "truth_rmse_before_deg": float(np.mean([r.truth_rmse_before_deg for r in rows])),
                         "truth_rmse_after_deg": float(np.mean([r.truth_rmse_after_deg for r in rows])),
@@ -424,12 +365,8 @@ def seeds_gait(
                 progress=progress,
             )
         for reading in readings(n_components):
-            filtered = filter_sessions(
-                c,
-                n_components=reading.n_components,
-                centering=reading.centering,
-                n_basis=n_basis,
-                remove_dominant=reading.keep == "minor",
+            filtered = _filter(
+                c, n_components=reading.n_components, centering=reading.centering, n_basis=n_basis, keep=reading.keep
             )
             rows, mean_red = evaluate(c, filtered)
             per_variable = [
@@ -516,8 +453,8 @@ def format_table_gait(result: GaitResult) -> str:
     title = (
         f"Gait: {s['n_subjects']} subjects x {s['n_sessions']} sessions x {s['n_trials']} trials, "
         f"placement error within {s['radius_cm']:g} cm, L = {s['n_components']}, "
-        f"{'centred' if s['centerfns'] else 'uncentred'} f-PCA, {s['normalisation']} time normalisation"
-        f"{', dominant modes REMOVED (not the paper)' if s.get('remove_dominant') else ''}\n"
+        f"{'centred' if s['centering'] else 'uncentred'} f-PCA, {s['normalisation']} time normalisation"
+        f"{', dominant modes REMOVED (not the paper)' if s.get('keep') == 'minor' else ''}\n"
         "between-session variance in deg^2 (mean over the stride), RMSE in deg against unperturbed-marker truth\n"
     )
     return title + format_table(headers, body, floatfmt=".2f")
@@ -728,11 +665,11 @@ def run(args: argparse.Namespace) -> int:
             args.radius_cm,
             args.components,
             args.seed,
-            centerfns=not args.uncentred,
+            centering=not args.uncentred,
             n_points=args.points,
             n_basis=args.basis,
             normalisation=args.normalisation,
-            remove_dominant=args.remove_dominant,
+            keep="minor" if args.remove_dominant else "dominant",
             progress=not args.no_progress,
         )
         seed_rows: list[dict[str, Any]] = []
@@ -756,7 +693,7 @@ def run(args: argparse.Namespace) -> int:
     extra: dict[str, Any] = {}
     sweep_rows: list[dict[str, Any]] = []
     if args.sweep:
-        sweep_rows = sweep(result.curves, n_basis=args.basis, remove=(False, True))
+        sweep_rows = sweep(result.curves, n_basis=args.basis, keep=("dominant", "minor"))
         extra["sweep"] = sweep_rows
     if seed_rows:
         extra["over_seeds"] = {
@@ -786,8 +723,8 @@ def run(args: argparse.Namespace) -> int:
                 [
                     [
                         r["n_components"],
-                        str(r["centerfns"]),
-                        "removed" if r["remove_dominant"] else "kept",
+                        str(r["centering"]),
+                        "removed" if r["keep"] == "minor" else "kept",
                         r["mean_reduction_pct"],
                         r["truth_rmse_before_deg"],
                         r["truth_rmse_after_deg"],

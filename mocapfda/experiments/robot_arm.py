@@ -73,7 +73,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from skfda import FDataGrid
-from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import Seed, child, root_seed
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
@@ -82,7 +81,6 @@ from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
     EQ17_NOTE,
     Interval,
-    check_n_components,
     format_markdown_table,
     format_table,
     new_figure,
@@ -97,10 +95,11 @@ from mocapfda.experiments._report import (
     seed_rows_jsonable,
     write_json,
 )
-from mocapfda.filter import FPCAFilter
+from mocapfda.filter import Keep, check_n_components, default_n_basis, periodic_basis
 from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
 from mocapfda.model import MarkerModel, load_model
+from mocapfda.pipeline import filter_sessions
 from mocapfda.sessions import process_recording, recording_angles
 from mocapfda.simulate.noise import depth_sd_mm
 from mocapfda.simulate.robot_arm import (
@@ -116,7 +115,6 @@ __all__ = [
     "RobotArmResult",
     "RobotArmRow",
     "add_arguments",
-    "filter_sessions",
     "format_seeds_table",
     "format_table_i",
     "measure_angles",
@@ -405,58 +403,21 @@ def robot_arm_session_curves(
     )
 
 
-def fourier_n_basis(n_points: int) -> int:
-    """Size of the experiment's Fourier basis: ``2 * (n_points // 4) + 1``, capped at 51.
-
-    About half the points (two samples per coefficient or more, so the fit
-    does not interpolate noise), odd as a Fourier basis needs. The robot
-    arm's cycles are periodic (maximal flexion to maximal flexion), so a
-    Fourier basis suits them; it was ``FPCAFilter``'s default before the
-    filter's default became B-splines, and the experiment keeps it so its
-    numbers stay the same.
-
-    Examples
-    --------
-    >>> fourier_n_basis(101), fourier_n_basis(21), fourier_n_basis(3)
-    (51, 11, 1)
-    """
-    return min(2 * (int(n_points) // 4) + 1, 51)
-
-
-def filter_sessions(
+def _filter(
     curves: RobotArmCurves,
-    components: int = 1,
+    n_components: int,
     *,
-    centerfns: bool = True,
+    centering: bool = True,
     n_basis: int | None = None,
-    keep: str = "dominant",
+    keep: Keep = "dominant",
 ) -> np.ndarray:
-    """Apply the f-PCA filter across the sessions of one radius; returns (n_sessions, n_points).
-
-    A thin wrapper over :class:`~mocapfda.filter.FPCAFilter` on a Fourier
-    basis over the cycle (``n_basis`` functions, odd; None is
-    :func:`fourier_n_basis`), fit residual kept, so the filter removes the
-    discarded modes and nothing else. ``keep="minor"`` removes the
-    ``components`` dominant modes instead (equation 17's ``x^(filtered)``).
-
-    Examples
-    --------
-    >>> c = robot_arm_session_curves(1.0, n_sessions=4, noise_mm=0.0)
-    >>> after = filter_sessions(c, components=1)
-    >>> after.shape, bool(np.allclose(after.mean(axis=0), c.sessions.mean(axis=0)))  # centred: mean kept
-    ((4, 101), True)
-    >>> bool(np.allclose(filter_sessions(c, components=3), c.sessions))  # all N - 1 modes: unchanged
-    True
-    """
-    X = curves.to_fdatagrid()
-    size = fourier_n_basis(X.grid_points[0].size) if n_basis is None else n_basis
-    if size < 1 or size % 2 == 0:
-        raise ValueError(
-            f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}."
-        )
-    basis = FourierBasis(domain_range=X.domain_range[0], n_basis=size)
-    filt = FPCAFilter(n_components=components, centering=centerfns, keep=keep, basis=basis)
-    return filt.fit_transform(X).data_matrix[..., 0]
+    # The experiment's basis: Fourier over the cycle (its cycles are periodic: maximal flexion to
+    # maximal flexion), of default_n_basis(periodic=True) functions unless n_basis says otherwise.
+    grid = curves.argvals
+    basis = periodic_basis((grid[0], grid[-1]), n_basis, n_points=grid.size)
+    return filter_sessions(
+        curves.sessions, grid, n_components=n_components, keep=keep, centering=centering, basis=basis
+    )
 
 
 # --------------------------------------------------------------------------- the whole experiment
@@ -500,10 +461,10 @@ def run_robot_arm(
     radii: tuple[float, ...] = (1.0, 2.0),
     n_sessions: int = 10,
     seed: Seed = 0,
-    components: int = 1,
+    n_components: int = 1,
     noise_mm: float = 0.05,
     n_points: int = 101,
-    centerfns: bool = True,
+    centering: bool = True,
     n_basis: int | None = None,
     *,
     geometry: RobotArmGeometry | None = None,
@@ -517,13 +478,14 @@ def run_robot_arm(
         Placement error radii in cm (the paper's Table I has 1 and 2).
     n_sessions, seed, noise_mm, n_points, geometry, program
         As in :func:`robot_arm_session_curves`.
-    components : int, default 1
+    n_components : int, default 1
         ``L``, modes kept by the filter (the paper keeps the most dominant one).
-    centerfns : bool, default True
+    centering : bool, default True
         Centred f-PCA (R's ``pca.fd`` default and the paper's text: "usually
         after subtracting the mean"); False is the paper's equation (11).
     n_basis : int or None
-        Fourier basis size of the filter (odd); None is :func:`fourier_n_basis`.
+        Fourier basis size of the filter (odd); None is
+        :func:`~mocapfda.filter.default_n_basis` ``(n_points, periodic=True)``.
 
     Returns
     -------
@@ -538,7 +500,7 @@ def run_robot_arm(
     rows, all_curves, filtered = [], [], []
     for r in radii:
         curves = robot_arm_session_curves(r, n_sessions, root, noise_mm, n_points, geometry=geometry, program=program)
-        after = filter_sessions(curves, components, centerfns=centerfns, n_basis=n_basis)
+        after = _filter(curves, n_components, centering=centering, n_basis=n_basis)
         before_v = variation_from_reference(curves.sessions, curves.reference)
         after_v = variation_from_reference(after, curves.reference)
         truth_before = variation_from_reference(curves.sessions, curves.truth)
@@ -566,8 +528,8 @@ def run_robot_arm(
         "radii_cm": list(radii),
         "n_sessions": n_sessions,
         "seed": seed if isinstance(seed, (int, np.integer)) else repr(seed),
-        "components": components,
-        "centerfns": centerfns,
+        "n_components": n_components,
+        "centering": centering,
         "n_basis": n_basis,
         "noise_lateral_mm": noise_mm,
         "noise_depth_mm": depth_sd_mm(noise_mm),
@@ -590,8 +552,8 @@ def run_robot_arm(
 def sweep_robot_arm(
     radii: tuple[float, ...] = (1.0, 2.0),
     seeds: tuple[int, ...] = tuple(range(5)),
-    components: tuple[int, ...] = (1, 2, 3),
-    centerfns: tuple[bool, ...] = (True, False),
+    n_components: tuple[int, ...] = (1, 2, 3),
+    centering: tuple[bool, ...] = (True, False),
     noise_mm: tuple[float, ...] = (0.05, 0.0),
     n_sessions: int = 10,
     n_points: int = 101,
@@ -599,38 +561,38 @@ def sweep_robot_arm(
     """Variation before/after the filter over a grid of settings, one row per combination.
 
     The curves are simulated once per (noise, seed, radius) and filtered with
-    every (centerfns, components) pair, so the filter settings are compared on
+    every (centering, n_components) pair, so the filter settings are compared on
     identical sessions. Each (seed, radius) gives the same sessions as
     :func:`run_robot_arm` with that seed.
 
     Returns
     -------
     pandas.DataFrame
-        Columns ``noise_mm, seed, radius_cm, centerfns, components,
+        Columns ``noise_mm, seed, radius_cm, centering, n_components,
         before_deg, after_deg, reduction_pct``.
 
     Examples
     --------
-    >>> df = sweep_robot_arm(radii=(1.0,), seeds=(0,), components=(1,), centerfns=(True, False), noise_mm=(0.0,),
+    >>> df = sweep_robot_arm(radii=(1.0,), seeds=(0,), n_components=(1,), centering=(True, False), noise_mm=(0.0,),
     ...                      n_sessions=4)
-    >>> df[["centerfns", "components"]].values.tolist()
+    >>> df[["centering", "n_components"]].values.tolist()
     [[True, 1], [False, 1]]
-    >>> df.groupby("centerfns").reduction_pct.mean().index.tolist()
+    >>> df.groupby("centering").reduction_pct.mean().index.tolist()
     [False, True]
     """
     records = []
     for noise, seed, r in itertools.product(noise_mm, seeds, radii):
         curves = robot_arm_session_curves(r, n_sessions, seed, noise, n_points)
         before = variation_from_reference(curves.sessions, curves.reference)
-        for centred, n_keep in itertools.product(centerfns, components):
-            after = variation_from_reference(filter_sessions(curves, n_keep, centerfns=centred), curves.reference)
+        for centred, n_keep in itertools.product(centering, n_components):
+            after = variation_from_reference(_filter(curves, n_keep, centering=centred), curves.reference)
             records.append(
                 {
                     "noise_mm": float(noise),
                     "seed": seed,
                     "radius_cm": float(r),
-                    "centerfns": bool(centred),
-                    "components": int(n_keep),
+                    "centering": bool(centred),
+                    "n_components": int(n_keep),
                     "before_deg": float(before),
                     "after_deg": float(after),
                     "reduction_pct": reduction_pct(before, after),
@@ -654,7 +616,7 @@ def seeds_robot_arm(
     radii: tuple[float, ...] = (1.0, 2.0),
     seeds: tuple[int, ...] = tuple(range(20)),
     n_sessions: int = 10,
-    components: int = 1,
+    n_components: int = 1,
     noise_mm: float = 0.05,
     n_points: int = 101,
     *,
@@ -665,7 +627,7 @@ def seeds_robot_arm(
 
     Each (seed, radius) simulates the same sessions as :func:`run_robot_arm`
     with that seed, and every reading of
-    :func:`~mocapfda.experiments._report.readings` (``L = components``)
+    :func:`~mocapfda.experiments._report.readings` (``L = n_components``)
     filters those same sessions.
 
     Returns
@@ -695,10 +657,8 @@ def seeds_robot_arm(
             )
             before = variation_from_reference(curves.sessions, curves.reference)
             truth_before = variation_from_reference(curves.sessions, curves.truth)
-            for reading in readings(components):
-                after_curves = filter_sessions(
-                    curves, reading.n_components, centerfns=reading.centering, keep=reading.keep
-                )
+            for reading in readings(n_components):
+                after_curves = _filter(curves, reading.n_components, centering=reading.centering, keep=reading.keep)
                 after = variation_from_reference(after_curves, curves.reference)
                 truth_after = variation_from_reference(after_curves, curves.truth)
                 records.append(
@@ -782,8 +742,8 @@ def format_table_i(result: RobotArmResult) -> str:
     ]
     s = result.settings
     note = (
-        f"{s['n_sessions']} sessions per radius, seed {s['seed']}, L = {s['components']} "
-        f"({'centred' if s['centerfns'] else 'uncentred'} f-PCA), noise {s['noise_lateral_mm']:g} mm lateral / "
+        f"{s['n_sessions']} sessions per radius, seed {s['seed']}, L = {s['n_components']} "
+        f"({'centred' if s['centering'] else 'uncentred'} f-PCA), noise {s['noise_lateral_mm']:g} mm lateral / "
         f"{s['noise_depth_mm']:g} mm depth, {s['n_points']} points per cycle; "
         f"reference vs programmed angle: max |error| {result.reference_error_deg:.3g} deg"
     )
@@ -892,7 +852,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _check_cli(args: argparse.Namespace) -> None:
     """Refuse, before computing, settings whose result would be meaningless (messages name the options)."""
-    n_basis = fourier_n_basis(args.points)
+    n_basis = default_n_basis(args.points, periodic=True)
     if n_basis < 3:
         raise ValueError(
             f"--points {args.points} gives a Fourier basis of {n_basis} function (a constant), which cannot "
@@ -924,10 +884,10 @@ def run(args: argparse.Namespace) -> int:
             radii=tuple(args.radius_cm),
             n_sessions=args.sessions,
             seed=args.seed,
-            components=args.components,
+            n_components=args.components,
             noise_mm=args.noise_mm,
             n_points=args.points,
-            centerfns=not args.uncentred,
+            centering=not args.uncentred,
             geometry=geometry,
         )
         seed_rows: list[dict[str, Any]] = []
@@ -936,7 +896,7 @@ def run(args: argparse.Namespace) -> int:
                 radii=tuple(args.radius_cm),
                 seeds=seed_range(args.seed, args.seeds),
                 n_sessions=args.sessions,
-                components=args.components,
+                n_components=args.components,
                 noise_mm=args.noise_mm,
                 n_points=args.points,
                 geometry=geometry,
