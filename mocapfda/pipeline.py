@@ -61,7 +61,8 @@ def filter_sessions(
     --------
     >>> rng = np.random.default_rng(0)
     >>> t = np.linspace(0, 100, 101)
-    >>> x = np.sin(2 * np.pi * t / 100) + rng.normal(size=(2, 6, 1, 3)) * np.ones((101, 1))
+    >>> shape = np.sin(2 * np.pi * t / 100)[:, None]  # (points, 1)
+    >>> x = shape + rng.normal(size=(2, 6, 1, 3))  # 2 groups x 6 sessions, each session offset, 3 variables
     >>> out = filter_sessions(x, t, n_components=0)  # the mean only: every session becomes its group's mean
     >>> out.shape, bool(np.allclose(out, x.mean(axis=1, keepdims=True)))
     ((2, 6, 101, 3), True)

@@ -68,7 +68,8 @@ def test_robot_arm_files_give_the_in_memory_curves(robot_files):
 
 def test_gait_files_through_the_lower_limb_model(tmp_path):
     """Simulated gait as C3D + static trials -> mocapfda curves == the simulation's session curves."""
-    from mocapfda.simulate.gait import gait_session_curves, write_gait_c3d
+    from mocapfda.experiments.gait_curves import gait_session_curves
+    from mocapfda.simulate.gait import write_gait_c3d
 
     manifest = write_gait_c3d(tmp_path / "c3d", n_subjects=1, n_sessions=2, n_trials=1, seed=3)
     assert (tmp_path / "c3d" / "S01" / "static.c3d").is_file()
@@ -97,12 +98,7 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
     # identical to 1e-9 deg, so the files path adds nothing but the storage rounding
     from mocapfda._seeds import child, root_seed
     from mocapfda.sessions import session_curves
-    from mocapfda.simulate.gait import (
-        draw_subjects,
-        static_recording,
-        subject_markers,
-        trial_recordings,
-    )
+    from mocapfda.simulate.gait import draw_subjects, static_recording, subject_markers, trial_recordings
 
     root = root_seed(3)
     subj = draw_subjects(1, seed=np.random.default_rng(child(root, 0)))[0]

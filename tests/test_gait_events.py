@@ -6,12 +6,7 @@ import numpy as np
 import pytest
 
 from mocapfda.gait_events import heel_contacts, progression_signal
-from mocapfda.simulate.gait import (
-    draw_subjects,
-    placement_displacements,
-    simulate_trials,
-    trial_markers,
-)
+from mocapfda.simulate.gait import draw_subjects, placement_displacements, simulate_trials, trial_markers
 
 FS = 200.0
 

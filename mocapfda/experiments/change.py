@@ -2,7 +2,7 @@
 
 The paper's experiments, and this package's until now, measured the filters on sessions that differ by
 placement error alone, where a filter that collapses the sessions onto their mean wins by construction. Here
-the gait simulation (:func:`mocapfda.simulate.gait.gait_session_curves`) carries a real change between
+the gait simulation (:func:`mocapfda.experiments.gait_curves.gait_session_curves`) carries a real change between
 sessions as well (:class:`mocapfda.simulate.change.SessionChange`: a phase-local flexion change, an offset,
 a timing or amplitude change, in the later sessions, progressively, or in one session), applied to the
 walking itself, so it reaches the markers and every measured angle, and both truths are kept apart: the
@@ -70,13 +70,13 @@ from mocapfda.experiments._report import (
     write_json,
 )
 from mocapfda.experiments.gait import DEFAULT_N_BASIS
+from mocapfda.experiments.gait_curves import gait_session_curves, lower_limb_model
 from mocapfda.filter import Keep, loso_n_components, periodic_basis
 from mocapfda.inference import session_effect_test
 from mocapfda.metrics import filter_score
 from mocapfda.pipeline import filter_sessions
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
-from mocapfda.simulate.gait import gait_session_curves, lower_limb_model
 
 __all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
 
@@ -130,7 +130,7 @@ def gait_change_curves(
     n_trials: int = 3,
     radius_cm: float = 2.0,
 ) -> ChangeCurves:
-    """The gait simulation with a real change (:func:`mocapfda.simulate.gait.gait_session_curves`)."""
+    """The gait simulation with a real change (:func:`mocapfda.experiments.gait_curves.gait_session_curves`)."""
     g = gait_session_curves(n_subjects, n_sessions, n_trials, radius_cm, seed=seed, change=change)
     return ChangeCurves(
         g.argvals,

@@ -3,7 +3,7 @@
 Pipeline (Haratian et al. 2014, Sections II.B-C and III): ten subjects, ten
 sessions of marker wearing each, six 5-s walking trials per session at 200 Hz,
 markers re-placed before every session with random errors within 2 cm
-(:func:`mocapfda.simulate.gait.gait_session_curves`: lower-limb model,
+(:func:`mocapfda.experiments.gait_curves.gait_session_curves`: lower-limb model,
 Gram-Schmidt segment frames, clinical-sequence angles (flexion or pitch
 first: :data:`mocapfda.angles.CLINICAL_SEQUENCES`; the paper's R = Rx Ry Rz
 puts the foot's large swing pitch in the middle, near its singularity), heel contacts
@@ -82,14 +82,10 @@ from mocapfda.experiments._report import (
     seed_rows_jsonable,
     write_json,
 )
+from mocapfda.experiments.gait_curves import NORMALISATIONS, GaitSessionCurves, gait_session_curves
 from mocapfda.filter import Keep, check_n_components, periodic_basis
 from mocapfda.metrics import between_session_variance, rmse
 from mocapfda.pipeline import filter_sessions
-from mocapfda.simulate.gait import (
-    NORMALISATIONS,
-    GaitSessionCurves,
-    gait_session_curves,
-)
 from mocapfda.simulate.gait_model import AXES, JOINTS
 
 __all__ = [
@@ -223,7 +219,7 @@ def run_gait(
     Parameters
     ----------
     n_subjects, n_sessions, n_trials, radius_cm, seed, n_points, normalisation, noise_mm
-        See :func:`mocapfda.simulate.gait.gait_session_curves`.
+        See :func:`mocapfda.experiments.gait_curves.gait_session_curves`.
     n_components : int
         L, the f-PCA modes kept (the paper keeps the most dominant: 1).
     centering : bool
