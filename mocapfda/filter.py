@@ -51,6 +51,7 @@ from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
+from mocapfda._validate import check_finite
 from mocapfda.placement import PlacementFilter, PlacementSpaceFilter, placement_share
 
 __all__ = [
@@ -87,6 +88,8 @@ _END_MISFIT_RATIO = 3.0
 #: The two readings of "keep" (:class:`FPCAFilter`'s ``keep``).
 Keep = Literal["dominant", "minor"]
 _KEEP: tuple[Keep, ...] = ("dominant", "minor")
+
+_COMPLETE = "the filter needs complete curves: interpolate the gaps or drop those curves first"
 
 
 class PeriodicMisfitWarning(UserWarning):
@@ -520,7 +523,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         if X.dim_domain != 1:
             raise ValueError(f"X must be curves (dim_domain=1), got dim_domain={X.dim_domain}.")
         data = np.asarray(X.data_matrix, dtype=float)
-        _check_finite(data, "X")
+        check_finite(data, "X", hint=_COMPLETE)
         grid = np.asarray(X.grid_points[0], dtype=float)
         if self.basis is None:
             n_basis = default_n_basis(grid.size) if self.n_basis is None else self.n_basis
@@ -559,7 +562,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 "analysed on its own basis. Leave them at their defaults, or convert first with "
                 "X.to_basis(your_basis)."
             )
-        _check_finite(np.asarray(X.coefficients, dtype=float), "X")
+        check_finite(np.asarray(X.coefficients, dtype=float), "X", hint=_COMPLETE)
         basis = X.basis
         if isinstance(basis, VectorValuedBasis):
             components = list(basis.basis_list)
@@ -653,7 +656,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 f"scores must have shape (n, {self.n_components_}) (or (n, {self.n_components_}, "
                 f"{self.n_vars_}) per variable), got {s.shape}; project(X) gives scores of that shape."
             )
-        _check_finite(s, "scores")
+        check_finite(s, "scores", hint=_COMPLETE)
         coef = self._mean_coef + s @ self._harm_coef
         if self.grid_points_ is None:
             return FDataBasis(self.basis_, coef)
@@ -682,7 +685,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                     f"convert it with X.to_basis(filt.basis_) or refit."
                 )
             coef = np.asarray(X.coefficients, dtype=float)
-            _check_finite(coef, "X")
+            check_finite(coef, "X", hint=_COMPLETE)
             return coef, None
         if self.grid_points_ is None:
             raise TypeError(
@@ -696,7 +699,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 "resample it on filt.grid_points_ (e.g. with mocapfda.time_normalise) or refit."
             )
         data = np.asarray(X.data_matrix, dtype=float)
-        _check_finite(data, "X")
+        check_finite(data, "X", hint=_COMPLETE)
         # (K, n_points) @ (n, n_points, n_vars) -> (n, n_vars, K) -> blocks per variable.
         coef = np.einsum("kp,npv->nvk", self._y2cmap, data).reshape(data.shape[0], -1)
         residual = data - self._evaluate(coef)
@@ -819,16 +822,6 @@ def _check_fdata(X: Any, name: str) -> None:
         raise TypeError(
             f"{name} must be an skfda FDataGrid or FDataBasis, got {type(X).__name__}; wrap arrays "
             f"with skfda.FDataGrid(values, grid_points=t)."
-        )
-
-
-def _check_finite(values: _FloatArray, name: str) -> None:
-    bad = ~np.isfinite(values)
-    if bad.any():
-        curves = np.unique(np.nonzero(bad)[0])
-        raise ValueError(
-            f"{name} contains NaN or infinite values (in curves {curves.tolist()[:10]}); the filter "
-            f"needs complete curves. Interpolate the gaps or drop those curves first."
         )
 
 

@@ -21,11 +21,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda import FDataBasis, FDataGrid
 
-from mocapfda._validate import real_array
+from mocapfda._validate import check_finite, real_array
 
 __all__ = ["FilterScore", "between_session_variance", "filter_score", "rmse", "variation_from_reference"]
 
 _FloatArray = NDArray[np.float64]
+
+_NO_GAPS = "these metrics do not skip missing samples: fill or drop the affected curves first"
 
 # A plain array with more rows than columns and more rows than this is taken for a transposed
 # (n_points, n_sessions) array by between_session_variance (an FDataGrid is never second-guessed).
@@ -74,7 +76,7 @@ def _as_samples(x: ArrayLike | FDataGrid, name: str, *, check_layout: bool = Fal
             data = data[..., np.newaxis]
     if data.shape[0] == 0 or data.shape[1] == 0:
         raise ValueError(f"{name} is empty (shape {data.shape}); pass at least one curve with at least one sample")
-    _check_finite(data, name)
+    check_finite(data, name, hint=_NO_GAPS)
     return data, has_vars
 
 
@@ -121,17 +123,8 @@ def _as_reference(
             f"{name} must have shape {expected} to match the sessions, got {given}; the sessions are "
             "curves first, (n_sessions, n_points): transpose R's / smooth_basis's (n_points, n_sessions) layout."
         )
-    _check_finite(values, name)
+    check_finite(values, name, hint=_NO_GAPS)
     return values
-
-
-def _check_finite(values: _FloatArray, name: str) -> None:
-    bad = ~np.isfinite(values)
-    if bad.any():
-        raise ValueError(
-            f"{name} contains {int(bad.sum())} NaN or infinite values; these metrics do not skip "
-            f"missing samples. Fill or drop the affected curves first."
-        )
 
 
 def _grid_of(x: ArrayLike | FDataGrid) -> _FloatArray | None:
@@ -324,7 +317,7 @@ def rmse(curves: ArrayLike | FDataGrid, truth: ArrayLike | FDataGrid | FDataBasi
                 f"got {truth_arr.shape}; pass a single curve of shape {data.shape[1:input_ndim]} instead "
                 f"to compare every curve with it."
             )
-        _check_finite(target, "truth")
+        check_finite(target, "truth", hint=_NO_GAPS)
     else:
         target = _as_reference(truth, "truth", data.shape[1], data.shape[2], _grid_of(curves))
     per_curve = np.sqrt(((data - target) ** 2).mean(axis=1))  # (n_curves, n_vars)
@@ -378,7 +371,7 @@ def _groups(x: ArrayLike, name: str, shape: tuple[int, ...] | None) -> _FloatArr
         )
     if shape is not None and arr.shape != shape:
         raise ValueError(f"{name} has shape {arr.shape} but measured has {shape}: pass the same sessions")
-    _check_finite(arr, name)
+    check_finite(arr, name, hint=_NO_GAPS)
     return arr
 
 

@@ -421,7 +421,7 @@ def test_bad_data() -> None:
         FPCAFilter().fit(X[:1])
     bad = X.data_matrix.copy()
     bad[3, 4, 0] = np.nan
-    with pytest.raises(ValueError, match=r"NaN .*curves \[3\]"):
+    with pytest.raises(ValueError, match=r"NaN or infinite values \(first at index \(3, 4"):
         FPCAFilter().fit(X.copy(data_matrix=bad))
     filt = FPCAFilter().fit(X)
     with pytest.raises(ValueError, match="NaN"):
