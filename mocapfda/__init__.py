@@ -1,16 +1,23 @@
 """mocapfda: functional data analysis of motion-capture curves.
 
-The data flow shows in the module names::
+The data flow shows in the module names, one layer each::
 
-    frames  -> angles -> cycles -> rfda (smooth_basis, pca_fd) -> filter -> metrics
-    markers    joint      time-       R-compatible curves            f-PCA     variation,
-               angles     normalised  and f-PCA                      filter    variance
+    io -> model -> frames -> angles -> cycles / gait_events -> sessions -> pipeline (filter) -> metrics
+    files  marker   segment   joint    events, time-          session     f-PCA or placement   variation,
+           model    frames    angles   normalised cycles      curves      filter per group     inference
 
-``simulate`` holds the synthetic robot-arm and gait experiments (with their
-ground truth) and ``experiments`` runs them end to end.
+``rfda`` is the R-fda-compatible functional data core the filter runs on; ``simulate`` makes the
+synthetic markers and their ground truth; ``experiments`` and ``cli`` only orchestrate and report.
 
-Public names are loaded lazily so that ``mocapfda --help`` stays fast and a
-missing optional piece fails only when it is used.
+**The namespace rule.** The top level holds the pipeline, one name per step a lab runs, and the
+filters; every R fda function lives in :mod:`mocapfda.rfda` under R's name in snake case
+(``rfda.smooth_basis``, ``rfda.pca_fd``) and none of them at the top level, so one import tells
+a statistician which conventions a name follows (R's array layout and argument meaning in
+``rfda``; scikit-fda's objects and scikit-learn's names everywhere else). Subpackages
+(``mocapfda.rfda``, ``mocapfda.io``, ``mocapfda.simulate``, ...) are attributes too.
+
+Public names are loaded lazily so that ``mocapfda --help`` stays fast and a missing optional
+piece fails only when it is used.
 """
 
 from __future__ import annotations
@@ -20,21 +27,19 @@ from typing import Any
 
 __version__ = "0.1.0"
 
-# public name -> module that defines it
+# public name -> module that defines it, by layer
 _EXPORTS: dict[str, str] = {
-    # files -> recordings -> session curves
+    # files -> recordings
     "Recording": "mocapfda.io",
     "read_c3d": "mocapfda.io",
     "read_trc": "mocapfda.io",
     "read_csv": "mocapfda.io",
     "fill_gaps": "mocapfda.io",
     "to_lab_axes": "mocapfda.io",
+    # the marker model
+    "MarkerModel": "mocapfda.model",
     "read_model": "mocapfda.model",
     "load_model": "mocapfda.model",
-    "process_file": "mocapfda.sessions",
-    "session_curves": "mocapfda.sessions",
-    "read_curves": "mocapfda.sessions",
-    "curves_to_fdatagrid": "mocapfda.sessions",
     # markers -> segment frames -> joint angles
     "segment_frames": "mocapfda.frames",
     "SegmentFrames": "mocapfda.frames",
@@ -45,65 +50,53 @@ _EXPORTS: dict[str, str] = {
     "SEQUENCES": "mocapfda.angles",
     "PAPER_SEQUENCE": "mocapfda.angles",
     "CLINICAL_SEQUENCES": "mocapfda.angles",
-    # cycles and gait events
+    # events and cycles
     "find_cycle_events": "mocapfda.cycles",
     "time_normalise": "mocapfda.cycles",
     "dtw_normalise": "mocapfda.cycles",
     "mean_cycle": "mocapfda.cycles",
     "ImplausibleEventsError": "mocapfda.cycles",
     "heel_contacts": "mocapfda.gait_events",
-    # R-compatible functional data core
-    "fdpar": "mocapfda.rfda",
-    "FdPar": "mocapfda.rfda",
-    "smooth_basis": "mocapfda.rfda",
-    "SmoothBasisResult": "mocapfda.rfda",
-    "lambda2gcv": "mocapfda.rfda",
-    "optimise_lambda": "mocapfda.rfda",
-    "pca_fd": "mocapfda.rfda",
-    "PcaFd": "mocapfda.rfda",
-    "varmx_pca_fd": "mocapfda.rfda",
-    "eval_fd": "mocapfda.rfda",
-    "inprod": "mocapfda.rfda",
-    "eval_penalty": "mocapfda.rfda",
-    "mean_fd": "mocapfda.rfda",
-    "center_fd": "mocapfda.rfda",
-    "std_fd": "mocapfda.rfda",
-    "harmonic_acceleration": "mocapfda.rfda",
-    "LambdaChoice": "mocapfda.rfda",
-    "create_fourier_basis": "mocapfda.rfda",
-    "create_bspline_basis": "mocapfda.rfda",
-    "basis_matrix": "mocapfda.rfda",
-    "coefs_to_r": "mocapfda.rfda",
-    "fd_from_r": "mocapfda.rfda",
-    # more of R fda (issue 12): derivatives, Data2fd, operators, bases, bivariate fd
-    "deriv_fd": "mocapfda.rfda",
-    "predict_fd": "mocapfda.rfda",
-    "data2fd": "mocapfda.rfda",
-    "smooth_basis_par": "mocapfda.rfda",
-    "lfd": "mocapfda.rfda",
-    "int2lfd": "mocapfda.rfda",
-    "vec2lfd": "mocapfda.rfda",
-    "create_constant_basis": "mocapfda.rfda",
-    "create_monomial_basis": "mocapfda.rfda",
-    "var_fd": "mocapfda.rfda",
-    "cor_fd": "mocapfda.rfda",
-    "eval_bifd": "mocapfda.rfda",
-    "Bifd": "mocapfda.rfda",
-    # filter and metrics
+    # recordings -> session curves (the tidy curves table)
+    "process_recording": "mocapfda.sessions",
+    "process_file": "mocapfda.sessions",
+    "session_curves": "mocapfda.sessions",
+    "read_curves": "mocapfda.sessions",
+    "write_curves": "mocapfda.sessions",
+    "curves_to_fdatagrid": "mocapfda.sessions",
+    # the filters, and the pipeline that runs them per group and per variable
     "FPCAFilter": "mocapfda.filter",
+    "PlacementFilter": "mocapfda.placement",
+    "PlacementSpaceFilter": "mocapfda.placement",
+    "loso_n_components": "mocapfda.filter",
+    "filter_sessions": "mocapfda.pipeline",
+    "filter_table": "mocapfda.pipeline",
+    # metrics and inference
     "variation_from_reference": "mocapfda.metrics",
     "between_session_variance": "mocapfda.metrics",
     "rmse": "mocapfda.metrics",
+    "filter_score": "mocapfda.metrics",
+    "session_effect_test": "mocapfda.inference",
 }
 
-__all__ = sorted(_EXPORTS) + ["__version__"]
+#: Subpackages and modules reachable as attributes (``mocapfda.rfda.pca_fd``).
+_SUBMODULES = ("rfda", "io", "simulate", "experiments", "scale", "placement", "metrics", "sessions")
+
+__all__ = [*_EXPORTS, "__version__"]
 
 
 def __getattr__(name: str) -> Any:
+    if name in _SUBMODULES:
+        return importlib.import_module(f"mocapfda.{name}")
     try:
         module = _EXPORTS[name]
     except KeyError:
-        raise AttributeError(f"module 'mocapfda' has no attribute {name!r}") from None
+        hint = ""
+        if not name.startswith("_"):
+            rfda = importlib.import_module("mocapfda.rfda")
+            if name in getattr(rfda, "__all__", ()):
+                hint = f"; R fda's functions live in mocapfda.rfda: use mocapfda.rfda.{name}"
+        raise AttributeError(f"module 'mocapfda' has no attribute {name!r}{hint}") from None
     value = getattr(importlib.import_module(module), name)
     globals()[name] = value  # cache: later look-ups skip __getattr__
     return value

@@ -190,7 +190,7 @@ def test_curves_are_seeded_in_r_layout_and_differ_between_seeds() -> None:
     [
         ({"n_curves": 0}, ValueError, "n_curves must be at least 1"),
         ({"n_curves": 2.5}, TypeError, "n_curves must be an int"),
-        ({"n_curves": 3, "seed": "zero"}, TypeError, "seed must be an int or a numpy.random.Generator"),
+        ({"n_curves": 3, "seed": "zero"}, TypeError, "seed must be an int >= 0, a numpy.random.SeedSequence or a numpy.random.Generator"),
         ({"n_curves": 3, "seed": -1}, ValueError, "seed must be a non-negative int"),
     ],
 )
@@ -352,6 +352,7 @@ def test_namespace_from_python_is_validated(tmp_path: Path) -> None:
         bench.run(args)
 
 
+@pytest.mark.slow
 def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> None:
     args = _parse(
         [
@@ -408,6 +409,7 @@ def test_tiny_run_without_r_writes_json_and_markdown(tmp_path: Path, capsys) -> 
     assert (tmp_path / "bench_time.png").stat().st_size > 1000
 
 
+@pytest.mark.slow
 @pytest.mark.live_r
 def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     from crosscheck.bench_r import r_availability
@@ -443,6 +445,7 @@ def test_tiny_run_with_live_r_times_r_inside_r(tmp_path: Path) -> None:
     assert report["machine"]["r"]["fda_version"]
 
 
+@pytest.mark.slow
 def test_the_avx2_path_is_timed_in_a_worker_with_openblas_haswell_kernels(tmp_path: Path) -> None:
     """--avx2 on: the worker loads OpenBLAS's Haswell (AVX2) kernels and gives the in-process numbers."""
     args = _parse(

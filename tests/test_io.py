@@ -264,6 +264,7 @@ def _run_script(tmp_path: Path, name: str, guarded: bool) -> tuple[object, Path]
     return proc, out
 
 
+@pytest.mark.slow
 def test_a_script_without_the_main_guard_reads_its_files_and_runs_once(tmp_path):
     """A script calling mocapfda.cli.main at its top level, without the __main__ guard (issue 10).
 
