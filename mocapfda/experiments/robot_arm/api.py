@@ -1,71 +1,8 @@
-"""Simulate the paper's robot-arm experiment, f-PCA-filter the sessions and compare with Table I.
-
-Pipeline (Haratian et al. 2014, Sections II.B-C and III): for each placement
-error radius, a reference session (markers on their nominal spots) and N
-sessions with every marker moved by exactly r in its segment's plane
-(:mod:`mocapfda.simulate.robot_arm`, as :class:`mocapfda.io.Recording`
-objects) -> the files pipeline :mod:`mocapfda.sessions` with the shipped
-``robot_arm`` marker model (``mocapfda/models/robot_arm.toml``): segment frames by Gram-Schmidt
-(:func:`mocapfda.frames.segment_frames`) -> flexion = first angle of the
-paper's R = Rx Ry Rz (:func:`mocapfda.angles.joint_angles`) -> cycles from
-maximal flexion to maximal flexion, found from marker #1's height
-(:func:`mocapfda.cycles.find_cycle_events`) -> linear time normalisation and
-the mean cycle of each session (:mod:`mocapfda.cycles`) -> the f-PCA filter
-across the sessions (:class:`mocapfda.filter.FPCAFilter`) -> the paper's
-"variation" from the reference, before and after
-(:func:`mocapfda.metrics.variation_from_reference`), and the same measure
-against the programmed angle, which only a simulation knows.
-
-Curves are functions of the cycle in percent (``argvals`` 0..100); angles in
-degrees. The reference session is one recording shared by all radii, as in
-the paper.
-
-Seeds: the run's ``seed`` is the root of a ``numpy.random.SeedSequence``; the
-reference session uses the child with spawn key ``(0,)`` and the sessions of
-radius r the child ``(1, round(r * 10000))`` (r in units of 1 um), so adding or
-reordering radii does not change any other radius' numbers.
-
-What the filter can and cannot do here: a marker moved rigidly with its own
-segment turns that segment's measured frame by a constant rotation about the
-hinge axis, which adds a constant to the measured flexion; the displaced hinge
-marker (stuck to RB1 but used for RB2's long axis) adds an error of the form
-``c0 + c1 cos(theta) + c2 sin(theta)``. A constant offset is indistinguishable
-from a session that really flexed further: centred f-PCA keeps it whenever it
-is the dominant mode (the filter only pulls sessions to the mean along the
-discarded modes), and uncentred f-PCA absorbs it into the scale of the common
-shape. Neither can remove what is common to all sessions (their mean error).
-
-Measured (defaults, 10 sessions, averaged over seeds 0-19, ``mocapfda robot-arm
---seeds 20``, which prints every reading with its 95 % interval): variation before
-1.85 deg at 1 cm and 3.70 deg at 2 cm (paper: 2.02 and 5.69); the three
-functions 1, cos(theta), sin(theta) explain > 99.9 % of the session-to-session
-deviations, so centred f-PCA has about three nonzero modes, all of them
-placement error. Reductions: centred L = 1 about 7-10 %, uncentred L = 1
-about 26-31 %, L >= 2 below 1 %; replacing every session by the session mean
-(what "keep no mode" would give) 68-74 %, the only choice near the paper's
-63 %. Measurement noise at the Codamotion level changes these by < 0.1 point,
-and so does the basis (Fourier with 5 or the default number of functions,
-cubic B-splines with 13, with or without the fit residual): the deviations are
-smooth, so no basis separates them from the motion.
-With the hinge marker stuck to RB2 instead (``--hinge-marker-on rb2``) both
-measured frames are rigid with their segments, every session's error is a
-constant, the between-session variation has rank one, and centred L = 1
-removes nothing (0 %); uncentred L = 1 gives 21-27 %.
-
-Examples
---------
->>> res = run_robot_arm(radii=(1.0,), n_sessions=4, seed=1)
->>> row = res.rows[0]
->>> row.radius_cm, row.before_deg > row.after_deg
-(1.0, True)
-"""
+"""The robot-arm experiment (the paper's Table I): the experiment's API (simulated sessions -> curves -> filter -> metrics)."""
 
 from __future__ import annotations
 
-import argparse
 import itertools
-import sys
-import time
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -76,26 +13,13 @@ from skfda import FDataGrid
 
 from mocapfda._seeds import Seed, child, root_seed
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
-from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
-    EQ17_NOTE,
-    Interval,
-    format_markdown_table,
-    format_table,
-    new_figure,
-    nonnegative_float,
-    nonnegative_int,
     over_seeds,
-    positive_int,
     readings,
     reduction_pct,
-    save_figure,
-    seed_range,
-    seed_rows_jsonable,
-    write_json,
 )
-from mocapfda.filter import Keep, check_n_components, default_n_basis, periodic_basis
+from mocapfda.filter import Keep, periodic_basis
 from mocapfda.io import Recording
 from mocapfda.metrics import variation_from_reference
 from mocapfda.model import MarkerModel, load_model
@@ -114,35 +38,25 @@ __all__ = [
     "RobotArmCurves",
     "RobotArmResult",
     "RobotArmRow",
-    "add_arguments",
-    "format_seeds_table",
-    "format_table_i",
     "measure_angles",
-    "plot_curves",
     "robot_arm_session_curves",
-    "run",
     "run_robot_arm",
     "seeds_robot_arm",
     "session_mean_cycles",
-    "summary",
     "sweep_robot_arm",
 ]
 
+
 #: Table I of the paper: radius (cm) -> (variation before, after) in degrees.
 PAPER_TABLE_I: dict[float, tuple[float, float]] = {1.0: (2.02, 0.76), 2.0: (5.69, 2.10)}
+
 
 #: Marker whose height marks maximal flexion (the paper's marker #1, next to the grabber).
 CYCLE_MARKER = "m1"
 
 
-# --------------------------------------------------------------------------- seeds
-
-
 def _radius_key(radius_cm: float) -> int:
     return round(radius_cm * 10_000)
-
-
-# --------------------------------------------------------------------------- markers -> curves
 
 
 def measure_angles(recordings: RobotArmRecordings, sequence: str | RotationSequence = PAPER_SEQUENCE) -> np.ndarray:
@@ -420,9 +334,6 @@ def _filter(
     )
 
 
-# --------------------------------------------------------------------------- the whole experiment
-
-
 @dataclass(frozen=True)
 class RobotArmRow:
     """One line of the Table-I-like result (degrees, percent).
@@ -676,279 +587,3 @@ def seeds_robot_arm(
                     }
                 )
     return over_seeds(records, ["radius_cm", "reading", "paper"], SEED_VALUES), records
-
-
-def format_seeds_table(rows: list[dict[str, Any]], *, markdown: bool = False) -> str:
-    """The over-seeds table: one line per (radius, reading), each figure as ``mean [95 % interval]``."""
-    headers = [
-        "radius",
-        "reading",
-        "before",
-        "after",
-        "reduction %",
-        "paper red. %",
-        "truth before",
-        "truth after",
-        "truth red. %",
-    ]
-    body = []
-    for row in rows:
-        paper = PAPER_TABLE_I.get(row["radius_cm"])
-        body.append(
-            [
-                f"{row['radius_cm']:g} cm",
-                row["reading"],
-                *(row[k] for k in ("before_deg", "after_deg", "reduction_pct")),
-                None if paper is None else reduction_pct(*paper),
-                *(row[k] for k in ("truth_before_deg", "truth_after_deg", "truth_reduction_pct")),
-            ]
-        )
-    fmts = [".2f", ".2f", ".2f", ".2f", ".1f", ".1f", ".2f", ".2f", ".1f"]
-    cells = [[c.format(f) if isinstance(c, Interval) else c for c, f in zip(line, fmts)] for line in body]
-    if markdown:
-        return format_markdown_table(headers, cells, floatfmt=".1f")
-    return format_table(headers, cells, floatfmt=fmts)
-
-
-# --------------------------------------------------------------------------- reporting
-
-
-def format_table_i(result: RobotArmResult) -> str:
-    """Table I next to the paper's numbers, plus a line of settings."""
-    headers = [
-        "radius",
-        "before",
-        "after",
-        "reduction %",
-        "paper before",
-        "paper after",
-        "paper red. %",
-        "truth before",
-        "truth after",
-    ]
-    rows = [
-        [
-            f"{r.radius_cm:g} cm",
-            r.before_deg,
-            r.after_deg,
-            r.reduction_pct,
-            r.paper_before_deg,
-            r.paper_after_deg,
-            r.paper_reduction_pct,
-            r.truth_before_deg,
-            r.truth_after_deg,
-        ]
-        for r in result.rows
-    ]
-    s = result.settings
-    note = (
-        f"{s['n_sessions']} sessions per radius, seed {s['seed']}, L = {s['n_components']} "
-        f"({'centred' if s['centering'] else 'uncentred'} f-PCA), noise {s['noise_lateral_mm']:g} mm lateral / "
-        f"{s['noise_depth_mm']:g} mm depth, {s['n_points']} points per cycle; "
-        f"reference vs programmed angle: max |error| {result.reference_error_deg:.3g} deg"
-    )
-    title = "Variation around the reference action (deg): ours vs the paper's Table I; 'truth' = vs programmed angle"
-    fmts = [".2f", ".2f", ".2f", ".1f", ".2f", ".2f", ".1f", ".2f", ".2f"]
-    return "\n".join([title, format_table(headers, rows, floatfmt=fmts), note])
-
-
-def summary(result: RobotArmResult) -> dict[str, Any]:
-    """The ``summary.json`` content: rows, reference error and settings.
-
-    Examples
-    --------
-    >>> s = summary(run_robot_arm(radii=(2.0,), n_sessions=3, noise_mm=0.0))
-    >>> sorted(s), sorted(s["rows"][0])[:4]
-    (['reference_error_deg', 'rows', 'settings'], ['after_deg', 'before_deg', 'paper_after_deg', 'paper_before_deg'])
-    """
-    return {
-        "rows": [asdict(r) for r in result.rows],
-        "reference_error_deg": result.reference_error_deg,
-        "settings": result.settings,
-    }
-
-
-def plot_curves(result: RobotArmResult, path: str | Path) -> Path:
-    """PNG: one column per radius; rows: curves before, after, and their deviation from the reference."""
-    fig, axes = new_figure(3, len(result.curves))
-    for j, (c, after) in enumerate(zip(result.curves, result.filtered)):
-        for i, (label, data) in enumerate((("before", c.sessions), ("after", after))):
-            ax = axes[i, j]
-            ax.plot(c.argvals, data.T, lw=0.8, alpha=0.7)
-            ax.plot(c.argvals, c.reference, color="k", lw=1.8, label="reference")
-            ax.plot(c.argvals, c.truth, color="tab:red", ls="--", lw=1.2, label="programmed")
-            ax.set_title(f"{c.radius_cm:g} cm, {label} the filter")
-            ax.set_ylabel("flexion (deg)")
-        ax = axes[2, j]
-        ax.axhline(0.0, color="k", lw=1)
-        ax.plot(c.argvals, (c.sessions - c.reference).T, color="tab:gray", lw=0.8, alpha=0.8)
-        ax.plot(c.argvals, (after - c.reference).T, color="tab:blue", lw=0.8, alpha=0.8)
-        ax.set_title(f"{c.radius_cm:g} cm: minus reference (grey before, blue after)", fontsize="medium")
-        ax.set_ylabel("deg")
-        ax.set_xlabel("cycle (%)")
-    axes[0, 0].legend(loc="upper center", fontsize="small")
-    return save_figure(fig, path)
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options of ``mocapfda robot-arm``."""
-    parser.add_argument(
-        "--radius-cm",
-        type=nonnegative_float,
-        nargs="+",
-        default=[1.0, 2.0],
-        metavar="R",
-        help="placement error radii in cm (default: 1 2, as the paper's Table I)",
-    )
-    parser.add_argument(
-        "--sessions", type=positive_int, default=10, metavar="N", help="sessions per radius (default 10)"
-    )
-    parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
-    parser.add_argument(
-        "--components",
-        type=nonnegative_int,
-        default=1,
-        metavar="L",
-        help="f-PCA modes kept (default 1); 0 keeps the sessions' mean only (centred f-PCA only)",
-    )
-    parser.add_argument(
-        "--noise-mm",
-        type=nonnegative_float,
-        default=0.05,
-        metavar="X",
-        help="lateral measurement-noise SD in mm; depth SD is 6X (default 0.05 -> 0.3 mm); 0 turns noise off",
-    )
-    parser.add_argument("--points", type=positive_int, default=101, metavar="P", help="samples per cycle (default 101)")
-    parser.add_argument(
-        "--uncentred",
-        action="store_true",
-        help="uncentred f-PCA (the paper's equation 11) instead of centred (R's pca.fd default)",
-    )
-    parser.add_argument(
-        "--hinge-marker-on",
-        choices=("rb1", "rb2"),
-        default="rb1",
-        help="body a displaced hinge marker is stuck to (default rb1; with rb2 every segment frame is rigid "
-        "and the placement error is a pure constant offset)",
-    )
-    parser.add_argument(
-        "--seeds",
-        type=positive_int,
-        default=1,
-        metavar="K",
-        help="also run seeds S..S+K-1 and report every figure as mean and 95 %% interval over them, for the "
-        "paper's filter and each reading of its ambiguities (writes seeds.md, a markdown table); default 1",
-    )
-    parser.add_argument("--out", required=True, type=str, metavar="DIR", help="directory for summary.json and figures")
-
-    parser.add_argument(
-        "--write-c3d",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="also write the simulated recordings as C3D files and a manifest.csv for `mocapfda curves --model robot_arm`",
-    )
-
-
-def _check_cli(args: argparse.Namespace) -> None:
-    """Refuse, before computing, settings whose result would be meaningless (messages name the options)."""
-    n_basis = default_n_basis(args.points, periodic=True)
-    if n_basis < 3:
-        raise ValueError(
-            f"--points {args.points} gives a Fourier basis of {n_basis} function (a constant), which cannot "
-            "separate a session's shape from its offset; pass --points 4 or more (default 101)"
-        )
-    if args.sessions < 2:
-        raise ValueError(f"--sessions {args.sessions}: f-PCA needs at least 2 sessions per radius to compare")
-    check_n_components(args.components, args.sessions, centering=not args.uncentred, n_basis=n_basis)
-    if args.seed < 0:
-        raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
-    if getattr(args, "write_c3d", None) is not None:
-        check_out_dir(args.write_c3d, create=False)  # the C3D folder too, before computing
-
-
-def run(args: argparse.Namespace) -> int:
-    """Run the experiment from parsed CLI options; write summary.json and the figures; print the tables.
-
-    The output folder and the options are checked before anything is
-    computed; the folder is made only when the results are written, and the
-    files are written before the tables are printed (so ``| head`` cuts the
-    printout, not the results).
-    """
-    start = time.perf_counter()
-    try:
-        _check_cli(args)
-        out = check_out_dir(args.out, create=False)  # made only when the results are written
-        geometry = RobotArmGeometry(hinge_marker_body=args.hinge_marker_on)
-        result = run_robot_arm(
-            radii=tuple(args.radius_cm),
-            n_sessions=args.sessions,
-            seed=args.seed,
-            n_components=args.components,
-            noise_mm=args.noise_mm,
-            n_points=args.points,
-            centering=not args.uncentred,
-            geometry=geometry,
-        )
-        seed_rows: list[dict[str, Any]] = []
-        if args.seeds > 1:
-            seed_rows, _ = seeds_robot_arm(
-                radii=tuple(args.radius_cm),
-                seeds=seed_range(args.seed, args.seeds),
-                n_sessions=args.sessions,
-                n_components=args.components,
-                noise_mm=args.noise_mm,
-                n_points=args.points,
-                geometry=geometry,
-            )
-    except ValueError as err:
-        print(f"mocapfda robot-arm: error: {err}", file=sys.stderr)
-        return 2
-    make_out_dir(out)
-    data = summary(result)
-    written = []
-    if seed_rows:
-        data["over_seeds"] = {
-            "seeds": list(seed_range(args.seed, args.seeds)),
-            "interval": "95 % confidence interval of the mean over seeds (Student t)",
-            "note": EQ17_NOTE,
-            "rows": seed_rows_jsonable(seed_rows),
-        }
-        md = out / "seeds.md"
-        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
-        written.append(md)
-    written.insert(0, write_json(out / "summary.json", data))
-    written.append(plot_curves(result, out / "robot_arm_curves.png"))
-    print(format_table_i(result))
-    if seed_rows:
-        print(
-            f"\nOver seeds {args.seed}..{args.seed + args.seeds - 1}: mean [95 % interval of the mean], every reading"
-        )
-        print(format_seeds_table(seed_rows))
-        print(EQ17_NOTE)
-    print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
-    if getattr(args, "write_c3d", None) is not None:
-        manifest = write_robot_arm_c3d(
-            args.write_c3d,
-            tuple(args.radius_cm),
-            args.sessions,
-            args.seed,
-            args.noise_mm,
-            geometry=RobotArmGeometry(hinge_marker_body=args.hinge_marker_on),
-        )
-        print(f"wrote the recordings as C3D files, listed in {manifest}")
-    return 0
-
-
-def _seeds_markdown(args: argparse.Namespace, rows: list[dict[str, Any]]) -> str:
-    command = " ".join(
-        ["mocapfda robot-arm", "--seeds", str(args.seeds)]
-        + (["--seed", str(args.seed)] if args.seed else [])
-        + (["--sessions", str(args.sessions)] if args.sessions != 10 else [])
-        + (["--components", str(args.components)] if args.components != 1 else [])
-    )
-    return (
-        f"Robot arm, {args.sessions} sessions per radius, variation from the reference in deg, "
-        f"mean [95 % interval of the mean] over seeds {args.seed}..{args.seed + args.seeds - 1} "
-        f"(`{command}`).\n\n" + format_seeds_table(rows, markdown=True) + "\n\n" + EQ17_NOTE + "\n"
-    )
