@@ -192,7 +192,7 @@ def test_simulated_walking_clinical_sequences_keep_the_middle_angle_small_the_pa
 
 def test_misplaced_markers_take_the_papers_foot_to_its_singularity() -> None:
     """With 2-cm placement errors the xyz foot's middle angle comes within 3 deg of 90; clinical stays clear."""
-    from mocapfda.experiments.gait_curves import gait_session_curves
+    from mocapfda.experiments.gait.curves import gait_session_curves
 
     design = dict(seed=20261212, n_subjects=3, n_sessions=3, n_trials=2)
     with pytest.warns(GimbalLockWarning, match=r"joint 'foot' \(lab -> r_foot\): gimbal lock"):

@@ -60,7 +60,7 @@ def test_session_change_refuses_bad_settings(kwargs, match) -> None:
 
 
 def test_gait_simulation_keeps_the_change_apart_from_the_placement_error() -> None:
-    from mocapfda.experiments.gait_curves import gait_session_curves
+    from mocapfda.experiments.gait.curves import gait_session_curves
 
     change = SessionChange("bump", "knee_y", 4.0)
     with_change = gait_session_curves(n_subjects=1, n_sessions=4, n_trials=1, seed=3, change=change)
@@ -378,7 +378,7 @@ def test_removing_the_dominant_mode_reduces_the_variance_by_pc1s_share() -> None
     """Why variance reduction cannot judge the filter: "remove L = 1" reduces it by PC1's share, by construction."""
     from skfda.representation.basis import FourierBasis
 
-    from mocapfda.experiments.gait_curves import gait_session_curves
+    from mocapfda.experiments.gait.curves import gait_session_curves
     from mocapfda.filter import FPCAFilter
     from mocapfda.metrics import between_session_variance
 

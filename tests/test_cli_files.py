@@ -68,7 +68,7 @@ def test_robot_arm_files_give_the_in_memory_curves(robot_files):
 
 def test_gait_files_through_the_lower_limb_model(tmp_path):
     """Simulated gait as C3D + static trials -> mocapfda curves == the simulation's session curves."""
-    from mocapfda.experiments.gait_curves import gait_session_curves
+    from mocapfda.experiments.gait.curves import gait_session_curves
     from mocapfda.simulate.gait import write_gait_c3d
 
     manifest = write_gait_c3d(tmp_path / "c3d", n_subjects=1, n_sessions=2, n_trials=1, seed=3)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mocapfda.experiments.gait_curves import gait_session_curves
+from mocapfda.experiments.gait.curves import gait_session_curves
 from mocapfda.metrics import between_session_variance
 
 SMALL = dict(n_subjects=1, n_sessions=3, n_trials=1)
@@ -81,7 +81,7 @@ def test_bad_arguments():
 
 def test_clinical_by_default_and_the_papers_xyz_by_name(small):
     """The analysis sequence changes the decomposition, not the column meaning: knee_y is flexion in both."""
-    from mocapfda.experiments.gait_curves import lower_limb_model
+    from mocapfda.experiments.gait.curves import lower_limb_model
 
     assert small.settings["sequence"] == "clinical"
     paper = gait_session_curves(**SMALL, seed=4, sequence="xyz")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mocapfda.experiments.gait import evaluate, run_gait
-from mocapfda.experiments.gait_curves import GaitSessionCurves
+from mocapfda.experiments.gait.curves import GaitSessionCurves
 from mocapfda.filter import periodic_basis
 from mocapfda.pipeline import filter_sessions as pipeline_filter
 from mocapfda.simulate.gait_model import VARIABLES

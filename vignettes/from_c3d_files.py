@@ -110,7 +110,7 @@ print("exit status", status, "->", sorted(p.name for p in (work / "angles").iter
 # calibrates its anatomical frames from it) and a `manifest.csv` saying which file is which.
 
 # %%
-from mocapfda.experiments.gait_curves import gait_session_curves
+from mocapfda.experiments.gait.curves import gait_session_curves
 from mocapfda.simulate.gait import write_gait_c3d
 
 manifest = write_gait_c3d(work / "c3d", n_subjects=2, n_sessions=3, n_trials=2, seed=7)

@@ -37,7 +37,7 @@ from skfda.representation.basis import FourierBasis
 
 from mocapfda import FPCAFilter, dtw_normalise, rfda, time_normalise
 from mocapfda.experiments.gait import DEFAULT_N_BASIS, PAPER_REDUCTION_PCT, run_gait, sweep
-from mocapfda.experiments.gait_curves import gait_session_curves
+from mocapfda.experiments.gait.curves import gait_session_curves
 from mocapfda.gait_events import heel_contacts_batch
 from mocapfda.metrics import between_session_variance
 from mocapfda.simulate.gait import draw_subjects, simulate_trials, trial_markers

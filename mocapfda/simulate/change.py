@@ -3,7 +3,7 @@
 Placement error is not the only thing that differs between sessions: a patient recovers, a brace is fitted, a
 training programme changes the swing. A filter is only useful if it removes the first and keeps the second,
 and that can only be measured where both are known. :class:`SessionChange` describes one change of a generated
-gait angle, by shape, size and which sessions carry it; :func:`mocapfda.experiments.gait_curves.gait_session_curves`
+gait angle, by shape, size and which sessions carry it; :func:`mocapfda.experiments.gait.curves.gait_session_curves`
 applies it to the subject's walking (so it reaches the markers, the pipeline and every measured angle, as a
 real change would) and returns the measured change apart from the placement error.
 

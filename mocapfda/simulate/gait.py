@@ -8,7 +8,7 @@ curves), walks them through trials with the lower-limb model of
 :mod:`mocapfda.simulate.gait_model`, and produces marker trajectories with and
 without placement error, plus the known heel contacts. It makes markers and truth only: the
 measuring (frames, angles, cycles, session curves) is the pipeline's, in
-:mod:`mocapfda.experiments.gait_curves`.
+:mod:`mocapfda.experiments.gait.curves`.
 
 Randomness (all from one ``seed``):
 
@@ -444,7 +444,7 @@ def subject_markers(
     """One subject's trials and markers: (trials, nominal markers, placed markers), session-major trials.
 
     The random streams are the children of ``root`` described in
-    :func:`mocapfda.experiments.gait_curves.gait_session_curves`, so the same root gives the same markers;
+    :func:`mocapfda.experiments.gait.curves.gait_session_curves`, so the same root gives the same markers;
     ``change`` adds a real change to the sessions it names (the same draws otherwise).
     """
     i = subj.index
@@ -484,7 +484,7 @@ def write_gait_c3d(
     fs: float = 200.0,
     noise_mm: float | None = None,
 ) -> Path:
-    """Write the trials :func:`~mocapfda.experiments.gait_curves.gait_session_curves` measures (placed markers) as C3D files, with statics.
+    """Write the trials :func:`~mocapfda.experiments.gait.curves.gait_session_curves` measures (placed markers) as C3D files, with statics.
 
     Layout ``<out>/S01/01/T1.c3d`` ..., a static standing trial per subject
     (``<out>/S01/static.c3d``, for the ``lower_limb`` model's calibration) and

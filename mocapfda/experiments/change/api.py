@@ -1,53 +1,12 @@
-"""Does the filter keep what matters? Placement error removed and real change kept, every method side by side.
-
-The paper's experiments, and this package's until now, measured the filters on sessions that differ by
-placement error alone, where a filter that collapses the sessions onto their mean wins by construction. Here
-the gait simulation (:func:`mocapfda.experiments.gait_curves.gait_session_curves`) carries a real change between
-sessions as well (:class:`mocapfda.simulate.change.SessionChange`: a phase-local flexion change, an offset,
-a timing or amplitude change, in the later sessions, progressively, or in one session), applied to the
-walking itself, so it reaches the markers and every measured angle, and both truths are kept apart: the
-placement error is the measured minus the clean sessions, the change the clean sessions minus the same
-clean sessions simulated without it. Each method is scored by :func:`mocapfda.metrics.filter_score`:
-
-* **error removed**: the share of the placement error's between-session spread the method removes;
-* **change kept**: the method's change (its output minus its output on the same sessions without the
-  change) projected on the true change, as a share of it;
-* **RMSE between**: the between-session error left (deg), and **detected**: the share of subjects whose
-  changed variable shows a session effect (:func:`mocapfda.inference.session_effect_test`, later vs earlier
-  sessions, p < 0.05) after the method; without a change, the false-positive rate.
-
-The mean placement error over sessions is not identifiable from the sessions (nothing separates it from the
-subject's true curve), so every measure uses deviations from the session mean; its size is reported apart
-(``rmse_floor``). For the same reason a constant real change (``offset``) is indistinguishable from
-placement error to every method here: it is in the table to show that, not as a failure to fix.
-
-Methods: no filter; each session's constant offset removed; the sessions' mean; the f-PCA filter as the
-paper's text reads (centred, keep the mean and L = 1 dominant mode), as its equation 17 reads (remove
-L = 1, and L = 2), and removing as many modes as leave-one-session-out cross-validation finds
-(:func:`mocapfda.filter.loso_n_components`); the placement filter (:class:`mocapfda.filter.PlacementFilter`:
-each session's constant segment rotations undone), least squares and robust (the default), and the
-placement-space filter (:class:`mocapfda.filter.PlacementSpaceFilter`: offsets and cross-talk of the
-joint's own flexion); and two published corrections of the changed joint's cross-talk, each within one
-session: Baudet et al. (2014, the flexion axis onto the first principal axis of flexion-adduction) and Rivest
-(2005, the distal axes turned so the joint moves most like a hinge).
-
-Examples
---------
->>> rows = run_change(["swing-bump"], seeds=[0], n_subjects=1, n_sessions=4, n_trials=1,
-...                   methods=["no filter", "mean only", "placement (robust)"])
->>> [(r["method"], round(r["change_kept"].mean, 2)) for r in rows]  # doctest: +SKIP
-[('no filter', 1.0), ('mean only', 0.0), ('placement (robust)', ...)]
-"""
+"""Does the filter keep what matters? (error removed and real change kept, for every method): the experiment's API (simulated sessions -> curves -> filter -> metrics)."""
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -55,22 +14,11 @@ from numpy.typing import NDArray
 from skfda import FDataGrid
 
 from mocapfda._seeds import as_generator
-from mocapfda.cli import check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
-    Interval,
-    format_markdown_table,
-    format_table,
-    new_figure,
-    nonnegative_float,
     over_seeds,
-    positive_int,
-    save_figure,
-    seed_range,
-    seed_rows_jsonable,
-    write_json,
 )
 from mocapfda.experiments.gait import DEFAULT_N_BASIS
-from mocapfda.experiments.gait_curves import gait_session_curves, lower_limb_model
+from mocapfda.experiments.gait.curves import gait_session_curves, lower_limb_model
 from mocapfda.filter import Keep, loso_n_components, periodic_basis
 from mocapfda.inference import session_effect_test
 from mocapfda.metrics import filter_score
@@ -78,7 +26,8 @@ from mocapfda.pipeline import filter_sessions
 from mocapfda.placement import JointAngles, baudet_crosstalk, filter_joints, joint_angles_of, rivest_alignment
 from mocapfda.simulate.change import ROBOT_FLEXION, SessionChange
 
-__all__ = ["CHANGES", "METHODS", "add_arguments", "format_rows", "plot_tradeoff", "run", "run_change", "score_run"]
+__all__ = ["CHANGES", "METHODS", "run_change", "score_run"]
+
 
 #: The changes the experiment knows by name (all of right knee flexion, ``knee_y``; None: no change).
 CHANGES: dict[str, SessionChange | None] = {
@@ -130,7 +79,7 @@ def gait_change_curves(
     n_trials: int = 3,
     radius_cm: float = 2.0,
 ) -> ChangeCurves:
-    """The gait simulation with a real change (:func:`mocapfda.experiments.gait_curves.gait_session_curves`)."""
+    """The gait simulation with a real change (:func:`mocapfda.experiments.gait.curves.gait_session_curves`)."""
     g = gait_session_curves(n_subjects, n_sessions, n_trials, radius_cm, seed=seed, change=change)
     return ChangeCurves(
         g.argvals,
@@ -281,6 +230,7 @@ METHODS: dict[str, _Method] = {
     "Rivest 2005 (hinge axes; changed joint)": _literature("rivest"),
 }
 
+
 #: What each seed's record holds, summarised over seeds.
 VALUES = ("error_removed", "change_kept", "rmse_between", "detected")
 
@@ -331,6 +281,7 @@ def score_run(
 
 
 EXPERIMENTS = ("gait", "robot-arm")
+
 
 #: ``mocapfda change``'s changes when ``--changes`` is not given (the robot's flexion starts at 0 deg, so an
 #: amplitude change would take it below; a timing change moves its cycle events with it, so it is invisible).
@@ -393,138 +344,3 @@ def run_change(
     # change kept is undefined without a change; mean L and the placement share belong to some methods only
     extras = ("mean_L", "placement_share")
     return over_seeds(records, ["change", "method"], VALUES + extras, optional=("change_kept",) + extras)
-
-
-def format_rows(rows: Sequence[dict[str, Any]], *, markdown: bool = False) -> str:
-    """The table: every change and method, mean [95 % interval of the mean] over seeds."""
-    headers = ["change", "method", "error removed %", "change kept %", "RMSE between (deg)", "detected %"]
-    body = [
-        [
-            r["change"],
-            r["method"] + (f" (L = {r['mean_L'].mean:.1f})" if r.get("mean_L") is not None else ""),
-            r["error_removed"],
-            r["change_kept"],
-            r["rmse_between"],
-            r["detected"],
-        ]
-        for r in rows
-    ]
-    if markdown:
-        return format_markdown_table(headers, body, floatfmt=".1f")
-    text = [[c.format(".1f") if isinstance(c, Interval) else ("-" if c is None else c) for c in b] for b in body]
-    return format_table(headers, text)
-
-
-def plot_tradeoff(rows: Sequence[dict[str, Any]], path: str | Path) -> Path:
-    """Error removed (x) against change kept (y), one point per method, one panel per change, with intervals."""
-    changes = [
-        c for c in dict.fromkeys(r["change"] for r in rows) if any(r["change_kept"] for r in rows if r["change"] == c)
-    ]
-    fig, axes = new_figure(1, max(len(changes), 1), panel_size=(4.2, 3.8))
-    methods = list(dict.fromkeys(r["method"] for r in rows))
-    colours = {m: f"C{k % 10}" for k, m in enumerate(methods)}
-    for ax, change in zip(axes.ravel(), changes, strict=False):
-        for r in rows:
-            if r["change"] != change or r["change_kept"] is None:
-                continue
-            ex, ky = r["error_removed"], r["change_kept"]
-            xerr = None if np.isnan(ex.low) else [[ex.mean - ex.low], [ex.high - ex.mean]]
-            yerr = None if np.isnan(ky.low) else [[ky.mean - ky.low], [ky.high - ky.mean]]
-            ax.errorbar(ex.mean, ky.mean, xerr=xerr, yerr=yerr, fmt="o", color=colours[r["method"]], label=r["method"])
-        ax.axvline(90, color="0.6", lw=0.8, ls="--")
-        ax.axhline(90, color="0.6", lw=0.8, ls="--")
-        ax.set(title=change, xlabel="placement error removed (%)", ylabel="real change kept (%)")
-    handles, labels = axes.ravel()[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
-    fig.subplots_adjust(bottom=0.3)
-    return save_figure(fig, path)
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options of ``mocapfda change``."""
-    parser.add_argument(
-        "--changes",
-        default=None,
-        metavar="NAMES",
-        help="comma-separated changes (default: gait "
-        + ",".join(DEFAULT_CHANGES["gait"])
-        + "; robot-arm "
-        + ",".join(DEFAULT_CHANGES["robot-arm"])
-        + f"); known: {', '.join(CHANGES)}",
-    )
-    parser.add_argument(
-        "--experiment",
-        choices=EXPERIMENTS,
-        default="gait",
-        help="gait (default: the change in right knee flexion) or robot-arm (in its programmed flexion)",
-    )
-    parser.add_argument("--seeds", type=positive_int, default=5, metavar="K", help="seeds S..S+K-1 (default 5)")
-    parser.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (default 0)")
-    parser.add_argument("--subjects", type=positive_int, default=5, metavar="N", help="subjects (default 5)")
-    parser.add_argument("--sessions", type=positive_int, default=10, metavar="N", help="sessions (default 10)")
-    parser.add_argument("--trials", type=positive_int, default=3, metavar="N", help="trials per session (default 3)")
-    parser.add_argument(
-        "--radius-cm", type=nonnegative_float, default=2.0, metavar="R", help="placement radius, cm (default 2)"
-    )
-    parser.add_argument("--methods", default=None, metavar="NAMES", help="comma-separated methods (default: all)")
-    parser.add_argument("--no-figures", action="store_true", help="skip the figure")
-    parser.add_argument("--no-progress", action="store_true", help="no per-run timings on stderr")
-    parser.add_argument("--out", required=True, metavar="DIR", help="folder for change.md, summary.json, tradeoff.png")
-
-
-def run(args: argparse.Namespace) -> int:
-    """Run from parsed CLI options: write change.md, summary.json and the figure, then print the table."""
-    start = time.perf_counter()
-    try:
-        text = ",".join(DEFAULT_CHANGES[args.experiment]) if args.changes is None else args.changes
-        changes = [c.strip() for c in text.split(",") if c.strip()]
-        methods = None if args.methods is None else [m.strip() for m in args.methods.split(",") if m.strip()]
-        if not changes:
-            raise ValueError("--changes names no change")
-        if args.sessions < 3:
-            raise ValueError(
-                f"--sessions must be at least 3 (a change needs sessions before and after), got {args.sessions}"
-            )
-        out = check_out_dir(args.out, create=False)
-        seeds = seed_range(args.seed, args.seeds)
-        rows = run_change(
-            changes,
-            seeds,
-            args.subjects,
-            args.sessions,
-            args.trials,
-            args.radius_cm,
-            methods,
-            not args.no_progress,
-            args.experiment,
-        )
-    except ValueError as err:
-        print(f"mocapfda change: error: {err}", file=sys.stderr)
-        return 2
-    make_out_dir(out)
-    if args.experiment == "gait":
-        design = (
-            f"Gait simulation, {args.subjects} subjects x {args.sessions} sessions x {args.trials} trials, placement "
-            f"error within {args.radius_cm:g} cm, real change in right knee flexion"
-        )
-    else:
-        design = (
-            f"Robot arm, {args.sessions} sessions, every marker moved by {args.radius_cm:g} cm, real change in the "
-            "programmed flexion"
-        )
-    head = (
-        f"{design}; mean [95 % interval of the mean] over seeds {seeds[0]}..{seeds[-1]} "
-        f"(`mocapfda change --experiment {args.experiment}`).\n\n"
-    )
-    md = out / "change.md"
-    settings = {k: v for k, v in vars(args).items() if isinstance(v, (int, float, str, bool, type(None)))}
-    md.write_text(head + format_rows(rows, markdown=True) + "\n", encoding="utf-8")
-    written = [
-        md,
-        write_json(out / "summary.json", {"settings": settings, "rows": seed_rows_jsonable(rows)}),
-    ]
-    if not args.no_figures and any(r["change_kept"] is not None for r in rows):  # no change: nothing to plot
-        written.append(plot_tradeoff(rows, out / "tradeoff.png"))
-    print(format_rows(rows))
-    print(f"wrote {', '.join(str(p) for p in written)} ({time.perf_counter() - start:.1f} s)")
-    return 0
