@@ -63,6 +63,7 @@ and in every direction.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -72,6 +73,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import butter, find_peaks, sosfiltfilt
 
+from mocapfda._validate import real_number
 from mocapfda.cycles import ImplausibleEventsError
 
 __all__ = [
@@ -81,7 +83,12 @@ __all__ = [
     "gait_events",
     "heel_contacts",
     "heel_contacts_batch",
+    "METHODS",
+    "Pass",
+    "SlowGaitWarning",
+    "gait_events_by_pass",
     "progression_signal",
+    "straight_passes",
     "walking_direction",
 ]
 
@@ -688,6 +695,250 @@ def check_gait_events(events: GaitEvents) -> None:
     _raise_if(failed, "the gait events")
 
 
+#: Methods of :func:`gait_events`; the default is chosen from the accuracy table of docs/gait_events.md.
+METHODS = ("zeni", "velocity", "highpass")
+DEFAULT_METHOD = "highpass"
+#: Walking speed over leg length (1/s) below which Zeni's rule is known to strike early (see SlowGaitWarning).
+SLOW_GAIT_PER_S = 0.6
+
+
+class SlowGaitWarning(UserWarning):
+    """Zeni et al.'s rule on slow gait: its heel strikes come early (issue 24: 68-110 ms at 0.42 m/s).
+
+    On slow gait the heel is furthest in front of the pelvis well before it
+    lands (the pelvis hardly moves on during the heel's last descent), so the
+    maximum of the heel's lead anticipates the contact by a large share of
+    the short, slow swing.  The foot-velocity (``method="velocity"``) and
+    high-pass (``method="highpass"``) methods do not use the pelvis.
+    """
+
+
+def _speed_per_leg(
+    pelvis: NDArray[np.float64], heels: list[NDArray[np.float64]], unit: NDArray[np.float64], rate: float
+) -> float:
+    """Walking speed divided by the pelvis' height above the heels (1/s; unit-free, about speed / leg length).
+
+    The speed is that of the pelvis relative to the foot in stance: the
+    derivative of ``(pelvis - heel) . d`` is the walking speed while the heel
+    is on the ground (overground the heel stands, on a treadmill the pelvis
+    does), and stance is ~60 % of the stride, so the median over frames falls
+    in stance.
+    """
+    speeds = [float(np.median(np.gradient((pelvis - h) @ unit) * rate)) for h in heels]
+    height = float(np.median(pelvis[:, 2] - np.mean([h[:, 2] for h in heels], axis=0)))
+    if not height > 0:
+        return float("nan")
+    return float(np.median(speeds)) / height
+
+
+def _refine(y: NDArray[np.float64], k: NDArray[np.intp]) -> NDArray[np.float64]:
+    """Sub-frame vertex of a parabola through (k-1, k, k+1) for maxima of ``y``."""
+    k = k[(k > 0) & (k < y.size - 1)]
+    y0, y1, y2 = y[k - 1], y[k], y[k + 1]
+    denom = y0 - 2.0 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = np.where(denom < 0, 0.5 * (y0 - y2) / denom, 0.0)
+    return k + np.clip(offset, -0.5, 0.5)
+
+
+def _velocity_events(
+    heel: NDArray[np.float64],
+    toe: NDArray[np.float64],
+    unit: NDArray[np.float64],
+    rate: float,
+    smooth_hz: float | None,
+    period: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """O'Connor et al. (2007) foot-velocity algorithm for one foot: (strikes, toe-offs) in frames.
+
+    The foot centre is the midpoint of heel and toe; its vertical velocity has
+    a trough at foot strike (the heel has stopped, the forefoot still falls)
+    and a peak at toe-off (the foot leaves the ground).  Each stride's swing is
+    anchored at the peak of the foot centre's forward velocity (mid-swing):
+    the strike is the vertical-velocity minimum within 40 % of a stride after
+    it, the toe-off the maximum within 40 % of a stride before it.
+    """
+    centre = _smooth(0.5 * (heel + toe).T, smooth_hz, rate)  # (3, n)
+    vz = np.gradient(centre[2])
+    vf = np.gradient(unit @ centre)
+    distance = 0.6 * period if np.isfinite(period) else 0.5 * rate
+    mid, _ = find_peaks(vf, distance=max(1.0, distance), height=0.5 * (vf.min() + vf.max()))
+    window = int(round(0.4 * (period if np.isfinite(period) else rate)))
+    troughs, _ = find_peaks(-vz)
+    crests, _ = find_peaks(vz)
+    strikes, offs = [], []
+    for m in mid:
+        # strike: the first trough after the terminal-swing crest that follows mid-swing (late swing
+        # has an earlier trough, the foot's descent, before the foot's last lift and landing)
+        crest = crests[(crests > m) & (crests <= m + window)]
+        start = crest[0] if crest.size else m
+        after = troughs[(troughs > start) & (troughs <= m + window)]
+        if after.size:
+            strikes.append(int(after[0]))
+        # toe-off: the largest crest of the vertical velocity before mid-swing
+        before = crests[(crests >= m - window) & (crests < m)]
+        if before.size:
+            offs.append(int(before[np.argmax(vz[before])]))
+    hs = _refine(-vz, np.unique(np.array(strikes, dtype=np.intp)))
+    to = _refine(vz, np.unique(np.array(offs, dtype=np.intp)))
+    return hs, to
+
+
+def _highpass_events(
+    heel: NDArray[np.float64],
+    toe: NDArray[np.float64] | None,
+    unit: NDArray[np.float64],
+    rate: float,
+    smooth_hz: float | None,
+    period: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Desailly et al. (2009) high-pass algorithm for one foot: (strikes, toe-offs) in frames.
+
+    The heel's and toe's positions along the direction of progression are
+    high-pass filtered (zero-phase 4th-order Butterworth, cut-off at half the
+    stride frequency, so that the walking's progression goes and the stride
+    oscillation stays); strikes are the maxima of the filtered heel, toe-offs
+    the minima of the filtered toe.  The linear trend is removed first so the
+    filter's ends do not ring.
+    """
+    stride_hz = rate / period if np.isfinite(period) and period > 0 else 1.0
+    cut = 0.5 * stride_hz
+    if not 0 < cut < rate / 2:
+        raise ValueError(f"cannot high-pass at {cut:.3g} Hz with fs={rate}")
+    sos = butter(4, cut, btype="highpass", fs=rate, output="sos")
+    rows = [heel @ unit] + ([toe @ unit] if toe is not None else [])
+    sig = np.stack(rows)
+    t = np.arange(sig.shape[1])
+    coef = np.polynomial.polynomial.polyfit(t, sig.T, 1)  # (2, rows)
+    sig = sig - (coef[0][:, None] + coef[1][:, None] * t)
+    sig = sosfiltfilt(sos, sig, axis=-1, padlen=min(3 * (2 * sos.shape[0] + 1), sig.shape[1] - 1))
+    sig = _smooth(sig, smooth_hz, rate)
+    distance = 0.6 * period if np.isfinite(period) else 0.5 * rate
+    hs = _extrema(sig[0], distance, "max")
+    to = _extrema(sig[1], distance, "min") if toe is not None else None
+    return hs, to
+
+
+@dataclass(frozen=True)
+class Pass:
+    """One straight pass of an overground walk: frames ``start`` to ``stop`` (exclusive), its direction.
+
+    Attributes
+    ----------
+    start, stop : int
+        Frame range (Python slice) of the pass.
+    direction : ndarray (3,)
+        Horizontal unit walking direction during the pass.
+    """
+
+    start: int
+    stop: int
+    direction: NDArray[np.float64]
+
+
+def straight_passes(
+    pelvis: ArrayLike,
+    fs: float,
+    *,
+    max_turn_deg_s: float = 30.0,
+    min_pass_s: float = 2.0,
+    smooth_hz: float = 0.5,
+) -> list[Pass]:
+    """Split an overground walk into straight passes by the pelvis' horizontal heading; drop the turns.
+
+    The pelvis' horizontal velocity is low-passed at ``smooth_hz`` (0.5 Hz:
+    below the step frequency, so the side-to-side sway of each step goes) and
+    its heading angle followed over time.  A frame belongs to a straight pass
+    while the pelvis moves (speed above a fifth of the trial's 90th
+    percentile) and turns slower than ``max_turn_deg_s``; a pass is a run of
+    such frames at least ``min_pass_s`` long, its direction the mean heading.
+    A treadmill walk (the pelvis stays) has no pass.
+
+    Parameters
+    ----------
+    pelvis : array_like (n_frames, 3)
+        A pelvis point, Z up.
+    fs : float
+        Sampling rate (Hz).
+    max_turn_deg_s : float
+        Largest turning rate (deg/s) inside a pass; a 180-deg turn at the end
+        of a walkway takes 1.5-3 s, 60-120 deg/s.
+    min_pass_s : float
+        Shortest pass kept (two strides at slow walking).
+    smooth_hz : float
+        Low-pass cut-off of the pelvis' velocity (Hz).
+
+    Returns
+    -------
+    list of Pass
+
+    Examples
+    --------
+    Ten metres towards +X, a half circle, ten metres back:
+
+    >>> fs = 100.0
+    >>> leg = np.linspace(0, 10, 800)
+    >>> arc = np.linspace(-np.pi / 2, np.pi / 2, 300)
+    >>> x = np.concatenate([leg, 10 + 0.5 * np.cos(arc), leg[::-1]])
+    >>> y = np.concatenate([0 * leg, 0.5 + 0.5 * np.sin(arc), 1 + 0 * leg])
+    >>> passes = straight_passes(np.column_stack([x, y, 1 + 0 * x]), fs)
+    >>> [(p.direction.round(2) + 0.0).tolist() for p in passes]
+    [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]
+    """
+    rate = _rate(fs)
+    p = _as_track(pelvis, "pelvis")
+    if p.ndim != 2:
+        raise ValueError(f"pelvis must have shape (n_frames, 3), got {p.shape}")
+    turn = real_number(max_turn_deg_s, "max_turn_deg_s")
+    shortest = real_number(min_pass_s, "min_pass_s")
+    if not turn > 0:
+        raise ValueError(f"max_turn_deg_s must be positive (deg/s), got {max_turn_deg_s!r}")
+    if not shortest > 0:
+        raise ValueError(f"min_pass_s must be positive (s), got {min_pass_s!r}")
+    _check_smooth(smooth_hz, rate)
+    if p.shape[0] < 8:
+        raise ValueError(f"need at least 8 frames to find passes, got {p.shape[0]}")
+    v = _smooth(np.gradient(p[:, :2], axis=0).T * rate, smooth_hz, rate)  # (2, n)
+    speed = np.hypot(v[0], v[1])
+    top = float(np.percentile(speed, 90))
+    if not top > 0:
+        return []
+    moving = speed > 0.2 * top
+    heading = np.unwrap(np.arctan2(v[1], v[0]))
+    rate_deg = np.abs(np.gradient(heading)) * rate * 180.0 / np.pi
+    straight = moving & (rate_deg < turn)
+    edges = np.diff(np.concatenate([[0], straight.astype(np.int8), [0]]))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    out = []
+    for a, b in zip(starts, stops):
+        if (b - a) / rate < shortest:
+            continue
+        u = v[:, a:b] / speed[a:b]
+        mean = u.mean(axis=1)
+        travel = p[b - 1, :2] - p[a, :2]
+        # a pass walks somewhere: its net travel is most of its path (a slow pirouette is not a pass)
+        if float(np.linalg.norm(travel)) < 0.5 * float(speed[a:b].sum() / rate):
+            continue
+        unit = np.array([mean[0], mean[1], 0.0]) / float(np.linalg.norm(mean))
+        out.append(Pass(int(a), int(b), unit))
+    return out
+
+
+def _passes_or_none(pelvis: NDArray[np.float64], rate: float, swing: float) -> list[Pass] | None:
+    """Straight passes of an overground walk whose pelvis path is long (None for treadmill-like trials)."""
+    path = float(
+        np.sum(
+            np.linalg.norm(
+                np.diff(_smooth(pelvis[:, :2].T, 0.5, rate) if pelvis.shape[0] > 16 else pelvis[:, :2].T, axis=1),
+                axis=0,
+            )
+        )
+    )
+    if not path > 2.0 * swing:
+        return None
+    return straight_passes(pelvis, rate)
+
+
 def gait_events(
     pelvis: ArrayLike,
     fs: float,
@@ -697,10 +948,11 @@ def gait_events(
     right_heel: ArrayLike | None = None,
     right_toe: ArrayLike | None = None,
     direction: ArrayLike | None = None,
+    method: str = DEFAULT_METHOD,
     smooth_hz: float | None = 6.0,
     check: bool = True,
 ) -> GaitEvents:
-    """Heel strikes and toe-offs of each foot (Zeni et al. 2008), overground or on a treadmill.
+    """Heel strikes and toe-offs of each foot, overground or on a treadmill, by one of three marker methods.
 
     Parameters
     ----------
@@ -712,9 +964,19 @@ def gait_events(
     left_heel, left_toe, right_heel, right_toe : array_like, shape (n_frames, 3), optional
         Heel and toe (e.g. second metatarsal head) markers.  A foot's strikes
         need its heel, its toe-offs its toe; give at least one heel.
+        ``method="velocity"`` needs heel and toe of every foot given.
     direction : array_like, shape (3,), optional
         Direction of progression (its horizontal part); default
         :func:`walking_direction` of the pelvis and all the given foot markers.
+        A walk of several straight passes (out-and-back) is refused here:
+        use :func:`gait_events_by_pass`.
+    method : {"velocity", "highpass", "zeni"}
+        ``"zeni"``: Zeni et al. (2008), extrema of the heel's and toe's lead
+        over the pelvis; warns :class:`SlowGaitWarning` on slow gait.
+        ``"velocity"``: O'Connor et al. (2007), extrema of the foot centre's
+        vertical velocity.  ``"highpass"``: Desailly et al. (2009), extrema of
+        the high-passed heel and toe positions.  The default is the most
+        accurate in the table of ``docs/gait_events.md``.
     smooth_hz : float or None
         Zero-phase 4th-order Butterworth low-pass cut-off applied to the
         signals before finding extrema (None: none).
@@ -731,8 +993,15 @@ def gait_events(
     ImplausibleEventsError
         (a ValueError) with ``check=True``, naming what is not walking-like.
     ValueError
-        Bad shapes, NaNs, a zero or vertical ``direction``, or an ambiguous
-        direction (then pass ``direction=``).
+        Bad shapes, NaNs, a zero or vertical ``direction``, an ambiguous
+        direction (then pass ``direction=``), an unknown method, or several
+        passes.
+
+    Warns
+    -----
+    SlowGaitWarning
+        ``method="zeni"`` on gait slower than 0.6 leg lengths per second
+        (about 0.55 m/s for a 0.9 m pelvis height).
 
     Examples
     --------
@@ -747,6 +1016,8 @@ def gait_events(
     """
     rate = _rate(fs)
     _check_smooth(smooth_hz, rate)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(repr(m) for m in METHODS)}, got {method!r}")
     p = _as_track(pelvis, "pelvis")
     if p.ndim != 2:
         raise ValueError(f"pelvis must have shape (n_frames, 3), got {p.shape}")
@@ -767,7 +1038,24 @@ def gait_events(
         raise ValueError("gait_events needs at least one heel marker (left_heel= or right_heel=)")
     if p.shape[0] < 8:
         raise ValueError(f"need at least 8 frames to find gait events, got {p.shape[0]}")
+    for side in _SIDES:
+        if f"{side}_toe" in given and f"{side}_heel" not in given:
+            raise ValueError(f"{side}_toe given without {side}_heel; toe-offs are cut into strides by strikes")
+        if method == "velocity" and f"{side}_heel" in given and f"{side}_toe" not in given:
+            raise ValueError(
+                f"method='velocity' needs {side}_toe as well as {side}_heel (the foot centre is their midpoint); "
+                "pass it, or use method='highpass' or 'zeni' for strikes from the heel alone"
+            )
     if direction is None:
+        rel = np.stack([f - p for f in given.values()])[..., :2]
+        swing = 4.0 * float(np.sqrt(np.max(np.var(rel, axis=1))))
+        passes = _passes_or_none(p, rate, swing)
+        if passes is not None and len(passes) > 1:
+            raise ValueError(
+                f"this walk has {len(passes)} straight passes in different directions (out-and-back or turns), "
+                "so no one direction of progression fits; use gait_events_by_pass(...) for events per pass, "
+                "or cut the trial and pass direction="
+            )
         found = _infer_direction(p, list(given.values()))
         unit, source = found.unit, found.source
     else:
@@ -778,17 +1066,36 @@ def gait_events(
     strikes: dict[str, NDArray[np.float64]] = {}
     toe_offs: dict[str, NDArray[np.float64]] = {}
     periodicity: dict[str, float] = {}
+    if method == "zeni":
+        heels = [given[f"{s}_heel"] for s in _SIDES if f"{s}_heel" in given]
+        slow = _speed_per_leg(p, heels, unit, rate)
+        if np.isfinite(slow) and 0 < slow < SLOW_GAIT_PER_S:
+            warnings.warn(
+                f"slow gait ({slow:.2f} leg lengths per second, below {SLOW_GAIT_PER_S}): Zeni et al.'s heel "
+                "strikes come early here (the heel is furthest in front well before it lands); "
+                "method='velocity' or 'highpass' holds better (docs/gait_events.md)",
+                SlowGaitWarning,
+                stacklevel=2,
+            )
     for side in _SIDES:
         heel = sig.get(f"{side}_heel")
         toe = sig.get(f"{side}_toe")
         if heel is None:
-            if toe is not None:
-                raise ValueError(f"{side}_toe given without {side}_heel; toe-offs are cut into strides by strikes")
             continue
-        distance, _, periodicity[side] = _stride_frames(heel, rate, None)
-        strikes[side] = _extrema(heel, distance, "max")
-        if toe is not None:
-            toe_offs[side] = _extrema(toe, distance, "min")
+        distance, period, periodicity[side] = _stride_frames(heel, rate, None)
+        if method == "zeni":
+            strikes[side] = _extrema(heel, distance, "max")
+            if toe is not None:
+                toe_offs[side] = _extrema(toe, distance, "min")
+        elif method == "velocity":
+            strikes[side], toe_offs[side] = _velocity_events(
+                given[f"{side}_heel"], given[f"{side}_toe"], unit, rate, smooth_hz, period
+            )
+        else:
+            hs, to = _highpass_events(given[f"{side}_heel"], given.get(f"{side}_toe"), unit, rate, smooth_hz, period)
+            strikes[side] = hs
+            if to is not None:
+                toe_offs[side] = to
     events = GaitEvents(strikes, toe_offs, rate, unit, source, periodicity)
     if check:
         failed: list[str] = []
@@ -802,3 +1109,76 @@ def gait_events(
         _raise_if(failed, "the gait events")
         check_gait_events(events)
     return events
+
+
+def gait_events_by_pass(
+    pelvis: ArrayLike,
+    fs: float,
+    *,
+    left_heel: ArrayLike | None = None,
+    left_toe: ArrayLike | None = None,
+    right_heel: ArrayLike | None = None,
+    right_toe: ArrayLike | None = None,
+    method: str = DEFAULT_METHOD,
+    smooth_hz: float | None = 6.0,
+    check: bool = True,
+    max_turn_deg_s: float = 30.0,
+    min_pass_s: float = 2.0,
+) -> list[tuple[Pass, GaitEvents]]:
+    """Gait events of each straight pass of an overground walk (out-and-back, turns dropped).
+
+    :func:`straight_passes` splits the trial; :func:`gait_events` runs on
+    each pass with that pass's direction.  Event frames count from the start
+    of the whole trial.  Events within 10 % of a stride of a pass's ends are
+    kept only if the method finds them inside the pass (a turn's steps are
+    not walking straight, so they are not reported).
+
+    Parameters
+    ----------
+    pelvis, fs, left_heel, left_toe, right_heel, right_toe, method, smooth_hz, check
+        As in :func:`gait_events`.
+    max_turn_deg_s, min_pass_s
+        As in :func:`straight_passes`.
+
+    Returns
+    -------
+    list of (Pass, GaitEvents)
+
+    Raises
+    ------
+    ValueError
+        No straight pass (a treadmill trial: use :func:`gait_events`).
+
+    Examples
+    --------
+    >>> from mocapfda.simulate.walking import simulate_out_and_back
+    >>> walk = simulate_out_and_back(pass_s=7.0, seed=2)
+    >>> found = gait_events_by_pass(walk.pelvis, walk.fs, **walk.feet)
+    >>> [(p.direction.round(1) + 0.0).tolist() for p, _ in found]
+    [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]
+    """
+    rate = _rate(fs)
+    p = _as_track(pelvis, "pelvis")
+    passes = straight_passes(p, rate, max_turn_deg_s=max_turn_deg_s, min_pass_s=min_pass_s)
+    if not passes:
+        raise ValueError(
+            "no straight pass found: the pelvis does not travel (treadmill?) or keeps turning; "
+            "use gait_events(...) for a treadmill trial"
+        )
+    feet = {"left_heel": left_heel, "left_toe": left_toe, "right_heel": right_heel, "right_toe": right_toe}
+    out = []
+    for ps in passes:
+        part = {k: _as_track(v, k)[ps.start : ps.stop] for k, v in feet.items() if v is not None}
+        ev = gait_events(
+            p[ps.start : ps.stop], rate, direction=ps.direction, method=method, smooth_hz=smooth_hz, check=check, **part
+        )
+        shifted = GaitEvents(
+            {k: v + ps.start for k, v in ev.strikes.items()},
+            {k: v + ps.start for k, v in ev.toe_offs.items()},
+            rate,
+            ev.direction,
+            "pass heading",
+            ev.periodicity,
+        )
+        out.append((ps, shifted))
+    return out

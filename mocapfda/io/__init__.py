@@ -9,20 +9,36 @@ import os
 from pathlib import Path
 
 from mocapfda.io._c3d import C3DError, read_c3d, write_c3d
+from mocapfda.io._forceplates import (
+    Contact,
+    ForcePlate,
+    ForcePlateWarning,
+    assign_feet,
+    plate_contacts,
+    plate_wrench,
+    read_force_plates,
+)
 from mocapfda.io._isolated import IsolatedReader, ReaderStartError
 from mocapfda.io._recording import Event, GapReport, Recording, fill_gaps, to_lab_axes
 from mocapfda.io._text import read_csv, read_trc, write_trc
 
 __all__ = [
     "C3DError",
+    "Contact",
     "Event",
+    "ForcePlate",
+    "ForcePlateWarning",
     "GapReport",
     "IsolatedReader",
     "ReaderStartError",
     "Recording",
+    "assign_feet",
     "fill_gaps",
+    "plate_contacts",
+    "plate_wrench",
     "read_c3d",
     "read_csv",
+    "read_force_plates",
     "read_recording",
     "read_trc",
     "to_lab_axes",

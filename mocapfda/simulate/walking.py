@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 
 from mocapfda._seeds import Seed, as_generator
 
-__all__ = ["SimulatedWalk", "simulate_walking"]
+__all__ = ["SimulatedWalk", "simulate_out_and_back", "simulate_walking"]
 
 _DIRECTIONS = {"+x": 0.0, "x": 0.0, "-x": 180.0, "+y": 90.0, "y": 90.0, "-y": 270.0}
 
@@ -156,6 +156,7 @@ def simulate_walking(
     treadmill: bool = False,
     drift_m: float = -0.03,
     noise_mm: float = 0.5,
+    lead_m: float | None = None,
     seed: Seed = 0,
 ) -> SimulatedWalk:
     """One walk with known heel strikes and toe-offs of both feet.
@@ -183,6 +184,10 @@ def simulate_walking(
         (negative: drifting backwards).
     noise_mm : float
         Standard deviation of white marker noise (mm).
+    lead_m : float, optional
+        Heel in front of the pelvis at strike (m); default 19 % of the stride
+        length (0.25 m at 1.2 m/s and 1.1 s strides), so that slow gait
+        (e.g. ``speed=0.42, stride_s=1.6``) takes short steps.
     seed : int or numpy.random.Generator
         Noise, and the small stride-to-stride variability (sd 1.5 % of the
         stride time).
@@ -199,6 +204,118 @@ def simulate_walking(
     >>> bool(np.ptp(walk.pelvis[:, 1]) < 0.1)  # the pelvis stays on a treadmill
     True
     """
+    return _walk(
+        duration_s=duration_s,
+        fs=fs,
+        direction=direction,
+        speed=speed,
+        speed_change=speed_change,
+        stride_s=stride_s,
+        stance=stance,
+        treadmill=treadmill,
+        drift_m=drift_m,
+        noise_mm=noise_mm,
+        lead_m=lead_m,
+        turn=None,
+        seed=seed,
+    )
+
+
+def simulate_out_and_back(
+    *,
+    pass_s: float = 8.0,
+    radius_m: float = 0.6,
+    fs: float = 100.0,
+    direction: str | float = "+x",
+    speed: float = 1.2,
+    stride_s: float = 1.1,
+    stance: float = 0.6,
+    noise_mm: float = 0.5,
+    lead_m: float | None = None,
+    seed: Seed = 0,
+) -> SimulatedWalk:
+    """An overground walk out, a half-circle turn to the left, and back, with known events throughout.
+
+    The gait of :func:`simulate_walking` (constant speed) is laid along a
+    path: a straight pass of ``pass_s`` seconds, a half circle of radius
+    ``radius_m`` (1.9 m at 0.6 m, 1.6 s at 1.2 m/s: a turning rate of about
+    115 deg/s), and the same pass back, ``2 radius_m`` to the side of the
+    first.  Markers keep their lateral offsets from the path; the events are
+    those of the gait, in the turn too.
+
+    Parameters
+    ----------
+    pass_s : float
+        Duration of each straight pass (s).
+    radius_m : float
+        Radius of the turn (m).
+    fs, direction, speed, stride_s, stance, noise_mm, lead_m, seed
+        As in :func:`simulate_walking`; ``direction`` is that of the first
+        pass.
+
+    Returns
+    -------
+    SimulatedWalk
+        ``direction`` is the first pass's.
+
+    Examples
+    --------
+    >>> walk = simulate_out_and_back(pass_s=6.0, seed=1)
+    >>> end_to_start = np.linalg.norm(walk.pelvis[-1, :2] - walk.pelvis[0, :2])
+    >>> bool(end_to_start < 1.5)  # it ends beside where it started
+    True
+    """
+    if not pass_s > 0 or not radius_m > 0:
+        raise ValueError(f"pass_s and radius_m must be positive, got {pass_s!r} and {radius_m!r}")
+    length = speed * pass_s
+    duration = (2 * length + np.pi * radius_m) / speed
+    return _walk(
+        duration_s=duration,
+        fs=fs,
+        direction=direction,
+        speed=speed,
+        speed_change=0.0,
+        stride_s=stride_s,
+        stance=stance,
+        treadmill=False,
+        drift_m=0.0,
+        noise_mm=noise_mm,
+        lead_m=lead_m,
+        turn=(length, radius_m),
+        seed=seed,
+    )
+
+
+def _path(
+    along: NDArray[np.float64], lateral: NDArray[np.float64], turn: tuple[float, float]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(x, y) of a point ``along`` the out-and-back path, ``lateral`` to its left."""
+    length, r = turn
+    phi = np.clip((along - length) / r, 0.0, np.pi)
+    first, back = along < length, along >= length + np.pi * r
+    px = np.where(first, along, np.where(back, length - (along - length - np.pi * r), length + r * np.sin(phi)))
+    py = np.where(first, 0.0, np.where(back, 2 * r, r - r * np.cos(phi)))
+    tx = np.where(first, 1.0, np.where(back, -1.0, np.cos(phi)))
+    ty = np.where(first | back, 0.0, np.sin(phi))
+    return px - ty * lateral, py + tx * lateral
+
+
+def _walk(
+    *,
+    duration_s: float,
+    fs: float,
+    direction: str | float,
+    speed: float,
+    speed_change: float,
+    stride_s: float,
+    stance: float,
+    treadmill: bool,
+    drift_m: float,
+    noise_mm: float,
+    lead_m: float | None,
+    turn: tuple[float, float] | None,
+    seed: Seed,
+) -> SimulatedWalk:
     rng = as_generator(seed)
     if not (0.45 < stance < 0.8):
         raise ValueError(f"stance must be in (0.45, 0.8) of the stride, got {stance!r}")
@@ -213,7 +330,8 @@ def simulate_walking(
     n = round(duration_s * fs)
     t = np.arange(n) / fs
     foot = 0.2
-    lead = 0.25  # heel in front of the pelvis at strike (m)
+    # heel in front of the pelvis at strike (m): 19 % of the stride length (0.25 m at 1.2 m/s, 1.1 s)
+    lead = 0.25 * speed * stride_s / 1.32 if lead_m is None else float(lead_m)
 
     def speed_at(time: NDArray[np.float64]) -> NDArray[np.float64]:
         return speed * (1.0 + (0.0 if treadmill else speed_change) * time / duration_s)
@@ -249,6 +367,8 @@ def simulate_walking(
     ) -> NDArray[np.float64]:
         along = np.broadcast_to(along, t.shape)
         lateral = np.broadcast_to(lateral, t.shape)
+        if turn is not None:
+            along, lateral = _path(along, lateral, turn)  # (x, y) in the first pass' frame
         return np.column_stack([c * along - s * lateral, s * along + c * lateral, np.broadcast_to(z, t.shape)])
 
     markers = {
