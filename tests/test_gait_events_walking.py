@@ -13,6 +13,7 @@ the same events in every direction and on a treadmill (to a frame).
 from __future__ import annotations
 
 import doctest
+import warnings
 
 import numpy as np
 import pytest
@@ -21,14 +22,18 @@ import mocapfda.gait_events
 import mocapfda.simulate.walking
 from mocapfda.cycles import ImplausibleEventsError
 from mocapfda.gait_events import (
+    METHODS,
     GaitEvents,
+    SlowGaitWarning,
     check_gait_events,
     gait_events,
+    gait_events_by_pass,
     heel_contacts,
     progression_signal,
+    straight_passes,
     walking_direction,
 )
-from mocapfda.simulate.walking import simulate_walking
+from mocapfda.simulate.walking import simulate_out_and_back, simulate_walking
 
 CASES = {
     "overground +x": {"direction": "+x"},
@@ -61,7 +66,7 @@ def _match(found_s: np.ndarray, known_s: np.ndarray, fs: float) -> np.ndarray:
 @pytest.mark.parametrize("name", list(CASES))
 def test_events_match_the_simulation(name: str) -> None:
     walk = simulate_walking(seed=len(name), **CASES[name])
-    ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+    ev = gait_events(walk.pelvis, walk.fs, method="zeni", **walk.feet)
     np.testing.assert_allclose(ev.direction, walk.direction, atol=0.02)
     assert ev.direction_source == ("foot swing" if walk.treadmill else "pelvis travel")
     for side in ("left", "right"):
@@ -72,7 +77,8 @@ def test_events_match_the_simulation(name: str) -> None:
         assert np.abs(e_to).max() < 0.035
 
 
-def test_same_walk_same_events_in_every_direction_and_on_a_treadmill() -> None:
+@pytest.mark.parametrize("method", METHODS)
+def test_same_walk_same_events_in_every_direction_and_on_a_treadmill(method: str) -> None:
     ref = None
     for kw in (
         {"direction": "+x"},
@@ -84,11 +90,104 @@ def test_same_walk_same_events_in_every_direction_and_on_a_treadmill() -> None:
         {"treadmill": True, "direction": "+x"},
     ):
         walk = simulate_walking(seed=5, noise_mm=0.0, **kw)
-        ev = gait_events(walk.pelvis, walk.fs, **walk.feet)
+        ev = gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
         got = np.concatenate([ev.strikes["right"], ev.toe_offs["left"]])
         if ref is None:
             ref = got
         np.testing.assert_allclose(got, ref, atol=1.0)  # frames
+
+
+# (strike, toe-off) |error| bounds (s) of each method on the simulation, measured on CASES: the simulated
+# foot lands softly (its vertical speed eases to zero, a real heel lands at ~0.3 m/s), so the foot-velocity
+# method's troughs and crests come 50-85 ms late and 80-100 ms early there; what the bounds exclude is a
+# missed or extra event (half a stride, 550 ms) or a wrong direction (a third of a stride)
+BOUNDS = {"zeni": (0.050, 0.035), "highpass": (0.090, 0.070), "velocity": (0.140, 0.110)}
+
+
+@pytest.mark.parametrize("method", ["highpass", "velocity"])
+@pytest.mark.parametrize("name", list(CASES))
+def test_other_methods_match_the_simulation(name: str, method: str) -> None:
+    walk = simulate_walking(seed=len(name), **CASES[name])
+    ev = gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+    hs_bound, to_bound = BOUNDS[method]
+    for side in ("left", "right"):
+        e_hs = _match(ev.strikes[side] / walk.fs, walk.strikes[side], walk.fs)
+        e_to = _match(ev.toe_offs[side] / walk.fs, walk.toe_offs[side], walk.fs)
+        assert e_hs.size >= 5 and e_to.size >= 5
+        assert np.abs(e_hs).max() < hs_bound, (side, e_hs)
+        assert np.abs(e_to).max() < to_bound, (side, e_to)
+
+
+@pytest.mark.parametrize("treadmill", [False, True])
+def test_slow_gait_warns_for_zeni_only(treadmill: bool) -> None:
+    """0.42 m/s, the issue's slow pathological walk: Zeni's rule warns, the other methods do not."""
+    walk = simulate_walking(seed=8, speed=0.42, stride_s=1.6, stance=0.68, treadmill=treadmill, duration_s=12.0)
+    with pytest.warns(SlowGaitWarning, match="slow gait .* leg lengths per second.*method='velocity' or 'highpass'"):
+        gait_events(walk.pelvis, walk.fs, method="zeni", **walk.feet)
+    for method in ("highpass", "velocity"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", SlowGaitWarning)
+            ev = gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+        e = _match(ev.strikes["right"] / walk.fs, walk.strikes["right"], walk.fs)
+        assert e.size >= 5 and np.abs(e).max() < 0.1
+    # normal speed: no warning
+    normal = simulate_walking(seed=8, treadmill=treadmill)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SlowGaitWarning)
+        gait_events(normal.pelvis, normal.fs, method="zeni", **normal.feet)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_out_and_back_events_per_pass(method: str) -> None:
+    walk = simulate_out_and_back(pass_s=8.0, seed=4, direction=30.0)
+    # the whole walk ends near its start: refused with the way out named, not read as a treadmill
+    with pytest.raises(ValueError, match="2 straight passes.*gait_events_by_pass"):
+        gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+    found = gait_events_by_pass(walk.pelvis, walk.fs, method=method, **walk.feet)
+    assert len(found) == 2
+    np.testing.assert_allclose(found[0][0].direction, walk.direction, atol=0.03)
+    np.testing.assert_allclose(found[1][0].direction, -walk.direction, atol=0.03)
+    hs_bound, to_bound = BOUNDS[method]
+    turn = (found[0][0].stop / walk.fs, found[1][0].start / walk.fs)
+    assert 1.0 < turn[1] - turn[0] < 3.0  # the 1.6 s half circle, give or take the smoothing
+    for ps, ev in found:
+        for side in ("left", "right"):
+            inside = walk.strikes[side][
+                (walk.strikes[side] > ps.start / walk.fs) & (walk.strikes[side] < ps.stop / walk.fs)
+            ]
+            e = _match(ev.strikes[side] / walk.fs, inside, walk.fs)
+            assert e.size >= 4 and np.abs(e).max() < hs_bound + 0.03, (side, e)
+
+
+def test_straight_passes_of_a_treadmill_walk_and_refusals() -> None:
+    walk = simulate_walking(seed=1, treadmill=True)
+    assert straight_passes(walk.pelvis, walk.fs) == []
+    with pytest.raises(ValueError, match="no straight pass found.*treadmill"):
+        gait_events_by_pass(walk.pelvis, walk.fs, **walk.feet)
+    one = straight_passes(simulate_walking(seed=1).pelvis, 100.0)
+    assert len(one) == 1 and one[0].stop - one[0].start > 600
+    with pytest.raises(ValueError, match="max_turn_deg_s must be positive"):
+        straight_passes(walk.pelvis, walk.fs, max_turn_deg_s=0.0)
+    with pytest.raises(ValueError, match="min_pass_s must be positive"):
+        straight_passes(walk.pelvis, walk.fs, min_pass_s=-1.0)
+    with pytest.raises(TypeError, match="min_pass_s must be a real number"):
+        straight_passes(walk.pelvis, walk.fs, min_pass_s="2")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="at least 8 frames"):
+        straight_passes(walk.pelvis[:5], walk.fs)
+    with pytest.raises(ValueError, match="pass_s and radius_m must be positive"):
+        simulate_out_and_back(pass_s=0.0)
+
+
+def test_method_refusals() -> None:
+    walk = simulate_walking(seed=0, duration_s=4.0)
+    with pytest.raises(ValueError, match="method must be one of 'zeni', 'velocity', 'highpass'"):
+        gait_events(walk.pelvis, walk.fs, method="oconnor", **walk.feet)
+    with pytest.raises(ValueError, match="method='velocity' needs left_toe as well as left_heel"):
+        gait_events(walk.pelvis, walk.fs, method="velocity", left_heel=walk.markers["LHEE"])
+    # heel alone is enough for the other two
+    for method in ("zeni", "highpass"):
+        ev = gait_events(walk.pelvis, walk.fs, method=method, right_heel=walk.markers["RHEE"])
+        assert ev.strikes["right"].size >= 3 and "right" not in ev.toe_offs
 
 
 def test_heel_contacts_on_the_treadmill_and_batch() -> None:
@@ -133,7 +232,7 @@ def test_ambiguous_direction_asks_for_direction() -> None:
     with pytest.raises(ValueError, match="forward and backward swings look alike"):
         walking_direction(pelvis, left, right)
     # told, it works: strikes at the maxima of the lead
-    ev = gait_events(pelvis, fs, left_heel=left, right_heel=right, direction=[1, 0, 0])
+    ev = gait_events(pelvis, fs, left_heel=left, right_heel=right, direction=[1, 0, 0], method="zeni")
     np.testing.assert_allclose(ev.strikes["right"][:3] / fs, 0.275 + 1.1 * np.arange(3), atol=0.01)
     assert ev.direction_source == "given"
 
