@@ -1,24 +1,32 @@
-"""Gait events from marker trajectories: heel strikes and toe-offs, overground and on a treadmill.
+"""Gait events from marker trajectories: heel strikes and toe-offs, overground, on a treadmill, out-and-back.
 
-Method
-------
-The coordinate-based rules of Zeni, Richards and Higginson, "Two simple methods
-for determining gait events during treadmill and overground walking using
-kinematic data" (Gait & Posture 27(4), 2008): along the horizontal direction of
-progression ``d``,
+Methods (``gait_events(..., method=)``), each implemented from its publication
+(the choices the papers leave open are ours and said in the helpers' docstrings):
 
-* **heel strike** (initial contact) is a maximum of the heel's lead over the
-  pelvis, ``(heel(t) - pelvis(t)) . d``: the foot is furthest in front;
-* **toe-off** is a minimum of the toe's lead, ``(toe(t) - pelvis(t)) . d``: the
-  foot is furthest behind.
+* ``"highpass"`` (**default**), Desailly, Daniel, Sardain and Lacouture, "Foot
+  contact event detection using kinematic data in cerebral palsy children and
+  normal adults gait" (Gait & Posture 29(1), 2009): the heel's and toe's
+  positions along the direction of progression, high-pass filtered (cut-off
+  at half the stride frequency) so that only the stride oscillation stays;
+  strike = maximum of the heel, toe-off = minimum of the toe.  No pelvis.
+* ``"zeni"``, Zeni, Richards and Higginson, "Two simple methods for
+  determining gait events during treadmill and overground walking using
+  kinematic data" (Gait & Posture 27(4), 2008): strike = maximum of the
+  heel's lead over the pelvis, toe-off = minimum of the toe's.  Known to
+  strike early on slow gait (issue 24: 68-110 ms at 0.42 m/s): it warns
+  :class:`SlowGaitWarning` below 0.6 leg lengths per second.
+* ``"velocity"``, O'Connor, Thorpe, O'Malley and Vaughan, "Automatic
+  detection of gait events using kinematic data" (Gait & Posture 25(3),
+  2007), the foot-velocity algorithm: strike = trough, toe-off = crest of the
+  vertical velocity of the foot centre (midpoint of heel and toe).
 
-We use it rather than the foot-velocity algorithm of O'Connor et al. (Gait &
-Posture 25(3), 2007) because positions *relative to the pelvis* are the same
-on a treadmill and overground (the belt moves the foot and the pelvis stays,
-or the pelvis moves and the foot stays: the difference is the same), it needs
-no floor height, velocity threshold or belt speed, and its extrema are half a
-step length tall next to millimetre marker noise.  Each extremum is refined to
-sub-frame precision by a parabola through the three samples around it.
+The default is the method with the smallest worst median error in the table
+of ``docs/gait_events.md`` (every real recording the tests hold, against
+annotated events and force plates; ``python tests/test_gait_events_real.py``
+prints it): high-pass, heel strikes -25 ms (treadmill) and +2 ms (out-and-back,
+gaitmap), toe-offs +4 and -11 ms; Zeni -28 / +46 and +5 / -35 ms.
+Each extremum is refined to sub-frame precision by a parabola through the
+three samples around it.
 
 Direction of progression (when ``direction`` is not given), see
 :func:`walking_direction`: overground, the pelvis' horizontal travel over the
@@ -30,6 +38,13 @@ backwards slowly and long (stance, ~60 %), so the heel's velocity relative
 to the pelvis is skewed towards the front.  When neither cue is clear the
 functions raise and ask for ``direction=``.
 
+Out-and-back walks and turns: :func:`straight_passes` splits a trial by the
+pelvis' horizontal heading (low-passed below the step frequency; a pass turns
+slower than 30 deg/s for at least 2 s), :func:`gait_events_by_pass` finds the
+events of each pass with its own direction and drops the turns.
+:func:`gait_events` refuses a trial of several passes instead of reading a
+walk that ends near its start as a treadmill walk.
+
 Plausibility (``check=True``, see :func:`check_gait_events`): strikes and
 toe-offs alternate on each foot, left and right strikes alternate, strides
 last 0.5-3.0 s (cadence 40-240 steps/min), every stride is within
@@ -39,26 +54,7 @@ Input that is not walking -- a countermovement jump, noise -- raises
 :class:`~mocapfda.cycles.ImplausibleEventsError` (a ``ValueError``) naming
 the check that failed, instead of returning events.
 
-Accuracy on a real recording (``tests/data/real/treadmill_events.c3d``,
-Vicon, instrumented treadmill, 100 Hz, 10-11 strides per foot, against the
-file's own Foot Strike / Foot Off events, which agree with its force plates'
-loading onsets to a frame; measured by ``python tests/test_gait_events_real.py``;
-negative means our event is earlier):
-
-===========  =====  =====================  ======================
-event        n      mean error             max abs error
-===========  =====  =====================  ======================
-heel strike  22     -2.8 frames (-28 ms)   3.3 frames (33 ms)
-toe-off      21     +0.4 frames (+4 ms)    1.1 frames (11 ms)
-===========  =====  =====================  ======================
-
-Heel strikes come early because the heel is furthest in front of the pelvis
-just before it lands, while it still moves forward faster than the pelvis.
-On the simulated walks of :mod:`mocapfda.simulate.walking` (treadmill and
-overground, either direction along either axis, varying speed) strikes come
-about 40 ms early and toe-offs about 25 ms late (that model's heel slows
-more before landing than a real one), the same on a treadmill as overground
-and in every direction.
+:func:`heel_contacts` (used by :mod:`mocapfda.sessions`) keeps Zeni's rule.
 """
 
 from __future__ import annotations
