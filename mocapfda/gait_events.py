@@ -551,7 +551,10 @@ def heel_contacts_batch(
     if h.shape[-2] < 3:
         raise ValueError(f"need at least 3 frames to find contacts, got {h.shape[-2]}")
     if direction is None:
-        # overground this is the pelvis' travel, as Zeni et al.; the feet decide on a treadmill
+        # overground this is the pelvis' travel, as Zeni et al.; the feet decide on a treadmill; a walk
+        # of several passes has no one direction (it would read as a treadmill walk): refused
+        for hh, pp in zip(h.reshape(-1, *h.shape[-2:]), p.reshape(-1, *p.shape[-2:])):
+            _refuse_several_passes(pp, [hh], rate)
         s = progression_signal(h, p)
     else:
         s = progression_signal(h, p, direction)
@@ -920,19 +923,28 @@ def straight_passes(
     return out
 
 
-def _passes_or_none(pelvis: NDArray[np.float64], rate: float, swing: float) -> list[Pass] | None:
-    """Straight passes of an overground walk whose pelvis path is long (None for treadmill-like trials)."""
-    path = float(
-        np.sum(
-            np.linalg.norm(
-                np.diff(_smooth(pelvis[:, :2].T, 0.5, rate) if pelvis.shape[0] > 16 else pelvis[:, :2].T, axis=1),
-                axis=0,
-            )
-        )
-    )
+def _refuse_several_passes(pelvis: NDArray[np.float64], feet: list[NDArray[np.float64]], rate: float) -> None:
+    """Raise if an overground walk has several straight passes (no one direction of progression fits).
+
+    Only a pelvis whose smoothed horizontal path is longer than twice the
+    feet's swing about it is looked at (a treadmill walk's pelvis drifts
+    a few cm), so treadmill trials cost one filter.
+    """
+    if pelvis.shape[0] <= 16:
+        return
+    rel = np.stack([f - pelvis for f in feet])[..., :2]
+    swing = 4.0 * float(np.sqrt(np.max(np.var(rel, axis=1))))
+    smooth = _smooth(pelvis[:, :2].T, 0.5, rate)
+    path = float(np.linalg.norm(np.diff(smooth, axis=1), axis=0).sum())
     if not path > 2.0 * swing:
-        return None
-    return straight_passes(pelvis, rate)
+        return
+    passes = straight_passes(pelvis, rate)
+    if len(passes) > 1:
+        raise ValueError(
+            f"this walk has {len(passes)} straight passes in different directions (out-and-back or turns), "
+            "so no one direction of progression fits; use gait_events_by_pass(...) for events per pass, "
+            "or cut the trial and pass direction="
+        )
 
 
 def gait_events(
@@ -1043,15 +1055,7 @@ def gait_events(
                 "pass it, or use method='highpass' or 'zeni' for strikes from the heel alone"
             )
     if direction is None:
-        rel = np.stack([f - p for f in given.values()])[..., :2]
-        swing = 4.0 * float(np.sqrt(np.max(np.var(rel, axis=1))))
-        passes = _passes_or_none(p, rate, swing)
-        if passes is not None and len(passes) > 1:
-            raise ValueError(
-                f"this walk has {len(passes)} straight passes in different directions (out-and-back or turns), "
-                "so no one direction of progression fits; use gait_events_by_pass(...) for events per pass, "
-                "or cut the trial and pass direction="
-            )
+        _refuse_several_passes(p, list(given.values()), rate)
         found = _infer_direction(p, list(given.values()))
         unit, source = found.unit, found.source
     else:
@@ -1062,17 +1066,6 @@ def gait_events(
     strikes: dict[str, NDArray[np.float64]] = {}
     toe_offs: dict[str, NDArray[np.float64]] = {}
     periodicity: dict[str, float] = {}
-    if method == "zeni":
-        heels = [given[f"{s}_heel"] for s in _SIDES if f"{s}_heel" in given]
-        slow = _speed_per_leg(p, heels, unit, rate)
-        if np.isfinite(slow) and 0 < slow < SLOW_GAIT_PER_S:
-            warnings.warn(
-                f"slow gait ({slow:.2f} leg lengths per second, below {SLOW_GAIT_PER_S}): Zeni et al.'s heel "
-                "strikes come early here (the heel is furthest in front well before it lands); "
-                "method='velocity' or 'highpass' holds better (docs/gait_events.md)",
-                SlowGaitWarning,
-                stacklevel=2,
-            )
     for side in _SIDES:
         heel = sig.get(f"{side}_heel")
         toe = sig.get(f"{side}_toe")
@@ -1104,6 +1097,18 @@ def gait_events(
                 )
         _raise_if(failed, "the gait events")
         check_gait_events(events)
+    # warned once the events are walking (a jump is refused above, not warned about)
+    if method == "zeni":
+        heels = [given[f"{s}_heel"] for s in _SIDES if f"{s}_heel" in given]
+        slow = _speed_per_leg(p, heels, unit, rate)
+        if np.isfinite(slow) and 0 < slow < SLOW_GAIT_PER_S:
+            warnings.warn(
+                f"slow gait ({slow:.2f} leg lengths per second, below {SLOW_GAIT_PER_S}): Zeni et al.'s heel "
+                "strikes come early here (the heel is furthest in front well before it lands); "
+                "method='velocity' or 'highpass' holds better (docs/gait_events.md)",
+                SlowGaitWarning,
+                stacklevel=2,
+            )
     return events
 
 

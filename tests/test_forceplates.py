@@ -334,3 +334,12 @@ def test_plate_wrench_constructed_load() -> None:
     np.testing.assert_allclose(cop[0], [1.0 + x0, 2.0 + y0, 0.0], atol=1e-12)
     np.testing.assert_allclose(free[0], [0.0, 0.0, tz], atol=1e-12)
     np.testing.assert_allclose(moment[0], np.cross([x0, y0, 0.0], f) + [0, 0, tz], atol=1e-12)
+
+
+def test_doctests() -> None:
+    import doctest
+
+    import mocapfda.io._forceplates as module
+
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0

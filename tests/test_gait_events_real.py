@@ -161,6 +161,17 @@ def test_heel_contacts_on_treadmill_are_strikes(treadmill: dict) -> None:
     assert np.abs(err).max() <= 5.0
 
 
+@pytest.mark.parametrize("method", METHODS)
+def test_countermovement_jump_is_refused_by_every_method(method: str) -> None:
+    rec = _load(CMJ)
+    m = rec["markers"]
+    pelvis = _pelvis(m, ("LASI", "RASI", "LPSI", "RPSI"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # refused, not warned about
+        with pytest.raises(ImplausibleEventsError, match="do not look like walking"):
+            gait_events(pelvis, rec["fs"], right_heel=m["Right_TalonInf"], right_toe=m["Right_Meta"], method=method)
+
+
 def test_countermovement_jump_is_refused() -> None:
     rec = _load(CMJ)
     m = rec["markers"]

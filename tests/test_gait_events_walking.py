@@ -143,6 +143,8 @@ def test_out_and_back_events_per_pass(method: str) -> None:
     # the whole walk ends near its start: refused with the way out named, not read as a treadmill
     with pytest.raises(ValueError, match="2 straight passes.*gait_events_by_pass"):
         gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+    with pytest.raises(ValueError, match="2 straight passes.*gait_events_by_pass"):
+        heel_contacts(walk.markers["RHEE"], walk.pelvis, walk.fs)
     found = gait_events_by_pass(walk.pelvis, walk.fs, method=method, **walk.feet)
     assert len(found) == 2
     np.testing.assert_allclose(found[0][0].direction, walk.direction, atol=0.03)
