@@ -585,8 +585,11 @@ class GaitEvents:
         Sampling rate (Hz).
     direction : ndarray, shape (3,)
         The horizontal unit direction of progression used.
-    direction_source : {"given", "pelvis travel", "foot swing"}
-        Where it came from (see :func:`walking_direction`).
+    direction_source : {"given", "pelvis travel", "foot swing", "pass heading"}
+        Where it came from (see :func:`walking_direction`; "pass heading":
+        the straight pass's, from :func:`gait_events_by_pass`).
+    periodicity : dict {"left", "right"} -> float
+        Normalised autocorrelation of each heel signal at the stride lag.
     """
 
     strikes: Mapping[str, NDArray[np.float64]]

@@ -153,6 +153,7 @@ def test_out_and_back_events_per_pass(method: str) -> None:
     turn = (found[0][0].stop / walk.fs, found[1][0].start / walk.fs)
     assert 1.0 < turn[1] - turn[0] < 3.0  # the 1.6 s half circle, give or take the smoothing
     for ps, ev in found:
+        assert ev.direction_source == "pass heading"
         for side in ("left", "right"):
             inside = walk.strikes[side][
                 (walk.strikes[side] > ps.start / walk.fs) & (walk.strikes[side] < ps.stop / walk.fs)
