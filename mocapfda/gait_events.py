@@ -14,7 +14,8 @@ Methods (``gait_events(..., method=)``), each implemented from its publication
   kinematic data" (Gait & Posture 27(4), 2008): strike = maximum of the
   heel's lead over the pelvis, toe-off = minimum of the toe's.  Known to
   strike early on slow gait (issue 24: 68-110 ms at 0.42 m/s): it warns
-  :class:`SlowGaitWarning` below 0.6 leg lengths per second.
+  :class:`SlowGaitWarning` below 0.6 leg lengths per second, and so does
+  the high-pass rule, which finds the same instant on the simulations.
 * ``"velocity"``, O'Connor, Thorpe, O'Malley and Vaughan, "Automatic
   detection of gait events using kinematic data" (Gait & Posture 25(3),
   2007), the foot-velocity algorithm: strike = trough, toe-off = crest of the
@@ -705,13 +706,18 @@ SLOW_GAIT_PER_S = 0.6
 
 
 class SlowGaitWarning(UserWarning):
-    """Zeni et al.'s rule on slow gait: its heel strikes come early (issue 24: 68-110 ms at 0.42 m/s).
+    """A heel-position method on slow gait: its heel strikes come early (issue 24: Zeni 68-110 ms at 0.42 m/s).
 
-    On slow gait the heel is furthest in front of the pelvis well before it
-    lands (the pelvis hardly moves on during the heel's last descent), so the
-    maximum of the heel's lead anticipates the contact by a large share of
-    the short, slow swing.  The foot-velocity (``method="velocity"``) and
-    high-pass (``method="highpass"``) methods do not use the pelvis.
+    Zeni's rule takes the strike where the heel is furthest in front of the
+    pelvis, the high-pass rule where it is furthest in front of the steady
+    progression: both where the heel's forward speed falls to the walking
+    speed, which on slow gait (the foot placed down, or drawn back, while the
+    body hardly moves on) comes well before contact.  On
+    :mod:`mocapfda.simulate.walking` the two find the same instant whatever
+    the heel's landing speed (tested), so both are warned about; the
+    foot-velocity method (``method="velocity"``) does not use the heel's
+    position, and its error there does not change with the landing speed
+    (no real slow recording is held to measure it).
     """
 
 
@@ -983,11 +989,12 @@ def gait_events(
         use :func:`gait_events_by_pass`.
     method : {"velocity", "highpass", "zeni"}
         ``"zeni"``: Zeni et al. (2008), extrema of the heel's and toe's lead
-        over the pelvis; warns :class:`SlowGaitWarning` on slow gait.
+        over the pelvis.
         ``"velocity"``: O'Connor et al. (2007), extrema of the foot centre's
         vertical velocity.  ``"highpass"``: Desailly et al. (2009), extrema of
         the high-passed heel and toe positions.  The default is the most
-        accurate in the table of ``docs/gait_events.md``.
+        accurate in the table of ``docs/gait_events.md``.  ``"zeni"`` and
+        ``"highpass"`` warn :class:`SlowGaitWarning` on slow gait.
     smooth_hz : float or None
         Zero-phase 4th-order Butterworth low-pass cut-off applied to the
         signals before finding extrema (None: none).
@@ -1011,8 +1018,8 @@ def gait_events(
     Warns
     -----
     SlowGaitWarning
-        ``method="zeni"`` on gait slower than 0.6 leg lengths per second
-        (about 0.55 m/s for a 0.9 m pelvis height).
+        ``method="zeni"`` or ``"highpass"`` on gait slower than 0.6 leg
+        lengths per second (about 0.55 m/s for a 0.9 m pelvis height).
 
     Examples
     --------
@@ -1101,14 +1108,15 @@ def gait_events(
         _raise_if(failed, "the gait events")
         check_gait_events(events)
     # warned once the events are walking (a jump is refused above, not warned about)
-    if method == "zeni":
+    if method in ("zeni", "highpass"):
         heels = [given[f"{s}_heel"] for s in _SIDES if f"{s}_heel" in given]
         slow = _speed_per_leg(p, heels, unit, rate)
         if np.isfinite(slow) and 0 < slow < SLOW_GAIT_PER_S:
             warnings.warn(
-                f"slow gait ({slow:.2f} leg lengths per second, below {SLOW_GAIT_PER_S}): Zeni et al.'s heel "
-                "strikes come early here (the heel is furthest in front well before it lands); "
-                "method='velocity' or 'highpass' holds better (docs/gait_events.md)",
+                f"slow gait ({slow:.2f} leg lengths per second, below {SLOW_GAIT_PER_S}): method={method!r} "
+                "finds heel strikes where the heel is furthest in front, which on slow gait comes well before "
+                "it lands (Zeni's rule: 68-110 ms early at 0.42 m/s); method='velocity' does not use the "
+                "heel's position (docs/gait_events.md)",
                 SlowGaitWarning,
                 stacklevel=2,
             )

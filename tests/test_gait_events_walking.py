@@ -119,22 +119,41 @@ def test_other_methods_match_the_simulation(name: str, method: str) -> None:
 
 
 @pytest.mark.parametrize("treadmill", [False, True])
-def test_slow_gait_warns_for_zeni_only(treadmill: bool) -> None:
-    """0.42 m/s, the issue's slow pathological walk: Zeni's rule warns, the other methods do not."""
+def test_slow_gait_warns_for_the_heel_position_methods(treadmill: bool) -> None:
+    """0.42 m/s, the issue's slow pathological walk: Zeni's and the high-pass rule warn, foot velocity not."""
     walk = simulate_walking(seed=8, speed=0.42, stride_s=1.6, stance=0.68, treadmill=treadmill, duration_s=12.0)
-    with pytest.warns(SlowGaitWarning, match="slow gait .* leg lengths per second.*method='velocity' or 'highpass'"):
-        gait_events(walk.pelvis, walk.fs, method="zeni", **walk.feet)
-    for method in ("highpass", "velocity"):
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", SlowGaitWarning)
-            ev = gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
-        e = _match(ev.strikes["right"] / walk.fs, walk.strikes["right"], walk.fs)
-        assert e.size >= 5 and np.abs(e).max() < 0.1
+    for method in ("zeni", "highpass"):
+        with pytest.warns(SlowGaitWarning, match=f"slow gait .* leg lengths per second.*method='{method}'"):
+            gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SlowGaitWarning)
+        ev = gait_events(walk.pelvis, walk.fs, method="velocity", **walk.feet)
+    e = _match(ev.strikes["right"] / walk.fs, walk.strikes["right"], walk.fs)
+    assert e.size >= 5 and np.abs(e).max() < 0.1
     # normal speed: no warning
     normal = simulate_walking(seed=8, treadmill=treadmill)
     with warnings.catch_warnings():
         warnings.simplefilter("error", SlowGaitWarning)
-        gait_events(normal.pelvis, normal.fs, method="zeni", **normal.feet)
+        for method in METHODS:
+            gait_events(normal.pelvis, normal.fs, method=method, **normal.feet)
+
+
+def test_why_both_heel_position_methods_are_warned() -> None:
+    """A heel placed down (landing speed 0) or drawn back (-0.3) before contact: Zeni's and the high-pass
+    strikes move earlier together (to -70..-80 ms), the foot-velocity method's error stays where it was."""
+    median = {}
+    for landing in (0.7, 0.0, -0.3):
+        walk = simulate_walking(seed=3, duration_s=12.0, speed=0.42, stride_s=1.6, stance=0.68, landing_speed=landing)
+        for method in METHODS:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", SlowGaitWarning)
+                ev = gait_events(walk.pelvis, walk.fs, method=method, **walk.feet)
+            e = np.concatenate([_match(ev.strikes[s] / walk.fs, walk.strikes[s], walk.fs) for s in ("left", "right")])
+            median[(landing, method)] = float(np.median(e))
+    for landing in (0.7, 0.0, -0.3):
+        assert abs(median[(landing, "zeni")] - median[(landing, "highpass")]) < 0.005
+    assert median[(-0.3, "zeni")] < median[(0.0, "zeni")] - 0.005 < median[(0.7, "zeni")] - 0.03
+    assert abs(median[(-0.3, "velocity")] - median[(0.7, "velocity")]) < 0.005
 
 
 @pytest.mark.parametrize("method", METHODS)

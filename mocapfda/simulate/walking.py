@@ -103,6 +103,7 @@ def _foot_track(
     foot: float,
     footprint: NDArray[np.float64],
     hs_speed: NDArray[np.float64],
+    landing: float = 0.7,
 ) -> tuple[NDArray[np.float64], ...]:
     """Heel (x, z) and toe (x, z) along the progression axis in the ground (belt) frame.
 
@@ -136,7 +137,7 @@ def _foot_track(
     x0 = X[d] + foot - foot * np.cos(down)
     z0 = foot * np.sin(-down)
     v_pelvis = hs_speed[k[d]]
-    hx[d] = _quintic(s, x0, footprint[k[d] + 1], 1.0 * v_pelvis * tsw, 0.7 * v_pelvis * tsw)
+    hx[d] = _quintic(s, x0, footprint[k[d] + 1], 1.0 * v_pelvis * tsw, landing * v_pelvis * tsw)
     hz[d] = z0 * (1 - _minjerk(s)) + 0.05 * np.sin(np.pi * s) ** 2
     pitch[d] = down + (up - down) * _minjerk(s)
     tx = hx + foot * np.cos(pitch)
@@ -157,6 +158,7 @@ def simulate_walking(
     drift_m: float = -0.03,
     noise_mm: float = 0.5,
     lead_m: float | None = None,
+    landing_speed: float = 0.7,
     seed: Seed = 0,
 ) -> SimulatedWalk:
     """One walk with known heel strikes and toe-offs of both feet.
@@ -188,6 +190,10 @@ def simulate_walking(
         Heel in front of the pelvis at strike (m); default 19 % of the stride
         length (0.25 m at 1.2 m/s and 1.1 s strides), so that slow gait
         (e.g. ``speed=0.42, stride_s=1.6``) takes short steps.
+    landing_speed : float
+        The heel's forward speed as it lands, as a fraction of the walking
+        speed (0.7; 0 places the foot straight down, negative draws it back
+        before contact, as in slow and pathological gait).
     seed : int or numpy.random.Generator
         Noise, and the small stride-to-stride variability (sd 1.5 % of the
         stride time).
@@ -216,6 +222,7 @@ def simulate_walking(
         drift_m=drift_m,
         noise_mm=noise_mm,
         lead_m=lead_m,
+        landing_speed=landing_speed,
         turn=None,
         seed=seed,
     )
@@ -232,6 +239,7 @@ def simulate_out_and_back(
     stance: float = 0.6,
     noise_mm: float = 0.5,
     lead_m: float | None = None,
+    landing_speed: float = 0.7,
     seed: Seed = 0,
 ) -> SimulatedWalk:
     """An overground walk out, a half-circle turn to the left, and back, with known events throughout.
@@ -249,7 +257,7 @@ def simulate_out_and_back(
         Duration of each straight pass (s).
     radius_m : float
         Radius of the turn (m).
-    fs, direction, speed, stride_s, stance, noise_mm, lead_m, seed
+    fs, direction, speed, stride_s, stance, noise_mm, lead_m, landing_speed, seed
         As in :func:`simulate_walking`; ``direction`` is that of the first
         pass.
 
@@ -281,6 +289,7 @@ def simulate_out_and_back(
         drift_m=0.0,
         noise_mm=noise_mm,
         lead_m=lead_m,
+        landing_speed=landing_speed,
         turn=(length, radius_m),
         seed=seed,
     )
@@ -313,6 +322,7 @@ def _walk(
     drift_m: float,
     noise_mm: float,
     lead_m: float | None,
+    landing_speed: float,
     turn: tuple[float, float] | None,
     seed: Seed,
 ) -> SimulatedWalk:
@@ -354,7 +364,7 @@ def _walk(
     tracks = {}
     for side, hs, y0 in (("R", right, -0.09), ("L", left, 0.09)):
         footprint = travel(hs) + lead
-        hx, hz, tx, tz = _foot_track(t, hs, stance, foot, footprint, speed_at(hs))
+        hx, hz, tx, tz = _foot_track(t, hs, stance, foot, footprint, speed_at(hs), landing_speed)
         tracks[side] = (hx, hz, tx, tz, y0)
     shift = speed * t if treadmill else 0.0  # the belt carries the ground frame backwards
     drift = drift_m * t / duration_s if treadmill else 0.0
