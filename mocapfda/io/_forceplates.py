@@ -4,7 +4,8 @@ What is read
 ------------
 The C3D ``FORCE_PLATFORM`` group (``USED``, ``TYPE``, ``CORNERS``,
 ``ORIGIN``, ``CHANNEL``, ``CAL_MATRIX``) and the analog channels it points
-to (``ANALOG`` values as ezc3d returns them, i.e. already scaled).  Types:
+to (``ANALOG`` values as ezc3d returns them, i.e. with ``SCALE``, ``GEN_SCALE``
+and ``OFFSET`` applied: the Kistler files' forces then match BioWare's).  Types:
 
 * **2** (AMTI-like, six channels ``Fx Fy Fz Mx My Mz`` in the plate's axes,
   moments about the transducer origin);
@@ -17,12 +18,13 @@ to (``ANALOG`` values as ezc3d returns them, i.e. already scaled).  Types:
   + a (fy14 - fy23)`` (Kistler's formulas, sensors 1-4 in the plate's
   quadrants +x+y, -x+y, -x-y, +x-y).
 
-Conventions (the C3D format's; checked against ezc3d's own extraction on both
-real recordings of the tests, to 1e-6):
+Conventions (the C3D format's; checked against ezc3d's own extraction on the
+two Vicon recordings of the tests, to 1e-9 N, and against Kistler BioWare's
+export on the two Kistler ones):
 
 * the plate's axes from its corners (corner k in quadrant k of the plate):
-  x along corner 2 -> 1, y along corner 4 -> 1, z = x cross y (downwards for
-  the usual plates);
+  x along corner 2 -> 1, y along corner 4 -> 1, z = x cross y (downwards on
+  the Vicon files, upwards on the Kistler ones);
 * ``ORIGIN`` is the vector from the centre of the plate's top surface to the
   transducer origin, in plate axes; for type 3 it is ``(a, b, az0)``, the
   sensors' offsets, and the moments of Kistler's formulas are about the
@@ -54,12 +56,13 @@ takes the plate positions as metres although they are millimetres, and even
 in consistent units its centre of pressure has the opposite sign and a
 different ``az0`` from BioWare's own export, which this module's matches to
 0.1 mm (median).  ``engine="mocapfda"`` always computes here (the tests
-compare both engines on the real recordings where ezc3d holds: types 2 and
-4, to 1e-9); ``engine="ezc3d"`` never falls back.
+compare both engines where ezc3d holds: the Vicon type 2 files, and a type 4
+copy of one); ``engine="ezc3d"`` never falls back.
 
 ``FORCE_PLATFORM:ZERO`` (baseline frames) is not applied, as neither ezc3d
-nor Kistler BioWare applies it (``kistler_CMJ_1plate`` has ``ZERO = [1, 10]``
-and body weight on the plate from its first sample).
+nor Kistler BioWare applies it (biomdp's ``kistler_CMJ_1plate.c3d``, not kept
+in the tests, has ``ZERO = [1, 10]`` and, in BioWare's export, body weight on
+the plate from its first sample).
 
 Contacts
 --------
@@ -323,7 +326,7 @@ def _numbers(params: Mapping[str, Any], group: str, name: str) -> NDArray[np.flo
     return np.zeros(0) if v is None else np.ravel(v).astype(float)
 
 
-def _analog_scale_hint(params: Mapping[str, Any]) -> float:
+def _analog_rate(params: Mapping[str, Any]) -> float:
     rate = _values(params, "ANALOG", "RATE")
     if rate is None or not np.size(rate):
         raise ValueError("no ANALOG:RATE; the force plates' sampling rate is unknown")
@@ -350,7 +353,7 @@ def _own_plates(c3d: Mapping[str, Any], source: str, cop_threshold_n: float) -> 
     channel = channel.reshape(channel.shape[0], -1)
     cal = _values(params, "FORCE_PLATFORM", "CAL_MATRIX")
     analogs = np.asarray(c3d["data"]["analogs"], dtype=float)[0]  # (n_channels, n_samples)
-    rate = _analog_scale_hint(params)
+    rate = _analog_rate(params)
     punits = _values(params, "POINT", "UNITS")
     lunit = str(np.ravel(punits)[0]).strip().lower() if punits is not None and np.size(punits) else "mm"
     length = _LENGTH.get(lunit)
@@ -410,7 +413,7 @@ def _ezc3d_plates(path: str, cop_threshold_n: float) -> list[ForcePlate]:
 
     c3d = ezc3d.c3d(path, extract_forceplat_data=True)
     params = c3d["parameters"]
-    rate = _analog_scale_hint(params)
+    rate = _analog_rate(params)
     types = _numbers(params, "FORCE_PLATFORM", "TYPE")
     plates = []
     for k, p in enumerate(c3d["data"]["platform"]):
