@@ -11,7 +11,9 @@ uses (checked against R fda 6.3.0):
   ``BSplineBasis(domain_range, n_basis, order, knots=breaks)``: the breaks
   include both ends and the end knots are repeated ``norder`` times.
 
-The helpers below only spell R's argument names on top of scikit-fda.
+The helpers below only spell R's argument names on top of scikit-fda; each
+kind's maths (evaluation, Gram and penalty matrices) lives in its adapter in
+:mod:`._kinds`.
 """
 
 from __future__ import annotations
@@ -20,10 +22,10 @@ from typing import overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import BSpline
 from skfda.representation.basis import Basis, BSplineBasis, FourierBasis
 
 from .._validate import real_array
+from ._kinds import DropIndBasis, kind_of
 
 __all__ = [
     "DropIndBasis",
@@ -273,51 +275,6 @@ def create_monomial_basis(
     return full if dropind is None else drop_basis(full, dropind)
 
 
-class DropIndBasis(Basis):
-    """A basis with some functions left out: R's ``dropind``.
-
-    scikit-fda bases have no ``dropind``, so this thin wrapper keeps the full
-    basis (``full``) and the 0-based indices kept (``keep``). Its functions are
-    ``full``'s functions ``keep``; every rfda function (evaluation, Gram and
-    penalty matrices in both ``inprod`` modes, smoothing, PCA) works on it by
-    computing on ``full`` and selecting, which is what R does.
-
-    Build it with ``create_bspline_basis(..., dropind=)``,
-    ``create_fourier_basis(..., dropind=)`` or :func:`drop_basis`.
-    """
-
-    def __init__(self, full: Basis, keep: ArrayLike):
-        keep_arr = np.asarray(keep, dtype=int).ravel()
-        if isinstance(full, DropIndBasis):
-            raise TypeError("full must be a basis without dropind")
-        self.full = full
-        self.keep = tuple(int(k) for k in keep_arr)
-        super().__init__(domain_range=full.domain_range, n_basis=len(self.keep))
-
-    @property
-    def dropind(self) -> tuple[int, ...]:
-        """R's 1-based ``dropind``."""
-        return tuple(i + 1 for i in range(self.full.n_basis) if i not in self.keep)
-
-    def _evaluate(self, eval_points):  # type: ignore[no-untyped-def]
-        values = self.full(eval_points)  # (nbasis_full, n_points, 1)
-        return values[list(self.keep)]
-
-    def _derivative_basis_and_coefs(self, coefs, order):  # type: ignore[no-untyped-def]
-        full_coefs = np.zeros((coefs.shape[0], self.full.n_basis))
-        full_coefs[:, list(self.keep)] = coefs
-        return self.full._derivative_basis_and_coefs(full_coefs, order)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, DropIndBasis) and other.full == self.full and other.keep == self.keep
-
-    def __hash__(self) -> int:
-        return hash((self.full, self.keep))
-
-    def __repr__(self) -> str:
-        return f"DropIndBasis({self.full!r}, dropind={list(self.dropind)})"
-
-
 def drop_basis(full: Basis, dropind: ArrayLike) -> DropIndBasis:
     """``full`` without the functions at the 1-based indices ``dropind`` (R's convention)."""
     idx = np.asarray(dropind).ravel()
@@ -338,47 +295,14 @@ def drop_basis(full: Basis, dropind: ArrayLike) -> DropIndBasis:
 
 def undrop(basis: Basis) -> tuple[Basis, NDArray[np.int_] | None]:
     """(full basis, kept 0-based indices or None)."""
-    if isinstance(basis, DropIndBasis):
-        return basis.full, np.asarray(basis.keep, dtype=int)
-    return basis, None
+    kind = kind_of(basis)
+    return kind.full.basis, kind.keep
 
 
 def domain_of(basis: Basis) -> tuple[float, float]:
     """The (lower, upper) interval of a one-dimensional basis."""
     ((lo, hi),) = basis.domain_range
     return float(lo), float(hi)
-
-
-def _fourier_matrix(basis: FourierBasis, x: NDArray[np.float64], deriv: int) -> NDArray[np.float64]:
-    period = float(basis.period)
-    omega = 2.0 * np.pi / period
-    nbasis = basis.n_basis
-    out = np.empty((x.size, nbasis))
-    out[:, 0] = 0.0 if deriv else 1.0 / np.sqrt(period)
-    k = np.arange(1, (nbasis - 1) // 2 + 1)
-    if k.size:
-        freq = k * omega
-        # d-th derivative of sin(a x) is a^d sin(a x + d pi / 2); same shift for cos.
-        arg = np.multiply.outer(x, freq) + deriv * np.pi / 2.0
-        scale = np.sqrt(2.0 / period) * freq**deriv
-        out[:, 1::2] = np.sin(arg) * scale
-        out[:, 2::2] = np.cos(arg) * scale
-    return out
-
-
-def _bspline_full_knots(basis: BSplineBasis) -> NDArray[np.float64]:
-    brk = np.asarray(basis.knots, dtype=float)
-    m = basis.order - 1
-    return np.concatenate([np.repeat(brk[0], m), brk, np.repeat(brk[-1], m)])
-
-
-def _bspline_matrix(basis: BSplineBasis, x: NDArray[np.float64], deriv: int) -> NDArray[np.float64]:
-    order = basis.order
-    nbasis = basis.n_basis
-    if deriv >= order:
-        return np.zeros((x.size, nbasis))
-    spline = BSpline(_bspline_full_knots(basis), np.eye(nbasis), order - 1, extrapolate=True)
-    return np.asarray(spline(x, nu=deriv))
 
 
 def basis_matrix(basis: Basis, x: ArrayLike, deriv: int = 0) -> NDArray[np.float64]:
@@ -414,52 +338,4 @@ def basis_matrix(basis: Basis, x: ArrayLike, deriv: int = 0) -> NDArray[np.float
     if isinstance(deriv, bool) or not isinstance(deriv, (int, np.integer)) or deriv < 0:
         raise ValueError(f"deriv must be a non-negative integer; got {deriv!r}")
     xs = real_array(x, "x", what="a numeric array of points").ravel()
-    if isinstance(basis, DropIndBasis):
-        return basis_matrix(basis.full, xs, deriv)[:, list(basis.keep)]
-    if isinstance(basis, FourierBasis):
-        return _fourier_matrix(basis, xs, int(deriv))
-    if isinstance(basis, BSplineBasis):
-        return _bspline_matrix(basis, xs, int(deriv))
-    # other bases: scikit-fda's own derivative of the identity-coefficient fd
-    from skfda.representation.basis import FDataBasis
-
-    funcs = FDataBasis(basis, np.eye(basis.n_basis))
-    if deriv:
-        funcs = funcs.derivative(order=int(deriv))
-    return np.asarray(funcs(xs))[:, :, 0].T
-
-
-def _same_basis(a: Basis, b: Basis) -> bool:
-    """True if two bases mean the same functions (scikit-fda's equality)."""
-    return a is b or a == b
-
-
-def breakpoints(basis: Basis) -> NDArray[np.float64]:
-    """Points where the basis functions lose smoothness (B-spline breaks), with the ends."""
-    lo, hi = domain_of(basis)
-    basis = undrop(basis)[0]
-    if isinstance(basis, BSplineBasis):
-        return np.unique(np.asarray(basis.knots, dtype=float))
-    return np.array([lo, hi])
-
-
-def polynomial_degree(basis: Basis) -> int | None:
-    """Degree of the polynomial pieces, or None if the basis is not piecewise polynomial."""
-    basis = undrop(basis)[0]
-    if isinstance(basis, BSplineBasis):
-        return basis.order - 1
-    from skfda.representation.basis import ConstantBasis, MonomialBasis
-
-    if isinstance(basis, ConstantBasis):
-        return 0
-    if isinstance(basis, MonomialBasis):
-        return basis.n_basis - 1
-    return None
-
-
-def max_frequency(basis: Basis) -> float:
-    """Largest angular frequency of a Fourier basis (0 for others)."""
-    basis = undrop(basis)[0]
-    if isinstance(basis, FourierBasis):
-        return 2.0 * np.pi / float(basis.period) * ((basis.n_basis - 1) // 2)
-    return 0.0
+    return kind_of(basis).values(xs, int(deriv))

@@ -10,9 +10,10 @@ from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._validate import real_array
 from ._aliases import r_names
-from ._bases import basis_matrix, domain_of, undrop
+from ._bases import basis_matrix, domain_of
 from ._exact import apply_lfd_matrix
 from ._integrals import check_mode, cross, penalty
+from ._kinds import kind_of
 from ._layout import coef_cube, coef_mean, fd_from_r, split_basis
 from ._lfd import as_lfd
 
@@ -120,14 +121,7 @@ def predict_fd(
     [1.0, 1.0, 1.0]
     """
     if newdata is None:
-        basis, _ = split_basis(fdobj)
-        full = undrop(basis)[0]
-        from skfda.representation.basis import BSplineBasis
-
-        if isinstance(full, BSplineBasis):
-            newdata = np.unique(np.asarray(full.knots, dtype=float))
-        else:
-            newdata = np.array(domain_of(basis))
+        newdata = kind_of(split_basis(fdobj)[0]).breakpoints()
     return eval_fd(newdata, fdobj, lfd)
 
 

@@ -6,17 +6,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import (
-    Basis,
-    BSplineBasis,
-    FDataBasis,
-    FourierBasis,
-    VectorValuedBasis,
-)
+from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from ._aliases import r_names
-from ._bases import domain_of, undrop
-from ._lfd import as_lfd, harmonic_acceleration
+from ._kinds import kind_of
+from ._lfd import as_lfd
 
 __all__ = ["FdPar", "as_fdpar", "fdpar"]
 
@@ -38,16 +32,6 @@ class FdPar:
     basis: Basis
     lfd: LinearDifferentialOperator
     lambda_: float
-
-
-def _default_lfd(basis: Basis) -> LinearDifferentialOperator:
-    basis = undrop(basis)[0]  # R decides by the basis type, dropind or not
-    if isinstance(basis, FourierBasis):
-        # R's fdPar uses the width of rangeval here, not the basis period.
-        lo, hi = domain_of(basis)
-        return harmonic_acceleration(hi - lo)
-    order = basis.order if isinstance(basis, BSplineBasis) else 2
-    return LinearDifferentialOperator(max(0, order - 2))
 
 
 @r_names(fdobj="basis")
@@ -101,22 +85,15 @@ def fdpar(
         raise TypeError(f"basis must be a scikit-fda Basis or FDataBasis; got {type(basis).__name__}")
     if basis.dim_domain != 1 or basis.dim_codomain != 1:
         raise ValueError("basis must be one-dimensional and scalar-valued")
-    op = _default_lfd(basis) if lfd is None else as_lfd(lfd)
+    kind = kind_of(basis)
+    op = kind.default_lfd() if lfd is None else as_lfd(lfd)
     try:
         lam = float(lambda_)
     except (TypeError, ValueError):
         raise TypeError(f"lambda_ must be a number; got {type(lambda_).__name__}") from None
     if not np.isfinite(lam) or lam < 0:
         raise ValueError(f"lambda_ must be a finite number >= 0; got {lambda_!r}")
-    nderiv = len(op.weights) - 1
-    if isinstance(basis, BSplineBasis) and nderiv >= basis.order:
-        # R stops here too (bsplinepen: "Derivative of order m cannot be taken for B-spline of order k"):
-        # that derivative of a piecewise polynomial of degree k - 1 is zero, so lambda would smooth nothing
-        raise ValueError(
-            f"lfd takes the derivative of order {nderiv}, which is zero for B-splines of order {basis.order}, so "
-            f"the penalty would smooth nothing; pass lfd <= {basis.order - 1} (default {max(0, basis.order - 2)}), "
-            f"or a B-spline basis of order >= {nderiv + 1}"
-        )
+    kind.check_penalty_order(len(op.weights) - 1)
     return FdPar(basis=basis, lfd=op, lambda_=lam)
 
 

@@ -19,10 +19,12 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import Basis
+from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
-from ._bases import undrop
+from .._validate import real_array
+from ._bases import domain_of
 from ._exact import exact_gram
+from ._kinds import kind_of
 from ._lfd import as_lfd
 
 __all__ = ["InprodMode", "check_mode", "cross", "gram", "penalty"]
@@ -58,7 +60,7 @@ def gram(
     mode: str = "exact",
 ) -> NDArray[np.float64]:
     """R's ``inprod(basis1, basis2, Lfd1, Lfd2)``: (K1, K2) matrix of inner products."""
-    if isinstance(undrop(b1)[1], np.ndarray) or isinstance(undrop(b2)[1], np.ndarray):
+    if kind_of(b1).keep is not None or kind_of(b2).keep is not None:
         return cross(b1, b2, lfd1, lfd2, mode)
     op1, op2 = as_lfd(lfd1, "lfd1"), as_lfd(lfd2, "lfd2")
     if check_mode(mode) == "r":
@@ -72,7 +74,8 @@ def _selection(
     """A dropind basis as (full basis, full-basis R-layout coefficients); others unchanged."""
     if basis is None:
         return None, coef
-    full, keep = undrop(basis)
+    kind = kind_of(basis)
+    full, keep = kind.full.basis, kind.keep
     if keep is None:
         return basis, coef
     sel = np.zeros((full.n_basis, keep.size))
@@ -80,21 +83,46 @@ def _selection(
     return full, sel if coef is None else sel @ coef
 
 
-def _unit_function_basis(basis: Basis) -> Basis:
-    """R's stand-in for "the constant function" in ``inprod(fdobj)``.
-
-    R integrates against ``create.fourier.basis(range, 1)`` (the function
-    ``1/sqrt(width)``) for a Fourier ``fdobj`` and against the constant 1
-    otherwise; both modes follow R here.
-    """
-    from skfda.representation.basis import ConstantBasis, FourierBasis
-
-    from ._bases import domain_of
-
+def check_rng(rng: object, basis: Basis, name: str = "rng") -> tuple[float, float] | None:
+    """R's ``rng``: two increasing numbers inside the basis interval (None: the whole interval)."""
+    if rng is None:
+        return None
     lo, hi = domain_of(basis)
-    if isinstance(basis, FourierBasis):
-        return FourierBasis(domain_range=(lo, hi), n_basis=1, period=hi - lo)
-    return ConstantBasis(domain_range=(lo, hi))
+    arr = real_array(rng, name, what="two numbers (lower, upper)").ravel()
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)) or not arr[0] < arr[1]:
+        raise ValueError(f"{name} must be two finite increasing numbers (lower, upper); got {rng!r}")
+    if arr[0] < lo or arr[1] > hi:
+        raise ValueError(
+            f"{name} {(float(arr[0]), float(arr[1]))} lies outside the basis interval [{lo}, {hi}] "
+            "(R: 'Limits of integration are inadmissible.'); integrate inside it"
+        )
+    return float(arr[0]), float(arr[1])
+
+
+def check_wtfd(wtfd: object, basis: Basis) -> FDataBasis | None:
+    """R's ``wtfd``: 0 (no weight) or one scalar function covering the basis interval."""
+    if wtfd is None or (isinstance(wtfd, (int, float, np.integer, np.floating)) and wtfd == 0):
+        return None
+    if not isinstance(wtfd, FDataBasis):
+        raise TypeError(
+            f"wtfd must be 0 (no weight) or a one-curve FDataBasis (R's weight fd); got {type(wtfd).__name__}"
+            + (
+                ": R ignores a number other than 0 here, so pass a constant function as an FDataBasis"
+                if isinstance(wtfd, (int, float))
+                else ""
+            )
+        )
+    if wtfd.n_samples != 1 or isinstance(wtfd.basis, VectorValuedBasis) or wtfd.dim_codomain != 1:
+        raise ValueError(
+            f"wtfd must be ONE scalar weight function; got {wtfd.n_samples} curve(s) with "
+            f"{wtfd.dim_codomain} value(s) each: take one with wtfd[i]"
+        )
+    if domain_of(wtfd.basis) != domain_of(basis):
+        raise ValueError(
+            f"wtfd is defined on {domain_of(wtfd.basis)} but the curves on {domain_of(basis)}; "
+            "give the weight a basis on the curves' interval"
+        )
+    return wtfd
 
 
 def cross(
@@ -105,14 +133,17 @@ def cross(
     mode: str = "exact",
     coef1: NDArray[np.float64] | None = None,
     coef2: NDArray[np.float64] | None = None,
+    rng: tuple[float, float] | None = None,
+    wtfd: FDataBasis | None = None,
 ) -> NDArray[np.float64]:
-    """R's ``inprod(fdobj1, fdobj2, Lfd1, Lfd2)`` on fd objects.
+    """R's ``inprod(fdobj1, fdobj2, Lfd1, Lfd2, rng, wtfd)`` on fd objects.
 
     ``coef1``/``coef2`` are R-layout coefficients (nbasis, ncurves); ``None``
     means the basis functions themselves. ``b2=None`` is R's constant
     function. In mode "r" R integrates the fd objects themselves (its
     stopping rule looks at the curves' values), so the coefficients go to
-    ``_rmode`` rather than multiplying a basis Gram matrix.
+    ``_rmode`` rather than multiplying a basis Gram matrix. ``rng``, ``wtfd``:
+    checked by :func:`check_rng` and :func:`check_wtfd`.
     """
     op1, op2 = as_lfd(lfd1, "lfd1"), as_lfd(lfd2, "lfd2")
     full1, coef1 = _selection(b1, coef1)
@@ -120,13 +151,17 @@ def cross(
     b1 = full1
     b2, coef2 = _selection(b2, coef2)
     if check_mode(mode) == "r":
-        kwargs = {}
+        kwargs: dict[str, object] = {}
         if coef1 is not None:
             kwargs["coef1"] = coef1
         if coef2 is not None:
             kwargs["coef2"] = coef2
+        if rng is not None:
+            kwargs["rng"] = rng
+        if wtfd is not None:
+            kwargs["wtfd"] = wtfd
         return np.asarray(_rmode().r_inprod(b1, b2, op1, op2, **kwargs), dtype=float)
-    mat = exact_gram(b1, _unit_function_basis(b1) if b2 is None else b2, op1, op2)
+    mat = exact_gram(b1, kind_of(b1).unit_function() if b2 is None else b2, op1, op2, rng, wtfd)
     if coef1 is not None:
         mat = coef1.T @ mat
     if coef2 is not None:
@@ -134,14 +169,26 @@ def cross(
     return mat
 
 
-def penalty(basis: Basis, lfd: int | LinearDifferentialOperator = 0, mode: str = "exact") -> NDArray[np.float64]:
-    """R's ``eval.penalty(basis, Lfd)``: symmetric (K, K) penalty (Gram for ``lfd=0``)."""
+def penalty(
+    basis: Basis,
+    lfd: int | LinearDifferentialOperator = 0,
+    mode: str = "exact",
+    rng: tuple[float, float] | None = None,
+) -> NDArray[np.float64]:
+    """R's ``eval.penalty(basis, Lfd, rng)``: symmetric (K, K) penalty (Gram for ``lfd=0``).
+
+    ``rng`` (default: the whole interval) is integrated exactly in mode
+    "exact"; mode "r" passes it to R's scheme, which uses it for B-spline
+    bases only (as R's ``eval.penalty``).
+    """
     op = as_lfd(lfd)
-    full, keep = undrop(basis)
+    kind = kind_of(basis)
+    full, keep = kind.full.basis, kind.keep
     if check_mode(mode) == "r":
-        mat = np.asarray(_rmode().r_eval_penalty(full, op), dtype=float)
+        args = () if rng is None else (rng,)
+        mat = np.asarray(_rmode().r_eval_penalty(full, op, *args), dtype=float)
     else:
-        mat = exact_gram(full, full, op, op)
+        mat = exact_gram(full, full, op, op, rng)
     if keep is not None:  # R's eval.penalty: full penalty, then drop rows and columns
         mat = mat[np.ix_(keep, keep)]
     # R symmetrises too; it keeps Cholesky factorisations well defined.

@@ -16,12 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
-from skfda.representation.basis import (
-    Basis,
-    FDataBasis,
-    FourierBasis,
-    VectorValuedBasis,
-)
+from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
 from .._validate import real_number
 
@@ -167,8 +162,9 @@ def harmonic_acceleration(period: float | Basis) -> LinearDifferentialOperator:
     >>> [float(w) for w in op.weights]
     [0.0, 1.0, 0.0, 1.0]
     """
-    if isinstance(period, FourierBasis):
-        value = float(period.period)
+    own = _basis_period(period) if isinstance(period, Basis) else None
+    if own is not None:
+        value = own
     elif isinstance(period, Basis):
         raise TypeError(
             "harmonic_acceleration takes a period or a FourierBasis; "
@@ -180,6 +176,12 @@ def harmonic_acceleration(period: float | Basis) -> LinearDifferentialOperator:
         raise ValueError(f"period must be a positive number; got {period!r}")
     omega = 2.0 * np.pi / value
     return LinearDifferentialOperator(weights=[0.0, omega**2, 0.0, 1.0])
+
+
+def _basis_period(basis: Basis) -> float | None:
+    from ._kinds import kind_of  # the kinds import this module
+
+    return kind_of(basis).period
 
 
 def as_lfd(lfd: object, name: str = "lfd") -> LinearDifferentialOperator:

@@ -10,8 +10,8 @@ code is copied); where R has a quirk or a bug we reproduce it and say so.
 
 Public functions
 ----------------
-``r_inprod(basis1, basis2, lfd1, lfd2, *, coef1, coef2, rng)``
-    R's ``inprod(fdobj1, fdobj2, Lfdobj1, Lfdobj2, rng)`` (no weight function).
+``r_inprod(basis1, basis2, lfd1, lfd2, *, coef1, coef2, rng, wtfd)``
+    R's ``inprod(fdobj1, fdobj2, Lfdobj1, Lfdobj2, rng, wtfd)``.
 ``r_eval_penalty(basis, lfd, rng=None)``
     R's ``eval.penalty(basisobj, Lfdobj, rng)`` (``fourierpen`` /
     ``bsplinepen`` / ``monomialpen`` / constant dispatch).
@@ -20,7 +20,10 @@ Public functions
     applied, computed the way R computes them.
 
 Bases are scikit-fda ``FourierBasis``, ``BSplineBasis``, ``ConstantBasis`` and
-``MonomialBasis``; operators are an ``int`` derivative order or a
+``MonomialBasis``; each kind's R evaluation and penalty (``fourier``/``bsplineS``/
+``monomial``, ``fourierpen``/``bsplinepen``/``monomialpen``) live in its adapter in
+:mod:`._kinds`, and this module holds what they share (R's ``Lfd``, ``eval.fd``,
+the Romberg ``inprod``); operators are an ``int`` derivative order or a
 ``skfda.misc.operators.LinearDifferentialOperator`` whose leading weight is 1
 (R's ``Lfd`` convention ``Lx = w_0 x + ... + w_{m-1} D^{m-1}x + D^m x``).
 
@@ -196,7 +199,8 @@ from us (and from reference-BLAS R) at the 1e-16 level.  scikit-fda's own
 Fourier evaluation differs from R's by up to 7e-15 relative (argument
 rounding); its B-spline derivatives fail ("not differentiable") where
 repeated knots lower the continuity, while R (and this module) return the
-piecewise values.  No weight function (``wtfd``) and no ``dropind``.
+piecewise values.  No ``dropind`` here (``_integrals`` selects from the full
+basis, as R does).
 
 Examples
 --------
@@ -219,16 +223,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import BSpline
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation import FDataBasis
-from skfda.representation.basis import (
-    Basis,
-    BSplineBasis,
-    ConstantBasis,
-    FourierBasis,
-    MonomialBasis,
-)
+from skfda.representation.basis import Basis, ConstantBasis
+
+from ._kinds import KNOT_NUDGE, BasisKind, kind_of
 
 __all__ = ["r_eval_basis", "r_eval_penalty", "r_inprod"]
 
@@ -239,12 +238,8 @@ BasisLike = Basis | FDataBasis
 _JMAX = 15
 _JMIN = 5
 _EPS = 1e-4
-# R moves the inner ends of sub-ranges this far away from repeated knots.
-_KNOT_NUDGE = 1e-10
 # eval.fd turns arguments further than this outside the range into NA.
 _EVAL_FD_FUZZ = 1e-10
-# bsplineS accepts arguments this far outside the breaks.
-_BSPLINE_TOL = 1e-14
 # Points per chunk when summing products sequentially (bounds memory).
 _CHUNK_ELEMENTS = 2_000_000
 
@@ -254,24 +249,13 @@ _CHUNK_ELEMENTS = 2_000_000
 # --------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class _RBasis:
-    """The fields of an R ``basisfd`` object that the algorithms read."""
-
-    type: str  # "fourier", "bspline", "const" or "monom" (R's type strings)
-    rangeval: tuple[float, float]
-    nbasis: int
-    params: tuple[float, ...]  # period | interior breaks | exponents
-    norder: int = 0  # B-splines only
-
-    @property
-    def breaks(self) -> NDArray[np.float64]:
-        """B-spline break points ``c(rangeval[1], params, rangeval[2])``."""
-        return np.array([self.rangeval[0], *self.params, self.rangeval[1]])
+# R's view of a basis is its adapter (mocapfda.rfda._kinds): rangeval, nbasis,
+# R's params and norder, and R's evaluation and penalty for its kind.
+_RBasis = BasisKind
 
 
 def _as_rbasis(basis: object, name: str = "basis") -> _RBasis:
-    """Translate a scikit-fda basis into the R basis it stands for."""
+    """The adapter of a scikit-fda basis with an R counterpart."""
     if not isinstance(basis, Basis):
         raise TypeError(
             f"{name} must be a scikit-fda basis (FourierBasis, BSplineBasis, "
@@ -281,31 +265,13 @@ def _as_rbasis(basis: object, name: str = "basis") -> _RBasis:
         raise ValueError(
             f"{name} must be a univariate basis (R's inprod works on one variable); call r_inprod once per variable.",
         )
-    lo, hi = (float(v) for v in basis.domain_range[0])
-    if isinstance(basis, FourierBasis):
-        return _RBasis("fourier", (lo, hi), basis.n_basis, (float(basis.period),))
-    if isinstance(basis, BSplineBasis):
-        knots = tuple(float(k) for k in basis.knots)
-        return _RBasis(
-            "bspline",
-            (lo, hi),
-            basis.n_basis,
-            knots[1:-1],
-            int(basis.order),
+    kind = kind_of(basis)
+    if kind.r_type is None:
+        raise TypeError(
+            f"{name}: {type(basis).__name__} has no R fda counterpart here; use "
+            "FourierBasis, BSplineBasis, ConstantBasis or MonomialBasis.",
         )
-    if isinstance(basis, ConstantBasis):
-        return _RBasis("const", (lo, hi), 1, ())
-    if isinstance(basis, MonomialBasis):
-        return _RBasis(
-            "monom",
-            (lo, hi),
-            basis.n_basis,
-            tuple(float(e) for e in range(basis.n_basis)),
-        )
-    raise TypeError(
-        f"{name}: {type(basis).__name__} has no R fda counterpart here; use "
-        "FourierBasis, BSplineBasis, ConstantBasis or MonomialBasis.",
-    )
+    return kind
 
 
 @dataclass(frozen=True)
@@ -329,7 +295,7 @@ def _weight_to_r(weight: object, j: int) -> tuple[_RBasis, NDArray] | None:
     if isinstance(weight, numbers.Real) and not isinstance(weight, bool):
         if float(weight) == 0.0:
             return None
-        return (_RBasis("const", (0.0, 1.0), 1, ()), np.array([float(weight)]))
+        return (kind_of(ConstantBasis(domain_range=(0.0, 1.0))), np.array([float(weight)]))
     if isinstance(weight, FDataBasis):
         if weight.n_samples != 1 or weight.dim_codomain != 1:
             raise ValueError(
@@ -358,7 +324,7 @@ def _as_rlfd(lfd: object, name: str = "lfd") -> _RLfd:
     *lower, leading = lfd.weights
     lead_ok = (isinstance(leading, numbers.Real) and float(leading) == 1.0) or (
         isinstance(leading, FDataBasis)
-        and isinstance(leading.basis, ConstantBasis)
+        and kind_of(leading.basis).r_type == "const"
         and leading.n_samples == 1
         and float(np.asarray(leading.coefficients).ravel()[0]) == 1.0
     )
@@ -376,104 +342,15 @@ def _as_rlfd(lfd: object, name: str = "lfd") -> _RLfd:
 # --------------------------------------------------------------------------
 
 
-def _fourier_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
-    """R's ``fourier(x, nbasis, period, nderiv)``, same operation order."""
-    period = rb.params[0]
-    nbasis = rb.nbasis + 1 - rb.nbasis % 2  # R makes the count odd
-    omega = 2 * np.pi / period
-    omegax = omega * x
-    k = np.arange(1, (nbasis - 1) // 2 + 1, dtype=float)
-    args = omegax[:, None] * k[None, :]  # R: outer(omegax, k)
-    mat = np.zeros((x.size, nbasis))
-    if nderiv == 0:
-        mat[:, 0] = 1 / np.sqrt(2)
-        mat[:, 1::2] = np.sin(args)
-        mat[:, 2::2] = np.cos(args)
-    else:
-        sign = -1.0 if (nderiv // 2) % 2 else 1.0  # (-1)^mval
-        fac = sign * (k * omega) ** nderiv
-        if nderiv % 2 == 0:
-            mat[:, 1::2] = fac * np.sin(args)
-            mat[:, 2::2] = fac * np.cos(args)
-        else:
-            mat[:, 1::2] = fac * np.cos(args)
-            mat[:, 2::2] = -fac * np.sin(args)
-    return mat / np.sqrt(period / 2)
-
-
-def _unit_splines(rb: _RBasis) -> BSpline:
-    """All B-splines of an R basis as one vector-valued scipy spline.
-
-    The knot vector is R's: ``norder`` copies of each end, the interior
-    breaks once each (repeats included).
-    """
-    breaks, norder = rb.breaks, rb.norder
-    knots = np.concatenate(
-        [np.repeat(breaks[0], norder - 1), breaks, np.repeat(breaks[-1], norder - 1)],
-    )
-    return BSpline(knots, np.eye(rb.nbasis), norder - 1, extrapolate=True)
-
-
-def _bspline_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
-    """R's ``bsplineS(x, breaks, norder, nderiv)`` (spline.des design)."""
-    breaks = rb.breaks
-    norder = rb.norder
-    if nderiv >= norder:  # bsplineS returns zeros here
-        return np.zeros((x.size, rb.nbasis))
-    outside = (x < breaks[0] - _BSPLINE_TOL) | (x > breaks[-1] + _BSPLINE_TOL)
-    spline = _unit_splines(rb)
-    mat = spline(x, nu=nderiv)
-    at_end = x >= breaks[-1]
-    if norder == 1:
-        # scipy's degree-0 spline is 0 at the right end; R (like every higher
-        # order) takes the last piece there.
-        mat[at_end] = np.eye(rb.nbasis)[-1]
-    elif nderiv == norder - 1:
-        # R's splines C code returns 0 for the (norder-1)-th derivative at the
-        # right boundary ("value is arbitrary"); scikit-fda/scipy give the
-        # left limit.  This changes R's Romberg end-point term.
-        mat[at_end] = 0.0
-    mat[outside] = np.nan
-    return mat
-
-
-def _monomial_matrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
-    """R's ``monomial(x, exponents, nderiv)`` including its derivative factor.
-
-    fda 6.3.0 multiplies ``degree * (degree-2) * ... * (degree-nderiv)``
-    (it skips ``degree-1``); we keep that so the results match R.
-    """
-    exps = np.asarray(rb.params)
-    if nderiv == 0:
-        return x[:, None] ** exps[None, :]
-    fac = exps.copy()
-    for ideriv in range(2, nderiv + 1):
-        fac = fac * (exps - ideriv)
-    mat = np.zeros((x.size, exps.size))
-    keep = nderiv <= exps
-    mat[:, keep] = fac[keep] * x[:, None] ** (exps[keep] - nderiv)
-    return mat
-
-
-def _getbasismatrix(x: NDArray, rb: _RBasis, nderiv: int) -> NDArray:
-    if rb.type == "fourier":
-        return _fourier_matrix(x, rb, nderiv)
-    if rb.type == "bspline":
-        return _bspline_matrix(x, rb, nderiv)
-    if rb.type == "const":  # R ignores the derivative order for this basis
-        return np.ones((x.size, 1))
-    return _monomial_matrix(x, rb, nderiv)
-
-
 def _eval_basis(x: NDArray, rb: _RBasis, lfd: _RLfd) -> NDArray:
     """R's ``eval.basis``: D^m B plus the weighted lower derivatives, in order."""
-    mat = _getbasismatrix(x, rb, lfd.nderiv)
+    mat = rb.r_values(x, lfd.nderiv)
     for j, weight in enumerate(lfd.bwt):
         if weight is None:
             continue
         wbasis, wcoef = weight
-        wvals = _seq_matmul(_getbasismatrix(x, wbasis, 0), wcoef[:, None])
-        mat = mat + wvals * _getbasismatrix(x, rb, j)
+        wvals = _seq_matmul(wbasis.r_values(x, 0), wcoef[:, None])
+        mat = mat + wvals * rb.r_values(x, j)
     return mat
 
 
@@ -568,8 +445,12 @@ def _crossprod_fd(
     x: NDArray,
     side1: tuple[_RBasis, NDArray | None, _RLfd],
     side2: tuple[_RBasis, NDArray | None, _RLfd],
+    weight: tuple[_RBasis, NDArray] | None = None,
 ) -> NDArray:
     """``crossprod(eval.fd(x, fd1, L1), eval.fd(x, fd2, L2))``.
+
+    ``weight`` (R's ``wtfd``: basis, one-column coefficients) multiplies the
+    second side's values first, as R's ``inprod`` does.
 
     The sum over points runs in point order (as the reference BLAS does) by
     a cumulative sum carried across chunks of points; chunks bound memory
@@ -585,6 +466,8 @@ def _crossprod_fd(
         xs = x[start : start + chunk]
         f1 = _eval_fd(xs, rb1, c1, L1)
         f2 = _eval_fd(xs, rb2, c2, L2)
+        if weight is not None:
+            f2 = _eval_fd(xs, weight[0], weight[1], _RLfd(0, ())) * f2
         prods = f1[:, :, None] * f2[:, None, :]
         prods[0] += acc
         acc = np.cumsum(prods, axis=0)[-1]
@@ -656,16 +539,6 @@ def _romberg(lo: float, hi: float, crossprod_at: Callable[[NDArray], NDArray]) -
     return est
 
 
-def _knot_splits(rb: _RBasis) -> list[float]:
-    """R's ``knotmultchk``: repeated interior breaks (all, for order 1)."""
-    if rb.type != "bspline":
-        return []
-    params = list(rb.params)
-    if rb.norder == 1:
-        return params
-    return [params[i] for i in range(1, len(params)) if params[i] == params[i - 1]]
-
-
 def _as_coef(coef: ArrayLike | None, rb: _RBasis, name: str) -> NDArray | None:
     if coef is None:
         return None
@@ -710,6 +583,7 @@ def r_inprod(
     coef1: ArrayLike | None = None,
     coef2: ArrayLike | None = None,
     rng: tuple[float, float] | None = None,
+    wtfd: FDataBasis | None = None,
 ) -> NDArray:
     """Inner products exactly as R fda 6.3.0's ``inprod`` computes them.
 
@@ -730,6 +604,8 @@ def r_inprod(
         Coefficients in R's layout (basis functions in rows), for bases.
     rng : (float, float), optional
         Integration limits, inside ``basis1``'s range (default: that range).
+    wtfd : univariate one-curve FDataBasis, optional
+        R's weight function: the integrand is multiplied by its values.
 
     Returns
     -------
@@ -749,7 +625,7 @@ def r_inprod(
     if basis2 is None:
         if coef2 is not None:
             raise ValueError("coef2 given without basis2; pass the basis too.")
-        rb2, c2 = _default_constant(rb1), None
+        rb2, c2 = kind_of(rb1.r_unit_function()), None
     else:
         rb2, c2 = _split_fd(basis2, coef2, "basis2")
     L1, L2 = _as_rlfd(lfd1, "lfd1"), _as_rlfd(lfd2, "lfd2")
@@ -769,15 +645,24 @@ def r_inprod(
 
     if (c1 is not None and np.all(c1 == 0)) or (c2 is not None and np.all(c2 == 0)):
         return np.zeros((nrep1, nrep2))
-    return _integrate((rb1, c1, L1), (rb2, c2, L2), lo, hi)
+    weight = None
+    if wtfd is not None:
+        if not isinstance(wtfd, FDataBasis) or wtfd.n_samples != 1:
+            raise TypeError("wtfd must be a one-curve FDataBasis (R's weight fd object), or None for no weight.")
+        rbw, cw = _split_fd(wtfd, None, "wtfd")
+        assert cw is not None
+        weight = (rbw, cw)
+    return _integrate((rb1, c1, L1), (rb2, c2, L2), lo, hi, weight)
 
 
 _Side = tuple[_RBasis, "NDArray | None", _RLfd]
 
 
-def _integrate(side1: _Side, side2: _Side, lo: float, hi: float) -> NDArray:
+def _integrate(
+    side1: _Side, side2: _Side, lo: float, hi: float, weight: tuple[_RBasis, NDArray] | None = None
+) -> NDArray:
     """R's ``inprod`` loop: Romberg over the pieces between repeated knots."""
-    splits = sorted(set(_knot_splits(side1[0]) + _knot_splits(side2[0])))
+    splits = sorted(set(side1[0].r_knot_splits() + side2[0].r_knot_splits()))
     # R 4.2.2 evaluates `knotmult > rng[1] && knotmult < rng[2]` on the first
     # element only (R >= 4.3 errors): all splits are kept or none.
     if splits and not (lo < splits[0] < hi):
@@ -785,29 +670,18 @@ def _integrate(side1: _Side, side2: _Side, lo: float, hi: float) -> NDArray:
     rngvec = [lo, *splits, hi]
 
     def crossprod_at(x: NDArray) -> NDArray:
-        return _crossprod_fd(x, side1, side2)
+        return _crossprod_fd(x, side1, side2, weight)
 
     total: NDArray | float = 0.0
     nrng = len(rngvec)
     for irng in range(1, nrng):
         a, b = rngvec[irng - 1], rngvec[irng]
         if irng > 1:  # step off the repeated knot, as R does
-            a = a + _KNOT_NUDGE
+            a = a + KNOT_NUDGE
         if irng < nrng - 1:
-            b = b - _KNOT_NUDGE
+            b = b - KNOT_NUDGE
         total = total + _romberg(a, b, crossprod_at)
     return np.asarray(total)
-
-
-def _default_constant(rb1: _RBasis) -> _RBasis:
-    """R's constant ``fdobj2`` when ``inprod`` is called with one object."""
-    if rb1.type == "bspline":
-        return _RBasis("bspline", rb1.rangeval, 1, (), 1)
-    if rb1.type == "fourier":
-        # create.fourier.basis(range, 1): period = width, value 1/sqrt(width)
-        width = rb1.rangeval[1] - rb1.rangeval[0]
-        return _RBasis("fourier", rb1.rangeval, 1, (width,))
-    return _RBasis("const", rb1.rangeval, 1, ())
 
 
 # --------------------------------------------------------------------------
@@ -815,116 +689,9 @@ def _default_constant(rb1: _RBasis) -> _RBasis:
 # --------------------------------------------------------------------------
 
 
-def _fourierpen(rb: _RBasis, lfd: _RLfd) -> NDArray:
-    """R's ``fourierpen``: closed-form diagonal or numerical ``inprod``."""
-    width = rb.rangeval[1] - rb.rangeval[0]
-    period = rb.params[0]
-    ratio = width / period
-    if ratio == round(ratio) and lfd.is_integer:
-        nbasis = rb.nbasis + 1 - rb.nbasis % 2
-        if nbasis < 3:
-            raise ValueError(
-                "R's fourierpen fails for a 1-function Fourier basis "
-                "(seq(2, 0, 2) is an error); use at least 3 functions.",
-            )
-        omega = 2 * np.pi / period
-        halfper = period / 2
-        pendiag = np.zeros(nbasis)
-        pendiag[0] = period / 2.0 if lfd.nderiv == 0 else 0.0
-        j = np.arange(2, nbasis, 2, dtype=float)  # R's 1-based sin columns
-        fac = halfper * (j * omega / 2) ** (2 * lfd.nderiv)
-        pendiag[1::2] = fac
-        pendiag[2::2] = fac
-        # the integral over ONE period, whatever the number of periods
-        return np.diag(2 * pendiag / period)
-    return _inprod_rb(rb, lfd, rb.rangeval)
-
-
 def _inprod_rb(rb: _RBasis, lfd: _RLfd, rng: tuple[float, float]) -> NDArray:
-    """Numerical ``inprod(basis, basis, Lfd, Lfd, rng)`` on an R basis."""
+    """Numerical ``inprod(basis, basis, Lfd, Lfd, rng)`` on an R basis (the kinds' fallback)."""
     return _integrate((rb, None, lfd), (rb, None, lfd), *rng)
-
-
-def _monomialpen(exponents: NDArray, nderiv: int, rng: tuple[float, float]) -> NDArray:
-    """R's ``monomialpen``: closed form, derivative order only (no weights)."""
-    e = np.asarray(exponents, dtype=float)
-    fac = np.ones_like(e)
-    if nderiv > 0:
-        fac = e.copy()
-        for k in range(2, nderiv + 1):
-            fac = fac * (e - k + 1)
-    ipow = e[:, None] + e[None, :] - 2 * nderiv + 1
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vals = (rng[1] ** ipow - rng[0] ** ipow) * fac[:, None] * fac[None, :] / ipow
-    ok = (e[:, None] >= nderiv) & (e[None, :] >= nderiv)
-    return np.where(ok, vals, 0.0)
-
-
-def _bspline_exact(rb: _RBasis, nderiv: int) -> NDArray:
-    """Exact integral of products of D^m B-splines, interval by interval.
-
-    Exact equivalent of R's piecewise-polynomial branch: each function's
-    Taylor coefficients at the left break of every interval (right-continuous
-    derivatives), products integrated in closed form in local coordinates.
-    """
-    breaks = rb.breaks
-    norder = rb.norder
-    spline = _unit_splines(rb)
-    left, delta = breaks[:-1], np.diff(breaks)
-    powers = np.arange(norder - nderiv)
-    factorial = np.cumprod(np.concatenate([[1.0], powers[1:]]))
-    # taylor[k, f, p] = B_f^(m+p)(left_k) / p!
-    taylor = np.stack(
-        [spline(left, nu=nderiv + p) / factorial[p] for p in powers],
-        axis=-1,
-    )
-    expo = powers[:, None] + powers[None, :] + 1
-    hilbert = delta[:, None, None] ** expo / expo  # int_0^delta u^(p+q) du
-    return np.einsum("kfp,kpq,kgq->fg", taylor, hilbert, taylor)
-
-
-def _bsplinepen(rb: _RBasis, lfd: _RLfd, rng: tuple[float, float]) -> NDArray:
-    """R's ``bsplinepen`` dispatch (exact, midpoint, monomial or inprod)."""
-    nderiv, norder = lfd.nderiv, rb.norder
-    if len(rb.params) == 0:
-        # R swaps in the monomials 1, t, ..., t^(K-1) -- not the B-splines.
-        return _monomialpen(np.arange(rb.nbasis), nderiv, rng)
-    if nderiv >= norder:
-        raise ValueError(
-            f"R's bsplinepen cannot penalise derivative {nderiv} of B-splines of "
-            f"order {norder}; use a higher order or a lower derivative.",
-        )
-    if nderiv > 0 and nderiv == norder - 1:
-        raise ValueError(
-            f"R's bsplinepen refuses derivative {nderiv} for B-splines of order "
-            f"{norder} (piecewise constant); raise the order to {norder + 1}.",
-        )
-    breaks = rb.breaks
-    if lfd.is_integer and nderiv == norder - 1:  # order 1, no derivative
-        mids = (breaks[1:] + breaks[:-1]) / 2
-        half = _bspline_matrix(mids, rb, nderiv)
-        return half.T @ np.diag(np.diff(breaks)) @ half
-    intbreaks = np.array([rng[0], *rb.params, rng[1]])
-    intbreaks = intbreaks[(intbreaks >= rng[0]) & (intbreaks <= rng[1])]
-    unique = bool(np.min(np.diff(intbreaks)) > 0)
-    full = rng[0] == rb.rangeval[0] and rng[1] == rb.rangeval[1]
-    if lfd.is_integer and full and unique:
-        return _bspline_exact(rb, nderiv)
-    if unique:
-        return _inprod_rb(rb, lfd, rng)
-    # repeated breaks: integrate between them, 1e-10 inside each end
-    rngvec = [rng[0]]
-    for i in range(1, breaks.size):
-        if breaks[i] == breaks[i - 1]:
-            rngvec.append(float(breaks[i]))
-    rngvec = list(dict.fromkeys(rngvec))  # R's unique() keeps first-seen order
-    if rngvec[-1] < rng[1]:
-        rngvec.append(rng[1])
-    total = np.zeros((rb.nbasis, rb.nbasis))
-    for i in range(1, len(rngvec)):
-        sub = (rngvec[i - 1] + _KNOT_NUDGE, rngvec[i] - _KNOT_NUDGE)
-        total = total + _inprod_rb(rb, lfd, sub)
-    return total
 
 
 def r_eval_penalty(
@@ -973,12 +740,5 @@ def r_eval_penalty(
             raise ValueError(
                 f"rng {rng} must be an increasing sub-range of the basis range {rb.rangeval}.",
             )
-    if rb.type == "bspline":
-        pen = _bsplinepen(rb, L, rng_t)
-    elif rb.type == "const":
-        pen = np.array([[rb.rangeval[1] - rb.rangeval[0]]])
-    elif rb.type == "fourier":
-        pen = _fourierpen(rb, L)
-    else:
-        pen = _monomialpen(np.asarray(rb.params), L.nderiv, rb.rangeval)
+    pen = rb.r_penalty(L, rng_t, _inprod_rb)
     return (pen + pen.T) / 2
