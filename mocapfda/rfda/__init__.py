@@ -27,6 +27,7 @@ from ._data2fd import data2fd, smooth_basis_par
 from ._fdops import (
     center_fd,
     deriv_fd,
+    eval_basis,
     eval_fd,
     eval_penalty,
     inprod,
@@ -71,6 +72,7 @@ __all__ = [
     "create_monomial_basis",
     "data2fd",
     "deriv_fd",
+    "eval_basis",
     "eval_bifd",
     "eval_fd",
     "eval_penalty",

@@ -1,9 +1,10 @@
-"""Evaluation, inner products and summaries of fd objects: R's eval.fd, predict.fd,
-deriv.fd, inprod, eval.penalty, mean.fd, center.fd and std.fd."""
+"""Evaluation, inner products and summaries of fd objects: R's eval.basis, eval.fd,
+predict.fd, deriv.fd, inprod, eval.penalty, mean.fd, center.fd and std.fd."""
 
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
@@ -12,7 +13,7 @@ from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
 from ._exact import apply_lfd_matrix
-from ._integrals import check_mode, cross, penalty
+from ._integrals import check_mode, check_rng, check_wtfd, cross, penalty
 from ._kinds import kind_of
 from ._layout import coef_cube, coef_mean, fd_from_r, split_basis
 from ._lfd import as_lfd
@@ -20,6 +21,7 @@ from ._lfd import as_lfd
 __all__ = [
     "center_fd",
     "deriv_fd",
+    "eval_basis",
     "eval_fd",
     "eval_penalty",
     "inprod",
@@ -215,8 +217,10 @@ def inprod(
     lfd1: int | LinearDifferentialOperator = 0,
     lfd2: int | LinearDifferentialOperator = 0,
     inprod: str = "exact",
+    rng: ArrayLike | None = None,
+    wtfd: FDataBasis | float | None = 0,
 ) -> NDArray[np.float64]:
-    """R's ``inprod``: matrix of ``integral (L1 x_i)(t) (L2 y_j)(t) dt``.
+    """R's ``inprod``: matrix of ``integral (L1 x_i)(t) (L2 y_j)(t) w(t) dt`` over ``rng``.
 
     Parameters
     ----------
@@ -229,9 +233,13 @@ def inprod(
         Operators applied to each side.
     inprod : {"exact", "r"}
         Exact integrals, or R fda 6.3.0's numerical ones.
-
-    R's ``rng`` (integrate over a sub-interval) and ``wtfd`` (a weight
-    function) are not supported: the integral is over the whole basis interval.
+    rng : (float, float), optional
+        R's ``rng``: the limits of integration, inside ``fdobj1``'s interval
+        (default: that interval).
+    wtfd : FDataBasis or 0
+        R's ``wtfd``: a one-curve weight function ``w`` on the same interval,
+        or ``0`` (R's default) for none. R ignores a number here, so any
+        number but 0 is refused: pass a constant function instead.
 
     Returns
     -------
@@ -246,6 +254,8 @@ def inprod(
     array([[1., 0., 0.],
            [0., 1., 0.],
            [0., 0., 1.]])
+    >>> float(inprod(b, rng=(0, 0.5), inprod="exact")[0, 0])  # R: a Fourier fdobj1 alone meets 1/sqrt(width)
+    0.5
     """
     mode = check_mode(inprod)
     basis1, coef1 = _as_fd_or_basis(fdobj1, "fdobj1")
@@ -258,14 +268,25 @@ def inprod(
         mode,
         None if coef1 is None else coef1.T,
         None if coef2 is None else coef2.T,
+        rng=check_rng(rng, basis1),
+        wtfd=check_wtfd(wtfd, basis1),
     )
 
 
 @r_names
 def eval_penalty(
-    basis: Basis | FDataBasis, lfd: int | LinearDifferentialOperator = 0, inprod: str = "exact"
+    basis: Basis | FDataBasis,
+    lfd: int | LinearDifferentialOperator = 0,
+    inprod: str = "exact",
+    rng: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
-    """R's ``eval.penalty``: ``integral (L phi_j)(t) (L phi_k)(t) dt``, shape (K, K).
+    """R's ``eval.penalty``: ``integral (L phi_j)(t) (L phi_k)(t) dt`` over ``rng``, shape (K, K).
+
+    ``rng`` (R's; default the whole interval) is a sub-interval. With
+    ``inprod="exact"`` it is integrated exactly for every basis; with
+    ``inprod="r"`` it is passed on as R does, which uses it for B-spline
+    bases only (R's Fourier, constant and monomial penalties are over the
+    whole interval whatever ``rng`` says).
 
     Examples
     --------
@@ -280,7 +301,72 @@ def eval_penalty(
         basis = split_basis(basis)[0]
     if not isinstance(basis, Basis) or isinstance(basis, VectorValuedBasis):
         raise TypeError(f"basis must be a scalar scikit-fda Basis; got {type(basis).__name__}")
-    return penalty(basis, lfd, check_mode(inprod))
+    return penalty(basis, lfd, check_mode(inprod), check_rng(rng, basis))
+
+
+@r_names(returnMatrix="return_matrix")
+def eval_basis(
+    evalarg: ArrayLike,
+    basis: Basis,
+    lfd: int | LinearDifferentialOperator = 0,
+    return_matrix: bool = False,
+) -> NDArray[np.float64] | scipy.sparse.csr_array:
+    """R's ``eval.basis(evalarg, basisobj, Lfdobj, returnMatrix)``: ``(L phi_j)(t_i)``, points x functions.
+
+    Parameters
+    ----------
+    evalarg : array_like, shape (n_points,)
+        Points inside the basis interval.
+    basis : skfda Basis
+        A scalar basis (R's name ``basisobj`` is accepted).
+    lfd : int or LinearDifferentialOperator
+        Derivative order or operator (weights may be functions); R's name ``Lfdobj``.
+    return_matrix : bool
+        R's ``returnMatrix``: True gives a scipy sparse matrix (R gives a
+        ``Matrix`` object, sparse for B-splines).
+
+    Returns
+    -------
+    ndarray or scipy.sparse.csr_array, shape (n_points, nbasis)
+
+    Notes
+    -----
+    The values are the exact ones (as :func:`basis_matrix`). They agree with
+    R's to rounding for Fourier, B-spline and constant bases and plain
+    derivatives, except where R is wrong: R returns 1 for every derivative
+    of a constant basis, and fda 6.3.0's monomial derivatives of order >= 2
+    carry a wrong factor; :func:`mocapfda.rfda._rmode.r_eval_basis` keeps
+    R's numbers there.
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import BSplineBasis
+    >>> eval_basis([0.0, 0.5, 1.0], BSplineBasis((0, 1), 3, order=2))
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
+    >>> eval_basis([2.0], BSplineBasis((0, 1), 3, order=2))
+    Traceback (most recent call last):
+    ...
+    ValueError: evalarg must be finite points inside the basis interval [0.0, 1.0]; got values in [2.0, 2.0]
+    """
+    if isinstance(basis, FDataBasis) or not isinstance(basis, Basis) or isinstance(basis, VectorValuedBasis):
+        raise TypeError(f"basis must be a scalar scikit-fda Basis; got {type(basis).__name__} (for curves use eval_fd)")
+    x = np.atleast_1d(real_array(evalarg, "evalarg", what="a numeric vector of points"))
+    if x.ndim == 2 and 1 in x.shape:
+        x = x.ravel()  # R: a one-row or one-column matrix is a vector
+    if x.ndim != 1:
+        raise ValueError(f"evalarg must be a vector of points; got shape {x.shape}")
+    lo, hi = domain_of(basis)
+    if x.size and (not np.all(np.isfinite(x)) or x.min() < lo or x.max() > hi):
+        raise ValueError(
+            f"evalarg must be finite points inside the basis interval [{lo}, {hi}]; "
+            f"got values in [{np.nanmin(x)}, {np.nanmax(x)}]"
+        )
+    if not isinstance(return_matrix, (bool, np.bool_)):
+        raise TypeError(f"return_matrix must be True or False; got {type(return_matrix).__name__}")
+    values = apply_lfd_matrix(basis, x, as_lfd(lfd, "lfd"))
+    return scipy.sparse.csr_array(values) if return_matrix else values
 
 
 @r_names(x="fdobj")

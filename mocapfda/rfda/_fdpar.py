@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import Basis, FDataBasis, VectorValuedBasis
 
+from .._validate import real_array
 from ._aliases import r_names
 from ._kinds import kind_of
 from ._lfd import as_lfd
@@ -27,11 +29,31 @@ class FdPar:
         Roughness operator ``L``; the penalty is ``integral (L x)^2``.
     lambda_ : float
         Smoothing parameter (>= 0).
+    penmat : ndarray of shape (K, K) or None
+        R's ``penmat``: a penalty matrix to use instead of ``eval.penalty(basis, lfd)``.
     """
 
     basis: Basis
     lfd: LinearDifferentialOperator
     lambda_: float
+    penmat: NDArray[np.float64] | None = field(default=None, compare=False)
+
+    def penalty(self, mode: str = "exact") -> NDArray[np.float64]:
+        """The roughness penalty matrix: ``penmat`` if given, else ``eval.penalty(basis, lfd)`` in ``mode``.
+
+        R's ``smooth.basis`` takes it the same way. Returns a fresh copy.
+
+        Examples
+        --------
+        >>> from skfda.representation.basis import BSplineBasis
+        >>> fdpar(BSplineBasis((0, 1), 5), 2, penmat=np.eye(5)).penalty().trace()
+        5.0
+        """
+        if self.penmat is not None:
+            return self.penmat.copy()
+        from ._memo import penalty_memo  # _memo computes through _integrals, which knows nothing of FdPar
+
+        return penalty_memo(self.basis, self.lfd, mode)
 
 
 @r_names(fdobj="basis")
@@ -39,8 +61,9 @@ def fdpar(
     basis: Basis | FDataBasis,
     lfd: int | LinearDifferentialOperator | None = None,
     lambda_: float = 0.0,
+    penmat: ArrayLike | None = None,
 ) -> FdPar:
-    """R's ``fdPar(basis, Lfdobj, lambda)``.
+    """R's ``fdPar(basis, Lfdobj, lambda, penmat=)``.
 
     Parameters
     ----------
@@ -58,6 +81,10 @@ def fdpar(
         Smoothing parameter, >= 0. Its scale depends on the time units: with
         ``L = D^m`` rescaling time by ``s`` rescales the equivalent lambda by
         ``s^(2m-1)``.
+    penmat : array_like of shape (K, K), optional
+        R's ``penmat``: the penalty matrix :func:`smooth_basis` uses instead
+        of ``eval_penalty(basis, lfd)`` (R checks only its size; so does
+        this, plus that it is finite and symmetric).
 
     Returns
     -------
@@ -94,7 +121,23 @@ def fdpar(
     if not np.isfinite(lam) or lam < 0:
         raise ValueError(f"lambda_ must be a finite number >= 0; got {lambda_!r}")
     kind.check_penalty_order(len(op.weights) - 1)
-    return FdPar(basis=basis, lfd=op, lambda_=lam)
+    return FdPar(basis=basis, lfd=op, lambda_=lam, penmat=None if penmat is None else _check_penmat(penmat, basis))
+
+
+def _check_penmat(penmat: ArrayLike, basis: Basis) -> NDArray[np.float64]:
+    mat = real_array(penmat, "penmat", what="a numeric (nbasis, nbasis) matrix")
+    k = basis.n_basis
+    if mat.shape != (k, k):
+        raise ValueError(
+            f"penmat must be nbasis x nbasis = ({k}, {k}) (R: 'Dimensions of PENMAT are not correct.'); got shape {mat.shape}"
+        )
+    if not np.all(np.isfinite(mat)):
+        raise ValueError("penmat contains NaN or infinite values")
+    if not np.allclose(mat, mat.T, rtol=1e-10, atol=1e-12 * float(np.abs(mat).max())):
+        raise ValueError("penmat must be symmetric (a penalty c'Rc); symmetrise it with (R + R.T) / 2")
+    out = np.array(mat, dtype=float)
+    out.flags.writeable = False  # FdPar is frozen; penalty() hands out copies
+    return out
 
 
 def as_fdpar(obj: FdPar | Basis | FDataBasis, name: str = "fdpar") -> FdPar:

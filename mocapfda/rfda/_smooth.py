@@ -19,7 +19,6 @@ from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
-from ._memo import penalty_memo
 
 __all__ = ["SmoothBasisResult", "smooth_basis"]
 
@@ -101,6 +100,11 @@ class SmoothBasisResult:
         The penalty matrix used (``None`` without penalty).
     lambda_ : float
         The smoothing parameter used (R lowers a huge one, with a warning).
+    beta : ndarray or None
+        R's ``beta``: the coefficients of the scalar ``covariates``, shape
+        (q, ncurves) or (q, ncurves, nvar) in R's layout ((q,) for one curve
+        given as a vector; R drops one covariate's to an (ncurves, 1) column);
+        ``None`` without covariates.
     """
 
     fd: FDataBasis
@@ -110,6 +114,7 @@ class SmoothBasisResult:
     y2cmap: NDArray[np.float64]
     penmat: NDArray[np.float64] | None
     lambda_: float
+    beta: NDArray[np.float64] | None = None
 
 
 def _check_method(method: object) -> str:
@@ -306,8 +311,8 @@ class _SmoothSystem:
 
     def penmat(self) -> NDArray[np.float64]:
         if self._penmat is None:
-            # smooth.basis takes its penalty from eval.penalty
-            self._penmat = penalty_memo(self.par.basis, self.par.lfd, self.mode)
+            # smooth.basis takes fdPar's penmat, else eval.penalty
+            self._penmat = self.par.penalty(self.mode)
         return self._penmat
 
     def solve(
@@ -865,6 +870,119 @@ def _qr_batch(
     return np.linalg.solve(r, rhs[:, :, None])[:, :, 0]
 
 
+def _check_covariates(covariates: ArrayLike, n: int) -> NDArray[np.float64]:
+    z = real_array(covariates, "covariates", what="a numeric (n_points, q) matrix")
+    if z.ndim == 1:
+        z = z[:, None]  # one covariate
+    if z.ndim != 2 or z.shape[0] != n or z.shape[1] < 1:
+        raise ValueError(
+            f"covariates must be an (n_points, q) matrix with one row per point of argvals (n_points = {n}); "
+            f"got shape {z.shape}"
+        )
+    if not np.all(np.isfinite(z)):
+        raise ValueError("covariates contain NaN or infinite values; remove or impute them first")
+    return np.array(z, dtype=float)
+
+
+def _smooth_covariates(
+    t: NDArray[np.float64],
+    y: ArrayLike,
+    par: FdPar,
+    w: NDArray[np.float64] | None,
+    mode: str,
+    z: NDArray[np.float64],
+) -> SmoothBasisResult:
+    """R's ``smooth.basis1`` with ``covariates`` (method "chol"): the basis matrix augmented by ``z``.
+
+    The covariates' coefficients ``beta`` are fitted jointly with the curve's
+    and are not penalised. A separate, plain path: the fits it serves are
+    small (one design, few curves), so the blocked pass and the conditioning
+    refinement of :class:`_SmoothSystem` are not used.
+    """
+    n = t.size
+    y2d, shape, order = _check_y(y, n)
+    if not np.all(np.isfinite(y2d)):
+        raise ValueError("y contains NaN or infinite values; remove or interpolate them first")
+    phi = basis_matrix(par.basis, t)
+    k, q = phi.shape[1], z.shape[1]
+    aug = np.hstack([phi, z])
+    augw = _weighted(aug, w)
+    b0 = augw.T @ aug
+    lam = par.lambda_
+    pen = None
+    if lam > 0:
+        pen = par.penalty(mode)
+        # R's cap compares the unaugmented penalty with the augmented cross-product
+        condno = np.linalg.norm(pen) / np.linalg.norm(b0)
+        if lam * condno > _R_COND_CAP:
+            lam = _R_COND_CAP / condno
+            warnings.warn(f"lambda reduced to {lam} to prevent overflow (as R's smooth.basis)", stacklevel=3)
+        pen_aug = np.zeros((k + q, k + q))
+        pen_aug[:k, :k] = pen
+        bmat = b0 + lam * pen_aug
+    elif n > k + q:
+        bmat = b0
+    elif n == k + q:
+        try:
+            y2cmap = np.linalg.solve(aug, np.eye(n))
+        except np.linalg.LinAlgError:
+            raise ValueError(
+                "the basis matrix augmented by the covariates is singular at argvals; use fewer basis functions "
+                "or covariates, or add a penalty (lambda_ > 0)"
+            ) from None
+        return _covariate_result(par, y2d, shape, order, phi, aug, y2cmap @ y2d, y2cmap, None, 0.0, k, np.ndim(y))
+    else:
+        raise ValueError(
+            f"The number of basis functions = {k} plus covariates = {q} exceeds {n} = the number of points to be "
+            "smoothed. Use fewer basis functions or covariates, or add a roughness penalty (lambda_ > 0 in fdpar)"
+        )
+    bmat = (bmat + bmat.T) / 2.0
+    try:
+        factor = scipy.linalg.cho_factor(bmat, lower=False)
+    except np.linalg.LinAlgError:
+        raise ValueError(
+            "the (penalised) cross-product of the basis matrix augmented by the covariates is not positive "
+            "definite: the covariates are collinear with the basis (a constant covariate and any basis that "
+            "holds constants, for instance) or the points cannot identify the basis. Drop or centre covariates, "
+            "use fewer basis functions, or increase lambda_"
+        ) from None
+    y2cmap = scipy.linalg.cho_solve(factor, augw.T)
+    return _covariate_result(par, y2d, shape, order, phi, aug, y2cmap @ y2d, y2cmap, pen, float(lam), k, np.ndim(y))
+
+
+def _covariate_result(
+    par: FdPar,
+    y2d: NDArray[np.float64],
+    shape: tuple[int, ...],
+    order: str,
+    phi: NDArray[np.float64],
+    aug: NDArray[np.float64],
+    coef: NDArray[np.float64],
+    y2cmap: NDArray[np.float64],
+    pen: NDArray[np.float64] | None,
+    lam: float,
+    k: int,
+    ndim: int,
+) -> SmoothBasisResult:
+    n = phi.shape[0]
+    df = float(np.einsum("ij,ji->", y2cmap, aug))
+    # R's SSE and GCV measure the curve part only: yhat = Phi c, without the covariates' z beta
+    resid = y2d - phi @ coef[:k]
+    sse_cols = np.einsum("ij,ij->j", resid, resid)
+    beta = coef[k:]
+    beta_r = beta[:, 0] if ndim == 1 else beta.reshape((beta.shape[0],) + shape[1:], order=order)
+    return SmoothBasisResult(
+        fd=_assemble(par.basis, np.ascontiguousarray(coef[:k].T), shape, order),
+        df=df,
+        gcv=_gcv(sse_cols, df, n, shape, order),
+        sse=float(sse_cols.sum()),
+        y2cmap=y2cmap,
+        penmat=pen,
+        lambda_=lam,
+        beta=beta_r,
+    )
+
+
 @r_names  # R's spellings (fdParobj=) by keyword
 def smooth_basis(
     argvals: ArrayLike,
@@ -873,6 +991,7 @@ def smooth_basis(
     wtvec: ArrayLike | None = None,
     inprod: str = "exact",
     method: str = "chol",
+    covariates: ArrayLike | None = None,
 ) -> SmoothBasisResult:
     """R's ``smooth.basis``: fit basis expansions to discrete curves.
 
@@ -913,7 +1032,8 @@ def smooth_basis(
     Returns
     -------
     SmoothBasisResult
-        ``fd``, ``df``, ``gcv``, ``sse``, ``y2cmap``, ``penmat``, ``lambda_``.
+        ``fd``, ``df``, ``gcv``, ``sse``, ``y2cmap``, ``penmat``, ``lambda_``,
+        ``beta`` (with ``covariates``).
         ``sse`` and ``gcv`` hold at any conditioning of the fit: the SSE is
         taken from explicit residuals wherever the cheaper expanded square
         could be off by more than ``1e-10`` of it (``_SSEGuard``), and fits
@@ -957,6 +1077,16 @@ def smooth_basis(
     mode = check_mode(inprod)
     meth = _check_method(method)
     par = as_fdpar(fdpar)
+    if covariates is not None:
+        if meth != "chol":
+            raise ValueError("covariates are fitted with method='chol' here; drop method='qr'")
+        if _own_points(argvals, y, par.basis) is not None:
+            raise ValueError(
+                "covariates need argvals shared by all curves (a vector); fit curves with their own points "
+                "one group of common points at a time"
+            )
+        t = _check_argvals(argvals, par.basis)
+        return _smooth_covariates(t, y, par, _check_weights(wtvec, t.size), mode, _check_covariates(covariates, t.size))
     own = _own_points(argvals, y, par.basis)
     if own is not None:
         targs = own
