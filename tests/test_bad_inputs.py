@@ -116,6 +116,26 @@ CASES = {
     ),
     "smooth_basis: complex argvals": (lambda: rfda.smooth_basis(T + 0j, Y, B), TypeError, ["argvals is complex"]),
     "lambda2gcv: empty y": (lambda: rfda.lambda2gcv(-2, T, np.empty((21, 0)), B), ValueError, ["y is empty"]),
+    "eval_basis: a point outside the basis": (
+        lambda: rfda.eval_basis([0.5, 2.0], B),
+        ValueError,
+        ["inside the basis interval [0.0, 1.0]", "[0.5, 2.0]"],
+    ),
+    "inprod: rng outside the basis": (
+        lambda: rfda.inprod(B, B, rng=(0.5, 1.5)),
+        ValueError,
+        ["rng (0.5, 1.5)", "outside the basis interval", "integrate inside it"],
+    ),
+    "fdpar: penmat of the wrong size": (
+        lambda: rfda.fdpar(B, 2, 1.0, penmat=np.eye(3)),
+        ValueError,
+        ["penmat must be nbasis x nbasis = (10, 10)", "got shape (3, 3)"],
+    ),
+    "smooth_basis: covariates with other rows": (
+        lambda: rfda.smooth_basis(T, Y, B, covariates=np.ones((5, 1))),
+        ValueError,
+        ["one row per point of argvals (n_points = 21)", "(5, 1)"],
+    ),
     "segment_frames: complex markers": (
         lambda: m.segment_frames(PTS + 0j, PTS + [0, 0, 1], PTS + [1, 0, 0]),
         TypeError,

@@ -29,7 +29,14 @@ _BSPLINE_TOL = 1e-14
 
 @register(BSplineBasis)
 class BSplineKind(BasisKind):
-    """Adapter of scikit-fda's ``BSplineBasis`` (R's ``create.bspline.basis``)."""
+    """Adapter of scikit-fda's ``BSplineBasis`` (R's ``create.bspline.basis``).
+
+    Examples
+    --------
+    >>> kind = BSplineKind(BSplineBasis((0, 1), 5))
+    >>> kind.breakpoints().tolist(), kind.polynomial_degree(), kind.r_params
+    ([0.0, 0.5, 1.0], 3, (0.5,))
+    """
 
     r_type = "bspline"
     basis: BSplineBasis

@@ -16,7 +16,14 @@ if TYPE_CHECKING:
 
 @register(ConstantBasis)
 class ConstantKind(BasisKind):
-    """Adapter of scikit-fda's ``ConstantBasis``; exact-mode values come from scikit-fda itself."""
+    """Adapter of scikit-fda's ``ConstantBasis``; exact-mode values come from scikit-fda itself.
+
+    Examples
+    --------
+    >>> kind = ConstantKind(ConstantBasis((0, 2)))
+    >>> kind.values(np.array([0.5, 1.5]), 0).ravel().tolist(), kind.polynomial_degree()
+    ([1.0, 1.0], 0)
+    """
 
     r_type = "const"
 

@@ -68,6 +68,15 @@ class DropIndKind(BasisKind):
     full one too (``_integrals``: R's ``inprod`` evaluates the kept functions
     as the full basis times a 0/1 coefficient matrix); R mode has no direct
     counterpart (``r_type`` None).
+
+    Examples
+    --------
+    >>> from skfda.representation.basis import BSplineBasis
+    >>> kind = DropIndKind(DropIndBasis(BSplineBasis((0, 1), 4, order=2), keep=[1, 2]))
+    >>> kind.values(np.array([0.0, 0.5, 1.0]), 0).round(4).tolist()
+    [[0.0, 0.0], [0.5, 0.5], [0.0, 0.0]]
+    >>> kind.keep.tolist(), type(kind.full).__name__
+    ([1, 2], 'BSplineKind')
     """
 
     basis: DropIndBasis

@@ -23,7 +23,17 @@ if TYPE_CHECKING:
 
 @register(FourierBasis)
 class FourierKind(BasisKind):
-    """Adapter of scikit-fda's ``FourierBasis`` (R's ``create.fourier.basis``)."""
+    """Adapter of scikit-fda's ``FourierBasis`` (R's ``create.fourier.basis``).
+
+    Examples
+    --------
+    >>> kind = FourierKind(FourierBasis((0, 1), 3))
+    >>> kind.values(np.array([0.0, 0.25]), 0).round(4)
+    array([[1.    , 0.    , 1.4142],
+           [1.    , 1.4142, 0.    ]])
+    >>> kind.default_lfd().weights[1] == (2 * np.pi) ** 2  # harmonic acceleration
+    True
+    """
 
     r_type = "fourier"
     basis: FourierBasis

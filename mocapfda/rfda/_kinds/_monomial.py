@@ -31,7 +31,16 @@ def monomialpen(exponents: NDArray, nderiv: int, rng: tuple[float, float]) -> ND
 
 @register(MonomialBasis)
 class MonomialKind(BasisKind):
-    """Adapter of scikit-fda's ``MonomialBasis``; exact-mode values come from scikit-fda itself."""
+    """Adapter of scikit-fda's ``MonomialBasis``; exact-mode values come from scikit-fda itself.
+
+    Examples
+    --------
+    >>> kind = MonomialKind(MonomialBasis(domain_range=(0, 1), n_basis=4))
+    >>> kind.values(np.array([1.0]), 2)  # the second derivatives of 1, t, t^2, t^3 at 1
+    array([[0., 0., 2., 6.]])
+    >>> kind.r_values(np.array([1.0]), 2)  # fda 6.3.0's, with its factor d (d - 2)
+    array([[0., 0., 0., 3.]])
+    """
 
     r_type = "monom"
 
