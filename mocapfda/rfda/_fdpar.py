@@ -46,7 +46,7 @@ class FdPar:
         Examples
         --------
         >>> from skfda.representation.basis import BSplineBasis
-        >>> fdpar(BSplineBasis((0, 1), 5), 2, penmat=np.eye(5)).penalty().trace()
+        >>> float(fdpar(BSplineBasis((0, 1), 5), 2, penmat=np.eye(5)).penalty().trace())
         5.0
         """
         if self.penmat is not None:
