@@ -33,4 +33,3 @@ def pytest_collection_modifyitems(config, items):  # noqa: ANN001, ANN201 - pyte
     for item in items:
         if item.path.name.startswith("test_vignettes"):
             item.add_marker(pytest.mark.slow)
-
