@@ -348,22 +348,10 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     :meth:`project` (``FPCA.transform``'s job) and curves from scores
     :meth:`reconstruct` (``FPCA.inverse_transform``'s job).
 
-    **dtype.** The computation runs in float64 (R's fda and the R-mode
-    quadrature are double precision); ``transform`` returns curves in the
-    dtype of its input (float32 in, float32 out). Scores and fitted
-    attributes are float64.
-
-    **set_output.** Not supported: ``transform`` returns scikit-fda objects,
-    not a table, so there are no feature names to put in a DataFrame; the
-    filter has no ``get_feature_names_out`` and hence no ``set_output``.
-
-    **scikit-learn checks.** The filter takes FDataGrid/FDataBasis, not
-    arrays, so the checks of ``sklearn.utils.estimator_checks`` that feed
-    numpy arrays (dtypes, NaN, sparse, 1-D, pickling of a fitted array
-    estimator, ...) cannot apply; the checks on parameters, cloning, repr,
-    tags and ``check_is_fitted`` pass. ``tests/test_filter.py`` lists every
-    check either way with the reason, and tests the array-based ones'
-    intent (pickling, idempotent fit, Pipeline, NaN refusal) on FData.
+    **dtype.** float64 throughout (as R); ``transform`` returns its input's dtype.
+    **set_output** is not supported (no feature names: the output is FData).
+    **scikit-learn checks**: those that feed numpy arrays cannot apply;
+    ``tests/test_filter.py`` lists every check with its reason.
 
     ``transform`` and :meth:`project` use one Gram matrix for every input, so
     they are a fixed linear map. In the default ``integration="exact"`` mode

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import threading
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -118,12 +117,9 @@ def pca_fd(
         raise TypeError(f"centerfns must be True or False; got {centerfns!r}")
 
     # Products over many curves are memory-bound: BLAS threads add nothing to
-    # them, and their spin-waiting afterwards slows the numpy work that follows
-    # (measured, 100 000 curves on 2 cores: pca_fd 20 -> 11 ms, and the next
-    # smooth_basis 42 -> 24 ms, with one BLAS thread for these passes). The
-    # K x K algebra (Cholesky, eigh) is tiny, and on a busy machine two BLAS
-    # threads made a 30 x 30 eigh take 8 ms instead of 0.2 ms: one thread
-    # throughout.
+    # them, and their spin-waiting afterwards slows the numpy work that
+    # follows. The K x K algebra (Cholesky, eigh) is tiny, and on a busy
+    # machine BLAS threads cost it more than the work: one thread throughout.
     with blas_single_threaded():
         return _pca(fdobj, cube, basis, nvar, multivariate, nharm, par, centerfns, mode)
 
@@ -246,9 +242,6 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
     sums = np.empty((len(starts), p))
     prods = np.empty((len(starts), p, p))
     ones = np.ones(min(n, _ROWS))
-    # One shifted-block buffer per pool thread for this call, not one
-    # allocation per block (5 % less CPU time at 100 000 x 30, one thread).
-    local = threading.local()
     # smooth_basis's coefficients are laid out K x curves (Fortran order):
     # then the blocks are taken as (P, rows) slices of that layout.
     columns = flat.T if flat.flags.f_contiguous and not flat.flags.c_contiguous else None
@@ -259,20 +252,11 @@ def _moments(flat: NDArray[np.float64], centred: bool) -> tuple[NDArray[np.float
             if columns is not None:
                 block_t = columns[:, lo:hi]
                 if centred:
-                    buf = getattr(local, "buf", None)
-                    if buf is None:
-                        buf = local.buf = np.empty((p, min(n, _ROWS)))
-                    block_t = np.subtract(block_t, shift[:, None], out=buf[:, : hi - lo])
+                    block_t = block_t - shift[:, None]
                 np.matmul(block_t, ones[: hi - lo], out=sums[i])
                 np.matmul(block_t, block_t.T, out=prods[i])
                 return
-            if centred:
-                buf = getattr(local, "buf", None)
-                if buf is None:
-                    buf = local.buf = np.empty((min(n, _ROWS), p))
-                block = np.subtract(flat[lo:hi], shift, out=buf[: hi - lo])
-            else:
-                block = flat[lo:hi]
+            block = flat[lo:hi] - shift if centred else flat[lo:hi]
             np.matmul(ones[: hi - lo], block, out=sums[i])  # BLAS: faster than block.sum(axis=0) on a tall block
             np.matmul(block.T, block, out=prods[i])
 

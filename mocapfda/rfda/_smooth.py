@@ -25,13 +25,8 @@ __all__ = ["SmoothBasisResult", "smooth_basis"]
 # Columns of y fitted per block (_block_size): about an eighth of them, at
 # least _MIN_BLOCK and at most _BLOCK, so that two threads share eight blocks
 # and no n x ncurves temporary is ever held. Long blocks pay because the pass
-# is bound by reading y from memory, and a block's rows are read as runs of
-# its width: measured on a quiet 2-core machine, 100 000 curves, two threads,
-# smooth_basis took 41.5 / 44.8 ms (Fourier 21 / B-spline 30) with blocks of
-# 2048, 31.1 / 31.9 with 8192, 29.9 / 30.1 with 12 500, 27.3 / 29.2 with
-# 16 384 and 27.7 / 29.3 with 25 000; on one thread the width changed
-# nothing (33-41 ms either way). No width keeps a block in L2 through
-# OpenBLAS's packing of it, so the sums of squares read it again.
+# is bound by reading y from memory and a block's rows are read as runs of its
+# width (the widths measured: crosscheck/README.md, "smooth_basis block width").
 _MIN_BLOCK = 2048
 _BLOCK = 16384
 _BLOCKS_PER_PASS = 8
@@ -426,8 +421,7 @@ class _SmoothSystem:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, NDArray[np.float64], NDArray[np.float64] | None]:
         """(coefs (ncols, K), per-column unweighted SSE, df, lambda used, y2cmap, penalty)."""
         # The K x K algebra is tiny: BLAS threads only add start-up and
-        # spin-wait costs to it (measured on a busy 2-core machine: eigh and
-        # triangular solves of 30 x 30 took 8 ms with 2 threads, 0.2 ms with one).
+        # spin-wait costs to it (on a busy machine far more than the work).
         with blas_single_threaded():
             binv, y2cmap, df, lam_used, pen = self.solve(lam)
             interpolating = pen is None and self.n == self.nbasis
@@ -461,9 +455,8 @@ class _SmoothSystem:
         # in L2 through OpenBLAS's packing, so ||y||^2 reads it again from
         # memory: see crosscheck/README.md). Blocks run on the shared thread
         # pool (the sums of squares are numpy loops, single-threaded on their
-        # own), with BLAS kept to one thread meanwhile; with fewer blocks than
-        # that too: a 21 x 101 x 1000 product took 21 ms on two BLAS threads of
-        # a busy 2-core machine and 0.3 ms on one.
+        # own), with BLAS kept to one thread meanwhile, and with fewer blocks
+        # too: BLAS threads' spin-waiting costs more than a product this small.
         # The direct (QR, interpolating) path forms explicit residuals, two n_points x block temporaries
         # per thread: it keeps the narrow blocks, where those stay small.
         with blas_single_threaded():
