@@ -328,19 +328,42 @@ class TrialResult:
         c_idx, v_idx = np.nonzero(var_kept)
         values = self.cycles[c_idx, :, v_idx]  # (n_rows_curves, n_points)
         n = c_idx.size
+        rows = np.repeat(v_idx, n_points)  # each row's variable
+        same = np.zeros(n * n_points, dtype=np.intp)
         return pd.DataFrame(
             {
-                "subject": np.full(n * n_points, str(subject), dtype=object),
-                "session": np.full(n * n_points, str(session), dtype=object),
-                "trial": np.full(n * n_points, str(trial), dtype=object),
+                "subject": _string_column([str(subject)], same),
+                "session": _string_column([str(session)], same),
+                "trial": _string_column([str(trial)], same),
                 "cycle": np.repeat(c_idx, n_points).astype(np.int64),
-                "joint": np.repeat(np.array([j[0] for j in joints], dtype=object)[v_idx], n_points),
-                "angle": np.repeat(np.array([j[1] for j in joints], dtype=object)[v_idx], n_points),
+                "joint": _string_column([j[0] for j in joints], rows),
+                "angle": _string_column([j[1] for j in joints], rows),
                 "pct": np.tile(pct, n),
                 "value": values.reshape(-1),
             },
             columns=list(COLUMNS),
         )
+
+
+#: The dtype pandas gives a column of strings: ``str`` (Arrow-backed) from pandas 3, ``object`` before.
+_STR_DTYPE = pd.Series(["x"]).dtype
+
+
+def _string_column(labels: Sequence[str], codes: NDArray[np.intp]) -> Any:
+    """The column ``labels[codes]`` in pandas' own string dtype.
+
+    A trial's table repeats a handful of labels (subject, joint, angle) over thousands of rows;
+    pandas 3 would infer and convert every element of an object array, which took about a
+    third of a trial's processing. One Arrow dictionary decoded in C gives the same column.
+    """
+    if isinstance(_STR_DTYPE, pd.StringDtype) and _STR_DTYPE.storage == "pyarrow":
+        import pyarrow as pa
+
+        dictionary = pa.DictionaryArray.from_arrays(
+            pa.array(codes, type=pa.int32()), pa.array(list(labels), pa.string())
+        )
+        return pd.array(dictionary.cast(pa.large_string()), dtype=_STR_DTYPE)
+    return np.asarray(list(labels), dtype=object)[codes]
 
 
 def _spans_with_nan(angles: NDArray[np.float64], events: NDArray[np.float64]) -> NDArray[np.bool_]:
