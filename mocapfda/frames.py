@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from mocapfda import _parallel
 from mocapfda._validate import check_finite, real_array
 
-__all__ = ["SegmentFrames", "segment_frames"]
+__all__ = ["SegmentFrames", "axes_frames", "segment_frames"]
 
 #: Frames processed per block by the component-wise kernels: 32 Ki frames keep a
 #: block's inputs, outputs and scratch (~20 vectors of 256 KiB) in L2/L3 cache
@@ -371,3 +371,75 @@ def segment_frames(
     buf.flags.writeable = False
     _CONSTRUCTED[id(buf)] = buf
     return SegmentFrames(rotation=buf.transpose(2, 0, 1), origin=org)
+
+
+_AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
+
+
+def _signed_axis(value: object, name: str) -> tuple[int, float]:
+    if not isinstance(value, str) or value.strip().lower().lstrip("+-") not in _AXIS_INDEX or len(value.strip()) > 2:
+        raise ValueError(f"{name} must be one of x, y, z, -x, -y, -z, got {value!r}")
+    v = value.strip().lower()
+    return _AXIS_INDEX[v.lstrip("+-")], -1.0 if v.startswith("-") else 1.0
+
+
+def axes_frames(
+    primary: ArrayLike,
+    secondary: ArrayLike,
+    primary_axis: str = "z",
+    secondary_axis: str = "x",
+) -> NDArray[np.float64]:
+    """Rotations from two direction vectors per frame, any axis assignment (flips and swaps included).
+
+    The segment axis ``primary_axis`` points along ``primary``; the axis
+    ``secondary_axis`` along the component of ``secondary`` perpendicular to
+    it (Gram-Schmidt); the third axis completes a right-handed frame.  A
+    leading ``-`` flips an axis: ``primary_axis="-y"`` makes ``primary`` point
+    along the segment's negative Y.  This is how a model file says "Y from
+    the right ASIS to the left one, X forward" (Plug-in-Gait's pelvis), which
+    :func:`segment_frames` (always Z first) cannot.
+
+    Parameters
+    ----------
+    primary, secondary : array_like, shape (n_frames, 3)
+        Direction vectors in laboratory coordinates (any length; a zero or
+        NaN vector, or parallel vectors, give a NaN frame).
+    primary_axis, secondary_axis : {"x", "y", "z", "-x", "-y", "-z"}
+        Two different axes.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3, 3)
+        Columns are the segment's unit X, Y, Z axes in laboratory coordinates.
+
+    Examples
+    --------
+    >>> r = axes_frames([[0.0, 1.0, 0.0]], [[2.0, 0.5, 0.0]], primary_axis="y", secondary_axis="x")
+    >>> (r[0] + 0.0).tolist()
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    """
+    p = as_points(primary, "primary")
+    q = as_points(secondary, "secondary")
+    if p.shape[0] != q.shape[0]:
+        raise ValueError(
+            f"primary and secondary must have the same number of frames, got {p.shape[0]} and {q.shape[0]}"
+        )
+    i, si = _signed_axis(primary_axis, "primary_axis")
+    j, sj = _signed_axis(secondary_axis, "secondary_axis")
+    if i == j:
+        raise ValueError(
+            f"primary_axis {primary_axis!r} and secondary_axis {secondary_axis!r} are the same segment axis; "
+            "give two different axes (e.g. z and x)"
+        )
+    k = 3 - i - j
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = si * p / np.linalg.norm(p, axis=1, keepdims=True)
+        b = q - np.sum(q * a, axis=1, keepdims=True) * a
+        b = sj * b / np.linalg.norm(b, axis=1, keepdims=True)
+    # e_i x e_j = +e_k for cyclic (i, j, k), -e_k otherwise
+    third = np.cross(a, b) * (1.0 if (j - i) % 3 == 1 else -1.0)
+    out = np.empty((p.shape[0], 3, 3))
+    out[:, :, i], out[:, :, j], out[:, :, k] = a, b, third
+    bad = ~np.isfinite(out).all(axis=(1, 2)) | (np.linalg.norm(third, axis=1) < 0.5)
+    out[bad] = np.nan
+    return out

@@ -78,7 +78,11 @@ else:  # pragma: no cover
 
 __all__ = [
     "BUILTIN_MODELS",
+    "CENTRE_FUNCTIONS",
+    "MEASUREMENTS",
+    "Centre",
     "CycleSpec",
+    "Direction",
     "Joint",
     "MarkerModel",
     "ModelError",
@@ -90,7 +94,7 @@ __all__ = [
 ]
 
 #: Models shipped with the package (``load_model(name)``), the simulations' marker sets.
-BUILTIN_MODELS: tuple[str, ...] = ("robot_arm", "lower_limb")
+BUILTIN_MODELS: tuple[str, ...] = ("robot_arm", "lower_limb", "plug_in_gait_lower")
 
 LAB = "lab"
 _AXIS_NAMES = ("x", "y", "z", "-x", "-y", "-z", "+x", "+y", "+z")
@@ -110,8 +114,35 @@ class VirtualPoint:
 
 
 @dataclass(frozen=True)
+class Direction:
+    """A segment axis along ``start -> end`` (points), or along another segment's axis."""
+
+    axis: str
+    start: str = ""
+    end: str = ""
+    segment: str = ""
+    segment_axis: str = ""
+
+
+@dataclass(frozen=True)
+class Centre:
+    """A joint centre made by a named regression (``[centres.<name>]``; :mod:`mocapfda.joint_centres`)."""
+
+    name: str
+    function: str
+    points: Mapping[str, str]
+    side: str | None = None
+    width: str | None = None
+
+
+@dataclass(frozen=True)
 class Segment:
-    """The arguments of :func:`mocapfda.frames.segment_frames`, by point name."""
+    """A segment frame: the arguments of :func:`mocapfda.frames.segment_frames` by point name, or two directions.
+
+    With ``primary`` (and ``secondary``) the frame is
+    :func:`mocapfda.frames.axes_frames` of the two directions and ``z_start``,
+    ``z_end``, ``plane`` are empty.
+    """
 
     name: str
     z_start: str
@@ -120,11 +151,17 @@ class Segment:
     plane_axis: str = "x"
     origin: str = "z_start"
     calibration: str | None = None
+    primary: Direction | None = None
+    secondary: Direction | None = None
+    line: tuple[str, str] | None = None
 
     @property
     def points(self) -> tuple[str, ...]:
         """The point names the segment needs."""
-        return (self.z_start, self.z_end, self.plane)
+        if self.primary is not None and self.secondary is not None:
+            ends = [self.primary.start, self.primary.end, self.secondary.start, self.secondary.end]
+            return tuple(p for p in ends if p) + (self.line or ())
+        return (self.z_start, self.z_end, self.plane) + (self.line or ())
 
 
 @dataclass(frozen=True)
@@ -138,6 +175,8 @@ class Joint:
     names: tuple[str, str, str]
     signs: tuple[float, float, float] = (1.0, 1.0, 1.0)
     unwrap: bool = True
+    offsets: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    side: str | None = None
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -160,6 +199,11 @@ class CycleSpec:
     marker: str | None = None
     axis: str = "z"
     kind: str = "max"
+    heels: Mapping[str, str] = field(default_factory=dict)
+
+    def heel_of(self, side: str) -> str:
+        """The heel point of ``side`` (``heel = {left = ..., right = ...}``, or the one ``heel``)."""
+        return self.heels.get(side) or str(self.heel)
 
 
 @dataclass(frozen=True)
@@ -177,6 +221,9 @@ class MarkerModel:
     max_gap_s: float = 0.1
     description: str = ""
     source: str = ""
+    centres: Mapping[str, Centre] = field(default_factory=dict)
+    subject: Mapping[str, float] = field(default_factory=dict)
+    facing: tuple[str, str] | None = None
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -192,16 +239,14 @@ class MarkerModel:
             if point in self.virtual:
                 for m in self.virtual[point].markers:
                     need(m)
+            elif point in self.centres:
+                for m in self.centres[point].points.values():
+                    need(m)
             elif point not in out:
                 out.append(point)
 
-        for seg in self.segments.values():
-            for p in seg.points:
-                need(p)
-        if self.cycles is not None:
-            for maybe in (self.cycles.heel, self.cycles.pelvis, self.cycles.marker):
-                if maybe:
-                    need(maybe)
+        for _, point in self._uses():
+            need(point)
         return tuple(out)
 
     def check_markers(self, available: Iterable[str], source: str = "the recording") -> None:
@@ -211,46 +256,83 @@ class MarkerModel:
         """
         have = list(available)
         have_set = set(have)
+        missing: dict[str, list[str]] = {}  # marker -> the model keys that name it, every one reported
         for key, point in self._uses():
             for m in self._leaves(point):
-                if m not in have_set:
-                    close = difflib.get_close_matches(m, have, n=3, cutoff=0.4)
-                    hint = (
-                        f"closest labels in the file: {', '.join(close)}"
-                        if close
-                        else f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
-                    )
-                    raise ModelError(
-                        f"{self.source or 'model'}: {key} names marker {m!r}, which {source} lacks ({hint}); "
-                        "fix the model file or the file's labels"
-                    )
+                if m not in have_set and key not in missing.setdefault(m, []):
+                    missing[m].append(key)
+        if not missing:
+            return
+        parts = []
+        for m, keys in missing.items():
+            close = difflib.get_close_matches(m, have, n=3, cutoff=0.4)
+            hint = f"closest labels in the file: {', '.join(close)}" if close else "no close label in the file"
+            parts.append(f"{' and '.join(keys)} names marker {m!r} ({hint})")
+        listing = f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
+        count = "a marker" if len(missing) == 1 else f"{len(missing)} markers"
+        raise ModelError(
+            f"{self.source or 'model'}: {source} lacks {count} the model needs: {'; '.join(parts)}; {listing}; "
+            "fix the model file or the file's labels"
+        )
 
     def _leaves(self, point: str) -> list[str]:
         if point in self.virtual:
             return [m for p in self.virtual[point].markers for m in self._leaves(p)]
+        if point in self.centres:
+            return [m for p in self.centres[point].points.values() for m in self._leaves(p)]
         return [point]
 
     def _uses(self) -> list[tuple[str, str]]:
         out = []
         for seg in self.segments.values():
-            for k in ("z_start", "z_end", "plane"):
-                out.append((f"segments.{seg.name}.{k}", getattr(seg, k)))
+            if seg.primary is not None and seg.secondary is not None:
+                for k, d in (("primary", seg.primary), ("secondary", seg.secondary)):
+                    out += [(f"segments.{seg.name}.{k}.{e}", getattr(d, e)) for e in ("start", "end") if getattr(d, e)]
+            else:
+                for k in ("z_start", "z_end", "plane"):
+                    out.append((f"segments.{seg.name}.{k}", getattr(seg, k)))
+            for p in seg.line or ():
+                out.append((f"segments.{seg.name}.line", p))
+        if self.facing is not None:
+            out += [("lab.facing", p) for p in self.facing]
         if self.cycles is not None:
             for k in ("heel", "pelvis", "marker"):
                 v = getattr(self.cycles, k)
                 if v:
                     out.append((f"cycles.{k}", v))
+            out += [(f"cycles.heel.{side}", h) for side, h in self.cycles.heels.items()]
         return out
 
 
 # ---------------------------------------------------------------- parsing and validation
 
-_TOP = {"model", "lab", "virtual", "segments", "joints", "cycles", "gaps"}
+_TOP = {"model", "lab", "virtual", "centres", "subject", "segments", "joints", "cycles", "gaps"}
 _MODEL_KEYS = {"name", "description"}
-_LAB_KEYS = {"up", "forward", "min_travel_m"}
+_LAB_KEYS = {"up", "forward", "min_travel_m", "facing"}
 _GAP_KEYS = {"max_gap_s"}
-_SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration"}
-_JOINT_KEYS = {"parent", "child", "sequence", "names", "signs", "unwrap"}
+_SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration", "primary", "secondary", "line"}
+_JOINT_KEYS = {"parent", "child", "sequence", "names", "signs", "unwrap", "offsets", "side"}
+_DIRECTION_KEYS = {"axis", "from", "to", "segment", "segment_axis"}
+
+#: Subject measurements a model's ``[subject]`` table may give (millimetres), and the names Vicon
+#: writes in a C3D file's PROCESSING group, which take precedence over the model's values.
+MEASUREMENTS: dict[str, str] = {
+    "marker_diameter_mm": "MarkerDiameter",
+    "left_leg_length_mm": "LLegLength",
+    "right_leg_length_mm": "RLegLength",
+    "left_knee_width_mm": "LKneeWidth",
+    "right_knee_width_mm": "RKneeWidth",
+    "left_ankle_width_mm": "LAnkleWidth",
+    "right_ankle_width_mm": "RAnkleWidth",
+    "inter_asis_mm": "InterAsisDistance",
+}
+
+#: The joint-centre regressions of ``[centres]``: their point roles (see :mod:`mocapfda.joint_centres`).
+CENTRE_FUNCTIONS: dict[str, tuple[str, ...]] = {
+    "davis_hip": ("lasi", "rasi", "sacr"),
+    "bell_hip": ("lasi", "rasi", "sacr"),
+    "chord": ("proximal", "lateral", "wand"),
+}
 _CYCLE_KEYS = {
     "method",
     "side",
@@ -327,10 +409,29 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
     lab = _table(src, doc, "lab")
     _unknown(src, "in [lab]: ", lab, _LAB_KEYS)
     up = _axis(src, "lab.up", lab["up"]) if "up" in lab else None
-    forward = _axis(src, "lab.forward", lab["forward"], auto=True) if "forward" in lab else None
+    facing = None
+    if "forward" in lab and str(lab["forward"]).strip().lower() == "facing":
+        forward: str | None = "facing"
+        f = lab.get("facing")
+        if not isinstance(f, dict) or set(f) != {"left", "right"}:
+            raise _err(
+                src,
+                'lab.forward = "facing" needs lab.facing = { left = "LASI", right = "RASI" } (a left and a right '
+                "point: forward is the horizontal file axis closest to (left - right) x up)",
+            )
+        facing = (_string(src, "lab.facing.left", f["left"]), _string(src, "lab.facing.right", f["right"]))
+    else:
+        forward = _axis(src, "lab.forward", lab["forward"], auto=True) if "forward" in lab else None
+        if "facing" in lab:
+            raise _err(src, 'lab.facing is used only with lab.forward = "facing"; remove it or set forward')
     if (up is None) != (forward is None):
         raise _err(src, "[lab] needs both up and forward (or neither, to keep the file's axes)")
-    if up is not None and forward is not None and forward != "auto" and up.lstrip("+-") == forward.lstrip("+-"):
+    if (
+        up is not None
+        and forward is not None
+        and forward not in ("auto", "facing")
+        and up.lstrip("+-") == forward.lstrip("+-")
+    ):
         raise _err(
             src,
             f"lab.forward = {forward!r} and lab.up = {up!r} are the same file axis; forward must be a horizontal "
@@ -374,6 +475,51 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             raise _err(src, f"virtual.{vname} uses {later[0]!r}, defined later (or circularly); move it above")
         names_so_far.add(vname)
 
+    subject: dict[str, float] = {}
+    for key, value in _table(src, doc, "subject").items():
+        if key not in MEASUREMENTS:
+            close = difflib.get_close_matches(key, list(MEASUREMENTS), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise _err(src, f"unknown key in [subject]: {key!r}{hint}; allowed: {', '.join(MEASUREMENTS)}")
+        subject[key] = _number(src, f"subject.{key}", value, lo=0.0)
+        if subject[key] <= 0:
+            raise _err(src, f"subject.{key} must be a positive length in millimetres, got {value!r}")
+
+    centres: dict[str, Centre] = {}
+    for cname, spec in _table(src, doc, "centres").items():
+        where = f"centres.{cname}"
+        if not isinstance(spec, dict):
+            raise _err(src, f'{where} must be a table like {{ function = "chord", proximal = ..., ... }}')
+        if cname in virtual:
+            raise _err(src, f"{where}: {cname!r} is already a virtual point; give the centre another name")
+        function = _string(src, f"{where}.function", spec.get("function"))
+        if function not in CENTRE_FUNCTIONS:
+            raise _err(src, f"{where}.function must be one of {', '.join(CENTRE_FUNCTIONS)}, got {function!r}")
+        roles = CENTRE_FUNCTIONS[function]
+        allowed = {"function", *roles, *(("side",) if function.endswith("_hip") else ("width",))}
+        _unknown(src, f"in [{where}]: ", spec, allowed)
+        pts = {}
+        for role in roles:
+            if role not in spec:
+                raise _err(src, f"{where}: function {function!r} needs {role} (a marker or point name)")
+            pts[role] = _string(src, f"{where}.{role}", spec[role])
+            if pts[role] == cname:
+                raise _err(src, f"{where} uses itself")
+        later = [p for p in pts.values() if p in _table(src, doc, "centres") and p not in centres]
+        if later:
+            raise _err(src, f"{where} uses {later[0]!r}, defined later (or circularly); move it above")
+        side = width = None
+        if function.endswith("_hip"):
+            side = _string(src, f"{where}.side", spec.get("side")).lower()
+            if side not in ("left", "right"):
+                raise _err(src, f"{where}.side must be left or right, got {spec.get('side')!r}")
+        else:
+            width = _string(src, f"{where}.width", spec.get("width"))
+            if width not in MEASUREMENTS or "width" not in width:
+                widths = [k for k in MEASUREMENTS if "width" in k]
+                raise _err(src, f"{where}.width must name a subject measurement: {', '.join(widths)}; got {width!r}")
+        centres[cname] = Centre(cname, function, pts, side, width)
+
     segments: dict[str, Segment] = {}
     seg_tables = _table(src, doc, "segments", required=True)
     if not seg_tables:
@@ -385,18 +531,47 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         if not isinstance(spec, dict):
             raise _err(src, f"{where} must be a table")
         _unknown(src, f"in [{where}]: ", spec, _SEG_KEYS)
+        cal = spec.get("calibration")
+        if cal is not None and cal not in ("static", "line"):
+            raise _err(src, f'{where}.calibration must be "static" or "line" (or absent), got {cal!r}')
+        line = None
+        if cal == "line":
+            ln = spec.get("line")
+            if not isinstance(ln, list) or len(ln) != 2 or not all(isinstance(v, str) and v.strip() for v in ln):
+                raise _err(
+                    src,
+                    f'{where}: calibration = "line" needs line = ["FROM", "TO"], two points whose line the '
+                    f"segment's Z axis is turned onto (e.g. the toe and heel markers), got {ln!r}",
+                )
+            line = (ln[0].strip(), ln[1].strip())
+        elif "line" in spec:
+            raise _err(src, f'{where}.line is used only with calibration = "line"')
+        if "primary" in spec or "secondary" in spec:
+            mixed = [k for k in ("z_start", "z_end", "plane", "plane_axis", "origin") if k in spec]
+            if mixed:
+                raise _err(src, f"[{where}] mixes primary/secondary with {', '.join(mixed)}; use one form")
+            dirs = [_direction(src, f"{where}.{k}", spec.get(k)) for k in ("primary", "secondary")]
+            if dirs[0].segment:
+                raise _err(src, f"{where}.primary must run between two points (from, to), not along a segment")
+            if dirs[0].axis.lstrip("+-") == dirs[1].axis.lstrip("+-"):
+                raise _err(src, f"{where}: primary and secondary are both axis {dirs[0].axis.lstrip('+-')}")
+            if dirs[1].segment and dirs[1].segment not in segments:
+                raise _err(
+                    src,
+                    f"{where}.secondary.segment {dirs[1].segment!r} is not a segment defined above; "
+                    f"segments so far: {', '.join(segments) or 'none'}",
+                )
+            segments[sname] = Segment(sname, "", "", "", calibration=cal, primary=dirs[0], secondary=dirs[1], line=line)
+            continue
         for k in ("z_start", "z_end", "plane"):
             if k not in spec:
-                raise _err(src, f"[{where}] lacks {k} (a marker or virtual point name)")
+                raise _err(src, f"[{where}] lacks {k} (a marker or virtual point name), or give primary and secondary")
         plane_axis = _string(src, f"{where}.plane_axis", spec.get("plane_axis", "x")).lower()
         if plane_axis not in ("x", "y"):
             raise _err(src, f"{where}.plane_axis must be 'x' or 'y', got {plane_axis!r}")
         origin = _string(src, f"{where}.origin", spec.get("origin", "z_start"))
         if origin not in ("z_start", "z_end", "midpoint", "plane"):
             raise _err(src, f"{where}.origin must be z_start, z_end, midpoint or plane, got {origin!r}")
-        cal = spec.get("calibration")
-        if cal is not None and cal != "static":
-            raise _err(src, f'{where}.calibration must be "static" (or absent), got {cal!r}')
         segments[sname] = Segment(
             sname,
             _string(src, f"{where}.z_start", spec["z_start"]),
@@ -405,6 +580,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             plane_axis,
             origin,
             cal,
+            line=line,
         )
 
     joints: dict[str, Joint] = {}
@@ -450,9 +626,22 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             raise _err(src, f"{where}.unwrap must be true or false, got {unwrap!r}")
         if "." in jname:
             raise _err(src, f"joint name {jname!r} must not contain a dot (columns are <joint>.<angle>)")
+        offsets = spec.get("offsets", [0, 0, 0])
+        if (
+            not isinstance(offsets, list)
+            or len(offsets) != 3
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) <= 360 for v in offsets)
+        ):
+            raise _err(src, f"{where}.offsets must be three numbers of degrees (-360 to 360), got {offsets!r}")
+        jside = spec.get("side")
+        if jside is not None:
+            jside = _string(src, f"{where}.side", jside).lower()
+            if jside not in ("left", "right"):
+                raise _err(src, f"{where}.side must be left or right, got {spec.get('side')!r}")
         a, b, c = (n.strip() for n in names)
         sa, sb, sc = (float(s) for s in signs)
-        joints[jname] = Joint(jname, ends[0], ends[1], seq, (a, b, c), (sa, sb, sc), unwrap)
+        oa, ob, oc = (float(v) for v in offsets)
+        joints[jname] = Joint(jname, ends[0], ends[1], seq, (a, b, c), (sa, sb, sc), unwrap, (oa, ob, oc), jside)
     if not joints:
         raise _err(src, "[joints] is empty; define at least one joint")
 
@@ -472,8 +661,30 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         side = cyc.get("side")
         if side is not None:
             side = _string(src, "cycles.side", side).lower()
-            if side not in ("left", "right"):
-                raise _err(src, f"cycles.side must be left or right, got {side!r}")
+            if side not in ("left", "right", "each"):
+                raise _err(src, f"cycles.side must be left, right or each, got {side!r}")
+        heels: dict[str, str] = {}
+        if isinstance(cyc.get("heel"), dict):
+            h = cyc["heel"]
+            if side != "each" or set(h) != {"left", "right"}:
+                raise _err(
+                    src,
+                    'cycles.heel = { left = "LHEE", right = "RHEE" } goes with cycles.side = "each" and needs both '
+                    'sides; with one side give one heel, heel = "RHEE"',
+                )
+            heels = {k: _string(src, f"cycles.heel.{k}", v) for k, v in h.items()}
+        if side == "each":
+            if method == "extremum":
+                raise _err(src, 'cycles.side = "each" works with method events or heel_contacts, not extremum')
+            if method == "heel_contacts" and not heels:
+                raise _err(src, 'cycles.side = "each" with heel_contacts needs heel = { left = "...", right = "..." }')
+            unsided = [j for j, jt in joints.items() if jt.side is None]
+            if unsided:
+                raise _err(
+                    src,
+                    f'cycles.side = "each" cuts each joint at its own side\'s events: give joints.{unsided[0]}.side '
+                    f"(left or right){f' and {len(unsided) - 1} more' if len(unsided) > 1 else ''}",
+                )
         need = {"events": ("side",), "heel_contacts": ("heel", "pelvis"), "extremum": ("marker",)}[method]
         for k in need:
             if k not in cyc:
@@ -490,12 +701,13 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             norm,
             side,
             _string(src, "cycles.label", cyc.get("label", "Foot Strike")),
-            _string(src, "cycles.heel", cyc["heel"]) if "heel" in cyc else None,
+            _string(src, "cycles.heel", cyc["heel"]) if "heel" in cyc and not heels else None,
             _string(src, "cycles.pelvis", cyc["pelvis"]) if "pelvis" in cyc else None,
             _axis(src, "cycles.direction", cyc["direction"]) if "direction" in cyc else None,
             _string(src, "cycles.marker", cyc["marker"]) if "marker" in cyc else None,
             axis,
             kind,
+            heels,
         )
     return MarkerModel(
         name,
@@ -509,7 +721,36 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         max_gap,
         str(meta.get("description", "")),
         source,
+        centres,
+        subject,
+        facing,
     )
+
+
+def _direction(src: str, where: str, spec: object) -> Direction:
+    if not isinstance(spec, dict):
+        raise _err(
+            src,
+            f'{where} must be a table like {{ axis = "z", from = "KJC", to = "HJC" }} or '
+            f'{{ axis = "y", segment = "tibia", segment_axis = "y" }}, got {spec!r}',
+        )
+    _unknown(src, f"in {where}: ", spec, _DIRECTION_KEYS)
+    axis = _axis(src, f"{where}.axis", spec.get("axis"))
+    if "segment" in spec:
+        if "from" in spec or "to" in spec:
+            raise _err(src, f"{where}: give either from and to, or segment and segment_axis")
+        return Direction(
+            axis,
+            segment=_string(src, f"{where}.segment", spec["segment"]),
+            segment_axis=_axis(src, f"{where}.segment_axis", spec.get("segment_axis", "z")),
+        )
+    for k in ("from", "to"):
+        if k not in spec:
+            raise _err(src, f"{where} lacks {k} (a point name)")
+    a, b = _string(src, f"{where}.from", spec["from"]), _string(src, f"{where}.to", spec["to"])
+    if a == b:
+        raise _err(src, f"{where}: from and to are the same point {a!r}")
+    return Direction(axis, a, b)
 
 
 def read_model(path: str | os.PathLike[str]) -> MarkerModel:

@@ -70,6 +70,7 @@ __all__ = [
     "recording_angles",
     "session_curves",
     "static_calibration",
+    "subject_measurements",
     "variables_of",
     "write_curves",
 ]
@@ -104,7 +105,10 @@ def prepare_recording(recording: Recording, model: MarkerModel) -> tuple[Recordi
     used = {m: recording.markers[m] for m in model.markers}
     rec = recording.with_markers(used)
     if model.up is not None and rec.axes != "lab":
-        rec = to_lab_axes(rec, up=model.up, forward=model.forward or "x", min_travel_m=model.min_travel_m)
+        forward = model.forward or "x"
+        if forward == "facing":
+            forward = _facing_axis(rec, model)
+        rec = to_lab_axes(rec, up=model.up, forward=forward, min_travel_m=model.min_travel_m)
     report: dict[str, Any] = {"missing": {k: v for k, v in rec.missing.items() if v}}
     if model.max_gap_s > 0 and report["missing"]:
         rec, gaps = fill_gaps(rec, model.max_gap_s)
@@ -112,8 +116,79 @@ def prepare_recording(recording: Recording, model: MarkerModel) -> tuple[Recordi
     return rec, report
 
 
-def model_points(recording: Recording, model: MarkerModel) -> dict[str, NDArray[np.float64]]:
-    """Markers and the model's virtual points, (n_frames, 3) each, in the recording's axes."""
+def _facing_axis(rec: Recording, model: MarkerModel) -> str:
+    """``[lab] forward = "facing"``: the signed horizontal file axis closest to (left - right) x up."""
+    from mocapfda.io._recording import parse_axis
+
+    left, right = model.facing  # type: ignore[misc]  # validated: facing goes with forward = "facing"
+    up = parse_axis(str(model.up), "lab.up")
+    across = rec.markers[left] - rec.markers[right]
+    ahead = np.nanmedian(np.cross(across, up), axis=0)
+    if not np.isfinite(ahead).all() or np.linalg.norm(ahead) == 0:
+        raise ValueError(
+            f"{rec.source}: lab.facing: {left} and {right} are never both seen, so the facing direction is "
+            "unknown; set lab.forward to the file's axis of progression"
+        )
+    k = int(np.argmax(np.abs(ahead)))
+    return ("-" if ahead[k] < 0 else "") + "xyz"[k]
+
+
+def subject_measurements(
+    recording: Recording, model: MarkerModel, overrides: Mapping[str, float] | None = None
+) -> dict[str, float]:
+    """The subject's measurements (mm) for the model's joint centres, by precedence.
+
+    ``overrides`` (the command line's ``--subject``) over the file's PROCESSING
+    group (Vicon's ``LLegLength``, ``RKneeWidth``, ...: see
+    :data:`mocapfda.model.MEASUREMENTS`) over the model's ``[subject]`` table.
+
+    Examples
+    --------
+    >>> from mocapfda.model import load_model
+    >>> from mocapfda.io import Recording
+    >>> rec = Recording({"A": np.zeros((2, 3))}, rate=100.0, meta={"processing": {"RLegLength": 900.0}})
+    >>> subject_measurements(rec, load_model("plug_in_gait_lower"), {"left_leg_length_mm": 880})["right_leg_length_mm"]
+    900.0
+    """
+    from mocapfda.model import MEASUREMENTS
+
+    out = dict(model.subject)
+    processing = recording.meta.get("processing") if isinstance(recording.meta, Mapping) else None
+    if isinstance(processing, Mapping):
+        for key, name in MEASUREMENTS.items():
+            value = processing.get(name)
+            if isinstance(value, (int, float)) and np.isfinite(value) and value > 0:
+                out[key] = float(value)
+    for key, value in (overrides or {}).items():
+        if key not in MEASUREMENTS:
+            raise ValueError(f"unknown subject measurement {key!r}; known: {', '.join(MEASUREMENTS)}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (np.isfinite(value) and value > 0):
+            raise ValueError(f"subject measurement {key} must be a positive number of millimetres, got {value!r}")
+        out[key] = float(value)
+    return out
+
+
+def _measure(values: Mapping[str, float], key: str, centre: str, model: MarkerModel, rec: Recording) -> float:
+    from mocapfda.model import MEASUREMENTS
+
+    if key not in values:
+        raise ValueError(
+            f"{rec.source or 'recording'}: centre {centre!r} of {model.source} needs the subject's {key} "
+            f"(millimetres): the file has no PROCESSING:{MEASUREMENTS[key]}; give it in the model's [subject] "
+            f"table or on the command line (--subject {key}=...)"
+        )
+    return values[key] * 1e-3
+
+
+def model_points(
+    recording: Recording, model: MarkerModel, subject: Mapping[str, float] | None = None
+) -> dict[str, NDArray[np.float64]]:
+    """Markers, the model's virtual points and joint centres, (n_frames, 3) each, in the recording's axes.
+
+    ``subject``: measurement overrides (mm), see :func:`subject_measurements`.
+    """
+    from mocapfda import joint_centres as jc
+
     points = dict(recording.markers)
     for name, vp in model.virtual.items():
         members = [points[m] for m in vp.markers]
@@ -121,28 +196,114 @@ def model_points(recording: Recording, model: MarkerModel) -> dict[str, NDArray[
         if any(vp.offset):
             p = p + np.asarray(vp.offset)
         points[name] = p
+    if not model.centres:
+        return points
+    values = subject_measurements(recording, model, subject)
+    diameter = values.get("marker_diameter_mm", 14.0) * 1e-3  # Plug-in-Gait's default markers: 14 mm
+    for name, c in model.centres.items():
+        pts = {role: points[p] for role, p in c.points.items()}
+        if c.function == "chord":
+            width = _measure(values, str(c.width), name, model, recording)
+            points[name] = jc.chord_centre(pts["proximal"], pts["lateral"], pts["wand"], 0.5 * (width + diameter))
+            continue
+        ia = values.get("inter_asis_mm")
+        inter_asis = None if ia is None else ia * 1e-3
+        if c.function == "bell_hip":
+            points[name] = jc.bell_hip_centre(**pts, side=str(c.side), inter_asis=inter_asis)
+            continue
+        leg = _measure(values, f"{c.side}_leg_length_mm", name, model, recording)
+        other = values.get(f"{'right' if c.side == 'left' else 'left'}_leg_length_mm")
+        mean_leg = leg if other is None else 0.5 * (leg + other * 1e-3)
+        points[name] = jc.davis_hip_centre(
+            **pts,
+            side=str(c.side),
+            leg_length=leg,
+            mean_leg_length=mean_leg,
+            marker_diameter=diameter,
+            inter_asis=inter_asis,
+        )
     return points
 
 
-def _technical_frames(points: Mapping[str, NDArray[np.float64]], model: MarkerModel) -> dict[str, NDArray[np.float64]]:
-    from mocapfda.frames import segment_frames
+def _line_offset(
+    frames: NDArray[np.float64], start: NDArray[np.float64], end: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The constant rotation ``C = Ry(b) Rx(a)`` that turns a segment's Z onto the line ``start -> end``.
 
-    out = {}
+    The line is expressed in the segment's frame in every frame; its median
+    direction gives ``a = -asin(v_y)`` and ``b = atan2(v_x, v_z)``, the two
+    angles Plug-in-Gait's static foot offsets are (plantarflexion about Y,
+    rotation about X); ``R @ C`` is then the corrected frame.
+    """
+    v = np.einsum("nji,nj->ni", frames, end - start)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = v / np.linalg.norm(v, axis=1, keepdims=True)
+    ok = np.isfinite(v).all(axis=1)
+    if not ok.any():
+        raise ValueError("no frame has both the segment and the calibration line")
+    m = np.median(v[ok], axis=0)
+    m /= np.linalg.norm(m)
+    a, b = -np.arcsin(np.clip(m[1], -1.0, 1.0)), np.arctan2(m[0], m[2])
+    ry = np.array([[np.cos(b), 0.0, np.sin(b)], [0.0, 1.0, 0.0], [-np.sin(b), 0.0, np.cos(b)]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(a), -np.sin(a)], [0.0, np.sin(a), np.cos(a)]])
+    return ry @ rx
+
+
+def _technical_frames(
+    points: Mapping[str, NDArray[np.float64]],
+    model: MarkerModel,
+    calibration: Mapping[str, NDArray[np.float64]] | None = None,
+    *,
+    line_from_trial: bool = True,
+) -> dict[str, NDArray[np.float64]]:
+    """Segment frames in model order; each calibrated as soon as it is made (a later segment may use its axes).
+
+    ``calibration`` None: technical frames only (static calibration's input),
+    except that segments whose secondary direction is another segment's axis
+    use that segment's frame as made so far.
+    """
+    from mocapfda.frames import axes_frames, segment_frames
+
+    out: dict[str, NDArray[np.float64]] = {}
     for name, seg in model.segments.items():
-        f = segment_frames(
-            points[seg.z_start],
-            points[seg.z_end],
-            points[seg.plane],
-            origin=seg.origin,
-            plane_axis=seg.plane_axis,  # type: ignore[arg-type]
-        )
-        out[name] = np.asarray(f.rotation)
+        if seg.primary is not None and seg.secondary is not None:
+            p, q = seg.primary, seg.secondary
+            first = points[p.end] - points[p.start]
+            if q.segment:
+                from mocapfda.io._recording import parse_axis
+
+                second = out[q.segment] @ parse_axis(q.segment_axis, "segment_axis")
+            else:
+                second = points[q.end] - points[q.start]
+            r = axes_frames(first, second, primary_axis=p.axis, secondary_axis=q.axis)
+        else:
+            f = segment_frames(
+                points[seg.z_start],
+                points[seg.z_end],
+                points[seg.plane],
+                origin=seg.origin,
+                plane_axis=seg.plane_axis,  # type: ignore[arg-type]
+            )
+            r = np.asarray(f.rotation)
+        if calibration is not None and name in calibration:
+            r = r @ np.asarray(calibration[name], dtype=np.float64)
+        elif seg.calibration == "line" and line_from_trial and seg.line is not None:
+            # no static trial: the offset from this trial's own frames (the line's markers sit on the
+            # segment, so the offset is the same in every frame of a rigid segment; the median resists
+            # soft-tissue and marker noise)
+            r = r @ _line_offset(r, points[seg.line[0]], points[seg.line[1]])
+        out[name] = r
     return out
 
 
-def static_calibration(static: Recording, model: MarkerModel) -> dict[str, NDArray[np.float64]]:
+def static_calibration(
+    static: Recording, model: MarkerModel, subject: Mapping[str, float] | None = None
+) -> dict[str, NDArray[np.float64]]:
     """Technical-to-anatomical rotations from a static standing trial.
 
+    For each segment with ``calibration = "line"`` (Plug-in-Gait's static
+    foot offsets): the constant rotation that turns the segment's Z axis onto
+    the ``line`` (toe to heel marker), from the static trial's median.
     For each segment with ``calibration = "static"``: the anatomical frame is
     the lab frame while the subject stands in the neutral posture, so the
     constant rotation is ``C = R_technical^T``, with ``R_technical`` the mean
@@ -154,15 +315,24 @@ def static_calibration(static: Recording, model: MarkerModel) -> dict[str, NDArr
     static : Recording
         The static trial (same markers as the model's).
     model : MarkerModel
+    subject : dict, optional
+        Measurement overrides (mm) for the joint centres (:func:`subject_measurements`).
 
     Returns
     -------
     dict of str to ndarray, shape (3, 3)
     """
     rec, _ = prepare_recording(static, model)
-    frames = _technical_frames(model_points(rec, model), model)
+    points = model_points(rec, model, subject)
+    frames = _technical_frames(points, model, line_from_trial=False)
     out = {}
     for name, seg in model.segments.items():
+        if seg.calibration == "line" and seg.line is not None:
+            try:
+                out[name] = _line_offset(frames[name], points[seg.line[0]], points[seg.line[1]])
+            except ValueError as exc:
+                raise ValueError(f"{static.source or 'static trial'}: segment {name!r}: {exc}") from None
+            continue
         if seg.calibration != "static":
             continue
         r = frames[name]
@@ -181,19 +351,23 @@ def static_calibration(static: Recording, model: MarkerModel) -> dict[str, NDArr
 
 
 def segment_rotations(
-    recording: Recording, model: MarkerModel, calibration: Mapping[str, NDArray[np.float64]] | None = None
+    recording: Recording,
+    model: MarkerModel,
+    calibration: Mapping[str, NDArray[np.float64]] | None = None,
+    subject: Mapping[str, float] | None = None,
 ) -> dict[str, NDArray[np.float64]]:
-    """Anatomical (or technical) segment frames (n_frames, 3, 3) of a prepared recording."""
-    frames = _technical_frames(model_points(recording, model), model)
+    """Anatomical (or technical) segment frames (n_frames, 3, 3) of a prepared recording.
+
+    A ``calibration = "line"`` segment takes its offset from ``calibration``
+    (a static trial) when given, else from the recording itself.
+    """
     for name, seg in model.segments.items():
-        if seg.calibration == "static":
-            if calibration is None or name not in calibration:
-                raise ValueError(
-                    f"{model.source}: segment {name!r} asks for a static calibration; pass the subject's static "
-                    "trial (mocapfda curves: a 'static' column in the manifest)"
-                )
-            frames[name] = frames[name] @ np.asarray(calibration[name], dtype=np.float64)
-    return frames
+        if seg.calibration == "static" and (calibration is None or name not in calibration):
+            raise ValueError(
+                f"{model.source}: segment {name!r} asks for a static calibration; pass the subject's static "
+                "trial (mocapfda curves: a 'static' column in the manifest)"
+            )
+    return _technical_frames(model_points(recording, model, subject), model, calibration)
 
 
 def recording_angles(
@@ -202,25 +376,32 @@ def recording_angles(
     *,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     prepared: bool = False,
+    subject: Mapping[str, float] | None = None,
 ) -> pd.DataFrame:
     """Per-frame joint angles of a recording: a ``time`` column (s) and ``<joint>.<angle>`` columns (deg).
 
+    ``time`` is on the file's clock (the first frame at
+    :attr:`~mocapfda.io.Recording.start_time`), the clock its events use.
     NaN where a marker is missing.  ``prepared=True`` skips
-    :func:`prepare_recording` (already done).
+    :func:`prepare_recording` (already done).  ``subject``: measurement
+    overrides (mm) for the joint centres (:func:`subject_measurements`).
     """
     rec = recording if prepared else prepare_recording(recording, model)[0]
-    values = _angles_array(rec, model, calibration)
+    values = _angles_array(rec, model, calibration, subject)
     df = pd.DataFrame(values, columns=list(model.variables))
-    df.insert(0, "time", rec.time)
+    df.insert(0, "time", rec.start_time + rec.time)
     return df
 
 
 def _angles_array(
-    rec: Recording, model: MarkerModel, calibration: Mapping[str, NDArray[np.float64]] | None
+    rec: Recording,
+    model: MarkerModel,
+    calibration: Mapping[str, NDArray[np.float64]] | None,
+    subject: Mapping[str, float] | None = None,
 ) -> NDArray[np.float64]:
     from mocapfda.angles import GimbalLockWarning, joint_angles
 
-    rot = segment_rotations(rec, model, calibration)
+    rot = segment_rotations(rec, model, calibration, subject)
     eye = np.eye(3)
     out = np.empty((rec.n_frames, len(model.variables)))
     for k, joint in enumerate(model.joints.values()):
@@ -234,15 +415,19 @@ def _angles_array(
             # so a five-joint model's warning points at the one joint to change
             message = f"{rec.source}: joint {joint.name!r} ({joint.parent} -> {joint.child}): {w.message}"
             warnings.warn(message, w.category, stacklevel=2)
-        out[:, 3 * k : 3 * k + 3] = ang * np.asarray(joint.signs)
+        out[:, 3 * k : 3 * k + 3] = ang * np.asarray(joint.signs) + np.asarray(joint.offsets)
     return out
 
 
 # ---------------------------------------------------------------- cycles
 
 
-def cycle_events(recording: Recording, model: MarkerModel) -> NDArray[np.float64]:
+def cycle_events(recording: Recording, model: MarkerModel, side: str | None = None) -> NDArray[np.float64]:
     """Cycle boundaries (fractional frame indices) of a prepared recording, by the model's ``[cycles]``.
+
+    ``side`` (``"left"`` or ``"right"``) replaces ``cycles.side``: with
+    ``side = "each"`` the model is asked once per side, and ``heel_contacts``
+    then uses that side's heel.
 
     * ``events``: the file's events with ``label`` (default ``"Foot Strike"``)
       and the ``side`` as context (``Right``/``Left``).
@@ -255,12 +440,17 @@ def cycle_events(recording: Recording, model: MarkerModel) -> NDArray[np.float64
     spec = model.cycles
     if spec is None:
         raise ModelError(f"{model.source}: the model has no [cycles] table; say how to cut cycles")
+    if side is not None and side not in ("left", "right"):
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+    which = side or spec.side
+    if which == "each":
+        raise ValueError(f"{model.source}: cycles.side = 'each': ask for one side, cycle_events(..., side='left')")
     if spec.method == "events":
-        ev = recording.event_frames(spec.label, spec.side)
+        ev = recording.event_frames(spec.label, which)
         if ev.size == 0:
             labels = sorted({(e.label, e.context) for e in recording.events})
             raise ValueError(
-                f"{recording.source}: no {spec.label!r} events for side {spec.side!r} in the file"
+                f"{recording.source}: no {spec.label!r} events for side {which!r} in the file"
                 + (f" (it has {labels[:6]})" if labels else " (it has no events)")
                 + "; use cycles.method = 'heel_contacts' or 'extremum'"
             )
@@ -269,8 +459,9 @@ def cycle_events(recording: Recording, model: MarkerModel) -> NDArray[np.float64
     if spec.method == "heel_contacts":
         from mocapfda.gait_events import heel_contacts
 
-        heel, pelvis = points[spec.heel], points[spec.pelvis]  # type: ignore[index]
-        _need_finite(recording, {spec.heel: heel, spec.pelvis: pelvis})  # type: ignore[dict-item]
+        heel_name = spec.heel_of(which) if which else str(spec.heel)
+        heel, pelvis = points[heel_name], points[spec.pelvis]  # type: ignore[index]
+        _need_finite(recording, {heel_name: heel, spec.pelvis: pelvis})  # type: ignore[dict-item]
         direction = None
         if spec.direction is not None:
             from mocapfda.io._recording import parse_axis
@@ -357,37 +548,59 @@ def process_recording(
     model: MarkerModel,
     *,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
+    subject: Mapping[str, float] | None = None,
 ) -> TrialResult:
     """One trial: prepared markers -> angles -> cycle events -> time-normalised cycles.
 
     A cycle that touches a NaN frame of a joint's angles (a marker gap left
     after filling) is dropped for that joint and counted, never averaged.
+
+    With ``cycles.side = "each"`` every joint is cut at the events of its own
+    side (``joints.*.side``): cycle ``k`` of a left joint runs between the
+    ``k``-th and ``k+1``-th left events.  The sides may have different numbers
+    of cycles; the result holds as many as the side with most, a side's
+    missing ones NaN and not kept.  ``events`` are then the right side's and
+    the report gives both (``events_by_side``, ``cycles_found_by_side``).
     """
     from mocapfda.cycles import time_normalise
 
     if model.cycles is None:
         raise ModelError(f"{model.source}: the model has no [cycles] table; say how to cut cycles")
     rec, report = prepare_recording(recording, model)
-    angles = _angles_array(rec, model, calibration)
-    events = cycle_events(rec, model)
+    angles = _angles_array(rec, model, calibration, subject)
     n_points = model.cycles.n_points
     n_vars = len(model.variables)
     joints = list(model.joints)
-    report["cycles_found"] = max(int(events.size) - 1, 0)
-    if events.size < 2:
-        report["cycles_kept"] = dict.fromkeys(joints, 0)
-        report["dropped"] = []
-        return TrialResult(
-            np.empty((0, n_points, n_vars)), model.variables, events, np.zeros((0, len(joints)), bool), report
-        )
-    cycles = time_normalise(angles, events, n_points)
-    touches = np.asarray(_spans_with_nan(angles, events).reshape(-1, len(joints), 3).any(axis=2), dtype=bool)
-    kept = ~touches
-    cycles[np.repeat(touches, 3, axis=1)[:, None, :].repeat(n_points, axis=1)] = np.nan
+    per_side = model.cycles.side == "each"
+    sides = ("left", "right") if per_side else (None,)
+    events_of = {s: cycle_events(rec, model, side=s) for s in sides}
+    groups = {s: [k for k, j in enumerate(model.joints.values()) if not per_side or j.side == s] for s in sides}
+    n_cycles = max(max(int(ev.size) - 1, 0) for ev in events_of.values())
+    cycles = np.full((n_cycles, n_points, n_vars), np.nan)
+    kept = np.zeros((n_cycles, len(joints)), dtype=bool)
+    dropped = []
+    for s in sides:
+        ev, ks = events_of[s], groups[s]
+        if ev.size < 2 or not ks:
+            continue
+        cols = np.array([3 * k + a for k in ks for a in range(3)], dtype=np.intp)
+        part = angles[:, cols]
+        cyc = time_normalise(part, ev, n_points)
+        touches = np.asarray(_spans_with_nan(part, ev).reshape(-1, len(ks), 3).any(axis=2), dtype=bool)
+        cyc[np.repeat(touches, 3, axis=1)[:, None, :].repeat(n_points, axis=1)] = np.nan
+        m = cyc.shape[0]
+        cycles[:m, :, cols] = cyc
+        kept[:m, ks] = ~touches
+        dropped += [(int(c), ks[i]) for c, i in zip(*np.nonzero(touches))]
+    events = events_of["right" if per_side else None]
+    report["cycles_found"] = n_cycles
+    if per_side:
+        report["cycles_found_by_side"] = {s: max(int(events_of[s].size) - 1, 0) for s in sides}
+        report["events_by_side"] = {s: [float(v) for v in events_of[s]] for s in sides}
     report["cycles_kept"] = {j: int(kept[:, k].sum()) for k, j in enumerate(joints)}
     report["dropped"] = [
-        {"cycle": int(c), "joint": joints[k], "reason": "touches missing marker data (NaN) after gap filling"}
-        for c, k in zip(*np.nonzero(touches))
+        {"cycle": c, "joint": joints[k], "reason": "touches missing marker data (NaN) after gap filling"}
+        for c, k in sorted(dropped)
     ]
     return TrialResult(cycles, model.variables, events, kept, report)
 
@@ -402,6 +615,7 @@ def process_file(
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     reader_options: Mapping[str, Any] | None = None,
     reader: Callable[..., Recording] | None = None,
+    subject_measurements: Mapping[str, float] | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One file to rows of the curves table and its report: a pure function of its arguments.
 
@@ -413,7 +627,7 @@ def process_file(
     message naming the file.
     """
     rec = (reader or read_recording)(path, **dict(reader_options or {}))
-    result = process_recording(rec, model, calibration=calibration)
+    result = process_recording(rec, model, calibration=calibration, subject=subject_measurements)
     report = {"file": str(path), "subject": subject, "session": session, "trial": trial, **result.report}
     return result.table(subject, session, trial), report
 

@@ -312,8 +312,26 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
         source=str(p),
         units=units,
         outputs=outputs,
-        meta={"format": "c3d", "header_frames": expected},
+        meta={"format": "c3d", "header_frames": expected, "processing": _processing(params)},
     )
+
+
+def _processing(params: Mapping) -> dict[str, float]:
+    """The PROCESSING group's numeric scalars (Vicon's subject measurements: ``LLegLength``, ``RKneeWidth``, ... mm)."""
+    group = params.get("PROCESSING") if isinstance(params, Mapping) else None
+    out: dict[str, float] = {}
+    if not isinstance(group, Mapping):
+        return out
+    for name, entry in group.items():
+        if name.startswith("__") or not isinstance(entry, Mapping):
+            continue
+        try:
+            value = np.asarray(entry.get("value"), dtype=np.float64).ravel()
+        except (TypeError, ValueError):
+            continue  # text parameters (a model name, say) are not measurements
+        if value.size == 1 and np.isfinite(value[0]):
+            out[str(name).strip()] = float(value[0])
+    return out
 
 
 def write_c3d(
