@@ -201,6 +201,8 @@ def model_points(
     values = subject_measurements(recording, model, subject)
     diameter = values.get("marker_diameter_mm", 14.0) * 1e-3  # Plug-in-Gait's default markers: 14 mm
     for name, c in model.centres.items():
+        if any(p not in points for p in c.points.values()):
+            continue  # a centre no segment uses (check_markers has vouched for every one in use)
         pts = {role: points[p] for role, p in c.points.items()}
         if c.function == "chord":
             width = _measure(values, str(c.width), name, model, recording)
