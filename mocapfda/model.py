@@ -42,6 +42,51 @@ a static standing trial: see :func:`mocapfda.sessions.static_calibration`),
 default ``"Foot Strike"``) and ``direction`` (heel_contacts' progression
 axis, default from the pelvis' travel).
 
+Plug-in-Gait-class keys (the shipped ``plug_in_gait_lower`` model uses them all; its conventions
+are in ``docs/plug_in_gait.md``)::
+
+    [lab]
+    up = "z"
+    forward = "facing"          # the horizontal file axis closest to (left - right) x up:
+    facing = { left = "LASI", right = "RASI" }   # a treadmill's progression, from the pelvis
+    [subject]                   # measurements in mm; the C3D's PROCESSING group wins over these
+    marker_diameter_mm = 14     # (LLegLength, RKneeWidth, ...: MEASUREMENTS), the command line's
+    right_leg_length_mm = 900   # --subject over both
+    [centres.RHJC]              # joint centres by named regressions (mocapfda.joint_centres)
+    function = "davis_hip"      # davis_hip | bell_hip: lasi, rasi, sacr, side
+    lasi = "LASI"
+    rasi = "RASI"
+    sacr = "SACR"
+    side = "right"
+    [centres.RKJC]
+    function = "chord"          # chord: proximal, lateral, wand, width (a [subject] width)
+    proximal = "RHJC"
+    lateral = "RKNE"
+    wand = "RTHI"
+    width = "right_knee_width_mm"
+    [segments.pelvis]           # a frame from two directions, any axes, flips with "-"
+    primary = { axis = "y", from = "RASI", to = "LASI" }
+    secondary = { axis = "x", from = "SACR", to = "MIDASIS" }
+    [segments.r_foot]
+    primary = { axis = "z", from = "RTOE", to = "RAJC" }
+    secondary = { axis = "y", segment = "r_tibia", segment_axis = "y" }   # another segment's axis
+    calibration = "line"        # Z turned onto the toe -> heel line (static foot offsets), from
+    line = ["RTOE", "RHEE"]     # the static trial if given, else from the trial itself
+    [joints.ankle_r]
+    ...
+    signs = [-1, 1, 1]
+    offsets = [-90, 0, 0]       # degrees, added after the signs
+    side = "right"              # with [cycles] side = "each"
+    [cycles]
+    side = "each"               # each joint cut at its own side's events
+    heel = { left = "LHEE", right = "RHEE" }   # heel_contacts with side = "each"
+
+Centres may use markers, virtual points and the centres above them; virtual
+points come before centres and cannot use them.  A ``primary`` direction
+runs between two points; a ``secondary`` between two points or along
+another (earlier) segment's axis; the third axis completes a right-handed
+frame (:func:`mocapfda.frames.axes_frames`).
+
 Virtual points (``[virtual]``): ``mean`` of markers, or one ``marker``, each
 with an optional ``offset`` (metres along the lab axes, applied after the
 ``[lab]`` turn).  A virtual point may use virtual points defined above it.
@@ -271,7 +316,7 @@ class MarkerModel:
         listing = f"the file has {', '.join(have[:12])}{' ...' if len(have) > 12 else ''}"
         count = "a marker" if len(missing) == 1 else f"{len(missing)} markers"
         raise ModelError(
-            f"{self.source or 'model'}: {source} lacks {count} the model needs: {'; '.join(parts)}; {listing}; "
+            f"{self.source or 'model'}: {'; '.join(parts)}: {count} {source} lacks ({listing}); "
             "fix the model file or the file's labels"
         )
 

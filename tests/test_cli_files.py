@@ -214,7 +214,8 @@ def test_angles_command_on_the_real_treadmill(tmp_path):
     assert main(["angles", "--model", str(KNEE_MODEL), str(TREADMILL), "--out", str(tmp_path)]) == 0
     df = pd.read_csv(tmp_path / "angles.csv")
     assert list(df.columns) == ["time", "knee_r.flexion", "knee_r.adduction", "knee_r.rotation"]
-    assert len(df) == 1206 and df["time"].iloc[1] == pytest.approx(0.01)
+    # the file's clock: its first frame is frame 45 at 100 Hz, the clock its events use (issue 24, item 8)
+    assert len(df) == 1206 and df["time"].iloc[0] == pytest.approx(0.44) and df["time"].iloc[1] == pytest.approx(0.45)
     assert (tmp_path / "angles.png").stat().st_size > 0
 
 

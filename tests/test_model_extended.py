@@ -204,7 +204,7 @@ def test_several_absent_markers_are_all_named():
     with pytest.raises(ModelError) as info:
         model.check_markers(have, source="walk.c3d")
     msg = str(info.value)
-    assert "walk.c3d lacks 3 markers" in msg
+    assert "3 markers walk.c3d lacks" in msg
     for m in ("'LTOE'", "'RKNE'", "'LPSI'"):
         assert f"names marker {m}" in msg
     assert "closest labels in the file: R_KNE" in msg

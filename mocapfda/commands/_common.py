@@ -15,7 +15,10 @@ EXIT_FAILED = 1
 
 def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--model", required=True, metavar="MODEL.toml", help="marker-model file, or a built-in: robot_arm, lower_limb"
+        "--model",
+        required=True,
+        metavar="MODEL.toml",
+        help="marker-model file, or a built-in: robot_arm, lower_limb, plug_in_gait_lower",
     )
     parser.add_argument(
         "--units",

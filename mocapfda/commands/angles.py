@@ -13,6 +13,9 @@ Writes to --out:
   angles.png   the angles over time
 
 Short gaps are filled first (the model's [gaps] max_gap_s, default 0.1 s).
+Models with joint-centre regressions (plug_in_gait_lower) need the subject's measurements: read from
+the C3D's PROCESSING group (LLegLength, RKneeWidth, ...), else the model's [subject] table, else
+--subject right_leg_length_mm=905 (repeatable; millimetres; wins over both).
 Rerunning into a folder that already holds these files is refused unless --overwrite;
 files are written to a temporary name and renamed when complete.
 Exit status: 0 done, 1 the file could not be processed, 2 bad model/arguments/output folder, or the file
@@ -30,7 +33,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--static", metavar="FILE", default=None, help='static standing trial (models with calibration = "static")'
     )
+    parser.add_argument(
+        "--subject",
+        action="append",
+        default=[],
+        metavar="KEY=MM",
+        help="a subject measurement in mm (e.g. left_knee_width_mm=105), over the file's and the model's",
+    )
     parser.add_argument("--overwrite", action="store_true", help="replace outputs of an earlier run in --out")
+
+
+def parse_subject(items: list[str]) -> dict[str, float]:
+    """``["right_leg_length_mm=905", ...]`` -> ``{"right_leg_length_mm": 905.0}``; a clear ValueError else."""
+    from mocapfda.model import MEASUREMENTS
+
+    out: dict[str, float] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or key not in MEASUREMENTS:
+            raise ValueError(
+                f"--subject {item!r}: give KEY=MM with KEY one of {', '.join(MEASUREMENTS)} (e.g. --subject "
+                "right_leg_length_mm=905)"
+            )
+        try:
+            number = float(value)
+        except ValueError:
+            raise ValueError(f"--subject {item!r}: {value.strip()!r} is not a number of millimetres") from None
+        if not (number > 0 and number < float("inf")):
+            raise ValueError(f"--subject {item!r}: a measurement must be a positive number of millimetres")
+        out[key] = number
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         model = load_model(args.model)
+        subject = parse_subject(args.subject)
         # made when the result is written: a file that fails leaves no empty folder behind
         out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.file,), create=False)
     except ValueError as exc:
@@ -57,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
 
         opts = reader_options(args)
         with IsolatedReader() as read:  # a reader crash on a corrupted file is an error line, not a crash
-            calibration = static_calibration(read(args.static, **opts), model) if args.static else None
-            angles = recording_angles(read(args.file, **opts), model, calibration=calibration)
+            calibration = static_calibration(read(args.static, **opts), model, subject) if args.static else None
+            angles = recording_angles(read(args.file, **opts), model, calibration=calibration, subject=subject)
     except ReaderStartError as exc:  # not the file's fault: say so, without naming it as the culprit
         say_error(str(exc))
         return EXIT_USAGE

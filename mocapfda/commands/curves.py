@@ -238,7 +238,9 @@ def _figures(curves: Any, out: Path, normalisation: str) -> None:
         fig = Figure(figsize=(6, 3.5))
         ax = fig.subplots()
         for (subject, session), g in sel.groupby(["subject", "session"], sort=False):
-            ax.plot(g["pct"], g["value"], lw=1, label=f"{subject}/{session}")
+            # "/" alone when neither is labelled: name only what is there
+            label = "/".join(str(v) for v in (subject, session) if str(v)) or "unlabelled"
+            ax.plot(g["pct"], g["value"], lw=1, label=label)
         ax.set_xlabel("% of cycle")
         ax.set_ylabel(f"{var} (deg)")
         ax.set_title(f"{var}: session curves")
