@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from mocapfda.io import read_recording
+from mocapfda.joint_centres import hip_pelvis_frame
 from mocapfda.model import load_model
 from mocapfda.sessions import (
     model_points,
@@ -89,9 +90,12 @@ def test_joint_centres_agree_with_vicon_bones(rec, model):
         hjc = np.linalg.norm(points[f"{side}HJC"] - rec.markers[f"{side}FEP"], axis=1)
         kjc = np.linalg.norm(points[f"{side}KJC"] - rec.markers[f"{side}FEO"], axis=1)
         ajc = np.linalg.norm(points[f"{side}AJC"] - rec.markers[f"{side}TIO"], axis=1)
-        # 1.70 mm, all of it medial-lateral: Vicon's inter-ASIS distance came from a static trial the file
-        # does not hold (213.3 mm against the trial's median of the markers' 216.7 mm)
-        assert np.nanmean(hjc) < 1.8e-3 and np.nanmax(hjc) < 2.0e-3
+        # 1.64 mm, all of it medial-lateral: Vicon's inter-ASIS distance came from a static trial the file
+        # does not hold (about 213.3 mm against the trial's median of the markers' 216.6 mm)
+        assert np.nanmean(hjc) < 1.7e-3 and np.nanmax(hjc) < 1.7e-3
+        _, pelvis = hip_pelvis_frame(rec.markers["LASI"], rec.markers["RASI"], points["SACR"])
+        local = np.einsum("nji,nj->ni", pelvis, points[f"{side}HJC"] - rec.markers[f"{side}FEP"])
+        assert np.nanmax(np.abs(local[:, [0, 2]])) < 1e-5  # forward and up: within 0.01 mm
         assert np.nanmean(kjc) < 0.5e-3
         assert np.nanmean(ajc) < 0.1e-3
 
@@ -169,3 +173,27 @@ def test_static_foot_offsets(rec, model):
     diff = (moved["ankle_r.dorsiflexion"] - base["ankle_r.dorsiflexion"]).to_numpy()
     assert np.nanstd(diff) < 0.2 and abs(np.nanmean(diff)) > 1.0
     np.testing.assert_allclose(moved["ankle_l.dorsiflexion"], base["ankle_l.dorsiflexion"], atol=1e-9)
+
+
+def test_per_side_heel_contacts_follow_each_sides_annotated_strikes(rec):
+    import sys
+    from importlib import resources
+
+    from mocapfda.model import parse_model
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+    doc = tomllib.loads(resources.files("mocapfda.models").joinpath("plug_in_gait_lower.toml").read_text())
+    doc["cycles"] = {"method": "heel_contacts", "side": "each", "heel": {"left": "LHEE", "right": "RHEE"}}
+    doc["cycles"]["pelvis"] = "SACR"
+    model = parse_model(doc, "pig-heel-contacts")
+    result = process_recording(rec, model)
+    for side in ("left", "right"):
+        found = np.asarray(result.report["events_by_side"][side])
+        truth = rec.event_frames("Foot Strike", side.capitalize())
+        # each detected strike is near one of its own side's annotated strikes (a stride is ~115 frames,
+        # the other side's strikes ~57 frames away): the heel used is that side's
+        gap = np.abs(found[:, None] - truth[None, :]).min(axis=1)
+        assert found.size >= truth.size - 2 and np.median(gap) < 8, (side, gap)
