@@ -122,9 +122,10 @@ def _facing_axis(rec: Recording, model: MarkerModel) -> str:
 
     left, right = model.facing  # type: ignore[misc]  # validated: facing goes with forward = "facing"
     up = parse_axis(str(model.up), "lab.up")
-    across = rec.markers[left] - rec.markers[right]
-    ahead = np.nanmedian(np.cross(across, up), axis=0)
-    if not np.isfinite(ahead).all() or np.linalg.norm(ahead) == 0:
+    across = np.cross(rec.markers[left] - rec.markers[right], up)
+    seen = np.isfinite(across).all(axis=1)
+    ahead = np.median(across[seen], axis=0) if seen.any() else np.zeros(3)
+    if np.linalg.norm(ahead) == 0:
         raise ValueError(
             f"{rec.source}: lab.facing: {left} and {right} are never both seen, so the facing direction is "
             "unknown; set lab.forward to the file's axis of progression"

@@ -197,3 +197,23 @@ def test_per_side_heel_contacts_follow_each_sides_annotated_strikes(rec):
         # the other side's strikes ~57 frames away): the heel used is that side's
         gap = np.abs(found[:, None] - truth[None, :]).min(axis=1)
         assert found.size >= truth.size - 2 and np.median(gap) < 8, (side, gap)
+
+
+def test_refusals_of_the_pipeline(rec, model):
+    import dataclasses as dc
+
+    from mocapfda.sessions import cycle_events
+
+    markers = dict(rec.markers)
+    markers["LASI"] = np.full_like(markers["LASI"], np.nan)
+    blind = dc.replace(rec, markers=markers)
+    with pytest.raises(ValueError, match="lab.facing: LASI and RASI are never both seen"):
+        recording_angles(blind, model)
+    heels = dict(rec.markers)
+    heels["RHEE"] = np.full_like(heels["RHEE"], np.nan)
+    with pytest.raises(ValueError, match="segment 'r_foot': no frame has both the segment and the calibration line"):
+        static_calibration(dc.replace(rec, markers=heels), model)
+    with pytest.raises(ValueError, match="side must be 'left' or 'right'"):
+        cycle_events(rec, model, side="middle")
+    with pytest.raises(ValueError, match="ask for one side"):
+        cycle_events(rec, model)
