@@ -72,6 +72,8 @@ are in ``docs/plug_in_gait.md``)::
     secondary = { axis = "y", segment = "r_tibia", segment_axis = "y" }   # another segment's axis
     calibration = "line"        # Z turned onto the toe -> heel line (static foot offsets), from
     line = ["RTOE", "RHEE"]     # the static trial if given, else from the trial itself
+    flat = true                 # optional: in the static trial the line is levelled first (the
+                                # heel taken at the toe's height: Plug-in-Gait's flat-foot option)
     [joints.ankle_r]
     ...
     signs = [-1, 1, 1]
@@ -199,6 +201,7 @@ class Segment:
     primary: Direction | None = None
     secondary: Direction | None = None
     line: tuple[str, str] | None = None
+    flat: bool = False
 
     @property
     def points(self) -> tuple[str, ...]:
@@ -355,7 +358,7 @@ _TOP = {"model", "lab", "virtual", "centres", "subject", "segments", "joints", "
 _MODEL_KEYS = {"name", "description"}
 _LAB_KEYS = {"up", "forward", "min_travel_m", "facing"}
 _GAP_KEYS = {"max_gap_s"}
-_SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration", "primary", "secondary", "line"}
+_SEG_KEYS = {"z_start", "z_end", "plane", "plane_axis", "origin", "calibration", "primary", "secondary", "line", "flat"}
 _JOINT_KEYS = {"parent", "child", "sequence", "names", "signs", "unwrap", "offsets", "side"}
 _DIRECTION_KEYS = {"axis", "from", "to", "segment", "segment_axis"}
 
@@ -591,6 +594,15 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             line = (ln[0].strip(), ln[1].strip())
         elif "line" in spec:
             raise _err(src, f'{where}.line is used only with calibration = "line"')
+        flat = spec.get("flat", False)
+        if not isinstance(flat, bool):
+            raise _err(src, f"{where}.flat must be true or false, got {flat!r}")
+        if flat and (cal != "line" or up is None):
+            raise _err(
+                src,
+                f'{where}.flat = true (the line levelled in the static trial: a flat foot) needs calibration = "line" '
+                "and a [lab] table with up (the static trial's vertical)",
+            )
         if "primary" in spec or "secondary" in spec:
             mixed = [k for k in ("z_start", "z_end", "plane", "plane_axis", "origin") if k in spec]
             if mixed:
@@ -606,7 +618,9 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
                     f"{where}.secondary.segment {dirs[1].segment!r} is not a segment defined above; "
                     f"segments so far: {', '.join(segments) or 'none'}",
                 )
-            segments[sname] = Segment(sname, "", "", "", calibration=cal, primary=dirs[0], secondary=dirs[1], line=line)
+            segments[sname] = Segment(
+                sname, "", "", "", calibration=cal, primary=dirs[0], secondary=dirs[1], line=line, flat=flat
+            )
             continue
         for k in ("z_start", "z_end", "plane"):
             if k not in spec:
@@ -626,6 +640,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             origin,
             cal,
             line=line,
+            flat=flat,
         )
 
     joints: dict[str, Joint] = {}

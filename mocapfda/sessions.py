@@ -306,7 +306,9 @@ def static_calibration(
 
     For each segment with ``calibration = "line"`` (Plug-in-Gait's static
     foot offsets): the constant rotation that turns the segment's Z axis onto
-    the ``line`` (toe to heel marker), from the static trial's median.
+    the ``line`` (toe to heel marker), from the static trial's median; with
+    ``flat = true`` the line's end is taken at its start's height first (a
+    flat foot: the line is horizontal in the static trial).
     For each segment with ``calibration = "static"``: the anatomical frame is
     the lab frame while the subject stands in the neutral posture, so the
     constant rotation is ``C = R_technical^T``, with ``R_technical`` the mean
@@ -331,8 +333,11 @@ def static_calibration(
     out = {}
     for name, seg in model.segments.items():
         if seg.calibration == "line" and seg.line is not None:
+            start, end = points[seg.line[0]], points[seg.line[1]]
+            if seg.flat:  # the subject stands with the sole flat: the line is horizontal (lab Z is up)
+                end = np.column_stack([end[:, :2], start[:, 2]])
             try:
-                out[name] = _line_offset(frames[name], points[seg.line[0]], points[seg.line[1]])
+                out[name] = _line_offset(frames[name], start, end)
             except ValueError as exc:
                 raise ValueError(f"{static.source or 'static trial'}: segment {name!r}: {exc}") from None
             continue

@@ -217,3 +217,37 @@ def test_refusals_of_the_pipeline(rec, model):
         cycle_events(rec, model, side="middle")
     with pytest.raises(ValueError, match="ask for one side"):
         cycle_events(rec, model)
+
+
+def test_flat_foot_levels_the_line_in_the_static_trial(rec):
+    import sys
+    from importlib import resources
+
+    from mocapfda.model import ModelError, parse_model
+    from mocapfda.sessions import prepare_recording, segment_rotations
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+    doc = tomllib.loads(resources.files("mocapfda.models").joinpath("plug_in_gait_lower.toml").read_text())
+    doc["segments"]["r_foot"]["flat"] = True
+    flat = parse_model(doc, "pig-flat")
+    # a standing snapshot: one frame of the trial held for 20 frames
+    still = {k: np.repeat(v[600:601], 20, axis=0) for k, v in rec.markers.items()}
+    static = dataclasses.replace(rec, markers=still, events=())
+    prepared, _ = prepare_recording(static, flat)
+    toe_heel = prepared.markers["RHEE"] - prepared.markers["RTOE"]
+    for model_, want in ((flat, toe_heel * [1, 1, 0]), (load_model("plug_in_gait_lower"), toe_heel)):
+        foot_z = segment_rotations(prepared, model_, static_calibration(static, model_))["r_foot"][:, :, 2]
+        # the calibrated Z runs along the line (levelled with flat = true) in the static trial
+        np.testing.assert_allclose(foot_z, want / np.linalg.norm(want, axis=1, keepdims=True), atol=1e-9)
+    assert abs(toe_heel[0, 2]) > 0.005  # the heel marker sits higher than the toe marker: levelling matters
+    doc["segments"]["l_foot"]["flat"] = "yes"
+    with pytest.raises(ModelError, match="l_foot.flat must be true or false"):
+        parse_model(doc, "pig-flat")
+    doc["segments"]["l_foot"]["flat"] = True
+    doc["segments"]["l_foot"].pop("calibration")
+    doc["segments"]["l_foot"].pop("line")
+    with pytest.raises(ModelError, match='flat = true .* needs calibration = "line"'):
+        parse_model(doc, "pig-flat")
