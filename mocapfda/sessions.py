@@ -182,11 +182,11 @@ def _measure(values: Mapping[str, float], key: str, centre: str, model: MarkerMo
 
 
 def model_points(
-    recording: Recording, model: MarkerModel, subject: Mapping[str, float] | None = None
+    recording: Recording, model: MarkerModel, measurements: Mapping[str, float] | None = None
 ) -> dict[str, NDArray[np.float64]]:
     """Markers, the model's virtual points and joint centres, (n_frames, 3) each, in the recording's axes.
 
-    ``subject``: measurement overrides (mm), see :func:`subject_measurements`.
+    ``measurements``: measurement overrides (mm), see :func:`subject_measurements`.
     """
     from mocapfda import joint_centres as jc
 
@@ -199,7 +199,7 @@ def model_points(
         points[name] = p
     if not model.centres:
         return points
-    values = subject_measurements(recording, model, subject)
+    values = subject_measurements(recording, model, measurements)
     diameter = values.get("marker_diameter_mm", 14.0) * 1e-3  # Plug-in-Gait's default markers: 14 mm
     for name, c in model.centres.items():
         if any(p not in points for p in c.points.values()):
@@ -300,7 +300,7 @@ def _technical_frames(
 
 
 def static_calibration(
-    static: Recording, model: MarkerModel, subject: Mapping[str, float] | None = None
+    static: Recording, model: MarkerModel, measurements: Mapping[str, float] | None = None
 ) -> dict[str, NDArray[np.float64]]:
     """Technical-to-anatomical rotations from a static standing trial.
 
@@ -320,7 +320,7 @@ def static_calibration(
     static : Recording
         The static trial (same markers as the model's).
     model : MarkerModel
-    subject : dict, optional
+    measurements : dict, optional
         Measurement overrides (mm) for the joint centres (:func:`subject_measurements`).
 
     Returns
@@ -328,7 +328,7 @@ def static_calibration(
     dict of str to ndarray, shape (3, 3)
     """
     rec, _ = prepare_recording(static, model)
-    points = model_points(rec, model, subject)
+    points = model_points(rec, model, measurements)
     frames = _technical_frames(points, model, line_from_trial=False)
     out = {}
     for name, seg in model.segments.items():
@@ -362,7 +362,7 @@ def segment_rotations(
     recording: Recording,
     model: MarkerModel,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
-    subject: Mapping[str, float] | None = None,
+    measurements: Mapping[str, float] | None = None,
 ) -> dict[str, NDArray[np.float64]]:
     """Anatomical (or technical) segment frames (n_frames, 3, 3) of a prepared recording.
 
@@ -375,7 +375,7 @@ def segment_rotations(
                 f"{model.source}: segment {name!r} asks for a static calibration; pass the subject's static "
                 "trial (mocapfda curves: a 'static' column in the manifest)"
             )
-    return _technical_frames(model_points(recording, model, subject), model, calibration)
+    return _technical_frames(model_points(recording, model, measurements), model, calibration)
 
 
 def recording_angles(
@@ -384,18 +384,18 @@ def recording_angles(
     *,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     prepared: bool = False,
-    subject: Mapping[str, float] | None = None,
+    measurements: Mapping[str, float] | None = None,
 ) -> pd.DataFrame:
     """Per-frame joint angles of a recording: a ``time`` column (s) and ``<joint>.<angle>`` columns (deg).
 
     ``time`` is on the file's clock (the first frame at
     :attr:`~mocapfda.io.Recording.start_time`), the clock its events use.
     NaN where a marker is missing.  ``prepared=True`` skips
-    :func:`prepare_recording` (already done).  ``subject``: measurement
+    :func:`prepare_recording` (already done).  ``measurements``: measurement
     overrides (mm) for the joint centres (:func:`subject_measurements`).
     """
     rec = recording if prepared else prepare_recording(recording, model)[0]
-    values = _angles_array(rec, model, calibration, subject)
+    values = _angles_array(rec, model, calibration, measurements)
     df = pd.DataFrame(values, columns=list(model.variables))
     df.insert(0, "time", rec.start_time + rec.time)
     return df
@@ -405,11 +405,11 @@ def _angles_array(
     rec: Recording,
     model: MarkerModel,
     calibration: Mapping[str, NDArray[np.float64]] | None,
-    subject: Mapping[str, float] | None = None,
+    measurements: Mapping[str, float] | None = None,
 ) -> NDArray[np.float64]:
     from mocapfda.angles import GimbalLockWarning, joint_angles
 
-    rot = segment_rotations(rec, model, calibration, subject)
+    rot = segment_rotations(rec, model, calibration, measurements)
     eye = np.eye(3)
     out = np.empty((rec.n_frames, len(model.variables)))
     for k, joint in enumerate(model.joints.values()):
@@ -556,7 +556,7 @@ def process_recording(
     model: MarkerModel,
     *,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
-    subject: Mapping[str, float] | None = None,
+    measurements: Mapping[str, float] | None = None,
 ) -> TrialResult:
     """One trial: prepared markers -> angles -> cycle events -> time-normalised cycles.
 
@@ -575,7 +575,7 @@ def process_recording(
     if model.cycles is None:
         raise ModelError(f"{model.source}: the model has no [cycles] table; say how to cut cycles")
     rec, report = prepare_recording(recording, model)
-    angles = _angles_array(rec, model, calibration, subject)
+    angles = _angles_array(rec, model, calibration, measurements)
     n_points = model.cycles.n_points
     n_vars = len(model.variables)
     joints = list(model.joints)
@@ -623,7 +623,7 @@ def process_file(
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     reader_options: Mapping[str, Any] | None = None,
     reader: Callable[..., Recording] | None = None,
-    subject_measurements: Mapping[str, float] | None = None,
+    measurements: Mapping[str, float] | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One file to rows of the curves table and its report: a pure function of its arguments.
 
@@ -635,7 +635,7 @@ def process_file(
     message naming the file.
     """
     rec = (reader or read_recording)(path, **dict(reader_options or {}))
-    result = process_recording(rec, model, calibration=calibration, subject=subject_measurements)
+    result = process_recording(rec, model, calibration=calibration, measurements=measurements)
     report = {"file": str(path), "subject": subject, "session": session, "trial": trial, **result.report}
     return result.table(subject, session, trial), report
 

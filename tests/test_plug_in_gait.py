@@ -123,7 +123,7 @@ def test_a_file_without_measurements_is_refused_with_the_ways_to_give_them(rec, 
     with pytest.raises(ValueError, match=r"needs the subject's (left|right)_leg_length_mm.*--subject"):
         recording_angles(bare, model)
     given = {k: v for k, v in subject_measurements(rec, model).items()}
-    ok = recording_angles(bare, model, subject=given)
+    ok = recording_angles(bare, model, measurements=given)
     np.testing.assert_allclose(ok.to_numpy(), recording_angles(rec, model).to_numpy(), equal_nan=True)
 
 

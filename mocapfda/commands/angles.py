@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         model = load_model(args.model)
-        subject = parse_subject(args.subject)
+        measurements = parse_subject(args.subject)
         # made when the result is written: a file that fails leaves no empty folder behind
         out = check_out_dir(args.out, OUTPUTS, overwrite=args.overwrite, inputs=(args.file,), create=False)
     except ValueError as exc:
@@ -91,8 +91,10 @@ def run(args: argparse.Namespace) -> int:
 
         opts = reader_options(args)
         with IsolatedReader() as read:  # a reader crash on a corrupted file is an error line, not a crash
-            calibration = static_calibration(read(args.static, **opts), model, subject) if args.static else None
-            angles = recording_angles(read(args.file, **opts), model, calibration=calibration, subject=subject)
+            calibration = static_calibration(read(args.static, **opts), model, measurements) if args.static else None
+            angles = recording_angles(
+                read(args.file, **opts), model, calibration=calibration, measurements=measurements
+            )
     except ReaderStartError as exc:  # not the file's fault: say so, without naming it as the culprit
         say_error(str(exc))
         return EXIT_USAGE
