@@ -42,7 +42,7 @@ a static standing trial: see :func:`mocapfda.sessions.static_calibration`),
 default ``"Foot Strike"``) and ``direction`` (heel_contacts' progression
 axis, default from the pelvis' travel).
 
-Plug-in-Gait-class keys (the shipped ``plug_in_gait_lower`` model uses them all; its conventions
+Plug-in-Gait-class keys (the shipped ``plug_in_gait_lower`` model uses most of them; its conventions
 are in ``docs/plug_in_gait.md``)::
 
     [lab]
@@ -306,9 +306,9 @@ class MarkerModel:
         have_set = set(have)
         missing: dict[str, list[str]] = {}  # marker -> the model keys that name it, every one reported
         for key, point in self._uses():
-            for m in self._leaves(point):
-                if m not in have_set and key not in missing.setdefault(m, []):
-                    missing[m].append(key)
+            for m, where in self._leaf_keys(point, key):
+                if m not in have_set and where not in missing.setdefault(m, []):
+                    missing[m].append(where)
         if not missing:
             return
         parts = []
@@ -322,6 +322,15 @@ class MarkerModel:
             f"{self.source or 'model'}: {'; '.join(parts)}: {count} {source} lacks ({listing}); "
             "fix the model file or the file's labels"
         )
+
+    def _leaf_keys(self, point: str, key: str) -> list[tuple[str, str]]:
+        """Recorded markers behind ``point``, each with the innermost key that names it (a centre's role)."""
+        if point in self.virtual:
+            return [lk for p in self.virtual[point].markers for lk in self._leaf_keys(p, f"virtual.{point}")]
+        if point in self.centres:
+            c = self.centres[point]
+            return [lk for role, p in c.points.items() for lk in self._leaf_keys(p, f"centres.{c.name}.{role}")]
+        return [(point, key)]
 
     def _leaves(self, point: str) -> list[str]:
         if point in self.virtual:

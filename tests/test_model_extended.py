@@ -209,3 +209,12 @@ def test_several_absent_markers_are_all_named():
         assert f"names marker {m}" in msg
     assert "closest labels in the file: R_KNE" in msg
     assert "centres.RKJC" not in msg or "segments." in msg
+
+
+def test_absent_markers_are_named_by_the_innermost_key():
+    model = load_model("plug_in_gait_lower")
+    with pytest.raises(ModelError) as info:
+        model.check_markers([m for m in model.markers if m not in ("RTHI", "LPSI")], source="w.c3d")
+    msg = str(info.value)
+    assert "centres.RKJC.wand names marker 'RTHI'" in msg
+    assert "virtual.SACR names marker 'LPSI'" in msg and "2 markers w.c3d lacks" in msg
