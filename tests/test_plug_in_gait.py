@@ -251,3 +251,25 @@ def test_flat_foot_levels_the_line_in_the_static_trial(rec):
     doc["segments"]["l_foot"].pop("line")
     with pytest.raises(ModelError, match='flat = true .* needs calibration = "line"'):
         parse_model(doc, "pig-flat")
+
+
+def test_the_docs_table_is_what_the_file_gives(rec, angles):
+    # docs/plug_in_gait.md's RMSE table, recomputed: the page reports this file's numbers, rounded
+    page = (Path(__file__).resolve().parents[1] / "docs" / "plug_in_gait.md").read_text(encoding="utf-8")
+    rows = {"Pelvis": "PelvisAngles", "Hip": "HipAngles", "Knee": "KneeAngles", "Ankle": "AnkleAngles"}
+    rows["Foot progression"] = "FootProgressAngles"
+    seen = 0
+    for line in page.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells[0] not in rows or len(cells) != 7:
+            continue
+        output = rows[cells[0]]
+        joint, names = PIG[output]
+        for s, side in enumerate("RL"):
+            for k, name in enumerate(names):
+                ours = angles[f"{joint}_{side.lower()}.{name}"].to_numpy()
+                assert float(cells[1 + 3 * s + k]) == pytest.approx(
+                    _rmse(ours, rec.outputs[side + output][:, k]), abs=6e-4
+                )
+        seen += 1
+    assert seen == 5
