@@ -84,10 +84,12 @@ def _same_frames(*arrays: NDArray[np.float64], names: tuple[str, ...]) -> None:
         raise ValueError(f"the markers must have the same number of frames, got {shown}; pass one trial's markers")
 
 
-def _length(value: object, name: str) -> float:
+def _length(value: object, name: str, most: float) -> float:
     v = real_number(value, name)
     if not v > 0:
-        raise ValueError(f"{name} must be a positive length (same unit as the markers), got {v!r}")
+        raise ValueError(f"{name} must be a positive length in metres (e.g. 0.9 for a 900 mm leg), got {v!r}")
+    if v > most:  # a length in millimetres would give centres metres away, silently
+        raise ValueError(f"{name} is {v:g} m, more than {most:g} m: pass metres (millimetres / 1000)")
     return v
 
 
@@ -128,7 +130,7 @@ def hip_pelvis_frame(
 
 def _inter_asis(lasi: NDArray[np.float64], rasi: NDArray[np.float64], inter_asis: float | None) -> float:
     if inter_asis is not None:
-        return _length(inter_asis, "inter_asis")
+        return _length(inter_asis, "inter_asis", 1.0)
     d = np.linalg.norm(lasi - rasi, axis=1)
     d = d[np.isfinite(d)]
     if d.size == 0:
@@ -177,9 +179,9 @@ def davis_hip_centre(
     """
     la, ra, sa = _pts(lasi, "lasi"), _pts(rasi, "rasi"), _pts(sacr, "sacr")
     sign = _side(side)
-    ll = _length(leg_length, "leg_length")
-    mean_ll = ll if mean_leg_length is None else _length(mean_leg_length, "mean_leg_length")
-    radius = 0.5 * _length(marker_diameter, "marker_diameter")
+    ll = _length(leg_length, "leg_length", 3.0)
+    mean_ll = ll if mean_leg_length is None else _length(mean_leg_length, "mean_leg_length", 3.0)
+    radius = 0.5 * _length(marker_diameter, "marker_diameter", 0.1)
     mm = 1e-3  # the published constants are in millimetres; the package's lengths are metres
     origin, rot = hip_pelvis_frame(la, ra, sa)
     w = _inter_asis(la, ra, inter_asis)
@@ -240,7 +242,7 @@ def chord_centre(proximal: ArrayLike, lateral: ArrayLike, wand: ArrayLike, dista
     """
     p, m, t = _pts(proximal, "proximal"), _pts(lateral, "lateral"), _pts(wand, "wand")
     _same_frames(p, m, t, names=("proximal", "lateral", "wand"))
-    d = _length(distance, "distance")
+    d = _length(distance, "distance", 0.5)
     span = p - m
     length = np.linalg.norm(span, axis=1, keepdims=True)
     u = _unit(span)

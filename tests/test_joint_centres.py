@@ -153,6 +153,10 @@ def test_refusals():
         davis_hip_centre(p, p + 0.2, p - 0.1, side="both", leg_length=0.9)
     with pytest.raises(ValueError, match="leg_length must be a positive length"):
         davis_hip_centre(p, p + 0.2, p - 0.1, side="left", leg_length=-0.9)
+    with pytest.raises(ValueError, match="leg_length is 900 m, more than 3 m: pass metres"):
+        davis_hip_centre(p, p + 0.2, p - 0.1, side="left", leg_length=900)
+    with pytest.raises(ValueError, match="distance is 60 m, more than 0.5 m"):
+        chord_centre(p, p, p, 60)
     with pytest.raises(TypeError, match="marker_diameter must be a real number"):
         davis_hip_centre(p, p + 0.2, p - 0.1, side="left", leg_length=0.9, marker_diameter="14")
     with pytest.raises(ValueError, match="never both seen"):
