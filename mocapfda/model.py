@@ -627,6 +627,13 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
                     f"{where}.secondary.segment {dirs[1].segment!r} is not a segment defined above; "
                     f"segments so far: {', '.join(segments) or 'none'}",
                 )
+            if dirs[1].segment and segments[dirs[1].segment].calibration == "static":
+                # its axes are technical in the static trial and anatomical after it: no one frame to follow
+                raise _err(
+                    src,
+                    f'{where}.secondary follows segment {dirs[1].segment!r}, which has calibration = "static"; '
+                    "follow a segment built from markers or centres only, or give from and to points",
+                )
             segments[sname] = Segment(
                 sname, "", "", "", calibration=cal, primary=dirs[0], secondary=dirs[1], line=line, flat=flat
             )

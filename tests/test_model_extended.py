@@ -120,6 +120,7 @@ def test_base_reads_and_needs_the_centres_markers():
             "secondary.segment 'c' is not a segment defined above",
         ),
         ({"segments__b__secondary": {"axis": "y", "segment": "a", "from": "A0"}}, "either from and to, or segment"),
+        ({"segments__a__calibration": "static"}, "follows segment 'a', which has calibration = \"static\""),
         ({"segments__b__calibration": "line"}, 'calibration = "line" needs line = \\["FROM", "TO"\\]'),
         ({"segments__b__line": ["B0", "B1"]}, 'line is used only with calibration = "line"'),
         ({"segments__b__calibration": "heel"}, 'calibration must be "static" or "line"'),
