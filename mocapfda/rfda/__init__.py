@@ -36,6 +36,7 @@ from ._fdops import (
     std_fd,
 )
 from ._fdpar import FdPar, fdpar
+from ._fregress import BifdPar, FRegress, FRegressCV, Linmod, bifdpar, fregress, fregress_cv, fregress_stderr, linmod
 from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
 from ._lfd import harmonic_acceleration, int2lfd, lfd, vec2lfd
@@ -51,6 +52,15 @@ from ._registration import (
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
+    "BifdPar",
+    "FRegress",
+    "FRegressCV",
+    "Linmod",
+    "bifdpar",
+    "fregress",
+    "fregress_cv",
+    "fregress_stderr",
+    "linmod",
     "R_NAMES",
     "Bifd",
     "DropIndBasis",
