@@ -41,6 +41,7 @@ from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
 from ._lfd import harmonic_acceleration, int2lfd, lfd, vec2lfd
 from ._pca import PcaFd, pca_fd, varmx_pca_fd
+from ._perm import FPermFd, TPermFd, fperm_fd, fstat_fd, tperm_fd
 from ._plots import PlotfitFd, plot_pca_fd, plotfit_fd
 from ._registration import (
     LandmarkReg,
@@ -52,6 +53,11 @@ from ._registration import (
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
+    "FPermFd",
+    "TPermFd",
+    "fperm_fd",
+    "fstat_fd",
+    "tperm_fd",
     "BifdPar",
     "FRegress",
     "FRegressCV",
