@@ -14,6 +14,7 @@ and exact quadrature; the default, more accurate than R) and ``"r"`` (R fda
 from __future__ import annotations
 
 from ._aliases import R_NAMES, r_names
+from ._bands import BootstrapBand, bootstrap_fregress_bands, bootstrap_mean_band
 from ._bases import (
     DropIndBasis,
     basis_matrix,
@@ -53,6 +54,9 @@ from ._registration import (
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
+    "BootstrapBand",
+    "bootstrap_fregress_bands",
+    "bootstrap_mean_band",
     "FPermFd",
     "TPermFd",
     "fperm_fd",
