@@ -806,7 +806,10 @@ def linmod(
         R's ``betaList``: the intercept's fdPar and the bivariate coefficient's
         :func:`bifdpar` (its ``bifd`` gives the s and t bases).
     wtvec : array_like, optional
-        Positive weights of the curves.
+        Positive weights of the curves. R fda 6.3.0's linmod fails with any ``wtvec``
+        ("requires numeric/complex matrix/vector arguments": its ``wtcheck`` returns a list),
+        and its formula counts the curves unweighted in the intercept block; here the weighted
+        least-squares criterion is used throughout (integer weights = repeated curves).
     inprod : {"exact", "r"}
         ``"r"`` reproduces R fda 6.3.0's numerical integrals.
 
@@ -865,7 +868,9 @@ def linmod(
     nb = ns * nt
     cmat = np.zeros((na + nb, na + nb))
     dmat = np.zeros(na + nb)
-    cmat[:na, :na] = n * att
+    # R writes ncurves here even with weights, which makes Cmat indefinite; R's linmod cannot run with
+    # weights at all (wtcheck returns a list), so the consistent weighted sum is used: sum(w) = N unweighted
+    cmat[:na, :na] = (n if w is None else float(w.sum())) * att
     if apar.lambda_ > 0:
         cmat[:na, :na] += apar.lambda_ * eval_penalty(abasis, apar.lfd, inprod=mode)
     cmat[:na, na:] = np.kron(h1, bta).T
