@@ -276,6 +276,26 @@ def test_tperm_and_fperm_give_r_statistics_and_null_with_rs_permutations(r, anov
         assert rel(np.asarray(fs[key]).reshape(v.shape), v) < 1e-10, key
 
 
+def test_tperm_vs_spm1d_script_statistics_agree() -> None:
+    # spm1d is not a mocapfda dependency (pip install spm1d): skipped without it, R not needed
+    spm1d = pytest.importorskip("spm1d")
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "crosscheck" / "demos" / "tperm_vs_spm1d.py"
+    spec = importlib.util.spec_from_file_location("tperm_vs_spm1d", path)
+    assert spec is not None and spec.loader is not None
+    demo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(demo)
+    rng = np.random.default_rng(1)
+    b = FourierBasis((0, 1), 7)
+    g1, g2 = FDataBasis(b, rng.normal(size=(12, 7))), FDataBasis(b, rng.normal(size=(12, 7)))
+    res = demo.compare("null", g1, g2, nperm=500, seed=0)
+    # equal group sizes: tperm_fd's statistic is spm1d's pooled t
+    assert res["max|t| tperm"] == res["max|t| spm1d"]
+    assert spm1d.__version__
+
+
 # ----------------------------------------------------------------------------- without R
 
 
