@@ -177,6 +177,74 @@ def test_fregress_cv_scalar_matches_r(prec: dict) -> None:
 
 
 @_live
+def test_concurrent_model_of_the_gait_demo_and_on_bsplines_matches_r(r) -> None:  # noqa: ANN001
+    # fda's demo/gait.R: knee angle on a constant and the hip angle (Fourier 21 on [0, 20]);
+    # then the same on B-splines (R's product basis of two B-spline bases, knots merged)
+    # (mean.fd by name: called through rpy2, mean() does not dispatch to it)
+    out = r(
+        """function() {
+ gaittime <- seq(0.5, 19.5, 1)
+ gaitbasis <- create.fourier.basis(c(0,20), 21)
+ harmaccelLfd <- vec2Lfd(c(0, (2*pi/20)^2, 0), c(0,20))
+ gaitfd <- smooth.basis(gaittime, gait, fdPar(gaitbasis, harmaccelLfd, 1e-2))$fd
+ hipfd <- gaitfd[,1]; kneefd <- gaitfd[,2]
+ betalist <- list(fdPar(gaitbasis, harmaccelLfd), fdPar(gaitbasis, harmaccelLfd))
+ constfd <- fd(matrix(1,1,39), create.constant.basis(c(0,20)))
+ fr <- fRegress(kneefd, list(constfd, hipfd), betalist)
+ gaitfine <- seq(0,20,len=101)
+ kneemat <- eval.fd(gaitfine, kneefd); kneehatmat <- predict(fr$yhatfd, gaitfine)
+ SSE0 <- apply((kneemat - outer(as.vector(eval.fd(gaitfine, mean.fd(kneefd))), rep(1,39)))^2, 1, sum)
+ SSE1 <- apply((kneemat - kneehatmat)^2, 1, sum)
+ bb <- create.bspline.basis(c(0,20), 11, 4); b7 <- create.bspline.basis(c(0,20), 7, 4)
+ h2 <- smooth.basis(gaittime, gait[,,1], bb)$fd; k2 <- smooth.basis(gaittime, gait[,,2], bb)$fd
+ fb <- fRegress(k2, list(rep(1,39), h2), list(fdPar(b7, 2, 1), fdPar(b7, 2, 10)))
+ list(hip=hipfd$coefs, knee=kneefd$coefs, beta=sapply(fr$betaestlist, function(b) b$fd$coefs),
+      Rsqr=(SSE0-SSE1)/SSE0, h2=h2$coefs, k2=k2$coefs, bbeta=sapply(fb$betaestlist, function(b) b$fd$coefs),
+      byhat=fb$yhatfdobj$coefs)
+}"""
+    )
+    gb = FourierBasis((0, 20), 21)
+    hip, knee = FDataBasis(gb, out["hip"].T), FDataBasis(gb, out["knee"].T)
+    hl = rfda.harmonic_acceleration(20)
+    const = FDataBasis(ConstantBasis((0, 20)), np.ones((39, 1)))
+    fr = rfda.fregress(knee, [const, hip], [rfda.fdpar(gb, hl)] * 2, inprod="r")
+    assert rel(coefs(fr.betaestlist), out["beta"]) < 1e-10
+    fine = np.linspace(0, 20, 101)
+    kneemat, hat = rfda.eval_fd(fine, knee), rfda.eval_fd(fine, fr.yhatfdobj)
+    sse0 = ((kneemat - kneemat.mean(axis=1, keepdims=True)) ** 2).sum(axis=1)
+    assert rel((sse0 - ((kneemat - hat) ** 2).sum(axis=1)) / sse0, out["Rsqr"]) < 1e-10
+    bb, b7 = BSplineBasis((0, 20), n_basis=11, order=4), BSplineBasis((0, 20), n_basis=7, order=4)
+    h2, k2 = FDataBasis(bb, out["h2"].T), FDataBasis(bb, out["k2"].T)
+    fb = rfda.fregress(k2, [np.ones(39), h2], [rfda.fdpar(b7, 2, 1.0), rfda.fdpar(b7, 2, 10.0)], inprod="r")
+    assert rel(coefs(fb.betaestlist), out["bbeta"]) < 1e-10
+    assert rel(fb.yhatfdobj.coefficients.T, out["byhat"]) < 1e-10
+    # exact mode against an independent integral (trapezoid on 400 001 points of the true products):
+    # R's product basis cannot hold the product of two cubic splines (its knots are simple, so it is
+    # smoother than the product) and its Romberg stops at 1e-4: Cmat is 7e-4 off, beta 2.4 % (cond 2e5)
+    ex = rfda.fregress(k2, [np.ones(39), h2], [rfda.fdpar(b7, 2, 1.0), rfda.fdpar(b7, 2, 10.0)])
+    t = np.linspace(0, 20, 400001)
+    w = np.full(t.size, t[1] - t[0])
+    w[[0, -1]] /= 2
+    phi, hv, kv = rfda.basis_matrix(b7, t), rfda.eval_fd(t, h2), rfda.eval_fd(t, k2)
+    u = [np.ones_like(hv), hv]
+    cm = np.block([[(phi.T * (w * (a * b).sum(axis=1))) @ phi for b in u] for a in u])
+    cm += np.kron(np.diag([1.0, 10.0]), rfda.eval_penalty(b7, 2))
+    dm = np.concatenate([phi.T @ (w * (a * kv).sum(axis=1)) for a in u])
+    truth = np.linalg.solve(cm, dm).reshape(2, 7).T
+    assert rel(coefs(ex.betaestlist), truth) < 1e-8
+    assert 1e-3 < rel(coefs(fb.betaestlist), truth) < 0.1
+
+
+@pytest.mark.parametrize("name", ["_fregress", "_perm", "_bands"])
+def test_docstring_examples_run(name: str) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(f"mocapfda.rfda.{name}"), optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0 and result.attempted > 0
+
+
+@_live
 def test_fregress_cv_fd_and_linmod_match_r(r) -> None:  # noqa: ANN001
     out = r(
         f"""function() {{
