@@ -626,7 +626,7 @@ class FRegressCV(_RList):
         return super().__getitem__(name.replace(".", "_"))
 
 
-@r_names
+@r_names(CVobs="cvobs")
 def fregress_cv(
     y: FDataBasis | ArrayLike,
     xfdlist: Sequence[FDataBasis | ArrayLike] | FDataBasis,
@@ -642,7 +642,7 @@ def fregress_cv(
     y, xfdlist, betalist, wt, inprod
         As :func:`fregress`.
     cvobs : array_like of int, optional
-        **0-based** indices of the observations to leave out in turn (R's ``CVobs``,
+        R's ``CVobs`` (accepted by that name too): **0-based** indices of the observations to leave out in turn (R's ``CVobs``,
         1-based there); default all.
 
     Returns

@@ -23,6 +23,7 @@ from skfda.representation.basis import Basis, FDataBasis
 from .._seeds import Seed, as_generator
 from .._validate import real_array
 from . import _fdarith as fa
+from ._aliases import r_names
 from ._fdpar import FdPar
 from ._fregress import FRegress, _RList, fregress
 
@@ -233,6 +234,7 @@ class FPermFd(_RList):
         return super().__getitem__(name.replace(".", "_"))
 
 
+@r_names(yfdPar="yfdpar")
 def fperm_fd(
     yfdpar: FDataBasis | ArrayLike,
     xfdlist: Sequence[FDataBasis | ArrayLike] | FDataBasis,
@@ -255,7 +257,7 @@ def fperm_fd(
     Parameters
     ----------
     yfdpar : FDataBasis or array_like
-        The response (R's ``yfdPar``).
+        The response (R's ``yfdPar``, accepted by that name too).
     xfdlist, betalist
         As :func:`fregress`.
     wt : array_like, optional
