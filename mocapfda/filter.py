@@ -41,7 +41,7 @@ Design decisions (also in the class docstring):
 from __future__ import annotations
 
 import numbers
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -51,15 +51,19 @@ from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
 from mocapfda import rfda
+from mocapfda._validate import check_finite
 from mocapfda.placement import PlacementFilter, PlacementSpaceFilter, placement_share
 
 __all__ = [
     "FPCAFilter",
+    "Keep",
     "PeriodicMisfitWarning",
     "PlacementFilter",
     "PlacementSpaceFilter",
+    "check_n_components",
     "default_n_basis",
     "loso_n_components",
+    "periodic_basis",
     "placement_share",
 ]
 
@@ -69,8 +73,7 @@ _FloatArray = NDArray[np.float64]
 # "exactly" (e.g. 0.85 from modes of 0.6 and 0.25) must count as hit.
 _THRESHOLD_SLACK = 1e-12
 
-# Upper bound for the default B-spline basis: 50 cubic B-splines follow gait,
-# reach and jump curves sampled at 101 points to well under 0.01 deg.
+# Upper bound for the default B-spline basis (default_n_basis says why).
 _MAX_DEFAULT_N_BASIS = 50
 
 # A periodic basis on curves whose ends differ: warn when some curve's ends differ by more than
@@ -82,7 +85,11 @@ _END_JUMP_SHARE = 0.10
 _END_MISFIT_SHARE = 0.05
 _END_MISFIT_RATIO = 3.0
 
-_KEEP = ("dominant", "minor")
+#: The two readings of "keep" (:class:`FPCAFilter`'s ``keep``).
+Keep = Literal["dominant", "minor"]
+_KEEP: tuple[Keep, ...] = ("dominant", "minor")
+
+_COMPLETE = "the filter needs complete curves: interpolate the gaps or drop those curves first"
 
 
 class PeriodicMisfitWarning(UserWarning):
@@ -99,19 +106,23 @@ class PeriodicMisfitWarning(UserWarning):
 _INTEGRATION = ("exact", "r")
 
 
-def default_n_basis(n_points: int) -> int:
-    """Number of B-spline functions of the default basis for curves of ``n_points`` samples.
+def default_n_basis(n_points: int, *, periodic: bool = False) -> int:
+    """The number of basis functions mocapfda fits to curves of ``n_points`` samples: one rule.
 
-    About half the points (``n_points // 2``), at least ``min(n_points, 4)``
-    and at most 50. Half the points keeps the least-squares fit well
-    determined (two samples per coefficient, so it does not interpolate
-    noise); the default basis is cubic (order 4), or of order ``n_basis``
-    when fewer than 4 functions fit the points.
+    About half the points, so the least-squares fit stays well determined (two samples per
+    coefficient: it does not interpolate noise). B-splines (the filter's default basis):
+    ``n_points // 2``, at least ``min(n_points, 4)`` and at most 50; the basis is cubic (order
+    4), or of order ``n_basis`` when fewer than 4 functions fit the points. ``periodic=True``
+    (a Fourier basis: a constant plus sine/cosine pairs, so an odd number):
+    ``2 * (n_points // 4) + 1``, at most 51. 50 cubic B-splines (or 51 Fourier functions)
+    follow gait, reach and jump curves sampled at 101 points to well under 0.01 deg.
 
     Parameters
     ----------
     n_points : int
-        Number of sample points per curve (at least 2).
+        Number of sample points per curve (at least 2; 1 with ``periodic``).
+    periodic : bool
+        The size of a Fourier basis instead of a B-spline one.
 
     Returns
     -------
@@ -119,21 +130,99 @@ def default_n_basis(n_points: int) -> int:
 
     Examples
     --------
-    >>> default_n_basis(101)
-    50
-    >>> default_n_basis(21)
-    10
-    >>> default_n_basis(3)
-    3
+    >>> default_n_basis(101), default_n_basis(21), default_n_basis(3)
+    (50, 10, 3)
+    >>> default_n_basis(101, periodic=True), default_n_basis(21, periodic=True), default_n_basis(3, periodic=True)
+    (51, 11, 1)
     """
+    if periodic:
+        if n_points < 1:
+            raise ValueError(f"curves need at least 1 sample point to fit a Fourier basis, got {n_points}.")
+        return min(2 * (int(n_points) // 4) + 1, _MAX_DEFAULT_N_BASIS + 1)
     if n_points < 2:
         raise ValueError(f"curves need at least 2 sample points to fit a basis, got {n_points}.")
     return min(max(n_points // 2, min(n_points, 4)), _MAX_DEFAULT_N_BASIS)
 
 
+def check_n_components(
+    n_components: int,
+    n_sessions: int,
+    *,
+    centering: bool,
+    n_basis: int,
+    keep: str = "dominant",
+    where: str = "",
+) -> None:
+    """Refuse, before any computing, an ``L`` that keeps every mode (the filter would change nothing).
+
+    Centred f-PCA of N sessions on K basis functions has ``min(K, N - 1)``
+    modes that can be nonzero, uncentred ``min(K, N)``. Keeping all of them
+    returns the sessions unchanged, so a 0 % reduction would be printed beside
+    the paper's numbers without meaning anything (with ``keep="minor"``,
+    removing every mode leaves the mean: allowed). The message names the CLI
+    options; ``where`` (e.g. ``"group 'S01', knee.flexion: "``) says the
+    sessions come from data, and asks for more of them instead of ``--sessions``.
+
+    Examples
+    --------
+    >>> check_n_components(1, 10, centering=True, n_basis=51)
+    >>> check_n_components(1, 2, centering=True, n_basis=51)
+    Traceback (most recent call last):
+    ...
+    ValueError: --components 1 with --sessions 2 keeps every mode of variation (centred f-PCA of 2 sessions has at most 1), so the filter would change nothing; pass --sessions 3 or more, or --components 0 (keep the sessions' mean only)
+    """
+    available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
+    kind = "centred" if centering else "uncentred"
+    more = "more sessions" if where else "more --sessions"
+    if n_components > available:
+        raise ValueError(
+            f"{where}--components {n_components}: {kind} f-PCA of {n_sessions} sessions on {n_basis} basis functions "
+            f"has at most {available} modes of variation; pass --components {max(available - 1, 0)} or fewer "
+            "(0 keeps the sessions' mean only)" + (f", or {more}" if available < n_basis else "")
+        )
+    if n_components == available and keep == "dominant":
+        fewer = "0 (keep the sessions' mean only)" if centering else str(max(available - 1, 1))
+        sessions = f"{n_sessions} sessions" if where else f"--sessions {n_sessions}"
+        ask = f"{n_sessions + 1} or more sessions" if where else f"--sessions {n_sessions + 1} or more"
+        raise ValueError(
+            f"{where}--components {n_components} with {sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"{ask}, --components {fewer}, or --keep minor"
+            if where
+            else f"--components {n_components} with {sessions} keeps every mode of variation ({kind} "
+            f"f-PCA of {n_sessions} sessions has at most {available}), so the filter would change nothing; pass "
+            f"{ask}, or --components {fewer}"
+        )
+
+
 def default_basis(domain_range: tuple[float, float], n_basis: int) -> BSplineBasis:
     """The filter's default basis: ``n_basis`` B-splines of order ``min(4, n_basis)``, equal knots."""
     return BSplineBasis(domain_range=domain_range, n_basis=n_basis, order=min(4, n_basis))
+
+
+def periodic_basis(
+    domain_range: tuple[float, float], n_basis: int | None = None, *, n_points: int = 101
+) -> FourierBasis:
+    """A Fourier basis for periodic cycles (the robot arm's, the gait stride's) over ``domain_range``.
+
+    ``n_basis`` None: :func:`default_n_basis` ``(n_points, periodic=True)``. Refuses an even
+    number or fewer than 1 (a Fourier basis is a constant plus sine/cosine pairs).
+
+    Examples
+    --------
+    >>> periodic_basis((0.0, 100.0), 21).n_basis
+    21
+    >>> periodic_basis((0.0, 100.0), 20)
+    Traceback (most recent call last):
+    ...
+    ValueError: n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got 20
+    """
+    size = default_n_basis(n_points, periodic=True) if n_basis is None else n_basis
+    if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1 or size % 2 == 0:
+        raise ValueError(
+            f"n_basis must be an odd int >= 1 (a Fourier basis: a constant plus sine/cosine pairs), got {size}"
+        )
+    return FourierBasis(domain_range=(float(domain_range[0]), float(domain_range[1])), n_basis=int(size))
 
 
 class FPCAFilter(TransformerMixin, BaseEstimator):
@@ -259,22 +348,10 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
     :meth:`project` (``FPCA.transform``'s job) and curves from scores
     :meth:`reconstruct` (``FPCA.inverse_transform``'s job).
 
-    **dtype.** The computation runs in float64 (R's fda and the R-mode
-    quadrature are double precision); ``transform`` returns curves in the
-    dtype of its input (float32 in, float32 out). Scores and fitted
-    attributes are float64.
-
-    **set_output.** Not supported: ``transform`` returns scikit-fda objects,
-    not a table, so there are no feature names to put in a DataFrame; the
-    filter has no ``get_feature_names_out`` and hence no ``set_output``.
-
-    **scikit-learn checks.** The filter takes FDataGrid/FDataBasis, not
-    arrays, so the checks of ``sklearn.utils.estimator_checks`` that feed
-    numpy arrays (dtypes, NaN, sparse, 1-D, pickling of a fitted array
-    estimator, ...) cannot apply; the checks on parameters, cloning, repr,
-    tags and ``check_is_fitted`` pass. ``tests/test_filter.py`` lists every
-    check either way with the reason, and tests the array-based ones'
-    intent (pickling, idempotent fit, Pipeline, NaN refusal) on FData.
+    **dtype.** float64 throughout (as R); ``transform`` returns its input's dtype.
+    **set_output** is not supported (no feature names: the output is FData).
+    **scikit-learn checks**: those that feed numpy arrays cannot apply;
+    ``tests/test_filter.py`` lists every check with its reason.
 
     ``transform`` and :meth:`project` use one Gram matrix for every input, so
     they are a fixed linear map. In the default ``integration="exact"`` mode
@@ -434,7 +511,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
         if X.dim_domain != 1:
             raise ValueError(f"X must be curves (dim_domain=1), got dim_domain={X.dim_domain}.")
         data = np.asarray(X.data_matrix, dtype=float)
-        _check_finite(data, "X")
+        check_finite(data, "X", hint=_COMPLETE)
         grid = np.asarray(X.grid_points[0], dtype=float)
         if self.basis is None:
             n_basis = default_n_basis(grid.size) if self.n_basis is None else self.n_basis
@@ -473,7 +550,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 "analysed on its own basis. Leave them at their defaults, or convert first with "
                 "X.to_basis(your_basis)."
             )
-        _check_finite(np.asarray(X.coefficients, dtype=float), "X")
+        check_finite(np.asarray(X.coefficients, dtype=float), "X", hint=_COMPLETE)
         basis = X.basis
         if isinstance(basis, VectorValuedBasis):
             components = list(basis.basis_list)
@@ -567,7 +644,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 f"scores must have shape (n, {self.n_components_}) (or (n, {self.n_components_}, "
                 f"{self.n_vars_}) per variable), got {s.shape}; project(X) gives scores of that shape."
             )
-        _check_finite(s, "scores")
+        check_finite(s, "scores", hint=_COMPLETE)
         coef = self._mean_coef + s @ self._harm_coef
         if self.grid_points_ is None:
             return FDataBasis(self.basis_, coef)
@@ -596,7 +673,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                     f"convert it with X.to_basis(filt.basis_) or refit."
                 )
             coef = np.asarray(X.coefficients, dtype=float)
-            _check_finite(coef, "X")
+            check_finite(coef, "X", hint=_COMPLETE)
             return coef, None
         if self.grid_points_ is None:
             raise TypeError(
@@ -610,7 +687,7 @@ class FPCAFilter(TransformerMixin, BaseEstimator):
                 "resample it on filt.grid_points_ (e.g. with mocapfda.time_normalise) or refit."
             )
         data = np.asarray(X.data_matrix, dtype=float)
-        _check_finite(data, "X")
+        check_finite(data, "X", hint=_COMPLETE)
         # (K, n_points) @ (n, n_points, n_vars) -> (n, n_vars, K) -> blocks per variable.
         coef = np.einsum("kp,npv->nvk", self._y2cmap, data).reshape(data.shape[0], -1)
         residual = data - self._evaluate(coef)
@@ -733,16 +810,6 @@ def _check_fdata(X: Any, name: str) -> None:
         raise TypeError(
             f"{name} must be an skfda FDataGrid or FDataBasis, got {type(X).__name__}; wrap arrays "
             f"with skfda.FDataGrid(values, grid_points=t)."
-        )
-
-
-def _check_finite(values: _FloatArray, name: str) -> None:
-    bad = ~np.isfinite(values)
-    if bad.any():
-        curves = np.unique(np.nonzero(bad)[0])
-        raise ValueError(
-            f"{name} contains NaN or infinite values (in curves {curves.tolist()[:10]}); the filter "
-            f"needs complete curves. Interpolate the gaps or drop those curves first."
         )
 
 
