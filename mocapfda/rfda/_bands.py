@@ -258,9 +258,11 @@ def bootstrap_fregress_bands(
     lv, nb = _check_level(level), _check_nboot(nboot)
     n = xs[0].n_samples
     c, d = _contributions(yobj, xs, betas)
-    pen = scipy.linalg.block_diag(
+    pen = scipy.linalg.block_diag(  # as fregress: penmat for an fd response, eval.penalty for a scalar one
         *[
-            b.lambda_ * eval_penalty(b.basis, b.lfd) if b.lambda_ > 0 else np.zeros((b.basis.n_basis,) * 2)
+            b.lambda_ * (b.penalty() if isinstance(yobj, FDataBasis) else eval_penalty(b.basis, b.lfd))
+            if b.lambda_ > 0
+            else np.zeros((b.basis.n_basis,) * 2)
             for b in betas
         ]
     )

@@ -3,10 +3,9 @@
 R's ``fRegress`` forms its normal equations from fd *products* (``xfd * yfd``), their
 ``sum`` over replications and ``inprod(basis1, basis2, 0, 0, rng, wtfd)`` with that
 sum as a weight function; ``fRegress.CV`` adds and subtracts fd objects on different
-bases. None of these has a public counterpart in :mod:`mocapfda.rfda` (``inprod`` has
-no ``wtfd``, and fd objects have no R-style ``*``), and the modules that would hold
-them are being refactored elsewhere, so they live here, written from R's documented
-algorithm:
+bases. R's fd arithmetic has no public counterpart in :mod:`mocapfda.rfda` (fd objects
+have no R-style ``*``, ``+``, ``-``, ``sum``), so it lives here, written from R's
+documented algorithm; the weighted integral itself is rfda's ``inprod(wtfd=)``:
 
 - ``times``/``plus``/``minus`` (R's ``times.fd``, ``plus.fd``, ``minus.fd``): both
   sides evaluated on ``seq(range, length = neval)`` and projected by least squares on
@@ -14,17 +13,16 @@ algorithm:
   small ridge (``project.basis(..., penalize = TRUE)``: ``1e-4 trace(B) / trace(P)``
   times the Gram matrix), which moves the result by about 1e-4 relative -- so it is
   reproduced, not improved.
-- ``weighted_inprod`` (R's ``inprod`` with ``wtfd``): R's trapezoid refinement with
-  polynomial extrapolation (JMIN = 5, JMAX = 15, stop when the last correction is below
-  1e-4 of the largest entry). Its result keeps R's integration error (1e-6..1e-8
-  relative), which is why it is reproduced step for step in ``"r"`` mode; ``"exact"``
-  mode integrates the same integrand by Gauss-Legendre quadrature on the union of the
-  B-spline break points (exact for piecewise polynomials, to rounding for Fourier terms).
+- ``weighted_inprod`` (R's ``inprod`` with ``wtfd``): in ``"r"`` mode :func:`mocapfda.rfda.inprod`
+  with ``wtfd=`` and ``inprod="r"`` (R's trapezoid refinement with polynomial extrapolation, stopped at a
+  1e-4 relative correction, so it keeps R's integration error of 1e-6..1e-8); ``"exact"`` mode takes the
+  weight as a *function* (the true sum of products, not R's projection of it) and integrates by
+  Gauss-Legendre quadrature on the union of the B-spline break points (exact for piecewise
+  polynomials, to rounding for Fourier terms).
 """
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -40,8 +38,7 @@ from skfda.representation.basis import (
 
 from ._bases import basis_matrix
 from ._fdops import eval_penalty
-
-_JMIN, _JMAX, _EPS = 5, 15, 1e-4
+from ._fdops import inprod as _inprod
 
 
 def rangeval(basis: Basis) -> tuple[float, float]:
@@ -175,63 +172,6 @@ def total(fd: FDataBasis) -> FDataBasis:
     return fd_of(fd.basis, coefs(fd).sum(axis=1, keepdims=True))
 
 
-def _neville(xa: NDArray, ya: list[NDArray]) -> tuple[NDArray, NDArray]:
-    """Polynomial extrapolation of ``ya(xa)`` to 0 (R's inline ``polint``), in R's order."""
-    n = len(xa)
-    ns = int(np.argmin(np.abs(xa)))
-    c, d = list(ya), list(ya)
-    y = ya[ns]
-    dy = ya[ns]
-    for m in range(1, n):
-        for i in range(n - m):
-            w = (c[i + 1] - d[i]) / (xa[i] - xa[i + m])
-            d[i] = xa[i + m] * w
-            c[i] = xa[i] * w
-        if 2 * ns < n - m:
-            dy = c[ns]
-        else:
-            dy = d[ns - 1]
-            ns -= 1
-        y = y + dy
-    return y, dy
-
-
-def _romberg(lo: float, hi: float, integrand) -> NDArray:  # noqa: ANN001 - a callable of points
-    width = hi - lo
-    h = np.ones(_JMAX + 1)
-    h[1] = 0.25
-    s = [width * integrand(np.array([lo, hi])) / 2]
-    tnm = 0.5
-    est = s[0]
-    for it in range(2, _JMAX + 1):
-        tnm *= 2
-        if it == 2:
-            x = np.array([(lo + hi) / 2])
-        else:
-            step = width / tnm
-            x = lo + step / 2 + step * np.arange(int(tnm))  # R: seq(lo + del/2, hi - del/2, del)
-        s.append((s[-1] + width * integrand(x) / tnm) / 2)
-        if it >= 5:
-            est, dy = _neville(h[it - 5 : it], s[it - 5 : it])
-            errval, ssqval = float(np.max(np.abs(dy))), float(np.max(np.abs(est)))
-            crit = errval / ssqval if ssqval > 0 else errval
-            if crit < _EPS and it >= _JMIN:
-                return est
-        h[it] = 0.25 * h[it - 1]
-    warnings.warn("weighted inprod: R's integration did not converge (R: 'Failure to converge.')", stacklevel=3)
-    return est
-
-
-def _splits(*bases: Basis) -> list[float]:
-    """R's ``knotmultchk``: repeated interior B-spline breaks (all breaks for order 1)."""
-    out: list[float] = []
-    for b in bases:
-        if isinstance(b, BSplineBasis):
-            k = interior_knots(b)
-            out += k if b.order == 1 else [k[i] for i in range(1, len(k)) if k[i] == k[i - 1]]
-    return sorted(set(out))
-
-
 def _gauss_pieces(lo: float, hi: float, bases: list[Basis]) -> tuple[NDArray, NDArray]:
     """Gauss-Legendre nodes and weights exact for the products of ``bases`` (see module doc)."""
     breaks = {lo, hi}
@@ -285,13 +225,7 @@ def weighted_inprod(
         wb = [weight.basis] if isinstance(weight, FDataBasis) else list(weight_bases)
         x, wq = _gauss_pieces(lo, hi, [basis1, b2, *wb])
         return basis_matrix(basis1, x).T @ ((wq * wvals(x))[:, None] * side2(x))
-    splits = _splits(basis1, b2)
-    if splits and not (lo < splits[0] < hi):  # R 4.2.2's `&&` looks at the first split only
-        splits = []
-    edges = [lo, *splits, hi]
-    result: NDArray | float = 0.0
-    for i in range(1, len(edges)):
-        a = edges[i - 1] + (1e-10 if i > 1 else 0.0)
-        b = edges[i] - (1e-10 if i < len(edges) - 1 else 0.0)
-        result = result + _romberg(a, b, integrand)
-    return np.asarray(result)
+    if not isinstance(weight, FDataBasis):
+        raise TypeError("R's weighted inprod needs the weight as an fd object (R's wtfd)")
+    # R's own scheme (Romberg, its stopping rule and knot splits) is rfda's inprod(wtfd=, inprod="r")
+    return _inprod(basis1, basis2, inprod="r", wtfd=weight)

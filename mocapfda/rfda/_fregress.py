@@ -212,10 +212,9 @@ def _eigchk(cmat: NDArray[np.float64]) -> None:
 
 
 def _penalty(bp: FdPar, mode: str) -> NDArray[np.float64]:
-    pen = getattr(bp, "penmat", None)  # an fdPar's own penalty matrix, where FdPar carries one
-    if pen is not None:
-        return np.asarray(pen, dtype=float)
-    return eval_penalty(bp.basis, bp.lfd, inprod=mode)
+    """The fd response's penalty: the fdPar's ``penmat`` if it has one (R's fRegress.fd; the scalar
+    fRegress.double always calls eval.penalty)."""
+    return bp.penalty(mode)
 
 
 def _estimated(bp: FdPar) -> bool:
