@@ -655,8 +655,9 @@ def fregress_cv(
     there too, so a scalar covariate (a constant on ``[0, 1]``) needs its coefficient's
     basis on ``[0, 1]`` as well -- R returns NA otherwise, and this function raises.
     For an fd response the prediction ``sum_k x_ik beta_k`` and the error ``y_i - yhat_i``
-    use R's fd arithmetic in ``"r"`` mode (products and sums projected on R's product bases),
-    exact products and sums in ``"exact"`` mode.
+    use R's fd arithmetic in ``"r"`` mode (products and sums projected on R's product bases, with
+    R's small ridge); in ``"exact"`` mode the error is formed point by point and projected once, by
+    least squares, on R's product basis of the response's and the coefficients' bases.
 
     Examples
     --------
