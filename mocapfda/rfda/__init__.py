@@ -14,6 +14,7 @@ and exact quadrature; the default, more accurate than R) and ``"r"`` (R fda
 from __future__ import annotations
 
 from ._aliases import R_NAMES, r_names
+from ._bands import BootstrapBand, bootstrap_fregress_bands, bootstrap_mean_band
 from ._bases import (
     DropIndBasis,
     basis_matrix,
@@ -37,10 +38,12 @@ from ._fdops import (
     std_fd,
 )
 from ._fdpar import FdPar, fdpar
+from ._fregress import BifdPar, FRegress, FRegressCV, Linmod, bifdpar, fregress, fregress_cv, fregress_stderr, linmod
 from ._lambda import LambdaChoice, lambda2gcv, optimise_lambda
 from ._layout import coefs_to_r, fd_from_r
 from ._lfd import harmonic_acceleration, int2lfd, lfd, vec2lfd
 from ._pca import PcaFd, pca_fd, varmx_pca_fd
+from ._perm import FPermFd, TPermFd, fperm_fd, fstat_fd, tperm_fd
 from ._plots import PlotfitFd, plot_pca_fd, plotfit_fd
 from ._registration import (
     LandmarkReg,
@@ -52,6 +55,23 @@ from ._registration import (
 from ._smooth import SmoothBasisResult, smooth_basis
 
 __all__ = [
+    "BootstrapBand",
+    "bootstrap_fregress_bands",
+    "bootstrap_mean_band",
+    "FPermFd",
+    "TPermFd",
+    "fperm_fd",
+    "fstat_fd",
+    "tperm_fd",
+    "BifdPar",
+    "FRegress",
+    "FRegressCV",
+    "Linmod",
+    "bifdpar",
+    "fregress",
+    "fregress_cv",
+    "fregress_stderr",
+    "linmod",
     "R_NAMES",
     "Bifd",
     "DropIndBasis",
