@@ -19,35 +19,49 @@ Modules, in the order the data flows:
     loads R (and fda) once, serialises every R call behind one lock, converts
     numpy arrays with a *local* rpy2 converter, and turns R warnings and errors
     into Python warnings and exceptions carrying R's own message.
-``cases``
+``cases`` (and ``cases_smooth``, ``cases_fdops``, ``cases_registration``)
     the fixed cases: seeded inputs made with mocapfda's simulations, and the
     basis / lambda / centring / number-of-variables settings of each case.
+``curves`` / ``analysis``
+    your curves (array, ``FDataGrid``, curves table or file) in R's layout,
+    and the checked :class:`~crosscheck.analysis.Analysis` both sides compute.
 ``rside`` / ``pyside``
-    the same computation done by R fda and by mocapfda, returning the same
-    named quantities in R's array layout.
-``compare``
+    the same computation done by R fda and by mocapfda, for a fixed case or
+    your analysis, returning the same named quantities in R's array layout.
+``agreement``
     relative differences, the tolerance of each quantity in each ``inprod``
     mode, and the reason for every difference.
-``fixtures``
+``comparison`` / ``export``
+    ``compare`` on your own curves (the report), and its plain-R twin
+    ``export_r``.
+``fixtures`` / ``store``
     R's outputs recorded by ``record`` and compared by ``parity --mode fixtures``
     when R or fda is not available.
-``parity`` / ``record`` / ``report``
+``parity`` / ``record`` / ``report`` / ``compare_cli`` / ``bench``
     the subcommands and their json / markdown / figure output.
-``userdata`` / ``export``
-    ``compare`` on your own curves, and its plain-R twin ``export_r``.
 """
 
-from typing import Any
+import importlib
+from typing import TYPE_CHECKING, Any
 
-# importing the module binds ``crosscheck.compare``; called, it runs
-# crosscheck.userdata.compare (see the end of compare.py)
-from crosscheck import compare
+if TYPE_CHECKING:
+    from crosscheck.comparison import compare
+    from crosscheck.export import export_r
 
 __all__ = ["compare", "export_r"]
 
+# Imported on first use, so `import crosscheck` (and `python -m crosscheck --help`) stays light:
+# the comparison pulls in pandas, scikit-fda and mocapfda.
+_LAZY = {"compare": "crosscheck.comparison", "export_r": "crosscheck.export"}
 
-def export_r(*args: Any, **kwargs: Any) -> Any:
-    """A plain-R script + data redoing an analysis: see :func:`crosscheck.export.export_r`."""
-    from crosscheck.export import export_r as _export_r
 
-    return _export_r(*args, **kwargs)
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value  # looked up once
+        return value
+    raise AttributeError(f"module 'crosscheck' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_LAZY])

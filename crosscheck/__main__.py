@@ -29,7 +29,7 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "bench": ("crosscheck.bench", "benchmarks side by side with R fda and scikit-fda"),
     "compare": (
-        "crosscheck.userdata",
+        "crosscheck.compare_cli",
         "your curves file against R fda (and --export-r: a plain-R script that checks mocapfda)",
     ),
 }

@@ -31,10 +31,18 @@ True
 from __future__ import annotations
 
 import importlib
+import numbers
 from dataclasses import asdict, dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
+
+from mocapfda._seeds import Seed, as_generator
+
+if TYPE_CHECKING:
+    from skfda.representation.basis import Basis
+
+    from crosscheck.analysis import Analysis
 
 __all__ = [
     "BASIS_CASES",
@@ -48,8 +56,6 @@ __all__ = [
     "make_inputs",
     "source_available",
 ]
-
-Seed = int | np.random.Generator
 
 
 @dataclass(frozen=True)
@@ -78,6 +84,14 @@ class BasisSpec:
             raise ValueError(f"basis kind must be 'fourier' or 'bspline', got {self.kind!r}")
         if self.nbasis < 1 or (self.kind == "bspline" and self.nbasis < self.norder):
             raise ValueError(f"nbasis={self.nbasis} is too small for a {self.kind} basis of order {self.norder}")
+
+    def make(self, rangeval: tuple[float, float]) -> Basis:
+        """The scikit-fda basis R's ``create.*.basis(rangeval, nbasis[, norder])`` means."""
+        from mocapfda.rfda import create_bspline_basis, create_fourier_basis
+
+        if self.kind == "fourier":
+            return create_fourier_basis(rangeval, self.nbasis)
+        return create_bspline_basis(rangeval, self.nbasis, self.norder)
 
     def label(self) -> str:
         """Short human label, e.g. ``"Fourier(21)"`` or ``"B-spline(20, order 4)"``."""
@@ -129,6 +143,27 @@ class FitCase:
         out = asdict(self)
         out["basis"] = asdict(self.basis)
         return out
+
+    def analysis(self, inputs: CaseInputs) -> Analysis:
+        """The case on its inputs as the :class:`~crosscheck.analysis.Analysis` both sides compute.
+
+        R's default operators (``lfd=None``); the harmonics on the data basis with ``pca_lambda``.
+        The arguments are the harness's own, so :func:`crosscheck.analysis.prepare`'s checks are not run.
+        """
+        from crosscheck.analysis import Analysis
+
+        return Analysis(
+            argvals=np.asarray(inputs.argvals, dtype=float),
+            y=np.ascontiguousarray(inputs.y, dtype=float),
+            variables=inputs.variables,
+            curves=tuple(f"curve{i + 1}" for i in range(inputs.y.shape[1])),
+            basis=self.basis.make(inputs.rangeval),
+            lfd=None,
+            lambda_=float(self.smooth_lambda),
+            nharm=int(self.nharm),
+            centerfns=bool(self.centerfns),
+            harm_lambda=float(self.pca_lambda),
+        )
 
     def describe(self) -> str:
         """One line for the report."""
@@ -205,13 +240,17 @@ def source_available(source: str) -> tuple[bool, str]:
     return True, module
 
 
-def _as_seed(seed: Seed) -> int:
-    # Fixtures record the seed, so a Generator is reduced to one int drawn from it.
-    if isinstance(seed, np.random.Generator):
-        return int(seed.integers(0, 2**31 - 1))
-    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+def _recorded_seed(seed: Seed) -> int:
+    """The one int a fixture records as the seed of its inputs.
+
+    An int is kept; a Generator or SeedSequence is reduced to one int drawn from it, because
+    the fixtures' index stores the seed that made the inputs and only an int reproduces them
+    there (a Generator's state does not travel into ``index.json``).
+    """
+    generator = as_generator(seed)  # the one seed rule: refuses None, bools, negative ints
+    if isinstance(seed, numbers.Integral):
         return int(seed)
-    raise TypeError(f"seed must be an int or a numpy Generator, got {type(seed).__name__}")
+    return int(generator.integers(0, 2**31 - 1))
 
 
 def _robot_arm(radius_cm: float, seed: int, **kwargs: Any) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -247,7 +286,7 @@ def _synthetic(
 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     # A few smooth periodic modes with random amplitudes plus white noise: a
     # stand-in with the same shape as the mocap curves, clearly labelled.
-    rng = np.random.default_rng(seed)
+    rng = as_generator(seed)
     t = np.linspace(0.0, 1.0, n_points)
     k = np.arange(1, 4)
     modes = np.concatenate([np.sin(2 * np.pi * np.outer(t, k)), np.cos(2 * np.pi * np.outer(t, k))], axis=1)
@@ -264,14 +303,15 @@ def make_inputs(case: FitCase, seed: Seed | None = None) -> CaseInputs:
     Parameters
     ----------
     case : FitCase
-    seed : int or numpy.random.Generator, optional
-        Defaults to ``case.seed``.
+    seed : int, numpy.random.Generator or numpy.random.SeedSequence, optional
+        Defaults to ``case.seed`` (``None`` here means the case's own seed, never OS entropy);
+        a Generator contributes one draw, the int the fixtures record.
 
     Returns
     -------
     CaseInputs
     """
-    seed_int = _as_seed(case.seed if seed is None else seed)
+    seed_int = _recorded_seed(case.seed if seed is None else seed)
     ok, why = source_available(case.source)
     if not ok:
         raise ValueError(f"case {case.name!r} needs {why}; use the fixtures or another case")

@@ -44,7 +44,8 @@ from typing import Any, Literal
 
 import numpy as np
 
-from crosscheck.compare import Check, compare_quantity
+from crosscheck.agreement import Check, compare_quantity
+from mocapfda._seeds import as_generator
 
 __all__ = [
     "FDOPS_CASES",
@@ -103,7 +104,7 @@ _AGES = np.concatenate([np.arange(1.0, 2.01, 0.25), np.arange(3.0, 8.01, 1.0), n
 
 def fdops_inputs(case: FdopsCase) -> dict[str, np.ndarray]:
     """The case's input arrays (R's layout: points x curves), from its seed."""
-    rng = np.random.default_rng(case.seed)
+    rng = as_generator(case.seed)
     n = case.n_curves
     if case.data == "irregular":
         t = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0.02, 0.98, 28)]))
@@ -417,7 +418,7 @@ def fdops_tolerance(case: FdopsCase, quantity: str, mode: str) -> tuple[float, s
 
 def fdops_checks(case: FdopsCase, inputs: dict[str, np.ndarray], r_out: dict[str, np.ndarray]) -> list[Check]:
     """Both inprod modes of mocapfda against R's outputs, one Check per quantity."""
-    from crosscheck.compare import max_rel_diff
+    from crosscheck.agreement import max_rel_diff
 
     checks: list[Check] = []
     outputs: dict[str, dict[str, np.ndarray]] = {}
@@ -432,7 +433,7 @@ def fdops_checks(case: FdopsCase, inputs: dict[str, np.ndarray], r_out: dict[str
                 continue
             tol, why = fdops_tolerance(case, quantity, mode)
             if quantity not in py_out:
-                checks.append(Check(case.name, quantity, mode, float("inf"), tol, False, "mocapfda did not produce it"))
+                checks.append(Check.missing(case.name, quantity, mode, "mocapfda did not produce it", tol))
                 continue
             if mode == "exact" and "r" in outputs:
                 own = max_rel_diff(py_out[quantity], outputs["r"][quantity])

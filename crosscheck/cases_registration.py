@@ -45,13 +45,15 @@ True
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from crosscheck.compare import Check, max_rel_diff
+from crosscheck.agreement import Check, max_rel_diff
+from mocapfda._seeds import as_generator
 
 __all__ = [
     "FIXTURE_DIR",
@@ -179,7 +181,7 @@ def _pchip_warp(knots_x: np.ndarray, knots_y: np.ndarray, t: np.ndarray) -> np.n
 
 def make_registration_inputs(case: RegistrationCase, seed: int | None = None) -> dict[str, np.ndarray]:
     """Simulated inputs in R's layout: ``argvals``, ``y`` (points x curves), landmarks for landmarkreg."""
-    rng = np.random.default_rng(case.seed if seed is None else seed)
+    rng = as_generator(case.seed if seed is None else seed)
     n = case.n_curves
     if case.design == "gait_knee":
         t = np.linspace(0.0, 100.0, 101)
@@ -328,20 +330,19 @@ def py_registration_case(case: RegistrationCase, inputs: dict[str, np.ndarray], 
 def record_registration_fixtures(out: str | Path = FIXTURE_DIR) -> Path:
     """Run R on every registration case; write ``index.json`` and one ``.npz`` per case."""
     from crosscheck.rbridge import get_session
+    from crosscheck.store import write_index
 
     session = get_session(require_fda=True)
-    directory = Path(out)
-    directory.mkdir(parents=True, exist_ok=True)
-    index: dict[str, Any] = {**session.versions.as_dict(), "cases": {}}
-    for case in REGISTRATION_CASES:
-        inputs = make_registration_inputs(case)
-        r_out = r_registration_case(case, inputs)
-        arrays: dict[str, Any] = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
-        np.savez_compressed(directory / f"{case.name}.npz", **arrays)
-        index["cases"][case.name] = {"file": f"{case.name}.npz", "settings": case.settings()}
-    path = directory / "index.json"
-    path.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n")
-    record_porting_fixture(directory / PORTING_FIXTURE.name)
+
+    def entries() -> Iterator[tuple[str, dict[str, Any], dict[str, object]]]:
+        for case in REGISTRATION_CASES:
+            inputs = make_registration_inputs(case)
+            r_out = r_registration_case(case, inputs)
+            arrays = {f"in_{k}": v for k, v in inputs.items()} | {f"r_{k}": v for k, v in r_out.items()}
+            yield case.name, arrays, {"settings": case.settings()}
+
+    path = write_index(out, session.versions.as_dict(), entries())
+    record_porting_fixture(Path(out) / PORTING_FIXTURE.name)
     return path
 
 
@@ -349,25 +350,14 @@ def load_registration_fixtures(
     directory: str | Path = FIXTURE_DIR,
 ) -> tuple[dict[str, str | None], dict[str, tuple[dict[str, np.ndarray], dict[str, np.ndarray]]]]:
     """(versions, {case: (inputs, R outputs)}); a changed case definition asks to re-record."""
-    path = Path(directory) / "index.json"
-    if not path.is_file():
-        raise FileNotFoundError(
-            f"no registration fixtures at {path}; record them with `python -m crosscheck record` (needs R and fda)"
-        )
-    index = json.loads(path.read_text())
+    from crosscheck.store import read_index, versions_of
+
+    index, recorded = read_index(directory, REGISTRATION_CASES, "registration fixtures")
     loaded = {}
-    for name, entry in index["cases"].items():
-        case = REGISTRATION_CASES_BY_NAME.get(name)
-        if case is None:
-            continue
-        if entry["settings"] != case.settings():
-            raise ValueError(f"registration fixture {name!r} was recorded with other settings; re-record it")
-        with np.load(Path(directory) / entry["file"]) as data:
-            inputs = {k[3:]: data[k] for k in data.files if k.startswith("in_")}
-            r_out = {k[2:]: data[k] for k in data.files if k.startswith("r_")}
-        loaded[name] = (inputs, r_out)
-    versions = {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
-    return versions, loaded
+    for name, (_, _, arrays) in recorded.items():
+        inputs = {k[3:]: v for k, v in arrays.items() if k.startswith("in_")}
+        loaded[name] = (inputs, {k[2:]: v for k, v in arrays.items() if k.startswith("r_")})
+    return versions_of(index), loaded
 
 
 def _why(case: RegistrationCase, mode: str) -> str:
@@ -402,7 +392,7 @@ def registration_checks(
     for name in names:
         case = REGISTRATION_CASES_BY_NAME[name]
         if name not in pairs:
-            checks.append(Check(name, "fixture", "r", float("inf"), R_TOL, False, "no recorded fixture: re-record"))
+            checks.append(Check.missing(name, "fixture", "r", "no recorded fixture: re-record", R_TOL))
             continue
         inputs, r_out = pairs[name]
         for inprod in ("r", "exact") if case.exact_comparable else ("r",):
@@ -472,7 +462,7 @@ def skfda_comparison(directory: str | Path = FIXTURE_DIR) -> dict[str, float]:
             deltas[k] = np.asarray(reg.deltas_, float)
     r_shift = np.asarray(r_out["shift"], float).ravel()
     r_crit1 = rfda.register_fd(rfda.mean_fd(fd), fd, periodic=True, crit=1, inprod="r")
-    rng = np.random.default_rng(REGISTRATION_CASES_BY_NAME["register_gait_hip_periodic"].seed)
+    rng = as_generator(REGISTRATION_CASES_BY_NAME["register_gait_hip_periodic"].seed)
     truth = rng.uniform(-6, 6, REGISTRATION_CASES_BY_NAME["register_gait_hip_periodic"].n_curves)
 
     def centred(v: np.ndarray) -> np.ndarray:  # shifts are defined up to a common phase

@@ -32,14 +32,15 @@ Examples
 
 from __future__ import annotations
 
-import json
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
-from crosscheck.compare import Check, compare_quantity, tolerance
+from crosscheck.agreement import Check, compare_quantity, tolerance
+from mocapfda._seeds import as_generator
 
 __all__ = [
     "SMOOTH_CASES",
@@ -138,7 +139,7 @@ def _points(rng: np.random.Generator, n: int) -> np.ndarray:
 
 def make_smooth_inputs(case: SmoothCase, seed: int | None = None) -> dict[str, Any]:
     """Seeded inputs in R's layout: ``argvals`` (n,) or (n, ncurves), ``y``, ``wtvec`` (or None)."""
-    rng = np.random.default_rng(case.seed if seed is None else seed)
+    rng = as_generator(case.seed if seed is None else seed)
     n, m = case.npoints, case.ncurves
     if case.argvals == "matrix":
         t = np.column_stack([_points(rng, n) for _ in range(m)])
@@ -247,17 +248,7 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
                 # one point's weight in one coefficient feels R's penalty error more than a whole fit does
                 tol, why = _Y2CMAP_NUMERIC_TOL, why + _Y2CMAP_WHY
             if quantity not in ours:
-                checks.append(
-                    Check(
-                        case.name,
-                        quantity,
-                        mode,
-                        float("inf"),
-                        tol,
-                        False,
-                        "mocapfda returned no value where R did",
-                    )
-                )
+                checks.append(Check.missing(case.name, quantity, mode, "mocapfda returned no value where R did", tol))
                 continue
             checks.append(compare_quantity(case.name, quantity, mode, ours[quantity], theirs, tol, why))
     return checks
@@ -266,45 +257,30 @@ def smooth_checks_for(case: SmoothCase, r_out: dict[str, np.ndarray], inputs: di
 def record_smooth_fixtures(out: str | Path = SMOOTH_FIXTURES) -> Path:
     """Run R on every case and write ``index.json`` + one ``.npz`` per case; returns the index path."""
     from crosscheck.rbridge import get_session
+    from crosscheck.store import write_index
 
     session = get_session(require_fda=True)
-    directory = Path(out)
-    directory.mkdir(parents=True, exist_ok=True)
-    index: dict[str, Any] = {**session.versions.as_dict(), "cases": {}}
-    for case in SMOOTH_CASES:
-        inputs = make_smooth_inputs(case)
-        r_out = r_smooth_case(case, inputs)
-        arrays = {f"r_{k}": v for k, v in r_out.items()}
-        arrays["in_argvals"], arrays["in_y"] = inputs["argvals"], inputs["y"]
-        if inputs["wtvec"] is not None:
-            arrays["in_wtvec"] = inputs["wtvec"]
-        np.savez_compressed(directory / f"{case.name}.npz", **arrays)
-        index["cases"][case.name] = {"file": f"{case.name}.npz", "settings": case.settings()}
-    path = directory / "index.json"
-    path.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n")
-    return path
+
+    def entries() -> Iterator[tuple[str, dict[str, Any], dict[str, object]]]:
+        for case in SMOOTH_CASES:
+            inputs = make_smooth_inputs(case)
+            arrays = {f"r_{k}": v for k, v in r_smooth_case(case, inputs).items()}
+            arrays["in_argvals"], arrays["in_y"] = inputs["argvals"], inputs["y"]
+            if inputs["wtvec"] is not None:
+                arrays["in_wtvec"] = inputs["wtvec"]
+            yield case.name, arrays, {"settings": case.settings()}
+
+    return write_index(out, session.versions.as_dict(), entries())
 
 
 def load_smooth_fixtures(
     directory: str | Path = SMOOTH_FIXTURES,
 ) -> dict[str, tuple[dict[str, Any], dict[str, np.ndarray]]]:
     """``{name: (inputs, R outputs)}`` from recorded fixtures; a stale case raises ``ValueError``."""
-    path = Path(directory) / "index.json"
-    if not path.is_file():
-        raise FileNotFoundError(f"no smooth-case fixtures at {path}; record them with `python -m crosscheck record`")
-    index = json.loads(path.read_text())
+    from crosscheck.store import read_index
+
     loaded = {}
-    for name, entry in index["cases"].items():
-        case = SMOOTH_CASES_BY_NAME.get(name)
-        if case is None:
-            continue
-        if json.loads(json.dumps(case.settings())) != entry["settings"]:
-            raise ValueError(
-                f"fixture {name!r} was recorded with settings {entry['settings']} but the case is now "
-                f"{case.settings()}; re-record with `python -m crosscheck record`"
-            )
-        with np.load(Path(directory) / entry["file"]) as data:
-            arrays = {k: data[k] for k in data.files}
+    for name, (_, _, arrays) in read_index(directory, SMOOTH_CASES, "smooth-case fixtures")[1].items():
         inputs = {"argvals": arrays["in_argvals"], "y": arrays["in_y"], "wtvec": arrays.get("in_wtvec")}
         loaded[name] = (inputs, {k[2:]: v for k, v in arrays.items() if k.startswith("r_")})
     return loaded

@@ -4,7 +4,7 @@
 
 ``compare_with_mocapfda.R``
     the analysis in plain R fda (``smooth.basis`` -> ``pca.fd`` -> the
-    filter's reconstruction), the same R text :func:`crosscheck.userdata.compare`
+    filter's reconstruction), the same R text :func:`crosscheck.compare`
     runs live, followed by the comparison with mocapfda's numbers; it prints a
     table, writes ``agreement.csv`` and exits with status 0 when everything
     agrees, 1 when something does not, 2 when fda is missing;
@@ -18,7 +18,7 @@
 ``checks.csv``
     per quantity and mode the tolerance and the explanation: ``inprod="r"``
     must agree to :data:`SCRIPT_R_MODE_TOL`; ``inprod="exact"`` to the
-    tolerance of :func:`crosscheck.compare.tolerance`.
+    tolerance of :func:`crosscheck.agreement.tolerance`.
 
 Nothing here needs R, rpy2 or fda: a reviewer with only R reruns it with
 ``Rscript compare_with_mocapfda.R``.
@@ -43,16 +43,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from crosscheck.compare import tolerance
-from crosscheck.userdata import (
-    MODES,
-    QUANTITIES,
-    Analysis,
-    basis_label,
-    prepare,
-    r_analysis_code,
-    run_mocapfda,
-)
+from crosscheck.agreement import tolerance
+from crosscheck.analysis import MODES, QUANTITIES, Analysis, basis_label, prepare
+from crosscheck.pyside import run_mocapfda
+from crosscheck.rside import r_analysis_code
 
 __all__ = ["SCRIPT_NAME", "SCRIPT_R_MODE_TOL", "export_analysis", "export_r"]
 
@@ -134,7 +128,7 @@ def _flat(values: np.ndarray) -> np.ndarray:
 
 
 def export_analysis(spec: Analysis, out: str | Path) -> Path:
-    """Write the script and data of a checked :class:`~crosscheck.userdata.Analysis`.
+    """Write the script and data of a checked :class:`~crosscheck.analysis.Analysis`.
 
     Returns
     -------
@@ -215,15 +209,15 @@ def export_r(
     level: str = "session",
     out: str | Path,
 ) -> Path:
-    """Write a self-contained R script + data redoing :func:`crosscheck.userdata.compare`'s analysis.
+    """Write a self-contained R script + data redoing :func:`crosscheck.compare`'s analysis.
 
-    The twin of :func:`crosscheck.userdata.compare` (same arguments, plus
+    The twin of :func:`crosscheck.compare` (same arguments, plus
     ``out``) for a reviewer who has R but not Python: no R is needed here.
 
     Parameters
     ----------
     argvals, y, basis, lfd, lambda_, nharm, centerfns, harmfdpar, variables, level
-        As :func:`crosscheck.userdata.compare`.
+        As :func:`crosscheck.compare`.
     out : path
         Directory to write into (created if needed).
 

@@ -12,7 +12,7 @@ Modes:
     ``live`` when R and fda load, else ``fixtures``; the report says which.
 
 Each quantity is compared in both ``inprod`` modes of mocapfda ("exact" and
-"r") with the tolerance and explanation of :func:`crosscheck.compare.tolerance`.
+"r") with the tolerance and explanation of :func:`crosscheck.agreement.tolerance`.
 The exit status is 0 only when every check passed.
 
 Examples
@@ -42,6 +42,7 @@ from typing import TypeVar
 
 import numpy as np
 
+from crosscheck.agreement import Check, compare_quantity, tolerance
 from crosscheck.cases import (
     BASIS_CASES,
     FIT_CASES,
@@ -63,7 +64,6 @@ from crosscheck.cases_registration import (
     registration_checks,
 )
 from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
-from crosscheck.compare import Check, compare_quantity, tolerance
 from crosscheck.rbridge import RWarning, get_session, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
 from crosscheck.store import DEFAULT_DIR, load_fixtures
@@ -84,11 +84,10 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
     (the basis cases pin that), so their distance to the exact matrices is
     R's integration error, computed here without R.
     """
-    from crosscheck.compare import max_rel_diff
-    from crosscheck.pyside import make_basis
+    from crosscheck.agreement import max_rel_diff
     from mocapfda import rfda
 
-    basis = make_basis(spec, rangeval)
+    basis = spec.make(rangeval)
     lfd = rfda.fdpar(basis).lfd
     gram = max_rel_diff(rfda.inprod(basis, basis, inprod="r"), rfda.inprod(basis, basis, inprod="exact"))
     pen = max_rel_diff(
@@ -120,7 +119,7 @@ def _fit_checks(
     r_out: dict[str, np.ndarray],
     figures: list[FigureData],
 ) -> list[Check]:
-    from crosscheck.compare import max_rel_diff
+    from crosscheck.agreement import max_rel_diff
     from crosscheck.pyside import py_fit_case
 
     outputs: dict[str, dict[str, np.ndarray]] = {}
@@ -152,17 +151,7 @@ def _fit_checks(
                     why += f" [mocapfda exact vs its r mode: {own:.1e}]"
             checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], r_out[r_key], tol, why))
         for quantity in (q for q in r_out if q not in py_out):
-            checks.append(
-                Check(
-                    case.name,
-                    quantity,
-                    mode,
-                    float("inf"),
-                    0.0,
-                    False,
-                    "mocapfda did not produce it",
-                )
-            )
+            checks.append(Check.missing(case.name, quantity, mode, "mocapfda did not produce it"))
     if "exact" in outputs and case.name in FIGURE_CASES:
         figures.append(
             FigureData(
@@ -273,7 +262,7 @@ def run_parity(
                 try:
                     inputs = make_inputs(case, seed)
                 except ValueError as exc:
-                    checks.append(Check(name, "inputs", "exact", float("inf"), 0.0, False, str(exc)))
+                    checks.append(Check.missing(name, "inputs", "exact", str(exc)))
                     continue
                 descriptions[name] += _input_note(inputs)
                 r_out, r_warned = _with_r_warnings(r_fit_case, case, inputs)
@@ -316,7 +305,7 @@ def run_parity(
         try:
             checks += registration_checks(used, Path(fixtures) / "registration", registration, seed)
         except FileNotFoundError as exc:
-            checks.append(Check("registration", "fixture", "r", float("inf"), 0.0, False, str(exc)))
+            checks.append(Check.missing("registration", "fixture", "r", str(exc)))
         descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
     return ParityResult(
         mode=used,

@@ -1,4 +1,4 @@
-"""The mocapfda side of every case: the same steps as :mod:`crosscheck.rside`.
+"""The mocapfda side of every case and of your analysis: the same steps as :mod:`crosscheck.rside`.
 
 Each function returns numpy arrays in R's layout under the names R's side
 uses, computed with ``inprod="exact"`` or ``inprod="r"``.
@@ -22,84 +22,68 @@ True
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from skfda.representation.basis import Basis
 
-from crosscheck.cases import BasisCase, BasisSpec, CaseInputs, FitCase
+from crosscheck.cases import BasisCase, CaseInputs, FitCase
 
-__all__ = ["make_basis", "py_basis_case", "py_fit_case"]
+if TYPE_CHECKING:
+    from crosscheck.analysis import Analysis
 
-
-def make_basis(spec: BasisSpec, rangeval: tuple[float, float]) -> Basis:
-    """The scikit-fda basis R's ``create.*.basis(rangeval, nbasis[, norder])`` means."""
-    from mocapfda.rfda import create_bspline_basis, create_fourier_basis
-
-    if spec.kind == "fourier":
-        return create_fourier_basis(rangeval, spec.nbasis)
-    return create_bspline_basis(rangeval, spec.nbasis, spec.norder)
+__all__ = ["py_basis_case", "py_fit_case", "run_mocapfda"]
 
 
-def _filtered_from_pca(case: FitCase, pca, argvals: np.ndarray) -> np.ndarray:
-    """Mean (when centred) + scores @ harmonics on the grid: R's side's formula."""
-    from mocapfda import rfda
+def run_mocapfda(spec: Analysis, mode: str, *, varimax: bool = False) -> dict[str, np.ndarray | None]:
+    """mocapfda on an analysis in one ``inprod`` mode, every array in R's layout.
 
-    harm = np.asarray(rfda.eval_fd(argvals, pca.harmonics), dtype=float)
-    scores = np.asarray(pca.scores, dtype=float)
-    mean = np.asarray(rfda.eval_fd(argvals, pca.meanfd), dtype=float)
-    if harm.ndim == 2:
-        out = harm @ scores.T
-    else:
-        total = scores.sum(axis=2)  # a replication's score on a mode: sum over variables
-        out = np.einsum("phv,nh->pnv", harm, total)
-    return out + mean if case.centerfns else out
-
-
-def _filtered_by_fpcafilter(case: FitCase, fit_fd, argvals: np.ndarray, mode: str) -> np.ndarray:
-    """:class:`mocapfda.FPCAFilter` keeping ``nharm`` modes, on the smoothed curves."""
+    The keys are those of :func:`crosscheck.rside.run_r` (and ``r_fit_case``):
+    ``coefs``, ``df``, ``gcv`` (``None`` when the fit interpolates),
+    ``values_on_grid``, ``pca_values``, ``varprop``, ``harmonics``,
+    ``harmonics_on_grid``, ``scores``, ``filtered``; ``filtered_fpcafilter``
+    where the filter applies (no harmonic penalty or basis of its own); with
+    ``varimax``, ``varmx_harmonics`` and ``varmx_scores``.
+    """
     from mocapfda import rfda
     from mocapfda.filter import FPCAFilter
 
-    filt = FPCAFilter(n_components=case.nharm, centering=case.centerfns, integration=mode)
-    return np.asarray(rfda.eval_fd(argvals, filt.fit_transform(fit_fd)), dtype=float)
+    fit, pca = spec.fit(mode)
+    t = spec.argvals
+    harm = np.asarray(rfda.eval_fd(t, pca.harmonics), dtype=float)
+    scores = np.asarray(pca.scores, dtype=float)
+    mean = np.asarray(rfda.eval_fd(t, pca.meanfd), dtype=float)
+    # R's side's formula: mean (when centred) + scores @ harmonics on the grid
+    if harm.ndim == 2:
+        filtered = harm @ scores.T
+    else:  # a curve's score on a mode: the sum over variables (R's harmscr)
+        filtered = np.einsum("phv,nh->pnv", harm, scores.sum(axis=2))
+    if spec.centerfns:
+        filtered = filtered + mean
+    out: dict[str, np.ndarray | None] = {
+        "coefs": rfda.coefs_to_r(fit.fd),
+        "df": np.atleast_1d(float(fit.df)),
+        "gcv": None if fit.gcv is None else np.asarray(fit.gcv, dtype=float),
+        "values_on_grid": np.asarray(rfda.eval_fd(t, fit.fd), dtype=float),
+        "pca_values": np.asarray(pca.values, dtype=float),
+        "varprop": np.asarray(pca.varprop, dtype=float),
+        "harmonics": rfda.coefs_to_r(pca.harmonics),
+        "harmonics_on_grid": harm,
+        "scores": scores,
+        "filtered": filtered,
+    }
+    if spec.filter_applies:
+        filt = FPCAFilter(n_components=spec.nharm, centering=spec.centerfns, integration=mode)
+        out["filtered_fpcafilter"] = np.asarray(rfda.eval_fd(t, filt.fit_transform(fit.fd)), dtype=float)
+    if varimax:
+        rot = rfda.varmx_pca_fd(pca)
+        out["varmx_harmonics"] = rfda.coefs_to_r(rot.harmonics)
+        out["varmx_scores"] = np.asarray(rot.scores, dtype=float)
+    return out
 
 
 def py_fit_case(case: FitCase, inputs: CaseInputs, mode: str) -> dict[str, np.ndarray]:
     """Run mocapfda on a fit case (see :func:`crosscheck.rside.r_fit_case` for the keys)."""
-    from mocapfda import rfda
-
-    basis = make_basis(case.basis, inputs.rangeval)
-    fit = rfda.smooth_basis(
-        inputs.argvals,
-        inputs.y,
-        rfda.fdpar(basis, lambda_=case.smooth_lambda),
-        inprod=mode,
-    )
-    pca = rfda.pca_fd(
-        fit.fd,
-        nharm=case.nharm,
-        harmfdpar=rfda.fdpar(basis, lambda_=case.pca_lambda),
-        centerfns=case.centerfns,
-        inprod=mode,
-    )
-    argvals = np.asarray(inputs.argvals, float)
-    out: dict[str, np.ndarray] = {
-        "coefs": rfda.coefs_to_r(fit.fd),
-        "df": np.atleast_1d(fit.df),
-        "gcv": np.asarray(fit.gcv, float),
-        "values_on_grid": np.asarray(rfda.eval_fd(argvals, fit.fd), float),
-        "pca_values": np.asarray(pca.values, float),
-        "varprop": np.asarray(pca.varprop, float),
-        "harmonics": rfda.coefs_to_r(pca.harmonics),
-        "harmonics_on_grid": np.asarray(rfda.eval_fd(argvals, pca.harmonics), float),
-        "scores": np.asarray(pca.scores, float),
-        "filtered": _filtered_from_pca(case, pca, argvals),
-    }
-    if case.pca_lambda == 0:  # the filter has no harmonic penalty
-        out["filtered_fpcafilter"] = _filtered_by_fpcafilter(case, fit.fd, argvals, mode)
-    if case.varimax:
-        rot = rfda.varmx_pca_fd(pca)
-        out["varmx_harmonics"] = rfda.coefs_to_r(rot.harmonics)
-        out["varmx_scores"] = np.asarray(rot.scores, float)
+    out = run_mocapfda(case.analysis(inputs), mode, varimax=case.varimax)
     return {k: np.asarray(v, dtype=float) for k, v in out.items()}
 
 
@@ -107,7 +91,7 @@ def py_basis_case(case: BasisCase, mode: str) -> dict[str, np.ndarray]:
     """mocapfda's Gram (``inprod``, ``eval_penalty(., 0)``) and default-operator penalty."""
     from mocapfda import rfda
 
-    basis = make_basis(case.basis, case.basis.rangeval or (0.0, 1.0))
+    basis = case.basis.make(case.basis.rangeval or (0.0, 1.0))
     default_lfd = rfda.fdpar(basis).lfd
     return {
         "gram_inprod": np.asarray(rfda.inprod(basis, basis, inprod=mode), float),

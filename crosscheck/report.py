@@ -3,7 +3,7 @@
 Examples
 --------
 >>> import tempfile, json
->>> from crosscheck.compare import Check
+>>> from crosscheck.agreement import Check
 >>> result = ParityResult(mode="fixtures", versions={"r_version": "4.2.2", "fda_version": "6.3.0",
 ...                       "rpy2_version": "3.5.17"}, note="demo", seed=None,
 ...                       checks=[Check("c", "df", "r", 1e-13, 1e-10, True, "rounding")],
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from crosscheck.compare import Check
+from crosscheck.agreement import Check
 
 __all__ = ["FigureData", "ParityResult", "markdown_table", "write_report"]
 

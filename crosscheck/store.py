@@ -27,14 +27,25 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Protocol
 
 import numpy as np
 
 from crosscheck.cases import BASIS_CASES, FIT_CASES, BasisCase, CaseInputs, FitCase
 
-__all__ = ["DEFAULT_DIR", "Fixtures", "RecordedCase", "load_fixtures", "save_fixtures"]
+__all__ = [
+    "DEFAULT_DIR",
+    "Fixtures",
+    "RecordedCase",
+    "load_fixtures",
+    "read_index",
+    "save_fixtures",
+    "versions_of",
+    "write_index",
+]
 
 DEFAULT_DIR = Path(__file__).resolve().parent / "fixtures"
 _INDEX = "index.json"
@@ -59,42 +70,111 @@ class Fixtures:
     cases: dict[str, RecordedCase]
 
 
-def save_fixtures(
+class _Recordable(Protocol):
+    name: str
+
+    def settings(self) -> dict[str, Any]: ...
+
+
+def write_index(
     directory: str | Path,
-    versions: dict[str, str | None],
-    recorded: list[tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]],
+    versions: Mapping[str, str | None],
+    cases: Iterable[tuple[str, Mapping[str, Any], Mapping[str, object]]],
 ) -> Path:
-    """Write ``index.json`` and one ``.npz`` per case; returns the index path."""
+    """Write one ``<name>.npz`` per case and ``index.json``; returns the index path.
+
+    The one writer of every fixtures folder (fit and basis cases, ``smooth/``,
+    ``fdops/``, ``registration/``).
+
+    Parameters
+    ----------
+    directory : path
+        Created if needed.
+    versions : mapping
+        R, fda and rpy2 versions of the recording.
+    cases : iterable of (name, arrays, entry)
+        A case's arrays (``in_*`` inputs, ``r_*`` R outputs) and what the index
+        says of it besides its file (``settings``, a fit case's seed...).
+    """
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    index: dict[str, object] = {
+    index: dict[str, Any] = {
         "format": _FORMAT,
         **versions,
         "recorded": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "cases": {},
     }
-    for case, inputs, r_outputs in recorded:
-        arrays = {f"r_{k}": np.asarray(v, dtype=float) for k, v in r_outputs.items()}
-        entry: dict[str, object] = {
-            "file": f"{case.name}.npz",
-            "settings": case.settings(),
-        }
-        if inputs is not None:
-            arrays["in_argvals"] = np.asarray(inputs.argvals, float)
-            arrays["in_y"] = np.asarray(inputs.y, float)
-            entry.update(
-                seed=inputs.seed,
-                rangeval=list(inputs.rangeval),
-                variables=list(inputs.variables),
-            )
-        np.savez_compressed(out / f"{case.name}.npz", **arrays)
-        index["cases"][case.name] = entry  # type: ignore[index]
+    for name, arrays, entry in cases:
+        np.savez_compressed(out / f"{name}.npz", **arrays)
+        index["cases"][name] = {"file": f"{name}.npz", **entry}
     path = out / _INDEX
     path.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n")
     return path
 
 
-def _json_roundtrip(settings: dict[str, object]) -> object:
+def read_index(
+    directory: str | Path, definitions: Iterable[_Recordable], what: str
+) -> tuple[dict[str, Any], dict[str, tuple[Any, dict[str, Any], dict[str, np.ndarray]]]]:
+    """``index.json`` and, per recorded case among ``definitions``, (case, its index entry, its arrays).
+
+    Recorded cases not among ``definitions`` are ignored.
+
+    Raises
+    ------
+    FileNotFoundError
+        No ``index.json`` there (the message names ``what`` and how to record it).
+    ValueError
+        A recorded case's settings differ from its current definition (re-record it).
+    """
+    path = Path(directory) / _INDEX
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"no {what} at {path}; record them with `python -m crosscheck record` on a machine with R and fda"
+        )
+    index = json.loads(path.read_text())
+    by_name = {c.name: c for c in definitions}
+    loaded = {}
+    for name, entry in index["cases"].items():
+        case = by_name.get(name)
+        if case is None:
+            continue
+        if _json_roundtrip(entry["settings"]) != _json_roundtrip(case.settings()):
+            raise ValueError(
+                f"fixture {name!r} ({what}) was recorded with settings "
+                f"{entry['settings']} but the case is now {case.settings()}; re-record with "
+                "`python -m crosscheck record`"
+            )
+        with np.load(Path(directory) / entry["file"]) as data:
+            loaded[name] = (case, entry, {k: data[k] for k in data.files})
+    return index, loaded
+
+
+def versions_of(index: Mapping[str, Any]) -> dict[str, str | None]:
+    """The R, fda and rpy2 versions an index was recorded with."""
+    return {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
+
+
+def save_fixtures(
+    directory: str | Path,
+    versions: dict[str, str | None],
+    recorded: list[tuple[FitCase | BasisCase, CaseInputs | None, dict[str, np.ndarray]]],
+) -> Path:
+    """Write the fit and basis cases' ``index.json`` and one ``.npz`` per case; returns the index path."""
+
+    def entries() -> Iterator[tuple[str, dict[str, np.ndarray], dict[str, object]]]:
+        for case, inputs, r_outputs in recorded:
+            arrays = {f"r_{k}": np.asarray(v, dtype=float) for k, v in r_outputs.items()}
+            entry: dict[str, object] = {"settings": case.settings()}
+            if inputs is not None:
+                arrays["in_argvals"] = np.asarray(inputs.argvals, float)
+                arrays["in_y"] = np.asarray(inputs.y, float)
+                entry.update(seed=inputs.seed, rangeval=list(inputs.rangeval), variables=list(inputs.variables))
+            yield case.name, arrays, entry
+
+    return write_index(directory, versions, entries())
+
+
+def _json_roundtrip(settings: object) -> object:
     # tuples become lists in json; compare like with like
     return json.loads(json.dumps(settings, sort_keys=True))
 
@@ -121,26 +201,10 @@ def load_fixtures(
     ValueError
         A recorded case's settings differ from its current definition.
     """
-    path = Path(directory) / _INDEX
-    if not path.is_file():
-        raise FileNotFoundError(
-            f"no fixtures index at {path}; record one with `python -m crosscheck record --out {directory}` "
-            "on a machine with R and fda"
-        )
-    index = json.loads(path.read_text())
-    definitions = {c.name: c for c in (cases if cases is not None else FIT_CASES + BASIS_CASES)}
+    definitions = cases if cases is not None else FIT_CASES + BASIS_CASES
+    index, recorded = read_index(directory, definitions, "fixtures")
     loaded: dict[str, RecordedCase] = {}
-    for name, entry in index["cases"].items():
-        if name not in definitions:
-            continue
-        case = definitions[name]
-        if _json_roundtrip(entry["settings"]) != _json_roundtrip(case.settings()):
-            raise ValueError(
-                f"fixture {name!r} was recorded with settings {entry['settings']} but the case is now "
-                f"{case.settings()}; re-record with `python -m crosscheck record --out {directory}`"
-            )
-        with np.load(Path(directory) / entry["file"]) as data:
-            arrays = {k: data[k] for k in data.files}
+    for name, (case, entry, arrays) in recorded.items():
         r_outputs = {k[2:]: v for k, v in arrays.items() if k.startswith("r_")}
         inputs = None
         if "in_y" in arrays:
@@ -152,5 +216,4 @@ def load_fixtures(
                 variables=tuple(entry["variables"]),
             )
         loaded[name] = RecordedCase(case=case, inputs=inputs, r_outputs=r_outputs)
-    versions = {k: index.get(k) for k in ("r_version", "fda_version", "rpy2_version")}
-    return Fixtures(versions=versions, recorded=str(index.get("recorded")), cases=loaded)
+    return Fixtures(versions=versions_of(index), recorded=str(index.get("recorded")), cases=loaded)

@@ -456,10 +456,10 @@ def process_job(
 # ---------------------------------------------------------------- session curves
 
 
-def _check_table(table: pd.DataFrame, name: str = "table") -> None:
+def _check_table(table: pd.DataFrame, name: str = "table", required: Sequence[str] = COLUMNS) -> None:
     if not isinstance(table, pd.DataFrame):
         raise TypeError(f"{name} must be a pandas DataFrame with columns {', '.join(COLUMNS)}")
-    missing = [c for c in COLUMNS if c not in table.columns]
+    missing = [c for c in required if c not in table.columns]
     if missing:
         raise ValueError(f"{name} lacks column(s) {missing}; a curves table has {', '.join(COLUMNS)}")
 
@@ -636,21 +636,62 @@ def write_curves(table: pd.DataFrame, path: str | os.PathLike[str]) -> Path:
     return p
 
 
-def read_curves(path: str | os.PathLike[str]) -> pd.DataFrame:
+def read_curves(path: str | os.PathLike[str], *, columns: Sequence[str] = COLUMNS) -> pd.DataFrame:
     """Read a curves table written by ``mocapfda curves``/``filter`` (``.parquet`` or ``.csv``).
+
+    The one reader of curves files: the commands, ``crosscheck compare`` and
+    Dask's readers all come through here, so a file is refused for the same
+    reasons with the same words everywhere.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A ``.parquet`` or ``.csv`` file (either case).
+    columns : sequence of str, default :data:`COLUMNS`
+        The columns the file must have, a subset of :data:`COLUMNS`. A table
+        made by hand may identify its curves by fewer key columns
+        (``crosscheck compare`` asks only for ``joint, angle, pct, value``);
+        such a table keeps its other columns, which are then its keys.
+
+    Returns
+    -------
+    DataFrame
+        The columns of :data:`COLUMNS` the file has, typed as the table's
+        (labels as strings, even ``"007"`` or ``"NA"`` in a CSV; ``cycle`` an
+        integer, ``pct`` and ``value`` floats); a full table has exactly
+        :data:`COLUMNS`.
 
     Raises
     ------
     ValueError
-        If the file is missing, unreadable, or lacks the columns of :data:`COLUMNS`.
+        If the file is missing, not ``.parquet``/``.csv``, unreadable, lacks
+        one of ``columns``, or holds ``cycle``, ``pct`` or ``value`` that are
+        not numbers.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> p = Path(tempfile.mkdtemp()) / "mine.csv"
+    >>> _ = p.write_text("session,joint,angle,pct,value\\n007,knee,flexion,0,1.5\\n")
+    >>> print(read_curves(p, columns=("joint", "angle", "pct", "value")).to_string(index=False))
+    session joint   angle  pct  value
+        007  knee flexion  0.0    1.5
+    >>> read_curves(p)
+    Traceback (most recent call last):
+    ...
+    ValueError: ...mine.csv lacks column(s) ['subject', 'trial', 'cycle']; a curves table has subject, ...
     """
+    unknown = [c for c in columns if c not in COLUMNS]
+    if unknown or isinstance(columns, str):
+        raise ValueError(f"columns must be a subset of {', '.join(COLUMNS)}; got {columns!r}")
     p = Path(path)
     if not p.is_file():
         raise ValueError(f"{p}: no such curves file")
-    if p.suffix not in (".parquet", ".csv"):
-        raise ValueError(f"{p}: curves tables are .parquet or .csv files")
+    suffix = p.suffix.lower()
+    if suffix not in (".parquet", ".csv"):
+        raise ValueError(f"{p}: curves tables are .parquet or .csv files, got {suffix or 'no extension'!r}")
     try:
-        if p.suffix == ".parquet":
+        if suffix == ".parquet":
             df = pd.read_parquet(p, engine="pyarrow")
         else:
             df = pd.read_csv(
@@ -661,16 +702,20 @@ def read_curves(path: str | os.PathLike[str]) -> pd.DataFrame:
             )
     except Exception as exc:  # noqa: BLE001 - pyarrow/pandas raise many types on a damaged file
         raise ValueError(f"{p}: cannot read the curves table ({type(exc).__name__}: {exc})") from None
-    _check_table(df, str(p))
+    _check_table(df, str(p), columns)
+    present = [c for c in COLUMNS if c in df.columns]
     try:
-        df["cycle"] = df["cycle"].astype(np.int64)
-        df["pct"] = df["pct"].astype(np.float64)
-        df["value"] = df["value"].astype(np.float64)
+        for c, kind in (("cycle", np.int64), ("pct", np.float64), ("value", np.float64)):
+            if c in df.columns:
+                df[c] = df[c].astype(kind)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{p}: cycle, pct and value must be numbers ({exc})") from None
     for c in ("subject", "session", "trial", "joint", "angle"):
-        df[c] = df[c].astype(str).where(df[c].notna(), "")
-    return df[list(COLUMNS)]
+        if c in df.columns:
+            df[c] = df[c].astype(str).where(df[c].notna(), "")
+    if len(present) == len(COLUMNS):
+        return df[list(COLUMNS)]
+    return df[present + [c for c in df.columns if c not in COLUMNS]]
 
 
 # ---------------------------------------------------------------- file labels

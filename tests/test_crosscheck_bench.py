@@ -190,7 +190,7 @@ def test_curves_are_seeded_in_r_layout_and_differ_between_seeds() -> None:
     [
         ({"n_curves": 0}, ValueError, "n_curves must be at least 1"),
         ({"n_curves": 2.5}, TypeError, "n_curves must be an int"),
-        ({"n_curves": 3, "seed": "zero"}, TypeError, "seed must be an int or a numpy.random.Generator"),
+        ({"n_curves": 3, "seed": "zero"}, TypeError, "seed must be an int >= 0, a numpy.random.Seed"),
         ({"n_curves": 3, "seed": -1}, ValueError, "seed must be a non-negative int"),
     ],
 )

@@ -137,7 +137,7 @@ def test_live_fdops_parity_with_fresh_seed_passes() -> None:
 def test_scikit_fda_derivative_is_not_r_deriv_fd(recorded) -> None:
     # docs/skfda_to_r.md, "Derivatives": on the growth design scikit-fda's exact derivative
     # (a lower-order spline) is ~1e-3 away from R's deriv.fd; rfda.deriv_fd is R's
-    from crosscheck.compare import max_rel_diff
+    from crosscheck.agreement import max_rel_diff
     from mocapfda import rfda
 
     inputs, r_out = recorded[2]["fdops_growth"]

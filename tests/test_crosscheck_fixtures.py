@@ -16,6 +16,13 @@ import pytest
 
 from crosscheck import parity, pyside
 from crosscheck.__main__ import main
+from crosscheck.agreement import (
+    Check,
+    compare_quantity,
+    max_rel_diff,
+    sign_aligned_rel_diff,
+    tolerance,
+)
 from crosscheck.cases import (
     BASIS_CASES,
     FIT_CASES,
@@ -23,13 +30,6 @@ from crosscheck.cases import (
     BasisSpec,
     FitCase,
     make_inputs,
-)
-from crosscheck.compare import (
-    Check,
-    compare_quantity,
-    max_rel_diff,
-    sign_aligned_rel_diff,
-    tolerance,
 )
 from crosscheck.store import DEFAULT_DIR, load_fixtures, save_fixtures
 
@@ -304,7 +304,7 @@ def test_live_and_record_without_r_exit_2_with_install_help(
 
 
 def test_a_case_without_a_fixture_fails_and_says_how_to_record_it() -> None:
-    from crosscheck.compare import Check
+    from crosscheck.agreement import Check
 
     check = Check.missing_fixture("some_case")
     assert (check.case, check.quantity, check.passed) == ("some_case", "fixture", False)
@@ -313,7 +313,7 @@ def test_a_case_without_a_fixture_fails_and_says_how_to_record_it() -> None:
 
 
 def test_a_mocapfda_step_that_raises_is_a_failed_check_with_its_message() -> None:
-    from crosscheck.compare import Check
+    from crosscheck.agreement import Check
 
     check = Check.raised("case", "all", "r", ValueError("bad basis"))
     assert (check.case, check.quantity, check.inprod, check.passed) == ("case", "all", "r", False)

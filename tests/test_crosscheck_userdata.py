@@ -21,8 +21,7 @@ import pytest
 from skfda import FDataGrid
 
 import crosscheck
-import crosscheck.export
-from crosscheck import userdata
+from crosscheck import agreement, analysis, compare_cli, comparison, curves, export, pyside, rside
 from crosscheck.__main__ import main
 from crosscheck.export import SCRIPT_NAME, export_r
 from crosscheck.rbridge import INSTALL_HELP, RUnavailable, r_status
@@ -58,7 +57,7 @@ def _table(t: np.ndarray, y: np.ndarray, names: tuple[str, ...]) -> pd.DataFrame
     return table.sample(frac=1.0, random_state=0).reset_index(drop=True)
 
 
-@pytest.mark.parametrize("module", [userdata, crosscheck.export])
+@pytest.mark.parametrize("module", [agreement, curves, analysis, rside, pyside, comparison, compare_cli, export])
 def test_docstring_examples_run(module: object) -> None:
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)  # type: ignore[arg-type]
     assert result.failed == 0 and result.attempted > 0
@@ -71,7 +70,7 @@ def test_curves_table_gives_the_curves_it_was_built_from() -> None:
     t, y = _curves(1, n_points=11, n_curves=6, n_vars=2)
     table = _table(t, y, ("knee_r.flexion", "hip_r.flexion"))
     both = ["hip_r.flexion", "knee_r.flexion"]
-    argvals, got, names, labels = userdata.curves_from_table(table, both, level="cycle")
+    argvals, got, names, labels = curves.curves_from_table(table, both, level="cycle")
     np.testing.assert_array_equal(argvals, t)
     assert names == ("hip_r.flexion", "knee_r.flexion") and got.shape == (11, 6, 2)
     # find each built curve among them by its label (mocapfda.sessions' subject/session/trial/cycle)
@@ -80,13 +79,13 @@ def test_curves_table_gives_the_curves_it_was_built_from() -> None:
         np.testing.assert_array_equal(got[:, k, 0], y[:, c, 1])
         np.testing.assert_array_equal(got[:, k, 1], y[:, c, 0])
     # session level (the default): one curve per session, the mean of its cycles
-    argvals, means, _, sessions = userdata.curves_from_table(table, both)
+    argvals, means, _, sessions = curves.curves_from_table(table, both)
     assert means.shape == (11, 4, 2)
     k = sessions.index("s0/1")  # cycles 0 and 4 of the built curves
     np.testing.assert_allclose(means[:, k, 1], (y[:, 0, 0] + y[:, 4, 0]) / 2, rtol=1e-13)
     # a table with only some of the key columns: every combination present is one curve
     partial = table.drop(columns=["trial"])
-    assert userdata.curves_from_table(partial, "knee_r.flexion")[1].shape == (11, 6)
+    assert curves.curves_from_table(partial, "knee_r.flexion")[1].shape == (11, 6)
 
 
 def test_curves_table_bad_input_says_what_is_wrong() -> None:
@@ -95,25 +94,46 @@ def test_curves_table_bad_input_says_what_is_wrong() -> None:
     with pytest.raises(
         ValueError, match=r"\['ankle_r.flexion'\] not in the curves table; available: \['knee_r.flexion'\]"
     ):
-        userdata.curves_from_table(table, "ankle_r.flexion")
+        curves.curves_from_table(table, "ankle_r.flexion")
     with pytest.raises(ValueError, match="lacks column"):
-        userdata.curves_from_table(table.drop(columns="pct"), "knee_r.flexion")
+        curves.curves_from_table(table.drop(columns="pct"), "knee_r.flexion")
     with pytest.raises(ValueError, match="same pct values"):
-        userdata.curves_from_table(table.iloc[1:], "knee_r.flexion")
+        curves.curves_from_table(table.iloc[1:], "knee_r.flexion")
     sessions = table.groupby(["subject", "session", "joint", "angle", "pct"], as_index=False)["value"].mean()
     mixed = pd.concat([table, sessions.assign(trial="", cycle=-1)], ignore_index=True)
     # a full table: the session curves are the session level, the cycles the cycle level
-    _, y_mixed, _, names_mixed = userdata.curves_from_table(mixed, "knee_r.flexion")
-    _, y_cycles, _, names_cycles = userdata.curves_from_table(table, "knee_r.flexion")
+    _, y_mixed, _, names_mixed = curves.curves_from_table(mixed, "knee_r.flexion")
+    _, y_cycles, _, names_cycles = curves.curves_from_table(table, "knee_r.flexion")
     assert sorted(names_mixed) == sorted(names_cycles)  # each in its table's order
     at = [list(names_cycles).index(n) for n in names_mixed]
     np.testing.assert_allclose(y_mixed, y_cycles[:, at], rtol=1e-13)
-    assert userdata.curves_from_table(mixed, "knee_r.flexion", level="cycle")[1].shape == (5, 3)
+    assert curves.curves_from_table(mixed, "knee_r.flexion", level="cycle")[1].shape == (5, 3)
     # grouped by hand (not all key columns), the two kinds are never pooled
     with pytest.raises(ValueError, match="both cycle curves and session curves"):
-        userdata.curves_from_table(mixed.drop(columns="trial"), "knee_r.flexion")
+        curves.curves_from_table(mixed.drop(columns="trial"), "knee_r.flexion")
     with pytest.raises(ValueError, match="several values for one curve"):
-        userdata.curves_from_table(table.drop(columns="subject"), "knee_r.flexion")
+        curves.curves_from_table(table.drop(columns="subject"), "knee_r.flexion")
+
+
+def test_a_curves_file_reads_as_the_table_it_holds(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # a table grouped by hand (no trial column), labels that look like numbers
+    t, y = _curves(13, n_points=9, n_curves=4)
+    table = _table(t, y, ("knee_r.flexion",)).drop(columns="trial")
+    table["session"] = "00" + table["session"].astype(str)
+    table.to_csv(tmp_path / "mine.csv", index=False)
+    argvals, got, names, labels = curves.load_curves(tmp_path / "mine.csv", "knee_r.flexion")
+    want = curves.curves_from_table(table, "knee_r.flexion")
+    np.testing.assert_array_equal(argvals, want[0])
+    np.testing.assert_array_equal(got, want[1])
+    assert names == want[2] and labels == want[3] and "session=001" in labels[0]
+    # the file is read by mocapfda.sessions.read_curves: its refusals, in its words, one line
+    args = ["compare", "--basis", "bspline:6", "--export-r", str(tmp_path / "r")]
+    for name, message in (("absent.parquet", "no such curves file"), ("mine.txt", "are .parquet or .csv files")):
+        (tmp_path / "mine.txt").write_text("x")
+        assert main([*args, "--curves", str(tmp_path / name)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and message in err[0] and name in err[0]
+    assert not (tmp_path / "r").exists()
 
 
 @pytest.mark.parametrize(
@@ -129,34 +149,34 @@ def test_curves_table_bad_input_says_what_is_wrong() -> None:
 )
 def test_basis_spec_that_does_not_parse_is_refused(spec: str, message: str) -> None:
     with pytest.raises(ValueError, match=message):
-        userdata.parse_basis(spec, (0.0, 100.0))
+        analysis.parse_basis(spec, (0.0, 100.0))
 
 
 def test_bad_arguments_are_refused_before_any_r() -> None:
     t, y = _curves(3)
     with pytest.raises(ValueError, match="lambda_ must be a finite number >= 0"):
-        userdata.prepare(t, y, "bspline:12", lambda_=-1e-4)
+        analysis.prepare(t, y, "bspline:12", lambda_=-1e-4)
     with pytest.raises(ValueError, match="lambda_ must be a finite number >= 0"):
-        userdata.prepare(t, y, "bspline:12", lambda_=float("nan"))
+        analysis.prepare(t, y, "bspline:12", lambda_=float("nan"))
     with pytest.raises(ValueError, match="nharm must be an integer from 1 to 12"):
-        userdata.prepare(t, y, "bspline:12", nharm=13)
+        analysis.prepare(t, y, "bspline:12", nharm=13)
     with pytest.raises(ValueError, match=r"nharm=9 but only 8 modes can be nonzero"):
-        userdata.prepare(t, y, "bspline:12", nharm=9)
-    assert userdata.prepare(t, y, "bspline:12", nharm=9, centerfns=False).nharm == 9
+        analysis.prepare(t, y, "bspline:12", nharm=9)
+    assert analysis.prepare(t, y, "bspline:12", nharm=9, centerfns=False).nharm == 9
     with pytest.raises(ValueError, match="points x curves"):
-        userdata.prepare(t, y.T, "bspline:12")
+        analysis.prepare(t, y.T, "bspline:12")
     with pytest.raises(ValueError, match="at least 2 curves"):
-        userdata.prepare(t, y[:, :1], "bspline:12")
+        analysis.prepare(t, y[:, :1], "bspline:12")
     with pytest.raises(ValueError, match="only 41 points"):
-        userdata.prepare(t, y, "bspline:45")
+        analysis.prepare(t, y, "bspline:45")
     with pytest.raises(TypeError, match="spec string"):
-        userdata.prepare(t, y, 12)
+        analysis.prepare(t, y, 12)
     with pytest.raises(ValueError, match="pass variables="):
-        userdata.prepare(None, _table(t, y, ("knee_r.flexion",)), "bspline:12")
+        analysis.prepare(None, _table(t, y, ("knee_r.flexion",)), "bspline:12")
     with pytest.raises(ValueError, match="leading coefficient 1"):
         from skfda.misc.operators import LinearDifferentialOperator
 
-        userdata.prepare(t, y, "bspline:12", lfd=LinearDifferentialOperator(weights=[0.0, 0.0, 2.0]))
+        analysis.prepare(t, y, "bspline:12", lfd=LinearDifferentialOperator(weights=[0.0, 0.0, 2.0]))
 
 
 def _phase_shifted_sines(seed: int, n_curves: int = 7, third: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -177,13 +197,13 @@ def test_harmonics_the_data_do_not_determine_are_refused_before_any_r(
     t, y = _phase_shifted_sines(0)
     for centerfns, around in ((True, "around their mean "), (False, "")):
         with pytest.raises(ValueError, match=r"nharm=3 but the data determine only 2 mode\(s\)") as info:
-            userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=3, centerfns=centerfns)
+            analysis.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=3, centerfns=centerfns)
         message = str(info.value)
         assert f"vary {around}in only 2 dimension" in message and "rounding level (below 1e-12" in message
         assert "use nharm=2 (--nharm 2 on the command line)" in message
         rel = float(message.split("eigenvalue 3 is ")[1].split(" of the first")[0])
         assert 0 <= rel < 1e-14  # the rounding level the threshold's comment quotes, far below 1e-12
-        assert userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=2, centerfns=centerfns).nharm == 2
+        assert analysis.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=2, centerfns=centerfns).nharm == 2
     with pytest.raises(ValueError, match="determine only 2 mode"):
         crosscheck.compare(t, y, "bspline:12", lambda_=1e-4, nharm=3)
     with pytest.raises(ValueError, match="determine only 2 mode"):
@@ -191,10 +211,10 @@ def test_harmonics_the_data_do_not_determine_are_refused_before_any_r(
     assert not (tmp_path / "r").exists()
     # several variables: the curves of both vary in the same 2 dimensions
     with pytest.raises(ValueError, match="determine only 2 mode"):
-        userdata.prepare(t, np.stack([y, 3 * y + 1], axis=2), "fourier:9", nharm=3)
+        analysis.prepare(t, np.stack([y, 3 * y + 1], axis=2), "fourier:9", nharm=3)
     # a third shape at 1e-3 of the others is small but real data (eigenvalue ~1e-6 of the first): kept
     t, y3 = _phase_shifted_sines(0, third=1e-3)
-    assert userdata.prepare(t, y3, "bspline:12", lambda_=1e-4, nharm=3).nharm == 3
+    assert analysis.prepare(t, y3, "bspline:12", lambda_=1e-4, nharm=3).nharm == 3
     # the command line: exit 2, one line naming the nharm to use, nothing written
     pd.DataFrame(y, columns=[f"c{i}" for i in range(7)]).assign(t=t)[["t", *[f"c{i}" for i in range(7)]]].to_csv(
         tmp_path / "pts.csv", index=False, float_format="%.17g"
@@ -213,9 +233,9 @@ def test_a_barely_determined_harmonic_is_named_in_the_r_mode_explanations() -> N
     # level (kept), but rounding amplified by 1/gap (~2e-6) exceeds the r-mode harmonics tolerance
     def explanations(third: float, nharm: int) -> pd.Series:
         t, y = _phase_shifted_sines(1, third=third)
-        spec = userdata.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=nharm)
-        ours = {mode: userdata.run_mocapfda(spec, mode) for mode in userdata.MODES}
-        report = userdata.report_rows(spec, dict(ours["r"]), ours)  # R's side: any numbers will do here
+        spec = analysis.prepare(t, y, "bspline:12", lambda_=1e-4, nharm=nharm)
+        ours = {mode: pyside.run_mocapfda(spec, mode) for mode in analysis.MODES}
+        report = comparison.report_rows(spec, dict(ours["r"]), ours)  # R's side: any numbers will do here
         return report.set_index(["quantity", "mode"])["explanation"]
 
     noted = explanations(1e-5, 3)
@@ -232,11 +252,11 @@ def test_a_barely_determined_harmonic_is_named_in_the_r_mode_explanations() -> N
 
 def test_array_fdatagrid_and_table_are_the_same_analysis() -> None:
     t, y = _curves(4, n_vars=2)
-    from_array = userdata.prepare(t, y, "fourier:11", lambda_=1e-3, nharm=3)
+    from_array = analysis.prepare(t, y, "fourier:11", lambda_=1e-3, nharm=3)
     grid = FDataGrid(np.moveaxis(y, 1, 0), grid_points=t, coordinate_names=("a.x", "b.x"))
-    from_grid = userdata.prepare(None, grid, "fourier:11", lambda_=1e-3, nharm=3)
+    from_grid = analysis.prepare(None, grid, "fourier:11", lambda_=1e-3, nharm=3)
     table = _table(t, y, ("a.x", "b.x"))
-    from_table = userdata.prepare(
+    from_table = analysis.prepare(
         None, table, "fourier:11", lambda_=1e-3, nharm=3, variables=["a.x", "b.x"], level="cycle"
     )
     np.testing.assert_array_equal(from_grid.y, from_array.y)
@@ -244,30 +264,30 @@ def test_array_fdatagrid_and_table_are_the_same_analysis() -> None:
     # the table sorts curves by their keys: same curves, possibly another order
     assert sorted(map(tuple, from_table.y[:, :, 0].T)) == sorted(map(tuple, y[:, :, 0].T))
     assert r_code_without_data(from_array) == r_code_without_data(from_table)
-    assert userdata.prepare(t, y, "fourier:11", variables=["knee", "hip"]).variables == ("knee", "hip")
+    assert analysis.prepare(t, y, "fourier:11", variables=["knee", "hip"]).variables == ("knee", "hip")
     with pytest.raises(ValueError, match="names 1 variable"):
-        userdata.prepare(t, y, "fourier:11", variables="knee")
+        analysis.prepare(t, y, "fourier:11", variables="knee")
     with pytest.raises(ValueError, match="argvals differ"):
-        userdata.prepare(t + 1, grid, "fourier:11")
+        analysis.prepare(t + 1, grid, "fourier:11")
 
 
-def r_code_without_data(spec: userdata.Analysis) -> str:
-    return userdata.r_analysis_code(spec)
+def r_code_without_data(spec: analysis.Analysis) -> str:
+    return rside.r_analysis_code(spec)
 
 
 def test_r_code_spells_the_analysis_as_an_r_user_would() -> None:
     from mocapfda import rfda
 
     t, y = _curves(5)
-    default = userdata.r_analysis_code(userdata.prepare(t, y, "bspline:12:4", lambda_=1e-4))
+    default = rside.r_analysis_code(analysis.prepare(t, y, "bspline:12:4", lambda_=1e-4))
     assert "create.bspline.basis(c(0.0, 100.0), 12, 4)\n" in default
     assert "fdParobj <- fdPar(basis, lambda = 0.0001)" in default
     assert "harmfdPar <- fdPar(basis)" in default and "centerfns = TRUE" in default
     # the default operator given explicitly is still R's default
     explicit = rfda.fdpar(rfda.create_bspline_basis((0, 100), 12), lambda_=1e-4)
-    assert userdata.prepare(t, y, "bspline:12", lfd=explicit.lfd, lambda_=1e-4).lfd is None
-    code = userdata.r_analysis_code(
-        userdata.prepare(
+    assert analysis.prepare(t, y, "bspline:12", lfd=explicit.lfd, lambda_=1e-4).lfd is None
+    code = rside.r_analysis_code(
+        analysis.prepare(
             t,
             y,
             rfda.create_bspline_basis((0, 100), norder=4, breaks=[0, 10, 50, 100]),
@@ -283,7 +303,7 @@ def test_r_code_spells_the_analysis_as_an_r_user_would() -> None:
     assert "harmfdPar <- fdPar(harmbasis, lambda = 0.001)" in code, code
     assert "centerfns = FALSE" in code and omega2 not in code
     op = rfda.harmonic_acceleration(50.0)  # not the default of a basis on 0..100
-    fourier = userdata.r_analysis_code(userdata.prepare(t, y, "fourier:9", lfd=op, lambda_=1.0))
+    fourier = rside.r_analysis_code(analysis.prepare(t, y, "fourier:9", lfd=op, lambda_=1.0))
     assert f"vec2Lfd(c(0.0, {(2 * np.pi / 50) ** 2!r}, 0.0), basis$rangeval)" in fourier
 
 
@@ -294,7 +314,7 @@ def _no_r(monkeypatch: pytest.MonkeyPatch) -> None:
     def refuse(require_fda: bool = True) -> None:
         raise RUnavailable(f"R {4.2} is available but the R package fda is not installed. {INSTALL_HELP}")
 
-    monkeypatch.setattr(userdata, "get_session", refuse)
+    monkeypatch.setattr(rside, "get_session", refuse)  # the R side: the first to need R
 
 
 def test_without_fda_compare_gives_one_error_with_install_help(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -372,7 +392,7 @@ def test_exported_files_hold_the_data_and_mocapfdas_numbers_exactly(tmp_path: Pa
     np.testing.assert_array_equal(back, y)
     np.testing.assert_array_equal(pd.read_csv(tmp_path / "argvals.csv")["argvals"], t)
     numbers = pd.read_csv(tmp_path / "mocapfda_numbers.csv")
-    ours = userdata.run_mocapfda(userdata.prepare(t, y, "bspline:10:4", lambda_=1e-3, nharm=2), "r")
+    ours = pyside.run_mocapfda(analysis.prepare(t, y, "bspline:10:4", lambda_=1e-3, nharm=2), "r")
     harm = numbers.query("quantity == 'harmonics' and mode == 'r'")["value"].to_numpy()
     np.testing.assert_array_equal(harm, np.ravel(ours["harmonics"], order="F"))
     checks = pd.read_csv(tmp_path / "checks.csv")
@@ -380,7 +400,7 @@ def test_exported_files_hold_the_data_and_mocapfdas_numbers_exactly(tmp_path: Pa
     assert (checks.query("mode == 'r'")["tolerance"] == 1e-8).all()
     text = script.read_text()
     assert "rpy2" not in text and "library(fda)" in text and "dim(y) <- c(41, 9, 2)" in text
-    assert userdata.r_analysis_code(userdata.prepare(t, y, "bspline:10:4", lambda_=1e-3, nharm=2)) in text
+    assert rside.r_analysis_code(analysis.prepare(t, y, "bspline:10:4", lambda_=1e-3, nharm=2)) in text
 
 
 @pytest.mark.skipif(RSCRIPT is None, reason="Rscript not installed")
@@ -406,7 +426,7 @@ def test_exported_script_without_fda_exits_2_with_the_install_hint(tmp_path: Pat
 def test_live_compare_on_random_curves(basis: str, lam: float, n_vars: int, harm: float | None) -> None:
     t, y = _curves(11 + n_vars, n_vars=n_vars)
     report = crosscheck.compare(t, y, basis, lambda_=lam, nharm=3, harmfdpar=harm)
-    assert list(report.columns) == list(userdata.REPORT_COLUMNS)
+    assert list(report.columns) == list(comparison.REPORT_COLUMNS)
     assert report.attrs["versions"]["fda_version"]
     compared = report.dropna(subset=["passed"])
     assert compared["passed"].all(), compared.loc[~compared["passed"]]

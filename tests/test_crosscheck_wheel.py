@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 _PROBE = """
 import json, sys, tempfile
 import numpy as np
-import crosscheck, crosscheck.compare, crosscheck.store
+import crosscheck, crosscheck.agreement, crosscheck.store
 from crosscheck.store import load_fixtures
 fx = load_fixtures()  # the recorded R outputs travel as package data
 t = np.linspace(0, 1, 21)

@@ -9,6 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
+from crosscheck.agreement import max_rel_diff
 from crosscheck.cases_registration import (
     R_TOL,
     REGISTRATION_CASES_BY_NAME,
@@ -17,7 +18,6 @@ from crosscheck.cases_registration import (
     py_registration_case,
     registration_checks,
 )
-from crosscheck.compare import max_rel_diff
 from crosscheck.rbridge import r_status
 from mocapfda.rfda import (
     create_bspline_basis,

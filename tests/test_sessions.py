@@ -139,6 +139,29 @@ def test_curves_round_trip(tmp_path, ext):
         read_curves(tmp_path / "bad.parquet")
 
 
+def test_read_curves_refuses_a_bad_file_saying_why(tmp_path):
+    # the one reader of curves files (the commands and crosscheck compare): each refusal names the file
+    with pytest.raises(ValueError, match="no such curves file"):
+        read_curves(tmp_path / "absent.parquet")
+    (tmp_path / "curves.txt").write_text("x")
+    with pytest.raises(ValueError, match=r"\.parquet or \.csv files, got '\.txt'"):
+        read_curves(tmp_path / "curves.txt")
+    rows = "subject,session,joint,angle,pct,value\nNA,007,knee,flexion,0,1.5\nNA,007,knee,flexion,50,2.5\n"
+    (tmp_path / "HAND.CSV").write_text(rows)  # an upper-case extension is still a CSV
+    with pytest.raises(ValueError, match=r"lacks column\(s\) \['trial', 'cycle'\]"):
+        read_curves(tmp_path / "HAND.CSV")
+    # a table grouped by hand: only the columns asked for are required, labels stay strings
+    partial = read_curves(tmp_path / "HAND.CSV", columns=("joint", "angle", "pct", "value"))
+    assert list(partial.columns) == ["subject", "session", "joint", "angle", "pct", "value"]
+    assert partial["subject"].tolist() == ["NA", "NA"] and partial["session"].tolist() == ["007", "007"]
+    assert partial["pct"].dtype == np.float64 and partial["value"].tolist() == [1.5, 2.5]
+    (tmp_path / "text.csv").write_text(rows.replace("2.5", "high"))
+    with pytest.raises(ValueError, match="cycle, pct and value must be numbers"):
+        read_curves(tmp_path / "text.csv", columns=("joint", "angle", "pct", "value"))
+    with pytest.raises(ValueError, match="columns must be a subset of subject"):
+        read_curves(tmp_path / "HAND.CSV", columns=("joint", "knee"))
+
+
 def test_cmj_two_marker_shank_borrows_a_thigh_marker():
     """Real jump: a shank from two joint centres plus the thigh's epicondyle; flexion-first sequence.
 

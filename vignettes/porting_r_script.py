@@ -43,13 +43,13 @@ import numpy as np
 import pandas as pd
 from IPython.display import display
 
+from crosscheck.agreement import max_rel_diff
 from crosscheck.cases_registration import (
     PORTING_FIXTURE,
     PORTING_SCRIPT_R,
     porting_inputs,
     r_porting_script,
 )
-from crosscheck.compare import max_rel_diff
 from crosscheck.rbridge import r_status
 from mocapfda import rfda
 

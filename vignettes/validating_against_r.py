@@ -45,8 +45,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from crosscheck.agreement import compare_quantity
 from crosscheck.cases import FIT_CASES_BY_NAME
-from crosscheck.compare import compare_quantity
 from crosscheck.parity import run_parity
 from crosscheck.rbridge import get_session, r_status
 from crosscheck.store import load_fixtures

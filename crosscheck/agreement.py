@@ -1,8 +1,7 @@
 """How far mocapfda and R agree, how far they may differ, and why.
 
-Called as a function, ``crosscheck.compare(argvals, y, basis, ...)`` compares
-*your* analysis with R fda (:func:`crosscheck.userdata.compare`); the helpers
-below are what every comparison uses.
+The helpers every comparison uses: the fixed cases of ``python -m crosscheck
+parity`` and :func:`crosscheck.compare` on your own curves.
 
 Relative difference
 -------------------
@@ -63,15 +62,15 @@ Examples
 
 from __future__ import annotations
 
-import sys
-import types
 from dataclasses import asdict, dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
 __all__ = [
+    "FIT_QUANTITIES",
     "R_MODE_TOL",
+    "USER_QUANTITIES",
     "Check",
     "compare_quantity",
     "max_rel_diff",
@@ -114,19 +113,17 @@ _NUMERIC_TOL: dict[str, float] = {
     "penalty_default": 1e-3,  # 2.3e-4 (Fourier 19, harmonic acceleration)
 }
 
-_SMOOTH_QUANTITIES = frozenset({"coefs", "df", "gcv", "values_on_grid"})
-_PCA_QUANTITIES = frozenset(
-    {
-        "pca_values",
-        "varprop",
-        "harmonics",
-        "scores",
-        "filtered",
-        "filtered_fpcafilter",
-        "varmx_harmonics",
-        "varmx_scores",
-    }
-)
+_SMOOTH = ("coefs", "df", "gcv", "values_on_grid")
+_PCA = ("pca_values", "varprop", "harmonics", "scores", "filtered")
+_VARMX = ("varmx_harmonics", "varmx_scores")
+#: What a fixed fit case compares, in report order.
+FIT_QUANTITIES: tuple[str, ...] = _SMOOTH + _PCA + _VARMX
+#: What :func:`crosscheck.compare` compares on your curves, in report order: no varimax;
+#: ``filtered_fpcafilter`` is mocapfda.FPCAFilter's output, compared with the same R
+#: reconstruction as ``filtered`` (mean when centred + scores x harmonics from pca.fd).
+USER_QUANTITIES: tuple[str, ...] = _SMOOTH + _PCA + ("filtered_fpcafilter",)
+_SMOOTH_QUANTITIES = frozenset(_SMOOTH)
+_PCA_QUANTITIES = frozenset(_PCA + _VARMX + ("filtered_fpcafilter",))
 _VARMX_WHY = (
     "varimax: both sides run R's varmx rotation rule on the harmonics evaluated at 501 points, so "
     "varmx differences are those of the harmonics and scores they rotate"
@@ -175,16 +172,15 @@ class Check:
         return cls(case, quantity, mode, float("inf"), 0.0, False, f"mocapfda raised {type(exc).__name__}: {exc}")
 
     @classmethod
+    def missing(cls, case: str, quantity: str, mode: Mode, why: str, tolerance: float = 0.0) -> Check:
+        """The failed check of a quantity one side produced and the other did not."""
+        return cls(case, quantity, mode, float("inf"), tolerance, False, why)
+
+    @classmethod
     def missing_fixture(cls, case: str) -> Check:
         """The failed check of a case that has no recorded fixture."""
-        return cls(
-            case,
-            "fixture",
-            "exact",
-            float("inf"),
-            0.0,
-            False,
-            f"no recorded fixture for {case}: re-run `python -m crosscheck record`",
+        return cls.missing(
+            case, "fixture", "exact", f"no recorded fixture for {case}: re-run `python -m crosscheck record`"
         )
 
 
@@ -355,19 +351,3 @@ def compare_quantity(
                 f"(aligned diff {aligned:.2e}): the sign rule differs from R's. " + why
             )
     return Check(case, quantity, mode, diff, tol, bool(diff <= tol), why)
-
-
-# ``crosscheck.compare`` is this module *and*, called, the comparison of the
-# user's own analysis (crosscheck.userdata.compare). A function of that name in
-# the package would be replaced by this module whenever the module is imported
-# (Python binds a submodule to its parent's attribute), and this module's name
-# is used across the harness; so the module itself is made callable.
-class _CallableModule(types.ModuleType):
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        """``crosscheck.compare(argvals, y, basis, ...)``: see :func:`crosscheck.userdata.compare`."""
-        from crosscheck.userdata import compare as compare_user_analysis
-
-        return compare_user_analysis(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule
