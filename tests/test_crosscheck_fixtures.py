@@ -109,8 +109,13 @@ def test_synthetic_inputs_are_seeded() -> None:
     assert not np.array_equal(a.y, make_inputs(case, seed=6).y)
     gen = make_inputs(case, seed=np.random.default_rng(9))
     np.testing.assert_array_equal(gen.y, make_inputs(case, seed=gen.seed).y)
-    with pytest.raises(TypeError, match="seed must be an int"):
+    # mocapfda._seeds' one rule: a SeedSequence is a seed too, reduced to the one int the fixture records
+    sequence = make_inputs(case, seed=np.random.SeedSequence(9))
+    np.testing.assert_array_equal(sequence.y, make_inputs(case, seed=sequence.seed).y)
+    with pytest.raises(TypeError, match="seed must be an int >= 0, a numpy.random.SeedSequence"):
         make_inputs(case, seed=1.5)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="seed must be a non-negative int"):
+        make_inputs(case, seed=-1)
 
 
 # ------------------------------------------------------------- parity report

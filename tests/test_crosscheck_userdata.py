@@ -9,10 +9,12 @@ install hint) runs wherever Rscript exists, as in CI.
 from __future__ import annotations
 
 import doctest
+import inspect
 import json
 import os
 import shutil
 import subprocess
+import types
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +63,16 @@ def _table(t: np.ndarray, y: np.ndarray, names: tuple[str, ...]) -> pd.DataFrame
 def test_docstring_examples_run(module: object) -> None:
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)  # type: ignore[arg-type]
     assert result.failed == 0 and result.attempted > 0
+
+
+def test_compare_is_a_function_of_the_package_not_a_module() -> None:
+    from crosscheck import compare
+
+    assert inspect.isfunction(compare) and compare is crosscheck.compare
+    assert compare.__module__ == "crosscheck.comparison" and "compare" in dir(crosscheck)
+    assert not any(isinstance(getattr(crosscheck, n, None), types.ModuleType) for n in ("compare", "export_r"))
+    with pytest.raises(AttributeError, match="no attribute 'comparre'"):
+        crosscheck.comparre  # noqa: B018
 
 
 # ----------------------------------------------------------------- inputs
