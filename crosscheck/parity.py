@@ -35,7 +35,6 @@ import argparse
 import dataclasses
 import functools
 import sys
-import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TypeVar
@@ -64,7 +63,7 @@ from crosscheck.cases_registration import (
     registration_checks,
 )
 from crosscheck.cases_smooth import SMOOTH_CASES_BY_NAME, SMOOTH_FIXTURES, smooth_checks
-from crosscheck.rbridge import RWarning, get_session, r_status
+from crosscheck.rbridge import get_session, noting_r_warnings, r_status
 from crosscheck.report import FigureData, ParityResult, write_report
 from crosscheck.store import DEFAULT_DIR, load_fixtures
 
@@ -99,12 +98,7 @@ def _integration_error_note(spec: BasisSpec, rangeval: tuple[float, float]) -> s
 
 def _with_r_warnings(fun: Callable[..., T], *args: object) -> tuple[T, str]:
     """Call an R-side function; R's warnings go into the report (and stay warnings)."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", RWarning)
-        value = fun(*args)
-    messages = sorted({str(w.message) for w in caught if issubclass(w.category, RWarning)})
-    for w in caught:  # re-issue: recording must not swallow them
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    value, messages = noting_r_warnings(fun, *args)
     return value, (f"; {'; '.join(messages)}" if messages else "")
 
 

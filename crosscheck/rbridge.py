@@ -38,7 +38,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -50,6 +50,7 @@ __all__ = [
     "RVersions",
     "RWarning",
     "get_session",
+    "noting_r_warnings",
     "r_status",
 ]
 
@@ -351,3 +352,35 @@ def r_status(require_fda: bool = True) -> tuple[bool, str]:
         return False, str(exc)
     v = session.versions
     return True, f"R {v.r}, fda {v.fda}, rpy2 {v.rpy2}"
+
+
+T = TypeVar("T")
+
+
+def noting_r_warnings(fun: Callable[..., T], *args: object, reissue: bool = True) -> tuple[T, list[str]]:
+    """``fun(*args)`` and the distinct messages of the :class:`RWarning` it raised, sorted.
+
+    Parameters
+    ----------
+    fun : callable
+        An R-side function (its R warnings arrive as :class:`RWarning`).
+    reissue : bool, default True
+        Warn every caught warning again, so that noting them for a report does
+        not swallow them (``parity``); ``False`` keeps them only in the list
+        (:func:`crosscheck.compare` reports them in its ``r_warnings``).
+
+    Examples
+    --------
+    >>> def r_side():
+    ...     warnings.warn(RWarning("R warning: Failure to converge."), stacklevel=1)
+    ...     return 1
+    >>> noting_r_warnings(r_side, reissue=False)
+    (1, ['R warning: Failure to converge.'])
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RWarning)
+        value = fun(*args)
+    if reissue:
+        for w in caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return value, sorted({str(w.message) for w in caught if issubclass(w.category, RWarning)})

@@ -23,7 +23,6 @@ Examples
 
 from __future__ import annotations
 
-import warnings
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -31,7 +30,7 @@ from skfda.misc.operators import LinearDifferentialOperator
 from skfda.representation.basis import FourierBasis
 
 from crosscheck.cases import BasisCase, CaseInputs, FitCase
-from crosscheck.rbridge import RWarning, get_session
+from crosscheck.rbridge import get_session, noting_r_warnings
 
 if TYPE_CHECKING:
     from crosscheck.analysis import Analysis
@@ -268,10 +267,7 @@ def run_r(spec: Analysis) -> tuple[dict[str, np.ndarray | None], list[str]]:
     crosscheck.rbridge.RUnavailable
         rpy2, R or fda missing; the message says what to install.
     """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", RWarning)
-        out = _run_analysis(spec)
-    messages = sorted({str(w.message) for w in caught if issubclass(w.category, RWarning)})
+    out, messages = noting_r_warnings(_run_analysis, spec, reissue=False)
     return (
         {k: None if v is None else np.asarray(v, dtype=float) for k, v in out.items()},
         messages,
