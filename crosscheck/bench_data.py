@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
-from mocapfda._seeds import as_generator
+from mocapfda._seeds import Seed, as_generator
 
 __all__ = ["Curves", "Markers", "make_curves", "make_markers"]
 
@@ -63,14 +63,14 @@ class Curves:
         return int(self.y.shape[1])
 
 
-def make_curves(n_curves: int, seed: int | np.random.Generator = 0) -> Curves:
+def make_curves(n_curves: int, seed: Seed = 0) -> Curves:
     """Seeded joint-angle-like curves: mean + 4 random smooth modes + noise.
 
     Parameters
     ----------
     n_curves : int
         Number of curves, at least 1.
-    seed : int or numpy.random.Generator
+    seed : int, numpy.random.SeedSequence or numpy.random.Generator
         Same seed, same curves.
 
     Returns
@@ -163,7 +163,7 @@ def _segment_markers(
     }
 
 
-def make_markers(n_frames: int, seed: int | np.random.Generator = 0, fs: float = 100.0) -> Markers:
+def make_markers(n_frames: int, seed: Seed = 0, fs: float = 100.0) -> Markers:
     """Seeded marker trajectories of a two-segment chain (thigh and shank).
 
     The parent swings about the laboratory; the child's rotation relative to
@@ -174,7 +174,7 @@ def make_markers(n_frames: int, seed: int | np.random.Generator = 0, fs: float =
     ----------
     n_frames : int
         Number of frames, at least 1.
-    seed : int or numpy.random.Generator
+    seed : int, numpy.random.SeedSequence or numpy.random.Generator
         Same seed, same markers.
     fs : float
         Sampling rate in Hz (only shapes the motion's time course).
