@@ -639,9 +639,9 @@ def write_curves(table: pd.DataFrame, path: str | os.PathLike[str]) -> Path:
 def read_curves(path: str | os.PathLike[str], *, columns: Sequence[str] = COLUMNS) -> pd.DataFrame:
     """Read a curves table written by ``mocapfda curves``/``filter`` (``.parquet`` or ``.csv``).
 
-    The one reader of curves files: the commands, ``crosscheck compare`` and
-    Dask's readers all come through here, so a file is refused for the same
-    reasons with the same words everywhere.
+    The one reader of curves files: ``mocapfda filter`` and ``crosscheck
+    compare`` read them through it, so a file is refused for the same
+    reasons in the same words by both.
 
     Parameters
     ----------
