@@ -72,7 +72,7 @@ def test_ported_names_exist_and_are_public() -> None:
 
 
 def test_missing_r_functions_say_so_and_point_to_the_table() -> None:
-    for name in ("Fperm.fd", "fperm_fd", "CSTR2", "fdPar", "tperm.fd"):
+    for name in ("eigen.pda", "register_newfd", "CSTR2", "fdPar", "odesolv"):
         with pytest.raises(AttributeError, match=r"R fda's .* docs/porting\.md"):
             getattr(rf, name)
     with pytest.raises(AttributeError, match=r"fdPar is mocapfda\.rfda\.fdpar"):
@@ -82,6 +82,9 @@ def test_missing_r_functions_say_so_and_point_to_the_table() -> None:
     with pytest.raises(AttributeError) as err:
         _ = rf.no_such_thing  # type: ignore[attr-defined]
     assert "porting" not in str(err.value)  # not an R name: the plain message
+    # a planned name (in the table, not defined yet) says so
+    message = rf._porting.missing_attribute("fRegress", set())
+    assert "not ported yet (planned as fregress)" in message and "docs/porting.md" in message
 
 
 def test_dotted_r_names_reach_their_port() -> None:
@@ -89,8 +92,9 @@ def test_dotted_r_names_reach_their_port() -> None:
     assert getattr(rf, "smooth.monotone") is rf.smooth_monotone
     assert getattr(rf, "sd.fd") is rf.sd_fd
     assert getattr(rf, "stddev.fd") is rf.sd_fd
-    with pytest.raises(AttributeError, match="not ported yet"):
-        getattr(rf, "fRegress.CV") if not hasattr(rf, "fregress_cv") else getattr(rf, "Fstat.fd.nothing")
+    assert getattr(rf, "pda.fd") is rf.pda_fd
+    with pytest.raises(AttributeError, match="is not ported"):
+        getattr(rf, "register.newfd")
 
 
 # ---------------------------------------------------------------- fd, fd2list, fdnames, sd_fd
@@ -260,6 +264,8 @@ def test_smooth_monotone_refuses_bad_input() -> None:
         rf.smooth_monotone(t, t, par, zmat=np.ones((3, 1)))
     with pytest.raises(ValueError, match="active"):
         rf.smooth_monotone(t, t, par, active=[True] * 3)
+    with pytest.raises(ValueError, match="ignores penmat"):  # R's smooth.monotone calls eval.penalty
+        rf.smooth_monotone(t, t, rf.fdpar(b, 2, 1e-4, penmat=np.eye(6)))
     w = rf.fd(np.zeros(6), b)
     with pytest.raises(ValueError, match="up to 3"):
         rf.eval_monfd(t, w, 4)
@@ -506,6 +512,8 @@ def test_pda_fd_known_answer_and_bad_input() -> None:
     assert abs(res.bwtlist[0].coefficients[0, 0] / omega**2 - 1) < 1e-6
     assert abs(res.bwtlist[1].coefficients[0, 0]) < 1e-4
     assert np.max(np.abs(rf.eval_fd(t, res.resfdlist[0]))) < 1e-3 * omega**2
+    with pytest.raises(ValueError, match="ignores penmat"):
+        rf.pda_fd(x, [rf.fdpar(const, 0, 1.0, penmat=np.eye(1))])
     with pytest.raises(ValueError, match="forcing functions"):
         rf.pda_fd(x, [const, const], awtlist=[const])
     with pytest.raises(ValueError, match="no coefficient functions"):

@@ -13,6 +13,7 @@ from ._bases import domain_of
 from ._fdops import center_fd, eval_fd, eval_penalty
 from ._fdpar import FdPar, as_fdpar, fdpar
 from ._layout import coefs_to_r, fd_from_r, split_basis
+from ._monsmooth import no_penmat
 from ._pca import _varimax
 
 __all__ = ["CcaFd", "cca_fd", "varmx_cca_fd"]
@@ -147,6 +148,8 @@ def cca_fd(
     vxy = jx.T @ jy / nrep
     par1 = fdpar(basis1, 2, 1e-10) if ccafdpar1 is None else as_fdpar(ccafdpar1, "ccafdpar1")
     par2 = par1 if ccafdpar2 is None else as_fdpar(ccafdpar2, "ccafdpar2")
+    no_penmat(par1, "cca_fd")
+    no_penmat(par2, "cca_fd")
     if par1.basis.n_basis != basis1.n_basis or par2.basis.n_basis != basis2.n_basis:
         raise ValueError("ccafdpar1/ccafdpar2 must be on the bases of fdobj1/fdobj2")
     if par1.lambda_ > 0:

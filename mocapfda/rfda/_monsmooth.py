@@ -256,7 +256,17 @@ def _check_wfdpar(
             f"wfdpar must be an FdPar (fdpar(basis, lfd, lambda_)), a scalar Basis or an FDataBasis of "
             f"starting values; got {type(wfdpar).__name__}"
         )
+    no_penmat(wfdpar, "monotone and positive smoothing")
     return wfdpar.basis, wfdpar.lfd, wfdpar.lambda_, np.zeros((wfdpar.basis.n_basis, ncurve, nvar))
+
+
+def no_penmat(par: FdPar, what: str) -> None:
+    """Refuse an fdPar's ``penmat`` where R computes ``eval.penalty(basis, Lfd)`` and ignores it."""
+    if getattr(par, "penmat", None) is not None:
+        raise ValueError(
+            f"{what} uses the penalty of the fdpar's lfd (R's eval.penalty) and ignores penmat, as R does; "
+            "pass the roughness as lfd instead of penmat"
+        )
 
 
 def _basis_of(wfdpar: object) -> Basis:

@@ -24,6 +24,7 @@ from ._bases import basis_matrix, domain_of
 from ._fdops import eval_fd, eval_penalty
 from ._fdpar import FdPar, as_fdpar
 from ._layout import fd_from_r, split_basis
+from ._monsmooth import no_penmat
 from ._smooth import smooth_basis
 
 __all__ = ["PdaFd", "pda_fd"]
@@ -88,6 +89,7 @@ def _check_weight(w: object, where: str, xrange: tuple[float, float]) -> FdPar |
     if not isinstance(w, (FdPar, Basis, FDataBasis)):
         raise TypeError(f"bwtlist{where} must be an FdPar (or a Basis, or None for no term); got {type(w).__name__}")
     par = as_fdpar(w, f"bwtlist{where}")
+    no_penmat(par, "pda_fd")
     if domain_of(par.basis) != xrange:
         raise ValueError(f"bwtlist{where} has the range {domain_of(par.basis)}; the curves' range is {xrange}")
     return par

@@ -27,7 +27,10 @@ _INTERNAL = "an internal helper of fda's own code (argument checks, debugging); 
 _S3 = "an S3 method R dispatches to; call the generic's port"
 _CSTR = "the CSTR chemical-reactor example of Ramsay et al. (2007) parameter cascading; outside motion capture"
 _PACE = "sparse-data PACE (Yao, Mueller and Wang 2005); not needed for densely sampled motion-capture curves"
-_OPS = "fd arithmetic: scikit-fda's FDataBasis has it (+, -, *, indexing), with the same coefficient results"
+_OPS = (
+    "fd arithmetic: scikit-fda's FDataBasis adds, subtracts and indexes curves on one basis; R's "
+    "product-basis arithmetic is private to fregress (rfda._fdarith)"
+)
 _BASIS_KIND = "basis type not ported: mocapfda's curves use B-spline, Fourier, constant and monomial bases"
 _SPARSE = "sparse (irregular, few points per curve) smoothing; motion-capture curves are dense"
 
@@ -41,7 +44,7 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "axesIntervals": (None, "axis labelling helper for R graphics; matplotlib sets ticks"),
     "basisfd": (None, "R's basis constructor; the bases are scikit-fda Basis objects (create_*_basis)"),
     "bifd": ("Bifd", "a dataclass of coefficients and the two bases"),
-    "bifdPar": (None, "penalised bivariate fd, used by linmod and fRegress's bivariate terms (planned with them)"),
+    "bifdPar": ("bifdpar", "returns a BifdPar dataclass"),
     "boxplot.fd": (None, "functional boxplots: scikit-fda's skfda.exploratory.visualization.Boxplot"),
     "boxplot.fdPar": (None, "functional boxplots: scikit-fda's skfda.exploratory.visualization.Boxplot"),
     "boxplot.fdSmooth": (None, "functional boxplots: scikit-fda's skfda.exploratory.visualization.Boxplot"),
@@ -102,19 +105,19 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "fdParcheck": (None, _INTERNAL),
     "fourier": (None, "Fourier values at points: basis_matrix(create_fourier_basis(...), x, deriv)"),
     "fourierpen": (None, "Fourier penalty matrix: eval_penalty(basis, lfd)"),
-    "Fperm.fd": ("fperm_fd", "seeded (seed=); the same permutation scheme as R"),
-    "fRegress": ("fregress", ""),
+    "Fperm.fd": ("fperm_fd", "seeded (seed=) or a fixed set of permutations; returns an FPermFd dataclass"),
+    "fRegress": ("fregress", "returns an FRegress dataclass"),
     "fRegress.fd": (None, _S3 + " (fregress)"),
-    "fRegress.CV": ("fregress_cv", ""),
-    "fRegress.stderr": ("fregress_stderr", ""),
+    "fRegress.CV": ("fregress_cv", "returns an FRegressCV dataclass"),
+    "fRegress.stderr": ("fregress_stderr", "returns the FRegress with its standard errors"),
     "fRegress.double": (None, _S3 + " (fregress)"),
     "fRegress.formula": (None, "R's formula interface; Python passes the response and covariate lists"),
-    "Fstat.fd": (None, "the F statistic of Fperm.fd; part of fperm_fd"),
+    "Fstat.fd": ("fstat_fd", "returns (F, argvals)"),
     "geigen": (None, "generalised symmetric eigenproblem: scipy.linalg.eigh(a, b)"),
     "getbasismatrix": ("basis_matrix", "basis_matrix(basis, x, deriv): one row per point as R"),
     "getbasispenalty": ("eval_penalty", "eval_penalty(basis, lfd) for every basis"),
     "getbasisrange": (None, "basis.domain_range[0] in scikit-fda"),
-    "inprod": ("inprod", "no rng= or wtfd= yet (the whole interval, weight 1)"),
+    "inprod": ("inprod", ""),
     "inprod.bspline": (None, "inprod computes B-spline products exactly (inprod='exact')"),
     "int2Lfd": ("int2lfd", "returns a scikit-fda LinearDifferentialOperator"),
     "intensity.fd": (None, "intensity of a point process; not used in gait analysis"),
@@ -128,7 +131,7 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "landmarkreg": ("landmarkreg", "returns a LandmarkReg dataclass"),
     "Lfd": ("lfd", "lfd(nderiv, bwtlist): a scikit-fda LinearDifferentialOperator"),
     "lines.fdSmooth": (None, "R graphics; plot_fd(result.fd, axes=ax) draws on existing axes"),
-    "linmod": ("linmod", ""),
+    "linmod": ("linmod", "returns a Linmod dataclass"),
     "lnsrch": (None, "R's line search inside smooth.monotone; private to smooth_monotone here"),
     "matplot": (None, "R graphics; matplotlib's Axes.plot draws columns"),
     "matplot.default": (None, "R graphics; matplotlib's Axes.plot draws columns"),
@@ -188,7 +191,7 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "smooth.fd": (None, "smooth_fdpar(fdobj, lfd, lambda_) does the same from the curve's own basis"),
     "smooth.basisPar": ("smooth_basis_par", ""),
     "smooth.fdPar": ("smooth_fdpar", ""),
-    "smooth.monotone": ("smooth_monotone", "returns a SmoothMonotone dataclass"),
+    "smooth.monotone": ("smooth_monotone", "returns a SmoothMonotone dataclass; Flist always a list"),
     "smooth.morph": ("smooth_morph", ""),
     "smooth.pos": ("smooth_pos", "returns a SmoothPos dataclass"),
     "smooth.basis.sparse": (None, _SPARSE),
@@ -200,7 +203,7 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "symsolve": (None, "symmetric solve: scipy.linalg.solve(a, b, assume_a='sym')"),
     "[.fd": (None, _OPS),
     "times.fd": (None, _OPS),
-    "tperm.fd": ("tperm_fd", "seeded (seed=); the same permutation scheme as R"),
+    "tperm.fd": ("tperm_fd", "seeded (seed=) or a fixed set of permutations; returns a TPermFd dataclass"),
     "trapzmat": (None, "trapezoid inner products of sampled functions; numpy/scipy.integrate.trapezoid"),
     "var.fd": ("var_fd", ""),
     "varmx": (None, "varimax rotation of a loading matrix; used by varmx_pca_fd and varmx_cca_fd"),
@@ -255,9 +258,9 @@ def missing_attribute(name: str, defined: set[str]) -> str:
 
     Examples
     --------
-    >>> print(missing_attribute("Fstat.fd", set()))  # doctest: +NORMALIZE_WHITESPACE
-    module 'mocapfda.rfda' has no attribute 'Fstat.fd': R fda's Fstat.fd is not ported (the F statistic of
-    Fperm.fd; part of fperm_fd); see the porting table, docs/porting.md
+    >>> print(missing_attribute("register.newfd", set()))  # doctest: +NORMALIZE_WHITESPACE
+    module 'mocapfda.rfda' has no attribute 'register.newfd': R fda's register.newfd is not ported (applies a
+    registration's warping to new curves; not ported yet); see the porting table, docs/porting.md
     >>> print(missing_attribute("fdPar", {"fdpar"}))
     module 'mocapfda.rfda' has no attribute 'fdPar': R fda's fdPar is mocapfda.rfda.fdpar; see the porting table, docs/porting.md
     """
