@@ -1,6 +1,7 @@
 """fda 6.3.0's demo scripts (``demo/*.R``) ported line for line, and the means to run the originals in R.
 
-Each module ``<name>.py`` ports ``demo/<name>.R`` (dots become underscores:
+``pinch.py``, ``handwrit_pda.py`` and ``growth.py`` share one layout (``weatherANOVA.py`` and
+``tperm_vs_spm1d.py`` are scripts, see their docstrings): each ports ``demo/<name>.R`` (dots become underscores:
 ``handwrit.pda.R`` -> ``handwrit_pda.py``): ``load_data()`` takes the data set
 from R through rpy2 (fda's data are never committed here), ``run(data)``
 executes the port and returns the demo's results by their R names, and
