@@ -14,7 +14,7 @@ import scipy.integrate
 import scipy.sparse
 from skfda.representation.basis import BSplineBasis, FDataBasis, FourierBasis, MonomialBasis
 
-from crosscheck.compare import max_rel_diff
+from crosscheck.agreement import max_rel_diff
 from crosscheck.rbridge import r_status
 from mocapfda._seeds import as_generator
 from mocapfda.rfda import (
