@@ -921,7 +921,7 @@ def read_curves(path: str | os.PathLike[str], *, columns: Sequence[str] = COLUMN
     >>> print(read_curves(p, columns=("joint", "angle", "pct", "value")).to_string(index=False))
     session joint   angle  pct  value
         007  knee flexion  0.0    1.5
-    >>> read_curves(p)
+    >>> read_curves(p)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     ValueError: ...mine.csv lacks column(s) ['subject', 'trial', 'cycle']; a curves table has subject, ...
