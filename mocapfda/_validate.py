@@ -27,11 +27,12 @@ from numpy.typing import NDArray
 __all__ = ["check_finite", "check_not_empty", "real_array", "real_number"]
 
 
-def real_array(value: Any, name: str, *, what: str = "a numeric array") -> NDArray[np.float64]:
+def real_array(value: Any, name: str, *, what: str = "a numeric array", booleans: bool = True) -> NDArray[np.float64]:
     """``value`` as a float64 array; complex, text, object or ragged input is a ``TypeError``.
 
     ``np.asarray(x, dtype=float)`` would drop an imaginary part with only a
     warning, and turn ``"12"`` into 12.0; neither belongs in a measurement.
+    ``booleans=False`` refuses True/False where they can only be a mistake (marker positions).
     """
     try:
         arr = np.asarray(value)
@@ -42,6 +43,8 @@ def real_array(value: Any, name: str, *, what: str = "a numeric array") -> NDArr
             f"{name} is complex (dtype {arr.dtype}); positions, angles and curves are real numbers: pass the "
             "real part (x.real) if the imaginary part is zero, or fix what produced it"
         )
+    if arr.dtype.kind == "b" and not booleans:  # True/False are no positions (a mask passed by mistake?)
+        raise TypeError(f"{name} must be {what}, got booleans (dtype bool); pass the numbers, not a mask")
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be {what}, got dtype {arr.dtype} ({type(value).__name__}); pass numbers")
     return np.asarray(arr, dtype=np.float64)

@@ -39,6 +39,7 @@ def check_out_dir(
     overwrite: bool = True,
     create: bool = True,
     inputs: tuple[str | Path, ...] = (),
+    option: str = "--out",
 ) -> Path:
     """Check an output folder before any work starts; the one check every subcommand's ``--out`` gets.
 
@@ -52,7 +53,8 @@ def check_out_dir(
     ``inputs``: files or folders the run reads; an output that is one of
     them, or holds one, is refused even with ``overwrite`` (replacing it
     would destroy the input, e.g. ``mocapfda filter out/curves.parquet --out
-    out --overwrite``).
+    out --overwrite``). ``option`` is the command-line option the messages
+    name (``"--write-c3d"`` for the C3D folder of the experiments).
 
     Writability is probed by creating (and removing) a temporary folder in the
     deepest existing ancestor, which is what the run will do; permission bits
@@ -71,10 +73,10 @@ def check_out_dir(
     mocapfda.cli.OutputFolderError: --out is empty; give a folder path, e.g. --out results
     """
     if str(out).strip() == "":
-        raise OutputFolderError("--out is empty; give a folder path, e.g. --out results")
+        raise OutputFolderError(f"{option} is empty; give a folder path, e.g. {option} results")
     path = Path(out)
     if path.exists() and not path.is_dir():
-        raise OutputFolderError(f"--out {path}: exists and is not a folder; pick another --out")
+        raise OutputFolderError(f"{option} {path}: exists and is not a folder; pick another {option}")
     ancestor = path
     while not ancestor.exists():
         if ancestor.parent == ancestor:  # pragma: no cover - the root always exists
@@ -82,7 +84,7 @@ def check_out_dir(
         ancestor = ancestor.parent
     if not ancestor.is_dir():
         raise OutputFolderError(
-            f"--out {path}: {ancestor} is a file, so no folder can be made under it; pick another --out"
+            f"{option} {path}: {ancestor} is a file, so no folder can be made under it; pick another {option}"
         )
     folder = path.resolve()
     targets = {name: (path / name).resolve() for name in outputs}
@@ -90,38 +92,112 @@ def check_out_dir(
         source = Path(given).resolve()
         if source.is_dir() and (folder == source or source in folder.parents):
             raise OutputFolderError(
-                f"--out {path}: is inside the input {given}, whose contents the run would change; pick another --out"
+                f"{option} {path}: is inside the input {given}, whose contents the run would change; pick another {option}"
             )
         for name, target in targets.items():
             if source == target or target in source.parents:
                 raise OutputFolderError(
-                    f"--out {path}: its {name} is the input {given}, which the run would replace; pick another --out"
+                    f"{option} {path}: its {name} is the input {given}, which the run would replace; pick another {option}"
                 )
     present = [name for name in outputs if (path / name).exists()]
     if present and not overwrite:
         raise OutputFolderError(
-            f"--out {path}: already holds {', '.join(present)} from an earlier run; "
-            "pass --overwrite to replace them, or pick another --out"
+            f"{option} {path}: already holds {', '.join(present)} from an earlier run; "
+            "pass --overwrite to replace them, or pick another {option}"
         )
     try:
         os.rmdir(tempfile.mkdtemp(prefix=".mocapfda-write-test-", dir=ancestor))
     except OSError as exc:
         raise OutputFolderError(
-            f"--out {path}: cannot write in {ancestor} ({exc.strerror or exc}); pick a folder you can write to"
+            f"{option} {path}: cannot write in {ancestor} ({exc.strerror or exc}); pick a folder you can write to"
         ) from None
     if create:
-        make_out_dir(path)
+        make_out_dir(path, option=option)
     return path
 
 
-def make_out_dir(path: str | Path) -> Path:
-    """Create the (checked) output folder with its parents, when the first result is written."""
+def make_out_dir(path: str | Path, *, option: str = "--out") -> Path:
+    """Create the (checked) output folder with its parents, when the first result is written.
+
+    Inside a command run by :func:`main`, the folders it creates are removed
+    again (when still empty) if the command is interrupted.
+    """
     path = Path(path)
+    new = [a for a in (path, *path.parents) if not a.exists()]
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputFolderError(f"--out {path}: cannot create it ({exc.strerror or exc})") from None
+        raise OutputFolderError(f"{option} {path}: cannot create it ({exc.strerror or exc})") from None
+    if _RUN is not None:
+        _RUN.made.extend(new)
     return path
+
+
+class _Outputs:
+    """The files one command writes, kept under temporary names and renamed into place together at its end.
+
+    Each writer still writes to a temporary name beside its target (never a
+    half-written file), but inside :func:`main` the rename waits for the
+    command to finish: a Ctrl-C (or a crash) halfway leaves every output as it
+    was before the run, and a rerun without ``--overwrite`` is not refused
+    over results no run finished. The renames at the end run with SIGINT
+    held back, so they happen all or (before the first) none.
+    """
+
+    def __init__(self) -> None:
+        self.staged: dict[Path, Path] = {}  # final -> temporary
+        self.made: list[Path] = []
+
+    def add(self, tmp: Path, final: Path) -> None:
+        earlier = self.staged.pop(final, None)
+        if earlier is not None and earlier != tmp:
+            earlier.unlink(missing_ok=True)  # the same output written twice: the last one counts
+        self.staged[final] = tmp
+
+    def commit(self) -> None:
+        import shutil
+        import signal
+
+        hold = hasattr(signal, "pthread_sigmask")
+        if hold:
+            old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            for final, tmp in self.staged.items():
+                if final.is_dir() and not tmp.is_dir():
+                    shutil.rmtree(final)  # a dataset folder of an earlier --scheduler run, replaced by a file
+                os.replace(tmp, final)
+            self.staged.clear()
+        finally:
+            if hold:
+                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+    def discard(self) -> None:
+        for tmp in self.staged.values():
+            tmp.unlink(missing_ok=True)
+        self.staged.clear()
+        for folder in sorted(set(self.made), key=lambda q: len(q.parts), reverse=True):
+            try:
+                folder.rmdir()  # only when empty: an interrupted run leaves no folder it made
+            except OSError:
+                pass
+
+
+_RUN: _Outputs | None = None
+
+
+def replace_when_done(tmp: str | Path, final: str | Path) -> Path:
+    """``os.replace(tmp, final)``, or, inside a command run by :func:`main`, when the command ends.
+
+    The one rename every writer of outputs goes through (:func:`atomic_write_text`,
+    :func:`atomic_savefig`, :func:`mocapfda.sessions.write_curves`,
+    :func:`mocapfda.io.write_c3d`), so a command's outputs appear together or not at all.
+    """
+    tmp, final = Path(tmp), Path(final)
+    if _RUN is None:
+        os.replace(tmp, final)
+    else:
+        _RUN.add(tmp, final)
+    return final
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
@@ -130,11 +206,10 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
     tmp = p.with_name(f".{p.name}.part{os.getpid()}")
     try:
         tmp.write_text(text)
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return p
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return replace_when_done(tmp, p)
 
 
 def atomic_savefig(fig: object, path: str | Path, **kwargs: object) -> Path:
@@ -143,11 +218,10 @@ def atomic_savefig(fig: object, path: str | Path, **kwargs: object) -> Path:
     tmp = p.with_name(f".{p.stem}.part{os.getpid()}{p.suffix}")
     try:
         fig.savefig(tmp, **kwargs)  # type: ignore[attr-defined]
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return p
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return replace_when_done(tmp, p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -180,16 +254,42 @@ def build_parser() -> argparse.ArgumentParser:
 EXIT_BROKEN_PIPE = 141
 
 
+#: Exit status of a command stopped by Ctrl-C: 128 + SIGINT, as a shell reports a command the signal killed.
+EXIT_INTERRUPTED = 130
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    global _RUN
     try:
-        return int(args._run(args) or 0)
+        args = build_parser().parse_args(argv)
+    except KeyboardInterrupt:  # Ctrl-C while the subcommands' modules import
+        print("mocapfda: interrupted; nothing was written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    outputs = _RUN = _Outputs()
+    try:
+        status = int(args._run(args) or 0)
+        outputs.commit()
+        return status
+    except KeyboardInterrupt:
+        # Ctrl-C: one line, no traceback; the outputs stay as they were before the run
+        outputs.discard()
+        print(
+            f"mocapfda {args.command}: interrupted; no output was changed (run the same command again to redo it)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # `mocapfda ... | head`: the reader closed the pipe. Stop quietly (no traceback), and point
         # stdout at devnull so the interpreter's final flush does not raise again.
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
+        outputs.commit()  # the results are complete; only the reader of the printout went away
         return EXIT_BROKEN_PIPE
+    except BaseException:
+        outputs.discard()
+        raise
+    finally:
+        _RUN = None
 
 
 if __name__ == "__main__":

@@ -406,6 +406,11 @@ def time_normalise(
         raise ValueError("events must be finite")
     if np.any(np.diff(ev) <= 0):
         raise ValueError("events must be strictly increasing; sort them and drop duplicates")
+    if fs is None and np.diff(ev).min() < 2:  # events in seconds read as frames: a cycle of half a frame
+        raise ValueError(
+            f"events delimit a cycle of {np.diff(ev).min():g} frame(s), shorter than 2 samples; if the events are "
+            "times in seconds, pass fs= (the sampling rate)"
+        )
     last = arr.shape[0] - 1
     if ev[0] < 0 or ev[-1] > last:
         raise ValueError(
@@ -499,6 +504,9 @@ def mean_cycle(cycles: ArrayLike | Sequence[ArrayLike]) -> NDArray[np.float64]:
     c = real_array(cycles, "cycles", what="a numeric array (n_cycles, n_points, ...)")
     if c.ndim < 2 or c.shape[0] < 1 or c.shape[1] < 1:
         raise ValueError(f"cycles must have shape (n_cycles, n_points, ...) with at least one cycle, got {c.shape}")
+    if np.isinf(c).any():
+        k = int(np.argwhere(np.isinf(c))[0][0])
+        raise ValueError(f"cycles: cycle {k} holds an infinite value; mark missing samples as NaN, not inf")
     nan = np.isnan(c)
     empty = nan.reshape(c.shape[0], -1).all(axis=1)
     if empty.any():

@@ -77,7 +77,7 @@ def as_points(value: ArrayLike, name: str) -> NDArray[np.float64]:
 
     Returns a float64 ``(n_frames, 3)`` array (a ``(3,)`` input becomes ``(1, 3)``).
     """
-    arr = real_array(value, name, what="a numeric array of marker positions with shape (n_frames, 3)")
+    arr = real_array(value, name, what="a numeric array of marker positions with shape (n_frames, 3)", booleans=False)
     check_finite(arr, name, allow_nan=True)  # NaN marks a frame where the marker was not seen
     if arr.ndim == 1:
         arr = arr[np.newaxis, :]

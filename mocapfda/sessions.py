@@ -462,6 +462,15 @@ def _check_table(table: pd.DataFrame, name: str = "table") -> None:
     missing = [c for c in COLUMNS if c not in table.columns]
     if missing:
         raise ValueError(f"{name} lacks column(s) {missing}; a curves table has {', '.join(COLUMNS)}")
+    key = ["subject", "session", "trial", "cycle", "joint", "angle", "pct"]
+    dup = table.duplicated(key)
+    if dup.any():  # a copied cycle would count twice in every session mean and filter
+        r = table.loc[dup, key].iloc[0]
+        raise ValueError(
+            f"{name}: {int(dup.sum())} row(s) repeat a subject/session/trial/cycle/joint/angle/pct, e.g. "
+            f"{r['subject']}/{r['session']}/{r['trial']} cycle {r['cycle']} {r['joint']}.{r['angle']} at {r['pct']:g} %; "
+            "drop the copies (table.drop_duplicates(...))"
+        )
 
 
 def variables_of(table: pd.DataFrame) -> list[str]:
@@ -629,11 +638,12 @@ def write_curves(table: pd.DataFrame, path: str | os.PathLike[str]) -> Path:
             table[list(COLUMNS)].to_csv(tmp, index=False)
         else:
             raise ValueError(f"{p}: curves are written as .parquet or .csv")
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return p
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    from mocapfda.cli import replace_when_done  # a command's outputs are renamed into place together
+
+    return replace_when_done(tmp, p)
 
 
 def read_curves(path: str | os.PathLike[str]) -> pd.DataFrame:

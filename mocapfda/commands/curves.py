@@ -86,18 +86,28 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
         if not m.is_file():
             raise ValueError(f"--manifest {m}: no such file")
         try:
-            df = pd.read_csv(m, dtype=str, keep_default_na=False)
+            # skipinitialspace: "file, subject, session" (', ' separators) is a valid CSV as people write it
+            df = pd.read_csv(m, dtype=str, keep_default_na=False, skipinitialspace=True)
+        except pd.errors.EmptyDataError:
+            raise ValueError(
+                f"--manifest {m}: is empty; it needs a header file,subject,session,trial and a row per file"
+            ) from None
         except Exception as exc:  # noqa: BLE001 - pandas raises many types on a bad CSV
             raise ValueError(f"--manifest {m}: cannot read as CSV ({exc})") from None
+        df.columns = [str(c).strip() for c in df.columns]
+        df = df.apply(lambda col: col.str.strip())
         missing = [c for c in ("file", "subject", "session", "trial") if c not in df.columns]
         if missing:
             raise ValueError(
                 f"--manifest {m}: lacks column(s) {missing}; it needs file, subject, session, trial[, static]"
             )
+        if df.empty:
+            raise ValueError(f"--manifest {m}: lists no files (a header and no rows); add a row per recording")
         rows = []
         for k, r in df.iterrows():
-            if not str(r["file"]).strip():
-                raise ValueError(f"--manifest {m}: row {k + 2} has no file")
+            for col in ("file", "subject", "session", "trial"):
+                if not str(r[col]).strip():
+                    raise ValueError(f"--manifest {m}: line {int(k) + 2} has no {col}; fill it in (or delete the line)")
             f = Path(r["file"])
             f = f if f.is_absolute() else m.parent / f
             s = str(r.get("static", "")).strip()
@@ -111,7 +121,16 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
                     "static": static,
                 }
             )
+        _check_jobs(rows, f"--manifest {m}", first_line=2)
         if args.files:
+            listed = {str(Path(r["file"]).resolve()) for r in rows}
+            unlisted = [f for f in args.files if str(Path(f).resolve()) not in listed]
+            if unlisted:
+                raise ValueError(
+                    f"--manifest {m}: does not list {', '.join(unlisted[:3])}"
+                    + (f" (and {len(unlisted) - 3} more)" if len(unlisted) > 3 else "")
+                    + "; add them to the manifest, or give only files it lists"
+                )
             wanted = {str(Path(f).resolve()) for f in args.files}
             rows = [r for r in rows if str(Path(r["file"]).resolve()) in wanted]
         return rows
@@ -127,7 +146,40 @@ def _jobs(args: argparse.Namespace) -> list[dict[str, str]]:
             re.compile(pat)
         except re.error as exc:
             raise ValueError(f"--{key}-re {pat!r}: not a valid regular expression ({exc})") from None
-    return [{"file": f, **labels_from_path(f, patterns), "static": ""} for f in args.files]
+    jobs = [{"file": f, **labels_from_path(f, patterns), "static": ""} for f in args.files]
+    _check_jobs(jobs, "FILE arguments", first_line=None)
+    return jobs
+
+
+def _check_jobs(jobs: list[dict[str, str]], source: str, first_line: int | None) -> None:
+    """One row per file and per subject/session/trial: a copy would count its cycles twice, silently."""
+
+    def where(k: int) -> str:
+        return f"line {k + first_line}" if first_line is not None else f"argument {k + 1}"
+
+    files: dict[str, int] = {}
+    trials: dict[tuple[str, str, str], int] = {}
+    for k, job in enumerate(jobs):
+        key = str(Path(job["file"]).resolve())
+        if key in files:
+            raise ValueError(
+                f"{source}: {where(k)} repeats {job['file']} ({where(files[key])}); its cycles would count twice: "
+                "delete the copy"
+            )
+        files[key] = k
+        label = (job["subject"], job["session"], job["trial"])
+        if label in trials:
+            j = trials[label]
+            hint = (
+                "give each its own trial name"
+                if first_line is not None
+                else "tell them apart with --session-re/--trial-re, or use --manifest"
+            )
+            raise ValueError(
+                f"{source}: {jobs[j]['file']} and {job['file']} are both subject {label[0]!r} session {label[1]!r} "
+                f"trial {label[2]!r}, so their cycles would merge; {hint}"
+            )
+        trials[label] = k
 
 
 def run(args: argparse.Namespace) -> int:

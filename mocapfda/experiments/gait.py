@@ -688,7 +688,7 @@ def _check_cli(args: argparse.Namespace) -> None:
     if args.seed < 0:
         raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
     if getattr(args, "write_c3d", None) is not None:
-        check_out_dir(args.write_c3d, create=False)  # the C3D folder too, before computing
+        check_out_dir(args.write_c3d, create=False, option="--write-c3d")  # the C3D folder too, before computing
     if args.basis < 3 or args.basis % 2 == 0:
         raise ValueError(
             f"--basis {args.basis}: a Fourier basis is a constant plus sine/cosine pairs, so --basis must be odd "

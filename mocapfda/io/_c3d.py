@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mocapfda.io._recording import Event, Recording, mark_missing, unit_scale
+from mocapfda.io._recording import Event, Recording, check_plausible, mark_missing, unit_scale
 
 __all__ = ["read_c3d", "write_c3d"]
 
@@ -79,6 +79,7 @@ def _check_header(path: Path) -> int | None:
         if frames_param is None or frames_param <= 0:
             raise C3DError(f"{path}: corrupted C3D header (first frame {first}, last frame {last})")
         n_frames = frames_param  # long recordings keep the count in POINT:FRAMES only
+    _check_consistency(path, params, rate, scale, n_analog)
     word = 4 if scale < 0 else 2
     per_frame = word * (4 * n_points + n_analog)
     need = 512 * (data_start - 1) + per_frame * n_frames
@@ -86,6 +87,13 @@ def _check_header(path: Path) -> int | None:
         raise C3DError(
             f"{path}: truncated C3D file: the header announces {n_frames} frames "
             f"({need} bytes) but the file has {size} bytes; copy it again from the source"
+        )
+    data_bytes = per_frame * n_frames
+    if word == 2 and data_bytes >= 1024 and size - 512 * (data_start - 1) >= 2 * data_bytes - 512:
+        # twice the data the header announces: float data (negative scale) read as 16-bit integers
+        raise C3DError(
+            f"{path}: corrupted C3D file: the header's scale {scale:g} says 16-bit integer data, but the file "
+            f"holds twice the bytes that needs (as 32-bit floats would); copy the file again from the source"
         )
     return n_frames
 
@@ -143,13 +151,23 @@ def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, 
                     f"{path}: corrupted C3D parameter {name_b.decode()!r}: its data run past the parameter section"
                 )
             raw.append((gid, name_b.decode().upper(), ptype, dims, bytes(section[data_at : data_at + nbytes])))
+            desc_at = data_at + nbytes
         else:
             groups[-gid] = name_b.decode().upper()
+            desc_at = at + 2
+        nxt = at + offset if offset else end
+        if offset and (nxt <= pos or nxt > end):
+            raise C3DError(f"{path}: corrupted C3D parameter section (an entry points outside it)")
+        # the description must fit before the next entry: ezc3d reads its length as a signed byte and
+        # trusts it, and a changed length made it allocate 12 GB (or crash) on a 6 KB file
+        if desc_at >= end or section[desc_at] > 127 or desc_at + 1 + section[desc_at] > nxt:
+            length = section[desc_at] if desc_at < end else "missing"
+            raise C3DError(
+                f"{path}: corrupted C3D parameter section: the description of {name_b.decode()!r} "
+                f"(length {length}) runs past its entry; copy the file again from the source"
+            )
         if offset == 0:
             break
-        nxt = at + offset
-        if nxt <= pos or nxt > end:
-            raise C3DError(f"{path}: corrupted C3D parameter section (an entry points outside it)")
         pos = nxt
     return {(groups.get(g, f"#{g}"), n): (t, d, b) for g, n, t, d, b in raw}
 
@@ -169,6 +187,62 @@ def _int_param(
     if ptype == 1 and len(data) >= 1:
         return int(data[0])
     return None
+
+
+def _float_param(
+    params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], bytes]], group: str, name: str
+) -> float | None:
+    """The first value of a parameter as a float (REAL or INTEGER), or None when absent."""
+    entry = params.get((group, name))
+    if entry is None:
+        return None
+    ptype, _, data = entry
+    if ptype == 4 and len(data) >= 4:
+        return float(struct.unpack("<f", data[:4])[0])
+    if ptype == 2 and len(data) >= 2:
+        return float(struct.unpack("<h", data[:2])[0])
+    return None
+
+
+def _check_consistency(
+    path: Path,
+    params: Mapping[tuple[str, str], tuple[int, tuple[int, ...], bytes]],
+    rate: float,
+    scale: float,
+    n_analog: int,
+) -> None:
+    """Rates and scales that the header and the parameters both state must agree.
+
+    A flipped byte in one of them changes the data ezc3d returns without any
+    error (the scale's sign picks 16-bit integers or 32-bit floats; the rates
+    give the analog samples per frame, hence where each frame starts).
+    """
+    p_rate = _float_param(params, "POINT", "RATE")
+    if p_rate is not None and not (np.isfinite(p_rate) and abs(p_rate - rate) <= 1e-3 * rate):
+        raise C3DError(
+            f"{path}: corrupted C3D file: the header's frame rate is {rate:g} Hz but POINT:RATE says {p_rate!r}; "
+            "copy the file again from the source"
+        )
+    p_scale = _float_param(params, "POINT", "SCALE")
+    if p_scale is not None and (not np.isfinite(p_scale) or (p_scale < 0) != (scale < 0)):
+        raise C3DError(
+            f"{path}: corrupted C3D file: the header's scale is {scale:g} but POINT:SCALE is {p_scale!r} "
+            "(their signs say whether the data are floats or integers); copy the file again from the source"
+        )
+    used = _int_param(params, "ANALOG", "USED") or 0
+    if used > 0 and n_analog > 0:
+        a_rate = _float_param(params, "ANALOG", "RATE")
+        if a_rate is None:
+            raise C3DError(
+                f"{path}: corrupted C3D file: ANALOG:USED is {used} but ANALOG:RATE is missing "
+                "(the analog samples per frame depend on it); copy the file again from the source"
+            )
+        if not (np.isfinite(a_rate) and abs(a_rate / rate * used - n_analog) <= 1e-3 * n_analog):
+            raise C3DError(
+                f"{path}: corrupted C3D file: {n_analog} analog samples per frame in the header, but ANALOG:RATE "
+                f"{a_rate!r} Hz / POINT:RATE {rate:g} Hz x ANALOG:USED {used} gives {a_rate / rate * used:g}; "
+                "copy the file again from the source"
+            )
 
 
 def _param(params: Mapping, group: str, name: str, default: Any = None) -> Any:
@@ -277,9 +351,11 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     n_points = points.shape[1]
     if len(labels) < n_points:
         labels += [f"point{k + 1}" for k in range(len(labels), n_points)]
+    _check_labels(labels[:n_points])
     rate = float(np.asarray(_param(params, "POINT", "RATE", [header["frame_rate"]])).ravel()[0])
-    units = str(next(iter(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"]))).strip() or "mm"
-    scale = unit_scale(units, str(p))
+    raw_units = str(next(iter(_param(params, "POINT", "UNITS", ["mm"]) or ["mm"])))
+    units = raw_units.strip() or "mm"
+    scale = unit_scale(raw_units.rstrip("\x00 ") or "mm", str(p), hint="POINT:UNITS is damaged; export the file again")
     outputs_names: set[str] = set()
     # Vicon lists its point type groups in POINT:TYPE_GROUPS as (group, singular) pairs
     type_groups = [str(g).strip() for g in (_param(params, "POINT", "TYPE_GROUPS", None) or [])][::2]
@@ -297,23 +373,57 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
         if name in outputs_names:
             outputs[name] = xyz[k].copy()
             continue
-        if name in markers:
-            name = f"{name}#{k + 1}"  # duplicated labels stay apart
         coords = mark_missing(xyz[k])
         markers[name] = coords * scale
     if not markers:
         raise C3DError("holds no marker trajectories")
     first = int(header["first_frame"]) + 1  # ezc3d reports the header's 1-based frame number minus one
-    return Recording(
+    events = _events(params)
+    start, end = (first - 1) / rate, (first - 1 + n_frames) / rate
+    late = [e for e in events if not (start - 1.0 <= e.time <= end + 1.0)]
+    if late:
+        raise C3DError(
+            f"EVENT:TIMES: event {late[0].label!r} ({late[0].context}) at {late[0].time:g} s lies outside the "
+            f"recording ({start:g}-{end:g} s), so the EVENT group is corrupted; delete the event or export again"
+        )
+    try:
+        jumps = check_plausible(markers, rate, str(p), units, declared="POINT:UNITS")
+    except ValueError as exc:
+        raise C3DError(str(exc)) from None
+    rec = Recording(
         markers,
         rate=rate,
         first_frame=first,
-        events=_events(params),
+        events=events,
         source=str(p),
         units=units,
         outputs=outputs,
-        meta={"format": "c3d", "header_frames": expected},
+        meta={"format": "c3d", "header_frames": expected, **({"jumps": jumps} if jumps else {})},
     )
+    return rec
+
+
+def _check_labels(labels: Sequence[str]) -> None:
+    """Every point label printable, not blank and used once: a name is how the model finds a marker."""
+    for k, name in enumerate(labels):
+        if not name:
+            raise C3DError(
+                f"POINT:LABELS: point {k + 1} has a blank label; name it in the capture software "
+                "(or delete the point) and export again"
+            )
+        if not name.isprintable():
+            raise C3DError(
+                f"POINT:LABELS: point {k + 1}'s label {name!r} holds non-printable characters (a damaged file?); "
+                "copy the file again, or rename the point and export again"
+            )
+    seen: dict[str, int] = {}
+    for k, name in enumerate(labels):
+        if name in seen:
+            raise C3DError(
+                f"POINT:LABELS: points {seen[name] + 1} and {k + 1} are both labelled {name!r}, so which "
+                "trajectory is the marker is unclear; rename one in the capture software and export again"
+            )
+        seen[name] = k
 
 
 def write_c3d(
@@ -373,8 +483,9 @@ def write_c3d(
     tmp = out.with_name(f".{out.stem}.part{os.getpid()}.c3d")  # ezc3d appends .c3d otherwise
     try:
         c3d.write(str(tmp))
-        os.replace(tmp, out)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return out
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    from mocapfda.cli import replace_when_done  # a command's outputs are renamed into place together
+
+    return replace_when_done(tmp, out)

@@ -266,6 +266,9 @@ class IsolatedReader:
                 self._stop(kill=True)
                 raise ValueError(f"{path}: reading took longer than {self.timeout_s:g} s (a corrupted file?); skipped")
             status, payload = self._conn.recv()
+        except KeyboardInterrupt:
+            self._stop(kill=True)  # the child ignores SIGINT and may be mid-file: stop it now, not in 5 s
+            raise
         except (EOFError, OSError, BrokenPipeError):
             code = None
             if self._proc is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import NamedTuple
@@ -9,7 +10,16 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["UNIT_SCALE", "Event", "GapReport", "Recording", "fill_gaps", "to_lab_axes"]
+__all__ = [
+    "UNIT_SCALE",
+    "Event",
+    "GapReport",
+    "ImplausibleMotionWarning",
+    "Recording",
+    "check_plausible",
+    "fill_gaps",
+    "to_lab_axes",
+]
 
 #: metres per file unit
 UNIT_SCALE: dict[str, float] = {"m": 1.0, "cm": 0.01, "mm": 0.001}
@@ -28,8 +38,14 @@ class Event(NamedTuple):
     time: float
 
 
-def unit_scale(units: str, source: str) -> float:
-    """Metres per unit of ``units`` (``"mm"``, ``"cm"`` or ``"m"``)."""
+def unit_scale(units: str, source: str, *, hint: str = "the file's units field is damaged; export it again") -> float:
+    """Metres per unit of ``units`` (``"mm"``, ``"cm"`` or ``"m"``).
+
+    ``hint`` is the advice for an unknown unit: a reader that takes a
+    ``units`` argument says so, the others say where the unit comes from.
+    """
+    if not str(units).isprintable():
+        raise ValueError(f"{source}: the point units {units!r} hold non-printable characters; {hint}")
     key = str(units).strip().lower()
     if key in ("meter", "meters", "metre", "metres"):
         key = "m"
@@ -39,9 +55,104 @@ def unit_scale(units: str, source: str) -> float:
         return UNIT_SCALE[key]
     except KeyError:
         raise ValueError(
-            f"{source}: unknown point units {units!r}; expected one of {', '.join(UNIT_SCALE)} "
-            "(pass units= to say what the file holds)"
+            f"{source}: unknown point units {units!r}; expected one of {', '.join(UNIT_SCALE)} ({hint})"
         ) from None
+
+
+class ImplausibleMotionWarning(UserWarning):
+    """A marker moves faster than any body part can (a labelling swap or a corrupted sample)."""
+
+
+#: No capture volume reaches this far from its origin (m): a coordinate beyond is corrupted data.
+MAX_DISTANCE_M = 1000.0
+#: The markers of one frame never span more than this (m): a capture volume with a few subjects is
+#: at most ~20 m across, while a body's 0.1-2 m in the wrong unit would be 100-2000 m (1000x).
+MAX_SPREAD_M = 50.0
+#: ... nor less than this, with three or more markers: a body in metres read as millimetres.
+MIN_SPREAD_M = 0.002
+#: Fastest plausible marker speed (m/s): a hand throwing reaches ~30 m/s, a golf club's head ~50 m/s.
+MAX_SPEED_M_S = 100.0
+
+
+def check_plausible(
+    markers: Mapping[str, NDArray[np.float64]], rate: float, source: str, units: str, *, declared: str
+) -> dict[str, list[int]]:
+    """Check positions (metres) read from a file against what a capture of bodies can hold.
+
+    The one check every reader runs on the numbers it made (:func:`read_c3d`,
+    :func:`read_trc`, :func:`read_csv`), so a reader added later inherits it:
+
+    * a coordinate farther than 1 km from the origin is corrupted data: refused, naming marker and frames;
+    * the markers of a frame spanning more than 50 m (median over frames) are in a smaller unit than
+      ``units`` says (mm read as m: a body 1000x its size): refused, saying which unit fits;
+    * three or more markers spanning less than 2 mm are in a larger unit than declared (m read as mm);
+    * a marker moving faster than 100 m/s between two frames is flagged with an
+      :class:`ImplausibleMotionWarning` naming the frames (0-based), and returned.
+
+    ``declared`` says where the unit came from (e.g. ``"POINT:UNITS"``, ``"units="``), for the message.
+
+    Returns
+    -------
+    dict of str to list of int
+        Per marker with impossible jumps, the (0-based) frames where they land.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> xyz = np.array([[0.1, 0.2, 0.9], [0.11, 0.2, 0.9], [0.12, 0.2, 0.9]])
+    >>> check_plausible({"A": xyz, "B": xyz + 0.3}, 100.0, "f.trc", "m", declared="Units")
+    {}
+    >>> check_plausible({"A": xyz * 1000, "B": (xyz + 0.3) * 1000}, 100.0, "f.trc", "m", declared="Units")
+    Traceback (most recent call last):
+    ...
+    ValueError: f.trc: the markers span 300 m in a frame (median) if Units 'm' is right: a body is 0.1-3 m across, so the values are most likely in mm; fix Units
+    """
+    names = list(markers)
+    X = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_markers, n_frames, 3)
+    with np.errstate(invalid="ignore"):
+        seen = (~np.isnan(X[..., 0])).sum(axis=0)  # markers seen per frame
+        if len(names) >= 2 and (seen >= 2).any():
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN frames
+                box = np.nanmax(X, axis=0) - np.nanmin(X, axis=0)
+            spread = float(np.median(np.linalg.norm(box[seen >= 2], axis=-1)))
+            scale = UNIT_SCALE.get(str(units).strip().lower(), 1.0)
+            # the unit that makes the spread closest to a body's ~1 m (in ratio)
+            best = min(UNIT_SCALE, key=lambda u: abs(np.log(spread / scale * UNIT_SCALE[u])))
+            fits = MIN_SPREAD_M <= spread / scale * UNIT_SCALE[best] <= MAX_SPREAD_M
+            advice = f"the values are most likely in {best}" if fits else "the values fit no unit"
+            if spread > MAX_SPREAD_M:
+                raise ValueError(
+                    f"{source}: the markers span {spread:.3g} m in a frame (median) if {declared} {units!r} is right: "
+                    f"a body is 0.1-3 m across, so {advice}; fix {declared}"
+                )
+            if spread < MIN_SPREAD_M and (seen >= 3).any() and len(names) >= 3:
+                raise ValueError(
+                    f"{source}: {len(names)} markers span only {spread * 1000:.3g} mm in a frame (median) if "
+                    f"{declared} {units!r} is right: a body is 0.1-3 m across, so {advice}; fix {declared}"
+                )
+        far = np.abs(X) > MAX_DISTANCE_M
+        if far.any():
+            k = int(np.flatnonzero(far.any(axis=(1, 2)))[0])
+            frames = np.flatnonzero(far[k].any(axis=-1))
+            raise ValueError(
+                f"{source}: marker {names[k]!r} is {np.nanmax(np.abs(X[k])):.3g} m from the origin at "
+                f"{frames.size} frame(s) (first {frames[:5].tolist()}, 0-based): no capture volume is that large, "
+                "the file is corrupted; export it again (or delete those samples)"
+            )
+        speed = np.linalg.norm(np.diff(X, axis=1), axis=-1) * float(rate)  # (n_markers, n_frames - 1)
+        jumps = {names[k]: (np.flatnonzero(speed[k] > MAX_SPEED_M_S) + 1).tolist() for k in range(len(names))}
+    jumps = {k: v for k, v in jumps.items() if v}
+    if jumps:
+        first = next(iter(jumps))
+        warnings.warn(
+            f"{source}: {len(jumps)} marker(s) jump faster than {MAX_SPEED_M_S:g} m/s, which no body part does "
+            f"(a labelling swap or corrupted samples): {first!r} at frame(s) {jumps[first][:5]} (0-based); "
+            "check them in the capture software, or delete those samples (NaN) and fill the gaps",
+            ImplausibleMotionWarning,
+            stacklevel=3,
+        )
+    return jumps
 
 
 def mark_missing(xyz: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -244,7 +355,12 @@ def fill_gaps(recording: Recording, max_gap_s: float = 0.1) -> tuple[Recording, 
         raise TypeError(f"max_gap_s must be a number of seconds, got {max_gap_s!r}") from None
     if not limit >= 0:
         raise ValueError(f"max_gap_s must be >= 0 seconds, got {max_gap_s!r}")
-    max_frames = int(np.floor(limit * recording.rate + 1e-9))
+    # inf (fill every interior gap) is a valid wish; int(inf) would be an OverflowError
+    max_frames = (
+        recording.n_frames
+        if limit * recording.rate >= recording.n_frames
+        else int(np.floor(limit * recording.rate + 1e-9))
+    )
     out: dict[str, NDArray[np.float64]] = {}
     report: dict[str, GapReport] = {}
     for name, xyz in recording.markers.items():
@@ -344,14 +460,21 @@ def to_lab_axes(
     >>> to_lab_axes(rec, up="y", forward="auto").markers["A"][1]   # travel along -z is forward
     array([1., 0., 1.])
     """
+    if recording.axes == "lab":
+        raise ValueError(
+            f"{recording.source or 'recording'}: is already in lab axes (to_lab_axes was applied); applying it "
+            "again would rotate it a second time: pass the recording as read from the file"
+        )
     z = parse_axis(up, "up")
     if isinstance(forward, str) and forward.strip().lower() == "auto":
         travel = travel_direction(recording, z)
         dist = float(np.linalg.norm(travel))
-        if dist < min_travel_m:
+        # a travel of 0 has no direction whatever min_travel_m says (argmax would pick x)
+        least = max(float(min_travel_m), 1e-3)
+        if dist < least:
             raise ValueError(
                 f"{recording.source or 'recording'}: forward='auto' cannot tell the direction of progression: "
-                f"the markers travel only {dist:.3f} m horizontally (less than {min_travel_m:g} m; a treadmill, "
+                f"the markers travel only {dist:.3f} m horizontally (less than {least:g} m; a treadmill, "
                 "a jump or a static task); say forward='x' (or the file axis of progression) in the model's [lab] table"
             )
         k = int(np.argmax(np.abs(travel)))

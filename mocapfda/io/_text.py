@@ -11,18 +11,49 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mocapfda.io._recording import Recording, mark_missing, unit_scale
+from mocapfda.io._recording import Recording, check_plausible, mark_missing, unit_scale
 
 __all__ = ["read_csv", "read_trc", "write_trc"]
 
 
 def _read_text(p: Path) -> str:
+    if p.is_dir():
+        raise ValueError(f"{p}: is a folder, not a file; give the recording file inside it")
     if not p.is_file():
         raise ValueError(f"{p}: no such file")
+    raw = p.read_bytes()
     try:
-        return p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise ValueError(f"{p}: not a text file (cannot decode as UTF-8); is it a C3D file?") from None
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        if raw[:2] in (b"\xff\xfe", b"\xfe\xff"):
+            raise ValueError(f"{p}: is UTF-16 text; save it as UTF-8 (e.g. 'CSV UTF-8' in a spreadsheet)") from None
+        if raw[:4] and raw[1:2] == b"\x50" and b"\x00" in raw[:512]:
+            raise ValueError(f"{p}: is a binary file (a C3D file?), not text; give it a .c3d name") from None
+        if b"\x00" in raw[:4096]:
+            raise ValueError(f"{p}: is a binary file, not text; export the recording as TRC, CSV or C3D") from None
+        raise ValueError(
+            f"{p}: byte {exc.start} is not UTF-8 (Latin-1 or another 8-bit encoding?); save the file as UTF-8"
+        ) from None
+
+
+def _checked(recording: Recording, declared: str) -> Recording:
+    """The recording after the plausibility checks every reader shares (units against body size, jumps)."""
+    jumps = check_plausible(recording.markers, recording.rate, recording.source, recording.units, declared=declared)
+    if jumps:
+        meta = dict(recording.meta)
+        meta["jumps"] = jumps
+        return recording.with_markers(recording.markers, meta=meta)
+    return recording
+
+
+def _no_duplicates(names: list[str], p: Path, where: str, what: str = "marker") -> None:
+    seen: set[str] = set()
+    dup = [n for n in names if n in seen or seen.add(n)]  # type: ignore[func-returns-value]
+    if dup:
+        raise ValueError(
+            f"{p}: {where}: {what} {sorted(set(dup))[:5]} appear(s) more than once, so which data belong to the "
+            f"name is unclear; rename or delete the copies"
+        )
 
 
 def _numbers(rows: list[list[str]], p: Path, first_line: int, what: str, width: int) -> NDArray[np.float64]:
@@ -94,8 +125,12 @@ def read_trc(path: str | os.PathLike[str]) -> Recording:
     p = Path(path)
     text = _read_text(p)
     lines = text.splitlines()
-    if len(lines) < 6 or not lines[0].startswith("PathFileType"):
+    if not lines or not lines[0].startswith("PathFileType"):
         raise ValueError(f"{p}: not an OpenSim TRC file (the first line must start with 'PathFileType')")
+    if len(lines) < 5:
+        raise ValueError(
+            f"{p}: the TRC header stops at line {len(lines)} of 5; the export stopped early, export it again"
+        )
     keys = lines[1].split("\t")
     vals = lines[2].split("\t")
     if len(vals) < len(keys):
@@ -107,16 +142,23 @@ def read_trc(path: str | os.PathLike[str]) -> Recording:
         n_markers = int(float(head["NumMarkers"]))
     except (KeyError, ValueError):
         raise ValueError(f"{p}: lines 2-3: DataRate, NumFrames and NumMarkers must be numbers") from None
+    if not (np.isfinite(rate) and rate > 0):
+        raise ValueError(f"{p}: line 3: DataRate {rate!r} must be a positive number of Hz; fix the header")
     units = head.get("Units", "")
-    scale = unit_scale(units, str(p))
+    scale = unit_scale(units, str(p), hint="fix the Units field on line 3")
     names_row = lines[3].split("\t")
     if len(names_row) < 2 or names_row[0].strip() != "Frame#":
         raise ValueError(f"{p}: line 4 must start with 'Frame#' and 'Time' then the marker names")
     names = [n.strip() for n in names_row[2:] if n.strip()]
     if len(names) != n_markers:
         raise ValueError(f"{p}: line 4 names {len(names)} markers but NumMarkers says {n_markers}")
+    _no_duplicates(names, p, "line 4")
     # a frame row always starts with Frame# and Time, so blank lines are only padding
     body = [ln.split("\t") for ln in lines[5:] if ln.strip()]
+    if not body:
+        raise ValueError(
+            f"{p}: a TRC header and no frame rows (NumFrames says {n_frames}); the export stopped early, export it again"
+        )
     data = _numbers(body, p, 6, "header (Frame#, Time, 3 per marker)", 2 + 3 * n_markers)
     if data.shape[0] != n_frames:
         raise ValueError(f"{p}: {data.shape[0]} frame rows but NumFrames says {n_frames}; the file is truncated")
@@ -124,7 +166,8 @@ def read_trc(path: str | os.PathLike[str]) -> Recording:
         raise ValueError(f"{p}: holds {n_frames} frame(s); need at least 2")
     markers = {name: mark_missing(data[:, 2 + 3 * k : 5 + 3 * k]) * scale for k, name in enumerate(names)}
     first = int(data[0, 0]) if np.isfinite(data[0, 0]) else 1
-    return Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "trc"})
+    rec = Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "trc"})
+    return _checked(rec, "Units")
 
 
 def write_trc(
@@ -197,8 +240,10 @@ def read_csv(
     for k, line in enumerate(lines[:200000]):
         if line.strip().split(",")[0].strip() == "Trajectories":
             return _read_nexus(p, lines, k)
+    while lines and not lines[0].strip():
+        lines = lines[1:]  # leading blank lines: the header is the first line with text
     if not lines:
-        raise ValueError(f"{p}: empty file")
+        raise ValueError(f"{p}: empty file (or only blank lines); give a table with a header row and data rows")
     if delimiter is None:
         first = lines[0]
         delimiter = max([",", "\t", ";"], key=first.count)
@@ -219,7 +264,13 @@ def read_csv(
                 f"{p}: column {j + 1} ({h!r}) is neither time, frame nor a marker coordinate; "
                 "name coordinates like RHEE_X, RHEE.x or 'RHEE X' (or drop the column)"
             )
-        coords.setdefault(m["name"].strip(), {})[m["axis"].lower()] = j
+        axes_of = coords.setdefault(m["name"].strip(), {})
+        if m["axis"].lower() in axes_of:
+            raise ValueError(
+                f"{p}: columns {axes_of[m['axis'].lower()] + 1} and {j + 1} are both {m['name'].strip()!r} "
+                f"{m['axis'].lower()}, so which data are the marker's is unclear; rename or delete one"
+            )
+        axes_of[m["axis"].lower()] = j
     incomplete = [n for n, axes in coords.items() if set(axes) != {"x", "y", "z"}]
     if incomplete:
         raise ValueError(f"{p}: marker(s) {incomplete[:5]} lack an x, y or z column")
@@ -227,20 +278,33 @@ def read_csv(
         raise ValueError(f"{p}: no marker columns found in the header {header[:6]}")
     if units is None:
         raise ValueError(f"{p}: a wide CSV table does not say its units; pass units='mm' (or 'm', 'cm')")
-    scale = unit_scale(units, str(p))
+    scale = unit_scale(units, str(p), hint="pass units='mm', 'cm' or 'm'")
     body = [r for r in rows[1:] if r]
     data = _numbers(body, p, 2, "header", len(header))
     if data.shape[0] < 2:
         raise ValueError(f"{p}: holds {data.shape[0]} data row(s); need at least 2")
-    if rate is None:
-        if time_col is None:
-            raise ValueError(f"{p}: no time column; pass rate= (Hz)")
+    if time_col is not None:
         dt = np.diff(data[:, time_col])
-        if not (np.isfinite(dt).all() and (dt > 0).all()) or np.ptp(dt) > 1e-3 * dt.mean():
-            raise ValueError(f"{p}: the time column is not evenly spaced and increasing; pass rate= (Hz)")
-        rate = 1.0 / float(dt.mean())
+        even = bool(np.isfinite(dt).all() and (dt > 0).all()) and np.ptp(dt) <= 1e-3 * dt.mean()
+        if rate is None:
+            if not even:
+                raise ValueError(f"{p}: the time column is not evenly spaced and increasing; pass rate= (Hz)")
+            rate = 1.0 / float(dt.mean())
+            if rate < 1.0:  # a time column in milliseconds (steps of 10 at 100 Hz) read as seconds
+                raise ValueError(
+                    f"{p}: the time column steps by {dt.mean():g}, a rate of {rate:.3g} Hz if it is in seconds; "
+                    f"if it is in milliseconds, pass rate={1000.0 / dt.mean():g} (Hz) or convert the column to seconds"
+                )
+        elif even and abs(float(rate) * float(dt.mean()) - 1.0) > 0.01:
+            raise ValueError(
+                f"{p}: rate={rate:g} Hz but the time column steps by {dt.mean():g} s ({1.0 / dt.mean():.4g} Hz); "
+                "pass the rate the time column shows (or drop rate= to take it from the column)"
+            )
+    if rate is None:
+        raise ValueError(f"{p}: no time column; pass rate= (Hz)")
     markers = {n: mark_missing(data[:, [a["x"], a["y"], a["z"]]]) * scale for n, a in coords.items()}
-    return Recording(markers, rate=float(rate), source=str(p), units=units, meta={"format": "csv"})
+    rec = Recording(markers, rate=float(rate), source=str(p), units=units, meta={"format": "csv"})
+    return _checked(rec, "units=")
 
 
 def _read_nexus(p: Path, lines: list[str], k: int) -> Recording:
@@ -255,19 +319,27 @@ def _read_nexus(p: Path, lines: list[str], k: int) -> Recording:
     axes = next(csv.reader([lines[k + 3]]))
     units_row = next(csv.reader([lines[k + 4]]))
     names: list[tuple[str, int]] = []
+    subjects: set[str] = set()
     for j, lab in enumerate(labels):
         lab = lab.strip()
         if lab:
             if [a.strip().upper() for a in axes[j : j + 3]] != ["X", "Y", "Z"]:
                 raise ValueError(f"{p}: line {k + 4}: marker {lab!r} is not followed by X, Y, Z columns")
             names.append((lab.split(":")[-1].strip(), j))
+            subjects.add(lab.rsplit(":", 1)[0].strip() if ":" in lab else "")
     if not names:
         raise ValueError(f"{p}: line {k + 3}: no marker labels in the Trajectories block")
+    if len(subjects) > 1:
+        raise ValueError(
+            f"{p}: line {k + 3}: the Trajectories block holds the markers of {len(subjects)} subjects "
+            f"({', '.join(sorted(repr(x) for x in subjects)[:4])}); export one subject per file"
+        )
+    _no_duplicates([n for n, _ in names], p, f"line {k + 3}")
     unit_set = {u.strip() for u in units_row[names[0][1] :] if u.strip()}
     if len(unit_set) != 1:
         raise ValueError(f"{p}: line {k + 5}: mixed or missing units {sorted(unit_set)}")
     units = unit_set.pop()
-    scale = unit_scale(units, str(p))
+    scale = unit_scale(units, str(p), hint=f"fix the units row (line {k + 5})")
     rows = []
     end = k + 5
     for ln in lines[k + 5 :]:
@@ -280,6 +352,39 @@ def _read_nexus(p: Path, lines: list[str], k: int) -> Recording:
     data = _numbers(body, p, k + 6, "axis row", width)
     if data.shape[0] < 2:
         raise ValueError(f"{p}: the Trajectories block holds {data.shape[0]} frame(s); need at least 2")
+    frames = data[:, 0]
+    if np.isfinite(frames).all() and (np.diff(frames) != 1).any():
+        at = int(np.flatnonzero(np.diff(frames) != 1)[0])
+        raise ValueError(
+            f"{p}: line {k + 7 + at}: frame {frames[at + 1]:g} follows frame {frames[at]:g}; rows are missing or "
+            "out of order, export the trial again"
+        )
+    last_other = _last_frame_of_other_blocks(lines, k)
+    if last_other is not None and np.isfinite(frames[-1]) and frames[-1] < last_other:
+        raise ValueError(
+            f"{p}: the Trajectories block ends at frame {frames[-1]:g} but the file's other blocks run to frame "
+            f"{last_other}: the file was cut short; copy or export it again"
+        )
     markers = {name: mark_missing(data[:, j : j + 3]) * scale for name, j in names}
     first = int(data[0, 0]) if np.isfinite(data[0, 0]) else 1
-    return Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "nexus-csv"})
+    rec = Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "nexus-csv"})
+    return _checked(rec, "the units row")
+
+
+def _last_frame_of_other_blocks(lines: list[str], traj: int) -> int | None:
+    """The last frame number of the blocks (Devices, Model Outputs, ...) before the Trajectories one.
+
+    Nexus writes every block over the same frames; the last row of a block is
+    the line before the blank line that ends it (or before the next block's name).
+    """
+    last = None
+    for i in range(traj - 1, 0, -1):
+        ln = lines[i].strip().strip(",").strip()
+        if not ln:
+            continue
+        first = lines[i].split(",", 1)[0].strip()
+        if first.isdigit():
+            last = int(first)
+            break
+        return None  # no data row right before the Trajectories block
+    return last

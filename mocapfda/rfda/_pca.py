@@ -392,7 +392,9 @@ def varmx_pca_fd(pcafd: PcaFd, nharm: int | None = None, nx: int = 501) -> PcaFd
     if not isinstance(pcafd, PcaFd):
         raise TypeError(f"pcafd must be the PcaFd returned by pca_fd; got {type(pcafd).__name__}")
     total = pcafd.scores.shape[1]
-    nharm = total if nharm is None else min(int(nharm), total)
+    if nharm is not None and (isinstance(nharm, bool) or not isinstance(nharm, (int, np.integer)) or nharm > total):
+        raise ValueError(f"nharm must be an integer <= {total} (the harmonics pcafd holds); got {nharm!r}")
+    nharm = total if nharm is None else int(nharm)
     if nharm < 1:
         raise ValueError(f"nharm must be >= 1; got {nharm}")
     if isinstance(nx, bool) or not isinstance(nx, (int, np.integer)) or nx < 2:

@@ -39,18 +39,19 @@ def write_recordings(
         The manifest.  C3D stores float32: markers come back to about 6e-8 of
         their value (0.1 micrometre at 1 m).
     """
-    root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    from mocapfda.cli import atomic_write_text, make_out_dir  # outputs renamed together inside a command
+
+    root = make_out_dir(Path(out), option="the C3D folder")
     static_paths: dict[str, str] = {}
     for subject, rec in (statics or {}).items():
         p = root / subject / "static.c3d"
-        p.parent.mkdir(parents=True, exist_ok=True)
+        make_out_dir(p.parent, option="the C3D folder")
         write_c3d(p, rec.markers, rec.rate, units=units)
         static_paths[subject] = p.relative_to(root).as_posix()
     rows = []
     for rec, subject, session, trial in entries:
         p = root / subject / session / f"{trial}.c3d"
-        p.parent.mkdir(parents=True, exist_ok=True)
+        make_out_dir(p.parent, option="the C3D folder")
         write_c3d(p, rec.markers, rec.rate, units=units, events=rec.events, first_frame=rec.first_frame)
         rows.append([p.relative_to(root).as_posix(), subject, session, trial, static_paths.get(subject, "")])
     buf = io.StringIO()
@@ -58,7 +59,5 @@ def write_recordings(
     w.writerow(["file", "subject", "session", "trial", "static"])
     w.writerows(rows)
     manifest = root / "manifest.csv"
-    tmp = root / f".manifest.csv.part{os.getpid()}"
-    tmp.write_text(buf.getvalue())
-    os.replace(tmp, manifest)
+    atomic_write_text(manifest, buf.getvalue())
     return manifest
