@@ -289,6 +289,11 @@ def _check_n_points(n_points: object) -> int:
         raise TypeError(f"n_points must be an integer, got {n_points!r}")
     if n_points < 2:
         raise ValueError(f"n_points must be at least 2 (the two ends of a cycle), got {n_points}")
+    if n_points > 100_000:  # beyond this the arrays, not the cycles, decide the outcome (a MemoryError)
+        raise ValueError(
+            f"n_points {n_points} is more samples per cycle than any recording holds (at most 100000); "
+            "101 (one per % of the cycle) is the usual choice"
+        )
     return int(n_points)
 
 

@@ -462,12 +462,19 @@ def _check_table(table: pd.DataFrame, name: str = "table") -> None:
     missing = [c for c in COLUMNS if c not in table.columns]
     if missing:
         raise ValueError(f"{name} lacks column(s) {missing}; a curves table has {', '.join(COLUMNS)}")
+    pct = pd.to_numeric(table["pct"], errors="coerce")
+    if len(table) and pct.nunique() > 2 and 0.0 <= pct.min() and pct.max() <= 1.0:
+        raise ValueError(
+            f"{name}: pct runs from {pct.min():g} to {pct.max():g}, a fraction of the cycle; pct is in % (0-100): "
+            "multiply it by 100"
+        )
     key = ["subject", "session", "trial", "cycle", "joint", "angle", "pct"]
     dup = table.duplicated(key)
     if dup.any():  # a copied cycle would count twice in every session mean and filter
         r = table.loc[dup, key].iloc[0]
         raise ValueError(
-            f"{name}: {int(dup.sum())} row(s) repeat a subject/session/trial/cycle/joint/angle/pct, e.g. "
+            f"{name}: {int(dup.sum())} row(s) repeat a subject/session/trial/cycle/joint/angle/pct (more than one value "
+            "for one point of a cycle), e.g. "
             f"{r['subject']}/{r['session']}/{r['trial']} cycle {r['cycle']} {r['joint']}.{r['angle']} at {r['pct']:g} %; "
             "drop the copies (table.drop_duplicates(...))"
         )

@@ -993,3 +993,76 @@ def test_read_recording_picks_the_checked_readers(tmp_path):
     p = _edit_line(_trc(tmp_path), 3, "M1", "M0")
     with pytest.raises(ValueError, match="more than once"):
         read_recording(p)
+
+
+# ---------------------------------------------------------------- unclear messages made clear
+
+
+@pytest.mark.parametrize(
+    "call, exc, fragments",
+    [
+        (lambda d: read_c3d((d / "x.c3d").mkdir() or d / "x.c3d"), ValueError, ["is a folder, not a C3D file"]),
+        (lambda d: read_c3d(d / "none.c3d"), ValueError, ["no such file"]),
+        (lambda d: read_csv((d / "x.txt").mkdir() or d / "x.txt", units="mm"), ValueError, ["is a folder"]),
+        (
+            lambda d: __import__("mocapfda").time_normalise(np.arange(10.0), [0, 5, 9], n_points=10**9),
+            ValueError,
+            ["n_points 1000000000", "101 (one per % of the cycle)"],
+        ),
+        (
+            lambda d: __import__("mocapfda.sessions", fromlist=["x"]).session_curves(
+                _curves_table().assign(pct=lambda t: t["pct"] / 100)
+            ),
+            ValueError,
+            ["pct runs from 0 to 1", "multiply it by 100"],
+        ),
+        (
+            lambda d: read_trc(_edit_line(_trc(d), 2, "100\t100", "120\t100")),
+            ValueError,
+            ["Time goes from 0 to 0.01 s", "DataRate 120 Hz"],
+        ),
+        (
+            lambda d: read_trc(_edit_line(_trc(d), 8, "4\t", "7\t")),
+            ValueError,
+            ["Frame# 7 follows 3", "rows are missing"],
+        ),
+        (
+            lambda d: read_trc(_bytes(d / "h.trc", b"PathFileType\t4\t(X/Y/Z)\th.trc\nDataRate\n")),
+            ValueError,
+            ["header stops at line 2 of 5"],
+        ),
+    ],
+    ids=[
+        "c3d-folder",
+        "c3d-missing",
+        "csv-folder",
+        "n_points-1e9",
+        "pct-fraction",
+        "trc-rate-vs-time",
+        "trc-frame-gap",
+        "trc-short-header",
+    ],
+)
+def test_messages_that_say_what_is_wrong(tmp_path, call, exc, fragments):
+    with pytest.raises(exc) as info:
+        call(tmp_path)
+    for f in fragments:
+        assert f in str(info.value), (f, str(info.value))
+
+
+def test_output_lists_naming_no_point_are_refused(real_copy):
+    # POINT:ANGLES names Plug-in-Gait outputs; one damaged name would turn an output into a "marker"
+    info = _entries(real_copy.read_bytes())[("POINT", "ANGLES")]
+
+    def edit(raw: bytearray, e: dict) -> None:
+        raw[info["data"]] ^= 0x20  # the first name's first letter changes case
+
+    _patch(real_copy, edit)
+    with pytest.raises(ValueError, match=r"POINT:ANGLES lists '.*', which no point is labelled"):
+        read_c3d(real_copy)
+
+
+def test_event_label_with_a_control_character_is_refused(small_c3d):
+    _patch(small_c3d, _set_text("EVENT", "LABELS", b"\x01"))
+    with pytest.raises(ValueError, match="EVENT:LABELS/CONTEXTS: .* non-printable"):
+        read_c3d(small_c3d)

@@ -308,6 +308,8 @@ def read_c3d(path: str | os.PathLike[str]) -> Recording:
     (100.0, 45, Event(label='Foot Strike', context='Right', time=0.5))
     """
     p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"{p}: is a folder, not a C3D file; give the .c3d file inside it")
     if not p.is_file():
         raise ValueError(f"{p}: no such file")
     header_frames = _check_header(p)
@@ -363,6 +365,17 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
         names = _param(params, "POINT", group, None)
         if names:
             outputs_names.update(str(s).strip() for s in names)
+    known = set(labels[:n_points])
+    for group in (*_OUTPUT_GROUPS, "MODELED_MARKERS"):  # lists of point labels (USERMO0.. hold descriptions)
+        stray = [
+            n for n in (str(s).strip() for s in (_param(params, "POINT", group, None) or [])) if n and n not in known
+        ]
+        if stray:
+            # a damaged label (or list) would turn a model output into a "marker", or the reverse
+            raise C3DError(
+                f"POINT:{group} lists {stray[0]!r}, which no point is labelled (POINT:LABELS or POINT:{group} is "
+                "damaged); copy the file again from the source"
+            )
     xyz = np.moveaxis(points[:3], 0, -1)  # (n_points, n_frames, 3)
     if np.isinf(xyz).any():
         raise C3DError("corrupted C3D file: infinite point coordinates")
@@ -380,6 +393,12 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     first = int(header["first_frame"]) + 1  # ezc3d reports the header's 1-based frame number minus one
     events = _events(params)
     start, end = (first - 1) / rate, (first - 1 + n_frames) / rate
+    odd = [e for e in events if not (e.label.isprintable() and e.context.isprintable())]
+    if odd:
+        raise C3DError(
+            f"EVENT:LABELS/CONTEXTS: event {odd[0].label!r} ({odd[0].context!r}) holds non-printable characters "
+            "(a damaged file?); copy the file again, or rename the event and export again"
+        )
     late = [e for e in events if not (start - 1.0 <= e.time <= end + 1.0)]
     if late:
         raise C3DError(

@@ -164,6 +164,21 @@ def read_trc(path: str | os.PathLike[str]) -> Recording:
         raise ValueError(f"{p}: {data.shape[0]} frame rows but NumFrames says {n_frames}; the file is truncated")
     if n_frames < 2:
         raise ValueError(f"{p}: holds {n_frames} frame(s); need at least 2")
+    jumps = np.flatnonzero(np.isfinite(np.diff(data[:, 0])) & (np.diff(data[:, 0]) != 1))
+    if jumps.size:
+        k = int(jumps[0])
+        raise ValueError(
+            f"{p}: line {7 + k}: Frame# {data[k + 1, 0]:g} follows {data[k, 0]:g}; rows are missing, out of order "
+            "or damaged: export the file again"
+        )
+    steps = np.diff(data[:, 1]) * rate  # the Time column, in frames at DataRate: 1 each
+    off = np.flatnonzero(np.isfinite(steps) & (np.abs(steps - 1.0) > 0.01))
+    if off.size:
+        k = int(off[0])
+        raise ValueError(
+            f"{p}: line {7 + k}: Time goes from {data[k, 1]:g} to {data[k + 1, 1]:g} s, not one frame at DataRate "
+            f"{rate:g} Hz; the DataRate (line 3) or the Time column is wrong: fix it or export the file again"
+        )
     markers = {name: mark_missing(data[:, 2 + 3 * k : 5 + 3 * k]) * scale for k, name in enumerate(names)}
     first = int(data[0, 0]) if np.isfinite(data[0, 0]) else 1
     rec = Recording(markers, rate=rate, first_frame=first, source=str(p), units=units, meta={"format": "trc"})
