@@ -274,7 +274,7 @@ def main(argv: list[str] | None = None) -> int:
         # Ctrl-C: one line, no traceback; the outputs stay as they were before the run
         outputs.discard()
         print(
-            f"mocapfda {args.command}: interrupted; no output was changed (run the same command again to redo it)",
+            f"mocapfda {args.command}: interrupted; no output was left half-written (run the same command again to finish)",
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED

@@ -123,7 +123,14 @@ def _read_partition(subject: str, folder: Path) -> pd.DataFrame:
     files = sorted(f for f in folder.glob("*.parquet") if not f.name.startswith((".", "_")))
     if not files:
         return pd.DataFrame({c: [] for c in COLUMNS})
-    df = pd.concat([pd.read_parquet(f, engine="pyarrow") for f in files], ignore_index=True)
+    if not str(subject).strip():
+        raise ValueError(f"{folder}: a partition with an empty subject; name the subject (subject=<S>) or remove it")
+    parts = [pd.read_parquet(f, engine="pyarrow") for f in files]
+    for f, part in zip(files, parts):  # a part lacking a column would read as NaN rows after concat
+        lacking = [c for c in COLUMNS if c != "subject" and c not in part.columns]
+        if lacking:
+            raise ValueError(f"{f}: lacks column(s) {lacking}; it is not a part of a curves dataset, remove it")
+    df = pd.concat(parts, ignore_index=True)
     df.insert(0, "subject", str(subject))
     for c in ("session", "trial", "joint", "angle"):
         df[c] = df[c].astype(str)
@@ -161,10 +168,14 @@ def write_dataset(table: pd.DataFrame, root: str | os.PathLike[str], *, part: st
 
 def read_dataset(root: str | os.PathLike[str]) -> pd.DataFrame:
     """A whole curves dataset as one curves table (in memory: for small datasets and tests)."""
-    from mocapfda.sessions import COLUMNS
+    from mocapfda.sessions import COLUMNS, _check_table
 
     tables = [_read_partition(s, d) for s, d in dataset_partitions(root)]
-    return pd.concat(tables, ignore_index=True)[list(COLUMNS)]
+    table = pd.concat(tables, ignore_index=True)[list(COLUMNS)]
+    if table.empty:
+        raise ValueError(f"{root}: the dataset's partitions hold no rows; rerun mocapfda curves --scheduler into it")
+    _check_table(table, str(root))  # a copied part: every row twice
+    return table
 
 
 # ---------------------------------------------------------------- schedulers

@@ -903,7 +903,7 @@ def test_curves_interrupted_exits_130_and_leaves_out_as_it_was(robot, tmp_path, 
         _interrupted_after(target, n, mp)
         assert main([*argv, *([] if fresh else ["--overwrite"])]) == 130
     line = _err(capsys)
-    assert line.startswith("mocapfda curves: interrupted; no output was changed")
+    assert line.startswith("mocapfda curves: interrupted; no output was left half-written")
     assert _snapshot(out) == before and out.exists() is (not fresh)
     assert not list(tmp_path.rglob("*.part*"))
     # the rerun finishes (no --overwrite needed when no run had finished)
@@ -985,7 +985,9 @@ def test_curves_sent_sigint_as_a_real_process(robot, tmp_path):
             proc.kill()
     assert proc.returncode == 130, err
     lines = [ln for ln in err.strip().splitlines() if ln.strip() and not ln.startswith("files:")]
-    assert lines == ["mocapfda curves: interrupted; no output was changed (run the same command again to redo it)"], err
+    assert lines == [
+        "mocapfda curves: interrupted; no output was left half-written (run the same command again to finish)"
+    ], err
     assert "Traceback" not in err and not out.exists()
 
 
@@ -1066,3 +1068,46 @@ def test_event_label_with_a_control_character_is_refused(small_c3d):
     _patch(small_c3d, _set_text("EVENT", "LABELS", b"\x01"))
     with pytest.raises(ValueError, match="EVENT:LABELS/CONTEXTS: .* non-printable"):
         read_c3d(small_c3d)
+
+
+def test_read_dataset_oddities(tmp_path):
+    from mocapfda.scale import read_dataset, write_dataset
+
+    table = _curves_table()
+    root = write_dataset(table, tmp_path / "ds")
+    assert len(read_dataset(root)) == len(table)  # the dataset as written
+    part = next((root / "subject=S1").glob("*.parquet"))
+    shutil.copyfile(part, part.with_name("part-copy.parquet"))
+    with pytest.raises(ValueError, match=r"row\(s\) repeat"):
+        read_dataset(root)
+    part.with_name("part-copy.parquet").unlink()
+    pd.read_parquet(part).drop(columns="value").to_parquet(part.with_name("part-x.parquet"))
+    with pytest.raises(ValueError, match=r"part-x.parquet: lacks column\(s\) \['value'\]"):
+        read_dataset(root)
+    part.with_name("part-x.parquet").unlink()
+    (root / "subject=").mkdir()
+    shutil.copyfile(part, root / "subject=" / "part-0.parquet")
+    with pytest.raises(ValueError, match="a partition with an empty subject"):
+        read_dataset(root)
+    empty = tmp_path / "empty" / "subject=S9"
+    empty.mkdir(parents=True)
+    with pytest.raises(ValueError, match="hold no rows"):
+        read_dataset(tmp_path / "empty")
+
+
+def test_curves_on_dask_interrupted_then_resumed(robot, tmp_path, capsys, monkeypatch):
+    """--scheduler sync: Ctrl-C mid-files is 130 and one line; the finished batches stay and the rerun completes."""
+    pytest.importorskip("dask")
+    _, manifest = robot
+    out = tmp_path / "ds"
+    argv = ["curves", "--model", "robot_arm", "--manifest", str(manifest), "--out", str(out)]
+    argv += ["--scheduler", "sync", "--batch-size", "1"]
+    with monkeypatch.context() as mp:
+        _interrupted_after("mocapfda.sessions:process_job", 2, mp)
+        assert main(argv) == 130
+    assert _err(capsys).startswith("mocapfda curves: interrupted")
+    assert main(argv) == 0
+    from mocapfda.scale import read_dataset
+
+    table = read_dataset(out / "curves.parquet")
+    assert set(table["session"]) == {"ref", "01", "02"}

@@ -105,7 +105,7 @@ def check_plausible(
     >>> check_plausible({"A": xyz * 1000, "B": (xyz + 0.3) * 1000}, 100.0, "f.trc", "m", declared="Units")
     Traceback (most recent call last):
     ...
-    ValueError: f.trc: the markers span 300 m in a frame (median) if Units 'm' is right: a body is 0.1-3 m across, so the values are most likely in mm; fix Units
+    ValueError: f.trc: the markers span 520 m in a frame (median) if Units 'm' is right: a body is 0.1-3 m across, so the values are most likely in mm; fix Units
     """
     names = list(markers)
     X = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_markers, n_frames, 3)
