@@ -1111,3 +1111,98 @@ def test_curves_on_dask_interrupted_then_resumed(robot, tmp_path, capsys, monkey
 
     table = read_dataset(out / "curves.parquet")
     assert set(table["session"]) == {"ref", "01", "02"}
+
+
+def _uneven(d: Path) -> Path:
+    p = _wide(d)
+    lines = p.read_text().split("\n")
+    del lines[20]  # a dropped row: the time column jumps by two frames there
+    p.write_text("\n".join(lines))
+    return p
+
+
+MORE_CASES: dict[str, tuple[Callable[[Path], object], type[Exception], list[str]]] = {
+    "CSV: a header and no rows": (
+        lambda d: read_csv(_bytes(d / "h.csv", b"time,A_X,A_Y,A_Z\n"), units="mm"),
+        ValueError,
+        ["holds 0 data row(s)", "need at least 2"],
+    ),
+    "CSV: rate= with a dropped row": (
+        lambda d: read_csv(_uneven(d), units="mm", rate=100.0),
+        ValueError,
+        ["line 21", "steps by 0.02 s", "rows missing or damaged"],
+    ),
+    "CSV: no rate= with a dropped row": (
+        lambda d: read_csv(_uneven(d), units="mm"),
+        ValueError,
+        ["not evenly spaced"],
+    ),
+    "Nexus: rate 0": (
+        lambda d: read_csv(
+            _bytes(
+                d / "z.csv",
+                _nexus(d, ["S:A", "S:B", "S:C"]).read_bytes().replace(b"Trajectories\n100\n", b"Trajectories\n0\n"),
+            )
+        ),
+        ValueError,
+        ["Trajectories rate 0 Hz must be positive"],
+    ),
+    "Nexus: units= against the file's": (
+        lambda d: read_csv(_nexus(d, ["S:A", "S:B", "S:C"]), units="m"),
+        ValueError,
+        ["units='m', but this Vicon Nexus export says 'mm'", "drop units="],
+    ),
+    "Nexus: rate= against the file's": (
+        lambda d: read_csv(_nexus(d, ["S:A", "S:B", "S:C"]), rate=250.0),
+        ValueError,
+        ["rate=250, but this Vicon Nexus export says 100 Hz"],
+    ),
+    "Recording of booleans": (
+        lambda d: Recording({"A": np.ones((5, 3), bool)}, rate=100.0, source="sim"),
+        TypeError,
+        ["sim: marker 'A'", "booleans"],
+    ),
+    "Recording of text": (
+        lambda d: Recording({"A": np.full((5, 3), "1.0")}, rate=100.0),
+        TypeError,
+        ["marker 'A' must be positions"],
+    ),
+    "to_lab_axes min_travel_m NaN": (
+        lambda d: to_lab_axes(_rec(), up="z", forward="auto", min_travel_m=float("nan")),
+        ValueError,
+        ["min_travel_m must be finite"],
+    ),
+    "to_lab_axes min_travel_m negative": (
+        lambda d: to_lab_axes(_rec(), up="z", forward="auto", min_travel_m=-1.0),
+        ValueError,
+        ["min_travel_m must be >= 0"],
+    ),
+    "--write-c3d empty": (
+        lambda d: __import__("mocapfda.cli", fromlist=["x"]).check_out_dir("", option="--write-c3d"),
+        ValueError,
+        ["--write-c3d is empty", "e.g. --write-c3d results"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(MORE_CASES))
+def test_more_bad_inputs(tmp_path, case):
+    call, exc, fragments = MORE_CASES[case]
+    with pytest.raises(exc) as info:
+        call(tmp_path)
+    for f in fragments:
+        assert f in str(info.value), (f, str(info.value))
+
+
+def test_nexus_units_and_rate_that_agree_are_accepted(tmp_path):
+    p = _nexus(tmp_path, ["S:A", "S:B", "S:C"])
+    assert read_csv(p, units="mm", rate=100.0).n_frames == N_FRAMES
+
+
+def test_curves_on_a_folder_named_like_a_recording(robot, tmp_path, capsys):
+    folder = tmp_path / "T9.c3d"
+    folder.mkdir()
+    out = tmp_path / "o"
+    assert main(["curves", str(folder), "--model", "robot_arm", "--out", str(out), "--progress", "off"]) == 1
+    err = capsys.readouterr().err
+    assert f"FAILED {folder}: is a folder, not a C3D file" in err and "Traceback" not in err

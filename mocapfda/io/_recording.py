@@ -230,8 +230,12 @@ class Recording:
         object.__setattr__(self, "rate", rate)
         clean: dict[str, NDArray[np.float64]] = {}
         n = None
+        from mocapfda._validate import real_array
+
         for name, xyz in self.markers.items():
-            a = np.asarray(xyz, dtype=np.float64)
+            a = real_array(
+                xyz, f"{self.source or 'recording'}: marker {name!r}", what="positions (n_frames, 3)", booleans=False
+            )
             if a.ndim != 2 or a.shape[1] != 3:
                 raise ValueError(
                     f"{self.source or 'recording'}: marker {name!r} must have shape (n_frames, 3), got {a.shape}"
@@ -469,6 +473,10 @@ def to_lab_axes(
     if isinstance(forward, str) and forward.strip().lower() == "auto":
         travel = travel_direction(recording, z)
         dist = float(np.linalg.norm(travel))
+        from mocapfda._validate import real_number
+
+        if not real_number(min_travel_m, "min_travel_m") >= 0:
+            raise ValueError(f"min_travel_m must be >= 0 metres, got {min_travel_m!r}")
         # a travel of 0 has no direction whatever min_travel_m says (argmax would pick x)
         least = max(float(min_travel_m), 1e-3)
         if dist < least:

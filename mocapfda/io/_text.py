@@ -254,7 +254,19 @@ def read_csv(
     lines = text.splitlines()
     for k, line in enumerate(lines[:200000]):
         if line.strip().split(",")[0].strip() == "Trajectories":
-            return _read_nexus(p, lines, k)
+            rec = _read_nexus(p, lines, k)
+            # a Nexus export says its rate and units: a different one passed in is a conflict, not a choice
+            if units is not None and unit_scale(units, str(p), hint="pass units='mm', 'cm' or 'm'") != unit_scale(
+                rec.units, str(p)
+            ):
+                raise ValueError(
+                    f"{p}: units={units!r}, but this Vicon Nexus export says {rec.units!r}; drop units= (or --units)"
+                )
+            if rate is not None and abs(float(rate) - rec.rate) > 1e-6 * rec.rate:
+                raise ValueError(
+                    f"{p}: rate={rate:g}, but this Vicon Nexus export says {rec.rate:g} Hz; drop rate= (or --rate)"
+                )
+            return rec
     while lines and not lines[0].strip():
         lines = lines[1:]  # leading blank lines: the header is the first line with text
     if not lines:
@@ -310,7 +322,14 @@ def read_csv(
                     f"{p}: the time column steps by {dt.mean():g}, a rate of {rate:.3g} Hz if it is in seconds; "
                     f"if it is in milliseconds, pass rate={1000.0 / dt.mean():g} (Hz) or convert the column to seconds"
                 )
-        elif even and abs(float(rate) * float(dt.mean()) - 1.0) > 0.01:
+        elif not even:
+            bad = np.flatnonzero(~(np.isfinite(dt) & (np.abs(dt - np.median(dt)) <= 1e-3 * abs(np.median(dt)))))
+            raise ValueError(
+                f"{p}: line {int(bad[0]) + 3}: the time column steps by {dt[bad[0]]:g} s where the others step by "
+                f"{np.median(dt):g} s (rows missing or damaged), so rate={rate:g} cannot place the rows; "
+                "fix the rows (or drop the time column)"
+            )
+        elif abs(float(rate) * float(dt.mean()) - 1.0) > 0.01:
             raise ValueError(
                 f"{p}: rate={rate:g} Hz but the time column steps by {dt.mean():g} s ({1.0 / dt.mean():.4g} Hz); "
                 "pass the rate the time column shows (or drop rate= to take it from the column)"
@@ -328,6 +347,8 @@ def _read_nexus(p: Path, lines: list[str], k: int) -> Recording:
         rate = float(lines[k + 1].split(",")[0])
     except (IndexError, ValueError):
         raise ValueError(f"{p}: line {k + 2}: the Trajectories block must give its rate (Hz)") from None
+    if not (np.isfinite(rate) and rate > 0):
+        raise ValueError(f"{p}: line {k + 2}: the Trajectories rate {rate:g} Hz must be positive; fix that line")
     if len(lines) < k + 6:
         raise ValueError(f"{p}: the Trajectories block is truncated (no data rows)")
     labels = next(csv.reader([lines[k + 2]]))
