@@ -111,8 +111,14 @@ def test_c3d_byte_flips_refused_or_plausible(path, tmp_path, reader):
     silent, crashes = [], []
     target = tmp_path / path.name
     for k in range(N_C3D):
-        # two thirds in the header and parameters, where the structure is; a third in the data
-        at = int(rng.integers(data_at)) if k % 3 else int(rng.integers(data_at, data_at + per_frame * n_frames))
+        # a third in the data; a sixth in the header's 12 words (counts, scale, data start, rate); the rest
+        # in the parameter section, where the structure is
+        if k % 3 == 0:
+            at = int(rng.integers(data_at, data_at + per_frame * n_frames))
+        elif k % 6 == 1:
+            at = int(rng.integers(24))
+        else:
+            at = int(rng.integers(512, data_at))
         target.write_bytes(_flip(raw, at, rng))
         frame = (at - data_at) // per_frame if at >= data_at else None
         try:
