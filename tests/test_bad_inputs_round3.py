@@ -1206,3 +1206,30 @@ def test_curves_on_a_folder_named_like_a_recording(robot, tmp_path, capsys):
     assert main(["curves", str(folder), "--model", "robot_arm", "--out", str(out), "--progress", "off"]) == 1
     err = capsys.readouterr().err
     assert f"FAILED {folder}: is a folder, not a C3D file" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("fmt", ["c3d", "trc"])
+def test_a_file_whose_markers_are_all_missing_is_refused(tmp_path, fmt):
+    gone = {k: np.full_like(v, np.nan) for k, v in _markers().items()}
+    path = (write_c3d if fmt == "c3d" else write_trc)(tmp_path / f"gone.{fmt}", gone, RATE)
+    with pytest.raises(ValueError, match=r"every sample of its 4 marker\(s\) is missing"):
+        read_recording(path)
+
+
+def test_angles_on_a_c3d_with_every_marker_missing_fails_clearly(tmp_path, capsys):
+    gone = {k: np.full_like(v, np.nan) for k, v in _markers().items()}
+    path = write_c3d(tmp_path / "gone.c3d", gone, RATE)
+    assert main(["angles", str(path), "--model", "robot_arm", "--out", str(tmp_path / "a")]) != 0
+    err = capsys.readouterr().err
+    assert "is missing" in err and "Traceback" not in err and not (tmp_path / "a").exists()
+
+
+def test_isolated_reader_passes_the_jump_warning_on(tmp_path):
+    from mocapfda.io import IsolatedReader
+
+    mk = _markers()
+    mk["M1"][25] += [2.0, 0.0, 0.0]
+    path = write_c3d(tmp_path / "jump.c3d", mk, RATE)
+    with IsolatedReader() as read, pytest.warns(ImplausibleMotionWarning, match=r"'M1' at frame\(s\) \[25, 26\]"):
+        rec = read(path)
+    assert rec.meta["jumps"] == {"M1": [25, 26]}

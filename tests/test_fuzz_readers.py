@@ -122,7 +122,9 @@ def test_c3d_byte_flips_refused_or_plausible(path, tmp_path, reader):
         target.write_bytes(_flip(raw, at, rng))
         frame = (at - data_at) // per_frame if at >= data_at else None
         try:
-            got = reader(target)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ImplausibleMotionWarning)  # a flagged jump: still judged below
+                got = reader(target)
         except (ValueError, TypeError) as exc:
             if "crashed" in str(exc) or "longer than" in str(exc):
                 crashes.append((at, str(exc)[-120:]))

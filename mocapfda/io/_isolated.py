@@ -111,7 +111,12 @@ def _serve(conn: Any) -> None:  # pragma: no cover - runs in the child
             return
         path, options = msg
         try:
-            conn.send(("ok", read_recording(path, **options)))
+            import warnings
+
+            with warnings.catch_warnings(record=True) as caught:  # sent back: the parent warns them again
+                warnings.simplefilter("always")
+                rec = read_recording(path, **options)
+            conn.send(("ok", (rec, [(w.category.__name__, str(w.message)) for w in caught])))
         except Exception as exc:  # noqa: BLE001 - every failure goes back as one message
             text = str(exc) if isinstance(exc, (ValueError, TypeError, OSError)) else f"{type(exc).__name__}: {exc}"
             conn.send(("error", text))
@@ -282,7 +287,16 @@ class IsolatedReader:
                 "(copy it again from the source)"
             ) from None
         if status == "ok":
-            return payload  # type: ignore[no-any-return]
+            rec, said = payload
+            if said:
+                import warnings
+
+                from mocapfda.io import _recording
+
+                for name, text in said:  # the child's warnings (an ImplausibleMotionWarning), in this process
+                    category = getattr(_recording, name, UserWarning)
+                    warnings.warn(text, category if isinstance(category, type) else UserWarning, stacklevel=2)
+            return rec  # type: ignore[no-any-return]
         raise ValueError(payload if str(path) in payload else f"{path}: {payload}")
 
     def close(self) -> None:

@@ -109,6 +109,11 @@ def check_plausible(
     """
     names = list(markers)
     X = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_markers, n_frames, 3)
+    if np.isnan(X[..., 0]).all():  # every result computed from it would be NaN, with no word why
+        raise ValueError(
+            f"{source}: every sample of its {len(names)} marker(s) is missing (no marker was seen in any frame); "
+            "check the export (labelled trajectories, the frame range) and export it again"
+        )
     with np.errstate(invalid="ignore"):
         seen = (~np.isnan(X[..., 0])).sum(axis=0)  # markers seen per frame
         if len(names) >= 2 and (seen >= 2).any():
