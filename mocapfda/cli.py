@@ -205,7 +205,7 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
     p = Path(path)
     tmp = p.with_name(f".{p.name}.part{os.getpid()}")
     try:
-        tmp.write_text(text)
+        tmp.write_text(text, encoding="utf-8")
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -1233,3 +1233,15 @@ def test_isolated_reader_passes_the_jump_warning_on(tmp_path):
     with IsolatedReader() as read, pytest.warns(ImplausibleMotionWarning, match=r"'M1' at frame\(s\) \[25, 26\]"):
         rec = read(path)
     assert rec.meta["jumps"] == {"M1": [25, 26]}
+
+
+def test_robot_arm_results_interrupted_while_written(tmp_path, capsys, monkeypatch):
+    """Ctrl-C after summary.json was written but before the figures: no partial set of results."""
+    out = tmp_path / "run"
+    argv = ["robot-arm", "--radius-cm", "1", "--sessions", "3", "--out", str(out)]
+    with monkeypatch.context() as mp:
+        _interrupted_after("mocapfda.cli:atomic_savefig", 1, mp)
+        assert main(argv) == 130
+    assert "mocapfda robot-arm: interrupted" in _err(capsys)
+    assert not out.exists()
+    assert main(argv) == 0 and (out / "summary.json").is_file()

@@ -166,9 +166,9 @@ def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
     ...     json.loads(p.read_text())
     {'x': 0.5, 'y': None}
     """
-    path = Path(path)
-    path.write_text(json.dumps(to_jsonable(data), indent=2) + "\n", encoding="utf-8")
-    return path
+    from mocapfda.cli import atomic_write_text  # inside a command: renamed into place when it ends
+
+    return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
 
 
 def new_figure(n_rows: int, n_cols: int, *, panel_size: tuple[float, float] = (4.5, 3.2)) -> tuple[Figure, np.ndarray]:
@@ -188,9 +188,9 @@ def new_figure(n_rows: int, n_cols: int, *, panel_size: tuple[float, float] = (4
 
 def save_figure(fig: Figure, path: str | Path, *, dpi: int = 120) -> Path:
     """Save a figure as PNG and return the path."""
-    path = Path(path)
-    fig.savefig(path, dpi=dpi, format="png")
-    return path
+    from mocapfda.cli import atomic_savefig  # inside a command: renamed into place when it ends
+
+    return atomic_savefig(fig, path, dpi=dpi, format="png")
 
 
 def _number(kind: type, minimum: float, strict: bool) -> Any:

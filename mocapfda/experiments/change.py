@@ -56,7 +56,7 @@ from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import as_generator
-from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     Interval,
     format_markdown_table,
@@ -519,7 +519,7 @@ def run(args: argparse.Namespace) -> int:
     )
     md = out / "change.md"
     settings = {k: v for k, v in vars(args).items() if isinstance(v, (int, float, str, bool, type(None)))}
-    md.write_text(head + format_rows(rows, markdown=True) + "\n", encoding="utf-8")
+    atomic_write_text(md, head + format_rows(rows, markdown=True) + "\n")
     written = [
         md,
         write_json(out / "summary.json", {"settings": settings, "rows": seed_rows_jsonable(rows)}),

@@ -67,7 +67,7 @@ from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import Seed
-from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     EQ17_NOTE,
     Interval,
@@ -769,7 +769,7 @@ def run(args: argparse.Namespace) -> int:
     written = [write_json(out / "summary.json", summary(result, extra))]
     if seed_rows:
         md = out / "seeds.md"
-        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        atomic_write_text(md, _seeds_markdown(args, seed_rows))
         written.append(md)
     if not args.no_figures:
         written.append(plot_sessions(result, out / "figure5_before.png"))

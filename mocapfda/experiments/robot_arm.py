@@ -77,7 +77,7 @@ from skfda.representation.basis import FourierBasis
 
 from mocapfda._seeds import Seed, child, root_seed
 from mocapfda.angles import PAPER_SEQUENCE, RotationSequence
-from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
 from mocapfda.cycles import find_cycle_events, mean_cycle, time_normalise
 from mocapfda.experiments._report import (
     EQ17_NOTE,
@@ -955,7 +955,7 @@ def run(args: argparse.Namespace) -> int:
             "rows": seed_rows_jsonable(seed_rows),
         }
         md = out / "seeds.md"
-        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        atomic_write_text(md, _seeds_markdown(args, seed_rows))
         written.append(md)
     written.insert(0, write_json(out / "summary.json", data))
     written.append(plot_curves(result, out / "robot_arm_curves.png"))
