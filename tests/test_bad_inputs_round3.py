@@ -1245,3 +1245,9 @@ def test_robot_arm_results_interrupted_while_written(tmp_path, capsys, monkeypat
     assert "mocapfda robot-arm: interrupted" in _err(capsys)
     assert not out.exists()
     assert main(argv) == 0 and (out / "summary.json").is_file()
+
+
+@pytest.mark.parametrize("writer", [write_c3d, write_trc], ids=["write_c3d", "write_trc"])
+def test_writers_name_their_own_units_argument(tmp_path, writer):
+    with pytest.raises(ValueError, match=r"unknown point units 'feet'.*pass units='mm', 'cm' or 'm'"):
+        writer(tmp_path / "x.out", _markers(), RATE, units="feet")

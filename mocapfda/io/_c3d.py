@@ -481,7 +481,7 @@ def write_c3d(
 
     names = list(markers)
     data = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_points, n_frames, 3)
-    scale = unit_scale(units, "write_c3d")
+    scale = unit_scale(units, "write_c3d", hint="pass units='mm', 'cm' or 'm'")
     n_frames = data.shape[1]
     c3d = ezc3d.c3d()
     c3d["parameters"]["POINT"]["RATE"]["value"] = [float(rate)]

@@ -189,7 +189,7 @@ def write_trc(
     path: str | os.PathLike[str], markers: dict[str, NDArray[np.float64]], rate: float, *, units: str = "mm"
 ) -> Path:
     """Write markers (metres) as an OpenSim TRC file; NaN samples are written as empty cells."""
-    scale = unit_scale(units, "write_trc")
+    scale = unit_scale(units, "write_trc", hint="pass units='mm', 'cm' or 'm'")
     names = list(markers)
     n = next(iter(markers.values())).shape[0]
     out = io.StringIO()
