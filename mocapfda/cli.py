@@ -14,6 +14,20 @@ import sys
 import tempfile
 from pathlib import Path
 
+from mocapfda.io import _outputs
+from mocapfda.io._outputs import atomic_savefig, atomic_write_text, replace_when_done
+
+__all__ = [
+    "EXIT_INTERRUPTED",
+    "OutputFolderError",
+    "atomic_savefig",
+    "atomic_write_text",
+    "check_out_dir",
+    "main",
+    "make_out_dir",
+    "replace_when_done",
+]
+
 # subcommand -> (module, one-line help)
 _COMMANDS = {
     "robot-arm": ("mocapfda.experiments.robot_arm", "the paper's robot-arm experiment (Table I)"),
@@ -128,100 +142,8 @@ def make_out_dir(path: str | Path, *, option: str = "--out") -> Path:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputFolderError(f"{option} {path}: cannot create it ({exc.strerror or exc})") from None
-    if _RUN is not None:
-        _RUN.made.extend(new)
+    _outputs.made(new)
     return path
-
-
-class _Outputs:
-    """The files one command writes, kept under temporary names and renamed into place together at its end.
-
-    Each writer still writes to a temporary name beside its target (never a
-    half-written file), but inside :func:`main` the rename waits for the
-    command to finish: a Ctrl-C (or a crash) halfway leaves every output as it
-    was before the run, and a rerun without ``--overwrite`` is not refused
-    over results no run finished. The renames at the end run with SIGINT
-    held back, so they happen all or (before the first) none.
-    """
-
-    def __init__(self) -> None:
-        self.staged: dict[Path, Path] = {}  # final -> temporary
-        self.made: list[Path] = []
-
-    def add(self, tmp: Path, final: Path) -> None:
-        earlier = self.staged.pop(final, None)
-        if earlier is not None and earlier != tmp:
-            earlier.unlink(missing_ok=True)  # the same output written twice: the last one counts
-        self.staged[final] = tmp
-
-    def commit(self) -> None:
-        import shutil
-        import signal
-
-        hold = hasattr(signal, "pthread_sigmask")
-        if hold:
-            old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        try:
-            for final, tmp in self.staged.items():
-                if final.is_dir() and not tmp.is_dir():
-                    shutil.rmtree(final)  # a dataset folder of an earlier --scheduler run, replaced by a file
-                os.replace(tmp, final)
-            self.staged.clear()
-        finally:
-            if hold:
-                signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-    def discard(self) -> None:
-        for tmp in self.staged.values():
-            tmp.unlink(missing_ok=True)
-        self.staged.clear()
-        for folder in sorted(set(self.made), key=lambda q: len(q.parts), reverse=True):
-            try:
-                folder.rmdir()  # only when empty: an interrupted run leaves no folder it made
-            except OSError:
-                pass
-
-
-_RUN: _Outputs | None = None
-
-
-def replace_when_done(tmp: str | Path, final: str | Path) -> Path:
-    """``os.replace(tmp, final)``, or, inside a command run by :func:`main`, when the command ends.
-
-    The one rename every writer of outputs goes through (:func:`atomic_write_text`,
-    :func:`atomic_savefig`, :func:`mocapfda.sessions.write_curves`,
-    :func:`mocapfda.io.write_c3d`), so a command's outputs appear together or not at all.
-    """
-    tmp, final = Path(tmp), Path(final)
-    if _RUN is None:
-        os.replace(tmp, final)
-    else:
-        _RUN.add(tmp, final)
-    return final
-
-
-def atomic_write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` to a temporary name beside ``path``, then rename: never a half-written file."""
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.part{os.getpid()}")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return replace_when_done(tmp, p)
-
-
-def atomic_savefig(fig: object, path: str | Path, **kwargs: object) -> Path:
-    """``fig.savefig`` to a temporary name, then rename."""
-    p = Path(path)
-    tmp = p.with_name(f".{p.stem}.part{os.getpid()}{p.suffix}")
-    try:
-        fig.savefig(tmp, **kwargs)  # type: ignore[attr-defined]
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return replace_when_done(tmp, p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -259,13 +181,12 @@ EXIT_INTERRUPTED = 130
 
 
 def main(argv: list[str] | None = None) -> int:
-    global _RUN
     try:
         args = build_parser().parse_args(argv)
     except KeyboardInterrupt:  # Ctrl-C while the subcommands' modules import
         print("mocapfda: interrupted; nothing was written", file=sys.stderr)
         return EXIT_INTERRUPTED
-    outputs = _RUN = _Outputs()
+    outputs = _outputs.start()
     try:
         status = int(args._run(args) or 0)
         outputs.commit()
@@ -289,7 +210,7 @@ def main(argv: list[str] | None = None) -> int:
         outputs.discard()
         raise
     finally:
-        _RUN = None
+        _outputs.stop()
 
 
 if __name__ == "__main__":

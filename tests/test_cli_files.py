@@ -68,7 +68,8 @@ def test_robot_arm_files_give_the_in_memory_curves(robot_files):
 
 def test_gait_files_through_the_lower_limb_model(tmp_path):
     """Simulated gait as C3D + static trials -> mocapfda curves == the simulation's session curves."""
-    from mocapfda.simulate.gait import gait_session_curves, write_gait_c3d
+    from mocapfda.experiments.gait.curves import gait_session_curves
+    from mocapfda.simulate.gait import write_gait_c3d
 
     manifest = write_gait_c3d(tmp_path / "c3d", n_subjects=1, n_sessions=2, n_trials=1, seed=3)
     assert (tmp_path / "c3d" / "S01" / "static.c3d").is_file()
@@ -97,12 +98,7 @@ def test_gait_files_through_the_lower_limb_model(tmp_path):
     # identical to 1e-9 deg, so the files path adds nothing but the storage rounding
     from mocapfda._seeds import child, root_seed
     from mocapfda.sessions import session_curves
-    from mocapfda.simulate.gait import (
-        draw_subjects,
-        static_recording,
-        subject_markers,
-        trial_recordings,
-    )
+    from mocapfda.simulate.gait import draw_subjects, static_recording, subject_markers, trial_recordings
 
     root = root_seed(3)
     subj = draw_subjects(1, seed=np.random.default_rng(child(root, 0)))[0]
@@ -214,7 +210,8 @@ def test_angles_command_on_the_real_treadmill(tmp_path):
     assert main(["angles", "--model", str(KNEE_MODEL), str(TREADMILL), "--out", str(tmp_path)]) == 0
     df = pd.read_csv(tmp_path / "angles.csv")
     assert list(df.columns) == ["time", "knee_r.flexion", "knee_r.adduction", "knee_r.rotation"]
-    assert len(df) == 1206 and df["time"].iloc[1] == pytest.approx(0.01)
+    # the file's clock: its first frame is frame 45 at 100 Hz, the clock its events use (issue 24, item 8)
+    assert len(df) == 1206 and df["time"].iloc[0] == pytest.approx(0.44) and df["time"].iloc[1] == pytest.approx(0.45)
     assert (tmp_path / "angles.png").stat().st_size > 0
 
 
@@ -243,7 +240,7 @@ def test_filter_command(robot_files, tmp_path, capsys):
     argv = ["filter", str(root / "out" / "curves.parquet"), "--out", str(minor), "--components", "0.9"]
     assert main([*argv, "--keep", "minor", "--no-figures"]) == 0
     summary = json.loads((minor / "summary.json").read_text())
-    assert summary["keep"] == "minor" and summary["components"] == 0.9
+    assert summary["keep"] == "minor" and summary["n_components"] == 0.9
     with pytest.raises(SystemExit):
         main(["filter", "x.parquet", "--out", str(tmp_path / "h"), "--components", "1.5"])
 

@@ -34,7 +34,8 @@ from mocapfda.io import IsolatedReader, Recording, read_c3d, write_trc
 from mocapfda.io._recording import ImplausibleMotionWarning
 
 HERE = Path(__file__).parent
-REAL = sorted((HERE / "data" / "real").glob("*.c3d"))
+# the real C3D files with marker trajectories (the force-plate-only files are io._forceplates' to read)
+REAL = [HERE / "data" / "real" / n for n in ("treadmill_events.c3d", "vicon_CMJ_kinem_kinet_emg.c3d")]
 N_C3D = 120  # mutations per real C3D file
 N_TEXT = 100  # per text file
 
