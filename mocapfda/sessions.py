@@ -707,6 +707,23 @@ def _check_table(table: pd.DataFrame, name: str = "table", required: Sequence[st
     missing = [c for c in required if c not in table.columns]
     if missing:
         raise ValueError(f"{name} lacks column(s) {missing}; a curves table has {', '.join(COLUMNS)}")
+    pct = pd.to_numeric(table["pct"], errors="coerce") if "pct" in table.columns else pd.Series([], dtype=float)
+    if len(pct) and pct.nunique() > 2 and 0.0 <= pct.min() and pct.max() <= 1.0:
+        raise ValueError(
+            f"{name}: pct runs from {pct.min():g} to {pct.max():g}, a fraction of the cycle; pct is in % (0-100): "
+            "multiply it by 100"
+        )
+    key = ["subject", "session", "trial", "cycle", "joint", "angle", "pct"]
+    # only a whole key says two rows are one sample (a partial table may group cycles by hand)
+    dup = table.duplicated(key) if all(c in table.columns for c in key) else pd.Series(False, index=table.index)
+    if dup.any():  # a copied cycle would count twice in every session mean and filter
+        r = table.loc[dup, key].iloc[0]
+        raise ValueError(
+            f"{name}: {int(dup.sum())} row(s) repeat a subject/session/trial/cycle/joint/angle/pct (more than one value "
+            "for one point of a cycle), e.g. "
+            f"{r['subject']}/{r['session']}/{r['trial']} cycle {r['cycle']} {r['joint']}.{r['angle']} at {r['pct']:g} %; "
+            "drop the copies (table.drop_duplicates(...))"
+        )
 
 
 def variables_of(table: pd.DataFrame) -> list[str]:
@@ -874,11 +891,12 @@ def write_curves(table: pd.DataFrame, path: str | os.PathLike[str]) -> Path:
             table[list(COLUMNS)].to_csv(tmp, index=False)
         else:
             raise ValueError(f"{p}: curves are written as .parquet or .csv")
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return p
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    from mocapfda.io._outputs import replace_when_done  # a command's outputs are renamed into place together
+
+    return replace_when_done(tmp, p)
 
 
 def read_curves(path: str | os.PathLike[str], *, columns: Sequence[str] = COLUMNS) -> pd.DataFrame:

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     EQ17_NOTE,
     format_table,
@@ -102,7 +102,7 @@ def _check_cli(args: argparse.Namespace) -> None:
     if args.seed < 0:
         raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
     if getattr(args, "write_c3d", None) is not None:
-        check_out_dir(args.write_c3d, create=False)  # the C3D folder too, before computing
+        check_out_dir(args.write_c3d, create=False, option="--write-c3d")  # the C3D folder too, before computing
     if args.basis < 3 or args.basis % 2 == 0:
         raise ValueError(
             f"--basis {args.basis}: a Fourier basis is a constant plus sine/cosine pairs, so --basis must be odd "
@@ -183,7 +183,7 @@ def run(args: argparse.Namespace) -> int:
     written = [write_json(out / "summary.json", summary(result, extra))]
     if seed_rows:
         md = out / "seeds.md"
-        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        atomic_write_text(md, _seeds_markdown(args, seed_rows))
         written.append(md)
     if not args.no_figures:
         written.append(plot_sessions(result, out / "figure5_before.png"))

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from mocapfda.cli import check_out_dir, make_out_dir
+from mocapfda.cli import atomic_write_text, check_out_dir, make_out_dir
 from mocapfda.experiments._report import (
     EQ17_NOTE,
     nonnegative_float,
@@ -102,7 +102,7 @@ def _check_cli(args: argparse.Namespace) -> None:
     if args.seed < 0:
         raise ValueError(f"--seed must be a non-negative int, got {args.seed}")
     if getattr(args, "write_c3d", None) is not None:
-        check_out_dir(args.write_c3d, create=False)  # the C3D folder too, before computing
+        check_out_dir(args.write_c3d, create=False, option="--write-c3d")  # the C3D folder too, before computing
 
 
 def run(args: argparse.Namespace) -> int:
@@ -153,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
             "rows": seed_rows_jsonable(seed_rows),
         }
         md = out / "seeds.md"
-        md.write_text(_seeds_markdown(args, seed_rows), encoding="utf-8")
+        atomic_write_text(md, _seeds_markdown(args, seed_rows))
         written.append(md)
     written.insert(0, write_json(out / "summary.json", data))
     written.append(plot_curves(result, out / "robot_arm_curves.png"))
