@@ -173,6 +173,11 @@ def check_n_components(
     """
     available = min(int(n_basis), int(n_sessions) - (1 if centering else 0))
     kind = "centred" if centering else "uncentred"
+    if n_components == 0 and not centering and keep == "dominant":
+        raise ValueError(
+            f"{where}--components 0 with --uncentred keeps nothing (the uncentred filter has no mean to fall back "
+            "on); pass --components 1 or more, or drop --uncentred to keep the sessions' mean only"
+        )
     more = "more sessions" if where else "more --sessions"
     if n_components > available:
         raise ValueError(

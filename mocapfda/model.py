@@ -857,4 +857,14 @@ def load_model(name_or_path: str | os.PathLike[str]) -> MarkerModel:
     if str(name_or_path) in BUILTIN_MODELS:
         ref = resources.files("mocapfda.models").joinpath(f"{name_or_path}.toml")
         return parse_model(tomllib.loads(ref.read_text(encoding="utf-8")), f"mocapfda/models/{name_or_path}.toml")
+    p = Path(name_or_path)
+    if not p.exists():
+        # a mistyped built-in name ("lower-limb") or a built-in asked for as a file ("robot_arm.toml"):
+        # say which built-in was probably meant instead of only "no such model file"
+        close = difflib.get_close_matches(p.stem.replace("-", "_").lower(), BUILTIN_MODELS, n=1, cutoff=0.6)
+        if close:
+            raise ModelError(
+                f"{name_or_path}: no such model file, and not a built-in model; did you mean the built-in "
+                f"{close[0]!r}? (built-in models: {', '.join(BUILTIN_MODELS)})"
+            )
     return read_model(name_or_path)

@@ -134,6 +134,7 @@ def filter_table(
     if by not in ("subject", "none"):
         raise ValueError(f"by must be 'subject' or 'none', got {by!r}")
     sess = session_curves(table)
+    _check_same_points(sess)
     groups = [("all", sess)] if by == "none" else [(str(s), g) for s, g in sess.groupby("subject", sort=False)]
     out_rows = []
     summary: dict[str, Any] = {"method": method, "by": by, "variables": {}}
@@ -193,6 +194,21 @@ def filter_table(
         summary["variables"][var] = per_group
     filtered_table = pd.concat(out_rows, ignore_index=True)[list(COLUMNS)] if out_rows else sess.iloc[:0]
     return filtered_table, summary
+
+
+def _check_same_points(sess: pd.DataFrame) -> None:
+    """Refuse session curves sampled at different numbers of points (they would meet as NaN gaps)."""
+    counts = sess.groupby(["subject", "session", "joint", "angle"], sort=False)["pct"].nunique()
+    if counts.empty or counts.nunique() == 1:
+        return
+    common = int(counts.mode().iloc[0])
+    odd = counts[counts != common]
+    (subject, session, joint, angle), n = odd.index[0], int(odd.iloc[0])
+    raise ValueError(
+        f"the session curves are not sampled at the same points: {len(odd)} of {len(counts)} (e.g. subject "
+        f"{subject!r}, session {session!r}, {joint}.{angle}: {n} points) against {common} for the others; "
+        "time-normalise every cycle to the same number of points (the model's [cycles] n_points) before filtering"
+    )
 
 
 def _placement_groups(

@@ -166,8 +166,8 @@ def run_gait(
         )
     if curves.n_sessions < 2:
         raise ValueError(f"need at least 2 sessions per subject to filter and compare them, got {curves.n_sessions}")
-    if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)) or n_components < 1:
-        raise ValueError(f"n_components must be a positive int, got {n_components!r}")
+    if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)) or n_components < 0:
+        raise ValueError(f"n_components must be an int >= 0 (0: the sessions' mean only), got {n_components!r}")
     filtered = _filter(curves, n_components=int(n_components), centering=centering, n_basis=n_basis, keep=keep)
     rows, mean_red = evaluate(curves, filtered)
     settings = dict(curves.settings)

@@ -13,6 +13,7 @@ from mocapfda.experiments._report import (
     EQ17_NOTE,
     format_table,
     nonnegative_float,
+    nonnegative_int,
     positive_int,
     seed_range,
     seed_rows_jsonable,
@@ -42,7 +43,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="R",
         help="placement errors uniform within this radius in cm (default 2)",
     )
-    parser.add_argument("--components", type=positive_int, default=1, metavar="L", help="f-PCA modes kept (default 1)")
+    parser.add_argument(
+        "--components",
+        type=nonnegative_int,
+        default=1,
+        metavar="L",
+        help="f-PCA modes kept (default 1; 0: the sessions' mean only)",
+    )
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="root random seed (default 0)")
     parser.add_argument(
         "--points", type=positive_int, default=101, metavar="P", help="samples per stride (default 101)"
