@@ -10,7 +10,18 @@ from __future__ import annotations
 import pytest
 
 from crosscheck.rbridge import r_status
-from vignettes._run import VIGNETTE_DIR, VIGNETTES, execute
+from vignettes._pages import TAKE_HOME
+from vignettes._run import EXPECTED_FIGURES, VIGNETTE_DIR, VIGNETTES, execute, figure_count
+
+_EXECUTED: dict[str, object] = {}
+
+
+def executed(name: str):
+    """Each vignette is executed once per test session: the run test checks it, the site test renders it."""
+    if name not in _EXECUTED:
+        _EXECUTED[name] = execute(VIGNETTE_DIR / name)[0]
+    return _EXECUTED[name]
+
 
 R_VIGNETTE = "validating_against_r.py"
 R_VIGNETTES = (R_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
@@ -39,18 +50,16 @@ def _warnings(notebook) -> list[str]:
     ]
 
 
-def _images(notebook) -> int:
-    return sum("image/png" in output.get("data", {}) for cell in notebook.cells for output in cell.get("outputs", []))
-
-
 @pytest.mark.parametrize("name", VIGNETTES)
 def test_vignette_runs(name):
     # no wall-clock limit here: timings belong to the benchmark, not to a test
-    notebook, _ = execute(VIGNETTE_DIR / name)
+    notebook = executed(name)
     text = _text_outputs(notebook)
     assert "Traceback" not in text
     assert not _warnings(notebook), f"{name} shows warnings: {_warnings(notebook)}"
-    assert _images(notebook) >= 1, f"{name} drew no figure"
+    assert figure_count(notebook) == EXPECTED_FIGURES[name], f"{name}: {figure_count(notebook)} figures shown"
+    assert "Figure(" not in text, f"{name} printed a figure's repr instead of drawing it"
+    assert text.count(f"| {TAKE_HOME}") == 1, f"{name} needs one take-home box"
     if name in R_VIGNETTES:
         live, why = r_status(require_fda=True)
         if live:
@@ -66,7 +75,7 @@ def test_r_vignette_announces_the_fixture_path(monkeypatch):
     text = _text_outputs(notebook)
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in text
     assert "R is live here" not in text
-    assert _images(notebook) >= 1
+    assert figure_count(notebook) == EXPECTED_FIGURES[R_VIGNETTE]
 
 
 def test_r_vignette_runs_as_a_plain_script(tmp_path):
@@ -76,10 +85,36 @@ def test_r_vignette_runs_as_a_plain_script(tmp_path):
     import sys
 
     root = VIGNETTE_DIR.parent
-    env = dict(os.environ, MOCAPFDA_VIGNETTE_R="off", MPLBACKEND="Agg", MPLCONFIGDIR=str(tmp_path))
+    figures = tmp_path / "figures"
+    env = dict(
+        os.environ,
+        MOCAPFDA_VIGNETTE_R="off",
+        MPLBACKEND="Agg",
+        MPLCONFIGDIR=str(tmp_path),
+        MOCAPFDA_FIGURES_DIR=str(figures),
+    )
     done = subprocess.run(
         [sys.executable, str(VIGNETTE_DIR / R_VIGNETTE)], cwd=root, env=env, capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr[-2000:]
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in done.stdout
     assert "PASSED" in done.stdout
+    # under Agg a plain run cannot show its figures: every one is saved, as PNG files that open
+    saved = sorted(figures.glob("validating_against_r_*.png"))
+    assert len(saved) == EXPECTED_FIGURES[R_VIGNETTE], [p.name for p in saved]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in saved)
+    assert "UserWarning" not in done.stderr  # e.g. Agg's "cannot show the figure"
+
+
+def test_site(tmp_path):
+    """python -m vignettes.render's site: one page per vignette, its figures inline, and an index linking them."""
+    from vignettes.render import INDEX, write_site
+
+    pages = write_site({name: executed(name) for name in VIGNETTES}, tmp_path)
+    assert [p.name for p in pages] == [name.replace(".py", ".html") for name in VIGNETTES] + [INDEX]
+    index = (tmp_path / INDEX).read_text(encoding="utf-8")
+    for name in VIGNETTES:
+        page = (tmp_path / name.replace(".py", ".html")).read_text(encoding="utf-8")
+        assert page.count("data:image/png;base64,") == EXPECTED_FIGURES[name], name
+        assert TAKE_HOME in page
+        assert f'href="{name.replace(".py", ".html")}"' in index

@@ -8,8 +8,8 @@ Usage::
 
     python -m vignettes.render --out build/vignettes      # execute and write HTML
 
-Figures come back as inline PNG outputs (ipykernel's default backend), which
-the tests count.
+Figures come back as inline PNG outputs (``vignettes._pages.show`` displays them in a kernel),
+which the tests count against :data:`EXPECTED_FIGURES`.
 """
 
 from __future__ import annotations
@@ -29,6 +29,22 @@ VIGNETTES = (
     "from_c3d_files.py",
     "porting_r_script.py",
 )
+
+# figures each vignette draws (one PNG output per `show`n figure); the tests hold every run to it
+EXPECTED_FIGURES = {
+    "robot_arm.py": 6,
+    "gait.py": 9,
+    "keeps_what_matters.py": 3,
+    "validating_against_r.py": 6,
+    "skfda_to_r.py": 4,
+    "from_c3d_files.py": 3,
+    "porting_r_script.py": 5,
+}
+
+
+def figure_count(notebook) -> int:
+    """PNG outputs of an executed notebook (one per figure shown)."""
+    return sum("image/png" in output.get("data", {}) for cell in notebook.cells for output in cell.get("outputs", []))
 
 
 def vignette_paths() -> list[Path]:

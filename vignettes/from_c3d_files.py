@@ -27,16 +27,24 @@
 
 # %%
 import json
+import re
 import tempfile
 from pathlib import Path
 
+import ezc3d
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy import stats
 
 from mocapfda.cli import main as mocapfda
 from mocapfda.io import read_c3d
 from mocapfda.model import read_model
 from mocapfda.sessions import curves_to_fdatagrid, process_recording, read_curves, recording_angles
+
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show
 
 TREADMILL = Path("tests/data/real/treadmill_events.c3d")
 MODEL = Path("tests/data/models/treadmill_knee.toml")
@@ -44,9 +52,10 @@ work = Path(tempfile.mkdtemp(prefix="mocapfda-vignette-"))
 
 # %% [markdown]
 # ## 1. A real recording
-# The C3D file holds 62 markers in millimetres, Plug-in-Gait's model outputs (joint angles, forces:
-# these are kept apart from the markers, in `outputs`), and the EVENT group with foot strikes and
-# foot offs. The reader converts to metres, turns missing samples into NaN and checks the data it
+# The C3D file holds 78 marker trajectories in millimetres, Plug-in-Gait's model outputs (joint angles,
+# forces, moments, powers: these are kept apart from the markers, in `outputs`), and the EVENT group with
+# foot strikes and foot offs. Not all 78 are markers on the skin: the cell below sorts them by the file's
+# own POINT parameters. The reader converts to metres, turns missing samples into NaN and checks the data it
 # read against the file's header (a truncated file is an error, not a short recording).
 
 # %%
@@ -57,6 +66,20 @@ print(
 )
 print("first events:", rec.events[:3])
 print("missing samples in markers:", sum(rec.missing.values()))
+
+# what the 78 are: POINT:MODELED_MARKERS lists the points Plug-in-Gait computed (its virtual markers);
+# the segment-axis points (origin O, anterior A, lateral L, proximal P of the pelvis, femur, tibia, foot
+# and toe: PELO, RFEO, ...) are computed by the model too; the rest were on the subject
+point_group = ezc3d.c3d(str(TREADMILL))["parameters"]["POINT"]
+modelled = set(point_group["MODELED_MARKERS"]["value"])
+axis_points = {m for m in rec.markers if re.fullmatch(r"(PEL|[LR](FE|TI|FO|TO))[OALP]", m)}
+skin = [m for m in rec.markers if m not in modelled | axis_points]
+print(
+    f"POINT:USED {point_group['USED']['value'][0]} = {len(rec.markers)} marker trajectories + {len(rec.outputs)} "
+    f"model outputs; of the {len(rec.markers)}: {len(modelled)} in POINT:MODELED_MARKERS, {len(axis_points)} "
+    f"segment-axis points, {len(skin)} skin markers"
+)
+print("skin markers:", ", ".join(skin))
 
 # %% [markdown]
 # ## 2. The marker model
@@ -83,16 +106,29 @@ print(f"largest difference from Plug-in-Gait's knee angles: {np.nanmax(np.abs(ou
 
 res = process_recording(rec, model)
 print("cycles:", res.report["cycles_found"], "found,", res.report["cycles_kept"], "kept")
+# the session curve is the mean stride; the band says how well these strides pin it down
 pct = np.linspace(0, 100, res.cycles.shape[1])
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.2))
 axes[0].plot(angles["time"], angles["knee_r.flexion"], lw=1, label="mocapfda")
 axes[0].plot(angles["time"], pig[:, 0], "--", lw=1, label="Plug-in-Gait")
 axes[0].set(xlabel="time (s)", ylabel="knee flexion (deg)", xlim=(0, 4))
 axes[0].legend()
-axes[1].plot(pct, res.cycles[:, :, 0].T, lw=0.8)
-axes[1].set(xlabel="% of stride (right foot strike to the next)", ylabel="knee flexion (deg)", title="10 strides")
+strides = res.cycles[:, :, 0]
+mean_stride = strides.mean(axis=0)
+half = stats.t.ppf(0.975, strides.shape[0] - 1) * strides.std(axis=0, ddof=1) / np.sqrt(strides.shape[0])
+axes[1].plot(pct, strides.T, lw=0.6, color="0.6")
+axes[1].fill_between(
+    pct, mean_stride - half, mean_stride + half, color="tab:blue", alpha=0.35, label="95 % CI of the mean"
+)
+axes[1].plot(pct, mean_stride, color="tab:blue", lw=1.5, label="mean stride")
+axes[1].set(
+    xlabel="% of stride (right foot strike to the next)",
+    ylabel="knee flexion (deg, + flexed)",
+    title=f"{strides.shape[0]} strides (grey) and their mean",
+)
+axes[1].legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # The same from the command line writes `angles.csv` (a `time` column and one column per angle) and
@@ -156,6 +192,13 @@ print(f"files vs in-memory session curves, knee_y: max |difference| = {diff:.1e}
 # reports the between-session variance before and after. As the README's table says, the paper's
 # filter (keep the mean and the dominant mode) changes little here: across one subject's sessions
 # the placement errors *are* the dominant mode, so keeping it keeps them.
+#
+# The names are the shipped `lower_limb` model's `<joint>.<axis>`: the rotation about the segment's X
+# (forward), Y (to the left) or Z (up, along the limb) axis, right leg, Grood-Suntay order (flexion
+# first). `knee.y` is knee flexion (+ flexed), `hip.y` hip flexion (negative: + is extension in these
+# right-hand-rule signs), `ankle.y` plantarflexion (+; dorsiflexion negative); `*.x` are ab/adduction
+# (knee: varus/valgus, ankle: inversion/eversion) and `*.z` internal/external rotation. The gait vignette
+# tabulates all fifteen with their ranges.
 
 # %%
 status = mocapfda(["filter", str(work / "curves" / "curves.parquet"), "--out", str(work / "filtered"), "--no-figures"])
@@ -171,7 +214,7 @@ for ax, fd, title in ((axes[0], sessions_fd, "session curves"), (axes[1], filter
     ax.set(title=f"subject S01, knee_y: {title}", xlabel="% of stride")
 axes[0].set_ylabel("knee flexion (deg)")
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # ## 5. A fitted filter on a new session
@@ -220,7 +263,32 @@ for keep, style in (("dominant", "--"), ("minor", ":")):
 ax.set(xlabel="% of stride", ylabel="knee flexion (deg)", title="S01, session 08, knee_y")
 ax.legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
+
+# %% [markdown]
+# One new session is one draw. Every one of the eight sessions can play the new one in turn (fitted on
+# the other seven), which gives eight draws and an interval for the mean change of the RMS error:
+
+# %%
+from mocapfda.experiments._report import interval_95
+
+clean_all = clean.sessions_clean[0, :, :, clean.variables.index("knee_y")]
+change = {"dominant": [], "minor": []}
+for s in range(8):
+    held_out, others = knee[s : s + 1], knee[[i for i in range(8) if i != s]]
+    before_s = np.sqrt(np.mean((held_out.data_matrix[0, :, 0] - clean_all[s]) ** 2))
+    for keep in change:
+        out = FPCAFilter(n_components=1, keep=keep).fit(others).transform(held_out)
+        change[keep].append(np.sqrt(np.mean((out.data_matrix[0, :, 0] - clean_all[s]) ** 2)) - before_s)
+for keep, values in change.items():
+    print(f"keep={keep!r:11s} change of the held-out session's RMS error (deg): {np.round(values, 2)}")
+minor = interval_95(change["minor"])
+dominant = interval_95(change["dominant"])
+take_home(
+    f"Fitted on seven sessions of a subject and applied to the eighth, removing the learnt dominant mode "
+    f"changes the new session's knee-flexion error by {minor.format('+.2f')} deg RMS (mean [95 % CI] over the "
+    f"8 sessions in turn); keeping it, as the paper's text does, by {dominant.format('+.2f')} deg."
+)
 
 # %% [markdown]
 # Removing the mode learnt from the seven sessions takes a large part of the new session's

@@ -21,12 +21,15 @@
 #
 # Our simulation keeps two truths: the angles measured from *unperturbed* markers, and the
 # generating angles. So besides "are the sessions closer to each other?" we can ask "are they closer to
-# the truth?". One seed, `SEED`, for the whole vignette: simulating the full design takes about ten
-# seconds per seed, so the uncertainty shown here is the spread over the ten simulated subjects
-# (each an independent draw of subject and placement errors); the robot-arm vignette and
-# `mocapfda gait --seeds 10` show the spread over seeds.
+# the truth?". One seed, `SEED`, for the whole vignette: simulating the full design once takes the
+# time printed below (measured on the machine that ran this page; the whole experiment over ten
+# seeds takes about ten times as long, plus the filters), so the uncertainty shown here is the spread
+# over the ten simulated subjects (each an independent draw of subject and placement errors); the
+# robot-arm vignette and `mocapfda gait --seeds 10` show the spread over seeds.
 
 # %%
+import time
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -37,9 +40,15 @@ from skfda.representation.basis import FourierBasis
 
 from mocapfda import FPCAFilter, dtw_normalise, rfda, time_normalise
 from mocapfda.experiments.gait import DEFAULT_N_BASIS, PAPER_REDUCTION_PCT, run_gait, sweep
+from mocapfda.filter import loso_n_components
 from mocapfda.gait_events import heel_contacts_batch
 from mocapfda.metrics import between_session_variance
 from mocapfda.simulate.gait import draw_subjects, gait_session_curves, simulate_trials, trial_markers
+
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show, take_home
 
 SEED = 0
 SUBJECT = 0  # the subject drawn in the figures
@@ -55,12 +64,56 @@ VARIABLE = "hip_x"  # the variable whose modes are drawn
 # trials' strides. The arrays are `(subjects, sessions, points, variables)`.
 
 # %%
+started = time.perf_counter()
 curves = gait_session_curves(n_subjects=10, n_sessions=10, n_trials=6, radius_cm=2.0, seed=SEED)
+print(f"one seed of the design (10 x 10 x 6 trials) simulated in {time.perf_counter() - started:.1f} s here")
 print("sessions:", curves.sessions.shape, "variables:", ", ".join(curves.variables))
 errors_ms = curves.contact_error_frames / curves.settings["fs"] * 1000
 print(
     f"heel contacts: {errors_ms.size} matched, detection error mean {errors_ms.mean():+.1f} ms, "
     f"max |error| {np.abs(errors_ms).max():.1f} ms"
+)
+
+# %% [markdown]
+# ## What the 15 names mean
+# A variable is `<joint>_<axis>`: the rotation about that axis of the segment frames (X forward, Y to
+# the subject's left, Z up or along the limb), right leg, signs by the right-hand rule in those axes
+# (`mocapfda.simulate.gait_model`, "model signs"). Hip, knee and ankle are the child segment relative
+# to its parent in the Grood-Suntay joint coordinate system (flexion first, `yxz`); the pelvis is
+# relative to the laboratory (`zxy`: rotation, obliquity, tilt) and the foot too (`yxz`). Where the
+# model sign differs from the clinical convention, the clinical name is negative:
+
+# %%
+MEANING = {
+    "pelvis_x": ("pelvic obliquity", "left side up (right side down)"),
+    "pelvis_y": ("pelvic tilt", "anterior tilt"),
+    "pelvis_z": ("pelvic rotation", "right side forward"),
+    "hip_x": ("hip ab/adduction", "adduction"),
+    "hip_y": ("hip flexion/extension", "extension (flexion is negative)"),
+    "hip_z": ("hip internal/external rotation", "internal rotation"),
+    "knee_x": ("knee varus/valgus", "varus (adduction)"),
+    "knee_y": ("knee flexion/extension", "flexion"),
+    "knee_z": ("knee internal/external rotation", "internal rotation"),
+    "ankle_x": ("ankle inversion/eversion", "inversion"),
+    "ankle_y": ("ankle dorsi/plantarflexion", "plantarflexion (dorsiflexion is negative)"),
+    "ankle_z": ("ankle internal/external rotation", "internal rotation"),
+    "foot_x": ("foot roll in the lab", "medial edge up"),
+    "foot_y": ("foot pitch in the lab", "toe down"),
+    "foot_z": ("foot progression in the lab", "toe in (internal)"),
+}
+truth = curves.truth_markers.mean(axis=0)  # unperturbed-marker curves, mean of the ten subjects
+names = pd.DataFrame(
+    [(v, *MEANING[v], truth[:, i].min(), truth[:, i].max()) for i, v in enumerate(curves.variables)],
+    columns=["variable", "anatomical angle", "positive means", "min over stride (deg)", "max (deg)"],
+).set_index("variable")
+print(names.to_string(float_format=lambda x: f"{x:.1f}"))
+# the signs, checked on the simulated walking (mean truth curve of the ten subjects): the knee flexes
+# to about 60 deg in swing, the hip is flexed (negative) at heel strike, the ankle plantarflexes at toe-off
+sw = (curves.argvals > 60) & (curves.argvals < 90)
+ix = {v: i for i, v in enumerate(curves.variables)}
+print(
+    f"knee_y peak in swing {truth[sw, ix['knee_y']].max():.1f} deg; hip_y at heel strike {truth[0, ix['hip_y']]:.1f} deg; "
+    f"ankle_y largest at {curves.argvals[truth[:, ix['ankle_y']].argmax()]:.0f} % of the stride"
 )
 
 # %% [markdown]
@@ -81,17 +134,16 @@ def panels(data, title):
         ax = axes[v // 3, v % 3]
         ax.plot(curves.argvals, data[SUBJECT, :, :, v].T, lw=0.7)
         ax.plot(curves.argvals, curves.truth_markers[SUBJECT, :, v], "k--", lw=1.2)
-        ax.set_title(name, fontsize="small")
+        ax.set_title(f"{name}: {MEANING[name][0]}", fontsize="small")
         ax.set_ylim(limits[v])
-        if v % 3 == 0:
-            ax.set_ylabel("deg")
+        ax.set_ylabel("deg, + " + MEANING[name][1].split(" (")[0], fontsize="x-small")
     for ax in axes[-1]:
-        ax.set_xlabel("stride (%)")
+        ax.set_xlabel("stride (% from right heel strike)")
     handles = [plt.Line2D([], [], color="tab:blue", lw=0.7), plt.Line2D([], [], color="k", ls="--", lw=1.2)]
     fig.legend(handles, ["one line per session", "truth (unperturbed markers)"], loc="lower center", ncol=2, fontsize=9)
     fig.suptitle(title)
     fig.tight_layout(rect=(0, 0.025, 1, 0.98))
-    plt.show()
+    show()
 
 
 panels(curves.sessions, f"Subject {SUBJECT}, ten sessions before the filter (cf. Figure 5)")
@@ -161,8 +213,8 @@ t = curves.argvals
 perturbation = rfda.plot_pca_fd(pca, nx=t, harm=[1, 2, 3])
 for ax in perturbation.axes:
     ax.set(xlabel="stride (%)", ylabel=f"{VARIABLE} (deg)")
-perturbation.suptitle(f"Subject {SUBJECT}, {VARIABLE}: the first three modes")
-perturbation
+perturbation.suptitle(f"Subject {SUBJECT}, {VARIABLE} ({MEANING[VARIABLE][0]}): the first three modes")
+show(perturbation)
 
 # %%
 modes = np.arange(1, fv.n_available_ + 1)
@@ -179,7 +231,7 @@ for i, (s1, s2) in enumerate(pca.scores[:, :2]):
     axes[1].annotate(f"{i + 1}", (s1, s2), textcoords="offset points", xytext=(4, 3), fontsize=8)
 axes[1].set(xlabel="PC1 score (deg·√%)", ylabel="PC2 score (deg·√%)", title="Scores (labels: session)")
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # The simulation knows each session's placement error exactly: the same trials and noise measured
@@ -248,12 +300,72 @@ for ax in axes:
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend(fontsize=7)
 fig.tight_layout()
-plt.show()
+show()
 one = grid[(grid["n_components"] == 1) & grid["remove_dominant"]].iloc[0]
 print(
     f"removing the first mode: mean variance reduction {one['mean_reduction_pct']:.1f} % "
     f"(paper: {PAPER_REDUCTION_PCT['mean']} %), RMSE vs truth {one['truth_rmse_before_deg']:.2f} -> "
     f"{one['truth_rmse_after_deg']:.2f} deg"
+)
+
+# %% [markdown]
+# ### How many modes do the sessions have? Cross-validated L
+# `loso_n_components` leaves each session out in turn, fits the filter on the other nine, estimates
+# the held-out session's scores from half its points and predicts the other half. Its minimum is the
+# number of modes that predict a new session: here, how many shapes the placement error has.
+
+# %%
+cv_rows = []
+for j, name in enumerate(curves.variables):
+    L_cv, cv_err = loso_n_components(
+        FDataGrid(curves.sessions[SUBJECT, :, :, j], grid_points=t), max_components=4, basis=basis
+    )
+    cv_rows.append((name, L_cv, cv_err))
+L_chosen = np.array([L for _, L, _ in cv_rows])
+print(f"subject {SUBJECT}, cross-validated L per variable:", {name: int(L) for name, L, _ in cv_rows})
+fig, ax = plt.subplots(figsize=(6.5, 3.4))
+for name, L_cv, cv_err in cv_rows:
+    ax.plot(
+        np.arange(cv_err.size),
+        cv_err / cv_err[0],
+        "-",
+        lw=1.6 if name == VARIABLE else 0.6,
+        color="tab:red" if name == VARIABLE else "0.6",
+    )
+    ax.plot(L_cv, cv_err[L_cv] / cv_err[0], "o", ms=3, color="tab:red" if name == VARIABLE else "0.4")
+ax.set(
+    xlabel="modes L",
+    ylabel="CV prediction error / error at L = 0",
+    yscale="log",
+    title=f"Leave-one-session-out CV, subject {SUBJECT} (red: {VARIABLE}; dots: minima)",
+)
+ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+fig.tight_layout()
+show()
+relative = np.array([e / e[0] for _, _, e in cv_rows])  # (variables, L = 0..4)
+print(f"L chosen: median {np.median(L_chosen):.0f}, range {L_chosen.min()}-{L_chosen.max()} over the 15 variables")
+print(
+    f"CV error left at L = 1: {100 * relative[:, 1].min():.1f}-{100 * relative[:, 1].max():.1f} % of L = 0's; "
+    f"at L = 2: {100 * relative[:, 2].min():.2f}-{100 * relative[:, 2].max():.2f} %"
+)
+
+# %% [markdown]
+# The CV minimum sits at or near the largest L tried, but the curve is flat long before: one mode
+# takes away most of the prediction error and two leave well under 1 % of it (the lines above). The
+# session curves are means over six trials, so noise is tiny and every placement-error shape is
+# "predictable"; the practical reading is the elbow, one or two modes, the placement error's own
+# shapes. CV is a guide to how many modes to *remove* when only placement error differs between
+# sessions; with a real change between sessions it would count the change as a mode too (the
+# vignette on what the filter keeps).
+
+# %%
+remove1 = grid[(grid["n_components"] == 1) & grid["remove_dominant"]].iloc[0]
+take_home(
+    f"The paper's filter as its text reads (keep the mean and the dominant mode) removes "
+    f"{per_subject.mean():.1f} % of the between-session variance (95 % CI {per_subject.mean() - half:.1f}-"
+    f"{per_subject.mean() + half:.1f} % over the {per_subject.size} subjects of seed {SEED}), not the paper's "
+    f"{PAPER_REDUCTION_PCT['mean']} %.\nRemoving the dominant mode instead (its equation 17) removes "
+    f"{remove1['mean_reduction_pct']:.1f} %: the dominant mode is the placement error."
 )
 
 # %% [markdown]
@@ -287,7 +399,7 @@ ax.set(
 )
 ax.legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # λ is weakly determined (the data are smooth: what the criterion trades is less than a hundredth
@@ -342,7 +454,7 @@ for ax, data, title in zip(axes, (linear, warped), ("linear time normalisation",
 axes[0].set_ylabel("stride − mean stride (deg)")
 axes[0].legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # DTW removes the timing differences between strides, so the strides line up and their spread
@@ -371,5 +483,5 @@ ax = closer.plot.bar(figsize=(10, 3.5), rot=45)
 ax.set_ylabel("RMSE (deg)")
 ax.set_title("RMSE against the unperturbed-marker truth, mean over subjects")
 plt.tight_layout()
-plt.show()
+show()
 print(closer.mean().round(2).to_string())

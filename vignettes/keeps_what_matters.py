@@ -36,6 +36,11 @@ from mocapfda.filter import PlacementFilter, placement_share
 from mocapfda.inference import session_effect_test
 from mocapfda.simulate.change import SessionChange
 
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show
+
 SEED = 0
 CHANGE = SessionChange("bump", "knee_y", 4.0, centre=0.75, width=0.06)  # later half of the sessions
 curves = gait_change_curves(CHANGE, SEED, n_subjects=3, n_sessions=10, n_trials=2, radius_cm=2.0)
@@ -62,7 +67,7 @@ for ax, (data, title) in zip(axes, panels):
         ax.plot(pct, data[s], color="C1" if later[s] else "C0", lw=1)
     ax.set(title=title, xlabel="stride (% from right heel strike)", ylabel="knee flexion (deg, + flexed)")
 plt.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # ## Every method, both numbers
@@ -97,7 +102,7 @@ ax.axhline(90, color="0.6", ls="--", lw=0.8)
 ax.set(xlabel="placement error removed (%)", ylabel="real change kept (%)", xlim=(-5, 105), ylim=(-5, 110))
 ax.legend(fontsize=7, loc="lower left")
 plt.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # **Read it this way.** The sessions' mean removes all the error and all the change. f-PCA that keeps
@@ -114,6 +119,39 @@ plt.show()
 # corrections work within each session on cross-talk alone: they keep the change and leave the
 # between-session error where it was.
 #
+# ### The winner's numbers, subject by subject
+# One seed and three subjects: how firm are the robust placement filter's two numbers? Scored per
+# subject (each an independent draw of a walker and of ten sessions' placement errors), with a
+# t-interval over the three. Three is few, so the interval is wide; `mocapfda change --seeds 5`
+# narrows it.
+
+# %%
+import numpy as np
+
+from mocapfda.experiments._report import interval_95
+from mocapfda.metrics import filter_score
+
+x, c, d = (np.asarray(a) for a in (curves.sessions, curves.sessions_clean, curves.change_truth))
+robust = METHODS["placement (robust)"]
+f_x, f_0 = robust(curves, x)[0], robust(curves, x - d)[0]
+per_subject = [
+    filter_score(x[i : i + 1], f_x[i : i + 1], c[i : i + 1], d[i : i + 1], f_0[i : i + 1]) for i in range(x.shape[0])
+]
+by_method = {r["method"]: r for r in records}
+keep_removed = by_method["f-PCA keep L=1 (paper's text)"]["error_removed"]
+remove_kept = by_method["f-PCA remove L=1 (eq. 17)"]["change_kept"]
+removed = interval_95([100 * sc.error_removed_all for sc in per_subject])
+kept = interval_95([100 * sc.change_kept_all for sc in per_subject])
+print("per subject, error removed (%):", [round(100 * sc.error_removed_all, 1) for sc in per_subject])
+print("per subject, change kept (%):  ", [round(100 * sc.change_kept_all, 1) for sc in per_subject])
+take_home(
+    f"The robust placement filter removes {removed.format('.1f')} % of the between-session placement error "
+    f"and keeps {kept.format('.0f')} % of a real 4-degree swing change (mean [95 % CI] over "
+    f"{removed.n} subjects, seed {SEED}).\nf-PCA either keeps the error (keep the dominant mode: "
+    f"{keep_removed:.0f} % removed) or loses much of the change (remove it: {remove_kept:.0f} % kept)."
+)
+
+# %% [markdown]
 # Two things no method here can do, by construction: remove the mean placement error common to all
 # sessions (nothing in the sessions separates it from the subject's true curve), and keep a constant
 # real change (an offset change looks exactly like placement error; the README's table shows it).
@@ -147,6 +185,10 @@ fig, axes = plt.subplots(1, 2, figsize=(11, 3.6), sharey=True)
 for ax, data, title in ((axes[0], measured, "measured"), (axes[1], filtered, "placement filter (robust)")):
     for s in range(curves.n_sessions):
         ax.plot(pct, data[s, :, 1], color="C1" if later[s] else "C0", lw=1)
-    ax.set(title=f"knee flexion, {title}", xlabel="stride (% from right heel strike)", ylabel="deg (+ flexed)")
+    ax.set(
+        title=f"knee flexion, {title}",
+        xlabel="stride (% from right heel strike)",
+        ylabel="knee flexion (deg, + flexed)",
+    )
 plt.tight_layout()
-plt.show()
+show()

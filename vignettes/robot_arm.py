@@ -50,7 +50,13 @@ from mocapfda.experiments.robot_arm import (
     seeds_robot_arm,
     sweep_robot_arm,
 )
+from mocapfda.filter import loso_n_components
 from mocapfda.simulate.robot_arm import FRAME_MARKERS, PLANE_AXIS, simulate_robot_arm
+
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show, take_home
 
 SEED = 0  # the walk-through's seed (sections 1-6)
 N_SEEDS = 20  # seeds 0 .. 19 for the results over seeds (section 7)
@@ -111,7 +117,7 @@ axes[1].axhline(0, color="grey", lw=0.6)
 axes[1].set(xlabel="time (s)", ylabel="measured − programmed (deg)", title="Error of the measured flexion")
 axes[1].legend(fontsize=8, ncol=2)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # Each session's error changes with the angle (largest at full flexion here): the displaced hinge
@@ -182,7 +188,7 @@ for ax, data, title in zip(axes, (curves, filtered), ("before the filter", "afte
 axes[0].set_ylabel("session − reference (deg)")
 axes[0].legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # After the filter the sessions are parallel: each is the mean plus a multiple of the first mode,
@@ -212,7 +218,7 @@ for k, ax in enumerate(axes):
 axes[0].set_ylabel("perturbation of the mean (deg)")
 axes[0].legend(fontsize=7)
 fig.tight_layout()
-plt.show()
+show()
 
 varprop_all = pca.values / pca.values.sum()
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
@@ -230,7 +236,7 @@ for i, (s1, s2) in enumerate(scores[:, :2]):
 axes[1].set(xlabel="PC1 score (deg·√%)", ylabel="PC2 score (deg·√%)", title="Scores (labels: session)")
 axes[1].set_aspect("equal", adjustable="datalim")
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # Now the claim itself, checked: if the placement error of every session is
@@ -271,7 +277,8 @@ print(
 # the smallest L whose cumulative proportion reaches it), as in scikit-learn's `PCA`. With a proportion, L follows the data: the table shows the L each
 # threshold picks for these sessions, the variance the kept modes carry, and the result. Any
 # threshold that keeps the dominant mode keeps most of the placement error; only L = 0 (the mean
-# alone) removes it.
+# alone) removes it. Cross-validation (the last line) answers a different question: how many modes
+# predict a held-out session, which here is how many shapes the placement error has.
 
 # %%
 choices = []
@@ -290,6 +297,11 @@ for label, n_components in [(f"L = {L}", L) for L in (0, 1, 2, 3)] + [
         }
     )
 print(pd.DataFrame(choices).to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+L_cv, cv_err = loso_n_components(X, max_components=4, basis=FOURIER51)
+print(
+    f"leave-one-session-out cross-validation (loso_n_components) finds L = {L_cv}: the number of "
+    f"predictable modes, i.e. of placement-error shapes; CV error by L: {np.round(cv_err / cv_err[0], 3)}"
+)
 
 # %% [markdown]
 # ## 7. Table I over 20 seeds
@@ -376,8 +388,9 @@ print(
 # (bars) per setting; the uncentred remove reading (thousands of percent worse) is left off it.
 
 # %%
-fig, ax = plt.subplots(figsize=(7.5, 4))
+fig, ax = plt.subplots(figsize=(8.5, 4.2))
 colours = {1.0: "tab:blue", 2.0: "tab:orange"}
+REMOVE_X = 4.5  # its own slot: removing mode 1 keeps modes 2, 3, ... so it has no "L kept"
 for (centred, radius), g in runs[runs.keep == "dominant"].groupby(["centred", "radius_cm"]):
     m = g.groupby("L").reduction_pct.agg(["mean", "std"])
     shift = (-0.08 if radius == 1.0 else 0.08) + (0.0 if centred else 0.02)
@@ -403,8 +416,10 @@ for radius, (b, a) in PAPER_TABLE_I.items():
     )
 rm = runs[(runs.keep == "minor") & runs.centred]
 for radius, g in rm.groupby("radius_cm"):
+    x = REMOVE_X + (-0.08 if radius == 1.0 else 0.08)
+    ax.scatter(np.full(len(g), x), g.reduction_pct, s=6, color=colours[radius], alpha=0.3)
     ax.errorbar(
-        [1.3 + (0.08 if radius == 2.0 else 0)],
+        [x],
         [g.reduction_pct.mean()],
         yerr=[g.reduction_pct.std()],
         fmt="D",
@@ -412,16 +427,99 @@ for radius, g in rm.groupby("radius_cm"):
         capsize=3,
         label=f"centred, remove mode 1, {radius:g} cm",
     )
-ax.set_xticks([0, 1, 2, 3], ["0 (mean only)", "1", "2", "3"])
+ax.axvline(3.75, color="0.5", lw=0.8)
+ax.set_xticks(
+    [0, 1, 2, 3, REMOVE_X], ["mean only\n(L = 0)", "keep L = 1", "keep L = 2", "keep L = 3", "remove\nmode 1"]
+)
 ax.set(
-    xlabel="modes kept L",
+    xlabel="filter setting (left: the mean and the L dominant modes kept; right: mode 1 removed, the rest kept)",
     ylabel="reduction of variation (%)",
     ylim=(-5, 100),
     title=f"Filter settings over {N_SEEDS} seeds (dots: seeds; bars: mean ± SD)",
 )
 ax.legend(fontsize=7, ncol=2, loc="upper right")
 fig.tight_layout()
-plt.show()
+show()
+
+# %% [markdown]
+# ## 7b. The calibration gap
+# A simulation can only stand in for the paper's robot if its "before" numbers match: the variation of
+# the perturbed sessions from the reference *before* any filter depends on the geometry (marker
+# spots, segment lengths, how far each marker moves) and not on the filter. Ours is built from the
+# paper's description, and it does not match: the table compares the mean over seeds, with its 95 %
+# interval, with Table I.
+
+# %%
+from mocapfda.experiments._report import interval_95
+
+paper_rows = runs[runs.reading.str.startswith("paper")]
+gap = []
+for radius, (paper_before, paper_after) in PAPER_TABLE_I.items():
+    iv = interval_95(paper_rows[paper_rows.radius_cm == radius].groupby("seed").before_deg.first())
+    gap.append(
+        {
+            "radius (cm)": radius,
+            "simulated before (deg)": iv.format(".2f"),
+            "paper before (deg)": paper_before,
+            "simulated / paper": iv.mean / paper_before,
+            "_mean": iv.mean,
+        }
+    )
+gap = pd.DataFrame(gap)
+print(gap.drop(columns="_mean").to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+growth_sim = gap._mean.iloc[1] / gap._mean.iloc[0]
+growth_paper = PAPER_TABLE_I[2.0][0] / PAPER_TABLE_I[1.0][0]
+print(f"doubling the displacement multiplies 'before' by {growth_sim:.2f} here and by {growth_paper:.2f} in the paper")
+
+contains = []
+for (reading, radius), g in runs.groupby(["reading", "radius_cm"], sort=False):
+    iv = interval_95(g.reduction_pct)
+    b, a = PAPER_TABLE_I[radius]
+    target = 100 * (1 - a / b)
+    contains.append(
+        {
+            "reading": reading,
+            "radius (cm)": radius,
+            "reduction % [95 % CI]": iv.format(".1f"),
+            "paper %": target,
+            "CI contains paper": iv.low <= target <= iv.high,
+        }
+    )
+contains = pd.DataFrame(contains)
+print(contains.to_string(index=False, float_format=lambda v: f"{v:.1f}"))
+covering = contains[contains["CI contains paper"]]
+print(
+    f"readings whose interval contains the paper's reduction: {len(covering)} of {len(contains)}",
+    [f"{r} at {c:g} cm" for r, c in zip(covering.reading, covering["radius (cm)"])],
+)
+
+# %% [markdown]
+# At 1 cm the simulated sessions start close to the paper's (about 0.9 of its 2.02 deg); at 2 cm they
+# start at about two thirds of its 5.69 deg. The reason is visible in the growth line: a small-displacement
+# error is linear in the displacement, so doubling it doubles "before", as the simulation does
+# (2.00); the paper's "before" grows 2.8-fold. Something in the real experiment grows faster than the
+# displacement (larger misplacement in depth, marker spots that change the segment frames' plane,
+# or the reference recording's own error), and the paper does not describe it well enough to simulate.
+# So the simulation answers "what does this filter do to placement errors of *this* geometry", not
+# "what did the paper's robot give".
+#
+# The second table is the sharper statement (its last line counts): no reading that *filters*, keeping or
+# removing modes, has a 95 % interval that contains the paper's 62-63 % at either radius. Those that keep
+# the dominant mode are far below it; removing mode 1 from centred curves comes closest and still stays
+# below. Only the mean alone (L = 0: every session replaced by the sessions' mean, which removes every
+# difference between sessions, real or not) covers it, at 1 cm, and overshoots it at 2 cm. Whatever the
+# paper computed, it is not one of these readings applied to sessions like ours.
+
+# %%
+paper_2cm = interval_95(paper_rows[paper_rows.radius_cm == 2.0].reduction_pct)
+paper_1cm = interval_95(paper_rows[paper_rows.radius_cm == 1.0].reduction_pct)
+take_home(
+    f"The paper's filter (centred, keep L = 1) reduces the variation from the reference by "
+    f"{paper_1cm.format('.1f')} % at 1 cm and {paper_2cm.format('.1f')} % at 2 cm "
+    f"(mean [95 % CI] over {N_SEEDS} seeds), not the paper's 62-63 %: the dominant mode it keeps *is* the "
+    f"placement error. The simulated 'before' is {gap._mean.iloc[0]:.2f} and {gap._mean.iloc[1]:.2f} deg against "
+    f"the paper's 2.02 and 5.69."
+)
 
 # %% [markdown]
 # ## 8. The modelling choices: basis size and smoothing
@@ -460,7 +558,7 @@ ax.set(
 )
 ax.legend(fontsize=8)
 fig.tight_layout()
-plt.show()
+show()
 
 # %% [markdown]
 # GCV does pick a λ, but what it trades is measurement noise of the order of 0.01 deg (printed

@@ -51,6 +51,11 @@ from skfda.representation.basis import BSplineBasis, FourierBasis
 from mocapfda import rfda
 from mocapfda.experiments.robot_arm import robot_arm_session_curves
 
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show
+
 pd.set_option("display.width", 140)
 
 
@@ -180,7 +185,7 @@ for ax, s, title in zip(axes, (np.ones(n_harm), signs), ("scikit-fda as it comes
     ax.set(title=title, xlabel="cycle (%)")
 axes[0].set_ylabel("harmonic (thick: pca_fd, dashed: FPCA)")
 axes[1].legend(fontsize=8, ncol=2)
-plt.show()
+show()
 
 # %% [markdown]
 # How often the rules disagree, over a few seeds, both radii and both bases (five harmonics each):
@@ -255,7 +260,7 @@ ax.plot(grid, mean_unit, "k--", lw=1.2, label="mean curve / its L2 norm")
 ax.plot(grid, (s_c[0] * fpca_nc.components_(grid)[..., 0])[0], lw=1.5, label="FPCA(centering=False) PC1")
 ax.set(xlabel="cycle (%)", ylabel="first harmonic", title="Uncentred: R's analysis and scikit-fda's")
 ax.legend(fontsize=8)
-plt.show()
+show()
 
 # %% [markdown]
 # To run R's uncentred f-PCA from scikit-fda objects, call `pca_fd(fd, centerfns=False)`:
@@ -336,7 +341,7 @@ ax.set(
     title="Grid FPCA on the fitted curves: quadrature error only",
 )
 ax.legend(fontsize=8)
-plt.show()
+show()
 
 # %% [markdown]
 # On the default 101-point grid the quadrature error (the 101 row) is far below the difference the
@@ -354,7 +359,12 @@ plt.show()
 #
 # `mean over curves and points of ((y − ŷ) / (1 − h_mm))²  ×  (1 − tr(H)/n)⁻²`,
 #
-# i.e. the leave-one-out residuals *and* the GCV denominator: a more heavily penalised criterion.
+# i.e. the leave-one-out residuals *and* the GCV denominator. **Its own docstring says otherwise**: it
+# documents `GCV(h) = Ξ(S(h)) · (1/M) Σ_m (x(t_m) − x̂(t_m; h))²` with `Ξ(S) = (1 − tr(S)/M)⁻²`, the
+# textbook GCV (Craven and Wahba 1979, and R's), whose residuals are *not* divided by `1 − h_mm`. The
+# code divides each residual by `1 − h_mm` as well, so the score is the leave-one-out CV score times
+# the GCV penalty: it penalises twice, and no published criterion is that product. A minimal
+# reproduction is at the end of this section.
 # Both are evaluated below on the same smoother (Fourier(21), harmonic-acceleration penalty, R's
 # default operator); first a check that scikit-fda's `BasisSmoother` with that regularization is the
 # same linear smoother as `smooth_basis`.
@@ -426,7 +436,7 @@ ax.axvline(best_r.log10_lambda, color="C0", ls=":", label="R optimum (optimise_l
 ax.axvline(np.log10(search.best_params_["smoothing_parameter"]), color="C1", ls=":", label="scikit-fda optimum (grid)")
 ax.set(xlabel="log10 lambda", ylabel="criterion / its minimum", title="Same smoother, two GCV criteria (linear axis)")
 ax.legend(fontsize=8)
-plt.show()
+show()
 
 # %% [markdown]
 # The ratio of the two criteria is about `(1 − df/n)⁻²` (the last two columns: the leave-one-out
@@ -436,10 +446,46 @@ plt.show()
 # as R users do, use `lambda2gcv`/`optimise_lambda`, or `r_gcv_from_skfda` above on a scikit-fda
 # smoother.
 #
+# ### The scorer's formula, reproduced
+# One curve, eleven points, a B-spline basis of five functions, no penalty: the hat matrix is
+# `H = Φ (Φ'Φ)⁻¹ Φ'`, computed here with numpy from the basis values alone. The scorer's value against
+# the docstring's formula and against the same formula with residuals divided by `1 − h_mm`:
+
+# %%
+tiny_t = np.linspace(0.0, 1.0, 11)
+tiny = FDataGrid(np.sin(2 * np.pi * tiny_t) + 0.1 * np.cos(7 * tiny_t), grid_points=tiny_t)
+tiny_basis = BSplineBasis((0.0, 1.0), n_basis=5)
+tiny_smoother = BasisSmoother(tiny_basis, method="cholesky").fit(tiny)
+phi = tiny_basis(tiny_t)[..., 0].T  # (points, basis)
+H = phi @ np.linalg.solve(phi.T @ phi, phi.T)
+r = tiny.data_matrix[0, :, 0] - H @ tiny.data_matrix[0, :, 0]
+M = tiny_t.size
+penalty = (1 - np.trace(H) / M) ** -2
+documented = penalty * np.mean(r**2)
+as_coded = penalty * np.mean((r / (1 - np.diag(H))) ** 2)
+score = -LinearSmootherGeneralizedCVScorer()(tiny_smoother, tiny, tiny)
+print(f"hat matrix: numpy vs scikit-fda's max |diff| {np.abs(H - tiny_smoother.hat_matrix_).max():.1e}")
+print(f"scikit-fda's GCV score           {score:.10f}")
+print(f"docstring: Ξ · mean(r²)          {documented:.10f}  (relative gap {abs(score / documented - 1):.1e})")
+print(f"code: Ξ · mean((r/(1 - h_mm))²)  {as_coded:.10f}  (relative gap {abs(score / as_coded - 1):.1e})")
+assert abs(score / as_coded - 1) < 1e-10 < abs(score / documented - 1)
+gcv_ratio = score / documented
+
+# %%
+take_home(
+    f"scikit-fda's LinearSmootherGeneralizedCVScorer is not the GCV its docstring states: it divides each "
+    f"residual by (1 - h_mm) too, so on five B-splines and eleven points it is {gcv_ratio:.2f} times the "
+    f"documented GCV, and on the robot-arm sessions it picks log10 lambda "
+    f"{np.log10(search.best_params_['smoothing_parameter']):.2f} where R's GCV picks {best_r.log10_lambda:.2f}.\n"
+    "For R's numbers use lambda2gcv / optimise_lambda (or r_gcv_from_skfda above)."
+)
+
+# %% [markdown]
 # ## Summary
 # * divide scikit-fda's `explained_variance_` by N/(N−1) (multiply by (N−1)/N) to get R's `values`;
 #   the proportions agree as they are;
 # * flip each harmonic (and its scores) whose whitened eigenvector sums to a negative number;
 # * `FPCA(centering=False)` still centres the components: R's uncentred analysis is `pca_fd(centerfns=False)`;
 # * the grid path integrates with Simpson weights: close on fine grids, not R's numbers;
-# * scikit-fda's GCV score is not R's GCV: compute R's from the hat matrix, or use `lambda2gcv`.
+# * scikit-fda's GCV score is not R's GCV, nor its own documented one: it is `mean((r/(1 − h_mm))²)·(1 − tr(H)/n)⁻²`;
+#   compute R's from the hat matrix, or use `lambda2gcv`.

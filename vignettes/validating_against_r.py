@@ -13,28 +13,39 @@
 # %% [markdown]
 # # Validating mocapfda against R's fda package
 #
-# `mocapfda.rfda` re-implements the parts of R fda the paper relies on: `smooth.basis`, its GCV,
-# and `pca.fd`. This vignette puts the R code and the mocapfda code side by side on the same
-# robot-arm curves, runs R live (through the `crosscheck` harness's rpy2 bridge) when R and fda
-# are installed, and otherwise uses R outputs recorded earlier with the same harness. Every
-# difference that remains is measured and explained:
+# **The question.** You have an R fda analysis (smooth the curves, choose λ by GCV, run `pca.fd`) and
+# you want to run it in Python. Will the Python numbers be R's, and where they are not, does the
+# difference change anything a statistician would report?
+#
+# **The answer, in short.** With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding. With the
+# default `inprod="exact"` it integrates exactly where R integrates numerically, so it differs from R
+# by R's own integration error: about 1e-6 to 1e-3 relative, far below the sampling variability of any
+# quantity here. The last section puts that in the units of an analysis (degrees of a filtered curve).
+#
+# **How to read this page.** Each section takes one R function, shows the R line and the Python line
+# side by side, runs both on the same ten robot-arm curves, and explains the size of what differs:
 #
 # * **numerical inner products**: R integrates most inner products with a Romberg iteration that
 #   stops at a relative change of 1e-4; mocapfda integrates exactly by default;
-# * **the `inprod` switch**: `inprod="r"` makes mocapfda reproduce R fda 6.3.0's numerical scheme,
-#   so that R's numbers come back to rounding;
+# * **the `inprod` switch**: `inprod="r"` makes mocapfda run R's numerical scheme, so that R's numbers
+#   come back to rounding;
 # * **1/N**: `pca.fd` divides by N (not N − 1), and so does `pca_fd`;
 # * **signs**: both apply R's sign rule to the harmonics, so nothing is flipped after the fact.
 #
-# The R code below is plain text, written for this vignette; it is run only through the harness.
-# Set the environment variable `MOCAPFDA_VIGNETTE_R=off` to see the recorded-fixture path (what CI
-# machines without fda run) on a machine that has R.
+# R runs live (through the `crosscheck` harness's rpy2 bridge) when R and fda are installed, and
+# otherwise the page uses R outputs recorded with the same harness and says so. The R code is plain
+# text written for this page. `MOCAPFDA_VIGNETTE_R=off` shows the recorded path on a machine with R.
 
 # %%
 import importlib.util
 import os
 import sys
 from pathlib import Path
+
+try:  # a notebook kernel or python -m vignettes.render, started in the repository root
+    from vignettes._pages import show, take_home
+except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
+    from _pages import show
 
 if importlib.util.find_spec("crosscheck") is None:
     # `python vignettes/validating_against_r.py` puts vignettes/, not the checkout, first on sys.path;
@@ -280,7 +291,7 @@ if r_gcv is not None:
 else:
     axes[1].bar(list(MODES), [max_rel_diff(per_curve[m], r_fit["gcv"]) for m in MODES], log=True)
     axes[1].set(ylabel="rel diff of per-curve GCV", title="against the recorded R GCV at lambda = 100")
-plt.show()
+show()
 
 # %% [markdown]
 # On a linear axis the criterion changes by only a few percent over four decades of λ (the line
@@ -383,7 +394,7 @@ axes[0].set(xlabel="cycle (%)", ylabel="harmonic", title="pca.fd harmonics: R an
 axes[0].legend(fontsize=7, ncol=2)
 axes[1].set(xlabel="cycle (%)", ylabel="|mocapfda - R|", title="difference (solid: exact, dotted: inprod='r')")
 axes[1].legend(fontsize=7, ncol=3)
-plt.show()
+show()
 
 # %% [markdown]
 # ### Where the exact-mode differences in `pca.fd` come from
@@ -439,7 +450,7 @@ ax.set(
     yticks=range(0, 20, 4),
 )
 fig.colorbar(im, ax=ax, label="log10 |difference| (floor 1e-17)")
-plt.show()
+show()
 
 # %% [markdown]
 # ### 1/N
@@ -506,7 +517,73 @@ check = compare_quantity(case.name, "harmonics", "exact", ours_pca["exact"]["har
 print(f"passed={check.passed}, max_rel_diff={check.max_rel_diff:.2f}: {check.why}")
 
 # %% [markdown]
-# ## 5. The whole parity run
+# ## 5. What the differences mean for an analysis
+# Relative differences of 1e-4 say little until they are put in the analysis's units. The f-PCA
+# filter of the robot-arm vignette (centred, L = 1, Fourier(21)) on these ten sessions, once with exact
+# integrals and once with R's scheme (`FPCAFilter(integration="r")`, which projects with R's own
+# `inprod`): how far apart are the filtered curves, in degrees, compared with how far the filter moves
+# the curves, and with the spread of its result from one random draw of sessions to the next?
+
+# %%
+from skfda import FDataGrid
+
+from mocapfda import FPCAFilter, variation_from_reference
+from mocapfda.experiments._report import interval_95
+
+X_sessions = FDataGrid(y.T, grid_points=argvals)
+filtered = {
+    m: FPCAFilter(1, basis=rfda.create_fourier_basis((0, 100), 21), integration=m)
+    .fit_transform(X_sessions)
+    .data_matrix[..., 0]
+    for m in MODES
+}
+mode_gap = np.abs(filtered["exact"] - filtered["r"]).max()
+filter_effect = np.abs(filtered["exact"] - y.T).mean()
+reduction = {
+    m: 100
+    * (1 - variation_from_reference(filtered[m], curves.reference) / variation_from_reference(y.T, curves.reference))
+    for m in MODES
+}
+print(f"filtered curves, exact vs R's integration: max |difference| {mode_gap:.1e} deg")
+print(
+    f"how far the filter moves a curve, on average: {filter_effect:.2f} deg ({filter_effect / mode_gap:.0f} times more)"
+)
+print(
+    f"reduction of the variation from the reference: exact {reduction['exact']:.4f} %, R's scheme {reduction['r']:.4f} %"
+)
+draws = interval_95(
+    [
+        100
+        * (
+            1
+            - variation_from_reference(
+                FPCAFilter(1, basis=rfda.create_fourier_basis((0, 100), 21))
+                .fit_transform(c.to_fdatagrid())
+                .data_matrix[..., 0],
+                c.reference,
+            )
+            / variation_from_reference(c.sessions, c.reference)
+        )
+        for c in (robot_arm_session_curves(2.0, n_sessions=10, seed=seed) for seed in range(5))
+    ]
+)
+print(f"the same reduction over 5 random draws of the sessions: {draws.format('.1f')} % (SD {draws.sd:.1f} points)")
+
+fig, ax = plt.subplots(figsize=(7, 3.3))
+ax.plot(argvals, (filtered["exact"] - filtered["r"]).T, lw=0.8)
+ax.set(xlabel="cycle (%)", ylabel="exact − R's scheme (deg)", title="The filtered sessions under the two integrations")
+show()
+
+# %%
+take_home(
+    f"mocapfda with inprod='r' gives R fda's numbers to rounding; with exact integrals the filtered curves "
+    f"move by at most {mode_gap:.0e} deg, the filter's reduction by {abs(reduction['exact'] - reduction['r']):.0e} "
+    f"points, against a draw-to-draw SD of {draws.sd:.1f} points ({draws.format('.1f')} %, mean [95 % CI] over "
+    f"{draws.n} draws): the choice of integration does not change what this analysis concludes."
+)
+
+# %% [markdown]
+# ## Appendix: the whole parity run (for maintainers)
 # `crosscheck.parity.run_parity` (the Python API behind `python -m crosscheck parity`) runs every
 # case of the harness in both `inprod` modes, each quantity against its tolerance and with the
 # reason for its size. `mode="auto"` runs R live when R and fda load, and the recorded fixtures
@@ -580,7 +657,7 @@ ax.set_yticks(range(len(order)), order)
 ax.invert_yaxis()
 ax.set(xlabel="max |mocapfda - R| / max |R|  (bars: tolerance)", title=f"Parity with R fda ({result.mode})")
 ax.legend(fontsize=8, loc="lower right")
-plt.show()
+show()
 
 # %% [markdown]
 # Harmonics of the three-angle gait case as the harness draws them (R thick, mocapfda dashed):
@@ -598,7 +675,7 @@ for j, ax in enumerate(np.atleast_1d(axes)):
     ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
 np.atleast_1d(axes)[0].set_ylabel("harmonic (unit L2 norm over the variables, 1/√%)")
 np.atleast_1d(axes)[0].legend(fontsize=8)
-plt.show()
+show()
 
 # %% [markdown]
 # ### Harmonics: the exact-mode difference predicted
@@ -661,7 +738,7 @@ for reason, group in featured.groupby("reason", sort=False):
     print(f"    why: {reason}\n")
 
 # %% [markdown]
-# ## Summary
+# ## What to remember
 # * With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding: coefficients, df, GCV, values,
 #   harmonics, scores, varimax, and the f-PCA filter's reconstruction (`FPCAFilter(integration="r")`
 #   projects with R's own `inprod(centred fd, harmonics)`).
