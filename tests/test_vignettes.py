@@ -115,6 +115,6 @@ def test_site(tmp_path):
     index = (tmp_path / INDEX).read_text(encoding="utf-8")
     for name in VIGNETTES:
         page = (tmp_path / name.replace(".py", ".html")).read_text(encoding="utf-8")
-        assert page.count("data:image/png;base64,") == EXPECTED_FIGURES[name], name
+        assert page.count('src="data:image/png;base64,') == EXPECTED_FIGURES[name], name  # the CSS has one more
         assert TAKE_HOME in page
         assert f'href="{name.replace(".py", ".html")}"' in index
