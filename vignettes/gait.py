@@ -471,17 +471,33 @@ show()
 # between-session method can see.
 
 # %%
-closer = pd.DataFrame(
+from mocapfda.experiments._report import interval_95
+from mocapfda.metrics import rmse
+
+# per subject (each an independent draw), so each bar gets its 95 % interval over the ten subjects
+per_subject_rmse = {
+    "truth RMSE before": [rmse(x, tr) for x, tr in zip(curves.sessions, curves.truth_markers)],
+    "after (keep L = 1)": [rmse(x, tr) for x, tr in zip(result.filtered, curves.truth_markers)],
+    "session mean (yardstick)": [
+        rmse(x.mean(axis=0, keepdims=True), tr) for x, tr in zip(curves.sessions, curves.truth_markers)
+    ],
+}
+means = pd.DataFrame({k: np.mean(v, axis=0) for k, v in per_subject_rmse.items()}, index=curves.variables)
+halfwidth = pd.DataFrame(
     {
-        "truth RMSE before": [r.truth_rmse_before_deg for r in result.rows],
-        "after (keep L = 1)": [r.truth_rmse_after_deg for r in result.rows],
-        "session mean (yardstick)": [r.truth_rmse_session_mean_deg for r in result.rows],
+        k: [(lambda iv: iv.high - iv.mean)(interval_95(np.asarray(v)[:, j])) for j in range(15)]
+        for k, v in per_subject_rmse.items()
     },
     index=curves.variables,
 )
-ax = closer.plot.bar(figsize=(10, 3.5), rot=45)
-ax.set_ylabel("RMSE (deg)")
-ax.set_title("RMSE against the unperturbed-marker truth, mean over subjects")
+table_means = [r.truth_rmse_before_deg for r in result.rows]
+print(
+    f"these means vs the table's truth_rmse_before_deg: max |difference| {np.abs(means.iloc[:, 0] - table_means).max():.1e} deg"
+)
+ax = means.plot.bar(yerr=halfwidth, capsize=2, figsize=(10, 3.5), rot=45)
+ax.set_ylabel("RMSE against the truth (deg)")
+ax.set_xlabel("variable")
+ax.set_title("RMSE against the unperturbed-marker truth: mean over 10 subjects, bars 95 % CI")
 plt.tight_layout()
 show()
-print(closer.mean().round(2).to_string())
+print(means.mean().round(2).to_string())
