@@ -118,3 +118,34 @@ def test_site(tmp_path):
         assert page.count('src="data:image/png;base64,') == EXPECTED_FIGURES[name], name  # the CSS has one more
         assert TAKE_HOME in page
         assert f'href="{name.replace(".py", ".html")}"' in index
+
+
+def test_show_and_take_home_outside_a_kernel(tmp_path, monkeypatch, capsys):
+    """Outside a kernel show() saves numbered PNGs where MOCAPFDA_FIGURES_DIR says, closes them, keeps the backend."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    from vignettes import _pages
+
+    monkeypatch.setenv(_pages.FIGURES_ENV, str(tmp_path))
+    backend = matplotlib.get_backend()
+    plt.subplots()  # a pyplot figure: show() without an argument takes every open one
+    _pages.show()
+    _pages.show(Figure())  # a figure pyplot does not manage (as mocapfda.rfda's plots return)
+    saved = sorted(tmp_path.glob("*.png"))
+    assert len(saved) == 2 and saved[0].name < saved[1].name
+    assert plt.get_fignums() == []
+    assert matplotlib.get_backend() == backend
+    _pages.take_home("4.2 % [1.0, 7.4]")
+    out = capsys.readouterr().out
+    assert out.count("saved:") == 2 and f"| {TAKE_HOME}" in out and "4.2 % [1.0, 7.4]" in out
+
+
+def test_show_and_take_home_refuse_bad_input():
+    from vignettes import _pages
+
+    with pytest.raises(TypeError, match="matplotlib Figure"):
+        _pages.show("figure.png")
+    with pytest.raises(ValueError, match="needs the message"):
+        _pages.take_home("  ")
