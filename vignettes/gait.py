@@ -194,8 +194,8 @@ print(
 
 # %% [markdown]
 # The spread over seeds (whole new designs) is what `mocapfda gait --seeds 10` measures
-# (`seeds_gait`; the README's gait table comes from it): it runs the design ten times, about three
-# minutes on two cores, too long for a vignette.
+# (`seeds_gait`; the README's gait table comes from it): it runs the design ten times, so about ten
+# times the simulation time printed at the top of this page plus the filters, too long for a vignette.
 #
 # ## The modes: placement error *is* the dominant mode
 # For one subject and one variable (`VARIABLE`), the filter's f-PCA: a perturbation plot as R's

@@ -290,7 +290,9 @@ if r_gcv is not None:
     axes[1].legend(fontsize=8)
 else:
     axes[1].bar(list(MODES), [max_rel_diff(per_curve[m], r_fit["gcv"]) for m in MODES], log=True)
-    axes[1].set(ylabel="rel diff of per-curve GCV", title="against the recorded R GCV at lambda = 100")
+    axes[1].set(
+        xlabel="inprod mode", ylabel="rel diff of per-curve GCV", title="against the recorded R GCV at lambda = 100"
+    )
 show()
 
 # %% [markdown]
@@ -655,7 +657,11 @@ for offset, (m, marker) in zip((-0.17, 0.17), zip(MODES, "os")):
 ax.set_xscale("log")
 ax.set_yticks(range(len(order)), order)
 ax.invert_yaxis()
-ax.set(xlabel="max |mocapfda - R| / max |R|  (bars: tolerance)", title=f"Parity with R fda ({result.mode})")
+ax.set(
+    xlabel="max |mocapfda - R| / max |R|  (bars: tolerance)",
+    ylabel="quantity compared",
+    title=f"Parity with R fda ({result.mode})",
+)
 ax.legend(fontsize=8, loc="lower right")
 show()
 
@@ -739,10 +745,13 @@ for reason, group in featured.groupby("reason", sort=False):
 
 # %% [markdown]
 # ## What to remember
-# * With `inprod="r"` mocapfda reproduces R fda 6.3.0 to rounding: coefficients, df, GCV, values,
-#   harmonics, scores, varimax, and the f-PCA filter's reconstruction (`FPCAFilter(integration="r")`
-#   projects with R's own `inprod(centred fd, harmonics)`).
-# * With the default `inprod="exact"` the differences are R's own integration errors (checked above
-#   against closed forms and Gauss-Legendre, independently of both packages); harmonics inherit
-#   them through `G⁻¹ΔJ`, up to ~1e-3 for B-spline bases.
-# * No 1/N vs N−1 difference and no sign flips: both use R's conventions.
+# * **To get R's numbers**, pass `inprod="r"` (and `FPCAFilter(integration="r")`): coefficients, df,
+#   GCV, values, harmonics, scores, varimax and the filter's reconstruction come back to rounding.
+# * **The default, `inprod="exact"`, is the better integral**, not a different method: what separates
+#   it from R is R's own integration error (checked above against closed forms and Gauss-Legendre,
+#   independently of both packages), up to ~1e-3 relative in harmonics of B-spline bases.
+# * **In an analysis's units that is nothing**: thousandths of a degree on a filtered curve, against a
+#   filter effect of degrees and a draw-to-draw spread of several percentage points (section 5). Report
+#   either; say which.
+# * No 1/N vs N−1 difference and no sign flips: both use R's conventions (scikit-fda's differ: see the
+#   next vignette).
