@@ -44,7 +44,7 @@ from mocapfda.sessions import curves_to_fdatagrid, process_recording, read_curve
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
 except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
-    from _pages import show
+    from _pages import show, take_home
 
 TREADMILL = Path("tests/data/real/treadmill_events.c3d")
 MODEL = Path("tests/data/models/treadmill_knee.toml")

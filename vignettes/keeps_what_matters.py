@@ -39,7 +39,7 @@ from mocapfda.simulate.change import SessionChange
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
 except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
-    from _pages import show
+    from _pages import show, take_home
 
 SEED = 0
 CHANGE = SessionChange("bump", "knee_y", 4.0, centre=0.75, width=0.06)  # later half of the sessions

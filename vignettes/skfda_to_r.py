@@ -54,7 +54,7 @@ from mocapfda.experiments.robot_arm import robot_arm_session_curves
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
 except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
-    from _pages import show
+    from _pages import show, take_home
 
 pd.set_option("display.width", 140)
 

@@ -45,7 +45,7 @@ from pathlib import Path
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
 except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
-    from _pages import show
+    from _pages import show, take_home
 
 if importlib.util.find_spec("crosscheck") is None:
     # `python vignettes/validating_against_r.py` puts vignettes/, not the checkout, first on sys.path;
