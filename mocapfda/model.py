@@ -332,6 +332,10 @@ class MarkerModel:
             return [lk for role, p in c.points.items() for lk in self._leaf_keys(p, f"centres.{c.name}.{role}")]
         return [(point, key)]
 
+    def _leaves_of_segment(self, name: str) -> list[str]:
+        """The recorded markers behind segment ``name``'s frame, in use order."""
+        return sorted(_segment_leaves(self.segments[name], self.segments, self.virtual, self.centres))
+
     def _leaves(self, point: str) -> list[str]:
         if point in self.virtual:
             return [m for p in self.virtual[point].markers for m in self._leaves(p)]
@@ -720,6 +724,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         joints[jname] = Joint(jname, ends[0], ends[1], seq, (a, b, c), (sa, sb, sc), unwrap, (oa, ob, oc), jside)
     if not joints:
         raise _err(src, "[joints] is empty; define at least one joint")
+    _refuse_rigid_joints(src, joints, segments, virtual, centres)
 
     cycles = None
     cyc = _table(src, doc, "cycles")
@@ -801,6 +806,67 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         subject,
         facing,
     )
+
+
+def _segment_leaves(
+    seg: Segment,
+    segments: Mapping[str, Segment],
+    virtual: Mapping[str, VirtualPoint],
+    centres: Mapping[str, Centre],
+) -> frozenset[str]:
+    """The recorded markers behind a segment's frame (virtual points, centres and followed segments resolved)."""
+
+    def leaves(point: str) -> list[str]:
+        if point in virtual:
+            return [m for p in virtual[point].markers for m in leaves(p)]
+        if point in centres:
+            return [m for p in centres[point].points.values() for m in leaves(p)]
+        return [point]
+
+    out = [m for p in seg.points for m in leaves(p)]
+    if seg.secondary is not None and seg.secondary.segment:
+        out += _segment_leaves(segments[seg.secondary.segment], segments, virtual, centres)
+    return frozenset(out)
+
+
+def _refuse_rigid_joints(
+    src: str,
+    joints: Mapping[str, Joint],
+    segments: Mapping[str, Segment],
+    virtual: Mapping[str, VirtualPoint],
+    centres: Mapping[str, Centre],
+) -> None:
+    """Refuse a joint whose two segments are made from the same markers (issue 28).
+
+    Two frames built from one set of markers move as one rigid body, so the
+    joint's rotation is constant (0 when both use the same definition): a knee
+    angle of 0 everywhere, with no error, is what a thigh copied from the shank's
+    markers gave.  A segment on the lab frame is never refused.
+    """
+    for joint in joints.values():
+        if LAB in (joint.parent, joint.child):
+            continue
+        parent, child = segments[joint.parent], segments[joint.child]
+        a = _segment_leaves(parent, segments, virtual, centres)
+        b = _segment_leaves(child, segments, virtual, centres)
+        if a != b:
+            continue
+        same = (parent.z_start, parent.z_end, parent.plane, parent.plane_axis, parent.primary, parent.secondary) == (
+            child.z_start,
+            child.z_end,
+            child.plane,
+            child.plane_axis,
+            child.primary,
+            child.secondary,
+        )
+        what = "the same frame (identical definitions)" if same else "the same markers"
+        raise _err(
+            src,
+            f"joints.{joint.name}: parent segment {joint.parent!r} and child segment {joint.child!r} are built from "
+            f"{what}, {', '.join(sorted(a))}, so they move as one rigid body and every angle of the joint would be "
+            f"constant ({'0' if same else 'a fixed offset'}); give segments.{joint.child} (or segments.{joint.parent}) "
+            "the markers of its own segment",
+        )
 
 
 def _direction(src: str, where: str, spec: object) -> Direction:

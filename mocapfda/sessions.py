@@ -108,12 +108,80 @@ def prepare_recording(recording: Recording, model: MarkerModel) -> tuple[Recordi
         forward = model.forward or "x"
         if forward == "facing":
             forward = _facing_axis(rec, model)
+        elif forward == "auto":
+            forward = _auto_forward(rec, model)
         rec = to_lab_axes(rec, up=model.up, forward=forward, min_travel_m=model.min_travel_m)
     report: dict[str, Any] = {"missing": {k: v for k, v in rec.missing.items() if v}}
     if model.max_gap_s > 0 and report["missing"]:
         rec, gaps = fill_gaps(rec, model.max_gap_s)
         report["gaps_left"] = {k: [list(g) for g in v.left] for k, v in gaps.items() if v.left}
     return rec, report
+
+
+def _auto_forward(rec: Recording, model: MarkerModel) -> str:
+    """``[lab] forward = "auto"``: the signed horizontal file axis of progression, treadmills included.
+
+    The markers' net travel alone (:func:`~mocapfda.io.to_lab_axes`'s
+    ``"auto"``) reads a treadmill subject's drift, backwards as often as not
+    (issue 28).  Here the direction is :func:`mocapfda.gait_events.walking_direction`'s,
+    with the mean of the model's markers as the body and every marker as a
+    "foot": overground the body's travel (checked against the limbs' swing),
+    on a treadmill the way the limbs swing *fast* relative to the body (the
+    swing phase is forward whichever way the belt runs).  It refuses, naming
+    ``lab.forward``, when neither cue is clear (a static trial, a robot arm).
+    """
+    from mocapfda.gait_events import _infer_direction
+    from mocapfda.io._recording import parse_axis
+
+    up = parse_axis(str(model.up), "lab.up")
+    # a provisional turn with Z up (any horizontal axis forward): walking_direction wants Z up
+    side = np.eye(3)[int(np.argmin(np.abs(up)))]
+    ahead = side - (side @ up) * up
+    ahead /= np.linalg.norm(ahead)
+    turn = np.vstack([ahead, np.cross(up, ahead), up])  # rows: provisional lab axes in file coordinates
+    tracks = [rec.markers[m] @ turn.T for m in model.markers if m in rec.markers]
+    stack = np.stack(tracks)
+    seen = np.isfinite(stack).all(axis=(0, 2))
+    where = f"{rec.source or 'recording'}: lab.forward = 'auto' ({model.source or 'model'})"
+    if seen.sum() < 3:
+        raise ModelError(
+            f"{where}: fewer than 3 frames have every model marker, so the direction of progression cannot be "
+            'told; set lab.forward to the file\'s axis of progression (e.g. forward = "x")'
+        )
+    stack = stack[:, seen]
+    # the lower half of the markers by height (feet, ankles, shanks) are the "feet", the upper half
+    # (pelvis, thighs) the body.  Every marker as a foot about the mean of all would not do: the pelvis
+    # markers then swing back fast relative to a mean the feet pull forward, and their skewness
+    # cancels the feet's
+    height = np.median(stack[..., 2], axis=1)
+    limbs = height < 0.5 * (height.min() + height.max())
+    if limbs.all() or not limbs.any():
+        limbs = np.ones(len(stack), dtype=bool)
+        body = stack.mean(axis=0)
+    else:
+        body = stack[~limbs].mean(axis=0)
+    try:
+        found = _infer_direction(body, list(stack[limbs]))
+    except ValueError as exc:
+        reason = str(exc).split("; pass direction")[0]  # walking_direction's own advice names its argument
+        raise ModelError(
+            f'{where}: {reason}; set lab.forward to the file\'s axis of progression (e.g. forward = "x")'
+        ) from None
+    if found.source == "pelvis travel":
+        dist = float(np.linalg.norm(body[-1, :2] - body[0, :2]))
+        if dist < model.min_travel_m:
+            raise ModelError(
+                f"{where}: the markers travel only {dist:.3f} m (lab.min_travel_m = {model.min_travel_m:g}) and the "
+                "limbs do not swing as in walking; set lab.forward to the file's axis of progression"
+            )
+    direction = turn.T @ found.unit  # back in file coordinates
+    k = int(np.argmax(np.abs(direction)))
+    if abs(direction[k]) < np.cos(np.deg2rad(30.0)):
+        raise ModelError(
+            f"{where}: the walking direction found is {np.degrees(np.arccos(abs(direction[k]))):.0f} deg from the "
+            "nearest file axis (a diagonal walkway?); set lab.forward to the file's axis of progression"
+        )
+    return ("-" if direction[k] < 0 else "") + "xyz"[k]
 
 
 def _facing_axis(rec: Recording, model: MarkerModel) -> str:
@@ -252,12 +320,60 @@ def _line_offset(
     return ry @ rx
 
 
+_MIN_ANGLE_DEG = 5.0  # segment_frames' default min_angle_deg
+
+
+def _sin_between(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Sine of the angle between two directions per frame (0 where either is zero; NaN where missing)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sin = np.linalg.norm(np.cross(a, b), axis=1) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+    return np.where((np.linalg.norm(a, axis=1) == 0) | (np.linalg.norm(b, axis=1) == 0), 0.0, sin)
+
+
+def _collinear_frames(
+    start: NDArray[np.float64], end: NDArray[np.float64], plane: NDArray[np.float64]
+) -> NDArray[np.intp]:
+    """Frames where ``plane`` lies within 5 deg of the line ``start -> end`` (segment_frames' test)."""
+    d, v = end - start, plane - start
+    bad = _sin_between(d, v) <= np.sin(np.deg2rad(_MIN_ANGLE_DEG))
+    return np.flatnonzero(bad & np.isfinite(d).all(axis=1) & np.isfinite(v).all(axis=1))
+
+
+def _degenerate(model: MarkerModel, name: str, bad: NDArray[np.intp], seen: int, source: str) -> ModelError:
+    """The error for a segment whose frame cannot be made: the model key and its points first, then the frames."""
+    seg = model.segments[name]
+    if seg.primary is not None and seg.secondary is not None:
+        p, q = seg.primary, seg.secondary
+        second = f"{q.segment}'s {q.segment_axis} axis" if q.segment else f"{q.start} -> {q.end}"
+        parts = f"primary {p.start} -> {p.end}, secondary {second}"
+        what = "the primary and secondary directions are zero or within 5 deg of parallel"
+    else:
+        parts = f"z_start {seg.z_start}, z_end {seg.z_end}, plane {seg.plane}"
+        what = "its three points are coincident or nearly collinear"
+    leaves = ", ".join(dict.fromkeys(model._leaves_of_segment(name)))
+    shown = ", ".join(str(int(k)) for k in bad[:5]) + (" ..." if bad.size > 5 else "")
+    if bad.size >= seen:
+        advice = (
+            "in every frame, so the definition is at fault (two of its points are the same marker, or lie on "
+            f"one line): give segments.{name} three points that span a plane"
+        )
+    else:
+        advice = (
+            f"in {bad.size} of {seen} frames ({shown}): check those markers' labels in the file (a swapped or "
+            "mislabelled marker) or set those frames to NaN"
+        )
+    return ModelError(
+        f"{model.source or 'model'}: segments.{name} ({parts}; markers {leaves}): on {source}, {what} {advice}"
+    )
+
+
 def _technical_frames(
     points: Mapping[str, NDArray[np.float64]],
     model: MarkerModel,
     calibration: Mapping[str, NDArray[np.float64]] | None = None,
     *,
     line_from_trial: bool = True,
+    source: str = "the recording",
 ) -> dict[str, NDArray[np.float64]]:
     """Segment frames in model order; each calibrated as soon as it is made (a later segment may use its axes).
 
@@ -279,14 +395,28 @@ def _technical_frames(
             else:
                 second = points[q.end] - points[q.start]
             r = axes_frames(first, second, primary_axis=p.axis, secondary_axis=q.axis)
+            seen = np.isfinite(first).all(axis=1) & np.isfinite(second).all(axis=1)
+            # axes_frames makes a frame of any two directions not exactly parallel; within 5 deg of
+            # parallel (segment_frames' own limit) the secondary axis is marker noise, so the frame, and
+            # every angle of its joints, would turn at random: refuse, naming the model line
+            flat = seen & (_sin_between(first, second) <= np.sin(np.deg2rad(_MIN_ANGLE_DEG)))
+            if flat.any():
+                raise _degenerate(model, name, np.flatnonzero(flat), int(seen.sum()), source)
         else:
-            f = segment_frames(
-                points[seg.z_start],
-                points[seg.z_end],
-                points[seg.plane],
-                origin=seg.origin,
-                plane_axis=seg.plane_axis,  # type: ignore[arg-type]
-            )
+            try:
+                f = segment_frames(
+                    points[seg.z_start],
+                    points[seg.z_end],
+                    points[seg.plane],
+                    origin=seg.origin,
+                    plane_axis=seg.plane_axis,  # type: ignore[arg-type]
+                )
+            except ValueError as exc:
+                if "collinear" not in str(exc):
+                    raise
+                bad = _collinear_frames(points[seg.z_start], points[seg.z_end], points[seg.plane])
+                seen = np.isfinite(points[seg.z_start] + points[seg.z_end] + points[seg.plane]).all(axis=1)
+                raise _degenerate(model, name, bad, int(seen.sum()), source) from None
             r = np.asarray(f.rotation)
         if calibration is not None and name in calibration:
             r = r @ np.asarray(calibration[name], dtype=np.float64)
@@ -329,7 +459,7 @@ def static_calibration(
     """
     rec, _ = prepare_recording(static, model)
     points = model_points(rec, model, measurements)
-    frames = _technical_frames(points, model, line_from_trial=False)
+    frames = _technical_frames(points, model, line_from_trial=False, source=static.source or "the static trial")
     out = {}
     for name, seg in model.segments.items():
         if seg.calibration == "line" and seg.line is not None:
@@ -375,7 +505,9 @@ def segment_rotations(
                 f"{model.source}: segment {name!r} asks for a static calibration; pass the subject's static "
                 "trial (mocapfda curves: a 'static' column in the manifest)"
             )
-    return _technical_frames(model_points(recording, model, measurements), model, calibration)
+    return _technical_frames(
+        model_points(recording, model, measurements), model, calibration, source=recording.source or "the recording"
+    )
 
 
 def recording_angles(
