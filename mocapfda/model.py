@@ -8,7 +8,8 @@ before any computing.  The schema::
     name = "right knee"
     [lab]                       # optional: the file's axes -> X progression, Z up
     up = "z"                    # x|y|z|-x|-y|-z
-    forward = "auto"            # an axis as above, or "auto"
+    forward = "auto"            # an axis as above, or "auto": the walking direction from the limbs'
+                                # swing (treadmills included; mocapfda.sessions.prepare_recording)
     [virtual]                   # optional: points made from markers
     PELVIS = { mean = ["LASI", "RASI", "LPSI", "RPSI"] }
     KNEE_FRONT = { marker = "RKJC", offset = [0.1, 0, 0] }   # lab metres, after [lab]
@@ -29,6 +30,7 @@ before any computing.  The schema::
     side = "right"              # events / heel_contacts
     heel = "RHEE"               # heel_contacts
     pelvis = "PELVIS"           # heel_contacts
+    detector = "zeni"           # heel_contacts: "zeni" (default) or "highpass" (Desailly 2009)
     # extremum: marker = "M1", axis = "z", kind = "max"
     n_points = 101
     normalisation = "linear"    # or "dtw"
@@ -126,6 +128,7 @@ else:  # pragma: no cover
 __all__ = [
     "BUILTIN_MODELS",
     "CENTRE_FUNCTIONS",
+    "HEEL_DETECTORS",
     "MEASUREMENTS",
     "Centre",
     "CycleSpec",
@@ -144,6 +147,9 @@ __all__ = [
 BUILTIN_MODELS: tuple[str, ...] = ("robot_arm", "lower_limb", "plug_in_gait_lower")
 
 LAB = "lab"
+#: Heel-strike rules ``[cycles] detector`` may name (``method = "heel_contacts"``): Zeni et al. (2008),
+#: the default, and Desailly et al. (2009)'s high-pass rule (:mod:`mocapfda.gait_events`).
+HEEL_DETECTORS: tuple[str, ...] = ("zeni", "highpass")
 _AXIS_NAMES = ("x", "y", "z", "-x", "-y", "-z", "+x", "+y", "+z")
 
 
@@ -248,6 +254,7 @@ class CycleSpec:
     axis: str = "z"
     kind: str = "max"
     heels: Mapping[str, str] = field(default_factory=dict)
+    detector: str = "zeni"
 
     def heel_of(self, side: str) -> str:
         """The heel point of ``side`` (``heel = {left = ..., right = ...}``, or the one ``heel``)."""
@@ -396,6 +403,7 @@ CENTRE_FUNCTIONS: dict[str, tuple[str, ...]] = {
 }
 _CYCLE_KEYS = {
     "method",
+    "detector",
     "side",
     "label",
     "heel",
@@ -770,6 +778,15 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         for k in need:
             if k not in cyc:
                 raise _err(src, f"cycles.method = {method!r} needs cycles.{k}")
+        detector = _string(src, "cycles.detector", cyc.get("detector", "zeni")).lower()
+        if detector not in HEEL_DETECTORS:
+            raise _err(
+                src,
+                f"cycles.detector must be {' or '.join(HEEL_DETECTORS)} (the heel-strike rule of heel_contacts; "
+                f"docs/gait_events.md), got {cyc.get('detector')!r}",
+            )
+        if "detector" in cyc and method != "heel_contacts":
+            raise _err(src, f'cycles.detector is used only with cycles.method = "heel_contacts", not {method!r}')
         kind = _string(src, "cycles.kind", cyc.get("kind", "max"))
         if kind not in ("max", "min"):
             raise _err(src, f"cycles.kind must be max or min, got {kind!r}")
@@ -789,6 +806,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             axis,
             kind,
             heels,
+            detector,
         )
     return MarkerModel(
         name,

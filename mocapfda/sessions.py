@@ -573,7 +573,8 @@ def cycle_events(recording: Recording, model: MarkerModel, side: str | None = No
       and the ``side`` as context (``Right``/``Left``).
     * ``heel_contacts``: :func:`mocapfda.gait_events.heel_contacts` of the
       ``heel`` and ``pelvis`` points (``direction``: a lab axis, default from
-      the pelvis' travel).
+      the pelvis' travel); with ``detector = "highpass"``, the heel strikes of
+      :func:`mocapfda.gait_events.gait_events` ``(method="highpass")`` instead.
     * ``extremum``: :func:`mocapfda.cycles.find_cycle_events` of the
       ``marker``'s ``axis`` coordinate, at its ``kind`` (max or min).
     """
@@ -607,6 +608,11 @@ def cycle_events(recording: Recording, model: MarkerModel, side: str | None = No
             from mocapfda.io._recording import parse_axis
 
             direction = parse_axis(spec.direction, "cycles.direction")
+        if spec.detector == "highpass":
+            from mocapfda.gait_events import gait_events
+
+            found = gait_events(pelvis, recording.rate, right_heel=heel, direction=direction, method="highpass")
+            return np.asarray(found.strikes["right"], dtype=np.float64)  # the one heel given, whichever side
         return np.asarray(heel_contacts(heel, pelvis, recording.rate, direction=direction), dtype=np.float64)
     from mocapfda.cycles import find_cycle_events
 
