@@ -155,7 +155,9 @@ def _auto_forward(rec: Recording, model: MarkerModel) -> str:
     # cancels the feet's
     height = np.median(stack[..., 2], axis=1)
     limbs = height < 0.5 * (height.min() + height.max())
-    if limbs.all() or not limbs.any():
+    if limbs.all() or not limbs.any() or np.ptp(height) < 0.3:
+        # feet only (no marker 0.3 m above the others): their mean stands in for the body, as for
+        # the gaitmap walk of docs/gait_events.md
         limbs = np.ones(len(stack), dtype=bool)
         body = stack.mean(axis=0)
     else:
@@ -165,7 +167,9 @@ def _auto_forward(rec: Recording, model: MarkerModel) -> str:
     except ValueError as exc:
         reason = str(exc).split("; pass direction")[0]  # walking_direction's own advice names its argument
         raise ModelError(
-            f'{where}: {reason}; set lab.forward to the file\'s axis of progression (e.g. forward = "x")'
+            f'{where}: {reason}; set lab.forward to the file\'s axis of progression (e.g. forward = "x"); '
+            "a walk out and back has no one forward axis: cut it into its straight passes "
+            "(mocapfda.gait_events.straight_passes) first"
         ) from None
     if found.source == "pelvis travel":
         dist = float(np.linalg.norm(body[-1, :2] - body[0, :2]))

@@ -248,3 +248,56 @@ def test_auto_refuses_too_few_frames():
     m["RHEE"][2:] = np.nan
     with pytest.raises(ModelError, match=r"fewer than 3 frames have every model marker"):
         prepare_recording(Recording(m, rate=walk.fs), model)
+
+
+def test_auto_refuses_the_real_countermovement_jump():
+    """A real jump (Vicon, every marker in the model): no travel, no one-way swing, so no forward axis."""
+    rec = read_c3d(Path(__file__).parent / "data" / "real" / "vicon_CMJ_kinem_kinet_emg.c3d")
+    names = list(rec.marker_names)
+    doc = {
+        "model": {"name": "jump"},
+        "lab": {"up": "z", "forward": "auto"},
+        "virtual": {"ALL": {"mean": names}},
+        "segments": {
+            "s": {"z_start": names[0], "z_end": names[1], "plane": names[2]},
+            "t": {"z_start": names[-1], "z_end": names[-2], "plane": "ALL"},
+        },
+        "joints": {"j": {"parent": "s", "child": "t", "sequence": "zxy", "names": ["a", "b", "c"]}},
+    }
+    with pytest.raises(
+        ModelError, match=r"vicon_CMJ.*lab\.forward = 'auto' \(jump\.toml\): cannot tell.*set lab\.forward"
+    ):
+        prepare_recording(rec, parse_model(doc, "jump.toml"))
+
+
+def _gaitmap() -> dict[str, np.ndarray]:
+    import pandas as pd
+
+    table = pd.read_csv(
+        Path(__file__).parent / "data" / "real" / "gaitmap_mocap_sample.csv", header=[0, 1], index_col=0
+    )
+    return {n: table[n].to_numpy() / 1000.0 for n in ("L_FCC", "L_TOE", "R_FCC", "R_TOE")}
+
+
+FEET = {
+    "model": {"name": "feet"},
+    "lab": {"up": "z", "forward": "auto"},
+    "segments": {
+        "left": {"z_start": "L_FCC", "z_end": "L_TOE", "plane": "R_FCC"},
+        "right": {"z_start": "R_FCC", "z_end": "R_TOE", "plane": "L_FCC"},
+    },
+    "joints": {"j": {"parent": "lab", "child": "left", "sequence": "zxy", "names": ["a", "b", "c"]}},
+}
+
+
+def test_auto_on_a_real_straight_pass_of_feet_markers():
+    """gaitmap's walk (foot markers only): its first straight pass heads -X (docs/gait_events.md)."""
+    markers = _gaitmap()
+    one_pass = Recording({k: v[109:1676] for k, v in markers.items()}, rate=100.0)
+    np.testing.assert_array_equal(_forward_of(one_pass, parse_model(FEET, "feet.toml")), [-1.0, 0.0, 0.0])
+
+
+def test_auto_refuses_the_real_out_and_back_walk():
+    rec = Recording(_gaitmap(), rate=100.0)
+    with pytest.raises(ModelError, match=r"lab\.forward = 'auto' \(feet\.toml\).*straight passes"):
+        prepare_recording(rec, parse_model(FEET, "feet.toml"))
