@@ -8,7 +8,8 @@ before any computing.  The schema::
     name = "right knee"
     [lab]                       # optional: the file's axes -> X progression, Z up
     up = "z"                    # x|y|z|-x|-y|-z
-    forward = "auto"            # an axis as above, or "auto"
+    forward = "auto"            # an axis as above, or "auto": the walking direction from the limbs'
+                                # swing (treadmills included; mocapfda.sessions.prepare_recording)
     [virtual]                   # optional: points made from markers
     PELVIS = { mean = ["LASI", "RASI", "LPSI", "RPSI"] }
     KNEE_FRONT = { marker = "RKJC", offset = [0.1, 0, 0] }   # lab metres, after [lab]
@@ -29,6 +30,7 @@ before any computing.  The schema::
     side = "right"              # events / heel_contacts
     heel = "RHEE"               # heel_contacts
     pelvis = "PELVIS"           # heel_contacts
+    detector = "zeni"           # heel_contacts: "zeni" (default) or "highpass" (Desailly 2009)
     # extremum: marker = "M1", axis = "z", kind = "max"
     n_points = 101
     normalisation = "linear"    # or "dtw"
@@ -126,6 +128,7 @@ else:  # pragma: no cover
 __all__ = [
     "BUILTIN_MODELS",
     "CENTRE_FUNCTIONS",
+    "HEEL_DETECTORS",
     "MEASUREMENTS",
     "Centre",
     "CycleSpec",
@@ -144,6 +147,9 @@ __all__ = [
 BUILTIN_MODELS: tuple[str, ...] = ("robot_arm", "lower_limb", "plug_in_gait_lower")
 
 LAB = "lab"
+#: Heel-strike rules ``[cycles] detector`` may name (``method = "heel_contacts"``): Zeni et al. (2008),
+#: the default, and Desailly et al. (2009)'s high-pass rule (:mod:`mocapfda.gait_events`).
+HEEL_DETECTORS: tuple[str, ...] = ("zeni", "highpass")
 _AXIS_NAMES = ("x", "y", "z", "-x", "-y", "-z", "+x", "+y", "+z")
 
 
@@ -248,6 +254,7 @@ class CycleSpec:
     axis: str = "z"
     kind: str = "max"
     heels: Mapping[str, str] = field(default_factory=dict)
+    detector: str = "zeni"
 
     def heel_of(self, side: str) -> str:
         """The heel point of ``side`` (``heel = {left = ..., right = ...}``, or the one ``heel``)."""
@@ -332,6 +339,10 @@ class MarkerModel:
             return [lk for role, p in c.points.items() for lk in self._leaf_keys(p, f"centres.{c.name}.{role}")]
         return [(point, key)]
 
+    def _leaves_of_segment(self, name: str) -> list[str]:
+        """The recorded markers behind segment ``name``'s frame, in use order."""
+        return sorted(_segment_leaves(self.segments[name], self.segments, self.virtual, self.centres))
+
     def _leaves(self, point: str) -> list[str]:
         if point in self.virtual:
             return [m for p in self.virtual[point].markers for m in self._leaves(p)]
@@ -392,6 +403,7 @@ CENTRE_FUNCTIONS: dict[str, tuple[str, ...]] = {
 }
 _CYCLE_KEYS = {
     "method",
+    "detector",
     "side",
     "label",
     "heel",
@@ -720,6 +732,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         joints[jname] = Joint(jname, ends[0], ends[1], seq, (a, b, c), (sa, sb, sc), unwrap, (oa, ob, oc), jside)
     if not joints:
         raise _err(src, "[joints] is empty; define at least one joint")
+    _refuse_rigid_joints(src, joints, segments, virtual, centres)
 
     cycles = None
     cyc = _table(src, doc, "cycles")
@@ -765,6 +778,15 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         for k in need:
             if k not in cyc:
                 raise _err(src, f"cycles.method = {method!r} needs cycles.{k}")
+        detector = _string(src, "cycles.detector", cyc.get("detector", "zeni")).lower()
+        if detector not in HEEL_DETECTORS:
+            raise _err(
+                src,
+                f"cycles.detector must be {' or '.join(HEEL_DETECTORS)} (the heel-strike rule of heel_contacts; "
+                f"docs/gait_events.md), got {cyc.get('detector')!r}",
+            )
+        if "detector" in cyc and method != "heel_contacts":
+            raise _err(src, f'cycles.detector is used only with cycles.method = "heel_contacts", not {method!r}')
         kind = _string(src, "cycles.kind", cyc.get("kind", "max"))
         if kind not in ("max", "min"):
             raise _err(src, f"cycles.kind must be max or min, got {kind!r}")
@@ -784,6 +806,7 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
             axis,
             kind,
             heels,
+            detector,
         )
     return MarkerModel(
         name,
@@ -801,6 +824,67 @@ def parse_model(doc: Mapping[str, Any], source: str = "model") -> MarkerModel:
         subject,
         facing,
     )
+
+
+def _segment_leaves(
+    seg: Segment,
+    segments: Mapping[str, Segment],
+    virtual: Mapping[str, VirtualPoint],
+    centres: Mapping[str, Centre],
+) -> frozenset[str]:
+    """The recorded markers behind a segment's frame (virtual points, centres and followed segments resolved)."""
+
+    def leaves(point: str) -> list[str]:
+        if point in virtual:
+            return [m for p in virtual[point].markers for m in leaves(p)]
+        if point in centres:
+            return [m for p in centres[point].points.values() for m in leaves(p)]
+        return [point]
+
+    out = [m for p in seg.points for m in leaves(p)]
+    if seg.secondary is not None and seg.secondary.segment:
+        out += _segment_leaves(segments[seg.secondary.segment], segments, virtual, centres)
+    return frozenset(out)
+
+
+def _refuse_rigid_joints(
+    src: str,
+    joints: Mapping[str, Joint],
+    segments: Mapping[str, Segment],
+    virtual: Mapping[str, VirtualPoint],
+    centres: Mapping[str, Centre],
+) -> None:
+    """Refuse a joint whose two segments are made from the same markers (issue 28).
+
+    Two frames built from one set of markers move as one rigid body, so the
+    joint's rotation is constant (0 when both use the same definition): a knee
+    angle of 0 everywhere, with no error, is what a thigh copied from the shank's
+    markers gave.  A segment on the lab frame is never refused.
+    """
+    for joint in joints.values():
+        if LAB in (joint.parent, joint.child):
+            continue
+        parent, child = segments[joint.parent], segments[joint.child]
+        a = _segment_leaves(parent, segments, virtual, centres)
+        b = _segment_leaves(child, segments, virtual, centres)
+        if a != b:
+            continue
+        same = (parent.z_start, parent.z_end, parent.plane, parent.plane_axis, parent.primary, parent.secondary) == (
+            child.z_start,
+            child.z_end,
+            child.plane,
+            child.plane_axis,
+            child.primary,
+            child.secondary,
+        )
+        what = "the same frame (identical definitions)" if same else "the same markers"
+        raise _err(
+            src,
+            f"joints.{joint.name}: parent segment {joint.parent!r} and child segment {joint.child!r} are built from "
+            f"{what}, {', '.join(sorted(a))}, so they move as one rigid body and every angle of the joint would be "
+            f"constant ({'0' if same else 'a fixed offset'}); give segments.{joint.child} (or segments.{joint.parent}) "
+            "the markers of its own segment",
+        )
 
 
 def _direction(src: str, where: str, spec: object) -> Direction:
