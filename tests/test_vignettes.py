@@ -24,7 +24,8 @@ def executed(name: str):
 
 
 R_VIGNETTE = "validating_against_r.py"
-R_VIGNETTES = (R_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
+PARITY_VIGNETTE = "parity_harness.py"
+R_VIGNETTES = (R_VIGNETTE, PARITY_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
 
 
 def _text_outputs(notebook) -> str:
@@ -68,14 +69,17 @@ def test_vignette_runs(name):
             assert "skipped: live R" in text, f"R is not usable here ({why}) but the vignette did not say so"
 
 
-def test_r_vignette_announces_the_fixture_path(monkeypatch):
-    """With live R switched off, the R vignette says so and still checks the recorded outputs."""
+@pytest.mark.parametrize("name", (R_VIGNETTE, PARITY_VIGNETTE))
+def test_r_vignette_announces_the_fixture_path(monkeypatch, name):
+    """With live R switched off, each R page says so and still checks the recorded outputs."""
     monkeypatch.setenv("MOCAPFDA_VIGNETTE_R", "off")
-    notebook, _ = execute(VIGNETTE_DIR / R_VIGNETTE)
+    notebook, _ = execute(VIGNETTE_DIR / name)
     text = _text_outputs(notebook)
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in text
     assert "R is live here" not in text
-    assert figure_count(notebook) == EXPECTED_FIGURES[R_VIGNETTE]
+    assert figure_count(notebook) == EXPECTED_FIGURES[name]
+    if name == PARITY_VIGNETTE:  # the recorded R outputs are compared, not merely shown
+        assert "PASSED:" in text and "FAILED" not in text
 
 
 def test_r_vignette_runs_as_a_plain_script(tmp_path):
@@ -98,7 +102,8 @@ def test_r_vignette_runs_as_a_plain_script(tmp_path):
     )
     assert done.returncode == 0, done.stderr[-2000:]
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in done.stdout
-    assert "PASSED" in done.stdout
+    assert done.stdout.count("answer:") >= 4  # each section's question answered with its number
+    assert f"| {TAKE_HOME}" in done.stdout
     # under Agg a plain run cannot show its figures: every one is saved, as PNG files that open
     saved = sorted(figures.glob("validating_against_r_*.png"))
     assert len(saved) == EXPECTED_FIGURES[R_VIGNETTE], [p.name for p in saved]

@@ -22,22 +22,34 @@ VIGNETTE_DIR = Path(__file__).resolve().parent
 # reading order; the README links the same list
 VIGNETTES = (
     "robot_arm.py",
+    "robot_arm_seeds.py",
     "gait.py",
+    "time_normalisation.py",
     "keeps_what_matters.py",
     "validating_against_r.py",
+    "parity_harness.py",
     "skfda_to_r.py",
+    "skfda_gcv.py",
     "from_c3d_files.py",
+    "real_lab_data.py",
+    "regression_and_permutation.py",
     "porting_r_script.py",
 )
 
 # figures each vignette draws (one PNG output per `show`n figure); the tests hold every run to it
 EXPECTED_FIGURES = {
-    "robot_arm.py": 6,
-    "gait.py": 9,
+    "robot_arm.py": 5,
+    "robot_arm_seeds.py": 1,
+    "gait.py": 8,
+    "time_normalisation.py": 2,
     "keeps_what_matters.py": 3,
-    "validating_against_r.py": 6,
-    "skfda_to_r.py": 4,
+    "validating_against_r.py": 4,
+    "parity_harness.py": 2,
+    "skfda_to_r.py": 3,
+    "skfda_gcv.py": 1,
     "from_c3d_files.py": 3,
+    "real_lab_data.py": 3,
+    "regression_and_permutation.py": 2,
     "porting_r_script.py": 5,
 }
 

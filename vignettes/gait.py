@@ -38,13 +38,11 @@ from scipy import stats
 from skfda import FDataGrid
 from skfda.representation.basis import FourierBasis
 
-from mocapfda import FPCAFilter, dtw_normalise, rfda, time_normalise
+from mocapfda import FPCAFilter, rfda
 from mocapfda.experiments.gait import DEFAULT_N_BASIS, PAPER_REDUCTION_PCT, run_gait, sweep
 from mocapfda.experiments.gait.curves import gait_session_curves
 from mocapfda.filter import loso_n_components
-from mocapfda.gait_events import heel_contacts_batch
 from mocapfda.metrics import between_session_variance
-from mocapfda.simulate.gait import draw_subjects, simulate_trials, trial_markers
 
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
@@ -421,47 +419,11 @@ print(by_basis[["n_basis", "keep", "mean_reduction_pct", "truth_rmse_after_deg"]
 
 # %% [markdown]
 # ## Linear time normalisation or dynamic time warping
-# The session curves above come from linearly normalised strides. `dtw_normalise` aligns each stride
-# to a template by dynamic time warping instead. Both on the same strides: six trials of one
-# subject (nominal markers, default noise), knee flexion (knee_y), with DTW limited to a band of
-# 10 % of the stride, as `gait_session_curves(normalisation="dtw")` does.
-
-# %%
-subject = draw_subjects(1, seed=SEED)[0]
-trials = simulate_trials(subject, 6, seed=SEED)
-markers = trial_markers(trials, seed=SEED)
-angles = subject.model.angles_from_markers(markers)
-model = subject.model
-pelvis = markers[..., [model.marker_index(m) for m in model.segment_markers["pelvis"]], :].mean(axis=-2)
-contacts = heel_contacts_batch(markers[..., model.marker_index("RHEE"), :], pelvis, trials.fs)
-k = curves.variables.index("knee_y")
-linear = np.concatenate([time_normalise(a[:, k], ev, n_points=101) for a, ev in zip(angles, contacts)])
-warped = np.asarray(dtw_normalise(linear, linear.mean(axis=0), n_points=101, window=10).warped)
-print(
-    f"{linear.shape[0]} strides; pointwise SD across strides, mean over the stride: linear "
-    f"{linear.std(axis=0, ddof=1).mean():.2f} deg, DTW {warped.std(axis=0, ddof=1).mean():.2f} deg; "
-    f"the two mean curves differ by at most {np.abs(linear.mean(axis=0) - warped.mean(axis=0)).max():.2f} deg"
-)
-
-# the strides differ by tenths of a degree on a 0-55 degree curve: drawn as stride minus mean stride
-fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
-for ax, data, title in zip(axes, (linear, warped), ("linear time normalisation", "dynamic time warping")):
-    ax.plot(t, (data - data.mean(axis=0)).T, color="tab:grey", lw=0.6)
-    ax.axhline(0, color="k", lw=1.2, label="mean stride")
-    ax.set(title=f"knee_y, {data.shape[0]} strides: {title}", xlabel="stride (%)")
-axes[0].set_ylabel("stride − mean stride (deg)")
-axes[0].legend(fontsize=8)
-fig.tight_layout()
-show()
-
-# %% [markdown]
-# DTW removes the timing differences between strides, so the strides line up and their spread
-# shrinks; the mean curve moves little. Not all of the shrinkage is timing: where one template
-# sample is matched to many stride samples, the warped stride is their mean and shows a flat step,
-# so DTW also averages away some amplitude differences (the band limits how much). The placement
-# error is a per-session offset in angle, not a timing difference, so DTW is not expected to change
-# the filter's story; `mocapfda gait --normalisation dtw` runs the whole experiment that way (not
-# run here: it costs a second simulation of the design).
+# The session curves above come from linearly normalised strides; the page *Linear time
+# normalisation or dynamic time warping* (`time_normalisation.py`) compares the two on one
+# subject's strides. The placement error is a per-session offset in angle, not a timing difference,
+# so DTW is not expected to change the filter's story; `mocapfda gait --normalisation dtw` runs the
+# whole experiment that way.
 #
 # ## Closer to each other, or closer to the truth?
 # The best any filter that only pulls sessions together can do is replace every session by the

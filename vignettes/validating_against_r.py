@@ -22,8 +22,10 @@
 # by R's own integration error: about 1e-6 to 1e-3 relative, far below the sampling variability of any
 # quantity here. The last section puts that in the units of an analysis (degrees of a filtered curve).
 #
-# **How to read this page.** Each section takes one R function, shows the R line and the Python line
-# side by side, runs both on the same ten robot-arm curves, and explains the size of what differs:
+# **How to read this page.** Each section asks one question a statistician porting an R analysis
+# would ask, answers it in one sentence, and prints the number that supports the answer (a line
+# starting `answer:`), computed from the same ten robot-arm curves on both sides. The R line and
+# the Python line stand side by side. Four things explain every difference:
 #
 # * **numerical inner products**: R integrates most inner products with a Romberg iteration that
 #   stops at a relative change of 1e-4; mocapfda integrates exactly by default;
@@ -35,17 +37,19 @@
 # R runs live (through the `crosscheck` harness's rpy2 bridge) when R and fda are installed, and
 # otherwise the page uses R outputs recorded with the same harness and says so. The R code is plain
 # text written for this page. `MOCAPFDA_VIGNETTE_R=off` shows the recorded path on a machine with R.
+# The harness's every case and tolerance, for maintainers, are the next page, *The parity harness*.
 
 # %%
 import importlib.util
-import os
 import sys
 from pathlib import Path
 
 try:  # a notebook kernel or python -m vignettes.render, started in the repository root
     from vignettes._pages import show, take_home
+    from vignettes._rside import max_rel_diff, r_live
 except ImportError:  # python vignettes/NAME.py: the vignette's own folder is on sys.path
-    from _pages import show
+    from _pages import show, take_home
+    from _rside import max_rel_diff, r_live
 
 if importlib.util.find_spec("crosscheck") is None:
     # `python vignettes/validating_against_r.py` puts vignettes/, not the checkout, first on sys.path;
@@ -58,21 +62,13 @@ import pandas as pd
 
 from crosscheck.agreement import compare_quantity
 from crosscheck.cases import FIT_CASES_BY_NAME
-from crosscheck.parity import run_parity
-from crosscheck.rbridge import get_session, r_status
+from crosscheck.rbridge import get_session
 from crosscheck.store import load_fixtures
 from mocapfda import rfda
 from mocapfda.experiments.robot_arm import robot_arm_session_curves
 
 pd.set_option("display.width", 140)
 MODES = ("exact", "r")
-
-
-def max_rel_diff(ours, theirs) -> float:
-    """max |ours - theirs| / max |theirs|: one number per quantity, stable next to zero entries."""
-    ours, theirs = np.asarray(ours, dtype=float), np.asarray(theirs, dtype=float)
-    scale = np.max(np.abs(theirs))
-    return float(np.max(np.abs(ours - theirs)) / (scale if scale > 0 else 1.0))
 
 
 def flipped_harmonics(ours, theirs) -> list[int]:
@@ -85,19 +81,8 @@ def flipped_harmonics(ours, theirs) -> list[int]:
     ]
 
 
-FORCED_OFF = os.environ.get("MOCAPFDA_VIGNETTE_R", "").lower() == "off"
-if FORCED_OFF:
-    LIVE, why = False, "MOCAPFDA_VIGNETTE_R=off was set"
-else:
-    LIVE, why = r_status(require_fda=True)
+LIVE, why = r_live()
 fixtures = load_fixtures()
-if LIVE:
-    print(f"R is live here: {why}")
-else:
-    print(
-        f"skipped: live R ({why.split('. ')[0]}); showing the recorded fixtures instead "
-        f"(R {fixtures.versions['r_version']}, fda {fixtures.versions['fda_version']}, recorded {fixtures.recorded})"
-    )
 
 
 def run_r(code: str, fixture_case: str, keys: tuple[str, ...], **args) -> dict[str, np.ndarray]:
@@ -110,7 +95,11 @@ def run_r(code: str, fixture_case: str, keys: tuple[str, ...], **args) -> dict[s
 
 
 # %% [markdown]
-# ## 1. The data
+# ## 1. Which curves do both sides see?
+# **Answer:** the inputs recorded for the harness's case `robot2cm_fourier21_pen`; the curves
+# regenerated here from its seed agree with them to the printed amount, and both sides then get
+# the recorded arrays bit for bit.
+#
 # Ten sessions of the robot arm with every marker moved by 2 cm (`robot_arm_session_curves`), each
 # reduced to its mean flexion cycle on 101 points. These are the inputs of the harness's case
 # `robot2cm_fourier21_pen` (same seed), so the recorded R outputs belong to these numbers; the cell
@@ -123,12 +112,16 @@ curves = robot_arm_session_curves(2.0, n_sessions=10, seed=case.seed)
 argvals, y = curves.argvals, np.ascontiguousarray(curves.sessions.T)
 recorded_y = fixtures.cases[case.name].inputs.y
 print(f"y {y.shape} (points x curves); max |y - recorded inputs| = {np.abs(y - recorded_y).max():.1e} deg")
+print(f"answer: the regenerated curves are within {np.abs(y - recorded_y).max():.0e} deg of the recorded inputs")
 # Both sides get the recorded arrays, so that live R, recorded R and mocapfda all see the same bits
 # (same seed, but kinematics code changed since the recording may move the last bits).
 y = recorded_y
 
 # %% [markdown]
-# ## 2. `smooth.basis`
+# ## 2. Does `smooth_basis` give R's coefficients?
+# **Answer:** with `inprod="r"`, to rounding; with the exact default, to R's own error in the
+# penalty matrix, which the second cell measures against a closed form that neither package computes.
+#
 # A Fourier basis of 21 functions on [0, 100], penalised by R's default operator for a Fourier basis
 # (harmonic acceleration, `(2π/100)² D + D³`), lambda = 100.
 #
@@ -187,9 +180,17 @@ ours_pen = {m: rfda.eval_penalty(basis19, rfda.fdpar(basis19).lfd, inprod=m) for
 print(f"R's eval.penalty vs the closed form:      {max_rel_diff(r_pen, closed_form):.1e}  <- R's integration error")
 print(f"mocapfda exact vs the closed form:        {max_rel_diff(ours_pen['exact'], closed_form):.1e}")
 print(f"mocapfda inprod='r' vs R's eval.penalty:  {max_rel_diff(ours_pen['r'], r_pen):.1e}")
+print(
+    f"answer: coefficients, df and GCV within {smooth_table.iloc[:, 1].max():.0e} of R (inprod='r') and "
+    f"{smooth_table.iloc[:, 0].max():.0e} (exact); R's penalty matrix is {max_rel_diff(r_pen, closed_form):.0e} "
+    "from the closed form, ours exact"
+)
 
 # %% [markdown]
-# ## 3. GCV
+# ## 3. Does GCV choose R's λ?
+# **Answer:** the same λ to a few 1e-4 in log10 units, and it matters little which: the criterion is
+# nearly flat over four decades of λ (the `answer:` line and the figure).
+#
 # R's `smooth.basis` returns the per-curve GCV, `(SSE_i / n) / ((n − df)/n)²`; R's `lambda2gcv`
 # returns that same per-curve vector at `lambda = 10^log10lambda`, and so does mocapfda's. A search
 # minimises the sum over curves, `sum(lambda2gcv(...))`. R has no optimiser for lambda (users scan a
@@ -294,6 +295,11 @@ else:
         xlabel="inprod mode", ylabel="rel diff of per-curve GCV", title="against the recorded R GCV at lambda = 100"
     )
 show()
+print(
+    f"answer: optimal log10 lambda exact {best['exact'].log10_lambda:.4f} vs R's scheme {best['r'].log10_lambda:.4f} "
+    f"(gap {abs(best['exact'].log10_lambda - best['r'].log10_lambda):.1e}); the total GCV varies by {flat:.1f} % "
+    "over log10 lambda in [-2, 2]"
+)
 
 # %% [markdown]
 # On a linear axis the criterion changes by only a few percent over four decades of λ (the line
@@ -307,7 +313,11 @@ show()
 # first harmonic), which that error does not move, and the difference falls again. The optimal
 # lambda agrees to 2e-4 in log10 units. In r mode the difference is rounding throughout.
 #
-# ## 4. `pca.fd`
+# ## 4. Are `pca_fd`'s eigenvalues, harmonics and scores R's?
+# **Answer:** yes, to rounding in R's mode; in the exact mode the harmonics differ by ~1e-7 and the
+# scores by ~6e-5 relative, R's integration error again (the three subsections say where it comes
+# from, why the eigenvalues are R's 1/N ones and why no sign is flipped).
+#
 # Three harmonics of the smoothed curves, centred, with the harmonics themselves penalised
 # (harmonic acceleration, lambda = 10), then R's varimax rotation.
 #
@@ -372,6 +382,10 @@ print(
     np.round(pcas["exact"].values[:4], 4),
 )
 print(pca_table.to_string(float_format=lambda v: f"{v:.1e}"))
+print(
+    f"answer: largest difference {pca_table.iloc[:, 1].max():.0e} (inprod='r'), "
+    f"{pca_table.iloc[:, 0].max():.0e} (exact, {pca_table.iloc[:, 0].idxmax()})"
+)
 
 # %% [markdown]
 # The harmonics overlaid (R thick and translucent, mocapfda dashed), and the pointwise difference
@@ -399,7 +413,7 @@ axes[1].legend(fontsize=7, ncol=3)
 show()
 
 # %% [markdown]
-# ### Where the exact-mode differences in `pca.fd` come from
+# ### Why does the exact mode differ from R at all?
 # `pca.fd` takes the harmonics' metric `G` from `eval.penalty` (closed forms in R), but the
 # cross-product `J = inprod(harmonic basis, data basis)` and the scores `inprod(fd, harmonics)` from
 # R's numerical `inprod`: a Romberg iteration over the whole interval in one piece, stopping once
@@ -440,6 +454,10 @@ print(f"mocapfda inprod='r' vs R's inprod:     {max_rel_diff(ours_gram['r'], r_g
 
 equal = int((ours_gram["r"] == r_gram).sum())
 print(f"mocapfda inprod='r' equals R's inprod bit for bit in {equal} of {r_gram.size} entries")
+print(
+    f"answer: R's Romberg integrals are {max_rel_diff(r_gram, exact_gram):.0e} from the exact Gram matrix; "
+    "that error, not a different method, is the exact mode's gap"
+)
 
 err = np.abs(r_gram - exact_gram)
 fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
@@ -455,7 +473,9 @@ fig.colorbar(im, ax=ax, label="log10 |difference| (floor 1e-17)")
 show()
 
 # %% [markdown]
-# ### 1/N
+# ### Does `pca_fd` divide by N or by N − 1?
+# **Answer:** by N, as R does (the brute-force eigenvalues below pick the divisor).
+#
 # R's `pca.fd` divides the coefficient cross-product by N (`crossprod(...)/nrep`), so its `values`
 # are eigenvalues of the covariance operator with divisor N; scikit-fda and `prcomp` report
 # divisor N − 1 (factor N/(N−1) = 1.11 for ten curves; see the *From scikit-fda to R conventions*
@@ -500,9 +520,15 @@ print(
     f"R vs divisor N-1: {max_rel_diff(brute[1], r0['pca_values'][:3]):.1e}; "
     f"mocapfda vs R: {max_rel_diff(ours0, r0['pca_values'][:3]):.1e}"
 )
+print(
+    f"answer: divisor N (R within {max_rel_diff(brute[0], r0['pca_values'][:3]):.0e} of it, "
+    f"{max_rel_diff(brute[1], r0['pca_values'][:3]):.0e} from N - 1)"
+)
 
 # %% [markdown]
-# ### Signs
+# ### Can a harmonic come out with the other sign?
+# **Answer:** no: both apply R's sign rule, and the check would name the harmonic if one did.
+#
 # An eigenvector's sign is arbitrary. R's `pca.fd` signs the whitened eigenvector `u = Mc`
 # (`G = M'M`, `G` the Gram matrix of the harmonic basis plus lambda times its penalty) so that its
 # entries sum to ≥ 0, and `pca_fd` applies the same rule, which is why the table above needed no
@@ -517,9 +543,15 @@ print("R's harmonics: sum of the whitened eigenvector entries:", np.round(u.sum(
 tampered = r_pca["harmonics"] * np.array([1.0, -1.0, 1.0])
 check = compare_quantity(case.name, "harmonics", "exact", ours_pca["exact"]["harmonics"], tampered, 1e-2, "demo")
 print(f"passed={check.passed}, max_rel_diff={check.max_rel_diff:.2f}: {check.why}")
+print(
+    f"answer: every whitened harmonic of R sums to >= 0 ({bool((u.sum(axis=0) >= 0).all())}), so R's rule holds and no flip is needed"
+)
 
 # %% [markdown]
-# ## 5. What the differences mean for an analysis
+# ## 5. Does the difference change what an analysis concludes?
+# **Answer:** no: the filtered curves move by thousandths of a degree or less, against a filter
+# effect of degrees and a draw-to-draw spread of percentage points (the take-home box).
+#
 # Relative differences of 1e-4 say little until they are put in the analysis's units. The f-PCA
 # filter of the robot-arm vignette (centred, L = 1, Fourier(21)) on these ten sessions, once with exact
 # integrals and once with R's scheme (`FPCAFilter(integration="r")`, which projects with R's own
@@ -585,165 +617,6 @@ take_home(
 )
 
 # %% [markdown]
-# ## Appendix: the whole parity run (for maintainers)
-# `crosscheck.parity.run_parity` (the Python API behind `python -m crosscheck parity`) runs every
-# case of the harness in both `inprod` modes, each quantity against its tolerance and with the
-# reason for its size. `mode="auto"` runs R live when R and fda load, and the recorded fixtures
-# otherwise. The table and figure below keep to the cases of this vignette's functions
-# (`smooth.basis`, GCV, `pca.fd`, the filter): the fit cases (robot arm at 1 and 2 cm, gait with
-# three joint angles, synthetic curves; Fourier and B-spline bases; with and without penalties;
-# centred and uncentred; with varimax) and the basis cases. The harness's other cases (R functions
-# this vignette does not use) are summed up in one line.
-
-# %%
-result = run_parity(mode="fixtures" if FORCED_OFF else "auto")
-if result.mode != "live":
-    print(
-        f"skipped: live parity ({why.split('. ')[0]}); compared with the R outputs recorded {fixtures.recorded} instead"
-    )
-print(
-    f"mode: {result.mode}; R {result.versions['r_version']}, fda {result.versions['fda_version']}"
-    + (f"; {result.note}" if result.note else "")
-)
-every_check = pd.DataFrame([c.as_dict() for c in result.checks])
-print(
-    f"{'PASSED' if result.passed else 'FAILED'}: {int(every_check.passed.sum())}/{len(every_check)} checks "
-    f"over {every_check.case.nunique()} cases"
-)
-ours_cases = every_check.case.isin(FIT_CASES_BY_NAME) | every_check.case.str.startswith("basis_")
-checks, other = every_check[ours_cases], every_check[~ours_cases]
-n_fit = int(checks.case.isin(FIT_CASES_BY_NAME).groupby(checks.case).first().sum())
-print(
-    f"this vignette's functions: {int(checks.passed.sum())}/{len(checks)} checks over {n_fit} fit cases and "
-    f"{checks.case.nunique() - n_fit} basis cases"
-)
-if len(other):
-    print(
-        f"other R functions: {int(other.passed.sum())}/{len(other)} checks over {other.case.nunique()} cases, "
-        f"largest difference / tolerance {(other.max_rel_diff / other.tolerance).max():.2f}"
-    )
-r_mode = checks[checks.inprod == "r"]
-print(
-    f"inprod='r', this vignette's functions: largest difference {r_mode.max_rel_diff.max():.1e} "
-    f"({r_mode.loc[r_mode.max_rel_diff.idxmax(), 'quantity']})"
-)
-summary = (
-    checks.assign(ratio=checks.max_rel_diff / checks.tolerance)
-    .sort_values("ratio")
-    .groupby(["quantity", "inprod"], sort=False)
-    .tail(1)
-    .pivot(index="quantity", columns="inprod", values=["max_rel_diff", "tolerance", "case"])
-)
-order = [q for q in checks.quantity.unique() if q in summary.index]
-print("worst case per quantity and mode:")
-print(summary.loc[order].to_string(float_format=lambda v: f"{v:.1e}"))
-
-# %% [markdown]
-# Every difference on one log scale: each dot is one case; the bar of the same colour is that
-# mode's tolerance. Exact-mode differences sit where R's integration error puts them (up to ~1e-3
-# for harmonics, scores and reconstructions; rounding where R integrates nothing, e.g. `df` without
-# a penalty or `gram_penalty`); r-mode differences are rounding (the largest is printed above).
-
-# %%
-fig, ax = plt.subplots(figsize=(9, 5))
-for offset, (m, marker) in zip((-0.17, 0.17), zip(MODES, "os")):
-    sub = checks[checks.inprod == m]
-    pos = np.array([order.index(q) for q in sub.quantity]) + offset
-    ax.scatter(np.maximum(sub.max_rel_diff, 1e-17), pos, marker=marker, s=18, alpha=0.7, label=f"inprod='{m}'")
-    tol = sub.groupby("quantity").tolerance.max()
-    ax.scatter(
-        tol.values, [order.index(q) + offset for q in tol.index], marker="|", s=120, lw=2, color=f"C{MODES.index(m)}"
-    )
-ax.set_xscale("log")
-ax.set_yticks(range(len(order)), order)
-ax.invert_yaxis()
-ax.set(
-    xlabel="max |mocapfda - R| / max |R|  (bars: tolerance)",
-    ylabel="quantity compared",
-    title=f"Parity with R fda ({result.mode})",
-)
-ax.legend(fontsize=8, loc="lower right")
-show()
-
-# %% [markdown]
-# Harmonics of the three-angle gait case as the harness draws them (R thick, mocapfda dashed):
-
-# %%
-gait_fig = next(f for f in result.figures if f.case.startswith("gait"))
-n_var = len(gait_fig.variables)
-fig, axes = plt.subplots(1, n_var, figsize=(4 * n_var, 3.3), sharey=True)
-for j, ax in enumerate(np.atleast_1d(axes)):
-    for kk in range(gait_fig.r_harmonics.shape[1]):
-        line = ax.plot(gait_fig.argvals, gait_fig.r_harmonics[:, kk, j], lw=4, alpha=0.35)[0]
-        ax.plot(
-            gait_fig.argvals, gait_fig.py_harmonics[:, kk, j], "--", color=line.get_color(), lw=1.2, label=f"PC{kk + 1}"
-        )
-    ax.set(title=f"{gait_fig.case}: {gait_fig.variables[j]}", xlabel="gait cycle (%)")
-np.atleast_1d(axes)[0].set_ylabel("harmonic (unit L2 norm over the variables, 1/√%)")
-np.atleast_1d(axes)[0].legend(fontsize=8)
-show()
-
-# %% [markdown]
-# ### Harmonics: the exact-mode difference predicted
-# The largest exact-mode differences are in the harmonics of the B-spline cases. The mechanism of
-# section 4 predicts their size without R: `max |G⁻¹ΔJ|`, with `ΔJ` the distance between R's
-# numerical Gram matrix (reproduced by `inprod="r"`, which matched R's to 0 above) and the exact one.
-
-# %%
-rows = []
-for name in checks.case.unique():
-    if name not in FIT_CASES_BY_NAME:
-        continue
-    spec = FIT_CASES_BY_NAME[name].basis
-    rangeval = fixtures.cases[name].inputs.rangeval
-    b = (
-        rfda.create_fourier_basis(rangeval, spec.nbasis)
-        if spec.kind == "fourier"
-        else rfda.create_bspline_basis(rangeval, spec.nbasis, spec.norder)
-    )
-    gram0 = rfda.eval_penalty(b, 0)
-    predicted = np.abs(np.linalg.solve(gram0, rfda.inprod(b, b, inprod="r") - gram0)).max()
-    measured = checks[(checks.case == name) & (checks.quantity == "harmonics") & (checks.inprod == "exact")]
-    rows.append(
-        dict(
-            case=name,
-            basis=spec.label(),
-            predicted_G_inv_dJ=predicted,
-            harmonics_rel_diff=float(measured.max_rel_diff.iloc[0]),
-        )
-    )
-prediction = pd.DataFrame(rows).sort_values("predicted_G_inv_dJ")
-prediction["measured / predicted"] = prediction.harmonics_rel_diff / prediction.predicted_G_inv_dJ
-print(prediction.to_string(index=False, float_format=lambda v: f"{v:.1e}"))
-above = prediction[prediction["measured / predicted"] > 1]
-print(
-    f"measured <= predicted in {len(prediction) - len(above)} of {len(prediction)} cases; "
-    f"measured/predicted from {prediction['measured / predicted'].min():.1e} to {prediction['measured / predicted'].max():.2f}"
-    + (f"; above the prediction: {', '.join(above.case)}" if len(above) else "")
-)
-rank = prediction[["predicted_G_inv_dJ", "harmonics_rel_diff"]].rank()
-print(f"rank correlation of predicted and measured: {rank.corr().iloc[0, 1]:.2f}")
-
-# %% [markdown]
-# The prediction is an order-of-magnitude bound, not an inequality: the measured differences rise
-# with it, basis by basis (B-splines have the larger Romberg errors, and their Gram matrix amplifies
-# them), most sit at or below it, and the few above it exceed it by a fraction of itself (the lines
-# above give the counts and ratios). The harness's exact-mode tolerances, 1e-2 for harmonics, sit
-# well above the largest of these, so what they allow is R's integration error and nothing of ours.
-#
-# ### What each tolerance stands for
-# Every check carries its reason; here are those of the featured case in exact mode (the full list
-# is in the `crosscheck.md` that `python -m crosscheck parity --out DIR` writes):
-
-# %%
-featured = checks[(checks.case == case.name) & (checks.inprod == "exact")].copy()
-# each reason ends with this check's own measured gap to the r mode; the rest is shared by quantities
-featured["reason"] = featured.why.str.split(" [mocapfda exact vs its r mode", regex=False).str[0]
-for reason, group in featured.groupby("reason", sort=False):
-    print("; ".join(f"{r.quantity} {r.max_rel_diff:.1e} <= {r.tolerance:.0e}" for r in group.itertuples()))
-    print(f"    why: {reason}\n")
-
-# %% [markdown]
 # ## What to remember
 # * **To get R's numbers**, pass `inprod="r"` (and `FPCAFilter(integration="r")`): coefficients, df,
 #   GCV, values, harmonics, scores, varimax and the filter's reconstruction come back to rounding.
@@ -753,5 +626,5 @@ for reason, group in featured.groupby("reason", sort=False):
 # * **In an analysis's units that is nothing**: thousandths of a degree on a filtered curve, against a
 #   filter effect of degrees and a draw-to-draw spread of several percentage points (section 5). Report
 #   either; say which.
-# * No 1/N vs N−1 difference and no sign flips: both use R's conventions (scikit-fda's differ: see the
-#   next vignette).
+# * No 1/N vs N−1 difference and no sign flips: both use R's conventions (scikit-fda's differ: see
+#   *From scikit-fda to R conventions*).
