@@ -154,3 +154,29 @@ def test_show_and_take_home_refuse_bad_input():
         _pages.show("figure.png")
     with pytest.raises(ValueError, match="needs the message"):
         _pages.take_home("  ")
+
+
+def test_shared_cache_recomputes_bad_files_and_serves_good_ones(tmp_path, monkeypatch):
+    """vignettes._shared: a garbled cache file is recomputed; a good one is served without simulating again."""
+    import dataclasses
+
+    import numpy as np
+
+    from mocapfda.experiments.robot_arm import robot_arm_session_curves
+    from vignettes import _shared
+
+    monkeypatch.setenv(_shared.CACHE_ENV, str(tmp_path))
+    key = _shared.cache_key("robot_arm", 1.0, 2, 3)
+    (tmp_path / f"robot_arm_{key}.npz").write_bytes(b"not an npz file")
+    first = _shared.robot_arm_curves(1.0, n_sessions=2, seed=3)
+    direct = robot_arm_session_curves(1.0, n_sessions=2, seed=3)
+
+    def no_simulation(*args, **kwargs):
+        raise AssertionError("the cache was not used")
+
+    monkeypatch.setattr(_shared, "robot_arm_session_curves", no_simulation)
+    second = _shared.robot_arm_curves(1.0, n_sessions=2, seed=3)
+    for field in dataclasses.fields(direct):
+        assert np.array_equal(getattr(first, field.name), getattr(direct, field.name)), field.name
+        assert np.array_equal(getattr(second, field.name), getattr(direct, field.name)), field.name
+    assert _shared.cache_key("robot_arm", 1.0, 2, 3) != _shared.cache_key("robot_arm", 1.0, 2, 4)
