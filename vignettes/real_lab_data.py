@@ -168,11 +168,19 @@ for (method, ref_name, kind), (e, n_ref) in errors.items():
     label = "strike" if kind == "strikes" else "toe-off"
     print(f"{method:<10}{ref_name:<14}{label:<10}{e.size:>3}/{n_ref:<3}{np.median(e):>+13.1f}{np.abs(e).max():>14.1f}")
 
+plates_vs_annotation = np.concatenate(
+    [matched_errors(plated[(s, "strikes")], annotated[(s, "strikes")]) for s in ("left", "right")]
+)
+print(
+    f"the plates' loading onsets against the annotated strikes: median {np.median(plates_vs_annotation) * ms:+.1f} ms, "
+    f"max |difference| {np.abs(plates_vs_annotation).max() * ms:.1f} ms ({plates_vs_annotation.size} strikes)"
+)
+
 # %% [markdown]
-# The annotation and the plates agree with each other (the operator placed the strikes on the
-# plates' loading onsets), so the two references tell one story for the strikes. Every marker
-# method finds strikes a few frames *early* (Desailly's high-pass and Zeni's rule) or *late*
-# (the foot-velocity rule), consistently: the spread around each median is small, so most of the
+# The annotation and the plates agree with each other within two frames, half a frame in the median
+# (the last line), so the two references tell one story for the strikes. Every marker method
+# finds strikes a few frames *early* (Desailly's high-pass and Zeni's rule) or *late* (the
+# foot-velocity rule), consistently: the spread around each median is small, so most of the
 # error is an offset. Toe-offs against the plates come 15-20 ms before the plates' release (the
 # 20 N threshold is crossed after the operator's foot off), and each method has one toe-off about
 # 100 ms off: a stride where the other foot steps onto the same belt before this one leaves, so
