@@ -24,7 +24,8 @@ def executed(name: str):
 
 
 R_VIGNETTE = "validating_against_r.py"
-R_VIGNETTES = (R_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
+PARITY_VIGNETTE = "parity_harness.py"
+R_VIGNETTES = (R_VIGNETTE, PARITY_VIGNETTE, "porting_r_script.py")  # live R or recorded R outputs, announced
 
 
 def _text_outputs(notebook) -> str:
@@ -68,14 +69,17 @@ def test_vignette_runs(name):
             assert "skipped: live R" in text, f"R is not usable here ({why}) but the vignette did not say so"
 
 
-def test_r_vignette_announces_the_fixture_path(monkeypatch):
-    """With live R switched off, the R vignette says so and still checks the recorded outputs."""
+@pytest.mark.parametrize("name", (R_VIGNETTE, PARITY_VIGNETTE))
+def test_r_vignette_announces_the_fixture_path(monkeypatch, name):
+    """With live R switched off, each R page says so and still checks the recorded outputs."""
     monkeypatch.setenv("MOCAPFDA_VIGNETTE_R", "off")
-    notebook, _ = execute(VIGNETTE_DIR / R_VIGNETTE)
+    notebook, _ = execute(VIGNETTE_DIR / name)
     text = _text_outputs(notebook)
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in text
     assert "R is live here" not in text
-    assert figure_count(notebook) == EXPECTED_FIGURES[R_VIGNETTE]
+    assert figure_count(notebook) == EXPECTED_FIGURES[name]
+    if name == PARITY_VIGNETTE:  # the recorded R outputs are compared, not merely shown
+        assert "PASSED:" in text and "FAILED" not in text
 
 
 def test_r_vignette_runs_as_a_plain_script(tmp_path):
@@ -98,7 +102,8 @@ def test_r_vignette_runs_as_a_plain_script(tmp_path):
     )
     assert done.returncode == 0, done.stderr[-2000:]
     assert "skipped: live R (MOCAPFDA_VIGNETTE_R=off was set)" in done.stdout
-    assert "PASSED" in done.stdout
+    assert done.stdout.count("answer:") >= 4  # each section's question answered with its number
+    assert f"| {TAKE_HOME}" in done.stdout
     # under Agg a plain run cannot show its figures: every one is saved, as PNG files that open
     saved = sorted(figures.glob("validating_against_r_*.png"))
     assert len(saved) == EXPECTED_FIGURES[R_VIGNETTE], [p.name for p in saved]
@@ -149,3 +154,29 @@ def test_show_and_take_home_refuse_bad_input():
         _pages.show("figure.png")
     with pytest.raises(ValueError, match="needs the message"):
         _pages.take_home("  ")
+
+
+def test_shared_cache_recomputes_bad_files_and_serves_good_ones(tmp_path, monkeypatch):
+    """vignettes._shared: a garbled cache file is recomputed; a good one is served without simulating again."""
+    import dataclasses
+
+    import numpy as np
+
+    from mocapfda.experiments.robot_arm import robot_arm_session_curves
+    from vignettes import _shared
+
+    monkeypatch.setenv(_shared.CACHE_ENV, str(tmp_path))
+    key = _shared.cache_key("robot_arm", 1.0, 2, 3)
+    (tmp_path / f"robot_arm_{key}.npz").write_bytes(b"not an npz file")
+    first = _shared.robot_arm_curves(1.0, n_sessions=2, seed=3)
+    direct = robot_arm_session_curves(1.0, n_sessions=2, seed=3)
+
+    def no_simulation(*args, **kwargs):
+        raise AssertionError("the cache was not used")
+
+    monkeypatch.setattr(_shared, "robot_arm_session_curves", no_simulation)
+    second = _shared.robot_arm_curves(1.0, n_sessions=2, seed=3)
+    for field in dataclasses.fields(direct):
+        assert np.array_equal(getattr(first, field.name), getattr(direct, field.name)), field.name
+        assert np.array_equal(getattr(second, field.name), getattr(direct, field.name)), field.name
+    assert _shared.cache_key("robot_arm", 1.0, 2, 3) != _shared.cache_key("robot_arm", 1.0, 2, 4)
