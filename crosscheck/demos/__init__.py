@@ -23,13 +23,23 @@ __all__ = ["r_data", "run_r_demo"]
 
 # sources an installed demo in a fresh environment: no plot window (pdf(NULL)), no pauses
 # (par(ask = TRUE) is dropped by a local par()), console output captured
-_RUN_DEMO = """function(name, exprs, keys) {
+_RUN_DEMO = """function(name, exprs, keys, old, new) {
   env <- new.env(parent = globalenv())
   env$par <- function(...) { a <- list(...); a$ask <- NULL; if (length(a)) do.call(graphics::par, a) else graphics::par() }
   grDevices::pdf(NULL)
   on.exit(grDevices::dev.off(), add = TRUE)
   path <- system.file("demo", paste0(name, ".R"), package = "fda")
   if (!nzchar(path)) stop(paste("fda has no demo", name))
+  if (length(old)) {
+    # R's original with a few literal substitutions (each must occur, so a changed demo is noticed)
+    text <- paste(readLines(path), collapse = "\n")
+    for (i in seq_along(old)) {
+      if (!grepl(old[i], text, fixed = TRUE)) stop(paste("the demo has no line", old[i]))
+      text <- gsub(old[i], new[i], text, fixed = TRUE)
+    }
+    path <- tempfile(fileext = ".R")
+    writeLines(text, path)
+  }
   err <- tryCatch({
     invisible(utils::capture.output(suppressWarnings(sys.source(path, envir = env))))
     ""
@@ -39,8 +49,12 @@ _RUN_DEMO = """function(name, exprs, keys) {
 }"""
 
 
-def run_r_demo(name: str, results: dict[str, str]) -> tuple[dict[str, Any], str]:
+def run_r_demo(name: str, results: dict[str, str], replace: dict[str, str] | None = None) -> tuple[dict[str, Any], str]:
     """Run fda's installed ``demo/<name>.R`` in R: ``({key: value of R expression}, R's error or "")``.
+
+    ``replace`` maps literal pieces of the demo's text to what R runs instead
+    (for a demo that stops in R 6.3.0 itself, e.g. ``gait.R``'s matrix time
+    points given to ``eval.bifd``); every piece must occur in the demo.
 
     Some of fda's demos stop with an error before their end (e.g. ``pinch.R``
     on its last line); the values are read from what ran, and the error is
@@ -54,7 +68,14 @@ def run_r_demo(name: str, results: dict[str, str]) -> tuple[dict[str, Any], str]
     before = callbacks.consoleread
     callbacks.consoleread = lambda prompt: ""  # plotfit.fd's "Hit <Return>": answer at once, print nothing
     try:
-        out = get_session().function(_RUN_DEMO)(name, np.array([results[k] for k in keys]), np.array(keys))
+        old, new = (list(replace), list(replace.values())) if replace else ([], [])
+        out = get_session().function(_RUN_DEMO)(
+            name,
+            np.array([results[k] for k in keys]),
+            np.array(keys),
+            np.array(old, dtype=str),
+            np.array(new, dtype=str),
+        )
     finally:
         callbacks.consoleread = before
     got = out["values"]

@@ -1,0 +1,102 @@
+"""fda 6.3.0's demo scripts, second round (crosscheck/demos/: gait, ...), run live beside R's own demo.
+
+R runs the *installed* original (``run_r_demo``), with the literal substitutions a port's
+``R_REPLACE`` lists where R 6.3.0 cannot run its own demo (each explained in the port's docstring
+and shown failing here). ``inprod="r"``: agreement within 1e-10 of each quantity's size unless a
+comment gives the measured difference and its cause.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from crosscheck.rbridge import r_status
+
+FDA_OK, FDA_WHY = r_status(require_fda=True)
+pytestmark = [
+    pytest.mark.live_r,
+    pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}"),
+    pytest.mark.filterwarnings("ignore::DeprecationWarning"),
+]
+
+
+def _rel(ours: Any, theirs: Any) -> float:
+    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
+    a = np.asarray(ours, dtype=float)
+    b = np.asarray(theirs, dtype=float)
+    assert a.size == b.size, (a.shape, b.shape)
+    b = b.reshape(a.shape, order="F") if a.ndim > 2 else b.reshape(a.shape)
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+
+def _signs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """b with each column's sign matched to a (eigenvectors have LAPACK's arbitrary sign)."""
+    return b * np.sign(np.sum(a * b, axis=0))
+
+
+# ---------------------------------------------------------------- gait.R
+
+
+def test_gait_demo_stops_in_r_itself() -> None:
+    from crosscheck.demos import run_r_demo
+    from crosscheck.rbridge import get_session
+
+    # the unchanged demo: eval.bifd refuses the 20 x 1 matrix of time points
+    _, err = run_r_demo("gait", {"one": "1"})
+    assert err == "First argument is not a vector."
+    # the later lines the port's R_REPLACE changes: mean.fd and deriv.fd are not S3 methods in 6.3.0
+    r = get_session()(
+        """function() {
+        f <- fd(matrix(1:6, 3, 2), create.fourier.basis(c(0, 20), 3))
+        list(meanclass = class(suppressWarnings(mean(f))), deriv = tryCatch({deriv(f, 2); ""},
+             error = function(e) conditionMessage(e)), plotreg = exists("plotreg.fd"))
+        }"""
+    )
+    assert str(np.asarray(r["meanclass"]).ravel()[0]) == "numeric"
+    assert "invalid variable names" in str(np.asarray(r["deriv"]).ravel()[0])
+    assert not bool(np.asarray(r["plotreg"]).ravel()[0])
+
+
+@pytest.mark.slow  # 15 s of CPU (the two demos, 17 smooths and a registration each), 27 s wall measured
+def test_gait_demo_matches_r() -> None:
+    from crosscheck.demos import gait, run_r_demo
+
+    py = gait.run(gait.load_data(), cases=2)  # the per-case plot loops: 2 of 39 children (plots only)
+    r, err = run_r_demo("gait", gait.R_RESULTS, gait.R_REPLACE)
+    assert err == ""
+    exact = [
+        "gaitSmoothStats",  # measured 1.0e-12 (the GCV's SSE; DEVELOPERS.md "SSE and GCV")
+        "gaitfd",
+        "gaitvararray",
+        "gaitCorArray",
+        "values",
+        "varprop",
+        "hippropvar2",
+        "ccacorr",
+        "alphafd",
+        "hipbetafd",
+        "Rsqr",
+        "D2alphafd",
+        "D2hipbetafd",
+        "D2Rsqr",
+    ]
+    for key in exact:
+        assert _rel(py[key], r[key]) < 1e-10, key
+    # eigen- and canonical vectors up to LAPACK's sign (measured: same signs, 1.5e-15 and 6.1e-15)
+    harm = np.asarray(r["harmonics"]).reshape(py["harmonics"].shape, order="F")
+    ours = py["harmonics"].transpose(0, 2, 1).reshape(-1, 4)  # (basis x variable, harmonic)
+    assert _rel(ours, _signs(ours, harm.transpose(0, 2, 1).reshape(-1, 4))) < 1e-10
+    for key in ("ccawtfd1", "ccawtfd2"):
+        theirs = np.asarray(r[key]).reshape(py[key].shape)
+        assert _rel(py[key], _signs(py[key], theirs)) < 1e-10, key
+    # register.fd's Newton iterations (conv 1e-4) follow R step for step; rounding differences grow
+    # along the path: measured shift 1.4e-11, W coefficients 1.3e-10, registered curves 9.9e-11
+    assert _rel(py["shift"], r["shift"]) < 1e-10
+    for key in ("Wfd", "regfd"):
+        assert _rel(py[key], r[key]) < 1e-9, key
+    # the R side's shifts are not zero: the comparison could fail
+    assert np.max(np.abs(py["shift"])) > 0.1
+    assert len(py["figures"]) == 2 + 7 + 9 + 5 + 2 * (2 + 2)
