@@ -100,3 +100,40 @@ def test_gait_demo_matches_r() -> None:
     # the R side's shifts are not zero: the comparison could fail
     assert np.max(np.abs(py["shift"])) > 0.1
     assert len(py["figures"]) == 2 + 7 + 9 + 5 + 2 * (2 + 2)
+
+
+# ---------------------------------------------------------------- growthreg.R
+
+
+def test_growthreg_demo_stops_in_r_itself() -> None:
+    from crosscheck.demos import growthreg, run_r_demo
+
+    # load("growthfd"): a file growthsmooth.R writes from growthsetup.R's ../data/hgtf.txt, not installed
+    _, err = run_r_demo("growthreg", {"one": "1"})
+    assert err == "cannot open the connection"
+    _, err = run_r_demo("growthsetup", {"one": "1"})
+    assert err == "cannot open the connection"
+    assert len(growthreg.r_replace(3)) == 7
+
+
+def test_growthreg_demo_matches_r_on_r_curves() -> None:
+    from crosscheck.demos import growthreg, run_r_demo
+    from mocapfda import rfda
+
+    n = 3  # of 54 girls (5 take 22 s; register.fd of all 54, twice, takes minutes in R)
+    data = growthreg.load_data()
+    r, err = run_r_demo("growthreg", growthreg.R_RESULTS, growthreg.r_replace(n))
+    assert err == ""
+    # the heights' smooth: 35 order-6 B-splines, D^4, lambda 1e-2: cond(Phi'Phi + lambda R) = 1.0e7, where
+    # smooth_basis refines its solve and R does not (DEVELOPERS.md, "SSE and GCV at bad conditioning");
+    # measured 4.8e-10 of the coefficients' size (our two inprod modes differ by 4.9e-11)
+    ours = rfda.coefs_to_r(growthreg.load_growthfd(data, n))
+    assert _rel(ours, r["hgtffd"]) < 2e-9
+    # the registrations from R's own smooth, so that they are compared alone (measured at 5 girls: Wfd2 1.8e-12,
+    # the rest <= 2.5e-13)
+    basis = rfda.create_bspline_basis((1.0, 18.0), 35, 6, data["age"])
+    py = growthreg.run(data, ncasef=n, hgtffd=rfda.fd(np.asarray(r["hgtffd"]).reshape(35, n), basis))
+    for key in ("yregfd", "Wfd", "warpmat", "yregfd2", "Wfd2", "warpmat2", "y0fd3"):
+        assert _rel(py[key], r[key]) < 1e-10, key
+    assert np.max(np.abs(py["Wfd"])) > 0.01  # the warps are not the identity: the comparison could fail
+    assert len(py["figures"]) == 2 * n + 2
