@@ -137,3 +137,38 @@ def test_growthreg_demo_matches_r_on_r_curves() -> None:
         assert _rel(py[key], r[key]) < 1e-10, key
     assert np.max(np.abs(py["Wfd"])) > 0.01  # the warps are not the identity: the comparison could fail
     assert len(py["figures"]) == 2 * n + 2
+
+
+# ---------------------------------------------------------------- growthsmooth.R
+
+
+def test_growthsmooth_demo_stops_in_r_itself() -> None:
+    from crosscheck.demos import run_r_demo
+
+    # load("growthdata"): growthsetup.R's file, from ../data/hgt*.txt, which fda does not install
+    _, err = run_r_demo("growthsmooth", {"one": "1"})
+    assert err == "cannot open the connection"
+
+
+@pytest.mark.slow  # 2 boys and 2 girls: 8 s here, 15 s in R measured (all 93 children: minutes)
+def test_growthsmooth_demo_matches_r() -> None:
+    from crosscheck.demos import growthsmooth, run_r_demo
+
+    nm, nf = 2, 2
+    py = growthsmooth.run(growthsmooth.load_data(), children=(nm, nf))
+    r, err = run_r_demo("growthsmooth", growthsmooth.R_RESULTS, growthsmooth.r_replace(nm, nf))
+    assert err == ""
+    # the unconstrained smooths: 35 order-6 B-splines, D^4, lambda 1e-2, cond 1.0e7 (as in growthreg.R's):
+    # smooth_basis refines its solve, R does not; measured 4.2e-10 and 4.7e-10
+    for key in ("hgtmfd", "hgtffd"):
+        assert _rel(py[key], r[key]) < 2e-9, key
+    # smooth.monotone's Newton path (conv 1e-4, 35 basis functions) step for step; rounding differences
+    # grow along it, as in test_crosscheck_demos.py's growth.R case: measured cvec 1.4e-9 and 2.1e-9,
+    # beta 2.2e-11 and 7.2e-11, RMSE 6.6e-10 and 3.2e-10
+    for key in ("cvecm", "cvecf"):
+        assert _rel(py[key], r[key]) < 3e-8, key
+    for key in ("betam", "betaf", "RMSEm", "RMSEf"):
+        assert _rel(py[key], r[key]) < 1e-8, key
+    assert np.max(np.abs(py["cvecm"])) > 0.1  # W is not zero: the comparison could fail
+    assert set(py["growthfd"]) == {"hgtmfdPar", "hgtffdPar"}
+    assert len(py["figures"]) == 2 * (nm + nf)
