@@ -93,8 +93,44 @@ def render() -> str:
             "|---|---|---|---|",
             *rows,
             "",
+            *DEMOS,
         ]
     )
+
+
+# fda 6.3.0's demo scripts: where each port is, whether R runs its own original, and its live test
+DEMOS = [
+    "## fda's demo scripts",
+    "",
+    "Each `demo/*.R` of fda 6.3.0 is ported line for line as `crosscheck/demos/<name>.py`",
+    "(dots become underscores); its live test runs fda's installed original in R",
+    "(`crosscheck.demos.run_r_demo`) and compares the results. Where R 6.3.0 cannot run its own",
+    "demo, the test shows R's error, and R runs the original with the few literal substitutions",
+    "the port's docstring lists and explains (`R_REPLACE` / `r_replace()`).",
+    "",
+    "| demo | R 6.3.0 runs it | port | live test |",
+    "|---|---|---|---|",
+    "| weatherANOVA | no: calls `fRegressStderr` and `weatherdata`, not in fda 6.3.0 | `weatherANOVA.py` |"
+    " tests/test_rfda_demos.py |",
+    "| pinch | to its last line (`lsfit` on 16 NA) | `pinch.py` | tests/test_crosscheck_demos.py |",
+    "| handwrit.pda | yes | `handwrit_pda.py` | tests/test_crosscheck_demos.py |",
+    "| growth | yes (minutes); section 2 ported | `growth.py` | tests/test_crosscheck_demos.py (4 children) |",
+    "| gait | no: `eval.bifd` refuses the matrix `gaittime`; `plotreg.fd` does not exist; `mean(fd)` and"
+    " `deriv(fd, 2)` do not reach `mean.fd`/`deriv.fd` (not registered S3 methods) | `gait.py` |"
+    " tests/test_rfda_demos2.py |",
+    '| growthreg | no: `load("growthfd")`, a file growthsmooth.R writes from growthsetup.R\'s'
+    " `../data/hgtf.txt` (not installed) | `growthreg.py` | tests/test_rfda_demos2.py (3 of 54 girls) |",
+    '| growthsmooth | no: `load("growthdata")`, growthsetup.R\'s file | `growthsmooth.py` |'
+    " tests/test_rfda_demos2.py (2 boys, 2 girls) |",
+    "| growthsetup | no: reads `../data/hgtm.txt` (not installed); fda's `growth` data set replaces it |"
+    " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
+    "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
+    "| canadian-weather | not ported yet | | |",
+    "| handwrit | not ported yet | | |",
+    "| lip | no: its first smooth asks 53 basis functions of 51 points | not ported | |",
+    "| ElectricDemand | no: stops in its regression loop (\"invalid 'times' argument\") | not ported | |",
+    "",
+]
 
 
 def main(argv: list[str]) -> int:

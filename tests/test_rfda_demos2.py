@@ -172,3 +172,33 @@ def test_growthsmooth_demo_matches_r() -> None:
     assert np.max(np.abs(py["cvecm"])) > 0.1  # W is not zero: the comparison could fail
     assert set(py["growthfd"]) == {"hgtmfdPar", "hgtffdPar"}
     assert len(py["figures"]) == 2 * (nm + nf)
+
+
+# ---------------------------------------------------------------- goodsindex.R
+
+
+@pytest.mark.slow  # R: 10 s; here 171 s measured, nearly all in smooth_basis on 976 order-6 B-splines
+def test_goodsindex_demo_matches_r() -> None:
+    from crosscheck.demos import goodsindex, run_r_demo
+
+    py = goodsindex.run(goodsindex.load_data())
+    r, err = run_r_demo("goodsindex", goodsindex.R_RESULTS)
+    assert err == ""
+    # measured: lognondurhat 5.3e-13 (lsfit's QR and lstsq's SVD), the 976-function smooth 1.8e-12 of its
+    # values, its derivatives <= 2.2e-13, seasonfit 8.9e-14, longtermfit 8.0e-15
+    for key in goodsindex.R_RESULTS:
+        assert _rel(py[key], r[key]) < 1e-10, key
+    assert len(py["figures"]) == 7
+
+
+# ---------------------------------------------------------------- lip.R, ElectricDemand.R
+
+
+def test_lip_and_electricdemand_demos_stop_in_r_itself() -> None:
+    from crosscheck.demos import run_r_demo
+
+    # lip.R's first smooth: smooth.basisPar's default basis has more functions than lip's 51 points
+    _, err = run_r_demo("lip", {"one": "1"})
+    assert err == "The number of basis functions = 53 exceeds 51 = the number of points to be smoothed."
+    _, err = run_r_demo("ElectricDemand", {"one": "1"})
+    assert err == "invalid 'times' argument"
