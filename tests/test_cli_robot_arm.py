@@ -100,7 +100,7 @@ def test_zero_components_keeps_the_mean_only(tmp_path: Path, capsys):
     assert row["after_deg"] < row_l1["after_deg"]  # the mean is the limit of pulling sessions together
     capsys.readouterr()
     assert _run(["--components", "0", "--uncentred", "--out", str(tmp_path / "u")]) == 2
-    assert "n_components=0 with centering=False" in capsys.readouterr().err
+    assert "--components 0 with --uncentred keeps nothing" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

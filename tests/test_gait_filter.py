@@ -128,8 +128,8 @@ def test_run_gait_on_given_curves_and_bad_arguments(structured):
     assert res.filtered.shape == curves.sessions.shape
     with pytest.raises(ValueError, match="n_basis must be an odd int"):
         filter_sessions(curves, n_basis=10)
-    with pytest.raises(ValueError, match="n_components must be a positive int"):
-        run_gait(curves=curves, n_components=0)
+    with pytest.raises(ValueError, match="n_components must be an int >= 0"):
+        run_gait(curves=curves, n_components=-1)
     one = _curves(curves.sessions[:, :1], curves.truth_markers)
     with pytest.raises(ValueError, match="at least 2 sessions"):
         run_gait(curves=one)
