@@ -23,6 +23,7 @@ piece fails only when it is used.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from typing import Any
 
 __version__ = "0.1.0"
@@ -87,6 +88,10 @@ __all__ = [*_EXPORTS, "__version__"]
 
 def __getattr__(name: str) -> Any:
     if name in _SUBMODULES:
+        return importlib.import_module(f"mocapfda.{name}")
+    if not name.startswith("_") and importlib.util.find_spec(f"mocapfda.{name}") is not None:
+        # `from mocapfda import joint_centres` asks here first: the module itself, without building
+        # the hint below (which imports rfda, and with it scikit-fda, in every new worker process)
         return importlib.import_module(f"mocapfda.{name}")
     try:
         module = _EXPORTS[name]

@@ -6,6 +6,7 @@ import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -620,6 +621,20 @@ class _Sum2:
         self.add(p)
         self.c += e
 
+    def add_product_at(self, where: Any, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
+        """:meth:`add_product` on the entries ``where`` only (the others would add exact zeros).
+
+        A zero product leaves both words exactly as they were, so skipping the entries where ``a``
+        or ``b`` is zero gives the same bits as the full update: B-spline rows and a banded ``B``
+        have ``order`` nonzeros, and this is what keeps a 976-function fit from costing minutes.
+        """
+        p, e = _two_prod(a, b)
+        s = self.s[where]
+        t = s + p
+        z = t - s
+        self.c[where] = (self.c[where] + ((s - (t - z)) + (p - z))) + e
+        self.s[where] = t
+
     def pair(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         hi = self.s + self.c
         return hi, (self.s - hi) + self.c
@@ -651,7 +666,8 @@ class _ExactNormal:
         k = phi.shape[1]
         acc = _Sum2(np.zeros((k, k)))
         for i in range(phi.shape[0]):
-            acc.add_product(phiw[i][:, None], phi[i][None, :])
+            rows, cols = np.flatnonzero(phiw[i]), np.flatnonzero(phi[i])
+            acc.add_product_at(np.ix_(rows, cols), phiw[i, rows][:, None], phi[i, cols][None, :])
         if pen is not None and lam > 0:
             acc.add_product(np.full((k, k), lam), pen)
         self.hi, self.lo = acc.pair()
@@ -662,7 +678,8 @@ class _ExactNormal:
         for _ in range(steps):
             acc = _Sum2(rhs)
             for j in range(self.hi.shape[1]):
-                acc.add_product(-self.hi[:, j : j + 1], m[j : j + 1, :])
+                rows = np.flatnonzero(self.hi[:, j])
+                acc.add_product_at(rows, -self.hi[rows, j : j + 1], m[j : j + 1, :])
             acc.add(-(self.lo @ m))
             resid = acc.s + acc.c
             m = m + scipy.linalg.cho_solve(self.factor, resid, check_finite=False)
