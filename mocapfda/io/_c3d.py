@@ -6,12 +6,12 @@ import os
 import struct
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from mocapfda.io._recording import Event, Recording, check_plausible, mark_missing, unit_scale
+from mocapfda.io._recording import Event, Recording, plausible_stack, unit_scale
 
 __all__ = ["read_c3d", "write_c3d"]
 
@@ -23,14 +23,27 @@ class C3DError(ValueError):
     """A C3D file that cannot be read as it claims to be."""
 
 
-def _check_header(path: Path) -> int | None:
-    """Frame count from the 512-byte header, checked against the file size.
+class _Layout(NamedTuple):
+    """Where an Intel-order C3D keeps its points, from the checked header and parameter walk."""
+
+    n_frames: int
+    data_start: int  # 512-byte block number (1-based) where the frames begin
+    n_points: int
+    n_analog: int  # analog samples per frame (all channels)
+    scale: float  # negative: 32-bit float data
+    first_frame: int  # the header's 1-based first frame
+    rate: float
+    entries: list[tuple[str, str, int, tuple[int, ...], bytes]]
+
+
+def _check_header(path: Path) -> _Layout | None:
+    """The file's layout from the 512-byte header and parameter walk, checked against the file size.
 
     ezc3d trusts the header and reads what is there: a file cut short comes
     back with fewer frames and no error, and a corrupted count can ask for a
     huge allocation.  Checking the header first (Intel byte order, which every
     modern exporter writes; other processors are left to ezc3d) catches both.
-    Returns the header's frame count, or None if the byte order is not Intel.
+    Returns the layout (frame count, data start, ...), or None if the byte order is not Intel.
     """
     size = path.stat().st_size
     if size < 512:
@@ -55,7 +68,8 @@ def _check_header(path: Path) -> int | None:
     if data_start < 2:
         raise C3DError(f"{path}: corrupted C3D header (data start block {data_start})")
     n_frames = last - first + 1
-    params = _walk_parameters(path, size)
+    entries = _walk_parameters(path, size)
+    params = _by_upper_name(entries)
     used = _int_param(params, "POINT", "USED")
     if used is not None and used != n_points:
         raise C3DError(f"{path}: corrupted C3D file: the header says {n_points} points, POINT:USED says {used}")
@@ -95,19 +109,27 @@ def _check_header(path: Path) -> int | None:
             f"{path}: corrupted C3D file: the header's scale {scale:g} says 16-bit integer data, but the file "
             f"holds twice the bytes that needs (as 32-bit floats would); copy the file again from the source"
         )
-    return n_frames
+    p_start = _int_param(params, "POINT", "DATA_START")
+    if p_start is not None and p_start != data_start:
+        # the frames are read from the header's block: a damaged word on either side moves every frame
+        raise C3DError(
+            f"{path}: corrupted C3D file: the header's data start block is {data_start} but POINT:DATA_START says "
+            f"{p_start}; copy the file again from the source"
+        )
+    return _Layout(n_frames, data_start, n_points, n_analog, scale, first, rate, entries)
 
 
 _TYPES = {-1: 1, 1: 1, 2: 2, 4: 4}  # parameter type -> bytes per element (-1: char)
 
 
-def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, tuple[int, ...], bytes]]:
+def _walk_parameters(path: Path, size: int) -> list[tuple[str, str, int, tuple[int, ...], bytes]]:
     """Walk the parameter section (Intel byte order) and check its structure before ezc3d reads it.
 
     A flipped byte in the parameter section can make ezc3d loop for minutes or
     ask for gigabytes (a dimension, an offset, a frame count).  Every entry
     must lie inside the section, with a known type and a size that fits.
-    Returns ``{(GROUP, NAME): (type, dims, raw bytes)}`` with group names resolved.
+    Returns ``[(group, name, type, dims, raw bytes)]`` in file order, names as written
+    (see :func:`_by_upper_name` for the lookup the checks use).
     """
     with path.open("rb") as fh:
         head = fh.read(512)
@@ -150,10 +172,10 @@ def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, 
                 raise C3DError(
                     f"{path}: corrupted C3D parameter {name_b.decode()!r}: its data run past the parameter section"
                 )
-            raw.append((gid, name_b.decode().upper(), ptype, dims, bytes(section[data_at : data_at + nbytes])))
+            raw.append((gid, name_b.decode(), ptype, dims, bytes(section[data_at : data_at + nbytes])))
             desc_at = data_at + nbytes
         else:
-            groups[-gid] = name_b.decode().upper()
+            groups[-gid] = name_b.decode()
             desc_at = at + 2
         nxt = at + offset if offset else end
         if offset and (nxt <= pos or nxt > end):
@@ -169,7 +191,14 @@ def _walk_parameters(path: Path, size: int) -> dict[tuple[str, str], tuple[int, 
         if offset == 0:
             break
         pos = nxt
-    return {(groups.get(g, f"#{g}"), n): (t, d, b) for g, n, t, d, b in raw}
+    return [(groups.get(g, f"#{g}"), n, t, d, b) for g, n, t, d, b in raw]
+
+
+def _by_upper_name(
+    entries: Sequence[tuple[str, str, int, tuple[int, ...], bytes]],
+) -> dict[tuple[str, str], tuple[int, tuple[int, ...], bytes]]:
+    """``{(GROUP, NAME): (type, dims, raw bytes)}``: the checks look parameters up case-insensitively."""
+    return {(g.upper(), n.upper()): (t, d, b) for g, n, t, d, b in entries}
 
 
 def _int_param(
@@ -312,11 +341,17 @@ def read_c3d(path: str | os.PathLike[str]) -> Recording:
         raise ValueError(f"{p}: is a folder, not a C3D file; give the .c3d file inside it")
     if not p.is_file():
         raise ValueError(f"{p}: no such file")
-    header_frames = _check_header(p)
+    layout = _check_header(p)
+    header_frames = None if layout is None else layout.n_frames
     try:
-        import ezc3d
+        if layout is not None and layout.scale < 0:
+            c3d: Mapping = _read_float_c3d(p, layout)
+        else:
+            import ezc3d
 
-        c3d = ezc3d.c3d(str(p))
+            c3d = ezc3d.c3d(str(p))
+    except C3DError:
+        raise
     except Exception as exc:  # noqa: BLE001 - ezc3d raises RuntimeError/IndexError/... on bad files
         raise C3DError(f"{p}: cannot read as C3D ({type(exc).__name__}: {exc})") from None
     try:
@@ -326,6 +361,49 @@ def read_c3d(path: str | os.PathLike[str]) -> Recording:
         raise C3DError(msg if msg.startswith(str(p)) else f"{p}: {msg}") from None
     except (KeyError, IndexError, TypeError, ValueError) as exc:
         raise C3DError(f"{p}: inconsistent C3D parameters ({type(exc).__name__}: {exc})") from None
+
+
+_DTYPES = {-1: "u1", 1: "<i1", 2: "<i2", 4: "<f4"}
+
+
+def _param_value(ptype: int, dims: tuple[int, ...], data: bytes) -> Any:
+    """One parameter's value as ezc3d gives it: strings as a list, numbers as an array in the stated shape."""
+    if ptype == -1:
+        width = dims[0] if dims else 1
+        count = int(np.prod(dims[1:], dtype=np.int64)) if len(dims) > 1 else 1
+        if count == 0 or dims == (0,):
+            return []  # as ezc3d: an empty 1-D text is no string, not one empty string
+        # bytes that are not UTF-8 decode as surrogates, as in ezc3d's bindings: the label checks then
+        # refuse them as non-printable, naming the point
+        return [data[k * width : (k + 1) * width].decode("utf-8", "surrogateescape").rstrip(" ") for k in range(count)]
+    values = np.frombuffer(data, dtype=_DTYPES[ptype])
+    values = values.astype(np.float64 if ptype == 4 else np.int64)
+    return values.reshape(dims, order="F") if len(dims) > 1 else values
+
+
+def _read_float_c3d(path: Path, layout: _Layout) -> dict[str, Any]:
+    """Points and parameters of a checked Intel-order float C3D, in ezc3d's layout, with numpy.
+
+    ezc3d builds a C++ object per frame and per point: about 7 ms for a 5 s,
+    21-marker trial, 40 % of ``mocapfda curves`` per file.  The header and
+    every parameter have already been walked and checked by
+    :func:`_check_header` (counts, offsets, sizes, rates, scale, data start,
+    file size), so what is left is one ``np.fromfile`` and a reshape.
+    Integer (scaled) data and other byte orders still go through ezc3d.
+    ``tests/test_io.py`` checks this reader against ezc3d on every C3D file held.
+    """
+    words = 4 * layout.n_points + layout.n_analog
+    raw = np.fromfile(path, dtype="<f4", count=words * layout.n_frames, offset=512 * (layout.data_start - 1)).reshape(
+        layout.n_frames, words
+    )
+    pts = raw[:, : 4 * layout.n_points].reshape(layout.n_frames, layout.n_points, 4)
+    points = np.transpose(pts[..., :3], (2, 1, 0)).astype(np.float64)  # (3, n_points, n_frames), as ezc3d
+    points[:, np.transpose(pts[..., 3]) < 0] = np.nan  # a negative residual word: no sample (C3D format)
+    params: dict[str, dict[str, Any]] = {}
+    for group, name, ptype, dims, data in layout.entries:
+        params.setdefault(group, {})[name] = {"type": ptype, "value": _param_value(ptype, dims, data)}
+    header = {"points": {"first_frame": layout.first_frame - 1, "frame_rate": layout.rate}}
+    return {"parameters": params, "header": header, "data": {"points": points}}
 
 
 def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
@@ -379,17 +457,17 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
     xyz = np.moveaxis(points[:3], 0, -1)  # (n_points, n_frames, 3)
     if np.isinf(xyz).any():
         raise C3DError("corrupted C3D file: infinite point coordinates")
-    markers: dict[str, NDArray[np.float64]] = {}
-    outputs: dict[str, NDArray[np.float64]] = {}
-    for k in range(n_points):
-        name = labels[k]
-        if name in outputs_names:
-            outputs[name] = xyz[k].copy()
-            continue
-        coords = mark_missing(xyz[k])
-        markers[name] = coords * scale
-    if not markers:
+    is_output = np.array([labels[k] in outputs_names for k in range(n_points)], dtype=bool)
+    outputs = {labels[k]: xyz[k].copy() for k in np.flatnonzero(is_output)}
+    which = np.flatnonzero(~is_output)
+    if not which.size:
         raise C3DError("holds no marker trajectories")
+    # all markers at once, one (n_markers, n_frames, 3) array (each marker a view of it): mark_missing's rule
+    # (a NaN coordinate or exactly (0, 0, 0) is no sample), then the unit
+    stack = xyz[which] * scale
+    stack[np.isnan(stack).any(axis=-1) | (stack == 0.0).all(axis=-1)] = np.nan
+    names = [labels[k] for k in which]
+    markers = dict(zip(names, stack))
     first = int(header["first_frame"]) + 1  # ezc3d reports the header's 1-based frame number minus one
     events = _events(params)
     start, end = (first - 1) / rate, (first - 1 + n_frames) / rate
@@ -406,7 +484,7 @@ def _from_ezc3d(c3d: Mapping, p: Path, header_frames: int | None) -> Recording:
             f"recording ({start:g}-{end:g} s), so the EVENT group is corrupted; delete the event or export again"
         )
     try:
-        jumps = check_plausible(markers, rate, str(p), units, declared="POINT:UNITS")
+        jumps = plausible_stack(stack, names, rate, str(p), units, declared="POINT:UNITS")
     except ValueError as exc:
         raise C3DError(str(exc)) from None
     rec = Recording(

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
@@ -109,6 +109,23 @@ def check_plausible(
     """
     names = list(markers)
     X = np.stack([np.asarray(markers[n], dtype=np.float64) for n in names])  # (n_markers, n_frames, 3)
+    return plausible_stack(X, names, rate, source, units, declared=declared, stacklevel=4)
+
+
+def plausible_stack(
+    X: NDArray[np.float64],
+    names: Sequence[str],
+    rate: float,
+    source: str,
+    units: str,
+    *,
+    declared: str,
+    stacklevel: int = 3,
+) -> dict[str, list[int]]:
+    """:func:`check_plausible` on markers already stacked, ``X`` (n_markers, n_frames, 3): no copy.
+
+    A reader that holds its markers as one array (the C3D reader) calls this directly.
+    """
     if np.isnan(X[..., 0]).all():  # every result computed from it would be NaN, with no word why
         raise ValueError(
             f"{source}: every sample of its {len(names)} marker(s) is missing (no marker was seen in any frame); "
@@ -117,9 +134,8 @@ def check_plausible(
     with np.errstate(invalid="ignore"):
         seen = (~np.isnan(X[..., 0])).sum(axis=0)  # markers seen per frame
         if len(names) >= 2 and (seen >= 2).any():
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN frames
-                box = np.nanmax(X, axis=0) - np.nanmin(X, axis=0)
+            # fmax/fmin skip NaN (NaN only where a frame has no marker) without nanmax's copies and warnings
+            box = np.fmax.reduce(X, axis=0) - np.fmin.reduce(X, axis=0)
             spread = float(np.median(np.linalg.norm(box[seen >= 2], axis=-1)))
             scale = UNIT_SCALE.get(str(units).strip().lower(), 1.0)
             # the unit that makes the spread closest to a body's ~1 m (in ratio)
@@ -145,9 +161,10 @@ def check_plausible(
                 f"{frames.size} frame(s) (first {frames[:5].tolist()}, 0-based): no capture volume is that large, "
                 "the file is corrupted; export it again (or delete those samples)"
             )
-        speed = np.linalg.norm(np.diff(X, axis=1), axis=-1) * float(rate)  # (n_markers, n_frames - 1)
-        jumps = {names[k]: (np.flatnonzero(speed[k] > MAX_SPEED_M_S) + 1).tolist() for k in range(len(names))}
-    jumps = {k: v for k, v in jumps.items() if v}
+        step = np.diff(X, axis=1)
+        # squared step against the squared limit: no square root per sample
+        fast = np.einsum("mfi,mfi->mf", step, step) > (MAX_SPEED_M_S / float(rate)) ** 2  # (n_markers, n_frames - 1)
+        jumps = {names[k]: (np.flatnonzero(fast[k]) + 1).tolist() for k in np.flatnonzero(fast.any(axis=1)).tolist()}
     if jumps:
         first = next(iter(jumps))
         warnings.warn(
@@ -155,7 +172,7 @@ def check_plausible(
             f"(a labelling swap or corrupted samples): {first!r} at frame(s) {jumps[first][:5]} (0-based); "
             "check them in the capture software, or delete those samples (NaN) and fill the gaps",
             ImplausibleMotionWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
     return jumps
 
