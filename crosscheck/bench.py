@@ -561,7 +561,9 @@ def run(args: argparse.Namespace) -> int:
         pipeline = pipeline_record(args.pipeline_trials, args.repeat, args.seed, notes)
         print(
             f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
-            f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}"
+            f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}  "
+            f"--scheduler processes {pipeline['processes_trials_per_s']:.1f} trials/s  "
+            f"x{pipeline['processes_vs_one_process']:.2f} of one process"
         )
 
     scale = None

@@ -135,37 +135,84 @@ def _ours(manifest: Path) -> Any:
     return session_curves(pd.concat(tables, ignore_index=True))
 
 
-def pipeline_record(
-    n_trials: int = 20, repeat: int = 3, seed: int = 0, notes: list[str] | None = None
-) -> dict[str, Any]:
-    """Time both on ``n_trials`` simulated C3D trials (2 subjects); the median of ``repeat`` runs each."""
-    from mocapfda.simulate.gait import write_gait_c3d
+def _processes(manifest: Path, root: Path) -> Any:
+    """``mocapfda curves --scheduler processes``' path: Dask worker processes write the dataset, then session means."""
+    import pandas as pd
+
+    from mocapfda.model import load_model
+    from mocapfda.scale import curves_dataset, read_dataset
+    from mocapfda.sessions import session_curves
+
+    man = pd.read_csv(manifest, dtype=str, keep_default_na=False)
+    jobs = [
+        {**r, "file": str(manifest.parent / r["file"]), "static": str(manifest.parent / r["static"])}
+        for r in man.to_dict("records")
+    ]
+    res = curves_dataset(jobs, load_model("lower_limb"), root, scheduler="processes", overwrite=True)
+    if res["failed"]:
+        raise RuntimeError(f"the processes run failed on {res['failed'][:2]}")
+    return session_curves(read_dataset(root))
+
+
+def _max_diff(table: Any, curves: dict[tuple[str, str], np.ndarray]) -> float:
+    """Largest |table - curves| over every (subject, session, variable) of ``curves``."""
     from mocapfda.simulate.gait_model import VARIABLES
 
+    diff = 0.0
+    for (subject, session), curve in curves.items():
+        for k, var in enumerate(VARIABLES):
+            joint, angle = var.split("_")
+            sel = table[
+                (table.subject == subject)
+                & (table.session == session)
+                & (table.joint == joint)
+                & (table.angle == angle)
+            ]
+            diff = max(diff, float(np.abs(sel["value"].to_numpy() - curve[:, k]).max()))
+    return diff
+
+
+def pipeline_record(
+    n_trials: int = 20,
+    repeat: int = 3,
+    seed: int = 0,
+    notes: list[str] | None = None,
+    *,
+    processes: bool = True,
+) -> dict[str, Any]:
+    """Time the three on ``n_trials`` simulated C3D trials (2 subjects); the median of ``repeat`` rounds each.
+
+    Each round runs mocapfda in this process, the plain script, and (``processes``)
+    ``curves_dataset(..., scheduler="processes")`` (worker processes on every core, the
+    dataset written and read back, then the session means), back to back on the same files,
+    so the per-round ratios share the machine's load; both wall time (``perf_counter``) and
+    this process' CPU time (``process_time``, which excludes the workers) are kept.
+    """
+    from mocapfda.simulate.gait import write_gait_c3d
+
     n_sessions = max(1, n_trials // 4)
+    kinds = ["mocapfda", "plain"] + (["processes"] if processes else [])
     with tempfile.TemporaryDirectory(prefix="mocapfda-bench-") as tmp:
         manifest = write_gait_c3d(Path(tmp) / "c3d", n_subjects=2, n_sessions=n_sessions, n_trials=2, seed=seed)
         total = 2 * n_sessions * 2
-        times: dict[str, list[float]] = {"mocapfda": [], "plain": []}
-        ours = plain = None
-        _ours(manifest), plain_session_curves(manifest)  # warm-up: imports, caches
+        run = {
+            "mocapfda": lambda: _ours(manifest),
+            "plain": lambda: plain_session_curves(manifest),
+            "processes": lambda: _processes(manifest, Path(tmp) / "dataset"),
+        }
+        times: dict[str, list[float]] = {k: [] for k in kinds}
+        cpu: dict[str, list[float]] = {k: [] for k in kinds}
+        out: dict[str, Any] = {k: run[k]() for k in kinds}  # warm-up: imports, caches
         for _ in range(repeat):
-            t0 = time.perf_counter()
-            ours = _ours(manifest)
-            times["mocapfda"].append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            plain = plain_session_curves(manifest)
-            times["plain"].append(time.perf_counter() - t0)
-    diff = 0.0
-    for (subject, session), curve in plain.items():  # type: ignore[union-attr]
-        for k, var in enumerate(VARIABLES):
-            joint, angle = var.split("_")
-            sel = ours[
-                (ours.subject == subject) & (ours.session == session) & (ours.joint == joint) & (ours.angle == angle)
-            ]  # type: ignore[index]
-            diff = max(diff, float(np.abs(sel["value"].to_numpy() - curve[:, k]).max()))
+            for k in kinds:
+                t0, c0 = time.perf_counter(), time.process_time()
+                out[k] = run[k]()
+                times[k].append(time.perf_counter() - t0)
+                cpu[k].append(time.process_time() - c0)
+    diff = _max_diff(out["mocapfda"], out["plain"])
     med = {k: float(np.median(v)) for k, v in times.items()}
-    rec = {
+    per_round = [p / m for p, m in zip(times["plain"], times["mocapfda"])]
+    rec: dict[str, Any] = {
         "name": "pipeline_c3d_to_session_curves",
         "n_trials": total,
         "frames_per_trial": 1000,
@@ -174,9 +221,21 @@ def pipeline_record(
         "mocapfda_trials_per_s": total / med["mocapfda"],
         "plain_trials_per_s": total / med["plain"],
         "ratio_vs_plain": med["plain"] / med["mocapfda"],
+        "ratio_vs_plain_per_round": per_round,
+        "cpu_ratio_vs_plain": float(np.median(cpu["plain"])) / float(np.median(cpu["mocapfda"])),
         "max_abs_diff_deg": diff,
         "runs_s": times,
+        "cpu_s": cpu,
     }
+    if processes:
+        rec |= {
+            "processes_s": med["processes"],
+            "processes_trials_per_s": total / med["processes"],
+            "processes_vs_one_process": med["mocapfda"] / med["processes"],
+            "processes_vs_one_process_per_round": [m / p for m, p in zip(times["mocapfda"], times["processes"])],
+            "processes_vs_plain": med["plain"] / med["processes"],
+            "processes_max_abs_diff_deg": _max_diff(out["processes"], out["plain"]),
+        }
     if notes is not None and diff > 1e-6:
         notes.append(
             f"pipeline: mocapfda and the plain script differ by up to {diff:.2g} deg (different stride events?)"
@@ -191,8 +250,24 @@ def markdown(record: dict[str, Any]) -> str:
         f"{record['n_trials']} simulated gait trials (21 markers, {record['frames_per_trial']} frames, 15 angles), "
         "median of the timed runs:\n\n"
         "| | trials/s | s |\n|---|---|---|\n"
-        f"| mocapfda (`mocapfda.sessions`) | {record['mocapfda_trials_per_s']:.1f} | {record['mocapfda_s']:.3f} |\n"
-        f"| plain ezc3d + scipy Rotation script | {record['plain_trials_per_s']:.1f} | {record['plain_s']:.3f} |\n\n"
-        f"mocapfda / plain speed ratio: {record['ratio_vs_plain']:.2f}; largest difference between the two sets of "
+        + f"| mocapfda (`mocapfda.sessions`) | {record['mocapfda_trials_per_s']:.1f} | {record['mocapfda_s']:.3f} |\n"
+        f"| plain ezc3d + scipy Rotation script | {record['plain_trials_per_s']:.1f} | {record['plain_s']:.3f} |\n"
+        + (
+            f"| mocapfda, `--scheduler processes` (Dask workers, dataset written and read) | "
+            f"{record['processes_trials_per_s']:.1f} | {record['processes_s']:.3f} |\n"
+            if "processes_s" in record
+            else ""
+        )
+        + f"\nmocapfda / plain speed ratio: {record['ratio_vs_plain']:.2f} (per round "
+        f"{', '.join(f'{r:.2f}' for r in record['ratio_vs_plain_per_round'])}; CPU time "
+        f"{record['cpu_ratio_vs_plain']:.2f}); largest difference between the two sets of "
         f"session curves: {record['max_abs_diff_deg']:.2g} deg.\n"
+        + (
+            f"\n`--scheduler processes` / one process: {record['processes_vs_one_process']:.2f} (per round "
+            f"{', '.join(f'{r:.2f}' for r in record['processes_vs_one_process_per_round'])}); / plain: "
+            f"{record['processes_vs_plain']:.2f}; its session curves differ from the plain script's by up to "
+            f"{record['processes_max_abs_diff_deg']:.2g} deg.\n"
+            if "processes_s" in record
+            else ""
+        )
     )

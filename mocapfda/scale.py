@@ -47,6 +47,7 @@ import hashlib
 import json
 import os
 import shutil
+import sys
 import urllib.parse
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from functools import lru_cache
@@ -270,13 +271,40 @@ class _Runner:
                     ok, value = result
                     (on_done if ok else on_error)(index[key], value)
 
-        with _Done():
+        with _Done(), dask.config.set(_local_config(self.scheduler)):
             dask.compute(*tasks, scheduler=self.scheduler)
 
     def close(self) -> None:
         if self.own_client and self.client is not None:
             self.client.close()
         self.client = None
+
+
+def _local_config(scheduler: Any) -> dict[str, Any]:
+    """Dask settings for a local run: ``processes`` forks its workers on Linux unless told otherwise.
+
+    Dask's default start method, spawn, starts each worker as a fresh
+    interpreter that imports numpy, pandas, scipy.signal and mocapfda again
+    (about 1.5 s of CPU per worker, measured) before its first file: on two
+    cores that start-up alone cost more than the whole in-process run of 40
+    trials.  A forked worker inherits the imported modules and starts in
+    milliseconds.  Fork is Linux only here (macOS' system libraries are not
+    fork-safe); a ``multiprocessing.context`` set in Dask's configuration
+    is kept.  The parent holds no lock a worker needs: OpenBLAS and Arrow
+    re-create their thread pools after a fork.
+    """
+    import multiprocessing
+
+    import dask
+
+    if (
+        scheduler == "processes"
+        and sys.platform.startswith("linux")
+        and dask.config.get("multiprocessing.context", None) is None
+        and "fork" in multiprocessing.get_all_start_methods()
+    ):
+        return {"multiprocessing.context": "fork"}
+    return {}
 
 
 # ---------------------------------------------------------------- files -> dataset

@@ -188,7 +188,9 @@ def model_points(
 
     ``measurements``: measurement overrides (mm), see :func:`subject_measurements`.
     """
-    from mocapfda import joint_centres as jc
+    # the submodule itself: `from mocapfda import joint_centres` first asks mocapfda.__getattr__, whose
+    # "did you mean mocapfda.rfda" hint imports scikit-fda, sklearn and matplotlib (~2 s per new process)
+    import mocapfda.joint_centres as jc
 
     points = dict(recording.markers)
     for name, vp in model.virtual.items():

@@ -11,4 +11,8 @@ def test_plain_script_and_mocapfda_give_the_same_session_curves() -> None:
     assert record["max_abs_diff_deg"] < 1e-9
     assert record["mocapfda_trials_per_s"] > 0 and record["plain_trials_per_s"] > 0
     assert record["ratio_vs_plain"] == record["plain_s"] / record["mocapfda_s"]
-    assert "trials/s" in markdown(record)
+    # --scheduler processes (Dask workers writing the dataset) gives the same session curves
+    assert record["processes_max_abs_diff_deg"] < 1e-9
+    assert record["processes_vs_one_process"] == record["mocapfda_s"] / record["processes_s"]
+    assert len(record["ratio_vs_plain_per_round"]) == 1
+    assert "trials/s" in markdown(record) and "--scheduler processes" in markdown(record)

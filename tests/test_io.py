@@ -281,15 +281,33 @@ def test_a_script_without_the_main_guard_reads_its_files_and_runs_once(tmp_path)
         assert (tmp_path / f"{name}.runs").read_text().splitlines() == ["ran"]  # the top level ran once
 
 
-def test_reader_start_timeout_is_a_start_error_not_a_file_error():
+def _child_file(folder: Path, name: str = "treadmill_events") -> Path:
+    """A file IsolatedReader sends to its child (a TRC; float C3D files are read in-process): real markers."""
+    rec = read_c3d(TREADMILL)
+    return write_trc(folder / f"{name}.trc", {n: rec.markers[n][:200] for n in list(rec.markers)[:8]}, rec.rate)
+
+
+def test_isolated_reader_reads_float_c3d_in_process_and_the_rest_in_its_child(tmp_path):
+    with IsolatedReader() as read:
+        rec = read(TREADMILL)  # Intel-order float C3D: numpy, no ezc3d, nothing to isolate
+        assert read._proc is None
+        ref = read_c3d(TREADMILL)
+        assert list(rec.markers) == list(ref.markers) and rec.events == ref.events
+        assert all(np.array_equal(rec.markers[n], ref.markers[n], equal_nan=True) for n in ref.markers)
+        trc = read(_child_file(tmp_path))
+        assert read._proc is not None and trc.rate == ref.rate  # a TRC: read by the child
+
+
+def test_reader_start_timeout_is_a_start_error_not_a_file_error(tmp_path):
     from mocapfda.io import ReaderStartError
 
+    path = _child_file(tmp_path)
     with IsolatedReader(start_timeout_s=0.0) as read:
         with pytest.raises(
             ReaderStartError, match=r"did not report ready within 0 s.*not a fault of the files"
         ) as info:
-            read(TREADMILL)
-    assert str(TREADMILL) not in str(info.value) and "corrupted" not in str(info.value)
+            read(path)
+    assert str(path) not in str(info.value) and "corrupted" not in str(info.value)
 
 
 @pytest.mark.parametrize("command", ["curves", "angles"])
@@ -302,9 +320,19 @@ def test_commands_stop_once_when_the_reader_cannot_start(command, tmp_path, caps
 
     monkeypatch.setattr(IsolatedReader, "_start", refuse)
     model = str(Path(__file__).parent / "data" / "models" / "treadmill_knee.toml")
-    argv = [command, "--model", model, str(TREADMILL), str(CMJ_C3D), "--out", str(tmp_path / "o")]
+    files = [_child_file(tmp_path, "treadmill_events"), _child_file(tmp_path, "vicon_CMJ")]  # read by the child
+    argv = [command, "--model", model, str(files[0]), str(files[1]), "--out", str(tmp_path / "o")]
     if command == "curves":
-        argv += ["--subject-re", "(\\w+)_", "--session-re", "(\\w+)", "--trial-re", "(c3d)", "--progress", "off"]
+        argv += [
+            "--subject-re",
+            "(\\w+)_",
+            "--session-re",
+            "(\\w+)",
+            "--trial-re",
+            "(treadmill|CMJ)",
+            "--progress",
+            "off",
+        ]
     else:
         argv = argv[:4] + argv[5:]  # angles takes one file
     assert main(argv) == 2
@@ -329,7 +357,9 @@ def test_a_mocapfda_folder_in_the_current_directory_does_not_shadow_the_readers_
     stub.mkdir(parents=True)
     (tmp_path / "mocapfda" / "__init__.py").write_text("")
     (stub / "__init__.py").write_text("raise ImportError('the shadow mocapfda in the current directory')\n")
+    path = _child_file(tmp_path)
     monkeypatch.chdir(tmp_path)
     with IsolatedReader() as read:
-        rec = read(TREADMILL)
+        rec = read(path)
+        assert read._proc is not None  # the child read it
     assert rec.rate == 100.0

@@ -122,6 +122,28 @@ def _serve(conn: Any) -> None:  # pragma: no cover - runs in the child
             conn.send(("error", text))
 
 
+def _needs_no_child(path: str | os.PathLike[str]) -> bool:
+    """A C3D file that :func:`mocapfda.io.read_c3d` reads with numpy, never with ezc3d (Intel order, float data).
+
+    The child process exists for ezc3d's crashes and endless loops; the numpy
+    reader has neither (every count and offset it uses is checked against the
+    file first, its loops are bounded), so these files are read here, with no
+    process hop and no pickling of the recording.  The header walk here is
+    pure Python on at most the parameter section; any doubt (not a C3D, not
+    readable, a damaged header) leaves the file to the child as before.
+    """
+    p = Path(path)
+    if p.suffix.lower() != ".c3d":
+        return False
+    from mocapfda.io._c3d import _check_header
+
+    try:
+        layout = _check_header(p)
+    except (OSError, ValueError, IndexError):
+        return False  # the child reads it and says what is wrong, as for any file
+    return layout is not None and layout.scale < 0
+
+
 class IsolatedReader:
     """:func:`mocapfda.io.read_recording` in a long-lived child process.
 
@@ -131,7 +153,10 @@ class IsolatedReader:
     child process turns either into a ``ValueError`` naming the file: a crash
     ends the child, which is started again for the next file; a read that
     takes longer than ``timeout_s`` kills it.  The child starts once and
-    serves every file, so the cost is the transfer of the arrays.
+    serves every file, so the cost is the transfer of the arrays.  Float C3D
+    files in Intel byte order (most exports), which :func:`~mocapfda.io.read_c3d`
+    reads with numpy and not with ezc3d, are read in this process: nothing
+    there can crash or loop, and no child is started for them.
 
     The child is a fresh interpreter (``sys.executable``, the parent's
     ``mocapfda`` first on its path) talking over two pipes, not a
@@ -261,6 +286,10 @@ class IsolatedReader:
         Raises :class:`ReaderStartError` (not about the file) if the reader's
         child process cannot start.
         """
+        if _needs_no_child(path):
+            from mocapfda.io import read_recording
+
+            return read_recording(path, **options)
         if self._proc is None or self._proc.poll() is not None:
             if self._proc is not None:  # ended after an earlier file: release its pipes first
                 self._stop(kill=True)
