@@ -563,7 +563,8 @@ def run(args: argparse.Namespace) -> int:
             f"{'pipeline':>12} trials={pipeline['n_trials']}  mocapfda {pipeline['mocapfda_trials_per_s']:.1f} trials/s  "
             f"plain ezc3d+scipy {pipeline['plain_trials_per_s']:.1f} trials/s  ratio {pipeline['ratio_vs_plain']:.2f}  "
             f"--scheduler processes {pipeline['processes_trials_per_s']:.1f} trials/s  "
-            f"x{pipeline['processes_vs_one_process']:.2f} of one process"
+            f"x{pipeline['processes_vs_one_process']:.2f} of one process (2-process ceiling now "
+            f"x{pipeline['parallel_ceiling']:.2f})"
         )
 
     scale = None

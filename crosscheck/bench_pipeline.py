@@ -154,6 +154,34 @@ def _processes(manifest: Path, root: Path) -> Any:
     return session_curves(read_dataset(root))
 
 
+def _spin(n: int) -> int:
+    """Pure CPU work, no memory traffic: what two processes can gain on this machine's free cores."""
+    s = 0
+    for i in range(n):
+        s += i * i
+    return s
+
+
+def _parallel_ceiling(n: int = 2_000_000) -> float:
+    """Speed-up of 2 forked processes over one on the same pure-CPU loop, measured now (~0.3 s).
+
+    On a shared machine the second core may be taken: this is the most any two-process run
+    could gain in the same round, so the ``processes`` ratio is read against it.
+    """
+    import multiprocessing
+
+    t0 = time.perf_counter()
+    _spin(n)
+    one = time.perf_counter() - t0
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    with multiprocessing.get_context(method).Pool(2) as pool:
+        pool.map(_spin, [1000, 1000])  # started, and warm, before the clock
+        t0 = time.perf_counter()
+        pool.map(_spin, [n // 2, n // 2])
+        two = time.perf_counter() - t0
+    return one / two
+
+
 def _max_diff(table: Any, curves: dict[tuple[str, str], np.ndarray]) -> float:
     """Largest |table - curves| over every (subject, session, variable) of ``curves``."""
     from mocapfda.simulate.gait_model import VARIABLES
@@ -203,12 +231,15 @@ def pipeline_record(
         times: dict[str, list[float]] = {k: [] for k in kinds}
         cpu: dict[str, list[float]] = {k: [] for k in kinds}
         out: dict[str, Any] = {k: run[k]() for k in kinds}  # warm-up: imports, caches
+        ceiling: list[float] = []
         for _ in range(repeat):
             for k in kinds:
                 t0, c0 = time.perf_counter(), time.process_time()
                 out[k] = run[k]()
                 times[k].append(time.perf_counter() - t0)
                 cpu[k].append(time.process_time() - c0)
+            if processes:
+                ceiling.append(_parallel_ceiling())
     diff = _max_diff(out["mocapfda"], out["plain"])
     med = {k: float(np.median(v)) for k, v in times.items()}
     per_round = [p / m for p, m in zip(times["plain"], times["mocapfda"])]
@@ -235,6 +266,8 @@ def pipeline_record(
             "processes_vs_one_process_per_round": [m / p for m, p in zip(times["mocapfda"], times["processes"])],
             "processes_vs_plain": med["plain"] / med["processes"],
             "processes_max_abs_diff_deg": _max_diff(out["processes"], out["plain"]),
+            "parallel_ceiling_per_round": ceiling,
+            "parallel_ceiling": float(np.median(ceiling)),
         }
     if notes is not None and diff > 1e-6:
         notes.append(
@@ -266,7 +299,8 @@ def markdown(record: dict[str, Any]) -> str:
             f"\n`--scheduler processes` / one process: {record['processes_vs_one_process']:.2f} (per round "
             f"{', '.join(f'{r:.2f}' for r in record['processes_vs_one_process_per_round'])}); / plain: "
             f"{record['processes_vs_plain']:.2f}; its session curves differ from the plain script's by up to "
-            f"{record['processes_max_abs_diff_deg']:.2g} deg.\n"
+            f"{record['processes_max_abs_diff_deg']:.2g} deg. Two processes on a pure-CPU loop, in the same rounds: "
+            f"{record['parallel_ceiling']:.2f}x one (the most this machine gave a second process then).\n"
             if "processes_s" in record
             else ""
         )

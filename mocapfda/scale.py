@@ -256,13 +256,13 @@ class _Runner:
         import dask
         from dask.callbacks import Callback
 
-        def guarded(*args: Any) -> tuple[bool, Any]:
+        def guarded(args: _Opaque) -> tuple[bool, Any]:
             try:
-                return True, fn(*args)
+                return True, fn(*args.value)
             except Exception as exc:  # noqa: BLE001 - reported per task
                 return False, exc
 
-        tasks = [dask.delayed(guarded, pure=False)(*args) for args in calls]
+        tasks = [dask.delayed(guarded, pure=False)(_Opaque(args)) for args in calls]
         index = {t.key: k for k, t in enumerate(tasks)}
 
         class _Done(Callback):  # type: ignore[misc]
@@ -280,8 +280,26 @@ class _Runner:
         self.client = None
 
 
+class _Opaque:
+    """A task's arguments, hidden from ``dask.delayed``.
+
+    Delayed walks every argument looking for Dask collections, into lists,
+    dicts and dataclasses: through the marker model and the job lists that
+    walk took 0.2 s of CPU for 8 tasks of 40 files (a third of the run's own
+    CPU time), and none of them holds a collection.
+    """
+
+    __slots__ = ("value",)
+
+    def __init__(self, value: tuple[Any, ...]) -> None:
+        self.value = value
+
+    def __reduce__(self) -> tuple[Any, ...]:  # picklable with __slots__ and no __dict__
+        return (_Opaque, (self.value,))
+
+
 def _local_config(scheduler: Any) -> dict[str, Any]:
-    """Dask settings for a local run: ``processes`` forks its workers on Linux unless told otherwise.
+    """Dask settings for a local run: ``processes`` dispatches one batch at a time and forks its workers on Linux.
 
     Dask's default start method, spawn, starts each worker as a fresh
     interpreter that imports numpy, pandas, scipy.signal and mocapfda again
@@ -297,14 +315,18 @@ def _local_config(scheduler: Any) -> dict[str, Any]:
 
     import dask
 
+    if scheduler != "processes":
+        return {}
+    # one task per dispatch: a task here is a whole batch of files, and Dask's default for processes
+    # (6 tasks per chunk) handed 6 of 8 batches to one worker while the other sat idle
+    config: dict[str, Any] = {"chunksize": dask.config.get("chunksize", None) or 1}
     if (
-        scheduler == "processes"
-        and sys.platform.startswith("linux")
+        sys.platform.startswith("linux")
         and dask.config.get("multiprocessing.context", None) is None
         and "fork" in multiprocessing.get_all_start_methods()
     ):
-        return {"multiprocessing.context": "fork"}
-    return {}
+        config["multiprocessing.context"] = "fork"
+    return config
 
 
 # ---------------------------------------------------------------- files -> dataset

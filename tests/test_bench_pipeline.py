@@ -14,5 +14,6 @@ def test_plain_script_and_mocapfda_give_the_same_session_curves() -> None:
     # --scheduler processes (Dask workers writing the dataset) gives the same session curves
     assert record["processes_max_abs_diff_deg"] < 1e-9
     assert record["processes_vs_one_process"] == record["mocapfda_s"] / record["processes_s"]
-    assert len(record["ratio_vs_plain_per_round"]) == 1
+    assert len(record["ratio_vs_plain_per_round"]) == 1 and len(record["parallel_ceiling_per_round"]) == 1
+    assert record["parallel_ceiling"] > 0
     assert "trials/s" in markdown(record) and "--scheduler processes" in markdown(record)
