@@ -177,7 +177,7 @@ def test_growthsmooth_demo_matches_r() -> None:
 # ---------------------------------------------------------------- goodsindex.R
 
 
-@pytest.mark.slow  # R: 10 s; here 171-208 s measured (smooth_basis on 976 order-6 B-splines)
+@pytest.mark.slow  # R: 10 s; here about 12 s (smooth_basis on 976 order-6 B-splines, refined in double width)
 def test_goodsindex_demo_matches_r() -> None:
     from crosscheck.demos import goodsindex, run_r_demo
 

@@ -40,6 +40,8 @@ from ._fdops import eval_fd, mean_fd
 from ._fdpar import FdPar, fdpar
 from ._integrals import check_mode, penalty
 from ._layout import coefs_to_r, split_basis
+from ._linesearch import stepchk as _stepchk
+from ._linesearch import stepit as _stepit
 from ._monotone import monfn, mongrad, monhess, pair_index, zerobasis
 from ._smooth import smooth_basis
 
@@ -710,101 +712,6 @@ def _newton_direction(flist: _Crit, hess: NDArray[np.float64]) -> NDArray[np.flo
     return np.asarray(deltac, dtype=float)
 
 
-def _stepchk(oldstep, cvec, deltac, limwrd, ind, climit, active):
-    """R's ``stepchk``: shorten a step that would take a coefficient past +-50."""
-    n = deltac.size
-    bot, top = climit[:n], climit[n:]
-    newstep = oldstep
-    stepi = oldstep * deltac
-    # R indexes the full vectors with a mask over `active` (recycled): reproduced
-    index = _recycled_mask(stepi[active] == stepi.min(), n)
-    if np.any(stepi[index] < bot[index] - cvec[index]) and np.any(deltac[index] != 0):
-        newstep = float(np.min((bot[index] - cvec[index]) / deltac[index]))
-        if limwrd[1]:
-            ind = 1
-        else:
-            limwrd[1] = True
-    else:
-        limwrd[1] = False
-    stepi = oldstep * deltac
-    index = _recycled_mask(stepi[active] == stepi.max(), n)
-    if np.any(stepi[index] > top[index] - cvec[index]) and np.any(deltac[index] != 0):
-        newstep = float(np.min((top[index] - cvec[index]) / deltac[index]))
-        if limwrd[0]:
-            ind = 1
-        else:
-            limwrd[0] = True
-    else:
-        limwrd[0] = False
-    return newstep, ind, limwrd
-
-
-def _recycled_mask(mask: NDArray[np.bool_], n: int) -> NDArray[np.bool_]:
-    """R's x[mask] with a logical mask shorter than x: the mask is recycled."""
-    if mask.size == 0:
-        return np.zeros(n, bool)
-    return np.resize(mask, n)
-
-
-def _cubic_step(a_lo, s_lo, a_hi, s_hi, f_lo, f_hi):
-    """The cubic-interpolation step of R's ``stepit`` between two points (or None)."""
-    z = (3.0 / (a_hi - a_lo)) * (f_lo - f_hi) + s_lo + s_hi
-    w = z * z - s_lo * s_hi
-    if abs(s_lo + s_hi + 2 * z) >= 1e-5 and w > 0:
-        w = np.sqrt(w)
-        return a_lo + (1 - ((s_hi + w - z) / (s_hi - s_lo + 2 * w))) * (a_hi - a_lo)
-    return None
-
-
-def _stepit(lm, ips, dblwrd, maxstep):
-    """R's ``stepit``: next trial step of the line search; lm rows (step, slope, f), 5 columns."""
-    test1 = lm[2, 4] <= lm[2, 0] + lm[0, 4] * lm[1, 0] / 20 and abs(lm[1, 4]) <= abs(lm[1, 0]) / 10
-    test2 = lm[2, 4] > lm[2, 0]
-    test3 = lm[1, 4] > 0
-    if (test1 or not test3) and test2:
-        ips = 0
-        if dblwrd[1]:
-            return lm, ips, 5, dblwrd
-        lm[0, 4] = min(lm[0, 4] / 2, maxstep)
-        lm[:, 1] = lm[:, 0]
-        lm[:, 2] = lm[:, 0]
-        dblwrd[0] = True
-        return lm, ips, 2, dblwrd
-    if test1:
-        return lm, ips, 0, dblwrd
-    if test3:
-        ips = 1
-        lm[:, 3] = lm[:, 4]
-        step = _cubic_step(lm[0, 2], lm[1, 2], lm[0, 4], lm[1, 4], lm[2, 2], lm[2, 4])
-        if step is None:
-            aerror = max(lm[0, 2], lm[0, 4])
-            step = lm[0, 2] - lm[1, 2] * ((lm[0, 4] - lm[0, 2]) / (lm[1, 4] - lm[1, 2]))
-            step = min(step, 2 * aerror)
-        lm[0, 4] = min(step, maxstep)
-        return lm, ips, 2, [False, False]
-    lm[:, 1] = lm[:, 2]
-    lm[:, 2] = lm[:, 4]
-    if ips == 1:
-        step = _cubic_step(lm[0, 4], lm[1, 4], lm[0, 3], lm[1, 3], lm[2, 4], lm[2, 3])
-        if step is None:
-            aerror = max(lm[0, 4], lm[0, 3])
-            step = lm[0, 4] - lm[1, 4] * ((lm[0, 3] - lm[0, 4]) / (lm[1, 3] - lm[1, 4]))
-            step = min(step, 2 * aerror)
-        lm[0, 4] = min(step, maxstep)
-        return lm, ips, 2, [False, False]
-    if (lm[1, 2] - lm[1, 1]) * (lm[0, 2] - lm[0, 1]) > 0:
-        step = _cubic_step(lm[0, 1], lm[1, 1], lm[0, 2], lm[1, 2], lm[2, 1], lm[2, 2])
-        if step is None:
-            step = lm[0, 1] - lm[1, 1] * ((lm[0, 2] - lm[0, 1]) / (lm[1, 2] - lm[1, 1]))
-        lm[0, 4] = min(step, maxstep)
-        return lm, ips, 2, [False, False]
-    if dblwrd[0]:
-        return lm, ips, 5, dblwrd
-    lm[0, 4] = min(2 * lm[0, 4], maxstep)
-    dblwrd[1] = True
-    return lm, ips, 2, dblwrd
-
-
 @r_names(WfdParobj="wfdparobj")
 def register_fd(
     y0fd: FDataBasis | None = None,
@@ -997,7 +904,7 @@ def register_fd(
                 flist = prob.criterion(dhfine, yreg, cvecnew)
                 lm[2, 4] = flist.f
                 lm[1, 4] = np.sum(deltac * flist.grad)
-                lm, ips, ind, dblwrd = _stepit(lm, ips, dblwrd, maxstep)
+                ips, ind, dblwrd = _stepit(lm, ips, dblwrd, maxstep)
                 trial = lm[0, 4]
                 if ind in (0, 5):
                     break
