@@ -1,0 +1,80 @@
+"""fda 6.3.0's demo scripts, third round (crosscheck/demos/: growth.R's sections 1 and 3), run live beside R's own demo.
+
+R runs the *installed* original (``run_r_demo``), with the literal substitutions a port lists where R
+6.3.0 cannot run its own demo (each explained in the port's docstring and shown failing here).
+``inprod="r"``: agreement within 1e-10 of each quantity's size unless a comment gives the measured
+difference and its cause.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from crosscheck.rbridge import r_status
+
+FDA_OK, FDA_WHY = r_status(require_fda=True)
+pytestmark = [
+    pytest.mark.live_r,
+    pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}"),
+    pytest.mark.filterwarnings("ignore::DeprecationWarning"),
+]
+
+
+def _rel(ours: Any, theirs: Any) -> float:
+    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
+    a = np.asarray(ours, dtype=float)
+    b = np.asarray(theirs, dtype=float)
+    assert a.size == b.size, (a.shape, b.shape)
+    return float(np.max(np.abs(a - b.reshape(a.shape, order="F"))) / np.max(np.abs(b)))
+
+
+# ---------------------------------------------------------------- growth.R, sections 1 and 3
+
+
+def test_growth_demo_stops_in_r_itself_at_deriv() -> None:
+    from crosscheck.demos import growth, run_r_demo
+
+    # section 3's deriv(mean.fd(hgtffd), 1): fda 6.3.0 does not register deriv.fd as an S3 method, so R's
+    # deriv is deriv.default, which refuses an fd (section 2 skipped and 2 girls, so that R gets there fast)
+    skip = {k: v for k, v in growth.r_replace_rest(2).items() if not k.startswith("deriv(")}
+    _, err = run_r_demo("growth", {"one": "1"}, skip)
+    assert err == "invalid variable names"
+    assert len(growth.r_replace_rest(2)) == 5
+
+
+@pytest.mark.slow  # 21 s measured: R 7 s, here 12 s (93 smooths and 3 registrations; section 3 twice)
+def test_growth_demo_sections_1_and_3_match_r() -> None:
+    from crosscheck.demos import growth, run_r_demo
+    from mocapfda import rfda
+
+    n = 3  # of the 54 girls registered (register.fd of all 54 takes minutes in R)
+    data = growth.load_data()
+    r, err = run_r_demo("growth", growth.R_RESULTS_REST, growth.r_replace_rest(n))
+    assert err == ""
+    py = growth.run_rest(data, n)
+    # section 1: 35 order-6 B-splines, D^4, lambda 1e-2, cond(Phi'Phi + lambda R) = 1.0e7, where smooth_basis
+    # refines its solve and R does not (DEVELOPERS.md, "SSE and GCV at bad conditioning"; the same smooth as
+    # growthreg.R's, tests/test_rfda_demos2.py). Measured: coefficients and heights 4.4e-10 (boys) and 4.5e-10
+    # (girls); velocities 6.8e-9 and 5.7e-9, accelerations 1.2e-8 and 7.2e-9 (differentiating amplifies the
+    # coefficients' rounding: the fine B-splines' slopes are ~10x their values per derivative)
+    for key in ("hgtmfd", "hgtffd", "hgtmhat", "hgtfhat"):
+        assert _rel(py[key], r[key]) < 2e-9, key
+    for key in ("velmhat", "velfhat"):
+        assert _rel(py[key], r[key]) < 3e-8, key
+    for key in ("accmhat", "accfhat"):
+        assert _rel(py[key], r[key]) < 5e-8, key
+    # section 3 from that smooth: the registration carries the smooth's 4.5e-10 along (measured Wfd 1.7e-8,
+    # yregfd 8.6e-9, yregmat 7.7e-9, warpmat 5.5e-10); below, from R's own smooth, it is compared alone
+    for key in ("yregfd", "yregmat", "Wfd", "warpmat"):
+        assert _rel(py[key], r[key]) < 1e-7, key
+    basis = rfda.create_bspline_basis((1.0, 18.0), 35, 6, data["age"])
+    hgtffd = rfda.fd(np.asarray(r["hgtffd"]).reshape(35, 54, order="F"), basis)
+    py2 = growth.run_rest(data, n, hgtffd=hgtffd)
+    # measured: Wfd 4.4e-13, yregfd 1.4e-13, yregmat 7.3e-14, warpmat 4.3e-14
+    for key in ("yregfd", "yregmat", "Wfd", "warpmat"):
+        assert _rel(py2[key], r[key]) < 1e-10, key
+    assert np.max(np.abs(py2["Wfd"])) > 0.1  # the warps are not the identity: the comparison could fail
+    assert len(py["figures"]) == 39 + 54 + n
