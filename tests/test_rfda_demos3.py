@@ -78,3 +78,19 @@ def test_growth_demo_sections_1_and_3_match_r() -> None:
         assert _rel(py2[key], r[key]) < 1e-10, key
     assert np.max(np.abs(py2["Wfd"])) > 0.1  # the warps are not the identity: the comparison could fail
     assert len(py["figures"]) == 39 + 54 + n
+
+
+# ---------------------------------------------------------------- handwrit.R
+
+
+def test_bspline_penalty_at_handwrit_basis_matches_r() -> None:
+    # handwrit.R's basis: 1406 order-7 B-splines on [0, 2300], D^5 (the penalty is now one BLAS product
+    # over the intervals, rfda/_kinds/_bspline.py; it took 20 s in a five-index einsum)
+    from crosscheck.rbridge import get_session
+    from mocapfda import rfda
+
+    basis = rfda.create_bspline_basis((0.0, 2300.0), 1406, 7)
+    ours = rfda.eval_penalty(basis, 5, inprod="r")
+    theirs = get_session().function("function() eval.penalty(create.bspline.basis(c(0, 2300), 1406, 7), int2Lfd(5))")()
+    assert _rel(ours, theirs) < 1e-10
+    assert np.count_nonzero(np.asarray(theirs)) > 1406  # banded, not diagonal: the comparison could fail

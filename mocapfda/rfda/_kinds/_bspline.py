@@ -147,7 +147,11 @@ class BSplineKind(BasisKind):
         )
         expo = powers[:, None] + powers[None, :] + 1
         hilbert = delta[:, None, None] ** expo / expo  # int_0^delta u^(p+q) du
-        return np.einsum("kfp,kpq,kgq->fg", taylor, hilbert, taylor)
+        # sum over intervals k and powers p, q as one matrix product (BLAS): numpy's einsum does not
+        # reorder a three-operand contraction, and looped over k, f, g, p, q it took 20 s at 1406 B-splines
+        # (handwrit.R's basis); this is well under a second there
+        weighted = np.einsum("kfp,kpq->fkq", taylor, hilbert).reshape(self.nbasis, -1)
+        return weighted @ taylor.transpose(0, 2, 1).reshape(-1, self.nbasis)
 
     def r_penalty(self, lfd: _RLfd, rng: tuple[float, float], numeric: RInprod) -> NDArray[np.float64]:
         """R's ``bsplinepen`` dispatch (exact, midpoint, monomial or inprod)."""
