@@ -1,4 +1,4 @@
-"""fda 6.3.0's demo scripts, third round (crosscheck/demos/: growth.R's sections 1 and 3), run live beside R's own demo.
+"""fda 6.3.0's demo scripts, third round (growth.R's sections 1 and 3, handwrit.R's first part), live beside R.
 
 R runs the *installed* original (``run_r_demo``), with the literal substitutions a port lists where R
 6.3.0 cannot run its own demo (each explained in the port's docstring and shown failing here).
@@ -94,3 +94,41 @@ def test_bspline_penalty_at_handwrit_basis_matches_r() -> None:
     theirs = get_session().function("function() eval.penalty(create.bspline.basis(c(0, 2300), 1406, 7), int2Lfd(5))")()
     assert _rel(ours, theirs) < 1e-10
     assert np.count_nonzero(np.asarray(theirs)) > 1406  # banded, not diagonal: the comparison could fail
+
+
+@pytest.mark.slow  # 27 s measured: R 25 s alone (its smooth and 65 pages), here 15 s, run in parallel
+def test_handwrit_demo_first_part_against_r() -> None:
+    from crosscheck.demos import handwrit, run_r_demo
+    from mocapfda import rfda
+
+    r, err = run_r_demo("handwrit", handwrit.R_RESULTS, handwrit.R_REPLACE)
+    assert err == handwrit.R_STOP  # R stopped where the port ends (the PDA with forcing functions, odesolv)
+    data = handwrit.load_data()
+    py = handwrit.run(data)
+    # NOT within 1e-10: 1406 order-7 B-splines on 1401 points, D^5, lambda 1e8, cond(Phi'Phi + lambda R)
+    # = 2.5e12 (measured with numpy). Measured differences (of each quantity's size): coefficients 4.4e-4,
+    # df 4.9e-6, gcv 5.4e-4, the mean script 4.7e-4, all at the ends (t = 0): on [82, 2218] ms the mean
+    # script differs by 1.4e-6 and the acceleration magnitude by 6.3e-5 (8% and 13% for the mean's second
+    # and third derivatives at the ends). Neither solve is accurate there: both leave a normal-equation
+    # residual of 5e-5 (R 6.3e-5, ours 5.3e-5), and R's penalised SSE is the lower, 9.447e-5 against our
+    # 9.694e-5 (2.6%): at this conditioning smooth_basis's refinement does not reach R's minimiser.
+    assert _rel(py["df"], r["df"]) < 2e-5
+    assert _rel(py["fdameanfeature"], r["fdameanfeature"]) < 1e-6
+    inner = slice(50, 1351)  # t in [82, 2218] ms (1401 points, 1.64 ms apart)
+    assert _rel(py["fdameanmat"][inner], np.asarray(r["fdameanmat"])[inner]) < 1e-5
+    assert _rel(py["D2mag"][inner], np.asarray(r["D2mag"])[inner]) < 5e-4
+    assert _rel(py["fdafd"], r["fdafd"]) < 2e-3
+    assert _rel(py["gcv"], r["gcv"]) < 2e-3
+    # the penalised SSE of both solutions, computed here with numpy from the data and R's criterion
+    y = data["handwrit"].reshape(1401, -1)
+    basis = rfda.create_bspline_basis((0.0, 2300.0), 1406, 7)
+    phi = np.asarray(rfda.eval_basis(np.linspace(0, 2300, 1401), basis))
+    pen = rfda.eval_penalty(basis, 5, inprod="r")
+
+    def pensse(c: Any) -> float:
+        c = np.asarray(c, dtype=float).reshape(1406, -1)  # (basis, script, coordinate) as y
+        return float(np.sum((phi @ c - y) ** 2) + 1e8 * np.einsum("ij,ik,kj->", c, pen, c))
+
+    ours, theirs = pensse(py["fdafd"]), pensse(r["fdafd"])
+    assert theirs <= ours < 1.05 * theirs
+    assert len(py["figures"]) == 1 + 1 + 21 + 20 + 2 + 20
