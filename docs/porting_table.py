@@ -114,7 +114,10 @@ DEMOS = [
     " tests/test_rfda_demos.py |",
     "| pinch | to its last line (`lsfit` on 16 NA) | `pinch.py` | tests/test_crosscheck_demos.py |",
     "| handwrit.pda | yes | `handwrit_pda.py` | tests/test_crosscheck_demos.py |",
-    "| growth | yes (minutes); section 2 ported | `growth.py` | tests/test_crosscheck_demos.py (4 children) |",
+    "| growth | no: section 3's `deriv(mean.fd(hgtffd), 1)` reaches `deriv.default` (\"invalid variable names\";"
+    " `deriv.fd` is not a registered S3 method); sections 1-3 ported | `growth.py` |"
+    " tests/test_crosscheck_demos.py (section 2, 4 children), tests/test_rfda_demos3.py (sections 1, 3; 3 girls"
+    " registered) |",
     "| gait | no: `eval.bifd` refuses the matrix `gaittime`; `plotreg.fd` does not exist; `mean(fd)` and"
     " `deriv(fd, 2)` do not reach `mean.fd`/`deriv.fd` (not registered S3 methods) | `gait.py` |"
     " tests/test_rfda_demos2.py |",
@@ -126,7 +129,10 @@ DEMOS = [
     " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
     "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
     "| canadian-weather | not ported yet | | |",
-    "| handwrit | not ported yet | | |",
+    "| handwrit | no: stops after the X coordinate's PDA (\"$ operator is invalid for atomic vectors\") |"
+    " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
+    " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
+    " explained there) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points | not ported | |",
     "| ElectricDemand | no: stops in its regression loop (\"invalid 'times' argument\") | not ported | |",
     "",
