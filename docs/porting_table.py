@@ -114,7 +114,7 @@ DEMOS = [
     " tests/test_rfda_demos.py |",
     "| pinch | to its last line (`lsfit` on 16 NA) | `pinch.py` | tests/test_crosscheck_demos.py |",
     "| handwrit.pda | yes | `handwrit_pda.py` | tests/test_crosscheck_demos.py |",
-    "| growth | no: section 3's `deriv(mean.fd(hgtffd), 1)` reaches `deriv.default` (\"invalid variable names\";"
+    '| growth | no: section 3\'s `deriv(mean.fd(hgtffd), 1)` reaches `deriv.default` ("invalid variable names";'
     " `deriv.fd` is not a registered S3 method); sections 1-3 ported | `growth.py` |"
     " tests/test_crosscheck_demos.py (section 2, 4 children), tests/test_rfda_demos3.py (sections 1, 3; 3 girls"
     " registered) |",
@@ -129,7 +129,7 @@ DEMOS = [
     " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
     "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
     "| canadian-weather | not ported yet | | |",
-    "| handwrit | no: stops after the X coordinate's PDA (\"$ operator is invalid for atomic vectors\") |"
+    '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors") |'
     " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
     " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
     " explained there) |",

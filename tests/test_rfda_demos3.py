@@ -84,7 +84,7 @@ def test_growth_demo_sections_1_and_3_match_r() -> None:
 
 
 def test_bspline_penalty_at_handwrit_basis_matches_r() -> None:
-    # handwrit.R's basis: 1406 order-7 B-splines on [0, 2300], D^5 (the penalty is now one BLAS product
+    # handwrit.R's basis: 1406 order-7 B-splines on [0, 2300], D^5 (above 500 the penalty is one BLAS product
     # over the intervals, rfda/_kinds/_bspline.py; it took 20 s in a five-index einsum)
     from crosscheck.rbridge import get_session
     from mocapfda import rfda

@@ -147,9 +147,13 @@ class BSplineKind(BasisKind):
         )
         expo = powers[:, None] + powers[None, :] + 1
         hilbert = delta[:, None, None] ** expo / expo  # int_0^delta u^(p+q) du
-        # sum over intervals k and powers p, q as one matrix product (BLAS): numpy's einsum does not
-        # reorder a three-operand contraction, and looped over k, f, g, p, q it took 20 s at 1406 B-splines
-        # (handwrit.R's basis); this is well under a second there
+        if self.nbasis <= 500:
+            # the five-index loop's summation order, which the ill-conditioned GCV checks against R were
+            # measured with (tests/test_rfda_conditioning.py: a BLAS order moves GCV by 1e-12 there)
+            return np.einsum("kfp,kpq,kgq->fg", taylor, hilbert, taylor)
+        # above 500 B-splines: sum over intervals k and powers p, q as one matrix product (BLAS): numpy's
+        # einsum does not reorder a three-operand contraction, and looped over k, f, g, p, q it took 20 s at
+        # 1406 B-splines (handwrit.R's basis); this is well under a second there
         weighted = np.einsum("kfp,kpq->fkq", taylor, hilbert).reshape(self.nbasis, -1)
         return weighted @ taylor.transpose(0, 2, 1).reshape(-1, self.nbasis)
 
