@@ -13,7 +13,7 @@ To run sections 1 and 3 alone, R runs the original with :func:`r_replace_rest`'s
   compared by their own test;
 * ``children <- 1:54`` becomes ``children <- 1:nchildren`` (section 3's subset, above);
 * ``deriv(...)`` becomes ``deriv.fd(...)``: fda 6.3.0 exports ``deriv.fd`` without registering it as an
-  S3 method, so R's ``deriv`` is ``deriv.default``, which stops on an fd ("invalid formula"); the port
+  S3 method, so R's ``deriv`` is ``deriv.default``, which stops on an fd ("invalid variable names", measured); the port
   calls ``deriv_fd`` as R's ``deriv.fd``.
 """
 
