@@ -80,18 +80,14 @@ _EXPORTS: dict[str, str] = {
     "session_effect_test": "mocapfda.inference",
 }
 
-#: Subpackages and modules reachable as attributes (``mocapfda.rfda.pca_fd``).
-_SUBMODULES = ("rfda", "io", "simulate", "experiments", "scale", "placement", "metrics", "sessions")
-
 __all__ = [*_EXPORTS, "__version__"]
 
 
 def __getattr__(name: str) -> Any:
-    if name in _SUBMODULES:
-        return importlib.import_module(f"mocapfda.{name}")
     if not name.startswith("_") and importlib.util.find_spec(f"mocapfda.{name}") is not None:
-        # `from mocapfda import joint_centres` asks here first: the module itself, without building
-        # the hint below (which imports rfda, and with it scikit-fda, in every new worker process)
+        # every subpackage and module is an attribute (``mocapfda.rfda.pca_fd``); `from mocapfda import
+        # joint_centres` asks here first, so it must not build the hint below (which imports rfda, and
+        # with it scikit-fda, in every new worker process)
         return importlib.import_module(f"mocapfda.{name}")
     try:
         module = _EXPORTS[name]
