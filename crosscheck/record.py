@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from crosscheck.cases import BASIS_CASES, FIT_CASES, make_inputs
+from crosscheck.cases_analyses import ANALYSES_CASES, record_analyses
 from crosscheck.cases_fdops import FDOPS_CASES, record_fdops
 from crosscheck.cases_smooth import SMOOTH_CASES, record_smooth_fixtures
 from crosscheck.rbridge import RUnavailable, get_session
@@ -63,10 +64,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--only",
-        choices=("all", "fdops", "registration"),
+        choices=("all", "fdops", "registration", "analyses"),
         default="all",
-        help="fdops / registration: record only the issue-12 function cases (crosscheck/cases_fdops.py) "
-        "or the registration cases (crosscheck/cases_registration.py)",
+        help="fdops / registration / analyses: record only the issue-12 function cases (crosscheck/cases_fdops.py), "
+        "the registration cases (crosscheck/cases_registration.py) or the issue-25 analyses "
+        "(crosscheck/cases_analyses.py, into out/analyses)",
     )
 
 
@@ -78,10 +80,13 @@ def run(args: argparse.Namespace) -> int:
         only = getattr(args, "only", "all")
         if only == "registration":  # crosscheck/cases_registration.py, into out/registration
             index = record_registration_fixtures(Path(args.out) / "registration")
+        elif only == "analyses":  # crosscheck/cases_analyses.py, into out/analyses
+            index = record_analyses(Path(args.out) / "analyses")
         else:
             index = record_fixtures(args.out, only)
             if only == "all":
                 record_registration_fixtures(Path(args.out) / "registration")
+                record_analyses(Path(args.out) / "analyses")
     except RUnavailable as exc:
         print(f"crosscheck record: {exc}", file=sys.stderr)
         return 2
@@ -91,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
     counts = (
         f"{len(REGISTRATION_CASES)} registration cases and the porting vignette's script"
         if getattr(args, "only", "all") == "registration"
+        else f"{len(ANALYSES_CASES)} issue-25 analyses cases"
+        if getattr(args, "only", "all") == "analyses"
         else f"{len(FDOPS_CASES)} function cases"
         if getattr(args, "only", "all") == "fdops"
         else f"{len(FIT_CASES)} fit cases, {len(BASIS_CASES)} basis cases, {len(FDOPS_CASES)} function cases "
