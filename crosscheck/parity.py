@@ -51,6 +51,14 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
+from crosscheck.cases_analyses import (
+    ANALYSES_CASES_BY_NAME,
+    ANALYSES_DIR,
+    analyses_checks,
+    analyses_inputs,
+    load_analyses_fixtures,
+    r_analyses_case,
+)
 from crosscheck.cases_fdops import (
     FDOPS_CASES,
     FdopsCase,
@@ -175,6 +183,32 @@ def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
     return checks
 
 
+def _analyses_checks(mode: str, directory: Path, names: list[str], seed: int | None) -> list[Check]:
+    """The analyses cases, live (R now; ``seed`` gives fresh inputs) or against their recording."""
+    if mode == "live":
+        pairs = {}
+        for name in names:
+            case = ANALYSES_CASES_BY_NAME[name]
+            case = case if seed is None else dataclasses.replace(case, seed=seed)
+            inputs = analyses_inputs(case)
+            pairs[name] = (case, inputs, r_analyses_case(case, inputs))
+    else:
+        directory = directory if (directory / "index.json").is_file() else ANALYSES_DIR
+        try:
+            recorded = load_analyses_fixtures(directory)[2]
+        except FileNotFoundError as exc:
+            return [Check.missing("analyses", "fixture", "r", str(exc))]
+        pairs = {n: (ANALYSES_CASES_BY_NAME[n], *recorded[n]) for n in names if n in recorded}
+    checks: list[Check] = []
+    for name in names:
+        if name not in pairs:
+            checks.append(Check.missing_fixture(name))
+            continue
+        case, inputs, r_out = pairs[name]
+        checks += analyses_checks(case, inputs, r_out)
+    return checks
+
+
 def run_parity(
     mode: str = "auto",
     seed: int | None = None,
@@ -213,10 +247,12 @@ def run_parity(
     registration = [
         n for n in (REGISTRATION_CASES_BY_NAME if cases is None else wanted) if n in REGISTRATION_CASES_BY_NAME
     ]
-    wanted = [name for name in wanted if name not in REGISTRATION_CASES_BY_NAME]
+    # fRegress, permutation tests, monotone / positive smooths, CCA, PDA: crosscheck.cases_analyses
+    analyses = [n for n in (ANALYSES_CASES_BY_NAME if cases is None else wanted) if n in ANALYSES_CASES_BY_NAME]
+    wanted = [name for name in wanted if name not in REGISTRATION_CASES_BY_NAME and name not in analyses]
     unknown = [name for name in wanted if name not in all_cases and name not in smooth_names]
     if unknown:
-        known = sorted(all_cases) + smooth_names + sorted(REGISTRATION_CASES_BY_NAME)
+        known = sorted(all_cases) + smooth_names + sorted(REGISTRATION_CASES_BY_NAME) + sorted(ANALYSES_CASES_BY_NAME)
         raise ValueError(f"unknown case(s) {unknown}; known: {known}")
     if mode == "auto":
         ok, why = r_status(require_fda=True)
@@ -301,6 +337,9 @@ def run_parity(
         except FileNotFoundError as exc:
             checks.append(Check.missing("registration", "fixture", "r", str(exc)))
         descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
+    if analyses:
+        checks += _analyses_checks(used, Path(fixtures) / "analyses", analyses, seed)
+        descriptions.update({n: ANALYSES_CASES_BY_NAME[n].describe() for n in analyses})
     return ParityResult(
         mode=used,
         versions=versions,
