@@ -133,8 +133,13 @@ DEMOS = [
     " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
     " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
     " explained there) |",
-    "| lip | no: its first smooth asks 53 basis functions of 51 points | not ported | |",
-    "| ElectricDemand | no: stops in its regression loop (\"invalid 'times' argument\") | not ported | |",
+    "| lip | no: its first smooth asks 53 basis functions of 51 points (6.3.0's `smooth.basisPar` default"
+    " `lambda` is 0, earlier 1/diff(range)); `landmarkreg`'s new 4th argument `x0lim` takes the positional"
+    " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: to the forcing functions; not from"
+    " `odesolv` on (not ported) | tests/test_rfda_demos4.py (smooths at cond 3.5e8 and 6.0e7: 1e-8, explained"
+    " there) |",
+    "| ElectricDemand | no: its last loop's `fRegressResult$yhatfd$fd` partially matches `yhatfdobj$fdnames`"
+    " (\"invalid 'times' argument\"); data from fds | `electric_demand.py` | tests/test_rfda_demos4.py |",
     "",
 ]
 

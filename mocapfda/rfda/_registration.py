@@ -402,6 +402,12 @@ def landmarkreg(
     if nvar != 1:
         raise ValueError("landmarkreg registers one variable; pass fd.coordinates[j]")
     rangeval = domain_of(ybasis)
+    if isinstance(x0lim, (FdPar, Basis, FDataBasis)):
+        # R 6.3.0 put x0lim fourth, so older scripts (fda's demo/lip.R) pass WfdPar there by position
+        raise TypeError(
+            f"x0lim (the 4th argument) got a {type(x0lim).__name__}: the W of the warps goes in wfdpar. As in "
+            "R fda 6.3.0, x0lim comes before WfdPar; pass it by name: landmarkreg(fd, ximarks, x0marks, wfdpar=...)"
+        )
     lim0 = rangeval if x0lim is None else tuple(float(v) for v in np.asarray(x0lim, float).ravel())
     if len(lim0) != 2 or not lim0[0] < lim0[1]:
         raise ValueError(f"x0lim must be two increasing numbers; got {x0lim!r}")
