@@ -158,6 +158,9 @@ def test_lip_demo_matches_r() -> None:
         if key not in ("lipmeanmarks", "WfdParEqual"):
             assert _rel(py[key], r[key]) < 1e-7, key
     assert len(py["figures"]) == 13
+    # the swapped-in lambda (1/0.35, the earlier default) is what the script's next comment describes:
+    # "lines too straight ... Too much smoothing" (2.0 degrees of freedom: straight lines)
+    assert 2.0 < py["df3"] < 2.1
     # from R's own lipfd, everything after the smooth agrees (measured: harmonics 5.5e-11, scores 1.2e-11,
     # values 2.5e-12, regfd 1.0e-13, PDA weights 3.6e-14, force 4.7e-13)
     basis = rfda.create_bspline_basis((0.0, 0.35), 55, 6, data["liptime"])

@@ -20,7 +20,8 @@ curve); its evident intent is the fitted curves themselves: :data:`R_REPLACE` ha
 
 ``plotfit.fd`` draws one figure per curve in R (3556 for the first call); the port draws
 ``cases`` panels of each :class:`~mocapfda.rfda.PlotfitFd` and ``cases`` figures of the final
-per-Sunday loop (R: all 503), all of them by default.
+per-Sunday loop (R: all 503), all of them by default, as R (measured: one PlotfitFd of 503 panels takes
+11 s to draw here, so the whole demo's figures take minutes; ``cases=3`` draws 21 figures in all).
 """
 
 from __future__ import annotations

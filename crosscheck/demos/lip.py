@@ -10,7 +10,8 @@ and three later lines stop or go wrong too; :data:`R_REPLACE` has R run these li
   defaults to ``lambda = 0``. When the script was written (2008) the default was
   ``lambda = 1/diff(range(argvals))`` (an earlier fda's ``smooth.basisPar``), and the script's
   next comment, "Too much smoothing. SOLUTION: Use much less smoothing than the default", reads
-  that positive default. R runs ``lambda=1/diff(range(liptime))`` (1/0.35), as the port does.
+  that positive default: at 1/0.35 the fit has 2.0 degrees of freedom (measured 2.0019), straight
+  lines, as the comment says. R runs ``lambda=1/diff(range(liptime))``, as the port does.
 * ``landmarkreg(lipfd, as.matrix(lipmarks), lipmeanmarks, WfdPar)``: "'list' object cannot be
   coerced to type 'double'". fda 6.3.0 put ``x0lim`` fourth in ``landmarkreg``'s arguments, so
   the positional ``WfdPar`` lands in ``x0lim``; R runs ``WfdPar=WfdPar`` (the port passes it by
@@ -110,7 +111,8 @@ def run(data: dict[str, Any], inprod: str = "r", lipfd: Any = None) -> dict[str,
     names = ["time(seconds)", "replications", "mm"]
     # lipfd3 <- smooth.basisPar(liptime, lip)$fd   (R runs lambda=1/diff(range(liptime)): module docstring)
     lam0 = 1 / float(np.ptp(liptime))
-    lipfd3 = rfda.smooth_basis_par(liptime, lip, lambda_=lam0, inprod=inprod).fd
+    lipfit3 = rfda.smooth_basis_par(liptime, lip, lambda_=lam0, inprod=inprod)
+    lipfd3 = lipfit3.fd
     lipfd3 = rfda.with_fdnames(lipfd3, names)  # names(lipfd3$fdnames) <- c("time(seconds)", "replications", "mm")
     _three_panels(lipfd3, ("mm", "mm / sec", "mm / sec / sec"), figures)  # plot(lipfd3, ...) x 3
     # lipfd3.12 <- smooth.basisPar(liptime, lip, lambda=1e-12)$fd
@@ -212,6 +214,7 @@ def run(data: dict[str, Any], inprod: str = "r", lipfd: Any = None) -> dict[str,
     # result <- odesolv(bwtestlist) and everything after it: not ported (odesolv is not in mocapfda.rfda)
     return {
         "lipfd3": rfda.coefs_to_r(lipfd3),
+        "df3": lipfit3.df,  # not kept by the demo: the docstring's "straight lines" (2.0 degrees of freedom)
         "lipfd3.12": rfda.coefs_to_r(lipfd3_12),
         "lipfd5": rfda.coefs_to_r(lipfd5),
         "lipfd": rfda.coefs_to_r(lipfd),
