@@ -199,15 +199,12 @@ def test_electricdemand_demo_stops_in_r_itself_and_why() -> None:
 
 def _printed_tables() -> list[np.ndarray]:
     """The three (loglam, df, gcv) tables the installed demo's comments show (R's printed output)."""
-    import subprocess
+    from crosscheck.demos import r_data
 
-    path = subprocess.run(
-        ["Rscript", "-e", 'cat(system.file("demo", "ElectricDemand.R", package = "fda"))'],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.strip()
-    rows = re.findall(r"^#\s*\[(\d+),\]\s+(\S+)\s+(\S+)\s+(\S+)\s*\**\s*$", open(path).read(), flags=re.M)
+    path = str(_first(r_data('system.file("demo", "ElectricDemand.R", package = "fda")')))
+    rows = re.findall(
+        r"^#\s*\[(\d+),\]\s+(\S+)\s+(\S+)\s+(\S+)\s*\**\s*$", open(path, encoding="utf-8").read(), flags=re.M
+    )
     table = np.array([[float(v) for v in row[1:]] for row in rows])
     return [table[k : k + 9] for k in range(0, len(table), 9)]
 
