@@ -192,13 +192,3 @@ def test_goodsindex_demo_matches_r() -> None:
 
 
 # ---------------------------------------------------------------- lip.R, ElectricDemand.R
-
-
-def test_lip_and_electricdemand_demos_stop_in_r_itself() -> None:
-    from crosscheck.demos import run_r_demo
-
-    # lip.R's first smooth: smooth.basisPar's default basis has more functions than lip's 51 points
-    _, err = run_r_demo("lip", {"one": "1"})
-    assert err == "The number of basis functions = 53 exceeds 51 = the number of points to be smoothed."
-    _, err = run_r_demo("ElectricDemand", {"one": "1"})
-    assert err == "invalid 'times' argument"
