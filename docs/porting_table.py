@@ -128,7 +128,10 @@ DEMOS = [
     "| growthsetup | no: reads `../data/hgtm.txt` (not installed); fda's `growth` data set replaces it |"
     " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
     "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
-    "| canadian-weather | not ported yet | | |",
+    "| canadian-weather | no: lines 817-1588 stop at `lsfit` on `varmx.pca.fd`'s 4 values (\"only 0 cases,"
+    " but 2 variables\"), then call `fRegressStderr`, `fRegressCV` and fda 2.x's `linmod` (not in fda 6.3.0) |"
+    " `canadian_weather_models.py`: lines 817-1588 (with set-up lines 87, 91, 691-692) |"
+    " tests/test_rfda_canadian_weather_2.py (5 permutations per `Fperm.fd`, 3 lambdas, 11x11 `linmod` basis) |",
     '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors") |'
     " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
     " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
