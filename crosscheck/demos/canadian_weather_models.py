@@ -39,7 +39,8 @@ instead (each must occur in the text; measured errors in quotes):
   (all ones) is dropped: R 6.3.0's linmod fails with any ``wtvec``. The bivariate basis is
   ``linmod_nbasis`` Fourier functions in s and t (65 in the demo: ``daytempfd``'s and
   ``lnprecfd``'s bases; R takes about a minute there, so the live test uses 11).
-* ``mean(lnprecfd)``: fda 6.3.0 exports ``mean.fd`` without registering it as an S3 method; it is
+* ``mean(lnprecfd)``: fda 6.3.0 exports ``mean.fd`` without registering it as an S3 method, so R's
+  ``mean.default`` answers NA ("argument is not numeric or logical: returning NA"); ``mean.fd`` is
   called by name.
 * ``wtvec <- wtcheck(n, 1/VanPrecvarhat)`` (the last block) gives wtcheck's list, which
   ``smooth.pos`` refuses ("WTVEC of wrong length"); its ``$wtvec`` is taken.
@@ -343,7 +344,7 @@ def load_data() -> dict[str, Any]:
                 log10prec=CanadianWeather$dailyAv[,,"log10precip"], region=as.character(CanadianWeather$region),
                 place=as.character(CanadianWeather$place), day5=as.numeric(day.5), weeks=as.numeric(weeks))"""
     )
-    out = {k: np.asarray(cw[k], dtype=float) for k in ("temp", "prec", "log10prec", "day5", "weeks")}
+    out: dict[str, Any] = {k: np.asarray(cw[k], dtype=float) for k in ("temp", "prec", "log10prec", "day5", "weeks")}
     out["region"] = [str(s) for s in np.asarray(cw["region"]).ravel()]
     out["place"] = [str(s) for s in np.asarray(cw["place"]).ravel()]
     return out
@@ -788,3 +789,16 @@ def _points_lines(t: np.ndarray, y: np.ndarray, curves: tuple[np.ndarray, ...], 
         ax.plot(t, c, linewidth=2, label=lab)
     ax.legend()
     return fig
+
+
+if __name__ == "__main__":
+    # the demo's settings: 200 permutations, 21 lambdas, linmod on 65 x 65 Fourier functions (minutes)
+    dat = load_data()
+    n_t = sum(z in ("Atlantic", "Pacific") for z in dat["region"])  # tperm.fd permutes both zones' stations
+    res = run(dat, {"tperm": r_perms(1, 200, n_t), "Fperm": r_perms(2, 200, 36), "Fperm2": r_perms(3, 200, 35)})
+    print(f"Atlantic vs Pacific: Tobs {res['t_res'].Tobs:.3f}, p = {res['t_res'].pval:.3f}")
+    print(f"zone F test: Fobs {res['F_res'].Fobs:.3f}, p = {res['F_res'].pval:.3f}")
+    print(
+        f"annual precipitation: R^2 {res['s2_Rsqrd']:.4f}, CV minimum at log10 lambda {res['s_loglam'][np.argmin(res['s_SSE_CV'])]}"
+    )
+    print(f"{len(res['figures'])} figures drawn")
