@@ -40,7 +40,11 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "as.array3": (None, "R array helper; numpy reshapes (coefs_to_r gives R's 3-D layout)"),
     "as.fd": (None, "conversion of R objects (fdSmooth, smooth.spline, function); results here are FDataBasis"),
     "as.POSIXct1970": (None, "date helper for R's time classes; not about functional data"),
-    "axisIntervals": (None, "axis labelling helper for R graphics; matplotlib sets ticks"),
+    "axisIntervals": (
+        None,
+        "axis labelling helper for R graphics; matplotlib sets ticks"
+        " (crosscheck/demos/canadian_weather_smoothing.py draws its month and quarter intervals)",
+    ),
     "axesIntervals": (None, "axis labelling helper for R graphics; matplotlib sets ticks"),
     "basisfd": (None, "R's basis constructor; the bases are scikit-fda Basis objects (create_*_basis)"),
     "bifd": ("Bifd", "a dataclass of coefficients and the two bases"),
