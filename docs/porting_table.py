@@ -128,7 +128,7 @@ DEMOS = [
     "| growthsetup | no: reads `../data/hgtm.txt` (not installed); fda's `growth` data set replaces it |"
     " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
     "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
-    "| canadian-weather | lines 1-816: yes (R's whole demo runs for minutes: the 365-basis penalty is integrated 48 times) | `canadian_weather_smoothing.py`: lines 1-816 (smoothing, GCV loops, plotfit.fd, smooth.fdPar, var.fd / cor.fd surfaces, temperature-precipitation correlation) | tests/test_rfda_canadian_weather_1.py (R's lines 1-816, the penalty computed once, the GCV loops at 9 of 15 lambdas) |",
+    "| canadian-weather | lines 1-816: yes (R's whole demo runs for minutes: the 365-basis penalty is integrated 48 times) | `canadian_weather_smoothing.py`: lines 1-816 (smoothing, GCV loops, plotfit.fd, smooth.fdPar, var.fd / cor.fd surfaces, temperature-precipitation correlation) | tests/test_rfda_canadian_weather_1.py (R's lines 1-816, the penalty computed once, the GCV loops at 8 of 15 lambdas) |",
     '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors") |'
     " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
     " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"

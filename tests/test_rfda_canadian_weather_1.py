@@ -25,8 +25,9 @@ pytestmark = [
 
 # the two GCV loops shortened from R's -5:9 (by r_replace(loglam), in R and in the port alike): every
 # smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's refined solve (4-5 s each, DEVELOPERS.md
-# "SSE and GCV"), so the loops keep all their cheap values and two of the eight dear ones
-LOGLAM = (-5, -4, -3, -2, -1, 0, 1, 4, 7)
+# "SSE and GCV"), so the loops keep their seven cheap values and one dear one, 1e6: precipitation's GCV
+# minimum, and the 8th row, the first that R's plot of Prec.smoothStats[8:16,] draws
+LOGLAM = (-5, -4, -3, -2, -1, 0, 1, 6)
 
 
 def _rel(ours: Any, theirs: Any) -> float:
@@ -61,8 +62,8 @@ def test_r_replace_shortens_both_loops() -> None:
     full = cw.r_replace()
     assert "Temp.loglam <- (-5):9" not in full  # R's own loops unless asked
     short = cw.r_replace(LOGLAM)
-    assert short["Temp.loglam <- (-5):9"] == "Temp.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 4, 7)"
-    assert short["Prec.loglam <- -5:9"] == "Prec.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 4, 7)"
+    assert short["Temp.loglam <- (-5):9"] == "Temp.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 6)"
+    assert short["Prec.loglam <- -5:9"] == "Prec.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 6)"
 
 
 def test_axis_intervals_puts_labels_between_the_ticks() -> None:
@@ -77,7 +78,10 @@ def test_axis_intervals_puts_labels_between_the_ticks() -> None:
     assert list(ax.get_xticks(minor=True)) == [5.0, 15.0]
 
 
-@pytest.mark.slow  # the port's 17 smooths at cond > 1e4 (4-5 s each): about 90 s of CPU with R's 10 s
+# Over the ~30 s aim, measured 107 s of CPU (124 s wall on 2 shared cores), R's lines about 12 s of it:
+# the port's 15 fits at lambda >= 100 (cond > 1e4) take mocapfda's refined solve, about 5 s each, mostly
+# refining y2cmap against the double-width normal matrix; each is a smooth the demo's later lines use.
+@pytest.mark.slow
 def test_canadian_weather_lines_1_816_match_r() -> None:
     from crosscheck.demos import canadian_weather_smoothing as cw
     from crosscheck.demos import run_r_demo
