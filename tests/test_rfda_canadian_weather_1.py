@@ -39,6 +39,7 @@ def _rel(ours: Any, theirs: Any) -> float:
     return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
 
 
+@pytest.mark.slow  # R integrates the 365 x 365 penalty twice: about 5 s of CPU, 15 s wall measured
 def test_penalty_computed_once_gives_r_the_same_fit() -> None:
     """r_replace()'s ``penmat=penmat365`` changes nothing in R's smooth.basisPar (it only saves time)."""
     from crosscheck.rbridge import get_session
@@ -49,11 +50,18 @@ def test_penalty_computed_once_gives_r_the_same_fit() -> None:
         L <- vec2Lfd(c(0, (2*pi/365)^2, 0), c(0, 365))
         y <- CanadianWeather$dailyAv[, 1:3, "log10precip"]
         s1 <- smooth.basisPar(argvals=day.5, y=y, fdobj=b, Lfdobj=L, lambda=1e6)
-        s2 <- smooth.basisPar(argvals=day.5, y=y, fdobj=b, Lfdobj=L, penmat=eval.penalty(b, L), lambda=1e6)
-        c(max(abs(s1$fd$coefs - s2$fd$coefs)), abs(s1$df - s2$df), max(abs(s1$gcv - s2$gcv)))
+        P <- eval.penalty(b, L)
+        s2 <- smooth.basisPar(argvals=day.5, y=y, fdobj=b, Lfdobj=L, penmat=P, lambda=1e6)
+        # penmat is used: twice the penalty at half the lambda is the same system, at the same lambda not
+        s3 <- smooth.basisPar(argvals=day.5, y=y, fdobj=b, Lfdobj=L, penmat=2*P, lambda=5e5)
+        s4 <- smooth.basisPar(argvals=day.5, y=y, fdobj=b, Lfdobj=L, penmat=2*P, lambda=1e6)
+        c(max(abs(s1$fd$coefs - s2$fd$coefs)), abs(s1$df - s2$df), max(abs(s1$gcv - s2$gcv)),
+          max(abs(s1$fd$coefs - s3$fd$coefs)), max(abs(s1$fd$coefs - s4$fd$coefs)))
         }"""
     )
-    assert np.all(np.asarray(r, dtype=float) == 0.0)
+    same = np.asarray(r, dtype=float)
+    assert np.all(same[:4] == 0.0)
+    assert same[4] > 1e-3  # measured 0.049 (the largest coefficient is 11)
 
 
 def test_r_replace_shortens_both_loops() -> None:
