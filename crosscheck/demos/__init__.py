@@ -1,7 +1,8 @@
 """fda 6.3.0's demo scripts (``demo/*.R``) ported line for line, and the means to run the originals in R.
 
 ``pinch.py``, ``handwrit_pda.py``, ``handwrit.py``, ``growth.py``, ``gait.py``, ``growthreg.py``,
-``growthsmooth.py``, ``goodsindex.py``, ``lip.py`` and ``electric_demand.py`` share one layout (``weatherANOVA.py`` and
+``growthsmooth.py``, ``goodsindex.py``, ``lip.py``, ``electric_demand.py``, and ``canadian_weather_smoothing.py``
+with ``canadian_weather_models.py`` (``canadian-weather.R``'s lines 1-816 and 817-1588, run in R in parts) share one layout (``weatherANOVA.py`` and
 ``tperm_vs_spm1d.py`` are scripts, see their docstrings): each ports ``demo/<name>.R`` (dots become underscores:
 ``handwrit.pda.R`` -> ``handwrit_pda.py``): ``load_data()`` takes the data set
 from R through rpy2 (fda's data are never committed here), ``run(data)``
@@ -9,7 +10,8 @@ executes the port and returns the demo's results by their R names, and
 ``R_RESULTS`` maps the same names to the R expressions that read them after
 R has run the installed original demo (:func:`run_r_demo`). The live tests
 (``tests/test_crosscheck_demos.py``, ``tests/test_rfda_demos2.py``, ``tests/test_rfda_demos3.py``,
-``tests/test_rfda_demos4.py``) compare the two. Where R 6.3.0
+``tests/test_rfda_demos4.py``, ``tests/test_rfda_canadian_weather_1.py``, ``tests/test_rfda_canadian_weather_2.py``)
+compare the two. Where R 6.3.0
 cannot run its own demo, the port's ``R_REPLACE`` (or ``r_replace()``) lists the literal
 substitutions R runs instead, each explained in the port's docstring.
 
