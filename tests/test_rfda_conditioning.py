@@ -28,12 +28,50 @@ def growth_like(seed: int) -> np.ndarray:
     return mean[:, None] + rng.normal(0.0, 0.3, (AGES.size, 3))
 
 
+def exact_penalty(breaks, norder, nderiv):
+    """int D^m B_i D^m B_j for D^m of order-k B-splines with m = k - 2, in 40 digits (an mpmath matrix).
+
+    The float penalty's own rounding (eps ||R|| per entry, blind to R's null space) moves the exact solution
+    of the float inputs by up to eps cond(B) from the minimiser of the criterion itself, which smooth_basis
+    reaches above cond 1e4 (rfda/_twofold.py). Here independently: de Boor's derivative formula applied m
+    times to the identity, then the piecewise-linear D^m B's integrated in closed form (hats' Gram matrix).
+    """
+    assert nderiv == norder - 2
+    k = norder
+    with mp.workdps(40):
+        t = [mp.mpf(float(v)) for v in [breaks[0]] * (k - 1) + list(breaks) + [breaks[-1]] * (k - 1)]
+        n = len(t) - k
+        dmat = mp.eye(n)
+        for r in range(1, nderiv + 1):
+            order, tr = k - r + 1, t[r - 1 : len(t) - (r - 1)]
+            rows = dmat.rows
+            new = mp.matrix(rows - 1, n)
+            for i in range(1, rows):
+                a = (order - 1) / (tr[i + order - 1] - tr[i])
+                for j in range(n):
+                    new[i - 1, j] = a * (dmat[i, j] - dmat[i - 1, j])
+            dmat = new
+        tq = t[nderiv : len(t) - nderiv]  # the hats' knots: hat i rises on [tq[i], tq[i+1]], falls to tq[i+2]
+        nq = dmat.rows
+        gram = mp.matrix(nq, nq)
+        for i in range(nq):
+            gram[i, i] = (tq[i + 2] - tq[i]) / 3
+            if i + 1 < nq:
+                gram[i, i + 1] = gram[i + 1, i] = (tq[i + 2] - tq[i + 1]) / 6
+        return dmat.T * gram * dmat
+
+
 def reference_fit(phi, pen, lam, y, w=None):
-    """(GCV per curve, SSE per curve, df) of the exact solution for these float inputs, in 40 digits."""
+    """(GCV per curve, SSE per curve, df) of the exact solution, in 40 digits.
+
+    ``pen``: a float matrix (taken as exact) or an mpmath one (:func:`exact_penalty`).
+    """
     with mp.workdps(40):
         p = mp.matrix(phi.tolist())
         pw = p if w is None else mp.diag(mp.matrix(w.tolist())) * p
-        b = pw.T * p + (mp.mpf(lam) * mp.matrix(pen.tolist()) if pen is not None else 0)
+        if pen is not None and not isinstance(pen, mp.matrix):
+            pen = mp.matrix(pen.tolist())
+        b = pw.T * p + (mp.mpf(lam) * pen if pen is not None else 0)
         binv = b**-1
         n = phi.shape[0]
         hat = p * binv * pw.T
@@ -58,13 +96,44 @@ def test_gcv_of_ill_conditioned_fits_matches_a_40_digit_reference(inprod, method
         warnings.simplefilter("ignore")  # R's lambda cap at 1e4
         fit = smooth_basis(AGES, y, fdpar(basis, 4, 10.0**log10lambda), inprod=inprod, method=method)
     phi = basis_matrix(basis, AGES)
-    gcv, sse, df = reference_fit(phi, fit.penmat, fit.lambda_, y)
+    gcv, sse, df = reference_fit(phi, exact_penalty(AGES, 6, 4), fit.lambda_, y)
     cond = np.linalg.cond(phi.T @ phi + fit.lambda_ * fit.penmat)
     assert cond > 1e4  # the regime this test is about
     # Before the fix the default path was 7e-4 off at cond 1e10, R 1.5e-5; an exact solution is ~1e-13 off.
+    # (The reference takes the exact integral as the penalty; the float matrix's rounding alone moved the
+    # exact solution of the float inputs by up to 1.4e-11 in df here, measured.)
     assert abs(fit.df / df - 1) < 1e-12
     assert np.max(np.abs(fit.gcv / gcv - 1)) < 1e-10
     assert abs(fit.sse / sse.sum() - 1) < 1e-10
+
+
+@pytest.mark.parametrize("norder, nderiv", [(6, 4), (4, 2), (7, 5)])
+def test_twofold_penalty_is_the_exact_integral_to_twice_the_precision(norder, nderiv) -> None:
+    from mocapfda.rfda._twofold import twofold_penalty
+
+    basis = BSplineBasis(domain_range=(1, 18), n_basis=AGES.size + norder - 2, order=norder, knots=AGES)
+    hi, lo = twofold_penalty(basis, nderiv)
+    ref = exact_penalty(AGES, norder, nderiv)
+    with mp.workdps(40):
+        size = max(abs(ref[i, j]) for i in range(ref.rows) for j in range(ref.cols))
+        err = max(
+            abs(mp.mpf(hi[i, j]) + mp.mpf(lo[i, j]) - ref[i, j]) for i in range(ref.rows) for j in range(ref.cols)
+        )
+        err_float = max(abs(mp.mpf(float(hi[i, j])) - ref[i, j]) for i in range(ref.rows) for j in range(ref.cols))
+    assert err / size < 1e-30  # twice the precision: float rounding alone is ~1e-17 of the size
+    assert err_float / size > 1e-20  # the float word alone is not that accurate: the comparison could fail
+    assert np.max(np.abs(hi - eval_penalty(basis, nderiv, inprod="exact"))) < 1e-14 * np.abs(hi).max()
+
+
+def test_twofold_penalty_is_refused_where_it_is_not_the_integral() -> None:
+    from mocapfda.rfda._twofold import twofold_penalty
+
+    bs = BSplineBasis(domain_range=(0, 1), n_basis=8, order=4)
+    assert twofold_penalty(FourierBasis((0, 1), 5), 2) is None
+    assert twofold_penalty(bs, 3) is None  # D^3 of cubics: piecewise constant, R refuses it
+    assert twofold_penalty(bs, lfd(2, [1.0, 0.0])) is None  # not plainly D^m
+    assert twofold_penalty(BSplineBasis((0, 1), 7, order=4, knots=[0, 0.5, 0.5, 0.7, 1]), 2) is None  # repeated break
+    assert twofold_penalty(bs, 2) is not None
 
 
 def test_weighted_ill_conditioned_fit_and_lambda2gcv_match_the_reference() -> None:
@@ -72,13 +141,14 @@ def test_weighted_ill_conditioned_fit_and_lambda2gcv_match_the_reference() -> No
     y = growth_like(1)
     w = np.random.default_rng(2).uniform(0.5, 2.0, AGES.size)
     fit = smooth_basis(AGES, y, fdpar(basis, 4, 10.0), wtvec=w)
-    gcv, _, df = reference_fit(basis_matrix(basis, AGES), fit.penmat, 10.0, y, w)
+    pen = exact_penalty(AGES, 6, 4)
+    gcv, _, df = reference_fit(basis_matrix(basis, AGES), pen, 10.0, y, w)
     assert abs(fit.df / df - 1) < 1e-12
     assert np.max(np.abs(fit.gcv / gcv - 1)) < 1e-10
     # lambda2gcv takes the same system
     grid = lambda2gcv([0.0, 2.0], AGES, y, fdpar(basis, 4, 1.0))
     for row, ll in zip(grid, [0.0, 2.0], strict=True):
-        ref, _, _ = reference_fit(basis_matrix(basis, AGES), fit.penmat, 10.0**ll, y)
+        ref, _, _ = reference_fit(basis_matrix(basis, AGES), pen, 10.0**ll, y)
         assert np.max(np.abs(row / ref - 1)) < 1e-10
 
 
@@ -235,6 +305,7 @@ def test_live_r_ill_conditioned_gcv_is_no_further_from_the_reference_than_r(nord
     basis = BSplineBasis(domain_range=(1, 18), n_basis=AGES.size + norder - 2, order=norder, knots=AGES)
     phi = basis_matrix(basis, AGES)
     y = growth_like(5)
+    pen = exact_penalty(AGES, norder, nderiv)
     agreeing = 0
     for ll in (-8.0, -6.0, -4.0, -2.0, 0.0, 1.0, 2.0, 3.0):
         with warnings.catch_warnings():
@@ -242,8 +313,12 @@ def test_live_r_ill_conditioned_gcv_is_no_further_from_the_reference_than_r(nord
             ours = smooth_basis(AGES, y, fdpar(basis, nderiv, 10.0**ll), inprod="r")
             chol = r_fit(AGES, y, ours.lambda_, norder, nderiv, "chol")
             qr = r_fit(AGES, y, ours.lambda_, norder, nderiv, "qr")
-        ref_ours, _, _ = reference_fit(phi, ours.penmat, ours.lambda_, y)
-        ref_r, _, _ = reference_fit(phi, np.asarray(chol["pen"]), ours.lambda_, y)
+        if np.linalg.cond(phi.T @ phi + ours.lambda_ * ours.penmat) > 1e4:
+            # refined against the exact penalty (rfda/_twofold.py): the criterion's minimiser is the reference
+            ref_ours = ref_r = reference_fit(phi, pen, ours.lambda_, y)[0]
+        else:  # the float system, as each side forms it (the exact penalty moves these by ~1e-14, measured)
+            ref_ours = reference_fit(phi, ours.penmat, ours.lambda_, y)[0]
+            ref_r = reference_fit(phi, np.asarray(chol["pen"]), ours.lambda_, y)[0]
         err_ours = np.max(np.abs(ours.gcv / ref_ours - 1))
         err_r = np.max(np.abs(chol["gcv"] / ref_r - 1))
         assert err_ours <= err_r + 1e-12, (ll, err_ours, err_r)

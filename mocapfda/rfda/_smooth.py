@@ -20,6 +20,7 @@ from ._bases import basis_matrix, domain_of
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
+from ._twofold import twofold_penalty
 
 __all__ = ["SmoothBasisResult", "smooth_basis"]
 
@@ -363,7 +364,10 @@ class _SmoothSystem:
         self.bmat, self.norm_b = bmat, float(eig[-1])
         self.cond = float(eig[-1] / eig[0]) if eig[0] > 0 else np.inf
         if self.cond > _REFINE_COND:
-            self.exact = _ExactNormal(self.phiw, self.phi, float(lam), pen, factor)
+            # the penalty as the exact integral (hi + lo) where it can be had: the float matrix's own rounding,
+            # eps ||R|| in every entry, moves the solution by up to eps cond(B) (_twofold's docstring)
+            pair = None if pen is None or self.par.penmat is not None else twofold_penalty(self.par.basis, self.par.lfd)
+            self.exact = _ExactNormal(self.phiw, self.phi, float(lam), pen if pair is None else pair, factor)
             binv = self.exact.refine(binv, np.eye(k))
             y2cmap = self.exact.refine(y2cmap, self.phiw.T)
             df = _exact_trace(y2cmap, self.phi)
@@ -660,7 +664,7 @@ class _ExactNormal:
         phiw: NDArray[np.float64],
         phi: NDArray[np.float64],
         lam: float,
-        pen: NDArray[np.float64] | None,
+        pen: NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]] | None,
         factor: tuple[NDArray[np.float64], bool],
     ):
         k = phi.shape[1]
@@ -669,12 +673,19 @@ class _ExactNormal:
             rows, cols = np.flatnonzero(phiw[i]), np.flatnonzero(phi[i])
             acc.add_product_at(np.ix_(rows, cols), phiw[i, rows][:, None], phi[i, cols][None, :])
         if pen is not None and lam > 0:
-            acc.add_product(np.full((k, k), lam), pen)
+            # a pair is the penalty in twice the precision (hi + lo, _twofold): both words enter B
+            for part in pen if isinstance(pen, tuple) else (pen,):
+                acc.add_product(np.full((k, k), lam), part)
         self.hi, self.lo = acc.pair()
         self.factor = factor
 
     def refine(self, m: NDArray[np.float64], rhs: NDArray[np.float64], steps: int = 3) -> NDArray[np.float64]:
-        """``B^-1 rhs`` refined from the estimate ``m`` (K x p)."""
+        """``B^-1 rhs`` refined from the estimate ``m`` (K x p).
+
+        Each step shrinks the error by about ``eps cond(B)`` (the float factor is the preconditioner): three
+        steps reach the exact penalty's solution at handwrit.R's cond 2.5e12 too (coefficients 2.4e-15 off
+        a 50-digit minimiser, measured; eight steps gave the same).
+        """
         for _ in range(steps):
             acc = _Sum2(rhs)
             for j in range(self.hi.shape[1]):
