@@ -10,8 +10,10 @@ from __future__ import annotations
 
 from typing import Any
 
+import mpmath as mp
 import numpy as np
 import pytest
+from scipy.interpolate import BSpline
 
 from crosscheck.rbridge import r_status
 
@@ -96,22 +98,30 @@ def test_bspline_penalty_at_handwrit_basis_matches_r() -> None:
     assert np.count_nonzero(np.asarray(theirs)) > 1406  # banded, not diagonal: the comparison could fail
 
 
-@pytest.mark.slow  # 27 s measured: R 25 s alone (its smooth and 65 pages), here 15 s, run in parallel
-def test_handwrit_demo_first_part_against_r() -> None:
+@pytest.fixture(scope="module")
+def handwrit_runs() -> tuple[dict[str, Any], str, dict[str, Any], dict[str, Any]]:
+    """R's installed handwrit.R (to where the port ends) and the port, run once for the two tests below."""
     from crosscheck.demos import handwrit, run_r_demo
-    from mocapfda import rfda
 
     r, err = run_r_demo("handwrit", handwrit.R_RESULTS, handwrit.R_REPLACE)
-    assert err == handwrit.R_STOP  # R stopped where the port ends (the PDA with forcing functions, odesolv)
     data = handwrit.load_data()
-    py = handwrit.run(data)
+    return r, err, data, handwrit.run(data)
+
+
+@pytest.mark.slow  # 39-58 s wall measured on 2 busy shared cores, nearly all the fixture: R 25 s alone (its
+# smooth and 65 pages), the port 8 s CPU (the refined smooth; it was 6 s before the exact penalty)
+def test_handwrit_demo_first_part_against_r(handwrit_runs: Any) -> None:
+    from crosscheck.demos import handwrit
+
+    r, err, _, py = handwrit_runs
+    assert err == handwrit.R_STOP  # R stopped where the port ends (the PDA with forcing functions, odesolv)
     # NOT within 1e-10: 1406 order-7 B-splines on 1401 points, D^5, lambda 1e8, cond(Phi'Phi + lambda R)
-    # = 2.5e12 (measured with numpy). Measured differences (of each quantity's size): coefficients 4.4e-4,
-    # df 4.9e-6, gcv 5.4e-4, the mean script 4.7e-4, all at the ends (t = 0): on [82, 2218] ms the mean
-    # script differs by 1.4e-6 and the acceleration magnitude by 6.3e-5 (8% and 13% for the mean's second
-    # and third derivatives at the ends). Neither solve is accurate there: both leave a normal-equation
-    # residual of 5e-5 (R 6.3e-5, ours 5.3e-5), and R's penalised SSE is the lower, 9.447e-5 against our
-    # 9.694e-5 (2.6%): at this conditioning smooth_basis's refinement does not reach R's minimiser.
+    # = 2.5e12. smooth_basis reaches the criterion's minimiser (2.4e-15, the next test); R's solve of its
+    # float system is 5e-4 off it (its penalty matrix's rounding, rfda/_twofold.py). Measured differences
+    # from R (of each quantity's size): coefficients 5.1e-4, df 5.8e-6, gcv 6.0e-4, the mean script 5.5e-4,
+    # all at the ends (t = 0): on [82, 2218] ms the mean script differs by 1.6e-6 and the acceleration
+    # magnitude by 1.3e-4; the mean's feature values 4.2e-8. (Before the exact penalty, with ours 7e-5 off
+    # the minimiser: coefficients 4.4e-4, df 4.9e-6, gcv 5.4e-4, inner mean 1.4e-6, acceleration 6.3e-5.)
     assert _rel(py["df"], r["df"]) < 2e-5
     assert _rel(py["fdameanfeature"], r["fdameanfeature"]) < 1e-6
     inner = slice(50, 1351)  # t in [82, 2218] ms (1401 points, 1.64 ms apart)
@@ -119,16 +129,133 @@ def test_handwrit_demo_first_part_against_r() -> None:
     assert _rel(py["D2mag"][inner], np.asarray(r["D2mag"])[inner]) < 5e-4
     assert _rel(py["fdafd"], r["fdafd"]) < 2e-3
     assert _rel(py["gcv"], r["gcv"]) < 2e-3
-    # the penalised SSE of both solutions, computed here with numpy from the data and R's criterion
-    y = data["handwrit"].reshape(1401, -1)
+    assert len(py["figures"]) == 1 + 1 + 21 + 20 + 2 + 20
+
+
+class _HandwritCriterion:
+    """R's criterion ``||y - Phi c||^2 + lambda int (D^5 x)^2`` for handwrit.R's basis, in 30-digit mpmath.
+
+    Independent of both solvers: the B-spline values by the Cox-de Boor recursion and ``D^5 x`` by de Boor's
+    derivative formula, both in mpmath from the float knots; ``D^5`` of an order-7 spline is piecewise linear,
+    so its square integrates in closed form per knot interval (``h (a^2 + ab + b^2) / 3``). No penalty matrix
+    is formed: ``c'Rc`` in floating point loses everything to cancellation at these coefficient sizes (R's
+    float matrix gives c'Rc < 0 in exact arithmetic at both solutions: -1.4e-13 summed over the 40 curves
+    against the integral's +9.5e-14, measured).
+    """
+
+    def __init__(self) -> None:
+        self.breaks = np.linspace(0, 2300, 1401)  # R's seq(0, 2300, len=1401), equal to the bits
+        knots = np.concatenate([np.zeros(6), self.breaks, np.full(6, 2300.0)])
+        self.t = np.array([mp.mpf(float(v)) for v in knots], dtype=object)
+        # the interval of each point (the right end in the last one) and its 7 B-splines' values
+        self.j = np.minimum(np.searchsorted(knots, self.breaks, side="right") - 1, 1405)
+        x = np.array([mp.mpf(float(v)) for v in self.breaks], dtype=object)
+        vals = [np.full(x.size, mp.mpf(1), dtype=object)] + [None] * 6
+        left, right = [None] * 7, [None] * 7
+        for d in range(1, 7):
+            left[d], right[d] = x - self.t[self.j + 1 - d], self.t[self.j + d] - x
+            saved = np.full(x.size, mp.mpf(0), dtype=object)
+            for q in range(d):
+                temp = vals[q] / (right[q + 1] + left[d - q])
+                vals[q], saved = saved + right[q + 1] * temp, left[d - q] * temp
+            vals[d] = saved
+        self.phi = np.stack(vals, axis=1)  # phi[:, m] is B_(j - 6 + m)
+        self.stages = []  # D sum c_i B_i,k = sum (k - 1)(c_i - c_(i-1)) / (t_(i+k-1) - t_i) B_i,k-1
+        for r in range(1, 6):
+            tr, k = self.t[r - 1 : self.t.size - (r - 1)], 8 - r
+            i = np.arange(1, 1406 - (r - 1))
+            self.stages.append(np.array([mp.mpf(k - 1) / (tr[a + k - 1] - tr[a]) for a in i], dtype=object))
+        self.h = self.t[7:1407] - self.t[6:1406]
+
+    @staticmethod
+    def exact(a: Any) -> Any:
+        return np.vectorize(lambda v: mp.mpf(float(v)), otypes=[object])(a)
+
+    def residual(self, c: Any, y: Any) -> Any:
+        return self.exact(y) - sum(self.phi[:, m : m + 1] * c[self.j - 6 + m] for m in range(7))
+
+    def d5(self, c: Any) -> Any:
+        for a in self.stages:
+            c = a[:, None] * (c[1:] - c[:-1])
+        return c  # D^5 x at the 1401 breaks (order-2 B-spline coefficients)
+
+    def roughness(self, c: Any) -> Any:
+        """Per column: int (D^5 x)^2."""
+        d = self.d5(c)
+        return (self.h[:, None] * (d[:-1] ** 2 + d[:-1] * d[1:] + d[1:] ** 2) / 3).sum(axis=0)
+
+    def value(self, c: Any, y: Any) -> Any:
+        """Per column: the criterion (mpf)."""
+        res = self.residual(c, y)
+        return (res * res).sum(axis=0) + mp.mpf(1e8) * self.roughness(c)
+
+    def gradient(self, c: Any, y: Any) -> Any:
+        """Phi'(y - Phi c) - lambda R c, R c as D'(W (D c)) with W the hats' Gram matrix (half the gradient)."""
+        res = self.residual(c, y)
+        g = np.full(c.shape, mp.mpf(0), dtype=object)
+        for m in range(7):
+            np.add.at(g, self.j - 6 + m, self.phi[:, m : m + 1] * res)
+        d, h = self.d5(c), self.h[:, None]
+        w = np.full(d.shape, mp.mpf(0), dtype=object)
+        w[:-1] += h * (2 * d[:-1] + d[1:]) / 6
+        w[1:] += h * (d[:-1] + 2 * d[1:]) / 6
+        for a in self.stages[::-1]:
+            z = np.full((w.shape[0] + 1, w.shape[1]), mp.mpf(0), dtype=object)
+            z[1:] += a[:, None] * w
+            z[:-1] -= a[:, None] * w
+            w = z
+        return g - mp.mpf(1e8) * w
+
+
+@pytest.mark.slow  # 4-8 s measured after the fixture (which the test above pays), 45-60 s run alone
+def test_handwrit_smooth_reaches_the_criterions_minimiser_and_r_does_not(handwrit_runs: Any) -> None:
+    """handwrit.R's smooth at cond 2.5e12 against the true minimiser of its criterion, two of the 40 curves.
+
+    The curves are independent fits (one matrix), so script 1's X and Y (columns 0 and 20 of 40) are checked
+    alone (each column of 40 costs 4 s in mpmath). The minimiser: Newton steps on the quadratic from our
+    solution, the gradient in mpmath (_HandwritCriterion) and the float system (our penalty matrix) only as
+    the preconditioner; measured on all 40 curves (50 digits, /tmp/illcond, not committed): ours
+    is 2.4e-15 of the largest coefficient from it and its criterion 2e-16 above the minimum; R's coefficients are
+    5.1e-4 off and its criterion 1.6e-4 above (curve by curve 9e-6 to 4.3e-4: the X coordinates 2.8e-4 to
+    4.3e-4, the Y ones 9e-6 to 3.7e-5). Before the exact penalty (rfda/_twofold.py) ours was 7.3e-5 off and
+    3.4e-6 above.
+    """
+    import scipy.linalg
+
+    from mocapfda import rfda
+
+    r, _, data, py = handwrit_runs
+    cols = [0, 20]
+    y = data["handwrit"].reshape(1401, 40, order="F")[:, cols]
+    ours = np.asarray(py["fdafd"]).reshape(1406, 40, order="F")[:, cols]
+    theirs = np.asarray(r["fdafd"]).reshape(1406, 40, order="F")[:, cols]
     basis = rfda.create_bspline_basis((0.0, 2300.0), 1406, 7)
     phi = np.asarray(rfda.eval_basis(np.linspace(0, 2300, 1401), basis))
-    pen = rfda.eval_penalty(basis, 5, inprod="r")
-
-    def pensse(c: Any) -> float:
-        c = np.asarray(c, dtype=float).reshape(1406, -1)  # (basis, script, coordinate) as y
-        return float(np.sum((phi @ c - y) ** 2) + 1e8 * np.einsum("ij,ik,kj->", c, pen, c))
-
-    ours, theirs = pensse(py["fdafd"]), pensse(r["fdafd"])
-    assert theirs <= ours < 1.05 * theirs
-    assert len(py["figures"]) == 1 + 1 + 21 + 20 + 2 + 20
+    factor = scipy.linalg.cho_factor(phi.T @ phi + 1e8 * rfda.eval_penalty(basis, 5, inprod="r"))
+    with mp.workdps(30):
+        crit = _HandwritCriterion()
+        # the evaluator integrates: random coefficients against scipy's D^5 at 4 Gauss points per interval
+        rand = np.random.default_rng(7).standard_normal((1406, 1))
+        gx, gw = np.polynomial.legendre.leggauss(4)
+        a, h = crit.breaks[:-1, None], np.diff(crit.breaks)[:, None]
+        d5 = BSpline(np.concatenate([np.zeros(6), crit.breaks, np.full(6, 2300.0)]), rand, 6).derivative(5)
+        quad = float(np.sum(h * gw / 2 * d5((a + h * (gx + 1) / 2).ravel()).reshape(h.size, 4) ** 2))
+        assert abs(float(crit.roughness(crit.exact(rand))[0]) / quad - 1) < 1e-12
+        best = ours.copy()
+        for _ in range(3):
+            step = scipy.linalg.cho_solve(factor, crit.gradient(crit.exact(best), y).astype(float))
+            best = best + step
+        assert np.max(np.abs(step)) < 1e-15 * np.max(np.abs(best))  # converged: the minimiser to rounding
+        fmin = crit.value(crit.exact(best), y)
+        f_ours = crit.value(crit.exact(ours), y)
+        f_r = crit.value(crit.exact(theirs), y)
+    above_ours = np.array([float((f - m) / m) for f, m in zip(f_ours, fmin, strict=True)])
+    above_r = np.array([float((f - m) / m) for f, m in zip(f_r, fmin, strict=True)])
+    off_ours = np.max(np.abs(ours - best), axis=0) / np.max(np.abs(best), axis=0)
+    off_r = np.max(np.abs(theirs - best), axis=0) / np.max(np.abs(best), axis=0)
+    # measured: ours 1.7e-15 and 0 above, 2.3e-15 and 1.9e-15 off; R 4.0e-4 and 1.7e-5 above, 5.4e-4 and
+    # 1.1e-4 off
+    assert np.all(np.abs(above_ours) < 1e-13), above_ours
+    assert np.all(off_ours < 1e-12), off_ours
+    assert np.all(above_r > 1e-6), above_r  # R's solution is not the minimiser: the comparison could fail
+    assert np.all(above_r < 1e-3) and np.all(off_r < 2e-3), (above_r, off_r)
