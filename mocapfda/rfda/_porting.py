@@ -183,7 +183,12 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "std.fd": ("std_fd", ""),
     "stdev.fd": ("sd_fd", "R's alias of std.fd"),
     "stddev.fd": ("sd_fd", "R's alias of std.fd"),
-    "smooth.basis": ("smooth_basis", "returns a SmoothBasisResult dataclass"),
+    "smooth.basis": (
+        "smooth_basis",
+        "returns a SmoothBasisResult dataclass; above cond 1e4 refined to the minimiser of the criterion with"
+        " the B-spline penalty as the exact integral (R solves its float matrix: 5e-4 off at handwrit.R's"
+        " cond 2.5e12)",
+    ),
     "smooth.basis1": (None, "R's internal case of smooth.basis (one-dimensional y); smooth_basis"),
     "smooth.basis2": (None, "R's internal case of smooth.basis (matrix y); smooth_basis"),
     "smooth.basis3": (None, "R's internal case of smooth.basis (3-D y); smooth_basis"),
