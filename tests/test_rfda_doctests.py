@@ -19,6 +19,7 @@ MODULES = [
     "_lfd",
     "_pca",
     "_smooth",
+    "_twofold",
 ]
 
 
