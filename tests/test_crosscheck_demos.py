@@ -66,8 +66,9 @@ def test_handwrit_pda_demo_matches_r_on_r_curves() -> None:
 @pytest.mark.slow
 def test_handwrit_pda_demo_whole_against_r() -> None:
     # the demo's own smooth.basis at 505 order-6 B-splines, D^4, lambda 1e-8 on 1401 points: cond(B) is
-    # large, where smooth_basis solves more accurately than R (DEVELOPERS.md, "SSE and GCV at bad
-    # conditioning"); measured: Xfd 2.9e-4, Yfd 1.1e-4, weights 2.1e-4, residuals 7.1e-4 of their size
+    # 3.3e12, where the float penalty's rounding times the condition number moves the minimiser; ours
+    # refines against the exact penalty integral (rfda/_twofold.py) and is 1.4e-15 off the true minimiser,
+    # R's 2.7e-4 (measured at 50 digits on 3 curves); against R: Xfd 2.8e-4, weights 2.1e-4, residuals 7.1e-4
     from crosscheck.demos import handwrit_pda, run_r_demo
 
     py = handwrit_pda.run(handwrit_pda.load_data())
