@@ -87,14 +87,16 @@ def test_landmarkreg_names_the_misplaced_wfdpar() -> None:
     assert np.allclose(grid[rfda.eval_fd(grid, reg.regfd).argmax(axis=0)], 0.5, atol=0.01)
 
 
-def _refined(phi: np.ndarray, pen: np.ndarray, lam: float, y: np.ndarray) -> np.ndarray:
-    """The exact solution of (Phi'Phi + lam R) c = Phi'y for these double matrices: iterative refinement
-    with the matrix, right side and residuals formed in 50-digit mpmath (an independent solver)."""
+def _refined(phi: np.ndarray, pen: Any, lam: float, y: np.ndarray) -> np.ndarray:
+    """The exact solution of (Phi'Phi + lam R) c = Phi'y: iterative refinement with the matrix, right side
+    and residuals formed in 50-digit mpmath (an independent solver). ``pen``: a double matrix (taken as
+    exact) or an mpmath one (the penalty integral itself, ``_mp_reference.exact_penalty``)."""
     import mpmath
 
     with mpmath.workdps(50):
         p = mpmath.matrix(phi.tolist())
-        bm = p.T * p + mpmath.mpf(lam) * mpmath.matrix(pen.tolist())
+        pm = pen if isinstance(pen, mpmath.matrix) else mpmath.matrix(pen.tolist())
+        bm = p.T * p + mpmath.mpf(lam) * pm
         rhs = p.T * mpmath.matrix(y.tolist())
         bf = np.array(bm.tolist(), dtype=float)
         c = mpmath.matrix(np.linalg.solve(bf, np.array(rhs.tolist(), dtype=float)).tolist())
@@ -103,8 +105,15 @@ def _refined(phi: np.ndarray, pen: np.ndarray, lam: float, y: np.ndarray) -> np.
         return np.array(c.tolist(), dtype=float)
 
 
-def test_lip_smooths_differ_from_r_only_by_the_penalty_matrix_rounding() -> None:
-    """lip.R's two ill-conditioned smooths: where ours and R's differ by 1e-8, and why (measured)."""
+def test_lip_smooths_ours_at_the_minimiser_r_off_by_its_penalty_rounding() -> None:
+    """lip.R's two ill-conditioned smooths: where ours and R's differ by 1e-8, and why (measured).
+
+    Above cond 1e4 smooth_basis refines against the B-spline penalty as the exact integral
+    (rfda/_twofold.py), so it reaches the minimiser of the criterion R defines; R solves its float
+    matrices, whose last bits times the condition number move the solution by ~5e-9.
+    """
+    from _mp_reference import exact_penalty
+
     from crosscheck.demos import lip
     from crosscheck.rbridge import get_session
     from mocapfda import rfda
@@ -122,18 +131,20 @@ def test_lip_smooths_differ_from_r_only_by_the_penalty_matrix_rounding() -> None
         phi, pen = np.asarray(rfda.eval_basis(t, basis)), rfda.eval_penalty(basis, nderiv, inprod="r")
         ours = rfda.coefs_to_r(rfda.smooth_basis_par(t, y, norder, lfd=nderiv, lambda_=lam, inprod="r").fd)
         assert np.linalg.cond(phi.T @ phi + lam * pen) > 1e7  # measured 3.5e8 and 6.0e7
-        # the basis matrices are identical; the penalty matrices (both integrated numerically) differ in
-        # their last bits: measured 4.3e-16 and 4.1e-16 of their size
+        # the basis matrices are identical; the float penalty matrices differ in their last bits
+        # (measured 4.3e-16 and 4.1e-16 of their size)
         assert np.array_equal(phi, phi_r)
         assert 0 < np.max(np.abs(pen - pen_r)) / np.max(np.abs(pen_r)) < 2e-15
+        minimiser = _refined(phi, exact_penalty(t, norder, nderiv), lam, y)
         exact_r, exact_ours = _refined(phi_r, pen_r, lam, y), _refined(phi, pen, lam, y)
-        size = np.max(np.abs(exact_r))
-        # our solve is the exact solution of our matrices (measured 1.1e-15 and 7.6e-16) ...
-        assert np.max(np.abs(ours - exact_ours)) / size < 1e-12
-        # ... and R's is further from the exact solution of its own (measured 5.6e-9 and 1.2e-9);
+        size = np.max(np.abs(minimiser))
+        # ours is the minimiser of the criterion itself (measured 1.5e-15 and 7.6e-16; R's 1.5e-8 and 5.3e-9) ...
+        assert np.max(np.abs(ours - minimiser)) / size < 1e-12
+        # ... the exact solutions of either side's float system are not: the penalties' last bits times
+        # the condition number move them, and R's solve is further still from its own system's solution
+        assert np.max(np.abs(exact_r - minimiser)) / size > 1e-11
+        assert np.max(np.abs(exact_ours - minimiser)) / size > 1e-11
         assert np.max(np.abs(c_r - exact_r)) / size > 1e-11
-        # the two exact solutions are apart by the penalty's last bits times the condition number
-        # (measured 5.4e-9 and 5.8e-9), so ours and R's differ by 1.1e-8 and 6.1e-9
         assert np.max(np.abs(exact_r - exact_ours)) / size < bound
         assert _rel(ours, c_r) < bound
 
