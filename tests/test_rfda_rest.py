@@ -526,7 +526,8 @@ def test_pda_fd_known_answer_and_bad_input() -> None:
         rf.pda_fd(x, [rf.create_constant_basis((0, 2))])
     with pytest.raises(ValueError, match="Length of BWTLIST"):
         rf.pda_fd([x, x], [[[const], [const]]])
-    with pytest.raises(ValueError, match="same order"):
+    # orders may differ (tests/test_rfda_pda_forcing.py); the same curves twice make the equations singular
+    with pytest.raises(ValueError, match="singular"):
         rf.pda_fd([x, x], [[[const], [const, const]], [[const], [const]]])
     with pytest.raises(ValueError, match="same curves"):
         rf.pda_fd([x, x[:2]], [[[const], [const]], [[const], [const]]])

@@ -136,7 +136,8 @@ __all__ = [
 from ._cca import CcaFd, cca_fd, varmx_cca_fd
 from ._fdextra import df2lambda, fd, fd2list, lambda2df, sd_fd, smooth_fdpar, with_fdnames
 from ._monsmooth import FitState, SmoothMonotone, SmoothPos, eval_monfd, eval_posfd, smooth_monotone, smooth_pos
-from ._pda import PdaFd, pda_fd
+from ._odesolv import OdeSolv, odesolv
+from ._pda import FixedWeight, PdaFd, fixed_weight, pda_fd
 from ._plots2 import plot_cca_fd, plot_fd, plotreg_fd, plotscores
 from ._porting import missing_attribute as _missing_attribute
 from ._porting import resolve as _resolve
@@ -166,6 +167,7 @@ __all__ += [
     "varmx_cca_fd",
     "with_fdnames",
 ]
+__all__ += ["FixedWeight", "fixed_weight", "OdeSolv", "odesolv"]
 
 
 def __getattr__(name: str) -> object:
