@@ -10,6 +10,7 @@ written out here row by row (not through the normal equations ``pda_fd`` forms).
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
@@ -39,11 +40,12 @@ _SETUP = """
   N <- 6
   Y <- sapply(1:N, function(i) 1 + 0.5 * i * t + sin(2 * pi * t + i) + 0.2 * cos(6 * t * i))
   X <- smooth.basis(t, Y, xb)$fd
-  X2 <- smooth.basis(t, Y^2 / 4, xb)$fd
+  X2 <- smooth.basis(t, sapply(1:N, function(i) cos(3 * pi * t * (1 + 0.1 * i)) + 0.3 * t^2), xb)$fd
   cb <- create.constant.basis(rg); wb <- create.bspline.basis(rg, 5)
   u <- list(fd(matrix(1, 1, N), cb), fd(rbind(rep(0, N), rep(1, N)), create.monomial.basis(rg, 2)))
   a <- list(fdPar(fd(0, cb)), fdPar(fd(matrix(0, 5, 1), wb), 2, 1e-3))
   b <- list(fdPar(fd(matrix(0, 5, 1), wb), 2, 1e-4), fdPar(fd(matrix(0, 5, 1), wb)), fdPar(fd(0, cb)))
+  cp <- fdPar(fd(0, cb)); bc <- list(cp, cp)  # constant weights: one curve identifies them
   # named: rbridge hands an unnamed R list of arrays back empty
   coefs <- function(l) setNames(lapply(l, function(p) as.numeric(p$fd$coefs)), paste0("w", seq_along(l)))
 """
@@ -86,6 +88,8 @@ def _close(ours: Any, theirs: Any, tol: float = 1e-10) -> float:
     ours, theirs = np.asarray(ours, dtype=float).ravel(), np.asarray(theirs, dtype=float).ravel()
     rel = float(np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs)))
     assert rel < tol, rel
+    if os.environ.get("PDA_PRINT"):
+        print(f"rel {rel:.2g}")
     return rel
 
 
@@ -236,3 +240,161 @@ def test_one_variable_cases_r_cannot_run_against_lstsq() -> None:
     for g, w in zip(got, [want[0], want[1], want[2]], strict=True):
         _close(g, w, 1e-7)
     assert res.bwtlist[1] is None
+
+
+# ---------------------------------------------------------------- several variables
+
+
+@live
+def test_two_variables_with_forcing_one_curve_match_r() -> None:
+    # one curve each: the case R's multivariable forcing code runs (each equation with the same
+    # forcing functions, which its u-x products assume)
+    o = _r("""
+      u1 <- lapply(u, function(f) f[1]); bb <- list(list(bc, bc), list(bc, bc))
+      r <- pda.fd(list(X[1], X2[1]), bb, list(bc, bc), list(u1, u1))
+      list(X = X$coefs, X2 = X2$coefs,
+           b = setNames(lapply(1:8, function(k) { i <- (k - 1) %/% 4 + 1; v <- ((k - 1) %/% 2) %% 2 + 1;
+                                j <- (k - 1) %% 2 + 1; as.numeric(r$bwtlist[[i]][[v]][[j]]$fd$coefs) }),
+                        paste0("w", 1:8)),
+           a = setNames(lapply(1:4, function(k) as.numeric(r$awtlist[[(k - 1) %/% 2 + 1]][[(k - 1) %% 2 + 1]]$fd$coefs)),
+                        paste0("w", 1:4)),
+           r1 = r$resfdlist[[1]]$coefs, r2 = r$resfdlist[[2]]$coefs)
+    """)
+    s = _py_setup(o["X"], o["X2"])
+    bc = [rf.fdpar(s["cb"]), rf.fdpar(s["cb"])]
+    u1 = [f[0] for f in s["u"]]
+    res = rf.pda_fd([s["X"][0], s["X2"][0]], [[bc, bc], [bc, bc]], [bc, bc], [u1, u1], inprod="r")
+    mine_b = [_c(res.bwtlist[i][v][j]) for i in range(2) for v in range(2) for j in range(2)]
+    mine_a = [_c(res.awtlist[i][k]) for i in range(2) for k in range(2)]
+    # R's LU solve of the same normal equations: measured 3e-14
+    for got, want in zip(mine_b + mine_a, _ws(o["b"]) + _ws(o["a"]), strict=True):
+        _close(got, want)
+    # one curve fits almost exactly: the residual is ~5e3 times smaller than the D^2 x it cancels, so the
+    # weights' rounding shows 5e3-fold there (measured 6.3e-10 of the residual's size)
+    _close(rf.coefs_to_r(res.resfdlist[0]), o["r1"], 5e-9)
+    _close(rf.coefs_to_r(res.resfdlist[1]), o["r2"], 5e-9)
+
+
+@live
+def test_two_variables_r_cannot_fit_against_lstsq() -> None:
+    o = _r("""
+      bb <- list(list(b[1:2], b[1:2]), list(b[1:2], b[1:2]))
+      msg <- tryCatch({ pda.fd(list(X, X2), bb, list(a, a), list(u, u)); "" }, error = function(e) conditionMessage(e))
+      # unequal orders: equation 1 of order 2, equation 2 of order 1; R runs it (and indexes its
+      # products with the last equation's order)
+      bu <- list(list(b[1:2], b[1:1]), list(b[1:1], b[1:1]))
+      ru <- pda.fd(list(X, X2), bu)
+      list(X = X$coefs, X2 = X2$coefs, msg = msg, u11 = as.numeric(ru$bwtlist[[1]][[1]][[2]]$fd$coefs))
+    """)
+    assert str(np.asarray(o["msg"]).ravel()[0]) == "non-conformable arrays"  # several curves with forcing
+    s = _py_setup(o["X"], o["X2"])
+    x, x2, a, u, b = s["X"], s["X2"], s["a"], s["u"], s["b"]
+    b2 = b[:2]
+    res = rf.pda_fd([x, x2], [[b2, b2], [b2, b2]], [a, a], [u, u], inprod="r")
+    terms = [("a", u[0], a[0]), ("a", u[1], a[1])] + [("b", (v, j), b[j]) for v in range(2) for j in range(2)]
+    for ivar in range(2):
+        want = _lstsq_pda([x, x2], terms, ivar, 2, 501)
+        got = [_c(res.awtlist[ivar][k]) for k in range(2)]
+        got += [_c(res.bwtlist[ivar][v][j]) for v in range(2) for j in range(2)]
+        for g, w in zip(got, want, strict=True):
+            _close(g, w, 1e-7)
+    # unequal orders
+    res = rf.pda_fd([x, x2], [[b[:2], b[:1]], [b[:1], b[:1]]], inprod="r")
+    want0 = _lstsq_pda([x, x2], [("b", (0, 0), b[0]), ("b", (0, 1), b[1]), ("b", (1, 0), b[0])], 0, 2, 501)
+    want1 = _lstsq_pda([x, x2], [("b", (0, 0), b[0]), ("b", (1, 0), b[0])], 1, 1, 501)
+    for g, w in zip([_c(res.bwtlist[0][0][0]), _c(res.bwtlist[0][0][1]), _c(res.bwtlist[0][1][0])], want0, strict=True):
+        _close(g, w, 1e-7)
+    for g, w in zip([_c(res.bwtlist[1][0][0]), _c(res.bwtlist[1][1][0])], want1, strict=True):
+        _close(g, w, 1e-7)
+    # R's answer for the weight of Dx_1 in equation 1 is not the minimiser (measured: off by 3 of its size)
+    assert np.max(np.abs(np.asarray(o["u11"]) - want0[1])) > 0.1 * np.max(np.abs(want0[1]))
+
+
+# ---------------------------------------------------------------- odesolv
+
+
+_ODE = """function(eps, ys) {
+  rg <- c(0, 10); wb <- create.bspline.basis(rg, 13)
+  w0 <- fd(matrix(4 + sin(seq(0, 3, len = 13)), 13, 1), wb)
+  w1 <- fd(matrix(0.1 * cos(seq(0, 5, len = 13)), 13, 1), wb)
+  w2 <- fd(matrix(0.3, 13, 1), wb)
+  invisible(capture.output(o <- odesolv(list(fdPar(w0), fdPar(w1), fdPar(w2)), ys, EPS = eps, MAXSTP = 1e5)))
+  list(tp = o[[1]], yp = o[[2]], w = cbind(w0$coefs, w1$coefs, w2$coefs))
+}"""
+
+
+@live
+@pytest.mark.parametrize(
+    "ystart",
+    [np.diag([1.0, 2.0, 0.5]), np.array([[1.0, 0.0], [0.0, -1.0], [0.3, 2.0]])],
+    ids=["diagonal", "two-full-columns"],
+)
+def test_odesolv_takes_rs_steps(ystart: np.ndarray) -> None:
+    # a third-order equation with varying weights on [0, 10], EPS 1e-4 (R 1.7 s): the diagonal start has
+    # entries below 1e-10, so R's recycled error scales on rejected steps are exercised
+    from crosscheck.rbridge import get_session
+
+    r = get_session().function(_ODE)(1e-4, ystart)
+    wb = rf.create_bspline_basis((0, 10), 13)
+    w = np.asarray(r["w"])
+    res = rf.odesolv([rf.fd(w[:, j : j + 1], wb) for j in range(3)], ystart, EPS=1e-4, MAXSTP=100000)
+    tp = np.asarray(r["tp"]).ravel()
+    yp = np.asarray(r["yp"]).reshape(res.yp.shape[0], res.yp.shape[1], -1, order="F")
+    # the same accepted steps (618 for the diagonal start), times to 7e-14 of the range, values to 1e-14
+    assert res.tp.shape == tp.shape and tp.size > 100
+    np.testing.assert_allclose(res.tp, tp, rtol=0, atol=1e-12 * 10)
+    np.testing.assert_allclose(res.yp, yp, rtol=0, atol=1e-10 * np.abs(yp).max())
+    assert res.tp[0] == 0.0 and res.tp[-1] == 10.0
+
+
+def test_odesolv_known_solution_and_bad_input() -> None:
+    # D^2 u = -u: from (1, 0) the solution is cos t, its derivative -sin t
+    const = rf.create_constant_basis((0, 2 * np.pi))
+    bw = [rf.fd([[1.0]], const), rf.fd([[0.0]], const)]
+    # R's sixth-stage coefficient 575/512 (Cash-Karp: 175/512) makes R's solution far less accurate than
+    # EPS: 1423 steps at EPS 1e-6 and 6.3e-3 off cos t at the end, in R as here (measured)
+    tp, yp = rf.odesolv(bw, eps=1e-6, maxstp=5000)
+    assert tp.size == 1423 and 1e-3 < np.max(np.abs(yp[0, 0] - np.cos(tp))) < 1e-2
+    tp, yp = rf.odesolv(bw, eps=1e-6, cash_karp=True)  # the published pair: 23 steps, 3.6e-6
+    assert np.max(np.abs(yp[0, 0] - np.cos(tp))) < 1e-5 and np.max(np.abs(yp[1, 0] + np.sin(tp))) < 1e-5
+    assert np.max(np.abs(yp[0, 1] - np.sin(tp))) < 1e-5  # the identity start: second column from (0, 1)
+    with pytest.raises(ValueError, match="incorrect dimensions"):
+        rf.odesolv(bw, np.eye(3))
+    with pytest.raises(TypeError, match="FdPar carries no coefficients"):
+        rf.odesolv([rf.fdpar(const), rf.fdpar(const)])
+    with pytest.raises(ValueError, match="raise maxstp"):
+        rf.odesolv(bw, maxstp=3)
+    with pytest.raises(ValueError, match="eps must be"):
+        rf.odesolv(bw, eps=0)
+    with pytest.raises(ValueError, match="ranges must agree"):
+        rf.odesolv([bw[0], rf.fd([[0.0]], rf.create_constant_basis((0, 1)))])
+    with pytest.raises(TypeError, match="non-empty list"):
+        rf.odesolv([])
+
+
+def test_pda_fd_forcing_bad_input() -> None:
+    t = np.linspace(0, 1, 101)
+    b = rf.create_bspline_basis((0, 1), 20, 6)
+    x = rf.fd(rf.project_basis(np.column_stack([np.sin(6 * t), np.cos(5 * t), t]), t, b), b)
+    const = rf.create_constant_basis((0, 1))
+    one = rf.fd(np.ones((1, 3)), const)
+    with pytest.raises(ValueError, match="give both ufdlist"):
+        rf.pda_fd(x, [const], ufdlist=[one])
+    with pytest.raises(ValueError, match="AWTLIST is incorrect"):
+        rf.pda_fd(x, [const], [const, const], [one])
+    with pytest.raises(ValueError, match="URANGE"):
+        rf.pda_fd(x, [const], [const], [rf.fd(np.ones((1, 3)), rf.create_constant_basis((0, 2)))])
+    with pytest.raises(ValueError, match="one forcing curve per curve"):
+        rf.pda_fd(x, [const], [const], [rf.fd(np.ones((1, 2)), const)])
+    with pytest.raises(TypeError, match="not a functional data object"):
+        rf.pda_fd(x, [const], [const], ["u"])
+    with pytest.raises(ValueError, match="Number of equations to solve"):
+        rf.pda_fd(x, [rf.fixed_weight(rf.fd([[1.0]], const))])
+    with pytest.raises(ValueError, match="no coefficient functions"):
+        rf.pda_fd(x, [], [], [])
+    with pytest.raises(ValueError, match="one curve"):
+        rf.fixed_weight(one)
+    with pytest.raises(ValueError, match="UFDLIST does not match"):
+        rf.pda_fd([x, x], [[[const], [const]], [[const], [const]]], [[const]], [[one]])
+    with pytest.raises(ValueError, match="both be lists or both None"):
+        rf.pda_fd([x, x], [[[const], [const]], [[const], [const]]], [[const], None], [[one], [one]])

@@ -11,7 +11,14 @@ and the last step cut to end at the interval's end.
 scipy's ``solve_ivp(method="RK45")`` is a different pair (Dormand-Prince) with another error norm and
 step rule, so its steps and values would not be R's; hence this port of R's 100 lines.
 
-Two of R's details are kept because they decide the steps: ``ystart``'s entries at or below 1e-10 do
+R's ``rkck`` has one wrong coefficient: its sixth stage weighs the second by ``575/512`` where Cash and
+Karp's is ``175/512``. The fifth-order solution and the error estimate then no longer belong to one
+Runge-Kutta pair, and the solution is far less accurate than ``EPS`` (measured, R and this port alike:
+``D^2 u = -u`` over one period from ``(1, 0)`` at ``EPS`` 1e-6 takes 1423 steps and ends 6.3e-3 off
+``cos t``). ``cash_karp=True`` uses the published coefficient (then 1e-6 takes 23 steps and ends
+3.6e-6 off); the default keeps R's, so that the steps and values are R's.
+
+Two more of R's details are kept because they decide the steps: ``ystart``'s entries at or below 1e-10 do
 not count in the first error estimate of a step, but after a rejected step R divides *all* the errors
 by the counted scales, recycled (``yerr/yscal`` with a shorter ``yscal``), and so does this. Differences
 from R: R prints progress dots (not here); R ends with a warning and no result after ``MAXSTP`` steps,
@@ -119,6 +126,7 @@ def odesolv(
     hmax: float | None = None,
     eps: float = 1e-4,
     maxstp: int = 1000,
+    cash_karp: bool = False,
 ) -> OdeSolv:
     """R's ``odesolv(bwtlist, ystart, h0, hmin, hmax, EPS, MAXSTP)``: solve ``L u = 0`` (module docstring).
 
@@ -136,6 +144,9 @@ def odesolv(
         Error tolerance (R's ``EPS``, also accepted by that name).
     maxstp : int
         Most steps (R's ``MAXSTP``).
+    cash_karp : bool
+        ``True``: Cash and Karp's coefficient ``175/512`` in the sixth stage instead of R's ``575/512``
+        (module docstring); the default ``False`` reproduces R.
 
     Returns
     -------
@@ -176,6 +187,7 @@ def odesolv(
     if isinstance(maxstp, float) and not float(maxstp).is_integer():
         raise ValueError(f"maxstp must be a whole number of steps; got {maxstp!r}")
     weights = _Weights(fds)
+    b62 = 175 / 512 if cash_karp else 575 / 512
 
     def derivs(t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """R's ``derivs``: ``dy/dt = W(t) y``, W the companion matrix of L (ones above the diagonal)."""
@@ -199,7 +211,7 @@ def odesolv(
             yp.append(y.copy())
         if (tnow + h - tend) * (tnow + h - tbeg) > 0:
             h = tend - tnow
-        tnow, y, h, hnext = _rkqs(y, dydt, tnow, h, derivs, yscal, index, epsv)
+        tnow, y, h, hnext = _rkqs(y, dydt, tnow, h, derivs, yscal, index, epsv, b62)
         if (tnow - tend) * (tend - tbeg) >= 0:
             tp.append(tnow)
             yp.append(y.copy())
@@ -229,10 +241,11 @@ def _rkqs(
     yscal: NDArray[np.float64],
     index: NDArray[np.bool_],
     eps: float,
+    b62: float,
 ) -> tuple[float, NDArray[np.float64], float, float]:
     """R's ``rkqs``: one accepted step ``(t, y, h, h_next)`` of R's step-size control."""
     h = htry
-    ytemp, yerr = _rkck(y, dydt, tnow, h, derivs)
+    ytemp, yerr = _rkck(y, dydt, tnow, h, derivs, b62)
     errmax = float(np.max(np.abs(yerr.ravel(order="F")[index] / yscal))) / eps
     while errmax > 1:
         htemp = 0.9 * h * (errmax**-0.25)
@@ -240,7 +253,7 @@ def _rkqs(
         tnew = tnow + h
         if tnew == tnow:
             raise ValueError("stepsize underflow in rkqs (R's message): raise eps")
-        ytemp, yerr = _rkck(y, dydt, tnow, h, derivs)
+        ytemp, yerr = _rkck(y, dydt, tnow, h, derivs, b62)
         # R divides every error by the counted scales, recycled: yerr/yscal with yerr unsubscripted
         flat = yerr.ravel(order="F")
         errmax = float(np.max(np.abs(flat / np.resize(yscal, flat.size)))) / eps
@@ -254,7 +267,7 @@ _DC1, _DC3, _DC4, _DC6 = _C1 - 2825 / 27648, _C3 - 18575 / 48384, _C4 - 13525 / 
 
 
 def _rkck(
-    y: NDArray[np.float64], dydt: NDArray[np.float64], tnow: float, h: float, derivs: object
+    y: NDArray[np.float64], dydt: NDArray[np.float64], tnow: float, h: float, derivs: object, b62: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """R's ``rkck``: one Cash-Karp step and its error estimate (R's operation order, for R's rounding)."""
     f = derivs
@@ -267,9 +280,7 @@ def _rkck(
     ak4 = f(tnow + 0.6 * h, ytemp)
     ytemp = y + h * (-11 * dydt / 54 + 2.5 * ak2 + (-70 * ak3 + 35 * ak4) / 27)
     ak5 = f(tnow + h, ytemp)
-    ytemp = y + h * (
-        1631 * dydt / 55296 + 575 * ak2 / 512 + 575 * ak3 / 13824 + 44275 * ak4 / 110592 + 253 * ak5 / 4096
-    )
+    ytemp = y + h * (1631 * dydt / 55296 + b62 * ak2 + 575 * ak3 / 13824 + 44275 * ak4 / 110592 + 253 * ak5 / 4096)
     ak6 = f(tnow + 0.875 * h, ytemp)
     yout = y + h * (_C1 * dydt + _C3 * ak3 + _C4 * ak4 + _C6 * ak6)
     yerr = h * (_DC1 * dydt + _DC3 * ak3 + _DC4 * ak4 + _DC5 * ak5 + _DC6 * ak6)
