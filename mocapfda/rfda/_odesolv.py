@@ -155,13 +155,18 @@ def odesolv(
 
     Examples
     --------
-    ``D^2 u + (2 pi)^2 u = 0`` on [0, 1] from ``u = 0, Du = 2 pi``: ``u = sin(2 pi t)``.
+    ``D^2 u + (2 pi)^2 u = 0`` on [0, 1] from ``u = 0, Du = 2 pi``: ``u = sin(2 pi t)``, within EPS with
+    the published coefficients, far less closely with R's (module docstring).
 
     >>> from mocapfda.rfda import create_constant_basis, fd
     >>> const = create_constant_basis((0, 1))
-    >>> tp, yp = odesolv([fd([[(2 * np.pi) ** 2]], const), fd([[0.0]], const)], [[0.0], [2 * np.pi]], eps=1e-8)
+    >>> bw = [fd([[(2 * np.pi) ** 2]], const), fd([[0.0]], const)]
+    >>> tp, yp = odesolv(bw, [[0.0], [2 * np.pi]], eps=1e-8, cash_karp=True)
     >>> float(tp[-1]), bool(np.max(np.abs(yp[0, 0] - np.sin(2 * np.pi * tp))) < 1e-6)
     (1.0, True)
+    >>> tp, yp = odesolv(bw, [[0.0], [2 * np.pi]], eps=1e-4)  # R's
+    >>> tp.size, bool(np.max(np.abs(yp[0, 0] - np.sin(2 * np.pi * tp))) > 1e-3)
+    (136, True)
     """
     fds = _check_bwtlist(bwtlist)
     norder = len(fds)
