@@ -129,10 +129,11 @@ DEMOS = [
     " (none: `growth.py`, `growthsmooth.py` load `growth`) | tests/test_rfda_demos2.py (R's error) |",
     "| goodsindex | yes | `goodsindex.py` | tests/test_rfda_demos2.py |",
     "| canadian-weather | not ported yet | | |",
-    '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors") |'
-    " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
-    " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
-    " explained there) |",
+    '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors":'
+    " `mean(resfd)` is NA, `mean.fd` not a registered S3 method); runs to its end with `mean.fd(resfd)` |"
+    " `handwrit.py`: all of it (`run(data, pda=True)`; the PDA with forcing functions, `odesolv`, `lsfit`) |"
+    " tests/test_rfda_demos3.py (first part; cond 2.5e12: differences explained there),"
+    " tests/test_rfda_pda_forcing.py (the PDA part, X coordinate, from R's curves and whole) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points | not ported | |",
     "| ElectricDemand | no: stops in its regression loop (\"invalid 'times' argument\") | not ported | |",
     "",

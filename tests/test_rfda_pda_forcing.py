@@ -398,3 +398,97 @@ def test_pda_fd_forcing_bad_input() -> None:
         rf.pda_fd([x, x], [[[const], [const]], [[const], [const]]], [[const]], [[one]])
     with pytest.raises(ValueError, match="both be lists or both None"):
         rf.pda_fd([x, x], [[[const], [const]], [[const], [const]]], [[const], None], [[one], [one]])
+
+
+# ---------------------------------------------------------------- demo/handwrit.R from difeorder <- 3
+
+
+@live
+def test_handwrit_demo_stops_in_r_at_mean_of_an_fd() -> None:
+    # R's full run stops after the X coordinate's PDA: mean(resfd) is mean.default of a list (fda exports
+    # mean.fd without registering it), NA with a warning, and eval.fd(fdatime, NA) then says NA$basis is
+    # "$ operator is invalid for atomic vectors"; shown here on a small fd, and the demo has those lines
+    from crosscheck.demos import handwrit
+    from crosscheck.rbridge import get_session
+
+    out = get_session().function("""function() {
+      f <- fd(matrix(1:10, 5, 2), create.bspline.basis(c(0, 1), 5))
+      w <- ""; m <- withCallingHandlers(mean(f), warning = function(e) { w <<- conditionMessage(e); invokeRestart("muffleWarning") })
+      msg <- tryCatch({ eval.fd(seq(0, 1, len = 5), m); "" }, error = function(e) conditionMessage(e))
+      text <- paste(readLines(system.file("demo", "handwrit.R", package = "fda")), collapse = "\\n")
+      list(na = is.na(m), warning = w, msg = msg, swap = grepl("resmeanfd  <- mean(resfd)\\nresmeanvec <- eval.fd(fdatime, resmeanfd)", text, fixed = TRUE))
+    }""")()
+    assert bool(np.asarray(out["na"]).ravel()[0])
+    assert str(np.asarray(out["warning"]).ravel()[0]) == "argument is not numeric or logical: returning NA"
+    assert str(np.asarray(out["msg"]).ravel()[0]) == handwrit.R_ERROR
+    assert bool(np.asarray(out["swap"]).ravel()[0])
+    assert list(handwrit.R_REPLACE_PDA) == ["resmeanfd  <- mean(resfd)"]
+
+
+@pytest.fixture(scope="module")
+def r_handwrit_x() -> dict[str, Any]:
+    """R's original demo with the mean.fd swap, stopped after the X coordinate (about 4 min of R:
+    its smooth 25 s, fdafdX's 19 s, pda.fd 54 s and 120 s, odesolv 14 s, measured)."""
+    from crosscheck.demos import handwrit, run_r_demo
+
+    r, err = run_r_demo("handwrit", handwrit.R_RESULTS_X, handwrit.R_REPLACE_X)
+    assert err == handwrit.R_STOP_X  # R ran the X section to its end with only the mean.fd swap
+    return r
+
+
+def _first_from_r(r: dict[str, Any]) -> dict[str, Any]:
+    """The first part's objects as R computed them (the smooth handed over)."""
+    basis = rf.create_bspline_basis((0.0, 2300.0), 1406, 7)
+    coefs = np.asarray(r["fdafd"]).reshape(1406, 20, 2, order="F") if np.ndim(r["fdafd"]) != 3 else r["fdafd"]
+    return {
+        "fdafd": rf.fd(coefs, basis),
+        "fdapar": rf.fdpar(basis, 5, 1e8),
+        "cycle": np.arange(0, 2300 + 1, 119.0),
+        "featureindex": np.array([3, 5, 7, 10, 13, 16, 19]) - 1,
+        **{k: np.asarray(r[k]) for k in ("fdameanmat", "D1fdameanmat", "D2fdameanmat", "D3fdameanmat")},
+    }
+
+
+@pytest.mark.slow  # R's part takes about 4 minutes (r_handwrit_x): pda.fd smooths on 1406 B-splines at 7030 points
+@live
+def test_handwrit_demo_pda_part_on_r_curves(r_handwrit_x: dict[str, Any]) -> None:
+    from crosscheck.demos import handwrit
+
+    r = r_handwrit_x
+    first = _first_from_r(r)
+    xfd = rf.fd(np.asarray(r["fdafdX"]), rf.create_bspline_basis((0.0, 2300.0), 1406, 7))
+    py = handwrit.run_pda(handwrit.load_data(), first, curves=(xfd,), coordinates=("X",))
+    # Not 1e-10, and R's own evaluation is why: D^3 x of 1406 order-7 B-splines, 1.64 ms apart, is a sum
+    # that cancels; R's eval.fd and ours differ there by 4.0e-10 of its size (D^2 x 1.2e-11, measured on
+    # R's fdafdX at pda.fd's 7030 points), and D^3 x is the equation's left side. Measured: weights
+    # 3.3e-11, forcing weights 1.8e-10, residuals 1.3e-9, MSY and RSQ within 1e-9
+    _close(py["bestwtlist_X"], r["bestwtlist_X"], 1e-9)
+    _close(py["aestwtlist_X"], r["aestwtlist_X"], 1e-9)
+    _close(py["resfd_X"], r["resfd_X"], 1e-8)
+    assert abs(py["MSY_X"] / float(np.asarray(r["MSY_X"]).ravel()[0]) - 1) < 1e-8
+    assert abs(py["RSQ_X"] / float(np.asarray(r["RSQ_X"]).ravel()[0]) - 1) < 1e-8
+    _close(py["b2vecX"], r["b2vecX"], 1e-9)
+    # odesolv at the demo's EPS 1e-4: R's 3534 steps; given R's weights, times agree to 1.7e-7 ms and the
+    # solutions to 2.5e-10; from our weights (3e-11 off R's) to 1e-5 ms and 1.5e-8 (measured)
+    tx = np.asarray(r["tX"]).ravel()
+    assert py["tX"].shape == tx.shape and tx.size == 3534
+    np.testing.assert_allclose(py["tX"], tx, rtol=0, atol=1e-3)
+    _close(py["yX"], np.asarray(r["yX"]).reshape(py["yX"].shape, order="F"), 1e-6)
+    for key in ("umatx", "Dumatx", "D2umatx"):
+        _close(py[key], r[key], 1e-6)
+    _close(py["xhat"][:, -1], r["xhat"], 1e-6)  # R keeps the last script's lsfit
+    assert len(py["figures"]) == 1 + 1 + 1 + 1 + 1 + 20
+
+
+@pytest.mark.slow  # shares R's run (r_handwrit_x); the port's own smooths add ~30 s
+@live
+def test_handwrit_demo_pda_part_run_whole(r_handwrit_x: dict[str, Any]) -> None:
+    from crosscheck.demos import handwrit
+
+    r = r_handwrit_x
+    py = handwrit.run(handwrit.load_data(), pda=True, coordinates=("X",), eps=1e-2)
+    # the port's own smooth (cond 2.5e12, 4.4e-4 off R's: tests/test_rfda_demos3.py) carries into the PDA
+    for key, bound in (("MSY_X", 0.05), ("RSQ_X", 0.05)):
+        mine, theirs = py[key], float(np.asarray(r[key]).ravel()[0])
+        assert abs(mine / theirs - 1) < bound, (key, mine, theirs)
+    _close(py["bestwtlist_X"], r["bestwtlist_X"], 0.05)

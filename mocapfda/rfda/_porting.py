@@ -145,12 +145,17 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "norder": (None, "order of a B-spline basis: basis.order in scikit-fda"),
     "norder.bspline": (None, "order of a B-spline basis: basis.order in scikit-fda"),
     "objAndNames": (None, _INTERNAL),
-    "odesolv": (None, "ODE solution for pda.fd's eigen analysis: scipy.integrate.solve_ivp"),
+    "odesolv": (
+        "odesolv",
+        "R's steps and values; too many steps is a ValueError (R: a warning and no result), no progress dots",
+    ),
     "pca.fd": ("pca_fd", "returns a PcaFd dataclass"),
     "pcaPACE": (None, _PACE),
     "pda.fd": (
         "pda_fd",
-        "no forcing functions (awtlist, ufdlist) and no fixed weights (estimate=FALSE); weights come back as FDataBasis",
+        "weights come back as FDataBasis; a fixed weight is fixed_weight(fd) (R: fdPar(estimate=FALSE)); fixed"
+        " weights, unequal orders, order 0 and several variables with forcing functions solve the documented"
+        " least-squares problem where R's code stops or errs",
     ),
     "pda.overlay": (None, "plot of pda.fd's discriminant over time; not ported with pda_fd yet"),
     "phaseplanePlot": (None, "phase-plane plot (velocity against acceleration); plot_fd of deriv_fd pairs"),
