@@ -171,7 +171,7 @@ def test_one_variable_forcing_matches_r(nested: bool) -> None:
     s = _py_setup(o["X"])
     awt, ufd = ([s["a"]], [s["u"]]) if nested else (s["a"], s["u"])  # R's list(list(...)) form
     res = rf.pda_fd(s["X"], s["b"], awt, ufd, inprod="r")
-    # R's trapezoid normal equations and Cholesky solve: measured 2e-13 (weights), 1e-13 (residuals)
+    # R's trapezoid normal equations and Cholesky solve: measured at most 6.7e-14
     for j in range(3):
         _close(_c(res.bwtlist[j]), _ws(o["b"])[j])
     for k in range(2):
@@ -473,8 +473,8 @@ def test_handwrit_demo_pda_part_on_r_curves(r_handwrit_x: dict[str, Any]) -> Non
     tx = np.asarray(r["tX"]).ravel()
     assert py["tX"].shape == tx.shape and tx.size == 3534
     np.testing.assert_allclose(py["tX"], tx, rtol=0, atol=1e-3)
-    _close(py["yX"], np.asarray(r["yX"]).reshape(py["yX"].shape, order="F"), 1e-6)
-    for key in ("umatx", "Dumatx", "D2umatx"):
+    _close(py["yX"], np.asarray(r["yX"]).reshape(py["yX"].shape, order="F"), 1e-6)  # measured 1.5e-8
+    for key in ("umatx", "Dumatx", "D2umatx"):  # measured 1.3e-9 to 2.6e-9
         _close(py[key], r[key], 1e-6)
     _close(py["xhat"][:, -1], r["xhat"], 1e-6)  # R keeps the last script's lsfit
     assert len(py["figures"]) == 1 + 1 + 1 + 1 + 1 + 20
@@ -487,8 +487,11 @@ def test_handwrit_demo_pda_part_run_whole(r_handwrit_x: dict[str, Any]) -> None:
 
     r = r_handwrit_x
     py = handwrit.run(handwrit.load_data(), pda=True, coordinates=("X",), eps=1e-2)
-    # the port's own smooth (cond 2.5e12, 4.4e-4 off R's: tests/test_rfda_demos3.py) carries into the PDA
-    for key, bound in (("MSY_X", 0.05), ("RSQ_X", 0.05)):
+    # the port's own smooth (cond 2.5e12, 4.4e-4 off R's: tests/test_rfda_demos3.py) carries into the PDA;
+    # measured: MSY 0.43 %, RSQ 0.26 %, the 125-B-spline weights 0.41 % (odesolv at EPS 1e-2 here, 269 steps)
+    for key, bound in (("MSY_X", 0.02), ("RSQ_X", 0.02)):
         mine, theirs = py[key], float(np.asarray(r[key]).ravel()[0])
         assert abs(mine / theirs - 1) < bound, (key, mine, theirs)
-    _close(py["bestwtlist_X"], r["bestwtlist_X"], 0.05)
+        if os.environ.get("PDA_PRINT"):
+            print(key, mine, theirs, mine / theirs - 1)
+    _close(py["bestwtlist_X"], r["bestwtlist_X"], 0.02)
