@@ -495,3 +495,33 @@ def test_handwrit_demo_pda_part_run_whole(r_handwrit_x: dict[str, Any]) -> None:
         if os.environ.get("PDA_PRINT"):
             print(key, mine, theirs, mine / theirs - 1)
     _close(py["bestwtlist_X"], r["bestwtlist_X"], 0.02)
+
+
+@live
+@pytest.mark.parametrize("coordinate", [1, 2])
+def test_forcing_on_handwriting_matches_r(coordinate: int) -> None:
+    # handwrit's first 5 scripts on 60 order-6 B-splines (seconds, as handwrit.pda.R), the handwrit.R
+    # equation: third order, forced by a constant and by time, weights on 11 B-splines with lambda 1e-8
+    from crosscheck.rbridge import get_session
+
+    o = get_session().function("""function(k) {
+      fdatime <- seq(0, 2.3, len = 1401); rg <- c(0, 2.3)
+      X <- smooth.basis(fdatime, handwrit[, 1:5, k], create.bspline.basis(rg, 60, 6))$fd
+      cb <- create.constant.basis(rg)
+      u <- list(fd(matrix(1, 1, 5), cb), fd(rbind(rep(0, 5), rep(1, 5)), create.monomial.basis(rg, 2)))
+      a <- list(fdPar(fd(1, cb)), fdPar(fd(1, cb)))
+      p <- fdPar(fd(matrix(0, 11, 1), create.bspline.basis(rg, 11)), 1, 1e-8)
+      r <- pda.fd(list(X), list(p, p, p), a, u)
+      list(X = X$coefs, b = sapply(r$bwtlist, function(q) q$fd$coefs),
+           a = sapply(r$awtlist, function(q) q$fd$coefs), res = r$resfdlist[[1]]$coefs)
+    }""")(coordinate)
+    rg = (0.0, 2.3)
+    x = rf.fd(np.asarray(o["X"]), rf.create_bspline_basis(rg, 60, 6))
+    cb = rf.create_constant_basis(rg)
+    u = [rf.fd(np.ones((1, 5)), cb), rf.fd(np.vstack([np.zeros(5), np.ones(5)]), rf.create_monomial_basis(rg, 2))]
+    p = rf.fdpar(rf.create_bspline_basis(rg, 11), 1, 1e-8)
+    res = rf.pda_fd([x], [p, p, p], [rf.fdpar(cb), rf.fdpar(cb)], u, inprod="r")
+    # measured: weights 2.1e-13, forcing weights 6.5e-13, residuals 4.3e-14
+    _close(np.column_stack([_c(w) for w in res.bwtlist]), o["b"])
+    _close(np.concatenate([_c(w) for w in res.awtlist]), o["a"])
+    _close(rf.coefs_to_r(res.resfdlist[0]), o["res"])
