@@ -19,18 +19,24 @@ least-squares problem above, which is R's answer wherever R's code runs as docum
 * weights held fixed (R's ``fdPar(..., estimate=FALSE)``; here :func:`fixed_weight`): R moves a fixed
   derivative weight's term to the right-hand side only in the forcing weights' equations, not in the
   derivative weights' own, and in the one-variable case its loop over derivative weights writes a fixed
-  weight's products into the rows of the previous estimated one (or stops with "object 'indexij1' not
-  found" when the first is fixed); a fixed forcing weight stops R in ``trapzmat`` (it is handed a basis
+  weight's products into the rows of the previous estimated one (R then stops: "Argument not
+  symmetric.", or "object 'bbasismatij1' not found" when the first weight is fixed); a fixed forcing
+  weight stops R in ``trapzmat`` ("X and Y do not have same number of rows.": it is handed a basis
   object for a matrix);
-* several variables with forcing functions and more than one curve: R stops ("number of items to replace
-  is not a multiple of replacement length", in ``uprod``); with one curve R pairs each equation's
+* several variables with forcing functions and more than one curve: R stops ("non-conformable arrays",
+  in its products of the curves and the forcing functions); with one curve R pairs each equation's
   derivative weights with the forcing functions of the *other* variable's equation, which is right only
   when every equation has the same forcing functions;
 * equations of different orders (several variables): R indexes its products with the last variable's
-  order;
-* order 0 with forcing functions (R's "pointwise linear model"): R stops (``if (logical(0))``);
+  order, and either stops ("subscript out of bounds") or returns weights that do not minimise its
+  criterion (measured: off by more than 10 % of their size, ``tests/test_rfda_pda_forcing.py``);
+* order 0 with forcing functions (R's "pointwise linear model"): R stops ("invalid argument type");
 * a forcing function with one curve for many curves is used for every curve (R recycles it in the fit and
   stops with "non-conformable arrays" in the residuals).
+
+Measured against R where R runs as documented: 6.7e-14 on constructed curves, 6.5e-13 on handwrit's
+scripts; on handwrit.R's own 1406-B-spline curves 3.3e-11 (weights) to 1.8e-10 (forcing weights),
+the size of the difference between R's and this evaluation of their third derivative (4.0e-10).
 """
 
 from __future__ import annotations
