@@ -137,10 +137,11 @@ DEMOS = [
     " tests/test_rfda_canadian_weather_1.py (R's lines 1-816, the penalty computed once, the GCV loops at 8 of 15"
     " lambdas); tests/test_rfda_canadian_weather_2.py (5 permutations per `Fperm.fd`, 3 lambdas, 11x11 `linmod`"
     " basis) |",
-    '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors") |'
-    " `handwrit.py`: to the acceleration magnitudes; not its PDA (`pda.fd` forcing functions `awtlist`,"
-    " `ufdlist` not ported) nor `odesolv` (not ported) | tests/test_rfda_demos3.py (cond 2.5e12: differences"
-    " explained there) |",
+    '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors":'
+    " `mean(resfd)` is NA, `mean.fd` not a registered S3 method); runs to its end with `mean.fd(resfd)` |"
+    " `handwrit.py`: all of it (`run(data, pda=True)`; the PDA with forcing functions, `odesolv`, `lsfit`) |"
+    " tests/test_rfda_demos3.py (first part; cond 2.5e12: differences explained there),"
+    " tests/test_rfda_pda_forcing.py (the PDA part, X coordinate, from R's curves and whole) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points (6.3.0's `smooth.basisPar` default"
     " `lambda` is 0, earlier 1/diff(range)); `landmarkreg`'s new 4th argument `x0lim` takes the positional"
     " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: to the forcing functions; not from"
