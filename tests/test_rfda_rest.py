@@ -72,7 +72,7 @@ def test_ported_names_exist_and_are_public() -> None:
 
 
 def test_missing_r_functions_say_so_and_point_to_the_table() -> None:
-    for name in ("eigen.pda", "register_newfd", "CSTR2", "fdPar", "odesolv"):
+    for name in ("eigen.pda", "register_newfd", "CSTR2", "fdPar", "pda.overlay"):
         with pytest.raises(AttributeError, match=r"R fda's .* docs/porting\.md"):
             getattr(rf, name)
     with pytest.raises(AttributeError, match=r"fdPar is mocapfda\.rfda\.fdpar"):
