@@ -17,6 +17,7 @@ from .._parallel import blas_single_threaded, for_each_block
 from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
+from ._exact_products import exact_matmul, product_count
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
@@ -46,6 +47,23 @@ _SSE_RTOL = 1e-10
 # precision (_ExactNormal), and their SSE from explicit residuals: the float map carries an error of about
 # eps * cond(B), which reaches df and, when lambda > 0, the SSE at first order. Below it that is under 2e-12.
 _REFINE_COND = 1e4
+
+# Where _ExactNormal's products take the exact BLAS splitting (_exact_products, about 15 BLAS products) and
+# where the elementwise Dot2 loop over nonzero entries: a cost model with the costs measured here (one
+# thread): a Python iteration of the loop ~30 us, an entry of its updates ~25 ns (B's rows) / ~9 ns (the
+# refinement's columns), and BLAS taken at 1e10 flop/s, below the 4e10 measured, for slower machines.
+# Dense bases (Fourier: 365 functions) take BLAS (a 365 x 365 x 365 product: 30 ms against 1.3 s for the
+# loop); handwrit.R's 1406 order-7 B-splines keep the loop (50 ms against 2 s for dense BLAS).
+_ITERATION_NS = 30e3
+_ROW_NS = 25.0
+_COLUMN_NS = 9.0
+_FLOP_NS = 0.1
+
+
+def _dense_pays(iterations: int, entries: int, entry_ns: float, m: int, n: int, p: int) -> bool:
+    """Whether the exact BLAS product (m x n) @ (n x p) is cheaper than the loop of ``iterations`` over ``entries``."""
+    return product_count(n) * 2.0 * m * n * p * _FLOP_NS < iterations * _ITERATION_NS + entries * entry_ns
+
 
 # R caps lambda * ||penalty|| / ||Phi'W Phi|| at this value (smooth.basis1).
 _R_COND_CAP = 1e12
@@ -657,6 +675,14 @@ class _ExactNormal:
     ~1e-13 of the reference in the same cases. Everything is K x K or
     K x n (the curves never pass through it), so it costs nothing beside
     the pass over y.
+
+    The twice-precision products ``Phi'W Phi`` and ``B M`` take one of two
+    routes of the same accuracy (``_dense_pays``): on dense bases the exact
+    splitting into BLAS products (:func:`._exact_products.exact_matmul`;
+    CanadianWeather's 365 Fourier functions: 0.6 s CPU for the fit, 15 s
+    with the loop), on B-splines the elementwise Dot2 over the nonzero
+    entries only (handwrit.R's 1406 functions: the loop is 40x cheaper
+    than dense BLAS there).
     """
 
     def __init__(
@@ -668,15 +694,23 @@ class _ExactNormal:
         factor: tuple[NDArray[np.float64], bool],
     ):
         k = phi.shape[1]
-        acc = _Sum2(np.zeros((k, k)))
-        for i in range(phi.shape[0]):
-            rows, cols = np.flatnonzero(phiw[i]), np.flatnonzero(phi[i])
-            acc.add_product_at(np.ix_(rows, cols), phiw[i, rows][:, None], phi[i, cols][None, :])
+        nz_w, nz = phiw != 0.0, phi != 0.0
+        pairs = int(np.count_nonzero(nz_w, axis=1) @ np.count_nonzero(nz, axis=1))  # the loop's nonzero products
+        if _dense_pays(phi.shape[0], pairs, _ROW_NS, k, phi.shape[0], k):
+            acc = _Sum2(np.zeros((k, k)))
+            acc.s, acc.c = exact_matmul(phiw.T, phi)
+        else:
+            # B-spline rows (order nonzeros each): the elementwise Dot2 on the nonzero products only
+            acc = _Sum2(np.zeros((k, k)))
+            for i in range(phi.shape[0]):
+                rows, cols = np.flatnonzero(nz_w[i]), np.flatnonzero(nz[i])
+                acc.add_product_at(np.ix_(rows, cols), phiw[i, rows][:, None], phi[i, cols][None, :])
         if pen is not None and lam > 0:
             # a pair is the penalty in twice the precision (hi + lo, _twofold): both words enter B
             for part in pen if isinstance(pen, tuple) else (pen,):
                 acc.add_product(np.full((k, k), lam), part)
         self.hi, self.lo = acc.pair()
+        self.nnz = int(np.count_nonzero(self.hi))
         self.factor = factor
 
     def refine(self, m: NDArray[np.float64], rhs: NDArray[np.float64], steps: int = 3) -> NDArray[np.float64]:
@@ -686,11 +720,19 @@ class _ExactNormal:
         steps reach the exact penalty's solution at handwrit.R's cond 2.5e12 too (coefficients 2.4e-15 off
         a 50-digit minimiser, measured; eight steps gave the same).
         """
+        k, p = self.hi.shape[0], m.shape[1]
+        dense = _dense_pays(k, self.nnz * p, _COLUMN_NS, k, k, p)
         for _ in range(steps):
             acc = _Sum2(rhs)
-            for j in range(self.hi.shape[1]):
-                rows = np.flatnonzero(self.hi[:, j])
-                acc.add_product_at(rows, -self.hi[rows, j : j + 1], m[j : j + 1, :])
+            if dense:
+                prod_hi, prod_lo = exact_matmul(self.hi, m)
+                acc.add(-prod_hi)
+                acc.c -= prod_lo
+            else:
+                # a banded B: the elementwise Dot2 over its nonzero columns' entries
+                for j in range(k):
+                    rows = np.flatnonzero(self.hi[:, j])
+                    acc.add_product_at(rows, -self.hi[rows, j : j + 1], m[j : j + 1, :])
             acc.add(-(self.lo @ m))
             resid = acc.s + acc.c
             m = m + scipy.linalg.cho_solve(self.factor, resid, check_finite=False)

@@ -1,0 +1,189 @@
+"""Matrix products in twice the working precision through BLAS: error-free splitting (Ozaki et al. 2012).
+
+``A @ B`` is returned as a pair ``hi + lo`` whose error is below ``2^-106`` of ``n max|A_r| max|B^c|`` in each
+entry (``A_r`` row ``r`` of ``A``, ``B^c`` column ``c`` of ``B``, ``n`` the inner dimension), the accuracy of
+Ogita, Rump and Oishi's Dot2 (normwise), but at the speed of a dozen BLAS products instead of a Python loop of
+elementwise error-free products (a 365 x 365 x 365 product: 0.1 s instead of 4 s, measured).
+
+The method (Ozaki, Ogita, Oishi & Rump 2012, "Error-free transformations of matrix multiplication by using
+fast routines of matrix multiplication and its applications", Numer. Algorithms 59): each row of ``A`` and
+each column of ``B`` is scaled by a power of two to a largest magnitude in ``[1/2, 1)`` (exact), then cut
+into slices ``A = A_1 + A_2 + ... + A_s + T_s`` whose entries are integer multiples of ``2^(-i beta)`` below
+``2^beta`` of that unit. With ``2 beta + log2(n) <= 53`` every partial sum of ``A_i @ B_j`` is an integer
+multiple of the unit below ``2^53`` of it: the floating-point product is exact whatever the order of
+summation, blocking or FMA of the BLAS. The pairs with ``i + j <= s + 1`` are taken exactly and summed in
+double-double (TwoSum); the rest, ``sum_i A_i @ T^B_(s+1-i) + T^A_s @ B``, is below ``(s + 1) n 2^(-s beta)``
+of the scaled product and is taken in floating point (one BLAS product), so its rounding is
+``eps (s + 1)^2 n^2 2^(-s beta)``; ``s`` is chosen so that this is below ``2^-106``.
+
+Why not a library: numpy has no float wider than the 80-bit long double, mpmath and :mod:`fractions` are
+element by element (minutes at these sizes), and no maintained Python package offers Ozaki's scheme; it is
+a few lines over numpy's matmul.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["exact_matmul", "product_count", "slice_count", "split_bits", "two_sum"]
+
+# The inner dimension is cut into chunks of at most this many terms: beta depends on the chunk's length only
+# (2 beta + log2(chunk) <= 53), and the flops do not change with the chunking.
+_CHUNK = 4096
+
+# The floating-point remainder's rounding is kept below 2^-_TARGET_BITS of the scaled product.
+_TARGET_BITS = 106
+
+
+def split_bits(n_terms: int) -> int:
+    """``beta``, the bits per slice for products summing ``n_terms`` terms exactly: ``2 beta + log2(n) <= 53``.
+
+    Examples
+    --------
+    >>> split_bits(1), split_bits(365), split_bits(4096)
+    (26, 22, 20)
+    """
+    if n_terms < 1:
+        raise ValueError(f"n_terms must be a positive integer, got {n_terms}")
+    return (53 - math.ceil(math.log2(n_terms))) // 2
+
+
+def slice_count(n_terms: int) -> int:
+    """``s``, the slices per matrix: the remainder's rounding ``eps (s+1)^2 n^2 2^(-s beta)`` below 2^-106.
+
+    Examples
+    --------
+    >>> slice_count(365)
+    4
+    """
+    beta = split_bits(n_terms)
+    s = 1
+    while s * beta < _TARGET_BITS - 53 + 2 * math.log2((s + 1) * n_terms):
+        s += 1
+    return s
+
+
+def product_count(n_inner: int) -> int:
+    """The work of :func:`exact_matmul` over an inner dimension ``n_inner``, in plain ``a @ b`` products.
+
+    The exact pairs ``s (s + 1) / 2`` and the remainder's one product of inner dimension ``(s + 1) n``.
+
+    Examples
+    --------
+    >>> product_count(365)
+    15
+    """
+    s = slice_count(max(min(n_inner, _CHUNK), 1))
+    return s * (s + 1) // 2 + s + 1
+
+
+def two_sum(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``a + b = s + e`` exactly, elementwise (Knuth's TwoSum: no ordering of the magnitudes needed).
+
+    Examples
+    --------
+    >>> s, e = two_sum(np.array([1.0]), np.array([2.0**-60]))
+    >>> float(s[0]), float(e[0]) == 2.0**-60
+    (1.0, True)
+    """
+    s = a + b
+    z = s - a
+    return s, (a - (s - z)) + (b - z)
+
+
+def _scaled(mat: NDArray[np.float64], axis: int) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """``mat`` with each row (axis=1) or column (axis=0) scaled by a power of two to a maximum in [1/2, 1).
+
+    Exact, except for entries more than 2^-1022 below their row's largest, which are far below the
+    product's error bound. Zero rows keep exponent 0.
+    """
+    _, exps = np.frexp(np.max(np.abs(mat), axis=axis, keepdims=True))
+    return np.ldexp(mat, -exps), exps
+
+
+def _slices(mat: NDArray[np.float64], beta: int, s: int) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
+    """The slices ``mat = M_1 + ... + M_s + T_s`` of a scaled matrix (``|mat| < 1``) and the remainders ``T_i``.
+
+    ``M_i`` holds integer multiples of ``2^(-i beta)``: ``fl(T + sigma) - sigma`` with ``sigma = 1.5 *
+    2^(52 - i beta)`` rounds ``T`` to that grid, and since ``|T| <= 2^(51 - i beta)`` the sum stays in
+    sigma's binade, so both operations are exact, and so is ``T - M_i``.
+    """
+    parts, tails = [], []
+    rest = mat
+    for i in range(1, s + 1):
+        sigma = 1.5 * 2.0 ** (52 - i * beta)
+        part = (rest + sigma) - sigma
+        rest = rest - part
+        parts.append(part)
+        tails.append(rest)
+    return parts, tails
+
+
+def exact_matmul(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``a @ b`` in twice the working precision: ``(hi, lo)`` with ``hi = fl(hi + lo)``.
+
+    The error of ``hi + lo`` is below ``2^-106 n max|a[r]| max|b[:, c]|`` in entry ``(r, c)`` (module
+    docstring), far below ``eps^2 cond`` moves of a solve for the refinements that use it.
+
+    Parameters
+    ----------
+    a, b : ndarray
+        Finite float matrices, ``(m, n)`` and ``(n, p)``.
+
+    Returns
+    -------
+    hi, lo : ndarray
+        ``(m, p)`` each; ``hi`` is ``a @ b`` rounded (to within one unit in the last place), ``lo`` the rest.
+
+    Examples
+    --------
+    >>> a = np.array([[1.0, 2.0**-60], [3.0, 0.0]])
+    >>> hi, lo = exact_matmul(a, np.array([[1.0], [1.0]]))
+    >>> hi.ravel().tolist(), lo.ravel().tolist() == [2.0**-60, 0.0]
+    ([1.0, 3.0], True)
+    """
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    if a.ndim != 2 or b.ndim != 2 or a.shape[1] != b.shape[0]:
+        raise ValueError(f"exact_matmul needs matrices (m, n) and (n, p), got shapes {a.shape} and {b.shape}")
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):
+        raise ValueError("exact_matmul needs finite matrices: remove NaN or infinite entries first")
+    m, n = a.shape
+    p = b.shape[1]
+    if n == 0 or m == 0 or p == 0:
+        return np.zeros((m, p)), np.zeros((m, p))
+    a_s, ea = _scaled(a, axis=1)
+    b_s, eb = _scaled(b, axis=0)
+    hi = np.zeros((m, p))
+    lo = np.zeros((m, p))
+    for c0 in range(0, n, _CHUNK):
+        c1 = min(c0 + _CHUNK, n)
+        _add_chunk(a_s[:, c0:c1], b_s[c0:c1], hi, lo)
+    hi, lo = two_sum(hi, lo)
+    scale = ea + eb  # (m, 1) + (1, p)
+    return np.ldexp(hi, scale), np.ldexp(lo, scale)
+
+
+def _add_chunk(
+    a: NDArray[np.float64], b: NDArray[np.float64], hi: NDArray[np.float64], lo: NDArray[np.float64]
+) -> None:
+    """Add the scaled product ``a @ b`` (inner dimension at most ``_CHUNK``) to ``hi + lo`` in place."""
+    n = a.shape[1]
+    beta = split_bits(n)
+    s = slice_count(n)
+    a_parts, a_tails = _slices(a, beta, s)
+    b_parts, b_tails = _slices(b.T, beta, s)  # columns of b as rows: the same grid per column
+    # exact products, the largest first (level i + j), each summed into the pair by TwoSum
+    for level in range(2, s + 2):
+        for i in range(1, level):
+            j = level - i
+            exact = a_parts[i - 1] @ b_parts[j - 1].T
+            hi[...], err = two_sum(hi, exact)
+            lo += err
+    # the remainder, sum_i A_i T^B_(s+1-i) + T^A_s B, as one floating-point product
+    left = np.hstack([*a_parts, a_tails[-1]])
+    right = np.hstack([*(b_tails[s - i] for i in range(1, s + 1)), b.T])
+    lo += left @ right.T
