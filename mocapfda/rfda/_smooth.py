@@ -720,23 +720,25 @@ class _ExactNormal:
         steps reach the exact penalty's solution at handwrit.R's cond 2.5e12 too (coefficients 2.4e-15 off
         a 50-digit minimiser, measured; eight steps gave the same).
         """
-        k, p = self.hi.shape[0], m.shape[1]
-        dense = _dense_pays(k, self.nnz * p, _COLUMN_NS, k, k, p)
         for _ in range(steps):
-            acc = _Sum2(rhs)
-            if dense:
-                prod_hi, prod_lo = exact_matmul(self.hi, m)
-                acc.add(-prod_hi)
-                acc.c -= prod_lo
-            else:
-                # a banded B: the elementwise Dot2 over its nonzero columns' entries
-                for j in range(k):
-                    rows = np.flatnonzero(self.hi[:, j])
-                    acc.add_product_at(rows, -self.hi[rows, j : j + 1], m[j : j + 1, :])
-            acc.add(-(self.lo @ m))
-            resid = acc.s + acc.c
-            m = m + scipy.linalg.cho_solve(self.factor, resid, check_finite=False)
+            m = m + scipy.linalg.cho_solve(self.factor, self.residual(m, rhs), check_finite=False)
         return m
+
+    def residual(self, m: NDArray[np.float64], rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``rhs - (hi + lo) m`` with the product in twice the precision, rounded once (K x p)."""
+        k, p = self.hi.shape[0], m.shape[1]
+        acc = _Sum2(rhs)
+        if _dense_pays(k, self.nnz * p, _COLUMN_NS, k, k, p):
+            prod_hi, prod_lo = exact_matmul(self.hi, m)
+            acc.add(-prod_hi)
+            acc.c -= prod_lo
+        else:
+            # a banded B: the elementwise Dot2 over its nonzero columns' entries
+            for j in range(k):
+                rows = np.flatnonzero(self.hi[:, j])
+                acc.add_product_at(rows, -self.hi[rows, j : j + 1], m[j : j + 1, :])
+        acc.add(-(self.lo @ m))
+        return acc.s + acc.c
 
 
 def _exact_trace(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
