@@ -11,6 +11,7 @@ MODULES = [
     "_bifd",
     "_data2fd",
     "_exact",
+    "_exact_products",
     "_fdops",
     "_fdpar",
     "_integrals",
