@@ -9,7 +9,15 @@ import pytest
 import scipy.linalg
 
 from mocapfda.rfda import _smooth
-from mocapfda.rfda._exact_products import _CHUNK, _slices, exact_matmul, product_count, slice_count, split_bits
+from mocapfda.rfda._exact_products import (
+    _CHUNK,
+    _COLUMNS,
+    _slices,
+    exact_matmul,
+    product_count,
+    slice_count,
+    split_bits,
+)
 
 EPS = 2.0**-53  # unit roundoff
 
@@ -112,10 +120,11 @@ def test_zeros_and_empty_dimensions() -> None:
 
 
 def test_long_inner_dimensions_take_narrower_slices_and_chunks() -> None:
-    assert split_bits(1) == 26 and split_bits(365) == 22 and split_bits(_CHUNK) == 20
+    assert split_bits(1) == 26 and split_bits(365) == 22 and split_bits(4096) == 20
+    assert 2 * split_bits(_CHUNK) + np.log2(_CHUNK) <= 53 < 2 * (split_bits(_CHUNK) + 1) + np.log2(_CHUNK)
     assert slice_count(4) < slice_count(365) <= slice_count(_CHUNK)
     assert product_count(10**6) == product_count(_CHUNK)  # the inner dimension is cut into chunks
-    # n = 9000 > _CHUNK: three chunks; (1 + l 2^-40)(1 - l 2^-40) again, exact in two words
+    # n = 9000 > _CHUNK: five chunks; (1 + l 2^-40)(1 - l 2^-40) again, exact in two words
     n = 9000
     lvals = np.arange(n, dtype=float)
     a = np.vstack([1.0 + lvals * 2.0**-40, np.sin(lvals)])
@@ -124,6 +133,15 @@ def test_long_inner_dimensions_take_narrower_slices_and_chunks() -> None:
     exact = Fraction(n) - Fraction(sum(v * v for v in range(n)), 2**80)
     assert Fraction(float(hi[0, 0])) + Fraction(float(lo[0, 0])) == exact
     assert worst_error(a, b, hi, lo) < 2.0**-106
+
+
+def test_wide_results_are_taken_in_column_blocks_of_the_same_accuracy() -> None:
+    rng = np.random.default_rng(8)
+    a = rng.normal(size=(2, 50))
+    b = rng.normal(size=(50, 2 * _COLUMNS + 100)) * np.exp2(rng.uniform(-40, 40, 2 * _COLUMNS + 100))
+    hi, lo = exact_matmul(a, b)
+    cols = [0, _COLUMNS - 1, _COLUMNS, 2 * _COLUMNS + 99]  # either side of each block's edge
+    assert worst_error(a, b[:, cols], hi[:, cols], lo[:, cols]) < 2.0**-106
 
 
 def test_slices_are_on_their_grids_and_sum_back_exactly() -> None:

@@ -31,8 +31,13 @@ from numpy.typing import NDArray
 __all__ = ["exact_matmul", "product_count", "slice_count", "split_bits", "two_sum"]
 
 # The inner dimension is cut into chunks of at most this many terms: beta depends on the chunk's length only
-# (2 beta + log2(chunk) <= 53), and the flops do not change with the chunking.
-_CHUNK = 4096
+# (2 beta + log2(chunk) <= 53), and the flops do not change with the chunking. 2048 is the longest chunk
+# that still takes 4 slices (4096 takes 5: 21 products instead of 15).
+_CHUNK = 2048
+
+# Columns of the result per block: the slices of b and its block's remainder product are held at once,
+# 2 (s + 1) copies of n x _COLUMNS (of the (K, n) map of a smooth over many points, not all n columns).
+_COLUMNS = 2048
 
 # The floating-point remainder's rounding is kept below 2^-_TARGET_BITS of the scaled product.
 _TARGET_BITS = 106
@@ -159,31 +164,36 @@ def exact_matmul(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArra
     b_s, eb = _scaled(b, axis=0)
     hi = np.zeros((m, p))
     lo = np.zeros((m, p))
-    for c0 in range(0, n, _CHUNK):
-        c1 = min(c0 + _CHUNK, n)
-        _add_chunk(a_s[:, c0:c1], b_s[c0:c1], hi, lo)
+    for k0 in range(0, n, _CHUNK):
+        k1 = min(k0 + _CHUNK, n)
+        beta, s = split_bits(k1 - k0), slice_count(k1 - k0)
+        a_parts, a_tails = _slices(a_s[:, k0:k1], beta, s)
+        left = np.hstack([*a_parts, a_tails[-1]])  # for the remainder's one product
+        for c0 in range(0, p, _COLUMNS):
+            c1 = min(c0 + _COLUMNS, p)
+            _add_block(a_parts, left, b_s[k0:k1, c0:c1], beta, s, hi[:, c0:c1], lo[:, c0:c1])
     hi, lo = two_sum(hi, lo)
     scale = ea + eb  # (m, 1) + (1, p)
     return np.ldexp(hi, scale), np.ldexp(lo, scale)
 
 
-def _add_chunk(
-    a: NDArray[np.float64], b: NDArray[np.float64], hi: NDArray[np.float64], lo: NDArray[np.float64]
+def _add_block(
+    a_parts: list[NDArray[np.float64]],
+    left: NDArray[np.float64],
+    b: NDArray[np.float64],
+    beta: int,
+    s: int,
+    hi: NDArray[np.float64],
+    lo: NDArray[np.float64],
 ) -> None:
-    """Add the scaled product ``a @ b`` (inner dimension at most ``_CHUNK``) to ``hi + lo`` in place."""
-    n = a.shape[1]
-    beta = split_bits(n)
-    s = slice_count(n)
-    a_parts, a_tails = _slices(a, beta, s)
+    """Add the scaled product of a chunk (``a``'s slices) and a block ``b`` to ``hi + lo`` in place (views)."""
     b_parts, b_tails = _slices(b.T, beta, s)  # columns of b as rows: the same grid per column
     # exact products, the largest first (level i + j), each summed into the pair by TwoSum
     for level in range(2, s + 2):
         for i in range(1, level):
-            j = level - i
-            exact = a_parts[i - 1] @ b_parts[j - 1].T
+            exact = a_parts[i - 1] @ b_parts[level - i - 1].T
             hi[...], err = two_sum(hi, exact)
             lo += err
     # the remainder, sum_i A_i T^B_(s+1-i) + T^A_s B, as one floating-point product
-    left = np.hstack([*a_parts, a_tails[-1]])
     right = np.hstack([*(b_tails[s - i] for i in range(1, s + 1)), b.T])
     lo += left @ right.T
