@@ -1,9 +1,13 @@
 """Matrix products in twice the working precision through BLAS: error-free splitting (Ozaki et al. 2012).
 
 ``A @ B`` is returned as a pair ``hi + lo`` whose error is below ``2^-106`` of ``n max|A_r| max|B^c|`` in each
-entry (``A_r`` row ``r`` of ``A``, ``B^c`` column ``c`` of ``B``, ``n`` the inner dimension), the accuracy of
-Ogita, Rump and Oishi's Dot2 (normwise), but at the speed of a dozen BLAS products instead of a Python loop of
-elementwise error-free products (a 365 x 365 x 365 product: 0.1 s instead of 4 s, measured).
+entry (``A_r`` row ``r`` of ``A``, ``B^c`` column ``c`` of ``B``, ``n`` the inner dimension). Ogita, Rump and
+Oishi's Dot2, which ``_smooth`` runs elementwise on sparse bases, bounds its error by ``n^2 eps^2 |A||B|``
+entry by entry instead: the same where an entry's terms are like its row's and column's largest, weaker here
+for an entry whose terms are all far below them. The refinements that use it need only the normwise bound
+(a residual error ``delta`` moves the solution by ``||B^-1|| delta``). It runs at the speed of 15 BLAS products
+instead of a Python loop of elementwise error-free products: a 365 x 365 x 365 product took 60 ms on one
+thread here, the loop 2.1-2.6 s.
 
 The method (Ozaki, Ogita, Oishi & Rump 2012, "Error-free transformations of matrix multiplication by using
 fast routines of matrix multiplication and its applications", Numer. Algorithms 59): each row of ``A`` and
@@ -17,8 +21,8 @@ of the scaled product and is taken in floating point (one BLAS product), so its 
 ``eps (s + 1)^2 n^2 2^(-s beta)``; ``s`` is chosen so that this is below ``2^-106``.
 
 Why not a library: numpy has no float wider than the 80-bit long double, mpmath and :mod:`fractions` are
-element by element (minutes at these sizes), and no maintained Python package offers Ozaki's scheme; it is
-a few lines over numpy's matmul.
+element by element (minutes at these sizes), and none of the project's dependencies offers Ozaki's scheme; it
+is a few lines over numpy's matmul.
 """
 
 from __future__ import annotations
