@@ -24,9 +24,10 @@ pytestmark = [
 ]
 
 # the two GCV loops shortened from R's -5:9 (by r_replace(loglam), in R and in the port alike): every
-# smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's refined solve (4-5 s each, DEVELOPERS.md
-# "SSE and GCV"), so the loops keep their seven cheap values and one dear one, 1e6: precipitation's GCV
-# minimum, and the 8th row, the first that R's plot of Prec.smoothStats[8:16,] draws
+# smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's refined solve (4-5 s each when these loops
+# were cut, about 0.6 s since its products became exact BLAS products; DEVELOPERS.md "SSE and GCV"), so the
+# loops keep their seven cheap values and one dear one, 1e6: precipitation's GCV minimum, and the 8th row,
+# the first that R's plot of Prec.smoothStats[8:16,] draws
 LOGLAM = (-5, -4, -3, -2, -1, 0, 1, 6)
 
 
