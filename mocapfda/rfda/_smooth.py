@@ -52,8 +52,8 @@ _REFINE_COND = 1e4
 # where the elementwise Dot2 loop over nonzero entries: a cost model with the costs measured here (one
 # thread): a Python iteration of the loop ~30 us, an entry of its updates ~25 ns (B's rows) / ~9 ns (the
 # refinement's columns), and BLAS taken at 1e10 flop/s, below the 4e10 measured, for slower machines.
-# Dense bases (Fourier: 365 functions) take BLAS (a 365 x 365 x 365 product: 30 ms against 1.3 s for the
-# loop); handwrit.R's 1406 order-7 B-splines keep the loop (50 ms against 2 s for dense BLAS).
+# Dense bases take BLAS (365 Fourier functions at 365 points: the product 60 ms against 2.1-2.6 s for the
+# loop); handwrit.R's 1406 order-7 B-splines keep the loop (its whole fit 7.2 s CPU, 23 s forced onto BLAS).
 _ITERATION_NS = 30e3
 _ROW_NS = 25.0
 _COLUMN_NS = 9.0
@@ -679,10 +679,10 @@ class _ExactNormal:
     The twice-precision products ``Phi'W Phi`` and ``B M`` take one of two
     routes of the same accuracy (``_dense_pays``): on dense bases the exact
     splitting into BLAS products (:func:`._exact_products.exact_matmul`;
-    CanadianWeather's 365 Fourier functions: 0.6 s CPU for the fit, 15 s
+    CanadianWeather's 365 Fourier functions: 0.7 s CPU for the fit, 15-18 s
     with the loop), on B-splines the elementwise Dot2 over the nonzero
-    entries only (handwrit.R's 1406 functions: the loop is 40x cheaper
-    than dense BLAS there).
+    entries only (handwrit.R's 1406 functions: the fit takes 7.2 s CPU
+    so, 23 s forced onto dense BLAS; both give the same coefficients).
     """
 
     def __init__(
@@ -696,12 +696,11 @@ class _ExactNormal:
         k = phi.shape[1]
         nz_w, nz = phiw != 0.0, phi != 0.0
         pairs = int(np.count_nonzero(nz_w, axis=1) @ np.count_nonzero(nz, axis=1))  # the loop's nonzero products
+        acc = _Sum2(np.zeros((k, k)))
         if _dense_pays(phi.shape[0], pairs, _ROW_NS, k, phi.shape[0], k):
-            acc = _Sum2(np.zeros((k, k)))
             acc.s, acc.c = exact_matmul(phiw.T, phi)
         else:
             # B-spline rows (order nonzeros each): the elementwise Dot2 on the nonzero products only
-            acc = _Sum2(np.zeros((k, k)))
             for i in range(phi.shape[0]):
                 rows, cols = np.flatnonzero(nz_w[i]), np.flatnonzero(nz[i])
                 acc.add_product_at(np.ix_(rows, cols), phiw[i, rows][:, None], phi[i, cols][None, :])
