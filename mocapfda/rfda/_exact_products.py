@@ -1,7 +1,9 @@
 """Matrix products in twice the working precision through BLAS: error-free splitting (Ozaki et al. 2012).
 
-``A @ B`` is returned as a pair ``hi + lo`` whose error is below ``2^-106`` of ``n max|A_r| max|B^c|`` in each
-entry (``A_r`` row ``r`` of ``A``, ``B^c`` column ``c`` of ``B``, ``n`` the inner dimension). Ogita, Rump and
+``A @ B`` is returned as a pair ``hi + lo`` whose error in each entry is the remainder's rounding, below
+``2^-106`` of ``n max|A_r| max|B^c|`` (``A_r`` row ``r`` of ``A``, ``B^c`` column ``c`` of ``B``, ``n`` the inner
+dimension), plus the double-double sum's, a few ``eps^2`` of ``|A @ B|`` per product summed (measured: at most
+``2^-109.6`` of ``n max|A_r| max|B^c|`` on the tests' random cases). Ogita, Rump and
 Oishi's Dot2, which ``_smooth`` runs elementwise on sparse bases, bounds its error by ``n^2 eps^2 |A||B|``
 entry by entry instead: the same where an entry's terms are like its row's and column's largest, weaker here
 for an entry whose terms are all far below them. The refinements that use it need only the normwise bound
@@ -134,8 +136,8 @@ def _slices(mat: NDArray[np.float64], beta: int, s: int) -> tuple[list[NDArray[n
 def exact_matmul(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``a @ b`` in twice the working precision: ``(hi, lo)`` with ``hi = fl(hi + lo)``.
 
-    The error of ``hi + lo`` is below ``2^-106 n max|a[r]| max|b[:, c]|`` in entry ``(r, c)`` (module
-    docstring), far below ``eps^2 cond`` moves of a solve for the refinements that use it.
+    The error of ``hi + lo`` is about ``2^-106 n max|a[r]| max|b[:, c]|`` or below in entry ``(r, c)``
+    (module docstring), far below what moves the solve of a refinement that uses it.
 
     Parameters
     ----------
