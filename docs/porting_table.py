@@ -134,8 +134,8 @@ DEMOS = [
     " `canadian_weather_smoothing.py`: lines 1-816 (smoothing, GCV loops, plotfit.fd, smooth.fdPar, var.fd / cor.fd"
     " surfaces, temperature-precipitation correlation); `canadian_weather_models.py`: lines 817-1588 (with set-up"
     " lines 87, 91, 691-692) |"
-    " tests/test_rfda_canadian_weather_1.py (R's lines 1-816, the penalty computed once, the GCV loops at 8 of 15"
-    " lambdas); tests/test_rfda_canadian_weather_2.py (5 permutations per `Fperm.fd`, 3 lambdas, 11x11 `linmod`"
+    " tests/test_rfda_canadian_weather_1.py (R's lines 1-816, the penalty computed once);"
+    " tests/test_rfda_canadian_weather_2.py (5 permutations per `Fperm.fd`, 3 lambdas, 11x11 `linmod`"
     " basis) |",
     '| handwrit | no: stops after the X coordinate\'s PDA ("$ operator is invalid for atomic vectors":'
     " `mean(resfd)` is NA, `mean.fd` not a registered S3 method); runs to its end with `mean.fd(resfd)` |"

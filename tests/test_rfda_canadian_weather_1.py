@@ -23,12 +23,9 @@ pytestmark = [
     pytest.mark.filterwarnings("ignore::DeprecationWarning"),
 ]
 
-# the two GCV loops shortened from R's -5:9 (by r_replace(loglam), in R and in the port alike): every
-# smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's refined solve (4-5 s each when these loops
-# were cut, about 0.6 s since its products became exact BLAS products; DEVELOPERS.md "SSE and GCV"), so the
-# loops keep their seven cheap values and one dear one, 1e6: precipitation's GCV minimum, and the 8th row,
-# the first that R's plot of Prec.smoothStats[8:16,] draws
-LOGLAM = (-5, -4, -3, -2, -1, 0, 1, 6)
+# the two GCV loops at R's own -5:9: every smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's
+# refined solve (about 0.6 s each since its products became exact BLAS products; DEVELOPERS.md "SSE and GCV")
+LOGLAM = tuple(range(-5, 10))
 
 
 def _rel(ours: Any, theirs: Any) -> float:
@@ -70,9 +67,10 @@ def test_r_replace_shortens_both_loops() -> None:
 
     full = cw.r_replace()
     assert "Temp.loglam <- (-5):9" not in full  # R's own loops unless asked
-    short = cw.r_replace(LOGLAM)
-    assert short["Temp.loglam <- (-5):9"] == "Temp.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 6)"
-    assert short["Prec.loglam <- -5:9"] == "Prec.loglam <- c(-5, -4, -3, -2, -1, 0, 1, 6)"
+    assert cw.r_replace(LOGLAM) == full  # the live test runs R's loops as shipped
+    short = cw.r_replace((-5, 0, 6))
+    assert short["Temp.loglam <- (-5):9"] == "Temp.loglam <- c(-5, 0, 6)"
+    assert short["Prec.loglam <- -5:9"] == "Prec.loglam <- c(-5, 0, 6)"
 
 
 def test_axis_intervals_puts_labels_between_the_ticks() -> None:
@@ -96,7 +94,7 @@ def test_canadian_weather_lines_1_816_match_r() -> None:
     from crosscheck.demos import run_r_demo
 
     data = cw.load_data()
-    # the per-station loop draws 2 of 35 stations (plots only); the GCV loops: LOGLAM, in R too
+    # the per-station loop draws 2 of 35 stations (plots only); the GCV loops: R's own -5:9
     py = cw.run(data, cases=2, loglam=LOGLAM)
     r, err = run_r_demo("canadian-weather", cw.R_RESULTS, cw.r_replace(LOGLAM))
     assert err == ""

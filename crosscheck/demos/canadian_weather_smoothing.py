@@ -17,9 +17,9 @@ literal substitutions of :func:`r_replace`:
   integration of the 365 x 365 penalty takes about 2 s and the demo asks for it 48 times (two 15-value GCV
   loops and 18 more smooths), which made R's whole demo run for minutes. The live test checks the two
   give the same fit. The port does the same (``fdpar(..., penmat=penmat365)``);
-* in the live test only, ``r_replace(loglam)`` shortens both GCV loops (``Temp.loglam <- (-5):9``,
-  ``Prec.loglam <- -5:9``), and ``run(loglam=...)`` runs the same values: each fit at lambda >= 100 has
-  condition number above 1e4 and takes mocapfda's refined solve (about 5 s of CPU; 29 of the 48 fits).
+* ``r_replace(loglam)`` can shorten both GCV loops (``Temp.loglam <- (-5):9``, ``Prec.loglam <- -5:9``),
+  and ``run(loglam=...)`` runs the same values; the live test runs R's own loops. Each fit at lambda >= 100
+  has condition number above 1e4 and takes mocapfda's refined solve (about 0.6 s of CPU; 29 of the 48 fits).
 
 Nothing else is changed: R 6.3.0 runs these lines as shipped (``sum(CanadianWeather$precav==0)`` is 0
 because ``CanadianWeather`` has no ``precav``; the port keeps R's answer). ``plotfit.fd`` returns
