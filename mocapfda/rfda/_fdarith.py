@@ -24,6 +24,7 @@ documented algorithm; the weighted integral itself is rfda's ``inprod(wtfd=)``:
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
@@ -39,6 +40,9 @@ from skfda.representation.basis import (
 from ._bases import basis_matrix
 from ._fdops import eval_penalty
 from ._fdops import inprod as _inprod
+
+if TYPE_CHECKING:  # the store imports this module
+    from ._fregress_work import Work
 
 
 def rangeval(basis: Basis) -> tuple[float, float]:
@@ -102,21 +106,39 @@ def fd_of(basis: Basis, coef: NDArray[np.float64]) -> FDataBasis:
     return FDataBasis(basis, np.asarray(coef, dtype=float).reshape(basis.n_basis, -1).T)
 
 
-def values(fd: FDataBasis, x: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``eval.fd(x, fd)``: (n_points, ncurves)."""
-    return basis_matrix(fd.basis, x) @ coefs(fd)
+def _phi(basis: Basis, x: NDArray[np.float64], work: Work | None) -> NDArray[np.float64]:
+    return basis_matrix(basis, x) if work is None else work.basis_matrix(basis, x)
 
 
-def project(y: NDArray[np.float64], x: NDArray[np.float64], basis: Basis, penalize: bool = False) -> NDArray:
-    """R's ``project.basis`` (``symsolve`` of the normal equations, R's optional small ridge)."""
-    phi = basis_matrix(basis, x)
+def values(fd: FDataBasis, x: NDArray[np.float64], work: Work | None = None) -> NDArray[np.float64]:
+    """``eval.fd(x, fd)``: (n_points, ncurves); ``work`` keeps the basis values for the next fit."""
+    return _phi(fd.basis, x, work) @ coefs(fd)
+
+
+def projector(
+    basis: Basis, x: NDArray[np.float64], penalize: bool = False, work: Work | None = None
+) -> tuple[NDArray[np.float64], tuple[NDArray[np.float64], bool]]:
+    """:func:`project`'s basis values and Cholesky factor: they depend on the basis and the points alone."""
+    phi = _phi(basis, x, work)
     bmat = phi.T @ phi
     if penalize:
         pen = eval_penalty(basis, 0, inprod="r")
         pen = pen + 1e-10 * pen.max() * np.eye(pen.shape[0])
         bmat = bmat + (1e-4 * np.trace(bmat) / np.trace(pen)) * pen
     bmat = (bmat + bmat.T) / 2  # symsolve symmetrises
-    return scipy.linalg.cho_solve(scipy.linalg.cho_factor(bmat), phi.T @ y)
+    return phi, scipy.linalg.cho_factor(bmat)
+
+
+def project(
+    y: NDArray[np.float64], x: NDArray[np.float64], basis: Basis, penalize: bool = False, work: Work | None = None
+) -> NDArray:
+    """R's ``project.basis`` (``symsolve`` of the normal equations, R's optional small ridge).
+
+    With ``work`` (one call's store, :class:`._fregress_work.Work`) the factor is taken once per
+    basis and grid: the same numbers, since the same factor solves the same right-hand side.
+    """
+    phi, factor = projector(basis, x, penalize) if work is None else work.projector(basis, x, penalize)
+    return scipy.linalg.cho_solve(factor, phi.T @ y)
 
 
 def _broadcast(c1: NDArray, c2: NDArray) -> tuple[NDArray, NDArray]:
@@ -131,14 +153,14 @@ def _broadcast(c1: NDArray, c2: NDArray) -> tuple[NDArray, NDArray]:
     return c1, c2
 
 
-def times(fd1: FDataBasis, fd2: FDataBasis) -> FDataBasis:
-    """R's ``times.fd(e1, e2)`` for two one-variable fd objects."""
+def times(fd1: FDataBasis, fd2: FDataBasis, work: Work | None = None) -> FDataBasis:
+    """R's ``times.fd(e1, e2)`` for two one-variable fd objects (``work``: as :func:`project`)."""
     c1, c2 = _broadcast(coefs(fd1), coefs(fd2))
     basis = product_basis(fd1.basis, fd2.basis)
     lo, hi = rangeval(fd1.basis)
     x = np.linspace(lo, hi, max(10 * max(fd1.basis.n_basis, fd2.basis.n_basis) + 1, 201))
-    prod = (basis_matrix(fd1.basis, x) @ c1) * (basis_matrix(fd2.basis, x) @ c2)
-    return fd_of(basis, project(prod, x, basis))
+    prod = (_phi(fd1.basis, x, work) @ c1) * (_phi(fd2.basis, x, work) @ c2)
+    return fd_of(basis, project(prod, x, basis, work=work))
 
 
 def scale(fd: FDataBasis, fac: NDArray[np.float64] | float) -> FDataBasis:
@@ -146,25 +168,25 @@ def scale(fd: FDataBasis, fac: NDArray[np.float64] | float) -> FDataBasis:
     return fd_of(fd.basis, coefs(fd) * np.asarray(fac, dtype=float))
 
 
-def _plus_minus(fd1: FDataBasis, fd2: FDataBasis, sign: float) -> FDataBasis:
+def _plus_minus(fd1: FDataBasis, fd2: FDataBasis, sign: float, work: Work | None) -> FDataBasis:
     c1, c2 = _broadcast(coefs(fd1), coefs(fd2))
     if same_basis(fd1.basis, fd2.basis):
         return fd_of(fd1.basis, c1 + sign * c2)
     basis = product_basis(fd1.basis, fd2.basis)
     lo, hi = rangeval(fd1.basis)
     x = np.linspace(lo, hi, max(10 * (fd1.basis.n_basis + fd2.basis.n_basis) + 1, 201))
-    total = basis_matrix(fd1.basis, x) @ c1 + sign * (basis_matrix(fd2.basis, x) @ c2)
-    return fd_of(basis, project(total, x, basis, penalize=True))
+    total = _phi(fd1.basis, x, work) @ c1 + sign * (_phi(fd2.basis, x, work) @ c2)
+    return fd_of(basis, project(total, x, basis, penalize=True, work=work))
 
 
-def plus(fd1: FDataBasis, fd2: FDataBasis) -> FDataBasis:
-    """R's ``plus.fd``."""
-    return _plus_minus(fd1, fd2, 1.0)
+def plus(fd1: FDataBasis, fd2: FDataBasis, work: Work | None = None) -> FDataBasis:
+    """R's ``plus.fd`` (``work``: as :func:`project`)."""
+    return _plus_minus(fd1, fd2, 1.0, work)
 
 
-def minus(fd1: FDataBasis, fd2: FDataBasis) -> FDataBasis:
-    """R's ``minus.fd``."""
-    return _plus_minus(fd1, fd2, -1.0)
+def minus(fd1: FDataBasis, fd2: FDataBasis, work: Work | None = None) -> FDataBasis:
+    """R's ``minus.fd`` (``work``: as :func:`project`)."""
+    return _plus_minus(fd1, fd2, -1.0, work)
 
 
 def total(fd: FDataBasis) -> FDataBasis:
@@ -198,24 +220,26 @@ def weighted_inprod(
     weight: FDataBasis | Callable[[NDArray[np.float64]], NDArray[np.float64]],
     mode: str,
     weight_bases: Sequence[Basis] = (),
+    work: Work | None = None,
 ) -> NDArray[np.float64]:
     """R's ``inprod(basis1, basis2, 0, 0, range, wtfd)``: ``integral phi_a(t) psi_b(t) w(t) dt``.
 
     ``basis2`` may be an fd (R's ``onesfd``): then its curves stand in for the basis functions.
     ``weight`` is an fd (R's ``wtfd``) or, in ``"exact"`` mode, a function of the points whose
-    factors live on ``weight_bases`` (so the quadrature can be chosen exact for it).
+    factors live on ``weight_bases`` (so the quadrature can be chosen exact for it). ``work`` keeps the
+    exact mode's basis values at the quadrature nodes (as :func:`project`); R's scheme is not affected.
     """
     lo, hi = rangeval(basis1)
     b2 = basis2.basis if isinstance(basis2, FDataBasis) else basis2
     c2 = coefs(basis2) if isinstance(basis2, FDataBasis) else None
 
     def side2(x: NDArray) -> NDArray:
-        m = basis_matrix(b2, x)
+        m = _phi(b2, x, work)
         return m if c2 is None else m @ c2
 
     def wvals(x: NDArray) -> NDArray:
         if isinstance(weight, FDataBasis):
-            return basis_matrix(weight.basis, x) @ coefs(weight)[:, 0]
+            return _phi(weight.basis, x, work) @ coefs(weight)[:, 0]
         return weight(x)
 
     def integrand(x: NDArray) -> NDArray:
@@ -224,7 +248,7 @@ def weighted_inprod(
     if mode == "exact":
         wb = [weight.basis] if isinstance(weight, FDataBasis) else list(weight_bases)
         x, wq = _gauss_pieces(lo, hi, [basis1, b2, *wb])
-        return basis_matrix(basis1, x).T @ ((wq * wvals(x))[:, None] * side2(x))
+        return _phi(basis1, x, work).T @ ((wq * wvals(x))[:, None] * side2(x))
     if not isinstance(weight, FDataBasis):
         raise TypeError("R's weighted inprod needs the weight as an fd object (R's wtfd)")
     # R's own scheme (Romberg, its stopping rule and knot splits) is rfda's inprod(wtfd=, inprod="r")

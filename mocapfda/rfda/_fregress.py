@@ -29,11 +29,11 @@ from skfda.representation.basis import Basis, ConstantBasis, FDataBasis
 from .._validate import real_array
 from . import _fdarith as fa
 from ._aliases import r_names
-from ._bases import basis_matrix
 from ._bifd import Bifd
 from ._fdops import eval_penalty
 from ._fdops import inprod as _ip
 from ._fdpar import FdPar, as_fdpar
+from ._fregress_work import Work
 from ._integrals import check_mode
 from ._lfd import as_lfd
 from ._smooth import smooth_basis
@@ -238,8 +238,8 @@ def _smooth(t: NDArray, y: NDArray, basis: Basis, mode: str) -> FDataBasis:
     return smooth_basis(t, y, basis, inprod=mode).fd
 
 
-def _stderr_fd(bvarj: NDArray, basis: Basis, t: NDArray, mode: str) -> FDataBasis:
-    phi = basis_matrix(basis, t)
+def _stderr_fd(bvarj: NDArray, basis: Basis, t: NDArray, mode: str, work: Work) -> FDataBasis:
+    phi = work.basis_matrix(basis, t)
     se = np.sqrt(np.einsum("ta,ab,tb->t", phi, bvarj, phi))
     return _smooth(t, se, basis, mode)
 
@@ -300,9 +300,11 @@ def fregress(
     """
     mode = check_mode(inprod)
     yobj, xs, betas, w = _arg_check(y, xfdlist, betalist, wt)
+    # one store for the call: the pairs of covariates share product bases, the betas often one fdPar
+    work = Work()
     if isinstance(yobj, FDataBasis):
-        return _fregress_fd(yobj, xs, betas, w, y2cmap, sigmae, mode)
-    return _fregress_scalar(yobj, xs, betas, w, y2cmap, sigmae, mode)
+        return _fregress_fd(yobj, xs, betas, w, y2cmap, sigmae, mode, work)
+    return _fregress_scalar(yobj, xs, betas, w, y2cmap, sigmae, mode, work)
 
 
 def _solve_chol(cmat: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -312,20 +314,58 @@ def _solve_chol(cmat: NDArray[np.float64]) -> NDArray[np.float64]:
     return linv @ linv.T
 
 
-def _weight_fd(xj: FDataBasis, other: FDataBasis, w: NDArray, wtconst: bool) -> FDataBasis:
+def _weight_fd(xj: FDataBasis, other: FDataBasis, w: NDArray, wtconst: bool, work: Work) -> FDataBasis:
     """R's ``sum(xfdj * other)`` (weights folded into xfdj when they vary)."""
     left = xj if wtconst else fa.scale(xj, w)
-    return fa.total(fa.times(left, other))
+    return fa.total(fa.times(left, other, work))
 
 
-def _exact_weight(xj: FDataBasis, other: FDataBasis, w: NDArray):  # noqa: ANN202 - a closure
+def _exact_weight(xj: FDataBasis, other: FDataBasis, w: NDArray, work: Work):  # noqa: ANN202 - a closure
     """``t -> sum_i w_i x_ij(t) other_i(t)`` without projecting the products."""
     cj, co = fa.coefs(xj), fa.coefs(other)
 
     def f(t: NDArray) -> NDArray:
-        return ((basis_matrix(xj.basis, t) @ cj) * (basis_matrix(other.basis, t) @ co)) @ w
+        return ((work.basis_matrix(xj.basis, t) @ cj) * (work.basis_matrix(other.basis, t) @ co)) @ w
 
     return f
+
+
+@dataclass(frozen=True)
+class _FdNormal:
+    """The fd response's ``Cmat`` (penalised, symmetrised) and its inverse: they depend on the
+    covariates, the coefficients' fdPar and the weights, not on the response (``fperm_fd`` reuses them)."""
+
+    est: list[int]
+    blocks: list[slice]
+    cmat: NDArray[np.float64]
+    cinv: NDArray[np.float64]
+
+
+def _fd_normal(xs: list[FDataBasis], betas: list[FdPar], w: NDArray, mode: str, work: Work) -> _FdNormal:
+    """R's fRegress.fd loop over the pairs of covariates, then ``eigchk`` and ``chol``."""
+    n = xs[0].n_samples
+    wtconst = bool(np.var(w) == 0)
+    est = [j for j, bp in enumerate(betas) if _estimated(bp)]
+    blocks = _blocks([betas[j] for j in est])
+    ncoef = sum(betas[j].basis.n_basis for j in est)
+    cmat = np.zeros((ncoef, ncoef))
+    wn = w if not wtconst else np.ones(n)
+    for a, j in enumerate(est):
+        bj = betas[j].basis
+        for b, k in enumerate(est[: a + 1]):
+            bk = betas[k].basis
+            if mode == "r":
+                cjk = fa.weighted_inprod(bj, bk, _weight_fd(xs[j], xs[k], w, wtconst, work), "r")
+            else:
+                g = _exact_weight(xs[j], xs[k], wn, work)
+                cjk = fa.weighted_inprod(bj, bk, g, "exact", [xs[j].basis, xs[k].basis], work)
+            cmat[blocks[a], blocks[b]] = cjk
+            cmat[blocks[b], blocks[a]] = cjk.T
+        if betas[j].lambda_ > 0:
+            cmat[blocks[a], blocks[a]] += betas[j].lambda_ * work.fdpar_penalty(betas[j], mode)
+    cmat = (cmat + cmat.T) / 2
+    _eigchk(cmat)
+    return _FdNormal(est, blocks, cmat, _solve_chol(cmat))
 
 
 def _fregress_fd(
@@ -336,39 +376,31 @@ def _fregress_fd(
     y2cmap: ArrayLike | None,
     sigmae: ArrayLike | None,
     mode: str,
+    work: Work | None = None,
+    normal: _FdNormal | None = None,
+    fitted: bool = True,
 ) -> FRegress:
+    """R's fRegress.fd. ``work``: the call's store of basis-only quantities (a fresh one if None);
+    ``normal``: ``Cmat`` of these covariates, betas and weights, already formed (``fperm_fd``);
+    ``fitted=False`` leaves out the fitted curves (``yhatfdobj`` is then None; ``fregress_cv``
+    uses the coefficients only)."""
+    work = Work() if work is None else work
     n = yfd.n_samples
     ybasis = yfd.basis
     lo, hi = fa.rangeval(ybasis)
     wtconst = bool(np.var(w) == 0)
     onesfd = FDataBasis(ConstantBasis((lo, hi)), [[1.0]])
-    est = [j for j, bp in enumerate(betas) if _estimated(bp)]
-    blocks = _blocks([betas[j] for j in est])
-    ncoef = sum(betas[j].basis.n_basis for j in est)
-    cmat = np.zeros((ncoef, ncoef))
-    dmat = np.zeros(ncoef)
+    nrm = _fd_normal(xs, betas, w, mode, work) if normal is None else normal
+    est, blocks, cmat, cinv = nrm.est, nrm.blocks, nrm.cmat, nrm.cinv
+    dmat = np.zeros(cmat.shape[0])
     wn = w if not wtconst else np.ones(n)
     for a, j in enumerate(est):
         bj = betas[j].basis
         if mode == "r":
-            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, _weight_fd(xs[j], yfd, w, wtconst), "r")[:, 0]
+            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, _weight_fd(xs[j], yfd, w, wtconst, work), "r")[:, 0]
         else:
-            f = _exact_weight(xs[j], yfd, wn)
-            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, f, "exact", [xs[j].basis, ybasis])[:, 0]
-        for b, k in enumerate(est[: a + 1]):
-            bk = betas[k].basis
-            if mode == "r":
-                cjk = fa.weighted_inprod(bj, bk, _weight_fd(xs[j], xs[k], w, wtconst), "r")
-            else:
-                g = _exact_weight(xs[j], xs[k], wn)
-                cjk = fa.weighted_inprod(bj, bk, g, "exact", [xs[j].basis, xs[k].basis])
-            cmat[blocks[a], blocks[b]] = cjk
-            cmat[blocks[b], blocks[a]] = cjk.T
-        if betas[j].lambda_ > 0:
-            cmat[blocks[a], blocks[a]] += betas[j].lambda_ * _penalty(betas[j], mode)
-    cmat = (cmat + cmat.T) / 2
-    _eigchk(cmat)
-    cinv = _solve_chol(cmat)
+            f = _exact_weight(xs[j], yfd, wn, work)
+            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, f, "exact", [xs[j].basis, ybasis], work)[:, 0]
     bcoef = cinv @ dmat
     betaest: list[FDataBasis] = []
     a = 0
@@ -378,20 +410,22 @@ def _fregress_fd(
             a += 1
         else:
             betaest.append(FDataBasis(bp.basis, np.zeros((1, bp.basis.n_basis))))
+    yhatfd: Any = None
     tfine = np.linspace(lo, hi, max(501, 10 * ybasis.n_basis + 1))
-    yhat = np.zeros((tfine.size, n))
-    for j in range(len(xs)):
-        yhat += fa.values(xs[j], tfine) * fa.values(betaest[j], tfine)
-    yhatfd = _smooth(tfine, yhat, ybasis, mode)
+    if fitted:
+        yhat = np.zeros((tfine.size, n))
+        for j in range(len(xs)):
+            yhat += fa.values(xs[j], tfine, work) * fa.values(betaest[j], tfine, work)
+        yhatfd = _smooth(tfine, yhat, ybasis, mode)
     stderr: list[FDataBasis] | None = None
     bvar = c2b = None
     y2c = sig = None
     if y2cmap is not None and sigmae is not None:
         y2c, sig = _check_y2c(y2cmap, sigmae, ybasis.n_basis)
-        bprod = _basisprod(tfine, ybasis, xs, betas)
+        bprod = _basisprod(tfine, ybasis, xs, betas, work)
         c2b = np.linalg.solve(cmat, bprod)
         bvar = c2b @ np.kron(y2c @ sig @ y2c.T, np.eye(n)) @ c2b.T
-        stderr = [_stderr_fd(bvar[s, s], betas[j].basis, tfine, mode) for j, s in enumerate(_blocks(betas))]
+        stderr = [_stderr_fd(bvar[s, s], betas[j].basis, tfine, mode, work) for j, s in enumerate(_blocks(betas))]
     return FRegress(
         yfdobj=yfd,
         xfdlist=xs,
@@ -426,15 +460,15 @@ def _check_y2c(y2cmap: ArrayLike, sigmae: ArrayLike, ynbasis: int | None) -> tup
     return y2c, sig
 
 
-def _basisprod(t: NDArray, ybasis: Basis, xs: list[FDataBasis], betas: list[FdPar]) -> NDArray:
+def _basisprod(t: NDArray, ybasis: Basis, xs: list[FDataBasis], betas: list[FdPar], work: Work) -> NDArray:
     """R's ``basisprodmat``: Riemann sums (step ``deltat``) of beta basis x y basis x covariate."""
     n = xs[0].n_samples
-    ymat = basis_matrix(ybasis, t)
+    ymat = work.basis_matrix(ybasis, t)
     delta = t[1] - t[0]
     rows = []
     for x, bp in zip(xs, betas):
-        bmat = basis_matrix(bp.basis, t)
-        rows.append(delta * np.einsum("ta,tk,ti->aki", bmat, ymat, fa.values(x, t)).reshape(bmat.shape[1], -1))
+        bmat = work.basis_matrix(bp.basis, t)
+        rows.append(delta * np.einsum("ta,tk,ti->aki", bmat, ymat, fa.values(x, t, work)).reshape(bmat.shape[1], -1))
     out = np.vstack(rows)
     assert out.shape[1] == ybasis.n_basis * n
     return out
@@ -448,13 +482,16 @@ def _fregress_scalar(
     y2cmap: ArrayLike | None,
     sigmae: ArrayLike | None,
     mode: str,
+    work: Work | None = None,
 ) -> FRegress:
+    """R's fRegress.double. ``work``: the call's store of basis-only quantities (a fresh one if None)."""
+    work = Work() if work is None else work
     n = yvec.size
     zcols, rblocks = [], []
     for x, bp in zip(xs, betas):
-        zcols.append(fa.coefs(x).T @ _ip(x.basis, bp.basis, inprod=mode))
+        zcols.append(fa.coefs(x).T @ work.inprod(x.basis, bp.basis, mode))
         if bp.lambda_ > 0:
-            rblocks.append(bp.lambda_ * eval_penalty(bp.basis, bp.lfd, inprod=mode))
+            rblocks.append(bp.lambda_ * work.eval_penalty(bp.basis, bp.lfd, mode))
         else:
             rblocks.append(np.zeros((bp.basis.n_basis,) * 2))
     zmat = np.hstack(zcols)
@@ -476,7 +513,7 @@ def _fregress_scalar(
     yhat = np.zeros((n, 1))
     for x, b in zip(xs, betaest):
         tf = _grid(x.basis, max(501, 10 * x.basis.n_basis + 1))
-        xm, bm = fa.values(x, tf), fa.values(b, tf)
+        xm, bm = fa.values(x, tf, work), fa.values(b, tf, work)
         # R's trapezoid rule: Riemann sum minus half the end points
         yhat += (tf[1] - tf[0]) * (xm.T @ bm - 0.5 * (np.outer(xm[0], bm[0]) + np.outer(xm[-1], bm[-1])))
     res = ymat - yhat
@@ -494,7 +531,7 @@ def _fregress_scalar(
         stderr = []
         for bp, s in zip(betas, blocks):
             tf = _grid(bp.basis, max(501, 10 * bp.basis.n_basis + 1))
-            stderr.append(_stderr_fd(bvar[s, s], bp.basis, tf, mode))
+            stderr.append(_stderr_fd(bvar[s, s], bp.basis, tf, mode, work))
     return FRegress(
         yfdobj=yvec,
         xfdlist=xs,
@@ -564,26 +601,30 @@ def fregress_stderr(fit: FRegress, y2cmap: ArrayLike, sigmae: ArrayLike) -> FReg
     mode = fit.inprod
     xs, betas, p = fit.xfdlist, fit.betalist, len(fit.xfdlist)
     blocks = _blocks(betas)
+    work = Work()  # the betas often share a basis: its values and integrals once
     if isinstance(fit.yfdobj, FDataBasis):
         yfd = fit.yfdobj
         n, ybasis = yfd.n_samples, yfd.basis
         tinteg = _grid(ybasis, max(501, 10 * ybasis.n_basis + 1))
-        bprod = _basisprod(tinteg, ybasis, xs, betas)
+        bprod = _basisprod(tinteg, ybasis, xs, betas, work)
         y2c, sig = _check_y2c(y2cmap, sigmae, ybasis.n_basis)
         c2b = fit.Cmatinv @ bprod
         bvar = c2b @ np.kron(y2c @ sig @ y2c.T, np.eye(n)) @ c2b.T
         tplot = _grid(ybasis, max(51, 10 * ybasis.n_basis + 1))
-        stderr = [_stderr_fd(bvar[blocks[j], blocks[j]], betas[j].basis, tplot, mode) for j in range(p)]
+        stderr = [_stderr_fd(bvar[blocks[j], blocks[j]], betas[j].basis, tplot, mode, work) for j in range(p)]
         # the fit's variance at each plotting point: M(t) = [x_j(t) psi_j(t)'] stacked over j
         m = np.concatenate(
-            [fa.values(xs[j], tplot)[:, :, None] * basis_matrix(betas[j].basis, tplot)[:, None, :] for j in range(p)],
+            [
+                fa.values(xs[j], tplot, work)[:, :, None] * work.basis_matrix(betas[j].basis, tplot)[:, None, :]
+                for j in range(p)
+            ],
             axis=2,
         )
         yhatse = np.sqrt(np.einsum("tia,ab,tib->ti", m, bvar, m))
         c2b_out = fit.c2bMap  # R returns the fit's own c2bMap here (its local one is C2BMap)
     else:
         n = fit.yfdobj.shape[0]
-        zmat = np.hstack([fa.coefs(x).T @ _ip(x.basis, bp.basis, inprod=mode) for x, bp in zip(xs, betas)])
+        zmat = np.hstack([fa.coefs(x).T @ work.inprod(x.basis, bp.basis, mode) for x, bp in zip(xs, betas)])
         y2c, sig = _check_y2c(y2cmap, sigmae, None)
         if sig.shape != (n, n):
             raise ValueError(f"sigmae must be ({n}, {n}) for a scalar response of {n} values; got {sig.shape}")
@@ -592,7 +633,7 @@ def fregress_stderr(fit: FRegress, y2cmap: ArrayLike, sigmae: ArrayLike) -> FReg
         stderr = []
         for j, bp in enumerate(betas):
             tf = _grid(bp.basis, max(501, 10 * bp.basis.n_basis + 1))
-            stderr.append(_stderr_fd(bvar[blocks[j], blocks[j]], bp.basis, tf, mode))
+            stderr.append(_stderr_fd(bvar[blocks[j], blocks[j]], bp.basis, tf, mode, work))
         b2y = np.hstack([_ip(x, bp.basis, inprod=mode) for x, bp in zip(xs, betas)])
         yhatse = np.sqrt(np.einsum("ia,ab,ib->i", b2y, bvar, b2y))[:, None]
         c2b_out = c2b
@@ -680,13 +721,16 @@ def fregress_cv(
         obs = np.asarray(cvobs)
         if obs.dtype.kind not in "iu" or obs.ndim != 1 or obs.size == 0 or obs.min() < 0 or obs.max() >= n:
             raise ValueError(f"cvobs must be a non-empty vector of 0-based indices in [0, {n - 1}]")
+    # The refits differ in their observations only: the bases' values, integrals, penalties and
+    # projections are taken once for all of them (see _fregress_work).
+    work = Work()
     if not isinstance(yobj, FDataBasis):
         yv = np.asarray(yobj, dtype=float)
         err = np.full(n, np.nan)
         for i in obs:
             keep = np.arange(n) != i
             xi = [FDataBasis(x.basis, np.asarray(x.coefficients)[keep]) for x in xs]
-            fit = _fregress_scalar(yv[keep], xi, betas, w[keep], None, None, mode)
+            fit = _fregress_scalar(yv[keep], xi, betas, w[keep], None, None, mode, work)
             yhat = 0.0
             for x, b in zip(xs, fit.betaestlist):
                 tf = _grid(b.basis, max(501, 10 * b.basis.n_basis + 1))
@@ -697,8 +741,8 @@ def fregress_cv(
                         "R's fRegress.CV evaluates the covariate there and returns NA; give a scalar covariate's "
                         "coefficient a basis on [0, 1]"
                     )
-                xv = fa.values(FDataBasis(x.basis, np.asarray(x.coefficients)[[i]]), tf)[:, 0]
-                bv = fa.values(b, tf)[:, 0]
+                xv = fa.values(FDataBasis(x.basis, np.asarray(x.coefficients)[[i]]), tf, work)[:, 0]
+                bv = fa.values(b, tf, work)[:, 0]
                 yhat += (tf[1] - tf[0]) * (np.sum(xv * bv) - 0.5 * (xv[0] * bv[0] + xv[-1] * bv[-1]))
             err[i] = yv[i] - yhat
         return FRegressCV(SSE_CV=float(np.nansum(err[obs] ** 2)), errfd_cv=err)
@@ -708,17 +752,18 @@ def fregress_cv(
         keep = np.arange(n) != i
         yi = FDataBasis(yobj.basis, np.asarray(yobj.coefficients)[keep])
         xi = [FDataBasis(x.basis, np.asarray(x.coefficients)[keep]) for x in xs]
-        fit = _fregress_fd(yi, xi, betas, w[keep], None, None, mode)
+        # the fitted curves are not needed here: only the coefficients predict the left-out one
+        fit = _fregress_fd(yi, xi, betas, w[keep], None, None, mode, work, fitted=False)
         one = [FDataBasis(x.basis, np.asarray(x.coefficients)[[i]]) for x in xs]
         y_i = FDataBasis(yobj.basis, np.asarray(yobj.coefficients)[[i]])
         if mode == "r":
-            yhat_i = fa.times(one[0], fit.betaestlist[0])
+            yhat_i = fa.times(one[0], fit.betaestlist[0], work)
             for x, b in zip(one[1:], fit.betaestlist[1:]):
-                yhat_i = fa.plus(yhat_i, fa.times(x, b))
-            e = fa.minus(y_i, yhat_i)
+                yhat_i = fa.plus(yhat_i, fa.times(x, b, work), work)
+            e = fa.minus(y_i, yhat_i, work)
             sse += float(_ip(e, e, inprod="r")[0, 0])
         else:
-            e = _exact_error(y_i, one, fit.betaestlist)
+            e = _exact_error(y_i, one, fit.betaestlist, work)
             sse += float(_ip(e, e, inprod="exact")[0, 0])
         errs.append(e)
     if len({(type(e.basis), e.basis.n_basis) for e in errs}) != 1:
@@ -727,18 +772,18 @@ def fregress_cv(
     return FRegressCV(SSE_CV=sse, errfd_cv=errfd)
 
 
-def _exact_error(y_i: FDataBasis, xs: list[FDataBasis], betas: list[FDataBasis]) -> FDataBasis:
+def _exact_error(y_i: FDataBasis, xs: list[FDataBasis], betas: list[FDataBasis], work: Work) -> FDataBasis:
     """``y_i - sum_k x_ik beta_k`` on y's basis, by least squares on a fine grid (exact mode)."""
     lo, hi = fa.rangeval(y_i.basis)
     nb = max([y_i.basis.n_basis] + [b.basis.n_basis for b in betas])
     t = np.linspace(lo, hi, max(501, 20 * nb + 1))
-    v = fa.values(y_i, t)
+    v = fa.values(y_i, t, work)
     for x, b in zip(xs, betas):
-        v = v - fa.values(x, t) * fa.values(b, t)
+        v = v - fa.values(x, t, work) * fa.values(b, t, work)
     basis = y_i.basis
     for b in betas:  # the error lives on the sum of the bases: take R's product basis of them
         basis = fa.product_basis(basis, b.basis) if not fa.same_basis(basis, b.basis) else basis
-    return fa.fd_of(basis, fa.project(v, t, basis))
+    return fa.fd_of(basis, fa.project(v, t, basis, work=work))
 
 
 # ----------------------------------------------------------------------------- linmod

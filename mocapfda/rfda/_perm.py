@@ -25,7 +25,9 @@ from .._validate import real_array
 from . import _fdarith as fa
 from ._aliases import r_names
 from ._fdpar import FdPar
-from ._fregress import FRegress, _RList, fregress
+from ._fregress import FRegress, _arg_check, _fd_normal, _fregress_fd, _fregress_scalar, _RList
+from ._fregress_work import Work
+from ._integrals import check_mode
 
 __all__ = ["FPermFd", "TPermFd", "fperm_fd", "fstat_fd", "tperm_fd"]
 
@@ -282,8 +284,19 @@ def fperm_fd(
     0.0
     """
     qq = _check_q(q)
-    fit = fregress(yfdpar, xfdlist, betalist, inprod=inprod)
-    yobs = fit.yfdobj
+    mode = check_mode(inprod)
+    yobs, xs, betas, w = _arg_check(yfdpar, xfdlist, betalist, None)  # R's Fperm.fd drops wt
+    # Every refit has the same covariates, coefficients and weights: the bases' integrals and, for
+    # curves, the whole coefficient matrix Cmat (and its inverse) are formed once; only Dmat changes.
+    work = Work()
+    normal = _fd_normal(xs, betas, w, mode, work) if isinstance(yobs, FDataBasis) else None
+
+    def refit(y: FDataBasis | NDArray) -> FRegress:
+        if isinstance(y, FDataBasis):
+            return _fregress_fd(y, xs, betas, w, None, None, mode, work, normal)
+        return _fregress_scalar(y, xs, betas, w, None, None, mode, work)
+
+    fit = refit(yobs)
     fvals, t = fstat_fd(yobs, fit.yhatfdobj, argvals)
     n = yobs.n_samples if isinstance(yobs, FDataBasis) else yobs.shape[0]
     p = _permutations(perms, nperm, n, seed)
@@ -293,7 +306,7 @@ def fperm_fd(
             ty: FDataBasis | NDArray = FDataBasis(yobs.basis, np.asarray(yobs.coefficients)[perm])
         else:
             ty = np.asarray(yobs)[perm]
-        fit = fregress(ty, xfdlist, betalist, inprod=inprod)
+        fit = refit(ty)
         rows.append(fstat_fd(ty, fit.yhatfdobj, t)[0])
     fnullvals = np.column_stack(rows)  # (npoints, nperm)
     fnull = fnullvals.max(axis=0)
