@@ -26,6 +26,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, ConstantBasis, FDataBasis
 
+from .._parallel import blas_single_threaded
 from .._validate import real_array
 from . import _fdarith as fa
 from ._aliases import r_names
@@ -721,6 +722,21 @@ def fregress_cv(
         obs = np.asarray(cvobs)
         if obs.dtype.kind not in "iu" or obs.ndim != 1 or obs.size == 0 or obs.min() < 0 or obs.max() >= n:
             raise ValueError(f"cvobs must be a non-empty vector of 0-based indices in [0, {n - 1}]")
+    # Small matrices (tens of basis functions): BLAS's threads cost more than they bring on a shared
+    # machine (a 65 x 65 solve of 34 curves: 33 ms of CPU with 2 threads, 0.3 ms with one, here).
+    with blas_single_threaded():
+        return _fregress_cv(yobj, xs, betas, w, obs, mode)
+
+
+def _fregress_cv(
+    yobj: FDataBasis | NDArray[np.float64],
+    xs: list[FDataBasis],
+    betas: list[FdPar],
+    w: NDArray[np.float64],
+    obs: NDArray[np.intp],
+    mode: str,
+) -> FRegressCV:
+    n = xs[0].n_samples
     # The refits differ in their observations only: the bases' values, integrals, penalties and
     # projections are taken once for all of them (see _fregress_work).
     work = Work()

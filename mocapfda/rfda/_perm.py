@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
+from .._parallel import blas_single_threaded
 from .._seeds import Seed, as_generator
 from .._validate import real_array
 from . import _fdarith as fa
@@ -286,28 +287,30 @@ def fperm_fd(
     qq = _check_q(q)
     mode = check_mode(inprod)
     yobs, xs, betas, w = _arg_check(yfdpar, xfdlist, betalist, None)  # R's Fperm.fd drops wt
-    # Every refit has the same covariates, coefficients and weights: the bases' integrals and, for
-    # curves, the whole coefficient matrix Cmat (and its inverse) are formed once; only Dmat changes.
-    work = Work()
-    normal = _fd_normal(xs, betas, w, mode, work) if isinstance(yobs, FDataBasis) else None
-
-    def refit(y: FDataBasis | NDArray) -> FRegress:
-        if isinstance(y, FDataBasis):
-            return _fregress_fd(y, xs, betas, w, None, None, mode, work, normal)
-        return _fregress_scalar(y, xs, betas, w, None, None, mode, work)
-
-    fit = refit(yobs)
-    fvals, t = fstat_fd(yobs, fit.yhatfdobj, argvals)
     n = yobs.n_samples if isinstance(yobs, FDataBasis) else yobs.shape[0]
     p = _permutations(perms, nperm, n, seed)
-    rows = []
-    for perm in p:
-        if isinstance(yobs, FDataBasis):
-            ty: FDataBasis | NDArray = FDataBasis(yobs.basis, np.asarray(yobs.coefficients)[perm])
-        else:
-            ty = np.asarray(yobs)[perm]
-        fit = refit(ty)
-        rows.append(fstat_fd(ty, fit.yhatfdobj, t)[0])
+    # Every refit has the same covariates, coefficients and weights: the bases' integrals and, for
+    # curves, the whole coefficient matrix Cmat (and its inverse) are formed once; only Dmat changes.
+    # Small matrices: one BLAS thread (see fregress_cv).
+    with blas_single_threaded():
+        work = Work()
+        normal = _fd_normal(xs, betas, w, mode, work) if isinstance(yobs, FDataBasis) else None
+
+        def refit(y: FDataBasis | NDArray) -> FRegress:
+            if isinstance(y, FDataBasis):
+                return _fregress_fd(y, xs, betas, w, None, None, mode, work, normal)
+            return _fregress_scalar(y, xs, betas, w, None, None, mode, work)
+
+        fit = refit(yobs)
+        fvals, t = fstat_fd(yobs, fit.yhatfdobj, argvals)
+        rows = []
+        for perm in p:
+            if isinstance(yobs, FDataBasis):
+                ty: FDataBasis | NDArray = FDataBasis(yobs.basis, np.asarray(yobs.coefficients)[perm])
+            else:
+                ty = np.asarray(yobs)[perm]
+            fit = refit(ty)
+            rows.append(fstat_fd(ty, fit.yhatfdobj, t)[0])
     fnullvals = np.column_stack(rows)  # (npoints, nperm)
     fnull = fnullvals.max(axis=0)
     fobs = float(fvals.max())
