@@ -11,6 +11,12 @@ curves (``FDataBasis``) and ``betalist`` the fdPar objects that were fitted.
 and grids, see :mod:`mocapfda.rfda._fdarith`); ``"exact"`` (the default, as everywhere in
 :mod:`mocapfda.rfda`) integrates the same normal equations by exact quadrature, with the
 products of curves taken exactly instead of projected.
+
+One call keeps what depends on the bases and grids alone (basis values, R's product-basis
+projections, basis inner products, penalties; :mod:`._fregress_work`), so ``fregress_cv``'s
+left-out fits and ``fperm_fd``'s permutations (which also share ``Cmat``) integrate the bases once;
+the integrals weighted by the data (R's ``inprod(..., wtfd)`` of the sums of products) change with
+the observations and are taken per fit, as R does.
 """
 
 from __future__ import annotations
