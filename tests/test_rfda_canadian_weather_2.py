@@ -6,7 +6,8 @@ parts (the port's ``sections``), each test's in R and here, on a subset that kee
 ``Fperm.fd`` (200 in the demo; ``tperm.fd`` keeps its 200), 3 lambdas in the cross-validation
 (``seq(5, 15, 5)``; the demo's step is 0.5) and 11 Fourier functions in s and t for ``linmod``
 (65 in the demo, where R alone takes about a minute). At the demo's own settings (200 permutations, 21
-lambdas, 65 x 65) the whole half took R 184 s and the port 209 s here, with the same agreement (at most
+lambdas, 65 x 65) the whole half took R 184 s and the port 209 s here (32 s, 18 s of CPU, once fregress_cv and fperm_fd
+integrated the bases once per call; 195 s, 142 s of CPU, before, measured together), with the same agreement (at most
 1.3e-12, apart from the lambda-10 fit below). The permutations are R's
 (``set.seed(k); t(replicate(nperm, sample(n))) - 1``), so the null distributions agree exactly.
 ``inprod="r"``: within 1e-10 of each quantity's size unless a comment gives the measured difference
