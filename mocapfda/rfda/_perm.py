@@ -20,12 +20,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from skfda.representation.basis import Basis, FDataBasis
 
+from .._parallel import blas_single_threaded
 from .._seeds import Seed, as_generator
 from .._validate import real_array
 from . import _fdarith as fa
 from ._aliases import r_names
 from ._fdpar import FdPar
-from ._fregress import FRegress, _RList, fregress
+from ._fregress import FRegress, _arg_check, _fd_normal, _fregress_fd, _fregress_scalar, _RList
+from ._fregress_work import Work
+from ._integrals import check_mode
 
 __all__ = ["FPermFd", "TPermFd", "fperm_fd", "fstat_fd", "tperm_fd"]
 
@@ -282,19 +285,32 @@ def fperm_fd(
     0.0
     """
     qq = _check_q(q)
-    fit = fregress(yfdpar, xfdlist, betalist, inprod=inprod)
-    yobs = fit.yfdobj
-    fvals, t = fstat_fd(yobs, fit.yhatfdobj, argvals)
+    mode = check_mode(inprod)
+    yobs, xs, betas, w = _arg_check(yfdpar, xfdlist, betalist, None)  # R's Fperm.fd drops wt
     n = yobs.n_samples if isinstance(yobs, FDataBasis) else yobs.shape[0]
     p = _permutations(perms, nperm, n, seed)
-    rows = []
-    for perm in p:
-        if isinstance(yobs, FDataBasis):
-            ty: FDataBasis | NDArray = FDataBasis(yobs.basis, np.asarray(yobs.coefficients)[perm])
-        else:
-            ty = np.asarray(yobs)[perm]
-        fit = fregress(ty, xfdlist, betalist, inprod=inprod)
-        rows.append(fstat_fd(ty, fit.yhatfdobj, t)[0])
+    # Every refit has the same covariates, coefficients and weights: the bases' integrals and, for
+    # curves, the whole coefficient matrix Cmat (and its inverse) are formed once; only Dmat changes.
+    # Small matrices: one BLAS thread (see fregress_cv).
+    with blas_single_threaded():
+        work = Work()
+        normal = _fd_normal(xs, betas, w, mode, work) if isinstance(yobs, FDataBasis) else None
+
+        def refit(y: FDataBasis | NDArray) -> FRegress:
+            if isinstance(y, FDataBasis):
+                return _fregress_fd(y, xs, betas, w, None, None, mode, work, normal)
+            return _fregress_scalar(y, xs, betas, w, None, None, mode, work)
+
+        fit = refit(yobs)
+        fvals, t = fstat_fd(yobs, fit.yhatfdobj, argvals)
+        rows = []
+        for perm in p:
+            if isinstance(yobs, FDataBasis):
+                ty: FDataBasis | NDArray = FDataBasis(yobs.basis, np.asarray(yobs.coefficients)[perm])
+            else:
+                ty = np.asarray(yobs)[perm]
+            fit = refit(ty)
+            rows.append(fstat_fd(ty, fit.yhatfdobj, t)[0])
     fnullvals = np.column_stack(rows)  # (npoints, nperm)
     fnull = fnullvals.max(axis=0)
     fobs = float(fvals.max())
