@@ -144,9 +144,9 @@ DEMOS = [
     " tests/test_rfda_pda_forcing.py (the PDA part, X coordinate, from R's curves and whole) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points (6.3.0's `smooth.basisPar` default"
     " `lambda` is 0, earlier 1/diff(range)); `landmarkreg`'s new 4th argument `x0lim` takes the positional"
-    " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: to the forcing functions; not from"
-    " `odesolv` on (not ported) | tests/test_rfda_demos4.py (smooths at cond 3.5e8 and 6.0e7: 1e-8, explained"
-    " there) |",
+    " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: all of it (the forcing functions, `odesolv`'s two"
+    " solutions, the per-record `approx`/`lsfit` fit) | tests/test_rfda_demos4.py (smooths at cond 3.5e8 and"
+    " 6.0e7: 1e-8, carried to the rest, 3.4e-8 on `odesolv`; from R's curves 1e-10; explained there) |",
     "| ElectricDemand | no: its last loop's `fRegressResult$yhatfd$fd` partially matches `yhatfdobj$fdnames`"
     " (\"invalid 'times' argument\"); data from fds | `electric_demand.py` | tests/test_rfda_demos4.py |",
     "",

@@ -114,7 +114,7 @@ def test_handwrit_demo_first_part_against_r(handwrit_runs: Any) -> None:
     from crosscheck.demos import handwrit
 
     r, err, _, py = handwrit_runs
-    assert err == handwrit.R_STOP  # R stopped where the port ends (the PDA with forcing functions, odesolv)
+    assert err == handwrit.R_STOP  # R stopped before the PDA part (its test: tests/test_rfda_pda_forcing.py)
     # NOT within 1e-10: 1406 order-7 B-splines on 1401 points, D^5, lambda 1e8, cond(Phi'Phi + lambda R)
     # = 2.5e12. smooth_basis reaches the criterion's minimiser (2.4e-15, the next test); R's solve of its
     # float system is 5e-4 off it (its penalty matrix's rounding, rfda/_twofold.py). Measured differences

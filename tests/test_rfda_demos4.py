@@ -149,7 +149,7 @@ def test_lip_smooths_ours_at_the_minimiser_r_off_by_its_penalty_rounding() -> No
         assert _rel(ours, c_r) < bound
 
 
-@pytest.mark.slow  # R's demo 8 s, the port 4 s, the port again from R's curves 3 s (measured wall)
+@pytest.mark.slow  # R's demo 9 s, the port 5 s, the port again from R's curves 5 s (measured wall)
 def test_lip_demo_matches_r() -> None:
     from crosscheck.demos import lip, run_r_demo
     from mocapfda import rfda
@@ -163,17 +163,21 @@ def test_lip_demo_matches_r() -> None:
     # run whole: the smooths at cond 3.5e8 (lipfd3) and 6.0e7 (lipfd5, lipfd: 6.3.0's default penalty for
     # order 6 is already D^4, so both are the same fit) differ from R's by 1.1e-8 and 6.1e-9, the penalty
     # matrices' last-bit rounding (test above); everything computed from lipfd carries that: measured
-    # regfd 6.1e-9, harmonics 2.3e-9, values 1.2e-10, scores 3.7e-10, PDA weights 2.0e-8, force 1.4e-8
+    # regfd 6.1e-9, harmonics 2.3e-9, values 1.2e-10, scores 3.7e-10, PDA weights 2.0e-8, force 1.4e-8;
+    # odesolv takes R's 249 steps, its times 1.5e-8 and solutions 3.4e-8 off R's (the weights' difference,
+    # since the step control is continuous in them), umat 2.2e-8, lipmat 5.3e-9, D2lipmat 1.3e-8, xhat 5.4e-9
     assert _rel(py["lipfd3.12"], r["lipfd3.12"]) < 1e-10  # cond 1.4e4: measured 1.3e-12
     for key in lip.R_RESULTS:
         if key not in ("lipmeanmarks", "WfdParEqual"):
             assert _rel(py[key], r[key]) < 1e-7, key
-    assert len(py["figures"]) == 13
+    assert len(py["figures"]) == 13 + 1 + 20  # ... the two solutions, one figure per record's fit
+    assert py["xp"].size == np.asarray(r["xp"]).size == 249
     # the swapped-in lambda (1/0.35, the earlier default) is what the script's next comment describes:
     # "lines too straight ... Too much smoothing" (2.0 degrees of freedom: straight lines)
     assert 2.0 < py["df3"] < 2.1
     # from R's own lipfd, everything after the smooth agrees (measured: harmonics 5.5e-11, scores 1.2e-11,
-    # values 2.5e-12, regfd 1.0e-13, PDA weights 3.6e-14, force 4.7e-13)
+    # values 2.5e-12, regfd 1.0e-13, PDA weights 3.4e-14, force 4.7e-13; odesolv's times 9.2e-15 and
+    # solutions 7.8e-14, umat 1.9e-14, xhat 5.4e-15)
     basis = rfda.create_bspline_basis((0.0, 0.35), 55, 6, data["liptime"])
     py2 = lip.run(data, lipfd=rfda.fd(np.asarray(r["lipfd"]).reshape(55, 20), basis))
     for key in list(lip.R_RESULTS)[4:]:
@@ -182,6 +186,39 @@ def test_lip_demo_matches_r() -> None:
     # the comparisons could fail: the warps move the landmarks and the PDA weights are not zero
     assert np.max(np.abs(py2["defmat"])) > 1e-3
     assert min(np.max(np.abs(py2["bwt1"])), np.max(np.abs(py2["bwt2"]))) > 1.0
+    _lip_ode_tolerance(py2, r)
+
+
+def _lip_ode_tolerance(py: dict[str, Any], r: dict[str, Any]) -> None:
+    """What R's own solver allows: its odesolv (EPS 1e-4, R's coefficients) against an independent solve."""
+    from scipy.integrate import solve_ivp
+
+    from mocapfda import rfda
+
+    basis = rfda.create_bspline_basis((0.0, 0.35), 21)
+    coef = np.column_stack([np.asarray(r["bwt1"]).ravel(), np.asarray(r["bwt2"]).ravel()])
+    xp = np.asarray(r["xp"]).ravel()
+    yp = np.asarray(r["yp"]).reshape(2, 2, -1, order="F")
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:  # u'' = -w0 u - w1 u' on R's weights
+        w = rfda.eval_basis(np.array([t]), basis)[0] @ coef
+        return [y[1], -w[0] * y[0] - w[1] * y[1]]
+
+    ref = np.stack(
+        [
+            solve_ivp(rhs, (0.0, 0.35), y0, method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True).sol(xp)
+            for y0 in ([1.0, 0.0], [0.0, 1.0])
+        ],
+        axis=1,
+    )
+    # R's solutions are 2.9e-2 (function) and 1.6e-2 (derivative) off the equation's solutions (measured):
+    # EPS 1e-4 and rkck's 575/512 (mocapfda.rfda.odesolv's docstring). Agreement with R is then limited
+    # by R's step control, not by this error: the port takes R's steps and matches R to 1e-13 on R's curves
+    err = [np.max(np.abs(yp[d] - ref[d])) / np.max(np.abs(ref[d])) for d in range(2)]
+    assert 1e-3 < min(err) and max(err) < 0.1, err
+    # and the port, from R's weights' curves, is as far off the equation as R is (the same steps)
+    ours = [np.max(np.abs(py["yp"][d] - ref[d])) / np.max(np.abs(ref[d])) for d in range(2)]
+    np.testing.assert_allclose(ours, err, rtol=1e-6)
 
 
 # ---------------------------------------------------------------- ElectricDemand.R

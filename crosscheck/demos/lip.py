@@ -23,15 +23,16 @@ and three later lines stop or go wrong too; :data:`R_REPLACE` has R run these li
   defines ``lipbasis``. Its evident intent is the basis of the curves analysed, ``lipfd$basis``
   (``pca.fd``'s harmonics are on that basis), which R runs and the port uses.
 
-With these R runs to the end. **Not ported** (the port stops before it): from ``result <-
-odesolv(bwtestlist)`` on, i.e. the two solutions of the estimated differential equation, their plots,
-and the per-record fit of the curves by those two solutions (``approx``, ``lsfit``), because
-``odesolv`` is not in :mod:`mocapfda.rfda` (see ``docs/porting.md``). Everything before it is ported,
-including ``pda.fd`` (no forcing functions are used here) and the forcing functions ``L x`` it
-implies.
+With these R runs to the end, and so does the port: after the PDA, ``odesolv(bwtestlist)`` solves
+the estimated equation ``L u = 0`` from the identity start (two solutions, :func:`mocapfda.rfda.odesolv`,
+R's stepper step for step at R's defaults ``EPS = 1e-4``, ``MAXSTP = 1000``), and each record is fitted
+by the two solutions' positions (``approx`` is linear interpolation, :func:`numpy.interp` here;
+``lsfit(umat, x, int=FALSE)``'s fitted values are the least-squares projection,
+:func:`numpy.linalg.lstsq`). R keeps only the last record's ``xhat``; the port returns all 20.
 
 ``plotfit.fd`` draws one figure per record in R; the port draws them on one
-:class:`~mocapfda.rfda.PlotfitFd` each.
+:class:`~mocapfda.rfda.PlotfitFd` each. R's last loop draws two panels per record
+(``par(mfrow=c(1,2))``, ``ask=TRUE``): the port one figure of two panels per record.
 """
 
 from __future__ import annotations
@@ -72,6 +73,14 @@ R_RESULTS = {
     "lipaccel": "lipaccel",
     "lipmeanaccel": "lipmeanaccel",
     "forcemean": "forcemean",
+    "xp": "xp",
+    "yp": "yp",
+    "lipmat": "lipmat",
+    "D2lipmat": "D2lipmat",
+    "umat": "umat",
+    "xhat": "xhat",  # the last record's (R's loop overwrites it)
+    # every record's fit, by R's own lsfit on R's umat and lipmat (the demo's loop body)
+    "xhat_all": "sapply(1:20, function(i) lipmat[,i] - lsfit(umat, lipmat[,i], int=FALSE)$residual)",
 }
 
 
@@ -99,10 +108,10 @@ def _three_panels(fdobj: Any, ylabs: tuple[str, str, str], figures: list[Any]) -
 
 
 def run(data: dict[str, Any], inprod: str = "r", lipfd: Any = None) -> dict[str, Any]:
-    """The demo up to ``odesolv`` (module docstring); results by their R names.
+    """The demo to its end (module docstring); results by their R names (``xhat_all``: every record).
 
     ``lipfd`` (an FDataBasis), if given, replaces the demo's own smooth of section 1.4 from there on
-    (the registration, f-PCA and PDA), so that those can be compared alone starting from R's curves.
+    (the registration, f-PCA, PDA and ``odesolv``), so that those can be compared alone starting from R's curves.
     """
     from matplotlib.figure import Figure
 
@@ -211,7 +220,36 @@ def run(data: dict[str, Any], inprod: str = "r", lipfd: Any = None) -> dict[str,
     ax1.plot(liptime, lipmeanaccel, "-.")  # lines(liptime, lipmeanaccel, lty=4)
     ax1.set_ylim(*yrange)
     figures.append(fig)
-    # result <- odesolv(bwtestlist) and everything after it: not ported (odesolv is not in mocapfda.rfda)
+    result = rfda.odesolv(bwtestlist)  # result <- odesolv(bwtestlist)
+    xp = result[0]  # xp <- result[[1]]
+    yp = result[1]  # yp <- result[[2]]
+    fig = Figure(layout="constrained")  # par(mfrow=c(2,1),pty="m")
+    ax = fig.subplots(2, 1)
+    for d, title in enumerate(("Function", "Derivative")):
+        # pltrng <- c(min(yp[d,,]), max(yp[d,,])); matplot(xp,t(yp[d,,]), type="l", lty=1, ylim=pltrng, main=...)
+        ax[d].plot(xp, yp[d].T, "-")
+        ax[d].set_ylim(float(yp[d].min()), float(yp[d].max()))
+        ax[d].set_title(title)
+        ax[d].axhline(0, linestyle="--")  # abline(h=0, lty=2)
+    figures.append(fig)
+    lipmat = rfda.eval_fd(liptime, lipfd)  # lipmat   <- eval.fd(liptime, lipfd)
+    d2lipmat = rfda.eval_fd(liptime, lipfd, 2)  # D2lipmat <- eval.fd(liptime, lipfd, 2)
+    umat = np.zeros((liptime.size, 2))  # umat <- matrix(0,length(liptime),2)
+    umat[:, 0] = np.interp(liptime, xp, yp[0, 0])  # umat[,1] <- approx(xp, t(yp[1,1,]), liptime)$y
+    umat[:, 1] = np.interp(liptime, xp, yp[0, 1])  # umat[,2] <- approx(xp, t(yp[1,2,]), liptime)$y
+    # xhat <- lipmat[,i] - lsfit(umat, lipmat[,i], int=FALSE)$residual: all records in one solve
+    xhat = umat @ np.linalg.lstsq(umat, lipmat, rcond=None)[0]
+    for i in range(lipmat.shape[1]):  # par(mfrow=c(1,2),pty="s",ask=TRUE); for (i in index)
+        fig = Figure(layout="constrained")
+        ax = fig.subplots(1, 2)
+        ax[0].plot(liptime, force[:, i], "-")  # plot(liptime, force[,i], type="l", ylim=c(-1000,1000), ...)
+        ax[0].set(ylim=(-1000, 1000), xlabel="Normalized Time", title=f"Record {i + 1} Forcing Fn.")
+        ax[0].plot(liptime, d2lipmat[:, i], "-.")  # lines(liptime, D2lipmat[,i],lty=4)
+        ax[0].axhline(0, linestyle="--")  # abline(h=0,lty=2)
+        ax[1].plot(liptime, xhat[:, i], "-")  # matplot(liptime, cbind(xhat, lipmat[,i]), lty=c(1,2), ...)
+        ax[1].plot(liptime, lipmat[:, i], "--")
+        ax[1].set(xlabel="Normalized Time", title="Function")
+        figures.append(fig)
     return {
         "lipfd3": rfda.coefs_to_r(lipfd3),
         "df3": lipfit3.df,  # not kept by the demo: the docstring's "straight lines" (2.0 degrees of freedom)
@@ -235,5 +273,12 @@ def run(data: dict[str, Any], inprod: str = "r", lipfd: Any = None) -> dict[str,
         "lipaccel": lipaccel,
         "lipmeanaccel": lipmeanaccel,
         "forcemean": forcemean,
+        "xp": xp,
+        "yp": yp,
+        "lipmat": lipmat,
+        "D2lipmat": d2lipmat,
+        "umat": umat,
+        "xhat": xhat[:, -1],
+        "xhat_all": xhat,
         "figures": figures,
     }
