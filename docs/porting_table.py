@@ -141,7 +141,8 @@ DEMOS = [
     " `mean(resfd)` is NA, `mean.fd` not a registered S3 method); runs to its end with `mean.fd(resfd)` |"
     " `handwrit.py`: all of it (`run(data, pda=True)`; the PDA with forcing functions, `odesolv`, `lsfit`) |"
     " tests/test_rfda_demos3.py (first part; cond 2.5e12: differences explained there),"
-    " tests/test_rfda_pda_forcing.py (the PDA part, X coordinate, from R's curves and whole) |",
+    " tests/test_rfda_pda_forcing.py (the PDA part, both coordinates, from R's curves and whole, on a lighter"
+    " run: 5 scripts, 206 B-splines) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points (6.3.0's `smooth.basisPar` default"
     " `lambda` is 0, earlier 1/diff(range)); `landmarkreg`'s new 4th argument `x0lim` takes the positional"
     " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: all of it (the forcing functions, `odesolv`'s two"

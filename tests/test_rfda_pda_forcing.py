@@ -426,75 +426,99 @@ def test_handwrit_demo_stops_in_r_at_mean_of_an_fd() -> None:
 
 
 @pytest.fixture(scope="module")
-def r_handwrit_x() -> dict[str, Any]:
-    """R's original demo with the mean.fd swap, stopped after the X coordinate (about 4 min of R:
-    its smooth 25 s, fdafdX's 19 s, pda.fd 54 s and 120 s, odesolv 14 s, measured)."""
+def r_handwrit_small() -> dict[str, Any]:
+    """R's original demo run lighter, to its end (both coordinates): the first 5 scripts and 206 order-7
+    B-splines for the smooth instead of 20 and 1406, every other line and setting the demo's (the swaps:
+    ``handwrit.r_replace_small``). 30 s of R (measured wall; at the demo's size R's four pda.fd calls take
+    42-60 s each, 96 % of it smoothing the residuals on 1406 B-splines at 7030 points: Rprof)."""
     from crosscheck.demos import handwrit, run_r_demo
 
-    r, err = run_r_demo("handwrit", handwrit.R_RESULTS_X, handwrit.R_REPLACE_X)
-    assert err == handwrit.R_STOP_X  # R ran the X section to its end with only the mean.fd swap
+    r, err = run_r_demo("handwrit", handwrit.R_RESULTS_XY, handwrit.r_replace_small())
+    assert err == ""  # R ran the whole demo with the mean.fd swap
     return r
 
 
+def _small_data() -> dict[str, Any]:
+    from crosscheck.demos import handwrit
+
+    return {"handwrit": handwrit.load_data()["handwrit"][:, : handwrit.SMALL_SCRIPTS]}
+
+
 def _first_from_r(r: dict[str, Any]) -> dict[str, Any]:
-    """The first part's objects as R computed them (the smooth handed over)."""
-    basis = rf.create_bspline_basis((0.0, 2300.0), 1406, 7)
-    coefs = np.asarray(r["fdafd"]).reshape(1406, 20, 2, order="F") if np.ndim(r["fdafd"]) != 3 else r["fdafd"]
-    return {
-        "fdafd": rf.fd(coefs, basis),
+    """The first part's objects as R computed them (the smooth handed over), and R's X and Y curves."""
+    from crosscheck.demos import handwrit
+
+    nb, n = handwrit.SMALL_NBASIS, handwrit.SMALL_SCRIPTS
+    basis = rf.create_bspline_basis((0.0, 2300.0), nb, 7)
+    first = {
+        "fdafd": rf.fd(np.asarray(r["fdafd"]).reshape(nb, n, 2, order="F"), basis),
         "fdapar": rf.fdpar(basis, 5, 1e8),
         "cycle": np.arange(0, 2300 + 1, 119.0),
         "featureindex": np.array([3, 5, 7, 10, 13, 16, 19]) - 1,
         **{k: np.asarray(r[k]) for k in ("fdameanmat", "D1fdameanmat", "D2fdameanmat", "D3fdameanmat")},
     }
+    return first | {"curves": tuple(rf.fd(np.asarray(r[k]).reshape(nb, n), basis) for k in ("fdafdX", "fdafdY"))}
 
 
-@pytest.mark.slow  # R's part takes about 4 minutes (r_handwrit_x): pda.fd smooths on 1406 B-splines at 7030 points
+# the compared quantities: the X section's (keys ending _X, and R's X names) and the Y section's
+_PDA_KEYS = ("MSY_X", "RSQ_X", "bestwtlist_X", "aestwtlist_X", "resfd_X", "b2vecX", "umatx", "Dumatx", "D2umatx")
+_PDA_KEYS += ("MSY", "RSQ", "bestwtlist", "aestwtlist", "resfd", "b2vecY", "umaty", "Dumaty", "D2umaty")
+
+
+def _compare_pda(py: dict[str, Any], r: dict[str, Any], tol: float) -> None:
+    for key in _PDA_KEYS:
+        _close(py[key], r[key], tol)
+    for name in ("X", "Y"):  # odesolv at the demo's EPS 1e-4: R's accepted steps, one by one
+        t_r = np.asarray(r[f"t{name}"]).ravel()
+        assert py[f"t{name}"].shape == t_r.shape and t_r.size > 3000
+        _close(py[f"t{name}"], t_r, tol)
+        _close(py[f"y{name}"], np.asarray(r[f"y{name}"]).reshape(py[f"y{name}"].shape, order="F"), tol)
+    _close(py["xhat"][:, -1], r["xhat"], tol)  # R keeps the last script's lsfit
+    _close(py["yhat"][:, -1], r["yhat"], tol)
+    # the comparisons could fail: the 125-B-spline weights vary and fit better than constant ones
+    assert 0.1 < float(np.asarray(r["RSQ"]).ravel()[0]) < 1 and 0.1 < float(np.asarray(r["RSQ_X"]).ravel()[0]) < 1
+    assert np.ptp(py["b2vecY"]) > 0.1 * np.max(np.abs(py["b2vecY"]))
+
+
+@pytest.mark.slow  # R's lighter demo 30 s (the fixture, shared), the port from R's curves 6 s (measured wall)
 @live
-def test_handwrit_demo_pda_part_on_r_curves(r_handwrit_x: dict[str, Any]) -> None:
+def test_handwrit_demo_pda_part_on_r_curves(r_handwrit_small: dict[str, Any]) -> None:
+    """Both coordinates' PDA, odesolv and lsfit from R's own smooths (5 scripts, 206 B-splines).
+
+    Measured: weights 3.8e-12 (X) and 5.1e-13 (Y), forcing weights 1.4e-11 and 4.2e-12, residuals 3.1e-12
+    and 3.9e-13, MSY and RSQ within 2.5e-14, odesolv's 3717 and 3936 steps' times 7.3e-12 and 2.0e-12,
+    solutions 8.5e-11 (X) and 1.7e-11 (Y; rounding grows over the steps, hence 1e-9), umat and its
+    derivatives up to 5.6e-11 (X) and 5.8e-12 (Y), the lsfit 3.5e-12 and 3.4e-11. At the demo's size (20 scripts, 1406
+    B-splines; R 4 min, not run for time) the X section measured: weights 3.3e-11, forcing weights
+    1.8e-10, residuals 1.3e-9, odesolv's 3534 steps 1.5e-8 (D^3 x of 1406 order-7 B-splines is a
+    cancelling sum: R's eval.fd and ours differ there by 4.0e-10).
+    """
     from crosscheck.demos import handwrit
 
-    r = r_handwrit_x
+    r = r_handwrit_small
     first = _first_from_r(r)
-    xfd = rf.fd(np.asarray(r["fdafdX"]), rf.create_bspline_basis((0.0, 2300.0), 1406, 7))
-    py = handwrit.run_pda(handwrit.load_data(), first, curves=(xfd,), coordinates=("X",))
-    # Not 1e-10, and R's own evaluation is why: D^3 x of 1406 order-7 B-splines, 1.64 ms apart, is a sum
-    # that cancels; R's eval.fd and ours differ there by 4.0e-10 of its size (D^2 x 1.2e-11, measured on
-    # R's fdafdX at pda.fd's 7030 points), and D^3 x is the equation's left side. Measured: weights
-    # 3.3e-11, forcing weights 1.8e-10, residuals 1.3e-9, MSY and RSQ within 1e-9
-    _close(py["bestwtlist_X"], r["bestwtlist_X"], 1e-9)
-    _close(py["aestwtlist_X"], r["aestwtlist_X"], 1e-9)
-    _close(py["resfd_X"], r["resfd_X"], 1e-8)
-    assert abs(py["MSY_X"] / float(np.asarray(r["MSY_X"]).ravel()[0]) - 1) < 1e-8
-    assert abs(py["RSQ_X"] / float(np.asarray(r["RSQ_X"]).ravel()[0]) - 1) < 1e-8
-    _close(py["b2vecX"], r["b2vecX"], 1e-9)
-    # odesolv at the demo's EPS 1e-4: R's 3534 steps; given R's weights, times agree to 1.7e-7 ms and the
-    # solutions to 2.5e-10; from our weights (3e-11 off R's) to 1e-5 ms and 1.5e-8 (measured)
-    tx = np.asarray(r["tX"]).ravel()
-    assert py["tX"].shape == tx.shape and tx.size == 3534
-    np.testing.assert_allclose(py["tX"], tx, rtol=0, atol=1e-3)
-    _close(py["yX"], np.asarray(r["yX"]).reshape(py["yX"].shape, order="F"), 1e-6)  # measured 1.5e-8
-    for key in ("umatx", "Dumatx", "D2umatx"):  # measured 1.3e-9 to 2.6e-9
-        _close(py[key], r[key], 1e-6)
-    _close(py["xhat"][:, -1], r["xhat"], 1e-6)  # R keeps the last script's lsfit
-    assert len(py["figures"]) == 1 + 1 + 1 + 1 + 1 + 20
+    py = handwrit.run_pda(_small_data(), first, curves=first.pop("curves"))
+    _compare_pda(py, r, 1e-9)
+    assert len(py["figures"]) == 2 * (5 + handwrit.SMALL_SCRIPTS) + 1
 
 
-@pytest.mark.slow  # shares R's run (r_handwrit_x); the port's own smooths add ~30 s
+@pytest.mark.slow  # shares R's run (r_handwrit_small); the port's whole run 9 s (measured wall)
 @live
-def test_handwrit_demo_pda_part_run_whole(r_handwrit_x: dict[str, Any]) -> None:
+def test_handwrit_demo_pda_part_run_whole(r_handwrit_small: dict[str, Any]) -> None:
+    """The port's whole demo (its own smooths) against R's, both lighter alike (5 scripts, 206 B-splines).
+
+    Measured: the smooth 4.1e-12, and carried through the PDA's derivatives: weights 6.1e-10 (X) and
+    2.2e-10 (Y), residuals 3.4e-10, MSY 2.1e-10, odesolv's steps 1.0e-10 and solutions 4.1e-10 (X) and
+    9.4e-10 (Y), umat and its derivatives up to 4.9e-10, the lsfit 6.6e-11. At the demo's
+    size (cond 2.5e12, the smooth 4.4e-4 off R's: tests/test_rfda_demos3.py) the X section measured MSY
+    0.43 %, RSQ 0.26 %, the weights 0.41 % (R 4 min, not run for time).
+    """
     from crosscheck.demos import handwrit
 
-    r = r_handwrit_x
-    py = handwrit.run(handwrit.load_data(), pda=True, coordinates=("X",), eps=1e-2)
-    # the port's own smooth (cond 2.5e12, 4.4e-4 off R's: tests/test_rfda_demos3.py) carries into the PDA;
-    # measured: MSY 0.43 %, RSQ 0.26 %, the 125-B-spline weights 0.41 % (odesolv at EPS 1e-2 here, 269 steps)
-    for key, bound in (("MSY_X", 0.02), ("RSQ_X", 0.02)):
-        mine, theirs = py[key], float(np.asarray(r[key]).ravel()[0])
-        assert abs(mine / theirs - 1) < bound, (key, mine, theirs)
-        if os.environ.get("PDA_PRINT"):
-            print(key, mine, theirs, mine / theirs - 1)
-    _close(py["bestwtlist_X"], r["bestwtlist_X"], 0.02)
+    r = r_handwrit_small
+    py = handwrit.run(_small_data(), pda=True, nbasis=handwrit.SMALL_NBASIS)
+    _close(py["fdafd"], r["fdafd"], 1e-10)
+    _compare_pda(py, r, 1e-8)
 
 
 @live

@@ -27,6 +27,9 @@ Port notes:
   not depend on it); ``lsfit``'s fitted values are the least-squares projection (``numpy.linalg.lstsq``).
 * ``odesolv(..., EPS=EPSval, MAXSTP=1e6)``: ``rfda.odesolv`` is R's stepper step for step; R takes
   3534 steps at the demo's EPS 1e-4 on the X weights (14 s, measured).
+
+The live test (``tests/test_rfda_pda_forcing.py``) runs this part on a lighter demo, both sides alike
+(:func:`r_replace_small`: 5 scripts, 206 B-splines), because R's own run at the demo's size takes minutes.
 """
 
 from __future__ import annotations
@@ -45,32 +48,70 @@ R_REPLACE = {"difeorder  <- 3  #  order of equation": f'stop("{R_STOP}")'}
 R_ERROR = "$ operator is invalid for atomic vectors"
 R_REPLACE_PDA = {"resmeanfd  <- mean(resfd)": "resmeanfd  <- mean.fd(resfd)"}
 
-# the live test stops R after the X coordinate (R's pda.fd takes 54 s and 120 s there, measured)
-R_STOP_X = "stopped after the X coordinate"
-R_REPLACE_X = R_REPLACE_PDA | {
-    "#                   Analysis for coordinate Y": f'stop("{R_STOP_X}")',
-}
+# The live test runs R's demo lighter: R's pda.fd spends 96 % of its time smoothing the residuals on
+# the curves' basis (smooth.basis of 1406 B-splines at 7030 points; Rprof, measured), 42-60 s per call
+# whatever the number of scripts, and the demo calls it four times (R's whole demo: 6 min at 5 scripts).
+# These swaps keep every line and setting but two: the first 5 scripts (the demo writes 20 in 7
+# places) and 206 order-7 B-splines for the smooth instead of 1406; R then takes 30 s. One more swap
+# keeps the X section's results that the Y section overwrites (MSY, RSQ, wcoef, aestwtlist, resfd).
+SMALL_SCRIPTS = 5
+SMALL_NBASIS = 206
 
-# the X section's results, by R's names (the port's keys end in _X where R reuses the name for Y)
-R_RESULTS_X = {
+
+def r_replace_small(nscripts: int = SMALL_SCRIPTS, nbasis: int = SMALL_NBASIS) -> dict[str, str]:
+    """:data:`R_REPLACE_PDA` and the swaps of the lighter run (the comment above); the port's side is
+    ``run({"handwrit": handwrit[:, :nscripts]}, pda=True, nbasis=nbasis)``."""
+    n = int(nscripts)
+    keep_x = (
+        "MSY_X <- MSY; RSQ_X <- RSQ; wcoef_X <- wcoef; resfd_X <- resfd$coefs\n"
+        "aest_X <- c(aestwtlist[[1]]$fd$coefs, aestwtlist[[2]]$fd$coefs)\n"
+    )
+    return R_REPLACE_PDA | {
+        "fdaarray = handwrit": f"fdaarray = handwrit[, 1:{n}, ]",
+        "nbasis   <- 1406": f"nbasis   <- {int(nbasis)}",
+        "c(nbasis,20,2)": f"c(nbasis,{n},2)",
+        "for (i in 1:20)": f"for (i in 1:{n})",
+        "matrix(1,1,20)": f"matrix(1,1,{n})",
+        "matrix(0,2,20)": f"matrix(0,2,{n})",
+        "index  <- 1:20": f"index  <- 1:{n}",
+        "array(0,c(1401,20,2))": f"array(0,c(1401,{n},2))",
+        "#                   Analysis for coordinate Y": keep_x + "#                   Analysis for coordinate Y",
+    }
+
+
+# both sections' results, by R's names (the port's keys end in _X where R reuses the name for Y)
+R_RESULTS_XY = {
     "fdafd": "fdafd$coefs",
     "fdafdX": "fdafdX$coefs",
+    "fdafdY": "fdafdY$coefs",
     "fdameanmat": "fdameanmat",
     "D1fdameanmat": "D1fdameanmat",
     "D2fdameanmat": "D2fdameanmat",
     "D3fdameanmat": "D3fdameanmat",
-    "MSY_X": "MSY",
-    "RSQ_X": "RSQ",
-    "bestwtlist_X": "wcoef",
-    "aestwtlist_X": "c(aestwtlist[[1]]$fd$coefs, aestwtlist[[2]]$fd$coefs)",
-    "resfd_X": "resfd$coefs",
+    "MSY_X": "MSY_X",
+    "RSQ_X": "RSQ_X",
+    "bestwtlist_X": "wcoef_X",
+    "aestwtlist_X": "aest_X",
+    "resfd_X": "resfd_X",
+    "MSY": "MSY",
+    "RSQ": "RSQ",
+    "bestwtlist": "wcoef",
+    "aestwtlist": "c(aestwtlist[[1]]$fd$coefs, aestwtlist[[2]]$fd$coefs)",
+    "resfd": "resfd$coefs",
     "b2vecX": "b2vecX",
+    "b2vecY": "b2vecY",
     "tX": "tX",
     "yX": "yX",
+    "tY": "tY",
+    "yY": "yY",
     "umatx": "umatx",
     "Dumatx": "Dumatx",
     "D2umatx": "D2umatx",
+    "umaty": "umaty",
+    "Dumaty": "Dumaty",
+    "D2umaty": "D2umaty",
     "xhat": "xhat",
+    "yhat": "yhat",
 }
 
 # the R expressions giving, where R stops, the same results as run
@@ -104,8 +145,11 @@ def _cycle_lines(ax: Any, cycle: Any, featureindex: Any) -> None:
         ax.axvline(cycle[j], linewidth=0.8)
 
 
-def run(data: dict[str, Any], pda: bool = False, **pda_args: Any) -> dict[str, Any]:
+def run(data: dict[str, Any], pda: bool = False, nbasis: int = 1406, **pda_args: Any) -> dict[str, Any]:
     """The demo: its first part, and with ``pda=True`` the rest too (:func:`run_pda`, its arguments).
+
+    ``nbasis`` (the demo's 1406) is the smooth's number of order-7 B-splines; a smaller one is
+    :func:`r_replace_small`'s lighter run (the live test's, for time).
 
     Examples
     --------
@@ -122,7 +166,7 @@ def run(data: dict[str, Any], pda: bool = False, **pda_args: Any) -> dict[str, A
     nrep = fdaarray.shape[1]
     fdatime = np.linspace(0, 2300, 1401)  # fdatime  <- seq(0, 2300, len=1401)
     fdarange = (0.0, 2300.0)  # fdarange <- c(0, 2300)
-    nbasis = 1406  # nbasis   <- 1406
+    # nbasis   <- 1406  (the argument's default)
     norder = 7  # norder   <-    7
     fdabasis = rfda.create_bspline_basis(fdarange, nbasis, norder)  # create.bspline.basis(fdarange, nbasis, norder)
     lambda_ = 1e8  # lambda <- 1e8
@@ -287,7 +331,7 @@ def run_pda(
         bwtlist = [bfdpar, bfdpar, bfdpar]  # bwtlist[[1..3]] <- bfdPar
         pdalist = rfda.pda_fd(
             xfdlist, bwtlist, awtlist, ufdlist, inprod="r"
-        )  # pda.fd(xfdlist, bwtlist, awtlist, ufdlist)
+        )  # pda.fd(xfdlist, bwtlist, awtlist, ufdlist); Y's passes difeorder as nfine, raised to 5 nbasis alike
         resfd = pdalist.resfdlist[0]  # resfd  <- resfdlist[[1]]
         resmat = rfda.eval_fd(fdatime, resfd)  # resmat <- eval.fd(fdatime, resfd)
         msy = float(np.mean(resmat**2))  # MSY <- mean(resmat^2)
