@@ -488,7 +488,11 @@ def test_handwrit_demo_pda_part_on_r_curves(r_handwrit_small: dict[str, Any]) ->
     Measured: weights 3.8e-12 (X) and 5.1e-13 (Y), forcing weights 1.4e-11 and 4.2e-12, residuals 3.1e-12
     and 3.9e-13, MSY and RSQ within 2.5e-14, odesolv's 3717 and 3936 steps' times 7.3e-12 and 2.0e-12,
     solutions 8.5e-11 (X) and 1.7e-11 (Y; rounding grows over the steps, hence 1e-9), umat and its
-    derivatives up to 5.6e-11 (X) and 5.8e-12 (Y), the lsfit 3.5e-12 and 3.4e-11. At the demo's size (20 scripts, 1406
+    derivatives up to 5.6e-11 (X) and 5.8e-12 (Y), the lsfit 3.5e-12 and 3.4e-11. Once at the demo's
+    1406 B-splines with these 5 scripts (R's demo 6 min, not run for time), Y measured: weights 2.0e-11,
+    forcing weights 9.4e-11, residuals 5.5e-10, MSY 4.3e-12, RSQ 1.7e-13, odesolv's 3864 steps 2.0e-11
+    and solutions 2.5e-10, umat 1.2e-10, the lsfit 8.4e-11 (X: weights 9.1e-11, residuals 2.3e-9,
+    solutions 1.6e-9). At the demo's size (20 scripts, 1406
     B-splines; R 4 min, not run for time) the X section measured: weights 3.3e-11, forcing weights
     1.8e-10, residuals 1.3e-9, odesolv's 3534 steps 1.5e-8 (D^3 x of 1406 order-7 B-splines is a
     cancelling sum: R's eval.fd and ours differ there by 4.0e-10).

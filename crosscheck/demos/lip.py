@@ -29,6 +29,10 @@ R's stepper step for step at R's defaults ``EPS = 1e-4``, ``MAXSTP = 1000``), an
 by the two solutions' positions (``approx`` is linear interpolation, :func:`numpy.interp` here;
 ``lsfit(umat, x, int=FALSE)``'s fitted values are the least-squares projection,
 :func:`numpy.linalg.lstsq`). R keeps only the last record's ``xhat``; the port returns all 20.
+R's two solutions take 249 steps and are 2.9e-2 (function) and 1.6e-2 (derivative) off the equation's
+own solutions (measured against scipy's DOP853 at rtol 1e-10 on R's weights): EPS 1e-4 and ``rkck``'s
+coefficient ``575/512`` (:func:`mocapfda.rfda.odesolv`). The port takes R's steps, so it shares that
+error instead of adding one (the live test).
 
 ``plotfit.fd`` draws one figure per record in R; the port draws them on one
 :class:`~mocapfda.rfda.PlotfitFd` each. R's last loop draws two panels per record
