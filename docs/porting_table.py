@@ -141,12 +141,13 @@ DEMOS = [
     " `mean(resfd)` is NA, `mean.fd` not a registered S3 method); runs to its end with `mean.fd(resfd)` |"
     " `handwrit.py`: all of it (`run(data, pda=True)`; the PDA with forcing functions, `odesolv`, `lsfit`) |"
     " tests/test_rfda_demos3.py (first part; cond 2.5e12: differences explained there),"
-    " tests/test_rfda_pda_forcing.py (the PDA part, X coordinate, from R's curves and whole) |",
+    " tests/test_rfda_pda_forcing.py (the PDA part, both coordinates, from R's curves and whole, on a lighter"
+    " run: 5 scripts, 206 B-splines) |",
     "| lip | no: its first smooth asks 53 basis functions of 51 points (6.3.0's `smooth.basisPar` default"
     " `lambda` is 0, earlier 1/diff(range)); `landmarkreg`'s new 4th argument `x0lim` takes the positional"
-    " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: to the forcing functions; not from"
-    " `odesolv` on (not ported) | tests/test_rfda_demos4.py (smooths at cond 3.5e8 and 6.0e7: 1e-8, explained"
-    " there) |",
+    " `WfdPar`; `lipbasis` is never defined; `mean(fd)` is NA | `lip.py`: all of it (the forcing functions, `odesolv`'s two"
+    " solutions, the per-record `approx`/`lsfit` fit) | tests/test_rfda_demos4.py (smooths at cond 3.5e8 and"
+    " 6.0e7: 1e-8, carried to the rest, 3.4e-8 on `odesolv`; from R's curves 1e-10; explained there) |",
     "| ElectricDemand | no: its last loop's `fRegressResult$yhatfd$fd` partially matches `yhatfdobj$fdnames`"
     " (\"invalid 'times' argument\"); data from fds | `electric_demand.py` | tests/test_rfda_demos4.py |",
     "",
