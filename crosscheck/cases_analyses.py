@@ -25,8 +25,11 @@ side by the same steps:
 ``gait``
     SYNTHETIC gait-like hip and knee cycles (20 points per cycle on [0, 20],
     as fda's gait data): the gait demo's concurrent ``fRegress`` of the knee on
-    the hip, ``cca.fd`` / ``varmx.cca.fd`` and ``pda.fd`` without forcing
-    functions (one and two variables).
+    the hip, ``cca.fd`` / ``varmx.cca.fd``, ``pda.fd`` without forcing
+    functions (one and two variables) and, on the hip, with handwrit.R's
+    forcing functions (a constant and time, constant weights estimated),
+    then ``odesolv`` on that fit's weights (R's default identity start,
+    ``EPS = 1e-3``: R's step times and values).
 
 The inputs are recorded with R's outputs (``crosscheck/fixtures/analyses/``,
 ``python -m crosscheck record --only analyses``) so the offline comparison
@@ -98,7 +101,7 @@ class AnalysesCase:
             "fRegress.CV, Fperm.fd, linmod, smooth.pos/eval.posfd, inprod(rng, wtfd), eval.penalty(rng), "
             "fdPar(penmat), smooth.basis(covariates)",
             "gait": "SYNTHETIC gait-like hip/knee cycles: concurrent fRegress, cca.fd/varmx.cca.fd, pda.fd "
-            "(no forcing)",
+            "(no forcing; forcing by a constant and time), odesolv on the forced fit's weights",
         }[self.data]
         return f"{what}; seed {self.seed}, {self.n_curves} curves, {self.nperm} permutations"
 
@@ -287,6 +290,13 @@ function(gtime, hip, knee) {
   pl <- list(bw, bw)
   uni <- pda.fd(hipfd, pl)
   biv <- pda.fd(list(hipfd, kneefd), list(list(pl, pl), list(pl, pl)))
+  # handwrit.R's forcing: a constant and time (one variable, every curve), constant weights estimated
+  cb <- create.constant.basis(rg)
+  u <- list(fd(matrix(1, 1, n), cb), fd(rbind(rep(0, n), rep(1, n)), create.monomial.basis(rg, 2)))
+  a <- list(fdPar(fd(1, cb)), fdPar(fd(1, cb)))
+  frc <- pda.fd(hipfd, pl, a, u)
+  # L u = 0 for the forced fit's weights, from the identity (R's default start); EPS 1e-3 keeps it short
+  invisible(capture.output(ode <- odesolv(frc$bwtlist, EPS = 1e-3)))
   list(fr_beta = sapply(fr$betaestlist, function(b) b$fd$coefs), fr_yhat = fr$yhatfdobj$coefs,
        cca_corr = cc$ccacorr, cca_w1 = cc$ccawtfd1$coefs, cca_w2 = cc$ccawtfd2$coefs,
        cca_v1 = cc$ccavar1, cca_v2 = cc$ccavar2,
@@ -295,7 +305,10 @@ function(gtime, hip, knee) {
        pda_uni_bwt = sapply(1:2, function(j) uni$bwtlist[[j]]$fd$coefs), pda_uni_res = uni$resfdlist[[1]]$coefs,
        pda_biv_bwt = sapply(1:2, function(i) sapply(1:2, function(k) sapply(1:2, function(j)
          biv$bwtlist[[i]][[k]][[j]]$fd$coefs))),
-       pda_biv_res1 = biv$resfdlist[[1]]$coefs, pda_biv_res2 = biv$resfdlist[[2]]$coefs)
+       pda_biv_res1 = biv$resfdlist[[1]]$coefs, pda_biv_res2 = biv$resfdlist[[2]]$coefs,
+       pda_force_bwt = sapply(1:2, function(j) frc$bwtlist[[j]]$fd$coefs),
+       pda_force_awt = sapply(1:2, function(k) frc$awtlist[[k]]$fd$coefs), pda_force_res = frc$resfdlist[[1]]$coefs,
+       odesolv_tp = ode[[1]], odesolv_yp = ode[[2]])
 }
 """,
 }
@@ -485,6 +498,14 @@ def _gait(inputs: dict[str, np.ndarray], r_out: dict[str, np.ndarray], case: Ana
     biv = rfda.pda_fd([hipfd, kneefd], [[pl, pl], [pl, pl]], inprod=mode)
     uni_w = cast(list[FDataBasis], uni.bwtlist)  # one variable: a list of weight functions
     biv_w = cast(list[list[list[FDataBasis]]], biv.bwtlist)  # equation i, variable k, order j
+    cb = rfda.create_constant_basis(rg)
+    u = [
+        FDataBasis(cb, np.ones((n, 1))),
+        FDataBasis(rfda.create_monomial_basis(rg, 2), np.column_stack([np.zeros(n), np.ones(n)])),
+    ]
+    frc = rfda.pda_fd(hipfd, pl, [rfda.fdpar(cb), rfda.fdpar(cb)], u, inprod=mode)
+    frc_w = cast(list[FDataBasis], frc.bwtlist)
+    ode = rfda.odesolv(frc_w, eps=1e-3)
     # R's sapply nesting: coefficient, order j, variable k, equation i (column-major)
     bwt = np.stack(
         [
@@ -510,6 +531,11 @@ def _gait(inputs: dict[str, np.ndarray], r_out: dict[str, np.ndarray], case: Ana
         "pda_biv_bwt": bwt.reshape(-1, 2, order="F"),
         "pda_biv_res1": rfda.coefs_to_r(biv.resfdlist[0]),
         "pda_biv_res2": rfda.coefs_to_r(biv.resfdlist[1]),
+        "pda_force_bwt": np.column_stack([rfda.coefs_to_r(w)[:, 0] for w in frc_w]),
+        "pda_force_awt": np.concatenate([rfda.coefs_to_r(w)[:, 0] for w in frc.awtlist]),
+        "pda_force_res": rfda.coefs_to_r(frc.resfdlist[0]),
+        "odesolv_tp": ode.tp,
+        "odesolv_yp": ode.yp,
     }
     return out
 
@@ -605,13 +631,19 @@ _EXACT: dict[tuple[str, str], float] = {
     ("gait", "pda_biv_bwt"): 8e-04,  # exact measured 7.1e-05
     ("gait", "pda_biv_res1"): 4e-03,  # exact measured 3.0e-04
     ("gait", "pda_biv_res2"): 2e-03,  # exact measured 1.3e-04
+    ("gait", "pda_force_bwt"): 2e-03,  # exact measured 1.2e-04
+    ("gait", "pda_force_awt"): 8e-05,  # exact measured 7.2e-06
+    ("gait", "pda_force_res"): 4e-03,  # exact measured 3.0e-04
+    ("gait", "odesolv_tp"): 4e-05,  # exact measured 3.1e-06 (the same 72 steps)
+    ("gait", "odesolv_yp"): 7e-04,  # exact measured 6.3e-05
 }
 _EXACT_WHY = (
     "R integrates this numerically and mocapfda exact integrates exactly: inprod's Romberg iteration (stopping at "
     "a relative change of 1e-4, over the whole range in one piece) for the harmonic-acceleration penalty of a "
     "Fourier basis (fRegress/Fperm.fd/linmod/smooth.pos/cca.fd betas), fRegress's products of covariate and "
     "coefficient bases, SSE.CV's integrated squared errors, smooth.fdPar's <phi, x>, inprod(rng=, wtfd=) and "
-    "eval.penalty(rng=); pda.fd's trapezoid rule on its fine grid"
+    "eval.penalty(rng=); pda.fd's trapezoid rule on its fine grid (with forcing functions too), and odesolv's steps "
+    "and values on the weights so fitted"
 )
 
 

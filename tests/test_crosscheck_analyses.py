@@ -102,6 +102,10 @@ COVERED = {
     "cca_fd": ("gait", "cca_w1"),
     "varmx_cca_fd": ("gait", "varmx_rotation"),
     "pda_fd (no forcing)": ("gait", "pda_biv_bwt"),
+    "pda_fd (forcing functions, weights)": ("gait", "pda_force_bwt"),
+    "pda_fd (forcing functions, their weights)": ("gait", "pda_force_awt"),
+    "odesolv (step times)": ("gait", "odesolv_tp"),
+    "odesolv (values)": ("gait", "odesolv_yp"),
     "lambda2df": ("growth", "lambda2df"),
     "df2lambda": ("growth", "df2lambda"),
     "smooth_fdpar": ("growth", "smooth_fdpar_coefs"),
@@ -198,6 +202,45 @@ def test_harness_catches_a_wrong_sd_fd(monkeypatch: pytest.MonkeyPatch, recorded
     assert not found[("sd_velocity_coefs", "r")].passed
     assert found[("sd_velocity_coefs", "r")].max_rel_diff > 1e-2
     assert found[("tperm_Tobs", "r")].passed  # the rest is untouched
+
+
+def test_forced_pda_and_odesolv_records_are_not_degenerate(recorded) -> None:  # noqa: ANN001
+    # R's forced fit: both forcing weights estimated (nonzero), the weights differ from the unforced fit's
+    # (the constant forcing takes the level off w_0), and odesolv walks [0, 20] in many accepted steps
+    r_out = recorded[2]["analyses_gait"][1]
+    assert r_out["pda_force_awt"].shape == (2,) and np.all(r_out["pda_force_awt"] != 0)
+    assert max_rel_diff(r_out["pda_force_bwt"], r_out["pda_uni_bwt"]) > 1e-2
+    tp, yp = r_out["odesolv_tp"], r_out["odesolv_yp"]
+    assert tp[0] == 0.0 and tp[-1] == 20.0 and tp.size > 20 and np.all(np.diff(tp) > 0)
+    assert yp.shape == (2, 2, tp.size)
+    np.testing.assert_array_equal(yp[:, :, 0], np.eye(2))  # R's default start: the identity
+
+
+def test_harness_catches_cash_karps_coefficient_and_a_dropped_forcing(
+    monkeypatch: pytest.MonkeyPatch,
+    recorded,  # noqa: ANN001
+) -> None:
+    # the recorded steps are R's (its sixth-stage 575/512): the published Cash-Karp pair takes other
+    # steps, so the comparison must fail on odesolv and nothing else
+    from mocapfda import rfda
+
+    real_ode, real_pda = rfda.odesolv, rfda.pda_fd
+    monkeypatch.setattr(rfda, "odesolv", lambda *a, **k: real_ode(*a, **k, cash_karp=True))
+    case = ANALYSES_CASES_BY_NAME["analyses_gait"]
+    inputs, r_out = recorded[2][case.name]
+    found = {(c.quantity, c.inprod): c for c in analyses_checks(case, inputs, r_out)}
+    assert not found[("odesolv_tp", "r")].passed and not found[("odesolv_yp", "r")].passed
+    assert found[("pda_force_bwt", "r")].passed
+    # a forcing weight dropped from the fit (time's): the forced weights must fail
+    monkeypatch.setattr(rfda, "odesolv", real_ode)
+
+    def one_forcing(x, b, awtlist=None, ufdlist=None, **k):  # noqa: ANN001, ANN003, ANN202
+        return real_pda(x, b, awtlist[:1], ufdlist[:1], **k) if awtlist else real_pda(x, b, **k)
+
+    monkeypatch.setattr(rfda, "pda_fd", one_forcing)
+    ours = py_analyses_case(case, inputs, r_out, "r")
+    assert max_rel_diff(ours["pda_force_bwt"], r_out["pda_force_bwt"]) > 1e-3
+    assert max_rel_diff(ours["pda_uni_bwt"], r_out["pda_uni_bwt"]) <= R_MODE_TOL  # the unforced fit untouched
 
 
 def test_harness_catches_permutations_other_than_rs(monkeypatch: pytest.MonkeyPatch, recorded) -> None:  # noqa: ANN001
