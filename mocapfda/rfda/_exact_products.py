@@ -34,7 +34,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["exact_matmul", "product_count", "slice_count", "split_bits", "two_sum"]
+__all__ = ["exact_matmul", "product_count", "slice_count", "split_bits", "two_prod", "two_sum"]
 
 # The inner dimension is cut into chunks of at most this many terms: beta depends on the chunk's length only
 # (2 beta + log2(chunk) <= 53), and the flops do not change with the chunking. 2048 is the longest chunk
@@ -103,6 +103,24 @@ def two_sum(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.
     s = a + b
     z = s - a
     return s, (a - (s - z)) + (b - z)
+
+
+def two_prod(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``a * b = p + e`` exactly, elementwise (Dekker's product; no FMA needed).
+
+    Examples
+    --------
+    >>> p, e = two_prod(np.array([1.0 + 2.0**-30]), np.array([1.0 + 2.0**-30]))
+    >>> float(p[0]) == 1.0 + 2.0**-29, float(e[0]) == 2.0**-60
+    (True, True)
+    """
+    p = a * b
+    split = 134217729.0  # 2^27 + 1
+    ta, tb = split * a, split * b
+    ah = ta - (ta - a)
+    bh = tb - (tb - b)
+    al, bl = a - ah, b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
 def _scaled(mat: NDArray[np.float64], axis: int) -> tuple[NDArray[np.float64], NDArray[np.int64]]:

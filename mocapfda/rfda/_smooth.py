@@ -17,7 +17,7 @@ from .._parallel import blas_single_threaded, for_each_block
 from .._validate import real_array
 from ._aliases import r_names
 from ._bases import basis_matrix, domain_of
-from ._exact_products import exact_matmul, product_count
+from ._exact_products import exact_matmul, product_count, two_prod, two_sum
 from ._fdpar import FdPar, as_fdpar
 from ._integrals import check_mode
 from ._layout import fd_from_r
@@ -614,17 +614,6 @@ class _SSEGuard:
             out[bad] = np.einsum("ij,ij->j", resid, resid)
 
 
-def _two_prod(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``a * b = p + e`` exactly (Dekker's product, elementwise; no FMA needed)."""
-    p = a * b
-    split = 134217729.0  # 2^27 + 1
-    ta, tb = split * a, split * b
-    ah = ta - (ta - a)
-    bh = tb - (tb - b)
-    al, bl = a - ah, b - bh
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
 class _Sum2:
     """A sum of products carried in twice the working precision (Ogita, Rump and Oishi's Dot2, vectorised)."""
 
@@ -633,13 +622,11 @@ class _Sum2:
         self.c = np.zeros_like(self.s)
 
     def add(self, x: NDArray[np.float64]) -> None:
-        s = self.s + x
-        z = s - self.s
-        self.c += (self.s - (s - z)) + (x - z)
-        self.s = s
+        self.s, err = two_sum(self.s, x)
+        self.c += err
 
     def add_product(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
-        p, e = _two_prod(a, b)
+        p, e = two_prod(a, b)
         self.add(p)
         self.c += e
 
@@ -650,11 +637,9 @@ class _Sum2:
         or ``b`` is zero gives the same bits as the full update: B-spline rows and a banded ``B``
         have ``order`` nonzeros, and this is what keeps a 976-function fit from costing minutes.
         """
-        p, e = _two_prod(a, b)
-        s = self.s[where]
-        t = s + p
-        z = t - s
-        self.c[where] = (self.c[where] + ((s - (t - z)) + (p - z))) + e
+        p, e = two_prod(a, b)
+        t, err = two_sum(self.s[where], p)
+        self.c[where] = (self.c[where] + err) + e
         self.s[where] = t
 
     def pair(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -742,7 +727,7 @@ class _ExactNormal:
 
 def _exact_trace(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
     """``trace(a @ b)`` correctly rounded (the products split exactly, summed by ``math.fsum``)."""
-    p, e = _two_prod(a, b.T)
+    p, e = two_prod(a, b.T)
     return math.fsum(np.concatenate([p.ravel(), e.ravel()]).tolist())
 
 
