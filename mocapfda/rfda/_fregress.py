@@ -224,10 +224,6 @@ def _penalty(bp: FdPar, mode: str) -> NDArray[np.float64]:
     return bp.penalty(mode)
 
 
-def _estimated(bp: FdPar) -> bool:
-    return bool(getattr(bp, "estimate", True))
-
-
 def _blocks(betas: Sequence[FdPar]) -> list[slice]:
     out, start = [], 0
     for bp in betas:
@@ -342,7 +338,6 @@ class _FdNormal:
     """The fd response's ``Cmat`` (penalised, symmetrised) and its inverse: they depend on the
     covariates, the coefficients' fdPar and the weights, not on the response (``fperm_fd`` reuses them)."""
 
-    est: list[int]
     blocks: list[slice]
     cmat: NDArray[np.float64]
     cinv: NDArray[np.float64]
@@ -352,27 +347,27 @@ def _fd_normal(xs: list[FDataBasis], betas: list[FdPar], w: NDArray, mode: str, 
     """R's fRegress.fd loop over the pairs of covariates, then ``eigchk`` and ``chol``."""
     n = xs[0].n_samples
     wtconst = bool(np.var(w) == 0)
-    est = [j for j, bp in enumerate(betas) if _estimated(bp)]
-    blocks = _blocks([betas[j] for j in est])
-    ncoef = sum(betas[j].basis.n_basis for j in est)
+    # every coefficient is estimated: an FdPar has no estimate flag (R's estimate=FALSE is not ported here)
+    blocks = _blocks(betas)
+    ncoef = sum(bp.basis.n_basis for bp in betas)
     cmat = np.zeros((ncoef, ncoef))
     wn = w if not wtconst else np.ones(n)
-    for a, j in enumerate(est):
-        bj = betas[j].basis
-        for b, k in enumerate(est[: a + 1]):
+    for j, bpj in enumerate(betas):
+        bj = bpj.basis
+        for k in range(j + 1):
             bk = betas[k].basis
             if mode == "r":
                 cjk = fa.weighted_inprod(bj, bk, _weight_fd(xs[j], xs[k], w, wtconst, work), "r")
             else:
                 g = _exact_weight(xs[j], xs[k], wn, work)
                 cjk = fa.weighted_inprod(bj, bk, g, "exact", [xs[j].basis, xs[k].basis], work)
-            cmat[blocks[a], blocks[b]] = cjk
-            cmat[blocks[b], blocks[a]] = cjk.T
-        if betas[j].lambda_ > 0:
-            cmat[blocks[a], blocks[a]] += betas[j].lambda_ * work.fdpar_penalty(betas[j], mode)
+            cmat[blocks[j], blocks[k]] = cjk
+            cmat[blocks[k], blocks[j]] = cjk.T
+        if bpj.lambda_ > 0:
+            cmat[blocks[j], blocks[j]] += bpj.lambda_ * work.fdpar_penalty(bpj, mode)
     cmat = (cmat + cmat.T) / 2
     _eigchk(cmat)
-    return _FdNormal(est, blocks, cmat, _solve_chol(cmat))
+    return _FdNormal(blocks, cmat, _solve_chol(cmat))
 
 
 def _fregress_fd(
@@ -398,25 +393,18 @@ def _fregress_fd(
     wtconst = bool(np.var(w) == 0)
     onesfd = FDataBasis(ConstantBasis((lo, hi)), [[1.0]])
     nrm = _fd_normal(xs, betas, w, mode, work) if normal is None else normal
-    est, blocks, cmat, cinv = nrm.est, nrm.blocks, nrm.cmat, nrm.cinv
+    blocks, cmat, cinv = nrm.blocks, nrm.cmat, nrm.cinv
     dmat = np.zeros(cmat.shape[0])
     wn = w if not wtconst else np.ones(n)
-    for a, j in enumerate(est):
-        bj = betas[j].basis
+    for j, bpj in enumerate(betas):
+        bj = bpj.basis
         if mode == "r":
-            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, _weight_fd(xs[j], yfd, w, wtconst, work), "r")[:, 0]
+            dmat[blocks[j]] = fa.weighted_inprod(bj, onesfd, _weight_fd(xs[j], yfd, w, wtconst, work), "r")[:, 0]
         else:
             f = _exact_weight(xs[j], yfd, wn, work)
-            dmat[blocks[a]] = fa.weighted_inprod(bj, onesfd, f, "exact", [xs[j].basis, ybasis], work)[:, 0]
+            dmat[blocks[j]] = fa.weighted_inprod(bj, onesfd, f, "exact", [xs[j].basis, ybasis], work)[:, 0]
     bcoef = cinv @ dmat
-    betaest: list[FDataBasis] = []
-    a = 0
-    for j, bp in enumerate(betas):
-        if j in est:
-            betaest.append(FDataBasis(bp.basis, bcoef[blocks[a]][None, :]))
-            a += 1
-        else:
-            betaest.append(FDataBasis(bp.basis, np.zeros((1, bp.basis.n_basis))))
+    betaest = [FDataBasis(bp.basis, bcoef[s][None, :]) for bp, s in zip(betas, blocks)]
     yhatfd: Any = None
     tfine = np.linspace(lo, hi, max(501, 10 * ybasis.n_basis + 1))
     if fitted:
