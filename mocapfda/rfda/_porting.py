@@ -110,7 +110,10 @@ PORTING: dict[str, tuple[str | None, str]] = {
     "fourier": (None, "Fourier values at points: basis_matrix(create_fourier_basis(...), x, deriv)"),
     "fourierpen": (None, "Fourier penalty matrix: eval_penalty(basis, lfd)"),
     "Fperm.fd": ("fperm_fd", "seeded (seed=) or a fixed set of permutations; returns an FPermFd dataclass"),
-    "fRegress": ("fregress", "returns an FRegress dataclass"),
+    "fRegress": (
+        "fregress",
+        "returns an FRegress dataclass; every coefficient is estimated (R's fdPar(estimate=FALSE) in betalist is not taken)",
+    ),
     "fRegress.fd": (None, _S3 + " (fregress)"),
     "fRegress.CV": ("fregress_cv", "returns an FRegressCV dataclass"),
     "fRegress.stderr": ("fregress_stderr", "returns the FRegress with its standard errors"),
