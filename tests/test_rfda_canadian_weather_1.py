@@ -9,10 +9,9 @@ whose SSE is a sum of small residuals of a fit with 255 degrees of freedom; ever
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pytest
+from _r_compare import rel_to_r as _rel
 
 from crosscheck.rbridge import r_status
 
@@ -26,15 +25,6 @@ pytestmark = [
 # the two GCV loops at R's own -5:9: every smooth at lambda >= 100 has cond > 1e4 and takes mocapfda's
 # refined solve (about 0.6 s each since its products became exact BLAS products; DEVELOPERS.md "SSE and GCV")
 LOGLAM = tuple(range(-5, 10))
-
-
-def _rel(ours: Any, theirs: Any) -> float:
-    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
-    a = np.asarray(ours, dtype=float)
-    b = np.asarray(theirs, dtype=float)
-    assert a.size == b.size, (a.shape, b.shape)
-    b = b.reshape(a.shape, order="F") if a.ndim > 2 else b.reshape(a.shape)
-    return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
 
 
 @pytest.mark.slow  # R integrates the 365 x 365 penalty twice: about 5 s of CPU, 15 s wall measured

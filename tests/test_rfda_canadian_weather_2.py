@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from _r_compare import rel_to_r as _rel
 
 from crosscheck.rbridge import r_status
 
@@ -32,14 +33,6 @@ pytestmark = [
 ]
 
 NPERM, STEP, NBASIS = 5, 5.0, 11
-
-
-def _rel(ours: Any, theirs: Any) -> float:
-    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
-    a = np.asarray(ours, dtype=float)
-    b = np.asarray(theirs, dtype=float)
-    assert a.size == b.size, (a.shape, b.shape)
-    return float(np.max(np.abs(a - b.reshape(a.shape, order="F"))) / np.max(np.abs(b)))
 
 
 def _both(*sections: str) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -8,10 +8,9 @@ comment gives the measured difference and its cause.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pytest
+from _r_compare import rel_to_r as _rel
 
 from crosscheck.rbridge import r_status
 
@@ -21,15 +20,6 @@ pytestmark = [
     pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}"),
     pytest.mark.filterwarnings("ignore::DeprecationWarning"),
 ]
-
-
-def _rel(ours: Any, theirs: Any) -> float:
-    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
-    a = np.asarray(ours, dtype=float)
-    b = np.asarray(theirs, dtype=float)
-    assert a.size == b.size, (a.shape, b.shape)
-    b = b.reshape(a.shape, order="F") if a.ndim > 2 else b.reshape(a.shape)
-    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
 
 
 def _signs(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -13,6 +13,7 @@ from typing import Any
 import mpmath as mp
 import numpy as np
 import pytest
+from _r_compare import rel_to_r as _rel
 from scipy.interpolate import BSpline
 
 from crosscheck.rbridge import r_status
@@ -23,14 +24,6 @@ pytestmark = [
     pytest.mark.skipif(not FDA_OK, reason=f"R package fda not available: {FDA_WHY}"),
     pytest.mark.filterwarnings("ignore::DeprecationWarning"),
 ]
-
-
-def _rel(ours: Any, theirs: Any) -> float:
-    """max |ours - theirs| / max |theirs|, R's array read in R's (column-major) order."""
-    a = np.asarray(ours, dtype=float)
-    b = np.asarray(theirs, dtype=float)
-    assert a.size == b.size, (a.shape, b.shape)
-    return float(np.max(np.abs(a - b.reshape(a.shape, order="F"))) / np.max(np.abs(b)))
 
 
 # ---------------------------------------------------------------- growth.R, sections 1 and 3
