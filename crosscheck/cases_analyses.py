@@ -51,7 +51,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any, Literal, cast
 
@@ -66,6 +66,7 @@ __all__ = [
     "ANALYSES_DIR",
     "R_MODE_TOL",
     "AnalysesCase",
+    "analyses_case_checks",
     "analyses_checks",
     "analyses_inputs",
     "analyses_tolerance",
@@ -718,3 +719,37 @@ def load_analyses_fixtures(
         r_out = {k[len(_R) :]: v for k, v in arrays.items() if k.startswith(_R)}
         cases[name] = (inputs, r_out)
     return versions_of(index), str(index.get("recorded")), cases
+
+
+def analyses_case_checks(
+    mode: str = "fixtures",
+    directory: str | Path = ANALYSES_DIR,
+    names: list[str] | None = None,
+    seed: int | None = None,
+) -> list[Check]:
+    """Checks of the analyses cases, live (R now; ``seed`` gives fresh inputs) or against their recording
+    (``directory``, falling back to the committed one); as :func:`crosscheck.cases_registration.registration_checks`."""
+    names = [c.name for c in ANALYSES_CASES] if names is None else list(names)
+    directory = Path(directory)
+    if mode == "live":
+        pairs = {}
+        for name in names:
+            case = ANALYSES_CASES_BY_NAME[name]
+            case = case if seed is None else replace(case, seed=seed)
+            inputs = analyses_inputs(case)
+            pairs[name] = (case, inputs, r_analyses_case(case, inputs))
+    else:
+        directory = directory if (directory / "index.json").is_file() else ANALYSES_DIR
+        try:
+            recorded = load_analyses_fixtures(directory)[2]
+        except FileNotFoundError as exc:
+            return [Check.missing("analyses", "fixture", "r", str(exc))]
+        pairs = {n: (ANALYSES_CASES_BY_NAME[n], *recorded[n]) for n in names if n in recorded}
+    checks: list[Check] = []
+    for name in names:
+        if name not in pairs:
+            checks.append(Check.missing_fixture(name))
+            continue
+        case, inputs, r_out = pairs[name]
+        checks += analyses_checks(case, inputs, r_out)
+    return checks

@@ -51,14 +51,7 @@ from crosscheck.cases import (
     FitCase,
     make_inputs,
 )
-from crosscheck.cases_analyses import (
-    ANALYSES_CASES_BY_NAME,
-    ANALYSES_DIR,
-    analyses_checks,
-    analyses_inputs,
-    load_analyses_fixtures,
-    r_analyses_case,
-)
+from crosscheck.cases_analyses import ANALYSES_CASES_BY_NAME, analyses_case_checks
 from crosscheck.cases_fdops import (
     FDOPS_CASES,
     FdopsCase,
@@ -180,32 +173,6 @@ def _basis_checks(case: BasisCase, r_out: dict[str, np.ndarray]) -> list[Check]:
         for quantity, theirs in r_out.items():
             tol, why = tolerance(quantity, mode, basis_kind=case.basis.kind)
             checks.append(compare_quantity(case.name, quantity, mode, py_out[quantity], theirs, tol, why))
-    return checks
-
-
-def _analyses_checks(mode: str, directory: Path, names: list[str], seed: int | None) -> list[Check]:
-    """The analyses cases, live (R now; ``seed`` gives fresh inputs) or against their recording."""
-    if mode == "live":
-        pairs = {}
-        for name in names:
-            case = ANALYSES_CASES_BY_NAME[name]
-            case = case if seed is None else dataclasses.replace(case, seed=seed)
-            inputs = analyses_inputs(case)
-            pairs[name] = (case, inputs, r_analyses_case(case, inputs))
-    else:
-        directory = directory if (directory / "index.json").is_file() else ANALYSES_DIR
-        try:
-            recorded = load_analyses_fixtures(directory)[2]
-        except FileNotFoundError as exc:
-            return [Check.missing("analyses", "fixture", "r", str(exc))]
-        pairs = {n: (ANALYSES_CASES_BY_NAME[n], *recorded[n]) for n in names if n in recorded}
-    checks: list[Check] = []
-    for name in names:
-        if name not in pairs:
-            checks.append(Check.missing_fixture(name))
-            continue
-        case, inputs, r_out = pairs[name]
-        checks += analyses_checks(case, inputs, r_out)
     return checks
 
 
@@ -338,7 +305,7 @@ def run_parity(
             checks.append(Check.missing("registration", "fixture", "r", str(exc)))
         descriptions.update({n: REGISTRATION_CASES_BY_NAME[n].describe() for n in registration})
     if analyses:
-        checks += _analyses_checks(used, Path(fixtures) / "analyses", analyses, seed)
+        checks += analyses_case_checks(used, Path(fixtures) / "analyses", analyses, seed)
         descriptions.update({n: ANALYSES_CASES_BY_NAME[n].describe() for n in analyses})
     return ParityResult(
         mode=used,
